@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.22)
+project(qocsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(QOCSIM_WERROR "Treat warnings as errors" OFF)
+option(QOCSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(QOCSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(QOCSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Warnings)
+include(Sanitizers)
+include(QocsimModule)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+if(QOCSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# One call per module; DEPS are the modules (and libraries) it may use.
+qocsim_add_module(core    DEPS fmt::fmt Threads::Threads Boost::headers)
+qocsim_add_module(network DEPS qocsim_core)
+qocsim_add_module(control DEPS qocsim_network nlohmann_json::nlohmann_json)
+qocsim_add_module(render  DEPS qocsim_core)
+
+add_subdirectory(app)
+if(QOCSIM_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(QOCSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,45 @@
+#include "app/cli_util.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+namespace qocsim::app {
+
+core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std::string& flag) {
+  auto d = core::ParseDuration(value);
+  if (!d.ok()) return core::BadInput(d.error().message, flag);
+  return d;
+}
+
+int ReportError(const core::Error& error) {
+  std::fprintf(stderr, "qocsim: error: %s\n", error.What().c_str());
+  return static_cast<int>(error.code);
+}
+
+Progress::Progress(std::string label, std::string unit)
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      tty_(::isatty(STDERR_FILENO) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
+
+void Progress::Update(std::size_t done, std::size_t total) {
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const int decile = total ? static_cast<int>(10 * done / total) : 10;
+  if (tty_) {
+    if (done != total && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    std::fprintf(stderr, "\r%s: %zu/%zu %s (%d%%, %.1f s)%s", label_.c_str(), done, total,
+                 unit_.c_str(), total ? static_cast<int>(100 * done / total) : 100, elapsed,
+                 done == total ? "\n" : "");
+  } else if (decile != last_decile_) {
+    last_decile_ = decile;
+    std::fprintf(stderr, "%s: %zu/%zu %s (%d%%, %.1f s)\n", label_.c_str(), done, total,
+                 unit_.c_str(), decile * 10, elapsed);
+  }
+}
+
+}  // namespace qocsim::app

@@ -1,0 +1,31 @@
+#pragma once
+// Helpers shared by the subcommands: unit-carrying options, error reporting, progress.
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+#include "core/result.h"
+#include "core/time.h"
+
+namespace qocsim::app {
+
+// Parses a duration option such as "10ms"; the error names the flag.
+core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std::string& flag);
+
+// Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1 runtime).
+int ReportError(const core::Error& error);
+
+// Rate-limited progress on stderr: a live line on a terminal, a line per 10% otherwise.
+class Progress {
+ public:
+  Progress(std::string label, std::string unit);
+  void Update(std::size_t done, std::size_t total);
+
+ private:
+  std::string label_, unit_;
+  bool tty_;
+  int last_decile_ = -1;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+}  // namespace qocsim::app

@@ -1,0 +1,14 @@
+#pragma once
+// Each subcommand registers its options on the CLI11 app and returns the function that runs it;
+// the function returns the process exit code.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace qocsim::app {
+
+using CommandRunner = std::function<int()>;
+
+CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_line);
+
+}  // namespace qocsim::app

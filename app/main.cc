@@ -1,0 +1,37 @@
+// qocsim: physics-based multi-AGV rendezvous over 5G, and the QoC tools behind it.
+#include <CLI/CLI.hpp>
+#include <map>
+#include <string>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  std::string command_line = "qocsim";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+
+  CLI::App app{"qocsim " QOCSIM_VERSION
+               ": multi-AGV rendezvous over a 5G edge loop, quality-of-control tables, slot "
+               "scheduling and physics"};
+  app.set_version_flag("--version", "qocsim " QOCSIM_VERSION);
+  app.require_subcommand(1);
+  std::map<CLI::App*, qocsim::app::CommandRunner> runners;
+  CLI::App* table = app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
+  runners[table] = qocsim::app::RegisterTableCommand(*table, command_line);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // bad input
+  }
+  for (auto& [sub, run] : runners) {
+    if (sub->parsed()) return run();
+  }
+  return 2;
+}

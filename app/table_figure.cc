@@ -1,0 +1,68 @@
+#include "app/table_figure.h"
+
+#include <fmt/format.h>
+
+#include <map>
+
+namespace qocsim::app {
+namespace {
+
+render::Series CurveSeries(const control::QocTable& table, control::Curve curve, bool x_is_p,
+                           const std::string& name) {
+  render::Series s;
+  s.name = name;
+  for (const auto& r : table.rows) {
+    if (r.curve != curve) continue;
+    s.x.push_back(x_is_p ? r.p : core::ToMs(r.d_e2e_ns));
+    s.y.push_back(r.auc_mean);
+    s.lo.push_back(r.auc_mean - r.auc_ci95);
+    s.hi.push_back(r.auc_mean + r.auc_ci95);
+  }
+  return s;
+}
+
+bool Has(const control::QocTableConfig& c, control::Curve curve) {
+  return std::find(c.curves.begin(), c.curves.end(), curve) != c.curves.end();
+}
+
+}  // namespace
+
+render::Figure TableFigure(const control::QocTable& table, const control::QocTableConfig& c) {
+  using control::Curve;
+  render::Figure fig;
+  fig.title = fmt::format("AUC vs delay and reliability (N={}, {} runs, backhaul {})",
+                          c.consensus.robots, c.runs, table.backhaul);
+  if (Has(c, Curve::kDeterministic) || Has(c, Curve::kStochastic)) {
+    render::Panel p{"AUC vs loop delay", "loop delay d_e2e [ms]", "mean AUC [s]", true, {}};
+    if (Has(c, Curve::kDeterministic)) {
+      p.series.push_back(CurveSeries(table, Curve::kDeterministic, false, "deterministic (p = 1)"));
+    }
+    if (Has(c, Curve::kStochastic)) {
+      p.series.push_back(CurveSeries(table, Curve::kStochastic, false, "stochastic (p = F(d))"));
+    }
+    fig.panels.push_back(p);
+  }
+  if (Has(c, Curve::kReliability)) {
+    render::Panel p{"AUC vs reliability (d = 0)", "loop reliability p", "mean AUC [s]", true, {}};
+    p.series.push_back(CurveSeries(table, Curve::kReliability, true, "reliability"));
+    fig.panels.push_back(p);
+  }
+  if (Has(c, Curve::kGrid)) {
+    render::Panel p{fmt::format("QoC table G(d_e2e, d_alloc), {}", c.slot_grid.pattern),
+                    "d_e2e [ms]", "mean AUC [s]", true, {}};
+    std::map<core::TimeNs, render::Series> by_alloc;
+    for (const auto& r : table.rows) {
+      if (r.curve != Curve::kGrid) continue;
+      render::Series& s = by_alloc[*r.d_alloc_ns];
+      s.name = fmt::format("d_alloc = {} ms", core::ToMs(*r.d_alloc_ns));
+      s.x.push_back(core::ToMs(r.d_e2e_ns));
+      s.y.push_back(r.auc_mean);
+    }
+    for (auto& [alloc, s] : by_alloc) p.series.push_back(std::move(s));
+    if (p.series.size() > 8) p.series.resize(8);  // legend stays readable; the CSV has all
+    fig.panels.push_back(p);
+  }
+  return fig;
+}
+
+}  // namespace qocsim::app

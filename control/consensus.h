@@ -1,0 +1,114 @@
+#pragma once
+// Consensus over a delayed, lossy loop (MODEL.md §4-§6), integrated exactly.
+//
+// Period k starts at t_k = sample_offset + k * period. Robots sample; each robot's loop draws one
+// outcome: its uplink arrives (probability q_ul; the edge then refreshes x_hat_i) and its command
+// is delivered (probability p <= q_ul, which needs the uplink). The edge computes
+//   u_i = kappa * sum_{z in N(i)} ((x_hat_z - r_z) - (x_hat_i - r_i))
+// and a delivered command takes effect at t_k + delay_i; until then the robot keeps its previous
+// command (robots start at rest). A missed command follows on_loss. Motion is piecewise linear,
+// so every integral below is exact.
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "control/topology.h"
+#include "control/types.h"
+#include "core/random.h"
+#include "core/result.h"
+#include "core/time.h"
+
+namespace qocsim::control {
+
+// What a robot does in a period whose command did not arrive.
+struct OnLossConfig {
+  enum class Mode { kHold, kZero, kTimeout } mode = Mode::kHold;
+  int timeout_periods = 3;  // timeout: keep the last command for this many missed periods, >= 0
+};
+
+// One robot's loop: when its command takes effect and how likely the loop succeeds.
+struct LoopParams {
+  core::TimeNs delay_ns = 0;  // d_e2e: sample to command taking effect, 0..period
+  double q_ul = 1.0;          // P(uplink arrives); the edge then has a fresh x_hat_i
+  double p = 1.0;             // P(command delivered) = q_ul * F_back(deadline) * q_dl, <= q_ul
+
+  // Single-p form (the reliability curve): one Bernoulli(p) per loop; a failure also leaves
+  // x_hat_i stale, as a lost uplink does.
+  static LoopParams SingleP(core::TimeNs delay_ns, double p) { return {delay_ns, p, p}; }
+  // Decomposed form of the paper's eq. 2.
+  static LoopParams Decomposed(core::TimeNs delay_ns, double q_ul, double backhaul_ok,
+                               double q_dl) {
+    return {delay_ns, q_ul, q_ul * backhaul_ok * q_dl};
+  }
+};
+
+struct ConsensusConfig {
+  int robots = 80;                                   // N >= 2
+  double kappa = 1.25;                               // control gain [1/s], > 0
+  core::TimeNs period_ns = 10 * core::kNsPerMs;      // tau
+  core::TimeNs horizon_ns = 2 * core::kNsPerS;       // T, > 0
+  core::TimeNs sample_offset_ns = 0;                 // s0 * h: first sample time, < period
+  TopologyConfig topology;
+  OnLossConfig on_loss;
+  double unstable_auc = 1.0;                         // AUC above this [s] counts as unstable
+  bool initial_centroid = false;                     // x_C = centroid at t=0 instead of t=T
+};
+
+// Validated config, shared read-only by every run.
+class ConsensusModel {
+ public:
+  static core::Result<ConsensusModel> Make(const ConsensusConfig& config);
+  const ConsensusConfig& config() const { return config_; }
+
+ private:
+  ConsensusConfig config_;
+};
+
+// A robot's disagreement path as breakpoints (t, x - r); linear in between.
+struct PathPoint {
+  double t = 0.0;
+  Point2 y;
+};
+
+struct RobotMetrics {
+  double auc = 0.0;            // integral |delta|^2 / |delta(0)|^2 [s]; +inf if diverged
+  double energy = 0.0;         // integral |u|^2 [m^2/s]
+  double settling_time = std::numeric_limits<double>::quiet_NaN();  // NaN: not settled / not recorded
+  bool excluded = false;       // |delta(0)| too small for a meaningful AUC
+  bool unstable = false;       // auc > unstable_auc or non-finite
+};
+
+struct RunMetrics {
+  std::vector<RobotMetrics> robots;
+  Point2 consensus_point;      // x_C
+  std::int64_t loops = 0;      // robot-periods
+  std::int64_t uplinks_lost = 0;
+  std::int64_t commands_lost = 0;  // uplink arrived but the command did not
+  bool diverged = false;       // positions became non-finite or exploded
+  double diverged_at = std::numeric_limits<double>::quiet_NaN();  // [s]
+
+  // Means over robots that are not excluded.
+  double MeanAuc() const;
+  double MeanEnergy() const;
+  int UnstableCount() const;
+  int IncludedCount() const;
+};
+
+struct RunInputs {
+  const std::vector<Point2>* initial = nullptr;  // N positions [m]
+  const std::vector<Point2>* offsets = nullptr;  // formation offsets r_i (nullptr: none)
+  const std::vector<LoopParams>* loops = nullptr;  // one per robot, or one for all
+};
+
+// One run. `paths`, when given, receives every robot's breakpoints (and enables settling time).
+RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& inputs,
+                       core::RandomStream& rng, std::vector<std::vector<PathPoint>>* paths = nullptr);
+
+// N positions i.i.d. uniform in a side x side square centred on the origin.
+std::vector<Point2> UniformSquareLayout(int robots, double side, core::RandomStream& rng);
+
+// Last time |delta(t)| >= fraction * |delta(0)| along a recorded path (0 if never; NaN if it
+// has not settled by the end).
+double SettlingTime(const std::vector<PathPoint>& path, Point2 consensus_point, double fraction);
+
+}  // namespace qocsim::control

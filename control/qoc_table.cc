@@ -1,0 +1,217 @@
+#include "control/qoc_table.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "core/parallel.h"
+
+namespace qocsim::control {
+namespace {
+
+using core::BadInput;
+
+// Stream labels keep position draws apart from loop-outcome draws.
+constexpr std::uint64_t kLayoutStream = 0x4C41594F5554ULL;  // "LAYOUT"
+constexpr std::uint64_t kLoopStream = 0x4C4F4F50ULL;        // "LOOP"
+
+struct Point {
+  TableRow row;         // identity filled in; statistics after the runs
+  LoopParams loop;
+  std::uint64_t key;    // (curve, index within curve): independent of the other curves asked
+};
+
+struct RunSummary {
+  double auc_sum = 0.0;
+  double energy_sum = 0.0;
+  int included = 0;
+  int unstable = 0;
+  int excluded = 0;
+  bool diverged = false;
+};
+
+TableRow MakeRow(Curve curve, core::TimeNs d_e2e_ns, double p) {
+  TableRow row;
+  row.curve = curve;
+  row.d_e2e_ns = d_e2e_ns;
+  row.p = p;
+  return row;
+}
+
+core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c,
+                                            const network::SlotGrid& grid,
+                                            const network::DelayLaw& backhaul) {
+  std::vector<Point> points;
+  const core::TimeNs h = grid.slot_ns();
+  const int slots = grid.slots_per_period();
+  auto key = [](Curve curve, std::size_t index) {
+    return (static_cast<std::uint64_t>(curve) << 32) | index;
+  };
+  for (Curve curve : c.curves) {
+    switch (curve) {
+      case Curve::kDeterministic:
+        for (int j = 0; j <= slots; ++j) {
+          points.push_back({MakeRow(curve, j * h, 1.0), LoopParams::SingleP(j * h, 1.0), key(curve, j)});
+        }
+        break;
+      case Curve::kReliability:
+        for (int j = 0; j < c.reliability_points; ++j) {
+          const double p = static_cast<double>(j) / (c.reliability_points - 1);
+          points.push_back({MakeRow(curve, 0, p), LoopParams::SingleP(0, p), key(curve, j)});
+        }
+        break;
+      case Curve::kStochastic:
+        for (int j = 0; j <= slots; ++j) {
+          const LoopParams lp = LoopParams::Decomposed(
+              j * h, c.q_ul, backhaul.Cdf(core::ToSeconds(j * h)), c.q_dl);
+          points.push_back({MakeRow(curve, j * h, lp.p), lp, key(curve, j)});
+        }
+        break;
+      case Curve::kGrid: {
+        const auto pairs = ReachableDelayPairs(grid);
+        for (std::size_t j = 0; j < pairs.size(); ++j) {
+          const auto [e2e, alloc] = pairs[j];
+          const LoopParams lp = LoopParams::Decomposed(
+              e2e * h, c.q_ul, backhaul.Cdf(core::ToSeconds(alloc * h)), c.q_dl);
+          TableRow row = MakeRow(curve, e2e * h, lp.p);
+          row.d_alloc_ns = alloc * h;
+          points.push_back({row, lp, key(curve, j)});
+        }
+        break;
+      }
+    }
+  }
+  return points;
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> ReachableDelayPairs(const network::SlotGrid& grid) {
+  std::set<std::pair<int, int>> pairs;
+  const auto& ul = grid.ul_slots();
+  const auto& dl = grid.dl_slots();
+  for (std::size_t a = 0; a < ul.size(); ++a) {
+    for (std::size_t b = a; b < ul.size(); ++b) {
+      for (std::size_t f = 0; f < dl.size(); ++f) {
+        if (dl[f] <= ul[b]) continue;
+        for (std::size_t l = f; l < dl.size(); ++l) {
+          pairs.insert({dl[l] + 1 - ul[a], dl[f] - ul[b] - 1});
+        }
+      }
+    }
+  }
+  return {pairs.begin(), pairs.end()};
+}
+
+core::Result<QocTable> ComputeQocTable(
+    const QocTableConfig& c, const std::function<void(std::size_t, std::size_t)>& progress) {
+  auto model = ConsensusModel::Make(c.consensus);
+  if (!model.ok()) return model.error();
+  if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
+  if (!(c.square_side > 0.0)) return BadInput("must be > 0", "square_side");
+  if (c.curves.empty()) return BadInput("no curve asked for", "curve");
+  if (c.reliability_points < 2) return BadInput("must be >= 2", "reliability_points");
+  for (auto [q, name] : {std::pair{c.q_ul, "q_ul"}, std::pair{c.q_dl, "q_dl"}}) {
+    if (!(q >= 0.0 && q <= 1.0)) return BadInput(fmt::format("must be in [0, 1], got {}", q), name);
+  }
+  network::SlotGridConfig grid_config = c.slot_grid;
+  grid_config.period_ns = c.consensus.period_ns;
+  auto grid = network::SlotGrid::Make(grid_config);
+  if (!grid.ok()) return grid.error();
+  auto backhaul = network::MakeDelayLaw(c.backhaul);
+  if (!backhaul.ok()) return backhaul.error();
+  auto points = MakePoints(c, *grid, **backhaul);
+  if (!points.ok()) return points.error();
+
+  const std::size_t runs = static_cast<std::size_t>(c.runs);
+  const std::size_t total = points->size() * runs;
+  std::vector<RunSummary> summaries(total);
+  const int n = c.consensus.robots;
+  core::ParallelFor(
+      total, c.threads,
+      [&](std::size_t item) {
+        const Point& point = (*points)[item / runs];
+        const std::uint64_t run = item % runs;
+        core::RandomStream layout_rng(c.seed, {kLayoutStream, run});
+        const std::vector<Point2> initial = UniformSquareLayout(n, c.square_side, layout_rng);
+        const std::vector<LoopParams> loops{point.loop};
+        core::RandomStream loop_rng(c.seed, {kLoopStream, point.key, run});
+        const RunMetrics m = SimulateRun(*model, {&initial, nullptr, &loops}, loop_rng);
+        RunSummary& s = summaries[item];
+        for (const RobotMetrics& r : m.robots) {
+          if (r.excluded) {
+            ++s.excluded;
+            continue;
+          }
+          s.auc_sum += r.auc;
+          s.energy_sum += r.energy;
+          ++s.included;
+          s.unstable += r.unstable;
+        }
+        s.diverged = m.diverged;
+      },
+      [&](std::size_t done) {
+        if (progress) progress(done, total);
+      });
+
+  QocTable table;
+  table.backhaul = (*backhaul)->Describe();
+  for (std::size_t j = 0; j < points->size(); ++j) {
+    TableRow row = (*points)[j].row;
+    double auc_sum = 0.0, energy_sum = 0.0, mean_sum = 0.0, mean_sq = 0.0;
+    std::int64_t included = 0, unstable = 0;
+    for (std::size_t r = 0; r < runs; ++r) {
+      const RunSummary& s = summaries[j * runs + r];
+      auc_sum += s.auc_sum;
+      energy_sum += s.energy_sum;
+      included += s.included;
+      unstable += s.unstable;
+      row.excluded_robots += s.excluded;
+      row.diverged_runs += s.diverged;
+      const double run_mean = s.included > 0 ? s.auc_sum / s.included : 0.0;
+      mean_sum += run_mean;
+      mean_sq += run_mean * run_mean;
+    }
+    const double dn = static_cast<double>(runs);
+    row.auc_mean = auc_sum / static_cast<double>(included);
+    row.energy_mean = energy_sum / static_cast<double>(included);
+    const double run_mean = mean_sum / dn;
+    const double variance = std::max(0.0, (mean_sq - dn * run_mean * run_mean) / (dn - 1.0));
+    row.auc_ci95 = row.diverged_runs > 0 ? std::numeric_limits<double>::infinity()
+                                         : 1.96 * std::sqrt(variance / dn);
+    row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
+    table.rows.push_back(row);
+  }
+  const double threshold = c.consensus.unstable_auc;
+  for (const TableRow& row : table.rows) {
+    if (row.auc_mean <= threshold) table.auc_max = std::max(table.auc_max, row.auc_mean);
+  }
+  for (TableRow& row : table.rows) {
+    row.qoc = (row.auc_mean <= threshold && table.auc_max > 0.0)
+                  ? std::clamp((table.auc_max - row.auc_mean) / table.auc_max, 0.0, 1.0)
+                  : 0.0;
+  }
+  return table;
+}
+
+const char* ToString(Curve curve) {
+  switch (curve) {
+    case Curve::kDeterministic: return "deterministic";
+    case Curve::kReliability: return "reliability";
+    case Curve::kStochastic: return "stochastic";
+    case Curve::kGrid: return "grid";
+  }
+  return "unknown";
+}
+
+core::Result<Curve> ParseCurve(const std::string& text) {
+  for (auto curve : {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic, Curve::kGrid}) {
+    if (text == ToString(curve)) return curve;
+  }
+  return BadInput(fmt::format(
+      "'{}' is not a curve (deterministic, reliability, stochastic, grid)", text));
+}
+
+}  // namespace qocsim::control

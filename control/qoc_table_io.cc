@@ -1,0 +1,102 @@
+#include "control/qoc_table_io.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace qocsim::control {
+namespace {
+
+using nlohmann::ordered_json;
+
+// Shortest round-trip decimal; non-finite values as text so a CSV reader still parses them.
+std::string Num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+ordered_json JsonNum(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+const char* ToString(OnLossConfig::Mode mode) {
+  switch (mode) {
+    case OnLossConfig::Mode::kHold: return "hold";
+    case OnLossConfig::Mode::kZero: return "zero";
+    case OnLossConfig::Mode::kTimeout: return "timeout";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+std::string TableToCsv(const QocTable& table) {
+  std::string out = std::string(kTableCsvHeader) + "\n";
+  for (const TableRow& r : table.rows) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", ToString(r.curve), Num(core::ToMs(r.d_e2e_ns)),
+                       r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "", Num(r.p),
+                       Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
+                       Num(r.unstable_fraction));
+  }
+  return out;
+}
+
+std::string TableToJson(const QocTable& table, const QocTableConfig& c,
+                        const std::string& command_line) {
+  ordered_json rows = ordered_json::array();
+  for (const TableRow& r : table.rows) {
+    rows.push_back({{"curve", ToString(r.curve)},
+                    {"d_e2e_ms", core::ToMs(r.d_e2e_ns)},
+                    {"d_alloc_ms", r.d_alloc_ns ? ordered_json(core::ToMs(*r.d_alloc_ns))
+                                                : ordered_json(nullptr)},
+                    {"p", r.p},
+                    {"auc_mean", JsonNum(r.auc_mean)},
+                    {"auc_ci95", JsonNum(r.auc_ci95)},
+                    {"qoc", r.qoc},
+                    {"energy_mean", JsonNum(r.energy_mean)},
+                    {"unstable_fraction", r.unstable_fraction},
+                    {"diverged_runs", r.diverged_runs},
+                    {"excluded_robots", r.excluded_robots}});
+  }
+  const ConsensusConfig& k = c.consensus;
+  ordered_json curves = ordered_json::array();
+  for (Curve curve : c.curves) curves.push_back(ToString(curve));
+  const network::DelayLawConfig& b = c.backhaul;
+  ordered_json doc = {
+      {"qocsim_version", QOCSIM_VERSION},
+      {"command", command_line},
+      {"seed", c.seed},
+      {"parameters",
+       {{"curves", curves},
+        {"runs", c.runs},
+        {"robots", k.robots},
+        {"kappa", k.kappa},
+        {"period", core::FormatDuration(k.period_ns)},
+        {"horizon", core::FormatDuration(k.horizon_ns)},
+        {"mu", c.slot_grid.mu},
+        {"slot", core::FormatDuration(network::SlotLengthNs(c.slot_grid.mu))},
+        {"pattern", c.slot_grid.pattern},
+        {"topology", ToString(k.topology.kind)},
+        {"topology_radius_m", k.topology.radius},
+        {"on_loss", ToString(k.on_loss.mode)},
+        {"on_loss_timeout_periods", k.on_loss.timeout_periods},
+        {"unstable_auc_s", k.unstable_auc},
+        {"consensus_point", k.initial_centroid ? "initial_centroid" : "final_centroid"},
+        {"square_side_m", c.square_side},
+        {"reliability_points", c.reliability_points},
+        {"q_ul", c.q_ul},
+        {"q_dl", c.q_dl},
+        {"backhaul",
+         {{"law", network::ToString(b.kind)},
+          {"described", table.backhaul},
+          {"mean", core::FormatDuration(b.mean_ns)},
+          {"sigma", core::FormatDuration(b.sigma_ns)},
+          {"lo", core::FormatDuration(b.lo_ns)},
+          {"hi", core::FormatDuration(b.hi_ns)},
+          {"bound", network::ToString(b.bound)}}}}},
+      {"auc_max", table.auc_max},
+      {"rows", rows}};
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace qocsim::control

@@ -1,0 +1,35 @@
+#include "core/parallel.h"
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace qocsim::core {
+
+unsigned DefaultThreadCount() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& body,
+                 const std::function<void(std::size_t)>& on_done) {
+  if (threads == 0) threads = DefaultThreadCount();
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(count, 1)));
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex done_mutex;
+  auto worker = [&] {
+    for (std::size_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
+      body(i);
+      if (on_done) {
+        std::lock_guard lock(done_mutex);
+        on_done(++done);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace qocsim::core

@@ -1,0 +1,17 @@
+#pragma once
+// ParallelFor: runs body(i) for i in [0, count) on `threads` workers taking indices from a shared
+// counter. Results must be written to slots indexed by i, so the outcome never depends on which
+// worker ran which index.
+#include <cstddef>
+#include <functional>
+
+namespace qocsim::core {
+
+// threads == 0 means one per hardware core. on_done (optional) is called, serialised, after
+// each index completes with the number completed so far (for progress reports).
+void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& body,
+                 const std::function<void(std::size_t)>& on_done = {});
+
+unsigned DefaultThreadCount();
+
+}  // namespace qocsim::core

@@ -1,0 +1,44 @@
+#include "network/slot_grid.h"
+
+#include <fmt/format.h>
+
+namespace qocsim::network {
+
+core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
+  using core::BadInput;
+  if (config.mu < 0 || config.mu > 4) {
+    return BadInput(fmt::format("must be 0..4, got {}", config.mu), "mu");
+  }
+  SlotGrid grid;
+  grid.config_ = config;
+  grid.slot_ns_ = SlotLengthNs(config.mu);
+  if (config.period_ns <= 0 || config.period_ns % grid.slot_ns_ != 0) {
+    return BadInput(fmt::format("must be a positive whole number of {} slots, got {}",
+                                core::FormatDuration(grid.slot_ns_),
+                                core::FormatDuration(config.period_ns)),
+                    "period");
+  }
+  if (config.pattern.empty()) return BadInput("must not be empty (e.g. UUUDD)", "pattern");
+  for (std::size_t i = 0; i < config.pattern.size(); ++i) {
+    const char c = config.pattern[i];
+    if (c != 'U' && c != 'D') {
+      return BadInput(fmt::format("'{}': character {} is '{}'; only U and D are allowed",
+                                  config.pattern, i + 1, c),
+                      "pattern");
+    }
+  }
+  const auto slots = static_cast<int>(config.period_ns / grid.slot_ns_);
+  for (int j = 0; j < slots; ++j) {
+    const auto type = static_cast<SlotType>(config.pattern[j % config.pattern.size()]);
+    grid.types_.push_back(type);
+    (type == SlotType::kUplink ? grid.ul_ : grid.dl_).push_back(j);
+  }
+  if (grid.ul_.empty() || grid.dl_.empty()) {
+    return BadInput(fmt::format("'{}' gives the period no {} slot", config.pattern,
+                                grid.ul_.empty() ? "uplink" : "downlink"),
+                    "pattern");
+  }
+  return grid;
+}
+
+}  // namespace qocsim::network

@@ -1,0 +1,46 @@
+#pragma once
+// The NR TDD slot grid of one control period (MODEL.md §2): numerology mu sets the slot length
+// h = 1 ms / 2^mu; a pattern over {U, D} repeats from the start of every period, phase-locked to
+// it (UUUDD over 20 slots: UL 0,1,2,5,6,7,...).
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "core/time.h"
+
+namespace qocsim::network {
+
+enum class SlotType : char { kUplink = 'U', kDownlink = 'D' };
+
+struct SlotGridConfig {
+  int mu = 1;                                  // numerology 0..4
+  core::TimeNs period_ns = 10 * core::kNsPerMs;  // control period tau, a whole number of slots
+  std::string pattern = "UUUDD";               // TDD pattern over U/D
+};
+
+class SlotGrid {
+ public:
+  static core::Result<SlotGrid> Make(const SlotGridConfig& config);
+
+  const SlotGridConfig& config() const { return config_; }
+  core::TimeNs slot_ns() const { return slot_ns_; }
+  core::TimeNs period_ns() const { return config_.period_ns; }
+  int slots_per_period() const { return static_cast<int>(types_.size()); }
+  SlotType type(int slot) const { return types_[slot]; }
+  // Offsets of slot j's start and end from the start of its period.
+  core::TimeNs SlotStart(int slot) const { return slot * slot_ns_; }
+  core::TimeNs SlotEnd(int slot) const { return (slot + 1) * slot_ns_; }
+  const std::vector<int>& ul_slots() const { return ul_; }
+  const std::vector<int>& dl_slots() const { return dl_; }
+
+ private:
+  SlotGridConfig config_;
+  core::TimeNs slot_ns_ = 0;
+  std::vector<SlotType> types_;
+  std::vector<int> ul_, dl_;
+};
+
+// Slot length for numerology mu: 1 ms / 2^mu.
+constexpr core::TimeNs SlotLengthNs(int mu) { return core::kNsPerMs >> mu; }
+
+}  // namespace qocsim::network

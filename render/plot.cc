@@ -1,0 +1,198 @@
+#include "render/plot.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace qocsim::render {
+namespace {
+
+constexpr const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                    "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+constexpr int kLeft = 70, kRight = 20, kTop = 48, kBottom = 56;
+
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string TickLabel(double v) {
+  if (v == 0.0) return "0";
+  const double a = std::abs(v);
+  if (a >= 1e4 || a < 1e-3) return fmt::format("{:.0e}", v);
+  return fmt::format("{:.6g}", v);
+}
+
+struct Axis {
+  double lo, hi;
+  bool log;
+  double Map(double v, double p0, double p1) const {
+    const double a = log ? std::log10(lo) : lo, b = log ? std::log10(hi) : hi;
+    const double t = ((log ? std::log10(v) : v) - a) / (b - a);
+    return p0 + t * (p1 - p0);
+  }
+};
+
+void Extent(const Panel& panel, double& x0, double& x1, double& y0, double& y1) {
+  x0 = y0 = std::numeric_limits<double>::infinity();
+  x1 = y1 = -std::numeric_limits<double>::infinity();
+  auto take_y = [&](double v) {
+    if (!std::isfinite(v) || (panel.log_y && v <= 0.0)) return;
+    y0 = std::min(y0, v);
+    y1 = std::max(y1, v);
+  };
+  for (const Series& s : panel.series) {
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i])) continue;
+      x0 = std::min(x0, s.x[i]);
+      x1 = std::max(x1, s.x[i]);
+      take_y(s.y[i]);
+      if (!s.lo.empty()) take_y(s.lo[i]);
+      if (!s.hi.empty()) take_y(s.hi[i]);
+    }
+  }
+  if (!(x0 <= x1)) x0 = 0, x1 = 1;
+  if (!(y0 <= y1)) y0 = panel.log_y ? 0.1 : 0, y1 = 1;
+  if (x0 == x1) x0 -= 0.5, x1 += 0.5;
+  if (panel.log_y) {
+    y0 = std::pow(10.0, std::floor(std::log10(y0)));
+    y1 = std::pow(10.0, std::ceil(std::log10(y1)));
+    if (y0 == y1) y1 *= 10.0;
+  } else {
+    if (y0 == y1) y0 -= 0.5, y1 += 0.5;
+    const auto ticks = NiceTicks(y0, y1);
+    y0 = std::min(y0, ticks.front());
+    y1 = std::max(y1, ticks.back());
+  }
+}
+
+void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& svg) {
+  double x0, x1, y0, y1;
+  Extent(panel, x0, x1, y0, y1);
+  const Axis ax{x0, x1, false}, ay{y0, y1, panel.log_y};
+  const double px0 = ox + kLeft, px1 = ox + width - kRight;
+  const double py0 = height - kBottom, py1 = kTop;
+  auto X = [&](double v) { return ax.Map(v, px0, px1); };
+  auto Y = [&](double v) { return ay.Map(v, py0, py1); };
+
+  svg += fmt::format("<rect x='{}' y='{}' width='{}' height='{}' fill='white' stroke='#333'/>\n",
+                     px0, py1, px1 - px0, py0 - py1);
+  for (double t : NiceTicks(x0, x1)) {
+    if (t < x0 - 1e-12 || t > x1 + 1e-12) continue;
+    svg += fmt::format("<line x1='{0:.2f}' y1='{1}' x2='{0:.2f}' y2='{2}' stroke='#ddd'/>"
+                       "<text x='{0:.2f}' y='{3}' text-anchor='middle'>{4}</text>\n",
+                       X(t), py0, py1, py0 + 16, TickLabel(t));
+  }
+  std::vector<double> yticks;
+  if (panel.log_y) {
+    for (double t = y0; t <= y1 * 1.0001; t *= 10.0) yticks.push_back(t);
+  } else {
+    yticks = NiceTicks(y0, y1);
+  }
+  for (double t : yticks) {
+    if (t < y0 * (1 - 1e-12) - 1e-300 || t > y1 * (1 + 1e-12) + 1e-300) continue;
+    svg += fmt::format("<line x1='{0}' y1='{1:.2f}' x2='{2}' y2='{1:.2f}' stroke='#ddd'/>"
+                       "<text x='{3}' y='{4:.2f}' text-anchor='end'>{5}</text>\n",
+                       px0, Y(t), px1, px0 - 6, Y(t) + 4, TickLabel(t));
+  }
+  svg += fmt::format("<text x='{}' y='{}' text-anchor='middle' font-weight='bold'>{}</text>\n",
+                     (px0 + px1) / 2, kTop - 14, Escape(panel.title));
+  svg += fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", (px0 + px1) / 2,
+                     height - 14, Escape(panel.x_label));
+  svg += fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n",
+                     ox + 18, (py0 + py1) / 2, Escape(panel.y_label));
+
+  auto visible = [&](double y) { return std::isfinite(y) && (!panel.log_y || y > 0.0); };
+  int colour_index = 0;
+  int legend_row = 0;
+  for (const Series& s : panel.series) {
+    const std::string colour =
+        s.color.empty() ? kPalette[colour_index++ % std::size(kPalette)] : s.color;
+    if (!s.lo.empty() && !s.hi.empty()) {
+      std::string band;
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        if (visible(s.hi[i])) band += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(std::min(s.hi[i], y1)));
+      }
+      for (std::size_t i = s.x.size(); i-- > 0;) {
+        if (visible(s.lo[i])) band += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(std::max(s.lo[i], y0)));
+      }
+      svg += fmt::format("<polygon points='{}' fill='{}' fill-opacity='0.18' stroke='none'/>\n",
+                         band, colour);
+    }
+    std::string line;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      if (visible(s.y[i])) line += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(s.y[i]));
+    }
+    svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='2'{}/>\n", line,
+                       colour, s.dashed ? " stroke-dasharray='6,4'" : "");
+    if (s.markers) {
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        if (visible(s.y[i])) {
+          svg += fmt::format("<circle cx='{:.2f}' cy='{:.2f}' r='2.5' fill='{}'/>", X(s.x[i]),
+                             Y(s.y[i]), colour);
+        }
+      }
+      svg += "\n";
+    }
+    const double ly = py1 + 16 + 18 * legend_row++;
+    svg += fmt::format("<line x1='{}' y1='{}' x2='{}' y2='{}' stroke='{}' stroke-width='2'{}/>"
+                       "<text x='{}' y='{}'>{}</text>\n",
+                       px1 - 170, ly, px1 - 146, ly, colour,
+                       s.dashed ? " stroke-dasharray='6,4'" : "", px1 - 140, ly + 4,
+                       Escape(s.name));
+  }
+}
+
+}  // namespace
+
+std::vector<double> NiceTicks(double lo, double hi, int target) {
+  if (!(hi > lo)) return {lo};
+  const double raw = (hi - lo) / std::max(1, target - 1);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  std::vector<double> ticks;
+  for (double t = std::floor(lo / step) * step; t <= hi + step * 0.999; t += step) {
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+    if (ticks.back() >= hi) break;
+  }
+  return ticks;
+}
+
+std::string RenderSvg(const Figure& figure) {
+  const int panels = std::max<int>(1, static_cast<int>(figure.panels.size()));
+  const int width = figure.panel_width * panels;
+  const int title_h = figure.title.empty() ? 0 : 28;
+  std::string svg = fmt::format(
+      "<svg xmlns='http://www.w3.org/2000/svg' width='{0}' height='{1}' viewBox='0 0 {0} {1}' "
+      "font-family='DejaVu Sans, Arial, sans-serif' font-size='12'>\n"
+      "<rect width='100%' height='100%' fill='white'/>\n",
+      width, figure.height + title_h);
+  if (title_h) {
+    svg += fmt::format("<text x='{}' y='20' text-anchor='middle' font-size='15' "
+                       "font-weight='bold'>{}</text>\n",
+                       width / 2, Escape(figure.title));
+  }
+  svg += fmt::format("<g transform='translate(0,{})'>\n", title_h);
+  for (int p = 0; p < static_cast<int>(figure.panels.size()); ++p) {
+    DrawPanel(figure.panels[p], p * figure.panel_width, figure.panel_width, figure.height, svg);
+  }
+  svg += "</g>\n</svg>\n";
+  return svg;
+}
+
+}  // namespace qocsim::render

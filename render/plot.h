@@ -1,0 +1,37 @@
+#pragma once
+// Line plots for people, as SVG: one path for every figure qocsim writes (QoC table, per-run
+// disagreement curves, ablation, paper figures). No GL, no data knowledge.
+#include <string>
+#include <vector>
+
+namespace qocsim::render {
+
+struct Series {
+  std::string name;
+  std::vector<double> x, y;
+  std::vector<double> lo, hi;  // optional band (same length as x), e.g. a 95% CI
+  std::string color;           // CSS colour; empty: next of the palette
+  bool dashed = false;
+  bool markers = true;
+};
+
+struct Panel {
+  std::string title, x_label, y_label;
+  bool log_y = false;          // non-positive values are dropped on a log axis
+  std::vector<Series> series;
+};
+
+struct Figure {
+  std::string title;
+  std::vector<Panel> panels;   // side by side
+  int panel_width = 520;       // px
+  int height = 420;            // px
+};
+
+// Self-contained SVG document.
+std::string RenderSvg(const Figure& figure);
+
+// "Nice" tick positions covering [lo, hi] (about `target` of them).
+std::vector<double> NiceTicks(double lo, double hi, int target = 6);
+
+}  // namespace qocsim::render
