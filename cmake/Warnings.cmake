@@ -1,6 +1,6 @@
 # Project-wide warning flags and reproducible floating point.
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-                    -ffp-contract=off)
+                    -ffp-contract=off -Wno-psabi)
 if(QOCSIM_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/assert.h"
+#include "core/simd.h"
 
 namespace qocsim::control {
 namespace {
@@ -18,11 +19,23 @@ constexpr double kDivergenceFactor = 1e6;
 // |delta_i(0)| below this fraction of the initial RMS spread: AUC_i is not meaningful.
 constexpr double kExcludeFraction = 1e-9;
 
-// Per-robot state of one run, structure-of-arrays so the robot loops vectorise.
+using core::simd::F64x8;
+using core::simd::I64x8;
+using core::simd::kLanes;
+using core::simd::Load;
+using core::simd::Splat;
+using core::simd::Store;
+
+// Per-robot state of one run, structure-of-arrays padded to whole vectors. Padding robots sit
+// at 0 with no command and never receive one, so they add exact zeros to every sum.
 struct RunState {
   explicit RunState(int n)
-      : yx(n), yy(n), hx(n), hy(n), ux(n), uy(n), cx(n), cy(n), s2(n), s1x(n), s1y(n), energy(n),
-        delay(n), q_ul(n), p(n), uniform(n), ul_ok(n), delivered(n), missed(n) {}
+      : padded(core::simd::Padded(n)),
+        yx(padded), yy(padded), hx(padded), hy(padded), ux(padded), uy(padded), cx(padded),
+        cy(padded), s2(padded), s1x(padded), s1y(padded), energy(padded), delay(padded),
+        q_ul(padded), p(padded), uniform(padded), ul_ok(padded, 1.0), delivered(padded, 1.0),
+        missed(padded) {}
+  int padded;
   std::vector<double> yx, yy;    // x - r, shifted by the initial centroid [m]
   std::vector<double> hx, hy;    // x_hat - r at the edge
   std::vector<double> ux, uy;    // command computed this period
@@ -30,108 +43,125 @@ struct RunState {
   std::vector<double> s2, s1x, s1y, energy;  // integral |y|^2, integral y, integral |u|^2
   std::vector<double> delay, q_ul, p;        // loop parameters: d_e2e [s], probabilities
   std::vector<double> uniform;   // this period's draw per robot
-  std::vector<char> ul_ok;
-  std::vector<double> delivered;  // 1 or 0: double like the rest, so the motion loop vectorises
-  std::vector<double> missed;     // consecutive missed commands (exact integers)
+  std::vector<double> ul_ok, delivered;      // 1 or 0
+  std::vector<double> missed;    // consecutive missed commands (exact integers)
 };
 
-// Sum of f(i) over i < n in a fixed order of eight interleaved partial sums: the same bits on
-// every run, and the compiler may vectorise it (a plain serial sum is latency-bound).
-template <typename F>
-inline double FixedOrderSum(int n, F f) {
-  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  int i = 0;
-  for (; i + 8 <= n; i += 8) {
-    for (int j = 0; j < 8; ++j) acc[j] += f(i + j);
-  }
-  for (int j = 0; i < n; ++i, ++j) acc[j] += f(i);
-  return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+// Exact integrals of y(s) = y0 + v s over [0, len] (|y|^2, y, |v|^2), then the end point.
+// Written once for scalars and vectors alike.
+template <typename T, typename L>
+inline void Advance(T& x, T& y, T vx, T vy, L len, T& s2, T& s1x, T& s1y, T& energy) {
+  const T v2 = vx * vx + vy * vy;
+  const L len2 = len * len;
+  s2 += (x * x + y * y) * len + (x * vx + y * vy) * len2 + v2 * (len2 * len * (1.0 / 3.0));
+  s1x += x * len + vx * (len2 * 0.5);
+  s1y += y * len + vy * (len2 * 0.5);
+  energy += v2 * len;
+  x += vx * len;
+  y += vy * len;
 }
 
-// Exact integrals of y(s) = y0 + v s over [0, len], then the end point.
-struct Segment {
-  static inline void Advance(double& x, double& y, double vx, double vy, double len, double& s2,
-                             double& s1x, double& s1y, double& energy) {
-    const double v2 = vx * vx + vy * vy;
-    const double len2 = len * len;
-    s2 += (x * x + y * y) * len + (x * vx + y * vy) * len2 + v2 * len2 * len * (1.0 / 3.0);
-    s1x += x * len + vx * len2 * 0.5;
-    s1y += y * len + vy * len2 * 0.5;
-    energy += v2 * len;
-    x += vx * len;
-    y += vy * len;
-  }
+// Pass 1 of a period: loop outcomes from this period's uniforms (u < p: delivered;
+// p <= u < q_ul: uplink only; else uplink lost), the edge refreshes what arrived, and the sums
+// the complete graph needs. Lost packets are counted into `lost` (uplinks, then commands).
+struct UplinkSums {
+  double hx = 0.0, hy = 0.0, uplinks_lost = 0.0, commands_lost = 0.0;
 };
 
-void ComputeCommands(const Graph& g, double kappa, RunState& s, int n) {
-  const double* hx = s.hx.data();
-  const double* hy = s.hy.data();
-  double* ux = s.ux.data();
-  double* uy = s.uy.data();
-  if (g.complete) {
-    const double sx = FixedOrderSum(n, [hx](int i) { return hx[i]; });
-    const double sy = FixedOrderSum(n, [hy](int i) { return hy[i]; });
-    const double dn = static_cast<double>(n);
-    for (int i = 0; i < n; ++i) {
-      ux[i] = kappa * (sx - dn * hx[i]);
-      uy[i] = kappa * (sy - dn * hy[i]);
-    }
-    return;
+QOCSIM_SIMD_CLONES UplinkSums ReceiveUplinks(RunState& s) {
+  const F64x8 one = Splat(1.0), zero = Splat(0.0);
+  F64x8 sum_x = zero, sum_y = zero, ul_lost = zero, cmd_lost = zero;
+  for (int i = 0; i < s.padded; i += kLanes) {
+    const F64x8 u = Load(&s.uniform[i]);
+    const I64x8 ul = u < Load(&s.q_ul[i]);
+    const I64x8 got = u < Load(&s.p[i]);
+    const F64x8 ul_ok = ul ? one : zero, delivered = got ? one : zero;
+    Store(&s.ul_ok[i], ul_ok);
+    Store(&s.delivered[i], delivered);
+    ul_lost += one - ul_ok;
+    cmd_lost += ul_ok - delivered;
+    const F64x8 hx = ul ? Load(&s.yx[i]) : Load(&s.hx[i]);
+    const F64x8 hy = ul ? Load(&s.yy[i]) : Load(&s.hy[i]);
+    Store(&s.hx[i], hx);
+    Store(&s.hy[i], hy);
+    sum_x += hx;
+    sum_y += hy;
   }
+  return {core::simd::Sum(sum_x), core::simd::Sum(sum_y), core::simd::Sum(ul_lost),
+          core::simd::Sum(cmd_lost)};
+}
+
+// Commands of a general graph into ux, uy (the complete graph computes them on the fly).
+void ComputeGraphCommands(const Graph& g, double kappa, int n, RunState& s) {
   for (int i = 0; i < n; ++i) {
     double ax = 0.0, ay = 0.0;
     for (int k = g.offsets[i]; k < g.offsets[i + 1]; ++k) {
       const int z = g.neighbours[k];
-      ax += hx[z] - hx[i];
-      ay += hy[z] - hy[i];
+      ax += s.hx[z] - s.hx[i];
+      ay += s.hy[z] - s.hy[i];
     }
-    ux[i] = kappa * ax;
-    uy[i] = kappa * ay;
+    s.ux[i] = kappa * ax;
+    s.uy[i] = kappa * ay;
   }
 }
 
-// One period of motion for every robot: the command in effect until the new one takes effect
-// (at `delay`, capped at `len`), then the new command, or on_loss after a miss. `missed_limit`
-// is the number of missed periods a command survives (infinite: hold). Branch-free unless recording, so it vectorises.
-template <bool kRecord>
-void AdvancePeriod(RunState& s, int n, double tk, double len, double missed_limit,
-                   std::vector<std::vector<PathPoint>>* paths) {
-  double* __restrict yx = s.yx.data();
-  double* __restrict yy = s.yy.data();
-  double* __restrict cx = s.cx.data();
-  double* __restrict cy = s.cy.data();
-  double* __restrict s2 = s.s2.data();
-  double* __restrict s1x = s.s1x.data();
-  double* __restrict s1y = s.s1y.data();
-  double* __restrict energy = s.energy.data();
-  double* __restrict missed = s.missed.data();
-  const double* __restrict ux = s.ux.data();
-  const double* __restrict uy = s.uy.data();
-  const double* __restrict delay = s.delay.data();
-  const double* __restrict delivered = s.delivered.data();
-  for (int i = 0; i < n; ++i) {
-    double x = yx[i], y = yy[i], vx = cx[i], vy = cy[i];
-    double a2 = s2[i], ax = s1x[i], ay = s1y[i], e = energy[i];
-    const double before = delay[i] < len ? delay[i] : len;
-    Segment::Advance(x, y, vx, vy, before, a2, ax, ay, e);
-    if constexpr (kRecord) {
-      if (before > 0.0) (*paths)[i].push_back({tk + before, {x, y}});
+// Pass 2: one period of motion for every robot: the command in effect until the new one takes
+// effect (at `delay`, capped at `len`), then the new command, or on_loss after a miss.
+// `missed_limit` is how many missed periods a command survives (infinite: hold). With
+// kComplete the new command is kappa * (sum - n * h) from pass 1's sums. Returns sum |y|^2.
+template <bool kComplete>
+QOCSIM_SIMD_CLONES double AdvancePeriod(RunState& s, double len, double missed_limit, double kappa,
+                                        double n, UplinkSums sums) {
+  const F64x8 vlen = Splat(len), vlimit = Splat(missed_limit), zero = Splat(0.0);
+  const F64x8 vkappa = Splat(kappa), vn = Splat(n), vsx = Splat(sums.hx), vsy = Splat(sums.hy);
+  F64x8 norm2 = zero;
+  for (int i = 0; i < s.padded; i += kLanes) {
+    F64x8 x = Load(&s.yx[i]), y = Load(&s.yy[i]), vx = Load(&s.cx[i]), vy = Load(&s.cy[i]);
+    F64x8 a2 = Load(&s.s2[i]), ax = Load(&s.s1x[i]), ay = Load(&s.s1y[i]), e = Load(&s.energy[i]);
+    const F64x8 d = Load(&s.delay[i]);
+    const F64x8 before = d < vlen ? d : vlen;
+    Advance(x, y, vx, vy, before, a2, ax, ay, e);
+    F64x8 new_x, new_y;
+    if constexpr (kComplete) {
+      new_x = vkappa * (vsx - vn * Load(&s.hx[i]));
+      new_y = vkappa * (vsy - vn * Load(&s.hy[i]));
+    } else {
+      new_x = Load(&s.ux[i]);
+      new_y = Load(&s.uy[i]);
     }
-    const bool got = delivered[i] != 0.0;
-    const double m = got ? 0.0 : missed[i] + 1.0;
-    const bool stop = m > missed_limit;  // never when got: limits are >= 0
-    const double new_x = ux[i], new_y = uy[i];  // unconditional loads: no branch in the loop
-    vx = got ? new_x : vx;
-    vy = got ? new_y : vy;
-    vx = stop ? 0.0 : vx;
-    vy = stop ? 0.0 : vy;
-    Segment::Advance(x, y, vx, vy, len - before, a2, ax, ay, e);
-    if constexpr (kRecord) {
-      if (len - before > 0.0) (*paths)[i].push_back({tk + len, {x, y}});
-    }
-    yx[i] = x, yy[i] = y, cx[i] = vx, cy[i] = vy, missed[i] = m;
-    s2[i] = a2, s1x[i] = ax, s1y[i] = ay, energy[i] = e;
+    const I64x8 got = Load(&s.delivered[i]) != zero;
+    const F64x8 m = got ? zero : Load(&s.missed[i]) + 1.0;
+    const I64x8 stop = m > vlimit;  // never when got: limits are >= 0
+    vx = stop ? zero : (got ? new_x : vx);
+    vy = stop ? zero : (got ? new_y : vy);
+    Advance(x, y, vx, vy, vlen - before, a2, ax, ay, e);
+    Store(&s.yx[i], x), Store(&s.yy[i], y), Store(&s.cx[i], vx), Store(&s.cy[i], vy);
+    Store(&s.missed[i], m);
+    Store(&s.s2[i], a2), Store(&s.s1x[i], ax), Store(&s.s1y[i], ay), Store(&s.energy[i], e);
+    norm2 += x * x + y * y;
   }
+  return core::simd::Sum(norm2);
+}
+
+// The same motion, robot by robot, recording every breakpoint (for settling time and curves).
+// Commands come from ux, uy. Returns sum |y|^2.
+double AdvancePeriodRecorded(RunState& s, int n, double tk, double len, double missed_limit,
+                             std::vector<std::vector<PathPoint>>& paths) {
+  double norm2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double before = std::min(s.delay[i], len);
+    Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], before, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
+    if (before > 0.0) paths[i].push_back({tk + before, {s.yx[i], s.yy[i]}});
+    const bool got = s.delivered[i] != 0.0;
+    s.missed[i] = got ? 0.0 : s.missed[i] + 1.0;
+    if (got) s.cx[i] = s.ux[i], s.cy[i] = s.uy[i];
+    if (s.missed[i] > missed_limit) s.cx[i] = 0.0, s.cy[i] = 0.0;
+    Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], len - before, s.s2[i], s.s1x[i], s.s1y[i],
+            s.energy[i]);
+    if (len - before > 0.0) paths[i].push_back({tk + len, {s.yx[i], s.yy[i]}});
+    norm2 += s.yx[i] * s.yx[i] + s.yy[i] * s.yy[i];
+  }
+  return norm2;
 }
 
 }  // namespace
@@ -193,7 +223,7 @@ int RunMetrics::IncludedCount() const {
                                         [](const RobotMetrics& r) { return !r.excluded; }));
 }
 
-RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::RandomStream& rng,
+RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::RandomLanes& rng,
                        std::vector<std::vector<PathPoint>>* paths) {
   const ConsensusConfig& c = model.config();
   const int n = c.robots;
@@ -247,8 +277,6 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
                                ? std::numeric_limits<double>::infinity()
                            : c.on_loss.mode == OnLossConfig::Mode::kZero ? 0
                                                                          : c.on_loss.timeout_periods;
-  std::fill(s.ul_ok.begin(), s.ul_ok.end(), 1);
-  std::fill(s.delivered.begin(), s.delivered.end(), 1.0);
   if (paths) {
     paths->assign(n, {});
     for (int i = 0; i < n; ++i) (*paths)[i].push_back({0.0, {s.yx[i], s.yy[i]}});
@@ -257,7 +285,7 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
   // Before the first sample the robots stand still.
   const double t_first = std::min(core::ToSeconds(c.sample_offset_ns), horizon);
   for (int i = 0; i < n; ++i) {
-    Segment::Advance(s.yx[i], s.yy[i], 0.0, 0.0, t_first, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
+    Advance(s.yx[i], s.yy[i], 0.0, 0.0, t_first, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
   }
 
   for (std::int64_t k = 0;; ++k) {
@@ -267,34 +295,34 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
     const double len = core::ToSeconds(std::min(c.period_ns, c.horizon_ns - tk_ns));
 
     // 1. Loop outcomes: one uniform per robot decides uplink and delivery together
-    //    (u < p: delivered; p <= u < q_ul: uplink only; else uplink lost).
+    //    (u < p: delivered; p <= u < q_ul: uplink only; else uplink lost). Lossless loops
+    //    skip the draws (u = 0 always succeeds).
     if (!lossless) {
-      for (int i = 0; i < n; ++i) s.uniform[i] = rng.Uniform();
-      for (int i = 0; i < n; ++i) {
-        s.ul_ok[i] = s.uniform[i] < s.q_ul[i];
-        s.delivered[i] = s.uniform[i] < s.p[i] ? 1.0 : 0.0;
-      }
-      for (int i = 0; i < n; ++i) {
-        out.uplinks_lost += !s.ul_ok[i];
-        out.commands_lost += s.ul_ok[i] && s.delivered[i] == 0.0;
-      }
+      for (int i = 0; i < s.padded; i += kLanes) rng.NextUniforms(&s.uniform[i]);
     }
-    out.loops += n;
     // 2. The edge refreshes what arrived and computes every command.
-    for (int i = 0; i < n; ++i) {
-      s.hx[i] = s.ul_ok[i] ? s.yx[i] : s.hx[i];
-      s.hy[i] = s.ul_ok[i] ? s.yy[i] : s.hy[i];
-    }
-    ComputeCommands(graph, c.kappa, s, n);
+    const UplinkSums sums = ReceiveUplinks(s);
+    out.loops += n;
+    out.uplinks_lost += static_cast<std::int64_t>(sums.uplinks_lost);
+    out.commands_lost += static_cast<std::int64_t>(sums.commands_lost);
     // 3. Robots move.
+    double norm2 = 0.0;
     if (paths) {
-      AdvancePeriod<true>(s, n, tk, len, missed_limit, paths);
+      if (graph.complete) {
+        for (int i = 0; i < n; ++i) {
+          s.ux[i] = c.kappa * (sums.hx - n * s.hx[i]);
+          s.uy[i] = c.kappa * (sums.hy - n * s.hy[i]);
+        }
+      } else {
+        ComputeGraphCommands(graph, c.kappa, n, s);
+      }
+      norm2 = AdvancePeriodRecorded(s, n, tk, len, missed_limit, *paths);
+    } else if (graph.complete) {
+      norm2 = AdvancePeriod<true>(s, len, missed_limit, c.kappa, n, sums);
     } else {
-      AdvancePeriod<false>(s, n, tk, len, missed_limit, nullptr);
+      ComputeGraphCommands(graph, c.kappa, n, s);
+      norm2 = AdvancePeriod<false>(s, len, missed_limit, c.kappa, n, sums);
     }
-    const double* yx = s.yx.data();
-    const double* yy = s.yy.data();
-    const double norm2 = FixedOrderSum(n, [=](int i) { return yx[i] * yx[i] + yy[i] * yy[i]; });
     if (!(norm2 <= divergence2)) {  // also catches NaN
       out.diverged = true;
       out.diverged_at = tk + len;

@@ -100,9 +100,10 @@ struct RunInputs {
   const std::vector<LoopParams>* loops = nullptr;  // one per robot, or one for all
 };
 
-// One run. `paths`, when given, receives every robot's breakpoints (and enables settling time).
+// One run; loop outcomes come from `rng`. `paths`, when given, receives every robot's breakpoints (and enables settling time).
 RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& inputs,
-                       core::RandomStream& rng, std::vector<std::vector<PathPoint>>* paths = nullptr);
+                       core::RandomLanes& rng,
+                       std::vector<std::vector<PathPoint>>* paths = nullptr);
 
 // N positions i.i.d. uniform in a side x side square centred on the origin.
 std::vector<Point2> UniformSquareLayout(int robots, double side, core::RandomStream& rng);

@@ -137,7 +137,7 @@ core::Result<QocTable> ComputeQocTable(
         core::RandomStream layout_rng(c.seed, {kLayoutStream, run});
         const std::vector<Point2> initial = UniformSquareLayout(n, c.square_side, layout_rng);
         const std::vector<LoopParams> loops{point.loop};
-        core::RandomStream loop_rng(c.seed, {kLoopStream, point.key, run});
+        core::RandomLanes loop_rng(c.seed, {kLoopStream, point.key, run});
         const RunMetrics m = SimulateRun(*model, {&initial, nullptr, &loops}, loop_rng);
         RunSummary& s = summaries[item];
         for (const RobotMetrics& r : m.robots) {

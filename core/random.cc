@@ -31,3 +31,57 @@ RandomStream::RandomStream(std::uint64_t seed, std::initializer_list<std::uint64
 double RandomStream::Normal() { return NormalQuantile(UniformOpen()); }
 
 }  // namespace qocsim::core
+
+#include <cstring>
+#include <vector>
+
+#include "core/simd.h"
+
+namespace qocsim::core {
+
+RandomLanes::RandomLanes(std::uint64_t seed, std::initializer_list<std::uint64_t> indices) {
+  std::vector<std::uint64_t> key(indices);
+  key.push_back(0);
+  for (int lane = 0; lane < 8; ++lane) {
+    key.back() = static_cast<std::uint64_t>(lane);
+    // Same key folding as RandomStream, lane appended.
+    std::uint64_t state = seed;
+    std::uint64_t h = SplitMix64(state);
+    for (std::uint64_t index : key) {
+      state = h ^ (index + 0x632BE59BD9B4E019ULL);
+      h = SplitMix64(state);
+    }
+    state = h;
+    for (auto& word : s_) word[lane] = SplitMix64(state);
+  }
+}
+
+void RandomLanes::NextUniforms(double* out) {
+  using simd::U64x8;
+  U64x8 s0, s1, s2, s3;
+  std::memcpy(&s0, s_[0], sizeof s0);
+  std::memcpy(&s1, s_[1], sizeof s1);
+  std::memcpy(&s2, s_[2], sizeof s2);
+  std::memcpy(&s3, s_[3], sizeof s3);
+  const U64x8 sum = s0 + s3;
+  const U64x8 result = ((sum << 23) | (sum >> 41)) + s0;
+  const U64x8 t = s1 << 17;
+  s2 ^= s0;
+  s3 ^= s1;
+  s1 ^= s2;
+  s0 ^= s3;
+  s2 ^= t;
+  s3 = (s3 << 45) | (s3 >> 19);
+  std::memcpy(s_[0], &s0, sizeof s0);
+  std::memcpy(s_[1], &s1, sizeof s1);
+  std::memcpy(s_[2], &s2, sizeof s2);
+  std::memcpy(s_[3], &s3, sizeof s3);
+  // 52 bits into the mantissa of a double in [1, 2), minus 1: exact, no int->float conversion.
+  const U64x8 bits = (result >> 12) | 0x3FF0000000000000ULL;
+  simd::F64x8 u;
+  std::memcpy(&u, &bits, sizeof u);
+  u -= 1.0;
+  std::memcpy(out, &u, sizeof u);
+}
+
+}  // namespace qocsim::core

@@ -41,3 +41,19 @@ class RandomStream {
 };
 
 }  // namespace qocsim::core
+
+namespace qocsim::core {
+
+// Eight independent xoshiro256++ streams advanced together: eight uniforms per call at the cost
+// of about one, for the Monte-Carlo kernels. Lane l is the stream (seed, indices..., l).
+class RandomLanes {
+ public:
+  RandomLanes(std::uint64_t seed, std::initializer_list<std::uint64_t> indices);
+  // Eight uniforms on [0, 1) with 52 random bits each, written to out[0..7].
+  void NextUniforms(double* out);
+
+ private:
+  std::uint64_t s_[4][8];
+};
+
+}  // namespace qocsim::core
