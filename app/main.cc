@@ -1,5 +1,6 @@
 // qocsim: physics-based multi-AGV rendezvous over 5G, and the QoC tools behind it.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -18,6 +19,16 @@ int main(int argc, char** argv) {
   CLI::App* table = app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
   runners[table] = qocsim::app::RegisterTableCommand(*table, command_line);
 
+  const auto known = [&](const std::string& name) {
+    for (const auto* sub : app.get_subcommands({})) {
+      if (sub->get_name() == name) return true;
+    }
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    std::fprintf(stderr, "qocsim: error: unknown command '%s' (try qocsim --help)\n", argv[1]);
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -93,6 +93,7 @@ int RunTable(const TableOptions& o, const std::string& command_line) {
   auto config = ToConfig(o);
   if (!config.ok()) return ReportError(config.error());
   // Everything is validated before any output exists.
+  if (auto st = control::ValidateQocTableConfig(*config); !st.ok()) return ReportError(st.error());
   const std::filesystem::path out_dir(o.out);
   if (auto st = core::EnsureDirectory(out_dir); !st.ok()) return ReportError(st.error());
 

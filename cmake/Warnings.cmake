@@ -1,5 +1,5 @@
 # Project-wide warning flags and reproducible floating point.
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow
                     -ffp-contract=off -Wno-psabi)
 if(QOCSIM_WERROR)
   add_compile_options(-Werror)

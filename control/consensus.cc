@@ -382,14 +382,15 @@ double SettlingTime(const std::vector<PathPoint>& path, Point2 xc, double fracti
   const Point2 end = delta(path.back());
   if (end.x * end.x + end.y * end.y >= thr2) return std::numeric_limits<double>::quiet_NaN();
   // Walk back while points are inside the ball (a ball is convex: a segment between two inside
-  // points stays inside); the first outside point's segment crosses out at its larger root.
+  // points stays inside); the segment from the last outside point enters the ball at the
+  // smaller root of |a + s e|^2 = thr^2.
   for (std::size_t k = path.size() - 1; k > 0; --k) {
     const Point2 a = delta(path[k - 1]), b = delta(path[k]);
     const double cc = a.x * a.x + a.y * a.y - thr2;
     if (cc < 0.0) continue;
     const double ex = b.x - a.x, ey = b.y - a.y;
     const double aa = ex * ex + ey * ey, bb = 2.0 * (a.x * ex + a.y * ey);
-    const double s_cross = (-bb + std::sqrt(std::max(bb * bb - 4.0 * aa * cc, 0.0))) / (2.0 * aa);
+    const double s_cross = (-bb - std::sqrt(std::max(bb * bb - 4.0 * aa * cc, 0.0))) / (2.0 * aa);
     return path[k - 1].t + std::clamp(s_cross, 0.0, 1.0) * (path[k].t - path[k - 1].t);
   }
   return 0.0;

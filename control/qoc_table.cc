@@ -105,8 +105,7 @@ std::vector<std::pair<int, int>> ReachableDelayPairs(const network::SlotGrid& gr
   return {pairs.begin(), pairs.end()};
 }
 
-core::Result<QocTable> ComputeQocTable(
-    const QocTableConfig& c, const std::function<void(std::size_t, std::size_t)>& progress) {
+core::Status ValidateQocTableConfig(const QocTableConfig& c) {
   auto model = ConsensusModel::Make(c.consensus);
   if (!model.ok()) return model.error();
   if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
@@ -122,7 +121,18 @@ core::Result<QocTable> ComputeQocTable(
   if (!grid.ok()) return grid.error();
   auto backhaul = network::MakeDelayLaw(c.backhaul);
   if (!backhaul.ok()) return backhaul.error();
-  auto points = MakePoints(c, *grid, **backhaul);
+  return core::Ok{};
+}
+
+core::Result<QocTable> ComputeQocTable(
+    const QocTableConfig& c, const std::function<void(std::size_t, std::size_t)>& progress) {
+  QOCSIM_TRY(ValidateQocTableConfig(c));
+  const ConsensusModel model = *ConsensusModel::Make(c.consensus);
+  network::SlotGridConfig grid_config = c.slot_grid;
+  grid_config.period_ns = c.consensus.period_ns;
+  const network::SlotGrid grid = *network::SlotGrid::Make(grid_config);
+  const auto backhaul = *network::MakeDelayLaw(c.backhaul);
+  auto points = MakePoints(c, grid, *backhaul);
   if (!points.ok()) return points.error();
 
   const std::size_t runs = static_cast<std::size_t>(c.runs);
@@ -138,7 +148,7 @@ core::Result<QocTable> ComputeQocTable(
         const std::vector<Point2> initial = UniformSquareLayout(n, c.square_side, layout_rng);
         const std::vector<LoopParams> loops{point.loop};
         core::RandomLanes loop_rng(c.seed, {kLoopStream, point.key, run});
-        const RunMetrics m = SimulateRun(*model, {&initial, nullptr, &loops}, loop_rng);
+        const RunMetrics m = SimulateRun(model, {&initial, nullptr, &loops}, loop_rng);
         RunSummary& s = summaries[item];
         for (const RobotMetrics& r : m.robots) {
           if (r.excluded) {
@@ -157,7 +167,7 @@ core::Result<QocTable> ComputeQocTable(
       });
 
   QocTable table;
-  table.backhaul = (*backhaul)->Describe();
+  table.backhaul = backhaul->Describe();
   for (std::size_t j = 0; j < points->size(); ++j) {
     TableRow row = (*points)[j].row;
     double auc_sum = 0.0, energy_sum = 0.0, mean_sum = 0.0, mean_sq = 0.0;

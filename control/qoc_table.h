@@ -55,6 +55,9 @@ struct QocTable {
   std::string backhaul;                         // the delay law, described
 };
 
+// Checks every parameter (naming the field) without computing anything.
+core::Status ValidateQocTableConfig(const QocTableConfig& config);
+
 // progress(done, total) is called serialised as runs complete.
 core::Result<QocTable> ComputeQocTable(
     const QocTableConfig& config,

@@ -56,7 +56,7 @@ RandomLanes::RandomLanes(std::uint64_t seed, std::initializer_list<std::uint64_t
   }
 }
 
-void RandomLanes::NextUniforms(double* out) {
+QOCSIM_SIMD_CLONES void RandomLanes::NextUniforms(double* out) {
   using simd::U64x8;
   U64x8 s0, s1, s2, s3;
   std::memcpy(&s0, s_[0], sizeof s0);

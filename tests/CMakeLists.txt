@@ -1,1 +1,12 @@
-
+qocsim_add_test(core time_test)
+qocsim_add_test(core random_test)
+qocsim_add_test(core atomic_file_test)
+qocsim_add_test(network delay_law_test)
+qocsim_add_test(network slot_grid_test)
+qocsim_add_test(control consensus_test)
+qocsim_add_test(control qoc_table_test)
+qocsim_add_test(control qoc_table_claims_test LABEL extensive)
+qocsim_add_test(render plot_test)
+qocsim_add_test(app cli_test)
+target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>")
+add_dependencies(cli_test qocsim)

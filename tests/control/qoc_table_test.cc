@@ -1,0 +1,168 @@
+#include "control/qoc_table.h"
+
+#include <gtest/gtest.h>
+
+#include "control/qoc_table_io.h"
+
+namespace qocsim::control {
+namespace {
+
+QocTableConfig SmallConfig() {
+  QocTableConfig c;
+  c.runs = 20;
+  c.threads = 2;
+  return c;
+}
+
+std::vector<TableRow> Rows(const QocTable& t, Curve curve) {
+  std::vector<TableRow> out;
+  for (const auto& r : t.rows) {
+    if (r.curve == curve) out.push_back(r);
+  }
+  return out;
+}
+
+class PaperCurves : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto t = ComputeQocTable(SmallConfig());
+    ASSERT_TRUE(t.ok()) << t.error().What();
+    table_ = new QocTable(std::move(*t));
+  }
+  static void TearDownTestSuite() { delete table_; }
+  static QocTable* table_;
+};
+QocTable* PaperCurves::table_ = nullptr;
+
+TEST_F(PaperCurves, DeterministicCurveRisesWithDelay) {
+  const auto det = Rows(*table_, Curve::kDeterministic);
+  ASSERT_EQ(det.size(), 21u);  // 0..10 ms in 0.5 ms slots
+  EXPECT_NEAR(det[0].auc_mean, 0.010 / 3, 1e-12);
+  for (std::size_t j = 1; j < det.size(); ++j) {
+    EXPECT_GT(det[j].auc_mean, det[j - 1].auc_mean) << j;
+    EXPECT_EQ(det[j].p, 1.0);
+  }
+  // d = tau with kappa N tau = 1 is the marginal loop: past the 1 s instability threshold.
+  EXPECT_GT(det.back().auc_mean, 1.0);
+  EXPECT_EQ(det.back().qoc, 0.0);
+}
+
+TEST_F(PaperCurves, ReliabilityCurveFallsToTheNoLossValue) {
+  const auto rel = Rows(*table_, Curve::kReliability);
+  const auto det = Rows(*table_, Curve::kDeterministic);
+  ASSERT_EQ(rel.size(), 21u);
+  EXPECT_NEAR(rel.front().auc_mean, 2.0, 1e-12);       // p = 0: nobody moves, AUC = T
+  EXPECT_EQ(rel.back().auc_mean, det.front().auc_mean);  // p = 1 is the d = 0 loop
+  for (std::size_t j = 15; j < rel.size(); ++j) {        // p >= 0.75: the stable range
+    EXPECT_LT(rel[j].auc_mean, rel[j - 1].auc_mean) << rel[j].p;
+  }
+}
+
+TEST_F(PaperCurves, StochasticCurveIsHighAtSmallDelaysAndJoinsTheDeterministicOne) {
+  const auto sto = Rows(*table_, Curve::kStochastic);
+  const auto det = Rows(*table_, Curve::kDeterministic);
+  ASSERT_EQ(sto.size(), det.size());
+  EXPECT_NEAR(sto[0].p, 0.0, 1e-15);  // F_back(0) = 0 under truncation
+  EXPECT_GT(sto[2].auc_mean, 10 * det[2].auc_mean);  // 1 ms: p = 0.54
+  for (std::size_t j = 10; j < 19; ++j) {           // 5..9 ms: p ~ 0.98, 2% losses left
+    EXPECT_GT(sto[j].auc_mean, det[j].auc_mean);
+    EXPECT_LT(sto[j].auc_mean, 1.3 * det[j].auc_mean) << core::ToMs(sto[j].d_e2e_ns);
+  }
+  // Reliability as the paper's eq. 2 with q_ul = q_dl = 0.99.
+  EXPECT_NEAR(sto[1].p, 0.99 * 0.99 * 0.2768941, 1e-6);
+}
+
+TEST_F(PaperCurves, QocFromTheLargestStableAuc) {
+  double largest = 0.0;
+  for (const auto& r : table_->rows) {
+    EXPECT_GE(r.qoc, 0.0);
+    EXPECT_LE(r.qoc, 1.0);
+    if (r.auc_mean > 1.0) {
+      EXPECT_EQ(r.qoc, 0.0);
+    }
+    if (r.auc_mean <= 1.0) largest = std::max(largest, r.auc_mean);
+  }
+  EXPECT_EQ(table_->auc_max, largest);
+  const auto det = Rows(*table_, Curve::kDeterministic);
+  EXPECT_NEAR(det[0].qoc, (largest - 0.010 / 3) / largest, 1e-12);
+}
+
+TEST(QocTable, ByteIdenticalForOneAndTwoThreads) {
+  QocTableConfig c = SmallConfig();
+  c.runs = 8;
+  c.curves = {Curve::kStochastic, Curve::kGrid};
+  c.threads = 1;
+  const auto one = ComputeQocTable(c);
+  c.threads = 2;
+  const auto two = ComputeQocTable(c);
+  ASSERT_TRUE(one.ok() && two.ok());
+  EXPECT_EQ(TableToCsv(*one), TableToCsv(*two));
+  EXPECT_EQ(TableToJson(*one, c, ""), TableToJson(*two, c, ""));
+}
+
+TEST(QocTable, CurvesDoNotDependOnWhichOthersAreComputed) {
+  QocTableConfig c = SmallConfig();
+  c.runs = 5;
+  c.curves = {Curve::kStochastic};
+  const auto alone = ComputeQocTable(c);
+  c.curves = {Curve::kDeterministic, Curve::kStochastic};
+  const auto both = ComputeQocTable(c);
+  ASSERT_TRUE(alone.ok() && both.ok());
+  const auto a = Rows(*alone, Curve::kStochastic), b = Rows(*both, Curve::kStochastic);
+  for (std::size_t j = 0; j < a.size(); ++j) EXPECT_EQ(a[j].auc_mean, b[j].auc_mean);
+}
+
+TEST(QocTable, GridCoversThePatternsDelayPairs) {
+  auto grid = network::SlotGrid::Make({1, 10 * core::kNsPerMs, "UUUDD"});
+  ASSERT_TRUE(grid.ok());
+  const auto pairs = ReachableDelayPairs(*grid);
+  auto has = [&](int e2e, int alloc) {
+    return std::find(pairs.begin(), pairs.end(), std::pair{e2e, alloc}) != pairs.end();
+  };
+  EXPECT_TRUE(has(4, 0));    // UL 0..2, DL 3
+  EXPECT_TRUE(has(20, 0));   // UL 0..17, DL 18..19
+  EXPECT_TRUE(has(20, 18));  // UL 0, DL 19 only
+  EXPECT_TRUE(has(2, 0));    // the shortest loop: UL 2, DL 3
+  for (auto [e2e, alloc] : pairs) {
+    EXPECT_LT(alloc, e2e - 1);  // at least one UL and one DL slot
+    EXPECT_GE(e2e, 2);
+  }
+
+  QocTableConfig c = SmallConfig();
+  c.runs = 4;
+  c.curves = {Curve::kGrid};
+  const auto t = ComputeQocTable(c);
+  ASSERT_TRUE(t.ok());
+  ASSERT_EQ(t->rows.size(), pairs.size());
+  for (const auto& r : t->rows) {
+    ASSERT_TRUE(r.d_alloc_ns.has_value());
+    EXPECT_LT(*r.d_alloc_ns, r.d_e2e_ns);
+  }
+}
+
+TEST(QocTable, BadConfigNamesTheField) {
+  QocTableConfig c = SmallConfig();
+  c.runs = 1;
+  EXPECT_EQ(ComputeQocTable(c).error().where, "runs");
+  c = SmallConfig();
+  c.q_ul = 1.5;
+  EXPECT_EQ(ComputeQocTable(c).error().where, "q_ul");
+  c = SmallConfig();
+  c.slot_grid.pattern = "UUQ";
+  EXPECT_EQ(ComputeQocTable(c).error().where, "pattern");
+}
+
+TEST(QocTableIo, CsvHasTheDocumentedColumns) {
+  QocTableConfig c = SmallConfig();
+  c.runs = 2;
+  c.curves = {Curve::kDeterministic};
+  const auto t = ComputeQocTable(c);
+  ASSERT_TRUE(t.ok());
+  const std::string csv = TableToCsv(*t);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction");
+  EXPECT_NE(csv.find("\ndeterministic,0.5,,1,"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace qocsim::control

@@ -1,0 +1,49 @@
+#include "core/time.h"
+
+#include <gtest/gtest.h>
+
+namespace qocsim::core {
+namespace {
+
+TEST(ParseDuration, ReadsEveryUnit) {
+  EXPECT_EQ(*ParseDuration("10ms"), 10'000'000);
+  EXPECT_EQ(*ParseDuration("0.25ms"), 250'000);
+  EXPECT_EQ(*ParseDuration("2s"), 2'000'000'000);
+  EXPECT_EQ(*ParseDuration("500us"), 500'000);
+  EXPECT_EQ(*ParseDuration("7ns"), 7);
+  EXPECT_EQ(*ParseDuration(" 1.5 ms "), 1'500'000);
+  EXPECT_EQ(*ParseDuration("0s"), 0);
+}
+
+TEST(ParseDuration, BareNumberSaysAUnitIsNeeded) {
+  auto d = ParseDuration("10");
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().message.find("no unit"), std::string::npos) << d.error().message;
+}
+
+TEST(ParseDuration, RejectsUnknownUnitsNegativesAndFractionsOfNanoseconds) {
+  EXPECT_FALSE(ParseDuration("10 parsecs").ok());
+  EXPECT_FALSE(ParseDuration("10MS").ok());
+  EXPECT_FALSE(ParseDuration("-1ms").ok());
+  EXPECT_FALSE(ParseDuration("0.5ns").ok());
+  EXPECT_FALSE(ParseDuration("ms").ok());
+  EXPECT_FALSE(ParseDuration("").ok());
+}
+
+TEST(ParseFrequency, ReadsUnits) {
+  EXPECT_DOUBLE_EQ(*ParseFrequency("50MHz"), 50e6);
+  EXPECT_DOUBLE_EQ(*ParseFrequency("30kHz"), 30e3);
+  EXPECT_FALSE(ParseFrequency("50").ok());
+}
+
+TEST(FormatDuration, RoundTrips) {
+  for (TimeNs t : {TimeNs{0}, TimeNs{10'000'000}, TimeNs{250'000}, TimeNs{2'000'000'000},
+                   TimeNs{1'500'000}, TimeNs{123}, TimeNs{1'234'567}}) {
+    EXPECT_EQ(*ParseDuration(FormatDuration(t)), t) << FormatDuration(t);
+  }
+  EXPECT_EQ(FormatDuration(10'000'000), "10ms");
+  EXPECT_EQ(FormatDuration(250'000), "250us");
+}
+
+}  // namespace
+}  // namespace qocsim::core
