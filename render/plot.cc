@@ -116,26 +116,53 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
   auto visible = [&](double y) { return std::isfinite(y) && (!panel.log_y || y > 0.0); };
   int colour_index = 0;
   int legend_row = 0;
+  bool any_diverged = false;
   for (const Series& s : panel.series) {
     const std::string colour =
         s.color.empty() ? kPalette[colour_index++ % std::size(kPalette)] : s.color;
     if (!s.lo.empty() && !s.hi.empty()) {
-      std::string band;
-      for (std::size_t i = 0; i < s.x.size(); ++i) {
-        if (visible(s.hi[i])) band += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(std::min(s.hi[i], y1)));
+      // One band polygon per run of consecutive finite points.
+      std::size_t i = 0;
+      while (i < s.x.size()) {
+        std::size_t j = i;
+        while (j < s.x.size() && visible(s.hi[j]) && std::isfinite(s.lo[j])) ++j;
+        if (j - i >= 2) {
+          std::string band;
+          for (std::size_t k = i; k < j; ++k) {
+            band += fmt::format("{:.2f},{:.2f} ", X(s.x[k]), Y(std::min(s.hi[k], y1)));
+          }
+          for (std::size_t k = j; k-- > i;) {
+            const double lo = panel.log_y && s.lo[k] <= y0 ? y0 : std::max(s.lo[k], y0);
+            band += fmt::format("{:.2f},{:.2f} ", X(s.x[k]), Y(lo));
+          }
+          svg += fmt::format("<polygon points='{}' fill='{}' fill-opacity='0.18' stroke='none'/>\n",
+                             band, colour);
+        }
+        i = std::max(j, i + 1);
       }
-      for (std::size_t i = s.x.size(); i-- > 0;) {
-        if (visible(s.lo[i])) band += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(std::max(s.lo[i], y0)));
-      }
-      svg += fmt::format("<polygon points='{}' fill='{}' fill-opacity='0.18' stroke='none'/>\n",
-                         band, colour);
     }
-    std::string line;
+    // A missing value breaks the line; a non-finite one (a diverged point) is marked with a
+    // triangle on the top edge so it is not mistaken for a gap in the data.
+    std::vector<std::string> runs(1);
     for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (visible(s.y[i])) line += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(s.y[i]));
+      if (visible(s.y[i])) {
+        runs.back() += fmt::format("{:.2f},{:.2f} ", X(s.x[i]), Y(s.y[i]));
+        continue;
+      }
+      if (!runs.back().empty()) runs.emplace_back();
+      if (std::isinf(s.y[i]) && s.y[i] > 0) {
+        any_diverged = true;
+        const double tx = X(s.x[i]);
+        svg += fmt::format("<path d='M{:.2f},{:.2f} l-4,8 h8 z' fill='{}'><title>{}: diverged at "
+                           "x = {}</title></path>\n",
+                           tx, py1, colour, Escape(s.name), s.x[i]);
+      }
     }
-    svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='2'{}/>\n", line,
-                       colour, s.dashed ? " stroke-dasharray='6,4'" : "");
+    for (const std::string& run : runs) {
+      if (run.empty()) continue;
+      svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='2'{}/>\n",
+                         run, colour, s.dashed ? " stroke-dasharray='6,4'" : "");
+    }
     if (s.markers) {
       for (std::size_t i = 0; i < s.x.size(); ++i) {
         if (visible(s.y[i])) {
@@ -151,6 +178,10 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
                        px1 - 170, ly, px1 - 146, ly, colour,
                        s.dashed ? " stroke-dasharray='6,4'" : "", px1 - 140, ly + 4,
                        Escape(s.name));
+  }
+  if (any_diverged) {
+    svg += fmt::format("<text x='{}' y='{}' font-size='11'>&#9650; diverged (infinite)</text>\n",
+                       px0 + 6, py0 - 6);
   }
 }
 

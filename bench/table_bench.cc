@@ -1,0 +1,36 @@
+// The QoC-table kernel: one Monte-Carlo run (N robots, 200 periods) per iteration, lossless and
+// lossy. Counters report nanoseconds per robot-period, the unit of work of the table.
+#include <benchmark/benchmark.h>
+
+#include "control/consensus.h"
+
+namespace {
+using namespace qocsim;
+
+void BM_Run(benchmark::State& state, control::LoopParams loop) {
+  control::ConsensusConfig c;
+  c.robots = static_cast<int>(state.range(0));
+  c.kappa = 1.0 / (c.robots * 0.010);
+  const auto model = *control::ConsensusModel::Make(c);
+  core::RandomStream layout(1, {});
+  const auto initial = control::UniformSquareLayout(c.robots, 20.0, layout);
+  const std::vector<control::LoopParams> loops{loop};
+  std::uint64_t run = 0;
+  for (auto _ : state) {
+    core::RandomLanes rng(1, {run++});
+    benchmark::DoNotOptimize(control::SimulateRun(model, {&initial, nullptr, &loops}, rng));
+  }
+  const double robot_periods = static_cast<double>(state.iterations()) * c.robots * 200;
+  state.counters["time_per_robot_period"] =
+      benchmark::Counter(robot_periods, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+BENCHMARK_CAPTURE(BM_Run, deterministic_3ms, control::LoopParams::SingleP(3'000'000, 1.0))
+    ->Arg(80)->Arg(1000);
+BENCHMARK_CAPTURE(BM_Run, stochastic_3ms,
+                  control::LoopParams::Decomposed(3'000'000, 0.99, 0.9713, 0.99))
+    ->Arg(80)->Arg(1000);
+
+}  // namespace
+
+BENCHMARK_MAIN();
