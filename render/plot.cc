@@ -172,6 +172,11 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
       }
       svg += "\n";
     }
+    if (legend_row == 0) {  // a white box keeps the legend readable over the data
+      svg += fmt::format("<rect x='{}' y='{}' width='178' height='{}' fill='white' "
+                         "fill-opacity='0.85' stroke='#ccc'/>\n",
+                         px1 - 176, py1 + 4, 18 * panel.series.size() + 6);
+    }
     const double ly = py1 + 16 + 18 * legend_row++;
     svg += fmt::format("<line x1='{}' y1='{}' x2='{}' y2='{}' stroke='{}' stroke-width='2'{}/>"
                        "<text x='{}' y='{}'>{}</text>\n",
@@ -206,7 +211,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
 
 std::string RenderSvg(const Figure& figure) {
   const int panels = std::max<int>(1, static_cast<int>(figure.panels.size()));
-  const int width = figure.panel_width * panels;
+  // Wide enough for the title at ~10 px per character (15 px bold).
+  const int width = std::max(figure.panel_width * panels, static_cast<int>(10 * figure.title.size()));
   const int title_h = figure.title.empty() ? 0 : 28;
   std::string svg = fmt::format(
       "<svg xmlns='http://www.w3.org/2000/svg' width='{0}' height='{1}' viewBox='0 0 {0} {1}' "
@@ -219,8 +225,9 @@ std::string RenderSvg(const Figure& figure) {
                        width / 2, Escape(figure.title));
   }
   svg += fmt::format("<g transform='translate(0,{})'>\n", title_h);
+  const int panel_width = width / panels;
   for (int p = 0; p < static_cast<int>(figure.panels.size()); ++p) {
-    DrawPanel(figure.panels[p], p * figure.panel_width, figure.panel_width, figure.height, svg);
+    DrawPanel(figure.panels[p], p * panel_width, panel_width, figure.height, svg);
   }
   svg += "</g>\n</svg>\n";
   return svg;
