@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/result.h"
-#include "core/time.h"
+#include "core/units.h"
 
 namespace qocsim::app {
 

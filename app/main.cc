@@ -18,6 +18,11 @@ int main(int argc, char** argv) {
   std::map<CLI::App*, qocsim::app::CommandRunner> runners;
   CLI::App* table = app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
   runners[table] = qocsim::app::RegisterTableCommand(*table, command_line);
+  CLI::App* dimension = app.add_subcommand(
+      "dimension", "PRBs per robot, slots per period, and the largest fleet a 5G NR cell carries");
+  runners[dimension] = qocsim::app::RegisterDimensionCommand(*dimension);
+  CLI::App* tbs = app.add_subcommand("tbs", "Transport block size of one allocation (TS 38.214)");
+  runners[tbs] = qocsim::app::RegisterTbsCommand(*tbs);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

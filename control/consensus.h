@@ -16,7 +16,7 @@
 #include "control/types.h"
 #include "core/random.h"
 #include "core/result.h"
-#include "core/time.h"
+#include "core/units.h"
 
 namespace qocsim::control {
 

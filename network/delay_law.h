@@ -7,7 +7,7 @@
 
 #include "core/random.h"
 #include "core/result.h"
-#include "core/time.h"
+#include "core/units.h"
 
 namespace qocsim::network {
 

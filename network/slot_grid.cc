@@ -21,17 +21,27 @@ core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
   if (config.pattern.empty()) return BadInput("must not be empty (e.g. UUUDD)", "pattern");
   for (std::size_t i = 0; i < config.pattern.size(); ++i) {
     const char c = config.pattern[i];
-    if (c != 'U' && c != 'D') {
-      return BadInput(fmt::format("'{}': character {} is '{}'; only U and D are allowed",
+    if (c != 'U' && c != 'D' && c != 'S') {
+      return BadInput(fmt::format("'{}': character {} is '{}'; only U, D and S are allowed",
                                   config.pattern, i + 1, c),
                       "pattern");
     }
+  }
+  const SpecialSlotSplit& sp = config.special;
+  if (sp.dl_symbols < 0 || sp.guard_symbols < 0 || sp.ul_symbols < 0 ||
+      sp.dl_symbols + sp.guard_symbols + sp.ul_symbols != 14) {
+    return BadInput(fmt::format("DL/guard/UL symbols must be >= 0 and add up to 14, got {}/{}/{}",
+                                sp.dl_symbols, sp.guard_symbols, sp.ul_symbols),
+                    "special");
   }
   const auto slots = static_cast<int>(config.period_ns / grid.slot_ns_);
   for (int j = 0; j < slots; ++j) {
     const auto type = static_cast<SlotType>(config.pattern[j % config.pattern.size()]);
     grid.types_.push_back(type);
-    (type == SlotType::kUplink ? grid.ul_ : grid.dl_).push_back(j);
+    (type == SlotType::kUplink     ? grid.ul_
+     : type == SlotType::kDownlink ? grid.dl_
+                                   : grid.special_)
+        .push_back(j);
   }
   if (grid.ul_.empty() || grid.dl_.empty()) {
     return BadInput(fmt::format("'{}' gives the period no {} slot", config.pattern,

@@ -1,21 +1,32 @@
 #pragma once
 // The NR TDD slot grid of one control period (MODEL.md §2): numerology mu sets the slot length
-// h = 1 ms / 2^mu; a pattern over {U, D} repeats from the start of every period, phase-locked to
-// it (UUUDD over 20 slots: UL 0,1,2,5,6,7,...).
+// h = 1 ms / 2^mu; a pattern over {U, D, S} repeats from the start of every period, phase-locked
+// to it (UUUDD over 20 slots: UL 0,1,2,5,6,7,...). An S (special) slot splits its 14 symbols
+// into DL, guard and UL parts; qocsim carries no robot traffic in S slots (control and
+// switching only), so they are neither UL nor DL slots in the lists below.
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/result.h"
-#include "core/time.h"
+#include "core/units.h"
 
 namespace qocsim::network {
 
-enum class SlotType : char { kUplink = 'U', kDownlink = 'D' };
+enum class SlotType : char { kUplink = 'U', kDownlink = 'D', kSpecial = 'S' };
+
+// Symbol split of a special slot; the three add up to 14.
+struct SpecialSlotSplit {
+  int dl_symbols = 10;
+  int guard_symbols = 2;
+  int ul_symbols = 2;
+};
 
 struct SlotGridConfig {
   int mu = 1;                                  // numerology 0..4
   core::TimeNs period_ns = 10 * core::kNsPerMs;  // control period tau, a whole number of slots
-  std::string pattern = "UUUDD";               // TDD pattern over U/D
+  std::string pattern = "UUUDD";               // TDD pattern over U/D/S
+  SpecialSlotSplit special;                    // symbol split of S slots
 };
 
 class SlotGrid {
@@ -30,14 +41,19 @@ class SlotGrid {
   // Offsets of slot j's start and end from the start of its period.
   core::TimeNs SlotStart(int slot) const { return slot * slot_ns_; }
   core::TimeNs SlotEnd(int slot) const { return (slot + 1) * slot_ns_; }
+  // Absolute start of slot j of period k.
+  core::TimeNs SlotStartTime(std::int64_t k, int slot) const {
+    return k * config_.period_ns + SlotStart(slot);
+  }
   const std::vector<int>& ul_slots() const { return ul_; }
   const std::vector<int>& dl_slots() const { return dl_; }
+  const std::vector<int>& special_slots() const { return special_; }
 
  private:
   SlotGridConfig config_;
   core::TimeNs slot_ns_ = 0;
   std::vector<SlotType> types_;
-  std::vector<int> ul_, dl_;
+  std::vector<int> ul_, dl_, special_;
 };
 
 // Slot length for numerology mu: 1 ms / 2^mu.

@@ -97,4 +97,55 @@ TEST(Cli, SameSeedSameBytesAnyThreadCount) {
   }
 }
 
+TEST(Cli, DimensionAnswersFeasibleAndInfeasibleWithExitZero) {
+  const Outcome ok = Qocsim("dimension --json");
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  for (const char* key : {"\"prb_per_robot_ul\": 2", "\"prb_per_robot_dl\": 2",
+                          "\"robots_per_slot_ul\"", "\"ul_slots_per_period\"",
+                          "\"dl_slots_per_period\"", "\"max_robots\"", "\"feasible\": true",
+                          "\"suggestions\""}) {
+    EXPECT_NE(ok.output.find(key), std::string::npos) << key << "\n" << ok.output;
+  }
+  const Outcome no = Qocsim("dimension --method tbs --json");
+  ASSERT_EQ(no.code, 0) << no.output;
+  EXPECT_NE(no.output.find("\"feasible\": false"), std::string::npos);
+  EXPECT_NE(no.output.find("\"field\": \"robots\""), std::string::npos);
+  EXPECT_EQ(Qocsim("dimension --method tbs").code, 0);
+}
+
+TEST(Cli, DimensionAndTbsBadInput) {
+  struct Case {
+    std::string args, must_mention;
+  } cases[] = {
+      {"dimension --pattern UUXDD", "--pattern"},
+      {"dimension --bandwidth 0MHz", "--bandwidth"},
+      {"dimension --bandwidth 50", "--bandwidth"},
+      {"dimension --mcs 31", "--mcs"},
+      {"dimension --mcs-table 3", "--mcs-table"},
+      {"dimension --payload 640", "--payload"},
+      {"dimension --method guess", "--method"},
+      {"tbs --prbs 0 --mcs 7", "--prbs"},
+      {"tbs --prbs 10 --qm 3 --rate 500", "--qm"},
+      {"tbs --prbs 10 --qm 2 --rate 1200", "--rate"},
+      {"tbs --prbs 10", "--mcs"},
+      {"tbs --prbs 10 --mcs 7 --layers 5", "--layers"},
+  };
+  for (const auto& c : cases) {
+    const Outcome o = Qocsim(c.args);
+    EXPECT_EQ(o.code, 2) << c.args << "\n" << o.output;
+    EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << c.args << "\n" << o.output;
+  }
+}
+
+TEST(Cli, TbsCalculator) {
+  const Outcome a = Qocsim("tbs --prbs 32 --mcs 7 --json");
+  ASSERT_EQ(a.code, 0) << a.output;
+  EXPECT_NE(a.output.find("\"tbs\": 5120"), std::string::npos) << a.output;
+  EXPECT_NE(a.output.find("\"code_blocks\": 1"), std::string::npos);
+  const Outcome b = Qocsim("tbs --prbs 273 --qm 8 --rate 948 --json");
+  EXPECT_NE(b.output.find("\"tbs\": 319784"), std::string::npos) << b.output;
+  const Outcome c = Qocsim("tbs --prbs 100 --mcs 27 --mcs-table 2 --layers 4 --scaling 0.5");
+  EXPECT_EQ(c.code, 0) << c.output;
+}
+
 }  // namespace

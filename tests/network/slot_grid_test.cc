@@ -42,3 +42,23 @@ TEST(SlotGrid, BadInputNamesTheField) {
 
 }  // namespace
 }  // namespace qocsim::network
+
+namespace qocsim::network {
+namespace {
+
+TEST(SlotGrid, SpecialSlotsCarryNoRobotTraffic) {
+  SlotGridConfig c;
+  c.pattern = "DDDSU";
+  auto g = SlotGrid::Make(c);
+  ASSERT_TRUE(g.ok());
+  EXPECT_EQ(g->special_slots(), (std::vector<int>{3, 8, 13, 18}));
+  EXPECT_EQ(g->ul_slots(), (std::vector<int>{4, 9, 14, 19}));
+  EXPECT_EQ(g->dl_slots().size(), 12u);
+  EXPECT_EQ(g->type(3), SlotType::kSpecial);
+  EXPECT_EQ(g->SlotStartTime(2, 3), 2 * 10'000'000 + 3 * 500'000);
+  c.special = {10, 2, 3};
+  EXPECT_EQ(SlotGrid::Make(c).error().where, "special");
+}
+
+}  // namespace
+}  // namespace qocsim::network

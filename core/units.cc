@@ -1,4 +1,4 @@
-#include "core/time.h"
+#include "core/units.h"
 
 #include <fmt/format.h>
 
@@ -51,6 +51,8 @@ constexpr std::array<Unit, 5> kDurationUnits{{
     {"ns", 1.0}, {"us", 1e3}, {"ms", 1e6}, {"s", 1e9}, {"min", 60e9}}};
 constexpr std::array<Unit, 4> kFrequencyUnits{{
     {"Hz", 1.0}, {"kHz", 1e3}, {"MHz", 1e6}, {"GHz", 1e9}}};
+constexpr std::array<Unit, 7> kDataUnits{{
+    {"bit", 1.0}, {"kbit", 1e3}, {"Mbit", 1e6}, {"B", 8.0}, {"kB", 8e3}, {"KiB", 8.0 * 1024}, {"MB", 8e6}}};
 
 }  // namespace
 
@@ -69,16 +71,21 @@ Result<double> ParseFrequency(std::string_view text) {
   return ParseWithUnit(text, kFrequencyUnits, "frequency", "50MHz or 30kHz");
 }
 
+Result<double> ParseDataSize(std::string_view text) {
+  return ParseWithUnit(text, kDataUnits, "data size", "640B or 5120bit");
+}
+
 std::string FormatDuration(TimeNs t) {
-  constexpr std::array<std::pair<TimeNs, std::string_view>, 3> kUnits{
-      {{kNsPerS, "s"}, {kNsPerMs, "ms"}, {kNsPerUs, "us"}}};
-  for (auto [scale, name] : kUnits) {
-    if (t != 0 && t % scale == 0) return fmt::format("{}{}", t / scale, name);
-  }
-  if (t != 0 && std::abs(t) >= kNsPerUs) {
-    // Non-integer multiple: shortest round-trip decimal in ms.
-    return fmt::format("{}ms", static_cast<double>(t) / static_cast<double>(kNsPerMs));
-  }
+  // Seconds from 1 s up, milliseconds below (the unit of this domain), each with at most three
+  // decimals: 2s, 1.5s, 10ms, 0.25ms, 34.5ms; finer values in us or ns.
+  auto exact = [t](TimeNs scale) { return (t * 1000) % scale == 0; };
+  auto in = [t](TimeNs scale, const char* unit) {
+    return fmt::format("{}{}", static_cast<double>(t) / static_cast<double>(scale), unit);
+  };
+  if (t == 0) return "0s";
+  if (std::abs(t) >= kNsPerS && exact(kNsPerS)) return in(kNsPerS, "s");
+  if (exact(kNsPerMs)) return in(kNsPerMs, "ms");
+  if (std::abs(t) >= kNsPerUs && exact(kNsPerUs)) return in(kNsPerUs, "us");
   return fmt::format("{}ns", t);
 }
 

@@ -1,4 +1,4 @@
-#include "core/time.h"
+#include "core/units.h"
 
 #include <gtest/gtest.h>
 
@@ -36,13 +36,24 @@ TEST(ParseFrequency, ReadsUnits) {
   EXPECT_FALSE(ParseFrequency("50").ok());
 }
 
+TEST(ParseDataSize, ReadsBitsAndBytes) {
+  EXPECT_DOUBLE_EQ(*ParseDataSize("640B"), 5120.0);
+  EXPECT_DOUBLE_EQ(*ParseDataSize("5120bit"), 5120.0);
+  EXPECT_DOUBLE_EQ(*ParseDataSize("2KiB"), 16384.0);
+  EXPECT_FALSE(ParseDataSize("640").ok());
+}
+
 TEST(FormatDuration, RoundTrips) {
   for (TimeNs t : {TimeNs{0}, TimeNs{10'000'000}, TimeNs{250'000}, TimeNs{2'000'000'000},
                    TimeNs{1'500'000}, TimeNs{123}, TimeNs{1'234'567}}) {
     EXPECT_EQ(*ParseDuration(FormatDuration(t)), t) << FormatDuration(t);
   }
   EXPECT_EQ(FormatDuration(10'000'000), "10ms");
-  EXPECT_EQ(FormatDuration(250'000), "250us");
+  EXPECT_EQ(FormatDuration(250'000), "0.25ms");
+  EXPECT_EQ(FormatDuration(34'500'000), "34.5ms");
+  EXPECT_EQ(FormatDuration(0), "0s");
+  EXPECT_EQ(FormatDuration(2'000'000'000), "2s");
+  EXPECT_EQ(FormatDuration(123), "123ns");
 }
 
 }  // namespace

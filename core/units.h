@@ -1,5 +1,6 @@
 #pragma once
-// Time is integer nanoseconds everywhere; seconds as double only inside integrators.
+// Units: time is integer nanoseconds everywhere (seconds as double only inside integrators);
+// parsers for quantities that must carry their unit on the command line and in scenes.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -25,6 +26,9 @@ Result<TimeNs> ParseDuration(std::string_view text);
 
 // Parses a frequency with its unit: "50MHz", "30kHz", "1.2GHz", "15000Hz"; returns hertz.
 Result<double> ParseFrequency(std::string_view text);
+
+// Parses a data size with its unit: "640B", "5120bit", "1.5kB" (1000 B), "2KiB"; returns bits.
+Result<double> ParseDataSize(std::string_view text);
 
 // Shortest text that ParseDuration reads back to the same value: 10000000 -> "10ms".
 std::string FormatDuration(TimeNs t);

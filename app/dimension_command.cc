@@ -1,0 +1,228 @@
+// qocsim dimension: PRBs per robot, slots per period and the largest fleet that fits;
+// qocsim tbs: the transport block of one allocation.
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "network/dimensioning.h"
+#include "network/tbs.h"
+
+namespace qocsim::app {
+namespace {
+
+struct DimensionOptions {
+  int robots = 80, mu = 1, mcs = 7, mcs_table = 1, layers = 1, split = 1;
+  std::string bandwidth = "50MHz", payload = "640B", headers = "0B", period = "10ms";
+  std::string pattern = "UUUDD", method = "rate";
+  int ul_symbols = 14, dl_symbols = 12, dmrs_re = 12, overhead_re = 0;
+  double ul_overhead = 0.08, dl_overhead = 0.14;
+  bool json = false;
+};
+
+core::Result<network::DimensioningConfig> ToConfig(const DimensionOptions& o) {
+  network::DimensioningConfig c;
+  c.robots = o.robots;
+  auto bw = core::ParseFrequency(o.bandwidth);
+  if (!bw.ok()) return core::BadInput(bw.error().message, "--bandwidth");
+  c.bandwidth_hz = *bw;
+  auto period = ParseDurationFlag(o.period, "--period");
+  if (!period.ok()) return period.error();
+  c.grid = {o.mu, *period, o.pattern};
+  auto method = network::ParseDimensioningMethod(o.method);
+  if (!method.ok()) return core::BadInput(method.error().message, "--method");
+  c.method = *method;
+  auto table = network::ParseMcsTable(o.mcs_table);
+  if (!table.ok()) return core::BadInput(table.error().message, "--mcs-table");
+  network::LinkConfig& l = c.link;
+  l.mcs_table = *table;
+  l.mcs = o.mcs;
+  for (auto [text, flag, into] : {std::tuple{&o.payload, "--payload", &l.payload_bits},
+                                  std::tuple{&o.headers, "--headers", &l.header_bits}}) {
+    auto bits = core::ParseDataSize(*text);
+    if (!bits.ok()) return core::BadInput(bits.error().message, flag);
+    *into = *bits;
+  }
+  l.layers = o.layers;
+  l.split_slots = o.split;
+  l.ul_symbols = o.ul_symbols;
+  l.dl_symbols = o.dl_symbols;
+  l.dmrs_re = o.dmrs_re;
+  l.overhead_re = o.overhead_re;
+  l.ul_overhead = o.ul_overhead;
+  l.dl_overhead = o.dl_overhead;
+  return c;
+}
+
+// Errors from the library name config fields; on the command line they are flags.
+core::Error AsFlag(core::Error e) {
+  if (!e.where.empty() && e.where.rfind("--", 0) != 0) {
+    std::string flag = e.where;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    e.where = "--" + flag;
+  }
+  return e;
+}
+
+int RunDimension(const DimensionOptions& o) {
+  auto config = ToConfig(o);
+  if (!config.ok()) return ReportError(config.error());
+  auto r = network::Dimension(*config);
+  if (!r.ok()) return ReportError(AsFlag(r.error()));
+  if (o.json) {
+    nlohmann::ordered_json suggestions = nlohmann::ordered_json::array();
+    for (const auto& s : r->suggestions) {
+      suggestions.push_back({{"field", s.field}, {"value", s.value}, {"detail", s.detail}});
+    }
+    nlohmann::ordered_json doc = {
+        {"method", network::ToString(config->method)},
+        {"robots", config->robots},
+        {"prb_capacity", r->prb_capacity},
+        {"prb_exact_ul", r->ul.prb_exact},
+        {"prb_exact_dl", r->dl.prb_exact},
+        {"prb_per_robot_ul", r->ul.prb_per_robot},
+        {"prb_per_robot_dl", r->dl.prb_per_robot},
+        {"tbs_ul", r->ul.tbs_bits},
+        {"tbs_dl", r->dl.tbs_bits},
+        {"robots_per_slot_ul", r->ul.robots_per_slot},
+        {"robots_per_slot_dl", r->dl.robots_per_slot},
+        {"ul_slots_per_period", r->ul.slots_needed},
+        {"dl_slots_per_period", r->dl.slots_needed},
+        {"ul_slots_available", r->ul.slots_available},
+        {"dl_slots_available", r->dl.slots_available},
+        {"max_robots", r->max_robots},
+        {"feasible", r->feasible},
+        {"suggestions", suggestions}};
+    std::printf("%s\n", doc.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%d robots, %s, mu %d, %s period, pattern %s, MCS %d (table %d), %s per packet, "
+              "method %s\n",
+              config->robots, o.bandwidth.c_str(), o.mu, o.period.c_str(), o.pattern.c_str(),
+              o.mcs, o.mcs_table, o.payload.c_str(), o.method.c_str());
+  std::printf("PRBs per slot (R): %d\n\n", r->prb_capacity);
+  std::printf("%-28s %10s %10s\n", "", "uplink", "downlink");
+  auto row = [](const char* name, auto ul, auto dl) {
+    std::printf("%-28s %10s %10s\n", name, fmt::format("{}", ul).c_str(), fmt::format("{}", dl).c_str());
+  };
+  row("PRBs per robot (exact)", fmt::format("{:.3f}", r->ul.prb_exact), fmt::format("{:.3f}", r->dl.prb_exact));
+  row("PRBs per robot", r->ul.prb_per_robot, r->dl.prb_per_robot);
+  if (config->method == network::DimensioningMethod::kTbs) row("TBS [bit]", r->ul.tbs_bits, r->dl.tbs_bits);
+  row("robots per slot", r->ul.robots_per_slot, r->dl.robots_per_slot);
+  row("slots needed per period", r->ul.slots_needed, r->dl.slots_needed);
+  row("slots in a period", r->ul.slots_available, r->dl.slots_available);
+  row("largest fleet", r->ul.max_robots, r->dl.max_robots);
+  std::printf("\n%s: %d robots fit at most.\n", r->feasible ? "feasible" : "NOT feasible",
+              r->max_robots);
+  for (const auto& s : r->suggestions) {
+    std::printf("  would fit with %s %s (%s)\n", s.field.c_str(), s.value.c_str(), s.detail.c_str());
+  }
+  return 0;
+}
+
+struct TbsOptions {
+  int prbs = 1, mcs = -1, mcs_table = 1, qm = 0, symbols = 14, dmrs_re = 12, overhead_re = 0,
+      layers = 1;
+  double rate_x1024 = 0, scaling = 1.0;
+  bool json = false;
+};
+
+int RunTbs(const TbsOptions& o) {
+  network::TbsParams p;
+  if (o.mcs >= 0) {
+    if (o.qm != 0 || o.rate_x1024 != 0) {
+      return ReportError(core::BadInput("give either --mcs or --qm with --rate, not both", "--mcs"));
+    }
+    auto table = network::ParseMcsTable(o.mcs_table);
+    if (!table.ok()) return ReportError(core::BadInput(table.error().message, "--mcs-table"));
+    auto m = network::LookupMcs(*table, o.mcs);
+    if (!m.ok()) return ReportError(AsFlag(m.error()));
+    p.qm = m->qm;
+    p.rate = m->rate();
+  } else {
+    if (o.qm == 0 || o.rate_x1024 == 0) {
+      return ReportError(core::BadInput("give --mcs, or --qm with --rate (R x 1024)", "--mcs"));
+    }
+    p.qm = o.qm;
+    p.rate = o.rate_x1024 / 1024.0;
+  }
+  p.prbs = o.prbs;
+  p.symbols = o.symbols;
+  p.dmrs_re = o.dmrs_re;
+  p.overhead_re = o.overhead_re;
+  p.layers = o.layers;
+  p.scaling = o.scaling;
+  auto r = network::ComputeTbs(p);
+  if (!r.ok()) {
+    core::Error e = AsFlag(r.error());
+    if (e.where == "--rate") e.message += " (--rate is R x 1024)";
+    return ReportError(e);
+  }
+  if (o.json) {
+    nlohmann::ordered_json doc = {{"tbs", r->tbs},
+                                  {"n_info", r->n_info},
+                                  {"n_info_quantized", r->n_info_quantized},
+                                  {"n_re", r->n_re},
+                                  {"code_blocks", r->code_blocks},
+                                  {"base_graph", r->base_graph},
+                                  {"qm", p.qm},
+                                  {"rate", p.rate},
+                                  {"prbs", p.prbs},
+                                  {"layers", p.layers}};
+    std::printf("%s\n", doc.dump(2).c_str());
+  } else {
+    std::printf("TBS %lld bits (N_info %.4f -> %.0f, N_RE %d, %d code block%s, LDPC BG%d)\n",
+                static_cast<long long>(r->tbs), r->n_info, r->n_info_quantized, r->n_re,
+                r->code_blocks, r->code_blocks == 1 ? "" : "s", r->base_graph);
+  }
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterDimensionCommand(CLI::App& app) {
+  auto o = std::make_shared<DimensionOptions>();
+  app.add_option("--robots", o->robots, "Fleet size")->capture_default_str();
+  app.add_option("--bandwidth", o->bandwidth, "Channel bandwidth, e.g. 50MHz")->capture_default_str();
+  app.add_option("--mu", o->mu, "NR numerology (SCS 15 * 2^mu kHz)")->capture_default_str();
+  app.add_option("--mcs", o->mcs, "MCS index")->capture_default_str();
+  app.add_option("--mcs-table", o->mcs_table, "1: 64QAM (38.214 Table 5.1.3.1-1), 2: 256QAM")
+      ->capture_default_str();
+  app.add_option("--payload", o->payload, "Packet per robot per period and direction, e.g. 640B")
+      ->capture_default_str();
+  app.add_option("--headers", o->headers, "Protocol headers added to each packet, e.g. 48B")
+      ->capture_default_str();
+  app.add_option("--period", o->period, "Control period, e.g. 10ms")->capture_default_str();
+  app.add_option("--pattern", o->pattern, "TDD pattern over U/D/S")->capture_default_str();
+  app.add_option("--method", o->method, "rate (TS 38.306, the paper's) | tbs (one TB per slot)")
+      ->capture_default_str();
+  app.add_option("--split", o->split, "tbs: spread each packet over this many slots")->capture_default_str();
+  app.add_option("--layers", o->layers, "MIMO layers")->capture_default_str();
+  app.add_option("--ul-symbols", o->ul_symbols, "tbs: PUSCH symbols per slot")->capture_default_str();
+  app.add_option("--dl-symbols", o->dl_symbols, "tbs: PDSCH symbols per slot")->capture_default_str();
+  app.add_option("--dmrs-re", o->dmrs_re, "tbs: DM-RS REs per PRB")->capture_default_str();
+  app.add_option("--overhead-re", o->overhead_re, "tbs: N_oh REs per PRB")->capture_default_str();
+  app.add_option("--ul-overhead", o->ul_overhead, "rate: UL overhead OH")->capture_default_str();
+  app.add_option("--dl-overhead", o->dl_overhead, "rate: DL overhead OH")->capture_default_str();
+  app.add_flag("--json", o->json, "Print a JSON object");
+  return [o] { return RunDimension(*o); };
+}
+
+CommandRunner RegisterTbsCommand(CLI::App& app) {
+  auto o = std::make_shared<TbsOptions>();
+  app.add_option("--prbs", o->prbs, "Allocated PRBs")->capture_default_str();
+  app.add_option("--mcs", o->mcs, "MCS index (with --mcs-table)");
+  app.add_option("--mcs-table", o->mcs_table, "1: 64QAM, 2: 256QAM")->capture_default_str();
+  app.add_option("--qm", o->qm, "Modulation order (with --rate)");
+  app.add_option("--rate", o->rate_x1024, "Target code rate R x 1024 (with --qm)");
+  app.add_option("--symbols", o->symbols, "OFDM symbols of the allocation")->capture_default_str();
+  app.add_option("--dmrs-re", o->dmrs_re, "DM-RS REs per PRB")->capture_default_str();
+  app.add_option("--overhead-re", o->overhead_re, "N_oh REs per PRB: 0, 6, 12, 18")->capture_default_str();
+  app.add_option("--layers", o->layers, "MIMO layers, 1..4")->capture_default_str();
+  app.add_option("--scaling", o->scaling, "TB scaling S: 1, 0.5, 0.25")->capture_default_str();
+  app.add_flag("--json", o->json, "Print a JSON object");
+  return [o] { return RunTbs(*o); };
+}
+
+}  // namespace qocsim::app
