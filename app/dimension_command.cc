@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "network/dimensioning.h"
+#include "network/link_loss.h"
 #include "network/tbs.h"
 
 namespace qocsim::app {
@@ -18,6 +20,8 @@ struct DimensionOptions {
   std::string pattern = "UUUDD", method = "rate";
   int ul_symbols = 14, dl_symbols = 12, dmrs_re = 12, overhead_re = 0;
   double ul_overhead = 0.08, dl_overhead = 0.14;
+  std::optional<double> sinr_db;
+  double target_bler = 0.1;
   bool json = false;
 };
 
@@ -38,6 +42,14 @@ core::Result<network::DimensioningConfig> ToConfig(const DimensionOptions& o) {
   network::LinkConfig& l = c.link;
   l.mcs_table = *table;
   l.mcs = o.mcs;
+  if (o.sinr_db) {  // the SINR picks the MCS
+    auto mcs = network::HighestMcsFor(*table, *o.sinr_db, o.target_bler);
+    if (!mcs.ok()) {
+      return core::BadInput(mcs.error().message,
+                            mcs.error().where == "target_bler" ? "--target-bler" : "--sinr");
+    }
+    l.mcs = *mcs;
+  }
   for (auto [text, flag, into] : {std::tuple{&o.payload, "--payload", &l.payload_bits},
                                   std::tuple{&o.headers, "--headers", &l.header_bits}}) {
     auto bits = core::ParseDataSize(*text);
@@ -70,6 +82,8 @@ int RunDimension(const DimensionOptions& o) {
   if (!config.ok()) return ReportError(config.error());
   auto r = network::Dimension(*config);
   if (!r.ok()) return ReportError(AsFlag(r.error()));
+  std::optional<double> bler;
+  if (o.sinr_db) bler = *network::BlockErrorRate(config->link.mcs_table, config->link.mcs, *o.sinr_db);
   if (o.json) {
     nlohmann::ordered_json suggestions = nlohmann::ordered_json::array();
     for (const auto& s : r->suggestions) {
@@ -78,6 +92,8 @@ int RunDimension(const DimensionOptions& o) {
     nlohmann::ordered_json doc = {
         {"method", network::ToString(config->method)},
         {"robots", config->robots},
+        {"mcs", config->link.mcs},
+        {"block_error", bler ? nlohmann::ordered_json(*bler) : nlohmann::ordered_json(nullptr)},
         {"prb_capacity", r->prb_capacity},
         {"prb_exact_ul", r->ul.prb_exact},
         {"prb_exact_dl", r->dl.prb_exact},
@@ -100,7 +116,11 @@ int RunDimension(const DimensionOptions& o) {
   std::printf("%d robots, %s, mu %d, %s period, pattern %s, MCS %d (table %d), %s per packet, "
               "method %s\n",
               config->robots, o.bandwidth.c_str(), o.mu, o.period.c_str(), o.pattern.c_str(),
-              o.mcs, o.mcs_table, o.payload.c_str(), o.method.c_str());
+              config->link.mcs, o.mcs_table, o.payload.c_str(), o.method.c_str());
+  if (bler) {
+    std::printf("MCS %d chosen for %.2f dB: block error %.3g (link success %.6f)\n",
+                config->link.mcs, *o.sinr_db, *bler, 1.0 - *bler);
+  }
   std::printf("PRBs per slot (R): %d\n\n", r->prb_capacity);
   std::printf("%-28s %10s %10s\n", "", "uplink", "downlink");
   auto row = [](const char* name, auto ul, auto dl) {
@@ -205,6 +225,8 @@ CommandRunner RegisterDimensionCommand(CLI::App& app) {
   app.add_option("--overhead-re", o->overhead_re, "tbs: N_oh REs per PRB")->capture_default_str();
   app.add_option("--ul-overhead", o->ul_overhead, "rate: UL overhead OH")->capture_default_str();
   app.add_option("--dl-overhead", o->dl_overhead, "rate: DL overhead OH")->capture_default_str();
+  app.add_option("--sinr", o->sinr_db, "SINR [dB]: picks the highest MCS meeting --target-bler");
+  app.add_option("--target-bler", o->target_bler, "Block error target for --sinr")->capture_default_str();
   app.add_flag("--json", o->json, "Print a JSON object");
   return [o] { return RunDimension(*o); };
 }

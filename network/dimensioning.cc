@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include <algorithm>
+
+#include "network/link_loss.h"
 #include "network/tbs.h"
 
 namespace qocsim::network {
@@ -148,6 +151,67 @@ core::Result<DimensioningResult> Dimension(const DimensioningConfig& c) {
   if (!r.ok()) return r.error();
   if (!r->feasible) Suggest(c, *r);
   return r;
+}
+
+namespace {
+
+// Slots needed to carry allocations of the given PRB sizes: summed over slots (rate) or packed
+// whole into slots, first fit by decreasing size (tbs).
+int SlotsNeeded(std::vector<int> sizes, int capacity, DimensioningMethod method) {
+  if (method == DimensioningMethod::kRate) {
+    long long total = 0;
+    for (int s : sizes) total += s;
+    return static_cast<int>((total + capacity - 1) / capacity);
+  }
+  std::sort(sizes.begin(), sizes.end(), std::greater<>());
+  std::vector<int> free;
+  for (int s : sizes) {
+    auto slot = std::find_if(free.begin(), free.end(), [s](int f) { return f >= s; });
+    if (slot == free.end()) {
+      free.push_back(capacity - s);
+    } else {
+      *slot -= s;
+    }
+  }
+  return static_cast<int>(free.size());
+}
+
+}  // namespace
+
+core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
+                                               const std::vector<double>& sinr_db,
+                                               double target_bler) {
+  if (sinr_db.empty()) return BadInput("no robots", "robots");
+  FleetDimensioning fleet;
+  std::vector<int> ul_sizes, dl_sizes;
+  for (std::size_t i = 0; i < sinr_db.size(); ++i) {
+    const std::string where = fmt::format("robots[{}].sinr_db", i);
+    auto mcs = HighestMcsFor(config.link.mcs_table, sinr_db[i], target_bler);
+    if (!mcs.ok()) return BadInput(mcs.error().message, where);
+    DimensioningConfig one = config;
+    one.robots = 1;
+    one.link.mcs = *mcs;
+    auto r = Evaluate(one);
+    if (!r.ok()) return r.error();
+    if (r->ul.prb_per_robot == 0 || r->dl.prb_per_robot == 0) {
+      return BadInput(fmt::format("at MCS {} one packet does not fit in a slot", *mcs), where);
+    }
+    const double bler = *BlockErrorRate(config.link.mcs_table, *mcs, sinr_db[i]);
+    fleet.robots.push_back(
+        {sinr_db[i], *mcs, r->ul.prb_per_robot, r->dl.prb_per_robot, 1.0 - bler, 1.0 - bler});
+    for (int k = 0; k < (config.method == DimensioningMethod::kTbs ? config.link.split_slots : 1); ++k) {
+      ul_sizes.push_back(r->ul.prb_per_robot);
+      dl_sizes.push_back(r->dl.prb_per_robot);
+    }
+    fleet.prb_capacity = r->prb_capacity;
+    fleet.ul_slots_available = r->ul.slots_available;
+    fleet.dl_slots_available = r->dl.slots_available;
+  }
+  fleet.ul_slots_needed = SlotsNeeded(ul_sizes, fleet.prb_capacity, config.method);
+  fleet.dl_slots_needed = SlotsNeeded(dl_sizes, fleet.prb_capacity, config.method);
+  fleet.feasible = fleet.ul_slots_needed <= fleet.ul_slots_available &&
+                   fleet.dl_slots_needed <= fleet.dl_slots_available;
+  return fleet;
 }
 
 core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text) {

@@ -68,6 +68,31 @@ struct DimensioningResult {
 
 core::Result<DimensioningResult> Dimension(const DimensioningConfig& config);
 
+// One robot's link when its SINR picks the MCS: the highest MCS whose block error is at most
+// `target_bler`, the PRBs it then needs, and its per-direction success probability 1 - BLER.
+struct RobotLink {
+  double sinr_db = 0.0;
+  int mcs = 0;
+  int prb_ul = 0, prb_dl = 0;
+  double q_ul = 1.0, q_dl = 1.0;
+};
+
+// A fleet of robots with their own SINRs (same SINR up and down): per-robot links, and whether
+// the fleet fits. rate: the PRBs of all robots over the slots of each direction. tbs: each
+// allocation sits in one slot; packed first-fit by decreasing size (exact for equal robots, an
+// upper bound on the slots needed otherwise).
+struct FleetDimensioning {
+  std::vector<RobotLink> robots;
+  int prb_capacity = 0;
+  int ul_slots_needed = 0, dl_slots_needed = 0;
+  int ul_slots_available = 0, dl_slots_available = 0;
+  bool feasible = false;
+};
+
+core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
+                                               const std::vector<double>& sinr_db,
+                                               double target_bler = 0.1);
+
 core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text);
 const char* ToString(DimensioningMethod method);
 

@@ -97,3 +97,40 @@ TEST(Dimensioning, BadInputNamesTheField) {
 
 }  // namespace
 }  // namespace qocsim::network
+
+namespace qocsim::network {
+namespace {
+
+TEST(DimensionFleet, HeterogeneousSinrGivesDifferentMcsPrbsAndLoss) {
+  DimensioningConfig c;
+  c.method = DimensioningMethod::kTbs;
+  // A robot near the cell centre (12 dB) and one at the edge (4.5 dB).
+  const auto fleet = DimensionFleet(c, {12.0, 4.5});
+  ASSERT_TRUE(fleet.ok()) << fleet.error().What();
+  const RobotLink& near = fleet->robots[0];
+  const RobotLink& edge = fleet->robots[1];
+  EXPECT_EQ(near.mcs, 15);
+  EXPECT_EQ(edge.mcs, 7);
+  EXPECT_LT(near.prb_ul, edge.prb_ul);
+  EXPECT_EQ(edge.prb_ul, 32);
+  EXPECT_GT(near.q_ul, 0.9);
+  EXPECT_LT(edge.q_ul, near.q_ul);
+  EXPECT_GE(edge.q_ul, 0.9);  // target block error 10%
+  EXPECT_TRUE(fleet->feasible);
+}
+
+TEST(DimensionFleet, EqualRobotsPackLikeTheHomogeneousAnswer) {
+  DimensioningConfig c;
+  c.method = DimensioningMethod::kTbs;
+  const std::vector<double> sinr(24, 4.5);  // MCS 7: 24 robots is the largest fleet that fits
+  const auto fleet = DimensionFleet(c, sinr);
+  ASSERT_TRUE(fleet.ok());
+  EXPECT_EQ(fleet->dl_slots_needed, 8);
+  EXPECT_TRUE(fleet->feasible);
+  const auto more = DimensionFleet(c, std::vector<double>(25, 4.5));
+  EXPECT_FALSE(more->feasible);
+  EXPECT_EQ(DimensionFleet(c, {4.5, -9.0}).error().where, "robots[1].sinr_db");
+}
+
+}  // namespace
+}  // namespace qocsim::network
