@@ -1,11 +1,12 @@
-# qocsim_add_module(name DEPS ...): a static library qocsim_<name> from every .cc in <name>/,
-# with the source root on the include path (#include "core/time.h").
+# qocsim_add_module(name DEPS ... [PRIVATE_DEPS ...]): a static library qocsim_<name> from every
+# .cc in <name>/, with the source root on the include path (#include "core/units.h").
+# PRIVATE_DEPS are third-party libraries whose headers only the module's .cc files see.
 function(qocsim_add_module name)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.cc)
   add_library(qocsim_${name} STATIC ${sources})
   target_include_directories(qocsim_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(qocsim_${name} PUBLIC ${ARG_DEPS})
+  target_link_libraries(qocsim_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_definitions(qocsim_${name} PUBLIC QOCSIM_VERSION="${PROJECT_VERSION}")
 endfunction()
 
