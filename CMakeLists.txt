@@ -38,6 +38,7 @@ qocsim_add_module(core    DEPS fmt::fmt Threads::Threads Boost::headers)
 qocsim_add_module(network DEPS qocsim_core)
 qocsim_add_module(control DEPS qocsim_network nlohmann_json::nlohmann_json)
 qocsim_add_module(scheduler DEPS qocsim_control PRIVATE_DEPS PkgConfig::CBC)
+qocsim_add_module(sim     DEPS qocsim_scheduler)
 qocsim_add_module(render  DEPS qocsim_core)
 
 add_subdirectory(app)

@@ -12,5 +12,7 @@ using CommandRunner = std::function<int()>;
 CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_line);
 CommandRunner RegisterDimensionCommand(CLI::App& app);
 CommandRunner RegisterTbsCommand(CLI::App& app);
+CommandRunner RegisterScheduleCommand(CLI::App& app, const std::string& command_line);
+CommandRunner RegisterPaperCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
   runners[dimension] = qocsim::app::RegisterDimensionCommand(*dimension);
   CLI::App* tbs = app.add_subcommand("tbs", "Transport block size of one allocation (TS 38.214)");
   runners[tbs] = qocsim::app::RegisterTbsCommand(*tbs);
+  CLI::App* schedule = app.add_subcommand("schedule", "Slot plan of one scheme (the paper's ILP, solved exactly)");
+  runners[schedule] = qocsim::app::RegisterScheduleCommand(*schedule, command_line);
+  CLI::App* paper = app.add_subcommand("paper", "The paper's whole evaluation: 2 rules x 2 delay laws x 3 patterns x 4 schemes");
+  runners[paper] = qocsim::app::RegisterPaperCommand(*paper);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

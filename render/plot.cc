@@ -63,6 +63,10 @@ void Extent(const Panel& panel, double& x0, double& x1, double& y0, double& y1) 
     }
   }
   if (!(x0 <= x1)) x0 = 0, x1 = 1;
+  if (std::any_of(panel.series.begin(), panel.series.end(), [](const Series& s) { return s.bars; })) {
+    x0 -= 0.5, x1 += 0.5;  // room for the outer bars
+  }
+  if (panel.y_from_zero && !panel.log_y) y0 = std::min(y0, 0.0);
   if (!(y0 <= y1)) y0 = panel.log_y ? 0.1 : 0, y1 = 1;
   if (x0 == x1) x0 -= 0.5, x1 += 0.5;
   if (panel.log_y) {
@@ -88,11 +92,15 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
 
   svg += fmt::format("<rect x='{}' y='{}' width='{}' height='{}' fill='white' stroke='#333'/>\n",
                      px0, py1, px1 - px0, py0 - py1);
-  for (double t : NiceTicks(x0, x1)) {
+  std::vector<std::pair<double, std::string>> xticks = panel.x_ticks;
+  if (xticks.empty()) {
+    for (double t : NiceTicks(x0, x1)) xticks.emplace_back(t, TickLabel(t));
+  }
+  for (const auto& [t, label] : xticks) {
     if (t < x0 - 1e-12 || t > x1 + 1e-12) continue;
     svg += fmt::format("<line x1='{0:.2f}' y1='{1}' x2='{0:.2f}' y2='{2}' stroke='#ddd'/>"
                        "<text x='{0:.2f}' y='{3}' text-anchor='middle'>{4}</text>\n",
-                       X(t), py0, py1, py0 + 16, TickLabel(t));
+                       X(t), py0, py1, py0 + 16, Escape(label));
   }
   std::vector<double> yticks;
   if (panel.log_y) {
@@ -117,10 +125,27 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
   int colour_index = 0;
   int legend_row = 0;
   bool any_diverged = false;
+  const int bar_series = static_cast<int>(std::count_if(
+      panel.series.begin(), panel.series.end(), [](const Series& s) { return s.bars; }));
+  int bar_index = 0;
   for (const Series& s : panel.series) {
     const std::string colour =
         s.color.empty() ? kPalette[colour_index++ % std::size(kPalette)] : s.color;
-    if (!s.lo.empty() && !s.hi.empty()) {
+    if (s.bars) {
+      const double slot = (X(1.0) - X(0.0)) * 0.8 / std::max(1, bar_series);
+      const double offset = (bar_index++ - 0.5 * (bar_series - 1)) * slot;
+      for (std::size_t i = 0; i < s.x.size(); ++i) {
+        if (!visible(s.y[i])) continue;
+        const double cx = X(s.x[i]) + offset, top = Y(s.y[i]), base = Y(std::max(y0, 0.0));
+        svg += fmt::format("<rect x='{:.2f}' y='{:.2f}' width='{:.2f}' height='{:.2f}' fill='{}'/>",
+                           cx - slot / 2, std::min(top, base), slot * 0.95, std::abs(base - top), colour);
+        if (!s.lo.empty() && !s.hi.empty() && std::isfinite(s.lo[i]) && std::isfinite(s.hi[i])) {
+          svg += fmt::format("<line x1='{0:.2f}' y1='{1:.2f}' x2='{0:.2f}' y2='{2:.2f}' stroke='#222'/>",
+                             cx, Y(s.lo[i]), Y(s.hi[i]));
+        }
+      }
+      svg += "\n";
+    } else if (!s.lo.empty() && !s.hi.empty()) {
       // One band polygon per run of consecutive finite points.
       std::size_t i = 0;
       while (i < s.x.size()) {
@@ -159,11 +184,11 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
       }
     }
     for (const std::string& run : runs) {
-      if (run.empty()) continue;
+      if (run.empty() || s.bars) continue;
       svg += fmt::format("<polyline points='{}' fill='none' stroke='{}' stroke-width='2'{}/>\n",
                          run, colour, s.dashed ? " stroke-dasharray='6,4'" : "");
     }
-    if (s.markers) {
+    if (s.markers && !s.bars) {
       for (std::size_t i = 0; i < s.x.size(); ++i) {
         if (visible(s.y[i])) {
           svg += fmt::format("<circle cx='{:.2f}' cy='{:.2f}' r='2.5' fill='{}'/>", X(s.x[i]),

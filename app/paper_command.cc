@@ -1,0 +1,150 @@
+// qocsim paper: the paper's whole evaluation, with results, figures and the claims report.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/scenario_options.h"
+#include "core/atomic_file.h"
+#include "render/plot.h"
+#include "sim/paper.h"
+
+namespace qocsim::app {
+namespace {
+
+struct PaperOptions {
+  ScenarioOptions scenario;
+  int runs = 200;
+  std::string out = "out/paper";
+};
+
+using sim::PaperCase;
+using sim::PaperResults;
+
+// Mean QoC per scheme, one panel per distribution, one bar series per pattern.
+render::Figure QocPerScheme(const PaperResults& r, scheduler::ReliabilityRule rule) {
+  render::Figure fig;
+  fig.title = fmt::format("Mean QoC per scheme (closed loop, {} rule)", scheduler::ToString(rule));
+  for (const char* dist : {"d1", "d2"}) {
+    render::Panel panel{fmt::format("{} (sigma {})", dist, std::string(dist) == "d1" ? "0.25 ms" : "1 ms"),
+                        "scheme", "mean QoC", false, {}};
+    panel.y_from_zero = true;
+    panel.x_ticks = {{1, "1 max QoC"}, {2, "2 min delay"}, {3, "3 max delay"}, {4, "4 SOTA"}};
+    for (const auto& pattern : r.config.patterns) {
+      render::Series s;
+      s.name = pattern;
+      s.bars = true;
+      for (const PaperCase& c : r.cases) {
+        if (c.rule != rule || c.distribution != dist || c.pattern != pattern) continue;
+        s.x.push_back(c.scheme);
+        s.y.push_back(c.eval.qoc_sim_mean);
+        s.lo.push_back(c.eval.qoc_sim_mean - c.eval.qoc_sim_ci95);
+        s.hi.push_back(c.eval.qoc_sim_mean + c.eval.qoc_sim_ci95);
+      }
+      panel.series.push_back(std::move(s));
+    }
+    fig.panels.push_back(std::move(panel));
+  }
+  return fig;
+}
+
+// Planned delay of every robot (sorted) per scheme, d2, one panel per pattern.
+render::Figure DelayPerRobot(const PaperResults& r, scheduler::ReliabilityRule rule) {
+  render::Figure fig;
+  fig.title = fmt::format("Delay per robot, d2 ({} rule)", scheduler::ToString(rule));
+  for (const auto& pattern : r.config.patterns) {
+    render::Panel panel{pattern, "robot (sorted by delay)", "d_e2e [ms]", false, {}};
+    panel.y_from_zero = true;
+    for (const PaperCase& c : r.cases) {
+      if (c.rule != rule || c.distribution != "d2" || c.pattern != pattern) continue;
+      render::Series s;
+      s.name = fmt::format("scheme {} (mean {:.2f} ms)", c.scheme, c.eval.delay_mean_ms);
+      s.markers = false;
+      std::vector<double> d = c.robot_delay_ms;
+      std::sort(d.begin(), d.end());
+      for (std::size_t i = 0; i < d.size(); ++i) s.x.push_back(i + 1), s.y.push_back(d[i]);
+      panel.series.push_back(std::move(s));
+    }
+    fig.panels.push_back(std::move(panel));
+  }
+  return fig;
+}
+
+// Mean QoC per scheme against the TDD pattern, d2.
+render::Figure QocVsPattern(const PaperResults& r, scheduler::ReliabilityRule rule) {
+  render::Figure fig;
+  fig.title = fmt::format("QoC per scheme vs TDD pattern, d2 ({} rule)", scheduler::ToString(rule));
+  render::Panel panel{"", "TDD pattern", "mean QoC", false, {}};
+  panel.y_from_zero = true;
+  for (std::size_t k = 0; k < r.config.patterns.size(); ++k) {
+    panel.x_ticks.emplace_back(k + 1, r.config.patterns[k]);
+  }
+  for (int scheme = 1; scheme <= 4; ++scheme) {
+    render::Series s;
+    s.name = fmt::format("scheme {}", scheme);
+    s.bars = true;
+    for (std::size_t k = 0; k < r.config.patterns.size(); ++k) {
+      for (const PaperCase& c : r.cases) {
+        if (c.rule == rule && c.distribution == "d2" && c.pattern == r.config.patterns[k] &&
+            c.scheme == scheme) {
+          s.x.push_back(k + 1);
+          s.y.push_back(c.eval.qoc_sim_mean);
+          s.lo.push_back(c.eval.qoc_sim_mean - c.eval.qoc_sim_ci95);
+          s.hi.push_back(c.eval.qoc_sim_mean + c.eval.qoc_sim_ci95);
+        }
+      }
+    }
+    panel.series.push_back(std::move(s));
+  }
+  fig.panels.push_back(std::move(panel));
+  return fig;
+}
+
+int RunPaperCommand(const PaperOptions& o) {
+  auto base = ToScenarioConfig(o.scenario);
+  if (!base.ok()) return ReportError(base.error());
+  auto solve = ToSolveOptions(o.scenario);
+  if (!solve.ok()) return ReportError(solve.error());
+  if (o.runs < 2) return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.runs), "--runs"));
+  const std::filesystem::path dir(o.out);
+  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  sim::PaperConfig config;
+  config.base = *base;
+  config.sim_runs = o.runs;
+  config.solve = *solve;
+  Progress progress("qocsim paper", "cases");
+  auto results = sim::RunPaper(config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  if (!results.ok()) return ReportError(results.error());
+  core::OutputSet outputs(dir);
+  std::vector<core::Status> staged{
+      outputs.Stage("results.json", sim::PaperCasesJson(*results)),
+      outputs.Stage("results.csv", sim::PaperCasesCsv(*results)),
+      outputs.Stage("report.md", sim::PaperReport(*results))};
+  for (auto rule : config.rules) {
+    const std::string name = scheduler::ToString(rule);
+    staged.push_back(outputs.Stage("qoc_per_scheme_" + name + ".svg", render::RenderSvg(QocPerScheme(*results, rule))));
+    staged.push_back(outputs.Stage("delay_per_robot_" + name + ".svg", render::RenderSvg(DelayPerRobot(*results, rule))));
+    staged.push_back(outputs.Stage("qoc_vs_pattern_" + name + ".svg", render::RenderSvg(QocVsPattern(*results, rule))));
+  }
+  for (const auto& st : staged) {
+    if (!st.ok()) return ReportError(st.error());
+  }
+  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  std::printf("wrote %s/results.json, results.csv, report.md and 6 figures (%zu cases)\n", o.out.c_str(),
+              results->cases.size());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterPaperCommand(CLI::App& app) {
+  auto o = std::make_shared<PaperOptions>();
+  app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  app.add_option("--runs", o->runs, "Closed-loop Monte-Carlo runs per case")->capture_default_str();
+  AddScenarioOptions(app, o->scenario, false);
+  return [o] { return RunPaperCommand(*o); };
+}
+
+}  // namespace qocsim::app

@@ -1,0 +1,98 @@
+#include "sim/plan_evaluation.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+
+namespace qocsim::sim {
+namespace {
+
+constexpr std::uint64_t kLayoutStream = 0x4C41594F5554ULL;  // as the QoC table: same layouts
+constexpr std::uint64_t kPlanStream = 0x504C414EULL;        // "PLAN"
+
+}  // namespace
+
+double RobotQoc(double auc, double auc_max, double unstable_auc) {
+  if (!std::isfinite(auc) || auc > unstable_auc || !(auc_max > 0.0)) return 0.0;
+  return std::clamp((auc_max - auc) / auc_max, 0.0, 1.0);
+}
+
+core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
+                                          const scheduler::SlotPlan& plan,
+                                          const PlanEvaluationConfig& c) {
+  const int n = static_cast<int>(plan.robots.size());
+  if (n == 0 || plan.s0 < 0) return core::BadInput("the plan has no robots", "plan");
+  control::ConsensusConfig k = c.consensus;
+  k.robots = n;
+  k.sample_offset_ns = problem.grid.SlotStart(plan.s0);
+  auto model = control::ConsensusModel::Make(k);
+  if (!model.ok()) return model.error();
+  auto backhaul = network::MakeDelayLaw(c.backhaul);
+  if (!backhaul.ok()) return backhaul.error();
+  if (c.runs < 2) return core::BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
+
+  std::vector<control::LoopParams> loops;
+  PlanEvaluation out;
+  for (const auto& r : plan.robots) {
+    const core::TimeNs deadline =
+        c.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
+    loops.push_back(control::LoopParams::Decomposed(
+        r.d_e2e_ns, c.q_ul, (*backhaul)->Cdf(core::ToSeconds(deadline)), c.q_dl));
+    out.qoc_pred_mean += r.q / n;
+    out.delay_mean_ms += core::ToMs(r.d_e2e_ns) / n;
+  }
+  struct RunSummary {
+    double qoc_sum = 0, auc_sum = 0, energy_sum = 0;
+    int included = 0, unstable = 0;
+    bool diverged = false;
+    std::vector<double> robot_qoc;
+  };
+  std::vector<RunSummary> runs(c.runs);
+  core::ParallelFor(static_cast<std::size_t>(c.runs), c.threads, [&](std::size_t r) {
+    core::RandomStream layout_rng(c.seed, {kLayoutStream, r});
+    const auto initial = control::UniformSquareLayout(n, c.square_side, layout_rng);
+    core::RandomLanes rng(c.seed, {kPlanStream, r});
+    const control::RunMetrics m = control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
+    RunSummary& s = runs[r];
+    s.diverged = m.diverged;
+    s.robot_qoc.assign(n, 0.0);
+    for (int i = 0; i < n; ++i) {
+      const auto& rm = m.robots[i];
+      const double q = RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
+      s.robot_qoc[i] = q;
+      if (rm.excluded) continue;
+      s.qoc_sum += q;
+      s.auc_sum += rm.auc;
+      s.energy_sum += rm.energy;
+      s.unstable += rm.unstable;
+      ++s.included;
+    }
+  });
+  double included = 0, qoc = 0, auc = 0, energy = 0, unstable = 0, mean_sum = 0, mean_sq = 0;
+  out.robot_qoc_sim.assign(n, 0.0);
+  for (const RunSummary& s : runs) {
+    included += s.included;
+    qoc += s.qoc_sum;
+    auc += s.auc_sum;
+    energy += s.energy_sum;
+    unstable += s.unstable;
+    out.diverged_runs += s.diverged;
+    const double run_mean = s.included ? s.qoc_sum / s.included : 0.0;
+    mean_sum += run_mean;
+    mean_sq += run_mean * run_mean;
+    for (int i = 0; i < n; ++i) out.robot_qoc_sim[i] += s.robot_qoc[i] / c.runs;
+  }
+  const double R = c.runs;
+  out.qoc_sim_mean = qoc / included;
+  out.auc_mean = auc / included;
+  out.energy_mean = energy / included;
+  out.unstable_fraction = unstable / included;
+  const double mean = mean_sum / R;
+  out.qoc_sim_ci95 = 1.96 * std::sqrt(std::max(0.0, (mean_sq - R * mean * mean) / (R - 1)) / R);
+  return out;
+}
+
+}  // namespace qocsim::sim

@@ -1,0 +1,45 @@
+#pragma once
+// A slot plan run in closed loop: the consensus Monte-Carlo of control/ with each robot's own
+// planned delay and reliability (not only the table lookup), sampling at the plan's first UL
+// slot. Gives the simulated QoC beside the plan's prediction.
+#include <cstdint>
+#include <vector>
+
+#include "control/consensus.h"
+#include "network/delay_law.h"
+#include "scheduler/slot_problem.h"
+
+namespace qocsim::sim {
+
+struct PlanEvaluationConfig {
+  control::ConsensusConfig consensus;   // N must match the plan; sample_offset is set from s0
+  int runs = 200;
+  std::uint64_t seed = 1;
+  unsigned threads = 0;
+  double square_side = 20.0;
+  double q_ul = 0.99, q_dl = 0.99;
+  network::DelayLawConfig backhaul;
+  scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
+  double auc_max = 1.0;                 // the QoC table's: Q_i = (AUC_max - AUC_i) / AUC_max
+};
+
+struct PlanEvaluation {
+  double qoc_pred_mean = 0.0;           // mean planned q
+  double qoc_sim_mean = 0.0;            // mean Q_i over robots and runs
+  double qoc_sim_ci95 = 0.0;            // from the run means
+  double delay_mean_ms = 0.0;           // mean planned d_e2e
+  double auc_mean = 0.0;
+  double energy_mean = 0.0;
+  double unstable_fraction = 0.0;
+  int diverged_runs = 0;
+  std::vector<double> robot_qoc_sim;    // per robot, mean over runs
+};
+
+core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
+                                          const scheduler::SlotPlan& plan,
+                                          const PlanEvaluationConfig& config);
+
+// Per-robot QoC from its AUC (MODEL.md §6): 0 when unstable or non-finite.
+double RobotQoc(double auc, double auc_max, double unstable_auc);
+
+}  // namespace qocsim::sim
