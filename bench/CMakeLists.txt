@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(table_bench table_bench.cc)
 target_link_libraries(table_bench PRIVATE qocsim_control benchmark::benchmark)
+add_executable(scheduler_scaling scheduler_scaling.cc)
+target_link_libraries(scheduler_scaling PRIVATE qocsim_sim)

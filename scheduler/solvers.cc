@@ -377,33 +377,66 @@ std::optional<ClassResult> SolveClassesFor(const SlotProblem& p, const UplinkCho
   return r;
 }
 
+// A bound on any plan with this uplink choice: every robot at its own best (first, last) DL
+// pair, capacity ignored. Upper bound when maximising, lower bound when minimising.
+std::optional<double> ChoiceBound(const SlotProblem& p, const UplinkChoice& up) {
+  const std::vector<int> dl = DlAfter(p.grid, up.su);
+  std::map<int, int> classes;
+  for (const auto& r : p.robots) ++classes[r.dl_prbs];
+  double bound = 0.0;
+  for (const auto& [need, count] : classes) {
+    std::optional<double> best;
+    for (std::size_t a = 0; a < dl.size(); ++a) {
+      for (std::size_t b = a; b < dl.size(); ++b) {
+        if (a != b && (!p.allow_split || need < 2)) continue;
+        const auto w = RobotObjective(p, dl[b] + 1 - up.s0, dl[a] - up.su - 1);
+        if (w && (!best || Better(p, *w, *best))) best = w;
+      }
+    }
+    if (!best) return std::nullopt;  // some class has no allowed pair: infeasible
+    bound += count * *best;
+  }
+  return bound;
+}
+
 core::Result<SlotPlan> SolveClasses(const SlotProblem& p, double time_limit_s) {
   const auto start = Clock::now();
+  // Candidate uplink choices, most promising bound first; a choice whose bound cannot beat the
+  // incumbent is skipped (the search stays exact).
+  std::vector<std::pair<double, UplinkChoice>> candidates;
+  const bool smallest_only = SmallestLastUlDominates(p);
+  for (int s0 : p.grid.ul_slots()) {
+    for (UplinkChoice& choice : UplinkChoices(p, s0, smallest_only)) {
+      if (auto bound = ChoiceBound(p, choice)) candidates.emplace_back(*bound, std::move(choice));
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& x, const auto& y) {
+    return Better(p, x.first, y.first);
+  });
   std::optional<SlotPlan> best;
   bool proven = true;
   double worst_gap = 0.0;
-  const bool smallest_only = SmallestLastUlDominates(p);
-  for (int s0 : p.grid.ul_slots()) {
-   for (const UplinkChoice& choice : UplinkChoices(p, s0, smallest_only)) {
-    const UplinkChoice* up = &choice;
-    auto classes = SolveClassesFor(p, *up, time_limit_s);
+  for (const auto& [bound, choice] : candidates) {
+    if (best && !Better(p, bound, best->objective)) break;
+    auto classes = SolveClassesFor(p, choice, time_limit_s);
     if (!classes) continue;
     auto down = FillDownlink(p, classes->interval);
     if (!down) {
       return core::RuntimeFailure(
-          fmt::format("class solution for s0 = {} could not be laid out in PRBs", s0), "solver");
+          fmt::format("class solution for s0 = {}, sU = {} could not be laid out in PRBs",
+                      choice.s0, choice.su),
+          "solver");
     }
     proven = proven && classes->status == Milp::Solution::Status::kOptimal;
     worst_gap = std::max(worst_gap, classes->gap);
     SlotPlan plan;
     plan.robots.resize(p.robots.size());
     for (std::size_t i = 0; i < p.robots.size(); ++i) {
-      plan.robots[i].ul = up->ul[i];
+      plan.robots[i].ul = choice.ul[i];
       plan.robots[i].dl = (*down)[i];
     }
     QOCSIM_TRY(Evaluate(p, plan));
     if (!best || Better(p, plan.objective, best->objective)) best = std::move(plan);
-   }
   }
   if (!best) return Infeasible(p, "class");
   best->solver = "class";

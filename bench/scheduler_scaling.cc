@@ -1,0 +1,58 @@
+// Solve time vs fleet size for every solver and scheme, written as CSV (stdout or argv[1]).
+// The QoC table is the paper's d2 grid for UUUDD (alloc rule) and its stochastic curve (e2e
+// rule). The slot capacity grows with the fleet (133 PRBs per 80 robots), so every size is
+// feasible; the per-robot MILP runs until it first fails to prove optimality in 10 s.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "scheduler/solvers.h"
+#include "sim/scenario.h"
+
+using namespace qocsim;
+
+int main(int argc, char** argv) {
+  std::string csv = "rule,scheme,solver,robots,capacity,status,solve_ms,objective,gap\n";
+  for (auto rule : {scheduler::ReliabilityRule::kAlloc, scheduler::ReliabilityRule::kE2e}) {
+    sim::ScenarioConfig sc;
+    sc.table.runs = 100;
+    sc.rule = rule;
+    auto base = sim::BuildScenario(sc);
+    if (!base.ok()) {
+      std::fprintf(stderr, "%s\n", base.error().What().c_str());
+      return 1;
+    }
+    for (int scheme = 1; scheme <= 4; ++scheme) {
+      bool milp_alive = true;
+      for (int n : {2, 4, 6, 8, 10, 12, 16, 20, 40, 80, 160, 500, 1000, 2000, 5000, 10000}) {
+        scheduler::SlotProblem p = base->problem;
+        p.scheme = static_cast<scheduler::Scheme>(scheme);
+        p.robots.assign(n, {2, 2});
+        p.capacity = std::max(133, (133 * n + 79) / 80);
+        for (auto solver : {scheduler::SolverKind::kGreedy, scheduler::SolverKind::kClass,
+                            scheduler::SolverKind::kMilp}) {
+          if (solver == scheduler::SolverKind::kGreedy && scheme != 2) continue;
+          if (solver == scheduler::SolverKind::kMilp && !milp_alive) continue;
+          auto plan = scheduler::Solve(p, {solver, 10.0});
+          if (!plan.ok()) {
+            std::fprintf(stderr, "%s\n", plan.error().What().c_str());
+            return 1;
+          }
+          csv += fmt::format("{},{},{},{},{},{},{:.3f},{},{}\n", scheduler::ToString(rule), scheme,
+                             scheduler::ToString(solver), n, p.capacity, plan->status,
+                             plan->solve_ms, plan->objective, plan->gap);
+          std::fprintf(stderr, "%s scheme %d %s N=%d: %s %.1f ms\n", scheduler::ToString(rule), scheme,
+                       scheduler::ToString(solver), n, plan->status.c_str(), plan->solve_ms);
+          if (solver == scheduler::SolverKind::kMilp && plan->status != "optimal") milp_alive = false;
+        }
+      }
+    }
+  }
+  if (argc > 1) {
+    std::ofstream(argv[1]) << csv;
+  } else {
+    std::fputs(csv.c_str(), stdout);
+  }
+  return 0;
+}
