@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace qocsim::app {
@@ -11,6 +12,19 @@ core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std
   auto d = core::ParseDuration(value);
   if (!d.ok()) return core::BadInput(d.error().message, flag);
   return d;
+}
+
+core::Error AsFlag(core::Error e) {
+  if (e.where.empty() || e.where.rfind("--", 0) == 0 || e.where.find('/') != std::string::npos ||
+      e.where.find(':') != std::string::npos) {
+    return e;
+  }
+  std::string flag = e.where;
+  if (flag.rfind("backhaul.", 0) == 0) flag = flag.substr(9);  // --sigma, --mean, ...
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  std::replace(flag.begin(), flag.end(), '.', '-');
+  e.where = "--" + flag;
+  return e;
 }
 
 int ReportError(const core::Error& error) {

@@ -12,6 +12,10 @@ namespace qocsim::app {
 // Parses a duration option such as "10ms"; the error names the flag.
 core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std::string& flag);
 
+// Library errors name config fields ("mcs_table"); on the command line they are flags
+// ("--mcs-table"). Leaves an error that already names a flag or a file alone.
+core::Error AsFlag(core::Error error);
+
 // Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1 runtime).
 int ReportError(const core::Error& error);
 

@@ -67,16 +67,6 @@ core::Result<network::DimensioningConfig> ToConfig(const DimensionOptions& o) {
   return c;
 }
 
-// Errors from the library name config fields; on the command line they are flags.
-core::Error AsFlag(core::Error e) {
-  if (!e.where.empty() && e.where.rfind("--", 0) != 0) {
-    std::string flag = e.where;
-    std::replace(flag.begin(), flag.end(), '_', '-');
-    e.where = "--" + flag;
-  }
-  return e;
-}
-
 int RunDimension(const DimensionOptions& o) {
   auto config = ToConfig(o);
   if (!config.ok()) return ReportError(config.error());

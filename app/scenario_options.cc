@@ -79,11 +79,10 @@ core::Result<sim::ScenarioConfig> ToScenarioConfig(const ScenarioOptions& o) {
   if (!rule.ok()) return core::BadInput(rule.error().message, "--rule");
   c.rule = *rule;
   c.allow_split = !o.no_split;
-  // Everything the table needs, checked before any work starts.
+  // The cell and everything the table needs, checked before any work starts.
+  if (auto dim = network::Dimension(c.cell); !dim.ok()) return AsFlag(dim.error());
   if (auto st = control::ValidateQocTableConfig(sim::TableConfigFor(c)); !st.ok()) {
-    core::Error e = st.error();
-    if (e.where.rfind("--", 0) != 0) e.where = "--" + e.where;
-    std::replace(e.where.begin(), e.where.end(), '_', '-');
+    core::Error e = AsFlag(st.error());
     if (e.where == "--runs") e.where = "--table-runs";
     return e;
   }

@@ -41,9 +41,11 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
         c.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
     loops.push_back(control::LoopParams::Decomposed(
         r.d_e2e_ns, c.q_ul, (*backhaul)->Cdf(core::ToSeconds(deadline)), c.q_dl));
-    out.qoc_pred_mean += r.q / n;
-    out.delay_mean_ms += core::ToMs(r.d_e2e_ns) / n;
+    out.qoc_pred_mean += r.q;
+    out.delay_mean_ms += core::ToMs(r.d_e2e_ns);
   }
+  out.qoc_pred_mean /= n;
+  out.delay_mean_ms /= n;
   struct RunSummary {
     double qoc_sum = 0, auc_sum = 0, energy_sum = 0;
     int included = 0, unstable = 0;

@@ -15,6 +15,7 @@ add_executable(solvers_property_test ${PROJECT_SOURCE_DIR}/tests/scheduler/solve
 target_compile_definitions(solvers_property_test PRIVATE QOCSIM_PROPERTY_INSTANCES=600)
 target_link_libraries(solvers_property_test PRIVATE qocsim_scheduler GTest::gtest_main)
 gtest_discover_tests(solvers_property_test TEST_FILTER "*Random*" TEST_PREFIX "property." PROPERTIES LABELS extensive)
+qocsim_add_test(sim plan_evaluation_test)
 qocsim_add_test(render plot_test)
 qocsim_add_test(app cli_test)
 target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>")

@@ -148,4 +148,59 @@ TEST(Cli, TbsCalculator) {
   EXPECT_EQ(c.code, 0) << c.output;
 }
 
+TEST(Cli, ScheduleWritesAPlan) {
+  const fs::path dir = FreshDir("qocsim_cli_schedule");
+  const Outcome o = Qocsim("schedule --scheme 1 --robots 10 --table-runs 4 --out " + (dir / "plan.json").string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  std::ifstream in(dir / "plan.json");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  for (const char* key : {"\"robots\"", "\"d_e2e_ms\"", "\"d_alloc_ms\"", "\"objective\"",
+                          "\"solver\"", "\"solve_ms\"", "\"status\": \"optimal\"", "\"table\""}) {
+    EXPECT_NE(ss.str().find(key), std::string::npos) << key;
+  }
+}
+
+TEST(Cli, ScheduleAndPaperBadInput) {
+  const fs::path dir = FreshDir("qocsim_cli_sched_bad");
+  struct Case {
+    std::string args, must_mention;
+  } cases[] = {
+      {"schedule --scheme 5", "--scheme"},
+      {"schedule --rule sometimes", "--rule"},
+      {"schedule --solver magic", "--solver"},
+      {"schedule --sigma 1", "--sigma"},
+      {"schedule --table-runs 1", "--table-runs"},
+      {"schedule --time-limit 10", "--time-limit"},
+      {"paper --runs 1", "--runs"},
+      {"paper --bandwidth 7MHz", "--bandwidth"},
+  };
+  for (const auto& c : cases) {
+    const Outcome o = Qocsim(c.args + " --out " + (dir / "x").string());
+    EXPECT_EQ(o.code, 2) << c.args << "\n" << o.output;
+    EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << c.args << "\n" << o.output;
+    EXPECT_FALSE(fs::exists(dir / "x")) << c.args;
+  }
+}
+
+TEST(Cli, PaperWritesEveryCaseAndTheReport) {
+  const fs::path dir = FreshDir("qocsim_cli_paper");
+  const Outcome o = Qocsim("paper --runs 2 --table-runs 2 --robots 8 --out " + dir.string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  std::ifstream csv(dir / "results.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 2 * 2 * 3 * 4);
+  std::ifstream report(dir / "report.md");
+  std::stringstream ss;
+  ss << report.rdbuf();
+  EXPECT_NE(ss.str().find("32%"), std::string::npos);
+  EXPECT_NE(ss.str().find("Rule `alloc`"), std::string::npos);
+  EXPECT_NE(ss.str().find("Rule `e2e`"), std::string::npos);
+  for (const char* f : {"results.json", "qoc_per_scheme_alloc.svg", "delay_per_robot_e2e.svg",
+                        "qoc_vs_pattern_alloc.svg"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+}
+
 }  // namespace

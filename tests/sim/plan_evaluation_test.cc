@@ -1,0 +1,76 @@
+#include "sim/plan_evaluation.h"
+
+#include <gtest/gtest.h>
+
+#include "control/qoc_table.h"
+#include "scheduler/solvers.h"
+#include "sim/scenario.h"
+
+namespace qocsim::sim {
+namespace {
+
+// A lossless plan with every robot at d_e2e = 2 ms runs the same loop as the QoC table's
+// deterministic point at 2 ms (same layouts, no random draws): the AUC must agree exactly.
+TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
+  control::QocTableConfig t;
+  t.runs = 6;
+  t.curves = {control::Curve::kDeterministic};
+  const auto table = control::ComputeQocTable(t);
+  ASSERT_TRUE(table.ok());
+  double table_auc = 0.0;
+  for (const auto& r : table->rows) {
+    if (r.d_e2e_ns == 2 * core::kNsPerMs) table_auc = r.auc_mean;
+  }
+  auto grid = network::SlotGrid::Make({1, 10 * core::kNsPerMs, "UUUDD"});
+  ASSERT_TRUE(grid.ok());
+  scheduler::SlotProblem problem;
+  problem.grid = *grid;
+  problem.robots.assign(80, {2, 2});
+  problem.qoc.set_rule(scheduler::ReliabilityRule::kE2e);
+  problem.qoc.Set(4, -1, {0.5, 1.0});
+  scheduler::SlotPlan plan;
+  plan.robots.resize(80);
+  for (auto& r : plan.robots) {
+    r.ul = {{0, 2}};
+    r.dl = {{3, 2}};
+  }
+  ASSERT_TRUE(scheduler::Evaluate(problem, plan).ok());
+  ASSERT_EQ(plan.robots[0].d_e2e_ns, 2 * core::kNsPerMs);
+  PlanEvaluationConfig c;
+  c.runs = 6;
+  c.q_ul = c.q_dl = 1.0;
+  c.backhaul.kind = network::DelayLawKind::kConstant;
+  c.backhaul.mean_ns = 0;
+  c.rule = scheduler::ReliabilityRule::kE2e;
+  c.auc_max = table->auc_max;
+  const auto eval = EvaluatePlan(problem, plan, c);
+  ASSERT_TRUE(eval.ok()) << eval.error().What();
+  EXPECT_EQ(eval->auc_mean, table_auc);
+  EXPECT_DOUBLE_EQ(eval->delay_mean_ms, 2.0);
+  EXPECT_NEAR(eval->qoc_sim_mean, (table->auc_max - table_auc) / table->auc_max, 1e-9);
+}
+
+TEST(RobotQoc, ClosedForm) {
+  EXPECT_DOUBLE_EQ(RobotQoc(0.25, 1.0, 1.0), 0.75);
+  EXPECT_EQ(RobotQoc(1.5, 2.0, 1.0), 0.0);  // unstable
+  EXPECT_EQ(RobotQoc(std::numeric_limits<double>::infinity(), 1.0, 1.0), 0.0);
+  EXPECT_EQ(RobotQoc(0.9, 0.5, 1.0), 0.0);  // worse than the table's worst stable: clipped
+}
+
+TEST(Scenario, PaperCellGivesTwoPrbsAndTheTable) {
+  ScenarioConfig c;
+  c.table.runs = 3;
+  const auto s = BuildScenario(c);
+  ASSERT_TRUE(s.ok()) << s.error().What();
+  EXPECT_EQ(s->problem.capacity, 133);
+  EXPECT_EQ(s->problem.robots.size(), 80u);
+  EXPECT_EQ(s->problem.robots[0].ul_prbs, 2);
+  EXPECT_EQ(s->problem.robots[0].dl_prbs, 2);
+  EXPECT_FALSE(s->problem.qoc.entries().empty());
+  const auto plan = scheduler::Solve(s->problem);
+  ASSERT_TRUE(plan.ok());
+  EXPECT_EQ(plan->status, "optimal");
+}
+
+}  // namespace
+}  // namespace qocsim::sim
