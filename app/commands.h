@@ -14,5 +14,8 @@ CommandRunner RegisterDimensionCommand(CLI::App& app);
 CommandRunner RegisterTbsCommand(CLI::App& app);
 CommandRunner RegisterScheduleCommand(CLI::App& app, const std::string& command_line);
 CommandRunner RegisterPaperCommand(CLI::App& app);
+CommandRunner RegisterRunCommand(CLI::App& app);
+CommandRunner RegisterValidateCommand(CLI::App& app);
+CommandRunner RegisterAblationCommand(CLI::App& app);
 
 }  // namespace qocsim::app

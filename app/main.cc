@@ -27,6 +27,12 @@ int main(int argc, char** argv) {
   runners[schedule] = qocsim::app::RegisterScheduleCommand(*schedule, command_line);
   CLI::App* paper = app.add_subcommand("paper", "The paper's whole evaluation: 2 rules x 2 delay laws x 3 patterns x 4 schemes");
   runners[paper] = qocsim::app::RegisterPaperCommand(*paper);
+  CLI::App* run = app.add_subcommand("run", "Run a scene: slot plan, then the closed loop with its robot model");
+  runners[run] = qocsim::app::RegisterRunCommand(*run);
+  CLI::App* validate = app.add_subcommand("validate", "Check a scene file (errors name the field and file:line)");
+  runners[validate] = qocsim::app::RegisterValidateCommand(*validate);
+  CLI::App* ablation = app.add_subcommand("ablation", "Physical-effects ablation of a scene over several seeds");
+  runners[ablation] = qocsim::app::RegisterAblationCommand(*ablation);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/assert.h"
+#include "control/segment.h"
 #include "core/simd.h"
 
 namespace qocsim::control {
@@ -46,20 +47,6 @@ struct RunState {
   std::vector<double> ul_ok, delivered;      // 1 or 0
   std::vector<double> missed;    // consecutive missed commands (exact integers)
 };
-
-// Exact integrals of y(s) = y0 + v s over [0, len] (|y|^2, y, |v|^2), then the end point.
-// Written once for scalars and vectors alike.
-template <typename T, typename L>
-inline void Advance(T& x, T& y, T vx, T vy, L len, T& s2, T& s1x, T& s1y, T& energy) {
-  const T v2 = vx * vx + vy * vy;
-  const L len2 = len * len;
-  s2 += (x * x + y * y) * len + (x * vx + y * vy) * len2 + v2 * (len2 * len * (1.0 / 3.0));
-  s1x += x * len + vx * (len2 * 0.5);
-  s1y += y * len + vy * (len2 * 0.5);
-  energy += v2 * len;
-  x += vx * len;
-  y += vy * len;
-}
 
 // Pass 1 of a period: loop outcomes from this period's uniforms (u < p: delivered;
 // p <= u < q_ul: uplink only; else uplink lost), the edge refreshes what arrived, and the sums
@@ -348,9 +335,7 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
     if (out.diverged) {
       r.auc = std::numeric_limits<double>::infinity();
     } else {
-      const double num = s.s2[i] - 2.0 * (m.x * s.s1x[i] + m.y * s.s1y[i]) +
-                         (m.x * m.x + m.y * m.y) * horizon;
-      r.auc = std::max(num, 0.0) / d0;
+      r.auc = AucFromIntegrals(s.s2[i], s.s1x[i], s.s1y[i], m.x, m.y, horizon, d0);
     }
     r.unstable = !(r.auc <= c.unstable_auc);
     if (paths && !out.diverged) {

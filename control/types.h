@@ -1,12 +1,9 @@
 #pragma once
 // Small value types shared by the consensus model, its metrics and the QoC table.
-#include <cstdint>
+#include "core/geometry.h"
 
 namespace qocsim::control {
 
-struct Point2 {
-  double x = 0.0;
-  double y = 0.0;
-};
+using core::Point2;
 
 }  // namespace qocsim::control

@@ -1,0 +1,136 @@
+#include "agv/fleet.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics/world.h"
+
+namespace qocsim::agv {
+namespace {
+
+double Clamp(double v, double limit) { return std::clamp(v, -limit, limit); }
+double Toward(double current, double target, double max_step) {
+  return current + std::clamp(target - current, -max_step, max_step);
+}
+
+// Kinematic unicycles with speed, yaw-rate and acceleration limits.
+class LimitedFleet final : public Fleet {
+ public:
+  LimitedFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
+      : p_(p), pose_(points.size()), v_(points.size()), w_(points.size()), cmd_(points.size()) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      pose_[i] = {points[i].x - p.lookahead * std::cos(yaw[i]), points[i].y - p.lookahead * std::sin(yaw[i]), yaw[i]};
+    }
+  }
+  void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
+  void Step(double dt) override {
+    // Wheel acceleration a_max bounds the yaw acceleration by 2 a_max / width.
+    const double alpha_max = 2.0 * p_.a_max / p_.width;
+    for (std::size_t i = 0; i < pose_.size(); ++i) {
+      double v_ref, w_ref;
+      LookaheadToUnicycle(cmd_[i], pose_[i].yaw, p_.lookahead, v_ref, w_ref);
+      v_[i] = Toward(v_[i], Clamp(v_ref, p_.v_max), p_.a_max * dt);
+      w_[i] = Toward(w_[i], Clamp(w_ref, p_.omega_max), alpha_max * dt);
+      // Exact unicycle motion over dt for constant (v, w).
+      Pose& q = pose_[i];
+      if (std::abs(w_[i]) < 1e-12) {
+        q.x += v_[i] * dt * std::cos(q.yaw);
+        q.y += v_[i] * dt * std::sin(q.yaw);
+      } else {
+        const double yaw1 = q.yaw + w_[i] * dt;
+        q.x += v_[i] / w_[i] * (std::sin(yaw1) - std::sin(q.yaw));
+        q.y -= v_[i] / w_[i] * (std::cos(yaw1) - std::cos(q.yaw));
+        q.yaw = yaw1;
+      }
+    }
+  }
+  Point2 Position(int i) const override {
+    return {pose_[i].x + p_.lookahead * std::cos(pose_[i].yaw), pose_[i].y + p_.lookahead * std::sin(pose_[i].yaw)};
+  }
+  Pose BodyPose(int i) const override { return pose_[i]; }
+  int size() const override { return static_cast<int>(pose_.size()); }
+
+ private:
+  AgvParams p_;
+  std::vector<Pose> pose_;
+  std::vector<double> v_, w_;
+  std::vector<Point2> cmd_;
+};
+
+// Rigid boxes in Bullet, tracked by a force/torque controller capped by traction.
+class RigidFleet final : public Fleet {
+ public:
+  RigidFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
+      : p_(p), world_(p.collisions), cmd_(points.size()) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      physics::BoxSpec b;
+      b.length = p.length;
+      b.width = p.width;
+      b.height = p.height;
+      b.mass = p.mass;
+      b.x = points[i].x - p.lookahead * std::cos(yaw[i]);
+      b.y = points[i].y - p.lookahead * std::sin(yaw[i]);
+      b.yaw = yaw[i];
+      bodies_.push_back(world_.AddBox(b));
+    }
+    inertia_z_ = p.mass * (p.length * p.length + p.width * p.width) / 12.0;
+  }
+  void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
+  void Step(double dt) override {
+    const double traction = p_.friction * p_.mass * 9.81;        // total tyre force available
+    const double drive = std::min(traction, p_.mass * p_.a_max);  // motors: a_max at full mass
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const physics::PlanarState s = world_.State(bodies_[i]);
+      double v_ref, w_ref;
+      LookaheadToUnicycle(cmd_[i], s.yaw, p_.lookahead, v_ref, w_ref);
+      v_ref = Clamp(v_ref, p_.v_max);
+      w_ref = Clamp(w_ref, p_.omega_max);
+      const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
+      const double v_fwd = c * s.vx + sn * s.vy, v_side = -sn * s.vx + c * s.vy;
+      // Reach the reference within one step, within what the tyres and motors can give.
+      double f_fwd = Clamp(p_.mass * (v_ref - v_fwd) / dt, drive);
+      double f_side = Clamp(-p_.mass * v_side / dt, traction);
+      const double tz = Clamp(inertia_z_ * (w_ref - s.wz) / dt, drive * p_.width / 2);
+      world_.Push(bodies_[i], c * f_fwd - sn * f_side, sn * f_fwd + c * f_side, tz);
+    }
+    world_.Step(dt);
+  }
+  Point2 Position(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.x + p_.lookahead * std::cos(s.yaw), s.y + p_.lookahead * std::sin(s.yaw)};
+  }
+  Pose BodyPose(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.x, s.y, s.yaw};
+  }
+  int size() const override { return static_cast<int>(bodies_.size()); }
+  long collisions() const override { return world_.TotalContacts(); }
+
+ private:
+  AgvParams p_;
+  physics::World world_;
+  std::vector<int> bodies_;
+  std::vector<Point2> cmd_;
+  double inertia_z_ = 1.0;
+};
+
+}  // namespace
+
+void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, double& omega) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  v = c * u.x + s * u.y;
+  omega = (-s * u.x + c * u.y) / lookahead;
+}
+
+core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& p,
+                                               const std::vector<Point2>& points,
+                                               const std::vector<double>& yaw) {
+  if (points.size() != yaw.size() || points.empty()) return core::BadInput("one heading per robot", "robots");
+  if (!(p.lookahead > 0)) return core::BadInput("must be > 0", "robots.lookahead");
+  if (kind == FleetKind::kLimited) return std::unique_ptr<Fleet>(std::make_unique<LimitedFleet>(p, points, yaw));
+  return std::unique_ptr<Fleet>(std::make_unique<RigidFleet>(p, points, yaw));
+}
+
+}  // namespace qocsim::agv

@@ -1,0 +1,55 @@
+#pragma once
+// AGV fleets behind one interface: the consensus loop commands a planar velocity for each
+// robot's controlled point and reads that point back. A differential-drive AGV cannot follow
+// an arbitrary planar velocity, so the controlled point is a look-ahead point at distance l
+// ahead of the axle: with P = p + l (cos th, sin th), v = cos th u_x + sin th u_y and
+// omega = (-sin th u_x + cos th u_y) / l make P move with u exactly (the standard
+// single-integrator-to-unicycle map).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/geometry.h"
+#include "core/result.h"
+
+namespace qocsim::agv {
+
+using core::Point2;
+
+struct AgvParams {
+  double v_max = 1.5;        // [m/s]
+  double a_max = 1.0;        // [m/s^2]
+  double omega_max = 2.0;    // [rad/s]
+  double lookahead = 0.3;    // [m]
+  double length = 0.89, width = 0.58, height = 0.35, mass = 67.0;
+  double friction = 0.8;     // traction coefficient (rigid: caps the tracking forces)
+  bool collisions = true;    // robot-robot contacts
+};
+
+enum class FleetKind { kLimited, kRigid };
+
+struct Pose {
+  double x = 0, y = 0, yaw = 0;
+};
+
+class Fleet {
+ public:
+  virtual ~Fleet() = default;
+  // Commanded velocity of robot i's controlled point, held until the next call.
+  virtual void SetCommand(int i, Point2 u) = 0;
+  virtual void Step(double dt) = 0;
+  virtual Point2 Position(int i) const = 0;  // the controlled (look-ahead) point
+  virtual Pose BodyPose(int i) const = 0;
+  virtual int size() const = 0;
+  virtual long collisions() const { return 0; }
+};
+
+// (v, omega) that move the look-ahead point of a body at `yaw` with velocity u.
+void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, double& omega);
+
+// A fleet whose controlled points start at `points`, bodies facing `yaw` (one per robot).
+core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& params,
+                                               const std::vector<Point2>& points,
+                                               const std::vector<double>& yaw);
+
+}  // namespace qocsim::agv

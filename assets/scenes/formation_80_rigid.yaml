@@ -1,0 +1,27 @@
+# 80 rigid-body AGVs (MiR100-like: 0.89 x 0.58 m, 67 kg, 1.5 m/s, 1 m/s^2) in Bullet, meeting
+# in a circle formation around their centroid; robot-robot collisions on. kappa is lower than
+# the paper's so the loop is well inside its stability margin with speed limits.
+robots:
+  count: 80
+  layout: uniform
+  square: 30
+  model: rigid
+  v_max: 1.5
+  a_max: 1.0
+  lookahead: 0.3
+  collisions: true
+formation:
+  shape: circle
+controller:
+  kappa: 0.1
+network:
+  pattern: UUUDD
+  backhaul:
+    sigma: 1ms
+scheduler:
+  scheme: 1
+  table_runs: 100
+simulation:
+  horizon: 20s
+  physics_dt: 1ms
+  seed: 1

@@ -1,0 +1,34 @@
+#pragma once
+// The exact integrals of straight-line motion y(s) = y0 + v s over [0, len]: |y|^2, y and |v|^2,
+// then the end point. Written once for scalars and 8-lane vectors; the consensus kernel and the
+// closed loop in sim/ both integrate with it, so their numbers agree.
+
+namespace qocsim::control {
+
+template <typename T, typename L>
+inline void Advance(T& x, T& y, T vx, T vy, L len, T& s2, T& s1x, T& s1y, T& energy) {
+  const T v2 = vx * vx + vy * vy;
+  const L len2 = len * len;
+  s2 += (x * x + y * y) * len + (x * vx + y * vy) * len2 + v2 * (len2 * len * (1.0 / 3.0));
+  s1x += x * len + vx * (len2 * 0.5);
+  s1y += y * len + vy * (len2 * 0.5);
+  energy += v2 * len;
+  x += vx * len;
+  y += vy * len;
+}
+
+}  // namespace qocsim::control
+
+#include <algorithm>
+
+namespace qocsim::control {
+
+// AUC of one robot from its integrals against the consensus point m (MODEL.md §6):
+// (integral |y|^2 - 2 m . integral y + |m|^2 T) / |y(0) - m|^2.
+inline double AucFromIntegrals(double s2, double s1x, double s1y, double mx, double my,
+                               double horizon, double d0_squared) {
+  const double num = s2 - 2.0 * (mx * s1x + my * s1y) + (mx * mx + my * my) * horizon;
+  return std::max(num, 0.0) / d0_squared;
+}
+
+}  // namespace qocsim::control

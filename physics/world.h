@@ -1,0 +1,45 @@
+#pragma once
+// The Bullet world behind the physical AGVs. Bullet types never leave this folder: bodies are
+// handles, poses and velocities plain numbers. Fixed dt, one solver step per call, no sleeping,
+// a fresh world per run (MODEL.md §9, STACK-NOTES.md).
+#include <memory>
+
+namespace qocsim::physics {
+
+struct BoxSpec {
+  double length = 0.89, width = 0.58, height = 0.35;  // [m]
+  double mass = 67.0;                                 // [kg]
+  double x = 0.0, y = 0.0, yaw = 0.0;                 // initial pose on the floor
+  double friction = 0.0;                              // box-floor friction (0: tracked by forces)
+};
+
+struct PlanarState {
+  double x = 0, y = 0, yaw = 0;      // pose
+  double vx = 0, vy = 0, wz = 0;     // world-frame velocity, yaw rate
+};
+
+class World {
+ public:
+  // `robot_contacts`: whether bodies collide with each other (they always rest on the floor).
+  explicit World(bool robot_contacts);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  int AddBox(const BoxSpec& spec);   // returns the body's handle
+  // Force at the centre of mass [N] and yaw torque [N m] for the next step only.
+  void Push(int body, double fx, double fy, double torque_z);
+  PlanarState State(int body) const;
+  void Step(double dt);
+  // Robot-robot contacts that started during the last step.
+  int NewContacts() const { return new_contacts_; }
+  long TotalContacts() const { return total_contacts_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int new_contacts_ = 0;
+  long total_contacts_ = 0;
+};
+
+}  // namespace qocsim::physics
