@@ -16,7 +16,12 @@ target_compile_definitions(solvers_property_test PRIVATE QOCSIM_PROPERTY_INSTANC
 target_link_libraries(solvers_property_test PRIVATE qocsim_scheduler GTest::gtest_main)
 gtest_discover_tests(solvers_property_test TEST_FILTER "*Random*" TEST_PREFIX "property." PROPERTIES LABELS extensive)
 qocsim_add_test(sim plan_evaluation_test)
+qocsim_add_test(sim closed_loop_test)
+qocsim_add_test(sim scene_test)
+target_compile_definitions(scene_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+qocsim_add_test(agv fleet_test)
 qocsim_add_test(render plot_test)
 qocsim_add_test(app cli_test)
-target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>")
+target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
+                                           QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test qocsim)

@@ -203,4 +203,77 @@ TEST(Cli, PaperWritesEveryCaseAndTheReport) {
   }
 }
 
+std::string ReadFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path WriteScene(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* kSmallScene =
+    "robots:\n  count: 8\n  model: rigid\n  layout: uniform\n  square: 10\n"
+    "controller:\n  kappa: 2\nscheduler:\n  table_runs: 3\nsimulation:\n  horizon: 1s\n";
+
+TEST(Cli, RunWritesEveryOutputAndRepeatsItself) {
+  const fs::path scene = WriteScene("qocsim_cli_scene.yaml", kSmallScene);
+  const fs::path a = FreshDir("qocsim_cli_run_a"), b = FreshDir("qocsim_cli_run_b");
+  ASSERT_EQ(Qocsim("run " + scene.string() + " --out " + a.string()).code, 0);
+  ASSERT_EQ(Qocsim("run " + scene.string() + " --out " + b.string()).code, 0);
+  for (const char* f : {"metrics.json", "curves.csv", "plan.json", "scene.resolved.yaml", "curves.svg"}) {
+    EXPECT_TRUE(fs::exists(a / f)) << f;
+  }
+  EXPECT_EQ(ReadFile(a / "curves.csv"), ReadFile(b / "curves.csv"));
+  auto strip_timing = [](std::string m) { return m.substr(0, m.find("\"timing\"")); };
+  EXPECT_EQ(strip_timing(ReadFile(a / "metrics.json")), strip_timing(ReadFile(b / "metrics.json")));
+  const std::string metrics = ReadFile(a / "metrics.json");
+  for (const char* key : {"\"auc_mean\"", "\"qoc_mean\"", "\"energy_mean\"", "\"settling_time_mean_s\"",
+                          "\"packets_sent\"", "\"late\"", "\"collisions\"", "\"real_time_factor\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key;
+  }
+  // The resolved scene runs again to the same result.
+  const fs::path c = FreshDir("qocsim_cli_run_c");
+  ASSERT_EQ(Qocsim("run " + (a / "scene.resolved.yaml").string() + " --out " + c.string()).code, 0);
+  EXPECT_EQ(ReadFile(a / "curves.csv"), ReadFile(c / "curves.csv"));
+}
+
+TEST(Cli, RunReportsDivergenceWithExitOne) {
+  const fs::path scene = WriteScene("qocsim_cli_diverge.yaml",
+                                    "robots:\n  count: 8\ncontroller:\n  kappa: 40\nscheduler:\n  table_runs: 3\n"
+                                    "simulation:\n  horizon: 10s\n");
+  const fs::path dir = FreshDir("qocsim_cli_diverge");
+  const Outcome o = Qocsim("run " + scene.string() + " --out " + dir.string());
+  EXPECT_EQ(o.code, 1) << o.output;
+  EXPECT_NE(o.output.find("DIVERGED"), std::string::npos) << o.output;
+  EXPECT_NE(ReadFile(dir / "metrics.json").find("\"diverged\": true"), std::string::npos);
+}
+
+TEST(Cli, MalformedScenesExitTwoWithFileAndLine) {
+  struct Case {
+    std::string text, must_mention;
+  } cases[] = {
+      {"robots:\n  count: 8\n  colour: red\n", ":3: robots.colour"},
+      {"robots:\n  count: eight\n", ":2: robots.count"},
+      {"robots:\n  count: -1\n", ":2: robots.count"},
+      {"simulation:\n  physics_dt: 0.7ms\n", ":2: simulation.physics_dt"},
+  };
+  const fs::path dir = FreshDir("qocsim_cli_bad_scene");
+  for (const auto& c : cases) {
+    const fs::path scene = WriteScene("qocsim_cli_bad.yaml", c.text);
+    for (const std::string cmd : {"validate ", "run "}) {
+      const Outcome o = Qocsim(cmd + scene.string() + (cmd == "run " ? " --out " + dir.string() : ""));
+      EXPECT_EQ(o.code, 2) << cmd << c.text << o.output;
+      EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << o.output;
+    }
+    EXPECT_FALSE(fs::exists(dir));
+  }
+  EXPECT_EQ(Qocsim("validate /nonexistent.yaml").code, 2);
+  EXPECT_EQ(Qocsim("validate " + std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d2.yaml").code, 0);
+}
+
 }  // namespace

@@ -1,0 +1,91 @@
+#include "sim/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/consensus.h"
+
+namespace qocsim::sim {
+namespace {
+
+ClosedLoopSetup MakeSetup(int n, control::LoopParams loop) {
+  ClosedLoopSetup s;
+  s.consensus.robots = n;
+  s.consensus.sample_offset_ns = 500'000;  // s0 = slot 1
+  core::RandomStream layout(3, {});
+  s.initial = control::UniformSquareLayout(n, 20.0, layout);
+  s.loops.assign(n, loop);
+  s.backhaul_ok.assign(n, 0.9);
+  s.yaw.assign(n, 0.0);
+  return s;
+}
+
+// The ideal model through the closed loop gives control/'s Monte-Carlo numbers for the same
+// scenario and seed, to the bit.
+TEST(ClosedLoop, IdealModelEqualsControlMonteCarlo) {
+  for (const auto& loop : {control::LoopParams::Decomposed(2'500'000, 0.99, 0.9, 0.99),
+                           control::LoopParams::SingleP(10'000'000, 1.0)}) {
+    const ClosedLoopSetup s = MakeSetup(80, loop);
+    core::RandomLanes rng_a(42, {7});
+    const auto sim = RunClosedLoop(s, rng_a);
+    ASSERT_TRUE(sim.ok()) << sim.error().What();
+    const auto model = control::ConsensusModel::Make(s.consensus);
+    ASSERT_TRUE(model.ok());
+    core::RandomLanes rng_b(42, {7});
+    const control::RunMetrics ctl = control::SimulateRun(*model, {&s.initial, nullptr, &s.loops}, rng_b);
+    for (int i = 0; i < 80; ++i) {
+      EXPECT_EQ(sim->robots[i].auc, ctl.robots[i].auc) << i;
+      EXPECT_EQ(sim->robots[i].energy, ctl.robots[i].energy) << i;
+    }
+    long lost = 0;
+    for (const auto& r : sim->robots) lost += r.uplink_lost;
+    EXPECT_EQ(lost, ctl.uplinks_lost);
+  }
+}
+
+TEST(ClosedLoop, PhysicsStepsOnTheSlotGridAndIsDeterministic) {
+  ClosedLoopSetup s = MakeSetup(6, control::LoopParams::Decomposed(2'500'000, 0.99, 0.9, 0.99));
+  s.consensus.kappa = 1.0;
+  s.model = RobotModel::kRigid;
+  s.dt_ns = 1'000'000;
+  core::RandomLanes a(1, {}), b(1, {});
+  const auto r1 = RunClosedLoop(s, a), r2 = RunClosedLoop(s, b);
+  ASSERT_TRUE(r1.ok() && r2.ok());
+  EXPECT_EQ(r1->physics_steps, 2000);  // 2 s at 1 kHz
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(r1->robots[i].auc, r2->robots[i].auc);
+  EXPECT_FALSE(r1->diverged);
+}
+
+TEST(ClosedLoop, DivergenceIsDetectedAndReported) {
+  ClosedLoopSetup s = MakeSetup(8, control::LoopParams::SingleP(10'000'000, 1.0));
+  s.consensus.kappa = 3.0 / (8 * 0.010);  // kappa N tau = 3 with a one-period delay: unstable
+  s.consensus.horizon_ns = 20 * core::kNsPerS;
+  core::RandomLanes rng(1, {});
+  const auto r = RunClosedLoop(s, rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->diverged);
+  EXPECT_FALSE(r->diverged_reason.empty());
+  for (const auto& o : r->robots) {
+    EXPECT_TRUE(o.unstable);
+    EXPECT_EQ(o.q, 0.0);
+  }
+}
+
+TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
+  ClosedLoopSetup s = MakeSetup(16, control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.9));
+  s.backhaul_ok.assign(16, 0.8);
+  s.consensus.horizon_ns = 20 * core::kNsPerS;
+  core::RandomLanes rng(5, {});
+  const auto r = RunClosedLoop(s, rng);
+  ASSERT_TRUE(r.ok());
+  double sent = 0, ul = 0, late = 0, dl = 0;
+  for (const auto& o : r->robots) sent += o.sent, ul += o.uplink_lost, late += o.late, dl += o.downlink_lost;
+  // P(UL lost) = 0.1, P(late) = 0.9 * 0.2 = 0.18, P(DL lost) = 0.9 * 0.8 * 0.1 = 0.072.
+  EXPECT_NEAR(ul / sent, 0.1, 0.01);
+  EXPECT_NEAR(late / sent, 0.18, 0.012);
+  EXPECT_NEAR(dl / sent, 0.072, 0.008);
+}
+
+}  // namespace
+}  // namespace qocsim::sim

@@ -1,0 +1,96 @@
+#include "sim/scene.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace qocsim::sim {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+TEST(Scene, ShippedScenesLoad) {
+  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_rigid.yaml", "benchmark_1000_rigid.yaml"}) {
+    const auto s = LoadScene(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
+    EXPECT_TRUE(s.ok()) << f << ": " << (s.ok() ? "" : s.error().What());
+  }
+}
+
+TEST(Scene, ReadsValuesAndResolvesBack) {
+  const auto path = Write("qocsim_scene_ok.yaml",
+                          "robots:\n  count: 12\n  model: rigid\n  sinr_db: 9.5\nnetwork:\n  pattern: UDUUD\n"
+                          "  backhaul:\n    sigma: 0.25ms\nsimulation:\n  physics_dt: 0.25ms\n  seed: 9\n");
+  const auto s = LoadScene(path);
+  ASSERT_TRUE(s.ok()) << s.error().What();
+  EXPECT_EQ(s->robots.count, 12);
+  EXPECT_EQ(s->robots.model, RobotModel::kRigid);
+  EXPECT_EQ(s->cell.grid.pattern, "UDUUD");
+  EXPECT_EQ(s->backhaul.sigma_ns, 250'000);
+  EXPECT_EQ(s->simulation.physics_dt_ns, 250'000);
+  EXPECT_EQ(s->simulation.seed, 9u);
+  // The resolved YAML reads back to the same scene.
+  const auto again = LoadScene(Write("qocsim_scene_resolved.yaml", SceneToYaml(*s)));
+  ASSERT_TRUE(again.ok()) << again.error().What();
+  EXPECT_EQ(SceneToYaml(*again).substr(SceneToYaml(*again).find('\n')),
+            SceneToYaml(*s).substr(SceneToYaml(*s).find('\n')));
+}
+
+TEST(Scene, OverridesApply) {
+  const auto path = Write("qocsim_scene_set.yaml", "robots:\n  count: 12\n");
+  const auto s = LoadScene(path, {"robots.count=20", "network.pattern=UUDUD"});
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->robots.count, 20);
+  EXPECT_EQ(s->cell.grid.pattern, "UUDUD");
+  const auto bad = LoadScene(path, {"robots.count=-3"});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().where, "--set robots.count");
+}
+
+struct BadCase {
+  const char* text;
+  const char* field;
+  int line;
+};
+
+class MalformedScene : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(MalformedScene, NamesTheFieldWithFileAndLine) {
+  const BadCase c = GetParam();
+  const auto path = Write("qocsim_scene_bad.yaml", c.text);
+  const auto s = LoadScene(path);
+  ASSERT_FALSE(s.ok()) << c.text;
+  EXPECT_NE(s.error().message.find(c.field), std::string::npos) << s.error().What();
+  EXPECT_EQ(s.error().where, path + ":" + std::to_string(c.line)) << s.error().What();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Catalogue, MalformedScene,
+    ::testing::Values(BadCase{"robots:\n  count: 10\n  cuont: 3\n", "robots.cuont", 3},
+                      BadCase{"robots:\n  count: ten\n", "robots.count", 2},
+                      BadCase{"robots:\n  count: -4\n", "robots.count", 2},
+                      BadCase{"simulation:\n  physics_dt: 0.3ms\n", "simulation.physics_dt", 2},
+                      BadCase{"simulation:\n  horizon: 2\n", "simulation.horizon", 2},
+                      BadCase{"network:\n  pattern: UUXDD\n", "network.pattern", 2},
+                      BadCase{"network:\n  bandwidth: 7MHz\n", "network.bandwidth", 2},
+                      BadCase{"network:\n  backhaul:\n    sigma: 0ms\n", "network.backhaul.sigma", 3},
+                      BadCase{"robots:\n  model: hovercraft\n", "robots.model", 2},
+                      BadCase{"controller:\n  kappa: -1\n", "controller.kappa", 2},
+                      BadCase{"scheduler:\n  scheme: 7\n", "scheduler.scheme", 2},
+                      BadCase{"robots:\n  count: 3\n  sinr_db: [1, 2]\n", "robots.sinr_db", 3},
+                      BadCase{"sensors: {}\n", "sensors", 1},
+                      BadCase{"robots: [1, 2]\n", "robots", 1}));
+
+TEST(Scene, NotYamlOrMissing) {
+  EXPECT_FALSE(LoadScene("/nonexistent/scene.yaml").ok());
+  const auto s = LoadScene(Write("qocsim_scene_broken.yaml", "robots:\n  count: [1,\n"));
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().where.find("qocsim_scene_broken.yaml:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace qocsim::sim
