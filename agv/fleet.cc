@@ -116,6 +116,68 @@ class RigidFleet final : public Fleet {
   double inertia_z_ = 1.0;
 };
 
+// Differential-drive AGVs in Bullet: chassis on casters, two motor-driven wheels tracking the
+// wheel speeds of (v, omega); slip and traction come from the contact model.
+class WheeledFleet final : public Fleet {
+ public:
+  WheeledFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
+      : p_(p), world_(p.collisions), cmd_(points.size()), v_(points.size()), w_(points.size()) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      physics::WheeledSpec s;
+      s.chassis.length = p.length;
+      s.chassis.width = p.width;
+      s.chassis.height = p.height;
+      s.chassis.mass = p.mass;
+      s.chassis.x = points[i].x - p.lookahead * std::cos(yaw[i]);
+      s.chassis.y = points[i].y - p.lookahead * std::sin(yaw[i]);
+      s.chassis.yaw = yaw[i];
+      s.wheel_radius = kWheelRadius;
+      s.wheel_mass = std::max(2.0, p.mass / 30.0);
+      s.track = std::max(0.1, p.width - 2 * kWheelRadius - 0.02);  // wheels inside the footprint
+      s.wheel_friction = p.friction;
+      // Enough torque for a_max with margin; the tyres' friction is the real limit.
+      s.max_wheel_torque = 1.5 * p.mass * p.a_max * kWheelRadius;
+      track_ = s.track;
+      bodies_.push_back(world_.AddWheeled(s));
+    }
+  }
+  void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
+  void Step(double dt) override {
+    const double alpha_max = 2.0 * p_.a_max / p_.width;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const physics::PlanarState s = world_.State(bodies_[i]);
+      double v_ref, w_ref;
+      LookaheadToUnicycle(cmd_[i], s.yaw, p_.lookahead, v_ref, w_ref);
+      // Motor profiles: the wheel-speed references respect the speed and acceleration limits.
+      v_[i] = Toward(v_[i], Clamp(v_ref, p_.v_max), p_.a_max * dt);
+      w_[i] = Toward(w_[i], Clamp(w_ref, p_.omega_max), alpha_max * dt);
+      const double left = (v_[i] - w_[i] * track_ / 2) / kWheelRadius;
+      const double right = (v_[i] + w_[i] * track_ / 2) / kWheelRadius;
+      world_.SetWheelSpeeds(bodies_[i], left, right);
+    }
+    world_.Step(dt);
+  }
+  Point2 Position(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.x + p_.lookahead * std::cos(s.yaw), s.y + p_.lookahead * std::sin(s.yaw)};
+  }
+  Pose BodyPose(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.x, s.y, s.yaw};
+  }
+  int size() const override { return static_cast<int>(bodies_.size()); }
+  long collisions() const override { return world_.TotalContacts(); }
+
+ private:
+  static constexpr double kWheelRadius = 0.1;
+  AgvParams p_;
+  physics::World world_;
+  std::vector<int> bodies_;
+  std::vector<Point2> cmd_;
+  std::vector<double> v_, w_;
+  double track_ = 0.5;
+};
+
 }  // namespace
 
 void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, double& omega) {
@@ -129,8 +191,12 @@ core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& 
                                                const std::vector<double>& yaw) {
   if (points.size() != yaw.size() || points.empty()) return core::BadInput("one heading per robot", "robots");
   if (!(p.lookahead > 0)) return core::BadInput("must be > 0", "robots.lookahead");
-  if (kind == FleetKind::kLimited) return std::unique_ptr<Fleet>(std::make_unique<LimitedFleet>(p, points, yaw));
-  return std::unique_ptr<Fleet>(std::make_unique<RigidFleet>(p, points, yaw));
+  switch (kind) {
+    case FleetKind::kLimited: return std::unique_ptr<Fleet>(std::make_unique<LimitedFleet>(p, points, yaw));
+    case FleetKind::kRigid: return std::unique_ptr<Fleet>(std::make_unique<RigidFleet>(p, points, yaw));
+    case FleetKind::kWheeled: return std::unique_ptr<Fleet>(std::make_unique<WheeledFleet>(p, points, yaw));
+  }
+  return core::BadInput("unknown AGV model", "robots.model");
 }
 
 }  // namespace qocsim::agv

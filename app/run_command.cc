@@ -213,10 +213,13 @@ int Ablation(const RunOptions& o) {
     sim::RobotModel model;
     bool collisions;
   };
+  // MODEL.md §9: ideal -> + limits -> + rigid-body dynamics -> + wheels with friction and
+  // slip -> + robot-robot collisions.
   const std::vector<Level> levels{{"ideal", sim::RobotModel::kIdeal, false},
-                                  {"limits", sim::RobotModel::kLimited, false},
-                                  {"rigid", sim::RobotModel::kRigid, false},
-                                  {"rigid+collisions", sim::RobotModel::kRigid, true}};
+                                  {"+limits", sim::RobotModel::kLimited, false},
+                                  {"+rigid body", sim::RobotModel::kRigid, false},
+                                  {"+wheels", sim::RobotModel::kWheeled, false},
+                                  {"+collisions", sim::RobotModel::kWheeled, true}};
   std::vector<sim::ClosedLoopResult> results(levels.size() * o.seeds);
   std::vector<std::string> errors(results.size());
   Progress progress("qocsim ablation", "runs");
@@ -291,7 +294,7 @@ CommandRunner RegisterRunCommand(CLI::App& app) {
   app.add_option("scene", o->scene, "Scene file (YAML)")->required();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   app.add_option("--seed", o->seed, "Override simulation.seed");
-  app.add_option("--model", o->model, "Override robots.model: ideal | limited | rigid");
+  app.add_option("--model", o->model, "Override robots.model: ideal | limited | rigid | wheeled");
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
   return [o] { return RunScene(*o); };
 }

@@ -3,6 +3,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -22,7 +23,15 @@ struct World::Impl {
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   btStaticPlaneShape floor_shape{btVector3(0, 0, 1), 0};
   std::unique_ptr<btRigidBody> floor;
-  std::vector<std::unique_ptr<btBoxShape>> shapes;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  struct Wheels {
+    btHingeConstraint* left;
+    btHingeConstraint* right;
+    double max_impulse_per_s;  // max torque
+  };
+  std::vector<std::unique_ptr<btHingeConstraint>> hinges;
+  std::map<int, Wheels> wheels;  // chassis body -> its motors
+  int wheel_bodies_start = 1 << 30;
   std::vector<std::unique_ptr<btDefaultMotionState>> motions;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::set<std::pair<int, int>> touching;  // robot pairs in contact after the last step
@@ -40,6 +49,7 @@ World::World(bool robot_contacts) : impl_(std::make_unique<Impl>()) {
 }
 
 World::~World() {
+  for (auto& h : impl_->hinges) impl_->world.removeConstraint(h.get());
   for (auto& b : impl_->bodies) impl_->world.removeRigidBody(b.get());
   impl_->world.removeRigidBody(impl_->floor.get());
 }
@@ -67,6 +77,91 @@ int World::AddBox(const BoxSpec& s) {
   return static_cast<int>(impl_->bodies.size()) - 1;
 }
 
+int World::AddWheeled(const WheeledSpec& w) {
+  const BoxSpec& c = w.chassis;
+  const double caster_r = 0.04;
+  // Chassis: a box floating at wheel-axle height on two caster spheres (one compound body,
+  // frictionless so the casters carry load but no traction).
+  auto compound = std::make_unique<btCompoundShape>();
+  auto box = std::make_unique<btBoxShape>(btVector3(c.length / 2, c.width / 2, c.height / 2));
+  auto caster = std::make_unique<btSphereShape>(caster_r);
+  btTransform local;
+  local.setIdentity();
+  const double box_z = w.wheel_radius + c.height / 2 - caster_r;  // box centre above the chassis origin
+  local.setOrigin(btVector3(0, 0, box_z - (w.wheel_radius - caster_r)));
+  compound->addChildShape(local, box.get());
+  // Casters 3 mm above the floor: touching casters steal the load from the drive wheels
+  // (STACK-NOTES); raised, they only catch the chassis when it pitches.
+  for (double sx : {0.4 * c.length, -0.4 * c.length}) {
+    local.setOrigin(btVector3(sx, 0, -(w.wheel_radius - caster_r) + 0.003));
+    compound->addChildShape(local, caster.get());
+  }
+  btVector3 inertia(0, 0, 0);
+  box->calculateLocalInertia(c.mass, inertia);
+  btTransform start;
+  start.setIdentity();
+  start.setOrigin(btVector3(c.x, c.y, w.wheel_radius));
+  start.setRotation(btQuaternion(btVector3(0, 0, 1), c.yaw));
+  auto motion = std::make_unique<btDefaultMotionState>(start);
+  btRigidBody::btRigidBodyConstructionInfo info(c.mass, motion.get(), compound.get(), inertia);
+  auto chassis = std::make_unique<btRigidBody>(info);
+  chassis->setFriction(0.0);
+  chassis->setActivationState(DISABLE_DEACTIVATION);
+  // No pitch or roll: a shove from another AGV must not tip the chassis onto its side (a tipped
+  // AGV's wheels would drive it off on its own).
+  chassis->setAngularFactor(btVector3(0, 0, 1));
+  const int mask = kFloorGroup | (impl_->robot_contacts ? kRobotGroup : 0);
+  impl_->world.addRigidBody(chassis.get(), kRobotGroup, mask);
+  const int handle = static_cast<int>(impl_->bodies.size());
+  chassis->setUserIndex(handle);
+  btRigidBody* chassis_ptr = chassis.get();
+  impl_->shapes.push_back(std::move(compound));
+  impl_->shapes.push_back(std::move(box));
+  impl_->shapes.push_back(std::move(caster));
+  impl_->motions.push_back(std::move(motion));
+  impl_->bodies.push_back(std::move(chassis));
+  // Wheels: spheres hinged about the chassis's lateral axis at +-track/2.
+  auto wheel_shape = std::make_unique<btSphereShape>(w.wheel_radius);
+  btVector3 wheel_inertia(0, 0, 0);
+  wheel_shape->calculateLocalInertia(w.wheel_mass, wheel_inertia);
+  btHingeConstraint* motors[2];
+  int k = 0;
+  for (double side : {+1.0, -1.0}) {  // left (+y), right (-y)
+    btTransform wheel_local;
+    wheel_local.setIdentity();
+    wheel_local.setOrigin(btVector3(0, side * w.track / 2, 0));
+    auto wheel_motion = std::make_unique<btDefaultMotionState>(start * wheel_local);
+    btRigidBody::btRigidBodyConstructionInfo winfo(w.wheel_mass, wheel_motion.get(), wheel_shape.get(), wheel_inertia);
+    auto wheel = std::make_unique<btRigidBody>(winfo);
+    wheel->setFriction(w.wheel_friction);
+    wheel->setActivationState(DISABLE_DEACTIVATION);
+    wheel->setUserIndex(handle);
+    // Wheels touch only the floor: robots meet chassis to chassis (the wheels sit inside the
+    // footprint), and a wheel caught in another robot cannot fling its AGV.
+    impl_->world.addRigidBody(wheel.get(), kRobotGroup, kFloorGroup);
+    auto hinge = std::make_unique<btHingeConstraint>(*chassis_ptr, *wheel, btVector3(0, side * w.track / 2, 0),
+                                                     btVector3(0, 0, 0), btVector3(0, 1, 0), btVector3(0, 1, 0));
+    impl_->world.addConstraint(hinge.get(), true);  // no collision between chassis and wheel
+    motors[k++] = hinge.get();
+    impl_->hinges.push_back(std::move(hinge));
+    impl_->motions.push_back(std::move(wheel_motion));
+    impl_->bodies.push_back(std::move(wheel));
+  }
+  impl_->shapes.push_back(std::move(wheel_shape));
+  impl_->wheels[handle] = {motors[0], motors[1], w.max_wheel_torque};
+  impl_->world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+  return handle;
+}
+
+void World::SetWheelSpeeds(int chassis, double left, double right) {
+  const auto& w = impl_->wheels.at(chassis);
+  // Bullet's hinge motor drives the wheel relative to the chassis with the opposite sign of a
+  // forward roll about the chassis's +y here (pinned by the AGV step-response test).
+  // Its limit is an impulse per step (torque * dt), set in Step().
+  w.left->enableAngularMotor(true, static_cast<btScalar>(-left), 0);
+  w.right->enableAngularMotor(true, static_cast<btScalar>(-right), 0);
+}
+
 void World::Push(int body, double fx, double fy, double torque_z) {
   btRigidBody* b = impl_->bodies[body].get();
   b->applyCentralForce(btVector3(fx, fy, 0));
@@ -84,7 +179,12 @@ PlanarState World::State(int body) const {
 }
 
 void World::Step(double dt) {
+  for (auto& [chassis, w] : impl_->wheels) {
+    w.left->setMaxMotorImpulse(static_cast<btScalar>(w.max_impulse_per_s * dt));
+    w.right->setMaxMotorImpulse(static_cast<btScalar>(w.max_impulse_per_s * dt));
+  }
   impl_->world.stepSimulation(static_cast<btScalar>(dt), 0);  // exactly one fixed step
+
   std::set<std::pair<int, int>> now;
   const int manifolds = impl_->dispatcher.getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
@@ -93,6 +193,7 @@ void World::Step(double dt) {
     const auto* a = static_cast<const btCollisionObject*>(pm->getBody0());
     const auto* b = static_cast<const btCollisionObject*>(pm->getBody1());
     if (a == impl_->floor.get() || b == impl_->floor.get()) continue;
+    if (a->getUserIndex() == b->getUserIndex()) continue;  // a robot's own parts
     bool touching = false;
     for (int c = 0; c < pm->getNumContacts(); ++c) touching |= pm->getContactPoint(c).getDistance() <= 0.0;
     if (!touching) continue;

@@ -18,6 +18,17 @@ struct PlanarState {
   double vx = 0, vy = 0, wz = 0;     // world-frame velocity, yaw rate
 };
 
+// A differential-drive AGV: a chassis resting on two frictionless casters (front and back) and
+// two driven sphere wheels on hinges at the axle, whose motors track wheel speeds.
+struct WheeledSpec {
+  BoxSpec chassis;                 // pose, size, mass (wheels excluded)
+  double wheel_radius = 0.1;       // [m]
+  double wheel_mass = 2.0;         // [kg], >= chassis mass / 40 (STACK-NOTES)
+  double track = 0.5;              // distance between the wheels [m]
+  double wheel_friction = 0.8;
+  double max_wheel_torque = 30.0;  // [N m] per motor
+};
+
 class World {
  public:
   // `robot_contacts`: whether bodies collide with each other (they always rest on the floor).
@@ -30,6 +41,11 @@ class World {
   // Force at the centre of mass [N] and yaw torque [N m] for the next step only.
   void Push(int body, double fx, double fy, double torque_z);
   PlanarState State(int body) const;
+  // Returns the chassis handle; its wheels are driven with SetWheelSpeeds.
+  int AddWheeled(const WheeledSpec& spec);
+  // Target wheel spin rates [rad/s] (positive rolls forward) for the next step.
+  void SetWheelSpeeds(int chassis, double left, double right);
+
   void Step(double dt);
   // Robot-robot contacts that started during the last step.
   int NewContacts() const { return new_contacts_; }

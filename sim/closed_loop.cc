@@ -56,8 +56,10 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   if (!ideal) {
     std::vector<double> yaw = su.yaw;
     yaw.resize(n, 0.0);
-    auto made = agv::MakeFleet(su.model == RobotModel::kLimited ? agv::FleetKind::kLimited : agv::FleetKind::kRigid,
-                               su.agv, su.initial, yaw);
+    const agv::FleetKind kind = su.model == RobotModel::kLimited ? agv::FleetKind::kLimited
+                                : su.model == RobotModel::kRigid ? agv::FleetKind::kRigid
+                                                                 : agv::FleetKind::kWheeled;
+    auto made = agv::MakeFleet(kind, su.agv, su.initial, yaw);
     if (!made.ok()) return made.error();
     fleet = std::move(*made);
   }

@@ -61,7 +61,8 @@ TEST_P(StepResponse, TurnsTowardALateralCommand) {
   EXPECT_NEAR(std::abs(fleet->Position(0).x - 0.3), 0.0, 0.35);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, StepResponse, ::testing::Values(FleetKind::kLimited, FleetKind::kRigid));
+INSTANTIATE_TEST_SUITE_P(Models, StepResponse,
+                         ::testing::Values(FleetKind::kLimited, FleetKind::kRigid, FleetKind::kWheeled));
 
 TEST(RigidFleet, CountsCollisionsOnlyWhenContactsAreOn) {
   for (bool contacts : {true, false}) {

@@ -15,7 +15,7 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(Scene, ShippedScenesLoad) {
-  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_rigid.yaml", "benchmark_1000_rigid.yaml"}) {
+  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml", "benchmark_1000_rigid.yaml"}) {
     const auto s = LoadScene(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
     EXPECT_TRUE(s.ok()) << f << ": " << (s.ok() ? "" : s.error().What());
   }

@@ -1,11 +1,11 @@
-# 80 rigid-body AGVs (MiR100-like: 0.89 x 0.58 m, 67 kg, 1.5 m/s, 1 m/s^2) in Bullet, meeting
+# 80 wheeled AGVs (MiR100-like: 0.89 x 0.58 m, 67 kg, 1.5 m/s, 1 m/s^2) in Bullet (chassis, two motor-driven wheels, casters), meeting
 # in a circle formation around their centroid; robot-robot collisions on. kappa is lower than
 # the paper's so the loop is well inside its stability margin with speed limits.
 robots:
   count: 80
   layout: uniform
   square: 30
-  model: rigid
+  model: wheeled
   v_max: 1.5
   a_max: 1.0
   lookahead: 0.3
