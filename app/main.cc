@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;  // bad input
   }
-  for (auto& [sub, run] : runners) {
-    if (sub->parsed()) return run();
+  for (auto& [sub, runner] : runners) {
+    if (sub->parsed()) return runner();
   }
   return 2;
 }

@@ -172,7 +172,13 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     EXPECT_TRUE(CheckPlan(p, *cls).ok());
     if (scheme == Scheme::kMinDelay) {
       const auto greedy = Solve(p, {SolverKind::kGreedy});
-      if (greedy.ok()) EXPECT_NEAR(greedy->objective, milp->objective, 1e-6) << "instance " << t;
+      bool equal_dl = true;
+      for (const auto& r : robots) equal_dl = equal_dl && r.dl_prbs == robots[0].dl_prbs;
+      // The greedy solver takes exactly the cases where it is exact.
+      ASSERT_EQ(greedy.ok(), split || equal_dl) << "instance " << t;
+      if (greedy.ok()) {
+        EXPECT_NEAR(greedy->objective, milp->objective, 1e-6) << "instance " << t;
+      }
     }
     ++compared;
   }
