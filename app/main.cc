@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   runners[validate] = qocsim::app::RegisterValidateCommand(*validate);
   CLI::App* ablation = app.add_subcommand("ablation", "Physical-effects ablation of a scene over several seeds");
   runners[ablation] = qocsim::app::RegisterAblationCommand(*ablation);
+  CLI::App* render = app.add_subcommand("render", "Render a recorded run again (frames, MP4) without simulating it");
+  runners[render] = qocsim::app::RegisterRenderCommand(*render);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

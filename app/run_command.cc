@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_util.h"
+#include "app/video_output.h"
+#include "sim/recording.h"
 #include "app/commands.h"
 #include "core/atomic_file.h"
 #include "core/parallel.h"
@@ -145,7 +147,24 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::string model;
   int seeds = 3;
+  VideoOptions video;
 };
+
+std::string SlotTypes(const network::SlotGrid& grid) {
+  std::string types;
+  for (int j = 0; j < grid.slots_per_period(); ++j) types += static_cast<char>(grid.type(j));
+  return types;
+}
+
+void AddVideoOptions(CLI::App& app, VideoOptions& v, bool with_video_flag) {
+  if (with_video_flag) app.add_option("--video", v.video, "Write an MP4 (H.264) of the run");
+  app.add_option("--frames", v.frames_dir, "Write every frame as PNG into this directory");
+  app.add_option("--fps", v.fps, "Frames per second (recording and video)")->capture_default_str();
+  app.add_option("--size", v.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+  app.add_option("--camera", v.camera, "top | perspective | follow")->capture_default_str();
+  app.add_option("--msaa", v.msaa, "Multisampling: 1, 2, 4, 8")->capture_default_str();
+  app.add_option("--mesh", v.mesh, "AGV mesh (OBJ, glTF, STL); default a box of the AGV's size");
+}
 
 core::Result<sim::SceneConfig> Load(const RunOptions& o) {
   std::vector<std::string> overrides = o.set;
@@ -157,6 +176,7 @@ core::Result<sim::SceneConfig> Load(const RunOptions& o) {
 int RunScene(const RunOptions& o) {
   auto scene = Load(o);
   if (!scene.ok()) return ReportError(scene.error());
+  if (auto st = ValidateVideoOptions(o.video); !st.ok()) return ReportError(st.error());
   const std::filesystem::path dir(o.out);
   if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
   std::fprintf(stderr, "qocsim run: %s: QoC table and slot plan...\n", o.scene.c_str());
@@ -164,10 +184,17 @@ int RunScene(const RunOptions& o) {
   if (!run.ok()) return ReportError(run.error());
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots.count,
                sim::ToString(scene->robots.model));
+  run->setup.frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
   auto result = sim::RunPrepared(*run, scene->robots.model, scene->simulation.seed);
   if (!result.ok()) return ReportError(result.error());
   run->result = *result;
+  const sim::Recording recording = sim::MakeRecording(run->setup, *result, SlotTypes(run->scenario.problem.grid),
+                                                      run->scenario.problem.grid.slot_ns());
   core::OutputSet outputs(dir);
+  for (auto st : {outputs.Stage("trajectory.csv", sim::TrajectoryCsv(recording)),
+                  outputs.Stage("recording.json", sim::RecordingJson(recording))}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
   const Curve curve = Disagreement(*result);
   for (auto st : {outputs.Stage("metrics.json", MetricsJson(*run, *result, scene->robots.model)),
                   outputs.Stage("curves.csv", CurvesCsv(*result, scene->per_robot_curves)),
@@ -180,6 +207,10 @@ int RunScene(const RunOptions& o) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
+    std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
+    if (auto st = RenderRecording(recording, o.video); !st.ok()) return ReportError(st.error());
+  }
   const FleetSummary f = Summarise(*result);
   std::printf("%s: AUC %.6g s, QoC %.4f, energy %.6g, %ld/%ld packets lost (UL %ld, late %ld, DL %ld), "
               "%ld collisions, %.2fx real time%s; wrote %s\n",
@@ -287,7 +318,29 @@ int Ablation(const RunOptions& o) {
   return 0;
 }
 
+int RenderDir(const std::string& dir, const VideoOptions& v) {
+  if (v.video.empty() && v.frames_dir.empty()) {
+    return ReportError(core::BadInput("nothing to write: give --video and/or --frames", "--video"));
+  }
+  if (auto st = ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
+  auto recording = sim::LoadRecording(dir);
+  if (!recording.ok()) return ReportError(recording.error());
+  if (auto st = RenderRecording(*recording, v); !st.ok()) return ReportError(st.error());
+  std::printf("rendered %zu frames of %s%s%s\n", recording->frames.size(), dir.c_str(),
+              v.video.empty() ? "" : (" to " + v.video).c_str(), v.frames_dir.empty() ? "" : (" and " + v.frames_dir).c_str());
+  return 0;
+}
+
 }  // namespace
+
+CommandRunner RegisterRenderCommand(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  auto v = std::make_shared<VideoOptions>();
+  app.add_option("dir", *dir, "Output directory of a qocsim run")->required();
+  app.add_option("--video", v->video, "Write an MP4 (H.264)");
+  AddVideoOptions(app, *v, false);
+  return [dir, v] { return RenderDir(*dir, *v); };
+}
 
 CommandRunner RegisterRunCommand(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
@@ -296,6 +349,7 @@ CommandRunner RegisterRunCommand(CLI::App& app) {
   app.add_option("--seed", o->seed, "Override simulation.seed");
   app.add_option("--model", o->model, "Override robots.model: ideal | limited | rigid | wheeled");
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
+  AddVideoOptions(app, o->video, true);
   return [o] { return RunScene(*o); };
 }
 

@@ -112,6 +112,30 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       s.yy[i] = p.y - offset(i).y - shift.y;
     }
   };
+  // Frames: controlled points in world coordinates at every frame time.
+  const core::TimeNs frame_ns = su.frame_interval_ns;
+  core::TimeNs next_frame_ns = 0;
+  std::vector<double> heading(n, 0.0);
+  std::vector<char> lost_now(n, 0);
+  auto world_point = [&](int i, double yx, double yy) {
+    return core::Point2{yx + offset(i).x + shift.x, yy + offset(i).y + shift.y};
+  };
+  auto frame_at = [&](core::TimeNs t_ns, const std::vector<core::Point2>& pts) {
+    Frame f;
+    f.t = core::ToSeconds(t_ns);
+    f.points = pts;
+    for (int i = 0; i < n; ++i) f.yaw.push_back(fleet ? fleet->BodyPose(i).yaw : heading[i]);
+    f.lost = lost_now;
+    out.frames.push_back(std::move(f));
+  };
+  auto record_fleet_frames = [&](core::TimeNs t_ns) {  // physics: frames due by t_ns
+    while (frame_ns > 0 && next_frame_ns <= t_ns && next_frame_ns <= c.horizon_ns) {
+      std::vector<core::Point2> pts;
+      for (int i = 0; i < n; ++i) pts.push_back(world_point(i, s.yx[i], s.yy[i]));
+      frame_at(next_frame_ns, pts);
+      next_frame_ns += frame_ns;
+    }
+  };
   // Robots at rest until the first sample.
   const double t_first = std::min(core::ToSeconds(c.sample_offset_ns), horizon);
   sample(0.0);
@@ -128,6 +152,7 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       fleet->Step(dt);
       ++out.physics_steps;
       read_fleet();
+      record_fleet_frames(out.physics_steps * su.dt_ns);
       for (int i = 0; i < n; ++i) {
         const double bx = s.yx[i], by = s.yy[i];
         s.s2[i] += dt * (ax[i] * ax[i] + ay[i] * ay[i] + ax[i] * bx + ay[i] * by + bx * bx + by * by) / 3.0;
@@ -137,7 +162,15 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       }
     }
   };
+  if (!ideal) record_fleet_frames(0);
   if (ideal) {
+    // Ideal robots: frames interpolate the straight segments exactly.
+    while (frame_ns > 0 && next_frame_ns < c.sample_offset_ns) {
+      std::vector<core::Point2> pts;
+      for (int i = 0; i < n; ++i) pts.push_back(world_point(i, s.yx[i], s.yy[i]));
+      frame_at(next_frame_ns, pts);
+      next_frame_ns += frame_ns;
+    }
     rest(t_first);
   } else {
     step_fleet(t_first);
@@ -162,6 +195,7 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       ++o.sent;
       ul_ok[i] = u < lp.q_ul;
       delivered[i] = u < lp.p;
+      lost_now[i] = !delivered[i];
       if (!ul_ok[i]) {
         ++o.uplink_lost;
       } else if (!delivered[i]) {
@@ -195,12 +229,26 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     };
     // 3. Robots move: the old command until the new one takes effect.
     if (ideal) {
+      // Frames due in this period, from each robot's two straight segments.
+      std::vector<core::TimeNs> frame_times;
+      for (; frame_ns > 0 && next_frame_ns < tk_ns + len_ns; next_frame_ns += frame_ns) {
+        frame_times.push_back(next_frame_ns);
+      }
+      std::vector<std::vector<core::Point2>> pts(frame_times.size(), std::vector<core::Point2>(n));
       for (int i = 0; i < n; ++i) {
+        const double x0 = s.yx[i], y0 = s.yy[i], vx0 = s.cx[i], vy0 = s.cy[i];
         const double before = std::min(core::ToSeconds(su.loops[i].delay_ns), len);
         control::Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], before, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
         switch_command(i);
+        if (s.cx[i] != 0.0 || s.cy[i] != 0.0) heading[i] = std::atan2(s.cy[i], s.cx[i]);
+        for (std::size_t f = 0; f < frame_times.size(); ++f) {
+          const double u = core::ToSeconds(frame_times[f] - tk_ns);
+          const double a = std::min(u, before), b = std::max(0.0, u - before);
+          pts[f][i] = world_point(i, x0 + vx0 * a + s.cx[i] * b, y0 + vy0 * a + s.cy[i] * b);
+        }
         control::Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], len - before, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
       }
+      for (std::size_t f = 0; f < frame_times.size(); ++f) frame_at(frame_times[f], pts[f]);
     } else {
       // A command takes effect at the first step at or after its arrival.
       const long steps = len_ns / su.dt_ns;

@@ -27,6 +27,16 @@ struct ClosedLoopSetup {
   agv::AgvParams agv;
   core::TimeNs dt_ns = core::kNsPerMs;       // physics step
   double auc_max = 1.0;                      // Q_i = (AUC_max - AUC_i) / AUC_max
+  core::TimeNs frame_interval_ns = 0;        // record a frame this often (0: none)
+};
+
+// One recorded instant, for the renderer: every robot's controlled point, heading, and whether
+// its loop failed in the current period.
+struct Frame {
+  double t = 0;
+  std::vector<core::Point2> points;
+  std::vector<double> yaw;
+  std::vector<char> lost;
 };
 
 struct RobotOutcome {
@@ -46,6 +56,7 @@ struct ClosedLoopResult {
   std::vector<std::vector<double>> delta;    // |delta_i(t)| per sample, per robot
   double wall_s = 0;
   long physics_steps = 0;
+  std::vector<Frame> frames;
 };
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& setup, core::RandomLanes& rng);

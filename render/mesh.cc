@@ -1,0 +1,96 @@
+#include "render/mesh.h"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <cmath>
+#include <filesystem>
+
+namespace qocsim::render {
+
+core::Result<Mesh> LoadMesh(const std::string& path, double length, double width, double height) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return core::BadInput("no such mesh file", path);
+  const auto size = fs::file_size(path, ec);
+  if (ec) return core::BadInput("cannot read the mesh file", path);
+  if (static_cast<long>(size) > kMaxMeshFileBytes) {
+    return core::BadInput(fmt::format("mesh file of {} bytes is over the {} MiB limit", size,
+                                      kMaxMeshFileBytes / (1024 * 1024)),
+                          path);
+  }
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".obj" && ext != ".gltf" && ext != ".glb" && ext != ".stl") {
+    return core::BadInput(fmt::format("'{}' meshes are not accepted (OBJ, glTF, STL only)", ext), path);
+  }
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
+                aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
+  if (!scene || !scene->HasMeshes() || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+    return core::BadInput(fmt::format("corrupt or empty mesh: {}", importer.GetErrorString()), path);
+  }
+  Mesh out;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  long vertices = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) vertices += scene->mMeshes[m]->mNumVertices;
+  if (vertices > kMaxMeshVertices) {
+    return core::BadInput(fmt::format("{} vertices, over the limit of {}", vertices, kMaxMeshVertices), path);
+  }
+  // glTF is Y-up: turn it to Z-up; OBJ and STL load as written (Z-up expected).
+  const bool y_up = ext == ".gltf" || ext == ".glb";
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const unsigned base = static_cast<unsigned>(out.vertices.size() / 6);
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      aiVector3D p = mesh->mVertices[v];
+      aiVector3D n = mesh->HasNormals() ? mesh->mNormals[v] : aiVector3D(0, 0, 1);
+      if (y_up) p = {p.x, -p.z, p.y}, n = {n.x, -n.z, n.y};
+      const float xyz[6] = {p.x, p.y, p.z, n.x, n.y, n.z};
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], double(xyz[c])), hi[c] = std::max(hi[c], double(xyz[c]));
+      out.vertices.insert(out.vertices.end(), xyz, xyz + 6);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices != 3) continue;
+      for (int k = 0; k < 3; ++k) out.indices.push_back(base + mesh->mFaces[f].mIndices[k]);
+    }
+  }
+  if (out.indices.empty()) return core::BadInput("the mesh has no triangles", path);
+  const double scale[3] = {length / std::max(hi[0] - lo[0], 1e-9), width / std::max(hi[1] - lo[1], 1e-9),
+                           height / std::max(hi[2] - lo[2], 1e-9)};
+  for (std::size_t v = 0; v < out.vertices.size(); v += 6) {
+    out.vertices[v] = static_cast<float>((out.vertices[v] - (lo[0] + hi[0]) / 2) * scale[0]);
+    out.vertices[v + 1] = static_cast<float>((out.vertices[v + 1] - (lo[1] + hi[1]) / 2) * scale[1]);
+    out.vertices[v + 2] = static_cast<float>((out.vertices[v + 2] - lo[2]) * scale[2]);
+  }
+  return out;
+}
+
+Mesh BoxMesh(double length, double width, double height) {
+  Mesh m;
+  const float l = static_cast<float>(length / 2), w = static_cast<float>(width / 2), h = static_cast<float>(height);
+  struct Face {
+    float n[3];
+    float v[4][3];
+  };
+  const Face faces[] = {
+      {{0, 0, 1}, {{-l, -w, h}, {l, -w, h}, {l, w, h}, {-l, w, h}}},
+      {{0, 0, -1}, {{-l, w, 0}, {l, w, 0}, {l, -w, 0}, {-l, -w, 0}}},
+      {{1, 0, 0}, {{l, -w, 0}, {l, w, 0}, {l, w, h}, {l, -w, h}}},
+      {{-1, 0, 0}, {{-l, w, 0}, {-l, -w, 0}, {-l, -w, h}, {-l, w, h}}},
+      {{0, 1, 0}, {{l, w, 0}, {-l, w, 0}, {-l, w, h}, {l, w, h}}},
+      {{0, -1, 0}, {{-l, -w, 0}, {l, -w, 0}, {l, -w, h}, {-l, -w, h}}},
+  };
+  for (const Face& f : faces) {
+    const unsigned base = static_cast<unsigned>(m.vertices.size() / 6);
+    for (const auto& v : f.v) m.vertices.insert(m.vertices.end(), {v[0], v[1], v[2], f.n[0], f.n[1], f.n[2]});
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  return m;
+}
+
+}  // namespace qocsim::render

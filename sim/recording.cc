@@ -1,0 +1,120 @@
+#include "sim/recording.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace qocsim::sim {
+
+Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result, const std::string& slot_types,
+                        core::TimeNs slot_ns) {
+  Recording r;
+  r.frames = result.frames;
+  r.consensus_point = result.consensus_point;
+  const int n = setup.consensus.robots;
+  r.robots = n;
+  if (!setup.offsets.empty()) {
+    core::Point2 mean;
+    for (const auto& o : setup.offsets) mean.x += o.x / n, mean.y += o.y / n;
+    for (const auto& o : setup.offsets) r.offsets.push_back({o.x - mean.x, o.y - mean.y});
+  }
+  r.pattern = slot_types;
+  r.slot_ns = slot_ns;
+  r.period_ns = setup.consensus.period_ns;
+  r.sample_offset_ns = setup.consensus.sample_offset_ns;
+  r.length = setup.agv.length;
+  r.width = setup.agv.width;
+  r.height = setup.agv.height;
+  return r;
+}
+
+double Disagreement(const Recording& r, std::size_t f, int i) {
+  const core::Point2 p = r.frames[f].points[i];
+  const core::Point2 o = r.offsets.empty() ? core::Point2{} : r.offsets[i];
+  return std::hypot(p.x - o.x - r.consensus_point.x, p.y - o.y - r.consensus_point.y);
+}
+
+std::string TrajectoryCsv(const Recording& r) {
+  std::string out = "t_s,robot,x_m,y_m,yaw_rad,lost\n";
+  for (const Frame& f : r.frames) {
+    for (int i = 0; i < r.robots; ++i) {
+      out += fmt::format("{},{},{},{},{},{}\n", f.t, i, f.points[i].x, f.points[i].y, f.yaw[i], int(f.lost[i]));
+    }
+  }
+  return out;
+}
+
+std::string RecordingJson(const Recording& r) {
+  nlohmann::ordered_json offsets = nlohmann::ordered_json::array();
+  for (const auto& o : r.offsets) offsets.push_back({o.x, o.y});
+  return nlohmann::ordered_json{{"robots", r.robots},
+                                {"frames", r.frames.size()},
+                                {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
+                                {"offsets", offsets},
+                                {"slot_types", r.pattern},
+                                {"slot_ns", r.slot_ns},
+                                {"period_ns", r.period_ns},
+                                {"sample_offset_ns", r.sample_offset_ns},
+                                {"agv_size_m", {r.length, r.width, r.height}}}
+             .dump(2) +
+         "\n";
+}
+
+core::Result<Recording> LoadRecording(const std::string& dir) {
+  Recording r;
+  const std::string meta_path = dir + "/recording.json";
+  std::ifstream meta(meta_path);
+  if (!meta) return core::BadInput("no recording.json (was this directory written by qocsim run?)", dir);
+  try {
+    const auto j = nlohmann::json::parse(meta);
+    r.robots = j.at("robots").get<int>();
+    r.consensus_point = {j.at("consensus_point").at(0).get<double>(), j.at("consensus_point").at(1).get<double>()};
+    for (const auto& o : j.at("offsets")) r.offsets.push_back({o.at(0).get<double>(), o.at(1).get<double>()});
+    r.pattern = j.at("slot_types").get<std::string>();
+    r.slot_ns = j.at("slot_ns").get<core::TimeNs>();
+    r.period_ns = j.at("period_ns").get<core::TimeNs>();
+    r.sample_offset_ns = j.at("sample_offset_ns").get<core::TimeNs>();
+    r.length = j.at("agv_size_m").at(0).get<double>();
+    r.width = j.at("agv_size_m").at(1).get<double>();
+    r.height = j.at("agv_size_m").at(2).get<double>();
+  } catch (const std::exception& e) {
+    return core::BadInput(fmt::format("unreadable: {}", e.what()), meta_path);
+  }
+  if (r.robots < 1 || (!r.offsets.empty() && static_cast<int>(r.offsets.size()) != r.robots)) {
+    return core::BadInput("inconsistent robot count", meta_path);
+  }
+  const std::string traj_path = dir + "/trajectory.csv";
+  std::ifstream traj(traj_path);
+  if (!traj) return core::BadInput("no trajectory.csv", dir);
+  std::string line;
+  std::getline(traj, line);  // header
+  for (int line_no = 2; std::getline(traj, line); ++line_no) {
+    std::istringstream row(line);
+    double t, x, y, yaw;
+    int robot, lost;
+    char c1, c2, c3, c4, c5;
+    if (!(row >> t >> c1 >> robot >> c2 >> x >> c3 >> y >> c4 >> yaw >> c5 >> lost) || robot < 0 || robot >= r.robots) {
+      return core::BadInput("expected t_s,robot,x_m,y_m,yaw_rad,lost", fmt::format("{}:{}", traj_path, line_no));
+    }
+    if (robot == 0) {
+      Frame f;
+      f.t = t;
+      f.points.resize(r.robots);
+      f.yaw.resize(r.robots);
+      f.lost.resize(r.robots);
+      r.frames.push_back(std::move(f));
+    }
+    if (r.frames.empty()) return core::BadInput("frames must start with robot 0", fmt::format("{}:{}", traj_path, line_no));
+    Frame& f = r.frames.back();
+    f.points[robot] = {x, y};
+    f.yaw[robot] = yaw;
+    f.lost[robot] = static_cast<char>(lost != 0);
+  }
+  if (r.frames.empty()) return core::BadInput("no frames", traj_path);
+  return r;
+}
+
+}  // namespace qocsim::sim
