@@ -21,6 +21,8 @@ qocsim_add_test(sim scene_test)
 target_compile_definitions(scene_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 qocsim_add_test(agv fleet_test)
 qocsim_add_test(render plot_test)
+qocsim_add_test(render render_test)
+target_compile_definitions(render_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 qocsim_add_test(app cli_test)
 target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
                                            QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

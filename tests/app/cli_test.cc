@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,50 @@ TEST(Cli, MalformedScenesExitTwoWithFileAndLine) {
   }
   EXPECT_EQ(Qocsim("validate /nonexistent.yaml").code, 2);
   EXPECT_EQ(Qocsim("validate " + std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d2.yaml").code, 0);
+}
+
+TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
+  const fs::path scene = WriteScene("qocsim_cli_video.yaml", kSmallScene);
+  const fs::path dir = FreshDir("qocsim_cli_video");
+  const Outcome o = Qocsim("run " + scene.string() + " --fps 10 --size 320x180 --out " + dir.string() +
+                           " --video " + (dir / "run.mp4").string() + " --mesh " + QOCSIM_SOURCE_DIR +
+                           "/assets/meshes/agv.obj");
+  ASSERT_EQ(o.code, 0) << o.output;
+  FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                      "stream=nb_read_frames,width,height -of csv=p=0 " + (dir / "run.mp4").string()).c_str(), "r");
+  std::array<char, 256> buf{};
+  std::string probe;
+  while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
+  pclose(pipe);
+  EXPECT_EQ(probe, "320,180,11\n");  // 1 s at 10 fps: frames at 0, 0.1, ..., 1.0 s
+  const fs::path frames = dir / "again";
+  const Outcome r = Qocsim("render " + dir.string() + " --size 160x90 --frames " + frames.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(frames / "frame_00000.png"));
+  EXPECT_TRUE(fs::exists(frames / "frame_00010.png"));
+  EXPECT_FALSE(fs::exists(frames / "frame_00011.png"));
+}
+
+TEST(Cli, VideoBadInput) {
+  const fs::path scene = WriteScene("qocsim_cli_video_bad.yaml", kSmallScene);
+  const fs::path dir = FreshDir("qocsim_cli_video_bad");
+  struct Case {
+    std::string args, must_mention;
+  } cases[] = {
+      {"run " + scene.string() + " --video x.mp4 --size 7x7", "--size"},
+      {"run " + scene.string() + " --video x.mp4 --size 321x180", "--size"},
+      {"run " + scene.string() + " --video x.mp4 --fps 0", "--fps"},
+      {"run " + scene.string() + " --video x.mp4 --camera drone", "--camera"},
+      {"run " + scene.string() + " --video x.mp4 --mesh /nonexistent/agv.obj", "no such mesh"},
+      {"render /nonexistent --video x.mp4", "recording.json"},
+      {"render " + dir.string(), "--video"},
+  };
+  for (const auto& c : cases) {
+    const Outcome o = Qocsim(c.args + (c.args.rfind("run", 0) == 0 ? " --out " + dir.string() : ""));
+    EXPECT_EQ(o.code, 2) << c.args << "\n" << o.output;
+    EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << c.args << "\n" << o.output;
+  }
+  EXPECT_FALSE(fs::exists(dir));
 }
 
 }  // namespace
