@@ -59,11 +59,34 @@ class LimitedFleet final : public Fleet {
   std::vector<Point2> cmd_;
 };
 
+// What the Bullet fleets share: the world, one body per AGV, and reading the controlled point.
+class BulletFleet : public Fleet {
+ public:
+  BulletFleet(const AgvParams& p, std::size_t n) : p_(p), world_(p.collisions), cmd_(n) {}
+  void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
+  Point2 Position(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.x + p_.lookahead * std::cos(s.yaw), s.y + p_.lookahead * std::sin(s.yaw)};
+  }
+  Pose BodyPose(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.x, s.y, s.yaw};
+  }
+  int size() const override { return static_cast<int>(bodies_.size()); }
+  long collisions() const override { return world_.TotalContacts(); }
+
+ protected:
+  AgvParams p_;
+  physics::World world_;
+  std::vector<int> bodies_;
+  std::vector<Point2> cmd_;
+};
+
 // Rigid boxes in Bullet, tracked by a force/torque controller capped by traction.
-class RigidFleet final : public Fleet {
+class RigidFleet final : public BulletFleet {
  public:
   RigidFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
-      : p_(p), world_(p.collisions), cmd_(points.size()) {
+      : BulletFleet(p, points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::BoxSpec b;
       b.length = p.length;
@@ -77,7 +100,6 @@ class RigidFleet final : public Fleet {
     }
     inertia_z_ = p.mass * (p.length * p.length + p.width * p.width) / 12.0;
   }
-  void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
   void Step(double dt) override {
     const double traction = p_.friction * p_.mass * 9.81;        // total tyre force available
     const double drive = std::min(traction, p_.mass * p_.a_max);  // motors: a_max at full mass
@@ -97,31 +119,17 @@ class RigidFleet final : public Fleet {
     }
     world_.Step(dt);
   }
-  Point2 Position(int i) const override {
-    const physics::PlanarState s = world_.State(bodies_[i]);
-    return {s.x + p_.lookahead * std::cos(s.yaw), s.y + p_.lookahead * std::sin(s.yaw)};
-  }
-  Pose BodyPose(int i) const override {
-    const physics::PlanarState s = world_.State(bodies_[i]);
-    return {s.x, s.y, s.yaw};
-  }
-  int size() const override { return static_cast<int>(bodies_.size()); }
-  long collisions() const override { return world_.TotalContacts(); }
 
  private:
-  AgvParams p_;
-  physics::World world_;
-  std::vector<int> bodies_;
-  std::vector<Point2> cmd_;
   double inertia_z_ = 1.0;
 };
 
 // Differential-drive AGVs in Bullet: chassis on casters, two motor-driven wheels tracking the
 // wheel speeds of (v, omega); slip and traction come from the contact model.
-class WheeledFleet final : public Fleet {
+class WheeledFleet final : public BulletFleet {
  public:
   WheeledFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
-      : p_(p), world_(p.collisions), cmd_(points.size()), v_(points.size()), w_(points.size()) {
+      : BulletFleet(p, points.size()), v_(points.size()), w_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::WheeledSpec s;
       s.chassis.length = p.length;
@@ -141,7 +149,6 @@ class WheeledFleet final : public Fleet {
       bodies_.push_back(world_.AddWheeled(s));
     }
   }
-  void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
   void Step(double dt) override {
     const double alpha_max = 2.0 * p_.a_max / p_.width;
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
@@ -157,23 +164,9 @@ class WheeledFleet final : public Fleet {
     }
     world_.Step(dt);
   }
-  Point2 Position(int i) const override {
-    const physics::PlanarState s = world_.State(bodies_[i]);
-    return {s.x + p_.lookahead * std::cos(s.yaw), s.y + p_.lookahead * std::sin(s.yaw)};
-  }
-  Pose BodyPose(int i) const override {
-    const physics::PlanarState s = world_.State(bodies_[i]);
-    return {s.x, s.y, s.yaw};
-  }
-  int size() const override { return static_cast<int>(bodies_.size()); }
-  long collisions() const override { return world_.TotalContacts(); }
 
  private:
   static constexpr double kWheelRadius = 0.1;
-  AgvParams p_;
-  physics::World world_;
-  std::vector<int> bodies_;
-  std::vector<Point2> cmd_;
   std::vector<double> v_, w_;
   double track_ = 0.5;
 };

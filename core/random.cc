@@ -14,17 +14,25 @@ std::uint64_t SplitMix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// Folds a key through SplitMix64 so (1, 2) and (2, 1) differ; `extra` (if >= 0) is one more
+// index (the lane of RandomLanes). Returns the SplitMix64 state that expands to 256 bits.
+template <typename Indices>
+std::uint64_t FoldKey(std::uint64_t seed, const Indices& indices, long extra = -1) {
+  std::uint64_t state = seed;
+  std::uint64_t h = SplitMix64(state);
+  auto fold = [&](std::uint64_t index) {
+    state = h ^ (index + 0x632BE59BD9B4E019ULL);
+    h = SplitMix64(state);
+  };
+  for (std::uint64_t index : indices) fold(index);
+  if (extra >= 0) fold(static_cast<std::uint64_t>(extra));
+  return h;
+}
+
 }  // namespace
 
 RandomStream::RandomStream(std::uint64_t seed, std::initializer_list<std::uint64_t> indices) {
-  // Fold the key through SplitMix64 so (1, 2) and (2, 1) differ, then expand to 256 bits.
-  std::uint64_t state = seed;
-  std::uint64_t h = SplitMix64(state);
-  for (std::uint64_t index : indices) {
-    state = h ^ (index + 0x632BE59BD9B4E019ULL);
-    h = SplitMix64(state);
-  }
-  state = h;
+  std::uint64_t state = FoldKey(seed, indices);
   for (auto& word : s_) word = SplitMix64(state);
 }
 
@@ -33,25 +41,14 @@ double RandomStream::Normal() { return NormalQuantile(UniformOpen()); }
 }  // namespace qocsim::core
 
 #include <cstring>
-#include <vector>
 
 #include "core/simd.h"
 
 namespace qocsim::core {
 
 RandomLanes::RandomLanes(std::uint64_t seed, std::initializer_list<std::uint64_t> indices) {
-  std::vector<std::uint64_t> key(indices);
-  key.push_back(0);
-  for (int lane = 0; lane < 8; ++lane) {
-    key.back() = static_cast<std::uint64_t>(lane);
-    // Same key folding as RandomStream, lane appended.
-    std::uint64_t state = seed;
-    std::uint64_t h = SplitMix64(state);
-    for (std::uint64_t index : key) {
-      state = h ^ (index + 0x632BE59BD9B4E019ULL);
-      h = SplitMix64(state);
-    }
-    state = h;
+  for (int lane = 0; lane < 8; ++lane) {  // lane l is the stream (seed, indices..., l)
+    std::uint64_t state = FoldKey(seed, indices, lane);
     for (auto& word : s_) word[lane] = SplitMix64(state);
   }
 }
