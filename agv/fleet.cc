@@ -18,10 +18,12 @@ double Toward(double current, double target, double max_step) {
 // Kinematic unicycles with speed, yaw-rate and acceleration limits.
 class LimitedFleet final : public Fleet {
  public:
-  LimitedFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
+  LimitedFleet(const AgvParams& p, const std::vector<Point2>& points,
+               const std::vector<double>& yaw)
       : p_(p), pose_(points.size()), v_(points.size()), w_(points.size()), cmd_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
-      pose_[i] = {points[i].x - p.lookahead * std::cos(yaw[i]), points[i].y - p.lookahead * std::sin(yaw[i]), yaw[i]};
+      pose_[i] = {points[i].x - p.lookahead * std::cos(yaw[i]),
+                  points[i].y - p.lookahead * std::sin(yaw[i]), yaw[i]};
     }
   }
   void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
@@ -47,7 +49,8 @@ class LimitedFleet final : public Fleet {
     }
   }
   Point2 Position(int i) const override {
-    return {pose_[i].x + p_.lookahead * std::cos(pose_[i].yaw), pose_[i].y + p_.lookahead * std::sin(pose_[i].yaw)};
+    return {pose_[i].x + p_.lookahead * std::cos(pose_[i].yaw),
+            pose_[i].y + p_.lookahead * std::sin(pose_[i].yaw)};
   }
   Pose BodyPose(int i) const override { return pose_[i]; }
   int size() const override { return static_cast<int>(pose_.size()); }
@@ -101,7 +104,7 @@ class RigidFleet final : public BulletFleet {
     inertia_z_ = p.mass * (p.length * p.length + p.width * p.width) / 12.0;
   }
   void Step(double dt) override {
-    const double traction = p_.friction * p_.mass * 9.81;        // total tyre force available
+    const double traction = p_.friction * p_.mass * 9.81;         // total tyre force available
     const double drive = std::min(traction, p_.mass * p_.a_max);  // motors: a_max at full mass
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       const physics::PlanarState s = world_.State(bodies_[i]);
@@ -128,7 +131,8 @@ class RigidFleet final : public BulletFleet {
 // wheel speeds of (v, omega); slip and traction come from the contact model.
 class WheeledFleet final : public BulletFleet {
  public:
-  WheeledFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
+  WheeledFleet(const AgvParams& p, const std::vector<Point2>& points,
+               const std::vector<double>& yaw)
       : BulletFleet(p, points.size()), v_(points.size()), w_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::WheeledSpec s;
@@ -182,12 +186,16 @@ void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, doub
 core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& p,
                                                const std::vector<Point2>& points,
                                                const std::vector<double>& yaw) {
-  if (points.size() != yaw.size() || points.empty()) return core::BadInput("one heading per robot", "robots");
+  if (points.size() != yaw.size() || points.empty())
+    return core::BadInput("one heading per robot", "robots");
   if (!(p.lookahead > 0)) return core::BadInput("must be > 0", "robots.lookahead");
   switch (kind) {
-    case FleetKind::kLimited: return std::unique_ptr<Fleet>(std::make_unique<LimitedFleet>(p, points, yaw));
-    case FleetKind::kRigid: return std::unique_ptr<Fleet>(std::make_unique<RigidFleet>(p, points, yaw));
-    case FleetKind::kWheeled: return std::unique_ptr<Fleet>(std::make_unique<WheeledFleet>(p, points, yaw));
+    case FleetKind::kLimited:
+      return std::unique_ptr<Fleet>(std::make_unique<LimitedFleet>(p, points, yaw));
+    case FleetKind::kRigid:
+      return std::unique_ptr<Fleet>(std::make_unique<RigidFleet>(p, points, yaw));
+    case FleetKind::kWheeled:
+      return std::unique_ptr<Fleet>(std::make_unique<WheeledFleet>(p, points, yaw));
   }
   return core::BadInput("unknown AGV model", "robots.model");
 }

@@ -16,7 +16,8 @@ core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std
 // ("--mcs-table"). Leaves an error that already names a flag or a file alone.
 core::Error AsFlag(core::Error error);
 
-// Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1 runtime).
+// Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1
+// runtime).
 int ReportError(const core::Error& error);
 
 // Rate-limited progress on stderr: a live line on a terminal, a line per 10% otherwise.

@@ -73,7 +73,8 @@ int RunDimension(const DimensionOptions& o) {
   auto r = network::Dimension(*config);
   if (!r.ok()) return ReportError(AsFlag(r.error()));
   std::optional<double> bler;
-  if (o.sinr_db) bler = *network::BlockErrorRate(config->link.mcs_table, config->link.mcs, *o.sinr_db);
+  if (o.sinr_db)
+    bler = *network::BlockErrorRate(config->link.mcs_table, config->link.mcs, *o.sinr_db);
   if (o.json) {
     nlohmann::ordered_json suggestions = nlohmann::ordered_json::array();
     for (const auto& s : r->suggestions) {
@@ -103,10 +104,11 @@ int RunDimension(const DimensionOptions& o) {
     std::printf("%s\n", doc.dump(2).c_str());
     return 0;
   }
-  std::printf("%d robots, %s, mu %d, %s period, pattern %s, MCS %d (table %d), %s per packet, "
-              "method %s\n",
-              config->robots, o.bandwidth.c_str(), o.mu, o.period.c_str(), o.pattern.c_str(),
-              config->link.mcs, o.mcs_table, o.payload.c_str(), o.method.c_str());
+  std::printf(
+      "%d robots, %s, mu %d, %s period, pattern %s, MCS %d (table %d), %s per packet, "
+      "method %s\n",
+      config->robots, o.bandwidth.c_str(), o.mu, o.period.c_str(), o.pattern.c_str(),
+      config->link.mcs, o.mcs_table, o.payload.c_str(), o.method.c_str());
   if (bler) {
     std::printf("MCS %d chosen for %.2f dB: block error %.3g (link success %.6f)\n",
                 config->link.mcs, *o.sinr_db, *bler, 1.0 - *bler);
@@ -114,11 +116,14 @@ int RunDimension(const DimensionOptions& o) {
   std::printf("PRBs per slot (R): %d\n\n", r->prb_capacity);
   std::printf("%-28s %10s %10s\n", "", "uplink", "downlink");
   auto row = [](const char* name, auto ul, auto dl) {
-    std::printf("%-28s %10s %10s\n", name, fmt::format("{}", ul).c_str(), fmt::format("{}", dl).c_str());
+    std::printf("%-28s %10s %10s\n", name, fmt::format("{}", ul).c_str(),
+                fmt::format("{}", dl).c_str());
   };
-  row("PRBs per robot (exact)", fmt::format("{:.3f}", r->ul.prb_exact), fmt::format("{:.3f}", r->dl.prb_exact));
+  row("PRBs per robot (exact)", fmt::format("{:.3f}", r->ul.prb_exact),
+      fmt::format("{:.3f}", r->dl.prb_exact));
   row("PRBs per robot", r->ul.prb_per_robot, r->dl.prb_per_robot);
-  if (config->method == network::DimensioningMethod::kTbs) row("TBS [bit]", r->ul.tbs_bits, r->dl.tbs_bits);
+  if (config->method == network::DimensioningMethod::kTbs)
+    row("TBS [bit]", r->ul.tbs_bits, r->dl.tbs_bits);
   row("robots per slot", r->ul.robots_per_slot, r->dl.robots_per_slot);
   row("slots needed per period", r->ul.slots_needed, r->dl.slots_needed);
   row("slots in a period", r->ul.slots_available, r->dl.slots_available);
@@ -126,7 +131,8 @@ int RunDimension(const DimensionOptions& o) {
   std::printf("\n%s: %d robots fit at most.\n", r->feasible ? "feasible" : "NOT feasible",
               r->max_robots);
   for (const auto& s : r->suggestions) {
-    std::printf("  would fit with %s %s (%s)\n", s.field.c_str(), s.value.c_str(), s.detail.c_str());
+    std::printf("  would fit with %s %s (%s)\n", s.field.c_str(), s.value.c_str(),
+                s.detail.c_str());
   }
   return 0;
 }
@@ -142,7 +148,8 @@ int RunTbs(const TbsOptions& o) {
   network::TbsParams p;
   if (o.mcs >= 0) {
     if (o.qm != 0 || o.rate_x1024 != 0) {
-      return ReportError(core::BadInput("give either --mcs or --qm with --rate, not both", "--mcs"));
+      return ReportError(
+          core::BadInput("give either --mcs or --qm with --rate, not both", "--mcs"));
     }
     auto table = network::ParseMcsTable(o.mcs_table);
     if (!table.ok()) return ReportError(core::BadInput(table.error().message, "--mcs-table"));
@@ -194,7 +201,8 @@ int RunTbs(const TbsOptions& o) {
 CommandRunner RegisterDimensionCommand(CLI::App& app) {
   auto o = std::make_shared<DimensionOptions>();
   app.add_option("--robots", o->robots, "Fleet size")->capture_default_str();
-  app.add_option("--bandwidth", o->bandwidth, "Channel bandwidth, e.g. 50MHz")->capture_default_str();
+  app.add_option("--bandwidth", o->bandwidth, "Channel bandwidth, e.g. 50MHz")
+      ->capture_default_str();
   app.add_option("--mu", o->mu, "NR numerology (SCS 15 * 2^mu kHz)")->capture_default_str();
   app.add_option("--mcs", o->mcs, "MCS index")->capture_default_str();
   app.add_option("--mcs-table", o->mcs_table, "1: 64QAM (38.214 Table 5.1.3.1-1), 2: 256QAM")
@@ -207,16 +215,20 @@ CommandRunner RegisterDimensionCommand(CLI::App& app) {
   app.add_option("--pattern", o->pattern, "TDD pattern over U/D/S")->capture_default_str();
   app.add_option("--method", o->method, "rate (TS 38.306, the paper's) | tbs (one TB per slot)")
       ->capture_default_str();
-  app.add_option("--split", o->split, "tbs: spread each packet over this many slots")->capture_default_str();
+  app.add_option("--split", o->split, "tbs: spread each packet over this many slots")
+      ->capture_default_str();
   app.add_option("--layers", o->layers, "MIMO layers")->capture_default_str();
-  app.add_option("--ul-symbols", o->ul_symbols, "tbs: PUSCH symbols per slot")->capture_default_str();
-  app.add_option("--dl-symbols", o->dl_symbols, "tbs: PDSCH symbols per slot")->capture_default_str();
+  app.add_option("--ul-symbols", o->ul_symbols, "tbs: PUSCH symbols per slot")
+      ->capture_default_str();
+  app.add_option("--dl-symbols", o->dl_symbols, "tbs: PDSCH symbols per slot")
+      ->capture_default_str();
   app.add_option("--dmrs-re", o->dmrs_re, "tbs: DM-RS REs per PRB")->capture_default_str();
   app.add_option("--overhead-re", o->overhead_re, "tbs: N_oh REs per PRB")->capture_default_str();
   app.add_option("--ul-overhead", o->ul_overhead, "rate: UL overhead OH")->capture_default_str();
   app.add_option("--dl-overhead", o->dl_overhead, "rate: DL overhead OH")->capture_default_str();
   app.add_option("--sinr", o->sinr_db, "SINR [dB]: picks the highest MCS meeting --target-bler");
-  app.add_option("--target-bler", o->target_bler, "Block error target for --sinr")->capture_default_str();
+  app.add_option("--target-bler", o->target_bler, "Block error target for --sinr")
+      ->capture_default_str();
   app.add_flag("--json", o->json, "Print a JSON object");
   return [o] { return RunDimension(*o); };
 }
@@ -230,7 +242,8 @@ CommandRunner RegisterTbsCommand(CLI::App& app) {
   app.add_option("--rate", o->rate_x1024, "Target code rate R x 1024 (with --qm)");
   app.add_option("--symbols", o->symbols, "OFDM symbols of the allocation")->capture_default_str();
   app.add_option("--dmrs-re", o->dmrs_re, "DM-RS REs per PRB")->capture_default_str();
-  app.add_option("--overhead-re", o->overhead_re, "N_oh REs per PRB: 0, 6, 12, 18")->capture_default_str();
+  app.add_option("--overhead-re", o->overhead_re, "N_oh REs per PRB: 0, 6, 12, 18")
+      ->capture_default_str();
   app.add_option("--layers", o->layers, "MIMO layers, 1..4")->capture_default_str();
   app.add_option("--scaling", o->scaling, "TB scaling S: 1, 0.5, 0.25")->capture_default_str();
   app.add_flag("--json", o->json, "Print a JSON object");

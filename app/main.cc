@@ -16,24 +16,31 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "qocsim " QOCSIM_VERSION);
   app.require_subcommand(1);
   std::map<CLI::App*, qocsim::app::CommandRunner> runners;
-  CLI::App* table = app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
+  CLI::App* table =
+      app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
   runners[table] = qocsim::app::RegisterTableCommand(*table, command_line);
   CLI::App* dimension = app.add_subcommand(
       "dimension", "PRBs per robot, slots per period, and the largest fleet a 5G NR cell carries");
   runners[dimension] = qocsim::app::RegisterDimensionCommand(*dimension);
   CLI::App* tbs = app.add_subcommand("tbs", "Transport block size of one allocation (TS 38.214)");
   runners[tbs] = qocsim::app::RegisterTbsCommand(*tbs);
-  CLI::App* schedule = app.add_subcommand("schedule", "Slot plan of one scheme (the paper's ILP, solved exactly)");
+  CLI::App* schedule =
+      app.add_subcommand("schedule", "Slot plan of one scheme (the paper's ILP, solved exactly)");
   runners[schedule] = qocsim::app::RegisterScheduleCommand(*schedule, command_line);
-  CLI::App* paper = app.add_subcommand("paper", "The paper's whole evaluation: 2 rules x 2 delay laws x 3 patterns x 4 schemes");
+  CLI::App* paper = app.add_subcommand(
+      "paper", "The paper's whole evaluation: 2 rules x 2 delay laws x 3 patterns x 4 schemes");
   runners[paper] = qocsim::app::RegisterPaperCommand(*paper);
-  CLI::App* run = app.add_subcommand("run", "Run a scene: slot plan, then the closed loop with its robot model");
+  CLI::App* run = app.add_subcommand(
+      "run", "Run a scene: slot plan, then the closed loop with its robot model");
   runners[run] = qocsim::app::RegisterRunCommand(*run);
-  CLI::App* validate = app.add_subcommand("validate", "Check a scene file (errors name the field and file:line)");
+  CLI::App* validate =
+      app.add_subcommand("validate", "Check a scene file (errors name the field and file:line)");
   runners[validate] = qocsim::app::RegisterValidateCommand(*validate);
-  CLI::App* ablation = app.add_subcommand("ablation", "Physical-effects ablation of a scene over several seeds");
+  CLI::App* ablation =
+      app.add_subcommand("ablation", "Physical-effects ablation of a scene over several seeds");
   runners[ablation] = qocsim::app::RegisterAblationCommand(*ablation);
-  CLI::App* render = app.add_subcommand("render", "Render a recorded run again (frames, MP4) without simulating it");
+  CLI::App* render = app.add_subcommand(
+      "render", "Render a recorded run again (frames, MP4) without simulating it");
   runners[render] = qocsim::app::RegisterRenderCommand(*render);
 
   const auto known = [&](const std::string& name) {

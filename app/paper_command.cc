@@ -28,8 +28,12 @@ render::Figure QocPerScheme(const PaperResults& r, scheduler::ReliabilityRule ru
   render::Figure fig;
   fig.title = fmt::format("Mean QoC per scheme (closed loop, {} rule)", scheduler::ToString(rule));
   for (const char* dist : {"d1", "d2"}) {
-    render::Panel panel{fmt::format("{} (sigma {})", dist, std::string(dist) == "d1" ? "0.25 ms" : "1 ms"),
-                        "scheme", "mean QoC", false, {}};
+    render::Panel panel{
+        fmt::format("{} (sigma {})", dist, std::string(dist) == "d1" ? "0.25 ms" : "1 ms"),
+        "scheme",
+        "mean QoC",
+        false,
+        {}};
     panel.y_from_zero = true;
     panel.x_ticks = {{1, "1 max QoC"}, {2, "2 min delay"}, {3, "3 max delay"}, {4, "4 SOTA"}};
     for (const auto& pattern : r.config.patterns) {
@@ -107,7 +111,8 @@ int RunPaperCommand(const PaperOptions& o) {
   if (!base.ok()) return ReportError(base.error());
   auto solve = ToSolveOptions(o.scenario);
   if (!solve.ok()) return ReportError(solve.error());
-  if (o.runs < 2) return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.runs), "--runs"));
+  if (o.runs < 2)
+    return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.runs), "--runs"));
   const std::filesystem::path dir(o.out);
   if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
   sim::PaperConfig config;
@@ -115,25 +120,28 @@ int RunPaperCommand(const PaperOptions& o) {
   config.sim_runs = o.runs;
   config.solve = *solve;
   Progress progress("qocsim paper", "cases");
-  auto results = sim::RunPaper(config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  auto results = sim::RunPaper(
+      config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!results.ok()) return ReportError(results.error());
   core::OutputSet outputs(dir);
-  std::vector<core::Status> staged{
-      outputs.Stage("results.json", sim::PaperCasesJson(*results)),
-      outputs.Stage("results.csv", sim::PaperCasesCsv(*results)),
-      outputs.Stage("report.md", sim::PaperReport(*results))};
+  std::vector<core::Status> staged{outputs.Stage("results.json", sim::PaperCasesJson(*results)),
+                                   outputs.Stage("results.csv", sim::PaperCasesCsv(*results)),
+                                   outputs.Stage("report.md", sim::PaperReport(*results))};
   for (auto rule : config.rules) {
     const std::string name = scheduler::ToString(rule);
-    staged.push_back(outputs.Stage("qoc_per_scheme_" + name + ".svg", render::RenderSvg(QocPerScheme(*results, rule))));
-    staged.push_back(outputs.Stage("delay_per_robot_" + name + ".svg", render::RenderSvg(DelayPerRobot(*results, rule))));
-    staged.push_back(outputs.Stage("qoc_vs_pattern_" + name + ".svg", render::RenderSvg(QocVsPattern(*results, rule))));
+    staged.push_back(outputs.Stage("qoc_per_scheme_" + name + ".svg",
+                                   render::RenderSvg(QocPerScheme(*results, rule))));
+    staged.push_back(outputs.Stage("delay_per_robot_" + name + ".svg",
+                                   render::RenderSvg(DelayPerRobot(*results, rule))));
+    staged.push_back(outputs.Stage("qoc_vs_pattern_" + name + ".svg",
+                                   render::RenderSvg(QocVsPattern(*results, rule))));
   }
   for (const auto& st : staged) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
-  std::printf("wrote %s/results.json, results.csv, report.md and 6 figures (%zu cases)\n", o.out.c_str(),
-              results->cases.size());
+  std::printf("wrote %s/results.json, results.csv, report.md and 6 figures (%zu cases)\n",
+              o.out.c_str(), results->cases.size());
   return 0;
 }
 

@@ -7,13 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_util.h"
-#include "app/video_output.h"
-#include "sim/recording.h"
 #include "app/commands.h"
+#include "app/video_output.h"
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "render/plot.h"
 #include "scheduler/plan_io.h"
+#include "sim/recording.h"
 #include "sim/run.h"
 
 namespace qocsim::app {
@@ -88,15 +88,23 @@ std::string CurvesCsv(const sim::ClosedLoopResult& r, bool per_robot) {
   return out;
 }
 
-std::string MetricsJson(const sim::SceneRun& run, const sim::ClosedLoopResult& r, sim::RobotModel model) {
+std::string MetricsJson(const sim::SceneRun& run, const sim::ClosedLoopResult& r,
+                        sim::RobotModel model) {
   const FleetSummary f = Summarise(r);
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < r.robots.size(); ++i) {
     const auto& o = r.robots[i];
-    robots.push_back({{"robot", i}, {"auc", Num(o.auc)}, {"qoc", o.q}, {"energy", o.energy},
-                      {"settling_time_s", Num(o.settling_time)}, {"excluded", o.excluded},
-                      {"unstable", o.unstable}, {"packets_sent", o.sent}, {"uplink_lost", o.uplink_lost},
-                      {"late", o.late}, {"downlink_lost", o.downlink_lost},
+    robots.push_back({{"robot", i},
+                      {"auc", Num(o.auc)},
+                      {"qoc", o.q},
+                      {"energy", o.energy},
+                      {"settling_time_s", Num(o.settling_time)},
+                      {"excluded", o.excluded},
+                      {"unstable", o.unstable},
+                      {"packets_sent", o.sent},
+                      {"uplink_lost", o.uplink_lost},
+                      {"late", o.late},
+                      {"downlink_lost", o.downlink_lost},
                       {"d_e2e_ms", core::ToMs(run.plan.robots[i].d_e2e_ns)},
                       {"p", run.setup.loops[i].p}});
   }
@@ -107,23 +115,37 @@ std::string MetricsJson(const sim::SceneRun& run, const sim::ClosedLoopResult& r
       {"model", sim::ToString(model)},
       {"seed", run.scene.simulation.seed},
       {"fleet",
-       {{"auc_mean", Num(f.auc)}, {"qoc_mean", f.q}, {"energy_mean", Num(f.energy)},
-        {"settling_time_mean_s", Num(f.settling)}, {"settled_robots", f.settled},
-        {"unstable_robots", f.unstable}, {"packets_sent", f.sent}, {"uplink_lost", f.ul_lost},
-        {"late", f.late}, {"downlink_lost", f.dl_lost}, {"collisions", r.collisions},
-        {"diverged", r.diverged}, {"diverged_reason", r.diverged_reason},
+       {{"auc_mean", Num(f.auc)},
+        {"qoc_mean", f.q},
+        {"energy_mean", Num(f.energy)},
+        {"settling_time_mean_s", Num(f.settling)},
+        {"settled_robots", f.settled},
+        {"unstable_robots", f.unstable},
+        {"packets_sent", f.sent},
+        {"uplink_lost", f.ul_lost},
+        {"late", f.late},
+        {"downlink_lost", f.dl_lost},
+        {"collisions", r.collisions},
+        {"diverged", r.diverged},
+        {"diverged_reason", r.diverged_reason},
         {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
         {"physics_steps", r.physics_steps}}},
       // The only part that changes from one identical run to the next.
       {"timing", {{"wall_s", r.wall_s}, {"real_time_factor", horizon / std::max(r.wall_s, 1e-9)}}},
-      {"plan", {{"scheme", static_cast<int>(run.scenario.problem.scheme)}, {"objective", run.plan.objective},
-                {"solver", run.plan.solver}, {"status", run.plan.status}, {"s0", run.plan.s0}, {"su", run.plan.su}}},
+      {"plan",
+       {{"scheme", static_cast<int>(run.scenario.problem.scheme)},
+        {"objective", run.plan.objective},
+        {"solver", run.plan.solver},
+        {"status", run.plan.status},
+        {"s0", run.plan.s0},
+        {"su", run.plan.su}}},
       {"auc_max", run.scenario.table.auc_max},
       {"robots", robots}};
   return doc.dump(2) + "\n";
 }
 
-render::Figure CurvesFigure(const std::vector<std::pair<std::string, Curve>>& curves, const std::string& title) {
+render::Figure CurvesFigure(const std::vector<std::pair<std::string, Curve>>& curves,
+                            const std::string& title) {
   render::Figure fig;
   fig.title = title;
   render::Panel panel{"disagreement |x_i - r_i - x_C|", "time [s]", "|delta| [m]", true, {}};
@@ -188,22 +210,25 @@ int RunScene(const RunOptions& o) {
   auto result = sim::RunPrepared(*run, scene->robots.model, scene->simulation.seed);
   if (!result.ok()) return ReportError(result.error());
   run->result = *result;
-  const sim::Recording recording = sim::MakeRecording(run->setup, *result, SlotTypes(run->scenario.problem.grid),
-                                                      run->scenario.problem.grid.slot_ns());
+  const sim::Recording recording =
+      sim::MakeRecording(run->setup, *result, SlotTypes(run->scenario.problem.grid),
+                         run->scenario.problem.grid.slot_ns());
   core::OutputSet outputs(dir);
   for (auto st : {outputs.Stage("trajectory.csv", sim::TrajectoryCsv(recording)),
                   outputs.Stage("recording.json", sim::RecordingJson(recording))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   const Curve curve = Disagreement(*result);
-  for (auto st : {outputs.Stage("metrics.json", MetricsJson(*run, *result, scene->robots.model)),
-                  outputs.Stage("curves.csv", CurvesCsv(*result, scene->per_robot_curves)),
-                  outputs.Stage("plan.json", scheduler::PlanToJson(run->scenario.problem, run->plan)),
-                  outputs.Stage("scene.resolved.yaml", sim::SceneToYaml(*scene)),
-                  outputs.Stage("curves.svg", render::RenderSvg(CurvesFigure(
-                                                  {{sim::ToString(scene->robots.model), curve}},
-                                                  fmt::format("{} ({} robots, {})", o.scene, scene->robots.count,
-                                                              sim::ToString(scene->robots.model)))))}) {
+  for (auto st :
+       {outputs.Stage("metrics.json", MetricsJson(*run, *result, scene->robots.model)),
+        outputs.Stage("curves.csv", CurvesCsv(*result, scene->per_robot_curves)),
+        outputs.Stage("plan.json", scheduler::PlanToJson(run->scenario.problem, run->plan)),
+        outputs.Stage("scene.resolved.yaml", sim::SceneToYaml(*scene)),
+        outputs.Stage("curves.svg",
+                      render::RenderSvg(CurvesFigure(
+                          {{sim::ToString(scene->robots.model), curve}},
+                          fmt::format("{} ({} robots, {})", o.scene, scene->robots.count,
+                                      sim::ToString(scene->robots.model)))))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
@@ -212,28 +237,30 @@ int RunScene(const RunOptions& o) {
     if (auto st = RenderRecording(recording, o.video); !st.ok()) return ReportError(st.error());
   }
   const FleetSummary f = Summarise(*result);
-  std::printf("%s: AUC %.6g s, QoC %.4f, energy %.6g, %ld/%ld packets lost (UL %ld, late %ld, DL %ld), "
-              "%ld collisions, %.2fx real time%s; wrote %s\n",
-              o.scene.c_str(), f.auc, f.q, f.energy, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
-              f.late, f.dl_lost, result->collisions,
-              core::ToSeconds(scene->simulation.horizon_ns) / std::max(result->wall_s, 1e-9),
-              result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());
+  std::printf(
+      "%s: AUC %.6g s, QoC %.4f, energy %.6g, %ld/%ld packets lost (UL %ld, late %ld, DL %ld), "
+      "%ld collisions, %.2fx real time%s; wrote %s\n",
+      o.scene.c_str(), f.auc, f.q, f.energy, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
+      f.late, f.dl_lost, result->collisions,
+      core::ToSeconds(scene->simulation.horizon_ns) / std::max(result->wall_s, 1e-9),
+      result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());
   return result->diverged ? 1 : 0;
 }
 
 int Validate(const RunOptions& o) {
   auto scene = Load(o);
   if (!scene.ok()) return ReportError(scene.error());
-  std::printf("%s: valid (%d robots, model %s, scheme %d, pattern %s)\n", o.scene.c_str(), scene->robots.count,
-              sim::ToString(scene->robots.model), static_cast<int>(scene->scheduler.scheme),
-              scene->cell.grid.pattern.c_str());
+  std::printf("%s: valid (%d robots, model %s, scheme %d, pattern %s)\n", o.scene.c_str(),
+              scene->robots.count, sim::ToString(scene->robots.model),
+              static_cast<int>(scene->scheduler.scheme), scene->cell.grid.pattern.c_str());
   return 0;
 }
 
 int Ablation(const RunOptions& o) {
   auto scene = Load(o);
   if (!scene.ok()) return ReportError(scene.error());
-  if (o.seeds < 2) return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.seeds), "--seeds"));
+  if (o.seeds < 2)
+    return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.seeds), "--seeds"));
   const std::filesystem::path dir(o.out);
   if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
   auto prepared = sim::PrepareScene(*scene);
@@ -254,24 +281,31 @@ int Ablation(const RunOptions& o) {
   std::vector<sim::ClosedLoopResult> results(levels.size() * o.seeds);
   std::vector<std::string> errors(results.size());
   Progress progress("qocsim ablation", "runs");
-  core::ParallelFor(results.size(), 0, [&](std::size_t item) {
-    const Level& level = levels[item / o.seeds];
-    sim::SceneRun run = *prepared;
-    run.setup.agv.collisions = level.collisions;
-    auto r = sim::RunPrepared(run, level.model, scene->simulation.seed + item % o.seeds);
-    if (r.ok()) {
-      results[item] = std::move(*r);
-    } else {
-      errors[item] = r.error().What();
-    }
-  }, [&](std::size_t done) { progress.Update(done, results.size()); });
+  core::ParallelFor(
+      results.size(), 0,
+      [&](std::size_t item) {
+        const Level& level = levels[item / o.seeds];
+        sim::SceneRun run = *prepared;
+        run.setup.agv.collisions = level.collisions;
+        auto r = sim::RunPrepared(run, level.model, scene->simulation.seed + item % o.seeds);
+        if (r.ok()) {
+          results[item] = std::move(*r);
+        } else {
+          errors[item] = r.error().What();
+        }
+      },
+      [&](std::size_t done) { progress.Update(done, results.size()); });
   for (const auto& e : errors) {
     if (!e.empty()) return ReportError(core::RuntimeFailure(e));
   }
-  std::string csv = "level,auc_mean,auc_ci95,qoc_mean,qoc_ci95,energy_mean,energy_ci95,settling_s,collisions_mean,real_time_factor\n";
-  std::string md = fmt::format("# Physical-effects ablation: {}\n\n{} robots, {} seeds per level, the same packet "
-                               "trace at every level.\n\n| level | AUC [s] | QoC | energy | settling [s] | collisions | x real time |\n|---|---|---|---|---|---|---|\n",
-                               o.scene, scene->robots.count, o.seeds);
+  std::string csv =
+      "level,auc_mean,auc_ci95,qoc_mean,qoc_ci95,energy_mean,energy_ci95,settling_s,collisions_"
+      "mean,real_time_factor\n";
+  std::string md = fmt::format(
+      "# Physical-effects ablation: {}\n\n{} robots, {} seeds per level, the same packet "
+      "trace at every level.\n\n| level | AUC [s] | QoC | energy | settling [s] | collisions | x "
+      "real time |\n|---|---|---|---|---|---|---|\n",
+      o.scene, scene->robots.count, o.seeds);
   ordered_json levels_json = ordered_json::array();
   std::vector<std::pair<std::string, Curve>> curves;
   for (std::size_t l = 0; l < levels.size(); ++l) {
@@ -296,21 +330,33 @@ int Ablation(const RunOptions& o) {
     const auto st = stat([](const FleetSummary& f) { return f.settling; });
     collisions /= o.seeds;
     rtf /= o.seeds;
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", levels[l].name, auc.first, auc.second, q.first, q.second,
-                       e.first, e.second, st.first, collisions, rtf);
-    md += fmt::format("| {} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} ± {:.2g} | {:.3f} | {:.1f} | {:.1f} |\n",
-                      levels[l].name, auc.first, auc.second, q.first, q.second, e.first, e.second, st.first,
-                      collisions, rtf);
-    levels_json.push_back({{"level", levels[l].name}, {"auc_mean", Num(auc.first)}, {"auc_ci95", Num(auc.second)},
-                           {"qoc_mean", q.first}, {"qoc_ci95", q.second}, {"energy_mean", Num(e.first)},
-                           {"energy_ci95", Num(e.second)}, {"settling_s", Num(st.first)},
-                           {"collisions_mean", collisions}, {"real_time_factor", rtf}});
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", levels[l].name, auc.first, auc.second,
+                       q.first, q.second, e.first, e.second, st.first, collisions, rtf);
+    md += fmt::format(
+        "| {} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} ± {:.2g} | {:.3f} | {:.1f} | {:.1f} |\n",
+        levels[l].name, auc.first, auc.second, q.first, q.second, e.first, e.second, st.first,
+        collisions, rtf);
+    levels_json.push_back({{"level", levels[l].name},
+                           {"auc_mean", Num(auc.first)},
+                           {"auc_ci95", Num(auc.second)},
+                           {"qoc_mean", q.first},
+                           {"qoc_ci95", q.second},
+                           {"energy_mean", Num(e.first)},
+                           {"energy_ci95", Num(e.second)},
+                           {"settling_s", Num(st.first)},
+                           {"collisions_mean", collisions},
+                           {"real_time_factor", rtf}});
     curves.emplace_back(levels[l].name, Disagreement(results[l * o.seeds]));
   }
   core::OutputSet outputs(dir);
-  for (auto stg : {outputs.Stage("ablation.csv", csv), outputs.Stage("ablation.md", md),
-                   outputs.Stage("ablation.json", ordered_json{{"scene", o.scene}, {"seeds", o.seeds}, {"levels", levels_json}}.dump(2) + "\n"),
-                   outputs.Stage("ablation.svg", render::RenderSvg(CurvesFigure(curves, "Disagreement per effect level (seed 1)")))}) {
+  for (auto stg :
+       {outputs.Stage("ablation.csv", csv), outputs.Stage("ablation.md", md),
+        outputs.Stage(
+            "ablation.json",
+            ordered_json{{"scene", o.scene}, {"seeds", o.seeds}, {"levels", levels_json}}.dump(2) +
+                "\n"),
+        outputs.Stage("ablation.svg", render::RenderSvg(CurvesFigure(
+                                          curves, "Disagreement per effect level (seed 1)")))}) {
     if (!stg.ok()) return ReportError(stg.error());
   }
   if (auto stc = outputs.Commit(); !stc.ok()) return ReportError(stc.error());
@@ -327,7 +373,8 @@ int RenderDir(const std::string& dir, const VideoOptions& v) {
   if (!recording.ok()) return ReportError(recording.error());
   if (auto st = RenderRecording(*recording, v); !st.ok()) return ReportError(st.error());
   std::printf("rendered %zu frames of %s%s%s\n", recording->frames.size(), dir.c_str(),
-              v.video.empty() ? "" : (" to " + v.video).c_str(), v.frames_dir.empty() ? "" : (" and " + v.frames_dir).c_str());
+              v.video.empty() ? "" : (" to " + v.video).c_str(),
+              v.frames_dir.empty() ? "" : (" and " + v.frames_dir).c_str());
   return 0;
 }
 

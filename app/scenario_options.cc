@@ -8,11 +8,13 @@ namespace qocsim::app {
 
 void AddScenarioOptions(CLI::App& app, ScenarioOptions& o, bool with_pattern_and_sigma) {
   app.add_option("--robots", o.robots, "Fleet size")->capture_default_str();
-  app.add_option("--bandwidth", o.bandwidth, "Channel bandwidth, e.g. 50MHz")->capture_default_str();
+  app.add_option("--bandwidth", o.bandwidth, "Channel bandwidth, e.g. 50MHz")
+      ->capture_default_str();
   app.add_option("--mu", o.mu, "NR numerology")->capture_default_str();
   app.add_option("--mcs", o.mcs, "MCS index")->capture_default_str();
   app.add_option("--mcs-table", o.mcs_table, "1: 64QAM, 2: 256QAM")->capture_default_str();
-  app.add_option("--payload", o.payload, "Packet per robot per period and direction")->capture_default_str();
+  app.add_option("--payload", o.payload, "Packet per robot per period and direction")
+      ->capture_default_str();
   app.add_option("--period", o.period, "Control period")->capture_default_str();
   app.add_option("--method", o.method, "PRB dimensioning: rate | tbs")->capture_default_str();
   if (with_pattern_and_sigma) {
@@ -21,12 +23,15 @@ void AddScenarioOptions(CLI::App& app, ScenarioOptions& o, bool with_pattern_and
   }
   app.add_option("--mean", o.mean, "Backhaul delay mean")->capture_default_str();
   app.add_option("--law", o.law, "truncate | clip")->capture_default_str();
-  app.add_option("--rule", o.rule, "Reliability rule: alloc (slot-accurate) | e2e (the paper's table)")
+  app.add_option("--rule", o.rule,
+                 "Reliability rule: alloc (slot-accurate) | e2e (the paper's table)")
       ->capture_default_str();
   app.add_option("--solver", o.solver, "auto | greedy | class | milp")->capture_default_str();
-  app.add_option("--time-limit", o.time_limit, "Wall-clock limit per CBC solve")->capture_default_str();
+  app.add_option("--time-limit", o.time_limit, "Wall-clock limit per CBC solve")
+      ->capture_default_str();
   app.add_flag("--no-split", o.no_split, "A robot's PRBs stay in one slot per direction");
-  app.add_option("--table-runs", o.table_runs, "Monte-Carlo runs per QoC-table point")->capture_default_str();
+  app.add_option("--table-runs", o.table_runs, "Monte-Carlo runs per QoC-table point")
+      ->capture_default_str();
   app.add_option("--kappa", o.kappa, "Consensus gain [1/s]")->capture_default_str();
   app.add_option("--horizon", o.horizon, "Horizon T")->capture_default_str();
   app.add_option("--q-ul", o.q_ul, "Uplink success probability")->capture_default_str();

@@ -29,29 +29,32 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   if (!solve.ok()) return ReportError(solve.error());
   const std::filesystem::path out(o.out);
   if (out.has_parent_path()) {
-    if (auto st = core::EnsureDirectory(out.parent_path()); !st.ok()) return ReportError(st.error());
+    if (auto st = core::EnsureDirectory(out.parent_path()); !st.ok())
+      return ReportError(st.error());
   }
   auto scenario = sim::BuildScenario(*config);
   if (!scenario.ok()) return ReportError(scenario.error());
   auto plan = scheduler::Solve(scenario->problem, *solve);
   if (!plan.ok()) return ReportError(plan.error());
-  const std::string parameters =
-      nlohmann::ordered_json{{"command", command_line},
-                             {"robots", o.scenario.robots},
-                             {"ul_prbs", scenario->dimensioning.ul.prb_per_robot},
-                             {"dl_prbs", scenario->dimensioning.dl.prb_per_robot},
-                             {"sigma", o.scenario.sigma},
-                             {"table_runs", o.scenario.table_runs},
-                             {"seed", o.scenario.seed},
-                             {"auc_max", scenario->table.auc_max}}
-          .dump();
-  if (auto st = core::WriteFileAtomically(out, scheduler::PlanToJson(scenario->problem, *plan, parameters));
+  const std::string parameters = nlohmann::ordered_json{
+      {"command", command_line},
+      {"robots", o.scenario.robots},
+      {"ul_prbs", scenario->dimensioning.ul.prb_per_robot},
+      {"dl_prbs", scenario->dimensioning.dl.prb_per_robot},
+      {"sigma", o.scenario.sigma},
+      {"table_runs", o.scenario.table_runs},
+      {"seed", o.scenario.seed},
+      {"auc_max",
+       scenario->table.auc_max}}.dump();
+  if (auto st = core::WriteFileAtomically(
+          out, scheduler::PlanToJson(scenario->problem, *plan, parameters));
       !st.ok()) {
     return ReportError(st.error());
   }
-  std::printf("scheme %d (%s), %s rule, pattern %s: %s by %s in %.2f ms, objective %.6g; wrote %s\n",
-              o.scheme, scheduler::ToString(*scheme), o.scenario.rule.c_str(), o.scenario.pattern.c_str(),
-              plan->status.c_str(), plan->solver.c_str(), plan->solve_ms, plan->objective, o.out.c_str());
+  std::printf(
+      "scheme %d (%s), %s rule, pattern %s: %s by %s in %.2f ms, objective %.6g; wrote %s\n",
+      o.scheme, scheduler::ToString(*scheme), o.scenario.rule.c_str(), o.scenario.pattern.c_str(),
+      plan->status.c_str(), plan->solver.c_str(), plan->solve_ms, plan->objective, o.out.c_str());
   if (!plan->reason.empty()) std::printf("reason: %s\n", plan->reason.c_str());
   return 0;
 }
@@ -60,7 +63,8 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
 
 CommandRunner RegisterScheduleCommand(CLI::App& app, const std::string& command_line) {
   auto o = std::make_shared<ScheduleOptions>();
-  app.add_option("--scheme", o->scheme, "1 max QoC | 2 min delay | 3 max delay | 4 min delay with Q > 0")
+  app.add_option("--scheme", o->scheme,
+                 "1 max QoC | 2 min delay | 3 max delay | 4 min delay with Q > 0")
       ->capture_default_str();
   AddScenarioOptions(app, o->scenario, true);
   app.add_option("--out", o->out, "Plan file")->capture_default_str();

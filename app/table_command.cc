@@ -54,10 +54,14 @@ core::Result<control::QocTableConfig> ToConfig(const TableOptions& o) {
   auto topology = control::ParseTopology(o.topology);
   if (!topology.ok()) return core::BadInput(topology.error().message, "--topology");
   k.topology = {*topology, o.radius};
-  if (o.on_loss == "hold") k.on_loss.mode = control::OnLossConfig::Mode::kHold;
-  else if (o.on_loss == "zero") k.on_loss.mode = control::OnLossConfig::Mode::kZero;
-  else if (o.on_loss == "timeout") k.on_loss.mode = control::OnLossConfig::Mode::kTimeout;
-  else return core::BadInput(fmt::format("'{}' is not hold, zero or timeout", o.on_loss), "--on-loss");
+  if (o.on_loss == "hold")
+    k.on_loss.mode = control::OnLossConfig::Mode::kHold;
+  else if (o.on_loss == "zero")
+    k.on_loss.mode = control::OnLossConfig::Mode::kZero;
+  else if (o.on_loss == "timeout")
+    k.on_loss.mode = control::OnLossConfig::Mode::kTimeout;
+  else
+    return core::BadInput(fmt::format("'{}' is not hold, zero or timeout", o.on_loss), "--on-loss");
   k.on_loss.timeout_periods = o.timeout_periods;
 
   network::DelayLawConfig& b = c.backhaul;
@@ -124,14 +128,17 @@ CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_lin
       ->capture_default_str();
   app.add_option("--sigma", o->sigma, "Backhaul delay standard deviation (gaussian), e.g. 1ms")
       ->capture_default_str();
-  app.add_option("--mean", o->mean, "Backhaul delay mean (gaussian, exponential) or value (constant)")
+  app.add_option("--mean", o->mean,
+                 "Backhaul delay mean (gaussian, exponential) or value (constant)")
       ->capture_default_str();
   app.add_option("--law", o->law, "How the gaussian is kept in [0, tau]: truncate | clip")
       ->capture_default_str();
-  app.add_option("--backhaul-law", o->backhaul_law,
-                 "Backhaul delay law: gaussian | constant | exponential | shifted_gamma | empirical")
+  app.add_option(
+         "--backhaul-law", o->backhaul_law,
+         "Backhaul delay law: gaussian | constant | exponential | shifted_gamma | empirical")
       ->capture_default_str();
-  app.add_option("--shift", o->shift, "Shift of the exponential / shifted_gamma law")->capture_default_str();
+  app.add_option("--shift", o->shift, "Shift of the exponential / shifted_gamma law")
+      ->capture_default_str();
   app.add_option("--scale", o->scale, "Scale of the shifted_gamma law")->capture_default_str();
   app.add_option("--shape", o->shape, "Shape of the shifted_gamma law")->capture_default_str();
   app.add_option("--histogram", o->histogram, "Empirical law: CSV lower_ms,upper_ms,weight");
@@ -140,8 +147,10 @@ CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_lin
   app.add_option("--kappa", o->kappa, "Consensus gain kappa [1/s]")->capture_default_str();
   app.add_option("--horizon", o->horizon, "Horizon T, e.g. 2s")->capture_default_str();
   app.add_option("--period", o->period, "Control period tau, e.g. 10ms")->capture_default_str();
-  app.add_option("--mu", o->mu, "NR numerology (slot = 1ms / 2^mu): the delay step")->capture_default_str();
-  app.add_option("--pattern", o->pattern, "TDD pattern over U/D, for --curve grid")->capture_default_str();
+  app.add_option("--mu", o->mu, "NR numerology (slot = 1ms / 2^mu): the delay step")
+      ->capture_default_str();
+  app.add_option("--pattern", o->pattern, "TDD pattern over U/D, for --curve grid")
+      ->capture_default_str();
   app.add_option("--q-ul", o->q_ul, "Uplink success probability")->capture_default_str();
   app.add_option("--q-dl", o->q_dl, "Downlink success probability")->capture_default_str();
   app.add_option("--reliability-points", o->reliability_points, "Points of the reliability curve")

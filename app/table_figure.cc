@@ -49,7 +49,10 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
   }
   if (Has(c, Curve::kGrid)) {
     render::Panel p{fmt::format("QoC table G(d_e2e, d_alloc), {}", c.slot_grid.pattern),
-                    "d_e2e [ms]", "mean AUC [s]", true, {}};
+                    "d_e2e [ms]",
+                    "mean AUC [s]",
+                    true,
+                    {}};
     std::map<core::TimeNs, render::Series> by_alloc;
     for (const auto& r : table.rows) {
       if (r.curve != Curve::kGrid) continue;

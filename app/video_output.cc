@@ -16,8 +16,10 @@ namespace {
 core::Result<std::pair<int, int>> ParseSize(const std::string& s) {
   int w = 0, h = 0;
   char x = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 16 || h < 16 || w > 7680 || h > 4320) {
-    return core::BadInput(fmt::format("'{}' is not WIDTHxHEIGHT within 16x16..7680x4320", s), "--size");
+  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 16 || h < 16 ||
+      w > 7680 || h > 4320) {
+    return core::BadInput(fmt::format("'{}' is not WIDTHxHEIGHT within 16x16..7680x4320", s),
+                          "--size");
   }
   return std::pair{w, h};
 }
@@ -39,8 +41,10 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
   }
   auto cam = ParseCamera(o.camera);
   if (!cam.ok()) return cam.error();
-  if (o.fps < 1 || o.fps > 240) return core::BadInput(fmt::format("must be 1..240, got {}", o.fps), "--fps");
-  if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8) return core::BadInput("must be 1, 2, 4 or 8", "--msaa");
+  if (o.fps < 1 || o.fps > 240)
+    return core::BadInput(fmt::format("must be 1..240, got {}", o.fps), "--fps");
+  if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8)
+    return core::BadInput("must be 1, 2, 4 or 8", "--msaa");
   if (!o.mesh.empty()) {
     auto mesh = render::LoadMesh(o.mesh, 0.89, 0.58, 0.35);
     if (!mesh.ok()) return mesh.error();
@@ -48,8 +52,9 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
   return core::Ok{};
 }
 
-render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f, render::CameraPreset camera,
-                                 const std::vector<double>& mean_delta, double extent) {
+render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,
+                                 render::CameraPreset camera, const std::vector<double>& mean_delta,
+                                 double extent) {
   const sim::Frame& fr = r.frames[f];
   render::RenderScene s;
   s.camera = camera;
@@ -62,8 +67,11 @@ render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f, render:
     // Colour by disagreement relative to the start: green when met, red when as far as at t = 0.
     const double d0 = std::max(sim::Disagreement(r, 0, i), 1e-9);
     const float k = static_cast<float>(std::clamp(sim::Disagreement(r, f, i) / d0, 0.0, 1.0));
-    s.agvs.push_back({fr.points[i].x, fr.points[i].y, fr.yaw[i],
-                      {0.15f + 0.7f * k, 0.65f - 0.45f * k, 0.3f - 0.1f * k}, fr.lost[i] != 0});
+    s.agvs.push_back({fr.points[i].x,
+                      fr.points[i].y,
+                      fr.yaw[i],
+                      {0.15f + 0.7f * k, 0.65f - 0.45f * k, 0.3f - 0.1f * k},
+                      fr.lost[i] != 0});
   }
   if (r.robots <= 200) {  // trails of the last second
     const std::size_t from = f >= 30 ? f - 30 : 0;
@@ -74,7 +82,8 @@ render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f, render:
   }
   s.curve_t_max = std::max(r.frames.back().t, 1e-9);
   s.curve_value_max = std::max(mean_delta.front(), 1e-9);
-  for (std::size_t g = 0; g <= f; ++g) s.curve_t.push_back(r.frames[g].t), s.curve_value.push_back(mean_delta[g]);
+  for (std::size_t g = 0; g <= f; ++g)
+    s.curve_t.push_back(r.frames[g].t), s.curve_value.push_back(mean_delta[g]);
   s.slot_pattern = r.pattern;
   const auto t_ns = static_cast<core::TimeNs>(std::llround(fr.t * 1e9));
   s.current_slot = static_cast<int>((t_ns % r.period_ns) / r.slot_ns);
@@ -98,7 +107,8 @@ core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
   double extent = 2.0;
   for (int i = 0; i < r.robots; ++i) {
     const auto& p = r.frames.front().points[i];
-    extent = std::max(extent, std::hypot(p.x - r.consensus_point.x, p.y - r.consensus_point.y) + 1.0);
+    extent =
+        std::max(extent, std::hypot(p.x - r.consensus_point.x, p.y - r.consensus_point.y) + 1.0);
   }
   if (camera == render::CameraPreset::kFollow) extent *= 0.6;
   std::optional<render::VideoWriter> video;

@@ -11,11 +11,11 @@
 namespace qocsim::app {
 
 struct VideoOptions {
-  std::string video;          // MP4 path (empty: none)
-  std::string frames_dir;     // PNG per frame (empty: none)
+  std::string video;       // MP4 path (empty: none)
+  std::string frames_dir;  // PNG per frame (empty: none)
   std::string size = "1280x720";
   std::string camera = "perspective";  // top | perspective | follow
-  std::string mesh;           // OBJ/glTF/STL (empty: a box)
+  std::string mesh;                    // OBJ/glTF/STL (empty: a box)
   int msaa = 1;
   int fps = 30;
 };
@@ -24,7 +24,8 @@ struct VideoOptions {
 core::Status ValidateVideoOptions(const VideoOptions& o);
 core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
 // The scene of frame f.
-render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f, render::CameraPreset camera,
-                                 const std::vector<double>& mean_delta, double extent);
+render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,
+                                 render::CameraPreset camera, const std::vector<double>& mean_delta,
+                                 double extent);
 
 }  // namespace qocsim::app

@@ -67,14 +67,17 @@ double TimeBaseline(agv::FleetKind kind, int n, int steps) {
 }  // namespace
 
 int main() {
-  std::printf("model,agvs,step_ms,us_per_agv_step,real_time_factor_1khz,baseline_step_ms,ratio_to_baseline\n");
+  std::printf(
+      "model,agvs,step_ms,us_per_agv_step,real_time_factor_1khz,baseline_step_ms,ratio_to_"
+      "baseline\n");
   for (auto kind : {agv::FleetKind::kRigid, agv::FleetKind::kWheeled}) {
     for (int n : {80, 500, 1000}) {
       const int steps = n <= 80 ? 2000 : 500;
       const double fleet = TimeFleet(kind, n, steps);
       const double base = TimeBaseline(kind, n, steps);
-      std::printf("%s,%d,%.4f,%.3f,%.2f,%.4f,%.3f\n", kind == agv::FleetKind::kRigid ? "rigid" : "wheeled", n,
-                  fleet * 1e3, fleet * 1e6 / n, 0.001 / fleet, base * 1e3, fleet / base);
+      std::printf("%s,%d,%.4f,%.3f,%.2f,%.4f,%.3f\n",
+                  kind == agv::FleetKind::kRigid ? "rigid" : "wheeled", n, fleet * 1e3,
+                  fleet * 1e6 / n, 0.001 / fleet, base * 1e3, fleet / base);
     }
   }
   return 0;

@@ -46,8 +46,10 @@ int main(int argc, char** argv) {
       place(f);
       (*renderer)->Draw(s);
     }
-    const double render_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames;
-    const std::string path = (std::filesystem::temp_directory_path() / "qocsim_render_bench.mp4").string();
+    const double render_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames;
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "qocsim_render_bench.mp4").string();
     auto video = VideoWriter::Open(path, 1280, 720, 30);
     if (!video.ok()) return 1;
     s.curve_t.clear();
@@ -58,7 +60,8 @@ int main(int argc, char** argv) {
       if (!video->Add((*renderer)->Draw(s)).ok()) return 1;
     }
     if (!video->Close().ok()) return 1;
-    const double both_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames;
+    const double both_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - start).count() / frames;
     std::printf("%d,%d,%.2f,%.2f,%.1f\n", n, frames, render_ms, both_ms, 1000.0 / both_ms);
     std::filesystem::remove(path);
   }

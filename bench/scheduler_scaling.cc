@@ -42,9 +42,11 @@ int main(int argc, char** argv) {
           csv += fmt::format("{},{},{},{},{},{},{:.3f},{},{}\n", scheduler::ToString(rule), scheme,
                              scheduler::ToString(solver), n, p.capacity, plan->status,
                              plan->solve_ms, plan->objective, plan->gap);
-          std::fprintf(stderr, "%s scheme %d %s N=%d: %s %.1f ms\n", scheduler::ToString(rule), scheme,
-                       scheduler::ToString(solver), n, plan->status.c_str(), plan->solve_ms);
-          if (solver == scheduler::SolverKind::kMilp && plan->status != "optimal") milp_alive = false;
+          std::fprintf(stderr, "%s scheme %d %s N=%d: %s %.1f ms\n", scheduler::ToString(rule),
+                       scheme, scheduler::ToString(solver), n, plan->status.c_str(),
+                       plan->solve_ms);
+          if (solver == scheduler::SolverKind::kMilp && plan->status != "optimal")
+            milp_alive = false;
         }
       }
     }

@@ -26,10 +26,12 @@ void BM_Run(benchmark::State& state, control::LoopParams loop) {
 }
 
 BENCHMARK_CAPTURE(BM_Run, deterministic_3ms, control::LoopParams::SingleP(3'000'000, 1.0))
-    ->Arg(80)->Arg(1000);
+    ->Arg(80)
+    ->Arg(1000);
 BENCHMARK_CAPTURE(BM_Run, stochastic_3ms,
                   control::LoopParams::Decomposed(3'000'000, 0.99, 0.9713, 0.99))
-    ->Arg(80)->Arg(1000);
+    ->Arg(80)
+    ->Arg(1000);
 
 }  // namespace
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/assert.h"
 #include "control/segment.h"
+#include "core/assert.h"
 #include "core/simd.h"
 
 namespace qocsim::control {
@@ -32,20 +32,35 @@ using core::simd::Store;
 struct RunState {
   explicit RunState(int n)
       : padded(core::simd::Padded(n)),
-        yx(padded), yy(padded), hx(padded), hy(padded), ux(padded), uy(padded), cx(padded),
-        cy(padded), s2(padded), s1x(padded), s1y(padded), energy(padded), delay(padded),
-        q_ul(padded), p(padded), uniform(padded), ul_ok(padded, 1.0), delivered(padded, 1.0),
+        yx(padded),
+        yy(padded),
+        hx(padded),
+        hy(padded),
+        ux(padded),
+        uy(padded),
+        cx(padded),
+        cy(padded),
+        s2(padded),
+        s1x(padded),
+        s1y(padded),
+        energy(padded),
+        delay(padded),
+        q_ul(padded),
+        p(padded),
+        uniform(padded),
+        ul_ok(padded, 1.0),
+        delivered(padded, 1.0),
         missed(padded) {}
   int padded;
-  std::vector<double> yx, yy;    // x - r, shifted by the initial centroid [m]
-  std::vector<double> hx, hy;    // x_hat - r at the edge
-  std::vector<double> ux, uy;    // command computed this period
-  std::vector<double> cx, cy;    // command in effect
+  std::vector<double> yx, yy;                // x - r, shifted by the initial centroid [m]
+  std::vector<double> hx, hy;                // x_hat - r at the edge
+  std::vector<double> ux, uy;                // command computed this period
+  std::vector<double> cx, cy;                // command in effect
   std::vector<double> s2, s1x, s1y, energy;  // integral |y|^2, integral y, integral |u|^2
   std::vector<double> delay, q_ul, p;        // loop parameters: d_e2e [s], probabilities
-  std::vector<double> uniform;   // this period's draw per robot
+  std::vector<double> uniform;               // this period's draw per robot
   std::vector<double> ul_ok, delivered;      // 1 or 0
-  std::vector<double> missed;    // consecutive missed commands (exact integers)
+  std::vector<double> missed;                // consecutive missed commands (exact integers)
 };
 
 // Pass 1 of a period: loop outcomes from this period's uniforms (u < p: delivered;
@@ -160,7 +175,8 @@ core::Result<ConsensusModel> ConsensusModel::Make(const ConsensusConfig& c) {
   }
   if (c.period_ns <= 0) return BadInput("must be > 0", "period");
   if (c.horizon_ns <= 0) return BadInput("must be > 0", "horizon");
-  if (c.horizon_ns / c.period_ns > 1'000'000'000) return BadInput("more than 1e9 periods", "horizon");
+  if (c.horizon_ns / c.period_ns > 1'000'000'000)
+    return BadInput("more than 1e9 periods", "horizon");
   if (c.sample_offset_ns < 0 || c.sample_offset_ns >= c.period_ns) {
     return BadInput("must be in [0, period)", "sample_offset");
   }
@@ -201,8 +217,9 @@ double RunMetrics::MeanEnergy() const {
 }
 
 int RunMetrics::UnstableCount() const {
-  return static_cast<int>(std::count_if(robots.begin(), robots.end(),
-                                        [](const RobotMetrics& r) { return !r.excluded && r.unstable; }));
+  return static_cast<int>(std::count_if(robots.begin(), robots.end(), [](const RobotMetrics& r) {
+    return !r.excluded && r.unstable;
+  }));
 }
 
 int RunMetrics::IncludedCount() const {
@@ -215,7 +232,8 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
   const ConsensusConfig& c = model.config();
   const int n = c.robots;
   QOCSIM_DEMAND(in.initial != nullptr && static_cast<int>(in.initial->size()) == n);
-  QOCSIM_DEMAND(in.loops != nullptr && (in.loops->size() == 1 || static_cast<int>(in.loops->size()) == n));
+  QOCSIM_DEMAND(in.loops != nullptr &&
+                (in.loops->size() == 1 || static_cast<int>(in.loops->size()) == n));
   QOCSIM_DEMAND(in.offsets == nullptr || static_cast<int>(in.offsets->size()) == n);
   const std::vector<Point2>& x0 = *in.initial;
   const std::vector<LoopParams>& loops = *in.loops;
@@ -260,10 +278,10 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
 
   RunMetrics out;
   const double horizon = core::ToSeconds(c.horizon_ns);
-  const double missed_limit = c.on_loss.mode == OnLossConfig::Mode::kHold
-                               ? std::numeric_limits<double>::infinity()
-                           : c.on_loss.mode == OnLossConfig::Mode::kZero ? 0
-                                                                         : c.on_loss.timeout_periods;
+  const double missed_limit =
+      c.on_loss.mode == OnLossConfig::Mode::kHold   ? std::numeric_limits<double>::infinity()
+      : c.on_loss.mode == OnLossConfig::Mode::kZero ? 0
+                                                    : c.on_loss.timeout_periods;
   if (paths) {
     paths->assign(n, {});
     for (int i = 0; i < n; ++i) (*paths)[i].push_back({0.0, {s.yx[i], s.yy[i]}});

@@ -43,15 +43,15 @@ struct LoopParams {
 };
 
 struct ConsensusConfig {
-  int robots = 80;                                   // N >= 2
-  double kappa = 1.25;                               // control gain [1/s], > 0
-  core::TimeNs period_ns = 10 * core::kNsPerMs;      // tau
-  core::TimeNs horizon_ns = 2 * core::kNsPerS;       // T, > 0
-  core::TimeNs sample_offset_ns = 0;                 // s0 * h: first sample time, < period
+  int robots = 80;                               // N >= 2
+  double kappa = 1.25;                           // control gain [1/s], > 0
+  core::TimeNs period_ns = 10 * core::kNsPerMs;  // tau
+  core::TimeNs horizon_ns = 2 * core::kNsPerS;   // T, > 0
+  core::TimeNs sample_offset_ns = 0;             // s0 * h: first sample time, < period
   TopologyConfig topology;
   OnLossConfig on_loss;
-  double unstable_auc = 1.0;                         // AUC above this [s] counts as unstable
-  bool initial_centroid = false;                     // x_C = centroid at t=0 instead of t=T
+  double unstable_auc = 1.0;      // AUC above this [s] counts as unstable
+  bool initial_centroid = false;  // x_C = centroid at t=0 instead of t=T
 };
 
 // Validated config, shared read-only by every run.
@@ -71,20 +71,21 @@ struct PathPoint {
 };
 
 struct RobotMetrics {
-  double auc = 0.0;            // integral |delta|^2 / |delta(0)|^2 [s]; +inf if diverged
-  double energy = 0.0;         // integral |u|^2 [m^2/s]
-  double settling_time = std::numeric_limits<double>::quiet_NaN();  // NaN: not settled / not recorded
-  bool excluded = false;       // |delta(0)| too small for a meaningful AUC
-  bool unstable = false;       // auc > unstable_auc or non-finite
+  double auc = 0.0;     // integral |delta|^2 / |delta(0)|^2 [s]; +inf if diverged
+  double energy = 0.0;  // integral |u|^2 [m^2/s]
+  double settling_time =
+      std::numeric_limits<double>::quiet_NaN();  // NaN: not settled / not recorded
+  bool excluded = false;                         // |delta(0)| too small for a meaningful AUC
+  bool unstable = false;                         // auc > unstable_auc or non-finite
 };
 
 struct RunMetrics {
   std::vector<RobotMetrics> robots;
-  Point2 consensus_point;      // x_C
-  std::int64_t loops = 0;      // robot-periods
+  Point2 consensus_point;  // x_C
+  std::int64_t loops = 0;  // robot-periods
   std::int64_t uplinks_lost = 0;
   std::int64_t commands_lost = 0;  // uplink arrived but the command did not
-  bool diverged = false;       // positions became non-finite or exploded
+  bool diverged = false;           // positions became non-finite or exploded
   double diverged_at = std::numeric_limits<double>::quiet_NaN();  // [s]
 
   // Means over robots that are not excluded.
@@ -95,14 +96,14 @@ struct RunMetrics {
 };
 
 struct RunInputs {
-  const std::vector<Point2>* initial = nullptr;  // N positions [m]
-  const std::vector<Point2>* offsets = nullptr;  // formation offsets r_i (nullptr: none)
+  const std::vector<Point2>* initial = nullptr;    // N positions [m]
+  const std::vector<Point2>* offsets = nullptr;    // formation offsets r_i (nullptr: none)
   const std::vector<LoopParams>* loops = nullptr;  // one per robot, or one for all
 };
 
-// One run; loop outcomes come from `rng`. `paths`, when given, receives every robot's breakpoints (and enables settling time).
-RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& inputs,
-                       core::RandomLanes& rng,
+// One run; loop outcomes come from `rng`. `paths`, when given, receives every robot's breakpoints
+// (and enables settling time).
+RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& inputs, core::RandomLanes& rng,
                        std::vector<std::vector<PathPoint>>* paths = nullptr);
 
 // N positions i.i.d. uniform in a side x side square centred on the origin.

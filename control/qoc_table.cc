@@ -18,9 +18,9 @@ constexpr std::uint64_t kLayoutStream = 0x4C41594F5554ULL;  // "LAYOUT"
 constexpr std::uint64_t kLoopStream = 0x4C4F4F50ULL;        // "LOOP"
 
 struct Point {
-  TableRow row;         // identity filled in; statistics after the runs
+  TableRow row;  // identity filled in; statistics after the runs
   LoopParams loop;
-  std::uint64_t key;    // (curve, index within curve): independent of the other curves asked
+  std::uint64_t key;  // (curve, index within curve): independent of the other curves asked
 };
 
 struct RunSummary {
@@ -40,8 +40,7 @@ TableRow MakeRow(Curve curve, core::TimeNs d_e2e_ns, double p) {
   return row;
 }
 
-core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c,
-                                            const network::SlotGrid& grid,
+core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c, const network::SlotGrid& grid,
                                             const network::DelayLaw& backhaul) {
   std::vector<Point> points;
   const core::TimeNs h = grid.slot_ns();
@@ -53,7 +52,8 @@ core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c,
     switch (curve) {
       case Curve::kDeterministic:
         for (int j = 0; j <= slots; ++j) {
-          points.push_back({MakeRow(curve, j * h, 1.0), LoopParams::SingleP(j * h, 1.0), key(curve, j)});
+          points.push_back(
+              {MakeRow(curve, j * h, 1.0), LoopParams::SingleP(j * h, 1.0), key(curve, j)});
         }
         break;
       case Curve::kReliability:
@@ -64,8 +64,8 @@ core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c,
         break;
       case Curve::kStochastic:
         for (int j = 0; j <= slots; ++j) {
-          const LoopParams lp = LoopParams::Decomposed(
-              j * h, c.q_ul, backhaul.Cdf(core::ToSeconds(j * h)), c.q_dl);
+          const LoopParams lp =
+              LoopParams::Decomposed(j * h, c.q_ul, backhaul.Cdf(core::ToSeconds(j * h)), c.q_dl);
           points.push_back({MakeRow(curve, j * h, lp.p), lp, key(curve, j)});
         }
         break;
@@ -208,20 +208,25 @@ core::Result<QocTable> ComputeQocTable(
 
 const char* ToString(Curve curve) {
   switch (curve) {
-    case Curve::kDeterministic: return "deterministic";
-    case Curve::kReliability: return "reliability";
-    case Curve::kStochastic: return "stochastic";
-    case Curve::kGrid: return "grid";
+    case Curve::kDeterministic:
+      return "deterministic";
+    case Curve::kReliability:
+      return "reliability";
+    case Curve::kStochastic:
+      return "stochastic";
+    case Curve::kGrid:
+      return "grid";
   }
   return "unknown";
 }
 
 core::Result<Curve> ParseCurve(const std::string& text) {
-  for (auto curve : {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic, Curve::kGrid}) {
+  for (auto curve :
+       {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic, Curve::kGrid}) {
     if (text == ToString(curve)) return curve;
   }
-  return BadInput(fmt::format(
-      "'{}' is not a curve (deterministic, reliability, stochastic, grid)", text));
+  return BadInput(
+      fmt::format("'{}' is not a curve (deterministic, reliability, stochastic, grid)", text));
 }
 
 }  // namespace qocsim::control

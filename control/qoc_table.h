@@ -18,41 +18,41 @@ enum class Curve {
   kDeterministic,  // delay d on the slot grid 0..tau, p = 1
   kReliability,    // d = 0, single-p loop with p from 0 to 1
   kStochastic,     // delay d, p = q_ul * F_back(d) * q_dl (the e2e rule)
-  kGrid,           // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
+  kGrid,  // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
 };
 
 struct QocTableConfig {
-  ConsensusConfig consensus;                    // N, kappa, tau, T, topology, on_loss
+  ConsensusConfig consensus;  // N, kappa, tau, T, topology, on_loss
   std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
-  int runs = 1000;                              // Monte-Carlo runs per point, >= 2
+  int runs = 1000;  // Monte-Carlo runs per point, >= 2
   std::uint64_t seed = 1;
-  unsigned threads = 0;                         // 0: one per core; results do not depend on it
-  double square_side = 20.0;                    // initial layout: uniform in this square [m]
-  network::SlotGridConfig slot_grid;            // mu sets the delay step; pattern for kGrid
-  int reliability_points = 21;                  // p = 0, 1/(n-1), ..., 1
-  double q_ul = 0.99;                           // uplink success probability
-  double q_dl = 0.99;                           // downlink success probability
-  network::DelayLawConfig backhaul;             // D_back
+  unsigned threads = 0;               // 0: one per core; results do not depend on it
+  double square_side = 20.0;          // initial layout: uniform in this square [m]
+  network::SlotGridConfig slot_grid;  // mu sets the delay step; pattern for kGrid
+  int reliability_points = 21;        // p = 0, 1/(n-1), ..., 1
+  double q_ul = 0.99;                 // uplink success probability
+  double q_dl = 0.99;                 // downlink success probability
+  network::DelayLawConfig backhaul;   // D_back
 };
 
 struct TableRow {
   Curve curve = Curve::kDeterministic;
   core::TimeNs d_e2e_ns = 0;
-  std::optional<core::TimeNs> d_alloc_ns;       // grid points only
-  double p = 1.0;                               // loop reliability
-  double auc_mean = 0.0;                        // over robots and runs [s]
-  double auc_ci95 = 0.0;                        // half-width, from the run means
-  double qoc = 0.0;                             // (AUC_max - auc_mean) / AUC_max; 0 if unstable
-  double energy_mean = 0.0;                     // integral |u|^2 [m^2/s]
-  double unstable_fraction = 0.0;               // robot-runs with AUC_i > threshold or diverged
+  std::optional<core::TimeNs> d_alloc_ns;  // grid points only
+  double p = 1.0;                          // loop reliability
+  double auc_mean = 0.0;                   // over robots and runs [s]
+  double auc_ci95 = 0.0;                   // half-width, from the run means
+  double qoc = 0.0;                        // (AUC_max - auc_mean) / AUC_max; 0 if unstable
+  double energy_mean = 0.0;                // integral |u|^2 [m^2/s]
+  double unstable_fraction = 0.0;          // robot-runs with AUC_i > threshold or diverged
   int diverged_runs = 0;
-  std::int64_t excluded_robots = 0;             // robot-runs with |delta(0)| ~ 0
+  std::int64_t excluded_robots = 0;  // robot-runs with |delta(0)| ~ 0
 };
 
 struct QocTable {
   std::vector<TableRow> rows;
-  double auc_max = 0.0;                         // largest stable mean AUC of the table
-  std::string backhaul;                         // the delay law, described
+  double auc_max = 0.0;  // largest stable mean AUC of the table
+  std::string backhaul;  // the delay law, described
 };
 
 // Checks every parameter (naming the field) without computing anything.

@@ -17,13 +17,18 @@ std::string Num(double v) {
   return fmt::format("{}", v);
 }
 
-ordered_json JsonNum(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+ordered_json JsonNum(double v) {
+  return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
+}
 
 const char* ToString(OnLossConfig::Mode mode) {
   switch (mode) {
-    case OnLossConfig::Mode::kHold: return "hold";
-    case OnLossConfig::Mode::kZero: return "zero";
-    case OnLossConfig::Mode::kTimeout: return "timeout";
+    case OnLossConfig::Mode::kHold:
+      return "hold";
+    case OnLossConfig::Mode::kZero:
+      return "zero";
+    case OnLossConfig::Mode::kTimeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -33,10 +38,10 @@ const char* ToString(OnLossConfig::Mode mode) {
 std::string TableToCsv(const QocTable& table) {
   std::string out = std::string(kTableCsvHeader) + "\n";
   for (const TableRow& r : table.rows) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{}\n", ToString(r.curve), Num(core::ToMs(r.d_e2e_ns)),
-                       r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "", Num(r.p),
-                       Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
-                       Num(r.unstable_fraction));
+    out +=
+        fmt::format("{},{},{},{},{},{},{},{},{}\n", ToString(r.curve), Num(core::ToMs(r.d_e2e_ns)),
+                    r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "", Num(r.p), Num(r.auc_mean),
+                    Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean), Num(r.unstable_fraction));
   }
   return out;
 }

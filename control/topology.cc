@@ -87,16 +87,20 @@ core::Result<TopologyKind> ParseTopology(const std::string& text) {
                     TopologyKind::kRandomGeometric}) {
     if (text == ToString(kind)) return kind;
   }
-  return core::BadInput(fmt::format(
-      "'{}' is not a topology (complete, ring, grid, random_geometric)", text));
+  return core::BadInput(
+      fmt::format("'{}' is not a topology (complete, ring, grid, random_geometric)", text));
 }
 
 const char* ToString(TopologyKind kind) {
   switch (kind) {
-    case TopologyKind::kComplete: return "complete";
-    case TopologyKind::kRing: return "ring";
-    case TopologyKind::kGrid: return "grid";
-    case TopologyKind::kRandomGeometric: return "random_geometric";
+    case TopologyKind::kComplete:
+      return "complete";
+    case TopologyKind::kRing:
+      return "ring";
+    case TopologyKind::kGrid:
+      return "grid";
+    case TopologyKind::kRandomGeometric:
+      return "random_geometric";
   }
   return "unknown";
 }

@@ -24,8 +24,8 @@ struct Graph {
   int degree(int i) const { return complete ? -1 : offsets[i + 1] - offsets[i]; }
 };
 
-// Ring: i links i-1 and i+1 (mod N). Grid: robots row-major on a ceil(sqrt N)-wide grid, 4-connected.
-// Random geometric: |x_i(0) - x_j(0)| < radius.
+// Ring: i links i-1 and i+1 (mod N). Grid: robots row-major on a ceil(sqrt N)-wide grid,
+// 4-connected. Random geometric: |x_i(0) - x_j(0)| < radius.
 Graph MakeGraph(const TopologyConfig& config, const std::vector<Point2>& initial);
 
 // Whether every robot can reach every other (consensus is then reachable).

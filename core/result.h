@@ -29,7 +29,7 @@ inline Error RuntimeFailure(std::string message, std::string where = {}) {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}  // NOLINT: implicit by design
+  Result(T value) : v_(std::move(value)) {}      // NOLINT: implicit by design
   Result(Error error) : v_(std::move(error)) {}  // NOLINT
 
   bool ok() const { return v_.index() == 0; }
@@ -54,8 +54,8 @@ using Status = Result<Ok>;
 }  // namespace qocsim::core
 
 // Propagates an error out of a function returning Result<...>.
-#define QOCSIM_TRY(expr)                          \
-  do {                                            \
-    auto qocsim_try_ = (expr);                    \
+#define QOCSIM_TRY(expr)                               \
+  do {                                                 \
+    auto qocsim_try_ = (expr);                         \
     if (!qocsim_try_.ok()) return qocsim_try_.error(); \
   } while (0)

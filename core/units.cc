@@ -32,8 +32,8 @@ Result<double> ParseWithUnit(std::string_view text, const std::array<Unit, N>& u
   std::string_view unit(ptr, static_cast<std::size_t>(trimmed.data() + trimmed.size() - ptr));
   while (!unit.empty() && unit.front() == ' ') unit.remove_prefix(1);
   if (unit.empty()) {
-    return BadInput(fmt::format("'{}' has no unit; a {} needs one (write e.g. {})", text, what,
-                                example));
+    return BadInput(
+        fmt::format("'{}' has no unit; a {} needs one (write e.g. {})", text, what, example));
   }
   for (const Unit& u : units) {
     if (u.name == unit) {
@@ -43,16 +43,21 @@ Result<double> ParseWithUnit(std::string_view text, const std::array<Unit, N>& u
       return value * u.scale;
     }
   }
-  return BadInput(fmt::format("'{}': unknown unit '{}' for a {} (write e.g. {})", text, unit,
-                              what, example));
+  return BadInput(
+      fmt::format("'{}': unknown unit '{}' for a {} (write e.g. {})", text, unit, what, example));
 }
 
-constexpr std::array<Unit, 5> kDurationUnits{{
-    {"ns", 1.0}, {"us", 1e3}, {"ms", 1e6}, {"s", 1e9}, {"min", 60e9}}};
-constexpr std::array<Unit, 4> kFrequencyUnits{{
-    {"Hz", 1.0}, {"kHz", 1e3}, {"MHz", 1e6}, {"GHz", 1e9}}};
-constexpr std::array<Unit, 7> kDataUnits{{
-    {"bit", 1.0}, {"kbit", 1e3}, {"Mbit", 1e6}, {"B", 8.0}, {"kB", 8e3}, {"KiB", 8.0 * 1024}, {"MB", 8e6}}};
+constexpr std::array<Unit, 5> kDurationUnits{
+    {{"ns", 1.0}, {"us", 1e3}, {"ms", 1e6}, {"s", 1e9}, {"min", 60e9}}};
+constexpr std::array<Unit, 4> kFrequencyUnits{
+    {{"Hz", 1.0}, {"kHz", 1e3}, {"MHz", 1e6}, {"GHz", 1e9}}};
+constexpr std::array<Unit, 7> kDataUnits{{{"bit", 1.0},
+                                          {"kbit", 1e3},
+                                          {"Mbit", 1e6},
+                                          {"B", 8.0},
+                                          {"kB", 8e3},
+                                          {"KiB", 8.0 * 1024},
+                                          {"MB", 8e6}}};
 
 }  // namespace
 

@@ -247,11 +247,16 @@ const char* ToString(BoundMode mode) { return mode == BoundMode::kClip ? "clip" 
 
 const char* ToString(DelayLawKind kind) {
   switch (kind) {
-    case DelayLawKind::kConstant: return "constant";
-    case DelayLawKind::kGaussian: return "gaussian";
-    case DelayLawKind::kExponential: return "exponential";
-    case DelayLawKind::kShiftedGamma: return "shifted_gamma";
-    case DelayLawKind::kEmpirical: return "empirical";
+    case DelayLawKind::kConstant:
+      return "constant";
+    case DelayLawKind::kGaussian:
+      return "gaussian";
+    case DelayLawKind::kExponential:
+      return "exponential";
+    case DelayLawKind::kShiftedGamma:
+      return "shifted_gamma";
+    case DelayLawKind::kEmpirical:
+      return "empirical";
   }
   return "unknown";
 }

@@ -18,15 +18,16 @@ enum class BoundMode { kTruncate, kClip };
 
 struct DelayLawConfig {
   DelayLawKind kind = DelayLawKind::kGaussian;
-  core::TimeNs mean_ns = 500 * core::kNsPerUs;        // constant: the delay; gaussian mean; exponential mean above shift
-  core::TimeNs sigma_ns = 1 * core::kNsPerMs;         // gaussian standard deviation (> 0)
-  core::TimeNs lo_ns = 0;                             // gaussian bounds, lo < hi
+  core::TimeNs mean_ns =
+      500 * core::kNsPerUs;  // constant: the delay; gaussian mean; exponential mean above shift
+  core::TimeNs sigma_ns = 1 * core::kNsPerMs;  // gaussian standard deviation (> 0)
+  core::TimeNs lo_ns = 0;                      // gaussian bounds, lo < hi
   core::TimeNs hi_ns = 10 * core::kNsPerMs;
   BoundMode bound = BoundMode::kTruncate;
-  double shape = 2.0;                                 // gamma shape k (> 0)
-  core::TimeNs scale_ns = 250 * core::kNsPerUs;       // gamma scale theta (> 0)
-  core::TimeNs shift_ns = 0;                          // exponential / gamma shift (>= 0)
-  std::string histogram_csv;                          // empirical: CSV lower_ms,upper_ms,weight
+  double shape = 2.0;                            // gamma shape k (> 0)
+  core::TimeNs scale_ns = 250 * core::kNsPerUs;  // gamma scale theta (> 0)
+  core::TimeNs shift_ns = 0;                     // exponential / gamma shift (>= 0)
+  std::string histogram_csv;                     // empirical: CSV lower_ms,upper_ms,weight
 };
 
 class DelayLaw {

@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include <algorithm>
+#include <cmath>
 
 #include "network/link_loss.h"
 #include "network/tbs.h"
@@ -21,7 +20,8 @@ core::Status Validate(const DimensioningConfig& c) {
   if (!(l.header_bits >= 0)) return BadInput("must be >= 0", "headers");
   if (l.layers < 1 || l.layers > 4) return BadInput("must be 1..4", "layers");
   if (l.split_slots < 1) return BadInput("must be >= 1", "split_slots");
-  for (auto [oh, name] : {std::pair{l.ul_overhead, "ul_overhead"}, std::pair{l.dl_overhead, "dl_overhead"}}) {
+  for (auto [oh, name] :
+       {std::pair{l.ul_overhead, "ul_overhead"}, std::pair{l.dl_overhead, "dl_overhead"}}) {
     if (!(oh >= 0 && oh < 1)) return BadInput(fmt::format("must be in [0, 1), got {}", oh), name);
   }
   QOCSIM_TRY(LookupMcs(l.mcs_table, l.mcs));
@@ -44,8 +44,8 @@ DirectionNeed DimensionDirection(const DimensioningConfig& c, const Mcs& mcs, in
     if (d.prb_per_robot > capacity * slots_available) d.prb_per_robot = 0;  // never fits
     if (d.prb_per_robot > 0) {
       d.robots_per_slot = capacity / d.prb_per_robot;
-      d.slots_needed = static_cast<int>(
-          std::ceil(static_cast<double>(c.robots) * d.prb_per_robot / capacity));
+      d.slots_needed =
+          static_cast<int>(std::ceil(static_cast<double>(c.robots) * d.prb_per_robot / capacity));
       d.max_robots = capacity * slots_available / d.prb_per_robot;
     }
     return d;
@@ -67,9 +67,8 @@ DirectionNeed DimensionDirection(const DimensioningConfig& c, const Mcs& mcs, in
   d.robots_per_slot = capacity / d.prb_per_robot;
   d.slots_needed = static_cast<int>(
       std::ceil(static_cast<double>(c.robots) * l.split_slots / d.robots_per_slot));
-  d.max_robots = l.split_slots <= slots_available
-                     ? slots_available * d.robots_per_slot / l.split_slots
-                     : 0;
+  d.max_robots =
+      l.split_slots <= slots_available ? slots_available * d.robots_per_slot / l.split_slots : 0;
   return d;
 }
 
@@ -83,8 +82,10 @@ core::Result<DimensioningResult> Evaluate(const DimensioningConfig& c) {
   const Mcs mcs = *LookupMcs(c.link.mcs_table, c.link.mcs);
   DimensioningResult r;
   r.prb_capacity = *capacity;
-  r.ul = DimensionDirection(c, mcs, r.prb_capacity, static_cast<int>(grid->ul_slots().size()), true);
-  r.dl = DimensionDirection(c, mcs, r.prb_capacity, static_cast<int>(grid->dl_slots().size()), false);
+  r.ul =
+      DimensionDirection(c, mcs, r.prb_capacity, static_cast<int>(grid->ul_slots().size()), true);
+  r.dl =
+      DimensionDirection(c, mcs, r.prb_capacity, static_cast<int>(grid->dl_slots().size()), false);
   r.max_robots = std::min(r.ul.max_robots, r.dl.max_robots);
   r.feasible = r.max_robots >= c.robots;
   return r;
@@ -115,9 +116,9 @@ void Suggest(const DimensioningConfig& c, DimensioningResult& r) {
     v.link.mcs = m;
     if (Fits(v)) {
       const Mcs mcs = *LookupMcs(c.link.mcs_table, m);
-      r.suggestions.push_back({"mcs", std::to_string(m),
-                               fmt::format("Qm {}, R {}/1024: needs a better channel", mcs.qm,
-                                           mcs.rate_x1024)});
+      r.suggestions.push_back(
+          {"mcs", std::to_string(m),
+           fmt::format("Qm {}, R {}/1024: needs a better channel", mcs.qm, mcs.rate_x1024)});
       break;
     }
   }
@@ -136,8 +137,8 @@ void Suggest(const DimensioningConfig& c, DimensioningResult& r) {
       DimensioningConfig v = c;
       v.link.split_slots = k;
       if (Fits(v)) {
-        r.suggestions.push_back({"split_slots", std::to_string(k),
-                                 "spread each packet over this many slots"});
+        r.suggestions.push_back(
+            {"split_slots", std::to_string(k), "spread each packet over this many slots"});
         break;
       }
     }
@@ -199,7 +200,8 @@ core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
     const double bler = *BlockErrorRate(config.link.mcs_table, *mcs, sinr_db[i]);
     fleet.robots.push_back(
         {sinr_db[i], *mcs, r->ul.prb_per_robot, r->dl.prb_per_robot, 1.0 - bler, 1.0 - bler});
-    for (int k = 0; k < (config.method == DimensioningMethod::kTbs ? config.link.split_slots : 1); ++k) {
+    for (int k = 0; k < (config.method == DimensioningMethod::kTbs ? config.link.split_slots : 1);
+         ++k) {
       ul_sizes.push_back(r->ul.prb_per_robot);
       dl_sizes.push_back(r->dl.prb_per_robot);
     }
@@ -220,6 +222,8 @@ core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text
   return BadInput(fmt::format("'{}' is not a method (rate or tbs)", text), "method");
 }
 
-const char* ToString(DimensioningMethod m) { return m == DimensioningMethod::kRate ? "rate" : "tbs"; }
+const char* ToString(DimensioningMethod m) {
+  return m == DimensioningMethod::kRate ? "rate" : "tbs";
+}
 
 }  // namespace qocsim::network

@@ -26,40 +26,40 @@ struct LinkConfig {
   double scaling = 1.0;           // f (rate) / S (tbs): 1, 0.5, 0.25
   double ul_overhead = 0.08;      // rate method OH (TS 38.306)
   double dl_overhead = 0.14;
-  int ul_symbols = 14;            // tbs method: PUSCH symbols per slot
-  int dl_symbols = 12;            // PDSCH symbols per slot (2 left for the PDCCH)
-  int dmrs_re = 12;               // DM-RS REs per PRB
-  int overhead_re = 0;            // N_oh per PRB
-  int split_slots = 1;            // tbs method: a packet spread over this many slots, >= 1
+  int ul_symbols = 14;  // tbs method: PUSCH symbols per slot
+  int dl_symbols = 12;  // PDSCH symbols per slot (2 left for the PDCCH)
+  int dmrs_re = 12;     // DM-RS REs per PRB
+  int overhead_re = 0;  // N_oh per PRB
+  int split_slots = 1;  // tbs method: a packet spread over this many slots, >= 1
 };
 
 struct DimensioningConfig {
   int robots = 80;
   double bandwidth_hz = 50e6;
-  SlotGridConfig grid;            // mu, period, TDD pattern
+  SlotGridConfig grid;  // mu, period, TDD pattern
   DimensioningMethod method = DimensioningMethod::kRate;
   LinkConfig link;
 };
 
 // One direction (UL or DL).
 struct DirectionNeed {
-  double prb_exact = 0.0;         // rate: required rate / rate per PRB; tbs: = prb_per_robot
-  int prb_per_robot = 0;          // rate: per period; tbs: per slot allocation (0: does not fit)
-  long long tbs_bits = 0;         // tbs: TBS of that allocation
+  double prb_exact = 0.0;  // rate: required rate / rate per PRB; tbs: = prb_per_robot
+  int prb_per_robot = 0;   // rate: per period; tbs: per slot allocation (0: does not fit)
+  long long tbs_bits = 0;  // tbs: TBS of that allocation
   int robots_per_slot = 0;
-  int slots_needed = 0;           // per period, for the whole fleet
-  int slots_available = 0;        // full slots of this direction in one period
+  int slots_needed = 0;     // per period, for the whole fleet
+  int slots_available = 0;  // full slots of this direction in one period
   int max_robots = 0;
 };
 
 struct Suggestion {
-  std::string field;              // "robots", "bandwidth", "mcs", "period", "split_slots"
-  std::string value;              // e.g. "100MHz", "<= 48"
+  std::string field;  // "robots", "bandwidth", "mcs", "period", "split_slots"
+  std::string value;  // e.g. "100MHz", "<= 48"
   std::string detail;
 };
 
 struct DimensioningResult {
-  int prb_capacity = 0;           // R: PRBs per slot for the bandwidth and SCS
+  int prb_capacity = 0;  // R: PRBs per slot for the bandwidth and SCS
   DirectionNeed ul, dl;
   int max_robots = 0;
   bool feasible = false;

@@ -29,8 +29,9 @@ core::Result<GilbertElliottConfig> GilbertElliottConfig::FromLossAndBurst(double
   c.p_bad_to_good = 1.0 / mean_burst;
   c.p_good_to_bad = loss * c.p_bad_to_good / (1.0 - loss);
   if (c.p_good_to_bad > 1.0) {
-    return BadInput(fmt::format("a loss of {} needs bursts longer than {} packets", loss, mean_burst),
-                    "mean_burst");
+    return BadInput(
+        fmt::format("a loss of {} needs bursts longer than {} packets", loss, mean_burst),
+        "mean_burst");
   }
   c.loss_good = 0.0;
   c.loss_bad = 1.0;
@@ -38,9 +39,9 @@ core::Result<GilbertElliottConfig> GilbertElliottConfig::FromLossAndBurst(double
 }
 
 core::Status Validate(const GilbertElliottConfig& c) {
-  for (auto [v, name] : {std::pair{c.p_good_to_bad, "p_good_to_bad"},
-                         std::pair{c.p_bad_to_good, "p_bad_to_good"},
-                         std::pair{c.loss_good, "loss_good"}, std::pair{c.loss_bad, "loss_bad"}}) {
+  for (auto [v, name] :
+       {std::pair{c.p_good_to_bad, "p_good_to_bad"}, std::pair{c.p_bad_to_good, "p_bad_to_good"},
+        std::pair{c.loss_good, "loss_good"}, std::pair{c.loss_bad, "loss_bad"}}) {
     if (!(v >= 0.0 && v <= 1.0)) return BadInput(fmt::format("must be in [0, 1], got {}", v), name);
   }
   if (c.p_good_to_bad + c.p_bad_to_good <= 0.0) {
@@ -95,9 +96,9 @@ core::Result<int> HighestMcsFor(McsTable table, double sinr_db, double target) {
     if (*bler <= target) best = m;
   }
   if (best < 0) {
-    return BadInput(fmt::format("{} dB is too low: even MCS 0 fails more than {} of blocks",
-                                sinr_db, target),
-                    "sinr_db");
+    return BadInput(
+        fmt::format("{} dB is too low: even MCS 0 fails more than {} of blocks", sinr_db, target),
+        "sinr_db");
   }
   return best;
 }

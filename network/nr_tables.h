@@ -20,8 +20,8 @@ enum class McsTable { kQam64 = 1, kQam256 = 2 };  // Table 5.1.3.1-1 and 5.1.3.1
 
 struct Mcs {
   int index = 0;
-  int qm = 2;                // modulation order (bits per symbol)
-  double rate_x1024 = 120;   // target code rate R x 1024
+  int qm = 2;               // modulation order (bits per symbol)
+  double rate_x1024 = 120;  // target code rate R x 1024
   double rate() const { return rate_x1024 / 1024.0; }
   double spectral_efficiency() const { return qm * rate(); }
 };

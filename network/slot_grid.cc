@@ -13,10 +13,10 @@ core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
   grid.config_ = config;
   grid.slot_ns_ = SlotLengthNs(config.mu);
   if (config.period_ns <= 0 || config.period_ns % grid.slot_ns_ != 0) {
-    return BadInput(fmt::format("must be a positive whole number of {} slots, got {}",
-                                core::FormatDuration(grid.slot_ns_),
-                                core::FormatDuration(config.period_ns)),
-                    "period");
+    return BadInput(
+        fmt::format("must be a positive whole number of {} slots, got {}",
+                    core::FormatDuration(grid.slot_ns_), core::FormatDuration(config.period_ns)),
+        "period");
   }
   if (config.pattern.empty()) return BadInput("must not be empty (e.g. UUUDD)", "pattern");
   for (std::size_t i = 0; i < config.pattern.size(); ++i) {

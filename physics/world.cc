@@ -67,7 +67,7 @@ int World::AddBox(const BoxSpec& s) {
   auto body = std::make_unique<btRigidBody>(info);
   body->setFriction(s.friction);
   body->setActivationState(DISABLE_DEACTIVATION);  // never sleep while commanded
-  body->setAngularFactor(btVector3(0, 0, 1));        // stays upright: planar AGV
+  body->setAngularFactor(btVector3(0, 0, 1));      // stays upright: planar AGV
   const int mask = kFloorGroup | (impl_->robot_contacts ? kRobotGroup : 0);
   impl_->world.addRigidBody(body.get(), kRobotGroup, mask);
   body->setUserIndex(static_cast<int>(impl_->bodies.size()));
@@ -87,7 +87,8 @@ int World::AddWheeled(const WheeledSpec& w) {
   auto caster = std::make_unique<btSphereShape>(caster_r);
   btTransform local;
   local.setIdentity();
-  const double box_z = w.wheel_radius + c.height / 2 - caster_r;  // box centre above the chassis origin
+  const double box_z =
+      w.wheel_radius + c.height / 2 - caster_r;  // box centre above the chassis origin
   local.setOrigin(btVector3(0, 0, box_z - (w.wheel_radius - caster_r)));
   compound->addChildShape(local, box.get());
   // Casters 3 mm above the floor: touching casters steal the load from the drive wheels
@@ -131,7 +132,8 @@ int World::AddWheeled(const WheeledSpec& w) {
     wheel_local.setIdentity();
     wheel_local.setOrigin(btVector3(0, side * w.track / 2, 0));
     auto wheel_motion = std::make_unique<btDefaultMotionState>(start * wheel_local);
-    btRigidBody::btRigidBodyConstructionInfo winfo(w.wheel_mass, wheel_motion.get(), wheel_shape.get(), wheel_inertia);
+    btRigidBody::btRigidBodyConstructionInfo winfo(w.wheel_mass, wheel_motion.get(),
+                                                   wheel_shape.get(), wheel_inertia);
     auto wheel = std::make_unique<btRigidBody>(winfo);
     wheel->setFriction(w.wheel_friction);
     wheel->setActivationState(DISABLE_DEACTIVATION);
@@ -139,8 +141,9 @@ int World::AddWheeled(const WheeledSpec& w) {
     // Wheels touch only the floor: robots meet chassis to chassis (the wheels sit inside the
     // footprint), and a wheel caught in another robot cannot fling its AGV.
     impl_->world.addRigidBody(wheel.get(), kRobotGroup, kFloorGroup);
-    auto hinge = std::make_unique<btHingeConstraint>(*chassis_ptr, *wheel, btVector3(0, side * w.track / 2, 0),
-                                                     btVector3(0, 0, 0), btVector3(0, 1, 0), btVector3(0, 1, 0));
+    auto hinge = std::make_unique<btHingeConstraint>(
+        *chassis_ptr, *wheel, btVector3(0, side * w.track / 2, 0), btVector3(0, 0, 0),
+        btVector3(0, 1, 0), btVector3(0, 1, 0));
     impl_->world.addConstraint(hinge.get(), true);  // no collision between chassis and wheel
     motors[k++] = hinge.get();
     impl_->hinges.push_back(std::move(hinge));
@@ -195,7 +198,8 @@ void World::Step(double dt) {
     if (a == impl_->floor.get() || b == impl_->floor.get()) continue;
     if (a->getUserIndex() == b->getUserIndex()) continue;  // a robot's own parts
     bool touching = false;
-    for (int c = 0; c < pm->getNumContacts(); ++c) touching |= pm->getContactPoint(c).getDistance() <= 0.0;
+    for (int c = 0; c < pm->getNumContacts(); ++c)
+      touching |= pm->getContactPoint(c).getDistance() <= 0.0;
     if (!touching) continue;
     const int i = a->getUserIndex(), j = b->getUserIndex();
     now.insert({std::min(i, j), std::max(i, j)});

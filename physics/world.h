@@ -14,17 +14,17 @@ struct BoxSpec {
 };
 
 struct PlanarState {
-  double x = 0, y = 0, yaw = 0;      // pose
-  double vx = 0, vy = 0, wz = 0;     // world-frame velocity, yaw rate
+  double x = 0, y = 0, yaw = 0;   // pose
+  double vx = 0, vy = 0, wz = 0;  // world-frame velocity, yaw rate
 };
 
 // A differential-drive AGV: a chassis resting on two frictionless casters (front and back) and
 // two driven sphere wheels on hinges at the axle, whose motors track wheel speeds.
 struct WheeledSpec {
-  BoxSpec chassis;                 // pose, size, mass (wheels excluded)
-  double wheel_radius = 0.1;       // [m]
-  double wheel_mass = 2.0;         // [kg], >= chassis mass / 40 (STACK-NOTES)
-  double track = 0.5;              // distance between the wheels [m]
+  BoxSpec chassis;            // pose, size, mass (wheels excluded)
+  double wheel_radius = 0.1;  // [m]
+  double wheel_mass = 2.0;    // [kg], >= chassis mass / 40 (STACK-NOTES)
+  double track = 0.5;         // distance between the wheels [m]
   double wheel_friction = 0.8;
   double max_wheel_torque = 30.0;  // [N m] per motor
 };
@@ -37,7 +37,7 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  int AddBox(const BoxSpec& spec);   // returns the body's handle
+  int AddBox(const BoxSpec& spec);  // returns the body's handle
   // Force at the centre of mass [N] and yaw torque [N m] for the next step only.
   void Push(int body, double fx, double fy, double torque_z);
   PlanarState State(int body) const;

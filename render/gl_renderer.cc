@@ -76,7 +76,8 @@ GLuint Program(const char* vs, const char* fs, std::string& log) {
   return p;
 }
 
-Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target, const Eigen::Vector3f& up) {
+Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
+                       const Eigen::Vector3f& up) {
   const Eigen::Vector3f f = (target - eye).normalized();
   const Eigen::Vector3f s = f.cross(up).normalized();
   const Eigen::Vector3f u = s.cross(f);
@@ -140,21 +141,34 @@ struct Renderer::Impl {
   }
 };
 
-core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& config, const Mesh& mesh) {
+core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& config,
+                                                         const Mesh& mesh) {
   if (config.width < 16 || config.height < 16 || config.width > 7680 || config.height > 4320) {
-    return core::BadInput(fmt::format("{}x{} is outside 16x16..7680x4320", config.width, config.height), "size");
+    return core::BadInput(
+        fmt::format("{}x{} is outside 16x16..7680x4320", config.width, config.height), "size");
   }
-  if (config.msaa_samples != 1 && config.msaa_samples != 2 && config.msaa_samples != 4 && config.msaa_samples != 8) {
+  if (config.msaa_samples != 1 && config.msaa_samples != 2 && config.msaa_samples != 4 &&
+      config.msaa_samples != 8) {
     return core::BadInput("must be 1, 2, 4 or 8", "msaa");
   }
   std::unique_ptr<Renderer> r(new Renderer());
   r->impl_ = std::make_unique<Impl>();
   Impl& m = *r->impl_;
   m.config = config;
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!m.ctx) return core::RuntimeFailure("OSMesa could not create a GL 3.3 core context", "render");
+  if (!m.ctx)
+    return core::RuntimeFailure("OSMesa could not create a GL 3.3 core context", "render");
   m.buffer.resize(static_cast<std::size_t>(config.width) * config.height * 4);
   if (!OSMesaMakeCurrent(m.ctx, m.buffer.data(), GL_UNSIGNED_BYTE, config.width, config.height)) {
     return core::RuntimeFailure("OSMesaMakeCurrent failed", "render");
@@ -169,21 +183,25 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& c
   glBindVertexArray(m.mesh_vao);
   glGenBuffers(1, &m.mesh_vbo);
   glBindBuffer(GL_ARRAY_BUFFER, m.mesh_vbo);
-  glBufferData(GL_ARRAY_BUFFER, mesh.vertices.size() * sizeof(float), mesh.vertices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, mesh.vertices.size() * sizeof(float), mesh.vertices.data(),
+               GL_STATIC_DRAW);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(1);
   glGenBuffers(1, &m.mesh_ebo);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.mesh_ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(unsigned), mesh.indices.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(unsigned), mesh.indices.data(),
+               GL_STATIC_DRAW);
   m.mesh_indices = static_cast<GLsizei>(mesh.indices.size());
   glGenBuffers(1, &m.instance_vbo);
   glBindBuffer(GL_ARRAY_BUFFER, m.instance_vbo);
   glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
   glEnableVertexAttribArray(2);
   glVertexAttribDivisor(2, 1);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(3);
   glVertexAttribDivisor(3, 1);
   // Lines and overlays.
@@ -193,18 +211,21 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& c
   glBindBuffer(GL_ARRAY_BUFFER, m.flat_vbo);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(FlatVertex), nullptr);
   glEnableVertexAttribArray(0);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(FlatVertex), reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(FlatVertex),
+                        reinterpret_cast<void*>(3 * sizeof(float)));
   glEnableVertexAttribArray(1);
   if (config.msaa_samples > 1) {
     glGenFramebuffers(1, &m.msaa_fbo);
     glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
     glGenRenderbuffers(1, &m.msaa_colour);
     glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_colour);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, config.msaa_samples, GL_RGBA8, config.width, config.height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, config.msaa_samples, GL_RGBA8, config.width,
+                                     config.height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.msaa_colour);
     glGenRenderbuffers(1, &m.msaa_depth);
     glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, config.msaa_samples, GL_DEPTH_COMPONENT24, config.width, config.height);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, config.msaa_samples, GL_DEPTH_COMPONENT24,
+                                     config.width, config.height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.msaa_depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       return core::RuntimeFailure("multisampled framebuffer incomplete", "render");
@@ -237,7 +258,8 @@ const Image& Renderer::Draw(const RenderScene& s) {
          LookAt({cx, cy, 10}, {cx, cy, 0}, {0, 1, 0});
   } else {
     const float d = s.camera == CameraPreset::kFollow ? 0.9f * e : 1.6f * e;
-    vp = Perspective(0.8f, w / h, 0.1f, 20 * e) * LookAt({cx - 0.2f * d, cy - d, 0.9f * d}, {cx, cy, 0}, {0, 0, 1});
+    vp = Perspective(0.8f, w / h, 0.1f, 20 * e) *
+         LookAt({cx - 0.2f * d, cy - d, 0.9f * d}, {cx, cy, 0}, {0, 0, 1});
   }
   // Floor grid (1 m, every 5 m darker) and the meeting point.
   std::vector<FlatVertex> lines;
@@ -250,16 +272,22 @@ const Image& Renderer::Draw(const RenderScene& s) {
     lines.push_back({cx - half, gy, 0, a, a, a, 1});
     lines.push_back({cx + half, gy, 0, a, a, a, 1});
   }
-  const float mx = static_cast<float>(s.meeting_point.x), my = static_cast<float>(s.meeting_point.y);
+  const float mx = static_cast<float>(s.meeting_point.x),
+              my = static_cast<float>(s.meeting_point.y);
   for (int k = 0; k < 32; ++k) {  // a red ring of 0.6 m
-    const float a0 = 2 * static_cast<float>(M_PI) * k / 32, a1 = 2 * static_cast<float>(M_PI) * (k + 1) / 32;
-    lines.push_back({mx + 0.6f * std::cos(a0), my + 0.6f * std::sin(a0), 0.01f, 0.85f, 0.1f, 0.1f, 1});
-    lines.push_back({mx + 0.6f * std::cos(a1), my + 0.6f * std::sin(a1), 0.01f, 0.85f, 0.1f, 0.1f, 1});
+    const float a0 = 2 * static_cast<float>(M_PI) * k / 32,
+                a1 = 2 * static_cast<float>(M_PI) * (k + 1) / 32;
+    lines.push_back(
+        {mx + 0.6f * std::cos(a0), my + 0.6f * std::sin(a0), 0.01f, 0.85f, 0.1f, 0.1f, 1});
+    lines.push_back(
+        {mx + 0.6f * std::cos(a1), my + 0.6f * std::sin(a1), 0.01f, 0.85f, 0.1f, 0.1f, 1});
   }
   for (const auto& trail : s.trails) {
     for (std::size_t k = 1; k < trail.size(); ++k) {
-      lines.push_back({static_cast<float>(trail[k - 1].x), static_cast<float>(trail[k - 1].y), 0.02f, 0.3f, 0.4f, 0.6f, 1});
-      lines.push_back({static_cast<float>(trail[k].x), static_cast<float>(trail[k].y), 0.02f, 0.3f, 0.4f, 0.6f, 1});
+      lines.push_back({static_cast<float>(trail[k - 1].x), static_cast<float>(trail[k - 1].y),
+                       0.02f, 0.3f, 0.4f, 0.6f, 1});
+      lines.push_back({static_cast<float>(trail[k].x), static_cast<float>(trail[k].y), 0.02f, 0.3f,
+                       0.4f, 0.6f, 1});
     }
   }
   m.DrawFlat(lines, GL_LINES, vp);
@@ -269,14 +297,16 @@ const Image& Renderer::Draw(const RenderScene& s) {
   for (const AgvInstance& a : s.agvs) {
     Rgb c = a.colour;
     if (a.flash) c = {1.0f, 1.0f, 0.2f};
-    inst.insert(inst.end(), {static_cast<float>(a.x), static_cast<float>(a.y), static_cast<float>(a.yaw), c.r, c.g, c.b});
+    inst.insert(inst.end(), {static_cast<float>(a.x), static_cast<float>(a.y),
+                             static_cast<float>(a.yaw), c.r, c.g, c.b});
   }
   glUseProgram(m.mesh_program);
   glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "view_proj"), 1, GL_FALSE, vp.data());
   glBindVertexArray(m.mesh_vao);
   glBindBuffer(GL_ARRAY_BUFFER, m.instance_vbo);
   glBufferData(GL_ARRAY_BUFFER, inst.size() * sizeof(float), inst.data(), GL_STREAM_DRAW);
-  glDrawElementsInstanced(GL_TRIANGLES, m.mesh_indices, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(s.agvs.size()));
+  glDrawElementsInstanced(GL_TRIANGLES, m.mesh_indices, GL_UNSIGNED_INT, nullptr,
+                          static_cast<GLsizei>(s.agvs.size()));
   // Overlays in normalised device coordinates, on top.
   glDisable(GL_DEPTH_TEST);
   const Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
@@ -294,7 +324,9 @@ const Image& Renderer::Draw(const RenderScene& s) {
     const float slot_w = (tx1 - tx0) / static_cast<float>(s.slot_pattern.size());
     for (std::size_t j = 0; j < s.slot_pattern.size(); ++j) {
       const char t = s.slot_pattern[j];
-      Rgb c = t == 'U' ? Rgb{0.2f, 0.45f, 0.8f} : t == 'D' ? Rgb{0.95f, 0.55f, 0.15f} : Rgb{0.6f, 0.6f, 0.6f};
+      Rgb c = t == 'U'   ? Rgb{0.2f, 0.45f, 0.8f}
+              : t == 'D' ? Rgb{0.95f, 0.55f, 0.15f}
+                         : Rgb{0.6f, 0.6f, 0.6f};
       if (static_cast<int>(j) == s.current_slot) c = {0.1f, 0.75f, 0.2f};
       quad(tx0 + j * slot_w + 0.002f, ty0, tx0 + (j + 1) * slot_w - 0.002f, ty1, c, 1.0f);
     }
@@ -304,15 +336,20 @@ const Image& Renderer::Draw(const RenderScene& s) {
   m.DrawFlat(tri, GL_TRIANGLES, id);
   for (std::size_t k = 1; k < s.curve_t.size(); ++k) {
     auto pt = [&](std::size_t i) {
-      const float x = px0 + 0.02f + (px1 - px0 - 0.04f) * static_cast<float>(s.curve_t[i] / s.curve_t_max);
-      const float y = py0 + 0.02f + (py1 - py0 - 0.04f) * static_cast<float>(std::min(1.0, s.curve_value[i] / s.curve_value_max));
+      const float x =
+          px0 + 0.02f + (px1 - px0 - 0.04f) * static_cast<float>(s.curve_t[i] / s.curve_t_max);
+      const float y = py0 + 0.02f +
+                      (py1 - py0 - 0.04f) *
+                          static_cast<float>(std::min(1.0, s.curve_value[i] / s.curve_value_max));
       return FlatVertex{x, y, 0, 0.12f, 0.47f, 0.71f, 1};
     };
     ov.push_back(pt(k - 1));
     ov.push_back(pt(k));
   }
-  const FlatVertex frame[] = {{px0, py0, 0, 0.2f, 0.2f, 0.2f, 1}, {px1, py0, 0, 0.2f, 0.2f, 0.2f, 1},
-                              {px1, py1, 0, 0.2f, 0.2f, 0.2f, 1}, {px0, py1, 0, 0.2f, 0.2f, 0.2f, 1}};
+  const FlatVertex frame[] = {{px0, py0, 0, 0.2f, 0.2f, 0.2f, 1},
+                              {px1, py0, 0, 0.2f, 0.2f, 0.2f, 1},
+                              {px1, py1, 0, 0.2f, 0.2f, 0.2f, 1},
+                              {px0, py1, 0, 0.2f, 0.2f, 0.2f, 1}};
   for (int k = 0; k < 4; ++k) ov.push_back(frame[k]), ov.push_back(frame[(k + 1) % 4]);
   m.DrawFlat(ov, GL_LINES, id);
   glDisable(GL_BLEND);

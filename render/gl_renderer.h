@@ -13,12 +13,13 @@ namespace qocsim::render {
 
 struct RendererConfig {
   int width = 1280, height = 720;
-  int msaa_samples = 1;           // 1: off; 4: 4x MSAA (about 4.5x the cost on llvmpipe)
+  int msaa_samples = 1;  // 1: off; 4: 4x MSAA (about 4.5x the cost on llvmpipe)
 };
 
 class Renderer {
  public:
-  static core::Result<std::unique_ptr<Renderer>> Create(const RendererConfig& config, const Mesh& agv_mesh);
+  static core::Result<std::unique_ptr<Renderer>> Create(const RendererConfig& config,
+                                                        const Mesh& agv_mesh);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -27,7 +27,8 @@ core::Status WritePng(const Image& image, const std::string& path, int compressi
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y) {
-    png_write_row(png, const_cast<png_bytep>(&image.rgba[static_cast<std::size_t>(y) * image.width * 4]));
+    png_write_row(
+        png, const_cast<png_bytep>(&image.rgba[static_cast<std::size_t>(y) * image.width * 4]));
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
@@ -41,7 +42,8 @@ core::Status WritePng(const Image& image, const std::string& path, int compressi
 core::Result<Image> ReadPng(const std::string& path) {
   png_image img{};
   img.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&img, path.c_str())) return core::BadInput("not a PNG file", path);
+  if (!png_image_begin_read_from_file(&img, path.c_str()))
+    return core::BadInput("not a PNG file", path);
   img.format = PNG_FORMAT_RGBA;
   Image out;
   out.width = static_cast<int>(img.width);
@@ -55,7 +57,8 @@ core::Result<Image> ReadPng(const std::string& path) {
 
 core::Result<ImageDiff> Compare(const Image& a, const Image& b, int threshold) {
   if (a.width != b.width || a.height != b.height) {
-    return core::BadInput(fmt::format("sizes differ: {}x{} vs {}x{}", a.width, a.height, b.width, b.height));
+    return core::BadInput(
+        fmt::format("sizes differ: {}x{} vs {}x{}", a.width, a.height, b.width, b.height));
   }
   ImageDiff d;
   std::size_t over = 0;

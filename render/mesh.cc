@@ -23,23 +23,27 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
                           path);
   }
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext != ".obj" && ext != ".gltf" && ext != ".glb" && ext != ".stl") {
-    return core::BadInput(fmt::format("'{}' meshes are not accepted (OBJ, glTF, STL only)", ext), path);
+    return core::BadInput(fmt::format("'{}' meshes are not accepted (OBJ, glTF, STL only)", ext),
+                          path);
   }
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
                 aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
   if (!scene || !scene->HasMeshes() || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
-    return core::BadInput(fmt::format("corrupt or empty mesh: {}", importer.GetErrorString()), path);
+    return core::BadInput(fmt::format("corrupt or empty mesh: {}", importer.GetErrorString()),
+                          path);
   }
   Mesh out;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   long vertices = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) vertices += scene->mMeshes[m]->mNumVertices;
   if (vertices > kMaxMeshVertices) {
-    return core::BadInput(fmt::format("{} vertices, over the limit of {}", vertices, kMaxMeshVertices), path);
+    return core::BadInput(
+        fmt::format("{} vertices, over the limit of {}", vertices, kMaxMeshVertices), path);
   }
   // glTF is Y-up: turn it to Z-up; OBJ and STL load as written (Z-up expected).
   const bool y_up = ext == ".gltf" || ext == ".glb";
@@ -51,7 +55,8 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
       aiVector3D n = mesh->HasNormals() ? mesh->mNormals[v] : aiVector3D(0, 0, 1);
       if (y_up) p = {p.x, -p.z, p.y}, n = {n.x, -n.z, n.y};
       const float xyz[6] = {p.x, p.y, p.z, n.x, n.y, n.z};
-      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], double(xyz[c])), hi[c] = std::max(hi[c], double(xyz[c]));
+      for (int c = 0; c < 3; ++c)
+        lo[c] = std::min(lo[c], double(xyz[c])), hi[c] = std::max(hi[c], double(xyz[c]));
       out.vertices.insert(out.vertices.end(), xyz, xyz + 6);
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -60,11 +65,13 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
     }
   }
   if (out.indices.empty()) return core::BadInput("the mesh has no triangles", path);
-  const double scale[3] = {length / std::max(hi[0] - lo[0], 1e-9), width / std::max(hi[1] - lo[1], 1e-9),
+  const double scale[3] = {length / std::max(hi[0] - lo[0], 1e-9),
+                           width / std::max(hi[1] - lo[1], 1e-9),
                            height / std::max(hi[2] - lo[2], 1e-9)};
   for (std::size_t v = 0; v < out.vertices.size(); v += 6) {
     out.vertices[v] = static_cast<float>((out.vertices[v] - (lo[0] + hi[0]) / 2) * scale[0]);
-    out.vertices[v + 1] = static_cast<float>((out.vertices[v + 1] - (lo[1] + hi[1]) / 2) * scale[1]);
+    out.vertices[v + 1] =
+        static_cast<float>((out.vertices[v + 1] - (lo[1] + hi[1]) / 2) * scale[1]);
     out.vertices[v + 2] = static_cast<float>((out.vertices[v + 2] - lo[2]) * scale[2]);
   }
   return out;
@@ -72,7 +79,8 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
 
 Mesh BoxMesh(double length, double width, double height) {
   Mesh m;
-  const float l = static_cast<float>(length / 2), w = static_cast<float>(width / 2), h = static_cast<float>(height);
+  const float l = static_cast<float>(length / 2), w = static_cast<float>(width / 2),
+              h = static_cast<float>(height);
   struct Face {
     float n[3];
     float v[4][3];
@@ -87,7 +95,8 @@ Mesh BoxMesh(double length, double width, double height) {
   };
   for (const Face& f : faces) {
     const unsigned base = static_cast<unsigned>(m.vertices.size() / 6);
-    for (const auto& v : f.v) m.vertices.insert(m.vertices.end(), {v[0], v[1], v[2], f.n[0], f.n[1], f.n[2]});
+    for (const auto& v : f.v)
+      m.vertices.insert(m.vertices.end(), {v[0], v[1], v[2], f.n[0], f.n[1], f.n[2]});
     m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
   }
   return m;

@@ -17,11 +17,20 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -63,7 +72,8 @@ void Extent(const Panel& panel, double& x0, double& x1, double& y0, double& y1) 
     }
   }
   if (!(x0 <= x1)) x0 = 0, x1 = 1;
-  if (std::any_of(panel.series.begin(), panel.series.end(), [](const Series& s) { return s.bars; })) {
+  if (std::any_of(panel.series.begin(), panel.series.end(),
+                  [](const Series& s) { return s.bars; })) {
     x0 -= 0.5, x1 += 0.5;  // room for the outer bars
   }
   if (panel.y_from_zero && !panel.log_y) y0 = std::min(y0, 0.0);
@@ -98,9 +108,10 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
   }
   for (const auto& [t, label] : xticks) {
     if (t < x0 - 1e-12 || t > x1 + 1e-12) continue;
-    svg += fmt::format("<line x1='{0:.2f}' y1='{1}' x2='{0:.2f}' y2='{2}' stroke='#ddd'/>"
-                       "<text x='{0:.2f}' y='{3}' text-anchor='middle'>{4}</text>\n",
-                       X(t), py0, py1, py0 + 16, Escape(label));
+    svg += fmt::format(
+        "<line x1='{0:.2f}' y1='{1}' x2='{0:.2f}' y2='{2}' stroke='#ddd'/>"
+        "<text x='{0:.2f}' y='{3}' text-anchor='middle'>{4}</text>\n",
+        X(t), py0, py1, py0 + 16, Escape(label));
   }
   std::vector<double> yticks;
   if (panel.log_y) {
@@ -110,23 +121,25 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
   }
   for (double t : yticks) {
     if (t < y0 * (1 - 1e-12) - 1e-300 || t > y1 * (1 + 1e-12) + 1e-300) continue;
-    svg += fmt::format("<line x1='{0}' y1='{1:.2f}' x2='{2}' y2='{1:.2f}' stroke='#ddd'/>"
-                       "<text x='{3}' y='{4:.2f}' text-anchor='end'>{5}</text>\n",
-                       px0, Y(t), px1, px0 - 6, Y(t) + 4, TickLabel(t));
+    svg += fmt::format(
+        "<line x1='{0}' y1='{1:.2f}' x2='{2}' y2='{1:.2f}' stroke='#ddd'/>"
+        "<text x='{3}' y='{4:.2f}' text-anchor='end'>{5}</text>\n",
+        px0, Y(t), px1, px0 - 6, Y(t) + 4, TickLabel(t));
   }
   svg += fmt::format("<text x='{}' y='{}' text-anchor='middle' font-weight='bold'>{}</text>\n",
                      (px0 + px1) / 2, kTop - 14, Escape(panel.title));
   svg += fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", (px0 + px1) / 2,
                      height - 14, Escape(panel.x_label));
-  svg += fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n",
-                     ox + 18, (py0 + py1) / 2, Escape(panel.y_label));
+  svg +=
+      fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n",
+                  ox + 18, (py0 + py1) / 2, Escape(panel.y_label));
 
   auto visible = [&](double y) { return std::isfinite(y) && (!panel.log_y || y > 0.0); };
   int colour_index = 0;
   int legend_row = 0;
   bool any_diverged = false;
-  const int bar_series = static_cast<int>(std::count_if(
-      panel.series.begin(), panel.series.end(), [](const Series& s) { return s.bars; }));
+  const int bar_series = static_cast<int>(std::count_if(panel.series.begin(), panel.series.end(),
+                                                        [](const Series& s) { return s.bars; }));
   int bar_index = 0;
   for (const Series& s : panel.series) {
     const std::string colour =
@@ -138,10 +151,12 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
         if (!visible(s.y[i])) continue;
         const double cx = X(s.x[i]) + offset, top = Y(s.y[i]), base = Y(std::max(y0, 0.0));
         svg += fmt::format("<rect x='{:.2f}' y='{:.2f}' width='{:.2f}' height='{:.2f}' fill='{}'/>",
-                           cx - slot / 2, std::min(top, base), slot * 0.95, std::abs(base - top), colour);
+                           cx - slot / 2, std::min(top, base), slot * 0.95, std::abs(base - top),
+                           colour);
         if (!s.lo.empty() && !s.hi.empty() && std::isfinite(s.lo[i]) && std::isfinite(s.hi[i])) {
-          svg += fmt::format("<line x1='{0:.2f}' y1='{1:.2f}' x2='{0:.2f}' y2='{2:.2f}' stroke='#222'/>",
-                             cx, Y(s.lo[i]), Y(s.hi[i]));
+          svg += fmt::format(
+              "<line x1='{0:.2f}' y1='{1:.2f}' x2='{0:.2f}' y2='{2:.2f}' stroke='#222'/>", cx,
+              Y(s.lo[i]), Y(s.hi[i]));
         }
       }
       svg += "\n";
@@ -178,9 +193,10 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
       if (std::isinf(s.y[i]) && s.y[i] > 0) {
         any_diverged = true;
         const double tx = X(s.x[i]);
-        svg += fmt::format("<path d='M{:.2f},{:.2f} l-4,8 h8 z' fill='{}'><title>{}: diverged at "
-                           "x = {}</title></path>\n",
-                           tx, py1, colour, Escape(s.name), s.x[i]);
+        svg += fmt::format(
+            "<path d='M{:.2f},{:.2f} l-4,8 h8 z' fill='{}'><title>{}: diverged at "
+            "x = {}</title></path>\n",
+            tx, py1, colour, Escape(s.name), s.x[i]);
       }
     }
     for (const std::string& run : runs) {
@@ -198,16 +214,17 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
       svg += "\n";
     }
     if (legend_row == 0) {  // a white box keeps the legend readable over the data
-      svg += fmt::format("<rect x='{}' y='{}' width='178' height='{}' fill='white' "
-                         "fill-opacity='0.85' stroke='#ccc'/>\n",
-                         px1 - 176, py1 + 4, 18 * panel.series.size() + 6);
+      svg += fmt::format(
+          "<rect x='{}' y='{}' width='178' height='{}' fill='white' "
+          "fill-opacity='0.85' stroke='#ccc'/>\n",
+          px1 - 176, py1 + 4, 18 * panel.series.size() + 6);
     }
     const double ly = py1 + 16 + 18 * legend_row++;
-    svg += fmt::format("<line x1='{}' y1='{}' x2='{}' y2='{}' stroke='{}' stroke-width='2'{}/>"
-                       "<text x='{}' y='{}'>{}</text>\n",
-                       px1 - 170, ly, px1 - 146, ly, colour,
-                       s.dashed ? " stroke-dasharray='6,4'" : "", px1 - 140, ly + 4,
-                       Escape(s.name));
+    svg += fmt::format(
+        "<line x1='{}' y1='{}' x2='{}' y2='{}' stroke='{}' stroke-width='2'{}/>"
+        "<text x='{}' y='{}'>{}</text>\n",
+        px1 - 170, ly, px1 - 146, ly, colour, s.dashed ? " stroke-dasharray='6,4'" : "", px1 - 140,
+        ly + 4, Escape(s.name));
   }
   if (any_diverged) {
     svg += fmt::format("<text x='{}' y='{}' font-size='11'>&#9650; diverged (infinite)</text>\n",
@@ -237,7 +254,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
 std::string RenderSvg(const Figure& figure) {
   const int panels = std::max<int>(1, static_cast<int>(figure.panels.size()));
   // Wide enough for the title at ~10 px per character (15 px bold).
-  const int width = std::max(figure.panel_width * panels, static_cast<int>(10 * figure.title.size()));
+  const int width =
+      std::max(figure.panel_width * panels, static_cast<int>(10 * figure.title.size()));
   const int title_h = figure.title.empty() ? 0 : 28;
   std::string svg = fmt::format(
       "<svg xmlns='http://www.w3.org/2000/svg' width='{0}' height='{1}' viewBox='0 0 {0} {1}' "
@@ -245,9 +263,10 @@ std::string RenderSvg(const Figure& figure) {
       "<rect width='100%' height='100%' fill='white'/>\n",
       width, figure.height + title_h);
   if (title_h) {
-    svg += fmt::format("<text x='{}' y='20' text-anchor='middle' font-size='15' "
-                       "font-weight='bold'>{}</text>\n",
-                       width / 2, Escape(figure.title));
+    svg += fmt::format(
+        "<text x='{}' y='20' text-anchor='middle' font-size='15' "
+        "font-weight='bold'>{}</text>\n",
+        width / 2, Escape(figure.title));
   }
   svg += fmt::format("<g transform='translate(0,{})'>\n", title_h);
   const int panel_width = width / panels;

@@ -13,22 +13,22 @@ struct Series {
   std::string color;           // CSS colour; empty: next of the palette
   bool dashed = false;
   bool markers = true;
-  bool bars = false;           // draw as bars centred on x (bar series of a panel side by side)
+  bool bars = false;  // draw as bars centred on x (bar series of a panel side by side)
 };
 
 struct Panel {
   std::string title, x_label, y_label;
-  bool log_y = false;          // non-positive values are dropped on a log axis
+  bool log_y = false;  // non-positive values are dropped on a log axis
   std::vector<Series> series;
   std::vector<std::pair<double, std::string>> x_ticks;  // labelled ticks instead of numbers
-  bool y_from_zero = false;    // linear axis starts at 0 (bars)
+  bool y_from_zero = false;                             // linear axis starts at 0 (bars)
 };
 
 struct Figure {
   std::string title;
-  std::vector<Panel> panels;   // side by side
-  int panel_width = 520;       // px
-  int height = 420;            // px
+  std::vector<Panel> panels;  // side by side
+  int panel_width = 520;      // px
+  int height = 420;           // px
 };
 
 // Self-contained SVG document.

@@ -7,9 +7,12 @@
 
 namespace qocsim::render {
 
-core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, int height, int fps) {
-  if (fps < 1 || fps > 240) return core::BadInput(fmt::format("must be 1..240, got {}", fps), "fps");
-  if (width % 2 || height % 2) return core::BadInput("width and height must be even for H.264", "size");
+core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, int height,
+                                            int fps) {
+  if (fps < 1 || fps > 240)
+    return core::BadInput(fmt::format("must be 1..240, got {}", fps), "fps");
+  if (width % 2 || height % 2)
+    return core::BadInput("width and height must be even for H.264", "size");
   VideoWriter w;
   w.path_ = path;
   w.tmp_ = path + ".tmp.mp4";
@@ -25,8 +28,12 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
 }
 
 VideoWriter::VideoWriter(VideoWriter&& o) noexcept
-    : pipe_(o.pipe_), path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), width_(o.width_),
-      height_(o.height_), frames_(o.frames_) {
+    : pipe_(o.pipe_),
+      path_(std::move(o.path_)),
+      tmp_(std::move(o.tmp_)),
+      width_(o.width_),
+      height_(o.height_),
+      frames_(o.frames_) {
   o.pipe_ = nullptr;
 }
 
@@ -39,7 +46,8 @@ VideoWriter::~VideoWriter() {
 }
 
 core::Status VideoWriter::Add(const Image& f) {
-  if (f.width != width_ || f.height != height_) return core::RuntimeFailure("frame size changed", path_);
+  if (f.width != width_ || f.height != height_)
+    return core::RuntimeFailure("frame size changed", path_);
   if (std::fwrite(f.rgba.data(), 1, f.rgba.size(), pipe_) != f.rgba.size()) {
     return core::RuntimeFailure("ffmpeg stopped taking frames", path_);
   }

@@ -72,8 +72,9 @@ Milp::Solution Milp::Solve(const Options& options) const {
     for (auto [r, v] : by_column[c]) index.push_back(r), value.push_back(v);
     column_start[c + 1] = static_cast<CoinBigIndex>(index.size());
   }
-  Cbc_loadProblem(model, ncols, nrows, column_start.data(), index.data(), value.data(), lower_.data(),
-                  upper_.data(), objective_.data(), row_lower.data(), row_upper.data());
+  Cbc_loadProblem(model, ncols, nrows, column_start.data(), index.data(), value.data(),
+                  lower_.data(), upper_.data(), objective_.data(), row_lower.data(),
+                  row_upper.data());
   for (int c = 0; c < ncols; ++c) {
     if (integer_[c]) Cbc_setInteger(model, c);
   }
@@ -112,7 +113,8 @@ Milp::Solution Milp::Solve(const Options& options) const {
     // Trust but verify: a solution that breaks a row or a bound is reported, not used.
     for (const Row& r : rows_) {
       double lhs = 0.0;
-      for (std::size_t k = 0; k < r.columns.size(); ++k) lhs += r.coefficients[k] * s.values[r.columns[k]];
+      for (std::size_t k = 0; k < r.columns.size(); ++k)
+        lhs += r.coefficients[k] * s.values[r.columns[k]];
       const double tol = 1e-6 * std::max(1.0, std::abs(r.rhs));
       const bool ok = r.sense == Sense::kLessEqual      ? lhs <= r.rhs + tol
                       : r.sense == Sense::kGreaterEqual ? lhs >= r.rhs - tol
@@ -128,16 +130,21 @@ Milp::Solution Milp::Solve(const Options& options) const {
                 : std::abs(s.bound - s.objective) / std::max(1e-9, std::abs(s.objective));
   }
   Cbc_deleteModel(model);
-  s.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  s.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return s;
 }
 
 const char* ToString(Milp::Solution::Status status) {
   switch (status) {
-    case Milp::Solution::Status::kOptimal: return "optimal";
-    case Milp::Solution::Status::kFeasible: return "feasible";
-    case Milp::Solution::Status::kInfeasible: return "infeasible";
-    case Milp::Solution::Status::kNoSolution: return "no_solution";
+    case Milp::Solution::Status::kOptimal:
+      return "optimal";
+    case Milp::Solution::Status::kFeasible:
+      return "feasible";
+    case Milp::Solution::Status::kInfeasible:
+      return "infeasible";
+    case Milp::Solution::Status::kNoSolution:
+      return "no_solution";
   }
   return "unknown";
 }

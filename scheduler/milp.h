@@ -24,18 +24,18 @@ class Milp {
   int constraints() const { return static_cast<int>(rows_.size()); }
 
   struct Options {
-    double time_limit_s = 10.0;   // wall-clock
-    double relative_gap = 1e-9;   // stop when (bound - incumbent) / |incumbent| is below this
-    bool cuts = true;             // CBC root cuts (off is often faster on these models)
+    double time_limit_s = 10.0;  // wall-clock
+    double relative_gap = 1e-9;  // stop when (bound - incumbent) / |incumbent| is below this
+    bool cuts = true;            // CBC root cuts (off is often faster on these models)
   };
   struct Solution {
     enum class Status { kOptimal, kFeasible, kInfeasible, kNoSolution } status;
     double objective = 0.0;
-    double bound = 0.0;            // best possible objective proven
-    double gap = 0.0;              // relative
+    double bound = 0.0;  // best possible objective proven
+    double gap = 0.0;    // relative
     double solve_ms = 0.0;
     std::vector<double> values;
-    int violated_rows = 0;         // rows the returned solution breaks (should be 0)
+    int violated_rows = 0;  // rows the returned solution breaks (should be 0)
   };
   Solution Solve(const Options& options) const;
 

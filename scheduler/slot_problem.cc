@@ -10,8 +10,8 @@ namespace {
 using core::BadInput;
 }  // namespace
 
-core::Result<QocLookup> QocLookup::FromTable(const control::QocTable& table,
-                                             ReliabilityRule rule, core::TimeNs slot_ns) {
+core::Result<QocLookup> QocLookup::FromTable(const control::QocTable& table, ReliabilityRule rule,
+                                             core::TimeNs slot_ns) {
   QocLookup lookup;
   lookup.rule_ = rule;
   const control::Curve wanted =
@@ -26,8 +26,8 @@ core::Result<QocLookup> QocLookup::FromTable(const control::QocTable& table,
     lookup.Set(e2e, alloc, {row.qoc, row.p});
   }
   if (lookup.entries_.empty()) {
-    return BadInput(fmt::format("the table has no {} curve for the {} rule", control::ToString(wanted),
-                                ToString(rule)),
+    return BadInput(fmt::format("the table has no {} curve for the {} rule",
+                                control::ToString(wanted), ToString(rule)),
                     "qoc_table");
   }
   return lookup;
@@ -49,8 +49,9 @@ core::Status Validate(const SlotProblem& p) {
                       fmt::format("robots[{}]", i));
     }
     if (!p.allow_split && (r.ul_prbs > p.capacity || r.dl_prbs > p.capacity)) {
-      return BadInput(fmt::format("needs more PRBs than a slot has ({}) and may not split", p.capacity),
-                      fmt::format("robots[{}]", i));
+      return BadInput(
+          fmt::format("needs more PRBs than a slot has ({}) and may not split", p.capacity),
+          fmt::format("robots[{}]", i));
     }
   }
   if (p.qoc.entries().empty()) return BadInput("empty QoC table", "qoc_table");
@@ -64,9 +65,11 @@ std::optional<double> RobotObjective(const SlotProblem& problem, int e2e, int al
   if (!entry) return std::nullopt;
   const double e2e_ms = core::ToMs(e2e * problem.grid.slot_ns());
   switch (problem.scheme) {
-    case Scheme::kMaxQoc: return entry->q;
+    case Scheme::kMaxQoc:
+      return entry->q;
     case Scheme::kMinDelay:
-    case Scheme::kMaxDelay: return e2e_ms;
+    case Scheme::kMaxDelay:
+      return e2e_ms;
     case Scheme::kMinDelayStable:
       if (!(entry->q > 0.0)) return std::nullopt;
       return e2e_ms;
@@ -102,9 +105,9 @@ core::Status Evaluate(const SlotProblem& problem, SlotPlan& plan) {
     r.d_alloc_ns = r.alloc_slots * h;
     const auto entry = problem.qoc.Find(r.e2e_slots, r.alloc_slots);
     if (!entry) {
-      return core::RuntimeFailure(fmt::format("delays ({}, {}) slots are not in the QoC table",
-                                              r.e2e_slots, r.alloc_slots),
-                                  fmt::format("plan.robots[{}]", i));
+      return core::RuntimeFailure(
+          fmt::format("delays ({}, {}) slots are not in the QoC table", r.e2e_slots, r.alloc_slots),
+          fmt::format("plan.robots[{}]", i));
     }
     r.q = entry->q;
     r.p = entry->p;
@@ -136,7 +139,8 @@ core::Status CheckPlan(const SlotProblem& problem, const SlotPlan& plan) {
       su = std::max(su, a.slot);
     }
     if (ul != problem.robots[i].ul_prbs) {
-      return fail(fmt::format("robot {}: {} UL PRBs for a need of {}", i, ul, problem.robots[i].ul_prbs));
+      return fail(
+          fmt::format("robot {}: {} UL PRBs for a need of {}", i, ul, problem.robots[i].ul_prbs));
     }
     if (!problem.allow_split && ul_slots.size() != 1) {
       return fail(fmt::format("robot {}: UL split over slots", i));
@@ -161,7 +165,8 @@ core::Status CheckPlan(const SlotProblem& problem, const SlotPlan& plan) {
       l = std::max(l, a.slot);
     }
     if (dl != problem.robots[i].dl_prbs) {
-      return fail(fmt::format("robot {}: {} DL PRBs for a need of {}", i, dl, problem.robots[i].dl_prbs));
+      return fail(
+          fmt::format("robot {}: {} DL PRBs for a need of {}", i, dl, problem.robots[i].dl_prbs));
     }
     if (!problem.allow_split && dl_slots.size() != 1) {
       return fail(fmt::format("robot {}: DL split over slots", i));
@@ -181,7 +186,8 @@ core::Status CheckPlan(const SlotProblem& problem, const SlotPlan& plan) {
   }
   for (int j = 0; j < slots; ++j) {
     if (used[j] > problem.capacity) {
-      return fail(fmt::format("slot {} carries {} PRBs, capacity {}", j, used[j], problem.capacity));
+      return fail(
+          fmt::format("slot {} carries {} PRBs, capacity {}", j, used[j], problem.capacity));
     }
   }
   double objective = 0.0;
@@ -196,10 +202,14 @@ core::Status CheckPlan(const SlotProblem& problem, const SlotPlan& plan) {
 
 const char* ToString(Scheme scheme) {
   switch (scheme) {
-    case Scheme::kMaxQoc: return "max_qoc";
-    case Scheme::kMinDelay: return "min_delay";
-    case Scheme::kMaxDelay: return "max_delay";
-    case Scheme::kMinDelayStable: return "min_delay_stable";
+    case Scheme::kMaxQoc:
+      return "max_qoc";
+    case Scheme::kMinDelay:
+      return "min_delay";
+    case Scheme::kMaxDelay:
+      return "max_delay";
+    case Scheme::kMinDelayStable:
+      return "min_delay_stable";
   }
   return "unknown";
 }
@@ -209,7 +219,9 @@ core::Result<Scheme> ParseScheme(int number) {
   return BadInput(fmt::format("must be 1..4, got {}", number), "scheme");
 }
 
-const char* ToString(ReliabilityRule rule) { return rule == ReliabilityRule::kAlloc ? "alloc" : "e2e"; }
+const char* ToString(ReliabilityRule rule) {
+  return rule == ReliabilityRule::kAlloc ? "alloc" : "e2e";
+}
 
 core::Result<ReliabilityRule> ParseReliabilityRule(const std::string& text) {
   if (text == "alloc") return ReliabilityRule::kAlloc;

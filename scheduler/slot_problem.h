@@ -18,10 +18,10 @@
 namespace qocsim::scheduler {
 
 enum class Scheme {
-  kMaxQoc = 1,           // max sum Q_i (the paper's proposal)
-  kMinDelay = 2,         // min sum d_e2e_i
-  kMaxDelay = 3,         // max sum d_e2e_i
-  kMinDelayStable = 4,   // min sum d_e2e_i subject to Q_i > 0 (the paper's SOTA)
+  kMaxQoc = 1,          // max sum Q_i (the paper's proposal)
+  kMinDelay = 2,        // min sum d_e2e_i
+  kMaxDelay = 3,        // max sum d_e2e_i
+  kMinDelayStable = 4,  // min sum d_e2e_i subject to Q_i > 0 (the paper's SOTA)
 };
 
 // Which backhaul deadline sets the loop reliability (MODEL.md §4).
@@ -63,11 +63,11 @@ struct RobotDemand {
 
 struct SlotProblem {
   network::SlotGrid grid;
-  int capacity = 133;               // R: PRBs per slot
+  int capacity = 133;  // R: PRBs per slot
   std::vector<RobotDemand> robots;
   QocLookup qoc;
   Scheme scheme = Scheme::kMaxQoc;
-  bool allow_split = true;          // a robot may spread its PRBs over several slots
+  bool allow_split = true;  // a robot may spread its PRBs over several slots
 };
 
 core::Status Validate(const SlotProblem& problem);
@@ -78,22 +78,22 @@ struct Allocation {
 };
 
 struct RobotPlan {
-  std::vector<Allocation> ul, dl;   // in slot order
+  std::vector<Allocation> ul, dl;  // in slot order
   int e2e_slots = 0, alloc_slots = 0;
   core::TimeNs d_e2e_ns = 0, d_alloc_ns = 0;
-  double p = 0.0;                   // planned loop reliability
-  double q = 0.0;                   // predicted QoC
+  double p = 0.0;  // planned loop reliability
+  double q = 0.0;  // predicted QoC
 };
 
 struct SlotPlan {
   std::vector<RobotPlan> robots;
-  int s0 = -1, su = -1;             // first and last UL slot used
-  double objective = 0.0;           // the scheme's: sum Q (1), sum d_e2e in ms (2, 3, 4)
+  int s0 = -1, su = -1;    // first and last UL slot used
+  double objective = 0.0;  // the scheme's: sum Q (1), sum d_e2e in ms (2, 3, 4)
   std::string solver;
-  std::string status;               // optimal | feasible | infeasible | ...
+  std::string status;  // optimal | feasible | infeasible | ...
   double gap = 0.0;
   double solve_ms = 0.0;
-  std::string reason;               // why infeasible, when it is
+  std::string reason;  // why infeasible, when it is
 };
 
 // The scheme's value of one robot ending with delays (e2e, alloc), or nullopt when the scheme

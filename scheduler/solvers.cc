@@ -136,7 +136,8 @@ std::optional<UplinkChoice> ChooseUplink(const SlotProblem& p, int s0, int su) {
   } else {
     mine.push_back({su, reserved});
   }
-  std::sort(mine.begin(), mine.end(), [](const Allocation& a, const Allocation& b) { return a.slot < b.slot; });
+  std::sort(mine.begin(), mine.end(),
+            [](const Allocation& a, const Allocation& b) { return a.slot < b.slot; });
   if (free.front() == p.capacity) return std::nullopt;  // s0 unused
   return UplinkChoice{s0, su, std::move(ul)};
 }
@@ -202,7 +203,8 @@ std::optional<std::vector<std::vector<Allocation>>> FillDownlink(
   for (auto& [slot, left] : free) {
     std::vector<int> active;
     for (int i = 0; i < n; ++i) {
-      if (rest[i] > 0 && interval[i].first <= slot && slot <= interval[i].second) active.push_back(i);
+      if (rest[i] > 0 && interval[i].first <= slot && slot <= interval[i].second)
+        active.push_back(i);
     }
     std::stable_sort(active.begin(), active.end(),
                      [&](int a, int b) { return interval[a].second < interval[b].second; });
@@ -233,8 +235,9 @@ SlotPlan Infeasible(const SlotProblem& p, const std::string& solver) {
     plan.reason = fmt::format("uplink: the robots need {} PRBs, the period's {} UL slots carry {}",
                               ul, p.grid.ul_slots().size(), ul_cap);
   } else if (dl > dl_cap) {
-    plan.reason = fmt::format("downlink: the robots need {} PRBs, the period's {} DL slots carry {}",
-                              dl, p.grid.dl_slots().size(), dl_cap);
+    plan.reason =
+        fmt::format("downlink: the robots need {} PRBs, the period's {} DL slots carry {}", dl,
+                    p.grid.dl_slots().size(), dl_cap);
   } else {
     plan.reason = fmt::format(
         "no first/last UL slot pair leaves enough DL capacity after the uplink for {} robots "
@@ -317,7 +320,8 @@ std::optional<ClassResult> SolveClassesFor(const SlotProblem& p, const UplinkCho
   const int m = static_cast<int>(dl.size());
   if (m == 0) return std::nullopt;
   std::map<int, std::vector<int>> classes;  // DL need -> robots
-  for (int i = 0; i < static_cast<int>(p.robots.size()); ++i) classes[p.robots[i].dl_prbs].push_back(i);
+  for (int i = 0; i < static_cast<int>(p.robots.size()); ++i)
+    classes[p.robots[i].dl_prbs].push_back(i);
 
   Milp milp;
   milp.Maximise(Maximises(p.scheme));
@@ -364,7 +368,8 @@ std::optional<ClassResult> SolveClassesFor(const SlotProblem& p, const UplinkCho
     }
   }
   const Milp::Solution s = milp.Solve({time_limit_s, 1e-9});
-  if (s.status == Milp::Solution::Status::kInfeasible || s.status == Milp::Solution::Status::kNoSolution) {
+  if (s.status == Milp::Solution::Status::kInfeasible ||
+      s.status == Milp::Solution::Status::kNoSolution) {
     return std::nullopt;
   }
   ClassResult r{s.objective, std::vector<std::pair<int, int>>(p.robots.size()), s.status, s.gap};
@@ -410,9 +415,8 @@ core::Result<SlotPlan> SolveClasses(const SlotProblem& p, double time_limit_s) {
       if (auto bound = ChoiceBound(p, choice)) candidates.emplace_back(*bound, std::move(choice));
     }
   }
-  std::stable_sort(candidates.begin(), candidates.end(), [&](const auto& x, const auto& y) {
-    return Better(p, x.first, y.first);
-  });
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [&](const auto& x, const auto& y) { return Better(p, x.first, y.first); });
   std::optional<SlotPlan> best;
   bool proven = true;
   double worst_gap = 0.0;
@@ -488,7 +492,8 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
       xs.push_back(x[i][j]);
       slot_cols[ul[j]].push_back(x[i][j]);
       ul_users[j].push_back(zu[i][j]);
-      milp.AddConstraint({x[i][j], zu[i][j]}, {1.0, -static_cast<double>(d.ul_prbs)}, Milp::Sense::kLessEqual, 0);
+      milp.AddConstraint({x[i][j], zu[i][j]}, {1.0, -static_cast<double>(d.ul_prbs)},
+                         Milp::Sense::kLessEqual, 0);
       milp.AddConstraint({zu[i][j], x[i][j]}, {1.0, -1.0}, Milp::Sense::kLessEqual, 0);
       // Only between s0 and sU: zu <= sum_{j' <= j} a, zu <= sum_{j' >= j} b.
       std::vector<int> cols{zu[i][j]};
@@ -516,7 +521,8 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
       fs.push_back(first[i][j]);
       ls.push_back(last[i][j]);
       slot_cols[dl[j]].push_back(y[i][j]);
-      milp.AddConstraint({y[i][j], zd[i][j]}, {1.0, -static_cast<double>(d.dl_prbs)}, Milp::Sense::kLessEqual, 0);
+      milp.AddConstraint({y[i][j], zd[i][j]}, {1.0, -static_cast<double>(d.dl_prbs)},
+                         Milp::Sense::kLessEqual, 0);
       milp.AddConstraint({zd[i][j], y[i][j]}, {1.0, -1.0}, Milp::Sense::kLessEqual, 0);
       milp.AddConstraint({first[i][j], zd[i][j]}, {1.0, -1.0}, Milp::Sense::kLessEqual, 0);
       milp.AddConstraint({last[i][j], zd[i][j]}, {1.0, -1.0}, Milp::Sense::kLessEqual, 0);
@@ -562,7 +568,8 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
       const int t = milp.AddVariable(0, 1, *w, true);
       sel.push_back(t);
       e2e_cols.push_back(t), e2e_coef.push_back(-e2e);
-      if (p.qoc.rule() == ReliabilityRule::kAlloc) alloc_cols.push_back(t), alloc_coef.push_back(-alloc);
+      if (p.qoc.rule() == ReliabilityRule::kAlloc)
+        alloc_cols.push_back(t), alloc_coef.push_back(-alloc);
     }
     if (sel.empty()) return Infeasible(p, "milp");
     milp.AddConstraint(sel, std::vector<double>(sel.size(), 1.0), Milp::Sense::kEqual, 1);
@@ -625,23 +632,30 @@ core::Result<SlotPlan> Solve(const SlotProblem& p, const SolveOptions& options) 
       return greedy_exact ? SolveGreedy(p) : SolveClasses(p, options.time_limit_s);
     case SolverKind::kGreedy:
       if (!greedy_exact) {
-        return core::BadInput("the greedy solver is exact only for scheme 2 (with splitting or "
-                              "equal DL needs); use class or milp",
-                              "solver");
+        return core::BadInput(
+            "the greedy solver is exact only for scheme 2 (with splitting or "
+            "equal DL needs); use class or milp",
+            "solver");
       }
       return SolveGreedy(p);
-    case SolverKind::kClass: return SolveClasses(p, options.time_limit_s);
-    case SolverKind::kMilp: return SolveMilp(p, options.time_limit_s);
+    case SolverKind::kClass:
+      return SolveClasses(p, options.time_limit_s);
+    case SolverKind::kMilp:
+      return SolveMilp(p, options.time_limit_s);
   }
   return core::BadInput("unknown solver", "solver");
 }
 
 const char* ToString(SolverKind kind) {
   switch (kind) {
-    case SolverKind::kAuto: return "auto";
-    case SolverKind::kGreedy: return "greedy";
-    case SolverKind::kClass: return "class";
-    case SolverKind::kMilp: return "milp";
+    case SolverKind::kAuto:
+      return "auto";
+    case SolverKind::kGreedy:
+      return "greedy";
+    case SolverKind::kClass:
+      return "class";
+    case SolverKind::kMilp:
+      return "milp";
   }
   return "unknown";
 }
@@ -650,7 +664,8 @@ core::Result<SolverKind> ParseSolverKind(const std::string& text) {
   for (auto k : {SolverKind::kAuto, SolverKind::kGreedy, SolverKind::kClass, SolverKind::kMilp}) {
     if (text == ToString(k)) return k;
   }
-  return core::BadInput(fmt::format("'{}' is not a solver (auto, greedy, class, milp)", text), "solver");
+  return core::BadInput(fmt::format("'{}' is not a solver (auto, greedy, class, milp)", text),
+                        "solver");
 }
 
 }  // namespace qocsim::scheduler

@@ -21,9 +21,21 @@ constexpr double kExcludeFraction = 1e-9;
 // never receive anything and add exact zeros).
 struct LoopState {
   explicit LoopState(int n)
-      : padded(core::simd::Padded(n)), yx(padded), yy(padded), hx(padded), hy(padded), ux(padded),
-        uy(padded), cx(padded), cy(padded), s2(padded), s1x(padded), s1y(padded), energy(padded),
-        uniform(padded), missed(padded) {}
+      : padded(core::simd::Padded(n)),
+        yx(padded),
+        yy(padded),
+        hx(padded),
+        hy(padded),
+        ux(padded),
+        uy(padded),
+        cx(padded),
+        cy(padded),
+        s2(padded),
+        s1x(padded),
+        s1y(padded),
+        energy(padded),
+        uniform(padded),
+        missed(padded) {}
   int padded;
   std::vector<double> yx, yy, hx, hy, ux, uy, cx, cy, s2, s1x, s1y, energy, uniform, missed;
 };
@@ -45,12 +57,14 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   const int n = c.robots;
   if (static_cast<int>(su.initial.size()) != n || static_cast<int>(su.loops.size()) != n ||
       static_cast<int>(su.backhaul_ok.size()) != n) {
-    return core::BadInput("one initial position, loop and backhaul probability per robot", "robots");
+    return core::BadInput("one initial position, loop and backhaul probability per robot",
+                          "robots");
   }
   auto model = control::ConsensusModel::Make(c);
   if (!model.ok()) return model.error();
   const bool ideal = su.model == RobotModel::kIdeal;
-  if (!ideal && (c.period_ns % su.dt_ns != 0)) return core::BadInput("must divide the period", "physics_dt");
+  if (!ideal && (c.period_ns % su.dt_ns != 0))
+    return core::BadInput("must divide the period", "physics_dt");
 
   std::unique_ptr<agv::Fleet> fleet;
   if (!ideal) {
@@ -67,7 +81,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   core::Point2 rmean, shift;
   for (const auto& r : su.offsets) rmean.x += r.x / n, rmean.y += r.y / n;
   auto offset = [&](int i) {
-    return su.offsets.empty() ? core::Point2{} : core::Point2{su.offsets[i].x - rmean.x, su.offsets[i].y - rmean.y};
+    return su.offsets.empty() ? core::Point2{}
+                              : core::Point2{su.offsets[i].x - rmean.x, su.offsets[i].y - rmean.y};
   };
   LoopState s(n);
   for (int i = 0; i < n; ++i) {
@@ -88,9 +103,10 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   spread2 /= n;
   const double divergence2 = spread2 * kDivergenceFactor * kDivergenceFactor * n;
   const control::Graph graph = control::MakeGraph(c.topology, su.initial);
-  const double missed_limit = c.on_loss.mode == control::OnLossConfig::Mode::kHold ? std::numeric_limits<double>::infinity()
-                              : c.on_loss.mode == control::OnLossConfig::Mode::kZero ? 0.0
-                                                                                       : c.on_loss.timeout_periods;
+  const double missed_limit =
+      c.on_loss.mode == control::OnLossConfig::Mode::kHold ? std::numeric_limits<double>::infinity()
+      : c.on_loss.mode == control::OnLossConfig::Mode::kZero ? 0.0
+                                                             : c.on_loss.timeout_periods;
   ClosedLoopResult out;
   out.robots.resize(n);
   out.delta.assign(n, {});
@@ -140,7 +156,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   const double t_first = std::min(core::ToSeconds(c.sample_offset_ns), horizon);
   sample(0.0);
   auto rest = [&](double len) {
-    for (int i = 0; i < n; ++i) control::Advance(s.yx[i], s.yy[i], 0.0, 0.0, len, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
+    for (int i = 0; i < n; ++i)
+      control::Advance(s.yx[i], s.yy[i], 0.0, 0.0, len, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
   };
   const double dt = core::ToSeconds(su.dt_ns);
   auto step_fleet = [&](double len_s) {
@@ -155,7 +172,9 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       record_fleet_frames(out.physics_steps * su.dt_ns);
       for (int i = 0; i < n; ++i) {
         const double bx = s.yx[i], by = s.yy[i];
-        s.s2[i] += dt * (ax[i] * ax[i] + ay[i] * ay[i] + ax[i] * bx + ay[i] * by + bx * bx + by * by) / 3.0;
+        s.s2[i] += dt *
+                   (ax[i] * ax[i] + ay[i] * ay[i] + ax[i] * bx + ay[i] * by + bx * bx + by * by) /
+                   3.0;
         s.s1x[i] += dt * (ax[i] + bx) / 2.0;
         s.s1y[i] += dt * (ay[i] + by) / 2.0;
         s.energy[i] += dt * (s.cx[i] * s.cx[i] + s.cy[i] * s.cy[i]);
@@ -238,7 +257,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       for (int i = 0; i < n; ++i) {
         const double x0 = s.yx[i], y0 = s.yy[i], vx0 = s.cx[i], vy0 = s.cy[i];
         const double before = std::min(core::ToSeconds(su.loops[i].delay_ns), len);
-        control::Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], before, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
+        control::Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], before, s.s2[i], s.s1x[i], s.s1y[i],
+                         s.energy[i]);
         switch_command(i);
         if (s.cx[i] != 0.0 || s.cy[i] != 0.0) heading[i] = std::atan2(s.cy[i], s.cx[i]);
         for (std::size_t f = 0; f < frame_times.size(); ++f) {
@@ -246,7 +266,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
           const double a = std::min(u, before), b = std::max(0.0, u - before);
           pts[f][i] = world_point(i, x0 + vx0 * a + s.cx[i] * b, y0 + vy0 * a + s.cy[i] * b);
         }
-        control::Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], len - before, s.s2[i], s.s1x[i], s.s1y[i], s.energy[i]);
+        control::Advance(s.yx[i], s.yy[i], s.cx[i], s.cy[i], len - before, s.s2[i], s.s1x[i],
+                         s.s1y[i], s.energy[i]);
       }
       for (std::size_t f = 0; f < frame_times.size(); ++f) frame_at(frame_times[f], pts[f]);
     } else {
@@ -271,7 +292,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     if (!(norm2 <= divergence2)) {
       out.diverged = true;
       out.diverged_at = tk + len;
-      out.diverged_reason = std::isfinite(norm2) ? "positions beyond 1e6 initial spreads" : "non-finite positions";
+      out.diverged_reason =
+          std::isfinite(norm2) ? "positions beyond 1e6 initial spreads" : "non-finite positions";
       break;
     }
   }
@@ -292,8 +314,9 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     const double d0 = dx * dx + dy * dy;
     o.excluded = !(d0 >= exclude2);
     o.energy = s.energy[i];
-    o.auc = out.diverged ? std::numeric_limits<double>::infinity()
-                         : control::AucFromIntegrals(s.s2[i], s.s1x[i], s.s1y[i], m.x, m.y, horizon, d0);
+    o.auc = out.diverged
+                ? std::numeric_limits<double>::infinity()
+                : control::AucFromIntegrals(s.s2[i], s.s1x[i], s.s1y[i], m.x, m.y, horizon, d0);
     o.unstable = !(o.auc <= c.unstable_auc);
     o.q = o.unstable ? 0.0 : std::clamp((su.auc_max - o.auc) / su.auc_max, 0.0, 1.0);
     // |delta| at the samples; settling: last sample at or above 1% of |delta(0)|.
@@ -302,7 +325,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     for (std::size_t k = 0; k < samples[i].size(); ++k) {
       const double ex = samples[i][k].x - m.x, ey = samples[i][k].y - m.y;
       out.delta[i][k] = std::sqrt(ex * ex + ey * ey);
-      if (out.delta[i][k] >= thr) o.settling_time = k + 1 < out.times.size() ? out.times[k + 1] : std::nan("");
+      if (out.delta[i][k] >= thr)
+        o.settling_time = k + 1 < out.times.size() ? out.times[k + 1] : std::nan("");
     }
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

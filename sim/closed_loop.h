@@ -17,17 +17,17 @@
 namespace qocsim::sim {
 
 struct ClosedLoopSetup {
-  control::ConsensusConfig consensus;        // N, kappa, topology, on_loss, period, horizon, offset
-  std::vector<control::LoopParams> loops;    // per robot
-  std::vector<double> backhaul_ok;           // per robot F(deadline): tells late from DL-lost
-  std::vector<core::Point2> initial;         // controlled points at t = 0
-  std::vector<double> yaw;                   // headings (physics models)
-  std::vector<core::Point2> offsets;         // formation offsets (empty: rendezvous)
+  control::ConsensusConfig consensus;      // N, kappa, topology, on_loss, period, horizon, offset
+  std::vector<control::LoopParams> loops;  // per robot
+  std::vector<double> backhaul_ok;         // per robot F(deadline): tells late from DL-lost
+  std::vector<core::Point2> initial;       // controlled points at t = 0
+  std::vector<double> yaw;                 // headings (physics models)
+  std::vector<core::Point2> offsets;       // formation offsets (empty: rendezvous)
   RobotModel model = RobotModel::kIdeal;
   agv::AgvParams agv;
-  core::TimeNs dt_ns = core::kNsPerMs;       // physics step
-  double auc_max = 1.0;                      // Q_i = (AUC_max - AUC_i) / AUC_max
-  core::TimeNs frame_interval_ns = 0;        // record a frame this often (0: none)
+  core::TimeNs dt_ns = core::kNsPerMs;  // physics step
+  double auc_max = 1.0;                 // Q_i = (AUC_max - AUC_i) / AUC_max
+  core::TimeNs frame_interval_ns = 0;   // record a frame this often (0: none)
 };
 
 // One recorded instant, for the renderer: every robot's controlled point, heading, and whether
@@ -52,8 +52,8 @@ struct ClosedLoopResult {
   bool diverged = false;
   std::string diverged_reason;
   double diverged_at = 0;
-  std::vector<double> times;                 // sample times [s]: every period start, then T
-  std::vector<std::vector<double>> delta;    // |delta_i(t)| per sample, per robot
+  std::vector<double> times;               // sample times [s]: every period start, then T
+  std::vector<std::vector<double>> delta;  // |delta_i(t)| per sample, per robot
   double wall_s = 0;
   long physics_steps = 0;
   std::vector<Frame> frames;

@@ -13,7 +13,8 @@ namespace {
 using scheduler::ReliabilityRule;
 
 std::string DistributionName(std::size_t index, core::TimeNs sigma) {
-  return index < 2 ? fmt::format("d{}", index + 1) : fmt::format("sigma_{}", core::FormatDuration(sigma));
+  return index < 2 ? fmt::format("d{}", index + 1)
+                   : fmt::format("sigma_{}", core::FormatDuration(sigma));
 }
 
 }  // namespace
@@ -40,8 +41,16 @@ core::Result<PaperResults> RunPaper(const PaperConfig& config,
           problem.scheme = static_cast<scheduler::Scheme>(scheme);
           auto plan = scheduler::Solve(problem, config.solve);
           if (!plan.ok()) return plan.error();
-          PaperCase pc{rule, DistributionName(d, config.sigmas[d]), config.sigmas[d], pattern, scheme,
-                       plan->solver, plan->status, plan->solve_ms, {}, {}};
+          PaperCase pc{rule,
+                       DistributionName(d, config.sigmas[d]),
+                       config.sigmas[d],
+                       pattern,
+                       scheme,
+                       plan->solver,
+                       plan->status,
+                       plan->solve_ms,
+                       {},
+                       {}};
           if (plan->status == "optimal" || plan->status == "feasible") {
             PlanEvaluationConfig ec;
             ec.consensus = TableConfigFor(sc).consensus;
@@ -72,22 +81,25 @@ std::string PaperCasesJson(const PaperResults& r) {
   using nlohmann::ordered_json;
   ordered_json cases = ordered_json::array();
   for (const PaperCase& c : r.cases) {
-    cases.push_back({{"rule", scheduler::ToString(c.rule)},
-                     {"distribution", c.distribution},
-                     {"sigma_ms", core::ToMs(c.sigma_ns)},
-                     {"pattern", c.pattern},
-                     {"scheme", c.scheme},
-                     {"solver", c.solver},
-                     {"status", c.status},
-                     {"solve_ms", c.solve_ms},
-                     {"qoc_pred_mean", c.eval.qoc_pred_mean},
-                     {"qoc_sim_mean", c.eval.qoc_sim_mean},
-                     {"qoc_sim_ci95", c.eval.qoc_sim_ci95},
-                     {"delay_mean_ms", c.eval.delay_mean_ms},
-                     {"auc_mean", std::isfinite(c.eval.auc_mean) ? ordered_json(c.eval.auc_mean) : ordered_json(nullptr)},
-                     {"energy_mean", std::isfinite(c.eval.energy_mean) ? ordered_json(c.eval.energy_mean) : ordered_json(nullptr)},
-                     {"unstable_fraction", c.eval.unstable_fraction},
-                     {"robot_delay_ms", c.robot_delay_ms}});
+    cases.push_back(
+        {{"rule", scheduler::ToString(c.rule)},
+         {"distribution", c.distribution},
+         {"sigma_ms", core::ToMs(c.sigma_ns)},
+         {"pattern", c.pattern},
+         {"scheme", c.scheme},
+         {"solver", c.solver},
+         {"status", c.status},
+         {"solve_ms", c.solve_ms},
+         {"qoc_pred_mean", c.eval.qoc_pred_mean},
+         {"qoc_sim_mean", c.eval.qoc_sim_mean},
+         {"qoc_sim_ci95", c.eval.qoc_sim_ci95},
+         {"delay_mean_ms", c.eval.delay_mean_ms},
+         {"auc_mean",
+          std::isfinite(c.eval.auc_mean) ? ordered_json(c.eval.auc_mean) : ordered_json(nullptr)},
+         {"energy_mean", std::isfinite(c.eval.energy_mean) ? ordered_json(c.eval.energy_mean)
+                                                           : ordered_json(nullptr)},
+         {"unstable_fraction", c.eval.unstable_fraction},
+         {"robot_delay_ms", c.robot_delay_ms}});
   }
   const auto& b = r.config.base;
   ordered_json doc = {{"qocsim_version", QOCSIM_VERSION},
@@ -118,11 +130,11 @@ std::string PaperCasesCsv(const PaperResults& r) {
       "rule,distribution,sigma_ms,pattern,scheme,solver,status,solve_ms,qoc_pred_mean,qoc_sim_mean,"
       "qoc_sim_ci95,delay_mean_ms,auc_mean,energy_mean,unstable_fraction\n";
   for (const PaperCase& c : r.cases) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scheduler::ToString(c.rule),
-                       c.distribution, core::ToMs(c.sigma_ns), c.pattern, c.scheme, c.solver,
-                       c.status, c.solve_ms, c.eval.qoc_pred_mean, c.eval.qoc_sim_mean,
-                       c.eval.qoc_sim_ci95, c.eval.delay_mean_ms, c.eval.auc_mean,
-                       c.eval.energy_mean, c.eval.unstable_fraction);
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                       scheduler::ToString(c.rule), c.distribution, core::ToMs(c.sigma_ns),
+                       c.pattern, c.scheme, c.solver, c.status, c.solve_ms, c.eval.qoc_pred_mean,
+                       c.eval.qoc_sim_mean, c.eval.qoc_sim_ci95, c.eval.delay_mean_ms,
+                       c.eval.auc_mean, c.eval.energy_mean, c.eval.unstable_fraction);
   }
   return out;
 }
@@ -157,7 +169,9 @@ std::string PaperReport(const PaperResults& r) {
       core::FormatDuration(r.config.base.cell.grid.period_ns), r.config.base.cell.link.mcs,
       network::ToString(r.config.base.cell.method), r.config.base.table.runs, r.config.sim_runs,
       r.config.base.table.seed);
-  md += "## Mean QoC per case\n\n| rule | dist | pattern | scheme 1 | scheme 2 | scheme 3 | scheme 4 |\n|---|---|---|---|---|---|---|\n";
+  md +=
+      "## Mean QoC per case\n\n| rule | dist | pattern | scheme 1 | scheme 2 | scheme 3 | scheme 4 "
+      "|\n|---|---|---|---|---|---|---|\n";
   for (ReliabilityRule rule : r.config.rules) {
     for (const char* dist : {"d1", "d2"}) {
       for (const auto& pattern : r.config.patterns) {
@@ -196,31 +210,41 @@ std::string PaperReport(const PaperResults& r) {
       const double top = std::max({a, b, d}), low = std::min({a, b, d});
       const bool same = top - low <= 0.05 * top;
       const bool lower = c + ci(rule, "d1", pat, 3) < low - ci(rule, "d1", pat, 1);
-      md += fmt::format("- {}: Q1 {:.4f}, Q2 {:.4f}, Q4 {:.4f} (spread {:.1f}%), Q3 {:.4f}: {}\n", pat, a,
-                        b, d, top > 0 ? 100 * (top - low) / top : 0.0, c, Verdict(same && lower));
+      md += fmt::format("- {}: Q1 {:.4f}, Q2 {:.4f}, Q4 {:.4f} (spread {:.1f}%), Q3 {:.4f}: {}\n",
+                        pat, a, b, d, top > 0 ? 100 * (top - low) / top : 0.0, c,
+                        Verdict(same && lower));
     }
-    md += "\n**d2: scheme 1 clearly best; scheme 2 poor; scheme 4 between; scheme 3 unchanged from d1.**\n\n";
+    md +=
+        "\n**d2: scheme 1 clearly best; scheme 2 poor; scheme 4 between; scheme 3 unchanged from "
+        "d1.**\n\n";
     for (const auto& pat : r.config.patterns) {
       const double a = q(rule, "d2", pat, 1), b = q(rule, "d2", pat, 2), c = q(rule, "d2", pat, 3),
                    d = q(rule, "d2", pat, 4), c1 = q(rule, "d1", pat, 3);
-      const bool best = a - ci(rule, "d2", pat, 1) > std::max({b, c, d}) + std::max({ci(rule, "d2", pat, 2), ci(rule, "d2", pat, 3), ci(rule, "d2", pat, 4)});
+      const bool best =
+          a - ci(rule, "d2", pat, 1) >
+          std::max({b, c, d}) +
+              std::max({ci(rule, "d2", pat, 2), ci(rule, "d2", pat, 3), ci(rule, "d2", pat, 4)});
       const bool poor = b < d && b < a;
       const bool between = b <= d && d <= a;
       const bool unchanged = std::abs(c - c1) <= 0.05 * std::max(c1, 1e-9);
       md += fmt::format(
-          "- {}: Q1 {:.4f}, Q2 {:.4f}, Q3 {:.4f} (d1: {:.4f}), Q4 {:.4f}: best {}, 2 poor {}, 4 between {}, 3 unchanged {}\n",
+          "- {}: Q1 {:.4f}, Q2 {:.4f}, Q3 {:.4f} (d1: {:.4f}), Q4 {:.4f}: best {}, 2 poor {}, 4 "
+          "between {}, 3 unchanged {}\n",
           pat, a, b, c, c1, d, Verdict(best), Verdict(poor), Verdict(between), Verdict(unchanged));
     }
-    md += "\n**Mean delay (d2): scheme 3 highest, schemes 2 and 4 lowest, scheme 1 slightly above them.**\n\n";
+    md +=
+        "\n**Mean delay (d2): scheme 3 highest, schemes 2 and 4 lowest, scheme 1 slightly above "
+        "them.**\n\n";
     for (const auto& pat : r.config.patterns) {
       const double a = delay(rule, "d2", pat, 1), b = delay(rule, "d2", pat, 2),
                    c = delay(rule, "d2", pat, 3), d = delay(rule, "d2", pat, 4);
       const bool holds = c > std::max({a, b, d}) && a >= std::max(b, d);
-      md += fmt::format("- {}: D1 {:.3f} ms, D2 {:.3f}, D3 {:.3f}, D4 {:.3f}: {}\n", pat, a, b, c, d,
-                        Verdict(holds));
+      md += fmt::format("- {}: D1 {:.3f} ms, D2 {:.3f}, D3 {:.3f}, D4 {:.3f}: {}\n", pat, a, b, c,
+                        d, Verdict(holds));
     }
-    md += "\n**TDD (d2): scheme 1's advantage over the better of 2 and 4 is larger for UUDUD and "
-          "UDUUD than for UUUDD, where 1 ~ 2 ~ 4.**\n\n";
+    md +=
+        "\n**TDD (d2): scheme 1's advantage over the better of 2 and 4 is larger for UUDUD and "
+        "UDUUD than for UUUDD, where 1 ~ 2 ~ 4.**\n\n";
     std::map<std::string, double> adv;
     for (const auto& pat : r.config.patterns) {
       adv[pat] = q(rule, "d2", pat, 1) - std::max(q(rule, "d2", pat, 2), q(rule, "d2", pat, 4));

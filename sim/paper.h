@@ -13,25 +13,25 @@
 namespace qocsim::sim {
 
 struct PaperConfig {
-  ScenarioConfig base;                   // the paper's cell and table defaults
+  ScenarioConfig base;  // the paper's cell and table defaults
   std::vector<std::string> patterns{"UDUUD", "UUDUD", "UUUDD"};
   std::vector<core::TimeNs> sigmas{250 * core::kNsPerUs, 1 * core::kNsPerMs};  // d1, d2
   std::vector<scheduler::ReliabilityRule> rules{scheduler::ReliabilityRule::kAlloc,
                                                 scheduler::ReliabilityRule::kE2e};
-  int sim_runs = 200;                    // closed-loop runs per case
+  int sim_runs = 200;  // closed-loop runs per case
   scheduler::SolveOptions solve;
 };
 
 struct PaperCase {
   scheduler::ReliabilityRule rule;
-  std::string distribution;              // d1, d2
+  std::string distribution;  // d1, d2
   core::TimeNs sigma_ns;
   std::string pattern;
   int scheme;
   std::string solver, status;
   double solve_ms = 0.0;
   PlanEvaluation eval;
-  std::vector<double> robot_delay_ms;    // planned d_e2e per robot
+  std::vector<double> robot_delay_ms;  // planned d_e2e per robot
 };
 
 struct PaperResults {
@@ -39,8 +39,8 @@ struct PaperResults {
   PaperConfig config;
 };
 
-core::Result<PaperResults> RunPaper(const PaperConfig& config,
-                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
+core::Result<PaperResults> RunPaper(
+    const PaperConfig& config, const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 std::string PaperCasesJson(const PaperResults& results);
 std::string PaperCasesCsv(const PaperResults& results);

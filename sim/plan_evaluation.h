@@ -12,7 +12,7 @@
 namespace qocsim::sim {
 
 struct PlanEvaluationConfig {
-  control::ConsensusConfig consensus;   // N must match the plan; sample_offset is set from s0
+  control::ConsensusConfig consensus;  // N must match the plan; sample_offset is set from s0
   int runs = 200;
   std::uint64_t seed = 1;
   unsigned threads = 0;
@@ -20,19 +20,19 @@ struct PlanEvaluationConfig {
   double q_ul = 0.99, q_dl = 0.99;
   network::DelayLawConfig backhaul;
   scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
-  double auc_max = 1.0;                 // the QoC table's: Q_i = (AUC_max - AUC_i) / AUC_max
+  double auc_max = 1.0;  // the QoC table's: Q_i = (AUC_max - AUC_i) / AUC_max
 };
 
 struct PlanEvaluation {
-  double qoc_pred_mean = 0.0;           // mean planned q
-  double qoc_sim_mean = 0.0;            // mean Q_i over robots and runs
-  double qoc_sim_ci95 = 0.0;            // from the run means
-  double delay_mean_ms = 0.0;           // mean planned d_e2e
+  double qoc_pred_mean = 0.0;  // mean planned q
+  double qoc_sim_mean = 0.0;   // mean Q_i over robots and runs
+  double qoc_sim_ci95 = 0.0;   // from the run means
+  double delay_mean_ms = 0.0;  // mean planned d_e2e
   double auc_mean = 0.0;
   double energy_mean = 0.0;
   double unstable_fraction = 0.0;
   int diverged_runs = 0;
-  std::vector<double> robot_qoc_sim;    // per robot, mean over runs
+  std::vector<double> robot_qoc_sim;  // per robot, mean over runs
 };
 
 core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,

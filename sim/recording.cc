@@ -9,8 +9,8 @@
 
 namespace qocsim::sim {
 
-Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result, const std::string& slot_types,
-                        core::TimeNs slot_ns) {
+Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result,
+                        const std::string& slot_types, core::TimeNs slot_ns) {
   Recording r;
   r.frames = result.frames;
   r.consensus_point = result.consensus_point;
@@ -41,7 +41,8 @@ std::string TrajectoryCsv(const Recording& r) {
   std::string out = "t_s,robot,x_m,y_m,yaw_rad,lost\n";
   for (const Frame& f : r.frames) {
     for (int i = 0; i < r.robots; ++i) {
-      out += fmt::format("{},{},{},{},{},{}\n", f.t, i, f.points[i].x, f.points[i].y, f.yaw[i], int(f.lost[i]));
+      out += fmt::format("{},{},{},{},{},{}\n", f.t, i, f.points[i].x, f.points[i].y, f.yaw[i],
+                         int(f.lost[i]));
     }
   }
   return out;
@@ -67,12 +68,15 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   Recording r;
   const std::string meta_path = dir + "/recording.json";
   std::ifstream meta(meta_path);
-  if (!meta) return core::BadInput("no recording.json (was this directory written by qocsim run?)", dir);
+  if (!meta)
+    return core::BadInput("no recording.json (was this directory written by qocsim run?)", dir);
   try {
     const auto j = nlohmann::json::parse(meta);
     r.robots = j.at("robots").get<int>();
-    r.consensus_point = {j.at("consensus_point").at(0).get<double>(), j.at("consensus_point").at(1).get<double>()};
-    for (const auto& o : j.at("offsets")) r.offsets.push_back({o.at(0).get<double>(), o.at(1).get<double>()});
+    r.consensus_point = {j.at("consensus_point").at(0).get<double>(),
+                         j.at("consensus_point").at(1).get<double>()};
+    for (const auto& o : j.at("offsets"))
+      r.offsets.push_back({o.at(0).get<double>(), o.at(1).get<double>()});
     r.pattern = j.at("slot_types").get<std::string>();
     r.slot_ns = j.at("slot_ns").get<core::TimeNs>();
     r.period_ns = j.at("period_ns").get<core::TimeNs>();
@@ -96,8 +100,10 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     double t, x, y, yaw;
     int robot, lost;
     char c1, c2, c3, c4, c5;
-    if (!(row >> t >> c1 >> robot >> c2 >> x >> c3 >> y >> c4 >> yaw >> c5 >> lost) || robot < 0 || robot >= r.robots) {
-      return core::BadInput("expected t_s,robot,x_m,y_m,yaw_rad,lost", fmt::format("{}:{}", traj_path, line_no));
+    if (!(row >> t >> c1 >> robot >> c2 >> x >> c3 >> y >> c4 >> yaw >> c5 >> lost) || robot < 0 ||
+        robot >= r.robots) {
+      return core::BadInput("expected t_s,robot,x_m,y_m,yaw_rad,lost",
+                            fmt::format("{}:{}", traj_path, line_no));
     }
     if (robot == 0) {
       Frame f;
@@ -107,7 +113,9 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       f.lost.resize(r.robots);
       r.frames.push_back(std::move(f));
     }
-    if (r.frames.empty()) return core::BadInput("frames must start with robot 0", fmt::format("{}:{}", traj_path, line_no));
+    if (r.frames.empty())
+      return core::BadInput("frames must start with robot 0",
+                            fmt::format("{}:{}", traj_path, line_no));
     Frame& f = r.frames.back();
     f.points[robot] = {x, y};
     f.yaw[robot] = yaw;

@@ -13,15 +13,15 @@ namespace qocsim::sim {
 struct Recording {
   std::vector<Frame> frames;
   core::Point2 consensus_point;
-  std::vector<core::Point2> offsets;   // centred r_i (empty: rendezvous)
-  std::string pattern;                 // one char per slot of the period
+  std::vector<core::Point2> offsets;  // centred r_i (empty: rendezvous)
+  std::string pattern;                // one char per slot of the period
   core::TimeNs slot_ns = 500'000, period_ns = 10'000'000, sample_offset_ns = 0;
   double length = 0.89, width = 0.58, height = 0.35;
   int robots = 0;
 };
 
-Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result, const std::string& slot_types,
-                        core::TimeNs slot_ns);
+Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result,
+                        const std::string& slot_types, core::TimeNs slot_ns);
 std::string TrajectoryCsv(const Recording& r);
 std::string RecordingJson(const Recording& r);
 core::Result<Recording> LoadRecording(const std::string& dir);

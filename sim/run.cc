@@ -39,13 +39,15 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s) {
     std::istringstream row(line);
     core::Point2 p;
     char comma = 0;
-    if (!(row >> p.x >> comma >> p.y) || comma != ',' || !std::isfinite(p.x) || !std::isfinite(p.y)) {
+    if (!(row >> p.x >> comma >> p.y) || comma != ',' || !std::isfinite(p.x) ||
+        !std::isfinite(p.y)) {
       return core::BadInput("expected 'x,y' in metres", fmt::format("{}:{}", r.csv, line_no));
     }
     pts.push_back(p);
   }
   if (static_cast<int>(pts.size()) != r.count) {
-    return core::BadInput(fmt::format("has {} positions for robots.count = {}", pts.size(), r.count), r.csv);
+    return core::BadInput(
+        fmt::format("has {} positions for robots.count = {}", pts.size(), r.count), r.csv);
   }
   return pts;
 }
@@ -65,7 +67,8 @@ std::vector<core::Point2> Offsets(const SceneConfig& s, const std::vector<core::
   } else if (s.formation.shape == Formation::kGrid) {
     const int w = static_cast<int>(std::ceil(std::sqrt(n)));
     for (int i = 0; i < n; ++i) {
-      out.push_back({(i % w - (w - 1) / 2.0) * s.formation.spacing, (i / w - (w - 1) / 2.0) * s.formation.spacing});
+      out.push_back({(i % w - (w - 1) / 2.0) * s.formation.spacing,
+                     (i / w - (w - 1) / 2.0) * s.formation.spacing});
     }
   }
   if (out.empty()) return out;
@@ -75,7 +78,8 @@ std::vector<core::Point2> Offsets(const SceneConfig& s, const std::vector<core::
     std::vector<int> order(pts.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return std::atan2(pts[a].y - centre.y, pts[a].x - centre.x) < std::atan2(pts[b].y - centre.y, pts[b].x - centre.x);
+      return std::atan2(pts[a].y - centre.y, pts[a].x - centre.x) <
+             std::atan2(pts[b].y - centre.y, pts[b].x - centre.x);
     });
     return order;
   };
@@ -122,7 +126,8 @@ core::Result<SceneRun> PrepareScene(const SceneConfig& scene) {
   auto plan = scheduler::Solve(run.scenario.problem, scene.scheduler.solve);
   if (!plan.ok()) return plan.error();
   if (plan->status != "optimal" && plan->status != "feasible") {
-    return core::RuntimeFailure(fmt::format("no slot plan: {} ({})", plan->status, plan->reason), "scheduler");
+    return core::RuntimeFailure(fmt::format("no slot plan: {} ({})", plan->status, plan->reason),
+                                "scheduler");
   }
   run.plan = std::move(*plan);
   auto law = network::MakeDelayLaw(scene.backhaul);
@@ -139,22 +144,24 @@ core::Result<SceneRun> PrepareScene(const SceneConfig& scene) {
   su.offsets = Offsets(scene, *initial);
   for (int i = 0; i < n; ++i) {
     const scheduler::RobotPlan& r = run.plan.robots[i];
-    const core::TimeNs deadline = scene.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
+    const core::TimeNs deadline =
+        scene.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
     const double f = law.value()->Cdf(core::ToSeconds(deadline));
     const double q_ul = scene.q_ul * q_link[i], q_dl = scene.q_dl * q_link[i];
     su.loops.push_back(control::LoopParams::Decomposed(r.d_e2e_ns, q_ul, f, q_dl));
     su.backhaul_ok.push_back(f);
   }
   const RobotsConfig& rc = scene.robots;
-  su.agv = {rc.v_max, rc.a_max, rc.omega_max, rc.lookahead, rc.length, rc.width, rc.height,
-            rc.mass, rc.friction, rc.collisions};
+  su.agv = {rc.v_max, rc.a_max,  rc.omega_max, rc.lookahead, rc.length,
+            rc.width, rc.height, rc.mass,      rc.friction,  rc.collisions};
   su.dt_ns = scene.simulation.physics_dt_ns;
   su.model = scene.robots.model;
   su.auc_max = run.scenario.table.auc_max;
   return run;
 }
 
-core::Result<ClosedLoopResult> RunPrepared(const SceneRun& prepared, RobotModel model, std::uint64_t seed) {
+core::Result<ClosedLoopResult> RunPrepared(const SceneRun& prepared, RobotModel model,
+                                           std::uint64_t seed) {
   ClosedLoopSetup su = prepared.setup;
   su.model = model;
   core::RandomLanes rng(seed, {kRunStream});

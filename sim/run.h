@@ -12,7 +12,7 @@ namespace qocsim::sim {
 
 struct SceneRun {
   SceneConfig scene;
-  Scenario scenario;               // table, problem
+  Scenario scenario;  // table, problem
   scheduler::SlotPlan plan;
   ClosedLoopSetup setup;
   ClosedLoopResult result;
@@ -21,6 +21,7 @@ struct SceneRun {
 // Everything up to the closed loop (no physics): the plan and the loop set-up.
 core::Result<SceneRun> PrepareScene(const SceneConfig& scene);
 // The closed loop of a prepared scene with `model` (the scene's unless overridden) and `seed`.
-core::Result<ClosedLoopResult> RunPrepared(const SceneRun& prepared, RobotModel model, std::uint64_t seed);
+core::Result<ClosedLoopResult> RunPrepared(const SceneRun& prepared, RobotModel model,
+                                           std::uint64_t seed);
 
 }  // namespace qocsim::sim

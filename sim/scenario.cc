@@ -15,7 +15,8 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
   return t;
 }
 
-core::Result<Scenario> BuildScenario(const ScenarioConfig& c, const control::QocTable* table_override) {
+core::Result<Scenario> BuildScenario(const ScenarioConfig& c,
+                                     const control::QocTable* table_override) {
   Scenario s;
   auto dim = network::Dimension(c.cell);
   if (!dim.ok()) return dim.error();

@@ -9,8 +9,8 @@
 namespace qocsim::sim {
 
 struct ScenarioConfig {
-  network::DimensioningConfig cell;     // robots, bandwidth, mu, period, pattern, MCS, payload
-  control::QocTableConfig table;        // consensus, runs, seed, backhaul, q_ul, q_dl
+  network::DimensioningConfig cell;  // robots, bandwidth, mu, period, pattern, MCS, payload
+  control::QocTableConfig table;     // consensus, runs, seed, backhaul, q_ul, q_dl
   scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
   scheduler::Scheme scheme = scheduler::Scheme::kMaxQoc;
   bool allow_split = true;

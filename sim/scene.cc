@@ -28,13 +28,15 @@ class Reader {
     return m.is_null() ? file_ : fmt::format("{}:{}", file_, m.line + 1);
   }
 
-  core::Error Fail(const YAML::Node& node, const std::string& field, const std::string& problem) const {
+  core::Error Fail(const YAML::Node& node, const std::string& field,
+                   const std::string& problem) const {
     return BadInput(fmt::format("{}: {}", field, problem), Where(node, field));
   }
 
   // The map at `key` (absent: an empty node), checked to be a map with only known keys.
   core::Result<YAML::Node> Section(const YAML::Node& parent, const std::string& prefix,
-                                   const std::string& key, std::initializer_list<const char*> known) const {
+                                   const std::string& key,
+                                   std::initializer_list<const char*> known) const {
     const std::string field = prefix.empty() ? key : prefix + "." + key;
     YAML::Node node = parent[key];
     if (!node) return YAML::Node(YAML::NodeType::Map);
@@ -62,7 +64,8 @@ class Reader {
   }
 
   template <typename T, typename Parse>
-  Status Field(const YAML::Node& map, const std::string& prefix, const char* key, T& into, Parse parse) const {
+  Status Field(const YAML::Node& map, const std::string& prefix, const char* key, T& into,
+               Parse parse) const {
     const YAML::Node node = map[key];
     if (!node) return core::Ok{};
     const std::string field = prefix + "." + key;
@@ -73,7 +76,8 @@ class Reader {
     return core::Ok{};
   }
 
-  Status Int(const YAML::Node& map, const std::string& prefix, const char* key, int& into, int min) const {
+  Status Int(const YAML::Node& map, const std::string& prefix, const char* key, int& into,
+             int min) const {
     QOCSIM_TRY(Field(map, prefix, key, into, [](const std::string& s) -> core::Result<int> {
       std::size_t used = 0;
       try {
@@ -101,7 +105,8 @@ class Reader {
       return BadInput(fmt::format("expected a number, got '{}'", s));
     }));
     if (map[key] && !(into >= min && into <= max)) {
-      return Fail(map[key], prefix + "." + key, fmt::format("must be in [{}, {}], got {}", min, max, into));
+      return Fail(map[key], prefix + "." + key,
+                  fmt::format("must be in [{}, {}], got {}", min, max, into));
     }
     return core::Ok{};
   }
@@ -114,12 +119,16 @@ class Reader {
     });
   }
 
-  Status String(const YAML::Node& map, const std::string& prefix, const char* key, std::string& into) const {
-    return Field(map, prefix, key, into, [](const std::string& s) -> core::Result<std::string> { return s; });
+  Status String(const YAML::Node& map, const std::string& prefix, const char* key,
+                std::string& into) const {
+    return Field(map, prefix, key, into,
+                 [](const std::string& s) -> core::Result<std::string> { return s; });
   }
 
-  Status Duration(const YAML::Node& map, const std::string& prefix, const char* key, core::TimeNs& into) const {
-    return Field(map, prefix, key, into, [](const std::string& s) { return core::ParseDuration(s); });
+  Status Duration(const YAML::Node& map, const std::string& prefix, const char* key,
+                  core::TimeNs& into) const {
+    return Field(map, prefix, key, into,
+                 [](const std::string& s) { return core::ParseDuration(s); });
   }
 
   const std::string& file() const { return file_; }
@@ -130,7 +139,8 @@ class Reader {
 };
 
 template <typename E>
-core::Result<E> Choice(const std::string& s, std::initializer_list<std::pair<const char*, E>> options) {
+core::Result<E> Choice(const std::string& s,
+                       std::initializer_list<std::pair<const char*, E>> options) {
   std::string list;
   for (const auto& [name, value] : options) {
     if (s == name) return value;
@@ -140,7 +150,8 @@ core::Result<E> Choice(const std::string& s, std::initializer_list<std::pair<con
 }
 
 // Applies "a.b.c=value" to the tree, creating maps on the way.
-Status ApplyOverride(YAML::Node& root, const std::string& assignment, std::set<std::string>& overridden) {
+Status ApplyOverride(YAML::Node& root, const std::string& assignment,
+                     std::set<std::string>& overridden) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     return BadInput(fmt::format("'{}' is not key=value", assignment), "--set");
@@ -170,25 +181,29 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment, std::set<s
 
 Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   if (!root.IsMap()) return BadInput("a scene is a mapping of sections", r.file());
-  QOCSIM_TRY(r.CheckKeys(root, "", {"robots", "formation", "controller", "network", "scheduler",
-                                   "simulation", "outputs"}));
+  QOCSIM_TRY(r.CheckKeys(
+      root, "",
+      {"robots", "formation", "controller", "network", "scheduler", "simulation", "outputs"}));
   // robots
-  auto robots = r.Section(root, "", "robots",
-                          {"count", "layout", "square", "spacing", "csv", "model", "v_max", "a_max",
-                           "omega_max", "lookahead", "length", "width", "height", "mass", "friction",
-                           "collisions", "sinr_db"});
+  auto robots = r.Section(
+      root, "", "robots",
+      {"count", "layout", "square", "spacing", "csv", "model", "v_max", "a_max", "omega_max",
+       "lookahead", "length", "width", "height", "mass", "friction", "collisions", "sinr_db"});
   if (!robots.ok()) return robots.error();
   RobotsConfig& rc = s.robots;
   QOCSIM_TRY(r.Int(*robots, "robots", "count", rc.count, 2));
   QOCSIM_TRY(r.Field(*robots, "robots", "layout", rc.layout, [](const std::string& v) {
-    return Choice<Layout>(v, {{"uniform", Layout::kUniform}, {"grid", Layout::kGrid}, {"csv", Layout::kCsv}});
+    return Choice<Layout>(
+        v, {{"uniform", Layout::kUniform}, {"grid", Layout::kGrid}, {"csv", Layout::kCsv}});
   }));
   QOCSIM_TRY(r.Double(*robots, "robots", "square", rc.square, 1e-3));
   QOCSIM_TRY(r.Double(*robots, "robots", "spacing", rc.spacing, 1e-3));
   QOCSIM_TRY(r.String(*robots, "robots", "csv", rc.csv));
   QOCSIM_TRY(r.Field(*robots, "robots", "model", rc.model, [](const std::string& v) {
-    return Choice<RobotModel>(v, {{"ideal", RobotModel::kIdeal}, {"limited", RobotModel::kLimited},
-                                  {"rigid", RobotModel::kRigid}, {"wheeled", RobotModel::kWheeled}});
+    return Choice<RobotModel>(v, {{"ideal", RobotModel::kIdeal},
+                                  {"limited", RobotModel::kLimited},
+                                  {"rigid", RobotModel::kRigid},
+                                  {"wheeled", RobotModel::kWheeled}});
   }));
   QOCSIM_TRY(r.Double(*robots, "robots", "v_max", rc.v_max, 1e-6));
   QOCSIM_TRY(r.Double(*robots, "robots", "a_max", rc.a_max, 1e-6));
@@ -215,8 +230,9 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
       QOCSIM_TRY(read(sinr));
     }
     if (rc.sinr_db.size() != 1 && static_cast<int>(rc.sinr_db.size()) != rc.count) {
-      return r.Fail(sinr, "robots.sinr_db",
-                    fmt::format("give one value or one per robot ({}), got {}", rc.count, rc.sinr_db.size()));
+      return r.Fail(
+          sinr, "robots.sinr_db",
+          fmt::format("give one value or one per robot ({}), got {}", rc.count, rc.sinr_db.size()));
     }
   }
   if (rc.layout == Layout::kCsv && rc.csv.empty()) {
@@ -229,22 +245,26 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   auto formation = r.Section(root, "", "formation", {"shape", "radius", "spacing"});
   if (!formation.ok()) return formation.error();
   QOCSIM_TRY(r.Field(*formation, "formation", "shape", s.formation.shape, [](const std::string& v) {
-    return Choice<Formation>(v, {{"none", Formation::kNone}, {"circle", Formation::kCircle}, {"grid", Formation::kGrid}});
+    return Choice<Formation>(
+        v,
+        {{"none", Formation::kNone}, {"circle", Formation::kCircle}, {"grid", Formation::kGrid}});
   }));
   QOCSIM_TRY(r.Double(*formation, "formation", "radius", s.formation.radius, 0.0));
   QOCSIM_TRY(r.Double(*formation, "formation", "spacing", s.formation.spacing, 1e-3));
   // controller
-  auto controller = r.Section(root, "", "controller", {"kappa", "topology", "radius", "on_loss", "timeout_periods"});
+  auto controller = r.Section(root, "", "controller",
+                              {"kappa", "topology", "radius", "on_loss", "timeout_periods"});
   if (!controller.ok()) return controller.error();
   control::ConsensusConfig& k = s.controller;
   QOCSIM_TRY(r.Double(*controller, "controller", "kappa", k.kappa, 1e-9));
   QOCSIM_TRY(r.Field(*controller, "controller", "topology", k.topology.kind,
                      [](const std::string& v) { return control::ParseTopology(v); }));
   QOCSIM_TRY(r.Double(*controller, "controller", "radius", k.topology.radius, 1e-6));
-  QOCSIM_TRY(r.Field(*controller, "controller", "on_loss", k.on_loss.mode, [](const std::string& v) {
-    using M = control::OnLossConfig::Mode;
-    return Choice<M>(v, {{"hold", M::kHold}, {"zero", M::kZero}, {"timeout", M::kTimeout}});
-  }));
+  QOCSIM_TRY(
+      r.Field(*controller, "controller", "on_loss", k.on_loss.mode, [](const std::string& v) {
+        using M = control::OnLossConfig::Mode;
+        return Choice<M>(v, {{"hold", M::kHold}, {"zero", M::kZero}, {"timeout", M::kTimeout}});
+      }));
   QOCSIM_TRY(r.Int(*controller, "controller", "timeout_periods", k.on_loss.timeout_periods, 0));
   // network
   auto network = r.Section(root, "", "network",
@@ -258,9 +278,11 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   QOCSIM_TRY(r.Duration(*network, "network", "period", cell.grid.period_ns));
   QOCSIM_TRY(r.String(*network, "network", "pattern", cell.grid.pattern));
   QOCSIM_TRY(r.Int(*network, "network", "mcs", cell.link.mcs, 0));
-  QOCSIM_TRY(r.Field(*network, "network", "mcs_table", cell.link.mcs_table, [](const std::string& v) {
-    return Choice<network::McsTable>(v, {{"1", network::McsTable::kQam64}, {"2", network::McsTable::kQam256}});
-  }));
+  QOCSIM_TRY(
+      r.Field(*network, "network", "mcs_table", cell.link.mcs_table, [](const std::string& v) {
+        return Choice<network::McsTable>(
+            v, {{"1", network::McsTable::kQam64}, {"2", network::McsTable::kQam256}});
+      }));
   QOCSIM_TRY(r.Field(*network, "network", "payload", cell.link.payload_bits,
                      [](const std::string& v) { return core::ParseDataSize(v); }));
   QOCSIM_TRY(r.Field(*network, "network", "dimensioning", cell.method,
@@ -269,8 +291,9 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   QOCSIM_TRY(r.Double(*network, "network", "q_dl", s.q_dl, 0.0, 1.0));
   QOCSIM_TRY(r.Field(*network, "network", "reliability_rule", s.rule,
                      [](const std::string& v) { return scheduler::ParseReliabilityRule(v); }));
-  auto backhaul = r.Section(*network, "network", "backhaul",
-                            {"law", "mean", "sigma", "bound", "shape", "scale", "shift", "histogram"});
+  auto backhaul =
+      r.Section(*network, "network", "backhaul",
+                {"law", "mean", "sigma", "bound", "shape", "scale", "shift", "histogram"});
   if (!backhaul.ok()) return backhaul.error();
   network::DelayLawConfig& b = s.backhaul;
   QOCSIM_TRY(r.Field(*backhaul, "network.backhaul", "law", b.kind,
@@ -289,11 +312,14 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   b.lo_ns = 0;
   b.hi_ns = cell.grid.period_ns;
   // scheduler
-  auto sched = r.Section(root, "", "scheduler", {"scheme", "solver", "time_limit", "table_runs", "split"});
+  auto sched =
+      r.Section(root, "", "scheduler", {"scheme", "solver", "time_limit", "table_runs", "split"});
   if (!sched.ok()) return sched.error();
   int scheme = static_cast<int>(s.scheduler.scheme);
   QOCSIM_TRY(r.Int(*sched, "scheduler", "scheme", scheme, 1));
-  if (scheme > 4) return r.Fail((*sched)["scheme"], "scheduler.scheme", fmt::format("must be 1..4, got {}", scheme));
+  if (scheme > 4)
+    return r.Fail((*sched)["scheme"], "scheduler.scheme",
+                  fmt::format("must be 1..4, got {}", scheme));
   s.scheduler.scheme = static_cast<scheduler::Scheme>(scheme);
   QOCSIM_TRY(r.Field(*sched, "scheduler", "solver", s.scheduler.solve.solver,
                      [](const std::string& v) { return scheduler::ParseSolverKind(v); }));
@@ -307,15 +333,16 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   if (!simulation.ok()) return simulation.error();
   QOCSIM_TRY(r.Duration(*simulation, "simulation", "horizon", s.simulation.horizon_ns));
   QOCSIM_TRY(r.Duration(*simulation, "simulation", "physics_dt", s.simulation.physics_dt_ns));
-  QOCSIM_TRY(r.Field(*simulation, "simulation", "seed", s.simulation.seed, [](const std::string& v) -> core::Result<std::uint64_t> {
-    try {
-      std::size_t used = 0;
-      const unsigned long long x = std::stoull(v, &used);
-      if (used == v.size()) return static_cast<std::uint64_t>(x);
-    } catch (...) {
-    }
-    return BadInput(fmt::format("expected a whole number >= 0, got '{}'", v));
-  }));
+  QOCSIM_TRY(r.Field(*simulation, "simulation", "seed", s.simulation.seed,
+                     [](const std::string& v) -> core::Result<std::uint64_t> {
+                       try {
+                         std::size_t used = 0;
+                         const unsigned long long x = std::stoull(v, &used);
+                         if (used == v.size()) return static_cast<std::uint64_t>(x);
+                       } catch (...) {
+                       }
+                       return BadInput(fmt::format("expected a whole number >= 0, got '{}'", v));
+                     }));
   auto outputs = r.Section(root, "", "outputs", {"per_robot_curves"});
   if (!outputs.ok()) return outputs.error();
   QOCSIM_TRY(r.Bool(*outputs, "outputs", "per_robot_curves", s.per_robot_curves));
@@ -348,7 +375,8 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   if (auto law = network::MakeDelayLaw(b); !law.ok()) {
     std::string key = law.error().where;  // backhaul.sigma
     const std::string leaf = key.substr(key.find('.') + 1);
-    return r.Fail((*backhaul)[leaf] ? (*backhaul)[leaf] : *backhaul, "network." + key, law.error().message);
+    return r.Fail((*backhaul)[leaf] ? (*backhaul)[leaf] : *backhaul, "network." + key,
+                  law.error().message);
   }
   k.robots = rc.count;
   k.period_ns = cell.grid.period_ns;
@@ -362,15 +390,18 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
 
 }  // namespace
 
-core::Result<SceneConfig> LoadScene(const std::string& path, const std::vector<std::string>& overrides) {
+core::Result<SceneConfig> LoadScene(const std::string& path,
+                                    const std::vector<std::string>& overrides) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return BadInput("no such scene file", path);
-  if (std::filesystem::file_size(path, ec) > 16 * 1024 * 1024) return BadInput("scene file over 16 MiB", path);
+  if (std::filesystem::file_size(path, ec) > 16 * 1024 * 1024)
+    return BadInput("scene file over 16 MiB", path);
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::ParserException& e) {
-    return BadInput(fmt::format("not valid YAML: {}", e.msg), fmt::format("{}:{}", path, e.mark.line + 1));
+    return BadInput(fmt::format("not valid YAML: {}", e.msg),
+                    fmt::format("{}:{}", path, e.mark.line + 1));
   } catch (const YAML::Exception& e) {
     return BadInput(fmt::format("cannot read: {}", e.what()), path);
   }
@@ -386,10 +417,14 @@ core::Result<SceneConfig> LoadScene(const std::string& path, const std::vector<s
 
 const char* ToString(RobotModel model) {
   switch (model) {
-    case RobotModel::kIdeal: return "ideal";
-    case RobotModel::kLimited: return "limited";
-    case RobotModel::kRigid: return "rigid";
-    case RobotModel::kWheeled: return "wheeled";
+    case RobotModel::kIdeal:
+      return "ideal";
+    case RobotModel::kLimited:
+      return "limited";
+    case RobotModel::kRigid:
+      return "rigid";
+    case RobotModel::kWheeled:
+      return "wheeled";
   }
   return "unknown";
 }
@@ -401,24 +436,29 @@ std::string SceneToYaml(const SceneConfig& s) {
   const char* formations[] = {"none", "circle", "grid"};
   const char* on_loss[] = {"hold", "zero", "timeout"};
   std::string sinr;
-  for (std::size_t i = 0; i < r.sinr_db.size(); ++i) sinr += fmt::format("{}{}", i ? ", " : "", r.sinr_db[i]);
+  for (std::size_t i = 0; i < r.sinr_db.size(); ++i)
+    sinr += fmt::format("{}{}", i ? ", " : "", r.sinr_db[i]);
   std::string y = fmt::format(
       "# Resolved by qocsim {} from {}\n"
-      "robots:\n  count: {}\n  layout: {}\n  square: {}\n  spacing: {}\n{}  model: {}\n  v_max: {}\n"
+      "robots:\n  count: {}\n  layout: {}\n  square: {}\n  spacing: {}\n{}  model: {}\n  v_max: "
+      "{}\n"
       "  a_max: {}\n  omega_max: {}\n  lookahead: {}\n  length: {}\n  width: {}\n  height: {}\n"
       "  mass: {}\n  friction: {}\n  collisions: {}\n{}"
       "formation:\n  shape: {}\n  radius: {}\n  spacing: {}\n"
-      "controller:\n  kappa: {}\n  topology: {}\n  radius: {}\n  on_loss: {}\n  timeout_periods: {}\n",
+      "controller:\n  kappa: {}\n  topology: {}\n  radius: {}\n  on_loss: {}\n  timeout_periods: "
+      "{}\n",
       QOCSIM_VERSION, s.source, r.count, layouts[static_cast<int>(r.layout)], r.square, r.spacing,
       r.csv.empty() ? "" : fmt::format("  csv: {}\n", r.csv), ToString(r.model), r.v_max, r.a_max,
       r.omega_max, r.lookahead, r.length, r.width, r.height, r.mass, r.friction,
       r.collisions ? "true" : "false", sinr.empty() ? "" : fmt::format("  sinr_db: [{}]\n", sinr),
       formations[static_cast<int>(s.formation.shape)], s.formation.radius, s.formation.spacing,
-      s.controller.kappa, control::ToString(s.controller.topology.kind), s.controller.topology.radius,
-      on_loss[static_cast<int>(s.controller.on_loss.mode)], s.controller.on_loss.timeout_periods);
+      s.controller.kappa, control::ToString(s.controller.topology.kind),
+      s.controller.topology.radius, on_loss[static_cast<int>(s.controller.on_loss.mode)],
+      s.controller.on_loss.timeout_periods);
   const network::DelayLawConfig& b = s.backhaul;
   y += fmt::format(
-      "network:\n  mu: {}\n  bandwidth: {}MHz\n  period: {}\n  pattern: {}\n  mcs: {}\n  mcs_table: {}\n"
+      "network:\n  mu: {}\n  bandwidth: {}MHz\n  period: {}\n  pattern: {}\n  mcs: {}\n  "
+      "mcs_table: {}\n"
       "  payload: {}bit\n  dimensioning: {}\n  q_ul: {}\n  q_dl: {}\n  reliability_rule: {}\n"
       "  backhaul:\n    law: {}\n    mean: {}\n    sigma: {}\n    bound: {}\n    shape: {}\n"
       "    scale: {}\n    shift: {}\n{}",
@@ -427,7 +467,8 @@ std::string SceneToYaml(const SceneConfig& s) {
       s.cell.link.payload_bits, network::ToString(s.cell.method), s.q_ul, s.q_dl,
       scheduler::ToString(s.rule), network::ToString(b.kind), FormatDuration(b.mean_ns),
       FormatDuration(b.sigma_ns), network::ToString(b.bound), b.shape, FormatDuration(b.scale_ns),
-      FormatDuration(b.shift_ns), b.histogram_csv.empty() ? "" : fmt::format("    histogram: {}\n", b.histogram_csv));
+      FormatDuration(b.shift_ns),
+      b.histogram_csv.empty() ? "" : fmt::format("    histogram: {}\n", b.histogram_csv));
   y += fmt::format(
       "scheduler:\n  scheme: {}\n  solver: {}\n  time_limit: {}\n  table_runs: {}\n  split: {}\n"
       "simulation:\n  horizon: {}\n  physics_dt: {}\n  seed: {}\n"

@@ -42,8 +42,8 @@ TEST_P(StepResponse, ReachesTheSpeedLimitWithinItsAcceleration) {
     if (k == 1000) v_at_1s = v;
     v_end = v;
   }
-  EXPECT_NEAR(v_at_1s, 1.0, 0.02);   // a_max * 1 s
-  EXPECT_NEAR(v_end, 1.5, 0.01);     // v_max
+  EXPECT_NEAR(v_at_1s, 1.0, 0.02);  // a_max * 1 s
+  EXPECT_NEAR(v_end, 1.5, 0.01);    // v_max
   EXPECT_NEAR(fleet->Position(0).y, 0.0, 1e-3);
   EXPECT_NEAR(fleet->BodyPose(0).yaw, 0.0, 1e-3);
   // Distance: 0.5 m accelerating over 1.5 s (0.5 * 1 * 1.5^2 = 1.125 m), then 1.5 s at 1.5 m/s.
@@ -62,7 +62,8 @@ TEST_P(StepResponse, TurnsTowardALateralCommand) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, StepResponse,
-                         ::testing::Values(FleetKind::kLimited, FleetKind::kRigid, FleetKind::kWheeled));
+                         ::testing::Values(FleetKind::kLimited, FleetKind::kRigid,
+                                           FleetKind::kWheeled));
 
 TEST(RigidFleet, CountsCollisionsOnlyWhenContactsAreOn) {
   for (bool contacts : {true, false}) {
@@ -89,7 +90,8 @@ TEST(RigidFleet, TwoFreshWorldsGiveIdenticalBits) {
   auto run = [] {
     auto fleet = Make(FleetKind::kRigid, {{0, 0}, {2, 1}, {-1, 3}}, {0.1, 2.0, -1.0});
     for (int k = 0; k < 500; ++k) {
-      for (int i = 0; i < 3; ++i) fleet->SetCommand(i, {std::sin(0.01 * k + i), std::cos(0.02 * k)});
+      for (int i = 0; i < 3; ++i)
+        fleet->SetCommand(i, {std::sin(0.01 * k + i), std::cos(0.02 * k)});
       fleet->Step(0.001);
     }
     return fleet->Position(1);

@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -45,16 +45,11 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
   struct Case {
     std::string args, must_mention;
   } cases[] = {
-      {"table --sigma 1", "--sigma"},
-      {"table --horizon 2parsecs", "--horizon"},
-      {"table --period 10", "--period"},
-      {"table --curve wobbly", "--curve"},
-      {"table --law squash", "--law"},
-      {"table --runs 1", "runs"},
-      {"table --robots 1", "robots"},
-      {"table --pattern UXD --curve grid", "pattern"},
-      {"table --runs many", "--runs"},
-      {"nosuchcommand", "nosuchcommand"},
+      {"table --sigma 1", "--sigma"},    {"table --horizon 2parsecs", "--horizon"},
+      {"table --period 10", "--period"}, {"table --curve wobbly", "--curve"},
+      {"table --law squash", "--law"},   {"table --runs 1", "runs"},
+      {"table --robots 1", "robots"},    {"table --pattern UXD --curve grid", "pattern"},
+      {"table --runs many", "--runs"},   {"nosuchcommand", "nosuchcommand"},
   };
   for (const auto& c : cases) {
     const Outcome o = Qocsim(c.args + " --out " + dir.string());
@@ -66,8 +61,8 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
 
 TEST(Cli, TableWritesCsvJsonAndFigure) {
   const fs::path dir = FreshDir("qocsim_cli_table");
-  const Outcome o = Qocsim("table --runs 3 --robots 10 --curve deterministic,stochastic --out " +
-                           dir.string());
+  const Outcome o =
+      Qocsim("table --runs 3 --robots 10 --curve deterministic,stochastic --out " + dir.string());
   ASSERT_EQ(o.code, 0) << o.output;
   for (const char* f : {"table.csv", "table.json", "table.svg"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
@@ -101,10 +96,10 @@ TEST(Cli, SameSeedSameBytesAnyThreadCount) {
 TEST(Cli, DimensionAnswersFeasibleAndInfeasibleWithExitZero) {
   const Outcome ok = Qocsim("dimension --json");
   ASSERT_EQ(ok.code, 0) << ok.output;
-  for (const char* key : {"\"prb_per_robot_ul\": 2", "\"prb_per_robot_dl\": 2",
-                          "\"robots_per_slot_ul\"", "\"ul_slots_per_period\"",
-                          "\"dl_slots_per_period\"", "\"max_robots\"", "\"feasible\": true",
-                          "\"suggestions\""}) {
+  for (const char* key :
+       {"\"prb_per_robot_ul\": 2", "\"prb_per_robot_dl\": 2", "\"robots_per_slot_ul\"",
+        "\"ul_slots_per_period\"", "\"dl_slots_per_period\"", "\"max_robots\"",
+        "\"feasible\": true", "\"suggestions\""}) {
     EXPECT_NE(ok.output.find(key), std::string::npos) << key << "\n" << ok.output;
   }
   const Outcome no = Qocsim("dimension --method tbs --json");
@@ -151,7 +146,8 @@ TEST(Cli, TbsCalculator) {
 
 TEST(Cli, ScheduleWritesAPlan) {
   const fs::path dir = FreshDir("qocsim_cli_schedule");
-  const Outcome o = Qocsim("schedule --scheme 1 --robots 10 --table-runs 4 --out " + (dir / "plan.json").string());
+  const Outcome o = Qocsim("schedule --scheme 1 --robots 10 --table-runs 4 --out " +
+                           (dir / "plan.json").string());
   ASSERT_EQ(o.code, 0) << o.output;
   std::ifstream in(dir / "plan.json");
   std::stringstream ss;
@@ -226,15 +222,17 @@ TEST(Cli, RunWritesEveryOutputAndRepeatsItself) {
   const fs::path a = FreshDir("qocsim_cli_run_a"), b = FreshDir("qocsim_cli_run_b");
   ASSERT_EQ(Qocsim("run " + scene.string() + " --out " + a.string()).code, 0);
   ASSERT_EQ(Qocsim("run " + scene.string() + " --out " + b.string()).code, 0);
-  for (const char* f : {"metrics.json", "curves.csv", "plan.json", "scene.resolved.yaml", "curves.svg"}) {
+  for (const char* f :
+       {"metrics.json", "curves.csv", "plan.json", "scene.resolved.yaml", "curves.svg"}) {
     EXPECT_TRUE(fs::exists(a / f)) << f;
   }
   EXPECT_EQ(ReadFile(a / "curves.csv"), ReadFile(b / "curves.csv"));
   auto strip_timing = [](std::string m) { return m.substr(0, m.find("\"timing\"")); };
   EXPECT_EQ(strip_timing(ReadFile(a / "metrics.json")), strip_timing(ReadFile(b / "metrics.json")));
   const std::string metrics = ReadFile(a / "metrics.json");
-  for (const char* key : {"\"auc_mean\"", "\"qoc_mean\"", "\"energy_mean\"", "\"settling_time_mean_s\"",
-                          "\"packets_sent\"", "\"late\"", "\"collisions\"", "\"real_time_factor\""}) {
+  for (const char* key :
+       {"\"auc_mean\"", "\"qoc_mean\"", "\"energy_mean\"", "\"settling_time_mean_s\"",
+        "\"packets_sent\"", "\"late\"", "\"collisions\"", "\"real_time_factor\""}) {
     EXPECT_NE(metrics.find(key), std::string::npos) << key;
   }
   // The resolved scene runs again to the same result.
@@ -244,9 +242,10 @@ TEST(Cli, RunWritesEveryOutputAndRepeatsItself) {
 }
 
 TEST(Cli, RunReportsDivergenceWithExitOne) {
-  const fs::path scene = WriteScene("qocsim_cli_diverge.yaml",
-                                    "robots:\n  count: 8\ncontroller:\n  kappa: 40\nscheduler:\n  table_runs: 3\n"
-                                    "simulation:\n  horizon: 10s\n");
+  const fs::path scene =
+      WriteScene("qocsim_cli_diverge.yaml",
+                 "robots:\n  count: 8\ncontroller:\n  kappa: 40\nscheduler:\n  table_runs: 3\n"
+                 "simulation:\n  horizon: 10s\n");
   const fs::path dir = FreshDir("qocsim_cli_diverge");
   const Outcome o = Qocsim("run " + scene.string() + " --out " + dir.string());
   EXPECT_EQ(o.code, 1) << o.output;
@@ -267,25 +266,31 @@ TEST(Cli, MalformedScenesExitTwoWithFileAndLine) {
   for (const auto& c : cases) {
     const fs::path scene = WriteScene("qocsim_cli_bad.yaml", c.text);
     for (const std::string cmd : {"validate ", "run "}) {
-      const Outcome o = Qocsim(cmd + scene.string() + (cmd == "run " ? " --out " + dir.string() : ""));
+      const Outcome o =
+          Qocsim(cmd + scene.string() + (cmd == "run " ? " --out " + dir.string() : ""));
       EXPECT_EQ(o.code, 2) << cmd << c.text << o.output;
       EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << o.output;
     }
     EXPECT_FALSE(fs::exists(dir));
   }
   EXPECT_EQ(Qocsim("validate /nonexistent.yaml").code, 2);
-  EXPECT_EQ(Qocsim("validate " + std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d2.yaml").code, 0);
+  EXPECT_EQ(
+      Qocsim("validate " + std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d2.yaml").code,
+      0);
 }
 
 TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
   const fs::path scene = WriteScene("qocsim_cli_video.yaml", kSmallScene);
   const fs::path dir = FreshDir("qocsim_cli_video");
-  const Outcome o = Qocsim("run " + scene.string() + " --fps 10 --size 320x180 --out " + dir.string() +
-                           " --video " + (dir / "run.mp4").string() + " --mesh " + QOCSIM_SOURCE_DIR +
-                           "/assets/meshes/agv.obj");
+  const Outcome o = Qocsim("run " + scene.string() + " --fps 10 --size 320x180 --out " +
+                           dir.string() + " --video " + (dir / "run.mp4").string() + " --mesh " +
+                           QOCSIM_SOURCE_DIR + "/assets/meshes/agv.obj");
   ASSERT_EQ(o.code, 0) << o.output;
   FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=nb_read_frames,width,height -of csv=p=0 " + (dir / "run.mp4").string()).c_str(), "r");
+                      "stream=nb_read_frames,width,height -of csv=p=0 " +
+                      (dir / "run.mp4").string())
+                         .c_str(),
+                     "r");
   std::array<char, 256> buf{};
   std::string probe;
   while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
@@ -314,7 +319,8 @@ TEST(Cli, VideoBadInput) {
       {"render " + dir.string(), "--video"},
   };
   for (const auto& c : cases) {
-    const Outcome o = Qocsim(c.args + (c.args.rfind("run", 0) == 0 ? " --out " + dir.string() : ""));
+    const Outcome o =
+        Qocsim(c.args + (c.args.rfind("run", 0) == 0 ? " --out " + dir.string() : ""));
     EXPECT_EQ(o.code, 2) << c.args << "\n" << o.output;
     EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << c.args << "\n" << o.output;
   }

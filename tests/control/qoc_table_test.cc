@@ -51,7 +51,7 @@ TEST_F(PaperCurves, ReliabilityCurveFallsToTheNoLossValue) {
   const auto rel = Rows(*table_, Curve::kReliability);
   const auto det = Rows(*table_, Curve::kDeterministic);
   ASSERT_EQ(rel.size(), 21u);
-  EXPECT_NEAR(rel.front().auc_mean, 2.0, 1e-12);       // p = 0: nobody moves, AUC = T
+  EXPECT_NEAR(rel.front().auc_mean, 2.0, 1e-12);         // p = 0: nobody moves, AUC = T
   EXPECT_EQ(rel.back().auc_mean, det.front().auc_mean);  // p = 1 is the d = 0 loop
   for (std::size_t j = 15; j < rel.size(); ++j) {        // p >= 0.75: the stable range
     EXPECT_LT(rel[j].auc_mean, rel[j - 1].auc_mean) << rel[j].p;
@@ -62,9 +62,9 @@ TEST_F(PaperCurves, StochasticCurveIsHighAtSmallDelaysAndJoinsTheDeterministicOn
   const auto sto = Rows(*table_, Curve::kStochastic);
   const auto det = Rows(*table_, Curve::kDeterministic);
   ASSERT_EQ(sto.size(), det.size());
-  EXPECT_NEAR(sto[0].p, 0.0, 1e-15);  // F_back(0) = 0 under truncation
+  EXPECT_NEAR(sto[0].p, 0.0, 1e-15);                 // F_back(0) = 0 under truncation
   EXPECT_GT(sto[2].auc_mean, 10 * det[2].auc_mean);  // 1 ms: p = 0.54
-  for (std::size_t j = 10; j < 19; ++j) {           // 5..9 ms: p ~ 0.98, 2% losses left
+  for (std::size_t j = 10; j < 19; ++j) {            // 5..9 ms: p ~ 0.98, 2% losses left
     EXPECT_GT(sto[j].auc_mean, det[j].auc_mean);
     EXPECT_LT(sto[j].auc_mean, 1.3 * det[j].auc_mean) << core::ToMs(sto[j].d_e2e_ns);
   }

@@ -25,8 +25,9 @@ void ExpectSamplesFollowCdf(const DelayLaw& law, std::initializer_list<double> a
   for (double& x : xs) x = law.Sample(rng);
   for (double d : at) {
     const double f = law.Cdf(d);
-    const double emp = static_cast<double>(std::count_if(xs.begin(), xs.end(),
-                                                         [d](double x) { return x <= d; })) / n;
+    const double emp =
+        static_cast<double>(std::count_if(xs.begin(), xs.end(), [d](double x) { return x <= d; })) /
+        n;
     EXPECT_NEAR(emp, f, 4 * std::sqrt(f * (1 - f) / n) + 1e-12) << law.Describe() << " at " << d;
   }
 }

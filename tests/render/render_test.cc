@@ -25,7 +25,8 @@ RenderScene FixedScene() {
   s.meeting_point = {0.5, -0.5};
   for (int i = 0; i < 6; ++i) {
     const double a = i * 1.0472;
-    s.agvs.push_back({3 * std::cos(a), 3 * std::sin(a), a + 1.57, {0.2f + 0.1f * i, 0.6f, 0.3f}, i == 2});
+    s.agvs.push_back(
+        {3 * std::cos(a), 3 * std::sin(a), a + 1.57, {0.2f + 0.1f * i, 0.6f, 0.3f}, i == 2});
   }
   s.trails = {{{3, 0}, {2.5, 0.2}, {2, 0.3}}};
   s.curve_t = {0, 0.5, 1, 1.5, 2};
@@ -65,7 +66,8 @@ TEST(Renderer, MatchesTheGoldenImageWithoutADisplay) {
   EXPECT_LT(diff->fraction_over, 0.005);
   // The scene is really drawn: the floor is light, the AGVs are not.
   int dark = 0;
-  for (std::size_t p = 0; p < img.rgba.size(); p += 4) dark += img.rgba[p] < 100 && img.rgba[p + 1] < 160;
+  for (std::size_t p = 0; p < img.rgba.size(); p += 4)
+    dark += img.rgba[p] < 100 && img.rgba[p + 1] < 160;
   EXPECT_GT(dark, 200);
 }
 
@@ -99,8 +101,10 @@ TEST(Video, DecodesWithTheExpectedFramesAndSize) {
     ASSERT_TRUE(video->Add(renderer->Draw(scene)).ok());
   }
   ASSERT_TRUE(video->Close().ok());
-  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                          "stream=nb_read_frames,width,height,codec_name -of csv=p=0 " + path.string();
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=nb_read_frames,width,height,codec_name -of csv=p=0 " +
+      path.string();
   FILE* pipe = popen(cmd.c_str(), "r");
   std::array<char, 256> buf{};
   std::string out;
@@ -115,7 +119,9 @@ TEST(Mesh, ShippedAgvFitsThePhysicsBody) {
   ASSERT_TRUE(mesh.ok());
   float lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
   for (std::size_t v = 0; v < mesh->vertices.size(); v += 6) {
-    for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], mesh->vertices[v + c]), hi[c] = std::max(hi[c], mesh->vertices[v + c]);
+    for (int c = 0; c < 3; ++c)
+      lo[c] = std::min(lo[c], mesh->vertices[v + c]),
+      hi[c] = std::max(hi[c], mesh->vertices[v + c]);
   }
   EXPECT_NEAR(hi[0] - lo[0], 0.89, 1e-5);
   EXPECT_NEAR(hi[1] - lo[1], 0.58, 1e-5);
@@ -126,15 +132,15 @@ TEST(Mesh, ShippedAgvFitsThePhysicsBody) {
 
 TEST(Mesh, BadFilesGiveAClearError) {
   const fs::path dir = fs::temp_directory_path();
-  EXPECT_NE(LoadMesh("/nonexistent/agv.obj", 1, 1, 1).error().message.find("no such"), std::string::npos);
-  std::ofstream(dir / "qocsim_bad.fbx") << "x";
-  EXPECT_NE(LoadMesh((dir / "qocsim_bad.fbx").string(), 1, 1, 1).error().message.find("OBJ, glTF, STL"),
+  EXPECT_NE(LoadMesh("/nonexistent/agv.obj", 1, 1, 1).error().message.find("no such"),
             std::string::npos);
+  std::ofstream(dir / "qocsim_bad.fbx") << "x";
+  EXPECT_NE(
+      LoadMesh((dir / "qocsim_bad.fbx").string(), 1, 1, 1).error().message.find("OBJ, glTF, STL"),
+      std::string::npos);
   std::ofstream(dir / "qocsim_bad.obj") << "this is not\n a mesh \x01\x02\n";
   EXPECT_FALSE(LoadMesh((dir / "qocsim_bad.obj").string(), 1, 1, 1).ok());
-  {
-    std::ofstream big(dir / "qocsim_big.stl");
-  }
+  { std::ofstream big(dir / "qocsim_big.stl"); }
   fs::resize_file(dir / "qocsim_big.stl", kMaxMeshFileBytes + 1);
   const auto big = LoadMesh((dir / "qocsim_big.stl").string(), 1, 1, 1);
   ASSERT_FALSE(big.ok());

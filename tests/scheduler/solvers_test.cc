@@ -53,10 +53,11 @@ TEST(Solvers, PaperSizeMinDelayByHand) {
 TEST(Solvers, MaxQocRelaxesDelayWhenReliabilityPays) {
   // Q grows with the allocation delay (reliability) and falls with e2e: the best plan waits.
   const network::SlotGrid g = Grid("UUUDD");
-  SlotProblem p{g, 133, std::vector<RobotDemand>(10, {2, 2}),
-                MakeLookup(g, ReliabilityRule::kAlloc,
-                           [](int e2e, int alloc) { return std::min(1.0, 0.2 * alloc) - 0.01 * e2e; }),
-                Scheme::kMaxQoc};
+  SlotProblem p{
+      g, 133, std::vector<RobotDemand>(10, {2, 2}),
+      MakeLookup(g, ReliabilityRule::kAlloc,
+                 [](int e2e, int alloc) { return std::min(1.0, 0.2 * alloc) - 0.01 * e2e; }),
+      Scheme::kMaxQoc};
   const auto plan = Solve(p);
   ASSERT_TRUE(plan.ok()) << plan.error().What();
   for (const auto& r : plan->robots) EXPECT_GE(r.alloc_slots, 5);
@@ -78,9 +79,10 @@ TEST(Solvers, InfeasibleSaysWhichCapacity) {
 
 TEST(Solvers, SchemeFourAvoidsZeroQoc) {
   const network::SlotGrid g = Grid("UUUDD");
-  SlotProblem p{g, 133, std::vector<RobotDemand>(20, {2, 2}),
-                MakeLookup(g, ReliabilityRule::kE2e, [](int e2e, int) { return e2e < 6 ? 0.0 : 0.9; }),
-                Scheme::kMinDelayStable};
+  SlotProblem p{
+      g, 133, std::vector<RobotDemand>(20, {2, 2}),
+      MakeLookup(g, ReliabilityRule::kE2e, [](int e2e, int) { return e2e < 6 ? 0.0 : 0.9; }),
+      Scheme::kMinDelayStable};
   const auto plan = Solve(p);
   ASSERT_TRUE(plan.ok()) << plan.error().What();
   for (const auto& r : plan->robots) {
@@ -117,13 +119,14 @@ std::string Describe(const SlotProblem& p) {
   std::string out = "pattern ";
   for (int j = 0; j < p.grid.slots_per_period(); ++j) out += static_cast<char>(p.grid.type(j));
   out += " R=" + std::to_string(p.capacity) + (p.allow_split ? " split" : " nosplit") + " robots:";
-  for (const auto& r : p.robots) out += " " + std::to_string(r.ul_prbs) + "/" + std::to_string(r.dl_prbs);
+  for (const auto& r : p.robots)
+    out += " " + std::to_string(r.ul_prbs) + "/" + std::to_string(r.dl_prbs);
   return out + "\n";
 }
 
 std::string Describe(const SlotPlan& plan) {
-  std::string out = "s0=" + std::to_string(plan.s0) + " sU=" + std::to_string(plan.su) + " obj=" +
-                    std::to_string(plan.objective) + "\n";
+  std::string out = "s0=" + std::to_string(plan.s0) + " sU=" + std::to_string(plan.su) +
+                    " obj=" + std::to_string(plan.objective) + "\n";
   for (const auto& r : plan.robots) {
     out += "  UL";
     for (auto a : r.ul) out += " " + std::to_string(a.slot) + ":" + std::to_string(a.prbs);
@@ -147,7 +150,8 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     const auto rule = t % 2 ? ReliabilityRule::kAlloc : ReliabilityRule::kE2e;
     const std::uint64_t salt = rng.NextU64();
     QocLookup q = MakeLookup(g, rule, [&](int e2e, int alloc) {
-      core::RandomStream r(salt, {static_cast<std::uint64_t>(e2e), static_cast<std::uint64_t>(alloc + 1)});
+      core::RandomStream r(
+          salt, {static_cast<std::uint64_t>(e2e), static_cast<std::uint64_t>(alloc + 1)});
       const double u = r.Uniform();
       return u < 0.2 ? 0.0 : std::round(100 * u) / 100;
     });
@@ -166,8 +170,9 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     EXPECT_EQ(milp->status == "infeasible", cls->status == "infeasible") << "instance " << t;
     if (milp->status == "infeasible") continue;
     ASSERT_EQ(milp->status, "optimal") << "instance " << t;
-    EXPECT_NEAR(cls->objective, milp->objective, 1e-6) << "instance " << t << " scheme " << static_cast<int>(scheme)
-        << "\n" << Describe(p) << "milp " << Describe(*milp) << "class " << Describe(*cls);
+    EXPECT_NEAR(cls->objective, milp->objective, 1e-6)
+        << "instance " << t << " scheme " << static_cast<int>(scheme) << "\n"
+        << Describe(p) << "milp " << Describe(*milp) << "class " << Describe(*cls);
     EXPECT_TRUE(CheckPlan(p, *milp).ok());
     EXPECT_TRUE(CheckPlan(p, *cls).ok());
     if (scheme == Scheme::kMinDelay) {

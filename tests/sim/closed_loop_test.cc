@@ -33,7 +33,8 @@ TEST(ClosedLoop, IdealModelEqualsControlMonteCarlo) {
     const auto model = control::ConsensusModel::Make(s.consensus);
     ASSERT_TRUE(model.ok());
     core::RandomLanes rng_b(42, {7});
-    const control::RunMetrics ctl = control::SimulateRun(*model, {&s.initial, nullptr, &s.loops}, rng_b);
+    const control::RunMetrics ctl =
+        control::SimulateRun(*model, {&s.initial, nullptr, &s.loops}, rng_b);
     for (int i = 0; i < 80; ++i) {
       EXPECT_EQ(sim->robots[i].auc, ctl.robots[i].auc) << i;
       EXPECT_EQ(sim->robots[i].energy, ctl.robots[i].energy) << i;
@@ -80,7 +81,8 @@ TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
   const auto r = RunClosedLoop(s, rng);
   ASSERT_TRUE(r.ok());
   double sent = 0, ul = 0, late = 0, dl = 0;
-  for (const auto& o : r->robots) sent += o.sent, ul += o.uplink_lost, late += o.late, dl += o.downlink_lost;
+  for (const auto& o : r->robots)
+    sent += o.sent, ul += o.uplink_lost, late += o.late, dl += o.downlink_lost;
   // P(UL lost) = 0.1, P(late) = 0.9 * 0.2 = 0.18, P(DL lost) = 0.9 * 0.8 * 0.1 = 0.072.
   EXPECT_NEAR(ul / sent, 0.1, 0.01);
   EXPECT_NEAR(late / sent, 0.18, 0.012);

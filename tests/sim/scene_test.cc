@@ -15,16 +15,18 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 TEST(Scene, ShippedScenesLoad) {
-  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml", "benchmark_1000_rigid.yaml"}) {
+  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml",
+                        "benchmark_1000_rigid.yaml"}) {
     const auto s = LoadScene(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
     EXPECT_TRUE(s.ok()) << f << ": " << (s.ok() ? "" : s.error().What());
   }
 }
 
 TEST(Scene, ReadsValuesAndResolvesBack) {
-  const auto path = Write("qocsim_scene_ok.yaml",
-                          "robots:\n  count: 12\n  model: rigid\n  sinr_db: 9.5\nnetwork:\n  pattern: UDUUD\n"
-                          "  backhaul:\n    sigma: 0.25ms\nsimulation:\n  physics_dt: 0.25ms\n  seed: 9\n");
+  const auto path =
+      Write("qocsim_scene_ok.yaml",
+            "robots:\n  count: 12\n  model: rigid\n  sinr_db: 9.5\nnetwork:\n  pattern: UDUUD\n"
+            "  backhaul:\n    sigma: 0.25ms\nsimulation:\n  physics_dt: 0.25ms\n  seed: 9\n");
   const auto s = LoadScene(path);
   ASSERT_TRUE(s.ok()) << s.error().What();
   EXPECT_EQ(s->robots.count, 12);
@@ -77,7 +79,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"simulation:\n  horizon: 2\n", "simulation.horizon", 2},
                       BadCase{"network:\n  pattern: UUXDD\n", "network.pattern", 2},
                       BadCase{"network:\n  bandwidth: 7MHz\n", "network.bandwidth", 2},
-                      BadCase{"network:\n  backhaul:\n    sigma: 0ms\n", "network.backhaul.sigma", 3},
+                      BadCase{"network:\n  backhaul:\n    sigma: 0ms\n", "network.backhaul.sigma",
+                              3},
                       BadCase{"robots:\n  model: hovercraft\n", "robots.model", 2},
                       BadCase{"controller:\n  kappa: -1\n", "controller.kappa", 2},
                       BadCase{"scheduler:\n  scheme: 7\n", "scheduler.scheme", 2},
