@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/run_state.h"
 #include "control/segment.h"
 #include "control/topology.h"
 #include "core/simd.h"
@@ -17,28 +18,6 @@ namespace {
 constexpr double kDivergenceFactor = 1e6;  // as control/
 constexpr double kExcludeFraction = 1e-9;
 
-// Per-robot loop state, padded to whole 8-lane blocks like control/'s kernel (padding robots
-// never receive anything and add exact zeros).
-struct LoopState {
-  explicit LoopState(int n)
-      : padded(core::simd::Padded(n)),
-        yx(padded),
-        yy(padded),
-        hx(padded),
-        hy(padded),
-        ux(padded),
-        uy(padded),
-        cx(padded),
-        cy(padded),
-        s2(padded),
-        s1x(padded),
-        s1y(padded),
-        energy(padded),
-        uniform(padded),
-        missed(padded) {}
-  int padded;
-  std::vector<double> yx, yy, hx, hy, ux, uy, cx, cy, s2, s1x, s1y, energy, uniform, missed;
-};
 
 // Sum over the padded array in the fixed 8-lane order of control/'s kernel.
 double LaneSum(const std::vector<double>& v) {
@@ -84,7 +63,7 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     return su.offsets.empty() ? core::Point2{}
                               : core::Point2{su.offsets[i].x - rmean.x, su.offsets[i].y - rmean.y};
   };
-  LoopState s(n);
+  control::RunState s(n);
   for (int i = 0; i < n; ++i) {
     s.yx[i] = su.initial[i].x - offset(i).x;
     s.yy[i] = su.initial[i].y - offset(i).y;
