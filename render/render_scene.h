@@ -32,7 +32,6 @@ struct RenderScene {
   double curve_t_max = 1.0, curve_value_max = 1.0;
   std::string slot_pattern;  // one char per slot of the period
   int current_slot = -1;
-  std::string caption;  // drawn nowhere yet; kept for backends with text
 };
 
 }  // namespace qocsim::render
