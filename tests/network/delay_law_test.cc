@@ -95,7 +95,10 @@ TEST(ConstantLaw, StepAtTheValue) {
 class EmpiricalLawTest : public ::testing::Test {
  protected:
   std::string Write(const std::string& text) {
-    const auto path = std::filesystem::temp_directory_path() / "qocsim_hist_test.csv";
+    // One file per test: CTest runs the tests in parallel processes.
+    const auto path = std::filesystem::temp_directory_path() /
+                      (std::string("qocsim_hist_") +
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".csv");
     std::ofstream(path) << text;
     return path.string();
   }

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fmt/format.h>
+
 #include <fstream>
+#include <functional>
 
 namespace qocsim::sim {
 namespace {
@@ -63,7 +66,8 @@ class MalformedScene : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(MalformedScene, NamesTheFieldWithFileAndLine) {
   const BadCase c = GetParam();
-  const auto path = Write("qocsim_scene_bad.yaml", c.text);
+  // One file per case: CTest runs the cases in parallel processes.
+  const auto path = Write(fmt::format("qocsim_scene_bad_{}.yaml", std::hash<std::string>{}(c.text)), c.text);
   const auto s = LoadScene(path);
   ASSERT_FALSE(s.ok()) << c.text;
   EXPECT_NE(s.error().message.find(c.field), std::string::npos) << s.error().What();
