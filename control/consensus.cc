@@ -312,16 +312,12 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
   const double exclude2 = spread2 * kExcludeFraction * kExcludeFraction;
   for (int i = 0; i < n; ++i) {
     RobotMetrics& r = out.robots[i];
-    const double dx = y0x[i] - m.x, dy = y0y[i] - m.y;
-    const double d0 = dx * dx + dy * dy;
-    r.excluded = !(d0 >= exclude2);
+    const AucVerdict v = JudgeAuc(s.s2[i], s.s1x[i], s.s1y[i], y0x[i], y0y[i], m.x, m.y, horizon,
+                                  exclude2, c.unstable_auc, out.diverged);
+    r.auc = v.auc;
+    r.excluded = v.excluded;
+    r.unstable = v.unstable;
     r.energy = s.energy[i];
-    if (out.diverged) {
-      r.auc = std::numeric_limits<double>::infinity();
-    } else {
-      r.auc = AucFromIntegrals(s.s2[i], s.s1x[i], s.s1y[i], m.x, m.y, horizon, d0);
-    }
-    r.unstable = !(r.auc <= c.unstable_auc);
     if (paths && !out.diverged) {
       r.settling_time = SettlingTime((*paths)[i], m, 0.01);
     }

@@ -20,6 +20,7 @@ inline void Advance(T& x, T& y, T vx, T vy, L len, T& s2, T& s1x, T& s1y, T& ene
 }  // namespace qocsim::control
 
 #include <algorithm>
+#include <limits>
 
 namespace qocsim::control {
 
@@ -29,6 +30,27 @@ inline double AucFromIntegrals(double s2, double s1x, double s1y, double mx, dou
                                double horizon, double d0_squared) {
   const double num = s2 - 2.0 * (mx * s1x + my * s1y) + (mx * mx + my * my) * horizon;
   return std::max(num, 0.0) / d0_squared;
+}
+
+// One robot's end-of-run AUC verdict: excluded when |delta(0)|^2 is below `exclude2`, +inf
+// after a divergence, unstable above `unstable_auc` or when not finite.
+struct AucVerdict {
+  double auc = 0.0;
+  bool excluded = false;
+  bool unstable = false;
+};
+
+inline AucVerdict JudgeAuc(double s2, double s1x, double s1y, double y0x, double y0y, double mx,
+                           double my, double horizon, double exclude2, double unstable_auc,
+                           bool diverged) {
+  const double dx = y0x - mx, dy = y0y - my;
+  const double d0 = dx * dx + dy * dy;
+  AucVerdict v;
+  v.excluded = !(d0 >= exclude2);
+  v.auc = diverged ? std::numeric_limits<double>::infinity()
+                   : AucFromIntegrals(s2, s1x, s1y, mx, my, horizon, d0);
+  v.unstable = !(v.auc <= unstable_auc);
+  return v;
 }
 
 }  // namespace qocsim::control

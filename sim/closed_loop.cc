@@ -277,6 +277,13 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     }
   }
   sample(out.diverged ? out.diverged_at : horizon);
+  if (ideal && !out.diverged) {  // the frame at T, as the physics models record it
+    for (; frame_ns > 0 && next_frame_ns <= c.horizon_ns; next_frame_ns += frame_ns) {
+      std::vector<core::Point2> pts;
+      for (int i = 0; i < n; ++i) pts.push_back(world_point(i, s.yx[i], s.yy[i]));
+      frame_at(next_frame_ns, pts);
+    }
+  }
   if (fleet) out.collisions = fleet->collisions();
 
   // 4. Metrics against the final centroid.
@@ -285,18 +292,19 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
     for (int i = 0; i < n; ++i) m.x += s.yx[i], m.y += s.yy[i];
     m.x /= n, m.y /= n;
   }
-  out.consensus_point = {m.x + shift.x + rmean.x, m.y + shift.y + rmean.y};
+  // Offsets are centred, so the centroid of x is the centroid of y (shifted back).
+  out.consensus_point = {m.x + shift.x, m.y + shift.y};
   const double exclude2 = spread2 * kExcludeFraction * kExcludeFraction;
   for (int i = 0; i < n; ++i) {
     RobotOutcome& o = out.robots[i];
-    const double dx = y0x[i] - m.x, dy = y0y[i] - m.y;
-    const double d0 = dx * dx + dy * dy;
-    o.excluded = !(d0 >= exclude2);
+    const control::AucVerdict v =
+        control::JudgeAuc(s.s2[i], s.s1x[i], s.s1y[i], y0x[i], y0y[i], m.x, m.y, horizon, exclude2,
+                          c.unstable_auc, out.diverged);
+    o.auc = v.auc;
+    o.excluded = v.excluded;
+    o.unstable = v.unstable;
     o.energy = s.energy[i];
-    o.auc = out.diverged
-                ? std::numeric_limits<double>::infinity()
-                : control::AucFromIntegrals(s.s2[i], s.s1x[i], s.s1y[i], m.x, m.y, horizon, d0);
-    o.unstable = !(o.auc <= c.unstable_auc);
+    const double d0 = (y0x[i] - m.x) * (y0x[i] - m.x) + (y0y[i] - m.y) * (y0y[i] - m.y);
     o.q = o.unstable ? 0.0 : std::clamp((su.auc_max - o.auc) / su.auc_max, 0.0, 1.0);
     // |delta| at the samples; settling: last sample at or above 1% of |delta(0)|.
     o.settling_time = 0.0;

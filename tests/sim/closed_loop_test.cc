@@ -73,6 +73,25 @@ TEST(ClosedLoop, DivergenceIsDetectedAndReported) {
   }
 }
 
+// x_C is the centroid of the robots at T, whatever the mean of the formation offsets.
+TEST(ClosedLoop, ConsensusPointIsTheFinalCentroidWithFormationOffsets) {
+  ClosedLoopSetup s = MakeSetup(5, control::LoopParams::SingleP(0, 1.0));
+  s.consensus.kappa = 1.0 / (5 * 0.010);
+  s.offsets = {{5, 5}, {6, 5}, {5, 7}, {9, 5}, {5, 5.5}};  // mean (6, 5.5), not centred
+  s.frame_interval_ns = 100'000'000;
+  core::RandomLanes rng(1, {});
+  const auto r = RunClosedLoop(s, rng);
+  ASSERT_TRUE(r.ok());
+  const Frame& last = r->frames.back();
+  EXPECT_DOUBLE_EQ(last.t, 2.0);
+  core::Point2 c;
+  for (const auto& p : last.points) c.x += p.x / 5, c.y += p.y / 5;
+  EXPECT_NEAR(r->consensus_point.x, c.x, 1e-9);
+  EXPECT_NEAR(r->consensus_point.y, c.y, 1e-9);
+  // Deadbeat into the formation after resting until the first sample at 0.5 ms.
+  for (const auto& o : r->robots) EXPECT_NEAR(o.auc, 0.0005 + 0.010 / 3, 1e-12);
+}
+
 TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
   ClosedLoopSetup s = MakeSetup(16, control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.9));
   s.backhaul_ok.assign(16, 0.8);
