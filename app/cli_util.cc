@@ -14,6 +14,14 @@ core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std
   return d;
 }
 
+core::Status ReadDurationFlag(const std::string& value, const std::string& flag,
+                              core::TimeNs& into) {
+  auto d = ParseDurationFlag(value, flag);
+  if (!d.ok()) return d.error();
+  into = *d;
+  return core::Ok{};
+}
+
 core::Error AsFlag(core::Error e) {
   if (e.where.empty() || e.where.rfind("--", 0) == 0 || e.where.find('/') != std::string::npos ||
       e.where.find(':') != std::string::npos) {

@@ -11,6 +11,9 @@ namespace qocsim::app {
 
 // Parses a duration option such as "10ms"; the error names the flag.
 core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std::string& flag);
+// The same, into an existing field.
+core::Status ReadDurationFlag(const std::string& value, const std::string& flag,
+                              core::TimeNs& into);
 
 // Library errors name config fields ("mcs_table"); on the command line they are flags
 // ("--mcs-table"). Leaves an error that already names a flag or a file alone.

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "app/cell_options.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "network/dimensioning.h"
@@ -15,9 +16,9 @@ namespace qocsim::app {
 namespace {
 
 struct DimensionOptions {
-  int robots = 80, mu = 1, mcs = 7, mcs_table = 1, layers = 1, split = 1;
-  std::string bandwidth = "50MHz", payload = "640B", headers = "0B", period = "10ms";
-  std::string pattern = "UUUDD", method = "rate";
+  CellFlags cell;
+  int layers = 1, split = 1;
+  std::string headers = "0B";
   int ul_symbols = 14, dl_symbols = 12, dmrs_re = 12, overhead_re = 0;
   double ul_overhead = 0.08, dl_overhead = 0.14;
   std::optional<double> sinr_db;
@@ -26,36 +27,21 @@ struct DimensionOptions {
 };
 
 core::Result<network::DimensioningConfig> ToConfig(const DimensionOptions& o) {
-  network::DimensioningConfig c;
-  c.robots = o.robots;
-  auto bw = core::ParseFrequency(o.bandwidth);
-  if (!bw.ok()) return core::BadInput(bw.error().message, "--bandwidth");
-  c.bandwidth_hz = *bw;
-  auto period = ParseDurationFlag(o.period, "--period");
-  if (!period.ok()) return period.error();
-  c.grid = {o.mu, *period, o.pattern};
-  auto method = network::ParseDimensioningMethod(o.method);
-  if (!method.ok()) return core::BadInput(method.error().message, "--method");
-  c.method = *method;
-  auto table = network::ParseMcsTable(o.mcs_table);
-  if (!table.ok()) return core::BadInput(table.error().message, "--mcs-table");
+  auto cell = ToCellConfig(o.cell);
+  if (!cell.ok()) return cell.error();
+  network::DimensioningConfig c = *cell;
   network::LinkConfig& l = c.link;
-  l.mcs_table = *table;
-  l.mcs = o.mcs;
   if (o.sinr_db) {  // the SINR picks the MCS
-    auto mcs = network::HighestMcsFor(*table, *o.sinr_db, o.target_bler);
+    auto mcs = network::HighestMcsFor(l.mcs_table, *o.sinr_db, o.target_bler);
     if (!mcs.ok()) {
       return core::BadInput(mcs.error().message,
                             mcs.error().where == "target_bler" ? "--target-bler" : "--sinr");
     }
     l.mcs = *mcs;
   }
-  for (auto [text, flag, into] : {std::tuple{&o.payload, "--payload", &l.payload_bits},
-                                  std::tuple{&o.headers, "--headers", &l.header_bits}}) {
-    auto bits = core::ParseDataSize(*text);
-    if (!bits.ok()) return core::BadInput(bits.error().message, flag);
-    *into = *bits;
-  }
+  auto headers = core::ParseDataSize(o.headers);
+  if (!headers.ok()) return core::BadInput(headers.error().message, "--headers");
+  l.header_bits = *headers;
   l.layers = o.layers;
   l.split_slots = o.split;
   l.ul_symbols = o.ul_symbols;
@@ -107,8 +93,9 @@ int RunDimension(const DimensionOptions& o) {
   std::printf(
       "%d robots, %s, mu %d, %s period, pattern %s, MCS %d (table %d), %s per packet, "
       "method %s\n",
-      config->robots, o.bandwidth.c_str(), o.mu, o.period.c_str(), o.pattern.c_str(),
-      config->link.mcs, o.mcs_table, o.payload.c_str(), o.method.c_str());
+      config->robots, o.cell.bandwidth.c_str(), o.cell.mu, o.cell.period.c_str(),
+      o.cell.pattern.c_str(), config->link.mcs, o.cell.mcs_table, o.cell.payload.c_str(),
+      o.cell.method.c_str());
   if (bler) {
     std::printf("MCS %d chosen for %.2f dB: block error %.3g (link success %.6f)\n",
                 config->link.mcs, *o.sinr_db, *bler, 1.0 - *bler);
@@ -200,20 +187,8 @@ int RunTbs(const TbsOptions& o) {
 
 CommandRunner RegisterDimensionCommand(CLI::App& app) {
   auto o = std::make_shared<DimensionOptions>();
-  app.add_option("--robots", o->robots, "Fleet size")->capture_default_str();
-  app.add_option("--bandwidth", o->bandwidth, "Channel bandwidth, e.g. 50MHz")
-      ->capture_default_str();
-  app.add_option("--mu", o->mu, "NR numerology (SCS 15 * 2^mu kHz)")->capture_default_str();
-  app.add_option("--mcs", o->mcs, "MCS index")->capture_default_str();
-  app.add_option("--mcs-table", o->mcs_table, "1: 64QAM (38.214 Table 5.1.3.1-1), 2: 256QAM")
-      ->capture_default_str();
-  app.add_option("--payload", o->payload, "Packet per robot per period and direction, e.g. 640B")
-      ->capture_default_str();
+  AddCellOptions(app, o->cell, true);
   app.add_option("--headers", o->headers, "Protocol headers added to each packet, e.g. 48B")
-      ->capture_default_str();
-  app.add_option("--period", o->period, "Control period, e.g. 10ms")->capture_default_str();
-  app.add_option("--pattern", o->pattern, "TDD pattern over U/D/S")->capture_default_str();
-  app.add_option("--method", o->method, "rate (TS 38.306, the paper's) | tbs (one TB per slot)")
       ->capture_default_str();
   app.add_option("--split", o->split, "tbs: spread each packet over this many slots")
       ->capture_default_str();

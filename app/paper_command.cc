@@ -23,6 +23,14 @@ struct PaperOptions {
 using sim::PaperCase;
 using sim::PaperResults;
 
+// One bar at x: a case's simulated mean QoC with its 95% CI.
+void AddQocBar(render::Series& s, double x, const PaperCase& c) {
+  s.x.push_back(x);
+  s.y.push_back(c.eval.qoc_sim_mean);
+  s.lo.push_back(c.eval.qoc_sim_mean - c.eval.qoc_sim_ci95);
+  s.hi.push_back(c.eval.qoc_sim_mean + c.eval.qoc_sim_ci95);
+}
+
 // Mean QoC per scheme, one panel per distribution, one bar series per pattern.
 render::Figure QocPerScheme(const PaperResults& r, scheduler::ReliabilityRule rule) {
   render::Figure fig;
@@ -42,10 +50,7 @@ render::Figure QocPerScheme(const PaperResults& r, scheduler::ReliabilityRule ru
       s.bars = true;
       for (const PaperCase& c : r.cases) {
         if (c.rule != rule || c.distribution != dist || c.pattern != pattern) continue;
-        s.x.push_back(c.scheme);
-        s.y.push_back(c.eval.qoc_sim_mean);
-        s.lo.push_back(c.eval.qoc_sim_mean - c.eval.qoc_sim_ci95);
-        s.hi.push_back(c.eval.qoc_sim_mean + c.eval.qoc_sim_ci95);
+        AddQocBar(s, c.scheme, c);
       }
       panel.series.push_back(std::move(s));
     }
@@ -93,10 +98,7 @@ render::Figure QocVsPattern(const PaperResults& r, scheduler::ReliabilityRule ru
       for (const PaperCase& c : r.cases) {
         if (c.rule == rule && c.distribution == "d2" && c.pattern == r.config.patterns[k] &&
             c.scheme == scheme) {
-          s.x.push_back(k + 1);
-          s.y.push_back(c.eval.qoc_sim_mean);
-          s.lo.push_back(c.eval.qoc_sim_mean - c.eval.qoc_sim_ci95);
-          s.hi.push_back(c.eval.qoc_sim_mean + c.eval.qoc_sim_ci95);
+          AddQocBar(s, k + 1, c);
         }
       }
     }

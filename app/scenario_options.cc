@@ -7,18 +7,8 @@
 namespace qocsim::app {
 
 void AddScenarioOptions(CLI::App& app, ScenarioOptions& o, bool with_pattern_and_sigma) {
-  app.add_option("--robots", o.robots, "Fleet size")->capture_default_str();
-  app.add_option("--bandwidth", o.bandwidth, "Channel bandwidth, e.g. 50MHz")
-      ->capture_default_str();
-  app.add_option("--mu", o.mu, "NR numerology")->capture_default_str();
-  app.add_option("--mcs", o.mcs, "MCS index")->capture_default_str();
-  app.add_option("--mcs-table", o.mcs_table, "1: 64QAM, 2: 256QAM")->capture_default_str();
-  app.add_option("--payload", o.payload, "Packet per robot per period and direction")
-      ->capture_default_str();
-  app.add_option("--period", o.period, "Control period")->capture_default_str();
-  app.add_option("--method", o.method, "PRB dimensioning: rate | tbs")->capture_default_str();
+  AddCellOptions(app, o.cell, with_pattern_and_sigma);
   if (with_pattern_and_sigma) {
-    app.add_option("--pattern", o.pattern, "TDD pattern over U/D/S")->capture_default_str();
     app.add_option("--sigma", o.sigma, "Backhaul delay standard deviation")->capture_default_str();
   }
   app.add_option("--mean", o.mean, "Backhaul delay mean")->capture_default_str();
@@ -42,24 +32,9 @@ void AddScenarioOptions(CLI::App& app, ScenarioOptions& o, bool with_pattern_and
 
 core::Result<sim::ScenarioConfig> ToScenarioConfig(const ScenarioOptions& o) {
   sim::ScenarioConfig c;
-  network::DimensioningConfig& cell = c.cell;
-  cell.robots = o.robots;
-  auto bw = core::ParseFrequency(o.bandwidth);
-  if (!bw.ok()) return core::BadInput(bw.error().message, "--bandwidth");
-  cell.bandwidth_hz = *bw;
-  auto period = ParseDurationFlag(o.period, "--period");
-  if (!period.ok()) return period.error();
-  cell.grid = {o.mu, *period, o.pattern};
-  auto method = network::ParseDimensioningMethod(o.method);
-  if (!method.ok()) return core::BadInput(method.error().message, "--method");
-  cell.method = *method;
-  auto table = network::ParseMcsTable(o.mcs_table);
-  if (!table.ok()) return core::BadInput(table.error().message, "--mcs-table");
-  cell.link.mcs_table = *table;
-  cell.link.mcs = o.mcs;
-  auto payload = core::ParseDataSize(o.payload);
-  if (!payload.ok()) return core::BadInput(payload.error().message, "--payload");
-  cell.link.payload_bits = *payload;
+  auto cell = ToCellConfig(o.cell);
+  if (!cell.ok()) return cell.error();
+  c.cell = *cell;
 
   control::QocTableConfig& t = c.table;
   t.runs = o.table_runs;
@@ -68,15 +43,9 @@ core::Result<sim::ScenarioConfig> ToScenarioConfig(const ScenarioOptions& o) {
   t.q_ul = o.q_ul;
   t.q_dl = o.q_dl;
   t.consensus.kappa = o.kappa;
-  auto horizon = ParseDurationFlag(o.horizon, "--horizon");
-  if (!horizon.ok()) return horizon.error();
-  t.consensus.horizon_ns = *horizon;
-  auto sigma = ParseDurationFlag(o.sigma, "--sigma");
-  if (!sigma.ok()) return sigma.error();
-  t.backhaul.sigma_ns = *sigma;
-  auto mean = ParseDurationFlag(o.mean, "--mean");
-  if (!mean.ok()) return mean.error();
-  t.backhaul.mean_ns = *mean;
+  QOCSIM_TRY(ReadDurationFlag(o.horizon, "--horizon", t.consensus.horizon_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.sigma, "--sigma", t.backhaul.sigma_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.mean, "--mean", t.backhaul.mean_ns));
   auto bound = network::ParseBoundMode(o.law);
   if (!bound.ok()) return core::BadInput(bound.error().message, "--law");
   t.backhaul.bound = *bound;
@@ -99,9 +68,9 @@ core::Result<scheduler::SolveOptions> ToSolveOptions(const ScenarioOptions& o) {
   auto kind = scheduler::ParseSolverKind(o.solver);
   if (!kind.ok()) return core::BadInput(kind.error().message, "--solver");
   s.solver = *kind;
-  auto limit = ParseDurationFlag(o.time_limit, "--time-limit");
-  if (!limit.ok()) return limit.error();
-  s.time_limit_s = core::ToSeconds(*limit);
+  core::TimeNs limit = 0;
+  QOCSIM_TRY(ReadDurationFlag(o.time_limit, "--time-limit", limit));
+  s.time_limit_s = core::ToSeconds(limit);
   return s;
 }
 

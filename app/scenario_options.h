@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "app/cell_options.h"
 #include "core/result.h"
 #include "scheduler/solvers.h"
 #include "sim/scenario.h"
@@ -11,9 +12,8 @@
 namespace qocsim::app {
 
 struct ScenarioOptions {
-  int robots = 80, mu = 1, mcs = 7, mcs_table = 1;
-  std::string bandwidth = "50MHz", payload = "640B", period = "10ms", method = "rate";
-  std::string pattern = "UUUDD", sigma = "1ms", mean = "0.5ms", law = "truncate";
+  CellFlags cell;
+  std::string sigma = "1ms", mean = "0.5ms", law = "truncate";
   std::string rule = "alloc", solver = "auto", time_limit = "10s";
   bool no_split = false;
   int table_runs = 1000;

@@ -38,7 +38,7 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   if (!plan.ok()) return ReportError(plan.error());
   const std::string parameters = nlohmann::ordered_json{
       {"command", command_line},
-      {"robots", o.scenario.robots},
+      {"robots", o.scenario.cell.robots},
       {"ul_prbs", scenario->dimensioning.ul.prb_per_robot},
       {"dl_prbs", scenario->dimensioning.dl.prb_per_robot},
       {"sigma", o.scenario.sigma},
@@ -53,8 +53,9 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   }
   std::printf(
       "scheme %d (%s), %s rule, pattern %s: %s by %s in %.2f ms, objective %.6g; wrote %s\n",
-      o.scheme, scheduler::ToString(*scheme), o.scenario.rule.c_str(), o.scenario.pattern.c_str(),
-      plan->status.c_str(), plan->solver.c_str(), plan->solve_ms, plan->objective, o.out.c_str());
+      o.scheme, scheduler::ToString(*scheme), o.scenario.rule.c_str(),
+      o.scenario.cell.pattern.c_str(), plan->status.c_str(), plan->solver.c_str(), plan->solve_ms,
+      plan->objective, o.out.c_str());
   if (!plan->reason.empty()) std::printf("reason: %s\n", plan->reason.c_str());
   return 0;
 }

@@ -39,18 +39,12 @@ core::Result<control::QocTableConfig> ToConfig(const TableOptions& o) {
     if (!curve.ok()) return core::BadInput(curve.error().message, "--curve");
     c.curves.push_back(*curve);
   }
-  auto dur = [](const std::string& v, const char* flag, core::TimeNs& into) -> core::Status {
-    auto d = ParseDurationFlag(v, flag);
-    if (!d.ok()) return d.error();
-    into = *d;
-    return core::Ok{};
-  };
   control::ConsensusConfig& k = c.consensus;
   k.robots = o.robots;
   k.kappa = o.kappa;
   k.unstable_auc = o.unstable_auc;
-  QOCSIM_TRY(dur(o.horizon, "--horizon", k.horizon_ns));
-  QOCSIM_TRY(dur(o.period, "--period", k.period_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.horizon, "--horizon", k.horizon_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.period, "--period", k.period_ns));
   auto topology = control::ParseTopology(o.topology);
   if (!topology.ok()) return core::BadInput(topology.error().message, "--topology");
   k.topology = {*topology, o.radius};
@@ -71,10 +65,10 @@ core::Result<control::QocTableConfig> ToConfig(const TableOptions& o) {
   auto bound = network::ParseBoundMode(o.law);
   if (!bound.ok()) return core::BadInput(bound.error().message, "--law");
   b.bound = *bound;
-  QOCSIM_TRY(dur(o.sigma, "--sigma", b.sigma_ns));
-  QOCSIM_TRY(dur(o.mean, "--mean", b.mean_ns));
-  QOCSIM_TRY(dur(o.shift, "--shift", b.shift_ns));
-  QOCSIM_TRY(dur(o.scale, "--scale", b.scale_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.sigma, "--sigma", b.sigma_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.mean, "--mean", b.mean_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.shift, "--shift", b.shift_ns));
+  QOCSIM_TRY(ReadDurationFlag(o.scale, "--scale", b.scale_ns));
   b.shape = o.shape;
   b.histogram_csv = o.histogram;
   b.lo_ns = 0;
