@@ -1,5 +1,5 @@
 #pragma once
-// Consensus over a delayed, lossy loop (MODEL.md §4-§6), integrated exactly.
+// Consensus over a delayed, lossy loop (docs/model.md §4-§6), integrated exactly.
 //
 // Period k starts at t_k = sample_offset + k * period. Robots sample; each robot's loop draws one
 // outcome: its uplink arrives (probability q_ul; the edge then refreshes x_hat_i) and its command
@@ -88,21 +88,22 @@ struct RunMetrics {
   bool diverged = false;           // positions became non-finite or exploded
   double diverged_at = std::numeric_limits<double>::quiet_NaN();  // [s]
 
-  // Means over robots that are not excluded.
+  // Mean AUC over robots that are not excluded.
   double MeanAuc() const;
-  double MeanEnergy() const;
-  int UnstableCount() const;
-  int IncludedCount() const;
 };
 
 struct RunInputs {
   const std::vector<Point2>* initial = nullptr;    // N positions [m]
-  const std::vector<Point2>* offsets = nullptr;    // formation offsets r_i (nullptr: none)
+  const std::vector<Point2>* offsets = nullptr;    // formation offsets r_i (nullptr or empty: none)
   const std::vector<LoopParams>* loops = nullptr;  // one per robot, or one for all
 };
 
-// One run; loop outcomes come from `rng`. `paths`, when given, receives every robot's breakpoints
-// (and enables settling time).
+// Per-robot QoC from its AUC (docs/model.md §6): (AUC_max - AUC) / AUC_max clipped to [0, 1];
+// 0 when unstable (AUC above `unstable_auc`), not finite, or without a positive AUC_max.
+double RobotQoc(double auc, double auc_max, double unstable_auc);
+
+// One run of the stages in control/period.h; loop outcomes come from `rng`. `paths`, when given,
+// receives every robot's breakpoints (and enables settling time).
 RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& inputs, core::RandomLanes& rng,
                        std::vector<std::vector<PathPoint>>* paths = nullptr);
 

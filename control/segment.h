@@ -17,6 +17,17 @@ inline void Advance(T& x, T& y, T vx, T vy, L len, T& s2, T& s1x, T& s1y, T& ene
   y += vy * len;
 }
 
+// The same integrals along the straight chord from (ax, ay) to (bx, by) over `len` while the
+// command (cx, cy) is applied: a sampled path (physics), exact when the motion between two
+// samples is straight.
+inline void AdvanceChord(double ax, double ay, double bx, double by, double cx, double cy,
+                         double len, double& s2, double& s1x, double& s1y, double& energy) {
+  s2 += len * (ax * ax + ay * ay + ax * bx + ay * by + bx * bx + by * by) / 3.0;
+  s1x += len * (ax + bx) / 2.0;
+  s1y += len * (ay + by) / 2.0;
+  energy += len * (cx * cx + cy * cy);
+}
+
 }  // namespace qocsim::control
 
 #include <algorithm>
@@ -24,7 +35,7 @@ inline void Advance(T& x, T& y, T vx, T vy, L len, T& s2, T& s1x, T& s1y, T& ene
 
 namespace qocsim::control {
 
-// AUC of one robot from its integrals against the consensus point m (MODEL.md §6):
+// AUC of one robot from its integrals against the consensus point m (docs/model.md §6):
 // (integral |y|^2 - 2 m . integral y + |m|^2 T) / |y(0) - m|^2.
 inline double AucFromIntegrals(double s2, double s1x, double s1y, double mx, double my,
                                double horizon, double d0_squared) {

@@ -1,9 +1,8 @@
 #pragma once
-// The closed loop over time (MODEL.md §4, §9): robots sample at the period start, uplinks per
-// their loop outcome, the edge runs consensus on the last received positions, the command takes
-// effect d_e2e later (the ideal model at the exact arrival, physics models at the first step at
-// or after it), and robots follow it through their model. One loop for every robot model: with
-// the ideal model it gives the numbers of control/'s Monte-Carlo for the same seed.
+// The closed loop over time (docs/model.md §4, §9): the period stages of control/period.h with
+// the robots' motion in between. Ideal robots move exactly and take a command at its arrival;
+// physical ones step their fleet at a fixed dt and take it at the first step at or after its
+// arrival. With the ideal model it gives the numbers of control/'s Monte-Carlo for the same seed.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,9 +11,18 @@
 #include "control/consensus.h"
 #include "core/random.h"
 #include "core/result.h"
-#include "sim/scene.h"
+#include "sim/frames.h"
 
 namespace qocsim::sim {
+
+enum class RobotModel {
+  kIdeal,    // x' = u exactly (docs/model.md §5)
+  kLimited,  // unicycle through the look-ahead mapping, speed and acceleration limits
+  kRigid,    // Bullet rigid body tracking (v, omega) with a force/torque controller
+  kWheeled,  // Bullet chassis with two motor-driven wheels and casters
+};
+const char* ToString(RobotModel model);
+core::Result<RobotModel> ParseRobotModel(const std::string& text);
 
 struct ClosedLoopSetup {
   control::ConsensusConfig consensus;      // N, kappa, topology, on_loss, period, horizon, offset
@@ -30,15 +38,6 @@ struct ClosedLoopSetup {
   core::TimeNs frame_interval_ns = 0;   // record a frame this often (0: none)
 };
 
-// One recorded instant, for the renderer: every robot's controlled point, heading, and whether
-// its loop failed in the current period.
-struct Frame {
-  double t = 0;
-  std::vector<core::Point2> points;
-  std::vector<double> yaw;
-  std::vector<char> lost;
-};
-
 struct RobotOutcome {
   double auc = 0, q = 0, energy = 0, settling_time = 0;
   bool excluded = false, unstable = false;
@@ -48,6 +47,7 @@ struct RobotOutcome {
 struct ClosedLoopResult {
   std::vector<RobotOutcome> robots;
   core::Point2 consensus_point;
+  std::vector<core::Point2> offsets;  // the centred formation offsets the run used
   long collisions = 0;
   bool diverged = false;
   std::string diverged_reason;

@@ -15,11 +15,6 @@ constexpr std::uint64_t kPlanStream = 0x504C414EULL;        // "PLAN"
 
 }  // namespace
 
-double RobotQoc(double auc, double auc_max, double unstable_auc) {
-  if (!std::isfinite(auc) || auc > unstable_auc || !(auc_max > 0.0)) return 0.0;
-  return std::clamp((auc_max - auc) / auc_max, 0.0, 1.0);
-}
-
 core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
                                           const scheduler::SlotPlan& plan,
                                           const PlanEvaluationConfig& c) {
@@ -63,7 +58,7 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     s.robot_qoc.assign(n, 0.0);
     for (int i = 0; i < n; ++i) {
       const auto& rm = m.robots[i];
-      const double q = RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
+      const double q = control::RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
       s.robot_qoc[i] = q;
       if (rm.excluded) continue;
       s.qoc_sum += q;

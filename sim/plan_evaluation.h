@@ -39,7 +39,4 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
                                           const scheduler::SlotPlan& plan,
                                           const PlanEvaluationConfig& config);
 
-// Per-robot QoC from its AUC (MODEL.md §6): 0 when unstable or non-finite.
-double RobotQoc(double auc, double auc_max, double unstable_auc);
-
 }  // namespace qocsim::sim

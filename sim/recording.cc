@@ -16,11 +16,7 @@ Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& re
   r.consensus_point = result.consensus_point;
   const int n = setup.consensus.robots;
   r.robots = n;
-  if (!setup.offsets.empty()) {
-    core::Point2 mean;
-    for (const auto& o : setup.offsets) mean.x += o.x / n, mean.y += o.y / n;
-    for (const auto& o : setup.offsets) r.offsets.push_back({o.x - mean.x, o.y - mean.y});
-  }
+  r.offsets = result.offsets;
   r.pattern = slot_types;
   r.slot_ns = slot_ns;
   r.period_ns = setup.consensus.period_ns;

@@ -200,10 +200,7 @@ Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
   QOCSIM_TRY(r.Double(*robots, "robots", "spacing", rc.spacing, 1e-3));
   QOCSIM_TRY(r.String(*robots, "robots", "csv", rc.csv));
   QOCSIM_TRY(r.Field(*robots, "robots", "model", rc.model, [](const std::string& v) {
-    return Choice<RobotModel>(v, {{"ideal", RobotModel::kIdeal},
-                                  {"limited", RobotModel::kLimited},
-                                  {"rigid", RobotModel::kRigid},
-                                  {"wheeled", RobotModel::kWheeled}});
+    return ParseRobotModel(v);
   }));
   QOCSIM_TRY(r.Double(*robots, "robots", "v_max", rc.v_max, 1e-6));
   QOCSIM_TRY(r.Double(*robots, "robots", "a_max", rc.a_max, 1e-6));
@@ -413,20 +410,6 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
   const Reader reader(path, overridden);
   QOCSIM_TRY(ReadScene(reader, root, scene));
   return scene;
-}
-
-const char* ToString(RobotModel model) {
-  switch (model) {
-    case RobotModel::kIdeal:
-      return "ideal";
-    case RobotModel::kLimited:
-      return "limited";
-    case RobotModel::kRigid:
-      return "rigid";
-    case RobotModel::kWheeled:
-      return "wheeled";
-  }
-  return "unknown";
 }
 
 std::string SceneToYaml(const SceneConfig& s) {

@@ -11,15 +11,9 @@
 #include "network/delay_law.h"
 #include "network/dimensioning.h"
 #include "scheduler/solvers.h"
+#include "sim/closed_loop.h"
 
 namespace qocsim::sim {
-
-enum class RobotModel {
-  kIdeal,    // x' = u exactly (MODEL.md §5)
-  kLimited,  // unicycle through the look-ahead mapping, speed and acceleration limits
-  kRigid,    // Bullet rigid body tracking (v, omega) with a force/torque controller
-  kWheeled,  // Bullet chassis with two motor-driven wheels and casters
-};
 
 enum class Layout { kUniform, kGrid, kCsv };
 enum class Formation { kNone, kCircle, kGrid };
@@ -80,7 +74,5 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
                                     const std::vector<std::string>& overrides = {});
 // The scene with every value resolved, as YAML that LoadScene reads back to the same config.
 std::string SceneToYaml(const SceneConfig& scene);
-
-const char* ToString(RobotModel model);
 
 }  // namespace qocsim::sim

@@ -218,5 +218,12 @@ TEST(SettlingTime, CrossingOnASegment) {
   EXPECT_TRUE(std::isnan(SettlingTime(unsettled, {0, 0}, 0.01)));
 }
 
+TEST(RobotQoc, ClosedForm) {
+  EXPECT_DOUBLE_EQ(RobotQoc(0.25, 1.0, 1.0), 0.75);
+  EXPECT_EQ(RobotQoc(1.5, 2.0, 1.0), 0.0);  // unstable
+  EXPECT_EQ(RobotQoc(std::numeric_limits<double>::infinity(), 1.0, 1.0), 0.0);
+  EXPECT_EQ(RobotQoc(0.9, 0.5, 1.0), 0.0);  // worse than the table's worst stable: clipped
+}
+
 }  // namespace
 }  // namespace qocsim::control

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "control/consensus.h"
@@ -22,11 +24,31 @@ ClosedLoopSetup MakeSetup(int n, control::LoopParams loop) {
 }
 
 // The ideal model through the closed loop gives control/'s Monte-Carlo numbers for the same
-// scenario and seed, to the bit.
+// scenario and seed, to the bit: complete graph and ring, hold / zero / timeout, with and without
+// formation offsets, lossy and lossless.
 TEST(ClosedLoop, IdealModelEqualsControlMonteCarlo) {
-  for (const auto& loop : {control::LoopParams::Decomposed(2'500'000, 0.99, 0.9, 0.99),
-                           control::LoopParams::SingleP(10'000'000, 1.0)}) {
-    const ClosedLoopSetup s = MakeSetup(80, loop);
+  struct Case {
+    control::LoopParams loop;
+    control::TopologyKind topology;
+    control::OnLossConfig::Mode on_loss;
+    bool offsets;
+  };
+  using control::OnLossConfig;
+  using control::TopologyKind;
+  const auto lossy = control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.95);
+  for (const Case& k : {Case{lossy, TopologyKind::kComplete, OnLossConfig::Mode::kHold, false},
+                        Case{control::LoopParams::SingleP(10'000'000, 1.0), TopologyKind::kComplete,
+                             OnLossConfig::Mode::kHold, false},
+                        Case{lossy, TopologyKind::kRing, OnLossConfig::Mode::kTimeout, true},
+                        Case{lossy, TopologyKind::kGrid, OnLossConfig::Mode::kZero, true},
+                        Case{lossy, TopologyKind::kComplete, OnLossConfig::Mode::kTimeout, true}}) {
+    ClosedLoopSetup s = MakeSetup(27, k.loop);  // not a whole number of lanes
+    s.consensus.topology.kind = k.topology;
+    s.consensus.on_loss = {k.on_loss, 2};
+    s.consensus.kappa = 1.0 / (27 * 0.010);
+    if (k.offsets) {
+      for (int i = 0; i < 27; ++i) s.offsets.push_back({3.0 * std::cos(i), 2.0 + std::sin(2.0 * i)});
+    }
     core::RandomLanes rng_a(42, {7});
     const auto sim = RunClosedLoop(s, rng_a);
     ASSERT_TRUE(sim.ok()) << sim.error().What();
@@ -34,14 +56,24 @@ TEST(ClosedLoop, IdealModelEqualsControlMonteCarlo) {
     ASSERT_TRUE(model.ok());
     core::RandomLanes rng_b(42, {7});
     const control::RunMetrics ctl =
-        control::SimulateRun(*model, {&s.initial, nullptr, &s.loops}, rng_b);
-    for (int i = 0; i < 80; ++i) {
-      EXPECT_EQ(sim->robots[i].auc, ctl.robots[i].auc) << i;
-      EXPECT_EQ(sim->robots[i].energy, ctl.robots[i].energy) << i;
+        control::SimulateRun(*model, {&s.initial, &s.offsets, &s.loops}, rng_b);
+    const std::string what = fmt::format("topology {}, on_loss {}, offsets {}",
+                                         control::ToString(k.topology), int(k.on_loss), k.offsets);
+    EXPECT_EQ(sim->consensus_point.x, ctl.consensus_point.x) << what;
+    EXPECT_EQ(sim->consensus_point.y, ctl.consensus_point.y) << what;
+    long ul_lost = 0, cmd_lost = 0;
+    for (int i = 0; i < 27; ++i) {
+      EXPECT_EQ(sim->robots[i].auc, ctl.robots[i].auc) << what << ", robot " << i;
+      EXPECT_EQ(sim->robots[i].energy, ctl.robots[i].energy) << what << ", robot " << i;
+      ul_lost += sim->robots[i].uplink_lost;
+      cmd_lost += sim->robots[i].late + sim->robots[i].downlink_lost;
     }
-    long lost = 0;
-    for (const auto& r : sim->robots) lost += r.uplink_lost;
-    EXPECT_EQ(lost, ctl.uplinks_lost);
+    EXPECT_EQ(ul_lost, ctl.uplinks_lost) << what;
+    EXPECT_EQ(cmd_lost, ctl.commands_lost) << what;
+    EXPECT_EQ(ctl.loops, 27 * 200) << what;
+    if (k.loop.p < 1.0) {
+      EXPECT_GT(ul_lost, 0) << what;
+    }
   }
 }
 

@@ -50,12 +50,6 @@ TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
   EXPECT_NEAR(eval->qoc_sim_mean, (table->auc_max - table_auc) / table->auc_max, 1e-9);
 }
 
-TEST(RobotQoc, ClosedForm) {
-  EXPECT_DOUBLE_EQ(RobotQoc(0.25, 1.0, 1.0), 0.75);
-  EXPECT_EQ(RobotQoc(1.5, 2.0, 1.0), 0.0);  // unstable
-  EXPECT_EQ(RobotQoc(std::numeric_limits<double>::infinity(), 1.0, 1.0), 0.0);
-  EXPECT_EQ(RobotQoc(0.9, 0.5, 1.0), 0.0);  // worse than the table's worst stable: clipped
-}
 
 TEST(Scenario, PaperCellGivesTwoPrbsAndTheTable) {
   ScenarioConfig c;
