@@ -6,16 +6,12 @@
 #include <cmath>
 #include <set>
 
-#include "core/parallel.h"
+#include "control/monte_carlo.h"
 
 namespace qocsim::control {
 namespace {
 
 using core::BadInput;
-
-// Stream labels keep position draws apart from loop-outcome draws.
-constexpr std::uint64_t kLayoutStream = 0x4C41594F5554ULL;  // "LAYOUT"
-constexpr std::uint64_t kLoopStream = 0x4C4F4F50ULL;        // "LOOP"
 
 struct Point {
   TableRow row;  // identity filled in; statistics after the runs
@@ -23,6 +19,7 @@ struct Point {
   std::uint64_t key;  // (curve, index within curve): independent of the other curves asked
 };
 
+// What a table point keeps of one run.
 struct RunSummary {
   double auc_sum = 0.0;
   double energy_sum = 0.0;
@@ -31,6 +28,32 @@ struct RunSummary {
   int excluded = 0;
   bool diverged = false;
 };
+
+RunSummary Summarise(const RunMetrics& m) {
+  RunSummary s;
+  for (const RobotMetrics& r : m.robots) {
+    if (r.excluded) {
+      ++s.excluded;
+      continue;
+    }
+    s.auc_sum += r.auc;
+    s.energy_sum += r.energy;
+    ++s.included;
+    s.unstable += r.unstable;
+  }
+  s.diverged = m.diverged;
+  return s;
+}
+
+RunMetrics SimulatePoint(const QocTableConfig& c, const ConsensusModel& model, const Point& point,
+                         std::size_t run) {
+  core::RandomStream layout_rng = LayoutStream(c.seed, run);
+  const std::vector<Point2> initial =
+      UniformSquareLayout(c.consensus.robots, c.square_side, layout_rng);
+  const std::vector<LoopParams> loops{point.loop};
+  core::RandomLanes loop_rng(c.seed, {kLoopStream, point.key, run});
+  return SimulateRun(model, {&initial, nullptr, &loops}, loop_rng);
+}
 
 TableRow MakeRow(Curve curve, core::TimeNs d_e2e_ns, double p) {
   TableRow row;
@@ -124,54 +147,48 @@ core::Status ValidateQocTableConfig(const QocTableConfig& c) {
   return core::Ok{};
 }
 
-core::Result<QocTable> ComputeQocTable(
-    const QocTableConfig& c, const std::function<void(std::size_t, std::size_t)>& progress) {
+namespace {
+
+// The validated model and the points of a table, in output order.
+struct CompiledTable {
+  ConsensusModel model;
+  std::vector<Point> points;
+  std::string backhaul;
+};
+
+core::Result<CompiledTable> CompileTable(const QocTableConfig& c) {
   QOCSIM_TRY(ValidateQocTableConfig(c));
-  const ConsensusModel model = *ConsensusModel::Make(c.consensus);
   network::SlotGridConfig grid_config = c.slot_grid;
   grid_config.period_ns = c.consensus.period_ns;
   const network::SlotGrid grid = *network::SlotGrid::Make(grid_config);
   const auto backhaul = *network::MakeDelayLaw(c.backhaul);
   auto points = MakePoints(c, grid, *backhaul);
   if (!points.ok()) return points.error();
+  return CompiledTable{*ConsensusModel::Make(c.consensus), std::move(*points),
+                       backhaul->Describe()};
+}
 
+}  // namespace
+
+core::Result<QocTable> ComputeQocTable(const QocTableConfig& c, const ProgressFn& progress) {
+  auto compiled = CompileTable(c);
+  if (!compiled.ok()) return compiled.error();
+  const std::vector<Point>& points = compiled->points;
   const std::size_t runs = static_cast<std::size_t>(c.runs);
-  const std::size_t total = points->size() * runs;
-  std::vector<RunSummary> summaries(total);
-  const int n = c.consensus.robots;
-  core::ParallelFor(
-      total, c.threads,
-      [&](std::size_t item) {
-        const Point& point = (*points)[item / runs];
-        const std::uint64_t run = item % runs;
-        core::RandomStream layout_rng(c.seed, {kLayoutStream, run});
-        const std::vector<Point2> initial = UniformSquareLayout(n, c.square_side, layout_rng);
-        const std::vector<LoopParams> loops{point.loop};
-        core::RandomLanes loop_rng(c.seed, {kLoopStream, point.key, run});
-        const RunMetrics m = SimulateRun(model, {&initial, nullptr, &loops}, loop_rng);
-        RunSummary& s = summaries[item];
-        for (const RobotMetrics& r : m.robots) {
-          if (r.excluded) {
-            ++s.excluded;
-            continue;
-          }
-          s.auc_sum += r.auc;
-          s.energy_sum += r.energy;
-          ++s.included;
-          s.unstable += r.unstable;
-        }
-        s.diverged = m.diverged;
+  const std::vector<RunSummary> summaries = RunMonteCarlo<RunSummary>(
+      points.size(), runs, c.threads,
+      [&](std::size_t j, std::size_t r) {
+        return Summarise(SimulatePoint(c, compiled->model, points[j], r));
       },
-      [&](std::size_t done) {
-        if (progress) progress(done, total);
-      });
+      progress);
 
   QocTable table;
-  table.backhaul = backhaul->Describe();
-  for (std::size_t j = 0; j < points->size(); ++j) {
-    TableRow row = (*points)[j].row;
-    double auc_sum = 0.0, energy_sum = 0.0, mean_sum = 0.0, mean_sq = 0.0;
+  table.backhaul = compiled->backhaul;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    TableRow row = points[j].row;
+    double auc_sum = 0.0, energy_sum = 0.0;
     std::int64_t included = 0, unstable = 0;
+    std::vector<double> run_means(runs);
     for (std::size_t r = 0; r < runs; ++r) {
       const RunSummary& s = summaries[j * runs + r];
       auc_sum += s.auc_sum;
@@ -180,17 +197,12 @@ core::Result<QocTable> ComputeQocTable(
       unstable += s.unstable;
       row.excluded_robots += s.excluded;
       row.diverged_runs += s.diverged;
-      const double run_mean = s.included > 0 ? s.auc_sum / s.included : 0.0;
-      mean_sum += run_mean;
-      mean_sq += run_mean * run_mean;
+      run_means[r] = s.included > 0 ? s.auc_sum / s.included : 0.0;
     }
-    const double dn = static_cast<double>(runs);
     row.auc_mean = auc_sum / static_cast<double>(included);
     row.energy_mean = energy_sum / static_cast<double>(included);
-    const double run_mean = mean_sum / dn;
-    const double variance = std::max(0.0, (mean_sq - dn * run_mean * run_mean) / (dn - 1.0));
     row.auc_ci95 = row.diverged_runs > 0 ? std::numeric_limits<double>::infinity()
-                                         : 1.96 * std::sqrt(variance / dn);
+                                         : EstimateMean(run_means).ci95;
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
     table.rows.push_back(row);
   }
@@ -198,12 +210,16 @@ core::Result<QocTable> ComputeQocTable(
   for (const TableRow& row : table.rows) {
     if (row.auc_mean <= threshold) table.auc_max = std::max(table.auc_max, row.auc_mean);
   }
-  for (TableRow& row : table.rows) {
-    row.qoc = (row.auc_mean <= threshold && table.auc_max > 0.0)
-                  ? std::clamp((table.auc_max - row.auc_mean) / table.auc_max, 0.0, 1.0)
-                  : 0.0;
-  }
+  for (TableRow& row : table.rows) row.qoc = RobotQoc(row.auc_mean, table.auc_max, threshold);
   return table;
+}
+
+core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t point,
+                                        std::size_t run) {
+  auto compiled = CompileTable(c);
+  if (!compiled.ok()) return compiled.error();
+  if (point >= compiled->points.size()) return BadInput("no such table point", "point");
+  return SimulatePoint(c, compiled->model, compiled->points[point], run);
 }
 
 const char* ToString(Curve curve) {

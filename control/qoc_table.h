@@ -1,5 +1,5 @@
 #pragma once
-// The Monte-Carlo QoC table (MODEL.md §7): mean AUC over robots and runs as a function of loop
+// The Monte-Carlo QoC table (docs/model.md §7): mean AUC over robots and runs as a function of loop
 // delay and reliability, its 95% confidence interval, and the QoC derived from it.
 #include <cstdint>
 #include <functional>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/consensus.h"
+#include "control/monte_carlo.h"
 #include "core/result.h"
 #include "network/delay_law.h"
 #include "network/slot_grid.h"
@@ -59,9 +60,13 @@ struct QocTable {
 core::Status ValidateQocTableConfig(const QocTableConfig& config);
 
 // progress(done, total) is called serialised as runs complete.
-core::Result<QocTable> ComputeQocTable(
-    const QocTableConfig& config,
-    const std::function<void(std::size_t, std::size_t)>& progress = {});
+core::Result<QocTable> ComputeQocTable(const QocTableConfig& config,
+                                       const ProgressFn& progress = {});
+
+// Run `run` of table point `point` (in row order) alone: the same numbers the table's Monte-Carlo
+// drew for it, from its key (seed, point, run) only.
+core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& config, std::size_t point,
+                                        std::size_t run);
 
 // The (d_e2e, d_alloc) pairs in slots that a pattern allows: some UL slots s0 <= sU and DL
 // slots sU < f <= l give d_e2e = l + 1 - s0, d_alloc = f - sU - 1. Sorted, unique.

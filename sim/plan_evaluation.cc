@@ -5,12 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/parallel.h"
+#include "control/monte_carlo.h"
 
 namespace qocsim::sim {
 namespace {
 
-constexpr std::uint64_t kLayoutStream = 0x4C41594F5554ULL;  // as the QoC table: same layouts
 constexpr std::uint64_t kPlanStream = 0x504C414EULL;        // "PLAN"
 
 }  // namespace
@@ -47,28 +46,31 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     bool diverged = false;
     std::vector<double> robot_qoc;
   };
-  std::vector<RunSummary> runs(c.runs);
-  core::ParallelFor(static_cast<std::size_t>(c.runs), c.threads, [&](std::size_t r) {
-    core::RandomStream layout_rng(c.seed, {kLayoutStream, r});
-    const auto initial = control::UniformSquareLayout(n, c.square_side, layout_rng);
-    core::RandomLanes rng(c.seed, {kPlanStream, r});
-    const control::RunMetrics m = control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
-    RunSummary& s = runs[r];
-    s.diverged = m.diverged;
-    s.robot_qoc.assign(n, 0.0);
-    for (int i = 0; i < n; ++i) {
-      const auto& rm = m.robots[i];
-      const double q = control::RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
-      s.robot_qoc[i] = q;
-      if (rm.excluded) continue;
-      s.qoc_sum += q;
-      s.auc_sum += rm.auc;
-      s.energy_sum += rm.energy;
-      s.unstable += rm.unstable;
-      ++s.included;
-    }
-  });
-  double included = 0, qoc = 0, auc = 0, energy = 0, unstable = 0, mean_sum = 0, mean_sq = 0;
+  const std::vector<RunSummary> runs = control::RunMonteCarlo<RunSummary>(
+      1, static_cast<std::size_t>(c.runs), c.threads, [&](std::size_t, std::size_t r) {
+        core::RandomStream layout_rng = control::LayoutStream(c.seed, r);
+        const auto initial = control::UniformSquareLayout(n, c.square_side, layout_rng);
+        core::RandomLanes rng(c.seed, {kPlanStream, r});
+        const control::RunMetrics m =
+            control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
+        RunSummary s;
+        s.diverged = m.diverged;
+        s.robot_qoc.assign(n, 0.0);
+        for (int i = 0; i < n; ++i) {
+          const auto& rm = m.robots[i];
+          const double q = control::RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
+          s.robot_qoc[i] = q;
+          if (rm.excluded) continue;
+          s.qoc_sum += q;
+          s.auc_sum += rm.auc;
+          s.energy_sum += rm.energy;
+          s.unstable += rm.unstable;
+          ++s.included;
+        }
+        return s;
+      });
+  double included = 0, qoc = 0, auc = 0, energy = 0, unstable = 0;
+  std::vector<double> run_means;
   out.robot_qoc_sim.assign(n, 0.0);
   for (const RunSummary& s : runs) {
     included += s.included;
@@ -77,18 +79,14 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     energy += s.energy_sum;
     unstable += s.unstable;
     out.diverged_runs += s.diverged;
-    const double run_mean = s.included ? s.qoc_sum / s.included : 0.0;
-    mean_sum += run_mean;
-    mean_sq += run_mean * run_mean;
+    run_means.push_back(s.included ? s.qoc_sum / s.included : 0.0);
     for (int i = 0; i < n; ++i) out.robot_qoc_sim[i] += s.robot_qoc[i] / c.runs;
   }
-  const double R = c.runs;
   out.qoc_sim_mean = qoc / included;
   out.auc_mean = auc / included;
   out.energy_mean = energy / included;
   out.unstable_fraction = unstable / included;
-  const double mean = mean_sum / R;
-  out.qoc_sim_ci95 = 1.96 * std::sqrt(std::max(0.0, (mean_sq - R * mean * mean) / (R - 1)) / R);
+  out.qoc_sim_ci95 = control::EstimateMean(run_means).ci95;
   return out;
 }
 

@@ -7,13 +7,13 @@
 #include <numeric>
 #include <sstream>
 
+#include "control/monte_carlo.h"
 #include "network/link_loss.h"
 #include "scheduler/solvers.h"
 
 namespace qocsim::sim {
 namespace {
 
-constexpr std::uint64_t kLayoutStream = 0x4C41594F5554ULL;  // as the QoC table
 constexpr std::uint64_t kHeadingStream = 0x48454144ULL;     // "HEAD"
 constexpr std::uint64_t kRunStream = 0x52554EULL;           // "RUN"
 
@@ -21,7 +21,7 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s) {
   const RobotsConfig& r = s.robots;
   std::vector<core::Point2> pts;
   if (r.layout == Layout::kUniform) {
-    core::RandomStream rng(s.simulation.seed, {kLayoutStream, 0});
+    core::RandomStream rng = control::LayoutStream(s.simulation.seed, 0);
     return control::UniformSquareLayout(r.count, r.square, rng);
   }
   if (r.layout == Layout::kGrid) {

@@ -100,6 +100,31 @@ TEST(QocTable, ByteIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(TableToJson(*one, c, ""), TableToJson(*two, c, ""));
 }
 
+// Any one Monte-Carlo sample can be drawn again from its key alone: the table's pooled mean of a
+// lossy point is rebuilt to the bit from its runs replayed one by one, in reverse order.
+TEST(QocTable, ReplaysOneSampleFromItsKey) {
+  QocTableConfig c = SmallConfig();
+  c.runs = 3;
+  c.curves = {Curve::kStochastic};
+  const auto table = ComputeQocTable(c);
+  ASSERT_TRUE(table.ok());
+  const std::size_t point = 6;  // 3 ms: lossy
+  ASSERT_LT(table->rows[point].p, 1.0);
+  double auc_sum[3] = {0, 0, 0};
+  int included[3] = {0, 0, 0};
+  for (int run = 2; run >= 0; --run) {
+    const auto m = ReplayTableRun(c, point, run);
+    ASSERT_TRUE(m.ok());
+    for (const RobotMetrics& r : m->robots) {
+      if (!r.excluded) auc_sum[run] += r.auc, ++included[run];
+    }
+  }
+  EXPECT_NE(auc_sum[0], auc_sum[1]);  // different layouts and draws
+  const double pooled = ((0.0 + auc_sum[0]) + auc_sum[1]) + auc_sum[2];
+  EXPECT_EQ(table->rows[point].auc_mean, pooled / (included[0] + included[1] + included[2]));
+  EXPECT_FALSE(ReplayTableRun(c, table->rows.size(), 0).ok());
+}
+
 TEST(QocTable, CurvesDoNotDependOnWhichOthersAreComputed) {
   QocTableConfig c = SmallConfig();
   c.runs = 5;

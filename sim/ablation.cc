@@ -1,0 +1,118 @@
+#include "sim/ablation.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "sim/run_io.h"
+
+namespace qocsim::sim {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+struct SeedRun {
+  core::Result<ClosedLoopResult> result = core::RuntimeFailure("not run");
+};
+
+}  // namespace
+
+const std::vector<AblationLevel>& AblationLevels() {
+  static const std::vector<AblationLevel> levels{{"ideal", RobotModel::kIdeal, false},
+                                                 {"+limits", RobotModel::kLimited, false},
+                                                 {"+rigid body", RobotModel::kRigid, false},
+                                                 {"+wheels", RobotModel::kWheeled, false},
+                                                 {"+collisions", RobotModel::kWheeled, true}};
+  return levels;
+}
+
+core::Result<AblationResult> RunAblation(const SceneRun& prepared, int seeds,
+                                         const control::ProgressFn& progress) {
+  if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds");
+  const std::vector<AblationLevel>& levels = AblationLevels();
+  const std::uint64_t seed = prepared.scene.simulation.seed;
+  const std::vector<SeedRun> runs = control::RunMonteCarlo<SeedRun>(
+      levels.size(), static_cast<std::size_t>(seeds), 0,
+      [&](std::size_t l, std::size_t k) {
+        SceneRun run = prepared;
+        run.setup.agv.collisions = levels[l].collisions;
+        return SeedRun{RunPrepared(run, levels[l].model, seed + k)};
+      },
+      progress);
+  AblationResult out;
+  out.scene = prepared.scene.source;
+  out.robots = prepared.scene.robots.count;
+  out.seeds = seeds;
+  const double horizon = core::ToSeconds(prepared.scene.simulation.horizon_ns);
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    LevelResult lr{levels[l], {}, {}, {}, {}, 0.0, 0.0, {}};
+    std::vector<double> auc, q, energy, settling;
+    for (int k = 0; k < seeds; ++k) {
+      const auto& r = runs[l * seeds + k].result;
+      if (!r.ok()) return r.error();
+      const FleetSummary f = Summarise(*r);
+      auc.push_back(f.auc), q.push_back(f.q), energy.push_back(f.energy);
+      settling.push_back(f.settling);
+      lr.collisions_mean += r->collisions;
+      lr.real_time_factor += horizon / std::max(r->wall_s, 1e-9);
+    }
+    lr.auc = control::EstimateMean(auc);
+    lr.qoc = control::EstimateMean(q);
+    lr.energy = control::EstimateMean(energy);
+    lr.settling = control::EstimateMean(settling);
+    lr.collisions_mean /= seeds;
+    lr.real_time_factor /= seeds;
+    lr.first_seed = *runs[l * seeds].result;
+    out.levels.push_back(std::move(lr));
+  }
+  return out;
+}
+
+std::string AblationCsv(const AblationResult& r) {
+  std::string csv =
+      "level,auc_mean,auc_ci95,qoc_mean,qoc_ci95,energy_mean,energy_ci95,settling_s,collisions_"
+      "mean,real_time_factor\n";
+  for (const LevelResult& l : r.levels) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", l.level.name, l.auc.mean, l.auc.ci95,
+                       l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95, l.settling.mean,
+                       l.collisions_mean, l.real_time_factor);
+  }
+  return csv;
+}
+
+std::string AblationMarkdown(const AblationResult& r) {
+  std::string md = fmt::format(
+      "# Physical-effects ablation: {}\n\n{} robots, {} seeds per level, the same packet "
+      "trace at every level.\n\n| level | AUC [s] | QoC | energy | settling [s] | collisions | x "
+      "real time |\n|---|---|---|---|---|---|---|\n",
+      r.scene, r.robots, r.seeds);
+  for (const LevelResult& l : r.levels) {
+    md += fmt::format(
+        "| {} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} ± {:.2g} | {:.3f} | {:.1f} | {:.1f} |\n",
+        l.level.name, l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
+        l.settling.mean, l.collisions_mean, l.real_time_factor);
+  }
+  return md;
+}
+
+std::string AblationJson(const AblationResult& r) {
+  ordered_json levels = ordered_json::array();
+  for (const LevelResult& l : r.levels) {
+    levels.push_back({{"level", l.level.name},
+                      {"auc_mean", Num(l.auc.mean)},
+                      {"auc_ci95", Num(l.auc.ci95)},
+                      {"qoc_mean", l.qoc.mean},
+                      {"qoc_ci95", l.qoc.ci95},
+                      {"energy_mean", Num(l.energy.mean)},
+                      {"energy_ci95", Num(l.energy.ci95)},
+                      {"settling_s", Num(l.settling.mean)},
+                      {"collisions_mean", l.collisions_mean},
+                      {"real_time_factor", l.real_time_factor}});
+  }
+  return ordered_json{{"scene", r.scene}, {"seeds", r.seeds}, {"levels", levels}}.dump(2) + "\n";
+}
+
+}  // namespace qocsim::sim

@@ -1,0 +1,46 @@
+#pragma once
+// The physical-effects ablation (docs/model.md §9): the same scene, plan and packet trace (same
+// seeds, same draws) run at each effect level, from the ideal integrator to wheeled AGVs with
+// robot-robot collisions, with each metric's mean and 95% CI over the seeds.
+#include <string>
+#include <vector>
+
+#include "control/monte_carlo.h"
+#include "sim/closed_loop.h"
+#include "sim/run.h"
+
+namespace qocsim::sim {
+
+struct AblationLevel {
+  const char* name;
+  RobotModel model;
+  bool collisions;
+};
+
+// ideal -> + speed/acceleration limits -> + rigid-body dynamics -> + wheels with friction and
+// slip -> + robot-robot collisions.
+const std::vector<AblationLevel>& AblationLevels();
+
+struct LevelResult {
+  AblationLevel level;
+  control::Estimate auc, qoc, energy, settling;  // over seeds
+  double collisions_mean = 0.0;
+  double real_time_factor = 0.0;  // mean over seeds
+  ClosedLoopResult first_seed;    // for the curves figure
+};
+
+struct AblationResult {
+  std::string scene;
+  int robots = 0, seeds = 0;
+  std::vector<LevelResult> levels;
+};
+
+// Seeds scene seed, seed + 1, ..., seed + seeds - 1 at every level.
+core::Result<AblationResult> RunAblation(const SceneRun& prepared, int seeds,
+                                         const control::ProgressFn& progress = {});
+
+std::string AblationCsv(const AblationResult& result);
+std::string AblationMarkdown(const AblationResult& result);
+std::string AblationJson(const AblationResult& result);
+
+}  // namespace qocsim::sim

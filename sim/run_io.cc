@@ -1,0 +1,133 @@
+#include "sim/run_io.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace qocsim::sim {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+}  // namespace
+
+FleetSummary Summarise(const ClosedLoopResult& r) {
+  FleetSummary f;
+  for (const auto& o : r.robots) {
+    f.sent += o.sent, f.ul_lost += o.uplink_lost, f.late += o.late, f.dl_lost += o.downlink_lost;
+    if (o.excluded) continue;
+    ++f.included;
+    f.auc += o.auc, f.q += o.q, f.energy += o.energy, f.unstable += o.unstable;
+    if (std::isfinite(o.settling_time)) f.settling += o.settling_time, ++f.settled;
+  }
+  if (f.included) f.auc /= f.included, f.q /= f.included, f.energy /= f.included;
+  f.settling = f.settled ? f.settling / f.settled : std::nan("");
+  return f;
+}
+
+namespace {
+
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double pos = p * (v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+}  // namespace
+
+DisagreementCurve DisagreementCurves(const ClosedLoopResult& r) {
+  DisagreementCurve c;
+  c.t = r.times;
+  for (std::size_t k = 0; k < r.times.size(); ++k) {
+    std::vector<double> d;
+    for (const auto& robot : r.delta) d.push_back(robot[k]);
+    double sum = 0;
+    for (double x : d) sum += x;
+    c.mean.push_back(sum / d.size());
+    c.p50.push_back(Percentile(d, 0.5));
+    c.p90.push_back(Percentile(d, 0.9));
+    c.max.push_back(*std::max_element(d.begin(), d.end()));
+  }
+  return c;
+}
+
+std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
+  const DisagreementCurve c = DisagreementCurves(r);
+  std::string out = "time_s,mean_m,p50_m,p90_m,max_m";
+  if (per_robot) {
+    for (std::size_t i = 0; i < r.delta.size(); ++i) out += fmt::format(",robot{}_m", i);
+  }
+  out += "\n";
+  for (std::size_t k = 0; k < c.t.size(); ++k) {
+    out += fmt::format("{},{},{},{},{}", c.t[k], c.mean[k], c.p50[k], c.p90[k], c.max[k]);
+    if (per_robot) {
+      for (const auto& robot : r.delta) out += fmt::format(",{}", robot[k]);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string MetricsJson(const SceneRun& run, const ClosedLoopResult& r,
+                        RobotModel model) {
+  const FleetSummary f = Summarise(r);
+  ordered_json robots = ordered_json::array();
+  for (std::size_t i = 0; i < r.robots.size(); ++i) {
+    const auto& o = r.robots[i];
+    robots.push_back({{"robot", i},
+                      {"auc", Num(o.auc)},
+                      {"qoc", o.q},
+                      {"energy", o.energy},
+                      {"settling_time_s", Num(o.settling_time)},
+                      {"excluded", o.excluded},
+                      {"unstable", o.unstable},
+                      {"packets_sent", o.sent},
+                      {"uplink_lost", o.uplink_lost},
+                      {"late", o.late},
+                      {"downlink_lost", o.downlink_lost},
+                      {"d_e2e_ms", core::ToMs(run.plan.robots[i].d_e2e_ns)},
+                      {"p", run.setup.loops[i].p}});
+  }
+  const double horizon = core::ToSeconds(run.scene.simulation.horizon_ns);
+  ordered_json doc = {
+      {"qocsim_version", QOCSIM_VERSION},
+      {"scene", run.scene.source},
+      {"model", ToString(model)},
+      {"seed", run.scene.simulation.seed},
+      {"fleet",
+       {{"auc_mean", Num(f.auc)},
+        {"qoc_mean", f.q},
+        {"energy_mean", Num(f.energy)},
+        {"settling_time_mean_s", Num(f.settling)},
+        {"settled_robots", f.settled},
+        {"unstable_robots", f.unstable},
+        {"packets_sent", f.sent},
+        {"uplink_lost", f.ul_lost},
+        {"late", f.late},
+        {"downlink_lost", f.dl_lost},
+        {"collisions", r.collisions},
+        {"diverged", r.diverged},
+        {"diverged_reason", r.diverged_reason},
+        {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
+        {"physics_steps", r.physics_steps}}},
+      // The only part that changes from one identical run to the next.
+      {"timing", {{"wall_s", r.wall_s}, {"real_time_factor", horizon / std::max(r.wall_s, 1e-9)}}},
+      {"plan",
+       {{"scheme", static_cast<int>(run.scenario.problem.scheme)},
+        {"objective", run.plan.objective},
+        {"solver", run.plan.solver},
+        {"status", run.plan.status},
+        {"s0", run.plan.s0},
+        {"su", run.plan.su}}},
+      {"auc_max", run.scenario.table.auc_max},
+      {"robots", robots}};
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace qocsim::sim

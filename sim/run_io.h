@@ -1,0 +1,33 @@
+#pragma once
+// What `qocsim run` writes of a closed-loop run: the fleet summary, the disagreement curves
+// (curves.csv) and metrics.json with its schema.
+#include <string>
+#include <vector>
+
+#include "sim/closed_loop.h"
+#include "sim/run.h"
+
+namespace qocsim::sim {
+
+// Fleet means over the robots that are not excluded; packet counts over all robots.
+struct FleetSummary {
+  double auc = 0, q = 0, energy = 0, settling = 0;
+  long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
+  int included = 0, unstable = 0, settled = 0;
+};
+FleetSummary Summarise(const ClosedLoopResult& result);
+
+// |delta| over time: mean and percentiles over the robots at every sample.
+struct DisagreementCurve {
+  std::vector<double> t, mean, p50, p90, max;
+};
+DisagreementCurve DisagreementCurves(const ClosedLoopResult& result);
+
+// curves.csv: time_s,mean_m,p50_m,p90_m,max_m (and robot<i>_m columns when `per_robot`).
+std::string CurvesCsv(const ClosedLoopResult& result, bool per_robot);
+
+// metrics.json: per robot and for the fleet; the timing block is the only part that changes
+// from one identical run to the next.
+std::string MetricsJson(const SceneRun& run, const ClosedLoopResult& result, RobotModel model);
+
+}  // namespace qocsim::sim
