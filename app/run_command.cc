@@ -84,7 +84,6 @@ int RunScene(const RunOptions& o) {
   run->setup.frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
   auto result = sim::RunPrepared(*run, scene->robots.model, scene->simulation.seed);
   if (!result.ok()) return ReportError(result.error());
-  run->result = *result;
   const sim::Recording recording =
       sim::MakeRecording(run->setup, *result, SlotTypes(run->scenario.problem.grid),
                          run->scenario.problem.grid.slot_ns());

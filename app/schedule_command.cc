@@ -54,7 +54,7 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   std::printf(
       "scheme %d (%s), %s rule, pattern %s: %s by %s in %.2f ms, objective %.6g; wrote %s\n",
       o.scheme, scheduler::ToString(*scheme), o.scenario.rule.c_str(),
-      o.scenario.cell.pattern.c_str(), plan->status.c_str(), plan->solver.c_str(), plan->solve_ms,
+      o.scenario.cell.pattern.c_str(), ToString(plan->status), plan->solver.c_str(), plan->solve_ms,
       plan->objective, o.out.c_str());
   if (!plan->reason.empty()) std::printf("reason: %s\n", plan->reason.c_str());
   return 0;

@@ -74,8 +74,10 @@ render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,
                       {0.15f + 0.7f * k, 0.65f - 0.45f * k, 0.3f - 0.1f * k},
                       fr.lost[i] != 0});
   }
-  if (r.robots <= 200) {  // trails of the last second
-    const std::size_t from = f >= 30 ? f - 30 : 0;
+  if (r.robots <= 200) {  // trails of the last second of simulated time
+    const double interval = r.frames.size() > 1 ? r.frames[1].t - r.frames[0].t : 1.0;
+    const std::size_t per_second = static_cast<std::size_t>(std::lround(1.0 / interval));
+    const std::size_t from = f >= per_second ? f - per_second : 0;
     s.trails.resize(r.robots);
     for (int i = 0; i < r.robots; ++i) {
       for (std::size_t g = from; g <= f; ++g) s.trails[i].push_back(r.frames[g].points[i]);

@@ -40,12 +40,12 @@ int main(int argc, char** argv) {
             return 1;
           }
           csv += fmt::format("{},{},{},{},{},{},{:.3f},{},{}\n", scheduler::ToString(rule), scheme,
-                             scheduler::ToString(solver), n, p.capacity, plan->status,
+                             scheduler::ToString(solver), n, p.capacity, scheduler::ToString(plan->status),
                              plan->solve_ms, plan->objective, plan->gap);
           std::fprintf(stderr, "%s scheme %d %s N=%d: %s %.1f ms\n", scheduler::ToString(rule),
-                       scheme, scheduler::ToString(solver), n, plan->status.c_str(),
+                       scheme, scheduler::ToString(solver), n, scheduler::ToString(plan->status),
                        plan->solve_ms);
-          if (solver == scheduler::SolverKind::kMilp && plan->status != "optimal")
+          if (solver == scheduler::SolverKind::kMilp && plan->status != scheduler::PlanStatus::kOptimal)
             milp_alive = false;
         }
       }

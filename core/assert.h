@@ -1,6 +1,6 @@
 #pragma once
-// QOCSIM_ASSERT: checked in debug builds only. QOCSIM_DEMAND: always checked.
-// Both abort with the condition and location: they guard invariants, not user input.
+// QOCSIM_DEMAND: always checked. It aborts with the condition and location: it guards
+// invariants, not user input.
 #include <cstdio>
 #include <cstdlib>
 
@@ -13,8 +13,3 @@ namespace qocsim::core {
 
 #define QOCSIM_DEMAND(cond) \
   ((cond) ? (void)0 : ::qocsim::core::AssertionFailed(#cond, __FILE__, __LINE__))
-#ifdef NDEBUG
-#define QOCSIM_ASSERT(cond) ((void)0)
-#else
-#define QOCSIM_ASSERT(cond) QOCSIM_DEMAND(cond)
-#endif

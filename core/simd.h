@@ -20,8 +20,6 @@ inline F64x8 Load(const double* p) {
 }
 inline void Store(double* p, F64x8 v) { std::memcpy(p, &v, sizeof v); }
 inline F64x8 Splat(double x) { return F64x8{} + x; }
-// Lane-wise mask ? a : b (mask lanes all-ones or zero, as comparisons produce).
-inline F64x8 Select(I64x8 mask, F64x8 a, F64x8 b) { return mask ? a : b; }
 // Fixed-order horizontal sum: ((0+1)+(2+3))+((4+5)+(6+7)).
 inline double Sum(F64x8 v) {
   return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));

@@ -44,7 +44,6 @@ void Milp::AddConstraint(const std::vector<int>& columns, const std::vector<doub
   rows_.push_back(std::move(row));
 }
 
-void Milp::SetStart(int column, double value) { start_.emplace_back(column, value); }
 
 Milp::Solution Milp::Solve(const Options& options) const {
   std::lock_guard lock(CbcMutex());
@@ -84,12 +83,6 @@ Milp::Solution Milp::Solve(const Options& options) const {
   Cbc_setAllowableFractionGap(model, options.relative_gap);
   Cbc_setParameter(model, "threads", "0");
   if (!options.cuts) Cbc_setParameter(model, "cuts", "off");
-  if (!start_.empty()) {
-    std::vector<int> cols;
-    std::vector<double> vals;
-    for (auto [c, v] : start_) cols.push_back(c), vals.push_back(v);
-    Cbc_setMIPStartI(model, static_cast<int>(cols.size()), cols.data(), vals.data());
-  }
   Cbc_solve(model);
 
   Solution s;
@@ -110,7 +103,11 @@ Milp::Solution Milp::Solve(const Options& options) const {
     for (std::size_t j = 0; j < lower_.size(); ++j) {
       if (integer_[j]) s.values[j] = std::round(s.values[j]);
     }
-    // Trust but verify: a solution that breaks a row or a bound is reported, not used.
+    // Trust but verify: a solution that breaks a row or a bound is counted and not used.
+    for (std::size_t j = 0; j < lower_.size(); ++j) {
+      const double tol = 1e-6 * std::max(1.0, std::abs(upper_[j]));
+      s.violated += s.values[j] < lower_[j] - tol || s.values[j] > upper_[j] + tol;
+    }
     for (const Row& r : rows_) {
       double lhs = 0.0;
       for (std::size_t k = 0; k < r.columns.size(); ++k)
@@ -119,9 +116,11 @@ Milp::Solution Milp::Solve(const Options& options) const {
       const bool ok = r.sense == Sense::kLessEqual      ? lhs <= r.rhs + tol
                       : r.sense == Sense::kGreaterEqual ? lhs >= r.rhs - tol
                                                         : std::abs(lhs - r.rhs) <= tol;
-      if (!ok) {
-        s.violated_rows++;
-      }
+      s.violated += !ok;
+    }
+    if (s.violated > 0) {
+      s.status = Solution::Status::kNoSolution;
+      s.values.clear();
     }
     s.objective = Cbc_getObjValue(model);
     s.bound = Cbc_getBestPossibleObjValue(model);
@@ -135,18 +134,5 @@ Milp::Solution Milp::Solve(const Options& options) const {
   return s;
 }
 
-const char* ToString(Milp::Solution::Status status) {
-  switch (status) {
-    case Milp::Solution::Status::kOptimal:
-      return "optimal";
-    case Milp::Solution::Status::kFeasible:
-      return "feasible";
-    case Milp::Solution::Status::kInfeasible:
-      return "infeasible";
-    case Milp::Solution::Status::kNoSolution:
-      return "no_solution";
-  }
-  return "unknown";
-}
 
 }  // namespace qocsim::scheduler

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/result.h"
+#include "scheduler/plan_status.h"
 
 namespace qocsim::scheduler {
 
@@ -18,10 +19,6 @@ class Milp {
   void AddConstraint(const std::vector<int>& columns, const std::vector<double>& coefficients,
                      Sense sense, double rhs);
   void Maximise(bool maximise) { maximise_ = maximise; }
-  void SetStart(int column, double value);
-
-  int variables() const { return static_cast<int>(lower_.size()); }
-  int constraints() const { return static_cast<int>(rows_.size()); }
 
   struct Options {
     double time_limit_s = 10.0;  // wall-clock
@@ -29,13 +26,14 @@ class Milp {
     bool cuts = true;            // CBC root cuts (off is often faster on these models)
   };
   struct Solution {
-    enum class Status { kOptimal, kFeasible, kInfeasible, kNoSolution } status;
+    using Status = PlanStatus;
+    Status status = Status::kNoSolution;
     double objective = 0.0;
     double bound = 0.0;  // best possible objective proven
     double gap = 0.0;    // relative
     double solve_ms = 0.0;
     std::vector<double> values;
-    int violated_rows = 0;  // rows the returned solution breaks (should be 0)
+    int violated = 0;  // rows and bounds CBC's solution broke; such a solution is not used
   };
   Solution Solve(const Options& options) const;
 
@@ -50,10 +48,7 @@ class Milp {
   std::vector<char> integer_;
   std::vector<std::string> names_;
   std::vector<Row> rows_;
-  std::vector<std::pair<int, double>> start_;
   bool maximise_ = false;
 };
-
-const char* ToString(Milp::Solution::Status status);
 
 }  // namespace qocsim::scheduler

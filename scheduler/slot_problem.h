@@ -14,6 +14,7 @@
 #include "core/result.h"
 #include "network/delay_law.h"
 #include "network/slot_grid.h"
+#include "scheduler/plan_status.h"
 
 namespace qocsim::scheduler {
 
@@ -90,7 +91,7 @@ struct SlotPlan {
   int s0 = -1, su = -1;    // first and last UL slot used
   double objective = 0.0;  // the scheme's: sum Q (1), sum d_e2e in ms (2, 3, 4)
   std::string solver;
-  std::string status;  // optimal | feasible | infeasible | ...
+  PlanStatus status = PlanStatus::kNoSolution;
   double gap = 0.0;
   double solve_ms = 0.0;
   std::string reason;  // why infeasible, when it is

@@ -226,7 +226,7 @@ std::optional<std::vector<std::vector<Allocation>>> FillDownlink(
 SlotPlan Infeasible(const SlotProblem& p, const std::string& solver) {
   SlotPlan plan;
   plan.solver = solver;
-  plan.status = "infeasible";
+  plan.status = PlanStatus::kInfeasible;
   long long ul = 0, dl = 0;
   for (const auto& r : p.robots) ul += r.ul_prbs, dl += r.dl_prbs;
   const long long ul_cap = static_cast<long long>(p.capacity) * p.grid.ul_slots().size();
@@ -302,7 +302,7 @@ core::Result<SlotPlan> SolveGreedy(const SlotProblem& p) {
   }
   if (!best) return Infeasible(p, "greedy");
   best->solver = "greedy";
-  best->status = "optimal";
+  best->status = PlanStatus::kOptimal;
   return Finish(p, std::move(*best), start);
 }
 
@@ -444,7 +444,7 @@ core::Result<SlotPlan> SolveClasses(const SlotProblem& p, double time_limit_s) {
   }
   if (!best) return Infeasible(p, "class");
   best->solver = "class";
-  best->status = proven ? "optimal" : "feasible";
+  best->status = proven ? PlanStatus::kOptimal : PlanStatus::kFeasible;
   best->gap = worst_gap;
   return Finish(p, std::move(*best), start);
 }
@@ -481,8 +481,6 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
   std::vector<std::vector<int>> y(n, std::vector<int>(dl.size())), zd = y, first = y, last = y;
   std::vector<std::vector<int>> slot_cols(g.slots_per_period());
   std::vector<std::vector<int>> ul_users(ul.size());
-  std::vector<std::vector<int>> theta(n);
-  std::vector<std::vector<std::pair<int, int>>> theta_pair(n);
   for (int i = 0; i < n; ++i) {
     const RobotDemand& d = p.robots[i];
     std::vector<int> xs, ys;
@@ -597,8 +595,10 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
   if (s.status == Milp::Solution::Status::kNoSolution) {
     SlotPlan plan;
     plan.solver = "milp";
-    plan.status = "no_solution";
-    plan.reason = fmt::format("no feasible plan found within {} s", time_limit_s);
+    plan.status = PlanStatus::kNoSolution;
+    plan.reason = s.violated > 0
+                      ? fmt::format("CBC's solution broke {} rows or bounds", s.violated)
+                      : fmt::format("no feasible plan found within {} s", time_limit_s);
     plan.solve_ms = MsSince(start);
     return plan;
   }
@@ -615,7 +615,7 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
     }
   }
   plan.solver = "milp";
-  plan.status = ToString(s.status);
+  plan.status = s.status;
   plan.gap = s.gap;
   return Finish(p, std::move(plan), start);
 }

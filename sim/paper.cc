@@ -51,7 +51,7 @@ core::Result<PaperResults> RunPaper(const PaperConfig& config,
                        plan->solve_ms,
                        {},
                        {}};
-          if (plan->status == "optimal" || plan->status == "feasible") {
+          if (scheduler::HasPlan(plan->status)) {
             PlanEvaluationConfig ec;
             ec.consensus = TableConfigFor(sc).consensus;
             ec.runs = config.sim_runs;
@@ -88,7 +88,7 @@ std::string PaperCasesJson(const PaperResults& r) {
          {"pattern", c.pattern},
          {"scheme", c.scheme},
          {"solver", c.solver},
-         {"status", c.status},
+         {"status", scheduler::ToString(c.status)},
          {"solve_ms", c.solve_ms},
          {"qoc_pred_mean", c.eval.qoc_pred_mean},
          {"qoc_sim_mean", c.eval.qoc_sim_mean},
@@ -132,7 +132,7 @@ std::string PaperCasesCsv(const PaperResults& r) {
   for (const PaperCase& c : r.cases) {
     out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                        scheduler::ToString(c.rule), c.distribution, core::ToMs(c.sigma_ns),
-                       c.pattern, c.scheme, c.solver, c.status, c.solve_ms, c.eval.qoc_pred_mean,
+                       c.pattern, c.scheme, c.solver, scheduler::ToString(c.status), c.solve_ms, c.eval.qoc_pred_mean,
                        c.eval.qoc_sim_mean, c.eval.qoc_sim_ci95, c.eval.delay_mean_ms,
                        c.eval.auc_mean, c.eval.energy_mean, c.eval.unstable_fraction);
   }

@@ -28,7 +28,8 @@ struct PaperCase {
   core::TimeNs sigma_ns;
   std::string pattern;
   int scheme;
-  std::string solver, status;
+  std::string solver;
+  scheduler::PlanStatus status = scheduler::PlanStatus::kNoSolution;
   double solve_ms = 0.0;
   PlanEvaluation eval;
   std::vector<double> robot_delay_ms;  // planned d_e2e per robot

@@ -125,8 +125,9 @@ core::Result<SceneRun> PrepareScene(const SceneConfig& scene) {
   }
   auto plan = scheduler::Solve(run.scenario.problem, scene.scheduler.solve);
   if (!plan.ok()) return plan.error();
-  if (plan->status != "optimal" && plan->status != "feasible") {
-    return core::RuntimeFailure(fmt::format("no slot plan: {} ({})", plan->status, plan->reason),
+  if (!scheduler::HasPlan(plan->status)) {
+    return core::RuntimeFailure(
+        fmt::format("no slot plan: {} ({})", ToString(plan->status), plan->reason),
                                 "scheduler");
   }
   run.plan = std::move(*plan);

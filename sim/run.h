@@ -15,7 +15,6 @@ struct SceneRun {
   Scenario scenario;  // table, problem
   scheduler::SlotPlan plan;
   ClosedLoopSetup setup;
-  ClosedLoopResult result;
 };
 
 // Everything up to the closed loop (no physics): the plan and the loop set-up.

@@ -34,7 +34,7 @@ TEST(Solvers, PaperSizeMinDelayByHand) {
                 Scheme::kMinDelay};
   const auto plan = Solve(p);
   ASSERT_TRUE(plan.ok()) << plan.error().What();
-  EXPECT_EQ(plan->status, "optimal");
+  EXPECT_EQ(plan->status, PlanStatus::kOptimal);
   EXPECT_EQ(plan->solver, "greedy");
   EXPECT_EQ(plan->s0, 1);
   EXPECT_EQ(plan->su, 2);
@@ -71,7 +71,7 @@ TEST(Solvers, InfeasibleSaysWhichCapacity) {
                 Scheme::kMaxQoc};
   const auto plan = Solve(p);
   ASSERT_TRUE(plan.ok());
-  EXPECT_EQ(plan->status, "infeasible");
+  EXPECT_EQ(plan->status, PlanStatus::kInfeasible);
   EXPECT_NE(plan->reason.find("uplink"), std::string::npos) << plan->reason;
   p.capacity = 14;  // UL fits in 12 slots (168 >= 160), DL does not in 8 (112 < 160)
   EXPECT_NE(Solve(p)->reason.find("downlink"), std::string::npos);
@@ -166,10 +166,10 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     const auto cls = Solve(p, {SolverKind::kClass});
     ASSERT_TRUE(milp.ok()) << milp.error().What();
     ASSERT_TRUE(cls.ok()) << cls.error().What();
-    ASSERT_NE(milp->status, "no_solution") << "instance " << t;
-    EXPECT_EQ(milp->status == "infeasible", cls->status == "infeasible") << "instance " << t;
-    if (milp->status == "infeasible") continue;
-    ASSERT_EQ(milp->status, "optimal") << "instance " << t;
+    ASSERT_NE(milp->status, PlanStatus::kNoSolution) << "instance " << t;
+    EXPECT_EQ(milp->status == PlanStatus::kInfeasible, cls->status == PlanStatus::kInfeasible) << "instance " << t;
+    if (milp->status == PlanStatus::kInfeasible) continue;
+    ASSERT_EQ(milp->status, PlanStatus::kOptimal) << "instance " << t;
     EXPECT_NEAR(cls->objective, milp->objective, 1e-6)
         << "instance " << t << " scheme " << static_cast<int>(scheme) << "\n"
         << Describe(p) << "milp " << Describe(*milp) << "class " << Describe(*cls);

@@ -63,7 +63,7 @@ TEST(Scenario, PaperCellGivesTwoPrbsAndTheTable) {
   EXPECT_FALSE(s->problem.qoc.entries().empty());
   const auto plan = scheduler::Solve(s->problem);
   ASSERT_TRUE(plan.ok());
-  EXPECT_EQ(plan->status, "optimal");
+  EXPECT_EQ(plan->status, scheduler::PlanStatus::kOptimal);
 }
 
 }  // namespace
