@@ -28,7 +28,6 @@ core::Error AsFlag(core::Error e) {
     return e;
   }
   std::string flag = e.where;
-  if (flag.rfind("backhaul.", 0) == 0) flag = flag.substr(9);  // --sigma, --mean, ...
   std::replace(flag.begin(), flag.end(), '_', '-');
   std::replace(flag.begin(), flag.end(), '.', '-');
   e.where = "--" + flag;

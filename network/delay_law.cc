@@ -208,33 +208,33 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
   };
   switch (c.kind) {
     case DelayLawKind::kConstant:
-      QOCSIM_TRY(non_negative(c.mean_ns, "backhaul.mean"));
+      QOCSIM_TRY(non_negative(c.mean_ns, "mean"));
       return std::shared_ptr<const DelayLaw>(std::make_shared<ConstantLaw>(c.mean_ns));
     case DelayLawKind::kGaussian:
-      QOCSIM_TRY(positive(c.sigma_ns, "backhaul.sigma"));
-      QOCSIM_TRY(non_negative(c.lo_ns, "backhaul.lo"));
+      QOCSIM_TRY(positive(c.sigma_ns, "sigma"));
+      QOCSIM_TRY(non_negative(c.lo_ns, "lo"));
       if (c.hi_ns <= c.lo_ns) {
-        return BadInput(fmt::format("must be > backhaul.lo ({}), got {}", FormatDuration(c.lo_ns),
+        return BadInput(fmt::format("must be > lo ({}), got {}", FormatDuration(c.lo_ns),
                                     FormatDuration(c.hi_ns)),
-                        "backhaul.hi");
+                        "hi");
       }
       return std::shared_ptr<const DelayLaw>(std::make_shared<GaussianLaw>(c));
     case DelayLawKind::kExponential:
-      QOCSIM_TRY(positive(c.mean_ns, "backhaul.mean"));
-      QOCSIM_TRY(non_negative(c.shift_ns, "backhaul.shift"));
+      QOCSIM_TRY(positive(c.mean_ns, "mean"));
+      QOCSIM_TRY(non_negative(c.shift_ns, "shift"));
       return std::shared_ptr<const DelayLaw>(std::make_shared<ExponentialLaw>(c));
     case DelayLawKind::kShiftedGamma:
       if (!(c.shape > 0.0) || !std::isfinite(c.shape)) {
-        return BadInput(fmt::format("must be > 0, got {}", c.shape), "backhaul.shape");
+        return BadInput(fmt::format("must be > 0, got {}", c.shape), "shape");
       }
-      QOCSIM_TRY(positive(c.scale_ns, "backhaul.scale"));
-      QOCSIM_TRY(non_negative(c.shift_ns, "backhaul.shift"));
+      QOCSIM_TRY(positive(c.scale_ns, "scale"));
+      QOCSIM_TRY(non_negative(c.shift_ns, "shift"));
       return std::shared_ptr<const DelayLaw>(std::make_shared<ShiftedGammaLaw>(c));
     case DelayLawKind::kEmpirical:
-      if (c.histogram_csv.empty()) return BadInput("needs a CSV file", "backhaul.histogram");
+      if (c.histogram_csv.empty()) return BadInput("needs a CSV file", "histogram");
       return LoadEmpirical(c.histogram_csv);
   }
-  return BadInput("unknown delay law", "backhaul.law");
+  return BadInput("unknown delay law", "law");
 }
 
 core::Result<BoundMode> ParseBoundMode(const std::string& text) {

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -16,138 +18,465 @@ namespace {
 using core::BadInput;
 using core::Status;
 
-// Reads typed fields from the YAML tree, naming the field and its file:line in every error.
-class Reader {
- public:
-  Reader(std::string file, std::set<std::string> overridden)
-      : file_(std::move(file)), overridden_(std::move(overridden)) {}
+template <typename T>
+using Parse = std::function<core::Result<T>(const std::string&)>;
+template <typename T>
+using Format = std::function<std::string(const T&)>;
 
-  std::string Where(const YAML::Node& node, const std::string& field) const {
-    if (overridden_.count(field)) return "--set " + field;
-    const YAML::Mark m = node.Mark();
-    return m.is_null() ? file_ : fmt::format("{}:{}", file_, m.line + 1);
+std::string FormatReal(double v) { return fmt::format("{}", v); }
+
+core::Result<double> ParseReal(const std::string& s) {
+  std::size_t used = 0;
+  try {
+    const double v = std::stod(s, &used);
+    if (used == s.size() && std::isfinite(v)) return v;
+  } catch (...) {
   }
+  return BadInput(fmt::format("expected a number, got '{}'", s));
+}
 
-  core::Error Fail(const YAML::Node& node, const std::string& field,
-                   const std::string& problem) const {
-    return BadInput(fmt::format("{}: {}", field, problem), Where(node, field));
+core::Result<long long> ParseWhole(const std::string& s) {
+  std::size_t used = 0;
+  try {
+    const long long v = std::stoll(s, &used);
+    if (used == s.size()) return v;
+  } catch (...) {
   }
+  return BadInput(fmt::format("expected a whole number, got '{}'", s));
+}
 
-  // The map at `key` (absent: an empty node), checked to be a map with only known keys.
-  core::Result<YAML::Node> Section(const YAML::Node& parent, const std::string& prefix,
-                                   const std::string& key,
-                                   std::initializer_list<const char*> known) const {
-    const std::string field = prefix.empty() ? key : prefix + "." + key;
-    YAML::Node node = parent[key];
-    if (!node) return YAML::Node(YAML::NodeType::Map);
-    if (!node.IsMap()) return Fail(node, field, "must be a mapping of keys to values");
-    QOCSIM_TRY(CheckKeys(node, field, known));
-    return node;
-  }
+core::Result<bool> ParseBool(const std::string& s) {
+  if (s == "true") return true;
+  if (s == "false") return false;
+  return BadInput(fmt::format("expected true or false, got '{}'", s));
+}
 
-  Status CheckKeys(const YAML::Node& map, const std::string& prefix,
-                   std::initializer_list<const char*> known) const {
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      bool ok = false;
-      std::string list;
-      for (const char* k : known) {
-        ok |= key == k;
-        list += (list.empty() ? "" : ", ") + std::string(k);
-      }
-      if (!ok) {
-        const std::string field = prefix.empty() ? key : prefix + "." + key;
-        return Fail(kv.first, field, fmt::format("unknown key (known here: {})", list));
-      }
+template <typename E>
+Parse<E> Names(std::initializer_list<std::pair<const char*, E>> options) {
+  std::vector<std::pair<std::string, E>> list(options.begin(), options.end());
+  return [list](const std::string& s) -> core::Result<E> {
+    std::string names;
+    for (const auto& [name, value] : list) {
+      if (s == name) return value;
+      names += (names.empty() ? "" : ", ") + name;
     }
-    return core::Ok{};
+    return BadInput(fmt::format("'{}' is not one of: {}", s, names));
+  };
+}
+
+template <typename E>
+Format<E> NameOf(std::initializer_list<std::pair<const char*, E>> options) {
+  std::vector<std::pair<std::string, E>> list(options.begin(), options.end());
+  return [list](const E& v) {
+    for (const auto& [name, value] : list) {
+      if (v == value) return name;
+    }
+    return std::string("unknown");
+  };
+}
+
+// The scene's field list: every key once, with its range and meaning. Each archive (the YAML
+// reader, the YAML writer, the key lister) visits it; defaults are the config structs' own.
+template <typename A>
+void SceneFields(A& a, SceneConfig& s) {
+  const auto layouts = {std::pair{"uniform", Layout::kUniform}, std::pair{"grid", Layout::kGrid},
+                        std::pair{"csv", Layout::kCsv}};
+  const auto shapes = {std::pair{"none", Formation::kNone}, std::pair{"circle", Formation::kCircle},
+                       std::pair{"grid", Formation::kGrid}};
+  using Mode = control::OnLossConfig::Mode;
+  const auto modes = {std::pair{"hold", Mode::kHold}, std::pair{"zero", Mode::kZero},
+                      std::pair{"timeout", Mode::kTimeout}};
+  a.Section("robots", [&] {
+    RobotsConfig& r = s.robots;
+    a.Int("count", r.count, 2, 1'000'000, "N, the fleet size");
+    a.Value("layout", r.layout, Names<Layout>(layouts), NameOf<Layout>(layouts),
+            "uniform (in a square), grid (spacing apart) or csv (file csv, lines x,y)");
+    a.Real("square", r.square, 1e-3, 1e300, "m", "uniform layout: side of the square");
+    a.Real("spacing", r.spacing, 1e-3, 1e300, "m", "grid layout: spacing");
+    a.Path("csv", r.csv, "csv layout: file of x,y lines [m], relative to the scene");
+    a.Value("model", r.model, Parse<RobotModel>(ParseRobotModel),
+            Format<RobotModel>([](const RobotModel& m) { return std::string(ToString(m)); }),
+            "ideal | limited | rigid | wheeled");
+    a.Real("v_max", r.v_max, 1e-6, 1e300, "m/s", "speed limit");
+    a.Real("a_max", r.a_max, 1e-6, 1e300, "m/s^2", "acceleration limit");
+    a.Real("omega_max", r.omega_max, 1e-6, 1e300, "rad/s", "yaw-rate limit");
+    a.Real("lookahead", r.lookahead, 1e-3, 1e300, "m", "controlled point ahead of the axle");
+    a.Real("length", r.length, 0.05, 10, "m", "body length");
+    a.Real("width", r.width, 0.05, 10, "m", "body width");
+    a.Real("height", r.height, 0.05, 10, "m", "body height");
+    a.Real("mass", r.mass, 0.1, 1e300, "kg", "body mass");
+    a.Real("friction", r.friction, 0.0, 5.0, "", "tyre-floor friction coefficient");
+    a.Bool("collisions", r.collisions, "robot-robot contacts (physics models)");
+    a.Reals("sinr_db", r.sinr_db, "dB", "one value or one per robot: per-robot MCS, PRBs and q");
+  });
+  a.Section("formation", [&] {
+    FormationConfig& f = s.formation;
+    a.Value("shape", f.shape, Names<Formation>(shapes), NameOf<Formation>(shapes),
+            "none (rendezvous) | circle | grid");
+    a.Real("radius", f.radius, 0.0, 1e300, "m", "circle radius (0: sized to fit the bodies)");
+    a.Real("spacing", f.spacing, 1e-3, 1e300, "m", "grid spacing");
+  });
+  a.Section("controller", [&] {
+    control::ConsensusConfig& k = s.controller;
+    a.Real("kappa", k.kappa, 1e-9, 1e300, "1/s", "consensus gain");
+    a.Value("topology", k.topology.kind, Parse<control::TopologyKind>(control::ParseTopology),
+            Format<control::TopologyKind>(
+                [](const control::TopologyKind& t) { return std::string(control::ToString(t)); }),
+            "complete | ring | grid | random_geometric");
+    a.Real("radius", k.topology.radius, 1e-6, 1e300, "m", "random_geometric link radius");
+    a.Value("on_loss", k.on_loss.mode, Names<Mode>(modes), NameOf<Mode>(modes),
+            "hold | zero | timeout");
+    a.Int("timeout_periods", k.on_loss.timeout_periods, 0, 1'000'000,
+          "timeout: missed periods a command is held");
+  });
+  a.Section("network", [&] {
+    network::DimensioningConfig& cell = s.cell;
+    a.Int("mu", cell.grid.mu, 0, 1'000'000, "NR numerology: slot = 1 ms / 2^mu");
+    a.Value("bandwidth", cell.bandwidth_hz, Parse<double>(core::ParseFrequency),
+            Format<double>([](const double& hz) { return fmt::format("{}MHz", hz / 1e6); }),
+            "channel bandwidth, e.g. 50MHz");
+    a.Duration("period", cell.grid.period_ns, "control period tau, whole slots");
+    a.Text("pattern", cell.grid.pattern, "TDD pattern over U/D/S, repeated from each period");
+    a.Int("mcs", cell.link.mcs, 0, 1'000'000, "MCS index (TS 38.214)");
+    a.Value("mcs_table", cell.link.mcs_table,
+            Parse<network::McsTable>([](const std::string& v) -> core::Result<network::McsTable> {
+              auto n = ParseWhole(v);
+              if (!n.ok()) return n.error();
+              if (*n < 1 || *n > 2) return BadInput(fmt::format("'{}' is not one of: 1, 2", v));
+              return network::ParseMcsTable(static_cast<int>(*n));
+            }),
+            Format<network::McsTable>(
+                [](const network::McsTable& t) { return std::to_string(static_cast<int>(t)); }),
+            "1: 64QAM (Table 5.1.3.1-1), 2: 256QAM (Table 5.1.3.1-2)");
+    a.Value("payload", cell.link.payload_bits, Parse<double>(core::ParseDataSize),
+            Format<double>([](const double& bits) { return fmt::format("{}bit", bits); }),
+            "per robot, per period and direction, e.g. 640B");
+    a.Value("dimensioning", cell.method,
+            Parse<network::DimensioningMethod>(network::ParseDimensioningMethod),
+            Format<network::DimensioningMethod>([](const network::DimensioningMethod& m) {
+              return std::string(network::ToString(m));
+            }),
+            "rate (TS 38.306, the paper's) | tbs (one transport block per slot)");
+    a.Real("q_ul", s.q_ul, 0.0, 1.0, "", "uplink success probability");
+    a.Real("q_dl", s.q_dl, 0.0, 1.0, "", "downlink success probability");
+    a.Value("reliability_rule", s.rule,
+            Parse<scheduler::ReliabilityRule>(scheduler::ParseReliabilityRule),
+            Format<scheduler::ReliabilityRule>([](const scheduler::ReliabilityRule& r) {
+              return std::string(scheduler::ToString(r));
+            }),
+            "alloc (deadline d_alloc) | e2e (deadline d_e2e)");
+    a.Section("backhaul", [&] {
+      network::DelayLawConfig& b = s.backhaul;
+      a.Value("law", b.kind, Parse<network::DelayLawKind>(network::ParseDelayLawKind),
+              Format<network::DelayLawKind>([](const network::DelayLawKind& k) {
+                return std::string(network::ToString(k));
+              }),
+              "gaussian | constant | exponential | shifted_gamma | empirical");
+      a.Duration("mean", b.mean_ns, "gaussian / exponential mean, constant value");
+      a.Duration("sigma", b.sigma_ns, "gaussian standard deviation");
+      a.Value("bound", b.bound, Parse<network::BoundMode>(network::ParseBoundMode),
+              Format<network::BoundMode>(
+                  [](const network::BoundMode& m) { return std::string(network::ToString(m)); }),
+              "gaussian kept in [0, period]: truncate | clip");
+      a.Real("shape", b.shape, 1e-9, 1e300, "", "shifted_gamma shape");
+      a.Duration("scale", b.scale_ns, "shifted_gamma scale");
+      a.Duration("shift", b.shift_ns, "exponential / shifted_gamma shift");
+      a.Path("histogram", b.histogram_csv, "empirical: CSV lower_ms,upper_ms,weight");
+    });
+  });
+  a.Section("scheduler", [&] {
+    SchedulerConfig& c = s.scheduler;
+    a.Value("scheme", c.scheme,
+            Parse<scheduler::Scheme>([](const std::string& v) -> core::Result<scheduler::Scheme> {
+              auto n = ParseWhole(v);
+              if (!n.ok()) return n.error();
+              if (*n < 1 || *n > 4) return BadInput(fmt::format("must be 1..4, got {}", v));
+              return scheduler::ParseScheme(static_cast<int>(*n));
+            }),
+            Format<scheduler::Scheme>(
+                [](const scheduler::Scheme& v) { return std::to_string(static_cast<int>(v)); }),
+            "1 max QoC, 2 min delay, 3 max delay, 4 min delay with Q > 0");
+    a.Value("solver", c.solve.solver, Parse<scheduler::SolverKind>(scheduler::ParseSolverKind),
+            Format<scheduler::SolverKind>(
+                [](const scheduler::SolverKind& k) { return std::string(scheduler::ToString(k)); }),
+            "auto | greedy | class | milp");
+    a.Value("time_limit", c.solve.time_limit_s,
+            Parse<double>([](const std::string& v) -> core::Result<double> {
+              auto d = core::ParseDuration(v);
+              if (!d.ok()) return d.error();
+              return core::ToSeconds(*d);
+            }),
+            Format<double>([](const double& sec) {
+              return core::FormatDuration(static_cast<core::TimeNs>(std::llround(sec * 1e9)));
+            }),
+            "wall-clock limit per CBC solve");
+    a.Int("table_runs", c.table_runs, 2, 1'000'000'000, "Monte-Carlo runs per QoC-table point");
+    a.Bool("split", c.allow_split, "a robot may spread its PRBs over several slots");
+  });
+  a.Section("simulation", [&] {
+    SimulationConfig& c = s.simulation;
+    a.Duration("horizon", c.horizon_ns, "T");
+    a.Duration("physics_dt", c.physics_dt_ns, "physics step: divides or is a multiple of the slot");
+    a.Value("seed", c.seed,
+            Parse<std::uint64_t>([](const std::string& v) -> core::Result<std::uint64_t> {
+              try {
+                std::size_t used = 0;
+                const unsigned long long x = std::stoull(v, &used);
+                if (used == v.size() && v[0] != '-') return static_cast<std::uint64_t>(x);
+              } catch (...) {
+              }
+              return BadInput(fmt::format("expected a whole number >= 0, got '{}'", v));
+            }),
+            Format<std::uint64_t>([](const std::uint64_t& v) { return std::to_string(v); }),
+            "layouts, headings, table and packet trace derive from it");
+  });
+  a.Section("outputs", [&] {
+    a.Bool("per_robot_curves", s.per_robot_curves, "per-robot columns in curves.csv");
+  });
+}
+
+// The archive behind Int/Real/Duration/...: turns each kind into a Value with a parser and a
+// formatter, so the reader and writer handle one shape of field.
+template <typename Derived>
+class Archive {
+ public:
+  void Int(const char* key, int& v, int min, int max, const char* help) {
+    self().Value(
+        key, v,
+        Parse<int>([min, max](const std::string& s) -> core::Result<int> {
+          auto n = ParseWhole(s);
+          if (!n.ok()) return n.error();
+          if (*n < min || *n > max) return BadInput(fmt::format("must be in [{}, {}], got {}", min, max, s));
+          return static_cast<int>(*n);
+        }),
+        Format<int>([](const int& x) { return std::to_string(x); }), help);
+  }
+  void Real(const char* key, double& v, double min, double max, const char* unit,
+            const char* help) {
+    (void)unit;
+    self().Value(key, v,
+                 Parse<double>([min, max](const std::string& s) -> core::Result<double> {
+                   auto x = ParseReal(s);
+                   if (!x.ok()) return x.error();
+                   if (!(*x >= min && *x <= max)) {
+                     return BadInput(fmt::format("must be in [{}, {}], got {}", min, max, *x));
+                   }
+                   return *x;
+                 }),
+                 Format<double>(FormatReal), help);
+  }
+  void Duration(const char* key, core::TimeNs& v, const char* help) {
+    self().Value(key, v, Parse<core::TimeNs>([](const std::string& s) {
+                   return core::ParseDuration(s);
+                 }),
+                 Format<core::TimeNs>([](const core::TimeNs& t) { return core::FormatDuration(t); }),
+                 help);
+  }
+  void Bool(const char* key, bool& v, const char* help) {
+    self().Value(key, v, Parse<bool>(ParseBool),
+                 Format<bool>([](const bool& b) { return std::string(b ? "true" : "false"); }),
+                 help);
+  }
+  void Text(const char* key, std::string& v, const char* help) {
+    self().Value(key, v,
+                 Parse<std::string>([](const std::string& s) -> core::Result<std::string> {
+                   return s;
+                 }),
+                 Format<std::string>([](const std::string& s) { return s; }), help);
   }
 
-  template <typename T, typename Parse>
-  Status Field(const YAML::Node& map, const std::string& prefix, const char* key, T& into,
-               Parse parse) const {
-    const YAML::Node node = map[key];
-    if (!node) return core::Ok{};
-    const std::string field = prefix + "." + key;
+ private:
+  Derived& self() { return static_cast<Derived&>(*this); }
+};
+
+// Reads the fields from the YAML tree, naming the key and its file:line in every error.
+class YamlReader : public Archive<YamlReader> {
+ public:
+  YamlReader(const YAML::Node& root, std::string file, std::set<std::string> overridden)
+      : file_(std::move(file)), overridden_(std::move(overridden)) {
+    stack_.push_back({root, ""});
+  }
+
+  template <typename F>
+  void Section(const char* key, F&& visit) {
+    if (!status_.ok()) return;
+    const std::string field = Join(key);
+    YAML::Node node = top().node[key];
+    if (node && !node.IsMap()) return Fail(node, field, "must be a mapping of keys to values");
+    if (!node) node = YAML::Node(YAML::NodeType::Map);
+    stack_.push_back({node, field});
+    visit();
+    CheckUnknownKeys();
+    stack_.pop_back();
+    top().known.push_back(key);
+  }
+
+  template <typename T>
+  void Value(const char* key, T& into, const Parse<T>& parse, const Format<T>&, const char*) {
+    top().known.push_back(key);
+    if (!status_.ok()) return;
+    const YAML::Node node = top().node[key];
+    if (!node) return;
+    const std::string field = Join(key);
     if (!node.IsScalar()) return Fail(node, field, "must be a single value");
     auto value = parse(node.Scalar());
     if (!value.ok()) return Fail(node, field, value.error().message);
     into = *value;
-    return core::Ok{};
   }
 
-  Status Int(const YAML::Node& map, const std::string& prefix, const char* key, int& into,
-             int min) const {
-    QOCSIM_TRY(Field(map, prefix, key, into, [](const std::string& s) -> core::Result<int> {
-      std::size_t used = 0;
-      try {
-        const long v = std::stol(s, &used);
-        if (used == s.size()) return static_cast<int>(v);
-      } catch (...) {
-      }
-      return BadInput(fmt::format("expected a whole number, got '{}'", s));
-    }));
-    if (map[key] && into < min) {
-      return Fail(map[key], prefix + "." + key, fmt::format("must be >= {}, got {}", min, into));
+  void Path(const char* key, std::string& into, const char* help) {
+    Text(key, into, help);
+    if (!into.empty() && !std::filesystem::path(into).is_absolute()) {
+      into = (std::filesystem::path(file_).parent_path() / into).string();
     }
-    return core::Ok{};
   }
 
-  Status Double(const YAML::Node& map, const std::string& prefix, const char* key, double& into,
-                double min, double max = 1e300) const {
-    QOCSIM_TRY(Field(map, prefix, key, into, [](const std::string& s) -> core::Result<double> {
-      std::size_t used = 0;
-      try {
-        const double v = std::stod(s, &used);
-        if (used == s.size() && std::isfinite(v)) return v;
-      } catch (...) {
-      }
-      return BadInput(fmt::format("expected a number, got '{}'", s));
-    }));
-    if (map[key] && !(into >= min && into <= max)) {
-      return Fail(map[key], prefix + "." + key,
-                  fmt::format("must be in [{}, {}], got {}", min, max, into));
+  void Reals(const char* key, std::vector<double>& into, const char*, const char*) {
+    top().known.push_back(key);
+    if (!status_.ok()) return;
+    const YAML::Node node = top().node[key];
+    if (!node) return;
+    const std::string field = Join(key);
+    std::vector<YAML::Node> items;
+    if (node.IsSequence()) {
+      for (const auto& n : node) items.push_back(n);
+    } else {
+      items.push_back(node);
     }
-    return core::Ok{};
+    into.clear();
+    for (const YAML::Node& n : items) {
+      auto v = n.IsScalar() ? ParseReal(n.Scalar()) : ParseReal("");
+      if (!v.ok()) return Fail(n, field, fmt::format("expected a number, got '{}'", n.Scalar()));
+      into.push_back(*v);
+    }
   }
 
-  Status Bool(const YAML::Node& map, const std::string& prefix, const char* key, bool& into) const {
-    return Field(map, prefix, key, into, [](const std::string& s) -> core::Result<bool> {
-      if (s == "true") return true;
-      if (s == "false") return false;
-      return BadInput(fmt::format("expected true or false, got '{}'", s));
-    });
+  // The root's keys, once every section was visited.
+  Status Finish() {
+    if (status_.ok()) CheckUnknownKeys();
+    return status_;
   }
 
-  Status String(const YAML::Node& map, const std::string& prefix, const char* key,
-                std::string& into) const {
-    return Field(map, prefix, key, into,
-                 [](const std::string& s) -> core::Result<std::string> { return s; });
+  // The location of `field` for a cross-field check: its line, or the section's.
+  std::string Where(const std::string& field) const {
+    if (overridden_.count(field)) return "--set " + field;
+    for (std::string f = field;; f = f.substr(0, f.rfind('.'))) {  // the key, or its section
+      if (const auto it = marks_.find(f); it != marks_.end()) return it->second;
+      if (f.find('.') == std::string::npos) return file_;
+    }
   }
-
-  Status Duration(const YAML::Node& map, const std::string& prefix, const char* key,
-                  core::TimeNs& into) const {
-    return Field(map, prefix, key, into,
-                 [](const std::string& s) { return core::ParseDuration(s); });
+  core::Error FailAt(const std::string& field, const std::string& problem) const {
+    return BadInput(fmt::format("{}: {}", field, problem), Where(field));
   }
-
-  const std::string& file() const { return file_; }
 
  private:
+  struct Level {
+    YAML::Node node;
+    std::string prefix;
+    std::vector<std::string> known;
+  };
+  Level& top() { return stack_.back(); }
+  std::string Join(const char* key) const {
+    return stack_.back().prefix.empty() ? key : stack_.back().prefix + "." + key;
+  }
+  std::string Mark(const YAML::Node& node, const std::string& field) const {
+    if (overridden_.count(field)) return "--set " + field;
+    const YAML::Mark m = node.Mark();
+    return m.is_null() ? file_ : fmt::format("{}:{}", file_, m.line + 1);
+  }
+  void Fail(const YAML::Node& node, const std::string& field, const std::string& problem) {
+    status_ = BadInput(fmt::format("{}: {}", field, problem), Mark(node, field));
+  }
+  void CheckUnknownKeys() {
+    const Level& level = top();
+    for (const auto& kv : level.node) {
+      if (!kv.first.IsScalar()) {
+        return Fail(kv.first, level.prefix.empty() ? "scene" : level.prefix,
+                    "keys must be plain names");
+      }
+      const std::string key = kv.first.Scalar();
+      const std::string field = level.prefix.empty() ? key : level.prefix + "." + key;
+      bool ok = false;
+      std::string list;
+      for (const std::string& k : level.known) {
+        ok |= key == k;
+        list += (list.empty() ? "" : ", ") + k;
+      }
+      if (!ok) return Fail(kv.first, field, fmt::format("unknown key (known here: {})", list));
+      marks_[field] = Mark(kv.second, field);
+    }
+    if (!level.prefix.empty()) marks_.emplace(level.prefix, Mark(level.node, level.prefix));
+  }
+
   std::string file_;
   std::set<std::string> overridden_;
+  std::vector<Level> stack_;
+  std::map<std::string, std::string> marks_;  // field -> file:line (or --set field)
+  Status status_ = core::Ok{};
 };
 
-template <typename E>
-core::Result<E> Choice(const std::string& s,
-                       std::initializer_list<std::pair<const char*, E>> options) {
-  std::string list;
-  for (const auto& [name, value] : options) {
-    if (s == name) return value;
-    list += (list.empty() ? "" : ", ") + std::string(name);
+// Writes the fields as YAML that YamlReader reads back to the same config.
+class YamlWriter : public Archive<YamlWriter> {
+ public:
+  template <typename F>
+  void Section(const char* key, F&& visit) {
+    out_ += fmt::format("{}{}:\n", Indent(), key);
+    ++depth_;
+    visit();
+    --depth_;
   }
-  return BadInput(fmt::format("'{}' is not one of: {}", s, list));
-}
+  template <typename T>
+  void Value(const char* key, T& v, const Parse<T>&, const Format<T>& format, const char*) {
+    out_ += fmt::format("{}{}: {}\n", Indent(), key, format(v));
+  }
+  void Path(const char* key, std::string& v, const char* help) {
+    if (!v.empty()) Text(key, v, help);
+  }
+  void Reals(const char* key, std::vector<double>& v, const char*, const char*) {
+    if (v.empty()) return;
+    std::string list;
+    for (std::size_t i = 0; i < v.size(); ++i) list += fmt::format("{}{}", i ? ", " : "", v[i]);
+    out_ += fmt::format("{}{}: [{}]\n", Indent(), key, list);
+  }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  std::string Indent() const { return std::string(2 * depth_, ' '); }
+  std::string out_;
+  int depth_ = 0;
+};
+
+// Lists every key with its default and meaning (docs/scenes.md, `qocsim validate --keys`).
+class KeyLister : public Archive<KeyLister> {
+ public:
+  template <typename F>
+  void Section(const char* key, F&& visit) {
+    prefix_.push_back(key);
+    visit();
+    prefix_.pop_back();
+  }
+  template <typename T>
+  void Value(const char* key, T& v, const Parse<T>&, const Format<T>& format, const char* help) {
+    Row(key, format(v), help);
+  }
+  void Path(const char* key, std::string& v, const char* help) { Row(key, v.empty() ? "none" : v, help); }
+  void Reals(const char* key, std::vector<double>&, const char* unit, const char* help) {
+    Row(key, "none", fmt::format("{} [{}]", help, unit));
+  }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  void Row(const char* key, const std::string& value, const char* help) {
+    Row(key, value, std::string(help));
+  }
+  void Row(const char* key, const std::string& value, const std::string& help) {
+    std::string path;
+    for (const auto& p : prefix_) path += p + ".";
+    out_ += fmt::format("{}{}\t{}\t{}\n", path, key, value, help);
+  }
+  std::vector<std::string> prefix_;
+  std::string out_;
+};
 
 // Applies "a.b.c=value" to the tree, creating maps on the way.
 Status ApplyOverride(YAML::Node& root, const std::string& assignment,
@@ -161,6 +490,9 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment,
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
+  for (const std::string& part : parts) {
+    if (part.empty()) return BadInput(fmt::format("'{}' has an empty key", path), "--set " + path);
+  }
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node next = chain.back()[parts[i]];
@@ -179,209 +511,48 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment,
   return core::Ok{};
 }
 
-Status ReadScene(const Reader& r, const YAML::Node& root, SceneConfig& s) {
-  if (!root.IsMap()) return BadInput("a scene is a mapping of sections", r.file());
-  QOCSIM_TRY(r.CheckKeys(
-      root, "",
-      {"robots", "formation", "controller", "network", "scheduler", "simulation", "outputs"}));
-  // robots
-  auto robots = r.Section(
-      root, "", "robots",
-      {"count", "layout", "square", "spacing", "csv", "model", "v_max", "a_max", "omega_max",
-       "lookahead", "length", "width", "height", "mass", "friction", "collisions", "sinr_db"});
-  if (!robots.ok()) return robots.error();
+// Cross-field checks, each reported at the key that has to change. Library checks name their
+// own field ("sigma", "pattern"); the scene knows the section that field sits in.
+Status CheckScene(const YamlReader& r, SceneConfig& s) {
   RobotsConfig& rc = s.robots;
-  QOCSIM_TRY(r.Int(*robots, "robots", "count", rc.count, 2));
-  QOCSIM_TRY(r.Field(*robots, "robots", "layout", rc.layout, [](const std::string& v) {
-    return Choice<Layout>(
-        v, {{"uniform", Layout::kUniform}, {"grid", Layout::kGrid}, {"csv", Layout::kCsv}});
-  }));
-  QOCSIM_TRY(r.Double(*robots, "robots", "square", rc.square, 1e-3));
-  QOCSIM_TRY(r.Double(*robots, "robots", "spacing", rc.spacing, 1e-3));
-  QOCSIM_TRY(r.String(*robots, "robots", "csv", rc.csv));
-  QOCSIM_TRY(r.Field(*robots, "robots", "model", rc.model, [](const std::string& v) {
-    return ParseRobotModel(v);
-  }));
-  QOCSIM_TRY(r.Double(*robots, "robots", "v_max", rc.v_max, 1e-6));
-  QOCSIM_TRY(r.Double(*robots, "robots", "a_max", rc.a_max, 1e-6));
-  QOCSIM_TRY(r.Double(*robots, "robots", "omega_max", rc.omega_max, 1e-6));
-  QOCSIM_TRY(r.Double(*robots, "robots", "lookahead", rc.lookahead, 1e-3));
-  QOCSIM_TRY(r.Double(*robots, "robots", "length", rc.length, 0.05, 10));
-  QOCSIM_TRY(r.Double(*robots, "robots", "width", rc.width, 0.05, 10));
-  QOCSIM_TRY(r.Double(*robots, "robots", "height", rc.height, 0.05, 10));
-  QOCSIM_TRY(r.Double(*robots, "robots", "mass", rc.mass, 0.1));
-  QOCSIM_TRY(r.Double(*robots, "robots", "friction", rc.friction, 0.0, 5.0));
-  QOCSIM_TRY(r.Bool(*robots, "robots", "collisions", rc.collisions));
-  if (const YAML::Node sinr = (*robots)["sinr_db"]) {
-    const auto read = [&](const YAML::Node& n) -> Status {
-      try {
-        rc.sinr_db.push_back(n.as<double>());
-        return core::Ok{};
-      } catch (const YAML::Exception&) {
-        return r.Fail(n, "robots.sinr_db", fmt::format("expected a number, got '{}'", n.Scalar()));
-      }
-    };
-    if (sinr.IsSequence()) {
-      for (const auto& n : sinr) QOCSIM_TRY(read(n));
-    } else {
-      QOCSIM_TRY(read(sinr));
-    }
-    if (rc.sinr_db.size() != 1 && static_cast<int>(rc.sinr_db.size()) != rc.count) {
-      return r.Fail(
-          sinr, "robots.sinr_db",
-          fmt::format("give one value or one per robot ({}), got {}", rc.count, rc.sinr_db.size()));
-    }
+  network::DimensioningConfig& cell = s.cell;
+  // A library error names its own field ("sigma"), or a file it read (file:line).
+  auto in = [&](const char* section, const core::Error& e) {
+    const bool is_field = !e.where.empty() && e.where.find_first_of("/:") == std::string::npos;
+    return is_field ? r.FailAt(fmt::format("{}.{}", section, e.where), e.message) : e;
+  };
+  if (!rc.sinr_db.empty() && rc.sinr_db.size() != 1 &&
+      static_cast<int>(rc.sinr_db.size()) != rc.count) {
+    return r.FailAt("robots.sinr_db", fmt::format("give one value or one per robot ({}), got {}",
+                                                  rc.count, rc.sinr_db.size()));
   }
   if (rc.layout == Layout::kCsv && rc.csv.empty()) {
-    return r.Fail(*robots, "robots.csv", "layout csv needs a file");
+    return r.FailAt("robots.csv", "layout csv needs a file");
   }
-  if (!rc.csv.empty() && !std::filesystem::path(rc.csv).is_absolute()) {
-    rc.csv = (std::filesystem::path(r.file()).parent_path() / rc.csv).string();
-  }
-  // formation
-  auto formation = r.Section(root, "", "formation", {"shape", "radius", "spacing"});
-  if (!formation.ok()) return formation.error();
-  QOCSIM_TRY(r.Field(*formation, "formation", "shape", s.formation.shape, [](const std::string& v) {
-    return Choice<Formation>(
-        v,
-        {{"none", Formation::kNone}, {"circle", Formation::kCircle}, {"grid", Formation::kGrid}});
-  }));
-  QOCSIM_TRY(r.Double(*formation, "formation", "radius", s.formation.radius, 0.0));
-  QOCSIM_TRY(r.Double(*formation, "formation", "spacing", s.formation.spacing, 1e-3));
-  // controller
-  auto controller = r.Section(root, "", "controller",
-                              {"kappa", "topology", "radius", "on_loss", "timeout_periods"});
-  if (!controller.ok()) return controller.error();
-  control::ConsensusConfig& k = s.controller;
-  QOCSIM_TRY(r.Double(*controller, "controller", "kappa", k.kappa, 1e-9));
-  QOCSIM_TRY(r.Field(*controller, "controller", "topology", k.topology.kind,
-                     [](const std::string& v) { return control::ParseTopology(v); }));
-  QOCSIM_TRY(r.Double(*controller, "controller", "radius", k.topology.radius, 1e-6));
-  QOCSIM_TRY(
-      r.Field(*controller, "controller", "on_loss", k.on_loss.mode, [](const std::string& v) {
-        using M = control::OnLossConfig::Mode;
-        return Choice<M>(v, {{"hold", M::kHold}, {"zero", M::kZero}, {"timeout", M::kTimeout}});
-      }));
-  QOCSIM_TRY(r.Int(*controller, "controller", "timeout_periods", k.on_loss.timeout_periods, 0));
-  // network
-  auto network = r.Section(root, "", "network",
-                           {"mu", "bandwidth", "period", "pattern", "mcs", "mcs_table", "payload",
-                            "dimensioning", "q_ul", "q_dl", "reliability_rule", "backhaul"});
-  if (!network.ok()) return network.error();
-  network::DimensioningConfig& cell = s.cell;
-  QOCSIM_TRY(r.Int(*network, "network", "mu", cell.grid.mu, 0));
-  QOCSIM_TRY(r.Field(*network, "network", "bandwidth", cell.bandwidth_hz,
-                     [](const std::string& v) { return core::ParseFrequency(v); }));
-  QOCSIM_TRY(r.Duration(*network, "network", "period", cell.grid.period_ns));
-  QOCSIM_TRY(r.String(*network, "network", "pattern", cell.grid.pattern));
-  QOCSIM_TRY(r.Int(*network, "network", "mcs", cell.link.mcs, 0));
-  QOCSIM_TRY(
-      r.Field(*network, "network", "mcs_table", cell.link.mcs_table, [](const std::string& v) {
-        return Choice<network::McsTable>(
-            v, {{"1", network::McsTable::kQam64}, {"2", network::McsTable::kQam256}});
-      }));
-  QOCSIM_TRY(r.Field(*network, "network", "payload", cell.link.payload_bits,
-                     [](const std::string& v) { return core::ParseDataSize(v); }));
-  QOCSIM_TRY(r.Field(*network, "network", "dimensioning", cell.method,
-                     [](const std::string& v) { return network::ParseDimensioningMethod(v); }));
-  QOCSIM_TRY(r.Double(*network, "network", "q_ul", s.q_ul, 0.0, 1.0));
-  QOCSIM_TRY(r.Double(*network, "network", "q_dl", s.q_dl, 0.0, 1.0));
-  QOCSIM_TRY(r.Field(*network, "network", "reliability_rule", s.rule,
-                     [](const std::string& v) { return scheduler::ParseReliabilityRule(v); }));
-  auto backhaul =
-      r.Section(*network, "network", "backhaul",
-                {"law", "mean", "sigma", "bound", "shape", "scale", "shift", "histogram"});
-  if (!backhaul.ok()) return backhaul.error();
-  network::DelayLawConfig& b = s.backhaul;
-  QOCSIM_TRY(r.Field(*backhaul, "network.backhaul", "law", b.kind,
-                     [](const std::string& v) { return network::ParseDelayLawKind(v); }));
-  QOCSIM_TRY(r.Duration(*backhaul, "network.backhaul", "mean", b.mean_ns));
-  QOCSIM_TRY(r.Duration(*backhaul, "network.backhaul", "sigma", b.sigma_ns));
-  QOCSIM_TRY(r.Field(*backhaul, "network.backhaul", "bound", b.bound,
-                     [](const std::string& v) { return network::ParseBoundMode(v); }));
-  QOCSIM_TRY(r.Double(*backhaul, "network.backhaul", "shape", b.shape, 1e-9));
-  QOCSIM_TRY(r.Duration(*backhaul, "network.backhaul", "scale", b.scale_ns));
-  QOCSIM_TRY(r.Duration(*backhaul, "network.backhaul", "shift", b.shift_ns));
-  QOCSIM_TRY(r.String(*backhaul, "network.backhaul", "histogram", b.histogram_csv));
-  if (!b.histogram_csv.empty() && !std::filesystem::path(b.histogram_csv).is_absolute()) {
-    b.histogram_csv = (std::filesystem::path(r.file()).parent_path() / b.histogram_csv).string();
-  }
-  b.lo_ns = 0;
-  b.hi_ns = cell.grid.period_ns;
-  // scheduler
-  auto sched =
-      r.Section(root, "", "scheduler", {"scheme", "solver", "time_limit", "table_runs", "split"});
-  if (!sched.ok()) return sched.error();
-  int scheme = static_cast<int>(s.scheduler.scheme);
-  QOCSIM_TRY(r.Int(*sched, "scheduler", "scheme", scheme, 1));
-  if (scheme > 4)
-    return r.Fail((*sched)["scheme"], "scheduler.scheme",
-                  fmt::format("must be 1..4, got {}", scheme));
-  s.scheduler.scheme = static_cast<scheduler::Scheme>(scheme);
-  QOCSIM_TRY(r.Field(*sched, "scheduler", "solver", s.scheduler.solve.solver,
-                     [](const std::string& v) { return scheduler::ParseSolverKind(v); }));
-  core::TimeNs limit = static_cast<core::TimeNs>(s.scheduler.solve.time_limit_s * 1e9);
-  QOCSIM_TRY(r.Duration(*sched, "scheduler", "time_limit", limit));
-  s.scheduler.solve.time_limit_s = core::ToSeconds(limit);
-  QOCSIM_TRY(r.Int(*sched, "scheduler", "table_runs", s.scheduler.table_runs, 2));
-  QOCSIM_TRY(r.Bool(*sched, "scheduler", "split", s.scheduler.allow_split));
-  // simulation
-  auto simulation = r.Section(root, "", "simulation", {"horizon", "physics_dt", "seed"});
-  if (!simulation.ok()) return simulation.error();
-  QOCSIM_TRY(r.Duration(*simulation, "simulation", "horizon", s.simulation.horizon_ns));
-  QOCSIM_TRY(r.Duration(*simulation, "simulation", "physics_dt", s.simulation.physics_dt_ns));
-  QOCSIM_TRY(r.Field(*simulation, "simulation", "seed", s.simulation.seed,
-                     [](const std::string& v) -> core::Result<std::uint64_t> {
-                       try {
-                         std::size_t used = 0;
-                         const unsigned long long x = std::stoull(v, &used);
-                         if (used == v.size()) return static_cast<std::uint64_t>(x);
-                       } catch (...) {
-                       }
-                       return BadInput(fmt::format("expected a whole number >= 0, got '{}'", v));
-                     }));
-  auto outputs = r.Section(root, "", "outputs", {"per_robot_curves"});
-  if (!outputs.ok()) return outputs.error();
-  QOCSIM_TRY(r.Bool(*outputs, "outputs", "per_robot_curves", s.per_robot_curves));
-
-  // Cross-field checks, each reported at the field that has to change.
   cell.robots = rc.count;
-  const YAML::Node net = *network, sim = *simulation;
   auto grid = network::SlotGrid::Make(cell.grid);
-  if (!grid.ok()) {
-    const std::string key = grid.error().where;  // mu, period, pattern, special
-    return r.Fail(net[key] ? net[key] : net, "network." + key, grid.error().message);
-  }
+  if (!grid.ok()) return in("network", grid.error());
   const core::TimeNs h = grid->slot_ns(), dt = s.simulation.physics_dt_ns;
   if (dt <= 0 || (h % dt != 0 && dt % h != 0)) {
-    return r.Fail(sim["physics_dt"] ? sim["physics_dt"] : sim, "simulation.physics_dt",
-                  fmt::format("must divide the {} slot or be a multiple of it, got {}",
-                              core::FormatDuration(h), core::FormatDuration(dt)));
+    return r.FailAt("simulation.physics_dt",
+                    fmt::format("must divide the {} slot or be a multiple of it, got {}",
+                                core::FormatDuration(h), core::FormatDuration(dt)));
   }
   if (dt > cell.grid.period_ns || cell.grid.period_ns % dt != 0) {
-    return r.Fail(sim["physics_dt"] ? sim["physics_dt"] : sim, "simulation.physics_dt",
-                  "must divide the control period");
+    return r.FailAt("simulation.physics_dt", "must divide the control period");
   }
-  if (s.simulation.horizon_ns <= 0) {
-    return r.Fail(sim["horizon"] ? sim["horizon"] : sim, "simulation.horizon", "must be > 0");
+  if (s.simulation.horizon_ns <= 0) return r.FailAt("simulation.horizon", "must be > 0");
+  if (auto d = network::Dimension(cell); !d.ok()) return in("network", d.error());
+  s.backhaul.lo_ns = 0;
+  s.backhaul.hi_ns = cell.grid.period_ns;
+  if (auto law = network::MakeDelayLaw(s.backhaul); !law.ok()) {
+    return in("network.backhaul", law.error());
   }
-  if (auto d = network::Dimension(cell); !d.ok()) {
-    const std::string key = d.error().where;
-    return r.Fail(net[key] ? net[key] : net, "network." + key, d.error().message);
-  }
-  if (auto law = network::MakeDelayLaw(b); !law.ok()) {
-    std::string key = law.error().where;  // backhaul.sigma
-    const std::string leaf = key.substr(key.find('.') + 1);
-    return r.Fail((*backhaul)[leaf] ? (*backhaul)[leaf] : *backhaul, "network." + key,
-                  law.error().message);
-  }
+  control::ConsensusConfig& k = s.controller;
   k.robots = rc.count;
   k.period_ns = cell.grid.period_ns;
   k.horizon_ns = s.simulation.horizon_ns;
-  if (auto m = control::ConsensusModel::Make(k); !m.ok()) {
-    const std::string key = m.error().where;
-    return r.Fail(*controller, "controller." + key, m.error().message);
-  }
+  if (auto m = control::ConsensusModel::Make(k); !m.ok()) return in("controller", m.error());
   return core::Ok{};
 }
 
@@ -403,65 +574,31 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
     return BadInput(fmt::format("cannot read: {}", e.what()), path);
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) return BadInput("a scene is a mapping of sections", path);
   std::set<std::string> overridden;
   for (const std::string& o : overrides) QOCSIM_TRY(ApplyOverride(root, o, overridden));
   SceneConfig scene;
   scene.source = path;
-  const Reader reader(path, overridden);
-  QOCSIM_TRY(ReadScene(reader, root, scene));
+  YamlReader reader(root, path, overridden);
+  SceneFields(reader, scene);
+  QOCSIM_TRY(reader.Finish());
+  QOCSIM_TRY(CheckScene(reader, scene));
   return scene;
 }
 
-std::string SceneToYaml(const SceneConfig& s) {
-  using core::FormatDuration;
-  const RobotsConfig& r = s.robots;
-  const char* layouts[] = {"uniform", "grid", "csv"};
-  const char* formations[] = {"none", "circle", "grid"};
-  const char* on_loss[] = {"hold", "zero", "timeout"};
-  std::string sinr;
-  for (std::size_t i = 0; i < r.sinr_db.size(); ++i)
-    sinr += fmt::format("{}{}", i ? ", " : "", r.sinr_db[i]);
-  std::string y = fmt::format(
-      "# Resolved by qocsim {} from {}\n"
-      "robots:\n  count: {}\n  layout: {}\n  square: {}\n  spacing: {}\n{}  model: {}\n  v_max: "
-      "{}\n"
-      "  a_max: {}\n  omega_max: {}\n  lookahead: {}\n  length: {}\n  width: {}\n  height: {}\n"
-      "  mass: {}\n  friction: {}\n  collisions: {}\n{}"
-      "formation:\n  shape: {}\n  radius: {}\n  spacing: {}\n"
-      "controller:\n  kappa: {}\n  topology: {}\n  radius: {}\n  on_loss: {}\n  timeout_periods: "
-      "{}\n",
-      QOCSIM_VERSION, s.source, r.count, layouts[static_cast<int>(r.layout)], r.square, r.spacing,
-      r.csv.empty() ? "" : fmt::format("  csv: {}\n", r.csv), ToString(r.model), r.v_max, r.a_max,
-      r.omega_max, r.lookahead, r.length, r.width, r.height, r.mass, r.friction,
-      r.collisions ? "true" : "false", sinr.empty() ? "" : fmt::format("  sinr_db: [{}]\n", sinr),
-      formations[static_cast<int>(s.formation.shape)], s.formation.radius, s.formation.spacing,
-      s.controller.kappa, control::ToString(s.controller.topology.kind),
-      s.controller.topology.radius, on_loss[static_cast<int>(s.controller.on_loss.mode)],
-      s.controller.on_loss.timeout_periods);
-  const network::DelayLawConfig& b = s.backhaul;
-  y += fmt::format(
-      "network:\n  mu: {}\n  bandwidth: {}MHz\n  period: {}\n  pattern: {}\n  mcs: {}\n  "
-      "mcs_table: {}\n"
-      "  payload: {}bit\n  dimensioning: {}\n  q_ul: {}\n  q_dl: {}\n  reliability_rule: {}\n"
-      "  backhaul:\n    law: {}\n    mean: {}\n    sigma: {}\n    bound: {}\n    shape: {}\n"
-      "    scale: {}\n    shift: {}\n{}",
-      s.cell.grid.mu, s.cell.bandwidth_hz / 1e6, FormatDuration(s.cell.grid.period_ns),
-      s.cell.grid.pattern, s.cell.link.mcs, static_cast<int>(s.cell.link.mcs_table),
-      s.cell.link.payload_bits, network::ToString(s.cell.method), s.q_ul, s.q_dl,
-      scheduler::ToString(s.rule), network::ToString(b.kind), FormatDuration(b.mean_ns),
-      FormatDuration(b.sigma_ns), network::ToString(b.bound), b.shape, FormatDuration(b.scale_ns),
-      FormatDuration(b.shift_ns),
-      b.histogram_csv.empty() ? "" : fmt::format("    histogram: {}\n", b.histogram_csv));
-  y += fmt::format(
-      "scheduler:\n  scheme: {}\n  solver: {}\n  time_limit: {}\n  table_runs: {}\n  split: {}\n"
-      "simulation:\n  horizon: {}\n  physics_dt: {}\n  seed: {}\n"
-      "outputs:\n  per_robot_curves: {}\n",
-      static_cast<int>(s.scheduler.scheme), scheduler::ToString(s.scheduler.solve.solver),
-      FormatDuration(static_cast<core::TimeNs>(std::llround(s.scheduler.solve.time_limit_s * 1e9))),
-      s.scheduler.table_runs, s.scheduler.allow_split ? "true" : "false",
-      FormatDuration(s.simulation.horizon_ns), FormatDuration(s.simulation.physics_dt_ns),
-      s.simulation.seed, s.per_robot_curves ? "true" : "false");
-  return y;
+std::string SceneToYaml(const SceneConfig& scene) {
+  SceneConfig copy = scene;
+  YamlWriter writer;
+  SceneFields(writer, copy);
+  return fmt::format("# Resolved by qocsim {} from {}\n{}", QOCSIM_VERSION, scene.source,
+                     writer.Take());
+}
+
+std::string SceneKeys() {
+  SceneConfig defaults;
+  KeyLister lister;
+  SceneFields(lister, defaults);
+  return lister.Take();
 }
 
 }  // namespace qocsim::sim

@@ -74,5 +74,7 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
                                     const std::vector<std::string>& overrides = {});
 // The scene with every value resolved, as YAML that LoadScene reads back to the same config.
 std::string SceneToYaml(const SceneConfig& scene);
+// Every scene key with its default and meaning, one per line: key<TAB>default<TAB>meaning.
+std::string SceneKeys();
 
 }  // namespace qocsim::sim

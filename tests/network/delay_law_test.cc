@@ -134,14 +134,14 @@ TEST(MakeDelayLaw, BadParametersNameTheField) {
   c.sigma_ns = 0;
   auto law = MakeDelayLaw(c);
   ASSERT_FALSE(law.ok());
-  EXPECT_EQ(law.error().where, "backhaul.sigma");
+  EXPECT_EQ(law.error().where, "sigma");
   c = {};
   c.hi_ns = 0;
-  EXPECT_EQ(MakeDelayLaw(c).error().where, "backhaul.hi");
+  EXPECT_EQ(MakeDelayLaw(c).error().where, "hi");
   c = {};
   c.kind = DelayLawKind::kShiftedGamma;
   c.shape = -1;
-  EXPECT_EQ(MakeDelayLaw(c).error().where, "backhaul.shape");
+  EXPECT_EQ(MakeDelayLaw(c).error().where, "shape");
 }
 
 }  // namespace

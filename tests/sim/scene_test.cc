@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 namespace qocsim::sim {
 namespace {
@@ -43,6 +44,34 @@ TEST(Scene, ReadsValuesAndResolvesBack) {
   ASSERT_TRUE(again.ok()) << again.error().What();
   EXPECT_EQ(SceneToYaml(*again).substr(SceneToYaml(*again).find('\n')),
             SceneToYaml(*s).substr(SceneToYaml(*s).find('\n')));
+}
+
+// The field list is the one place a key exists: every key it lists can be set with --set, is
+// written to the resolved YAML and is described in docs/scenes.md.
+TEST(Scene, EveryKeyIsSettableWrittenAndDocumented) {
+  std::ifstream doc_file(std::string(QOCSIM_SOURCE_DIR) + "/docs/scenes.md");
+  const std::string doc((std::istreambuf_iterator<char>(doc_file)), {});
+  ASSERT_FALSE(doc.empty());
+  const auto path = Write("qocsim_scene_keys.yaml", "");
+  const std::string resolved = SceneToYaml(*LoadScene(path));
+  std::istringstream keys(SceneKeys());
+  int count = 0;
+  for (std::string line; std::getline(keys, line); ++count) {
+    const std::string key = line.substr(0, line.find('\t'));
+    const std::string leaf = key.substr(key.rfind('.') + 1);
+    const std::string value = line.substr(key.size() + 1, line.find('\t', key.size() + 1) - key.size() - 1);
+    EXPECT_TRUE(doc.find("`" + leaf + "`") != std::string::npos ||
+                doc.find("." + leaf + "`") != std::string::npos)
+        << key << " is not in docs/scenes.md";
+    if (value == "none") continue;  // optional files and lists
+    EXPECT_NE(resolved.find(" " + leaf + ": " + value + "\n"), std::string::npos) << key;
+    const auto set = LoadScene(path, {key + "=" + value});
+    EXPECT_TRUE(set.ok()) << key << ": " << (set.ok() ? "" : set.error().What());
+  }
+  EXPECT_EQ(count, 53);
+  const auto unknown = LoadScene(path, {"robots.colour=red"});
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.error().where, "--set robots.colour");
 }
 
 TEST(Scene, OverridesApply) {
