@@ -1,5 +1,7 @@
 #include "app/cli_util.h"
 
+#include "app/field_flags.h"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -27,10 +29,7 @@ core::Error AsFlag(core::Error e) {
       e.where.find(':') != std::string::npos) {
     return e;
   }
-  std::string flag = e.where;
-  std::replace(flag.begin(), flag.end(), '_', '-');
-  std::replace(flag.begin(), flag.end(), '.', '-');
-  e.where = "--" + flag;
+  e.where = FlagName(e.where);
   return e;
 }
 

@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "app/cell_options.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/field_flags.h"
 #include "network/dimensioning.h"
 #include "network/link_loss.h"
 #include "network/tbs.h"
@@ -16,40 +16,24 @@ namespace qocsim::app {
 namespace {
 
 struct DimensionOptions {
-  CellFlags cell;
-  int layers = 1, split = 1;
-  std::string headers = "0B";
-  int ul_symbols = 14, dl_symbols = 12, dmrs_re = 12, overhead_re = 0;
-  double ul_overhead = 0.08, dl_overhead = 0.14;
+  network::DimensioningConfig cell;  // the flags write straight into it
+  std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::optional<double> sinr_db;
   double target_bler = 0.1;
   bool json = false;
 };
 
 core::Result<network::DimensioningConfig> ToConfig(const DimensionOptions& o) {
-  auto cell = ToCellConfig(o.cell);
-  if (!cell.ok()) return cell.error();
-  network::DimensioningConfig c = *cell;
-  network::LinkConfig& l = c.link;
+  if (!o.flag_error->ok()) return o.flag_error->error();
+  network::DimensioningConfig c = o.cell;
   if (o.sinr_db) {  // the SINR picks the MCS
-    auto mcs = network::HighestMcsFor(l.mcs_table, *o.sinr_db, o.target_bler);
+    auto mcs = network::HighestMcsFor(c.link.mcs_table, *o.sinr_db, o.target_bler);
     if (!mcs.ok()) {
       return core::BadInput(mcs.error().message,
                             mcs.error().where == "target_bler" ? "--target-bler" : "--sinr");
     }
-    l.mcs = *mcs;
+    c.link.mcs = *mcs;
   }
-  auto headers = core::ParseDataSize(o.headers);
-  if (!headers.ok()) return core::BadInput(headers.error().message, "--headers");
-  l.header_bits = *headers;
-  l.layers = o.layers;
-  l.split_slots = o.split;
-  l.ul_symbols = o.ul_symbols;
-  l.dl_symbols = o.dl_symbols;
-  l.dmrs_re = o.dmrs_re;
-  l.overhead_re = o.overhead_re;
-  l.ul_overhead = o.ul_overhead;
-  l.dl_overhead = o.dl_overhead;
   return c;
 }
 
@@ -93,9 +77,10 @@ int RunDimension(const DimensionOptions& o) {
   std::printf(
       "%d robots, %s, mu %d, %s period, pattern %s, MCS %d (table %d), %s per packet, "
       "method %s\n",
-      config->robots, o.cell.bandwidth.c_str(), o.cell.mu, o.cell.period.c_str(),
-      o.cell.pattern.c_str(), config->link.mcs, o.cell.mcs_table, o.cell.payload.c_str(),
-      o.cell.method.c_str());
+      config->robots, fmt::format("{}MHz", config->bandwidth_hz / 1e6).c_str(), config->grid.mu,
+      core::FormatDuration(config->grid.period_ns).c_str(), config->grid.pattern.c_str(),
+      config->link.mcs, static_cast<int>(config->link.mcs_table),
+      fmt::format("{}bit", config->link.payload_bits).c_str(), network::ToString(config->method));
   if (bler) {
     std::printf("MCS %d chosen for %.2f dB: block error %.3g (link success %.6f)\n",
                 config->link.mcs, *o.sinr_db, *bler, 1.0 - *bler);
@@ -187,20 +172,10 @@ int RunTbs(const TbsOptions& o) {
 
 CommandRunner RegisterDimensionCommand(CLI::App& app) {
   auto o = std::make_shared<DimensionOptions>();
-  AddCellOptions(app, o->cell, true);
-  app.add_option("--headers", o->headers, "Protocol headers added to each packet, e.g. 48B")
-      ->capture_default_str();
-  app.add_option("--split", o->split, "tbs: spread each packet over this many slots")
-      ->capture_default_str();
-  app.add_option("--layers", o->layers, "MIMO layers")->capture_default_str();
-  app.add_option("--ul-symbols", o->ul_symbols, "tbs: PUSCH symbols per slot")
-      ->capture_default_str();
-  app.add_option("--dl-symbols", o->dl_symbols, "tbs: PDSCH symbols per slot")
-      ->capture_default_str();
-  app.add_option("--dmrs-re", o->dmrs_re, "tbs: DM-RS REs per PRB")->capture_default_str();
-  app.add_option("--overhead-re", o->overhead_re, "tbs: N_oh REs per PRB")->capture_default_str();
-  app.add_option("--ul-overhead", o->ul_overhead, "rate: UL overhead OH")->capture_default_str();
-  app.add_option("--dl-overhead", o->dl_overhead, "rate: DL overhead OH")->capture_default_str();
+  FlagBinder binder(app, o->flag_error);
+  binder.Field("robots", o->cell.robots, core::fields::Int(1, 1'000'000), "fleet size");
+  network::CellFields(binder, o->cell);
+  network::LinkFields(binder, o->cell.link);
   app.add_option("--sinr", o->sinr_db, "SINR [dB]: picks the highest MCS meeting --target-bler");
   app.add_option("--target-bler", o->target_bler, "Block error target for --sinr")
       ->capture_default_str();

@@ -6,7 +6,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/scenario_options.h"
+#include "app/field_flags.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/paper.h"
@@ -15,8 +15,8 @@ namespace qocsim::app {
 namespace {
 
 struct PaperOptions {
-  ScenarioOptions scenario;
-  int runs = 200;
+  sim::PaperConfig config;  // the flags write straight into it
+  std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/paper";
 };
 
@@ -109,18 +109,13 @@ render::Figure QocVsPattern(const PaperResults& r, scheduler::ReliabilityRule ru
 }
 
 int RunPaperCommand(const PaperOptions& o) {
-  auto base = ToScenarioConfig(o.scenario);
-  if (!base.ok()) return ReportError(base.error());
-  auto solve = ToSolveOptions(o.scenario);
-  if (!solve.ok()) return ReportError(solve.error());
-  if (o.runs < 2)
-    return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.runs), "--runs"));
+  if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
+  const sim::PaperConfig& config = o.config;
+  if (auto st = sim::ValidateScenario(config.base); !st.ok()) {
+    return ReportError(AsFlag(st.error()));
+  }
   const std::filesystem::path dir(o.out);
   if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
-  sim::PaperConfig config;
-  config.base = *base;
-  config.sim_runs = o.runs;
-  config.solve = *solve;
   Progress progress("qocsim paper", "cases");
   auto results = sim::RunPaper(
       config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
@@ -152,8 +147,11 @@ int RunPaperCommand(const PaperOptions& o) {
 CommandRunner RegisterPaperCommand(CLI::App& app) {
   auto o = std::make_shared<PaperOptions>();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
-  app.add_option("--runs", o->runs, "Closed-loop Monte-Carlo runs per case")->capture_default_str();
-  AddScenarioOptions(app, o->scenario, false);
+  FlagBinder binder(app, o->flag_error, {"pattern", "sigma"});  // swept by the evaluation
+  binder.Field("runs", o->config.sim_runs, core::fields::Int(2, 1'000'000'000),
+               "closed-loop Monte-Carlo runs per case");
+  sim::Fields(binder, o->config.base);
+  scheduler::Fields(binder, o->config.solve);
   return [o] { return RunPaperCommand(*o); };
 }
 

@@ -6,7 +6,8 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/scenario_options.h"
+#include "app/field_flags.h"
+#include "sim/scenario.h"
 #include "core/atomic_file.h"
 #include "scheduler/plan_io.h"
 
@@ -14,36 +15,37 @@ namespace qocsim::app {
 namespace {
 
 struct ScheduleOptions {
-  ScenarioOptions scenario;
+  sim::ScenarioConfig config;      // the flags write straight into it
+  scheduler::SolveOptions solve;
+  std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   int scheme = 1;
   std::string out = "out/plan.json";
 };
 
 int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
-  auto config = ToScenarioConfig(o.scenario);
-  if (!config.ok()) return ReportError(config.error());
+  if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
+  sim::ScenarioConfig config = o.config;
   auto scheme = scheduler::ParseScheme(o.scheme);
   if (!scheme.ok()) return ReportError(core::BadInput(scheme.error().message, "--scheme"));
-  config->scheme = *scheme;
-  auto solve = ToSolveOptions(o.scenario);
-  if (!solve.ok()) return ReportError(solve.error());
+  config.scheme = *scheme;
+  if (auto st = sim::ValidateScenario(config); !st.ok()) return ReportError(AsFlag(st.error()));
   const std::filesystem::path out(o.out);
   if (out.has_parent_path()) {
     if (auto st = core::EnsureDirectory(out.parent_path()); !st.ok())
       return ReportError(st.error());
   }
-  auto scenario = sim::BuildScenario(*config);
+  auto scenario = sim::BuildScenario(config);
   if (!scenario.ok()) return ReportError(scenario.error());
-  auto plan = scheduler::Solve(scenario->problem, *solve);
+  auto plan = scheduler::Solve(scenario->problem, o.solve);
   if (!plan.ok()) return ReportError(plan.error());
   const std::string parameters = nlohmann::ordered_json{
       {"command", command_line},
-      {"robots", o.scenario.cell.robots},
+      {"robots", config.cell.robots},
       {"ul_prbs", scenario->dimensioning.ul.prb_per_robot},
       {"dl_prbs", scenario->dimensioning.dl.prb_per_robot},
-      {"sigma", o.scenario.sigma},
-      {"table_runs", o.scenario.table_runs},
-      {"seed", o.scenario.seed},
+      {"sigma", core::FormatDuration(config.table.backhaul.sigma_ns)},
+      {"table_runs", config.table.runs},
+      {"seed", config.table.seed},
       {"auc_max",
        scenario->table.auc_max}}.dump();
   if (auto st = core::WriteFileAtomically(
@@ -53,8 +55,8 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   }
   std::printf(
       "scheme %d (%s), %s rule, pattern %s: %s by %s in %.2f ms, objective %.6g; wrote %s\n",
-      o.scheme, scheduler::ToString(*scheme), o.scenario.rule.c_str(),
-      o.scenario.cell.pattern.c_str(), ToString(plan->status), plan->solver.c_str(), plan->solve_ms,
+      o.scheme, scheduler::ToString(*scheme), scheduler::ToString(config.rule),
+      config.cell.grid.pattern.c_str(), ToString(plan->status), plan->solver.c_str(), plan->solve_ms,
       plan->objective, o.out.c_str());
   if (!plan->reason.empty()) std::printf("reason: %s\n", plan->reason.c_str());
   return 0;
@@ -67,7 +69,9 @@ CommandRunner RegisterScheduleCommand(CLI::App& app, const std::string& command_
   app.add_option("--scheme", o->scheme,
                  "1 max QoC | 2 min delay | 3 max delay | 4 min delay with Q > 0")
       ->capture_default_str();
-  AddScenarioOptions(app, o->scenario, true);
+  FlagBinder binder(app, o->flag_error);
+  sim::Fields(binder, o->config);
+  scheduler::Fields(binder, o->solve);
   app.add_option("--out", o->out, "Plan file")->capture_default_str();
   return [o, command_line] { return RunSchedule(*o, command_line); };
 }

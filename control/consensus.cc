@@ -24,10 +24,10 @@ core::Result<ConsensusModel> ConsensusModel::Make(const ConsensusConfig& c) {
     return BadInput("must be in [0, period)", "sample_offset");
   }
   if (c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods < 0) {
-    return BadInput("must be >= 0", "on_loss.timeout_periods");
+    return BadInput("must be >= 0", "timeout_periods");
   }
   if (c.topology.kind == TopologyKind::kRandomGeometric && !(c.topology.radius > 0.0)) {
-    return BadInput("must be > 0", "topology.radius");
+    return BadInput("must be > 0", "radius");
   }
   if (!(c.unstable_auc > 0.0)) return BadInput("must be > 0", "unstable_auc");
   ConsensusModel m;

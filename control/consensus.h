@@ -14,9 +14,11 @@
 
 #include "control/topology.h"
 #include "control/types.h"
+#include "core/fields.h"
 #include "core/random.h"
 #include "core/result.h"
 #include "core/units.h"
+#include "network/slot_grid.h"
 
 namespace qocsim::control {
 
@@ -45,7 +47,7 @@ struct LoopParams {
 struct ConsensusConfig {
   int robots = 80;                               // N >= 2
   double kappa = 1.25;                           // control gain [1/s], > 0
-  core::TimeNs period_ns = 10 * core::kNsPerMs;  // tau
+  core::TimeNs period_ns = network::kDefaultPeriodNs;  // tau
   core::TimeNs horizon_ns = 2 * core::kNsPerS;   // T, > 0
   core::TimeNs sample_offset_ns = 0;             // s0 * h: first sample time, < period
   TopologyConfig topology;
@@ -113,5 +115,24 @@ std::vector<Point2> UniformSquareLayout(int robots, double side, core::RandomStr
 // Last time |delta(t)| >= fraction * |delta(0)| along a recorded path (0 if never; NaN if it
 // has not settled by the end).
 double SettlingTime(const std::vector<PathPoint>& path, Point2 consensus_point, double fraction);
+
+// The controller's fields (scene section controller; the flags of table, schedule and paper).
+// N, tau and T belong to the fleet, the cell and the simulation.
+template <typename A>
+void ControllerFields(A& a, ConsensusConfig& c) {
+  namespace f = core::fields;
+  using Mode = OnLossConfig::Mode;
+  a.Field("kappa", c.kappa, f::Real(1e-9, 1e300), "consensus gain [1/s]");
+  a.Field("topology", c.topology.kind,
+          f::Parsed<TopologyKind>(ParseTopology, [](TopologyKind k) { return ToString(k); }),
+          "complete | ring | grid | random_geometric");
+  a.Field("radius", c.topology.radius, f::Real(1e-6, 1e300),
+          "random_geometric: link radius at t = 0 [m]");
+  a.Field("on_loss", c.on_loss.mode,
+          f::Choice<Mode>({{"hold", Mode::kHold}, {"zero", Mode::kZero}, {"timeout", Mode::kTimeout}}),
+          "on a missed command: hold | zero | timeout");
+  a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
+          "timeout: missed periods a command is held");
+}
 
 }  // namespace qocsim::control

@@ -132,7 +132,7 @@ core::Status ValidateQocTableConfig(const QocTableConfig& c) {
   auto model = ConsensusModel::Make(c.consensus);
   if (!model.ok()) return model.error();
   if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
-  if (!(c.square_side > 0.0)) return BadInput("must be > 0", "square_side");
+  if (!(c.square_side > 0.0)) return BadInput("must be > 0", "square");
   if (c.curves.empty()) return BadInput("no curve asked for", "curve");
   if (c.reliability_points < 2) return BadInput("must be >= 2", "reliability_points");
   for (auto [q, name] : {std::pair{c.q_ul, "q_ul"}, std::pair{c.q_dl, "q_dl"}}) {

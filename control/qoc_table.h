@@ -27,7 +27,7 @@ struct QocTableConfig {
   std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
   int runs = 1000;  // Monte-Carlo runs per point, >= 2
   std::uint64_t seed = 1;
-  unsigned threads = 0;               // 0: one per core; results do not depend on it
+  int threads = 0;                    // 0: one per core; results do not depend on it
   double square_side = 20.0;          // initial layout: uniform in this square [m]
   network::SlotGridConfig slot_grid;  // mu sets the delay step; pattern for kGrid
   int reliability_points = 21;        // p = 0, 1/(n-1), ..., 1
@@ -74,5 +74,31 @@ std::vector<std::pair<int, int>> ReachableDelayPairs(const network::SlotGrid& gr
 
 const char* ToString(Curve curve);
 core::Result<Curve> ParseCurve(const std::string& text);
+
+// The table's fields (the flags of `qocsim table`).
+template <typename A>
+void Fields(A& a, QocTableConfig& c) {
+  namespace f = core::fields;
+  a.List("curve", c.curves, f::Parsed<Curve>(ParseCurve, [](Curve k) { return ToString(k); }),
+         "curves: deterministic, reliability, stochastic, grid (comma-separated)");
+  a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");
+  a.Field("robots", c.consensus.robots, f::Int(2, 1'000'000), "number of robots N");
+  ControllerFields(a, c.consensus);
+  a.Field("horizon", c.consensus.horizon_ns, f::Duration(), "horizon T");
+  a.Field("period", c.consensus.period_ns, f::Duration(), "control period tau");
+  a.Field("unstable_auc", c.consensus.unstable_auc, f::Real(1e-12, 1e300),
+          "AUC [s] above which a robot is unstable");
+  a.Field("mu", c.slot_grid.mu, f::Int(0, 4), "NR numerology (slot = 1 ms / 2^mu): the delay step");
+  a.Field("pattern", c.slot_grid.pattern, f::Text(), "TDD pattern over U/D, for the grid curve");
+  a.Field("reliability_points", c.reliability_points, f::Int(2, 1'000'000),
+          "points of the reliability curve");
+  a.Field("q_ul", c.q_ul, f::Real(0.0, 1.0), "uplink success probability");
+  a.Field("q_dl", c.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+  a.Field("square", c.square_side, f::Real(1e-3, 1e300), "side of the initial square [m]");
+  a.Field("threads", c.threads, f::Int(0, 4096),
+          "worker threads (0: one per core); results do not change");
+  a.Field("seed", c.seed, f::Unsigned(), "base seed");
+  a.Section("backhaul", [&] { network::Fields(a, c.backhaul); });
+}
 
 }  // namespace qocsim::control

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fields.h"
 #include "core/result.h"
 #include "network/nr_tables.h"
 #include "network/slot_grid.h"
@@ -95,5 +96,49 @@ core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
 
 core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text);
 const char* ToString(DimensioningMethod method);
+
+// The cell's fields (scene section network; the flags of dimension, schedule and paper). The
+// fleet size is the robots' own field.
+template <typename A>
+void CellFields(A& a, DimensioningConfig& c) {
+  namespace f = core::fields;
+  a.Field("mu", c.grid.mu, f::Int(0, 4), "NR numerology: SCS 15 * 2^mu kHz, slot 1 ms / 2^mu");
+  a.Field("bandwidth", c.bandwidth_hz,
+          f::Kind<double>{[](const std::string& s) { return core::ParseFrequency(s); },
+                          [](const double& hz) { return core::fields::FormatReal(hz / 1e6) + "MHz"; }},
+          "channel bandwidth (TS 38.101-1/-2 tables), e.g. 50MHz");
+  a.Field("period", c.grid.period_ns, f::Duration(), "control period tau, whole slots");
+  a.Field("pattern", c.grid.pattern, f::Text(), "TDD pattern over U/D/S, repeated from each period");
+  a.Field("mcs", c.link.mcs, f::Int(0, 31), "MCS index (TS 38.214 §5.1.3.1)");
+  a.Field("mcs_table", c.link.mcs_table,
+          f::Choice<McsTable>({{"1", McsTable::kQam64}, {"2", McsTable::kQam256}}),
+          "1: 64QAM (TS 38.214 Table 5.1.3.1-1), 2: 256QAM (Table 5.1.3.1-2)");
+  a.Field("payload", c.link.payload_bits,
+          f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
+                          [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
+          "packet per robot, per period and direction, e.g. 640B");
+  a.Field("dimensioning", c.method,
+          f::Parsed<DimensioningMethod>(ParseDimensioningMethod,
+                                        [](DimensioningMethod m) { return ToString(m); }),
+          "PRBs per robot: rate (TS 38.306 §4.1.2, the paper's) | tbs (one TB per slot)");
+}
+
+// The link's radio details (the flags of dimension).
+template <typename A>
+void LinkFields(A& a, LinkConfig& c) {
+  namespace f = core::fields;
+  a.Field("headers", c.header_bits,
+          f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
+                          [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
+          "protocol headers added to each packet, e.g. 48B");
+  a.Field("split", c.split_slots, f::Int(1, 1000), "tbs: spread each packet over this many slots");
+  a.Field("layers", c.layers, f::Int(1, 4), "MIMO layers v");
+  a.Field("ul_symbols", c.ul_symbols, f::Int(1, 14), "tbs: PUSCH symbols per slot");
+  a.Field("dl_symbols", c.dl_symbols, f::Int(1, 14), "tbs: PDSCH symbols per slot");
+  a.Field("dmrs_re", c.dmrs_re, f::Int(0, 144), "tbs: DM-RS REs per PRB");
+  a.Field("overhead_re", c.overhead_re, f::Int(0, 18), "tbs: N_oh REs per PRB (0, 6, 12, 18)");
+  a.Field("ul_overhead", c.ul_overhead, f::Real(0.0, 0.99), "rate: UL overhead OH (TS 38.306)");
+  a.Field("dl_overhead", c.dl_overhead, f::Real(0.0, 0.99), "rate: DL overhead OH (TS 38.306)");
+}
 
 }  // namespace qocsim::network

@@ -1,5 +1,5 @@
 #pragma once
-// The NR TDD slot grid of one control period (MODEL.md §2): numerology mu sets the slot length
+// The NR TDD slot grid of one control period (docs/model.md §2): numerology mu sets the slot length
 // h = 1 ms / 2^mu; a pattern over {U, D, S} repeats from the start of every period, phase-locked
 // to it (UUUDD over 20 slots: UL 0,1,2,5,6,7,...). An S (special) slot splits its 14 symbols
 // into DL, guard and UL parts; qocsim carries no robot traffic in S slots (control and
@@ -22,9 +22,12 @@ struct SpecialSlotSplit {
   int ul_symbols = 2;
 };
 
+// The control period tau's default (the paper's 10 ms), the one every config starts from.
+inline constexpr core::TimeNs kDefaultPeriodNs = 10 * core::kNsPerMs;
+
 struct SlotGridConfig {
-  int mu = 1;                                    // numerology 0..4
-  core::TimeNs period_ns = 10 * core::kNsPerMs;  // control period tau, a whole number of slots
+  int mu = 1;                              // numerology 0..4
+  core::TimeNs period_ns = kDefaultPeriodNs;  // control period tau, a whole number of slots
   std::string pattern = "UUUDD";                 // TDD pattern over U/D/S
   SpecialSlotSplit special;                      // symbol split of S slots
 };

@@ -9,6 +9,7 @@
 //    place of the paper's big-M rows, same feasible set), on CBC. The reference for small fleets.
 #include <string>
 
+#include "core/fields.h"
 #include "core/result.h"
 #include "scheduler/slot_problem.h"
 
@@ -27,5 +28,15 @@ core::Result<SlotPlan> Solve(const SlotProblem& problem, const SolveOptions& opt
 
 const char* ToString(SolverKind kind);
 core::Result<SolverKind> ParseSolverKind(const std::string& text);
+
+// The solver's fields (scene section scheduler; the flags of schedule and paper).
+template <typename A>
+void Fields(A& a, SolveOptions& c) {
+  namespace f = core::fields;
+  a.Field("solver", c.solver,
+          f::Parsed<SolverKind>(ParseSolverKind, [](SolverKind k) { return ToString(k); }),
+          "auto | greedy | class | milp");
+  a.Field("time_limit", c.time_limit_s, f::Seconds(), "wall-clock limit per CBC solve");
+}
 
 }  // namespace qocsim::scheduler

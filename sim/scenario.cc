@@ -15,6 +15,11 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
   return t;
 }
 
+core::Status ValidateScenario(const ScenarioConfig& c) {
+  if (auto dim = network::Dimension(c.cell); !dim.ok()) return dim.error();
+  return control::ValidateQocTableConfig(TableConfigFor(c));
+}
+
 core::Result<Scenario> BuildScenario(const ScenarioConfig& c,
                                      const control::QocTable* table_override) {
   Scenario s;

@@ -5,6 +5,7 @@
 #include "control/qoc_table.h"
 #include "network/dimensioning.h"
 #include "scheduler/slot_problem.h"
+#include "scheduler/solvers.h"
 
 namespace qocsim::sim {
 
@@ -29,5 +30,31 @@ core::Result<Scenario> BuildScenario(const ScenarioConfig& config,
 
 // The QoC-table config a scenario computes: its curves for the rule, its pattern and period.
 control::QocTableConfig TableConfigFor(const ScenarioConfig& config);
+
+// A scenario's fields (the flags of schedule and paper).
+template <typename A>
+void Fields(A& a, ScenarioConfig& c) {
+  namespace f = core::fields;
+  a.Field("robots", c.cell.robots, f::Int(1, 1'000'000), "fleet size");
+  network::CellFields(a, c.cell);
+  control::ControllerFields(a, c.table.consensus);
+  a.Field("horizon", c.table.consensus.horizon_ns, f::Duration(), "horizon T of the QoC table");
+  a.Field("reliability_rule", c.rule,
+          f::Parsed<scheduler::ReliabilityRule>(
+              scheduler::ParseReliabilityRule,
+              [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
+          "the backhaul deadline: alloc (d_alloc, slot-accurate) | e2e (d_e2e, the paper's table)");
+  a.Field("split", c.allow_split, f::Bool(), "a robot may spread its PRBs over several slots");
+  a.Field("table_runs", c.table.runs, f::Int(2, 1'000'000'000),
+          "Monte-Carlo runs per QoC-table point");
+  a.Field("q_ul", c.table.q_ul, f::Real(0.0, 1.0), "uplink success probability");
+  a.Field("q_dl", c.table.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+  a.Field("threads", c.table.threads, f::Int(0, 4096), "worker threads (0: one per core)");
+  a.Field("seed", c.table.seed, f::Unsigned(), "base seed");
+  a.Section("backhaul", [&] { network::Fields(a, c.table.backhaul); });
+}
+
+// Checks the cell and everything the table needs, naming the field, before any work starts.
+core::Status ValidateScenario(const ScenarioConfig& config);
 
 }  // namespace qocsim::sim

@@ -47,9 +47,12 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
   } cases[] = {
       {"table --sigma 1", "--sigma"},    {"table --horizon 2parsecs", "--horizon"},
       {"table --period 10", "--period"}, {"table --curve wobbly", "--curve"},
-      {"table --law squash", "--law"},   {"table --runs 1", "runs"},
-      {"table --robots 1", "robots"},    {"table --pattern UXD --curve grid", "pattern"},
+      {"table --law squash", "--law"},   {"table --runs 1", "--runs"},
+      {"table --robots 1", "--robots"},  {"table --pattern UXD --curve grid", "--pattern"},
       {"table --runs many", "--runs"},   {"nosuchcommand", "nosuchcommand"},
+      {"table --bound squash", "--bound"}, {"table --q-ul 2", "--q-ul"},
+      {"table --square 0", "--square"},  {"table --law constant --mean -1ms", "--mean"},
+      {"table --sigma 0ms", "--sigma"},  {"table --topology random_geometric --radius 0", "--radius"},
   };
   for (const auto& c : cases) {
     const Outcome o = Qocsim(c.args + " --out " + dir.string());
@@ -102,11 +105,11 @@ TEST(Cli, DimensionAnswersFeasibleAndInfeasibleWithExitZero) {
         "\"feasible\": true", "\"suggestions\""}) {
     EXPECT_NE(ok.output.find(key), std::string::npos) << key << "\n" << ok.output;
   }
-  const Outcome no = Qocsim("dimension --method tbs --json");
+  const Outcome no = Qocsim("dimension --dimensioning tbs --json");
   ASSERT_EQ(no.code, 0) << no.output;
   EXPECT_NE(no.output.find("\"feasible\": false"), std::string::npos);
   EXPECT_NE(no.output.find("\"field\": \"robots\""), std::string::npos);
-  EXPECT_EQ(Qocsim("dimension --method tbs").code, 0);
+  EXPECT_EQ(Qocsim("dimension --dimensioning tbs").code, 0);
 }
 
 TEST(Cli, DimensionAndTbsBadInput) {
@@ -119,7 +122,7 @@ TEST(Cli, DimensionAndTbsBadInput) {
       {"dimension --mcs 31", "--mcs"},
       {"dimension --mcs-table 3", "--mcs-table"},
       {"dimension --payload 640", "--payload"},
-      {"dimension --method guess", "--method"},
+      {"dimension --dimensioning guess", "--dimensioning"},
       {"tbs --prbs 0 --mcs 7", "--prbs"},
       {"tbs --prbs 10 --qm 3 --rate 500", "--qm"},
       {"tbs --prbs 10 --qm 2 --rate 1200", "--rate"},
@@ -164,7 +167,7 @@ TEST(Cli, ScheduleAndPaperBadInput) {
     std::string args, must_mention;
   } cases[] = {
       {"schedule --scheme 5", "--scheme"},
-      {"schedule --rule sometimes", "--rule"},
+      {"schedule --reliability-rule sometimes", "--reliability-rule"},
       {"schedule --solver magic", "--solver"},
       {"schedule --sigma 1", "--sigma"},
       {"schedule --table-runs 1", "--table-runs"},

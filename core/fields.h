@@ -1,0 +1,77 @@
+#pragma once
+// Field lists: each config struct lists its fields once, as Drake's Serialize(Archive*) does:
+//   template <typename A> void Fields(A& a, FooConfig& c) {
+//     a.Field("runs", c.runs, fields::Int(2, 1'000'000'000), "Monte-Carlo runs per point");
+//   }
+// and every archive visits that list: the scene reader and writer (sim/scene.cc), the key lister
+// (docs), the command-line binder (app/field_flags.h). A field's default is the struct's own
+// member initializer; its kind parses and formats the text form, with the unit it must carry.
+// An archive provides Field(key, value, kind, help), List(key, values, kind, help) and
+// Section(key, visit).
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/result.h"
+#include "core/units.h"
+
+namespace qocsim::core::fields {
+
+// How a field of type T is read from text and written back (Format(Parse(s)) reads back equal).
+template <typename T>
+struct Kind {
+  std::function<Result<T>(const std::string&)> parse;
+  std::function<std::string(const T&)> format;
+  bool path = false;  // a file: relative to the scene that names it
+};
+
+Result<double> ParseReal(const std::string& text);
+Result<long long> ParseWhole(const std::string& text);
+std::string FormatReal(double value);
+
+Kind<int> Int(int min, int max);
+Kind<std::uint64_t> Unsigned();
+Kind<double> Real(double min, double max);
+Kind<TimeNs> Duration();
+Kind<double> Seconds();  // a duration with its unit, held as seconds
+Kind<bool> Bool();
+Kind<std::string> Text();
+Kind<std::string> Path();
+
+// An enumeration by its names.
+template <typename E>
+Kind<E> Choice(std::initializer_list<std::pair<const char*, E>> options) {
+  std::vector<std::pair<std::string, E>> list(options.begin(), options.end());
+  Kind<E> k;
+  k.parse = [list](const std::string& s) -> Result<E> {
+    std::string names;
+    for (const auto& [name, value] : list) {
+      if (s == name) return value;
+      names += (names.empty() ? "" : ", ") + name;
+    }
+    return BadInput("'" + s + "' is not one of: " + names);
+  };
+  k.format = [list](const E& v) {
+    for (const auto& [name, value] : list) {
+      if (v == value) return name;
+    }
+    return std::string("unknown");
+  };
+  return k;
+}
+
+// A type with its module's Parse and ToString.
+template <typename T, typename P, typename F>
+Kind<T> Parsed(P parse, F to_string) {
+  Kind<T> k;
+  k.parse = [parse](const std::string& s) -> Result<T> { return parse(s); };
+  k.format = [to_string](const T& v) { return std::string(to_string(v)); };
+  return k;
+}
+
+}  // namespace qocsim::core::fields
