@@ -13,7 +13,7 @@
 #include "scheduler/plan_io.h"
 #include "sim/ablation.h"
 #include "sim/recording.h"
-#include "sim/run.h"
+#include "sim/experiment.h"
 #include "sim/run_io.h"
 
 namespace qocsim::app {
@@ -70,23 +70,30 @@ core::Result<sim::SceneConfig> Load(const RunOptions& o) {
   return sim::LoadScene(o.scene, overrides);
 }
 
-int RunScene(const RunOptions& o) {
+// The scene of a command, checked whole (every model compiled) before any output exists.
+core::Result<sim::Experiment> Compile(const RunOptions& o) {
   auto scene = Load(o);
-  if (!scene.ok()) return ReportError(scene.error());
+  if (!scene.ok()) return scene.error();
+  return sim::CompileExperiment(*scene, sim::Stage::kModel);
+}
+
+int RunScene(const RunOptions& o) {
+  auto run = Compile(o);
+  if (!run.ok()) return ReportError(run.error());
   if (auto st = ValidateVideoOptions(o.video); !st.ok()) return ReportError(st.error());
+  const sim::SceneConfig* scene = &run->scene;
   const std::filesystem::path dir(o.out);
   if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
   std::fprintf(stderr, "qocsim run: %s: QoC table and slot plan...\n", o.scene.c_str());
-  auto run = sim::PrepareScene(*scene);
-  if (!run.ok()) return ReportError(run.error());
-  std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots.count,
+  if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
+  std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
-  run->setup.frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
-  auto result = sim::RunPrepared(*run, scene->robots.model, scene->simulation.seed);
+  auto result =
+      sim::RunExperiment(*run, scene->robots.model, scene->seed(),
+                         static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps)));
   if (!result.ok()) return ReportError(result.error());
-  const sim::Recording recording =
-      sim::MakeRecording(run->setup, *result, SlotTypes(run->scenario.problem.grid),
-                         run->scenario.problem.grid.slot_ns());
+  const sim::Recording recording = sim::MakeRecording(
+      run->loop, *result, SlotTypes(run->problem.grid), run->problem.grid.slot_ns());
   core::OutputSet outputs(dir);
   for (auto st : {outputs.Stage("trajectory.csv", sim::TrajectoryCsv(recording)),
                   outputs.Stage("recording.json", sim::RecordingJson(recording))}) {
@@ -96,12 +103,12 @@ int RunScene(const RunOptions& o) {
   for (auto st :
        {outputs.Stage("metrics.json", sim::MetricsJson(*run, *result, scene->robots.model)),
         outputs.Stage("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
-        outputs.Stage("plan.json", scheduler::PlanToJson(run->scenario.problem, run->plan)),
+        outputs.Stage("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
         outputs.Stage("scene.resolved.yaml", sim::SceneToYaml(*scene)),
         outputs.Stage("curves.svg",
                       render::RenderSvg(CurvesFigure(
                           {{sim::ToString(scene->robots.model), curve}},
-                          fmt::format("{} ({} robots, {})", o.scene, scene->robots.count,
+                          fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
                                       sim::ToString(scene->robots.model)))))}) {
     if (!st.ok()) return ReportError(st.error());
   }
@@ -116,29 +123,31 @@ int RunScene(const RunOptions& o) {
       "%ld collisions, %.2fx real time%s; wrote %s\n",
       o.scene.c_str(), f.auc, f.q, f.energy, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
       f.late, f.dl_lost, result->collisions,
-      core::ToSeconds(scene->simulation.horizon_ns) / std::max(result->wall_s, 1e-9),
+      core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
       result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());
   return result->diverged ? 1 : 0;
 }
 
 int Validate(const RunOptions& o) {
-  auto scene = Load(o);
-  if (!scene.ok()) return ReportError(scene.error());
+  auto run = Compile(o);
+  if (!run.ok()) return ReportError(run.error());
+  const sim::SceneConfig& scene = run->scene;
   std::printf("%s: valid (%d robots, model %s, scheme %d, pattern %s)\n", o.scene.c_str(),
-              scene->robots.count, sim::ToString(scene->robots.model),
-              static_cast<int>(scene->scheduler.scheme), scene->cell.grid.pattern.c_str());
+              scene.robots_count(), sim::ToString(scene.robots.model),
+              static_cast<int>(scene.scenario.scheme), scene.scenario.cell.grid.pattern.c_str());
   return 0;
 }
 
 int Ablation(const RunOptions& o) {
-  auto scene = Load(o);
-  if (!scene.ok()) return ReportError(scene.error());
+  auto prepared = Compile(o);
+  if (!prepared.ok()) return ReportError(prepared.error());
   if (o.seeds < 2)
     return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.seeds), "--seeds"));
   const std::filesystem::path dir(o.out);
   if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
-  auto prepared = sim::PrepareScene(*scene);
-  if (!prepared.ok()) return ReportError(prepared.error());
+  if (auto st = sim::CompileTo(*prepared, sim::Stage::kLoop); !st.ok()) {
+    return ReportError(st.error());
+  }
   Progress progress("qocsim ablation", "runs");
   auto result = sim::RunAblation(*prepared, o.seeds, [&](std::size_t done, std::size_t total) {
     progress.Update(done, total);

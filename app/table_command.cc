@@ -26,26 +26,24 @@ int RunTable(TableOptions& o, const std::string& command_line) {
   control::QocTableConfig* config = &o.config;
   config->backhaul.hi_ns = config->consensus.period_ns;  // D_back confined to [0, tau]
   // Everything is validated before any output exists.
-  if (auto st = control::ValidateQocTableConfig(*config); !st.ok()) {
-    return ReportError(AsFlag(st.error()));
-  }
+  auto model = control::CompileQocTable(*config);
+  if (!model.ok()) return ReportError(AsFlag(model.error()));
   const std::filesystem::path out_dir(o.out);
   if (auto st = core::EnsureDirectory(out_dir); !st.ok()) return ReportError(st.error());
 
   Progress progress("qocsim table", "runs");
-  auto table = control::ComputeQocTable(
-      *config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
-  if (!table.ok()) return ReportError(table.error());
+  const control::QocTable table = control::ComputeQocTable(
+      *model, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
 
   core::OutputSet outputs(out_dir);
-  for (auto st : {outputs.Stage("table.csv", control::TableToCsv(*table)),
-                  outputs.Stage("table.json", control::TableToJson(*table, *config, command_line)),
-                  outputs.Stage("table.svg", render::RenderSvg(TableFigure(*table, *config)))}) {
+  for (auto st : {outputs.Stage("table.csv", control::TableToCsv(table)),
+                  outputs.Stage("table.json", control::TableToJson(table, *config, command_line)),
+                  outputs.Stage("table.svg", render::RenderSvg(TableFigure(table, *config)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
   std::printf("wrote %s/table.csv, table.json, table.svg (%zu points, AUC_max %.6g s)\n",
-              o.out.c_str(), table->rows.size(), table->auc_max);
+              o.out.c_str(), table.rows.size(), table.auc_max);
   return 0;
 }
 

@@ -13,11 +13,7 @@ namespace {
 
 using core::BadInput;
 
-struct Point {
-  TableRow row;  // identity filled in; statistics after the runs
-  LoopParams loop;
-  std::uint64_t key;  // (curve, index within curve): independent of the other curves asked
-};
+using Point = TablePoint;
 
 // What a table point keeps of one run.
 struct RunSummary {
@@ -128,9 +124,10 @@ std::vector<std::pair<int, int>> ReachableDelayPairs(const network::SlotGrid& gr
   return {pairs.begin(), pairs.end()};
 }
 
-core::Status ValidateQocTableConfig(const QocTableConfig& c) {
-  auto model = ConsensusModel::Make(c.consensus);
-  if (!model.ok()) return model.error();
+namespace {
+
+// The parameter checks of a table; the models it needs are checked as they are built.
+core::Status CheckParameters(const QocTableConfig& c) {
   if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
   if (!(c.square_side > 0.0)) return BadInput("must be > 0", "square");
   if (c.curves.empty()) return BadInput("no curve asked for", "curve");
@@ -138,52 +135,55 @@ core::Status ValidateQocTableConfig(const QocTableConfig& c) {
   for (auto [q, name] : {std::pair{c.q_ul, "q_ul"}, std::pair{c.q_dl, "q_dl"}}) {
     if (!(q >= 0.0 && q <= 1.0)) return BadInput(fmt::format("must be in [0, 1], got {}", q), name);
   }
-  network::SlotGridConfig grid_config = c.slot_grid;
-  grid_config.period_ns = c.consensus.period_ns;
-  auto grid = network::SlotGrid::Make(grid_config);
-  if (!grid.ok()) return grid.error();
-  auto backhaul = network::MakeDelayLaw(c.backhaul);
-  if (!backhaul.ok()) return backhaul.error();
   return core::Ok{};
-}
-
-namespace {
-
-// The validated model and the points of a table, in output order.
-struct CompiledTable {
-  ConsensusModel model;
-  std::vector<Point> points;
-  std::string backhaul;
-};
-
-core::Result<CompiledTable> CompileTable(const QocTableConfig& c) {
-  QOCSIM_TRY(ValidateQocTableConfig(c));
-  network::SlotGridConfig grid_config = c.slot_grid;
-  grid_config.period_ns = c.consensus.period_ns;
-  const network::SlotGrid grid = *network::SlotGrid::Make(grid_config);
-  const auto backhaul = *network::MakeDelayLaw(c.backhaul);
-  auto points = MakePoints(c, grid, *backhaul);
-  if (!points.ok()) return points.error();
-  return CompiledTable{*ConsensusModel::Make(c.consensus), std::move(*points),
-                       backhaul->Describe()};
 }
 
 }  // namespace
 
+core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
+                                            std::shared_ptr<const network::DelayLaw> backhaul) {
+  auto model = ConsensusModel::Make(c.consensus);
+  if (!model.ok()) return model.error();
+  QOCSIM_TRY(CheckParameters(c));
+  network::SlotGridConfig grid_config = c.slot_grid;
+  grid_config.period_ns = c.consensus.period_ns;  // tau is the consensus model's
+  auto grid = network::SlotGrid::Make(grid_config);
+  if (!grid.ok()) return grid.error();
+  if (!backhaul) {
+    auto law = network::MakeDelayLaw(c.backhaul);
+    if (!law.ok()) return law.error();
+    backhaul = std::move(*law);
+  }
+  auto points = MakePoints(c, *grid, *backhaul);
+  if (!points.ok()) return points.error();
+  return QocTableModel{c, std::move(*model), std::move(backhaul), std::move(*points)};
+}
+
+core::Status ValidateQocTableConfig(const QocTableConfig& c) {
+  auto model = CompileQocTable(c);
+  if (!model.ok()) return model.error();
+  return core::Ok{};
+}
+
 core::Result<QocTable> ComputeQocTable(const QocTableConfig& c, const ProgressFn& progress) {
-  auto compiled = CompileTable(c);
-  if (!compiled.ok()) return compiled.error();
-  const std::vector<Point>& points = compiled->points;
+  auto model = CompileQocTable(c);
+  if (!model.ok()) return model.error();
+  return ComputeQocTable(*model, progress);
+}
+
+QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress) {
+  const QocTableConfig& c = model.config;
+  const std::vector<Point>& points = model.points;
   const std::size_t runs = static_cast<std::size_t>(c.runs);
   const std::vector<RunSummary> summaries = RunMonteCarlo<RunSummary>(
       points.size(), runs, c.threads,
       [&](std::size_t j, std::size_t r) {
-        return Summarise(SimulatePoint(c, compiled->model, points[j], r));
+        return Summarise(SimulatePoint(c, model.consensus, points[j], r));
       },
       progress);
 
   QocTable table;
-  table.backhaul = compiled->backhaul;
+  table.backhaul = model.backhaul->Describe();
   for (std::size_t j = 0; j < points.size(); ++j) {
     TableRow row = points[j].row;
     double auc_sum = 0.0, energy_sum = 0.0;
@@ -216,10 +216,10 @@ core::Result<QocTable> ComputeQocTable(const QocTableConfig& c, const ProgressFn
 
 core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t point,
                                         std::size_t run) {
-  auto compiled = CompileTable(c);
-  if (!compiled.ok()) return compiled.error();
-  if (point >= compiled->points.size()) return BadInput("no such table point", "point");
-  return SimulatePoint(c, compiled->model, compiled->points[point], run);
+  auto model = CompileQocTable(c);
+  if (!model.ok()) return model.error();
+  if (point >= model->points.size()) return BadInput("no such table point", "point");
+  return SimulatePoint(c, model->consensus, model->points[point], run);
 }
 
 const char* ToString(Curve curve) {

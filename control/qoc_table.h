@@ -3,6 +3,7 @@
 // delay and reliability, its 95% confidence interval, and the QoC derived from it.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,10 +57,30 @@ struct QocTable {
   std::string backhaul;  // the delay law, described
 };
 
-// Checks every parameter (naming the field) without computing anything.
+// One point of a table: its row identity and loop, and the key its streams derive from.
+struct TablePoint {
+  TableRow row;  // identity filled in; statistics after the runs
+  LoopParams loop;
+  std::uint64_t key;  // (curve, index within curve): independent of the other curves asked
+};
+
+// A table ready to run: the checked config, the consensus model (N, tau, T), the backhaul law
+// and the points in row order. Immutable; shared by the worker threads.
+struct QocTableModel {
+  QocTableConfig config;
+  ConsensusModel consensus;
+  std::shared_ptr<const network::DelayLaw> backhaul;
+  std::vector<TablePoint> points;
+};
+
+// Checks every parameter (naming the field) and builds the model. `backhaul`, when given, is the
+// law already built from config.backhaul (an empirical histogram is then not read again).
+core::Result<QocTableModel> CompileQocTable(
+    const QocTableConfig& config, std::shared_ptr<const network::DelayLaw> backhaul = {});
 core::Status ValidateQocTableConfig(const QocTableConfig& config);
 
 // progress(done, total) is called serialised as runs complete.
+QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress = {});
 core::Result<QocTable> ComputeQocTable(const QocTableConfig& config,
                                        const ProgressFn& progress = {});
 

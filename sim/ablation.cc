@@ -29,24 +29,24 @@ const std::vector<AblationLevel>& AblationLevels() {
   return levels;
 }
 
-core::Result<AblationResult> RunAblation(const SceneRun& prepared, int seeds,
+core::Result<AblationResult> RunAblation(const Experiment& experiment, int seeds,
                                          const control::ProgressFn& progress) {
   if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds");
   const std::vector<AblationLevel>& levels = AblationLevels();
-  const std::uint64_t seed = prepared.scene.simulation.seed;
+  const std::uint64_t seed = experiment.scene.seed();
   const std::vector<SeedRun> runs = control::RunMonteCarlo<SeedRun>(
       levels.size(), static_cast<std::size_t>(seeds), 0,
       [&](std::size_t l, std::size_t k) {
-        SceneRun run = prepared;
-        run.setup.agv.collisions = levels[l].collisions;
-        return SeedRun{RunPrepared(run, levels[l].model, seed + k)};
+        Experiment level = experiment;
+        level.loop.agv.collisions = levels[l].collisions;
+        return SeedRun{RunExperiment(level, levels[l].model, seed + k)};
       },
       progress);
   AblationResult out;
-  out.scene = prepared.scene.source;
-  out.robots = prepared.scene.robots.count;
+  out.scene = experiment.scene.source;
+  out.robots = experiment.scene.robots_count();
   out.seeds = seeds;
-  const double horizon = core::ToSeconds(prepared.scene.simulation.horizon_ns);
+  const double horizon = core::ToSeconds(experiment.scene.horizon_ns());
   for (std::size_t l = 0; l < levels.size(); ++l) {
     LevelResult lr{levels[l], {}, {}, {}, {}, 0.0, 0.0, {}};
     std::vector<double> auc, q, energy, settling;

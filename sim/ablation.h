@@ -7,7 +7,7 @@
 
 #include "control/monte_carlo.h"
 #include "sim/closed_loop.h"
-#include "sim/run.h"
+#include "sim/experiment.h"
 
 namespace qocsim::sim {
 
@@ -36,7 +36,7 @@ struct AblationResult {
 };
 
 // Seeds scene seed, seed + 1, ..., seed + seeds - 1 at every level.
-core::Result<AblationResult> RunAblation(const SceneRun& prepared, int seeds,
+core::Result<AblationResult> RunAblation(const Experiment& experiment, int seeds,
                                          const control::ProgressFn& progress = {});
 
 std::string AblationCsv(const AblationResult& result);

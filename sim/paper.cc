@@ -60,7 +60,7 @@ core::Result<PaperResults> RunPaper(const PaperConfig& config,
             ec.square_side = sc.table.square_side;
             ec.q_ul = sc.table.q_ul;
             ec.q_dl = sc.table.q_dl;
-            ec.backhaul = TableConfigFor(sc).backhaul;
+            ec.backhaul = built->backhaul;
             ec.rule = rule;
             ec.auc_max = built->table.auc_max;
             auto eval = EvaluatePlan(problem, *plan, ec);

@@ -24,8 +24,8 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
   k.sample_offset_ns = problem.grid.SlotStart(plan.s0);
   auto model = control::ConsensusModel::Make(k);
   if (!model.ok()) return model.error();
-  auto backhaul = network::MakeDelayLaw(c.backhaul);
-  if (!backhaul.ok()) return backhaul.error();
+  if (!c.backhaul) return core::BadInput("no backhaul delay law", "backhaul");
+  const network::DelayLaw& backhaul = *c.backhaul;
   if (c.runs < 2) return core::BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
 
   std::vector<control::LoopParams> loops;
@@ -34,7 +34,7 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     const core::TimeNs deadline =
         c.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
     loops.push_back(control::LoopParams::Decomposed(
-        r.d_e2e_ns, c.q_ul, (*backhaul)->Cdf(core::ToSeconds(deadline)), c.q_dl));
+        r.d_e2e_ns, c.q_ul, backhaul.Cdf(core::ToSeconds(deadline)), c.q_dl));
     out.qoc_pred_mean += r.q;
     out.delay_mean_ms += core::ToMs(r.d_e2e_ns);
   }

@@ -3,6 +3,7 @@
 // planned delay and reliability (not only the table lookup), sampling at the plan's first UL
 // slot. Gives the simulated QoC beside the plan's prediction.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "control/consensus.h"
@@ -18,7 +19,7 @@ struct PlanEvaluationConfig {
   unsigned threads = 0;
   double square_side = 20.0;
   double q_ul = 0.99, q_dl = 0.99;
-  network::DelayLawConfig backhaul;
+  std::shared_ptr<const network::DelayLaw> backhaul;  // D_back, the scenario's
   scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
   double auc_max = 1.0;  // the QoC table's: Q_i = (AUC_max - AUC_i) / AUC_max
 };

@@ -74,8 +74,7 @@ std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
   return out;
 }
 
-std::string MetricsJson(const SceneRun& run, const ClosedLoopResult& r,
-                        RobotModel model) {
+std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model) {
   const FleetSummary f = Summarise(r);
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < r.robots.size(); ++i) {
@@ -92,14 +91,14 @@ std::string MetricsJson(const SceneRun& run, const ClosedLoopResult& r,
                       {"late", o.late},
                       {"downlink_lost", o.downlink_lost},
                       {"d_e2e_ms", core::ToMs(run.plan.robots[i].d_e2e_ns)},
-                      {"p", run.setup.loops[i].p}});
+                      {"p", run.loop.loops[i].p}});
   }
-  const double horizon = core::ToSeconds(run.scene.simulation.horizon_ns);
+  const double horizon = core::ToSeconds(run.scene.horizon_ns());
   ordered_json doc = {
       {"qocsim_version", QOCSIM_VERSION},
       {"scene", run.scene.source},
       {"model", ToString(model)},
-      {"seed", run.scene.simulation.seed},
+      {"seed", run.scene.seed()},
       {"fleet",
        {{"auc_mean", Num(f.auc)},
         {"qoc_mean", f.q},
@@ -119,13 +118,13 @@ std::string MetricsJson(const SceneRun& run, const ClosedLoopResult& r,
       // The only part that changes from one identical run to the next.
       {"timing", {{"wall_s", r.wall_s}, {"real_time_factor", horizon / std::max(r.wall_s, 1e-9)}}},
       {"plan",
-       {{"scheme", static_cast<int>(run.scenario.problem.scheme)},
+       {{"scheme", static_cast<int>(run.problem.scheme)},
         {"objective", run.plan.objective},
         {"solver", run.plan.solver},
         {"status", scheduler::ToString(run.plan.status)},
         {"s0", run.plan.s0},
         {"su", run.plan.su}}},
-      {"auc_max", run.scenario.table.auc_max},
+      {"auc_max", run.table.auc_max},
       {"robots", robots}};
   return doc.dump(2) + "\n";
 }

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "sim/closed_loop.h"
-#include "sim/run.h"
+#include "sim/experiment.h"
 
 namespace qocsim::sim {
 
@@ -28,6 +28,7 @@ std::string CurvesCsv(const ClosedLoopResult& result, bool per_robot);
 
 // metrics.json: per robot and for the fleet; the timing block is the only part that changes
 // from one identical run to the next.
-std::string MetricsJson(const SceneRun& run, const ClosedLoopResult& result, RobotModel model);
+std::string MetricsJson(const Experiment& experiment, const ClosedLoopResult& result,
+                        RobotModel model);
 
 }  // namespace qocsim::sim

@@ -15,38 +15,65 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
   return t;
 }
 
+core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const LocateError& locate) {
+  auto in = [&](const char* section, const core::Error& e) {
+    return locate ? locate(section, e) : e;
+  };
+  ScenarioModel m;
+  auto grid = network::SlotGrid::Make(c.cell.grid);
+  if (!grid.ok()) return in("network", grid.error());
+  m.grid = std::move(*grid);
+  auto dim = network::Dimension(c.cell);
+  if (!dim.ok()) return in("network", dim.error());
+  if (dim->ul.prb_per_robot == 0 || dim->dl.prb_per_robot == 0) {
+    return in("network", core::BadInput(
+                             "one robot's packet does not fit in a slot at this MCS and bandwidth",
+                             "mcs"));
+  }
+  m.dimensioning = std::move(*dim);
+  const control::QocTableConfig table = TableConfigFor(c);
+  auto law = network::MakeDelayLaw(table.backhaul);
+  if (!law.ok()) return in("network.backhaul", law.error());
+  m.backhaul = std::move(*law);
+  auto compiled = control::CompileQocTable(table, m.backhaul);
+  if (!compiled.ok()) return in("controller", compiled.error());
+  m.table = std::move(*compiled);
+  return m;
+}
+
 core::Status ValidateScenario(const ScenarioConfig& c) {
-  if (auto dim = network::Dimension(c.cell); !dim.ok()) return dim.error();
-  return control::ValidateQocTableConfig(TableConfigFor(c));
+  auto m = CompileScenario(c);
+  if (!m.ok()) return m.error();
+  return core::Ok{};
+}
+
+core::Result<scheduler::SlotProblem> MakeSlotProblem(const ScenarioConfig& c,
+                                                     const ScenarioModel& m,
+                                                     const control::QocTable& table) {
+  auto lookup = scheduler::QocLookup::FromTable(table, c.rule, m.grid.slot_ns());
+  if (!lookup.ok()) return lookup.error();
+  scheduler::SlotProblem p;
+  p.grid = m.grid;
+  p.capacity = m.dimensioning.prb_capacity;
+  p.robots.assign(c.cell.robots,
+                  {m.dimensioning.ul.prb_per_robot, m.dimensioning.dl.prb_per_robot});
+  p.qoc = std::move(*lookup);
+  p.scheme = c.scheme;
+  p.allow_split = c.allow_split;
+  return p;
 }
 
 core::Result<Scenario> BuildScenario(const ScenarioConfig& c,
                                      const control::QocTable* table_override) {
+  auto m = CompileScenario(c);
+  if (!m.ok()) return m.error();
   Scenario s;
-  auto dim = network::Dimension(c.cell);
-  if (!dim.ok()) return dim.error();
-  s.dimensioning = *dim;
-  if (dim->ul.prb_per_robot == 0 || dim->dl.prb_per_robot == 0) {
-    return core::BadInput("one robot's packet does not fit in a slot at this MCS and bandwidth",
-                          "mcs");
-  }
-  auto grid = network::SlotGrid::Make(c.cell.grid);
-  if (!grid.ok()) return grid.error();
-  if (table_override) {
-    s.table = *table_override;
-  } else {
-    auto table = control::ComputeQocTable(TableConfigFor(c));
-    if (!table.ok()) return table.error();
-    s.table = std::move(*table);
-  }
-  auto lookup = scheduler::QocLookup::FromTable(s.table, c.rule, grid->slot_ns());
-  if (!lookup.ok()) return lookup.error();
-  s.problem.grid = *grid;
-  s.problem.capacity = dim->prb_capacity;
-  s.problem.robots.assign(c.cell.robots, {dim->ul.prb_per_robot, dim->dl.prb_per_robot});
-  s.problem.qoc = std::move(*lookup);
-  s.problem.scheme = c.scheme;
-  s.problem.allow_split = c.allow_split;
+  s.dimensioning = m->dimensioning;
+  s.backhaul = m->backhaul;
+  s.table = table_override ? *table_override : control::ComputeQocTable(m->table);
+  auto problem = MakeSlotProblem(c, *m, s.table);
+  if (!problem.ok()) return problem.error();
+  s.problem = std::move(*problem);
   return s;
 }
 

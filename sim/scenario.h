@@ -2,6 +2,9 @@
 // One scheduling scenario (the paper's §IV set-up): the cell is dimensioned (PRBs per robot and
 // per slot), the QoC table of the reliability rule is computed on the pattern's slot grid, and
 // the slot problem is assembled from both.
+#include <functional>
+#include <memory>
+
 #include "control/qoc_table.h"
 #include "network/dimensioning.h"
 #include "scheduler/slot_problem.h"
@@ -17,13 +20,37 @@ struct ScenarioConfig {
   bool allow_split = true;
 };
 
+// A scenario ready to schedule, each part built once: the dimensioned cell, the slot grid, the
+// backhaul law and the QoC table of the reliability rule, compiled (not yet computed).
+struct ScenarioModel {
+  network::DimensioningResult dimensioning;
+  network::SlotGrid grid;
+  std::shared_ptr<const network::DelayLaw> backhaul;
+  control::QocTableModel table;
+};
+
+// Where a library error goes: `section` is the group of keys its field belongs to ("network",
+// "network.backhaul", "controller"); a scene turns that into its key and file:line.
+using LocateError = std::function<core::Error(const char* section, const core::Error& error)>;
+
+// Checks the cell and everything the table needs, naming the field, and builds the model.
+core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& config,
+                                            const LocateError& locate = {});
+core::Status ValidateScenario(const ScenarioConfig& config);
+
+// The slot problem of a compiled scenario with its computed table.
+core::Result<scheduler::SlotProblem> MakeSlotProblem(const ScenarioConfig& config,
+                                                     const ScenarioModel& model,
+                                                     const control::QocTable& table);
+
 struct Scenario {
   network::DimensioningResult dimensioning;
+  std::shared_ptr<const network::DelayLaw> backhaul;
   control::QocTable table;
   scheduler::SlotProblem problem;
 };
 
-// Dimensions the cell, computes the table (grid curve for alloc, stochastic curve for e2e) and
+// Compiles the scenario, computes the table (grid curve for alloc, stochastic curve for e2e) and
 // builds the problem. `table_override`, when given, is used instead of computing one.
 core::Result<Scenario> BuildScenario(const ScenarioConfig& config,
                                      const control::QocTable* table_override = nullptr);
@@ -53,8 +80,5 @@ void Fields(A& a, ScenarioConfig& c) {
   a.Field("seed", c.table.seed, f::Unsigned(), "base seed");
   a.Section("backhaul", [&] { network::Fields(a, c.table.backhaul); });
 }
-
-// Checks the cell and everything the table needs, naming the field, before any work starts.
-core::Status ValidateScenario(const ScenarioConfig& config);
 
 }  // namespace qocsim::sim

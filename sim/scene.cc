@@ -39,7 +39,7 @@ template <typename A>
 void SceneFields(A& a, SceneConfig& s) {
   a.Section("robots", [&] {
     RobotsConfig& r = s.robots;
-    a.Field("count", r.count, f::Int(2, 1'000'000), "N, the fleet size");
+    a.Field("count", s.scenario.cell.robots, f::Int(2, 1'000'000), "N, the fleet size");
     a.Field("layout", r.layout,
             f::Choice<Layout>(
                 {{"uniform", Layout::kUniform}, {"grid", Layout::kGrid}, {"csv", Layout::kCsv}}),
@@ -73,33 +73,34 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("radius", c.radius, f::Real(0.0, 1e300), "circle radius [m] (0: sized to fit)");
     a.Field("spacing", c.spacing, f::Real(1e-3, 1e300), "grid spacing [m]");
   });
-  a.Section("controller", [&] { control::ControllerFields(a, s.controller); });
+  ScenarioConfig& sc = s.scenario;
+  a.Section("controller", [&] { control::ControllerFields(a, sc.table.consensus); });
   a.Section("network", [&] {
-    network::CellFields(a, s.cell);
-    a.Field("q_ul", s.q_ul, f::Real(0.0, 1.0), "uplink success probability");
-    a.Field("q_dl", s.q_dl, f::Real(0.0, 1.0), "downlink success probability");
-    a.Field("reliability_rule", s.rule,
+    network::CellFields(a, sc.cell);
+    a.Field("q_ul", sc.table.q_ul, f::Real(0.0, 1.0), "uplink success probability");
+    a.Field("q_dl", sc.table.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+    a.Field("reliability_rule", sc.rule,
             f::Parsed<scheduler::ReliabilityRule>(
                 scheduler::ParseReliabilityRule,
                 [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
             "the backhaul deadline: alloc (d_alloc) | e2e (d_e2e)");
-    a.Section("backhaul", [&] { network::Fields(a, s.backhaul); });
+    a.Section("backhaul", [&] { network::Fields(a, sc.table.backhaul); });
   });
   a.Section("scheduler", [&] {
-    SchedulerConfig& c = s.scheduler;
-    a.Field("scheme", c.scheme, SchemeKind(),
+    a.Field("scheme", sc.scheme, SchemeKind(),
             "1 max QoC, 2 min delay, 3 max delay, 4 min delay with Q > 0");
-    scheduler::Fields(a, c.solve);
-    a.Field("table_runs", c.table_runs, f::Int(2, 1'000'000'000),
+    scheduler::Fields(a, s.solve);
+    a.Field("table_runs", sc.table.runs, f::Int(2, 1'000'000'000),
             "Monte-Carlo runs per QoC-table point behind the plan");
-    a.Field("split", c.allow_split, f::Bool(), "a robot may spread its PRBs over several slots");
+    a.Field("split", sc.allow_split, f::Bool(), "a robot may spread its PRBs over several slots");
   });
   a.Section("simulation", [&] {
-    SimulationConfig& c = s.simulation;
-    a.Field("horizon", c.horizon_ns, f::Duration(), "T");
-    a.Field("physics_dt", c.physics_dt_ns, f::Duration(),
+    a.Field("horizon", sc.table.consensus.horizon_ns, f::Duration(),
+            "T, of the closed loop and of the QoC table behind the plan");
+    a.Field("physics_dt", s.physics_dt_ns, f::Duration(),
             "physics step: divides or is a multiple of the slot, divides the period");
-    a.Field("seed", c.seed, f::Unsigned(), "layouts, headings, table and packet trace derive from it");
+    a.Field("seed", sc.table.seed, f::Unsigned(),
+            "layouts, headings, table and packet trace derive from it");
   });
   a.Section("outputs", [&] {
     a.Field("per_robot_curves", s.per_robot_curves, f::Bool(), "per-robot columns in curves.csv");
@@ -175,16 +176,10 @@ class YamlReader {
     return status_;
   }
 
-  // The location of `field` for a cross-field check: its line, or the section's.
-  std::string Where(const std::string& field) const {
-    if (overridden_.count(field)) return "--set " + field;
-    for (std::string f = field;; f = f.substr(0, f.rfind('.'))) {  // the key, or its section
-      if (const auto it = marks_.find(f); it != marks_.end()) return it->second;
-      if (f.find('.') == std::string::npos) return file_;
-    }
-  }
-  core::Error FailAt(const std::string& field, const std::string& problem) const {
-    return BadInput(fmt::format("{}: {}", field, problem), Where(field));
+  // Every key given (and every section), with its location.
+  std::map<std::string, std::string> TakeLocations() {
+    for (const std::string& field : overridden_) marks_[field] = "--set " + field;
+    return std::move(marks_);
   }
 
  private:
@@ -325,48 +320,19 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment,
   return core::Ok{};
 }
 
-// Cross-field checks, each reported at the key that has to change. Library checks name their
-// own field ("sigma", "pattern"); the scene knows the section that field sits in.
-Status CheckScene(const YamlReader& r, SceneConfig& s) {
-  RobotsConfig& rc = s.robots;
-  network::DimensioningConfig& cell = s.cell;
-  // A library error names its own field ("sigma"), or a file it read (file:line).
-  auto in = [&](const char* section, const core::Error& e) {
-    const bool is_field = !e.where.empty() && e.where.find_first_of("/:") == std::string::npos;
-    return is_field ? r.FailAt(fmt::format("{}.{}", section, e.where), e.message) : e;
-  };
-  if (!rc.sinr_db.empty() && rc.sinr_db.size() != 1 &&
-      static_cast<int>(rc.sinr_db.size()) != rc.count) {
-    return r.FailAt("robots.sinr_db", fmt::format("give one value or one per robot ({}), got {}",
-                                                  rc.count, rc.sinr_db.size()));
+// The checks between keys that need no model (the models check the rest when compiled).
+Status CheckScene(const SceneConfig& s) {
+  const RobotsConfig& rc = s.robots;
+  const int n = s.robots_count();
+  if (!rc.sinr_db.empty() && rc.sinr_db.size() != 1 && static_cast<int>(rc.sinr_db.size()) != n) {
+    return s.Fail("robots.sinr_db",
+                  fmt::format("give one value or one per robot ({}), got {}", n, rc.sinr_db.size()));
   }
   if (rc.layout == Layout::kCsv && rc.csv.empty()) {
-    return r.FailAt("robots.csv", "layout csv needs a file");
+    return s.Fail("robots.csv", "layout csv needs a file");
   }
-  cell.robots = rc.count;
-  auto grid = network::SlotGrid::Make(cell.grid);
-  if (!grid.ok()) return in("network", grid.error());
-  const core::TimeNs h = grid->slot_ns(), dt = s.simulation.physics_dt_ns;
-  if (dt <= 0 || (h % dt != 0 && dt % h != 0)) {
-    return r.FailAt("simulation.physics_dt",
-                    fmt::format("must divide the {} slot or be a multiple of it, got {}",
-                                core::FormatDuration(h), core::FormatDuration(dt)));
-  }
-  if (dt > cell.grid.period_ns || cell.grid.period_ns % dt != 0) {
-    return r.FailAt("simulation.physics_dt", "must divide the control period");
-  }
-  if (s.simulation.horizon_ns <= 0) return r.FailAt("simulation.horizon", "must be > 0");
-  if (auto d = network::Dimension(cell); !d.ok()) return in("network", d.error());
-  s.backhaul.lo_ns = 0;
-  s.backhaul.hi_ns = cell.grid.period_ns;
-  if (auto law = network::MakeDelayLaw(s.backhaul); !law.ok()) {
-    return in("network.backhaul", law.error());
-  }
-  control::ConsensusConfig& k = s.controller;
-  k.robots = rc.count;
-  k.period_ns = cell.grid.period_ns;
-  k.horizon_ns = s.simulation.horizon_ns;
-  if (auto m = control::ConsensusModel::Make(k); !m.ok()) return in("controller", m.error());
+  if (s.horizon_ns() <= 0) return s.Fail("simulation.horizon", "must be > 0");
+  if (s.physics_dt_ns <= 0) return s.Fail("simulation.physics_dt", "must be > 0");
   return core::Ok{};
 }
 
@@ -396,7 +362,8 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
   YamlReader reader(root, path, overridden);
   SceneFields(reader, scene);
   QOCSIM_TRY(reader.Finish());
-  QOCSIM_TRY(CheckScene(reader, scene));
+  scene.locations = reader.TakeLocations();
+  QOCSIM_TRY(CheckScene(scene));
   return scene;
 }
 
@@ -406,6 +373,17 @@ std::string SceneToYaml(const SceneConfig& scene) {
   SceneFields(writer, copy);
   return fmt::format("# Resolved by qocsim {} from {}\n{}", QOCSIM_VERSION, scene.source,
                      writer.Take());
+}
+
+std::string SceneConfig::Where(const std::string& field) const {
+  for (std::string f = field;; f = f.substr(0, f.rfind('.'))) {  // the key, or its section
+    if (const auto it = locations.find(f); it != locations.end()) return it->second;
+    if (f.find('.') == std::string::npos) return source;
+  }
+}
+
+core::Error SceneConfig::Fail(const std::string& field, const std::string& problem) const {
+  return BadInput(fmt::format("{}: {}", field, problem), Where(field));
 }
 
 std::string SceneKeys() {

@@ -3,6 +3,7 @@
 // the single place a scene is validated: an unknown key or a bad value is an error naming the
 // field with file:line.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -12,14 +13,15 @@
 #include "network/dimensioning.h"
 #include "scheduler/solvers.h"
 #include "sim/closed_loop.h"
+#include "sim/scenario.h"
 
 namespace qocsim::sim {
 
 enum class Layout { kUniform, kGrid, kCsv };
 enum class Formation { kNone, kCircle, kGrid };
 
+// The fleet: its size is the scenario's (scenario.cell.robots), everything else is here.
 struct RobotsConfig {
-  int count = 80;
   Layout layout = Layout::kUniform;
   double square = 20.0;  // uniform: side of the square [m]
   double spacing = 2.0;  // grid layout spacing [m]
@@ -41,32 +43,30 @@ struct FormationConfig {
   double spacing = 1.5;  // grid spacing [m]
 };
 
-struct SimulationConfig {
-  core::TimeNs horizon_ns = 2 * core::kNsPerS;
-  core::TimeNs physics_dt_ns = core::kNsPerMs;  // a divisor or multiple of the slot
-  std::uint64_t seed = 1;
-};
-
-struct SchedulerConfig {
-  scheduler::Scheme scheme = scheduler::Scheme::kMaxQoc;
-  scheduler::SolveOptions solve;
-  int table_runs = 300;  // Monte-Carlo runs per QoC-table point behind the plan
-  bool allow_split = true;
-};
-
+// A whole experiment. Each quantity has one home: N is scenario.cell.robots, tau
+// scenario.cell.grid.period_ns, T scenario.table.consensus.horizon_ns (the closed loop's and the
+// table's), the seed scenario.table.seed.
 struct SceneConfig {
+  SceneConfig() { scenario.table.runs = 300; }  // a scene's plan needs a smaller table
+
   std::string source;  // the file it was read from
+  // Where each key was given ("file:line" or "--set key"), for errors found after reading.
+  std::map<std::string, std::string> locations;
   RobotsConfig robots;
   FormationConfig formation;
-  control::ConsensusConfig
-      controller;                    // kappa, topology, on_loss (robots/period/horizon filled in)
-  network::DimensioningConfig cell;  // bandwidth, mu, period, pattern, MCS, payload, method
-  double q_ul = 0.99, q_dl = 0.99;
-  scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
-  network::DelayLawConfig backhaul;
-  SchedulerConfig scheduler;
-  SimulationConfig simulation;
+  ScenarioConfig scenario;  // cell, controller, links, backhaul, rule, scheme, split, table
+  scheduler::SolveOptions solve;
+  core::TimeNs physics_dt_ns = core::kNsPerMs;  // a divisor or multiple of the slot
   bool per_robot_curves = false;
+
+  int robots_count() const { return scenario.cell.robots; }
+  core::TimeNs period_ns() const { return scenario.cell.grid.period_ns; }
+  core::TimeNs horizon_ns() const { return scenario.table.consensus.horizon_ns; }
+  std::uint64_t seed() const { return scenario.table.seed; }
+  // The location of `field` (a dotted key): its own, its section's, or the file.
+  std::string Where(const std::string& field) const;
+  // An error at `field`: "field: problem", located.
+  core::Error Fail(const std::string& field, const std::string& problem) const;
 };
 
 // Reads a scene; `overrides` are "dotted.key=value" pairs applied on top (--set).

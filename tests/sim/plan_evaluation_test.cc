@@ -39,8 +39,10 @@ TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
   PlanEvaluationConfig c;
   c.runs = 6;
   c.q_ul = c.q_dl = 1.0;
-  c.backhaul.kind = network::DelayLawKind::kConstant;
-  c.backhaul.mean_ns = 0;
+  network::DelayLawConfig constant;
+  constant.kind = network::DelayLawKind::kConstant;
+  constant.mean_ns = 0;
+  c.backhaul = *network::MakeDelayLaw(constant);
   c.rule = scheduler::ReliabilityRule::kE2e;
   c.auc_max = table->auc_max;
   const auto eval = EvaluatePlan(problem, plan, c);

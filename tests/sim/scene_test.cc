@@ -1,5 +1,7 @@
 #include "sim/scene.h"
 
+#include "sim/experiment.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -18,10 +20,12 @@ std::string Write(const std::string& name, const std::string& text) {
   return path.string();
 }
 
-TEST(Scene, ShippedScenesLoad) {
+core::Status LoadAndCompile(const std::string& path);
+
+TEST(Scene, ShippedScenesLoadAndCompile) {
   for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml",
                         "benchmark_1000_rigid.yaml"}) {
-    const auto s = LoadScene(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
+    const auto s = LoadAndCompile(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
     EXPECT_TRUE(s.ok()) << f << ": " << (s.ok() ? "" : s.error().What());
   }
 }
@@ -33,12 +37,12 @@ TEST(Scene, ReadsValuesAndResolvesBack) {
             "  backhaul:\n    sigma: 0.25ms\nsimulation:\n  physics_dt: 0.25ms\n  seed: 9\n");
   const auto s = LoadScene(path);
   ASSERT_TRUE(s.ok()) << s.error().What();
-  EXPECT_EQ(s->robots.count, 12);
+  EXPECT_EQ(s->robots_count(), 12);
   EXPECT_EQ(s->robots.model, RobotModel::kRigid);
-  EXPECT_EQ(s->cell.grid.pattern, "UDUUD");
-  EXPECT_EQ(s->backhaul.sigma_ns, 250'000);
-  EXPECT_EQ(s->simulation.physics_dt_ns, 250'000);
-  EXPECT_EQ(s->simulation.seed, 9u);
+  EXPECT_EQ(s->scenario.cell.grid.pattern, "UDUUD");
+  EXPECT_EQ(s->scenario.table.backhaul.sigma_ns, 250'000);
+  EXPECT_EQ(s->physics_dt_ns, 250'000);
+  EXPECT_EQ(s->seed(), 9u);
   // The resolved YAML reads back to the same scene.
   const auto again = LoadScene(Write("qocsim_scene_resolved.yaml", SceneToYaml(*s)));
   ASSERT_TRUE(again.ok()) << again.error().What();
@@ -78,8 +82,8 @@ TEST(Scene, OverridesApply) {
   const auto path = Write("qocsim_scene_set.yaml", "robots:\n  count: 12\n");
   const auto s = LoadScene(path, {"robots.count=20", "network.pattern=UUDUD"});
   ASSERT_TRUE(s.ok());
-  EXPECT_EQ(s->robots.count, 20);
-  EXPECT_EQ(s->cell.grid.pattern, "UUDUD");
+  EXPECT_EQ(s->robots_count(), 20);
+  EXPECT_EQ(s->scenario.cell.grid.pattern, "UUDUD");
   const auto bad = LoadScene(path, {"robots.count=-3"});
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().where, "--set robots.count");
@@ -93,11 +97,21 @@ struct BadCase {
 
 class MalformedScene : public ::testing::TestWithParam<BadCase> {};
 
+// A scene is read (LoadScene) and then compiled (CompileExperiment); an error at either step
+// names the key and its file:line.
+core::Status LoadAndCompile(const std::string& path) {
+  auto scene = LoadScene(path);
+  if (!scene.ok()) return scene.error();
+  auto e = CompileExperiment(*scene, Stage::kModel);
+  if (!e.ok()) return e.error();
+  return core::Ok{};
+}
+
 TEST_P(MalformedScene, NamesTheFieldWithFileAndLine) {
   const BadCase c = GetParam();
   // One file per case: CTest runs the cases in parallel processes.
   const auto path = Write(fmt::format("qocsim_scene_bad_{}.yaml", std::hash<std::string>{}(c.text)), c.text);
-  const auto s = LoadScene(path);
+  const auto s = LoadAndCompile(path);
   ASSERT_FALSE(s.ok()) << c.text;
   EXPECT_NE(s.error().message.find(c.field), std::string::npos) << s.error().What();
   EXPECT_EQ(s.error().where, path + ":" + std::to_string(c.line)) << s.error().What();

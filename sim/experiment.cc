@@ -1,0 +1,208 @@
+#include "sim/experiment.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include "control/monte_carlo.h"
+#include "network/link_loss.h"
+#include "scheduler/solvers.h"
+
+namespace qocsim::sim {
+namespace {
+
+constexpr std::uint64_t kHeadingStream = 0x48454144ULL;  // "HEAD"
+constexpr std::uint64_t kRunStream = 0x52554EULL;        // "RUN"
+
+core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s) {
+  const RobotsConfig& r = s.robots;
+  const int n = s.robots_count();
+  std::vector<core::Point2> pts;
+  if (r.layout == Layout::kUniform) {
+    core::RandomStream rng = control::LayoutStream(s.seed(), 0);
+    return control::UniformSquareLayout(n, r.square, rng);
+  }
+  if (r.layout == Layout::kGrid) {
+    const int w = static_cast<int>(std::ceil(std::sqrt(n)));
+    for (int i = 0; i < n; ++i) {
+      pts.push_back({(i % w - (w - 1) / 2.0) * r.spacing, (i / w - (w - 1) / 2.0) * r.spacing});
+    }
+    return pts;
+  }
+  std::ifstream in(r.csv);
+  if (!in) return core::BadInput("cannot open layout file", r.csv);
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+    std::istringstream row(line);
+    core::Point2 p;
+    char comma = 0;
+    if (!(row >> p.x >> comma >> p.y) || comma != ',' || !std::isfinite(p.x) ||
+        !std::isfinite(p.y)) {
+      return core::BadInput("expected 'x,y' in metres", fmt::format("{}:{}", r.csv, line_no));
+    }
+    pts.push_back(p);
+  }
+  if (static_cast<int>(pts.size()) != n) {
+    return core::BadInput(
+        fmt::format("has {} positions for robots.count = {}", pts.size(), n), r.csv);
+  }
+  return pts;
+}
+
+// Formation slots, handed out by bearing around the centroid so robots do not cross the
+// formation to reach their slot: the k-th robot by initial bearing gets the k-th slot by bearing.
+std::vector<core::Point2> Offsets(const SceneConfig& s, const std::vector<core::Point2>& initial) {
+  const int n = s.robots_count();
+  std::vector<core::Point2> out;
+  if (s.formation.shape == Formation::kCircle) {
+    // Default radius: neighbours on the circle one body length plus a margin apart.
+    const double pitch = std::hypot(s.robots.length, s.robots.width) + 0.3;
+    const double radius = s.formation.radius > 0 ? s.formation.radius : pitch * n / (2 * M_PI);
+    for (int i = 0; i < n; ++i) {
+      out.push_back({radius * std::cos(2 * M_PI * i / n), radius * std::sin(2 * M_PI * i / n)});
+    }
+  } else if (s.formation.shape == Formation::kGrid) {
+    const int w = static_cast<int>(std::ceil(std::sqrt(n)));
+    for (int i = 0; i < n; ++i) {
+      out.push_back({(i % w - (w - 1) / 2.0) * s.formation.spacing,
+                     (i / w - (w - 1) / 2.0) * s.formation.spacing});
+    }
+  }
+  if (out.empty()) return out;
+  core::Point2 c;
+  for (const auto& p : initial) c.x += p.x / n, c.y += p.y / n;
+  auto by_bearing = [](const std::vector<core::Point2>& pts, core::Point2 centre) {
+    std::vector<int> order(pts.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return std::atan2(pts[a].y - centre.y, pts[a].x - centre.x) <
+             std::atan2(pts[b].y - centre.y, pts[b].x - centre.x);
+    });
+    return order;
+  };
+  const std::vector<int> robots = by_bearing(initial, c), slots = by_bearing(out, {0, 0});
+  std::vector<core::Point2> assigned(n);
+  for (int k = 0; k < n; ++k) assigned[robots[k]] = out[slots[k]];
+  return assigned;
+}
+
+// Stage kModel: every check, and the parts that need no table.
+core::Status CompileModel(Experiment& e) {
+  const SceneConfig& s = e.scene;
+  auto model = CompileScenario(s.scenario, [&](const char* section, const core::Error& err) {
+    // A library error names its own field ("sigma"), or a file it read (file:line).
+    const bool is_field = !err.where.empty() && err.where.find_first_of("/:") == std::string::npos;
+    return is_field ? s.Fail(fmt::format("{}.{}", section, err.where), err.message) : err;
+  });
+  if (!model.ok()) return model.error();
+  e.model = std::move(*model);
+  const core::TimeNs h = e.model.grid.slot_ns(), dt = s.physics_dt_ns, tau = s.period_ns();
+  if (h % dt != 0 && dt % h != 0) {
+    return s.Fail("simulation.physics_dt",
+                  fmt::format("must divide the {} slot or be a multiple of it, got {}",
+                              core::FormatDuration(h), core::FormatDuration(dt)));
+  }
+  if (dt > tau || tau % dt != 0) return s.Fail("simulation.physics_dt", "must divide the control period");
+  auto initial = InitialLayout(s);
+  if (!initial.ok()) return initial.error();
+  e.initial = std::move(*initial);
+  core::RandomStream heading(s.seed(), {kHeadingStream});
+  for (int i = 0; i < s.robots_count(); ++i) e.yaw.push_back(heading.Uniform(-M_PI, M_PI));
+  e.offsets = Offsets(s, e.initial);
+  return core::Ok{};
+}
+
+// Stage kPlan: the table, the problem with per-robot links, the plan.
+core::Status CompilePlan(Experiment& e, const control::ProgressFn& progress) {
+  const SceneConfig& s = e.scene;
+  e.table = control::ComputeQocTable(e.model.table, progress);
+  auto problem = MakeSlotProblem(s.scenario, e.model, e.table);
+  if (!problem.ok()) return problem.error();
+  e.problem = std::move(*problem);
+  e.link_success.assign(s.robots_count(), 1.0);
+  if (!s.robots.sinr_db.empty()) {  // per-robot links: own MCS, PRBs and link success
+    std::vector<double> sinr = s.robots.sinr_db;
+    if (sinr.size() == 1) sinr.assign(s.robots_count(), sinr[0]);
+    auto fleet = network::DimensionFleet(s.scenario.cell, sinr);
+    if (!fleet.ok()) return fleet.error();
+    for (int i = 0; i < s.robots_count(); ++i) {
+      e.problem.robots[i] = {fleet->robots[i].prb_ul, fleet->robots[i].prb_dl};
+      e.link_success[i] = fleet->robots[i].q_ul;
+    }
+  }
+  auto plan = scheduler::Solve(e.problem, s.solve);
+  if (!plan.ok()) return plan.error();
+  if (!scheduler::HasPlan(plan->status)) {
+    return core::RuntimeFailure(
+        fmt::format("no slot plan: {} ({})", ToString(plan->status), plan->reason), "scheduler");
+  }
+  e.plan = std::move(*plan);
+  return core::Ok{};
+}
+
+// Stage kLoop: every robot's loop from its planned delays, link and backhaul deadline.
+core::Status CompileLoop(Experiment& e) {
+  const SceneConfig& s = e.scene;
+  const ScenarioConfig& sc = s.scenario;
+  const int n = s.robots_count();
+  ClosedLoopSetup& su = e.loop;
+  su.consensus = TableConfigFor(sc).consensus;  // N, tau, T, gain, topology, on_loss
+  su.consensus.sample_offset_ns = e.problem.grid.SlotStart(e.plan.s0);
+  su.initial = e.initial;
+  su.yaw = e.yaw;
+  su.offsets = e.offsets;
+  for (int i = 0; i < n; ++i) {
+    const scheduler::RobotPlan& r = e.plan.robots[i];
+    const core::TimeNs deadline =
+        sc.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
+    const double f = e.model.backhaul->Cdf(core::ToSeconds(deadline));
+    const double q_ul = sc.table.q_ul * e.link_success[i], q_dl = sc.table.q_dl * e.link_success[i];
+    su.loops.push_back(control::LoopParams::Decomposed(r.d_e2e_ns, q_ul, f, q_dl));
+    su.backhaul_ok.push_back(f);
+  }
+  const RobotsConfig& rc = s.robots;
+  su.agv = {rc.v_max, rc.a_max,  rc.omega_max, rc.lookahead, rc.length,
+            rc.width, rc.height, rc.mass,      rc.friction,  rc.collisions};
+  su.dt_ns = s.physics_dt_ns;
+  su.model = rc.model;
+  su.auc_max = e.table.auc_max;
+  return core::Ok{};
+}
+
+}  // namespace
+
+core::Result<Experiment> CompileExperiment(const SceneConfig& scene, Stage stage,
+                                           const control::ProgressFn& table_progress) {
+  Experiment e;
+  e.scene = scene;
+  QOCSIM_TRY(CompileModel(e));
+  QOCSIM_TRY(CompileTo(e, stage, table_progress));
+  return e;
+}
+
+core::Status CompileTo(Experiment& e, Stage stage, const control::ProgressFn& table_progress) {
+  if (e.stage < Stage::kPlan && stage >= Stage::kPlan) {
+    QOCSIM_TRY(CompilePlan(e, table_progress));
+    e.stage = Stage::kPlan;
+  }
+  if (e.stage < Stage::kLoop && stage >= Stage::kLoop) {
+    QOCSIM_TRY(CompileLoop(e));
+    e.stage = Stage::kLoop;
+  }
+  return core::Ok{};
+}
+
+core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel model,
+                                             std::uint64_t seed, core::TimeNs frame_interval_ns) {
+  ClosedLoopSetup su = e.loop;
+  su.model = model;
+  su.frame_interval_ns = frame_interval_ns;
+  core::RandomLanes rng(seed, {kRunStream});
+  return RunClosedLoop(su, rng);
+}
+
+}  // namespace qocsim::sim

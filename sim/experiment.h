@@ -1,0 +1,49 @@
+#pragma once
+// A scene compiled once into its immutable model (Config -> Model): the checked cell, slot grid,
+// backhaul law and compiled QoC table, the initial layout, the slot plan and the closed-loop
+// set-up. Each command stops at the stage it needs; nothing is built twice. Errors found while
+// compiling name the scene key that has to change, with its file:line.
+#include <cstdint>
+#include <vector>
+
+#include "control/qoc_table.h"
+#include "scheduler/slot_problem.h"
+#include "sim/closed_loop.h"
+#include "sim/scenario.h"
+#include "sim/scene.h"
+
+namespace qocsim::sim {
+
+enum class Stage {
+  kModel,  // every check: cell, grid, physics step, backhaul law, controller, layout
+  kPlan,   // + the QoC table computed and the slot plan solved
+  kLoop,   // + the closed-loop set-up of every robot
+};
+
+struct Experiment {
+  SceneConfig scene;
+  Stage stage = Stage::kModel;  // compiled up to here
+  ScenarioModel model;  // cell, grid, backhaul law, compiled table
+  std::vector<core::Point2> initial;  // controlled points at t = 0
+  std::vector<double> yaw;            // headings at t = 0
+  std::vector<core::Point2> offsets;  // formation slots, assigned by bearing (empty: rendezvous)
+  control::QocTable table;
+  scheduler::SlotProblem problem;
+  scheduler::SlotPlan plan;
+  std::vector<double> link_success;  // per robot, from its SINR (1 without), on top of q_ul, q_dl
+  ClosedLoopSetup loop;
+};
+
+core::Result<Experiment> CompileExperiment(const SceneConfig& scene, Stage stage = Stage::kLoop,
+                                           const control::ProgressFn& table_progress = {});
+// Compiles an experiment further, from its stage on (a command checks everything, prepares its
+// outputs, then does the work).
+core::Status CompileTo(Experiment& experiment, Stage stage,
+                       const control::ProgressFn& table_progress = {});
+
+// The closed loop of a compiled experiment with `model` and `seed` (the loop draws from (seed,
+// RUN)); `frame_interval_ns` > 0 records frames.
+core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, RobotModel model,
+                                             std::uint64_t seed, core::TimeNs frame_interval_ns = 0);
+
+}  // namespace qocsim::sim
