@@ -1,28 +1,14 @@
 #include "app/cli_util.h"
 
-#include "app/field_flags.h"
-
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 
+#include "app/field_flags.h"
+
 namespace qocsim::app {
-
-core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std::string& flag) {
-  auto d = core::ParseDuration(value);
-  if (!d.ok()) return core::BadInput(d.error().message, flag);
-  return d;
-}
-
-core::Status ReadDurationFlag(const std::string& value, const std::string& flag,
-                              core::TimeNs& into) {
-  auto d = ParseDurationFlag(value, flag);
-  if (!d.ok()) return d.error();
-  into = *d;
-  return core::Ok{};
-}
 
 core::Error AsFlag(core::Error e) {
   if (e.where.empty() || e.where.rfind("--", 0) == 0 || e.where.find('/') != std::string::npos ||

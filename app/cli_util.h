@@ -9,14 +9,8 @@
 
 namespace qocsim::app {
 
-// Parses a duration option such as "10ms"; the error names the flag.
-core::Result<core::TimeNs> ParseDurationFlag(const std::string& value, const std::string& flag);
-// The same, into an existing field.
-core::Status ReadDurationFlag(const std::string& value, const std::string& flag,
-                              core::TimeNs& into);
-
-// Library errors name config fields ("mcs_table"); on the command line they are flags
-// ("--mcs-table"). Leaves an error that already names a flag or a file alone.
+// Library errors name their own field ("mcs_table"); on the command line that is the flag of the
+// same name ("--mcs-table", app/field_flags.h). Leaves an error that names a flag or a file alone.
 core::Error AsFlag(core::Error error);
 
 // Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1

@@ -47,7 +47,7 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
   if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8)
     return core::BadInput("must be 1, 2, 4 or 8", "--msaa");
   if (!o.mesh.empty()) {
-    auto mesh = render::LoadMesh(o.mesh, 0.89, 0.58, 0.35);
+    auto mesh = render::LoadMesh(o.mesh, 1.0, 1.0, 1.0);  // readable; fitted to the body later
     if (!mesh.ok()) return mesh.error();
   }
   return core::Ok{};

@@ -91,8 +91,8 @@ int World::AddWheeled(const WheeledSpec& w) {
       w.wheel_radius + c.height / 2 - caster_r;  // box centre above the chassis origin
   local.setOrigin(btVector3(0, 0, box_z - (w.wheel_radius - caster_r)));
   compound->addChildShape(local, box.get());
-  // Casters 3 mm above the floor: touching casters steal the load from the drive wheels
-  // (STACK-NOTES); raised, they only catch the chassis when it pitches.
+  // Casters 3 mm above the floor: touching casters steal the load from the drive wheels (the
+  // wheels then slip in place); raised, they only catch the chassis when it pitches.
   for (double sx : {0.4 * c.length, -0.4 * c.length}) {
     local.setOrigin(btVector3(sx, 0, -(w.wheel_radius - caster_r) + 0.003));
     compound->addChildShape(local, caster.get());

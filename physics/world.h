@@ -1,14 +1,14 @@
 #pragma once
 // The Bullet world behind the physical AGVs. Bullet types never leave this folder: bodies are
 // handles, poses and velocities plain numbers. Fixed dt, one solver step per call, no sleeping,
-// a fresh world per run (MODEL.md §9, STACK-NOTES.md).
+// a fresh world per run (docs/model.md §9; docs/performance.md has the measured costs).
 #include <memory>
 
 namespace qocsim::physics {
 
 struct BoxSpec {
-  double length = 0.89, width = 0.58, height = 0.35;  // [m]
-  double mass = 67.0;                                 // [kg]
+  double length = 1.0, width = 1.0, height = 1.0;  // [m]; the AGV's come from agv::AgvParams
+  double mass = 1.0;                               // [kg]
   double x = 0.0, y = 0.0, yaw = 0.0;                 // initial pose on the floor
   double friction = 0.0;                              // box-floor friction (0: tracked by forces)
 };
@@ -23,7 +23,7 @@ struct PlanarState {
 struct WheeledSpec {
   BoxSpec chassis;            // pose, size, mass (wheels excluded)
   double wheel_radius = 0.1;  // [m]
-  double wheel_mass = 2.0;    // [kg], >= chassis mass / 40 (STACK-NOTES)
+  double wheel_mass = 2.0;    // [kg], >= chassis mass / 40: lighter wheels make the solver jitter
   double track = 0.5;         // distance between the wheels [m]
   double wheel_friction = 0.8;
   double max_wheel_torque = 30.0;  // [N m] per motor

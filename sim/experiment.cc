@@ -60,7 +60,7 @@ std::vector<core::Point2> Offsets(const SceneConfig& s, const std::vector<core::
   std::vector<core::Point2> out;
   if (s.formation.shape == Formation::kCircle) {
     // Default radius: neighbours on the circle one body length plus a margin apart.
-    const double pitch = std::hypot(s.robots.length, s.robots.width) + 0.3;
+    const double pitch = std::hypot(s.robots.agv.length, s.robots.agv.width) + 0.3;
     const double radius = s.formation.radius > 0 ? s.formation.radius : pitch * n / (2 * M_PI);
     for (int i = 0; i < n; ++i) {
       out.push_back({radius * std::cos(2 * M_PI * i / n), radius * std::sin(2 * M_PI * i / n)});
@@ -165,8 +165,7 @@ core::Status CompileLoop(Experiment& e) {
     su.backhaul_ok.push_back(f);
   }
   const RobotsConfig& rc = s.robots;
-  su.agv = {rc.v_max, rc.a_max,  rc.omega_max, rc.lookahead, rc.length,
-            rc.width, rc.height, rc.mass,      rc.friction,  rc.collisions};
+  su.agv = rc.agv;
   su.dt_ns = s.physics_dt_ns;
   su.model = rc.model;
   su.auc_max = e.table.auc_max;

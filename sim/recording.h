@@ -15,8 +15,8 @@ struct Recording {
   core::Point2 consensus_point;
   std::vector<core::Point2> offsets;  // centred r_i (empty: rendezvous)
   std::string pattern;                // one char per slot of the period
-  core::TimeNs slot_ns = 500'000, period_ns = 10'000'000, sample_offset_ns = 0;
-  double length = 0.89, width = 0.58, height = 0.35;
+  core::TimeNs slot_ns = 0, period_ns = 0, sample_offset_ns = 0;  // always from the run
+  double length = 0, width = 0, height = 0;                       // AGV body [m]
   int robots = 0;
 };
 

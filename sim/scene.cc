@@ -50,16 +50,16 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("model", r.model,
             f::Parsed<RobotModel>(ParseRobotModel, [](RobotModel m) { return ToString(m); }),
             "ideal | limited | rigid | wheeled");
-    a.Field("v_max", r.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
-    a.Field("a_max", r.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
-    a.Field("omega_max", r.omega_max, f::Real(1e-6, 1e300), "yaw-rate limit [rad/s]");
-    a.Field("lookahead", r.lookahead, f::Real(1e-3, 1e300), "controlled point ahead of the axle [m]");
-    a.Field("length", r.length, f::Real(0.05, 10), "body length [m]");
-    a.Field("width", r.width, f::Real(0.05, 10), "body width [m]");
-    a.Field("height", r.height, f::Real(0.05, 10), "body height [m]");
-    a.Field("mass", r.mass, f::Real(0.1, 1e300), "body mass [kg]");
-    a.Field("friction", r.friction, f::Real(0.0, 5.0), "tyre-floor friction coefficient");
-    a.Field("collisions", r.collisions, f::Bool(), "robot-robot contacts (physics models)");
+    a.Field("v_max", r.agv.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
+    a.Field("a_max", r.agv.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
+    a.Field("omega_max", r.agv.omega_max, f::Real(1e-6, 1e300), "yaw-rate limit [rad/s]");
+    a.Field("lookahead", r.agv.lookahead, f::Real(1e-3, 1e300), "controlled point ahead of the axle [m]");
+    a.Field("length", r.agv.length, f::Real(0.05, 10), "body length [m]");
+    a.Field("width", r.agv.width, f::Real(0.05, 10), "body width [m]");
+    a.Field("height", r.agv.height, f::Real(0.05, 10), "body height [m]");
+    a.Field("mass", r.agv.mass, f::Real(0.1, 1e300), "body mass [kg]");
+    a.Field("friction", r.agv.friction, f::Real(0.0, 5.0), "tyre-floor friction coefficient");
+    a.Field("collisions", r.agv.collisions, f::Bool(), "robot-robot contacts (physics models)");
     a.List("sinr_db", r.sinr_db, f::Real(-1e300, 1e300),
            "SINR [dB], one value or one per robot: per-robot MCS, PRBs and q");
   });

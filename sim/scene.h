@@ -27,13 +27,7 @@ struct RobotsConfig {
   double spacing = 2.0;  // grid layout spacing [m]
   std::string csv;       // csv layout: x,y per line [m]
   RobotModel model = RobotModel::kIdeal;
-  double v_max = 1.5;      // [m/s]
-  double a_max = 1.0;      // [m/s^2]
-  double omega_max = 2.0;  // [rad/s]
-  double lookahead = 0.3;  // look-ahead distance ahead of the axle [m]
-  double length = 0.89, width = 0.58, height = 0.35, mass = 67.0;  // MiR100-like body
-  double friction = 0.8;        // tyre-floor friction coefficient
-  bool collisions = true;       // robot-robot contacts (physics models)
+  agv::AgvParams agv;           // limits, look-ahead, body, friction, contacts
   std::vector<double> sinr_db;  // one value for all, or one per robot; empty: use network.mcs
 };
 
