@@ -77,7 +77,7 @@ core::Result<PaperResults> RunPaper(const PaperConfig& config,
   return results;
 }
 
-std::string PaperCasesJson(const PaperResults& r) {
+std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& claims) {
   using nlohmann::ordered_json;
   ordered_json cases = ordered_json::array();
   for (const PaperCase& c : r.cases) {
@@ -101,6 +101,20 @@ std::string PaperCasesJson(const PaperResults& r) {
          {"unstable_fraction", c.eval.unstable_fraction},
          {"robot_delay_ms", c.robot_delay_ms}});
   }
+  ordered_json claims_json = ordered_json::array();
+  for (const Claim& c : claims) {
+    ordered_json numbers = ordered_json::object();
+    for (const ClaimNumber& n : c.numbers) {
+      numbers[n.name] = std::isfinite(n.value) ? ordered_json(n.value) : ordered_json(nullptr);
+    }
+    claims_json.push_back({{"id", c.id},
+                           {"rule", scheduler::ToString(c.rule)},
+                           {"scope", c.scope},
+                           {"statement", c.statement},
+                           {"test", c.test},
+                           {"numbers", numbers},
+                           {"verdict", ToString(c.verdict)}});
+  }
   const auto& b = r.config.base;
   ordered_json doc = {{"qocsim_version", QOCSIM_VERSION},
                       {"parameters",
@@ -121,7 +135,8 @@ std::string PaperCasesJson(const PaperResults& r) {
                         {"backhaul_mean", core::FormatDuration(b.table.backhaul.mean_ns)},
                         {"backhaul_bound", network::ToString(b.table.backhaul.bound)},
                         {"allow_split", b.allow_split}}},
-                      {"cases", cases}};
+                      {"cases", cases},
+                      {"claims", claims_json}};
   return doc.dump(2) + "\n";
 }
 
@@ -150,21 +165,122 @@ struct Index {
   }
 };
 
-std::string Verdict(bool holds) { return holds ? "**holds**" : "**does not hold**"; }
+Verdict Decide(bool holds) { return holds ? Verdict::kHolds : Verdict::kDoesNotHold; }
 
-}  // namespace
-
-std::string PaperReport(const PaperResults& r) {
+Index MakeIndex(const PaperResults& r) {
   Index idx;
   for (const PaperCase& c : r.cases) {
     idx.by_key[{static_cast<int>(c.rule), c.distribution, c.pattern, c.scheme}] = &c;
   }
+  return idx;
+}
+
+}  // namespace
+
+const char* ToString(Verdict verdict) {
+  return verdict == Verdict::kHolds ? "holds" : "does not hold";
+}
+
+std::vector<Claim> EvaluateClaims(const PaperResults& r) {
+  const Index idx = MakeIndex(r);
+  auto q = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
+    const PaperCase* c = idx.Get(rule, dist, pattern, s);
+    return c ? c->eval.qoc_sim_mean : std::nan("");
+  };
+  auto ci = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
+    const PaperCase* c = idx.Get(rule, dist, pattern, s);
+    return c ? c->eval.qoc_sim_ci95 : 0.0;
+  };
+  auto delay = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
+    const PaperCase* c = idx.Get(rule, dist, pattern, s);
+    return c ? c->eval.delay_mean_ms : std::nan("");
+  };
+  std::vector<Claim> claims;
+  for (ReliabilityRule rule : r.config.rules) {
+    auto add = [&](const char* id, const char* statement, const char* test, std::string scope,
+                   std::vector<ClaimNumber> numbers, bool holds) {
+      claims.push_back({id, statement, test, rule, std::move(scope), std::move(numbers),
+                        Decide(holds)});
+    };
+    for (const auto& pat : r.config.patterns) {
+      const double a = q(rule, "d1", pat, 1), b = q(rule, "d1", pat, 2), c = q(rule, "d1", pat, 3),
+                   d = q(rule, "d1", pat, 4);
+      const double top = std::max({a, b, d}), low = std::min({a, b, d});
+      const bool same = top - low <= 0.05 * top;
+      const bool lower = c + ci(rule, "d1", pat, 3) < low - ci(rule, "d1", pat, 1);
+      add("d1.schemes_124_alike_3_lower", "d1: schemes 1, 2, 4 give about the same QoC; scheme 3 is lower",
+          "spread of Q1, Q2, Q4 within 5% of the best; Q3 below the lowest by more than the CIs",
+          pat,
+          {{"Q1", a, ""}, {"Q2", b, ""}, {"Q4", d, ""},
+           {"spread", top > 0 ? 100 * (top - low) / top : 0.0, "%"}, {"Q3", c, ""}},
+          same && lower);
+    }
+    for (const auto& pat : r.config.patterns) {
+      const double a = q(rule, "d2", pat, 1), b = q(rule, "d2", pat, 2), c = q(rule, "d2", pat, 3),
+                   d = q(rule, "d2", pat, 4), c1 = q(rule, "d1", pat, 3);
+      const std::vector<ClaimNumber> numbers{
+          {"Q1", a, ""}, {"Q2", b, ""}, {"Q3", c, ""}, {"Q3 at d1", c1, ""}, {"Q4", d, ""}};
+      const double worst_ci =
+          std::max({ci(rule, "d2", pat, 2), ci(rule, "d2", pat, 3), ci(rule, "d2", pat, 4)});
+      add("d2.scheme1_best", "d2: scheme 1 clearly best",
+          "Q1 - CI1 above max(Q2, Q3, Q4) + the largest of their CIs", pat, numbers,
+          a - ci(rule, "d2", pat, 1) > std::max({b, c, d}) + worst_ci);
+      add("d2.scheme2_poor", "d2: scheme 2 poor", "Q2 below Q4 and Q1", pat, numbers,
+          b < d && b < a);
+      add("d2.scheme4_between", "d2: scheme 4 between", "Q2 <= Q4 <= Q1", pat, numbers,
+          b <= d && d <= a);
+      add("d2.scheme3_unchanged", "d2: scheme 3 unchanged from d1",
+          "|Q3 - Q3 at d1| within 5% of Q3 at d1", pat, numbers,
+          std::abs(c - c1) <= 0.05 * std::max(c1, 1e-9));
+    }
+    for (const auto& pat : r.config.patterns) {
+      const double a = delay(rule, "d2", pat, 1), b = delay(rule, "d2", pat, 2),
+                   c = delay(rule, "d2", pat, 3), d = delay(rule, "d2", pat, 4);
+      add("d2.mean_delay_order",
+          "Average delay (d2): scheme 3 highest, schemes 2 and 4 lowest, scheme 1 slightly above them",
+          "D3 above D1, D2, D4; D1 >= D2 and D1 >= D4", pat,
+          {{"D1", a, "ms"}, {"D2", b, "ms"}, {"D3", c, "ms"}, {"D4", d, "ms"}},
+          c > std::max({a, b, d}) && a >= std::max(b, d));
+    }
+    std::map<std::string, double> adv;
+    std::vector<ClaimNumber> advantages;
+    for (const auto& pat : r.config.patterns) {
+      adv[pat] = q(rule, "d2", pat, 1) - std::max(q(rule, "d2", pat, 2), q(rule, "d2", pat, 4));
+      advantages.push_back({"advantage " + pat, adv[pat], ""});
+    }
+    if (adv.count("UUUDD") && adv.count("UUDUD") && adv.count("UDUUD")) {
+      add("d2.tdd_advantage",
+          "TDD: scheme 1's advantage is larger for UUDUD and UDUUD than for UUUDD, where 1 ~ 2 ~ 4",
+          "Q1 - max(Q2, Q4) at d2 larger on UUDUD and on UDUUD than on UUUDD", "all", advantages,
+          adv["UUDUD"] > adv["UUUDD"] && adv["UDUUD"] > adv["UUUDD"]);
+    }
+    double best_saving = -1e9;
+    std::vector<ClaimNumber> savings;
+    for (const char* dist : {"d1", "d2"}) {
+      for (const auto& pat : r.config.patterns) {
+        const PaperCase* s1 = idx.Get(rule, dist, pat, 1);
+        const PaperCase* s4 = idx.Get(rule, dist, pat, 4);
+        if (!s1 || !s4 || !(s4->eval.energy_mean > 0)) continue;
+        const double saving = (s4->eval.energy_mean - s1->eval.energy_mean) / s4->eval.energy_mean;
+        savings.push_back({fmt::format("saving {} {}", dist, pat), 100 * saving, "%"});
+        best_saving = std::max(best_saving, saving);
+      }
+    }
+    savings.push_back({"largest saving", 100 * best_saving, "%"});
+    add("energy.saving", "Scheme 1 uses up to 32% less control energy than scheme 4 (SOTA)",
+        "(E4 - E1) / E4 > 0 in some case", "all", savings, best_saving > 0);
+  }
+  return claims;
+}
+
+std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims) {
+  const Index idx = MakeIndex(r);
   std::string md = "# The paper's claims, reproduced\n\n";
   md += fmt::format(
       "{} robots, {} MHz, mu {}, period {}, MCS {} ({} dimensioning), table {} runs, closed loop "
       "{} runs per case, seed {}. QoC values are the simulated means over robots and runs "
-      "(Q_i from each robot's AUC), with the 95% CI. `alloc` and `e2e` are MODEL.md §4's "
-      "reliability rules. Generated by `qocsim paper`.\n\n",
+      "(Q_i from each robot's AUC), with the 95% CI. `alloc` and `e2e` are the reliability rules "
+      "of docs/model.md §4. Generated by `qocsim paper`.\n\n",
       r.config.base.cell.robots, r.config.base.cell.bandwidth_hz / 1e6, r.config.base.cell.grid.mu,
       core::FormatDuration(r.config.base.cell.grid.period_ns), r.config.base.cell.link.mcs,
       network::ToString(r.config.base.cell.method), r.config.base.table.runs, r.config.sim_runs,
@@ -187,89 +303,31 @@ std::string PaperReport(const PaperResults& r) {
     }
   }
   md += "\n";
-  auto q = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
-    const PaperCase* c = idx.Get(rule, dist, pattern, s);
-    return c ? c->eval.qoc_sim_mean : std::nan("");
-  };
-  auto ci = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
-    const PaperCase* c = idx.Get(rule, dist, pattern, s);
-    return c ? c->eval.qoc_sim_ci95 : 0.0;
-  };
-  auto delay = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
-    const PaperCase* c = idx.Get(rule, dist, pattern, s);
-    return c ? c->eval.delay_mean_ms : std::nan("");
-  };
+  // The claims by rule, then by statement (in the order first met): one line per scope.
   for (ReliabilityRule rule : r.config.rules) {
-    const char* rn = scheduler::ToString(rule);
-    md += fmt::format("## Rule `{}`\n\n", rn);
-    // d1: 1, 2, 4 about the same (within 5% of the best of them); 3 lower.
-    md += "**d1: schemes 1, 2, 4 give about the same QoC (within 5%); scheme 3 is lower.**\n\n";
-    for (const auto& pat : r.config.patterns) {
-      const double a = q(rule, "d1", pat, 1), b = q(rule, "d1", pat, 2), c = q(rule, "d1", pat, 3),
-                   d = q(rule, "d1", pat, 4);
-      const double top = std::max({a, b, d}), low = std::min({a, b, d});
-      const bool same = top - low <= 0.05 * top;
-      const bool lower = c + ci(rule, "d1", pat, 3) < low - ci(rule, "d1", pat, 1);
-      md += fmt::format("- {}: Q1 {:.4f}, Q2 {:.4f}, Q4 {:.4f} (spread {:.1f}%), Q3 {:.4f}: {}\n",
-                        pat, a, b, d, top > 0 ? 100 * (top - low) / top : 0.0, c,
-                        Verdict(same && lower));
-    }
-    md +=
-        "\n**d2: scheme 1 clearly best; scheme 2 poor; scheme 4 between; scheme 3 unchanged from "
-        "d1.**\n\n";
-    for (const auto& pat : r.config.patterns) {
-      const double a = q(rule, "d2", pat, 1), b = q(rule, "d2", pat, 2), c = q(rule, "d2", pat, 3),
-                   d = q(rule, "d2", pat, 4), c1 = q(rule, "d1", pat, 3);
-      const bool best =
-          a - ci(rule, "d2", pat, 1) >
-          std::max({b, c, d}) +
-              std::max({ci(rule, "d2", pat, 2), ci(rule, "d2", pat, 3), ci(rule, "d2", pat, 4)});
-      const bool poor = b < d && b < a;
-      const bool between = b <= d && d <= a;
-      const bool unchanged = std::abs(c - c1) <= 0.05 * std::max(c1, 1e-9);
-      md += fmt::format(
-          "- {}: Q1 {:.4f}, Q2 {:.4f}, Q3 {:.4f} (d1: {:.4f}), Q4 {:.4f}: best {}, 2 poor {}, 4 "
-          "between {}, 3 unchanged {}\n",
-          pat, a, b, c, c1, d, Verdict(best), Verdict(poor), Verdict(between), Verdict(unchanged));
-    }
-    md +=
-        "\n**Mean delay (d2): scheme 3 highest, schemes 2 and 4 lowest, scheme 1 slightly above "
-        "them.**\n\n";
-    for (const auto& pat : r.config.patterns) {
-      const double a = delay(rule, "d2", pat, 1), b = delay(rule, "d2", pat, 2),
-                   c = delay(rule, "d2", pat, 3), d = delay(rule, "d2", pat, 4);
-      const bool holds = c > std::max({a, b, d}) && a >= std::max(b, d);
-      md += fmt::format("- {}: D1 {:.3f} ms, D2 {:.3f}, D3 {:.3f}, D4 {:.3f}: {}\n", pat, a, b, c,
-                        d, Verdict(holds));
-    }
-    md +=
-        "\n**TDD (d2): scheme 1's advantage over the better of 2 and 4 is larger for UUDUD and "
-        "UDUUD than for UUUDD, where 1 ~ 2 ~ 4.**\n\n";
-    std::map<std::string, double> adv;
-    for (const auto& pat : r.config.patterns) {
-      adv[pat] = q(rule, "d2", pat, 1) - std::max(q(rule, "d2", pat, 2), q(rule, "d2", pat, 4));
-      md += fmt::format("- {}: advantage {:.4f}\n", pat, adv[pat]);
-    }
-    if (adv.count("UUUDD") && adv.count("UUDUD") && adv.count("UDUUD")) {
-      const bool holds = adv["UUDUD"] > adv["UUUDD"] && adv["UDUUD"] > adv["UUUDD"];
-      md += fmt::format("- {}\n", Verdict(holds));
-    }
-    md += "\n**Energy: scheme 1 uses up to 32% less control energy than scheme 4 (SOTA).**\n\n";
-    double best_saving = -1e9;
-    std::string where;
-    for (const char* dist : {"d1", "d2"}) {
-      for (const auto& pat : r.config.patterns) {
-        const PaperCase* s1 = idx.Get(rule, dist, pat, 1);
-        const PaperCase* s4 = idx.Get(rule, dist, pat, 4);
-        if (!s1 || !s4 || !(s4->eval.energy_mean > 0)) continue;
-        const double saving = (s4->eval.energy_mean - s1->eval.energy_mean) / s4->eval.energy_mean;
-        md += fmt::format("- {} {}: E1 {:.1f}, E4 {:.1f} m^2/s: saving {:.1f}%\n", dist, pat,
-                          s1->eval.energy_mean, s4->eval.energy_mean, 100 * saving);
-        if (saving > best_saving) best_saving = saving, where = fmt::format("{} {}", dist, pat);
+    md += fmt::format("## Rule `{}`\n\n", scheduler::ToString(rule));
+    std::vector<std::string> statements;
+    for (const Claim& c : claims) {
+      if (c.rule == rule &&
+          std::find(statements.begin(), statements.end(), c.statement) == statements.end()) {
+        statements.push_back(c.statement);
       }
     }
-    md += fmt::format("- largest saving {:.1f}% ({}); the paper reports up to 32%: {}\n\n",
-                      100 * best_saving, where, Verdict(best_saving > 0));
+    for (const std::string& statement : statements) {
+      bool first = true;
+      for (const Claim& c : claims) {
+        if (c.rule != rule || c.statement != statement) continue;
+        if (first) md += fmt::format("**{}.** Test: {}.\n\n", c.statement, c.test);
+        first = false;
+        std::string numbers;
+        for (const ClaimNumber& n : c.numbers) {
+          numbers += fmt::format("{}{} {:.4g}{}{}", numbers.empty() ? "" : ", ", n.name, n.value,
+                                 n.unit.empty() || n.unit == "%" ? "" : " ", n.unit);
+        }
+        md += fmt::format("- {}: {}: **{}**\n", c.scope, numbers, ToString(c.verdict));
+      }
+      md += "\n";
+    }
   }
   return md;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's whole evaluation (§IV, MODEL.md §10): for both reliability rules, the delay
+// The paper's whole evaluation (§IV, docs/model.md §10): for both reliability rules, the delay
 // distributions d1 (sigma 0.25 ms) and d2 (sigma 1 ms), the TDD patterns UDUUD, UUDUD, UUUDD and
 // schemes 1-4: plan, then run the closed loop with every robot's planned delay and reliability.
 #include <functional>
@@ -43,9 +43,33 @@ struct PaperResults {
 core::Result<PaperResults> RunPaper(
     const PaperConfig& config, const std::function<void(std::size_t, std::size_t)>& progress = {});
 
-std::string PaperCasesJson(const PaperResults& results);
+// A claim of the paper (docs/model.md §10) decided on one evaluation: the paper's words, the test
+// that decides it, the numbers it was decided on, and the verdict.
+enum class Verdict { kHolds, kDoesNotHold };
+const char* ToString(Verdict verdict);
+
+struct ClaimNumber {
+  std::string name;
+  double value = 0.0;
+  std::string unit;  // "" for QoC and ratios
+};
+
+struct Claim {
+  std::string id;         // stable name, e.g. "d2.scheme1_best"
+  std::string statement;  // as the paper words it
+  std::string test;       // what qocsim checks
+  scheduler::ReliabilityRule rule;
+  std::string scope;      // the TDD pattern it was checked on, or "all"
+  std::vector<ClaimNumber> numbers;
+  Verdict verdict = Verdict::kDoesNotHold;
+};
+
+// Every claim under every reliability rule of the evaluation, in report order.
+std::vector<Claim> EvaluateClaims(const PaperResults& results);
+
+std::string PaperCasesJson(const PaperResults& results, const std::vector<Claim>& claims);
 std::string PaperCasesCsv(const PaperResults& results);
-// report.md: every claim of MODEL.md §10 under each rule, whether it holds, with the numbers.
-std::string PaperReport(const PaperResults& results);
+// report.md: the cases, then every claim with its test, numbers and verdict.
+std::string PaperReport(const PaperResults& results, const std::vector<Claim>& claims);
 
 }  // namespace qocsim::sim

@@ -18,6 +18,7 @@ gtest_discover_tests(solvers_property_test TEST_FILTER "*Random*" TEST_PREFIX "p
 qocsim_add_test(sim plan_evaluation_test)
 qocsim_add_test(sim closed_loop_test)
 qocsim_add_test(sim scene_test)
+qocsim_add_test(sim paper_test)
 target_compile_definitions(scene_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 qocsim_add_test(agv fleet_test)
 qocsim_add_test(render plot_test)

@@ -194,7 +194,11 @@ TEST(Cli, PaperWritesEveryCaseAndTheReport) {
   std::ifstream report(dir / "report.md");
   std::stringstream ss;
   ss << report.rdbuf();
-  EXPECT_NE(ss.str().find("32%"), std::string::npos);
+  EXPECT_NE(ss.str().find("less control energy than scheme 4"), std::string::npos);
+  std::ifstream results(dir / "results.json");
+  const std::string json((std::istreambuf_iterator<char>(results)), {});
+  EXPECT_NE(json.find("\"id\": \"energy.saving\""), std::string::npos);
+  EXPECT_NE(json.find("\"verdict\": "), std::string::npos);
   EXPECT_NE(ss.str().find("Rule `alloc`"), std::string::npos);
   EXPECT_NE(ss.str().find("Rule `e2e`"), std::string::npos);
   for (const char* f : {"results.json", "qoc_per_scheme_alloc.svg", "delay_per_robot_e2e.svg",
