@@ -121,7 +121,7 @@ int RunScene(const RunOptions& o) {
   std::printf(
       "%s: AUC %.6g s, QoC %.4f, energy %.6g, %ld/%ld packets lost (UL %ld, late %ld, DL %ld), "
       "%ld collisions, %.2fx real time%s; wrote %s\n",
-      o.scene.c_str(), f.auc, f.q, f.energy, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
+      o.scene.c_str(), f.auc, f.qoc, f.energy, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
       f.late, f.dl_lost, result->collisions,
       core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
       result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());

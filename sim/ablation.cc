@@ -48,13 +48,14 @@ core::Result<AblationResult> RunAblation(const Experiment& experiment, int seeds
   out.seeds = seeds;
   const double horizon = core::ToSeconds(experiment.scene.horizon_ns());
   for (std::size_t l = 0; l < levels.size(); ++l) {
-    LevelResult lr{levels[l], {}, {}, {}, {}, 0.0, 0.0, {}};
+    LevelResult lr;
+    lr.level = levels[l];
     std::vector<double> auc, q, energy, settling;
     for (int k = 0; k < seeds; ++k) {
       const auto& r = runs[l * seeds + k].result;
       if (!r.ok()) return r.error();
       const FleetSummary f = Summarise(*r);
-      auc.push_back(f.auc), q.push_back(f.q), energy.push_back(f.energy);
+      auc.push_back(f.auc), q.push_back(f.qoc), energy.push_back(f.energy);
       settling.push_back(f.settling);
       lr.collisions_mean += r->collisions;
       lr.real_time_factor += horizon / std::max(r->wall_s, 1e-9);

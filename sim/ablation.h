@@ -22,7 +22,7 @@ struct AblationLevel {
 const std::vector<AblationLevel>& AblationLevels();
 
 struct LevelResult {
-  AblationLevel level;
+  AblationLevel level{};
   control::Estimate auc, qoc, energy, settling;  // over seeds
   double collisions_mean = 0.0;
   double real_time_factor = 0.0;  // mean over seeds

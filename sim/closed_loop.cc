@@ -176,12 +176,8 @@ class ClosedLoop {
     const core::Point2 centre = s_.centre;
     for (int i = 0; i < s_.n; ++i) {
       RobotOutcome& o = out_.robots[i];
-      const control::RobotMetrics& r = m.robots[i];
-      o.auc = r.auc;
-      o.excluded = r.excluded;
-      o.unstable = r.unstable;
-      o.energy = r.energy;
-      o.q = control::RobotQoc(o.auc, su_.auc_max, c_.unstable_auc);
+      static_cast<control::RobotMetrics&>(o) = m.robots[i];
+      o.qoc = control::RobotQoc(o.auc, su_.auc_max, c_.unstable_auc);
       // |delta| at the samples; settling: last sample at or above 1% of |delta(0)|.
       const double d0x = s_.y0x[i] - centre.x, d0y = s_.y0y[i] - centre.y;
       const double thr = 0.01 * std::sqrt(d0x * d0x + d0y * d0y);

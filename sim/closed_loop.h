@@ -38,9 +38,10 @@ struct ClosedLoopSetup {
   core::TimeNs frame_interval_ns = 0;   // record a frame this often (0: none)
 };
 
-struct RobotOutcome {
-  double auc = 0, q = 0, energy = 0, settling_time = 0;
-  bool excluded = false, unstable = false;
+// A robot's run: control/'s metrics (AUC, energy, settling, excluded, unstable), its QoC and
+// what happened to its packets.
+struct RobotOutcome : control::RobotMetrics {
+  double qoc = 0;  // (AUC_max - AUC) / AUC_max, clipped; 0 when unstable
   long sent = 0, uplink_lost = 0, late = 0, downlink_lost = 0;
 };
 

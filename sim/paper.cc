@@ -41,27 +41,20 @@ core::Result<PaperResults> RunPaper(const PaperConfig& config,
           problem.scheme = static_cast<scheduler::Scheme>(scheme);
           auto plan = scheduler::Solve(problem, config.solve);
           if (!plan.ok()) return plan.error();
-          PaperCase pc{rule,
-                       DistributionName(d, config.sigmas[d]),
-                       config.sigmas[d],
-                       pattern,
-                       scheme,
-                       plan->solver,
-                       plan->status,
-                       plan->solve_ms,
-                       {},
-                       {}};
+          PaperCase pc;
+          pc.rule = rule;
+          pc.distribution = DistributionName(d, config.sigmas[d]);
+          pc.sigma_ns = config.sigmas[d];
+          pc.pattern = pattern;
+          pc.scheme = scheme;
+          pc.solver = plan->solver;
+          pc.status = plan->status;
+          pc.solve_ms = plan->solve_ms;
           if (scheduler::HasPlan(plan->status)) {
             PlanEvaluationConfig ec;
-            ec.consensus = TableConfigFor(sc).consensus;
-            ec.runs = config.sim_runs;
-            ec.seed = sc.table.seed;
-            ec.threads = sc.table.threads;
-            ec.square_side = sc.table.square_side;
-            ec.q_ul = sc.table.q_ul;
-            ec.q_dl = sc.table.q_dl;
+            ec.scenario = &sc;
             ec.backhaul = built->backhaul;
-            ec.rule = rule;
+            ec.runs = config.sim_runs;
             ec.auc_max = built->table.auc_max;
             auto eval = EvaluatePlan(problem, *plan, ec);
             if (!eval.ok()) return eval.error();

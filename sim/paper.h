@@ -23,11 +23,11 @@ struct PaperConfig {
 };
 
 struct PaperCase {
-  scheduler::ReliabilityRule rule;
+  scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
   std::string distribution;  // d1, d2
-  core::TimeNs sigma_ns;
+  core::TimeNs sigma_ns = 0;
   std::string pattern;
-  int scheme;
+  int scheme = 1;
   std::string solver;
   scheduler::PlanStatus status = scheduler::PlanStatus::kNoSolution;
   double solve_ms = 0.0;

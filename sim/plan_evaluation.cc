@@ -19,7 +19,10 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
                                           const PlanEvaluationConfig& c) {
   const int n = static_cast<int>(plan.robots.size());
   if (n == 0 || plan.s0 < 0) return core::BadInput("the plan has no robots", "plan");
-  control::ConsensusConfig k = c.consensus;
+  if (!c.scenario) return core::BadInput("no scenario", "scenario");
+  const ScenarioConfig& sc = *c.scenario;
+  const control::QocTableConfig t = TableConfigFor(sc);
+  control::ConsensusConfig k = t.consensus;
   k.robots = n;
   k.sample_offset_ns = problem.grid.SlotStart(plan.s0);
   auto model = control::ConsensusModel::Make(k);
@@ -32,9 +35,9 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
   PlanEvaluation out;
   for (const auto& r : plan.robots) {
     const core::TimeNs deadline =
-        c.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
+        sc.rule == scheduler::ReliabilityRule::kAlloc ? r.d_alloc_ns : r.d_e2e_ns;
     loops.push_back(control::LoopParams::Decomposed(
-        r.d_e2e_ns, c.q_ul, backhaul.Cdf(core::ToSeconds(deadline)), c.q_dl));
+        r.d_e2e_ns, t.q_ul, backhaul.Cdf(core::ToSeconds(deadline)), t.q_dl));
     out.qoc_pred_mean += r.q;
     out.delay_mean_ms += core::ToMs(r.d_e2e_ns);
   }
@@ -47,10 +50,10 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     std::vector<double> robot_qoc;
   };
   const std::vector<RunSummary> runs = control::RunMonteCarlo<RunSummary>(
-      1, static_cast<std::size_t>(c.runs), c.threads, [&](std::size_t, std::size_t r) {
-        core::RandomStream layout_rng = control::LayoutStream(c.seed, r);
-        const auto initial = control::UniformSquareLayout(n, c.square_side, layout_rng);
-        core::RandomLanes rng(c.seed, {kPlanStream, r});
+      1, static_cast<std::size_t>(c.runs), t.threads, [&](std::size_t, std::size_t r) {
+        core::RandomStream layout_rng = control::LayoutStream(t.seed, r);
+        const auto initial = control::UniformSquareLayout(n, t.square_side, layout_rng);
+        core::RandomLanes rng(t.seed, {kPlanStream, r});
         const control::RunMetrics m =
             control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
         RunSummary s;

@@ -9,18 +9,14 @@
 #include "control/consensus.h"
 #include "network/delay_law.h"
 #include "scheduler/slot_problem.h"
+#include "sim/scenario.h"
 
 namespace qocsim::sim {
 
 struct PlanEvaluationConfig {
-  control::ConsensusConfig consensus;  // N must match the plan; sample_offset is set from s0
-  int runs = 200;
-  std::uint64_t seed = 1;
-  unsigned threads = 0;
-  double square_side = 20.0;
-  double q_ul = 0.99, q_dl = 0.99;
+  const ScenarioConfig* scenario = nullptr;  // gain, T, layouts, links, rule, seed, threads
   std::shared_ptr<const network::DelayLaw> backhaul;  // D_back, the scenario's
-  scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
+  int runs = 200;                                     // closed-loop runs, >= 2
   double auc_max = 1.0;  // the QoC table's: Q_i = (AUC_max - AUC_i) / AUC_max
 };
 

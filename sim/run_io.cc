@@ -21,10 +21,10 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
     f.sent += o.sent, f.ul_lost += o.uplink_lost, f.late += o.late, f.dl_lost += o.downlink_lost;
     if (o.excluded) continue;
     ++f.included;
-    f.auc += o.auc, f.q += o.q, f.energy += o.energy, f.unstable += o.unstable;
+    f.auc += o.auc, f.qoc += o.qoc, f.energy += o.energy, f.unstable += o.unstable;
     if (std::isfinite(o.settling_time)) f.settling += o.settling_time, ++f.settled;
   }
-  if (f.included) f.auc /= f.included, f.q /= f.included, f.energy /= f.included;
+  if (f.included) f.auc /= f.included, f.qoc /= f.included, f.energy /= f.included;
   f.settling = f.settled ? f.settling / f.settled : std::nan("");
   return f;
 }
@@ -81,7 +81,7 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
     const auto& o = r.robots[i];
     robots.push_back({{"robot", i},
                       {"auc", Num(o.auc)},
-                      {"qoc", o.q},
+                      {"qoc", o.qoc},
                       {"energy", o.energy},
                       {"settling_time_s", Num(o.settling_time)},
                       {"excluded", o.excluded},
@@ -101,7 +101,7 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
       {"seed", run.scene.seed()},
       {"fleet",
        {{"auc_mean", Num(f.auc)},
-        {"qoc_mean", f.q},
+        {"qoc_mean", f.qoc},
         {"energy_mean", Num(f.energy)},
         {"settling_time_mean_s", Num(f.settling)},
         {"settled_robots", f.settled},

@@ -11,7 +11,7 @@ namespace qocsim::sim {
 
 // Fleet means over the robots that are not excluded; packet counts over all robots.
 struct FleetSummary {
-  double auc = 0, q = 0, energy = 0, settling = 0;
+  double auc = 0, qoc = 0, energy = 0, settling = 0;
   long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
   int included = 0, unstable = 0, settled = 0;
 };

@@ -101,7 +101,7 @@ TEST(ClosedLoop, DivergenceIsDetectedAndReported) {
   EXPECT_FALSE(r->diverged_reason.empty());
   for (const auto& o : r->robots) {
     EXPECT_TRUE(o.unstable);
-    EXPECT_EQ(o.q, 0.0);
+    EXPECT_EQ(o.qoc, 0.0);
   }
 }
 

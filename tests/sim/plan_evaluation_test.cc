@@ -36,14 +36,16 @@ TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
   }
   ASSERT_TRUE(scheduler::Evaluate(problem, plan).ok());
   ASSERT_EQ(plan.robots[0].d_e2e_ns, 2 * core::kNsPerMs);
-  PlanEvaluationConfig c;
-  c.runs = 6;
-  c.q_ul = c.q_dl = 1.0;
+  ScenarioConfig scenario;
+  scenario.table.q_ul = scenario.table.q_dl = 1.0;
+  scenario.rule = scheduler::ReliabilityRule::kE2e;
   network::DelayLawConfig constant;
   constant.kind = network::DelayLawKind::kConstant;
   constant.mean_ns = 0;
+  PlanEvaluationConfig c;
+  c.scenario = &scenario;
+  c.runs = 6;
   c.backhaul = *network::MakeDelayLaw(constant);
-  c.rule = scheduler::ReliabilityRule::kE2e;
   c.auc_max = table->auc_max;
   const auto eval = EvaluatePlan(problem, plan, c);
   ASSERT_TRUE(eval.ok()) << eval.error().What();
