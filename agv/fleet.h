@@ -17,10 +17,10 @@ namespace qocsim::agv {
 using core::Point2;
 
 struct AgvParams {
-  double v_max = 1.5;      // [m/s]
-  double a_max = 1.0;      // [m/s^2]
-  double omega_max = 2.0;  // [rad/s]
-  double lookahead = 0.3;  // [m]
+  double v_max = 1.5;                                              // [m/s]
+  double a_max = 1.0;                                              // [m/s^2]
+  double omega_max = 2.0;                                          // [rad/s]
+  double lookahead = 0.3;                                          // [m]
   double length = 0.89, width = 0.58, height = 0.35, mass = 67.0;  // MiR100-like body [m], [kg]
   double friction = 0.8;   // traction coefficient (rigid: caps the tracking forces)
   bool collisions = true;  // robot-robot contacts

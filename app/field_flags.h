@@ -34,13 +34,13 @@ class FlagBinder {
     const std::string flag = FlagName(key);
     auto error = error_;
     app_.add_option_function<std::string>(
-        flag,
-        [&value, kind, flag, error](const std::string& text) {
-          auto parsed = kind.parse(text);
-          if (!parsed.ok()) return Keep(*error, core::BadInput(parsed.error().message, flag));
-          value = *parsed;
-        },
-        Describe(help, kind.format(value)))
+            flag,
+            [&value, kind, flag, error](const std::string& text) {
+              auto parsed = kind.parse(text);
+              if (!parsed.ok()) return Keep(*error, core::BadInput(parsed.error().message, flag));
+              value = *parsed;
+            },
+            Describe(help, kind.format(value)))
         ->type_name("VALUE");
   }
 

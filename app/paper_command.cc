@@ -122,9 +122,10 @@ int RunPaperCommand(const PaperOptions& o) {
   if (!results.ok()) return ReportError(results.error());
   core::OutputSet outputs(dir);
   const std::vector<sim::Claim> claims = sim::EvaluateClaims(*results);
-  std::vector<core::Status> staged{outputs.Stage("results.json", sim::PaperCasesJson(*results, claims)),
-                                   outputs.Stage("results.csv", sim::PaperCasesCsv(*results)),
-                                   outputs.Stage("report.md", sim::PaperReport(*results, claims))};
+  std::vector<core::Status> staged{
+      outputs.Stage("results.json", sim::PaperCasesJson(*results, claims)),
+      outputs.Stage("results.csv", sim::PaperCasesCsv(*results)),
+      outputs.Stage("report.md", sim::PaperReport(*results, claims))};
   for (auto rule : config.rules) {
     const std::string name = scheduler::ToString(rule);
     staged.push_back(outputs.Stage("qoc_per_scheme_" + name + ".svg",

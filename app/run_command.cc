@@ -12,15 +12,16 @@
 #include "render/plot.h"
 #include "scheduler/plan_io.h"
 #include "sim/ablation.h"
-#include "sim/recording.h"
 #include "sim/experiment.h"
+#include "sim/recording.h"
 #include "sim/run_io.h"
 
 namespace qocsim::app {
 namespace {
 
-render::Figure CurvesFigure(const std::vector<std::pair<std::string, sim::DisagreementCurve>>& curves,
-                            const std::string& title) {
+render::Figure CurvesFigure(
+    const std::vector<std::pair<std::string, sim::DisagreementCurve>>& curves,
+    const std::string& title) {
   render::Figure fig;
   fig.title = title;
   render::Panel panel{"disagreement |x_i - r_i - x_C|", "time [s]", "|delta| [m]", true, {}};
@@ -88,9 +89,8 @@ int RunScene(const RunOptions& o) {
   if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
-  auto result =
-      sim::RunExperiment(*run, scene->robots.model, scene->seed(),
-                         static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps)));
+  auto result = sim::RunExperiment(*run, scene->robots.model, scene->seed(),
+                                   static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps)));
   if (!result.ok()) return ReportError(result.error());
   const sim::Recording recording = sim::MakeRecording(
       run->loop, *result, SlotTypes(run->problem.grid), run->problem.grid.slot_ns());

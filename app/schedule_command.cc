@@ -7,15 +7,15 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
-#include "sim/scenario.h"
 #include "core/atomic_file.h"
 #include "scheduler/plan_io.h"
+#include "sim/scenario.h"
 
 namespace qocsim::app {
 namespace {
 
 struct ScheduleOptions {
-  sim::ScenarioConfig config;      // the flags write straight into it
+  sim::ScenarioConfig config;  // the flags write straight into it
   scheduler::SolveOptions solve;
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   int scheme = 1;
@@ -56,8 +56,8 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   std::printf(
       "scheme %d (%s), %s rule, pattern %s: %s by %s in %.2f ms, objective %.6g; wrote %s\n",
       o.scheme, scheduler::ToString(*scheme), scheduler::ToString(config.rule),
-      config.cell.grid.pattern.c_str(), ToString(plan->status), plan->solver.c_str(), plan->solve_ms,
-      plan->objective, o.out.c_str());
+      config.cell.grid.pattern.c_str(), ToString(plan->status), plan->solver.c_str(),
+      plan->solve_ms, plan->objective, o.out.c_str());
   if (!plan->reason.empty()) std::printf("reason: %s\n", plan->reason.c_str());
   return 0;
 }

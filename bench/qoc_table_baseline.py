@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The QoC-table Monte-Carlo of MODEL.md §7 written plainly in numpy: the baseline that
+"""The QoC-table Monte-Carlo of docs/model.md §7 written plainly in numpy: the baseline that
 `bench/compare_table.sh` times against `qocsim table` on the same work.
 
 Same model as control/consensus.cc: complete graph, period tau, command computed from the last

@@ -40,12 +40,14 @@ int main(int argc, char** argv) {
             return 1;
           }
           csv += fmt::format("{},{},{},{},{},{},{:.3f},{},{}\n", scheduler::ToString(rule), scheme,
-                             scheduler::ToString(solver), n, p.capacity, scheduler::ToString(plan->status),
-                             plan->solve_ms, plan->objective, plan->gap);
+                             scheduler::ToString(solver), n, p.capacity,
+                             scheduler::ToString(plan->status), plan->solve_ms, plan->objective,
+                             plan->gap);
           std::fprintf(stderr, "%s scheme %d %s N=%d: %s %.1f ms\n", scheduler::ToString(rule),
                        scheme, scheduler::ToString(solver), n, scheduler::ToString(plan->status),
                        plan->solve_ms);
-          if (solver == scheduler::SolverKind::kMilp && plan->status != scheduler::PlanStatus::kOptimal)
+          if (solver == scheduler::SolverKind::kMilp &&
+              plan->status != scheduler::PlanStatus::kOptimal)
             milp_alive = false;
         }
       }

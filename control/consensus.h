@@ -45,11 +45,11 @@ struct LoopParams {
 };
 
 struct ConsensusConfig {
-  int robots = 80;                               // N >= 2
-  double kappa = 1.25;                           // control gain [1/s], > 0
+  int robots = 80;                                     // N >= 2
+  double kappa = 1.25;                                 // control gain [1/s], > 0
   core::TimeNs period_ns = network::kDefaultPeriodNs;  // tau
-  core::TimeNs horizon_ns = 2 * core::kNsPerS;   // T, > 0
-  core::TimeNs sample_offset_ns = 0;             // s0 * h: first sample time, < period
+  core::TimeNs horizon_ns = 2 * core::kNsPerS;         // T, > 0
+  core::TimeNs sample_offset_ns = 0;                   // s0 * h: first sample time, < period
   TopologyConfig topology;
   OnLossConfig on_loss;
   double unstable_auc = 1.0;      // AUC above this [s] counts as unstable
@@ -128,9 +128,10 @@ void ControllerFields(A& a, ConsensusConfig& c) {
           "complete | ring | grid | random_geometric");
   a.Field("radius", c.topology.radius, f::Real(1e-6, 1e300),
           "random_geometric: link radius at t = 0 [m]");
-  a.Field("on_loss", c.on_loss.mode,
-          f::Choice<Mode>({{"hold", Mode::kHold}, {"zero", Mode::kZero}, {"timeout", Mode::kTimeout}}),
-          "on a missed command: hold | zero | timeout");
+  a.Field(
+      "on_loss", c.on_loss.mode,
+      f::Choice<Mode>({{"hold", Mode::kHold}, {"zero", Mode::kZero}, {"timeout", Mode::kTimeout}}),
+      "on a missed command: hold | zero | timeout");
   a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
           "timeout: missed periods a command is held");
 }

@@ -79,8 +79,7 @@ QOCSIM_SIMD_CLONES double MoveLanes(RunState& s, double len) {
     const F64x8 d = Load(&s.delay[i]);
     const F64x8 before = d < vlen ? d : vlen;
     Advance(x, y, vx, vy, before, a2, ax, ay, e);
-    SwitchCommand(Load(&s.delivered[i]) != zero, vlimit, Load(&s.ux[i]), Load(&s.uy[i]), m, vx,
-                  vy);
+    SwitchCommand(Load(&s.delivered[i]) != zero, vlimit, Load(&s.ux[i]), Load(&s.uy[i]), m, vx, vy);
     Advance(x, y, vx, vy, vlen - before, a2, ax, ay, e);
     Store(&s.yx[i], x), Store(&s.yy[i], y), Store(&s.cx[i], vx), Store(&s.cy[i], vy);
     Store(&s.missed[i], m);
@@ -114,7 +113,8 @@ RunState::RunState(const ConsensusModel& model, const RunInputs& in) {
   if (in.offsets && !in.offsets->empty()) {
     Point2 mean;
     for (const Point2& r : *in.offsets) mean.x += r.x / n, mean.y += r.y / n;
-    for (int i = 0; i < n; ++i) offset[i] = {(*in.offsets)[i].x - mean.x, (*in.offsets)[i].y - mean.y};
+    for (int i = 0; i < n; ++i)
+      offset[i] = {(*in.offsets)[i].x - mean.x, (*in.offsets)[i].y - mean.y};
   }
   const std::vector<Point2>& x0 = *in.initial;
   for (int i = 0; i < n; ++i) {

@@ -34,11 +34,11 @@ struct RunState {
   double missed_limit = 0.0;  // missed periods a held command survives (infinite: hold)
   bool lossless = true;       // every loop succeeds: no draws needed
   Graph graph;
-  Point2 shift;               // initial centroid of x - r, subtracted from every position
-  std::vector<Point2> offset; // centred formation offsets r_i - mean(r) (zeros: rendezvous)
+  Point2 shift;                // initial centroid of x - r, subtracted from every position
+  std::vector<Point2> offset;  // centred formation offsets r_i - mean(r) (zeros: rendezvous)
   std::vector<double> y0x, y0y;
-  double spread2 = 0.0;       // initial mean |y|^2
-  double divergence2 = 0.0;   // sum |y|^2 beyond this is divergence
+  double spread2 = 0.0;      // initial mean |y|^2
+  double divergence2 = 0.0;  // sum |y|^2 beyond this is divergence
 
   // Per robot, padded.
   std::vector<double> yx, yy;                // x - r - shift [m]

@@ -75,8 +75,8 @@ struct QocTableModel {
 
 // Checks every parameter (naming the field) and builds the model. `backhaul`, when given, is the
 // law already built from config.backhaul (an empirical histogram is then not read again).
-core::Result<QocTableModel> CompileQocTable(
-    const QocTableConfig& config, std::shared_ptr<const network::DelayLaw> backhaul = {});
+core::Result<QocTableModel> CompileQocTable(const QocTableConfig& config,
+                                            std::shared_ptr<const network::DelayLaw> backhaul = {});
 core::Status ValidateQocTableConfig(const QocTableConfig& config);
 
 // progress(done, total) is called serialised as runs complete.

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "core/fields.h"
 #include "core/random.h"
 #include "core/result.h"
-#include "core/fields.h"
 #include "core/units.h"
 #include "network/slot_grid.h"
 
@@ -24,7 +24,7 @@ struct DelayLawConfig {
       500 * core::kNsPerUs;  // constant: the delay; gaussian mean; exponential mean above shift
   core::TimeNs sigma_ns = 1 * core::kNsPerMs;  // gaussian standard deviation (> 0)
   core::TimeNs lo_ns = 0;                      // gaussian bounds, lo < hi
-  core::TimeNs hi_ns = kDefaultPeriodNs;      // the control period
+  core::TimeNs hi_ns = kDefaultPeriodNs;       // the control period
   BoundMode bound = BoundMode::kTruncate;
   double shape = 2.0;                            // gamma shape k (> 0)
   core::TimeNs scale_ns = 250 * core::kNsPerUs;  // gamma scale theta (> 0)
@@ -68,8 +68,7 @@ void Fields(A& a, DelayLawConfig& c) {
   a.Field("shape", c.shape, f::Real(1e-9, 1e300), "shifted_gamma shape k");
   a.Field("scale", c.scale_ns, f::Duration(), "shifted_gamma scale theta");
   a.Field("shift", c.shift_ns, f::Duration(), "exponential / shifted_gamma shift");
-  a.Field("histogram", c.histogram_csv, f::Path(),
-          "empirical: CSV lower_ms,upper_ms,weight");
+  a.Field("histogram", c.histogram_csv, f::Path(), "empirical: CSV lower_ms,upper_ms,weight");
 }
 
 }  // namespace qocsim::network

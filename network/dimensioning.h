@@ -1,11 +1,13 @@
 #pragma once
 // How many radio resources a robot fleet needs per control period, and whether it fits
-// (MODEL.md §3). Two methods:
-//  - rate (the paper's, TS 38.306 §4.1.2): PRBs = ceil(required rate / rate per PRB), with
-//    rate per PRB = v Qm f R 12 / T_s (1 - OH), T_s = 1 ms / (14 * 2^mu). The PRBs of a period
-//    may be spread over its slots.
-//  - tbs (physical, TS 38.214 §5.1.3.2): the smallest n_PRB whose transport block in one slot
-//    carries the packet (or 1/k of it, when a packet is split over k slots of its direction).
+// (docs/model.md §3). Two methods:
+//  - rate (the paper's, 3GPP TS 38.306 Release 17 §4.1.2): PRBs = ceil(required rate / rate per
+//    PRB), with rate per PRB = v Qm f R 12 / T_s (1 - OH), T_s = 1 ms / (14 * 2^mu). The PRBs
+//    of a period may be spread over its slots. Deviation: OH defaults to the FR1 values (0.08 UL,
+//    0.14 DL) at every numerology; FR2 (mu 3) has 0.10 / 0.18 in the spec.
+//  - tbs (physical, TS 38.214 Release 17 §5.1.3.2): the smallest n_PRB whose transport block in
+//    one slot carries the packet (or 1/k of it, when a packet is split over k slots of its
+//    direction). Deviation: DL keeps 2 of 14 symbols for the PDCCH in every DL slot.
 #include <string>
 #include <vector>
 
@@ -103,20 +105,23 @@ template <typename A>
 void CellFields(A& a, DimensioningConfig& c) {
   namespace f = core::fields;
   a.Field("mu", c.grid.mu, f::Int(0, 4), "NR numerology: SCS 15 * 2^mu kHz, slot 1 ms / 2^mu");
-  a.Field("bandwidth", c.bandwidth_hz,
-          f::Kind<double>{[](const std::string& s) { return core::ParseFrequency(s); },
-                          [](const double& hz) { return core::fields::FormatReal(hz / 1e6) + "MHz"; }},
-          "channel bandwidth (TS 38.101-1/-2 tables), e.g. 50MHz");
+  a.Field(
+      "bandwidth", c.bandwidth_hz,
+      f::Kind<double>{[](const std::string& s) { return core::ParseFrequency(s); },
+                      [](const double& hz) { return core::fields::FormatReal(hz / 1e6) + "MHz"; }},
+      "channel bandwidth (TS 38.101-1/-2 tables), e.g. 50MHz");
   a.Field("period", c.grid.period_ns, f::Duration(), "control period tau, whole slots");
-  a.Field("pattern", c.grid.pattern, f::Text(), "TDD pattern over U/D/S, repeated from each period");
+  a.Field("pattern", c.grid.pattern, f::Text(),
+          "TDD pattern over U/D/S, repeated from each period");
   a.Field("mcs", c.link.mcs, f::Int(0, 31), "MCS index (TS 38.214 §5.1.3.1)");
   a.Field("mcs_table", c.link.mcs_table,
           f::Choice<McsTable>({{"1", McsTable::kQam64}, {"2", McsTable::kQam256}}),
           "1: 64QAM (TS 38.214 Table 5.1.3.1-1), 2: 256QAM (Table 5.1.3.1-2)");
-  a.Field("payload", c.link.payload_bits,
-          f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
-                          [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
-          "packet per robot, per period and direction, e.g. 640B");
+  a.Field(
+      "payload", c.link.payload_bits,
+      f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
+                      [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
+      "packet per robot, per period and direction, e.g. 640B");
   a.Field("dimensioning", c.method,
           f::Parsed<DimensioningMethod>(ParseDimensioningMethod,
                                         [](DimensioningMethod m) { return ToString(m); }),
@@ -127,10 +132,11 @@ void CellFields(A& a, DimensioningConfig& c) {
 template <typename A>
 void LinkFields(A& a, LinkConfig& c) {
   namespace f = core::fields;
-  a.Field("headers", c.header_bits,
-          f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
-                          [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
-          "protocol headers added to each packet, e.g. 48B");
+  a.Field(
+      "headers", c.header_bits,
+      f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
+                      [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
+      "protocol headers added to each packet, e.g. 48B");
   a.Field("split", c.split_slots, f::Int(1, 1000), "tbs: spread each packet over this many slots");
   a.Field("layers", c.layers, f::Int(1, 4), "MIMO layers v");
   a.Field("ul_symbols", c.ul_symbols, f::Int(1, 14), "tbs: PUSCH symbols per slot");

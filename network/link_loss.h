@@ -39,7 +39,7 @@ bool GilbertElliottLost(const GilbertElliottConfig& config, GilbertElliottState&
                         core::RandomStream& rng);
 
 // Logistic slope of block error vs SINR: log-odds per dB. Fit to the 5G-LENA EESM curve of
-// MCS 7, Table 1 (3.95 dB -> 0.529, 4.14 -> 0.136, 4.33 -> 0.0114; MODEL.md §12): the local
+// MCS 7, Table 1 (3.95 dB -> 0.529, 4.14 -> 0.136, 4.33 -> 0.0114; docs/model.md §12): the local
 // slopes are 10.3 and 13.8 per dB.
 inline constexpr double kBlerLogOddsPerDb = 12.0;
 

@@ -13,7 +13,7 @@ struct BandwidthRow {
   int prbs;
 };
 
-// TS 38.101-1 Table 5.3.2-1 (FR1) and TS 38.101-2 Table 5.3.2-1 (FR2, 120 kHz).
+// TS 38.101-1 V17.5.0 Table 5.3.2-1 (FR1) and TS 38.101-2 Release 17 Table 5.3.2-1 (FR2, 120 kHz).
 constexpr BandwidthRow kScs15[] = {{5, 25},   {10, 52},  {15, 79},  {20, 106}, {25, 133},
                                    {30, 160}, {35, 188}, {40, 216}, {45, 242}, {50, 270}};
 constexpr BandwidthRow kScs30[] = {{5, 11},   {10, 24},  {15, 38},  {20, 51},  {25, 65},

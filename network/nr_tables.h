@@ -1,7 +1,8 @@
 #pragma once
-// 3GPP reference tables: maximum PRBs per channel bandwidth (TS 38.101-1 Table 5.3.2-1 for FR1,
-// TS 38.101-2 Table 5.3.2-1 for 120 kHz in FR2) and the PDSCH/PUSCH MCS tables
-// (TS 38.214 Tables 5.1.3.1-1 and 5.1.3.1-2).
+// 3GPP reference tables: maximum PRBs per channel bandwidth (TS 38.101-1 V17.5.0, Release 17,
+// Table 5.3.2-1 for FR1; TS 38.101-2 Release 17 Table 5.3.2-1 for 120 kHz in FR2) and the
+// PDSCH/PUSCH MCS tables (TS 38.214 Release 17 Tables 5.1.3.1-1 and 5.1.3.1-2, unchanged since
+// Release 15). Not tabled: 480/960 kHz (FR2-2) and the low-spectral-efficiency Table 5.1.3.1-3.
 #include <string>
 #include <vector>
 

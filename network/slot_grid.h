@@ -26,10 +26,10 @@ struct SpecialSlotSplit {
 inline constexpr core::TimeNs kDefaultPeriodNs = 10 * core::kNsPerMs;
 
 struct SlotGridConfig {
-  int mu = 1;                              // numerology 0..4
+  int mu = 1;                                 // numerology 0..4
   core::TimeNs period_ns = kDefaultPeriodNs;  // control period tau, a whole number of slots
-  std::string pattern = "UUUDD";                 // TDD pattern over U/D/S
-  SpecialSlotSplit special;                      // symbol split of S slots
+  std::string pattern = "UUUDD";              // TDD pattern over U/D/S
+  SpecialSlotSplit special;                   // symbol split of S slots
 };
 
 class SlotGrid {

@@ -9,7 +9,7 @@
 namespace qocsim::network {
 namespace {
 
-// TS 38.214 Table 5.1.3.2-1: TBS for N_info <= 3824.
+// TS 38.214 Release 17 Table 5.1.3.2-1: TBS for N_info <= 3824.
 constexpr std::array<int, 93> kTbsTable{
     24,   32,   40,   48,   56,   64,   72,   80,   88,   96,   104,  112,  120,  128,  136,  144,
     152,  160,  168,  176,  184,  192,  208,  224,  240,  256,  272,  288,  304,  320,  336,  352,

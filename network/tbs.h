@@ -1,6 +1,8 @@
 #pragma once
-// Transport block size of one allocation (TS 38.214 §5.1.3.2) and its LDPC code-block count
-// (TS 38.212 §5.2.2, §6.2.2 / §7.2.2 base-graph choice).
+// Transport block size of one allocation (3GPP TS 38.214 Release 17 §5.1.3.2, unchanged since
+// Release 15) and its LDPC code-block count (TS 38.212 Release 17 §5.2.2 segmentation, §6.2.2 /
+// §7.2.2 base-graph choice). Deviation: one TB per allocation; no TB over several slots (the
+// split method of network/dimensioning.h divides the packet instead).
 #include <cstdint>
 
 #include "core/result.h"

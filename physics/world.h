@@ -9,8 +9,8 @@ namespace qocsim::physics {
 struct BoxSpec {
   double length = 1.0, width = 1.0, height = 1.0;  // [m]; the AGV's come from agv::AgvParams
   double mass = 1.0;                               // [kg]
-  double x = 0.0, y = 0.0, yaw = 0.0;                 // initial pose on the floor
-  double friction = 0.0;                              // box-floor friction (0: tracked by forces)
+  double x = 0.0, y = 0.0, yaw = 0.0;              // initial pose on the floor
+  double friction = 0.0;                           // box-floor friction (0: tracked by forces)
 };
 
 struct PlanarState {

@@ -1,7 +1,7 @@
 #pragma once
 // Off-screen OpenGL 3.3 core rendering of a RenderScene into an RGBA image, on OSMesa
 // (llvmpipe). The GL context sits behind this class so an EGL backend can replace it when Mesa
-// drops OSMesa (STACK-NOTES).
+// drops OSMesa (Mesa 25.1 removed it).
 #include <memory>
 
 #include "core/result.h"

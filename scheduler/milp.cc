@@ -44,7 +44,6 @@ void Milp::AddConstraint(const std::vector<int>& columns, const std::vector<doub
   rows_.push_back(std::move(row));
 }
 
-
 Milp::Solution Milp::Solve(const Options& options) const {
   std::lock_guard lock(CbcMutex());
   const auto start = std::chrono::steady_clock::now();
@@ -133,6 +132,5 @@ Milp::Solution Milp::Solve(const Options& options) const {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return s;
 }
-
 
 }  // namespace qocsim::scheduler

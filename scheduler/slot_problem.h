@@ -1,5 +1,5 @@
 #pragma once
-// The slot-plan problem of the paper's §IV (MODEL.md §4, §8): given the TDD grid, each robot's
+// The slot-plan problem of the paper's §IV (docs/model.md §4, §8): given the TDD grid, each robot's
 // UL and DL PRB needs, the slot capacity R and the QoC table, give every robot UL PRBs in UL
 // slots and DL PRBs in DL slots of the period. All delays here are in slots:
 //   s0 = first UL slot used by any robot, sU = last UL slot used by any robot,
@@ -25,7 +25,7 @@ enum class Scheme {
   kMinDelayStable = 4,  // min sum d_e2e_i subject to Q_i > 0 (the paper's SOTA)
 };
 
-// Which backhaul deadline sets the loop reliability (MODEL.md §4).
+// Which backhaul deadline sets the loop reliability (docs/model.md §4).
 enum class ReliabilityRule {
   kAlloc,  // p = q_ul F(d_alloc) q_dl, Q = G(d_e2e, d_alloc)
   kE2e,    // p = q_ul F(d_e2e) q_dl,   Q = G(d_e2e) (the paper's QoC-table abstraction)

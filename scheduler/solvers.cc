@@ -596,9 +596,8 @@ core::Result<SlotPlan> SolveMilp(const SlotProblem& p, double time_limit_s) {
     SlotPlan plan;
     plan.solver = "milp";
     plan.status = PlanStatus::kNoSolution;
-    plan.reason = s.violated > 0
-                      ? fmt::format("CBC's solution broke {} rows or bounds", s.violated)
-                      : fmt::format("no feasible plan found within {} s", time_limit_s);
+    plan.reason = s.violated > 0 ? fmt::format("CBC's solution broke {} rows or bounds", s.violated)
+                                 : fmt::format("no feasible plan found within {} s", time_limit_s);
     plan.solve_ms = MsSince(start);
     return plan;
   }

@@ -109,7 +109,7 @@ class ClosedLoop {
         const double u = core::ToSeconds(times[f] - tk_ns);
         const double a = std::min(u, seg.switch_at), b = std::max(0.0, u - seg.switch_at);
         due[f][i] = s_.World(i, seg.start.x + seg.v_before.x * a + seg.v_after.x * b,
-                                    seg.start.y + seg.v_before.y * a + seg.v_after.y * b);
+                             seg.start.y + seg.v_before.y * a + seg.v_after.y * b);
       }
     }
     for (std::size_t f = 0; f < times.size(); ++f) {
@@ -155,7 +155,8 @@ class ClosedLoop {
   }
 
   void RecordFramesUpTo(core::TimeNs t_ns) {
-    for (core::TimeNs t : frames_.TakeDue(t_ns, true)) frames_.Add(t, WorldPoints(), Headings(), lost_);
+    for (core::TimeNs t : frames_.TakeDue(t_ns, true))
+      frames_.Add(t, WorldPoints(), Headings(), lost_);
   }
 
   ClosedLoopResult Finish() {
@@ -238,8 +239,7 @@ core::Result<RobotModel> ParseRobotModel(const std::string& text) {
        {RobotModel::kIdeal, RobotModel::kLimited, RobotModel::kRigid, RobotModel::kWheeled}) {
     if (text == ToString(m)) return m;
   }
-  return core::BadInput(
-      fmt::format("'{}' is not one of: ideal, limited, rigid, wheeled", text));
+  return core::BadInput(fmt::format("'{}' is not one of: ideal, limited, rigid, wheeled", text));
 }
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::RandomLanes& rng) {

@@ -47,8 +47,8 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s) {
     pts.push_back(p);
   }
   if (static_cast<int>(pts.size()) != n) {
-    return core::BadInput(
-        fmt::format("has {} positions for robots.count = {}", pts.size(), n), r.csv);
+    return core::BadInput(fmt::format("has {} positions for robots.count = {}", pts.size(), n),
+                          r.csv);
   }
   return pts;
 }
@@ -106,7 +106,8 @@ core::Status CompileModel(Experiment& e) {
                   fmt::format("must divide the {} slot or be a multiple of it, got {}",
                               core::FormatDuration(h), core::FormatDuration(dt)));
   }
-  if (dt > tau || tau % dt != 0) return s.Fail("simulation.physics_dt", "must divide the control period");
+  if (dt > tau || tau % dt != 0)
+    return s.Fail("simulation.physics_dt", "must divide the control period");
   auto initial = InitialLayout(s);
   if (!initial.ok()) return initial.error();
   e.initial = std::move(*initial);

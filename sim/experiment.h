@@ -22,8 +22,8 @@ enum class Stage {
 
 struct Experiment {
   SceneConfig scene;
-  Stage stage = Stage::kModel;  // compiled up to here
-  ScenarioModel model;  // cell, grid, backhaul law, compiled table
+  Stage stage = Stage::kModel;        // compiled up to here
+  ScenarioModel model;                // cell, grid, backhaul law, compiled table
   std::vector<core::Point2> initial;  // controlled points at t = 0
   std::vector<double> yaw;            // headings at t = 0
   std::vector<core::Point2> offsets;  // formation slots, assigned by bearing (empty: rendezvous)
@@ -44,6 +44,7 @@ core::Status CompileTo(Experiment& experiment, Stage stage,
 // The closed loop of a compiled experiment with `model` and `seed` (the loop draws from (seed,
 // RUN)); `frame_interval_ns` > 0 records frames.
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, RobotModel model,
-                                             std::uint64_t seed, core::TimeNs frame_interval_ns = 0);
+                                             std::uint64_t seed,
+                                             core::TimeNs frame_interval_ns = 0);
 
 }  // namespace qocsim::sim

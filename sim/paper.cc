@@ -138,11 +138,12 @@ std::string PaperCasesCsv(const PaperResults& r) {
       "rule,distribution,sigma_ms,pattern,scheme,solver,status,solve_ms,qoc_pred_mean,qoc_sim_mean,"
       "qoc_sim_ci95,delay_mean_ms,auc_mean,energy_mean,unstable_fraction\n";
   for (const PaperCase& c : r.cases) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                       scheduler::ToString(c.rule), c.distribution, core::ToMs(c.sigma_ns),
-                       c.pattern, c.scheme, c.solver, scheduler::ToString(c.status), c.solve_ms, c.eval.qoc_pred_mean,
-                       c.eval.qoc_sim_mean, c.eval.qoc_sim_ci95, c.eval.delay_mean_ms,
-                       c.eval.auc_mean, c.eval.energy_mean, c.eval.unstable_fraction);
+    out +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scheduler::ToString(c.rule),
+                    c.distribution, core::ToMs(c.sigma_ns), c.pattern, c.scheme, c.solver,
+                    scheduler::ToString(c.status), c.solve_ms, c.eval.qoc_pred_mean,
+                    c.eval.qoc_sim_mean, c.eval.qoc_sim_ci95, c.eval.delay_mean_ms, c.eval.auc_mean,
+                    c.eval.energy_mean, c.eval.unstable_fraction);
   }
   return out;
 }
@@ -192,8 +193,8 @@ std::vector<Claim> EvaluateClaims(const PaperResults& r) {
   for (ReliabilityRule rule : r.config.rules) {
     auto add = [&](const char* id, const char* statement, const char* test, std::string scope,
                    std::vector<ClaimNumber> numbers, bool holds) {
-      claims.push_back({id, statement, test, rule, std::move(scope), std::move(numbers),
-                        Decide(holds)});
+      claims.push_back(
+          {id, statement, test, rule, std::move(scope), std::move(numbers), Decide(holds)});
     };
     for (const auto& pat : r.config.patterns) {
       const double a = q(rule, "d1", pat, 1), b = q(rule, "d1", pat, 2), c = q(rule, "d1", pat, 3),
@@ -201,11 +202,15 @@ std::vector<Claim> EvaluateClaims(const PaperResults& r) {
       const double top = std::max({a, b, d}), low = std::min({a, b, d});
       const bool same = top - low <= 0.05 * top;
       const bool lower = c + ci(rule, "d1", pat, 3) < low - ci(rule, "d1", pat, 1);
-      add("d1.schemes_124_alike_3_lower", "d1: schemes 1, 2, 4 give about the same QoC; scheme 3 is lower",
+      add("d1.schemes_124_alike_3_lower",
+          "d1: schemes 1, 2, 4 give about the same QoC; scheme 3 is lower",
           "spread of Q1, Q2, Q4 within 5% of the best; Q3 below the lowest by more than the CIs",
           pat,
-          {{"Q1", a, ""}, {"Q2", b, ""}, {"Q4", d, ""},
-           {"spread", top > 0 ? 100 * (top - low) / top : 0.0, "%"}, {"Q3", c, ""}},
+          {{"Q1", a, ""},
+           {"Q2", b, ""},
+           {"Q4", d, ""},
+           {"spread", top > 0 ? 100 * (top - low) / top : 0.0, "%"},
+           {"Q3", c, ""}},
           same && lower);
     }
     for (const auto& pat : r.config.patterns) {
@@ -230,7 +235,8 @@ std::vector<Claim> EvaluateClaims(const PaperResults& r) {
       const double a = delay(rule, "d2", pat, 1), b = delay(rule, "d2", pat, 2),
                    c = delay(rule, "d2", pat, 3), d = delay(rule, "d2", pat, 4);
       add("d2.mean_delay_order",
-          "Average delay (d2): scheme 3 highest, schemes 2 and 4 lowest, scheme 1 slightly above them",
+          "Average delay (d2): scheme 3 highest, schemes 2 and 4 lowest, scheme 1 slightly above "
+          "them",
           "D3 above D1, D2, D4; D1 >= D2 and D1 >= D4", pat,
           {{"D1", a, "ms"}, {"D2", b, "ms"}, {"D3", c, "ms"}, {"D4", d, "ms"}},
           c > std::max({a, b, d}) && a >= std::max(b, d));

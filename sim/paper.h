@@ -59,7 +59,7 @@ struct Claim {
   std::string statement;  // as the paper words it
   std::string test;       // what qocsim checks
   scheduler::ReliabilityRule rule;
-  std::string scope;      // the TDD pattern it was checked on, or "all"
+  std::string scope;  // the TDD pattern it was checked on, or "all"
   std::vector<ClaimNumber> numbers;
   Verdict verdict = Verdict::kDoesNotHold;
 };

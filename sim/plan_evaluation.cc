@@ -10,7 +10,7 @@
 namespace qocsim::sim {
 namespace {
 
-constexpr std::uint64_t kPlanStream = 0x504C414EULL;        // "PLAN"
+constexpr std::uint64_t kPlanStream = 0x504C414EULL;  // "PLAN"
 
 }  // namespace
 
@@ -49,29 +49,28 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     bool diverged = false;
     std::vector<double> robot_qoc;
   };
-  const std::vector<RunSummary> runs = control::RunMonteCarlo<RunSummary>(
-      1, static_cast<std::size_t>(c.runs), t.threads, [&](std::size_t, std::size_t r) {
-        core::RandomStream layout_rng = control::LayoutStream(t.seed, r);
-        const auto initial = control::UniformSquareLayout(n, t.square_side, layout_rng);
-        core::RandomLanes rng(t.seed, {kPlanStream, r});
-        const control::RunMetrics m =
-            control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
-        RunSummary s;
-        s.diverged = m.diverged;
-        s.robot_qoc.assign(n, 0.0);
-        for (int i = 0; i < n; ++i) {
-          const auto& rm = m.robots[i];
-          const double q = control::RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
-          s.robot_qoc[i] = q;
-          if (rm.excluded) continue;
-          s.qoc_sum += q;
-          s.auc_sum += rm.auc;
-          s.energy_sum += rm.energy;
-          s.unstable += rm.unstable;
-          ++s.included;
-        }
-        return s;
-      });
+  const std::vector<RunSummary> runs = control::RunMonteCarlo<
+      RunSummary>(1, static_cast<std::size_t>(c.runs), t.threads, [&](std::size_t, std::size_t r) {
+    core::RandomStream layout_rng = control::LayoutStream(t.seed, r);
+    const auto initial = control::UniformSquareLayout(n, t.square_side, layout_rng);
+    core::RandomLanes rng(t.seed, {kPlanStream, r});
+    const control::RunMetrics m = control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
+    RunSummary s;
+    s.diverged = m.diverged;
+    s.robot_qoc.assign(n, 0.0);
+    for (int i = 0; i < n; ++i) {
+      const auto& rm = m.robots[i];
+      const double q = control::RobotQoc(rm.auc, c.auc_max, k.unstable_auc);
+      s.robot_qoc[i] = q;
+      if (rm.excluded) continue;
+      s.qoc_sum += q;
+      s.auc_sum += rm.auc;
+      s.energy_sum += rm.energy;
+      s.unstable += rm.unstable;
+      ++s.included;
+    }
+    return s;
+  });
   double included = 0, qoc = 0, auc = 0, energy = 0, unstable = 0;
   std::vector<double> run_means;
   out.robot_qoc_sim.assign(n, 0.0);

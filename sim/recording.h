@@ -13,8 +13,8 @@ namespace qocsim::sim {
 struct Recording {
   std::vector<Frame> frames;
   core::Point2 consensus_point;
-  std::vector<core::Point2> offsets;  // centred r_i (empty: rendezvous)
-  std::string pattern;                // one char per slot of the period
+  std::vector<core::Point2> offsets;                              // centred r_i (empty: rendezvous)
+  std::string pattern;                                            // one char per slot of the period
   core::TimeNs slot_ns = 0, period_ns = 0, sample_offset_ns = 0;  // always from the run
   double length = 0, width = 0, height = 0;                       // AGV body [m]
   int robots = 0;

@@ -26,8 +26,8 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
   auto dim = network::Dimension(c.cell);
   if (!dim.ok()) return in("network", dim.error());
   if (dim->ul.prb_per_robot == 0 || dim->dl.prb_per_robot == 0) {
-    return in("network", core::BadInput(
-                             "one robot's packet does not fit in a slot at this MCS and bandwidth",
+    return in("network",
+              core::BadInput("one robot's packet does not fit in a slot at this MCS and bandwidth",
                              "mcs"));
   }
   m.dimensioning = std::move(*dim);

@@ -53,7 +53,8 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("v_max", r.agv.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
     a.Field("a_max", r.agv.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
     a.Field("omega_max", r.agv.omega_max, f::Real(1e-6, 1e300), "yaw-rate limit [rad/s]");
-    a.Field("lookahead", r.agv.lookahead, f::Real(1e-3, 1e300), "controlled point ahead of the axle [m]");
+    a.Field("lookahead", r.agv.lookahead, f::Real(1e-3, 1e300),
+            "controlled point ahead of the axle [m]");
     a.Field("length", r.agv.length, f::Real(0.05, 10), "body length [m]");
     a.Field("width", r.agv.width, f::Real(0.05, 10), "body width [m]");
     a.Field("height", r.agv.height, f::Real(0.05, 10), "body height [m]");
@@ -325,8 +326,8 @@ Status CheckScene(const SceneConfig& s) {
   const RobotsConfig& rc = s.robots;
   const int n = s.robots_count();
   if (!rc.sinr_db.empty() && rc.sinr_db.size() != 1 && static_cast<int>(rc.sinr_db.size()) != n) {
-    return s.Fail("robots.sinr_db",
-                  fmt::format("give one value or one per robot ({}), got {}", n, rc.sinr_db.size()));
+    return s.Fail("robots.sinr_db", fmt::format("give one value or one per robot ({}), got {}", n,
+                                                rc.sinr_db.size()));
   }
   if (rc.layout == Layout::kCsv && rc.csv.empty()) {
     return s.Fail("robots.csv", "layout csv needs a file");

@@ -45,14 +45,22 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
   struct Case {
     std::string args, must_mention;
   } cases[] = {
-      {"table --sigma 1", "--sigma"},    {"table --horizon 2parsecs", "--horizon"},
-      {"table --period 10", "--period"}, {"table --curve wobbly", "--curve"},
-      {"table --law squash", "--law"},   {"table --runs 1", "--runs"},
-      {"table --robots 1", "--robots"},  {"table --pattern UXD --curve grid", "--pattern"},
-      {"table --runs many", "--runs"},   {"nosuchcommand", "nosuchcommand"},
-      {"table --bound squash", "--bound"}, {"table --q-ul 2", "--q-ul"},
-      {"table --square 0", "--square"},  {"table --law constant --mean -1ms", "--mean"},
-      {"table --sigma 0ms", "--sigma"},  {"table --topology random_geometric --radius 0", "--radius"},
+      {"table --sigma 1", "--sigma"},
+      {"table --horizon 2parsecs", "--horizon"},
+      {"table --period 10", "--period"},
+      {"table --curve wobbly", "--curve"},
+      {"table --law squash", "--law"},
+      {"table --runs 1", "--runs"},
+      {"table --robots 1", "--robots"},
+      {"table --pattern UXD --curve grid", "--pattern"},
+      {"table --runs many", "--runs"},
+      {"nosuchcommand", "nosuchcommand"},
+      {"table --bound squash", "--bound"},
+      {"table --q-ul 2", "--q-ul"},
+      {"table --square 0", "--square"},
+      {"table --law constant --mean -1ms", "--mean"},
+      {"table --sigma 0ms", "--sigma"},
+      {"table --topology random_geometric --radius 0", "--radius"},
   };
   for (const auto& c : cases) {
     const Outcome o = Qocsim(c.args + " --out " + dir.string());

@@ -1,4 +1,4 @@
-// The paper's QoC-curve claims (MODEL.md §10) at paper size: N = 80, 1000 runs. Slow: labelled
+// The paper's QoC-curve claims (docs/model.md §10) at paper size: N = 80, 1000 runs. Slow: labelled
 // extensive, run with `ctest -L extensive`.
 #include <gtest/gtest.h>
 

@@ -47,7 +47,7 @@ TEST(GaussianLaw, ClipPilesMassAtTheBounds) {
   DelayLawConfig c;
   c.bound = BoundMode::kClip;
   auto law = Make(c);
-  EXPECT_NEAR(law->Cdf(0.0), 0.3085375, 1e-6);  // MODEL.md §4: 30.9% at 0
+  EXPECT_NEAR(law->Cdf(0.0), 0.3085375, 1e-6);  // docs/model.md §4: 30.9% at 0
   EXPECT_NEAR(law->Cdf(0.0005), 0.5, 1e-12);
   ExpectSamplesFollowCdf(*law, {0.0, 0.0005, 0.001, 0.002});
 }

@@ -51,7 +51,7 @@ TEST(BlockError, TenPercentAtTheThresholdAndMonotone) {
     EXPECT_LE(b, previous);
     previous = b;
   }
-  // At the paper's 10 dB the MCS 7 block error is ~0 (MODEL.md §12).
+  // At the paper's 10 dB the MCS 7 block error is ~0 (docs/model.md §12).
   EXPECT_LT(*BlockErrorRate(McsTable::kQam64, 7, 10.0), 1e-28);
   EXPECT_FALSE(BlockErrorRate(McsTable::kQam64, 16, 10.0).ok());
   EXPECT_FALSE(BlockErrorRate(McsTable::kQam256, 7, 10.0).ok());

@@ -167,7 +167,8 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     ASSERT_TRUE(milp.ok()) << milp.error().What();
     ASSERT_TRUE(cls.ok()) << cls.error().What();
     ASSERT_NE(milp->status, PlanStatus::kNoSolution) << "instance " << t;
-    EXPECT_EQ(milp->status == PlanStatus::kInfeasible, cls->status == PlanStatus::kInfeasible) << "instance " << t;
+    EXPECT_EQ(milp->status == PlanStatus::kInfeasible, cls->status == PlanStatus::kInfeasible)
+        << "instance " << t;
     if (milp->status == PlanStatus::kInfeasible) continue;
     ASSERT_EQ(milp->status, PlanStatus::kOptimal) << "instance " << t;
     EXPECT_NEAR(cls->objective, milp->objective, 1e-6)

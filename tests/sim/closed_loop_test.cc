@@ -1,8 +1,7 @@
 #include "sim/closed_loop.h"
 
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -47,7 +46,8 @@ TEST(ClosedLoop, IdealModelEqualsControlMonteCarlo) {
     s.consensus.on_loss = {k.on_loss, 2};
     s.consensus.kappa = 1.0 / (27 * 0.010);
     if (k.offsets) {
-      for (int i = 0; i < 27; ++i) s.offsets.push_back({3.0 * std::cos(i), 2.0 + std::sin(2.0 * i)});
+      for (int i = 0; i < 27; ++i)
+        s.offsets.push_back({3.0 * std::cos(i), 2.0 + std::sin(2.0 * i)});
     }
     core::RandomLanes rng_a(42, {7});
     const auto sim = RunClosedLoop(s, rng_a);

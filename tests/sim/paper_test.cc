@@ -82,7 +82,7 @@ TEST(PaperClaims, EachFailsOnItsOwnCondition) {
   for (const Claim& c : claims) first.emplace(c.id, c.verdict);
   EXPECT_EQ(first["d1.schemes_124_alike_3_lower"], Verdict::kDoesNotHold);
   EXPECT_EQ(first["d2.scheme1_best"], Verdict::kDoesNotHold);
-  EXPECT_EQ(first["d2.scheme2_poor"], Verdict::kDoesNotHold);   // Q2 above Q4 and Q1
+  EXPECT_EQ(first["d2.scheme2_poor"], Verdict::kDoesNotHold);  // Q2 above Q4 and Q1
   EXPECT_EQ(first["d2.scheme4_between"], Verdict::kDoesNotHold);
   EXPECT_EQ(first["d2.scheme3_unchanged"], Verdict::kDoesNotHold);
   EXPECT_EQ(first["d2.mean_delay_order"], Verdict::kDoesNotHold);

@@ -54,7 +54,6 @@ TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
   EXPECT_NEAR(eval->qoc_sim_mean, (table->auc_max - table_auc) / table->auc_max, 1e-9);
 }
 
-
 TEST(Scenario, PaperCellGivesTwoPrbsAndTheTable) {
   ScenarioConfig c;
   c.table.runs = 3;

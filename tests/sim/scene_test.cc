@@ -1,15 +1,14 @@
 #include "sim/scene.h"
 
-#include "sim/experiment.h"
-
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fmt/format.h>
-
 #include <fstream>
 #include <functional>
 #include <sstream>
+
+#include "sim/experiment.h"
 
 namespace qocsim::sim {
 namespace {
@@ -63,7 +62,8 @@ TEST(Scene, EveryKeyIsSettableWrittenAndDocumented) {
   for (std::string line; std::getline(keys, line); ++count) {
     const std::string key = line.substr(0, line.find('\t'));
     const std::string leaf = key.substr(key.rfind('.') + 1);
-    const std::string value = line.substr(key.size() + 1, line.find('\t', key.size() + 1) - key.size() - 1);
+    const std::string value =
+        line.substr(key.size() + 1, line.find('\t', key.size() + 1) - key.size() - 1);
     EXPECT_TRUE(doc.find("`" + leaf + "`") != std::string::npos ||
                 doc.find("." + leaf + "`") != std::string::npos)
         << key << " is not in docs/scenes.md";
@@ -110,7 +110,8 @@ core::Status LoadAndCompile(const std::string& path) {
 TEST_P(MalformedScene, NamesTheFieldWithFileAndLine) {
   const BadCase c = GetParam();
   // One file per case: CTest runs the cases in parallel processes.
-  const auto path = Write(fmt::format("qocsim_scene_bad_{}.yaml", std::hash<std::string>{}(c.text)), c.text);
+  const auto path =
+      Write(fmt::format("qocsim_scene_bad_{}.yaml", std::hash<std::string>{}(c.text)), c.text);
   const auto s = LoadAndCompile(path);
   ASSERT_FALSE(s.ok()) << c.text;
   EXPECT_NE(s.error().message.find(c.field), std::string::npos) << s.error().What();
