@@ -32,6 +32,18 @@ core::Result<ConsensusModel> ConsensusModel::Make(const ConsensusConfig& c) {
   if (!(c.unstable_auc > 0.0)) return BadInput("must be > 0", "unstable_auc");
   ConsensusModel m;
   m.config_ = c;
+  m.horizon_s_ = core::ToSeconds(c.horizon_ns);
+  switch (c.on_loss.mode) {
+    case OnLossConfig::Mode::kHold:
+      m.missed_limit_ = std::numeric_limits<double>::infinity();
+      break;
+    case OnLossConfig::Mode::kZero:
+      m.missed_limit_ = 0.0;
+      break;
+    case OnLossConfig::Mode::kTimeout:
+      m.missed_limit_ = c.on_loss.timeout_periods;
+      break;
+  }
   return m;
 }
 
@@ -62,8 +74,7 @@ RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& in, core::R
     for (int i = 0; i < n; ++i) (*paths)[i].push_back({0.0, {s.yx[i], s.yy[i]}});
   }
   // Before the first sample the robots stand still.
-  const double horizon = core::ToSeconds(c.horizon_ns);
-  Rest(s, std::min(core::ToSeconds(c.sample_offset_ns), horizon));
+  Rest(s, std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s()));
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
     if (tk_ns >= c.horizon_ns) break;

@@ -57,13 +57,19 @@ struct ConsensusConfig {
 };
 
 // Validated config, shared read-only by every run.
+// The checked config and what every period derives from it, shared read-only by every run.
 class ConsensusModel {
  public:
   static core::Result<ConsensusModel> Make(const ConsensusConfig& config);
   const ConsensusConfig& config() const { return config_; }
+  double horizon_s() const { return horizon_s_; }
+  // Missed periods a held command survives (on_loss): infinite for hold, 0 for zero.
+  double missed_limit() const { return missed_limit_; }
 
  private:
   ConsensusConfig config_;
+  double horizon_s_ = 0.0;
+  double missed_limit_ = 0.0;
 };
 
 // A robot's disagreement path as breakpoints (t, x - r); linear in between.

@@ -23,18 +23,6 @@ constexpr double kDivergenceFactor = 1e6;
 // |delta_i(0)| below this fraction of the initial RMS spread: AUC_i is not meaningful.
 constexpr double kExcludeFraction = 1e-9;
 
-double MissedLimit(const OnLossConfig& on_loss) {
-  switch (on_loss.mode) {
-    case OnLossConfig::Mode::kHold:
-      return std::numeric_limits<double>::infinity();
-    case OnLossConfig::Mode::kZero:
-      return 0.0;
-    case OnLossConfig::Mode::kTimeout:
-      return on_loss.timeout_periods;
-  }
-  return 0.0;
-}
-
 QOCSIM_SIMD_CLONES EdgeSums ReceiveLanes(RunState& s, std::int64_t& ul_lost_out,
                                          std::int64_t& cmd_lost_out) {
   const F64x8 one = Splat(1.0), zero = Splat(0.0);
@@ -101,7 +89,7 @@ RunState::RunState(const ConsensusModel& model, const RunInputs& in) {
                 static_cast<int>(in.offsets->size()) == n);
   padded = core::simd::Padded(n);
   kappa = c.kappa;
-  missed_limit = MissedLimit(c.on_loss);
+  missed_limit = model.missed_limit();
   for (auto* v : {&yx, &yy, &hx, &hy, &ux, &uy, &cx, &cy, &s2, &s1x, &s1y, &energy, &delay, &q_ul,
                   &p, &active, &uniform, &missed}) {
     v->assign(padded, 0.0);
@@ -220,7 +208,7 @@ RunMetrics FinishRun(const ConsensusModel& model, RunState& s) {
   out.diverged = s.diverged;
   out.diverged_at = s.diverged_at;
   out.robots.resize(n);
-  const double horizon = core::ToSeconds(c.horizon_ns);
+  const double horizon = model.horizon_s();
   const double exclude2 = s.spread2 * kExcludeFraction * kExcludeFraction;
   for (int i = 0; i < n; ++i) {
     RobotMetrics& r = out.robots[i];
