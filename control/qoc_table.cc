@@ -7,6 +7,7 @@
 #include <set>
 
 #include "control/monte_carlo.h"
+#include "core/enum_names.h"
 
 namespace qocsim::control {
 namespace {
@@ -222,27 +223,16 @@ core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t poi
   return SimulatePoint(c, model->consensus, model->points[point], run);
 }
 
-const char* ToString(Curve curve) {
-  switch (curve) {
-    case Curve::kDeterministic:
-      return "deterministic";
-    case Curve::kReliability:
-      return "reliability";
-    case Curve::kStochastic:
-      return "stochastic";
-    case Curve::kGrid:
-      return "grid";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "deterministic"},
+                                                 {Curve::kReliability, "reliability"},
+                                                 {Curve::kStochastic, "stochastic"},
+                                                 {Curve::kGrid, "grid"}};
+}  // namespace
 
+const char* ToString(Curve curve) { return core::NameOf(kCurveNames, curve); }
 core::Result<Curve> ParseCurve(const std::string& text) {
-  for (auto curve :
-       {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic, Curve::kGrid}) {
-    if (text == ToString(curve)) return curve;
-  }
-  return BadInput(
-      fmt::format("'{}' is not a curve (deterministic, reliability, stochastic, grid)", text));
+  return core::ParseName(kCurveNames, text, "curve");
 }
 
 }  // namespace qocsim::control

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <queue>
 
+#include "core/enum_names.h"
+
 namespace qocsim::control {
 namespace {
 
@@ -82,27 +84,17 @@ bool IsConnected(const Graph& graph, int robots) {
   return reached == robots;
 }
 
-core::Result<TopologyKind> ParseTopology(const std::string& text) {
-  for (auto kind : {TopologyKind::kComplete, TopologyKind::kRing, TopologyKind::kGrid,
-                    TopologyKind::kRandomGeometric}) {
-    if (text == ToString(kind)) return kind;
-  }
-  return core::BadInput(
-      fmt::format("'{}' is not a topology (complete, ring, grid, random_geometric)", text));
-}
+namespace {
+constexpr core::EnumName<TopologyKind> kTopologyNames[] = {
+    {TopologyKind::kComplete, "complete"},
+    {TopologyKind::kRing, "ring"},
+    {TopologyKind::kGrid, "grid"},
+    {TopologyKind::kRandomGeometric, "random_geometric"}};
+}  // namespace
 
-const char* ToString(TopologyKind kind) {
-  switch (kind) {
-    case TopologyKind::kComplete:
-      return "complete";
-    case TopologyKind::kRing:
-      return "ring";
-    case TopologyKind::kGrid:
-      return "grid";
-    case TopologyKind::kRandomGeometric:
-      return "random_geometric";
-  }
-  return "unknown";
+core::Result<TopologyKind> ParseTopology(const std::string& text) {
+  return core::ParseName(kTopologyNames, text, "topology");
 }
+const char* ToString(TopologyKind kind) { return core::NameOf(kTopologyNames, kind); }
 
 }  // namespace qocsim::control

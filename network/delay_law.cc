@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/enum_names.h"
 #include "core/special.h"
 
 namespace qocsim::network {
@@ -237,37 +238,24 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
   return BadInput("unknown delay law", "law");
 }
 
+namespace {
+constexpr core::EnumName<BoundMode> kBoundNames[] = {{BoundMode::kTruncate, "truncate"},
+                                                     {BoundMode::kClip, "clip"}};
+constexpr core::EnumName<DelayLawKind> kLawNames[] = {
+    {DelayLawKind::kConstant, "constant"},
+    {DelayLawKind::kGaussian, "gaussian"},
+    {DelayLawKind::kExponential, "exponential"},
+    {DelayLawKind::kShiftedGamma, "shifted_gamma"},
+    {DelayLawKind::kEmpirical, "empirical"}};
+}  // namespace
+
 core::Result<BoundMode> ParseBoundMode(const std::string& text) {
-  if (text == "truncate") return BoundMode::kTruncate;
-  if (text == "clip") return BoundMode::kClip;
-  return BadInput(fmt::format("'{}' is not a bound mode (truncate or clip)", text));
+  return core::ParseName(kBoundNames, text, "bound mode");
 }
-
-const char* ToString(BoundMode mode) { return mode == BoundMode::kClip ? "clip" : "truncate"; }
-
-const char* ToString(DelayLawKind kind) {
-  switch (kind) {
-    case DelayLawKind::kConstant:
-      return "constant";
-    case DelayLawKind::kGaussian:
-      return "gaussian";
-    case DelayLawKind::kExponential:
-      return "exponential";
-    case DelayLawKind::kShiftedGamma:
-      return "shifted_gamma";
-    case DelayLawKind::kEmpirical:
-      return "empirical";
-  }
-  return "unknown";
-}
-
+const char* ToString(BoundMode mode) { return core::NameOf(kBoundNames, mode); }
+const char* ToString(DelayLawKind kind) { return core::NameOf(kLawNames, kind); }
 core::Result<DelayLawKind> ParseDelayLawKind(const std::string& text) {
-  for (auto kind : {DelayLawKind::kConstant, DelayLawKind::kGaussian, DelayLawKind::kExponential,
-                    DelayLawKind::kShiftedGamma, DelayLawKind::kEmpirical}) {
-    if (text == ToString(kind)) return kind;
-  }
-  return BadInput(fmt::format(
-      "'{}' is not a delay law (constant, gaussian, exponential, shifted_gamma, empirical)", text));
+  return core::ParseName(kLawNames, text, "delay law");
 }
 
 }  // namespace qocsim::network

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/enum_names.h"
 #include "network/link_loss.h"
 #include "network/tbs.h"
 
@@ -216,14 +217,16 @@ core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
   return fleet;
 }
 
-core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text) {
-  if (text == "rate") return DimensioningMethod::kRate;
-  if (text == "tbs") return DimensioningMethod::kTbs;
-  return BadInput(fmt::format("'{}' is not a method (rate or tbs)", text), "method");
-}
+namespace {
+constexpr core::EnumName<DimensioningMethod> kMethodNames[] = {{DimensioningMethod::kRate, "rate"},
+                                                               {DimensioningMethod::kTbs, "tbs"}};
+}  // namespace
 
-const char* ToString(DimensioningMethod m) {
-  return m == DimensioningMethod::kRate ? "rate" : "tbs";
+core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text) {
+  auto m = core::ParseName(kMethodNames, text, "dimensioning method");
+  if (!m.ok()) return core::BadInput(m.error().message, "dimensioning");
+  return m;
 }
+const char* ToString(DimensioningMethod m) { return core::NameOf(kMethodNames, m); }
 
 }  // namespace qocsim::network

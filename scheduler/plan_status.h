@@ -1,5 +1,7 @@
 #pragma once
 // How a solve ended: the same four outcomes for a slot plan and for the MILP behind it.
+#include "core/enum_names.h"
+
 namespace qocsim::scheduler {
 
 enum class PlanStatus {
@@ -9,19 +11,12 @@ enum class PlanStatus {
   kNoSolution,  // no valid plan found (time limit, or the solver's answer failed the check)
 };
 
-inline const char* ToString(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kOptimal:
-      return "optimal";
-    case PlanStatus::kFeasible:
-      return "feasible";
-    case PlanStatus::kInfeasible:
-      return "infeasible";
-    case PlanStatus::kNoSolution:
-      return "no_solution";
-  }
-  return "unknown";
-}
+inline constexpr core::EnumName<PlanStatus> kPlanStatusNames[] = {
+    {PlanStatus::kOptimal, "optimal"},
+    {PlanStatus::kFeasible, "feasible"},
+    {PlanStatus::kInfeasible, "infeasible"},
+    {PlanStatus::kNoSolution, "no_solution"}};
+inline const char* ToString(PlanStatus status) { return core::NameOf(kPlanStatusNames, status); }
 
 // Whether the solve produced a plan that can be run.
 inline bool HasPlan(PlanStatus status) {

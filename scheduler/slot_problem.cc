@@ -5,6 +5,8 @@
 #include <cmath>
 #include <set>
 
+#include "core/enum_names.h"
+
 namespace qocsim::scheduler {
 namespace {
 using core::BadInput;
@@ -200,34 +202,28 @@ core::Status CheckPlan(const SlotProblem& problem, const SlotPlan& plan) {
   return core::Ok{};
 }
 
-const char* ToString(Scheme scheme) {
-  switch (scheme) {
-    case Scheme::kMaxQoc:
-      return "max_qoc";
-    case Scheme::kMinDelay:
-      return "min_delay";
-    case Scheme::kMaxDelay:
-      return "max_delay";
-    case Scheme::kMinDelayStable:
-      return "min_delay_stable";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<Scheme> kSchemeNames[] = {{Scheme::kMaxQoc, "max_qoc"},
+                                                   {Scheme::kMinDelay, "min_delay"},
+                                                   {Scheme::kMaxDelay, "max_delay"},
+                                                   {Scheme::kMinDelayStable, "min_delay_stable"}};
+constexpr core::EnumName<ReliabilityRule> kRuleNames[] = {{ReliabilityRule::kAlloc, "alloc"},
+                                                          {ReliabilityRule::kE2e, "e2e"}};
+}  // namespace
+
+const char* ToString(Scheme scheme) { return core::NameOf(kSchemeNames, scheme); }
 
 core::Result<Scheme> ParseScheme(int number) {
   if (number >= 1 && number <= 4) return static_cast<Scheme>(number);
   return BadInput(fmt::format("must be 1..4, got {}", number), "scheme");
 }
 
-const char* ToString(ReliabilityRule rule) {
-  return rule == ReliabilityRule::kAlloc ? "alloc" : "e2e";
-}
+const char* ToString(ReliabilityRule rule) { return core::NameOf(kRuleNames, rule); }
 
 core::Result<ReliabilityRule> ParseReliabilityRule(const std::string& text) {
-  if (text == "alloc") return ReliabilityRule::kAlloc;
-  if (text == "e2e") return ReliabilityRule::kE2e;
-  return BadInput(fmt::format("'{}' is not a reliability rule (alloc or e2e)", text),
-                  "reliability_rule");
+  auto r = core::ParseName(kRuleNames, text, "reliability rule");
+  if (!r.ok()) return core::BadInput(r.error().message, "reliability_rule");
+  return r;
 }
 
 }  // namespace qocsim::scheduler

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <optional>
 
+#include "core/enum_names.h"
 #include "scheduler/milp.h"
 
 namespace qocsim::scheduler {
@@ -645,26 +646,18 @@ core::Result<SlotPlan> Solve(const SlotProblem& p, const SolveOptions& options) 
   return core::BadInput("unknown solver", "solver");
 }
 
-const char* ToString(SolverKind kind) {
-  switch (kind) {
-    case SolverKind::kAuto:
-      return "auto";
-    case SolverKind::kGreedy:
-      return "greedy";
-    case SolverKind::kClass:
-      return "class";
-    case SolverKind::kMilp:
-      return "milp";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<SolverKind> kSolverNames[] = {{SolverKind::kAuto, "auto"},
+                                                       {SolverKind::kGreedy, "greedy"},
+                                                       {SolverKind::kClass, "class"},
+                                                       {SolverKind::kMilp, "milp"}};
+}  // namespace
 
+const char* ToString(SolverKind kind) { return core::NameOf(kSolverNames, kind); }
 core::Result<SolverKind> ParseSolverKind(const std::string& text) {
-  for (auto k : {SolverKind::kAuto, SolverKind::kGreedy, SolverKind::kClass, SolverKind::kMilp}) {
-    if (text == ToString(k)) return k;
-  }
-  return core::BadInput(fmt::format("'{}' is not a solver (auto, greedy, class, milp)", text),
-                        "solver");
+  auto k = core::ParseName(kSolverNames, text, "solver");
+  if (!k.ok()) return core::BadInput(k.error().message, "solver");
+  return k;
 }
 
 }  // namespace qocsim::scheduler

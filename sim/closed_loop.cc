@@ -8,6 +8,7 @@
 
 #include "control/period.h"
 #include "control/segment.h"
+#include "core/enum_names.h"
 
 namespace qocsim::sim {
 namespace {
@@ -220,26 +221,16 @@ agv::FleetKind FleetKindOf(RobotModel model) {
 
 }  // namespace
 
-const char* ToString(RobotModel model) {
-  switch (model) {
-    case RobotModel::kIdeal:
-      return "ideal";
-    case RobotModel::kLimited:
-      return "limited";
-    case RobotModel::kRigid:
-      return "rigid";
-    case RobotModel::kWheeled:
-      return "wheeled";
-  }
-  return "unknown";
-}
+namespace {
+constexpr core::EnumName<RobotModel> kModelNames[] = {{RobotModel::kIdeal, "ideal"},
+                                                      {RobotModel::kLimited, "limited"},
+                                                      {RobotModel::kRigid, "rigid"},
+                                                      {RobotModel::kWheeled, "wheeled"}};
+}  // namespace
 
+const char* ToString(RobotModel model) { return core::NameOf(kModelNames, model); }
 core::Result<RobotModel> ParseRobotModel(const std::string& text) {
-  for (RobotModel m :
-       {RobotModel::kIdeal, RobotModel::kLimited, RobotModel::kRigid, RobotModel::kWheeled}) {
-    if (text == ToString(m)) return m;
-  }
-  return core::BadInput(fmt::format("'{}' is not one of: ideal, limited, rigid, wheeled", text));
+  return core::ParseName(kModelNames, text, "robot model");
 }
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::RandomLanes& rng) {
