@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "control/consensus.h"
+#include "control/qoc_table.h"
 
 namespace {
 using namespace qocsim;
@@ -32,6 +33,24 @@ BENCHMARK_CAPTURE(BM_Run, stochastic_3ms,
                   control::LoopParams::Decomposed(3'000'000, 0.99, 0.9713, 0.99))
     ->Arg(80)
     ->Arg(1000);
+
+// The paper-size table (deterministic, reliability and stochastic curves on the 0.5 ms grid,
+// N = 80, T = 2 s, 63 points) on one core, by the exact method and by qocsim's own Monte-Carlo
+// with 1000 runs: the same points in one run, so their ratio is the exact method's speed-up.
+void BM_PaperTable(benchmark::State& state, control::TableMethod method) {
+  control::QocTableConfig c;
+  c.method = method;
+  c.threads = 1;
+  const auto model = *control::CompileQocTable(c);
+  for (auto _ : state) benchmark::DoNotOptimize(control::ComputeQocTable(model));
+  state.counters["points"] = static_cast<double>(model.points.size());
+}
+
+BENCHMARK_CAPTURE(BM_PaperTable, exact, control::TableMethod::kExact)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaperTable, montecarlo_1000_runs, control::TableMethod::kMonteCarlo)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

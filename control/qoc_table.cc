@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "control/moments.h"
 #include "control/monte_carlo.h"
 #include "core/enum_names.h"
 
@@ -141,6 +142,20 @@ core::Status CheckParameters(const QocTableConfig& c) {
 
 }  // namespace
 
+namespace {
+
+// AUC_max, the largest stable AUC of the table, and every row's QoC from it.
+QocTable FinishTable(const QocTableConfig& c, QocTable table) {
+  const double threshold = c.consensus.unstable_auc;
+  for (const TableRow& row : table.rows) {
+    if (row.auc_mean <= threshold) table.auc_max = std::max(table.auc_max, row.auc_mean);
+  }
+  for (TableRow& row : table.rows) row.qoc = RobotQoc(row.auc_mean, table.auc_max, threshold);
+  return table;
+}
+
+}  // namespace
+
 core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
                                             std::shared_ptr<const network::DelayLaw> backhaul) {
   auto model = ConsensusModel::Make(c.consensus);
@@ -155,6 +170,7 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
     if (!law.ok()) return law.error();
     backhaul = std::move(*law);
   }
+  if (c.method == TableMethod::kExact) QOCSIM_TRY(CheckExactCovers(c.consensus));
   auto points = MakePoints(c, *grid, *backhaul);
   if (!points.ok()) return points.error();
   return QocTableModel{c, std::move(*model), std::move(backhaul), std::move(*points)};
@@ -172,9 +188,37 @@ core::Result<QocTable> ComputeQocTable(const QocTableConfig& c, const ProgressFn
   return ComputeQocTable(*model, progress);
 }
 
+namespace {
+
+// The exact method: each point's fleet AUC by moment recursion, one work item per point.
+std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& progress) {
+  const QocTableConfig& c = model.config;
+  return RunMonteCarlo<TableRow>(
+      model.points.size(), 1, static_cast<unsigned>(c.threads),
+      [&](std::size_t j, std::size_t) {
+        TableRow row = model.points[j].row;
+        row.method = TableMethod::kExact;
+        const ExactPoint e = *ExactFleetAuc(model.consensus, model.points[j].loop, c.square_side);
+        row.auc_mean = e.fleet_auc;
+        row.energy_mean = e.energy_mean;
+        row.diverged_runs = e.diverged;
+        row.unstable_fraction = row.auc_mean <= c.consensus.unstable_auc ? 0.0 : 1.0;
+        return row;
+      },
+      progress);
+}
+
+}  // namespace
+
 QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress) {
   const QocTableConfig& c = model.config;
   const std::vector<Point>& points = model.points;
+  QocTable table;
+  table.backhaul = model.backhaul->Describe();
+  if (c.method == TableMethod::kExact) {
+    table.rows = ExactRows(model, progress);
+    return FinishTable(c, std::move(table));
+  }
   const std::size_t runs = static_cast<std::size_t>(c.runs);
   const std::vector<RunSummary> summaries = RunMonteCarlo<RunSummary>(
       points.size(), runs, c.threads,
@@ -183,8 +227,6 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
       },
       progress);
 
-  QocTable table;
-  table.backhaul = model.backhaul->Describe();
   for (std::size_t j = 0; j < points.size(); ++j) {
     TableRow row = points[j].row;
     double auc_sum = 0.0, energy_sum = 0.0;
@@ -207,12 +249,7 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
     table.rows.push_back(row);
   }
-  const double threshold = c.consensus.unstable_auc;
-  for (const TableRow& row : table.rows) {
-    if (row.auc_mean <= threshold) table.auc_max = std::max(table.auc_max, row.auc_mean);
-  }
-  for (TableRow& row : table.rows) row.qoc = RobotQoc(row.auc_mean, table.auc_max, threshold);
-  return table;
+  return FinishTable(c, std::move(table));
 }
 
 core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t point,
@@ -228,9 +265,15 @@ constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "determ
                                                  {Curve::kReliability, "reliability"},
                                                  {Curve::kStochastic, "stochastic"},
                                                  {Curve::kGrid, "grid"}};
+constexpr core::EnumName<TableMethod> kMethodNames[] = {{TableMethod::kMonteCarlo, "montecarlo"},
+                                                        {TableMethod::kExact, "exact"}};
 }  // namespace
 
 const char* ToString(Curve curve) { return core::NameOf(kCurveNames, curve); }
+const char* ToString(TableMethod method) { return core::NameOf(kMethodNames, method); }
+core::Result<TableMethod> ParseTableMethod(const std::string& text) {
+  return core::ParseName(kMethodNames, text, "table method");
+}
 core::Result<Curve> ParseCurve(const std::string& text) {
   return core::ParseName(kCurveNames, text, "curve");
 }

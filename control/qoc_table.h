@@ -23,7 +23,16 @@ enum class Curve {
   kGrid,  // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
 };
 
+// How a table point's AUC is computed.
+enum class TableMethod {
+  kMonteCarlo,  // the paper's: mean over robots and runs of each robot's normalised AUC
+  kExact,       // the fleet AUC by moment recursion (control/moments.h): no sampling, no CI
+};
+const char* ToString(TableMethod method);
+core::Result<TableMethod> ParseTableMethod(const std::string& text);
+
 struct QocTableConfig {
+  TableMethod method = TableMethod::kMonteCarlo;
   ConsensusConfig consensus;  // N, kappa, tau, T, topology, on_loss
   std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
   int runs = 1000;  // Monte-Carlo runs per point, >= 2
@@ -42,11 +51,12 @@ struct TableRow {
   core::TimeNs d_e2e_ns = 0;
   std::optional<core::TimeNs> d_alloc_ns;  // grid points only
   double p = 1.0;                          // loop reliability
-  double auc_mean = 0.0;                   // over robots and runs [s]
-  double auc_ci95 = 0.0;                   // half-width, from the run means
-  double qoc = 0.0;                        // (AUC_max - auc_mean) / AUC_max; 0 if unstable
-  double energy_mean = 0.0;                // integral |u|^2 [m^2/s]
-  double unstable_fraction = 0.0;          // robot-runs with AUC_i > threshold or diverged
+  TableMethod method = TableMethod::kMonteCarlo;
+  double auc_mean = 0.0;           // over robots and runs [s] (exact: the fleet AUC)
+  double auc_ci95 = 0.0;           // half-width, from the run means (exact: 0)
+  double qoc = 0.0;                // (AUC_max - auc_mean) / AUC_max; 0 if unstable
+  double energy_mean = 0.0;        // integral |u|^2 [m^2/s]
+  double unstable_fraction = 0.0;  // robot-runs with AUC_i > threshold or diverged
   int diverged_runs = 0;
   std::int64_t excluded_robots = 0;  // robot-runs with |delta(0)| ~ 0
 };
@@ -100,6 +110,9 @@ core::Result<Curve> ParseCurve(const std::string& text);
 template <typename A>
 void Fields(A& a, QocTableConfig& c) {
   namespace f = core::fields;
+  a.Field("method", c.method,
+          f::Parsed<TableMethod>(ParseTableMethod, [](TableMethod m) { return ToString(m); }),
+          "montecarlo (the paper's per-robot mean) | exact (the fleet AUC, no sampling)");
   a.List("curve", c.curves, f::Parsed<Curve>(ParseCurve, [](Curve k) { return ToString(k); }),
          "curves: deterministic, reliability, stochastic, grid (comma-separated)");
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");

@@ -39,9 +39,10 @@ std::string TableToCsv(const QocTable& table) {
   std::string out = std::string(kTableCsvHeader) + "\n";
   for (const TableRow& r : table.rows) {
     out +=
-        fmt::format("{},{},{},{},{},{},{},{},{}\n", ToString(r.curve), Num(core::ToMs(r.d_e2e_ns)),
-                    r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "", Num(r.p), Num(r.auc_mean),
-                    Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean), Num(r.unstable_fraction));
+        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
+                    Num(core::ToMs(r.d_e2e_ns)), r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "",
+                    Num(r.p), Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
+                    Num(r.unstable_fraction), ToString(r.method));
   }
   return out;
 }
@@ -61,7 +62,8 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
                     {"energy_mean", JsonNum(r.energy_mean)},
                     {"unstable_fraction", r.unstable_fraction},
                     {"diverged_runs", r.diverged_runs},
-                    {"excluded_robots", r.excluded_robots}});
+                    {"excluded_robots", r.excluded_robots},
+                    {"method", ToString(r.method)}});
   }
   const ConsensusConfig& k = c.consensus;
   ordered_json curves = ordered_json::array();
@@ -72,7 +74,8 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
       {"command", command_line},
       {"seed", c.seed},
       {"parameters",
-       {{"curves", curves},
+       {{"method", ToString(c.method)},
+        {"curves", curves},
         {"runs", c.runs},
         {"robots", k.robots},
         {"kappa", k.kappa},

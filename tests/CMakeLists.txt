@@ -8,6 +8,7 @@ qocsim_add_test(network dimensioning_test)
 qocsim_add_test(network link_loss_test)
 qocsim_add_test(control consensus_test)
 qocsim_add_test(control qoc_table_test)
+qocsim_add_test(control moments_test)
 qocsim_add_test(control qoc_table_claims_test LABEL extensive)
 qocsim_add_test(scheduler solvers_test)
 # The same suite with 600 random instances against the MILP.

@@ -125,6 +125,41 @@ TEST(QocTable, ReplaysOneSampleFromItsKey) {
   EXPECT_FALSE(ReplayTableRun(c, table->rows.size(), 0).ok());
 }
 
+// The exact method: the fleet AUC at every point, byte-identical for any thread count, monotone
+// among the stable points (more time for the backhaul, d_alloc, at the same d_e2e raises p and
+// lowers the AUC; below the stability boundary a small p diverges while p = 0 does not move),
+// and refused where it does not apply.
+TEST(QocTable, ExactMethodIsDeterministicMonotoneAndBounded) {
+  QocTableConfig c;
+  c.method = TableMethod::kExact;
+  c.curves = {Curve::kGrid};
+  c.slot_grid.pattern = "UDUUD";
+  c.threads = 1;
+  const auto one = ComputeQocTable(c);
+  c.threads = 2;
+  const auto two = ComputeQocTable(c);
+  ASSERT_TRUE(one.ok() && two.ok());
+  EXPECT_EQ(TableToCsv(*one), TableToCsv(*two));
+  int compared = 0;
+  for (const TableRow& a : one->rows) {
+    EXPECT_EQ(a.method, TableMethod::kExact);
+    EXPECT_EQ(a.auc_ci95, 0.0);
+    for (const TableRow& b : one->rows) {
+      const bool stable = a.auc_mean <= 1.0 && b.auc_mean <= 1.0;
+      if (a.d_e2e_ns == b.d_e2e_ns && *a.d_alloc_ns < *b.d_alloc_ns && stable) {
+        EXPECT_GE(a.auc_mean, b.auc_mean) << core::ToMs(a.d_e2e_ns) << " ms";
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 20);
+  c.consensus.topology.kind = TopologyKind::kRing;
+  const auto ring = ComputeQocTable(c);
+  ASSERT_FALSE(ring.ok());
+  EXPECT_EQ(ring.error().where, "topology");
+  EXPECT_NE(ring.error().message.find("Monte-Carlo"), std::string::npos);
+}
+
 TEST(QocTable, CurvesDoNotDependOnWhichOthersAreComputed) {
   QocTableConfig c = SmallConfig();
   c.runs = 5;
@@ -184,8 +219,9 @@ TEST(QocTableIo, CsvHasTheDocumentedColumns) {
   const auto t = ComputeQocTable(c);
   ASSERT_TRUE(t.ok());
   const std::string csv = TableToCsv(*t);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction");
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method");
   EXPECT_NE(csv.find("\ndeterministic,0.5,,1,"), std::string::npos);
 }
 

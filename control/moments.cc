@@ -1,0 +1,248 @@
+#include "control/moments.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace qocsim::control {
+namespace {
+
+// Per coordinate, the state of one robot: position, the edge's last received position, the
+// command in effect, the running integral of position, and the position at t = 0.
+enum Component { kY, kH, kC, kI, kY0, kK };
+using Mat = std::array<std::array<double, kK>, kK>;
+
+// One robot's loop outcome in a period: its uplink lost (x_hat stale) and/or its command
+// delivered, with its probability.
+struct Outcome {
+  double prob;
+  double stale;      // 1: uplink lost
+  double delivered;  // 1: the command arrives
+};
+
+// Linear forms over the random vector w of a conditioned expectation: the named robots' states
+// (kK entries each) and R, the sum of the other robots' x_hat after this period's uplinks.
+template <std::size_t W>
+using Form = std::array<double, W>;
+
+template <std::size_t W>
+Form<W> Unit(int k) {
+  Form<W> f{};
+  f[k] = 1.0;
+  return f;
+}
+
+template <std::size_t W>
+Form<W> Axpy(double a, const Form<W>& x, const Form<W>& y) {  // a x + y
+  Form<W> out;
+  for (std::size_t k = 0; k < W; ++k) out[k] = a * x[k] + y[k];
+  return out;
+}
+
+template <std::size_t W>
+Form<W> Scale(double a, const Form<W>& x) {
+  Form<W> out;
+  for (std::size_t k = 0; k < W; ++k) out[k] = a * x[k];
+  return out;
+}
+
+template <std::size_t W>
+using Gram = std::array<std::array<double, W>, W>;
+
+template <std::size_t W>
+double Quad(const Form<W>& a, const Gram<W>& g, const Form<W>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < W; ++i) {
+    if (a[i] == 0.0) continue;
+    double t = 0.0;
+    for (std::size_t j = 0; j < W; ++j) t += g[i][j] * b[j];
+    s += a[i] * t;
+  }
+  return s;
+}
+
+struct Period {
+  double kappa, n, hold, len, before, after;
+};
+
+// The period's results of the robot whose state sits at `a` in w, with outcome `oa`; the other
+// named robot (if any) at `b` with outcome `ob`; R at `r`.
+template <std::size_t W>
+struct RobotForms {
+  Form<W> next[kK];         // the state at the period's end
+  Form<W> y, c_old, c_new;  // for the integrals of the period
+};
+
+template <std::size_t W>
+RobotForms<W> Advance(const Period& p, int a, const Outcome& oa, int b, const Outcome* ob, int r) {
+  auto received = [](int at, const Outcome& o) {  // x_hat after the uplink
+    Form<W> f{};
+    f[at + kH] = o.stale;
+    f[at + kY] = 1.0 - o.stale;
+    return f;
+  };
+  const Form<W> h_a = received(a, oa);
+  Form<W> sum = h_a;  // sum over all robots of x_hat
+  if (ob) sum = Axpy(1.0, received(b, *ob), sum);
+  sum[r] += 1.0;
+  const Form<W> u = Axpy(-p.n * p.kappa, h_a, Scale(p.kappa, sum));  // kappa (sum - n x_hat)
+  RobotForms<W> f;
+  f.y = Unit<W>(a + kY);
+  f.c_old = Unit<W>(a + kC);
+  // The delivered command, or the held one (hold), or none (zero).
+  f.c_new = Axpy((1.0 - oa.delivered) * p.hold, f.c_old, Scale(oa.delivered, u));
+  f.next[kY] = Axpy(p.after, f.c_new, Axpy(p.before, f.c_old, f.y));
+  f.next[kH] = h_a;
+  f.next[kC] = f.c_new;
+  f.next[kI] = Axpy(p.after * p.after / 2.0, f.c_new,
+                    Axpy(p.before * p.before / 2.0 + p.before * p.after, f.c_old,
+                         Axpy(p.len, f.y, Unit<W>(a + kI))));
+  f.next[kY0] = Unit<W>(a + kY0);
+  return f;
+}
+
+struct State {
+  Mat d{}, o{};
+  double s2 = 0.0, energy = 0.0;  // per robot, per coordinate: E[integral y^2], E[integral u^2]
+};
+
+// The Gram matrix of w: named robots' moments, and R's (`others` robots besides the named ones).
+template <std::size_t W>
+Gram<W> MakeGram(const State& s, int named, double others, double q_ul) {
+  Gram<W> g{};
+  for (int i = 0; i < named; ++i) {
+    for (int j = 0; j < named; ++j) {
+      const Mat& m = i == j ? s.d : s.o;
+      for (int k = 0; k < kK; ++k) {
+        for (int l = 0; l < kK; ++l) g[i * kK + k][j * kK + l] = m[k][l];
+      }
+    }
+  }
+  const int r = named * kK;
+  const double stale = 1.0 - q_ul;
+  for (int i = 0; i < named; ++i) {
+    for (int k = 0; k < kK; ++k) {  // E[x_hat'_z v_i], z another robot
+      const double e = others * (stale * s.o[kH][k] + q_ul * s.o[kY][k]);
+      g[r][i * kK + k] = g[i * kK + k][r] = e;
+    }
+  }
+  const double own = stale * s.d[kH][kH] + q_ul * s.d[kY][kY];
+  const double pair =
+      stale * stale * s.o[kH][kH] + 2.0 * stale * q_ul * s.o[kH][kY] + q_ul * q_ul * s.o[kY][kY];
+  g[r][r] = others * own + others * (others - 1.0) * pair;
+  return g;
+}
+
+State Step(const State& s, const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
+  State next = s;
+  constexpr std::size_t kOne = kK + 1, kTwo = 2 * kK + 1;
+  const Gram<kOne> g1 = MakeGram<kOne>(s, 1, p.n - 1.0, q_ul);
+  const Gram<kTwo> g2 = MakeGram<kTwo>(s, 2, p.n - 2.0, q_ul);
+  for (auto& row : next.d) row.fill(0.0);
+  for (auto& row : next.o) row.fill(0.0);
+  for (const Outcome& oa : outcomes) {
+    const RobotForms<kOne> f = Advance<kOne>(p, 0, oa, -1, nullptr, kK);
+    for (int k = 0; k < kK; ++k) {
+      for (int l = k; l < kK; ++l) next.d[k][l] += oa.prob * Quad(f.next[k], g1, f.next[l]);
+    }
+    // Exact integrals of the two straight segments of the period.
+    const Form<kOne> y_mid = Axpy(p.before, f.c_old, f.y);
+    const double b = p.before, e = p.after;
+    next.s2 +=
+        oa.prob * (b * Quad(f.y, g1, f.y) + b * b * Quad(f.y, g1, f.c_old) +
+                   b * b * b / 3.0 * Quad(f.c_old, g1, f.c_old) + e * Quad(y_mid, g1, y_mid) +
+                   e * e * Quad(y_mid, g1, f.c_new) + e * e * e / 3.0 * Quad(f.c_new, g1, f.c_new));
+    next.energy += oa.prob * (b * Quad(f.c_old, g1, f.c_old) + e * Quad(f.c_new, g1, f.c_new));
+    for (const Outcome& ob : outcomes) {
+      const RobotForms<kTwo> fa = Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK);
+      const RobotForms<kTwo> fb = Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK);
+      for (int k = 0; k < kK; ++k) {
+        for (int l = k; l < kK; ++l) {
+          // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
+          next.o[k][l] += oa.prob * ob.prob * 0.5 *
+                          (Quad(fa.next[k], g2, fb.next[l]) + Quad(fa.next[l], g2, fb.next[k]));
+        }
+      }
+    }
+  }
+  for (int k = 0; k < kK; ++k) {
+    for (int l = 0; l < k; ++l) next.d[k][l] = next.d[l][k], next.o[k][l] = next.o[l][k];
+  }
+  return next;
+}
+
+}  // namespace
+
+core::Status CheckExactCovers(const ConsensusConfig& c) {
+  if (c.topology.kind != TopologyKind::kComplete) {
+    return core::BadInput(fmt::format("the exact method covers the complete graph only, not {} "
+                                      "(use the Monte-Carlo method)",
+                                      ToString(c.topology.kind)),
+                          "topology");
+  }
+  if (c.on_loss.mode == OnLossConfig::Mode::kTimeout) {
+    return core::BadInput(
+        "the exact method covers on_loss hold and zero, not timeout (use the Monte-Carlo method)",
+        "on_loss");
+  }
+  return core::Ok{};
+}
+
+core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopParams& loop,
+                                       double square_side) {
+  const ConsensusConfig& c = model.config();
+  QOCSIM_TRY(CheckExactCovers(c));
+  if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
+  const double n = c.robots;
+  // The loop outcomes of one robot in one period (docs/model.md §4).
+  std::vector<Outcome> outcomes;
+  for (const Outcome o : {Outcome{1.0 - loop.q_ul, 1.0, 0.0}, Outcome{loop.q_ul - loop.p, 0.0, 0.0},
+                          Outcome{loop.p, 0.0, 1.0}}) {
+    if (o.prob > 0.0) outcomes.push_back(o);
+  }
+  // Uniform in the square, per coordinate: variance side^2 / 12, independent robots.
+  const double var = square_side * square_side / 12.0;
+  State s;
+  for (int k : {kY, kH, kY0}) {
+    for (int l : {kY, kH, kY0}) s.d[k][l] = var;
+  }
+  const double hold = c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
+  const double delay = core::ToSeconds(loop.delay_ns);
+  // Robots at rest before the first sample.
+  const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
+  s.s2 += rest * s.d[kY][kY];
+  s.d[kI][kY] = s.d[kY][kI] = rest * var;
+  s.d[kI][kI] = rest * rest * var;
+  s.d[kI][kY0] = s.d[kY0][kI] = rest * var;
+  s.d[kI][kH] = s.d[kH][kI] = rest * var;
+  ExactPoint out;
+  for (std::int64_t k = 0;; ++k) {
+    const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
+    if (tk_ns >= c.horizon_ns) break;
+    const double len = core::ToSeconds(std::min(c.period_ns, c.horizon_ns - tk_ns));
+    const double before = std::min(delay, len);
+    s = Step(s, {c.kappa, n, hold, len, before, len - before}, outcomes, loop.q_ul);
+    const double spread = s.d[kY][kY] - s.o[kY][kY];
+    if (!std::isfinite(s.s2) || !std::isfinite(spread) || spread > 1e12 * var) {
+      out.diverged = true;
+      out.fleet_auc = std::numeric_limits<double>::infinity();
+      out.energy_mean = std::numeric_limits<double>::infinity();
+      return out;
+    }
+  }
+  // sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2, with m the consensus point.
+  const double horizon = model.horizon_s();
+  const int m_at = c.initial_centroid ? kY0 : kY;
+  const double m_sum_i = s.d[m_at][kI] + (n - 1.0) * s.o[m_at][kI];       // E[m sum_i I_i]
+  const double m_sum_y0 = s.d[m_at][kY0] + (n - 1.0) * s.o[m_at][kY0];    // E[m sum_i y_i(0)]
+  const double m2 = (s.d[m_at][m_at] + (n - 1.0) * s.o[m_at][m_at]) / n;  // E[m^2]
+  const double numerator = n * s.s2 - 2.0 * m_sum_i + n * horizon * m2;
+  const double denominator = n * s.d[kY0][kY0] - 2.0 * m_sum_y0 + n * m2;
+  out.fleet_auc = std::max(numerator, 0.0) / denominator;
+  out.energy_mean = 2.0 * s.energy;  // both coordinates
+  return out;
+}
+
+}  // namespace qocsim::control

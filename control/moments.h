@@ -1,0 +1,35 @@
+#pragma once
+// The exact expected fleet AUC of the consensus loop, by second-moment recursion (no sampling).
+//
+// The loop of docs/model.md §4-§5 is linear in the state with random coefficients that depend only
+// on each robot's own loop outcome, independent across robots and periods. So the second moments
+// of the state evolve by an exact recursion, and every quadratic quantity (integral |delta_i|^2,
+// the final centroid's spread, the control energy) has an exact expectation. On the complete
+// graph with identical robots and i.i.d. initial positions the robots are exchangeable: per
+// coordinate, the state of robot i is v_i = (y, x_hat, command, integral of y, y(0)), and the
+// recursion carries D = E[v_i v_i^T] and O = E[v_i v_j^T] (i != j): 30 numbers whatever N.
+//
+// Covered: complete graph, identical robots, a deterministic delay, single-p and decomposed
+// outcomes, on_loss hold and zero, x_C the final or the initial centroid. Not covered (Monte-Carlo
+// remains): other topologies, per-robot loops, timeout (the missed count is not linear), bursts.
+#include "control/consensus.h"
+#include "core/result.h"
+
+namespace qocsim::control {
+
+struct ExactPoint {
+  // E[sum_i J_i] / E[sum_i |delta_i(0)|^2] [s], J_i = integral_0^T |delta_i|^2 dt: the fleet AUC.
+  double fleet_auc = 0.0;
+  double energy_mean = 0.0;  // E[integral |u_i|^2] per robot [m^2/s]
+  bool diverged = false;     // the moments grew past 1e12 initial spreads or became non-finite
+};
+
+// The fleet AUC of `loop` for robots i.i.d. uniform in a `square_side` square (the table's
+// layouts). An error names the feature the exact method does not cover.
+core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopParams& loop,
+                                       double square_side);
+
+// Whether the exact method covers this model (the feature it does not cover, named, if not).
+core::Status CheckExactCovers(const ConsensusConfig& config);
+
+}  // namespace qocsim::control
