@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -173,7 +174,77 @@ State Step(const State& s, const Period& p, const std::vector<Outcome>& outcomes
   return next;
 }
 
+std::vector<Outcome> Outcomes(const LoopParams& loop) {
+  std::vector<Outcome> outcomes;
+  for (const Outcome o : {Outcome{1.0 - loop.q_ul, 1.0, 0.0}, Outcome{loop.q_ul - loop.p, 0.0, 0.0},
+                          Outcome{loop.p, 0.0, 1.0}}) {
+    if (o.prob > 0.0) outcomes.push_back(o);
+  }
+  return outcomes;
+}
+
+// The spectral radius of one whole period's map on the second moments of (y, x_hat, command),
+// quotiented by the common position (D = O in y and x_hat), the eigenvalue-1 mode that any
+// fleet has: a common offset of every robot never changes.
+double SpectralRadius(const ConsensusModel& model, const LoopParams& loop) {
+  const ConsensusConfig& c = model.config();
+  const double tau = core::ToSeconds(c.period_ns);
+  const Period p{c.kappa,
+                 static_cast<double>(c.robots),
+                 c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0,
+                 tau,
+                 std::min(core::ToSeconds(loop.delay_ns), tau),
+                 tau - std::min(core::ToSeconds(loop.delay_ns), tau)};
+  const std::vector<Outcome> outcomes = Outcomes(loop);
+  // Coordinates: the upper triangles of D and O over (y, x_hat, command).
+  struct Coordinate {
+    bool off;
+    int k, l;
+  };
+  std::vector<Coordinate> coords;
+  for (bool off : {false, true}) {
+    for (int k = kY; k <= kC; ++k) {
+      for (int l = k; l <= kC; ++l) coords.push_back({off, k, l});
+    }
+  }
+  const int n = static_cast<int>(coords.size());
+  auto value = [](const State& s, const Coordinate& x) { return (x.off ? s.o : s.d)[x.k][x.l]; };
+  Eigen::MatrixXd t(n, n);
+  for (int j = 0; j < n; ++j) {
+    State basis;
+    Mat& m = coords[j].off ? basis.o : basis.d;
+    m[coords[j].k][coords[j].l] = m[coords[j].l][coords[j].k] = 1.0;
+    const State next = Step(basis, p, outcomes, loop.q_ul);
+    for (int i = 0; i < n; ++i) t(i, j) = value(next, coords[i]);
+  }
+  // The common-position mode n: 1 in D and O over (y, y), (y, x_hat), (x_hat, x_hat).
+  std::vector<double> common(n, 0.0);
+  int pivot = -1;
+  for (int i = 0; i < n; ++i) {
+    const Coordinate& x = coords[i];
+    if (x.k <= kH && x.l <= kH) common[i] = 1.0;
+    if (x.off && x.k == kY && x.l == kY) pivot = i;
+  }
+  // The quotient map: coordinates w_k = v_k - v_pivot n_k for k != pivot.
+  Eigen::MatrixXd q(n - 1, n - 1);
+  for (int j = 0, jj = 0; j < n; ++j) {
+    if (j == pivot) continue;
+    for (int i = 0, ii = 0; i < n; ++i) {
+      if (i == pivot) continue;
+      q(ii, jj) = t(i, j) - t(pivot, j) * common[i];
+      ++ii;
+    }
+    ++jj;
+  }
+  return Eigen::EigenSolver<Eigen::MatrixXd>(q, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
 }  // namespace
+
+core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop) {
+  QOCSIM_TRY(CheckExactCovers(model.config()));
+  return SpectralRadius(model, loop);
+}
 
 core::Status CheckExactCovers(const ConsensusConfig& c) {
   if (c.topology.kind != TopologyKind::kComplete) {
@@ -197,11 +268,7 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
   const double n = c.robots;
   // The loop outcomes of one robot in one period (docs/model.md §4).
-  std::vector<Outcome> outcomes;
-  for (const Outcome o : {Outcome{1.0 - loop.q_ul, 1.0, 0.0}, Outcome{loop.q_ul - loop.p, 0.0, 0.0},
-                          Outcome{loop.p, 0.0, 1.0}}) {
-    if (o.prob > 0.0) outcomes.push_back(o);
-  }
+  const std::vector<Outcome> outcomes = Outcomes(loop);
   // Uniform in the square, per coordinate: variance side^2 / 12, independent robots.
   const double var = square_side * square_side / 12.0;
   State s;
@@ -218,6 +285,7 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   s.d[kI][kY0] = s.d[kY0][kI] = rest * var;
   s.d[kI][kH] = s.d[kH][kI] = rest * var;
   ExactPoint out;
+  out.ms_radius = SpectralRadius(model, loop);
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
     if (tk_ns >= c.horizon_ns) break;

@@ -21,13 +21,19 @@ struct ExactPoint {
   // E[sum_i J_i] / E[sum_i |delta_i(0)|^2] [s], J_i = integral_0^T |delta_i|^2 dt: the fleet AUC.
   double fleet_auc = 0.0;
   double energy_mean = 0.0;  // E[integral |u_i|^2] per robot [m^2/s]
-  bool diverged = false;     // the moments grew past 1e12 initial spreads or became non-finite
+  // Mean-square spectral radius per period of the disagreement: stable iff < 1 (the common
+  // position of the fleet, which never changes, is left out).
+  double ms_radius = 0.0;
+  bool diverged = false;  // the moments grew past 1e12 initial spreads or became non-finite
 };
 
 // The fleet AUC of `loop` for robots i.i.d. uniform in a `square_side` square (the table's
 // layouts). An error names the feature the exact method does not cover.
 core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopParams& loop,
                                        double square_side);
+
+// The mean-square spectral radius alone (for stability maps).
+core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop);
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).
 core::Status CheckExactCovers(const ConsensusConfig& config);

@@ -200,6 +200,7 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
         row.method = TableMethod::kExact;
         const ExactPoint e = *ExactFleetAuc(model.consensus, model.points[j].loop, c.square_side);
         row.auc_mean = e.fleet_auc;
+        row.ms_radius = e.ms_radius;
         row.energy_mean = e.energy_mean;
         row.diverged_runs = e.diverged;
         row.unstable_fraction = row.auc_mean <= c.consensus.unstable_auc ? 0.0 : 1.0;
@@ -247,6 +248,9 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
     row.auc_ci95 = row.diverged_runs > 0 ? std::numeric_limits<double>::infinity()
                                          : EstimateMean(run_means).ci95;
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
+    if (CheckExactCovers(c.consensus).ok()) {
+      row.ms_radius = *MeanSquareRadius(model.consensus, points[j].loop);
+    }
     table.rows.push_back(row);
   }
   return FinishTable(c, std::move(table));

@@ -3,6 +3,7 @@
 // delay and reliability, its 95% confidence interval, and the QoC derived from it.
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -52,6 +53,9 @@ struct TableRow {
   std::optional<core::TimeNs> d_alloc_ns;  // grid points only
   double p = 1.0;                          // loop reliability
   TableMethod method = TableMethod::kMonteCarlo;
+  // Mean-square spectral radius of the disagreement per period (< 1: stable); NaN where the
+  // exact method does not cover the model.
+  double ms_radius = std::numeric_limits<double>::quiet_NaN();
   double auc_mean = 0.0;           // over robots and runs [s] (exact: the fleet AUC)
   double auc_ci95 = 0.0;           // half-width, from the run means (exact: 0)
   double qoc = 0.0;                // (AUC_max - auc_mean) / AUC_max; 0 if unstable

@@ -39,10 +39,10 @@ std::string TableToCsv(const QocTable& table) {
   std::string out = std::string(kTableCsvHeader) + "\n";
   for (const TableRow& r : table.rows) {
     out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
                     Num(core::ToMs(r.d_e2e_ns)), r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "",
                     Num(r.p), Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
-                    Num(r.unstable_fraction), ToString(r.method));
+                    Num(r.unstable_fraction), ToString(r.method), Num(r.ms_radius));
   }
   return out;
 }
@@ -63,7 +63,8 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
                     {"unstable_fraction", r.unstable_fraction},
                     {"diverged_runs", r.diverged_runs},
                     {"excluded_robots", r.excluded_robots},
-                    {"method", ToString(r.method)}});
+                    {"method", ToString(r.method)},
+                    {"ms_radius", JsonNum(r.ms_radius)}});
   }
   const ConsensusConfig& k = c.consensus;
   ordered_json curves = ordered_json::array();

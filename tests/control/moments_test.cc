@@ -131,6 +131,27 @@ TEST(ExactFleetAuc, ClosedForms) {
                    .ok());
 }
 
+// The mean-square spectral radius: with p = 1 and a one-period delay the disagreement follows
+// y+ = y + tau c, c+ = -kappa N y, whose eigenvalues have |lambda|^2 = kappa N tau (> 1/4), so
+// the radius of its second moments is kappa N tau; the deadbeat loop (d = 0) reaches consensus
+// in one period (radius 0); losses make a marginal loop unstable.
+TEST(ExactFleetAuc, MeanSquareRadiusMatchesTheOnePeriodDelayClosedForm) {
+  for (double gain : {0.5, 0.98, 1.0, 1.02, 2.0}) {
+    const auto model = Model(80, gain / (80 * 0.010), 2 * core::kNsPerS);
+    const auto rho = MeanSquareRadius(model, LoopParams::SingleP(10 * core::kNsPerMs, 1.0));
+    ASSERT_TRUE(rho.ok());
+    EXPECT_NEAR(*rho, gain, 1e-9) << "kappa N tau = " << gain;
+  }
+  const auto deadbeat = Model(80, 1.25, 2 * core::kNsPerS);
+  EXPECT_NEAR(*MeanSquareRadius(deadbeat, LoopParams::SingleP(0, 1.0)), 0.0, 1e-9);
+  EXPECT_LT(*MeanSquareRadius(deadbeat, LoopParams::SingleP(2 * core::kNsPerMs, 0.95)), 1.0);
+  EXPECT_GT(*MeanSquareRadius(deadbeat, LoopParams::SingleP(2 * core::kNsPerMs, 0.3)), 1.0);
+  // The table's own verdicts agree: a radius above 1 is a point whose moments diverge.
+  const auto diverging = ExactFleetAuc(deadbeat, LoopParams::SingleP(0, 0.3), 20.0);
+  EXPECT_GT(diverging->ms_radius, 1.0);
+  EXPECT_TRUE(diverging->diverged);
+}
+
 // The Monte-Carlo kernel's fleet metric (sum of J over sum of |delta(0)|^2, over runs) lies
 // within its confidence interval of the exact value at mean-square-stable lossy points.
 TEST(ExactFleetAuc, MonteCarloAgreesWithinItsConfidenceInterval) {

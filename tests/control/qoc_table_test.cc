@@ -221,7 +221,8 @@ TEST(QocTableIo, CsvHasTheDocumentedColumns) {
   const std::string csv = TableToCsv(*t);
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
-      "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method");
+      "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method,"
+      "ms_radius");
   EXPECT_NE(csv.find("\ndeterministic,0.5,,1,"), std::string::npos);
 }
 
