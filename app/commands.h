@@ -10,6 +10,7 @@ namespace qocsim::app {
 using CommandRunner = std::function<int()>;
 
 CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_line);
+CommandRunner RegisterStabilityCommand(CLI::App& app, const std::string& command_line);
 CommandRunner RegisterDimensionCommand(CLI::App& app);
 CommandRunner RegisterTbsCommand(CLI::App& app);
 CommandRunner RegisterScheduleCommand(CLI::App& app, const std::string& command_line);

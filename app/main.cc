@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   CLI::App* table =
       app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
   runners[table] = qocsim::app::RegisterTableCommand(*table, command_line);
+  CLI::App* stability = app.add_subcommand(
+      "stability", "Mean-square stability region in the (delay, reliability) plane, exactly");
+  runners[stability] = qocsim::app::RegisterStabilityCommand(*stability, command_line);
   CLI::App* dimension = app.add_subcommand(
       "dimension", "PRBs per robot, slots per period, and the largest fleet a 5G NR cell carries");
   runners[dimension] = qocsim::app::RegisterDimensionCommand(*dimension);

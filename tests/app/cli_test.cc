@@ -59,9 +59,13 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --q-ul 2", "--q-ul"},
       {"table --square 0", "--square"},
       {"table --law constant --mean -1ms", "--mean"},
-      {"table --sigma 0ms", "--sigma"},  {"table --method guess", "--method"},
+      {"table --sigma 0ms", "--sigma"},
+      {"table --method guess", "--method"},
       {"table --method exact --topology ring", "--topology"},
       {"table --method exact --on-loss timeout", "--on-loss"},
+      {"stability --gains 0", "--gains"},
+      {"stability --on-loss timeout", "--on-loss"},
+      {"stability --sigma 0ms", "--sigma"},
       {"table --topology random_geometric --radius 0", "--radius"},
   };
   for (const auto& c : cases) {

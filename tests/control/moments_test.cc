@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "control/monte_carlo.h"
+#include "control/stability.h"
 
 namespace qocsim::control {
 namespace {
@@ -150,6 +151,27 @@ TEST(ExactFleetAuc, MeanSquareRadiusMatchesTheOnePeriodDelayClosedForm) {
   const auto diverging = ExactFleetAuc(deadbeat, LoopParams::SingleP(0, 0.3), 20.0);
   EXPECT_GT(diverging->ms_radius, 1.0);
   EXPECT_TRUE(diverging->diverged);
+}
+
+// The stability map's boundary is where the radius crosses 1, and a marginal loop (kappa N tau
+// = 1 with a one-period delay) has no stabilising reliability.
+TEST(Stability, BoundaryIsWhereTheRadiusCrossesOne) {
+  StabilityConfig c;
+  c.gains = {1.0};
+  const auto rows = ComputeStability(c);
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 21u);
+  const auto model = Model(80, 1.0 / (80 * 0.010), 2 * core::kNsPerS);
+  for (const StabilityRow& r : *rows) {
+    if (std::isnan(r.p_star)) {
+      EXPECT_EQ(r.delay_ns, 10 * core::kNsPerMs);  // only the marginal one-period delay
+      continue;
+    }
+    EXPECT_LT(*MeanSquareRadius(model, LoopParams::SingleP(r.delay_ns, r.p_star + 1e-6)), 1.0);
+    EXPECT_GT(*MeanSquareRadius(model, LoopParams::SingleP(r.delay_ns, r.p_star - 1e-3)), 1.0);
+    EXPECT_GT(r.p_star, 0.5);  // hold at the deadbeat gain needs more than half the loops
+  }
+  EXPECT_TRUE(std::isnan(rows->back().p_star));
 }
 
 // The Monte-Carlo kernel's fleet metric (sum of J over sum of |delta(0)|^2, over runs) lies

@@ -1,0 +1,112 @@
+// qocsim stability: the mean-square stability region in the (delay, reliability) plane, as CSV
+// and a figure, with the reliability a backhaul law gives overlaid.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/field_flags.h"
+#include "control/stability.h"
+#include "core/atomic_file.h"
+#include "render/plot.h"
+
+namespace qocsim::app {
+namespace {
+
+struct StabilityOptions {
+  control::StabilityConfig config;  // the flags write straight into it
+  std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
+  std::string out = "out/stability";
+};
+
+std::string Csv(const std::vector<control::StabilityRow>& rows) {
+  std::string csv = "gain,d_ms,p_star,p_law,rho_law,law_stable\n";
+  for (const auto& r : rows) {
+    csv += fmt::format("{},{},{},{},{},{}\n", r.gain, core::ToMs(r.delay_ns),
+                       std::isnan(r.p_star) ? "nan" : fmt::format("{}", r.p_star), r.p_law,
+                       r.rho_law, r.rho_law < 1.0 ? 1 : 0);
+  }
+  return csv;
+}
+
+render::Figure Figure(const std::vector<control::StabilityRow>& rows,
+                      const control::StabilityConfig& c, const std::string& law) {
+  render::Figure fig;
+  fig.title = fmt::format("Mean-square stability (N={}, tau {}, {})", c.robots,
+                          core::FormatDuration(c.period_ns), law);
+  render::Panel p{"stable above each curve", "loop delay d [ms]", "loop reliability p", false, {}};
+  p.y_from_zero = true;
+  for (double gain : c.gains) {
+    render::Series s;
+    s.name = fmt::format("p*_MS, kappa N tau = {}", gain);
+    for (const auto& r : rows) {
+      if (r.gain == gain && !std::isnan(r.p_star)) {
+        s.x.push_back(core::ToMs(r.delay_ns));
+        s.y.push_back(r.p_star);
+      }
+    }
+    p.series.push_back(std::move(s));
+  }
+  render::Series law_series;
+  law_series.name = "q_ul F_back(d) q_dl";
+  law_series.dashed = true;
+  for (const auto& r : rows) {
+    if (r.gain != c.gains.front()) continue;
+    law_series.x.push_back(core::ToMs(r.delay_ns));
+    law_series.y.push_back(r.p_law);
+  }
+  p.series.push_back(std::move(law_series));
+  fig.panels.push_back(std::move(p));
+  fig.panel_width = 760;
+  return fig;
+}
+
+int RunStability(StabilityOptions& o, const std::string& command_line) {
+  if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
+  auto rows = control::ComputeStability(o.config);
+  if (!rows.ok()) return ReportError(AsFlag(rows.error()));
+  network::DelayLawConfig law = o.config.backhaul;
+  law.hi_ns = o.config.period_ns;
+  const std::string described = (*network::MakeDelayLaw(law))->Describe();
+  const std::filesystem::path dir(o.out);
+  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  nlohmann::ordered_json json_rows = nlohmann::ordered_json::array();
+  for (const auto& r : *rows) {
+    json_rows.push_back({{"gain", r.gain},
+                         {"d_ms", core::ToMs(r.delay_ns)},
+                         {"p_star", std::isnan(r.p_star) ? nlohmann::ordered_json(nullptr)
+                                                         : nlohmann::ordered_json(r.p_star)},
+                         {"p_law", r.p_law},
+                         {"rho_law", r.rho_law}});
+  }
+  const std::string json = nlohmann::ordered_json{{"qocsim_version", QOCSIM_VERSION},
+                                                  {"command", command_line},
+                                                  {"backhaul", described},
+                                                  {"rows", json_rows}}
+                               .dump(2) +
+                           "\n";
+  core::OutputSet outputs(dir);
+  for (auto st :
+       {outputs.Stage("stability.csv", Csv(*rows)), outputs.Stage("stability.json", json),
+        outputs.Stage("stability.svg", render::RenderSvg(Figure(*rows, o.config, described)))}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
+  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  std::printf("wrote %s/stability.csv, stability.json, stability.svg (%zu points)\n", o.out.c_str(),
+              rows->size());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterStabilityCommand(CLI::App& app, const std::string& command_line) {
+  auto o = std::make_shared<StabilityOptions>();
+  FlagBinder binder(app, o->flag_error);
+  control::Fields(binder, o->config);
+  app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  return [o, command_line] { return RunStability(*o, command_line); };
+}
+
+}  // namespace qocsim::app
