@@ -28,6 +28,12 @@ int RunTable(TableOptions& o, const std::string& command_line) {
   // Everything is validated before any output exists.
   auto model = control::CompileQocTable(*config);
   if (!model.ok()) return ReportError(AsFlag(model.error()));
+  if (config->normalisation == control::AucNormalisation::kRobot) {
+    std::fprintf(stderr,
+                 "qocsim table: warning: the per-robot mean AUC has no finite expectation for "
+                 "p < 1 (robots that start near x_C); it grows with --runs. The median and p90 "
+                 "are reported beside it; --normalisation fleet is well posed.\n");
+  }
   const std::filesystem::path out_dir(o.out);
   if (auto st = core::EnsureDirectory(out_dir); !st.ok()) return ReportError(st.error());
 

@@ -83,6 +83,7 @@ struct RobotMetrics {
   double energy = 0.0;  // integral |u|^2 [m^2/s]
   double settling_time =
       std::numeric_limits<double>::quiet_NaN();  // NaN: not settled / not recorded
+  double delta0_sq = 0.0;                        // |delta(0)|^2 [m^2]: J = auc * delta0_sq
   bool excluded = false;                         // |delta(0)| too small for a meaningful AUC
   bool unstable = false;                         // auc > unstable_auc or non-finite
 };

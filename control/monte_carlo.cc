@@ -19,4 +19,17 @@ Estimate EstimateMean(const std::vector<double>& samples) {
   return e;
 }
 
+Estimate EstimateRatio(const std::vector<double>& a, const std::vector<double>& b) {
+  double sa = 0.0, sb = 0.0;
+  for (std::size_t r = 0; r < a.size(); ++r) sa += a[r], sb += b[r];
+  const double ratio = sa / sb;
+  std::vector<double> residual(a.size());
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    residual[r] = (a[r] - ratio * b[r]) / (sb / static_cast<double>(a.size()));
+  }
+  Estimate e = EstimateMean(residual);
+  e.mean = ratio;
+  return e;
+}
+
 }  // namespace qocsim::control

@@ -50,4 +50,8 @@ struct Estimate {
 };
 Estimate EstimateMean(const std::vector<double>& samples);
 
+// The ratio of means sum(a) / sum(b) of paired samples and its 95% CI (the delta method: the CI
+// of the mean of (a_r - R b_r) / mean(b)).
+Estimate EstimateRatio(const std::vector<double>& a, const std::vector<double>& b);
+
 }  // namespace qocsim::control

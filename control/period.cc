@@ -215,6 +215,7 @@ RunMetrics FinishRun(const ConsensusModel& model, RunState& s) {
     const AucVerdict v = JudgeAuc(s.s2[i], s.s1x[i], s.s1y[i], s.y0x[i], s.y0y[i], m.x, m.y,
                                   horizon, exclude2, c.unstable_auc, s.diverged);
     r.auc = v.auc;
+    r.delta0_sq = v.delta0_sq;
     r.excluded = v.excluded;
     r.unstable = v.unstable;
     r.energy = s.energy[i];

@@ -21,15 +21,20 @@ using Point = TablePoint;
 struct RunSummary {
   double auc_sum = 0.0;
   double energy_sum = 0.0;
+  double j_sum = 0.0, delta0_sum = 0.0;  // fleet: sum_i J_i, sum_i |delta_i(0)|^2
   int included = 0;
   int unstable = 0;
   int excluded = 0;
   bool diverged = false;
+  std::vector<float> aucs;  // robot normalisation: the included robots' AUC, for quantiles
 };
 
-RunSummary Summarise(const RunMetrics& m) {
+RunSummary Summarise(const RunMetrics& m, bool keep_aucs) {
   RunSummary s;
   for (const RobotMetrics& r : m.robots) {
+    s.j_sum += m.diverged ? std::numeric_limits<double>::infinity() : r.auc * r.delta0_sq;
+    s.delta0_sum += r.delta0_sq;
+    if (keep_aucs && !r.excluded) s.aucs.push_back(static_cast<float>(r.auc));
     if (r.excluded) {
       ++s.excluded;
       continue;
@@ -144,6 +149,36 @@ core::Status CheckParameters(const QocTableConfig& c) {
 
 namespace {
 
+// The method a config resolves to: auto is exact where it covers the model and the
+// normalisation, Monte-Carlo elsewhere; an explicit exact that cannot apply is an error.
+core::Result<TableMethod> ResolveMethod(const QocTableConfig& c) {
+  const core::Status covered = CheckExactCovers(c.consensus);
+  const bool fleet = c.normalisation == AucNormalisation::kFleet;
+  switch (c.method) {
+    case TableMethod::kAuto:
+      return covered.ok() && fleet ? TableMethod::kExact : TableMethod::kMonteCarlo;
+    case TableMethod::kExact:
+      if (!covered.ok()) return covered.error();
+      if (!fleet) {
+        return BadInput(
+            "the exact method computes the fleet AUC; the robot normalisation needs "
+            "the Monte-Carlo method",
+            "normalisation");
+      }
+      return TableMethod::kExact;
+    case TableMethod::kMonteCarlo:
+      return TableMethod::kMonteCarlo;
+  }
+  return TableMethod::kMonteCarlo;
+}
+
+double Quantile(std::vector<float>& v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto k = static_cast<std::ptrdiff_t>(std::floor(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
 // AUC_max, the largest stable AUC of the table, and every row's QoC from it.
 QocTable FinishTable(const QocTableConfig& c, QocTable table) {
   const double threshold = c.consensus.unstable_auc;
@@ -170,10 +205,13 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
     if (!law.ok()) return law.error();
     backhaul = std::move(*law);
   }
-  if (c.method == TableMethod::kExact) QOCSIM_TRY(CheckExactCovers(c.consensus));
+  auto method = ResolveMethod(c);
+  if (!method.ok()) return method.error();
   auto points = MakePoints(c, *grid, *backhaul);
   if (!points.ok()) return points.error();
-  return QocTableModel{c, std::move(*model), std::move(backhaul), std::move(*points)};
+  QocTableModel m{c, std::move(*model), std::move(backhaul), std::move(*points)};
+  m.config.method = *method;
+  return m;
 }
 
 core::Status ValidateQocTableConfig(const QocTableConfig& c) {
@@ -221,10 +259,11 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
     return FinishTable(c, std::move(table));
   }
   const std::size_t runs = static_cast<std::size_t>(c.runs);
+  const bool robot = c.normalisation == AucNormalisation::kRobot;
   const std::vector<RunSummary> summaries = RunMonteCarlo<RunSummary>(
       points.size(), runs, c.threads,
       [&](std::size_t j, std::size_t r) {
-        return Summarise(SimulatePoint(c, model.consensus, points[j], r));
+        return Summarise(SimulatePoint(c, model.consensus, points[j], r), robot);
       },
       progress);
 
@@ -232,9 +271,12 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
     TableRow row = points[j].row;
     double auc_sum = 0.0, energy_sum = 0.0;
     std::int64_t included = 0, unstable = 0;
-    std::vector<double> run_means(runs);
+    std::vector<double> run_means(runs), j_sums(runs), delta0_sums(runs);
+    std::vector<float> aucs;
     for (std::size_t r = 0; r < runs; ++r) {
       const RunSummary& s = summaries[j * runs + r];
+      j_sums[r] = s.j_sum, delta0_sums[r] = s.delta0_sum;
+      aucs.insert(aucs.end(), s.aucs.begin(), s.aucs.end());
       auc_sum += s.auc_sum;
       energy_sum += s.energy_sum;
       included += s.included;
@@ -243,10 +285,19 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
       row.diverged_runs += s.diverged;
       run_means[r] = s.included > 0 ? s.auc_sum / s.included : 0.0;
     }
-    row.auc_mean = auc_sum / static_cast<double>(included);
+    row.method = TableMethod::kMonteCarlo;
+    row.normalisation = c.normalisation;
     row.energy_mean = energy_sum / static_cast<double>(included);
-    row.auc_ci95 = row.diverged_runs > 0 ? std::numeric_limits<double>::infinity()
-                                         : EstimateMean(run_means).ci95;
+    if (robot) {
+      row.auc_mean = auc_sum / static_cast<double>(included);
+      row.auc_ci95 = EstimateMean(run_means).ci95;
+      row.auc_median = Quantile(aucs, 0.5);
+      row.auc_p90 = Quantile(aucs, 0.9);
+    } else {
+      const Estimate fleet = EstimateRatio(j_sums, delta0_sums);
+      row.auc_mean = fleet.mean, row.auc_ci95 = fleet.ci95;
+    }
+    if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
     if (CheckExactCovers(c.consensus).ok()) {
       row.ms_radius = *MeanSquareRadius(model.consensus, points[j].loop);
@@ -269,14 +320,21 @@ constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "determ
                                                  {Curve::kReliability, "reliability"},
                                                  {Curve::kStochastic, "stochastic"},
                                                  {Curve::kGrid, "grid"}};
-constexpr core::EnumName<TableMethod> kMethodNames[] = {{TableMethod::kMonteCarlo, "montecarlo"},
+constexpr core::EnumName<TableMethod> kMethodNames[] = {{TableMethod::kAuto, "auto"},
+                                                        {TableMethod::kMonteCarlo, "montecarlo"},
                                                         {TableMethod::kExact, "exact"}};
+constexpr core::EnumName<AucNormalisation> kNormalisationNames[] = {
+    {AucNormalisation::kFleet, "fleet"}, {AucNormalisation::kRobot, "robot"}};
 }  // namespace
 
 const char* ToString(Curve curve) { return core::NameOf(kCurveNames, curve); }
 const char* ToString(TableMethod method) { return core::NameOf(kMethodNames, method); }
 core::Result<TableMethod> ParseTableMethod(const std::string& text) {
   return core::ParseName(kMethodNames, text, "table method");
+}
+const char* ToString(AucNormalisation n) { return core::NameOf(kNormalisationNames, n); }
+core::Result<AucNormalisation> ParseAucNormalisation(const std::string& text) {
+  return core::ParseName(kNormalisationNames, text, "normalisation");
 }
 core::Result<Curve> ParseCurve(const std::string& text) {
   return core::ParseName(kCurveNames, text, "curve");

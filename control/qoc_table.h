@@ -26,14 +26,24 @@ enum class Curve {
 
 // How a table point's AUC is computed.
 enum class TableMethod {
-  kMonteCarlo,  // the paper's: mean over robots and runs of each robot's normalised AUC
-  kExact,       // the fleet AUC by moment recursion (control/moments.h): no sampling, no CI
+  kAuto,        // exact where it covers the model and the fleet normalisation, else Monte-Carlo
+  kMonteCarlo,  // sampled over layouts and losses, with a 95% CI
+  kExact,       // by moment recursion (control/moments.h): no sampling, no CI
 };
 const char* ToString(TableMethod method);
 core::Result<TableMethod> ParseTableMethod(const std::string& text);
 
+// What the AUC of a point is normalised by (docs/model.md §6, §13).
+enum class AucNormalisation {
+  kFleet,  // E[sum_i J_i] / E[sum_i |delta_i(0)|^2]: well posed, exact where covered
+  kRobot,  // the paper's mean of J_i / |delta_i(0)|^2: no finite expectation for p < 1
+};
+const char* ToString(AucNormalisation normalisation);
+core::Result<AucNormalisation> ParseAucNormalisation(const std::string& text);
+
 struct QocTableConfig {
-  TableMethod method = TableMethod::kMonteCarlo;
+  TableMethod method = TableMethod::kAuto;
+  AucNormalisation normalisation = AucNormalisation::kFleet;
   ConsensusConfig consensus;  // N, kappa, tau, T, topology, on_loss
   std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
   int runs = 1000;  // Monte-Carlo runs per point, >= 2
@@ -50,14 +60,18 @@ struct QocTableConfig {
 struct TableRow {
   Curve curve = Curve::kDeterministic;
   core::TimeNs d_e2e_ns = 0;
-  std::optional<core::TimeNs> d_alloc_ns;  // grid points only
-  double p = 1.0;                          // loop reliability
-  TableMethod method = TableMethod::kMonteCarlo;
+  std::optional<core::TimeNs> d_alloc_ns;         // grid points only
+  double p = 1.0;                                 // loop reliability
+  TableMethod method = TableMethod::kMonteCarlo;  // the one that computed the row
+  AucNormalisation normalisation = AucNormalisation::kFleet;
   // Mean-square spectral radius of the disagreement per period (< 1: stable); NaN where the
   // exact method does not cover the model.
   double ms_radius = std::numeric_limits<double>::quiet_NaN();
-  double auc_mean = 0.0;           // over robots and runs [s] (exact: the fleet AUC)
-  double auc_ci95 = 0.0;           // half-width, from the run means (exact: 0)
+  double auc_mean = 0.0;  // over robots and runs [s] (exact: the fleet AUC)
+  double auc_ci95 = 0.0;  // half-width, from the runs (exact: 0)
+  // robot normalisation: median and 90th percentile of the robots' AUC over robots and runs.
+  double auc_median = std::numeric_limits<double>::quiet_NaN();
+  double auc_p90 = std::numeric_limits<double>::quiet_NaN();
   double qoc = 0.0;                // (AUC_max - auc_mean) / AUC_max; 0 if unstable
   double energy_mean = 0.0;        // integral |u|^2 [m^2/s]
   double unstable_fraction = 0.0;  // robot-runs with AUC_i > threshold or diverged
@@ -110,13 +124,24 @@ std::vector<std::pair<int, int>> ReachableDelayPairs(const network::SlotGrid& gr
 const char* ToString(Curve curve);
 core::Result<Curve> ParseCurve(const std::string& text);
 
+// How the table behind a plan is computed (scene section scheduler; flags of schedule, paper).
+template <typename A>
+void TableMethodFields(A& a, QocTableConfig& c, const char* method_key = "table_method") {
+  namespace f = core::fields;
+  a.Field(method_key, c.method,
+          f::Parsed<TableMethod>(ParseTableMethod, [](TableMethod m) { return ToString(m); }),
+          "QoC table: auto (exact where it applies) | exact (moment recursion) | montecarlo");
+  a.Field("normalisation", c.normalisation,
+          f::Parsed<AucNormalisation>(ParseAucNormalisation,
+                                      [](AucNormalisation n) { return ToString(n); }),
+          "AUC: fleet (sum J / sum |delta(0)|^2) | robot (the paper's per-robot mean)");
+}
+
 // The table's fields (the flags of `qocsim table`).
 template <typename A>
 void Fields(A& a, QocTableConfig& c) {
   namespace f = core::fields;
-  a.Field("method", c.method,
-          f::Parsed<TableMethod>(ParseTableMethod, [](TableMethod m) { return ToString(m); }),
-          "montecarlo (the paper's per-robot mean) | exact (the fleet AUC, no sampling)");
+  TableMethodFields(a, c, "method");
   a.List("curve", c.curves, f::Parsed<Curve>(ParseCurve, [](Curve k) { return ToString(k); }),
          "curves: deterministic, reliability, stochastic, grid (comma-separated)");
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");

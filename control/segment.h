@@ -47,6 +47,7 @@ inline double AucFromIntegrals(double s2, double s1x, double s1y, double mx, dou
 // after a divergence, unstable above `unstable_auc` or when not finite.
 struct AucVerdict {
   double auc = 0.0;
+  double delta0_sq = 0.0;  // |y(0) - m|^2
   bool excluded = false;
   bool unstable = false;
 };
@@ -57,6 +58,7 @@ inline AucVerdict JudgeAuc(double s2, double s1x, double s1y, double y0x, double
   const double dx = y0x - mx, dy = y0y - my;
   const double d0 = dx * dx + dy * dy;
   AucVerdict v;
+  v.delta0_sq = d0;
   v.excluded = !(d0 >= exclude2);
   v.auc = diverged ? std::numeric_limits<double>::infinity()
                    : AucFromIntegrals(s2, s1x, s1y, mx, my, horizon, d0);

@@ -74,6 +74,7 @@ void Fields(A& a, ScenarioConfig& c) {
   a.Field("split", c.allow_split, f::Bool(), "a robot may spread its PRBs over several slots");
   a.Field("table_runs", c.table.runs, f::Int(2, 1'000'000'000),
           "Monte-Carlo runs per QoC-table point");
+  TableMethodFields(a, c.table);
   a.Field("q_ul", c.table.q_ul, f::Real(0.0, 1.0), "uplink success probability");
   a.Field("q_dl", c.table.q_dl, f::Real(0.0, 1.0), "downlink success probability");
   a.Field("threads", c.table.threads, f::Int(0, 4096), "worker threads (0: one per core)");

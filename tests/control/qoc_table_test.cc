@@ -104,6 +104,8 @@ TEST(QocTable, ByteIdenticalForOneAndTwoThreads) {
 // lossy point is rebuilt to the bit from its runs replayed one by one, in reverse order.
 TEST(QocTable, ReplaysOneSampleFromItsKey) {
   QocTableConfig c = SmallConfig();
+  c.method = TableMethod::kMonteCarlo;
+  c.normalisation = AucNormalisation::kRobot;  // the pooled mean of the robots' AUC
   c.runs = 3;
   c.curves = {Curve::kStochastic};
   const auto table = ComputeQocTable(c);
@@ -158,6 +160,44 @@ TEST(QocTable, ExactMethodIsDeterministicMonotoneAndBounded) {
   ASSERT_FALSE(ring.ok());
   EXPECT_EQ(ring.error().where, "topology");
   EXPECT_NE(ring.error().message.find("Monte-Carlo"), std::string::npos);
+}
+
+// The Monte-Carlo table of the fleet metric lies within its CI of the exact table at every
+// mean-square-stable lossy point; the robot normalisation reports its median and p90.
+TEST(QocTable, MonteCarloFleetTableAgreesWithTheExactOne) {
+  QocTableConfig c;
+  c.consensus.robots = 20;
+  c.consensus.kappa = 1.0 / (20 * 0.010);
+  c.curves = {Curve::kStochastic, Curve::kReliability};
+  c.reliability_points = 11;
+  c.method = TableMethod::kExact;
+  const auto exact = ComputeQocTable(c);
+  c.method = TableMethod::kMonteCarlo;
+  c.runs = 400;
+  const auto mc = ComputeQocTable(c);
+  ASSERT_TRUE(exact.ok() && mc.ok());
+  int compared = 0;
+  for (std::size_t j = 0; j < exact->rows.size(); ++j) {
+    const TableRow& e = exact->rows[j];
+    const TableRow& m = mc->rows[j];
+    EXPECT_EQ(m.method, TableMethod::kMonteCarlo);
+    EXPECT_EQ(m.ms_radius, e.ms_radius);
+    if (!(e.ms_radius < 0.95) || e.p >= 1.0) continue;
+    EXPECT_NEAR(m.auc_mean, e.auc_mean, m.auc_ci95) << ToString(e.curve) << " p " << e.p;
+    ++compared;
+  }
+  EXPECT_GE(compared, 6);
+  c.normalisation = AucNormalisation::kRobot;
+  c.runs = 20;
+  const auto robot = ComputeQocTable(c);
+  ASSERT_TRUE(robot.ok());
+  for (const TableRow& r : robot->rows) {
+    if (!std::isfinite(r.auc_mean)) continue;
+    EXPECT_LE(r.auc_median, r.auc_p90);
+    EXPECT_EQ(r.normalisation, AucNormalisation::kRobot);
+  }
+  c.method = TableMethod::kExact;
+  EXPECT_EQ(ComputeQocTable(c).error().where, "normalisation");
 }
 
 TEST(QocTable, CurvesDoNotDependOnWhichOthersAreComputed) {
@@ -222,7 +262,7 @@ TEST(QocTableIo, CsvHasTheDocumentedColumns) {
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method,"
-      "ms_radius");
+      "normalisation,ms_radius,auc_median,auc_p90");
   EXPECT_NE(csv.find("\ndeterministic,0.5,,1,"), std::string::npos);
 }
 

@@ -13,6 +13,8 @@ namespace {
 // deterministic point at 2 ms (same layouts, no random draws): the AUC must agree exactly.
 TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
   control::QocTableConfig t;
+  t.method = control::TableMethod::kMonteCarlo;  // the same Monte-Carlo loop, bit for bit
+  t.normalisation = control::AucNormalisation::kRobot;
   t.runs = 6;
   t.curves = {control::Curve::kDeterministic};
   const auto table = control::ComputeQocTable(t);
