@@ -46,6 +46,19 @@ void BM_PaperTable(benchmark::State& state, control::TableMethod method) {
   state.counters["points"] = static_cast<double>(model.points.size());
 }
 
+// The scheduler's grid G(d_e2e, d_alloc) of one pattern, exactly, on one core.
+void BM_GridTable(benchmark::State& state) {
+  control::QocTableConfig c;
+  c.method = control::TableMethod::kExact;
+  c.curves = {control::Curve::kGrid};
+  c.slot_grid.pattern = "UDUUD";
+  c.threads = 1;
+  const auto model = *control::CompileQocTable(c);
+  for (auto _ : state) benchmark::DoNotOptimize(control::ComputeQocTable(model));
+  state.counters["points"] = static_cast<double>(model.points.size());
+}
+BENCHMARK(BM_GridTable)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_CAPTURE(BM_PaperTable, exact, control::TableMethod::kExact)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaperTable, montecarlo_1000_runs, control::TableMethod::kMonteCarlo)

@@ -52,6 +52,25 @@ Form<W> Scale(double a, const Form<W>& x) {
 template <std::size_t W>
 using Gram = std::array<std::array<double, W>, W>;
 
+// g b, once per form: the quadratic forms below are then dot products.
+template <std::size_t W>
+Form<W> Apply(const Gram<W>& g, const Form<W>& b) {
+  Form<W> out{};
+  for (std::size_t i = 0; i < W; ++i) {
+    double t = 0.0;
+    for (std::size_t j = 0; j < W; ++j) t += g[i][j] * b[j];
+    out[i] = t;
+  }
+  return out;
+}
+
+template <std::size_t W>
+double Dot(const Form<W>& a, const Form<W>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < W; ++i) s += a[i] * b[i];
+  return s;
+}
+
 template <std::size_t W>
 double Quad(const Form<W>& a, const Gram<W>& g, const Form<W>& b) {
   double s = 0.0;
@@ -159,11 +178,13 @@ State Step(const State& s, const Period& p, const std::vector<Outcome>& outcomes
     for (const Outcome& ob : outcomes) {
       const RobotForms<kTwo> fa = Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK);
       const RobotForms<kTwo> fb = Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK);
+      Form<kTwo> gb[kK];
+      for (int l = 0; l < kK; ++l) gb[l] = Apply(g2, fb.next[l]);
       for (int k = 0; k < kK; ++k) {
         for (int l = k; l < kK; ++l) {
           // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
-          next.o[k][l] += oa.prob * ob.prob * 0.5 *
-                          (Quad(fa.next[k], g2, fb.next[l]) + Quad(fa.next[l], g2, fb.next[k]));
+          next.o[k][l] +=
+              oa.prob * ob.prob * 0.5 * (Dot(fa.next[k], gb[l]) + Dot(fa.next[l], gb[k]));
         }
       }
     }
