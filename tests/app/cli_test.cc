@@ -98,7 +98,8 @@ TEST(Cli, TableWritesCsvJsonAndFigure) {
 
 TEST(Cli, SameSeedSameBytesAnyThreadCount) {
   const fs::path a = FreshDir("qocsim_cli_seed_a"), b = FreshDir("qocsim_cli_seed_b");
-  const std::string common = "table --runs 4 --robots 16 --curve stochastic,grid --pattern UDUUD ";
+  const std::string common =
+      "table --method montecarlo --runs 4 --robots 16 --curve stochastic,grid --pattern UDUUD ";
   ASSERT_EQ(Qocsim(common + "--threads 1 --out " + a.string()).code, 0);
   ASSERT_EQ(Qocsim(common + "--threads 2 --out " + b.string()).code, 0);
   for (const char* f : {"table.csv", "table.svg"}) {

@@ -7,8 +7,10 @@
 namespace qocsim::control {
 namespace {
 
+// A small Monte-Carlo table (the exact method has tests of its own).
 QocTableConfig SmallConfig() {
   QocTableConfig c;
+  c.method = TableMethod::kMonteCarlo;
   c.runs = 20;
   c.threads = 2;
   return c;
