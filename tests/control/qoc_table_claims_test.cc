@@ -7,8 +7,11 @@
 namespace qocsim::control {
 namespace {
 
-TEST(PaperSize, CurvesHaveThePapersShapesWithConfidence) {
+class PaperSize : public ::testing::TestWithParam<TableMethod> {};
+
+TEST_P(PaperSize, CurvesHaveThePapersShapesWithConfidence) {
   QocTableConfig c;  // defaults are the paper's: 80 robots, 1000 runs, sigma 1 ms
+  c.method = GetParam();
   const auto t = ComputeQocTable(c);
   ASSERT_TRUE(t.ok());
   std::vector<TableRow> det, sto;
@@ -27,6 +30,9 @@ TEST(PaperSize, CurvesHaveThePapersShapesWithConfidence) {
   EXPECT_LT(sto[best].auc_mean + sto[best].auc_ci95, sto[2].auc_mean - sto[2].auc_ci95);
   EXPECT_LT(sto[best].auc_mean + sto[best].auc_ci95, sto[19].auc_mean - sto[19].auc_ci95);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothMethods, PaperSize,
+                         ::testing::Values(TableMethod::kMonteCarlo, TableMethod::kExact));
 
 }  // namespace
 }  // namespace qocsim::control
