@@ -14,6 +14,7 @@
 
 #include "control/topology.h"
 #include "control/types.h"
+#include "core/enum_names.h"
 #include "core/fields.h"
 #include "core/random.h"
 #include "core/result.h"
@@ -27,6 +28,14 @@ struct OnLossConfig {
   enum class Mode { kHold, kZero, kTimeout } mode = Mode::kHold;
   int timeout_periods = 3;  // timeout: keep the last command for this many missed periods, >= 0
 };
+inline constexpr core::EnumName<OnLossConfig::Mode> kOnLossNames[] = {
+    {OnLossConfig::Mode::kHold, "hold"},
+    {OnLossConfig::Mode::kZero, "zero"},
+    {OnLossConfig::Mode::kTimeout, "timeout"}};
+inline const char* ToString(OnLossConfig::Mode mode) { return core::NameOf(kOnLossNames, mode); }
+inline core::Result<OnLossConfig::Mode> ParseOnLoss(const std::string& text) {
+  return core::ParseName(kOnLossNames, text, "loss policy");
+}
 
 // One robot's loop: when its command takes effect and how likely the loop succeeds.
 struct LoopParams {
@@ -135,10 +144,9 @@ void ControllerFields(A& a, ConsensusConfig& c) {
           "complete | ring | grid | random_geometric");
   a.Field("radius", c.topology.radius, f::Real(1e-6, 1e300),
           "random_geometric: link radius at t = 0 [m]");
-  a.Field(
-      "on_loss", c.on_loss.mode,
-      f::Choice<Mode>({{"hold", Mode::kHold}, {"zero", Mode::kZero}, {"timeout", Mode::kTimeout}}),
-      "on a missed command: hold | zero | timeout");
+  a.Field("on_loss", c.on_loss.mode,
+          f::Parsed<Mode>(ParseOnLoss, [](Mode m) { return ToString(m); }),
+          "on a missed command: hold | zero | timeout");
   a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
           "timeout: missed periods a command is held");
 }

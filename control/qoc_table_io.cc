@@ -21,18 +21,6 @@ ordered_json JsonNum(double v) {
   return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
 }
 
-const char* ToString(OnLossConfig::Mode mode) {
-  switch (mode) {
-    case OnLossConfig::Mode::kHold:
-      return "hold";
-    case OnLossConfig::Mode::kZero:
-      return "zero";
-    case OnLossConfig::Mode::kTimeout:
-      return "timeout";
-  }
-  return "unknown";
-}
-
 }  // namespace
 
 std::string TableToCsv(const QocTable& table) {

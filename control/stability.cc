@@ -26,6 +26,7 @@ core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& 
     k.on_loss.mode = c.on_loss;
     auto model = ConsensusModel::Make(k);
     if (!model.ok()) return model.error();
+    QOCSIM_TRY(CheckExactCovers(k));  // timeout is not exact
     for (int j = 0; j <= grid->slots_per_period(); ++j) {
       const core::TimeNs d = j * grid->slot_ns();
       auto rho = [&](double p) { return *MeanSquareRadius(*model, LoopParams::SingleP(d, p)); };
