@@ -30,10 +30,16 @@ bool Has(const control::QocTableConfig& c, control::Curve curve) {
 render::Figure TableFigure(const control::QocTable& table, const control::QocTableConfig& c) {
   using control::Curve;
   render::Figure fig;
-  fig.title = fmt::format("AUC vs delay and reliability (N={}, {} runs, backhaul {})",
-                          c.consensus.robots, c.runs, table.backhaul);
+  // How the rows were computed: exactly, or sampled with their CI bands.
+  const bool exact =
+      !table.rows.empty() && table.rows.front().method == control::TableMethod::kExact;
+  const std::string how = exact ? "exact" : fmt::format("{} runs", c.runs);
+  fig.title = fmt::format("AUC vs delay and reliability (N={}, {}, backhaul {})",
+                          c.consensus.robots, how, table.backhaul);
+  const std::string y_label = fmt::format(
+      "{} AUC [s]", c.normalisation == control::AucNormalisation::kFleet ? "fleet" : "mean robot");
   if (Has(c, Curve::kDeterministic) || Has(c, Curve::kStochastic)) {
-    render::Panel p{"AUC vs loop delay", "loop delay d_e2e [ms]", "mean AUC [s]", true, {}};
+    render::Panel p{"AUC vs loop delay", "loop delay d_e2e [ms]", y_label, true, {}};
     if (Has(c, Curve::kDeterministic)) {
       p.series.push_back(CurveSeries(table, Curve::kDeterministic, false, "deterministic (p = 1)"));
     }
@@ -43,14 +49,14 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
     fig.panels.push_back(p);
   }
   if (Has(c, Curve::kReliability)) {
-    render::Panel p{"AUC vs reliability (d = 0)", "loop reliability p", "mean AUC [s]", true, {}};
+    render::Panel p{"AUC vs reliability (d = 0)", "loop reliability p", y_label, true, {}};
     p.series.push_back(CurveSeries(table, Curve::kReliability, true, "reliability"));
     fig.panels.push_back(p);
   }
   if (Has(c, Curve::kGrid)) {
     render::Panel p{fmt::format("QoC table G(d_e2e, d_alloc), {}", c.slot_grid.pattern),
                     "d_e2e [ms]",
-                    "mean AUC [s]",
+                    y_label,
                     true,
                     {}};
     std::map<core::TimeNs, render::Series> by_alloc;
