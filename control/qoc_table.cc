@@ -168,6 +168,15 @@ core::Result<TableMethod> ResolveMethod(const QocTableConfig& c) {
       return TableMethod::kExact;
     case TableMethod::kMonteCarlo:
       return TableMethod::kMonteCarlo;
+    case TableMethod::kBoth:
+      if (!covered.ok()) return covered.error();
+      if (!fleet) {
+        return BadInput(
+            "both compares the Monte-Carlo fleet AUC with the exact one: use the fleet "
+            "normalisation",
+            "normalisation");
+      }
+      return TableMethod::kBoth;
   }
   return TableMethod::kMonteCarlo;
 }
@@ -249,15 +258,13 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
 
 }  // namespace
 
-QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress) {
+namespace {
+
+// The Monte-Carlo method: runs x points work items, then each point's statistics.
+std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressFn& progress) {
   const QocTableConfig& c = model.config;
   const std::vector<Point>& points = model.points;
-  QocTable table;
-  table.backhaul = model.backhaul->Describe();
-  if (c.method == TableMethod::kExact) {
-    table.rows = ExactRows(model, progress);
-    return FinishTable(c, std::move(table));
-  }
+  std::vector<TableRow> rows;
   const std::size_t runs = static_cast<std::size_t>(c.runs);
   const bool robot = c.normalisation == AucNormalisation::kRobot;
   const std::vector<RunSummary> summaries = RunMonteCarlo<RunSummary>(
@@ -302,9 +309,37 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
     if (CheckExactCovers(c.consensus).ok()) {
       row.ms_radius = *MeanSquareRadius(model.consensus, points[j].loop);
     }
-    table.rows.push_back(row);
+    rows.push_back(row);
   }
-  return FinishTable(c, std::move(table));
+  return rows;
+}
+
+}  // namespace
+
+QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress) {
+  const QocTableConfig& c = model.config;
+  QocTable table;
+  table.backhaul = model.backhaul->Describe();
+  if (c.method != TableMethod::kBoth) {
+    table.rows = c.method == TableMethod::kExact ? ExactRows(model, progress)
+                                                 : MonteCarloRows(model, progress);
+    return FinishTable(c, std::move(table));
+  }
+  // Both, side by side: each point's Monte-Carlo row, its distance from the exact value in
+  // units of its CI, then the exact row. QoC and AUC_max come from the exact rows.
+  QocTable exact = FinishTable(c, {ExactRows(model, {}), 0.0, {}});
+  QocTable sampled = FinishTable(c, {MonteCarloRows(model, progress), 0.0, {}});
+  for (std::size_t j = 0; j < exact.rows.size(); ++j) {
+    TableRow mc = sampled.rows[j];
+    const double gap = mc.auc_mean - exact.rows[j].auc_mean;
+    if (mc.auc_ci95 > 1e-9 * std::abs(mc.auc_mean))
+      mc.diff_ci = gap / mc.auc_ci95;  // else: no noise
+    mc.qoc = RobotQoc(mc.auc_mean, exact.auc_max, c.consensus.unstable_auc);
+    table.rows.push_back(mc);
+    table.rows.push_back(exact.rows[j]);
+  }
+  table.auc_max = exact.auc_max;
+  return table;
 }
 
 core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t point,
@@ -322,7 +357,8 @@ constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "determ
                                                  {Curve::kGrid, "grid"}};
 constexpr core::EnumName<TableMethod> kMethodNames[] = {{TableMethod::kAuto, "auto"},
                                                         {TableMethod::kMonteCarlo, "montecarlo"},
-                                                        {TableMethod::kExact, "exact"}};
+                                                        {TableMethod::kExact, "exact"},
+                                                        {TableMethod::kBoth, "both"}};
 constexpr core::EnumName<AucNormalisation> kNormalisationNames[] = {
     {AucNormalisation::kFleet, "fleet"}, {AucNormalisation::kRobot, "robot"}};
 }  // namespace

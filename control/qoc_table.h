@@ -29,6 +29,7 @@ enum class TableMethod {
   kAuto,        // exact where it covers the model and the fleet normalisation, else Monte-Carlo
   kMonteCarlo,  // sampled over layouts and losses, with a 95% CI
   kExact,       // by moment recursion (control/moments.h): no sampling, no CI
+  kBoth,        // both, side by side, the Monte-Carlo rows with their distance from the exact
 };
 const char* ToString(TableMethod method);
 core::Result<TableMethod> ParseTableMethod(const std::string& text);
@@ -72,6 +73,8 @@ struct TableRow {
   // robot normalisation: median and 90th percentile of the robots' AUC over robots and runs.
   double auc_median = std::numeric_limits<double>::quiet_NaN();
   double auc_p90 = std::numeric_limits<double>::quiet_NaN();
+  // method both, Monte-Carlo rows: (Monte-Carlo AUC - exact AUC) / the Monte-Carlo CI.
+  double diff_ci = std::numeric_limits<double>::quiet_NaN();
   double qoc = 0.0;                // (AUC_max - auc_mean) / AUC_max; 0 if unstable
   double energy_mean = 0.0;        // integral |u|^2 [m^2/s]
   double unstable_fraction = 0.0;  // robot-runs with AUC_i > threshold or diverged
@@ -130,7 +133,8 @@ void TableMethodFields(A& a, QocTableConfig& c, const char* method_key = "table_
   namespace f = core::fields;
   a.Field(method_key, c.method,
           f::Parsed<TableMethod>(ParseTableMethod, [](TableMethod m) { return ToString(m); }),
-          "QoC table: auto (exact where it applies) | exact (moment recursion) | montecarlo");
+          "QoC table: auto (exact where it applies) | exact (moment recursion) | montecarlo | "
+          "both (table only)");
   a.Field("normalisation", c.normalisation,
           f::Parsed<AucNormalisation>(ParseAucNormalisation,
                                       [](AucNormalisation n) { return ToString(n); }),

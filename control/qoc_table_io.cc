@@ -27,11 +27,11 @@ std::string TableToCsv(const QocTable& table) {
   std::string out = std::string(kTableCsvHeader) + "\n";
   for (const TableRow& r : table.rows) {
     out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
                     Num(core::ToMs(r.d_e2e_ns)), r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "",
                     Num(r.p), Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
                     Num(r.unstable_fraction), ToString(r.method), ToString(r.normalisation),
-                    Num(r.ms_radius), Num(r.auc_median), Num(r.auc_p90));
+                    Num(r.ms_radius), Num(r.auc_median), Num(r.auc_p90), Num(r.diff_ci));
   }
   return out;
 }
@@ -56,7 +56,8 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
                     {"normalisation", ToString(r.normalisation)},
                     {"ms_radius", JsonNum(r.ms_radius)},
                     {"auc_median", JsonNum(r.auc_median)},
-                    {"auc_p90", JsonNum(r.auc_p90)}});
+                    {"auc_p90", JsonNum(r.auc_p90)},
+                    {"diff_ci", JsonNum(r.diff_ci)}});
   }
   const ConsensusConfig& k = c.consensus;
   ordered_json curves = ordered_json::array();

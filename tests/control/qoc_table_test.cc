@@ -189,6 +189,19 @@ TEST(QocTable, MonteCarloFleetTableAgreesWithTheExactOne) {
     ++compared;
   }
   EXPECT_GE(compared, 6);
+  c.method = TableMethod::kBoth;  // the same comparison, by the table itself
+  const auto both = ComputeQocTable(c);
+  ASSERT_TRUE(both.ok());
+  ASSERT_EQ(both->rows.size(), 2 * exact->rows.size());
+  for (std::size_t j = 0; j < exact->rows.size(); ++j) {
+    EXPECT_EQ(both->rows[2 * j + 1].auc_mean, exact->rows[j].auc_mean);
+    EXPECT_EQ(both->rows[2 * j].auc_mean, mc->rows[j].auc_mean);
+    if (exact->rows[j].ms_radius < 0.95 && exact->rows[j].p < 1.0) {
+      EXPECT_LE(std::abs(both->rows[2 * j].diff_ci), 1.0) << j;
+    }
+  }
+  EXPECT_EQ(both->auc_max, exact->auc_max);
+  c.method = TableMethod::kMonteCarlo;
   c.normalisation = AucNormalisation::kRobot;
   c.runs = 20;
   const auto robot = ComputeQocTable(c);
@@ -264,7 +277,7 @@ TEST(QocTableIo, CsvHasTheDocumentedColumns) {
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method,"
-      "normalisation,ms_radius,auc_median,auc_p90");
+      "normalisation,ms_radius,auc_median,auc_p90,diff_ci");
   EXPECT_NE(csv.find("\ndeterministic,0.5,,1,"), std::string::npos);
 }
 
