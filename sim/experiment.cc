@@ -10,6 +10,7 @@
 #include "control/monte_carlo.h"
 #include "network/link_loss.h"
 #include "scheduler/solvers.h"
+#include "sim/footprint.h"
 
 namespace qocsim::sim {
 namespace {
@@ -17,18 +18,67 @@ namespace {
 constexpr std::uint64_t kHeadingStream = 0x48454144ULL;  // "HEAD"
 constexpr std::uint64_t kRunStream = 0x52554EULL;        // "RUN"
 
-core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s) {
+Footprint FootprintOf(const SceneConfig& s) {
+  return {s.robots.agv.length, s.robots.agv.width, s.robots.agv.lookahead};
+}
+
+// Ideal robots are points (the paper's i.i.d. uniform layouts); physical ones are bodies that
+// must not overlap at t = 0.
+bool HasBodies(const SceneConfig& s) { return s.robots.model != RobotModel::kIdeal; }
+
+// Uniform in the square; bodies by rejection: a draw whose body is not clear of the robots
+// already placed is drawn again, within a budget of draws. Without overlaps the layout is the
+// same as the points' one.
+core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
+                                                      const std::vector<double>& yaw) {
+  const RobotsConfig& r = s.robots;
+  const int n = s.robots_count();
+  core::RandomStream rng = control::LayoutStream(s.seed(), 0);
+  if (!HasBodies(s)) return control::UniformSquareLayout(n, r.square, rng);
+  const Footprint f = FootprintOf(s);
+  std::vector<core::Point2> pts;
+  const long budget = 1000L * n;
+  long draws = 0;
+  while (static_cast<int>(pts.size()) < n) {
+    if (++draws > budget) {
+      return s.Fail("robots.square",
+                    fmt::format("{} bodies {} m apart do not fit a {} m square ({} placed after "
+                                "{} draws): enlarge robots.square or lower robots.clearance",
+                                n, r.clearance, r.square, pts.size(), budget));
+    }
+    core::Point2 p;
+    p.x = rng.Uniform(-0.5 * r.square, 0.5 * r.square);
+    p.y = rng.Uniform(-0.5 * r.square, 0.5 * r.square);
+    const std::size_t i = pts.size();
+    bool clear = true;
+    for (std::size_t j = 0; j < i && clear; ++j) {
+      clear = Clear(f, pts[j], yaw[j], p, yaw[i], r.clearance);
+    }
+    if (clear) pts.push_back(p);
+  }
+  return pts;
+}
+
+core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
+                                                      const std::vector<double>& yaw) {
   const RobotsConfig& r = s.robots;
   const int n = s.robots_count();
   std::vector<core::Point2> pts;
-  if (r.layout == Layout::kUniform) {
-    core::RandomStream rng = control::LayoutStream(s.seed(), 0);
-    return control::UniformSquareLayout(n, r.square, rng);
-  }
+  if (r.layout == Layout::kUniform) return UniformLayout(s, yaw);
   if (r.layout == Layout::kGrid) {
     const int w = static_cast<int>(std::ceil(std::sqrt(n)));
     for (int i = 0; i < n; ++i) {
       pts.push_back({(i % w - (w - 1) / 2.0) * r.spacing, (i / w - (w - 1) / 2.0) * r.spacing});
+    }
+    if (HasBodies(s)) {
+      if (auto pair = FirstOverlap(FootprintOf(s), pts, yaw, r.clearance)) {
+        return s.Fail("robots.spacing",
+                      fmt::format("robots {} and {} are closer than robots.clearance = {} m at "
+                                  "this spacing and their headings (any headings are clear from "
+                                  "{:.3g} m)",
+                                  pair->first, pair->second, r.clearance,
+                                  SlotPitch(FootprintOf(s), r.clearance)));
+      }
     }
     return pts;
   }
@@ -50,22 +100,44 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s) {
     return core::BadInput(fmt::format("has {} positions for robots.count = {}", pts.size(), n),
                           r.csv);
   }
+  if (HasBodies(s)) {
+    if (auto pair = FirstOverlap(FootprintOf(s), pts, yaw, r.clearance)) {
+      return core::BadInput(
+          fmt::format("the bodies of robots {} and {} (data rows {} and {}) are closer than "
+                      "robots.clearance = {} m",
+                      pair->first, pair->second, pair->first + 1, pair->second + 1, r.clearance),
+          r.csv);
+    }
+  }
   return pts;
 }
 
 // Formation slots, handed out by bearing around the centroid so robots do not cross the
 // formation to reach their slot: the k-th robot by initial bearing gets the k-th slot by bearing.
-std::vector<core::Point2> Offsets(const SceneConfig& s, const std::vector<core::Point2>& initial) {
+// Slots are at least SlotPitch apart, so bodies there are clear whatever their headings.
+core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
+                                                const std::vector<core::Point2>& initial) {
   const int n = s.robots_count();
+  const double pitch = SlotPitch(FootprintOf(s), s.robots.clearance);
   std::vector<core::Point2> out;
   if (s.formation.shape == Formation::kCircle) {
-    // Default radius: neighbours on the circle one body length plus a margin apart.
-    const double pitch = std::hypot(s.robots.agv.length, s.robots.agv.width) + 0.3;
-    const double radius = s.formation.radius > 0 ? s.formation.radius : pitch * n / (2 * M_PI);
+    // Default radius: neighbouring slots one pitch apart.
+    const double radius =
+        s.formation.radius > 0 ? s.formation.radius : pitch / (2 * std::sin(M_PI / n));
+    if (2 * radius * std::sin(M_PI / n) < pitch * (1 - 1e-12)) {
+      return s.Fail(
+          "formation.radius",
+          fmt::format("slots {:.3g} m apart: the bodies need {:.3g} m (radius >= {:.3g} m)",
+                      2 * radius * std::sin(M_PI / n), pitch, pitch / (2 * std::sin(M_PI / n))));
+    }
     for (int i = 0; i < n; ++i) {
       out.push_back({radius * std::cos(2 * M_PI * i / n), radius * std::sin(2 * M_PI * i / n)});
     }
   } else if (s.formation.shape == Formation::kGrid) {
+    if (s.formation.spacing < pitch) {
+      return s.Fail("formation.spacing", fmt::format("slots {} m apart: the bodies need {:.3g} m",
+                                                     s.formation.spacing, pitch));
+    }
     const int w = static_cast<int>(std::ceil(std::sqrt(n)));
     for (int i = 0; i < n; ++i) {
       out.push_back({(i % w - (w - 1) / 2.0) * s.formation.spacing,
@@ -108,12 +180,14 @@ core::Status CompileModel(Experiment& e) {
   }
   if (dt > tau || tau % dt != 0)
     return s.Fail("simulation.physics_dt", "must divide the control period");
-  auto initial = InitialLayout(s);
-  if (!initial.ok()) return initial.error();
-  e.initial = std::move(*initial);
   core::RandomStream heading(s.seed(), {kHeadingStream});
   for (int i = 0; i < s.robots_count(); ++i) e.yaw.push_back(heading.Uniform(-M_PI, M_PI));
-  e.offsets = Offsets(s, e.initial);
+  auto initial = InitialLayout(s, e.yaw);
+  if (!initial.ok()) return initial.error();
+  e.initial = std::move(*initial);
+  auto offsets = Offsets(s, e.initial);
+  if (!offsets.ok()) return offsets.error();
+  e.offsets = std::move(*offsets);
   return core::Ok{};
 }
 

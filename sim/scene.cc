@@ -61,6 +61,8 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("mass", r.agv.mass, f::Real(0.1, 1e300), "body mass [kg]");
     a.Field("friction", r.agv.friction, f::Real(0.0, 5.0), "tyre-floor friction coefficient");
     a.Field("collisions", r.agv.collisions, f::Bool(), "robot-robot contacts (physics models)");
+    a.Field("clearance", r.clearance, f::Real(0.0, 10.0),
+            "physical models: least gap between two bodies at t = 0 and at formation slots [m]");
     a.List("sinr_db", r.sinr_db, f::Real(-1e300, 1e300),
            "SINR [dB], one value or one per robot: per-robot MCS, PRBs and q");
   });

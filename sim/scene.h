@@ -28,6 +28,7 @@ struct RobotsConfig {
   std::string csv;       // csv layout: x,y per line [m]
   RobotModel model = RobotModel::kIdeal;
   agv::AgvParams agv;           // limits, look-ahead, body, friction, contacts
+  double clearance = 0.2;       // physical models: least gap between two bodies at t = 0 [m]
   std::vector<double> sinr_db;  // one value for all, or one per robot; empty: use network.mcs
 };
 

@@ -6,7 +6,7 @@ robots:
   model: rigid
 formation:
   shape: grid
-  spacing: 1.6
+  spacing: 1.9  # >= the slot pitch: body diagonal + 2 x look-ahead + clearance
 controller:
   kappa: 0.004
 network:

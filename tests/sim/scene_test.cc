@@ -72,7 +72,7 @@ TEST(Scene, EveryKeyIsSettableWrittenAndDocumented) {
     const auto set = LoadScene(path, {key + "=" + value});
     EXPECT_TRUE(set.ok()) << key << ": " << (set.ok() ? "" : set.error().What());
   }
-  EXPECT_EQ(count, 55);
+  EXPECT_EQ(count, 56);
   const auto unknown = LoadScene(path, {"robots.colour=red"});
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().where, "--set robots.colour");
