@@ -119,10 +119,11 @@ int RunScene(const RunOptions& o) {
   }
   const sim::FleetSummary f = sim::Summarise(*result);
   std::printf(
-      "%s: AUC %.6g s, QoC %.4f, energy %.6g, %ld/%ld packets lost (UL %ld, late %ld, DL %ld), "
-      "%ld collisions, %.2fx real time%s; wrote %s\n",
-      o.scene.c_str(), f.auc, f.qoc, f.energy, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
-      f.late, f.dl_lost, result->collisions,
+      "%s: AUC %.6g s, QoC %.4f, energy %.6g commanded / %.6g achieved, peak speed %.3g m/s, "
+      "%ld/%ld packets lost (UL %ld, late %ld, DL %ld), %ld collisions, %.2fx real time%s; "
+      "wrote %s\n",
+      o.scene.c_str(), f.auc, f.qoc, f.energy, f.achieved_energy, f.peak_speed,
+      f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost, f.late, f.dl_lost, result->collisions,
       core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
       result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());
   return result->diverged ? 1 : 0;

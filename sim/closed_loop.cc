@@ -105,6 +105,12 @@ class ClosedLoop {
     const double len = core::ToSeconds(len_ns);
     for (int i = 0; i < s_.n; ++i) {
       const control::RobotSegments seg = control::MoveRobot(s_, i, len);
+      RobotOutcome& o = out_.robots[i];  // an ideal robot does what it is told
+      for (const auto& [v, t] :
+           {std::pair{seg.v_before, seg.switch_at}, std::pair{seg.v_after, len - seg.switch_at}}) {
+        o.achieved_energy += (v.x * v.x + v.y * v.y) * t;
+        if (t > 0) o.peak_speed = std::max(o.peak_speed, std::hypot(v.x, v.y));
+      }
       if (s_.cx[i] != 0.0 || s_.cy[i] != 0.0) heading_[i] = std::atan2(s_.cy[i], s_.cx[i]);
       for (std::size_t f = 0; f < times.size(); ++f) {
         const double u = core::ToSeconds(times[f] - tk_ns);
@@ -150,6 +156,11 @@ class ClosedLoop {
         s_.yy[i] = p.y - s_.offset[i].y - s_.shift.y;
         control::AdvanceChord(ax[i], ay[i], s_.yx[i], s_.yy[i], s_.cx[i], s_.cy[i], dt, s_.s2[i],
                               s_.s1x[i], s_.s1y[i], s_.energy[i]);
+        RobotOutcome& o = out_.robots[i];
+        const double speed = std::hypot(s_.yx[i] - ax[i], s_.yy[i] - ay[i]) / dt;
+        o.achieved_energy += speed * speed * dt;
+        o.peak_speed = std::max(o.peak_speed, speed);
+        if (std::hypot(s_.cx[i], s_.cy[i]) > su_.agv.v_max) o.saturated_s += dt;
       }
       RecordFramesUpTo(out_.physics_steps * su_.dt_ns);
     }

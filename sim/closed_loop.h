@@ -42,6 +42,10 @@ struct ClosedLoopSetup {
 // what happened to its packets.
 struct RobotOutcome : control::RobotMetrics {
   double qoc = 0;  // (AUC_max - AUC) / AUC_max, clipped; 0 when unstable
+  // What the robot did, against what it was told (energy above is the commanded integral |u|^2):
+  double achieved_energy = 0;  // integral |x'|^2 of the controlled point [m^2/s]
+  double peak_speed = 0;       // of the controlled point [m/s]
+  double saturated_s = 0;      // time with the commanded speed above v_max [s] (physics models)
   long sent = 0, uplink_lost = 0, late = 0, downlink_lost = 0;
 };
 

@@ -22,9 +22,19 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
     if (o.excluded) continue;
     ++f.included;
     f.auc += o.auc, f.qoc += o.qoc, f.energy += o.energy, f.unstable += o.unstable;
+    f.achieved_energy += o.achieved_energy;
     if (std::isfinite(o.settling_time)) f.settling += o.settling_time, ++f.settled;
   }
-  if (f.included) f.auc /= f.included, f.qoc /= f.included, f.energy /= f.included;
+  for (const auto& o : r.robots) {
+    f.peak_speed = std::max(f.peak_speed, o.peak_speed);
+    f.saturation += o.saturated_s;
+  }
+  const double length = r.times.empty() ? 0.0 : r.times.back();  // T, or when it diverged
+  if (length > 0 && !r.robots.empty()) f.saturation /= length * r.robots.size();
+  if (f.included) {
+    f.auc /= f.included, f.qoc /= f.included, f.energy /= f.included;
+    f.achieved_energy /= f.included;
+  }
   f.settling = f.settled ? f.settling / f.settled : std::nan("");
   return f;
 }
@@ -83,6 +93,9 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
                       {"auc", Num(o.auc)},
                       {"qoc", o.qoc},
                       {"energy", o.energy},
+                      {"achieved_energy", o.achieved_energy},
+                      {"peak_speed_mps", o.peak_speed},
+                      {"saturated_s", o.saturated_s},
                       {"settling_time_s", Num(o.settling_time)},
                       {"excluded", o.excluded},
                       {"unstable", o.unstable},
@@ -103,6 +116,10 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
        {{"auc_mean", Num(f.auc)},
         {"qoc_mean", f.qoc},
         {"energy_mean", Num(f.energy)},
+        {"achieved_energy_mean", Num(f.achieved_energy)},
+        {"peak_speed_mps", f.peak_speed},
+        {"v_max_mps", run.scene.robots.agv.v_max},
+        {"saturation_share", f.saturation},
         {"settling_time_mean_s", Num(f.settling)},
         {"settled_robots", f.settled},
         {"unstable_robots", f.unstable},

@@ -12,6 +12,9 @@ namespace qocsim::sim {
 // Fleet means over the robots that are not excluded; packet counts over all robots.
 struct FleetSummary {
   double auc = 0, qoc = 0, energy = 0, settling = 0;
+  double achieved_energy = 0;  // mean over the included robots [m^2/s]
+  double peak_speed = 0;       // the fastest robot's controlled point [m/s]
+  double saturation = 0;       // share of robot-time with the command above v_max
   long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
   int included = 0, unstable = 0, settled = 0;
 };

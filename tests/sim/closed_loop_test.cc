@@ -124,6 +124,32 @@ TEST(ClosedLoop, ConsensusPointIsTheFinalCentroidWithFormationOffsets) {
   for (const auto& o : r->robots) EXPECT_NEAR(o.auc, 0.0005 + 0.010 / 3, 1e-12);
 }
 
+// What the robots did against what they were told: an ideal robot achieves its command's energy;
+// a limited one, commanded far beyond v_max, achieves less, never moves its controlled point
+// faster than v_max and omega_max * lookahead allow, and reports the time its command was clipped.
+TEST(ClosedLoop, AchievedAgainstCommandedMotion) {
+  ClosedLoopSetup s = MakeSetup(8, control::LoopParams::SingleP(2'000'000, 1.0));
+  s.consensus.kappa = 1.0 / (8 * 0.010);  // commands of tens of m/s at 20 m spreads
+  core::RandomLanes ideal_rng(1, {});
+  const auto ideal = RunClosedLoop(s, ideal_rng);
+  ASSERT_TRUE(ideal.ok());
+  for (const auto& o : ideal->robots) {
+    EXPECT_DOUBLE_EQ(o.achieved_energy, o.energy);
+    EXPECT_EQ(o.saturated_s, 0.0);
+  }
+  s.model = RobotModel::kLimited;
+  s.dt_ns = 1'000'000;
+  core::RandomLanes rng(1, {});
+  const auto limited = RunClosedLoop(s, rng);
+  ASSERT_TRUE(limited.ok());
+  const double bound = std::hypot(s.agv.v_max, s.agv.omega_max * s.agv.lookahead);
+  for (const auto& o : limited->robots) {
+    EXPECT_LT(o.achieved_energy, o.energy);
+    EXPECT_LE(o.peak_speed, bound * (1 + 1e-9));
+    EXPECT_GT(o.saturated_s, 0.1);
+  }
+}
+
 TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
   ClosedLoopSetup s = MakeSetup(16, control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.9));
   s.backhaul_ok.assign(16, 0.8);
