@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
@@ -45,6 +46,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   std::string model;
   int seeds = 3;
+  bool no_reference = false;  // skip the perfect-network run
   VideoOptions video;
 };
 
@@ -92,6 +94,13 @@ int RunScene(const RunOptions& o) {
   auto result = sim::RunExperiment(*run, scene->robots.model, scene->seed(),
                                    static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps)));
   if (!result.ok()) return ReportError(result.error());
+  std::optional<sim::ClosedLoopResult> reference;  // the same physics with a perfect network
+  if (!o.no_reference) {
+    std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
+    auto perfect = sim::RunExperiment(*run, scene->robots.model, scene->seed(), 0, true);
+    if (!perfect.ok()) return ReportError(perfect.error());
+    reference = std::move(*perfect);
+  }
   const sim::Recording recording = sim::MakeRecording(
       run->loop, *result, SlotTypes(run->problem.grid), run->problem.grid.slot_ns());
   core::OutputSet outputs(dir);
@@ -101,7 +110,8 @@ int RunScene(const RunOptions& o) {
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
   for (auto st :
-       {outputs.Stage("metrics.json", sim::MetricsJson(*run, *result, scene->robots.model)),
+       {outputs.Stage("metrics.json", sim::MetricsJson(*run, *result, scene->robots.model,
+                                                       reference ? &*reference : nullptr)),
         outputs.Stage("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
         outputs.Stage("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
         outputs.Stage("scene.resolved.yaml", sim::SceneToYaml(*scene)),
@@ -119,11 +129,14 @@ int RunScene(const RunOptions& o) {
   }
   const sim::FleetSummary f = sim::Summarise(*result);
   std::printf(
-      "%s: AUC %.6g s, QoC %.4f, energy %.6g commanded / %.6g achieved, peak speed %.3g m/s, "
+      "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, energy %.6g commanded / %.6g achieved, "
+      "peak speed %.3g m/s, "
       "%ld/%ld packets lost (UL %ld, late %ld, DL %ld), %ld collisions, %.2fx real time%s; "
       "wrote %s\n",
-      o.scene.c_str(), f.auc, f.qoc, f.energy, f.achieved_energy, f.peak_speed,
-      f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost, f.late, f.dl_lost, result->collisions,
+      o.scene.c_str(), f.auc, sim::FleetAuc(*result),
+      reference ? sim::FleetAuc(*reference) / sim::FleetAuc(*result) : std::nan(""), f.qoc,
+      f.energy, f.achieved_energy, f.peak_speed, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
+      f.late, f.dl_lost, result->collisions,
       core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
       result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());
   return result->diverged ? 1 : 0;
@@ -204,6 +217,8 @@ CommandRunner RegisterRunCommand(CLI::App& app) {
   app.add_option("--seed", o->seed, "Override simulation.seed");
   app.add_option("--model", o->model, "Override robots.model: ideal | limited | rigid | wheeled");
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
+  app.add_flag("--no-reference", o->no_reference,
+               "Skip the perfect-network run behind Q_net (halves the time of physical runs)");
   AddVideoOptions(app, o->video, true);
   return [o] { return RunScene(*o); };
 }

@@ -190,6 +190,9 @@ class ClosedLoop {
     for (int i = 0; i < s_.n; ++i) {
       RobotOutcome& o = out_.robots[i];
       static_cast<control::RobotMetrics&>(o) = m.robots[i];
+      // A run is unstable when it diverges; the table's 1 s threshold (made for T = 2 s) stays
+      // in the paper's Q only.
+      o.unstable = out_.diverged || !std::isfinite(o.auc);
       o.qoc = control::RobotQoc(o.auc, su_.auc_max, c_.unstable_auc);
       // |delta| at the samples; settling: last sample at or above 1% of |delta(0)|.
       const double d0x = s_.y0x[i] - centre.x, d0y = s_.y0y[i] - centre.y;
@@ -242,6 +245,18 @@ constexpr core::EnumName<RobotModel> kModelNames[] = {{RobotModel::kIdeal, "idea
 const char* ToString(RobotModel model) { return core::NameOf(kModelNames, model); }
 core::Result<RobotModel> ParseRobotModel(const std::string& text) {
   return core::ParseName(kModelNames, text, "robot model");
+}
+
+ClosedLoopSetup WithPerfectNetwork(ClosedLoopSetup su) {
+  for (auto& loop : su.loops) loop = control::LoopParams::SingleP(0, 1.0);
+  for (double& f : su.backhaul_ok) f = 1.0;
+  return su;
+}
+
+double FleetAuc(const ClosedLoopResult& r) {
+  double j = 0.0, d0 = 0.0;
+  for (const RobotOutcome& o : r.robots) j += o.auc * o.delta0_sq, d0 += o.delta0_sq;
+  return j / d0;
 }
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::RandomLanes& rng) {

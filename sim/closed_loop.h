@@ -50,7 +50,7 @@ struct RobotOutcome : control::RobotMetrics {
 };
 
 struct ClosedLoopResult {
-  std::vector<RobotOutcome> robots;
+  std::vector<RobotOutcome> robots;  // unstable: the run diverged (not the table's AUC threshold)
   core::Point2 consensus_point;
   std::vector<core::Point2> offsets;  // the centred formation offsets the run used
   long collisions = 0;
@@ -65,5 +65,12 @@ struct ClosedLoopResult {
 };
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& setup, core::RandomLanes& rng);
+
+// The same set-up with a perfect network: every loop delivered with no delay. The reference of a
+// run's network QoC, Q_net = fleet AUC with the perfect network / fleet AUC.
+ClosedLoopSetup WithPerfectNetwork(ClosedLoopSetup setup);
+
+// The fleet AUC of a run: sum_i J_i / sum_i |delta_i(0)|^2 (docs/model.md §7).
+double FleetAuc(const ClosedLoopResult& result);
 
 }  // namespace qocsim::sim

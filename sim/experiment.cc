@@ -271,8 +271,9 @@ core::Status CompileTo(Experiment& e, Stage stage, const control::ProgressFn& ta
 }
 
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel model,
-                                             std::uint64_t seed, core::TimeNs frame_interval_ns) {
-  ClosedLoopSetup su = e.loop;
+                                             std::uint64_t seed, core::TimeNs frame_interval_ns,
+                                             bool perfect_network) {
+  ClosedLoopSetup su = perfect_network ? WithPerfectNetwork(e.loop) : e.loop;
   su.model = model;
   su.frame_interval_ns = frame_interval_ns;
   core::RandomLanes rng(seed, {kRunStream});

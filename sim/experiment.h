@@ -44,7 +44,7 @@ core::Status CompileTo(Experiment& experiment, Stage stage,
 // The closed loop of a compiled experiment with `model` and `seed` (the loop draws from (seed,
 // RUN)); `frame_interval_ns` > 0 records frames.
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, RobotModel model,
-                                             std::uint64_t seed,
-                                             core::TimeNs frame_interval_ns = 0);
+                                             std::uint64_t seed, core::TimeNs frame_interval_ns = 0,
+                                             bool perfect_network = false);
 
 }  // namespace qocsim::sim

@@ -84,8 +84,11 @@ std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
   return out;
 }
 
-std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model) {
+std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model,
+                        const ClosedLoopResult* reference) {
   const FleetSummary f = Summarise(r);
+  const double fleet_auc = FleetAuc(r);
+  const double perfect = reference ? FleetAuc(*reference) : std::nan("");
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < r.robots.size(); ++i) {
     const auto& o = r.robots[i];
@@ -114,6 +117,10 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
       {"seed", run.scene.seed()},
       {"fleet",
        {{"auc_mean", Num(f.auc)},
+        {"fleet_auc", Num(fleet_auc)},
+        // Q_net = the perfect network's fleet AUC / this run's: 1 when the network costs nothing.
+        {"fleet_auc_perfect_network", Num(perfect)},
+        {"q_net", Num(perfect / fleet_auc)},
         {"qoc_mean", f.qoc},
         {"energy_mean", Num(f.energy)},
         {"achieved_energy_mean", Num(f.achieved_energy)},

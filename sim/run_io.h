@@ -31,7 +31,8 @@ std::string CurvesCsv(const ClosedLoopResult& result, bool per_robot);
 
 // metrics.json: per robot and for the fleet; the timing block is the only part that changes
 // from one identical run to the next.
+// `reference`: the same run with a perfect network (Q_net), when it was run.
 std::string MetricsJson(const Experiment& experiment, const ClosedLoopResult& result,
-                        RobotModel model);
+                        RobotModel model, const ClosedLoopResult* reference = nullptr);
 
 }  // namespace qocsim::sim

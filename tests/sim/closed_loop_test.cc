@@ -150,6 +150,27 @@ TEST(ClosedLoop, AchievedAgainstCommandedMotion) {
   }
 }
 
+// The perfect-network reference: no delay and no loss. A run whose loops already are perfect is
+// its own reference (Q_net = 1); a lossy, delayed one has Q_net < 1 on the same physics.
+TEST(ClosedLoop, PerfectNetworkReference) {
+  ClosedLoopSetup s = MakeSetup(8, control::LoopParams::SingleP(0, 1.0));
+  s.consensus.kappa = 0.5;
+  s.model = RobotModel::kLimited;
+  core::RandomLanes a(3, {}), b(3, {});
+  const auto actual = RunClosedLoop(s, a);
+  const auto perfect = RunClosedLoop(WithPerfectNetwork(s), b);
+  ASSERT_TRUE(actual.ok() && perfect.ok());
+  EXPECT_EQ(FleetAuc(*actual), FleetAuc(*perfect));
+  s.loops.assign(8, control::LoopParams::Decomposed(8'000'000, 0.9, 0.8, 0.9));
+  core::RandomLanes c(3, {}), d(3, {});
+  const auto lossy = RunClosedLoop(s, c);
+  const auto reference = RunClosedLoop(WithPerfectNetwork(s), d);
+  ASSERT_TRUE(lossy.ok() && reference.ok());
+  EXPECT_LT(FleetAuc(*reference) / FleetAuc(*lossy), 1.0);
+  EXPECT_EQ(FleetAuc(*reference), FleetAuc(*perfect));
+  for (const auto& o : lossy->robots) EXPECT_FALSE(o.unstable);  // converging, whatever its AUC
+}
+
 TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
   ClosedLoopSetup s = MakeSetup(16, control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.9));
   s.backhaul_ok.assign(16, 0.8);
