@@ -7,12 +7,22 @@
 namespace qocsim::app {
 namespace {
 
+// The method the figure draws: exact where the table has it (a `both` table holds both, the
+// comparison is in table.csv), else Monte-Carlo.
+control::TableMethod Drawn(const control::QocTable& table) {
+  for (const auto& r : table.rows) {
+    if (r.method == control::TableMethod::kExact) return control::TableMethod::kExact;
+  }
+  return control::TableMethod::kMonteCarlo;
+}
+
 render::Series CurveSeries(const control::QocTable& table, control::Curve curve, bool x_is_p,
                            const std::string& name) {
   render::Series s;
   s.name = name;
+  const control::TableMethod drawn = Drawn(table);
   for (const auto& r : table.rows) {
-    if (r.curve != curve) continue;
+    if (r.curve != curve || r.method != drawn) continue;
     s.x.push_back(x_is_p ? r.p : core::ToMs(r.d_e2e_ns));
     s.y.push_back(r.auc_mean);
     s.lo.push_back(r.auc_mean - r.auc_ci95);
@@ -31,9 +41,8 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
   using control::Curve;
   render::Figure fig;
   // How the rows were computed: exactly, or sampled with their CI bands.
-  const bool exact =
-      !table.rows.empty() && table.rows.front().method == control::TableMethod::kExact;
-  const std::string how = exact ? "exact" : fmt::format("{} runs", c.runs);
+  const std::string how =
+      Drawn(table) == control::TableMethod::kExact ? "exact" : fmt::format("{} runs", c.runs);
   fig.title = fmt::format("AUC vs delay and reliability (N={}, {}, backhaul {})",
                           c.consensus.robots, how, table.backhaul);
   const std::string y_label = fmt::format(
@@ -61,7 +70,7 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
                     {}};
     std::map<core::TimeNs, render::Series> by_alloc;
     for (const auto& r : table.rows) {
-      if (r.curve != Curve::kGrid) continue;
+      if (r.curve != Curve::kGrid || r.method != Drawn(table)) continue;
       render::Series& s = by_alloc[*r.d_alloc_ns];
       s.name = fmt::format("d_alloc = {} ms", core::ToMs(*r.d_alloc_ns));
       s.x.push_back(core::ToMs(r.d_e2e_ns));

@@ -157,7 +157,10 @@ core::Result<TableMethod> ResolveMethod(const QocTableConfig& c) {
   switch (c.method) {
     case TableMethod::kAuto:
       return covered.ok() && fleet ? TableMethod::kExact : TableMethod::kMonteCarlo;
+    case TableMethod::kMonteCarlo:
+      return TableMethod::kMonteCarlo;
     case TableMethod::kExact:
+    case TableMethod::kBoth:  // both needs what exact needs
       if (!covered.ok()) return covered.error();
       if (!fleet) {
         return BadInput(
@@ -165,18 +168,7 @@ core::Result<TableMethod> ResolveMethod(const QocTableConfig& c) {
             "the Monte-Carlo method",
             "normalisation");
       }
-      return TableMethod::kExact;
-    case TableMethod::kMonteCarlo:
-      return TableMethod::kMonteCarlo;
-    case TableMethod::kBoth:
-      if (!covered.ok()) return covered.error();
-      if (!fleet) {
-        return BadInput(
-            "both compares the Monte-Carlo fleet AUC with the exact one: use the fleet "
-            "normalisation",
-            "normalisation");
-      }
-      return TableMethod::kBoth;
+      return c.method;
   }
   return TableMethod::kMonteCarlo;
 }
