@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+
+#include "control/dense_moments.h"
 
 namespace qocsim::control {
 namespace {
@@ -52,14 +55,14 @@ Form<W> Scale(double a, const Form<W>& x) {
 template <std::size_t W>
 using Gram = std::array<std::array<double, W>, W>;
 
-// g b, once per form: the quadratic forms below are then dot products.
+// g b, once per form: the quadratic forms below are then dot products. Forms are sparse and g
+// symmetric, so rows of g are summed where b has entries.
 template <std::size_t W>
 Form<W> Apply(const Gram<W>& g, const Form<W>& b) {
   Form<W> out{};
-  for (std::size_t i = 0; i < W; ++i) {
-    double t = 0.0;
-    for (std::size_t j = 0; j < W; ++j) t += g[i][j] * b[j];
-    out[i] = t;
+  for (std::size_t j = 0; j < W; ++j) {
+    if (b[j] == 0.0) continue;
+    for (std::size_t i = 0; i < W; ++i) out[i] += g[j][i] * b[j];
   }
   return out;
 }
@@ -155,37 +158,66 @@ Gram<W> MakeGram(const State& s, int named, double others, double q_ul) {
   return g;
 }
 
-State Step(const State& s, const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
-  State next = s;
-  constexpr std::size_t kOne = kK + 1, kTwo = 2 * kK + 1;
-  const Gram<kOne> g1 = MakeGram<kOne>(s, 1, p.n - 1.0, q_ul);
-  const Gram<kTwo> g2 = MakeGram<kTwo>(s, 2, p.n - 2.0, q_ul);
-  for (auto& row : next.d) row.fill(0.0);
-  for (auto& row : next.o) row.fill(0.0);
+constexpr std::size_t kOne = kK + 1, kTwo = 2 * kK + 1;
+
+// The linear forms of a period, which do not depend on the moments: once per period shape.
+struct PeriodForms {
+  Period p;
+  double q_ul;
+  struct Single {
+    double prob;
+    RobotForms<kOne> f;
+    Form<kOne> y_mid;  // the position when the command switches
+  };
+  struct Pair {
+    double prob;
+    RobotForms<kTwo> a, b;
+  };
+  std::vector<Single> single;
+  std::vector<Pair> pairs;
+};
+
+PeriodForms Prepare(const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
+  PeriodForms forms{p, q_ul, {}, {}};
   for (const Outcome& oa : outcomes) {
     const RobotForms<kOne> f = Advance<kOne>(p, 0, oa, -1, nullptr, kK);
+    forms.single.push_back({oa.prob, f, Axpy(p.before, f.c_old, f.y)});
+    for (const Outcome& ob : outcomes) {
+      forms.pairs.push_back({oa.prob * ob.prob, Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK),
+                             Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK)});
+    }
+  }
+  return forms;
+}
+
+State Step(const State& s, const PeriodForms& forms) {
+  const Period& p = forms.p;
+  State next = s;
+  const Gram<kOne> g1 = MakeGram<kOne>(s, 1, p.n - 1.0, forms.q_ul);
+  const Gram<kTwo> g2 = MakeGram<kTwo>(s, 2, p.n - 2.0, forms.q_ul);
+  for (auto& row : next.d) row.fill(0.0);
+  for (auto& row : next.o) row.fill(0.0);
+  const double b = p.before, e = p.after;
+  for (const PeriodForms::Single& one : forms.single) {
+    const RobotForms<kOne>& f = one.f;
     for (int k = 0; k < kK; ++k) {
-      for (int l = k; l < kK; ++l) next.d[k][l] += oa.prob * Quad(f.next[k], g1, f.next[l]);
+      for (int l = k; l < kK; ++l) next.d[k][l] += one.prob * Quad(f.next[k], g1, f.next[l]);
     }
     // Exact integrals of the two straight segments of the period.
-    const Form<kOne> y_mid = Axpy(p.before, f.c_old, f.y);
-    const double b = p.before, e = p.after;
-    next.s2 +=
-        oa.prob * (b * Quad(f.y, g1, f.y) + b * b * Quad(f.y, g1, f.c_old) +
-                   b * b * b / 3.0 * Quad(f.c_old, g1, f.c_old) + e * Quad(y_mid, g1, y_mid) +
-                   e * e * Quad(y_mid, g1, f.c_new) + e * e * e / 3.0 * Quad(f.c_new, g1, f.c_new));
-    next.energy += oa.prob * (b * Quad(f.c_old, g1, f.c_old) + e * Quad(f.c_new, g1, f.c_new));
-    for (const Outcome& ob : outcomes) {
-      const RobotForms<kTwo> fa = Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK);
-      const RobotForms<kTwo> fb = Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK);
-      Form<kTwo> gb[kK];
-      for (int l = 0; l < kK; ++l) gb[l] = Apply(g2, fb.next[l]);
-      for (int k = 0; k < kK; ++k) {
-        for (int l = k; l < kK; ++l) {
-          // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
-          next.o[k][l] +=
-              oa.prob * ob.prob * 0.5 * (Dot(fa.next[k], gb[l]) + Dot(fa.next[l], gb[k]));
-        }
+    const Form<kOne>& y_mid = one.y_mid;
+    next.s2 += one.prob *
+               (b * Quad(f.y, g1, f.y) + b * b * Quad(f.y, g1, f.c_old) +
+                b * b * b / 3.0 * Quad(f.c_old, g1, f.c_old) + e * Quad(y_mid, g1, y_mid) +
+                e * e * Quad(y_mid, g1, f.c_new) + e * e * e / 3.0 * Quad(f.c_new, g1, f.c_new));
+    next.energy += one.prob * (b * Quad(f.c_old, g1, f.c_old) + e * Quad(f.c_new, g1, f.c_new));
+  }
+  for (const PeriodForms::Pair& two : forms.pairs) {
+    Form<kTwo> gb[kK];
+    for (int l = 0; l < kK; ++l) gb[l] = Apply(g2, two.b.next[l]);
+    for (int k = 0; k < kK; ++k) {
+      for (int l = k; l < kK; ++l) {
+        // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
+        next.o[k][l] += two.prob * 0.5 * (Dot(two.a.next[k], gb[l]) + Dot(two.a.next[l], gb[k]));
       }
     }
   }
@@ -204,45 +236,89 @@ std::vector<Outcome> Outcomes(const LoopParams& loop) {
   return outcomes;
 }
 
-// The spectral radius of one whole period's map on the second moments of (y, x_hat, command),
-// quotiented by the common position (D = O in y and x_hat), the eigenvalue-1 mode that any
-// fleet has: a common offset of every robot never changes.
-double SpectralRadius(const ConsensusModel& model, const LoopParams& loop) {
+// The moments as a vector: the upper triangles of D and O. A period's map is linear in them.
+struct Coordinate {
+  bool off;
+  int k, l;
+};
+const std::vector<Coordinate>& Coordinates() {
+  static const std::vector<Coordinate> coords = [] {
+    std::vector<Coordinate> c;
+    for (bool off : {false, true}) {
+      for (int k = 0; k < kK; ++k) {
+        for (int l = k; l < kK; ++l) c.push_back({off, k, l});
+      }
+    }
+    return c;
+  }();
+  return coords;
+}
+
+Eigen::VectorXd ToVector(const State& s) {
+  const auto& coords = Coordinates();
+  Eigen::VectorXd x(coords.size());
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    x(i) = (coords[i].off ? s.o : s.d)[coords[i].k][coords[i].l];
+  }
+  return x;
+}
+
+State FromVector(const Eigen::VectorXd& x, double s2, double energy) {
+  State s;
+  const auto& coords = Coordinates();
+  for (std::size_t i = 0; i < coords.size(); ++i) {
+    Mat& m = coords[i].off ? s.o : s.d;
+    m[coords[i].k][coords[i].l] = m[coords[i].l][coords[i].k] = x(i);
+  }
+  s.s2 = s2;
+  s.energy = energy;
+  return s;
+}
+
+// The period's map: rows 0..n-1 the next moments, row n and n+1 the period's integrals of y^2
+// and u^2. Built once from n basis states, then every full period is one matrix-vector product.
+Eigen::MatrixXd Linearise(const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
+  const int n = static_cast<int>(Coordinates().size());
+  const PeriodForms forms = Prepare(p, outcomes, q_ul);
+  Eigen::MatrixXd t(n + 2, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd unit = Eigen::VectorXd::Zero(n);
+    unit(j) = 1.0;
+    const State next = Step(FromVector(unit, 0.0, 0.0), forms);
+    t.col(j).head(n) = ToVector(next);
+    t(n, j) = next.s2;
+    t(n + 1, j) = next.energy;
+  }
+  return t;
+}
+
+Period FullPeriod(const ConsensusModel& model, const LoopParams& loop) {
   const ConsensusConfig& c = model.config();
   const double tau = core::ToSeconds(c.period_ns);
-  const Period p{c.kappa,
-                 static_cast<double>(c.robots),
-                 c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0,
-                 tau,
-                 std::min(core::ToSeconds(loop.delay_ns), tau),
-                 tau - std::min(core::ToSeconds(loop.delay_ns), tau)};
-  const std::vector<Outcome> outcomes = Outcomes(loop);
-  // Coordinates: the upper triangles of D and O over (y, x_hat, command).
-  struct Coordinate {
-    bool off;
-    int k, l;
-  };
-  std::vector<Coordinate> coords;
-  for (bool off : {false, true}) {
-    for (int k = kY; k <= kC; ++k) {
-      for (int l = k; l <= kC; ++l) coords.push_back({off, k, l});
-    }
+  const double before = std::min(core::ToSeconds(loop.delay_ns), tau);
+  return {c.kappa,
+          static_cast<double>(c.robots),
+          c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0,
+          tau,
+          before,
+          tau - before};
+}
+
+// The spectral radius of one whole period's map `t` on the second moments of (y, x_hat,
+// command), which evolve by themselves, quotiented by the common position (D = O in y and x_hat),
+// the eigenvalue-1 mode that any fleet has: a common offset of every robot never changes.
+double SpectralRadius(const Eigen::MatrixXd& t) {
+  const auto& coords = Coordinates();
+  std::vector<int> dynamic;  // coordinates within (y, x_hat, command)
+  for (int i = 0; i < static_cast<int>(coords.size()); ++i) {
+    if (coords[i].l <= kC) dynamic.push_back(i);
   }
-  const int n = static_cast<int>(coords.size());
-  auto value = [](const State& s, const Coordinate& x) { return (x.off ? s.o : s.d)[x.k][x.l]; };
-  Eigen::MatrixXd t(n, n);
-  for (int j = 0; j < n; ++j) {
-    State basis;
-    Mat& m = coords[j].off ? basis.o : basis.d;
-    m[coords[j].k][coords[j].l] = m[coords[j].l][coords[j].k] = 1.0;
-    const State next = Step(basis, p, outcomes, loop.q_ul);
-    for (int i = 0; i < n; ++i) t(i, j) = value(next, coords[i]);
-  }
-  // The common-position mode n: 1 in D and O over (y, y), (y, x_hat), (x_hat, x_hat).
+  const int n = static_cast<int>(dynamic.size());
+  // The common-position mode: 1 in D and O over (y, y), (y, x_hat), (x_hat, x_hat).
   std::vector<double> common(n, 0.0);
   int pivot = -1;
   for (int i = 0; i < n; ++i) {
-    const Coordinate& x = coords[i];
+    const Coordinate& x = coords[dynamic[i]];
     if (x.k <= kH && x.l <= kH) common[i] = 1.0;
     if (x.off && x.k == kY && x.l == kY) pivot = i;
   }
@@ -252,7 +328,7 @@ double SpectralRadius(const ConsensusModel& model, const LoopParams& loop) {
     if (j == pivot) continue;
     for (int i = 0, ii = 0; i < n; ++i) {
       if (i == pivot) continue;
-      q(ii, jj) = t(i, j) - t(pivot, j) * common[i];
+      q(ii, jj) = t(dynamic[i], dynamic[j]) - t(dynamic[pivot], dynamic[j]) * common[i];
       ++ii;
     }
     ++jj;
@@ -264,15 +340,21 @@ double SpectralRadius(const ConsensusModel& model, const LoopParams& loop) {
 
 core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop) {
   QOCSIM_TRY(CheckExactCovers(model.config()));
-  return SpectralRadius(model, loop);
+  if (model.config().topology.kind != TopologyKind::kComplete) {
+    return core::BadInput(fmt::format("the mean-square radius is computed on the complete graph "
+                                      "only, not {}",
+                                      ToString(model.config().topology.kind)),
+                          "topology");
+  }
+  return SpectralRadius(Linearise(FullPeriod(model, loop), Outcomes(loop), loop.q_ul));
 }
 
 core::Status CheckExactCovers(const ConsensusConfig& c) {
-  if (c.topology.kind != TopologyKind::kComplete) {
-    return core::BadInput(fmt::format("the exact method covers the complete graph only, not {} "
-                                      "(use the Monte-Carlo method)",
-                                      ToString(c.topology.kind)),
-                          "topology");
+  if (c.topology.kind == TopologyKind::kRandomGeometric) {
+    return core::BadInput(
+        "the exact method averages over layouts only for fixed graphs, not random_geometric "
+        "(use the Monte-Carlo method)",
+        "topology");
   }
   if (c.on_loss.mode == OnLossConfig::Mode::kTimeout) {
     return core::BadInput(
@@ -287,6 +369,18 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   const ConsensusConfig& c = model.config();
   QOCSIM_TRY(CheckExactCovers(c));
   if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
+  if (c.topology.kind != TopologyKind::kComplete) {
+    auto dense = ExactForUniformSquare(model, {loop}, square_side);
+    if (!dense.ok()) return dense.error();
+    ExactPoint out;
+    out.fleet_auc = dense->fleet_auc;
+    out.diverged = dense->diverged;
+    double energy = 0.0;
+    for (double e : dense->energy) energy += e / c.robots;
+    out.energy_mean = energy;
+    out.ms_radius = std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
   const double n = c.robots;
   // The loop outcomes of one robot in one period (docs/model.md §4).
   const std::vector<Outcome> outcomes = Outcomes(loop);
@@ -296,8 +390,6 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   for (int k : {kY, kH, kY0}) {
     for (int l : {kY, kH, kY0}) s.d[k][l] = var;
   }
-  const double hold = c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
-  const double delay = core::ToSeconds(loop.delay_ns);
   // Robots at rest before the first sample.
   const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
   s.s2 += rest * s.d[kY][kY];
@@ -306,21 +398,41 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   s.d[kI][kY0] = s.d[kY0][kI] = rest * var;
   s.d[kI][kH] = s.d[kH][kI] = rest * var;
   ExactPoint out;
-  out.ms_radius = SpectralRadius(model, loop);
+  const Period full = FullPeriod(model, loop);
+  const Eigen::MatrixXd t = Linearise(full, outcomes, loop.q_ul);
+  out.ms_radius = SpectralRadius(t);
+  constexpr int dim = kK * (kK + 1);                              // the upper triangles of D and O
+  constexpr int kSpreadOwn = 0, kSpreadPair = kK * (kK + 1) / 2;  // D[y][y], O[y][y]
+  const Eigen::Matrix<double, dim + 2, dim> map = t;
+  Eigen::Matrix<double, dim, 1> x = ToVector(s);
+  Eigen::Matrix<double, dim + 2, 1> next;
+  double s2 = s.s2, energy = s.energy;
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
     if (tk_ns >= c.horizon_ns) break;
-    const double len = core::ToSeconds(std::min(c.period_ns, c.horizon_ns - tk_ns));
-    const double before = std::min(delay, len);
-    s = Step(s, {c.kappa, n, hold, len, before, len - before}, outcomes, loop.q_ul);
-    const double spread = s.d[kY][kY] - s.o[kY][kY];
-    if (!std::isfinite(s.s2) || !std::isfinite(spread) || spread > 1e12 * var) {
+    if (c.horizon_ns - tk_ns >= c.period_ns) {
+      next.noalias() = map * x;
+      x = next.head(dim);
+      s2 += next(dim);
+      energy += next(dim + 1);
+    } else {  // the short last period
+      const double len = core::ToSeconds(c.horizon_ns - tk_ns);
+      const double before = std::min(full.before, len);
+      const State last = Step(
+          FromVector(x, s2, energy),
+          Prepare({full.kappa, full.n, full.hold, len, before, len - before}, outcomes, loop.q_ul));
+      x = ToVector(last);
+      s2 = last.s2, energy = last.energy;
+    }
+    const double spread = x(kSpreadOwn) - x(kSpreadPair);  // D_yy - O_yy
+    if (!std::isfinite(s2) || !std::isfinite(spread) || spread > 1e12 * var) {
       out.diverged = true;
       out.fleet_auc = std::numeric_limits<double>::infinity();
       out.energy_mean = std::numeric_limits<double>::infinity();
       return out;
     }
   }
+  s = FromVector(x, s2, energy);
   // sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2, with m the consensus point.
   const double horizon = model.horizon_s();
   const int m_at = c.initial_centroid ? kY0 : kY;

@@ -10,8 +10,10 @@
 // recursion carries D = E[v_i v_i^T] and O = E[v_i v_j^T] (i != j): 30 numbers whatever N.
 //
 // Covered: complete graph, identical robots, a deterministic delay, single-p and decomposed
-// outcomes, on_loss hold and zero, x_C the final or the initial centroid. Not covered (Monte-Carlo
-// remains): other topologies, per-robot loops, timeout (the missed count is not linear), bursts.
+// outcomes, on_loss hold and zero, x_C the final or the initial centroid. Fixed graphs (ring,
+// grid) and per-robot loops take the dense form (control/dense_moments.h). Not covered
+// (Monte-Carlo remains): timeout (the missed count is not linear), bursts, random per-period
+// delays, random_geometric graphs averaged over layouts.
 #include "control/consensus.h"
 #include "core/result.h"
 
@@ -22,17 +24,18 @@ struct ExactPoint {
   double fleet_auc = 0.0;
   double energy_mean = 0.0;  // E[integral |u_i|^2] per robot [m^2/s]
   // Mean-square spectral radius per period of the disagreement: stable iff < 1 (the common
-  // position of the fleet, which never changes, is left out).
+  // position of the fleet, which never changes, is left out). NaN off the complete graph.
   double ms_radius = 0.0;
   bool diverged = false;  // the moments grew past 1e12 initial spreads or became non-finite
 };
 
 // The fleet AUC of `loop` for robots i.i.d. uniform in a `square_side` square (the table's
-// layouts). An error names the feature the exact method does not cover.
+// layouts): the reduced recursion on the complete graph, the dense one on other fixed graphs.
+// An error names the feature the exact method does not cover.
 core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopParams& loop,
                                        double square_side);
 
-// The mean-square spectral radius alone (for stability maps).
+// The mean-square spectral radius alone (for stability maps), complete graph.
 core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop);
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).

@@ -298,8 +298,8 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
-    if (CheckExactCovers(c.consensus).ok()) {
-      row.ms_radius = *MeanSquareRadius(model.consensus, points[j].loop);
+    if (const auto rho = MeanSquareRadius(model.consensus, points[j].loop); rho.ok()) {
+      row.ms_radius = *rho;
     }
     rows.push_back(row);
   }

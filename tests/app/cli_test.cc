@@ -61,7 +61,7 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --law constant --mean -1ms", "--mean"},
       {"table --sigma 0ms", "--sigma"},
       {"table --method guess", "--method"},
-      {"table --method exact --topology ring", "--topology"},
+      {"table --method exact --topology random_geometric", "--topology"},
       {"table --method exact --on-loss timeout", "--on-loss"},
       {"stability --gains 0", "--gains"},
       {"stability --on-loss timeout", "--on-loss"},

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "control/dense_moments.h"
 #include "control/monte_carlo.h"
 #include "control/stability.h"
 
@@ -22,43 +23,65 @@ ConsensusModel Model(int n, double kappa, core::TimeNs horizon_ns,
 }
 
 // An independent brute force: every loss pattern of every robot in every period, each run in
-// closed form. Both sum_i J_i and sum_i |delta_i(0)|^2 are quadratic forms in the initial
-// positions, so their expectation over i.i.d. zero-mean positions of variance v is v times the
-// trace, the sum of the forms at unit layouts e_k. Outcomes per robot and period: 0 uplink lost,
-// 1 uplink only, 2 delivered.
+// closed form, from given initial positions (one coordinate each) under the gain matrix k
+// (u = k x_hat). Returns per robot the expected J_i and |delta_i(0)|^2, summed over the layouts.
+// Outcomes per robot and period: 0 uplink lost, 1 uplink only, 2 delivered.
 struct Brute {
-  double numerator = 0.0, denominator = 0.0;
+  std::vector<double> cost, delta0;
+  double Ratio() const {
+    double a = 0, b = 0;
+    for (std::size_t i = 0; i < cost.size(); ++i) a += cost[i], b += delta0[i];
+    return a / b;
+  }
 };
 
-Brute Enumerate(int n, int periods, double tau, double len_last, double delay, double kappa,
-                double q_ul, double p, bool hold) {
-  const double prob[3] = {1.0 - q_ul, q_ul - p, p};
+using Gains = std::vector<std::vector<double>>;
+
+Gains CompleteGains(int n, double kappa) {
+  Gains k(n, std::vector<double>(n, kappa));
+  for (int i = 0; i < n; ++i) k[i][i] = kappa * (1 - n);
+  return k;
+}
+
+Gains RingGains(int n, double kappa) {
+  Gains k(n, std::vector<double>(n, 0.0));
+  for (int i = 0; i < n; ++i) {
+    k[i][(i + 1) % n] += kappa, k[i][(i + n - 1) % n] += kappa, k[i][i] -= 2 * kappa;
+  }
+  return k;
+}
+
+Brute Enumerate(const Gains& k, const std::vector<LoopParams>& loops, int periods, double tau,
+                double len_last, bool hold, const std::vector<std::vector<double>>& layouts) {
+  const int n = static_cast<int>(k.size());
   const int cells = n * periods;
   long patterns = 1;
-  for (int k = 0; k < cells; ++k) patterns *= 3;
-  Brute out;
+  for (int c = 0; c < cells; ++c) patterns *= 3;
+  Brute out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
   std::vector<int> o(cells);
   for (long code = 0; code < patterns; ++code) {
     double w = 1.0;
     long rest = code;
-    for (int k = 0; k < cells; ++k) o[k] = static_cast<int>(rest % 3), rest /= 3, w *= prob[o[k]];
+    for (int c = 0; c < cells; ++c) {
+      o[c] = static_cast<int>(rest % 3), rest /= 3;
+      const LoopParams& l = loops[(c % n) % loops.size()];
+      w *= o[c] == 0 ? 1.0 - l.q_ul : o[c] == 1 ? l.q_ul - l.p : l.p;
+    }
     if (w == 0.0) continue;
-    for (int unit = 0; unit < n; ++unit) {  // layout e_unit, one coordinate
-      std::vector<double> y(n, 0.0), h, c(n, 0.0), s2(n, 0.0), s1(n, 0.0);
-      y[unit] = 1.0;
-      h = y;
-      const std::vector<double> y0 = y;
-      for (int k = 0; k < periods; ++k) {
-        const double len = k + 1 == periods ? len_last : tau;
-        const double before = std::min(delay, len), after = len - before;
+    for (const std::vector<double>& start : layouts) {
+      std::vector<double> y = start, h = start, c(n, 0.0), s2(n, 0.0), s1(n, 0.0), u(n);
+      for (int p = 0; p < periods; ++p) {
+        const double len = p + 1 == periods ? len_last : tau;
         for (int i = 0; i < n; ++i) {
-          if (o[k * n + i] != 0) h[i] = y[i];
+          if (o[p * n + i] != 0) h[i] = y[i];
         }
-        double sum = 0.0;
-        for (double v : h) sum += v;
         for (int i = 0; i < n; ++i) {
-          const double u = kappa * (sum - n * h[i]);
-          const double c_new = o[k * n + i] == 2 ? u : (hold ? c[i] : 0.0);
+          u[i] = 0.0;
+          for (int j = 0; j < n; ++j) u[i] += k[i][j] * h[j];
+        }
+        for (int i = 0; i < n; ++i) {
+          const double before = std::min(loops[i % loops.size()].delay_ns * 1e-9, len);
+          const double c_new = o[p * n + i] == 2 ? u[i] : (hold ? c[i] : 0.0);
           // Two straight segments: velocity c[i] for `before`, then c_new.
           auto segment = [&](double v, double t) {
             s2[i] += y[i] * y[i] * t + y[i] * v * t * t + v * v * t * t * t / 3.0;
@@ -66,7 +89,7 @@ Brute Enumerate(int n, int periods, double tau, double len_last, double delay, d
             y[i] += v * t;
           };
           segment(c[i], before);
-          segment(c_new, after);
+          segment(c_new, len - before);
           c[i] = c_new;
         }
       }
@@ -74,12 +97,20 @@ Brute Enumerate(int n, int periods, double tau, double len_last, double delay, d
       for (double v : y) m += v / n;
       const double horizon = (periods - 1) * tau + len_last;
       for (int i = 0; i < n; ++i) {
-        out.numerator += w * (s2[i] - 2.0 * m * s1[i] + m * m * horizon);
-        out.denominator += w * (y0[i] - m) * (y0[i] - m);
+        out.cost[i] += w * (s2[i] - 2.0 * m * s1[i] + m * m * horizon);
+        out.delta0[i] += w * (start[i] - m) * (start[i] - m);
       }
     }
   }
   return out;
+}
+
+// Both sum_i J_i and sum_i |delta_i(0)|^2 are quadratic forms in the initial positions, so their
+// expectation over i.i.d. zero-mean positions is the variance times the sum over unit layouts.
+std::vector<std::vector<double>> UnitLayouts(int n) {
+  std::vector<std::vector<double>> units(n, std::vector<double>(n, 0.0));
+  for (int i = 0; i < n; ++i) units[i][i] = 1.0;
+  return units;
 }
 
 TEST(ExactFleetAuc, EqualsABruteForceOverEveryLossPattern) {
@@ -99,11 +130,69 @@ TEST(ExactFleetAuc, EqualsABruteForceOverEveryLossPattern) {
     const LoopParams loop{static_cast<core::TimeNs>(k.delay_ms * 1e6), k.q_ul, k.p};
     const auto exact = ExactFleetAuc(model, loop, 20.0);
     ASSERT_TRUE(exact.ok()) << exact.error().What();
-    const Brute b = Enumerate(k.n, k.periods, tau, k.len_last_ms * 1e-3, k.delay_ms * 1e-3, kappa,
-                              k.q_ul, k.p, k.hold);
+    const Brute b = Enumerate(CompleteGains(k.n, kappa), {loop}, k.periods, tau,
+                              k.len_last_ms * 1e-3, k.hold, UnitLayouts(k.n));
     // The brute force sums up to 3^12 patterns: its own rounding is about 1e-12.
-    EXPECT_NEAR(exact->fleet_auc, b.numerator / b.denominator, 1e-11 * exact->fleet_auc)
+    EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc)
         << "n " << k.n << " periods " << k.periods;
+  }
+}
+
+// The dense form, for a given layout, per robot: a ring and the complete graph, every robot with
+// its own delay and reliabilities (as a slot plan gives them), hold and zero.
+TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
+  const std::vector<Point2> layout{{1.0, -2.0}, {-3.0, 0.5}, {4.0, 1.5}, {0.25, 3.0}};
+  const std::vector<LoopParams> loops{{2'000'000, 0.9, 0.7},
+                                      {10'000'000, 0.8, 0.8},
+                                      {0, 0.95, 0.6},
+                                      {7'500'000, 1.0, 0.9}};
+  for (const bool ring : {true, false}) {
+    for (const bool hold : {true, false}) {
+      ConsensusConfig c;
+      c.robots = 4;
+      c.kappa = 20.0;
+      c.horizon_ns = 26 * core::kNsPerMs;  // 3 periods, the last 6 ms
+      c.topology.kind = ring ? TopologyKind::kRing : TopologyKind::kComplete;
+      c.on_loss.mode = hold ? OnLossConfig::Mode::kHold : OnLossConfig::Mode::kZero;
+      const auto model = *ConsensusModel::Make(c);
+      const auto exact = ExactForLayout(model, loops, layout);
+      ASSERT_TRUE(exact.ok()) << exact.error().What();
+      std::vector<double> xs, ys;
+      for (const Point2& q : layout) xs.push_back(q.x), ys.push_back(q.y);
+      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa), loops,
+                                3, 0.010, 0.006, hold, {xs, ys});
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << "robot " << i;
+        EXPECT_NEAR(exact->delta0_sq[i], b.delta0[i], 1e-12 * b.delta0[i]) << "robot " << i;
+      }
+      EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-12 * b.Ratio());
+    }
+  }
+}
+
+// Averaged over uniform layouts on the complete graph, the dense form is the reduced one: at the
+// paper's N = 80 over the whole 2 s horizon, lossy and lossless, hold and zero, with a first
+// sample after t = 0 and a short last period.
+TEST(DenseMoments, EqualsTheReducedFormAtEightyRobots) {
+  for (const OnLossConfig::Mode mode : {OnLossConfig::Mode::kHold, OnLossConfig::Mode::kZero}) {
+    ConsensusConfig c;
+    c.robots = 80;
+    c.kappa = 1.25;
+    c.horizon_ns = 2 * core::kNsPerS + 4 * core::kNsPerMs;
+    c.sample_offset_ns = 3 * core::kNsPerMs;
+    c.on_loss.mode = mode;
+    const auto model = *ConsensusModel::Make(c);
+    for (const LoopParams& loop :
+         {LoopParams::Decomposed(4'000'000, 0.99, 0.9, 0.99), LoopParams::SingleP(7'000'000, 1.0),
+          LoopParams::SingleP(0, 0.8)}) {
+      const auto reduced = ExactFleetAuc(model, loop, 20.0);
+      const auto dense = ExactForUniformSquare(model, {loop}, 20.0);
+      ASSERT_TRUE(reduced.ok() && dense.ok());
+      EXPECT_NEAR(dense->fleet_auc, reduced->fleet_auc, 1e-10 * reduced->fleet_auc);
+      double energy = 0.0;
+      for (double e : dense->energy) energy += e / 80;
+      EXPECT_NEAR(energy, reduced->energy_mean, 1e-9 * reduced->energy_mean);
+    }
   }
 }
 
@@ -127,6 +216,12 @@ TEST(ExactFleetAuc, ClosedForms) {
   EXPECT_FALSE(CheckExactCovers([] {
                  ConsensusConfig c;
                  c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+                 return c;
+               }())
+                   .ok());
+  EXPECT_FALSE(CheckExactCovers([] {
+                 ConsensusConfig c;
+                 c.topology.kind = TopologyKind::kRandomGeometric;  // depends on the layout
                  return c;
                }())
                    .ok());
@@ -175,9 +270,16 @@ TEST(Stability, BoundaryIsWhereTheRadiusCrossesOne) {
 }
 
 // The Monte-Carlo kernel's fleet metric (sum of J over sum of |delta(0)|^2, over runs) lies
-// within its confidence interval of the exact value at mean-square-stable lossy points.
-TEST(ExactFleetAuc, MonteCarloAgreesWithinItsConfidenceInterval) {
-  const auto model = Model(20, 1.0 / (20 * 0.010), 2 * core::kNsPerS);
+// within its confidence interval of the exact value at mean-square-stable lossy points: the
+// reduced form on the complete graph, the dense one on a ring.
+class MonteCarloAgrees : public ::testing::TestWithParam<TopologyKind> {};
+
+TEST_P(MonteCarloAgrees, WithinItsConfidenceInterval) {
+  ConsensusConfig config;
+  config.robots = 20;
+  config.kappa = 1.0 / (20 * 0.010);
+  config.topology.kind = GetParam();
+  const auto model = *ConsensusModel::Make(config);
   const std::vector<LoopParams> points{LoopParams::Decomposed(0, 0.99, 0.9, 0.99),
                                        LoopParams::Decomposed(3'000'000, 0.99, 0.8, 0.99),
                                        LoopParams::Decomposed(6'000'000, 0.9, 0.9, 0.95),
@@ -211,6 +313,8 @@ TEST(ExactFleetAuc, MonteCarloAgreesWithinItsConfidenceInterval) {
     EXPECT_LT(ci, 0.2 * exact->fleet_auc) << "point " << j;
   }
 }
+INSTANTIATE_TEST_SUITE_P(ExactFleetAuc, MonteCarloAgrees,
+                         ::testing::Values(TopologyKind::kComplete, TopologyKind::kRing));
 
 }  // namespace
 }  // namespace qocsim::control

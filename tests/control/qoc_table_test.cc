@@ -157,11 +157,11 @@ TEST(QocTable, ExactMethodIsDeterministicMonotoneAndBounded) {
     }
   }
   EXPECT_GT(compared, 20);
-  c.consensus.topology.kind = TopologyKind::kRing;
-  const auto ring = ComputeQocTable(c);
-  ASSERT_FALSE(ring.ok());
-  EXPECT_EQ(ring.error().where, "topology");
-  EXPECT_NE(ring.error().message.find("Monte-Carlo"), std::string::npos);
+  c.consensus.topology.kind = TopologyKind::kRandomGeometric;  // the graph depends on the layout
+  const auto geometric = ComputeQocTable(c);
+  ASSERT_FALSE(geometric.ok());
+  EXPECT_EQ(geometric.error().where, "topology");
+  EXPECT_NE(geometric.error().message.find("Monte-Carlo"), std::string::npos);
 }
 
 // The Monte-Carlo table of the fleet metric lies within its CI of the exact table at every
