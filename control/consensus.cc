@@ -59,6 +59,15 @@ double RunMetrics::MeanAuc() const {
   return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+RunMetrics::FleetSums RunMetrics::Fleet() const {
+  FleetSums s;
+  for (const auto& r : robots) {
+    s.cost += diverged ? std::numeric_limits<double>::infinity() : r.auc * r.delta0_sq;
+    s.delta0_sq += r.delta0_sq;
+  }
+  return s;
+}
+
 double RobotQoc(double auc, double auc_max, double unstable_auc) {
   if (!std::isfinite(auc) || auc > unstable_auc || !(auc_max > 0.0)) return 0.0;
   return std::clamp((auc_max - auc) / auc_max, 0.0, 1.0);

@@ -108,6 +108,12 @@ struct RunMetrics {
 
   // Mean AUC over robots that are not excluded.
   double MeanAuc() const;
+  // The fleet metric's two sums over every robot: sum_i J_i (infinite if the run diverged) and
+  // sum_i |delta_i(0)|^2.
+  struct FleetSums {
+    double cost = 0.0, delta0_sq = 0.0;
+  };
+  FleetSums Fleet() const;
 };
 
 struct RunInputs {

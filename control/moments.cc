@@ -403,34 +403,52 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   out.ms_radius = SpectralRadius(t);
   constexpr int dim = kK * (kK + 1);                              // the upper triangles of D and O
   constexpr int kSpreadOwn = 0, kSpreadPair = kK * (kK + 1) / 2;  // D[y][y], O[y][y]
-  const Eigen::Matrix<double, dim + 2, dim> map = t;
+  using Map = Eigen::Matrix<double, dim + 2, dim>;
+  const Map map = t;
+  // Four periods at once: the moments by A^4, the integrals by r (I + A + A^2 + A^3), both by
+  // squaring.
+  Map map4;
+  {
+    using Square = Eigen::Matrix<double, dim, dim>;
+    const Square a = map.topRows<dim>();
+    const Square a2 = a * a;
+    const Eigen::Matrix<double, 2, dim> r = map.bottomRows<2>();
+    const Eigen::Matrix<double, 2, dim> r2 = r + r * a;
+    map4.topRows<dim>().noalias() = a2 * a2;
+    map4.bottomRows<2>() = r2 + r2 * a2;
+  }
   Eigen::Matrix<double, dim, 1> x = ToVector(s);
   Eigen::Matrix<double, dim + 2, 1> next;
   double s2 = s.s2, energy = s.energy;
-  for (std::int64_t k = 0;; ++k) {
-    const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
-    if (tk_ns >= c.horizon_ns) break;
-    if (c.horizon_ns - tk_ns >= c.period_ns) {
-      next.noalias() = map * x;
-      x = next.head(dim);
-      s2 += next(dim);
-      energy += next(dim + 1);
-    } else {  // the short last period
-      const double len = core::ToSeconds(c.horizon_ns - tk_ns);
-      const double before = std::min(full.before, len);
-      const State last = Step(
-          FromVector(x, s2, energy),
-          Prepare({full.kappa, full.n, full.hold, len, before, len - before}, outcomes, loop.q_ul));
-      x = ToVector(last);
-      s2 = last.s2, energy = last.energy;
-    }
+  auto diverged = [&] {
     const double spread = x(kSpreadOwn) - x(kSpreadPair);  // D_yy - O_yy
-    if (!std::isfinite(s2) || !std::isfinite(spread) || spread > 1e12 * var) {
-      out.diverged = true;
-      out.fleet_auc = std::numeric_limits<double>::infinity();
-      out.energy_mean = std::numeric_limits<double>::infinity();
-      return out;
-    }
+    return !std::isfinite(s2) || !std::isfinite(spread) || spread > 1e12 * var;
+  };
+  // Whole periods [sample_offset + k tau, + tau) inside the horizon, then a short last one.
+  const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;
+  const core::TimeNs last_ns = (c.horizon_ns - c.sample_offset_ns) - whole * c.period_ns;
+  for (std::int64_t k = 0; k < whole && !diverged();) {
+    const bool four = whole - k >= 4;
+    next.noalias() = (four ? map4 : map) * x;
+    x = next.head<dim>();
+    s2 += next(dim);
+    energy += next(dim + 1);
+    k += four ? 4 : 1;
+  }
+  if (last_ns > 0 && !diverged()) {
+    const double len = core::ToSeconds(last_ns);
+    const double before = std::min(full.before, len);
+    const State last = Step(
+        FromVector(x, s2, energy),
+        Prepare({full.kappa, full.n, full.hold, len, before, len - before}, outcomes, loop.q_ul));
+    x = ToVector(last);
+    s2 = last.s2, energy = last.energy;
+  }
+  if (diverged()) {
+    out.diverged = true;
+    out.fleet_auc = std::numeric_limits<double>::infinity();
+    out.energy_mean = std::numeric_limits<double>::infinity();
+    return out;
   }
   s = FromVector(x, s2, energy);
   // sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2, with m the consensus point.

@@ -31,9 +31,9 @@ struct RunSummary {
 
 RunSummary Summarise(const RunMetrics& m, bool keep_aucs) {
   RunSummary s;
+  const RunMetrics::FleetSums fleet = m.Fleet();
+  s.j_sum = fleet.cost, s.delta0_sum = fleet.delta0_sq;
   for (const RobotMetrics& r : m.robots) {
-    s.j_sum += m.diverged ? std::numeric_limits<double>::infinity() : r.auc * r.delta0_sq;
-    s.delta0_sum += r.delta0_sq;
     if (keep_aucs && !r.excluded) s.aucs.push_back(static_cast<float>(r.auc));
     if (r.excluded) {
       ++s.excluded;

@@ -12,6 +12,21 @@ namespace {
 
 using scheduler::ReliabilityRule;
 
+nlohmann::ordered_json Number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+// The same claim decided on the fleet metric.
+const Claim* FleetTwin(const std::vector<Claim>& claims, const Claim& c) {
+  for (const Claim& b : claims) {
+    if (b.normalisation == control::AucNormalisation::kFleet && b.id == c.id && b.rule == c.rule &&
+        b.scope == c.scope) {
+      return &b;
+    }
+  }
+  return nullptr;
+}
+
 std::string DistributionName(std::size_t index, core::TimeNs sigma) {
   return index < 2 ? fmt::format("d{}", index + 1)
                    : fmt::format("sigma_{}", core::FormatDuration(sigma));
@@ -92,6 +107,12 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
          {"energy_mean", std::isfinite(c.eval.energy_mean) ? ordered_json(c.eval.energy_mean)
                                                            : ordered_json(nullptr)},
          {"unstable_fraction", c.eval.unstable_fraction},
+         {"fleet_auc_exact", Number(c.eval.fleet_auc_exact)},
+         {"qoc_fleet_exact", Number(c.eval.qoc_fleet_exact)},
+         {"fleet_auc_sim", Number(c.eval.fleet_auc_sim)},
+         {"fleet_auc_sim_ci95", Number(c.eval.fleet_auc_sim_ci95)},
+         {"qoc_fleet_sim", Number(c.eval.qoc_fleet_sim)},
+         {"qoc_fleet_sim_ci95", Number(c.eval.qoc_fleet_sim_ci95)},
          {"robot_delay_ms", c.robot_delay_ms}});
   }
   ordered_json claims_json = ordered_json::array();
@@ -103,10 +124,19 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
     claims_json.push_back({{"id", c.id},
                            {"rule", scheduler::ToString(c.rule)},
                            {"scope", c.scope},
+                           {"normalisation", control::ToString(c.normalisation)},
                            {"statement", c.statement},
                            {"test", c.test},
                            {"numbers", numbers},
                            {"verdict", ToString(c.verdict)}});
+  }
+  ordered_json changes = ordered_json::array();
+  for (const Claim* c : VerdictChanges(claims)) {
+    changes.push_back({{"id", c->id},
+                       {"rule", scheduler::ToString(c->rule)},
+                       {"scope", c->scope},
+                       {"robot", ToString(c->verdict)},
+                       {"fleet", ToString(FleetTwin(claims, *c)->verdict)}});
   }
   const auto& b = r.config.base;
   ordered_json doc = {{"qocsim_version", QOCSIM_VERSION},
@@ -129,21 +159,25 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
                         {"backhaul_bound", network::ToString(b.table.backhaul.bound)},
                         {"allow_split", b.allow_split}}},
                       {"cases", cases},
-                      {"claims", claims_json}};
+                      {"claims", claims_json},
+                      {"verdict_changes", changes}};
   return doc.dump(2) + "\n";
 }
 
 std::string PaperCasesCsv(const PaperResults& r) {
   std::string out =
       "rule,distribution,sigma_ms,pattern,scheme,solver,status,solve_ms,qoc_pred_mean,qoc_sim_mean,"
-      "qoc_sim_ci95,delay_mean_ms,auc_mean,energy_mean,unstable_fraction\n";
+      "qoc_sim_ci95,delay_mean_ms,auc_mean,energy_mean,unstable_fraction,fleet_auc_exact,"
+      "qoc_fleet_exact,fleet_auc_sim,fleet_auc_sim_ci95,qoc_fleet_sim,qoc_fleet_sim_ci95\n";
   for (const PaperCase& c : r.cases) {
+    const PlanEvaluation& e = c.eval;
     out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", scheduler::ToString(c.rule),
-                    c.distribution, core::ToMs(c.sigma_ns), c.pattern, c.scheme, c.solver,
-                    scheduler::ToString(c.status), c.solve_ms, c.eval.qoc_pred_mean,
-                    c.eval.qoc_sim_mean, c.eval.qoc_sim_ci95, c.eval.delay_mean_ms, c.eval.auc_mean,
-                    c.eval.energy_mean, c.eval.unstable_fraction);
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                    scheduler::ToString(c.rule), c.distribution, core::ToMs(c.sigma_ns), c.pattern,
+                    c.scheme, c.solver, scheduler::ToString(c.status), c.solve_ms, e.qoc_pred_mean,
+                    e.qoc_sim_mean, e.qoc_sim_ci95, e.delay_mean_ms, e.auc_mean, e.energy_mean,
+                    e.unstable_fraction, e.fleet_auc_exact, e.qoc_fleet_exact, e.fleet_auc_sim,
+                    e.fleet_auc_sim_ci95, e.qoc_fleet_sim, e.qoc_fleet_sim_ci95);
   }
   return out;
 }
@@ -175,15 +209,26 @@ const char* ToString(Verdict verdict) {
   return verdict == Verdict::kHolds ? "holds" : "does not hold";
 }
 
-std::vector<Claim> EvaluateClaims(const PaperResults& r) {
+namespace {
+
+std::vector<Claim> ClaimsOn(const PaperResults& r, control::AucNormalisation normalisation) {
   const Index idx = MakeIndex(r);
+  const bool fleet = normalisation == control::AucNormalisation::kFleet;
+  // The fleet metric is decided on its exact value where the recursion covers the loop (no
+  // sampling noise: the heavy tails of unstable plans make its Monte-Carlo CI wide), else on the
+  // simulated one.
+  auto exact = [](const PaperCase* c) { return std::isfinite(c->eval.qoc_fleet_exact); };
   auto q = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
     const PaperCase* c = idx.Get(rule, dist, pattern, s);
-    return c ? c->eval.qoc_sim_mean : std::nan("");
+    if (!c) return std::nan("");
+    if (!fleet) return c->eval.qoc_sim_mean;
+    return exact(c) ? c->eval.qoc_fleet_exact : c->eval.qoc_fleet_sim;
   };
   auto ci = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
     const PaperCase* c = idx.Get(rule, dist, pattern, s);
-    return c ? c->eval.qoc_sim_ci95 : 0.0;
+    if (!c) return 0.0;
+    if (!fleet) return c->eval.qoc_sim_ci95;
+    return exact(c) ? 0.0 : c->eval.qoc_fleet_sim_ci95;
   };
   auto delay = [&](ReliabilityRule rule, const char* dist, const std::string& pattern, int s) {
     const PaperCase* c = idx.Get(rule, dist, pattern, s);
@@ -193,8 +238,8 @@ std::vector<Claim> EvaluateClaims(const PaperResults& r) {
   for (ReliabilityRule rule : r.config.rules) {
     auto add = [&](const char* id, const char* statement, const char* test, std::string scope,
                    std::vector<ClaimNumber> numbers, bool holds) {
-      claims.push_back(
-          {id, statement, test, rule, std::move(scope), std::move(numbers), Decide(holds)});
+      claims.push_back({id, statement, test, rule, std::move(scope), normalisation,
+                        std::move(numbers), Decide(holds)});
     };
     for (const auto& pat : r.config.patterns) {
       const double a = q(rule, "d1", pat, 1), b = q(rule, "d1", pat, 2), c = q(rule, "d1", pat, 3),
@@ -272,6 +317,25 @@ std::vector<Claim> EvaluateClaims(const PaperResults& r) {
   return claims;
 }
 
+}  // namespace
+
+std::vector<Claim> EvaluateClaims(const PaperResults& r) {
+  std::vector<Claim> claims = ClaimsOn(r, control::AucNormalisation::kRobot);
+  const std::vector<Claim> fleet = ClaimsOn(r, control::AucNormalisation::kFleet);
+  claims.insert(claims.end(), fleet.begin(), fleet.end());
+  return claims;
+}
+
+std::vector<const Claim*> VerdictChanges(const std::vector<Claim>& claims) {
+  std::vector<const Claim*> changed;
+  for (const Claim& a : claims) {
+    if (a.normalisation != control::AucNormalisation::kRobot) continue;
+    const Claim* fleet = FleetTwin(claims, a);
+    if (fleet && fleet->verdict != a.verdict) changed.push_back(&a);
+  }
+  return changed;
+}
+
 std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims) {
   const Index idx = MakeIndex(r);
   std::string md = "# The paper's claims, reproduced\n\n";
@@ -301,13 +365,48 @@ std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims)
       }
     }
   }
+  md +=
+      "\n## Fleet QoC per case: predicted (exact) and simulated\n\n"
+      "Q of the fleet AUC sum_i J_i / sum_i |delta_i(0)|^2 against the same AUC_max: predicted "
+      "exactly by the moment recursion with every robot's planned delay and reliability and the "
+      "rest before the first sample (docs/model.md §13), simulated over the closed-loop runs "
+      "(95% CI). Claims on the fleet metric are decided on the exact value where it exists.\n\n| rule | dist | pattern | scheme 1 | scheme 2 | scheme 3 | scheme 4 "
+      "|\n|---|---|---|---|---|---|---|\n";
+  for (ReliabilityRule rule : r.config.rules) {
+    for (const char* dist : {"d1", "d2"}) {
+      for (const auto& pattern : r.config.patterns) {
+        md += fmt::format("| {} | {} | {} |", scheduler::ToString(rule), dist, pattern);
+        for (int s = 1; s <= 4; ++s) {
+          const PaperCase* c = idx.Get(rule, dist, pattern, s);
+          md += c ? fmt::format(" {:.4f} / {:.4f} ± {:.4f} |", c->eval.qoc_fleet_exact,
+                                c->eval.qoc_fleet_sim, c->eval.qoc_fleet_sim_ci95)
+                  : " – |";
+        }
+        md += "\n";
+      }
+    }
+  }
   md += "\n";
+  const std::vector<const Claim*> changed = VerdictChanges(claims);
+  md += "## The paper's metric against the fleet metric\n\n";
+  if (changed.empty()) {
+    md +=
+        "Every claim has the same verdict on the fleet metric as on the paper's per-robot one.\n\n";
+  } else {
+    md += "These verdicts change when the claims are decided on the fleet metric:\n\n";
+    for (const Claim* c : changed) {
+      md += fmt::format("- `{}` ({}, {}): {} on the paper's metric, {} on the fleet metric\n",
+                        c->id, scheduler::ToString(c->rule), c->scope, ToString(c->verdict),
+                        ToString(FleetTwin(claims, *c)->verdict));
+    }
+    md += "\n";
+  }
   // The claims by rule, then by statement (in the order first met): one line per scope.
   for (ReliabilityRule rule : r.config.rules) {
     md += fmt::format("## Rule `{}`\n\n", scheduler::ToString(rule));
     std::vector<std::string> statements;
     for (const Claim& c : claims) {
-      if (c.rule == rule &&
+      if (c.rule == rule && c.normalisation == control::AucNormalisation::kRobot &&
           std::find(statements.begin(), statements.end(), c.statement) == statements.end()) {
         statements.push_back(c.statement);
       }
@@ -315,7 +414,10 @@ std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims)
     for (const std::string& statement : statements) {
       bool first = true;
       for (const Claim& c : claims) {
-        if (c.rule != rule || c.statement != statement) continue;
+        if (c.rule != rule || c.statement != statement ||
+            c.normalisation != control::AucNormalisation::kRobot) {
+          continue;
+        }
         if (first) md += fmt::format("**{}.** Test: {}.\n\n", c.statement, c.test);
         first = false;
         std::string numbers;
@@ -323,7 +425,9 @@ std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims)
           numbers += fmt::format("{}{} {:.4g}{}{}", numbers.empty() ? "" : ", ", n.name, n.value,
                                  n.unit.empty() || n.unit == "%" ? "" : " ", n.unit);
         }
-        md += fmt::format("- {}: {}: **{}**\n", c.scope, numbers, ToString(c.verdict));
+        const Claim* fleet = FleetTwin(claims, c);
+        md += fmt::format("- {}: {}: **{}** (fleet metric: {})\n", c.scope, numbers,
+                          ToString(c.verdict), fleet ? ToString(fleet->verdict) : "–");
       }
       md += "\n";
     }

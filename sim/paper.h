@@ -60,12 +60,18 @@ struct Claim {
   std::string test;       // what qocsim checks
   scheduler::ReliabilityRule rule;
   std::string scope;  // the TDD pattern it was checked on, or "all"
+  // The QoC it was decided on: robot, the paper's mean of Q_i; fleet, Q of the fleet AUC.
+  control::AucNormalisation normalisation = control::AucNormalisation::kRobot;
   std::vector<ClaimNumber> numbers;
   Verdict verdict = Verdict::kDoesNotHold;
 };
 
-// Every claim under every reliability rule of the evaluation, in report order.
+// Every claim under every reliability rule of the evaluation, decided on the paper's per-robot
+// metric and then on the fleet metric (the same claims in the same order).
 std::vector<Claim> EvaluateClaims(const PaperResults& results);
+
+// The claims (of the paper's metric) whose verdict differs under the fleet metric.
+std::vector<const Claim*> VerdictChanges(const std::vector<Claim>& claims);
 
 std::string PaperCasesJson(const PaperResults& results, const std::vector<Claim>& claims);
 std::string PaperCasesCsv(const PaperResults& results);

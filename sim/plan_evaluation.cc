@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/dense_moments.h"
 #include "control/monte_carlo.h"
 
 namespace qocsim::sim {
@@ -45,6 +46,7 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
   out.delay_mean_ms /= n;
   struct RunSummary {
     double qoc_sum = 0, auc_sum = 0, energy_sum = 0;
+    control::RunMetrics::FleetSums fleet;
     int included = 0, unstable = 0;
     bool diverged = false;
     std::vector<double> robot_qoc;
@@ -57,6 +59,7 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     const control::RunMetrics m = control::SimulateRun(*model, {&initial, nullptr, &loops}, rng);
     RunSummary s;
     s.diverged = m.diverged;
+    s.fleet = m.Fleet();
     s.robot_qoc.assign(n, 0.0);
     for (int i = 0; i < n; ++i) {
       const auto& rm = m.robots[i];
@@ -72,9 +75,11 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     return s;
   });
   double included = 0, qoc = 0, auc = 0, energy = 0, unstable = 0;
-  std::vector<double> run_means;
+  std::vector<double> run_means, costs, spreads;
   out.robot_qoc_sim.assign(n, 0.0);
   for (const RunSummary& s : runs) {
+    costs.push_back(s.fleet.cost);
+    spreads.push_back(s.fleet.delta0_sq);
     included += s.included;
     qoc += s.qoc_sum;
     auc += s.auc_sum;
@@ -89,6 +94,25 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
   out.energy_mean = energy / included;
   out.unstable_fraction = unstable / included;
   out.qoc_sim_ci95 = control::EstimateMean(run_means).ci95;
+  const control::Estimate fleet = control::EstimateRatio(costs, spreads);
+  out.fleet_auc_sim = fleet.mean;
+  out.fleet_auc_sim_ci95 = fleet.ci95;
+  auto fleet_qoc = [&](double a) { return control::RobotQoc(a, c.auc_max, k.unstable_auc); };
+  out.qoc_fleet_sim = fleet_qoc(fleet.mean);
+  // Q is clipped to [0, 1]: its CI is the image of the AUC's, half its width. A diverged run
+  // makes the mean AUC infinite and Q exactly 0.
+  if (!std::isfinite(fleet.mean)) {
+    out.qoc_fleet_sim_ci95 = 0.0;
+  } else if (std::isfinite(fleet.ci95)) {
+    out.qoc_fleet_sim_ci95 = 0.5 * (fleet_qoc(std::max(fleet.mean - fleet.ci95, 0.0)) -
+                                    fleet_qoc(fleet.mean + fleet.ci95));
+  } else {
+    out.qoc_fleet_sim_ci95 = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (const auto exact = control::ExactForUniformSquare(*model, loops, t.square_side); exact.ok()) {
+    out.fleet_auc_exact = exact->fleet_auc;
+    out.qoc_fleet_exact = fleet_qoc(exact->fleet_auc);
+  }
   return out;
 }
 

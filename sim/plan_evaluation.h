@@ -3,6 +3,7 @@
 // planned delay and reliability (not only the table lookup), sampling at the plan's first UL
 // slot. Gives the simulated QoC beside the plan's prediction.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -30,6 +31,14 @@ struct PlanEvaluation {
   double unstable_fraction = 0.0;
   int diverged_runs = 0;
   std::vector<double> robot_qoc_sim;  // per robot, mean over runs
+  // The fleet metric (sum_i J_i / sum_i |delta_i(0)|^2, docs/model.md §13), its QoC against the
+  // same AUC_max. Predicted: exact moments of the loop with every robot's planned delay and
+  // reliability and the rest before the first sample (NaN where exactness does not reach).
+  // Simulated: over the closed-loop runs, with the delta-method CI.
+  double fleet_auc_exact = std::numeric_limits<double>::quiet_NaN();
+  double qoc_fleet_exact = std::numeric_limits<double>::quiet_NaN();
+  double fleet_auc_sim = 0.0, fleet_auc_sim_ci95 = 0.0;
+  double qoc_fleet_sim = 0.0, qoc_fleet_sim_ci95 = 0.0;
 };
 
 core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,

@@ -10,9 +10,11 @@ namespace {
 using scheduler::ReliabilityRule;
 
 // A hand-made evaluation: per (distribution, pattern, scheme) a simulated QoC, CI, delay and
-// energy, for one rule.
-PaperResults Results(const std::map<std::tuple<std::string, std::string, int>,
-                                    std::tuple<double, double, double, double>>& cases) {
+// energy, for one rule; the fleet metric's QoC is the same unless `fleet` says otherwise.
+using Key = std::tuple<std::string, std::string, int>;
+
+PaperResults Results(const std::map<Key, std::tuple<double, double, double, double>>& cases,
+                     const std::map<Key, double>& fleet = {}) {
   PaperResults r;
   r.config.rules = {ReliabilityRule::kAlloc};
   for (const auto& [key, v] : cases) {
@@ -21,6 +23,8 @@ PaperResults Results(const std::map<std::tuple<std::string, std::string, int>,
     std::tie(c.distribution, c.pattern, c.scheme) = key;
     std::tie(c.eval.qoc_sim_mean, c.eval.qoc_sim_ci95, c.eval.delay_mean_ms, c.eval.energy_mean) =
         v;
+    c.eval.qoc_fleet_sim = fleet.count(key) ? fleet.at(key) : c.eval.qoc_sim_mean;
+    c.eval.qoc_fleet_sim_ci95 = c.eval.qoc_sim_ci95;
     r.cases.push_back(c);
   }
   return r;
@@ -53,8 +57,15 @@ TEST(PaperClaims, TheyHoldWhereThePaperSaysAndTheNumbersAreKept) {
     cases[{"d2", pat, 4}] = {0.95 - gap, 0.01, 1.6, 100.0};
   }
   const auto claims = EvaluateClaims(Results(cases));
-  EXPECT_EQ(claims.size(), 3 * (1 + 4 + 1) + 2u);
+  EXPECT_EQ(claims.size(), 2 * (3 * (1 + 4 + 1) + 2u));  // the paper's metric, then the fleet's
   for (const Claim& c : claims) EXPECT_EQ(c.verdict, Verdict::kHolds) << c.id << " " << c.scope;
+  EXPECT_TRUE(VerdictChanges(claims).empty());
+  // Scheme 1's fleet QoC on UUDUD at d2 below scheme 4's: the claims that read it change, only they.
+  const auto changed = EvaluateClaims(Results(cases, {{{"d2", "UUDUD", 1}, 0.70}}));
+  std::vector<std::string> ids;
+  for (const Claim* c : VerdictChanges(changed)) ids.push_back(c->id + " " + c->scope);
+  EXPECT_EQ(ids, (std::vector<std::string>{"d2.scheme1_best UUDUD", "d2.scheme4_between UUDUD",
+                                           "d2.tdd_advantage all"}));
   const Claim& energy = Find(claims, "energy.saving", "all");
   ASSERT_FALSE(energy.numbers.empty());
   EXPECT_EQ(energy.numbers.back().name, "largest saving");

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "control/qoc_table.h"
 #include "scheduler/solvers.h"
 #include "sim/scenario.h"
@@ -54,6 +56,47 @@ TEST(EvaluatePlan, LosslessPlanReproducesTheTablesDeterministicPoint) {
   EXPECT_EQ(eval->auc_mean, table_auc);
   EXPECT_DOUBLE_EQ(eval->delay_mean_ms, 2.0);
   EXPECT_NEAR(eval->qoc_sim_mean, (table->auc_max - table_auc) / table->auc_max, 1e-9);
+}
+
+// A lossy plan with two delay classes, sampled after t = 0: the fleet metric predicted exactly
+// (every robot's own loop, the rest before the first sample) lies within the closed loop's CI.
+TEST(EvaluatePlan, ExactFleetPredictionMatchesTheClosedLoop) {
+  auto grid = network::SlotGrid::Make({1, 10 * core::kNsPerMs, "UUUDD"});
+  ASSERT_TRUE(grid.ok());
+  scheduler::SlotProblem problem;
+  problem.grid = *grid;
+  problem.robots.assign(80, {2, 2});
+  problem.qoc.set_rule(scheduler::ReliabilityRule::kE2e);
+  scheduler::SlotPlan plan;
+  plan.robots.resize(80);
+  for (int i = 0; i < 80; ++i) {
+    plan.robots[i].ul = {{1 + i % 2, 2}};  // slots 1 and 2: the first sample at 0.5 ms
+    plan.robots[i].dl = {{3 + i % 2, 2}};  // d_e2e 3 and 4 slots from it
+  }
+  problem.qoc.Set(3, -1, {0.5, 0.9});
+  problem.qoc.Set(4, -1, {0.5, 0.8});
+  const auto checked = scheduler::Evaluate(problem, plan);
+  ASSERT_TRUE(checked.ok()) << checked.error().What();
+  ASSERT_EQ(plan.s0, 1);
+  ASSERT_NE(plan.robots[0].d_e2e_ns, plan.robots[1].d_e2e_ns);
+  ScenarioConfig scenario;
+  scenario.table.q_ul = 0.9;
+  scenario.table.q_dl = 0.95;
+  scenario.rule = scheduler::ReliabilityRule::kE2e;
+  network::DelayLawConfig constant;
+  constant.kind = network::DelayLawKind::kConstant;
+  constant.mean_ns = 0;
+  PlanEvaluationConfig c;
+  c.scenario = &scenario;
+  c.runs = 400;
+  c.backhaul = *network::MakeDelayLaw(constant);
+  c.auc_max = 0.1;
+  const auto eval = EvaluatePlan(problem, plan, c);
+  ASSERT_TRUE(eval.ok()) << eval.error().What();
+  ASSERT_TRUE(std::isfinite(eval->fleet_auc_exact));
+  EXPECT_NEAR(eval->fleet_auc_sim, eval->fleet_auc_exact, eval->fleet_auc_sim_ci95);
+  EXPECT_LT(eval->fleet_auc_sim_ci95, 0.05 * eval->fleet_auc_exact);
+  EXPECT_NEAR(eval->qoc_fleet_exact, (0.1 - eval->fleet_auc_exact) / 0.1, 1e-12);
 }
 
 TEST(Scenario, PaperCellGivesTwoPrbsAndTheTable) {
