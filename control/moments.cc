@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "control/dense_moments.h"
 
@@ -160,70 +161,96 @@ Gram<W> MakeGram(const State& s, int named, double others, double q_ul) {
 
 constexpr std::size_t kOne = kK + 1, kTwo = 2 * kK + 1;
 
-// The linear forms of a period, which do not depend on the moments: once per period shape.
-struct PeriodForms {
-  Period p;
-  double q_ul;
-  struct Single {
-    double prob;
-    RobotForms<kOne> f;
-    Form<kOne> y_mid;  // the position when the command switches
-  };
-  struct Pair {
-    double prob;
-    RobotForms<kTwo> a, b;
-  };
-  std::vector<Single> single;
-  std::vector<Pair> pairs;
-};
-
-PeriodForms Prepare(const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
-  PeriodForms forms{p, q_ul, {}, {}};
-  for (const Outcome& oa : outcomes) {
-    const RobotForms<kOne> f = Advance<kOne>(p, 0, oa, -1, nullptr, kK);
-    forms.single.push_back({oa.prob, f, Axpy(p.before, f.c_old, f.y)});
-    for (const Outcome& ob : outcomes) {
-      forms.pairs.push_back({oa.prob * ob.prob, Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK),
-                             Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK)});
-    }
+// A period as contractions: every new moment is <C, g> = sum_ab C_ab g_ab over the Gram matrix
+// g of the named robots (one for D and the integrals, two for O). Quad(a, g, b) = <a b^T, g>,
+// so C is the outcome-weighted sum of outer products of the period's forms, which do not depend
+// on the moments: built once per period shape.
+template <std::size_t W>
+void AddOuter(double w, const Form<W>& a, const Form<W>& b, Gram<W>& c) {
+  for (std::size_t i = 0; i < W; ++i) {
+    if (a[i] == 0.0) continue;
+    for (std::size_t j = 0; j < W; ++j) c[i][j] += w * a[i] * b[j];
   }
-  return forms;
 }
 
-State Step(const State& s, const PeriodForms& forms) {
-  const Period& p = forms.p;
-  State next = s;
-  const Gram<kOne> g1 = MakeGram<kOne>(s, 1, p.n - 1.0, forms.q_ul);
-  const Gram<kTwo> g2 = MakeGram<kTwo>(s, 2, p.n - 2.0, forms.q_ul);
-  for (auto& row : next.d) row.fill(0.0);
-  for (auto& row : next.o) row.fill(0.0);
-  const double b = p.before, e = p.after;
-  for (const PeriodForms::Single& one : forms.single) {
-    const RobotForms<kOne>& f = one.f;
-    for (int k = 0; k < kK; ++k) {
-      for (int l = k; l < kK; ++l) next.d[k][l] += one.prob * Quad(f.next[k], g1, f.next[l]);
-    }
-    // Exact integrals of the two straight segments of the period.
-    const Form<kOne>& y_mid = one.y_mid;
-    next.s2 += one.prob *
-               (b * Quad(f.y, g1, f.y) + b * b * Quad(f.y, g1, f.c_old) +
-                b * b * b / 3.0 * Quad(f.c_old, g1, f.c_old) + e * Quad(y_mid, g1, y_mid) +
-                e * e * Quad(y_mid, g1, f.c_new) + e * e * e / 3.0 * Quad(f.c_new, g1, f.c_new));
-    next.energy += one.prob * (b * Quad(f.c_old, g1, f.c_old) + e * Quad(f.c_new, g1, f.c_new));
-  }
-  for (const PeriodForms::Pair& two : forms.pairs) {
-    Form<kTwo> gb[kK];
-    for (int l = 0; l < kK; ++l) gb[l] = Apply(g2, two.b.next[l]);
-    for (int k = 0; k < kK; ++k) {
-      for (int l = k; l < kK; ++l) {
-        // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
-        next.o[k][l] += two.prob * 0.5 * (Dot(two.a.next[k], gb[l]) + Dot(two.a.next[l], gb[k]));
+// The nonzero entries of a Gram matrix (few for the basis states the map is built from).
+template <std::size_t W>
+struct Sparse {
+  std::array<std::pair<int, double>, W * W> entries;  // (flat index, value)
+  std::size_t size = 0;
+  explicit Sparse(const Gram<W>& g) {
+    for (std::size_t i = 0; i < W; ++i) {
+      for (std::size_t j = 0; j < W; ++j) {
+        if (g[i][j] != 0.0) entries[size++] = {static_cast<int>(i * W + j), g[i][j]};
       }
     }
   }
-  for (int k = 0; k < kK; ++k) {
-    for (int l = 0; l < k; ++l) next.d[k][l] = next.d[l][k], next.o[k][l] = next.o[l][k];
+};
+
+template <std::size_t W>
+double Contract(const Gram<W>& c, const Sparse<W>& g) {
+  const double* flat = &c[0][0];
+  double s = 0.0;
+  for (std::size_t k = 0; k < g.size; ++k) s += flat[g.entries[k].first] * g.entries[k].second;
+  return s;
+}
+
+struct PeriodMap {
+  double n, q_ul;
+  Gram<kOne> d[kK][kK]{};  // k <= l
+  Gram<kOne> s2{}, energy{};
+  Gram<kTwo> o[kK][kK]{};  // k <= l
+};
+
+std::unique_ptr<PeriodMap> Prepare(const Period& p, const std::vector<Outcome>& outcomes,
+                                   double q_ul) {
+  auto map = std::make_unique<PeriodMap>();
+  map->n = p.n;
+  map->q_ul = q_ul;
+  const double b = p.before, e = p.after;
+  for (const Outcome& oa : outcomes) {
+    const RobotForms<kOne> f = Advance<kOne>(p, 0, oa, -1, nullptr, kK);
+    for (int k = 0; k < kK; ++k) {
+      for (int l = k; l < kK; ++l) AddOuter(oa.prob, f.next[k], f.next[l], map->d[k][l]);
+    }
+    // Exact integrals of the two straight segments of the period.
+    const Form<kOne> y_mid = Axpy(b, f.c_old, f.y);  // the position when the command switches
+    AddOuter(oa.prob * b, f.y, f.y, map->s2);
+    AddOuter(oa.prob * b * b, f.y, f.c_old, map->s2);
+    AddOuter(oa.prob * b * b * b / 3.0, f.c_old, f.c_old, map->s2);
+    AddOuter(oa.prob * e, y_mid, y_mid, map->s2);
+    AddOuter(oa.prob * e * e, y_mid, f.c_new, map->s2);
+    AddOuter(oa.prob * e * e * e / 3.0, f.c_new, f.c_new, map->s2);
+    AddOuter(oa.prob * b, f.c_old, f.c_old, map->energy);
+    AddOuter(oa.prob * e, f.c_new, f.c_new, map->energy);
+    for (const Outcome& ob : outcomes) {
+      const RobotForms<kTwo> fa = Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK);
+      const RobotForms<kTwo> fb = Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK);
+      const double w = oa.prob * ob.prob * 0.5;
+      for (int k = 0; k < kK; ++k) {
+        for (int l = k; l < kK; ++l) {
+          // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
+          AddOuter(w, fa.next[k], fb.next[l], map->o[k][l]);
+          AddOuter(w, fa.next[l], fb.next[k], map->o[k][l]);
+        }
+      }
+    }
   }
+  return map;
+}
+
+State Step(const State& s, const PeriodMap& map) {
+  State next = s;
+  const Sparse<kOne> g1(MakeGram<kOne>(s, 1, map.n - 1.0, map.q_ul));
+  const Sparse<kTwo> g2(MakeGram<kTwo>(s, 2, map.n - 2.0, map.q_ul));
+  for (int k = 0; k < kK; ++k) {
+    for (int l = k; l < kK; ++l) {
+      next.d[k][l] = next.d[l][k] = Contract(map.d[k][l], g1);
+      next.o[k][l] = next.o[l][k] = Contract(map.o[k][l], g2);
+    }
+  }
+  next.s2 += Contract(map.s2, g1);
+  next.energy += Contract(map.energy, g1);
   return next;
 }
 
@@ -279,12 +306,12 @@ State FromVector(const Eigen::VectorXd& x, double s2, double energy) {
 // and u^2. Built once from n basis states, then every full period is one matrix-vector product.
 Eigen::MatrixXd Linearise(const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
   const int n = static_cast<int>(Coordinates().size());
-  const PeriodForms forms = Prepare(p, outcomes, q_ul);
+  const std::unique_ptr<PeriodMap> forms = Prepare(p, outcomes, q_ul);
   Eigen::MatrixXd t(n + 2, n);
   for (int j = 0; j < n; ++j) {
     Eigen::VectorXd unit = Eigen::VectorXd::Zero(n);
     unit(j) = 1.0;
-    const State next = Step(FromVector(unit, 0.0, 0.0), forms);
+    const State next = Step(FromVector(unit, 0.0, 0.0), *forms);
     t.col(j).head(n) = ToVector(next);
     t(n, j) = next.s2;
     t(n + 1, j) = next.energy;
@@ -440,7 +467,7 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
     const double before = std::min(full.before, len);
     const State last = Step(
         FromVector(x, s2, energy),
-        Prepare({full.kappa, full.n, full.hold, len, before, len - before}, outcomes, loop.q_ul));
+        *Prepare({full.kappa, full.n, full.hold, len, before, len - before}, outcomes, loop.q_ul));
     x = ToVector(last);
     s2 = last.s2, energy = last.energy;
   }
