@@ -1,5 +1,6 @@
 // qocsim: physics-based multi-AGV rendezvous over 5G, and the QoC tools behind it.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -7,6 +8,8 @@
 #include "app/commands.h"
 
 int main(int argc, char** argv) {
+  // A child that stops reading (ffmpeg failing) is an error reported by the write, not a signal.
+  std::signal(SIGPIPE, SIG_IGN);
   std::string command_line = "qocsim";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
 

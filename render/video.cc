@@ -1,9 +1,14 @@
 #include "render/video.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
+#include <vector>
 
 namespace qocsim::render {
 
@@ -18,17 +23,53 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
   w.tmp_ = path + ".tmp.mp4";
   w.width_ = width;
   w.height_ = height;
-  const std::string cmd = fmt::format(
-      "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgba -s {}x{} -r {} -i - -c:v libx264 "
-      "-preset veryfast -pix_fmt yuv420p -movflags +faststart '{}'",
-      width, height, fps, w.tmp_);
-  w.pipe_ = popen(cmd.c_str(), "w");
-  if (!w.pipe_) return core::RuntimeFailure("cannot start ffmpeg (is it installed?)", path);
+  // ffmpeg from an argument vector, never a shell: the path is one argument whatever it holds
+  // (quotes, semicolons), and "file:" keeps a name with a colon or a leading dash a plain file.
+  const std::string size = fmt::format("{}x{}", width, height), rate = std::to_string(fps);
+  const std::string out = "file:" + w.tmp_;
+  std::vector<std::string> args{"ffmpeg",  "-nostdin",  "-loglevel",  "error",    "-y",
+                                "-f",      "rawvideo",  "-pix_fmt",   "rgba",     "-s",
+                                size,      "-r",        rate,         "-i",       "pipe:0",
+                                "-c:v",    "libx264",   "-preset",    "veryfast", "-pix_fmt",
+                                "yuv420p", "-movflags", "+faststart", out};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return core::RuntimeFailure("cannot open a pipe to ffmpeg", path);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+  const int spawned = posix_spawnp(&w.pid_, "ffmpeg", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(fds[0]);
+  if (spawned != 0) {
+    close(fds[1]);
+    return core::RuntimeFailure("cannot start ffmpeg (is it installed?)", path);
+  }
+  w.pipe_ = fdopen(fds[1], "w");
+  if (!w.pipe_) {
+    close(fds[1]);
+    waitpid(w.pid_, nullptr, 0);
+    return core::RuntimeFailure("cannot write to ffmpeg", path);
+  }
   return w;
+}
+
+// Closes the pipe (ffmpeg sees the end of its input) and waits for ffmpeg: its exit status.
+int VideoWriter::Finish() {
+  std::fclose(pipe_);
+  pipe_ = nullptr;
+  int status = 0;
+  while (waitpid(pid_, &status, 0) == -1) {
+    if (errno != EINTR) return -1;
+  }
+  return status;
 }
 
 VideoWriter::VideoWriter(VideoWriter&& o) noexcept
     : pipe_(o.pipe_),
+      pid_(o.pid_),
       path_(std::move(o.path_)),
       tmp_(std::move(o.tmp_)),
       width_(o.width_),
@@ -39,7 +80,7 @@ VideoWriter::VideoWriter(VideoWriter&& o) noexcept
 
 VideoWriter::~VideoWriter() {
   if (pipe_) {
-    pclose(pipe_);
+    Finish();
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
   }
@@ -56,8 +97,7 @@ core::Status VideoWriter::Add(const Image& f) {
 }
 
 core::Status VideoWriter::Close() {
-  const int status = pclose(pipe_);
-  pipe_ = nullptr;
+  const int status = Finish();
   std::error_code ec;
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::filesystem::remove(tmp_, ec);

@@ -1,6 +1,8 @@
 #pragma once
-// MP4 (H.264) by piping raw RGBA frames to the ffmpeg command (libx264). The file appears
-// under its name only when Close() succeeds.
+// MP4 (H.264) by piping raw RGBA frames to the ffmpeg program (libx264), started with an
+// argument vector (no shell). The file appears under its name only when Close() succeeds.
+#include <sys/types.h>
+
 #include <cstdio>
 #include <string>
 
@@ -21,7 +23,9 @@ class VideoWriter {
 
  private:
   VideoWriter() = default;
+  int Finish();
   std::FILE* pipe_ = nullptr;
+  pid_t pid_ = -1;
   std::string path_, tmp_;
   int width_ = 0, height_ = 0, frames_ = 0;
 };

@@ -114,6 +114,24 @@ TEST(Video, DecodesWithTheExpectedFramesAndSize) {
   EXPECT_FALSE(VideoWriter::Open(path.string(), 321, 180, 25).ok());  // H.264 needs even sizes
 }
 
+// The path reaches ffmpeg as one argument: quotes and semicolons are part of the name, never
+// shell syntax.
+TEST(Video, APathIsNeverShellSyntax) {
+  const fs::path dir = fs::temp_directory_path() / "qocsim_video_path";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path path = dir / "it's; touch pwned; echo '.mp4";
+  auto renderer = MakeRenderer(64, 36);
+  auto video = VideoWriter::Open(path.string(), 64, 36, 25);
+  ASSERT_TRUE(video.ok()) << video.error().What();
+  for (int f = 0; f < 3; ++f) ASSERT_TRUE(video->Add(renderer->Draw(FixedScene())).ok());
+  ASSERT_TRUE(video->Close().ok());
+  EXPECT_GT(fs::file_size(path), 0u);
+  EXPECT_FALSE(fs::exists("pwned"));
+  EXPECT_FALSE(fs::exists(dir / "pwned"));
+  fs::remove_all(dir);
+}
+
 TEST(Mesh, ShippedAgvFitsThePhysicsBody) {
   const auto mesh = LoadMesh(kSource + "/assets/meshes/agv.obj", 0.89, 0.58, 0.35);
   ASSERT_TRUE(mesh.ok());
