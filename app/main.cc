@@ -2,7 +2,10 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <map>
+#include <new>
+#include <stdexcept>
 #include <string>
 
 #include "app/commands.h"
@@ -72,7 +75,24 @@ int main(int argc, char** argv) {
     return 2;  // bad input
   }
   for (auto& [sub, runner] : runners) {
-    if (sub->parsed()) return runner();
+    if (!sub->parsed()) continue;
+    // Nothing escapes as an abort: input the checks missed is exit 2, a fault of qocsim exit 1.
+    try {
+      return runner();
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr,
+                   "qocsim %s: error: not enough memory for the work asked for (fewer robots, "
+                   "points, runs or a shorter horizon)\n",
+                   sub->get_name().c_str());
+      return 2;
+    } catch (const std::length_error&) {
+      std::fprintf(stderr, "qocsim %s: error: the work asked for is too large to hold\n",
+                   sub->get_name().c_str());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "qocsim %s: internal error: %s\n", sub->get_name().c_str(), e.what());
+      return 1;
+    }
   }
   return 2;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -12,7 +13,8 @@ unsigned DefaultThreadCount() { return std::max(1u, std::thread::hardware_concur
 
 void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& body,
                  const std::function<void(std::size_t)>& on_done) {
-  if (threads == 0) threads = DefaultThreadCount();
+  // More workers than cores never helps CPU-bound work, and results do not depend on it.
+  threads = threads == 0 ? DefaultThreadCount() : std::min(threads, DefaultThreadCount());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(count, 1)));
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
@@ -27,7 +29,13 @@ void ParallelFor(std::size_t count, unsigned threads, const std::function<void(s
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  for (unsigned t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;  // the system refuses more threads: the ones started take every index
+    }
+  }
   worker();
   for (auto& th : pool) th.join();
 }

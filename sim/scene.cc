@@ -206,6 +206,7 @@ class YamlReader {
   }
   void CheckUnknownKeys() {
     const Level& level = top();
+    std::map<std::string, YAML::Node> seen;  // yaml-cpp keeps both of a repeated key
     for (const auto& kv : level.node) {
       if (!kv.first.IsScalar()) {
         return Fail(kv.first, level.prefix.empty() ? "scene" : level.prefix,
@@ -213,6 +214,10 @@ class YamlReader {
       }
       const std::string key = kv.first.Scalar();
       const std::string field = level.prefix.empty() ? key : level.prefix + "." + key;
+      if (const auto [first, fresh] = seen.emplace(key, kv.first); !fresh) {
+        return Fail(kv.first, field,
+                    fmt::format("given twice (first at {})", Mark(first->second, field)));
+      }
       bool ok = false;
       std::string list;
       for (const std::string& k : level.known) {

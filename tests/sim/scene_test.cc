@@ -120,21 +120,24 @@ TEST_P(MalformedScene, NamesTheFieldWithFileAndLine) {
 
 INSTANTIATE_TEST_SUITE_P(
     Catalogue, MalformedScene,
-    ::testing::Values(BadCase{"robots:\n  count: 10\n  cuont: 3\n", "robots.cuont", 3},
-                      BadCase{"robots:\n  count: ten\n", "robots.count", 2},
-                      BadCase{"robots:\n  count: -4\n", "robots.count", 2},
-                      BadCase{"simulation:\n  physics_dt: 0.3ms\n", "simulation.physics_dt", 2},
-                      BadCase{"simulation:\n  horizon: 2\n", "simulation.horizon", 2},
-                      BadCase{"network:\n  pattern: UUXDD\n", "network.pattern", 2},
-                      BadCase{"network:\n  bandwidth: 7MHz\n", "network.bandwidth", 2},
-                      BadCase{"network:\n  backhaul:\n    sigma: 0ms\n", "network.backhaul.sigma",
-                              3},
-                      BadCase{"robots:\n  model: hovercraft\n", "robots.model", 2},
-                      BadCase{"controller:\n  kappa: -1\n", "controller.kappa", 2},
-                      BadCase{"scheduler:\n  scheme: 7\n", "scheduler.scheme", 2},
-                      BadCase{"robots:\n  count: 3\n  sinr_db: [1, 2]\n", "robots.sinr_db", 3},
-                      BadCase{"sensors: {}\n", "sensors", 1},
-                      BadCase{"robots: [1, 2]\n", "robots", 1}));
+    ::testing::Values(
+        BadCase{"robots:\n  count: 10\n  cuont: 3\n", "robots.cuont", 3},
+        BadCase{"robots:\n  count: ten\n", "robots.count", 2},
+        BadCase{"robots:\n  count: -4\n", "robots.count", 2},
+        BadCase{"simulation:\n  physics_dt: 0.3ms\n", "simulation.physics_dt", 2},
+        BadCase{"simulation:\n  horizon: 2\n", "simulation.horizon", 2},
+        BadCase{"network:\n  pattern: UUXDD\n", "network.pattern", 2},
+        BadCase{"network:\n  bandwidth: 7MHz\n", "network.bandwidth", 2},
+        BadCase{"network:\n  backhaul:\n    sigma: 0ms\n", "network.backhaul.sigma", 3},
+        BadCase{"robots:\n  model: hovercraft\n", "robots.model", 2},
+        BadCase{"controller:\n  kappa: -1\n", "controller.kappa", 2},
+        BadCase{"scheduler:\n  scheme: 7\n", "scheduler.scheme", 2},
+        BadCase{"robots:\n  count: 3\n  sinr_db: [1, 2]\n", "robots.sinr_db", 3},
+        BadCase{"sensors: {}\n", "sensors", 1}, BadCase{"robots: [1, 2]\n", "robots", 1},
+        // A repeated key is named at its second line, with its first.
+        BadCase{"robots:\n  count: 4\n  count: 5\n", "first at", 3},
+        BadCase{"robots:\n  count: 4\nrobots:\n  count: 5\n", "robots: given twice", 3},
+        BadCase{"robots:\n  count: 4\n? [a, b]\n: 1\n", "plain names", 3}));
 
 TEST(Scene, NotYamlOrMissing) {
   EXPECT_FALSE(LoadScene("/nonexistent/scene.yaml").ok());
