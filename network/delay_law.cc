@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/enum_names.h"
+#include "core/input_file.h"
 #include "core/special.h"
 
 namespace qocsim::network {
@@ -147,8 +148,9 @@ class EmpiricalLaw final : public DelayLaw {
 };
 
 core::Result<std::shared_ptr<const DelayLaw>> LoadEmpirical(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return BadInput("cannot open histogram file", path);
+  auto text = core::ReadInputFile(path, 64 * core::kMiB, "histogram file");
+  if (!text.ok()) return text.error();
+  std::istringstream in(*text);
   std::vector<double> lower, upper, weight;
   std::string line;
   int line_no = 0;

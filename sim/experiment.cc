@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "control/monte_carlo.h"
+#include "core/input_file.h"
 #include "network/link_loss.h"
 #include "scheduler/solvers.h"
 #include "sim/footprint.h"
@@ -82,8 +83,9 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
     }
     return pts;
   }
-  std::ifstream in(r.csv);
-  if (!in) return core::BadInput("cannot open layout file", r.csv);
+  auto text = core::ReadInputFile(r.csv, 64 * core::kMiB, "layout file");
+  if (!text.ok()) return text.error();
+  std::istringstream in(*text);
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (line.empty() || line[0] == '#' || line[0] == 'x') continue;

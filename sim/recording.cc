@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/input_file.h"
+
 namespace qocsim::sim {
 
 Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result,
@@ -63,11 +65,13 @@ std::string RecordingJson(const Recording& r) {
 core::Result<Recording> LoadRecording(const std::string& dir) {
   Recording r;
   const std::string meta_path = dir + "/recording.json";
-  std::ifstream meta(meta_path);
-  if (!meta)
-    return core::BadInput("no recording.json (was this directory written by qocsim run?)", dir);
+  auto meta = core::ReadInputFile(meta_path, 64 * core::kMiB, "recording.json");
+  if (!meta.ok()) {
+    return core::BadInput(meta.error().message + " (was this directory written by qocsim run?)",
+                          meta_path);
+  }
   try {
-    const auto j = nlohmann::json::parse(meta);
+    const auto j = nlohmann::json::parse(*meta);
     r.robots = j.at("robots").get<int>();
     r.consensus_point = {j.at("consensus_point").at(0).get<double>(),
                          j.at("consensus_point").at(1).get<double>()};
@@ -87,8 +91,9 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     return core::BadInput("inconsistent robot count", meta_path);
   }
   const std::string traj_path = dir + "/trajectory.csv";
-  std::ifstream traj(traj_path);
-  if (!traj) return core::BadInput("no trajectory.csv", dir);
+  auto traj_text = core::ReadInputFile(traj_path, 4096 * core::kMiB, "trajectory.csv");
+  if (!traj_text.ok()) return traj_text.error();
+  std::istringstream traj(*traj_text);
   std::string line;
   std::getline(traj, line);  // header
   for (int line_no = 2; std::getline(traj, line); ++line_no) {

@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "core/fields.h"
+#include "core/input_file.h"
 #include "core/units.h"
 
 namespace qocsim::sim {
@@ -349,13 +350,11 @@ Status CheckScene(const SceneConfig& s) {
 
 core::Result<SceneConfig> LoadScene(const std::string& path,
                                     const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return BadInput("no such scene file", path);
-  if (std::filesystem::file_size(path, ec) > 16 * 1024 * 1024)
-    return BadInput("scene file over 16 MiB", path);
+  auto text = core::ReadInputFile(path, 16 * core::kMiB, "scene file");
+  if (!text.ok()) return text.error();
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(*text);
   } catch (const YAML::ParserException& e) {
     return BadInput(fmt::format("not valid YAML: {}", e.msg),
                     fmt::format("{}:{}", path, e.mark.line + 1));

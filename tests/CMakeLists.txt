@@ -1,6 +1,7 @@
 qocsim_add_test(core units_test)
 qocsim_add_test(core random_test)
 qocsim_add_test(core atomic_file_test)
+qocsim_add_test(core input_file_test)
 qocsim_add_test(network delay_law_test)
 qocsim_add_test(network slot_grid_test)
 qocsim_add_test(network tbs_test)
