@@ -131,6 +131,10 @@ double RobotQoc(double auc, double auc_max, double unstable_auc);
 RunMetrics SimulateRun(const ConsensusModel& model, const RunInputs& inputs, core::RandomLanes& rng,
                        std::vector<std::vector<PathPoint>>* paths = nullptr);
 
+// The largest layout square [m]: a 1000 km side keeps every squared distance and integral far
+// from overflow (a 1e300 m square made every AUC NaN).
+inline constexpr double kMaxSquareSide = 1e6;
+
 // N positions i.i.d. uniform in a side x side square centred on the origin.
 std::vector<Point2> UniformSquareLayout(int robots, double side, core::RandomStream& rng);
 

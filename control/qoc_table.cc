@@ -136,7 +136,9 @@ namespace {
 // The parameter checks of a table; the models it needs are checked as they are built.
 core::Status CheckParameters(const QocTableConfig& c) {
   if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
-  if (!(c.square_side > 0.0)) return BadInput("must be > 0", "square");
+  if (!(c.square_side > 0.0 && c.square_side <= kMaxSquareSide)) {
+    return BadInput(fmt::format("must be in (0, {}] m", kMaxSquareSide), "square");
+  }
   if (c.curves.empty()) return BadInput("no curve asked for", "curve");
   if (c.reliability_points < 2) return BadInput("must be >= 2", "reliability_points");
   for (auto [q, name] : {std::pair{c.q_ul, "q_ul"}, std::pair{c.q_dl, "q_dl"}}) {

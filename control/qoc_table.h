@@ -161,7 +161,7 @@ void Fields(A& a, QocTableConfig& c) {
           "points of the reliability curve");
   a.Field("q_ul", c.q_ul, f::Real(0.0, 1.0), "uplink success probability");
   a.Field("q_dl", c.q_dl, f::Real(0.0, 1.0), "downlink success probability");
-  a.Field("square", c.square_side, f::Real(1e-3, 1e300), "side of the initial square [m]");
+  a.Field("square", c.square_side, f::Real(1e-3, kMaxSquareSide), "side of the initial square [m]");
   a.Field("threads", c.threads, f::Int(0, 4096),
           "worker threads (0: one per core); results do not change");
   a.Field("seed", c.seed, f::Unsigned(), "base seed");

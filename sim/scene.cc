@@ -45,7 +45,8 @@ void SceneFields(A& a, SceneConfig& s) {
             f::Choice<Layout>(
                 {{"uniform", Layout::kUniform}, {"grid", Layout::kGrid}, {"csv", Layout::kCsv}}),
             "uniform (in a square), grid (spacing apart) or csv (file csv, lines x,y)");
-    a.Field("square", r.square, f::Real(1e-3, 1e300), "uniform layout: side of the square [m]");
+    a.Field("square", r.square, f::Real(1e-3, control::kMaxSquareSide),
+            "uniform layout: side of the square [m]");
     a.Field("spacing", r.spacing, f::Real(1e-3, 1e300), "grid layout: spacing [m]");
     a.Field("csv", r.csv, f::Path(), "csv layout: file of x,y lines [m], relative to the scene");
     a.Field("model", r.model,
