@@ -62,6 +62,7 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --sigma 0ms", "--sigma"},
       {"table --method guess", "--method"},
       {"table --method exact --topology random_geometric", "--topology"},
+      {"table --square 1e300", "--square"},
       {"table --method exact --on-loss timeout", "--on-loss"},
       {"stability --gains 0", "--gains"},
       {"stability --on-loss timeout", "--on-loss"},
