@@ -1,5 +1,6 @@
 #include "render/mesh.h"
 
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
@@ -10,9 +11,39 @@
 #include <filesystem>
 
 namespace qocsim::render {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Assimp's file access, confined to regular files inside the mesh's directory: an OBJ's mtllib or
+// a glTF buffer uri cannot name /etc/passwd, a FIFO or a device.
+class ConfinedIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  explicit ConfinedIOSystem(const fs::path& root) : root_(fs::weakly_canonical(root)) {}
+  bool Exists(const char* file) const override {
+    return Allowed(file) && DefaultIOSystem::Exists(file);
+  }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (!Allowed(file) || std::string(mode).find_first_of("wa+") != std::string::npos) {
+      return nullptr;
+    }
+    return DefaultIOSystem::Open(file, mode);
+  }
+
+ private:
+  bool Allowed(const char* file) const {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::path(file), ec);  // symlinks resolved
+    if (ec) return false;
+    const auto [r, q] = std::mismatch(root_.begin(), root_.end(), p.begin(), p.end());
+    return r == root_.end() && fs::is_regular_file(p, ec);
+  }
+  fs::path root_;
+};
+
+}  // namespace
 
 core::Result<Mesh> LoadMesh(const std::string& path, double length, double width, double height) {
-  namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return core::BadInput("no such mesh file", path);
   const auto size = fs::file_size(path, ec);
@@ -30,6 +61,7 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
                           path);
   }
   Assimp::Importer importer;
+  importer.SetIOHandler(new ConfinedIOSystem(fs::absolute(path).parent_path()));  // owned by it
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_GenSmoothNormals | aiProcess_JoinIdenticalVertices |
                 aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);

@@ -166,5 +166,32 @@ TEST(Mesh, BadFilesGiveAClearError) {
   fs::remove(dir / "qocsim_big.stl");
 }
 
+// A glTF's buffer is read only from a regular file beside the mesh: the same one-triangle mesh
+// loads with its buffer next to it, and fails when its uri climbs out to /etc/passwd.
+TEST(Mesh, FilesAMeshNamesStayInItsDirectory) {
+  const fs::path dir = fs::temp_directory_path() / "qocsim_mesh_confined";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const float triangle[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::ofstream(dir / "tri.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(triangle), sizeof triangle);
+  auto gltf = [&](const std::string& uri) {
+    const fs::path p = dir / "tri.gltf";
+    std::ofstream(p) << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+      "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                     "min": [0, 0, 0], "max": [1, 1, 0]}],
+      "bufferViews": [{"buffer": 0, "byteLength": 36}],
+      "buffers": [{"uri": ")" << uri << R"(", "byteLength": 36}]})";
+    return LoadMesh(p.string(), 1, 1, 1);
+  };
+  const auto inside = gltf("tri.bin");
+  EXPECT_TRUE(inside.ok()) << inside.error().What();
+  EXPECT_FALSE(gltf("../../../../../../../../etc/passwd").ok());
+  fs::create_directory_symlink("/etc", dir / "etc");
+  EXPECT_FALSE(gltf("etc/passwd").ok());  // a link out of the directory is outside too
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace qocsim::render
