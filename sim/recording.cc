@@ -87,8 +87,29 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   } catch (const std::exception& e) {
     return core::BadInput(fmt::format("unreadable: {}", e.what()), meta_path);
   }
-  if (r.robots < 1 || (!r.offsets.empty() && static_cast<int>(r.offsets.size()) != r.robots)) {
-    return core::BadInput("inconsistent robot count", meta_path);
+  // Checked like a scene: the renderer divides by these and sizes arrays from them.
+  auto bad = [&](const char* field, const std::string& problem) {
+    return core::BadInput(fmt::format("{}: {}", field, problem), meta_path);
+  };
+  if (r.robots < 1 || r.robots > 1'000'000) return bad("robots", "must be in [1, 1000000]");
+  if (!r.offsets.empty() && static_cast<int>(r.offsets.size()) != r.robots) {
+    return bad("offsets", fmt::format("{} offsets for {} robots", r.offsets.size(), r.robots));
+  }
+  if (r.slot_ns <= 0) return bad("slot_ns", "must be > 0");
+  if (r.period_ns <= 0 || r.period_ns % r.slot_ns != 0) {
+    return bad("period_ns", "must be a positive whole number of slots");
+  }
+  if (r.sample_offset_ns < 0 || r.sample_offset_ns >= r.period_ns) {
+    return bad("sample_offset_ns", "must be in [0, period_ns)");
+  }
+  if (r.pattern.empty() || r.pattern.find_first_not_of("UD") != std::string::npos) {
+    return bad("slot_types", "must be a non-empty string of U and D");
+  }
+  for (const double v : {r.length, r.width, r.height}) {
+    if (!(v > 0.0 && v < 1e3)) return bad("agv_size_m", "sizes must be in (0, 1000) m");
+  }
+  if (!std::isfinite(r.consensus_point.x) || !std::isfinite(r.consensus_point.y)) {
+    return bad("consensus_point", "must be finite");
   }
   const std::string traj_path = dir + "/trajectory.csv";
   auto traj_text = core::ReadInputFile(traj_path, 4096 * core::kMiB, "trajectory.csv");
@@ -96,16 +117,25 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   std::istringstream traj(*traj_text);
   std::string line;
   std::getline(traj, line);  // header
+  int next_robot = 0;
   for (int line_no = 2; std::getline(traj, line); ++line_no) {
     std::istringstream row(line);
     double t, x, y, yaw;
     int robot, lost;
     char c1, c2, c3, c4, c5;
     if (!(row >> t >> c1 >> robot >> c2 >> x >> c3 >> y >> c4 >> yaw >> c5 >> lost) || robot < 0 ||
-        robot >= r.robots) {
+        robot >= r.robots || !std::isfinite(t) || !std::isfinite(x) || !std::isfinite(y) ||
+        !std::isfinite(yaw)) {
       return core::BadInput("expected t_s,robot,x_m,y_m,yaw_rad,lost",
                             fmt::format("{}:{}", traj_path, line_no));
     }
+    if (robot != next_robot) {
+      return core::BadInput(fmt::format("robot {} where robot {} was due (rows in robot order, "
+                                        "every robot at every time)",
+                                        robot, next_robot),
+                            fmt::format("{}:{}", traj_path, line_no));
+    }
+    next_robot = (robot + 1) % r.robots;
     if (robot == 0) {
       Frame f;
       f.t = t;
@@ -123,6 +153,10 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     f.lost[robot] = static_cast<char>(lost != 0);
   }
   if (r.frames.empty()) return core::BadInput("no frames", traj_path);
+  if (next_robot != 0) {
+    return core::BadInput(
+        fmt::format("the last frame stops at robot {} of {}", next_robot, r.robots), traj_path);
+  }
   return r;
 }
 

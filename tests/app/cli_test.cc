@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 namespace {
@@ -325,6 +326,26 @@ TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
   EXPECT_TRUE(fs::exists(frames / "frame_00000.png"));
   EXPECT_TRUE(fs::exists(frames / "frame_00010.png"));
   EXPECT_FALSE(fs::exists(frames / "frame_00011.png"));
+  // A recording is checked like a scene: a zero period (the renderer divides by it) or a
+  // trajectory cut inside a frame is exit 2 naming what is wrong, nothing drawn.
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string meta = read(dir / "recording.json");
+  const std::string traj = read(dir / "trajectory.csv");
+  std::ofstream(dir / "recording.json")
+      << std::regex_replace(meta, std::regex("\"period_ns\": [0-9]+"), "\"period_ns\": 0");
+  const fs::path more = dir / "more";
+  Outcome bad = Qocsim("render " + dir.string() + " --size 160x90 --frames " + more.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("period_ns"), std::string::npos) << bad.output;
+  std::ofstream(dir / "recording.json") << meta;
+  std::ofstream(dir / "trajectory.csv") << traj.substr(0, traj.rfind('\n', traj.size() - 2) + 1);
+  bad = Qocsim("render " + dir.string() + " --size 160x90 --frames " + more.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("last frame"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(more));
 }
 
 TEST(Cli, VideoBadInput) {
