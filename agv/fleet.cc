@@ -53,6 +53,9 @@ class LimitedFleet final : public Fleet {
             pose_[i].y + p_.lookahead * std::sin(pose_[i].yaw)};
   }
   Pose BodyPose(int i) const override { return pose_[i]; }
+  BodyMotion Motion(int i) const override {
+    return {v_[i] * std::cos(pose_[i].yaw), v_[i] * std::sin(pose_[i].yaw), v_[i], w_[i], 0.0, 0.0};
+  }
   int size() const override { return static_cast<int>(pose_.size()); }
 
  private:
@@ -74,6 +77,15 @@ class BulletFleet : public Fleet {
   Pose BodyPose(int i) const override {
     const physics::PlanarState s = world_.State(bodies_[i]);
     return {s.x, s.y, s.yaw};
+  }
+  BodyMotion Motion(int i) const override {
+    const physics::PlanarState s = world_.State(bodies_[i]);
+    return {s.vx,
+            s.vy,
+            std::cos(s.yaw) * s.vx + std::sin(s.yaw) * s.vy,
+            s.wz,
+            s.z - world_.RestHeight(bodies_[i]),
+            world_.Penetration(bodies_[i])};
   }
   int size() const override { return static_cast<int>(bodies_.size()); }
   long collisions() const override { return world_.TotalContacts(); }

@@ -32,6 +32,15 @@ struct Pose {
   double x = 0, y = 0, yaw = 0;
 };
 
+// How a body moves, for checking it against the declared limits and the floor.
+struct BodyMotion {
+  double vx = 0, vy = 0;   // planar velocity of the body's origin [m/s]
+  double forward = 0;      // its component along the heading [m/s]
+  double yaw_rate = 0;     // [rad/s]
+  double lift = 0;         // height above its rest height [m] (0 for kinematic models)
+  double penetration = 0;  // deepest contact in the last step [m]
+};
+
 class Fleet {
  public:
   virtual ~Fleet() = default;
@@ -40,6 +49,7 @@ class Fleet {
   virtual void Step(double dt) = 0;
   virtual Point2 Position(int i) const = 0;  // the controlled (look-ahead) point
   virtual Pose BodyPose(int i) const = 0;
+  virtual BodyMotion Motion(int i) const = 0;
   virtual int size() const = 0;
   virtual long collisions() const { return 0; }
 };

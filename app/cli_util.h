@@ -13,6 +13,10 @@ namespace qocsim::app {
 // same name ("--mcs-table", app/field_flags.h). Leaves an error that names a flag or a file alone.
 core::Error AsFlag(core::Error error);
 
+// Exit codes: 0 done, 2 bad input, 1 a runtime failure or a diverged run, 3 a run that completed
+// with a physical fault (a body left the floor; its outputs are written and flagged).
+inline constexpr int kExitPhysicalFault = 3;
+
 // Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1
 // runtime).
 int ReportError(const core::Error& error);

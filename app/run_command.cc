@@ -128,18 +128,32 @@ int RunScene(const RunOptions& o) {
     if (auto st = RenderRecording(recording, o.video); !st.ok()) return ReportError(st.error());
   }
   const sim::FleetSummary f = sim::Summarise(*result);
+  const agv::AgvParams& agv = scene->robots.agv;
+  const std::string body =
+      scene->robots.model == sim::RobotModel::kIdeal
+          ? ""
+          : fmt::format(
+                "bodies: peak {:.3g} m/s (v_max {:.3g}), {:.3g} m/s^2 (a_max {:.3g}), "
+                "{:.3g} rad/s (omega_max {:.3g}), lift {:.3g} m, penetration {:.3g} m, ",
+                f.peak_body_speed, agv.v_max, f.peak_accel, agv.a_max, f.peak_yaw_rate,
+                agv.omega_max, f.max_lift, f.max_penetration);
+  std::string verdict;
+  if (result->diverged) verdict += ", DIVERGED: " + result->diverged_reason;
+  if (!result->physical_fault.empty()) verdict += ", PHYSICAL FAULT: " + result->physical_fault;
   std::printf(
       "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, energy %.6g commanded / %.6g achieved, "
-      "peak speed %.3g m/s, "
+      "peak speed %.3g m/s, %s"
       "%ld/%ld packets lost (UL %ld, late %ld, DL %ld), %ld collisions, %.2fx real time%s; "
       "wrote %s\n",
       o.scene.c_str(), f.auc, sim::FleetAuc(*result),
       reference ? sim::FleetAuc(*reference) / sim::FleetAuc(*result) : std::nan(""), f.qoc,
-      f.energy, f.achieved_energy, f.peak_speed, f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
-      f.late, f.dl_lost, result->collisions,
-      core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
-      result->diverged ? (", DIVERGED: " + result->diverged_reason).c_str() : "", o.out.c_str());
-  return result->diverged ? 1 : 0;
+      f.energy, f.achieved_energy, f.peak_speed, body.c_str(), f.ul_lost + f.late + f.dl_lost,
+      f.sent, f.ul_lost, f.late, f.dl_lost, result->collisions,
+      core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9), verdict.c_str(),
+      o.out.c_str());
+  // Written either way; the status says the numbers are not a converging planar fleet's.
+  if (result->diverged) return 1;
+  return result->physical_fault.empty() ? 0 : kExitPhysicalFault;
 }
 
 int Validate(const RunOptions& o) {

@@ -2,6 +2,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -35,6 +36,8 @@ struct World::Impl {
   std::vector<std::unique_ptr<btDefaultMotionState>> motions;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   std::set<std::pair<int, int>> touching;  // robot pairs in contact after the last step
+  std::vector<double> rest_z;              // per body handle
+  std::vector<double> penetration;         // per body handle, deepest in the last step [m]
   bool robot_contacts;
 };
 
@@ -71,6 +74,8 @@ int World::AddBox(const BoxSpec& s) {
   const int mask = kFloorGroup | (impl_->robot_contacts ? kRobotGroup : 0);
   impl_->world.addRigidBody(body.get(), kRobotGroup, mask);
   body->setUserIndex(static_cast<int>(impl_->bodies.size()));
+  impl_->rest_z.push_back(s.height / 2);
+  impl_->penetration.push_back(0.0);
   impl_->shapes.push_back(std::move(shape));
   impl_->motions.push_back(std::move(motion));
   impl_->bodies.push_back(std::move(body));
@@ -115,6 +120,8 @@ int World::AddWheeled(const WheeledSpec& w) {
   impl_->world.addRigidBody(chassis.get(), kRobotGroup, mask);
   const int handle = static_cast<int>(impl_->bodies.size());
   chassis->setUserIndex(handle);
+  impl_->rest_z.push_back(w.wheel_radius);
+  impl_->penetration.push_back(0.0);
   btRigidBody* chassis_ptr = chassis.get();
   impl_->shapes.push_back(std::move(compound));
   impl_->shapes.push_back(std::move(box));
@@ -149,6 +156,8 @@ int World::AddWheeled(const WheeledSpec& w) {
     impl_->hinges.push_back(std::move(hinge));
     impl_->motions.push_back(std::move(wheel_motion));
     impl_->bodies.push_back(std::move(wheel));
+    impl_->rest_z.push_back(w.wheel_radius);
+    impl_->penetration.push_back(0.0);
   }
   impl_->shapes.push_back(std::move(wheel_shape));
   impl_->wheels[handle] = {motors[0], motors[1], w.max_wheel_torque};
@@ -178,8 +187,11 @@ PlanarState World::State(int body) const {
   t.getBasis().getEulerZYX(yaw, pitch, roll);
   const btVector3 v = b->getLinearVelocity();
   const btVector3 w = b->getAngularVelocity();
-  return {t.getOrigin().x(), t.getOrigin().y(), yaw, v.x(), v.y(), w.z()};
+  return {t.getOrigin().x(), t.getOrigin().y(), yaw, v.x(), v.y(), w.z(), t.getOrigin().z()};
 }
+
+double World::RestHeight(int body) const { return impl_->rest_z[body]; }
+double World::Penetration(int body) const { return impl_->penetration[body]; }
 
 void World::Step(double dt) {
   for (auto& [chassis, w] : impl_->wheels) {
@@ -189,12 +201,22 @@ void World::Step(double dt) {
   impl_->world.stepSimulation(static_cast<btScalar>(dt), 0);  // exactly one fixed step
 
   std::set<std::pair<int, int>> now;
+  std::fill(impl_->penetration.begin(), impl_->penetration.end(), 0.0);
   const int manifolds = impl_->dispatcher.getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* pm = impl_->dispatcher.getManifoldByIndexInternal(m);
     if (pm->getNumContacts() == 0) continue;
     const auto* a = static_cast<const btCollisionObject*>(pm->getBody0());
     const auto* b = static_cast<const btCollisionObject*>(pm->getBody1());
+    double depth = 0.0;
+    for (int c = 0; c < pm->getNumContacts(); ++c)
+      depth = std::max(depth, -static_cast<double>(pm->getContactPoint(c).getDistance()));
+    for (const btCollisionObject* o : {a, b}) {  // charged to the robot (wheels: their chassis)
+      if (o != impl_->floor.get()) {
+        double& d = impl_->penetration[o->getUserIndex()];
+        d = std::max(d, depth);
+      }
+    }
     if (a == impl_->floor.get() || b == impl_->floor.get()) continue;
     if (a->getUserIndex() == b->getUserIndex()) continue;  // a robot's own parts
     bool touching = false;

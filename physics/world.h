@@ -16,6 +16,7 @@ struct BoxSpec {
 struct PlanarState {
   double x = 0, y = 0, yaw = 0;   // pose
   double vx = 0, vy = 0, wz = 0;  // world-frame velocity, yaw rate
+  double z = 0;                   // height of the body's origin (a planar AGV keeps its spawn z)
 };
 
 // A differential-drive AGV: a chassis resting on two frictionless casters (front and back) and
@@ -47,6 +48,11 @@ class World {
   void SetWheelSpeeds(int chassis, double left, double right);
 
   void Step(double dt);
+  // The body's origin height at spawn: z - RestHeight is how far it left the floor.
+  double RestHeight(int body) const;
+  // The deepest contact of the body (its wheels included) in the last step, with the floor or
+  // another robot [m] (0 if none penetrates).
+  double Penetration(int body) const;
   // Robot-robot contacts that started during the last step.
   int NewContacts() const { return new_contacts_; }
   long TotalContacts() const { return total_contacts_; }

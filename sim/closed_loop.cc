@@ -26,6 +26,7 @@ class ClosedLoop {
         fleet_(std::move(fleet)),
         frames_(su.frame_interval_ns, c_.horizon_ns),
         heading_(s_.n, 0.0),
+        body_forward_(s_.n, 0.0),
         lost_(s_.n, 0),
         samples_(s_.n) {
     out_.robots.resize(s_.n);
@@ -161,8 +162,31 @@ class ClosedLoop {
         o.achieved_energy += speed * speed * dt;
         o.peak_speed = std::max(o.peak_speed, speed);
         if (std::hypot(s_.cx[i], s_.cy[i]) > su_.agv.v_max) o.saturated_s += dt;
+        CheckBody(i, dt);
       }
       RecordFramesUpTo(out_.physics_steps * su_.dt_ns);
+    }
+  }
+
+  // The body against its limits and the floor after a physics step.
+  void CheckBody(int i, double dt) {
+    const agv::BodyMotion m = fleet_->Motion(i);
+    RobotOutcome& o = out_.robots[i];
+    o.peak_body_speed = std::max(o.peak_body_speed, std::hypot(m.vx, m.vy));
+    // The forward speed's change is what a_max limits (v omega turns the velocity, no wheel
+    // accelerates for it).
+    o.peak_accel = std::max(o.peak_accel, std::abs(m.forward - body_forward_[i]) / dt);
+    body_forward_[i] = m.forward;
+    o.peak_yaw_rate = std::max(o.peak_yaw_rate, std::abs(m.yaw_rate));
+    o.max_lift = std::max(o.max_lift, m.lift);
+    o.max_penetration = std::max(o.max_penetration, m.penetration);
+    if (m.lift > kAirborneLift) {
+      o.airborne_s += dt;
+      if (out_.physical_fault.empty()) {
+        out_.physical_fault =
+            fmt::format("robot {} left the floor at t = {:.3f} s ({:.3f} m above its rest height)",
+                        i, core::ToSeconds(out_.physics_steps * su_.dt_ns), m.lift);
+      }
     }
   }
 
@@ -216,8 +240,9 @@ class ClosedLoop {
   control::RunState s_;
   std::unique_ptr<agv::Fleet> fleet_;
   FrameRecorder frames_;
-  std::vector<double> heading_;  // ideal robots face their command
-  std::vector<char> lost_;       // this period's loop failed
+  std::vector<double> heading_;       // ideal robots face their command
+  std::vector<double> body_forward_;  // forward body speeds after the last physics step
+  std::vector<char> lost_;            // this period's loop failed
   std::vector<std::vector<core::Point2>> samples_;
   ClosedLoopResult out_;
 };

@@ -46,8 +46,18 @@ struct RobotOutcome : control::RobotMetrics {
   double achieved_energy = 0;  // integral |x'|^2 of the controlled point [m^2/s]
   double peak_speed = 0;       // of the controlled point [m/s]
   double saturated_s = 0;      // time with the commanded speed above v_max [s] (physics models)
+  // The body against its declared limits and the floor (physics models; 0 for ideal robots).
+  double peak_body_speed = 0;  // planar speed of the body [m/s], against v_max
+  double peak_accel = 0;       // of the forward speed, over one physics step [m/s^2], vs a_max
+  double peak_yaw_rate = 0;    // [rad/s], against omega_max
+  double max_lift = 0;         // highest above its rest height [m]
+  double max_penetration = 0;  // deepest contact with the floor or a robot [m]
+  double airborne_s = 0;       // time more than kAirborneLift above its rest height [s]
   long sent = 0, uplink_lost = 0, late = 0, downlink_lost = 0;
 };
+
+// A body this far above its rest height has left the floor: a physical fault of the run.
+inline constexpr double kAirborneLift = 0.05;  // [m]
 
 struct ClosedLoopResult {
   std::vector<RobotOutcome> robots;  // unstable: the run diverged (not the table's AUC threshold)
@@ -57,6 +67,9 @@ struct ClosedLoopResult {
   bool diverged = false;
   std::string diverged_reason;
   double diverged_at = 0;
+  // Empty, or the first body that left the floor, when and how high: its numbers are not a
+  // planar AGV's.
+  std::string physical_fault;
   std::vector<double> times;               // sample times [s]: every period start, then T
   std::vector<std::vector<double>> delta;  // |delta_i(t)| per sample, per robot
   double wall_s = 0;

@@ -28,6 +28,12 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
   for (const auto& o : r.robots) {
     f.peak_speed = std::max(f.peak_speed, o.peak_speed);
     f.saturation += o.saturated_s;
+    f.peak_body_speed = std::max(f.peak_body_speed, o.peak_body_speed);
+    f.peak_accel = std::max(f.peak_accel, o.peak_accel);
+    f.peak_yaw_rate = std::max(f.peak_yaw_rate, o.peak_yaw_rate);
+    f.max_lift = std::max(f.max_lift, o.max_lift);
+    f.max_penetration = std::max(f.max_penetration, o.max_penetration);
+    f.airborne_s += o.airborne_s;
   }
   const double length = r.times.empty() ? 0.0 : r.times.back();  // T, or when it diverged
   if (length > 0 && !r.robots.empty()) f.saturation /= length * r.robots.size();
@@ -99,6 +105,12 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
                       {"achieved_energy", o.achieved_energy},
                       {"peak_speed_mps", o.peak_speed},
                       {"saturated_s", o.saturated_s},
+                      {"peak_body_speed_mps", o.peak_body_speed},
+                      {"peak_accel_mps2", o.peak_accel},
+                      {"peak_yaw_rate_radps", o.peak_yaw_rate},
+                      {"max_lift_m", o.max_lift},
+                      {"max_penetration_m", o.max_penetration},
+                      {"airborne_s", o.airborne_s},
                       {"settling_time_s", Num(o.settling_time)},
                       {"excluded", o.excluded},
                       {"unstable", o.unstable},
@@ -127,6 +139,17 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
         {"peak_speed_mps", f.peak_speed},
         {"v_max_mps", run.scene.robots.agv.v_max},
         {"saturation_share", f.saturation},
+        // The bodies against the declared limits and the floor (physics models).
+        {"peak_body_speed_mps", f.peak_body_speed},
+        {"peak_accel_mps2", f.peak_accel},
+        {"a_max_mps2", run.scene.robots.agv.a_max},
+        {"peak_yaw_rate_radps", f.peak_yaw_rate},
+        {"omega_max_radps", run.scene.robots.agv.omega_max},
+        {"max_lift_m", f.max_lift},
+        {"max_penetration_m", f.max_penetration},
+        {"airborne_robot_s", f.airborne_s},
+        {"physical_fault",
+         r.physical_fault.empty() ? ordered_json(nullptr) : ordered_json(r.physical_fault)},
         {"settling_time_mean_s", Num(f.settling)},
         {"settled_robots", f.settled},
         {"unstable_robots", f.unstable},

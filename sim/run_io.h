@@ -15,6 +15,9 @@ struct FleetSummary {
   double achieved_energy = 0;  // mean over the included robots [m^2/s]
   double peak_speed = 0;       // the fastest robot's controlled point [m/s]
   double saturation = 0;       // share of robot-time with the command above v_max
+  // The extremes over the robots' bodies (physics models).
+  double peak_body_speed = 0, peak_accel = 0, peak_yaw_rate = 0, max_lift = 0;
+  double max_penetration = 0, airborne_s = 0;  // airborne: summed over the robots [s]
   long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
   int included = 0, unstable = 0, settled = 0;
 };

@@ -11,7 +11,10 @@ controller:
   kappa: 0.004
 network:
   bandwidth: 100MHz
-  pattern: UUDUD
+  # 1000 robots need 2000 UL PRBs and then 2000 DL PRBs within one 10 ms period: 8 UL slots then
+  # 12 DL slots of 273 PRBs carry them (a repeating 5-slot pattern leaves too little DL after
+  # the last uplink).
+  pattern: UUUUUUUUDDDDDDDDDDDD
 scheduler:
   scheme: 2
   table_runs: 20

@@ -150,6 +150,53 @@ TEST(ClosedLoop, AchievedAgainstCommandedMotion) {
   }
 }
 
+// The bodies against their declared limits: the kinematic model meets them exactly, the Bullet
+// wheels within the slip their contacts allow (no collisions), and none leaves the floor.
+TEST(ClosedLoop, BodiesStayWithinTheirLimitsAndOnTheFloor) {
+  ClosedLoopSetup s = MakeSetup(8, control::LoopParams::SingleP(2'000'000, 1.0));
+  s.consensus.kappa = 1.0 / (8 * 0.010);  // saturating commands: every limit is reached
+  s.consensus.horizon_ns = 3 * core::kNsPerS;
+  s.dt_ns = 1'000'000;
+  s.agv.collisions = false;
+  for (const RobotModel model : {RobotModel::kLimited, RobotModel::kWheeled}) {
+    s.model = model;
+    core::RandomLanes rng(1, {});
+    const auto r = RunClosedLoop(s, rng);
+    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r->physical_fault.empty()) << r->physical_fault;
+    const double slack = model == RobotModel::kLimited ? 1e-9 : 0.15;
+    double fastest = 0.0;
+    for (const RobotOutcome& o : r->robots) {
+      fastest = std::max(fastest, o.peak_body_speed);
+      EXPECT_LE(o.peak_body_speed, s.agv.v_max * (1 + slack)) << ToString(model);
+      EXPECT_LE(o.peak_accel, s.agv.a_max * (1 + slack)) << ToString(model);
+      EXPECT_LE(o.peak_yaw_rate, s.agv.omega_max * (1 + slack)) << ToString(model);
+      EXPECT_LT(o.max_lift, 0.005) << ToString(model);
+      EXPECT_EQ(o.airborne_s, 0.0);
+    }
+    EXPECT_GT(fastest, (1 - slack) * s.agv.v_max) << ToString(model);  // the limit is reached
+  }
+}
+
+// A body spawned inside another is thrown off the floor by the contact solver: the run says so.
+TEST(ClosedLoop, ABodyLeavingTheFloorIsAPhysicalFault) {
+  ClosedLoopSetup s = MakeSetup(2, control::LoopParams::SingleP(0, 1.0));
+  s.initial = {{0.0, 0.0}, {0.05, 0.0}};  // two rigid boxes almost on top of each other
+  s.model = RobotModel::kRigid;
+  s.dt_ns = 1'000'000;
+  s.consensus.horizon_ns = core::kNsPerS;
+  core::RandomLanes rng(1, {});
+  const auto r = RunClosedLoop(s, rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NE(r->physical_fault.find("left the floor"), std::string::npos) << r->physical_fault;
+  double lift = 0.0, airborne = 0.0;
+  for (const RobotOutcome& o : r->robots)
+    lift = std::max(lift, o.max_lift), airborne += o.airborne_s;
+  EXPECT_GT(lift, kAirborneLift);
+  EXPECT_GT(airborne, 0.0);
+  EXPECT_GT(std::max(r->robots[0].max_penetration, r->robots[1].max_penetration), 0.01);
+}
+
 // The perfect-network reference: no delay and no loss. A run whose loops already are perfect is
 // its own reference (Q_net = 1); a lossy, delayed one has Q_net < 1 on the same physics.
 TEST(ClosedLoop, PerfectNetworkReference) {

@@ -29,6 +29,27 @@ TEST(Scene, ShippedScenesLoadAndCompile) {
   }
 }
 
+// The shipped physical scenes keep every body on the floor (no body above its rest height plus
+// 5 cm) over their first seconds, where the spawns and the first contacts are, for three seeds.
+TEST(Scene, ShippedPhysicalScenesKeepBodiesOnTheFloor) {
+  for (const auto& [file, horizon] : {std::pair{"formation_80_wheeled.yaml", "3s"},
+                                      std::pair{"benchmark_1000_rigid.yaml", "0.5s"}}) {
+    for (const int seed : {1, 2, 3}) {
+      auto scene = LoadScene(
+          std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + file,
+          {fmt::format("simulation.horizon={}", horizon), fmt::format("simulation.seed={}", seed)});
+      ASSERT_TRUE(scene.ok()) << scene.error().What();
+      auto e = CompileExperiment(*scene, Stage::kLoop);
+      ASSERT_TRUE(e.ok()) << file << " seed " << seed << ": " << e.error().What();
+      const auto r = RunExperiment(*e, scene->robots.model, scene->seed());
+      ASSERT_TRUE(r.ok());
+      EXPECT_TRUE(r->physical_fault.empty())
+          << file << " seed " << seed << ": " << r->physical_fault;
+      for (const auto& o : r->robots) ASSERT_LT(o.max_lift, kAirborneLift) << file;
+    }
+  }
+}
+
 TEST(Scene, ReadsValuesAndResolvesBack) {
   const auto path =
       Write("qocsim_scene_ok.yaml",
