@@ -34,12 +34,13 @@ core::Result<AblationResult> RunAblation(const Experiment& experiment, int seeds
   if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds");
   const std::vector<AblationLevel>& levels = AblationLevels();
   const std::uint64_t seed = experiment.scene.seed();
+  // Work item (level, 2 k + perfect): seed k with the scene's network, then with a perfect one.
   const std::vector<SeedRun> runs = control::RunMonteCarlo<SeedRun>(
-      levels.size(), static_cast<std::size_t>(seeds), 0,
+      levels.size(), 2 * static_cast<std::size_t>(seeds), 0,
       [&](std::size_t l, std::size_t k) {
         Experiment level = experiment;
         level.loop.agv.collisions = levels[l].collisions;
-        return SeedRun{RunExperiment(level, levels[l].model, seed + k)};
+        return SeedRun{RunExperiment(level, levels[l].model, seed + k / 2, 0, k % 2 == 1)};
       },
       progress);
   AblationResult out;
@@ -50,23 +51,35 @@ core::Result<AblationResult> RunAblation(const Experiment& experiment, int seeds
   for (std::size_t l = 0; l < levels.size(); ++l) {
     LevelResult lr;
     lr.level = levels[l];
-    std::vector<double> auc, q, energy, settling;
+    std::vector<double> auc, q, energy, achieved, settling, fleet, perfect, q_net;
     for (int k = 0; k < seeds; ++k) {
-      const auto& r = runs[l * seeds + k].result;
+      const auto& r = runs[l * 2 * seeds + 2 * k].result;
+      const auto& p = runs[l * 2 * seeds + 2 * k + 1].result;
       if (!r.ok()) return r.error();
+      if (!p.ok()) return p.error();
       const FleetSummary f = Summarise(*r);
       auc.push_back(f.auc), q.push_back(f.qoc), energy.push_back(f.energy);
+      achieved.push_back(f.achieved_energy);
       settling.push_back(f.settling);
+      fleet.push_back(FleetAuc(*r));
+      perfect.push_back(FleetAuc(*p));
+      q_net.push_back(perfect.back() / fleet.back());
       lr.collisions_mean += r->collisions;
       lr.real_time_factor += horizon / std::max(r->wall_s, 1e-9);
+      lr.physical_faults += !r->physical_fault.empty() + !p->physical_fault.empty();
+      lr.diverged += r->diverged + p->diverged;
     }
     lr.auc = control::EstimateMean(auc);
     lr.qoc = control::EstimateMean(q);
     lr.energy = control::EstimateMean(energy);
+    lr.achieved_energy = control::EstimateMean(achieved);
     lr.settling = control::EstimateMean(settling);
+    lr.fleet_auc = control::EstimateMean(fleet);
+    lr.fleet_auc_perfect = control::EstimateMean(perfect);
+    lr.q_net = control::EstimateMean(q_net);
     lr.collisions_mean /= seeds;
     lr.real_time_factor /= seeds;
-    lr.first_seed = *runs[l * seeds].result;
+    lr.first_seed = *runs[l * 2 * seeds].result;
     out.levels.push_back(std::move(lr));
   }
   return out;
@@ -75,11 +88,15 @@ core::Result<AblationResult> RunAblation(const Experiment& experiment, int seeds
 std::string AblationCsv(const AblationResult& r) {
   std::string csv =
       "level,auc_mean,auc_ci95,qoc_mean,qoc_ci95,energy_mean,energy_ci95,settling_s,collisions_"
-      "mean,real_time_factor\n";
+      "mean,real_time_factor,achieved_energy_mean,fleet_auc_mean,fleet_auc_ci95,fleet_auc_perfect_"
+      "mean,fleet_auc_perfect_ci95,q_net_mean,q_net_ci95,physical_faults,diverged_runs\n";
   for (const LevelResult& l : r.levels) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", l.level.name, l.auc.mean, l.auc.ci95,
-                       l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95, l.settling.mean,
-                       l.collisions_mean, l.real_time_factor);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", l.level.name,
+                       l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
+                       l.settling.mean, l.collisions_mean, l.real_time_factor,
+                       l.achieved_energy.mean, l.fleet_auc.mean, l.fleet_auc.ci95,
+                       l.fleet_auc_perfect.mean, l.fleet_auc_perfect.ci95, l.q_net.mean,
+                       l.q_net.ci95, l.physical_faults, l.diverged);
   }
   return csv;
 }
@@ -96,6 +113,19 @@ std::string AblationMarkdown(const AblationResult& r) {
         l.level.name, l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
         l.settling.mean, l.collisions_mean, l.real_time_factor);
   }
+  md +=
+      "\n## What the network costs at each level\n\nThe fleet AUC (sum_i J_i / sum_i "
+      "|delta_i(0)|^2) with the scene's network and with a perfect one (no delay, no loss) on the "
+      "same physics and seeds; Q_net = perfect / actual per seed (1: the network costs "
+      "nothing).\n\n| level | fleet AUC, perfect network [s] | fleet AUC, scene's network [s] | "
+      "Q_net | achieved energy | faults | diverged |\n|---|---|---|---|---|---|---|\n";
+  for (const LevelResult& l : r.levels) {
+    md += fmt::format(
+        "| {} | {:.5g} ± {:.2g} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} | {} | {} |\n",
+        l.level.name, l.fleet_auc_perfect.mean, l.fleet_auc_perfect.ci95, l.fleet_auc.mean,
+        l.fleet_auc.ci95, l.q_net.mean, l.q_net.ci95, l.achieved_energy.mean, l.physical_faults,
+        l.diverged);
+  }
   return md;
 }
 
@@ -111,7 +141,16 @@ std::string AblationJson(const AblationResult& r) {
                       {"energy_ci95", Num(l.energy.ci95)},
                       {"settling_s", Num(l.settling.mean)},
                       {"collisions_mean", l.collisions_mean},
-                      {"real_time_factor", l.real_time_factor}});
+                      {"real_time_factor", l.real_time_factor},
+                      {"achieved_energy_mean", Num(l.achieved_energy.mean)},
+                      {"fleet_auc_mean", Num(l.fleet_auc.mean)},
+                      {"fleet_auc_ci95", Num(l.fleet_auc.ci95)},
+                      {"fleet_auc_perfect_mean", Num(l.fleet_auc_perfect.mean)},
+                      {"fleet_auc_perfect_ci95", Num(l.fleet_auc_perfect.ci95)},
+                      {"q_net_mean", Num(l.q_net.mean)},
+                      {"q_net_ci95", Num(l.q_net.ci95)},
+                      {"physical_faults", l.physical_faults},
+                      {"diverged_runs", l.diverged}});
   }
   return ordered_json{{"scene", r.scene}, {"seeds", r.seeds}, {"levels", levels}}.dump(2) + "\n";
 }
