@@ -60,12 +60,33 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
   return pts;
 }
 
+core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s);
+
 core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
                                                       const std::vector<double>& yaw) {
   const RobotsConfig& r = s.robots;
   const int n = s.robots_count();
   std::vector<core::Point2> pts;
   if (r.layout == Layout::kUniform) return UniformLayout(s, yaw);
+  if (r.layout == Layout::kSlots) {
+    // Each robot near its own slot: the disturbance a formation-keeping loop corrects.
+    auto slots = FormationSlots(s);
+    if (!slots.ok()) return slots.error();
+    core::RandomStream rng = control::LayoutStream(s.seed(), 0);
+    for (const core::Point2& slot : *slots) {
+      pts.push_back(
+          {slot.x + rng.Uniform(-r.jitter, r.jitter), slot.y + rng.Uniform(-r.jitter, r.jitter)});
+    }
+    if (HasBodies(s)) {
+      if (auto pair = FirstOverlap(FootprintOf(s), pts, yaw, r.clearance)) {
+        return s.Fail("robots.jitter",
+                      fmt::format("robots {} and {} are closer than robots.clearance = {} m off "
+                                  "their slots",
+                                  pair->first, pair->second, r.clearance));
+      }
+    }
+    return pts;
+  }
   if (r.layout == Layout::kGrid) {
     const int w = static_cast<int>(std::ceil(std::sqrt(n)));
     for (int i = 0; i < n; ++i) {
@@ -114,11 +135,9 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
   return pts;
 }
 
-// Formation slots, handed out by bearing around the centroid so robots do not cross the
-// formation to reach their slot: the k-th robot by initial bearing gets the k-th slot by bearing.
-// Slots are at least SlotPitch apart, so bodies there are clear whatever their headings.
-core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
-                                                const std::vector<core::Point2>& initial) {
+// The formation's slots around the origin, at least SlotPitch apart, so bodies there are clear
+// whatever their headings (empty without a formation).
+core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s) {
   const int n = s.robots_count();
   const double pitch = SlotPitch(FootprintOf(s), s.robots.clearance);
   std::vector<core::Point2> out;
@@ -146,7 +165,18 @@ core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
                      (i / w - (w - 1) / 2.0) * s.formation.spacing});
     }
   }
-  if (out.empty()) return out;
+  return out;
+}
+
+// Formation offsets. Robots that start at the slots (layout slots) keep their own; otherwise
+// slots are handed out by bearing around the centroid so robots do not cross the formation to
+// reach their slot: the k-th robot by initial bearing gets the k-th slot by bearing.
+core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
+                                                const std::vector<core::Point2>& initial) {
+  const int n = s.robots_count();
+  auto slots = FormationSlots(s);
+  if (!slots.ok() || slots->empty() || s.robots.layout == Layout::kSlots) return slots;
+  const std::vector<core::Point2>& out = *slots;
   core::Point2 c;
   for (const auto& p : initial) c.x += p.x / n, c.y += p.y / n;
   auto by_bearing = [](const std::vector<core::Point2>& pts, core::Point2 centre) {
@@ -158,9 +188,9 @@ core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
     });
     return order;
   };
-  const std::vector<int> robots = by_bearing(initial, c), slots = by_bearing(out, {0, 0});
+  const std::vector<int> robots = by_bearing(initial, c), slots_order = by_bearing(out, {0, 0});
   std::vector<core::Point2> assigned(n);
-  for (int k = 0; k < n; ++k) assigned[robots[k]] = out[slots[k]];
+  for (int k = 0; k < n; ++k) assigned[robots[k]] = out[slots_order[k]];
   return assigned;
 }
 

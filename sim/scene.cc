@@ -42,13 +42,18 @@ void SceneFields(A& a, SceneConfig& s) {
     RobotsConfig& r = s.robots;
     a.Field("count", s.scenario.cell.robots, f::Int(2, 1'000'000), "N, the fleet size");
     a.Field("layout", r.layout,
-            f::Choice<Layout>(
-                {{"uniform", Layout::kUniform}, {"grid", Layout::kGrid}, {"csv", Layout::kCsv}}),
-            "uniform (in a square), grid (spacing apart) or csv (file csv, lines x,y)");
+            f::Choice<Layout>({{"uniform", Layout::kUniform},
+                               {"grid", Layout::kGrid},
+                               {"csv", Layout::kCsv},
+                               {"slots", Layout::kSlots}}),
+            "uniform (in a square), grid (spacing apart), csv (file csv, lines x,y) or slots "
+            "(at the formation's slots, jitter off)");
     a.Field("square", r.square, f::Real(1e-3, control::kMaxSquareSide),
             "uniform layout: side of the square [m]");
     a.Field("spacing", r.spacing, f::Real(1e-3, 1e300), "grid layout: spacing [m]");
     a.Field("csv", r.csv, f::Path(), "csv layout: file of x,y lines [m], relative to the scene");
+    a.Field("jitter", r.jitter, f::Real(0.0, 1e3),
+            "slots layout: largest offset from the slot per axis [m] (uniform)");
     a.Field("model", r.model,
             f::Parsed<RobotModel>(ParseRobotModel, [](RobotModel m) { return ToString(m); }),
             "ideal | limited | rigid | wheeled");
@@ -341,6 +346,9 @@ Status CheckScene(const SceneConfig& s) {
   }
   if (rc.layout == Layout::kCsv && rc.csv.empty()) {
     return s.Fail("robots.csv", "layout csv needs a file");
+  }
+  if (rc.layout == Layout::kSlots && s.formation.shape == Formation::kNone) {
+    return s.Fail("robots.layout", "layout slots needs a formation (formation.shape)");
   }
   if (s.horizon_ns() <= 0) return s.Fail("simulation.horizon", "must be > 0");
   if (s.physics_dt_ns <= 0) return s.Fail("simulation.physics_dt", "must be > 0");

@@ -17,7 +17,7 @@
 
 namespace qocsim::sim {
 
-enum class Layout { kUniform, kGrid, kCsv };
+enum class Layout { kUniform, kGrid, kCsv, kSlots };
 enum class Formation { kNone, kCircle, kGrid };
 
 // The fleet: its size is the scenario's (scenario.cell.robots), everything else is here.
@@ -26,6 +26,7 @@ struct RobotsConfig {
   double square = 20.0;  // uniform: side of the square [m]
   double spacing = 2.0;  // grid layout spacing [m]
   std::string csv;       // csv layout: x,y per line [m]
+  double jitter = 0.02;  // slots layout: each robot up to this far from its slot, per axis [m]
   RobotModel model = RobotModel::kIdeal;
   agv::AgvParams agv;           // limits, look-ahead, body, friction, contacts
   double clearance = 0.2;       // physical models: least gap between two bodies at t = 0 [m]

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -22,8 +23,9 @@ std::string Write(const std::string& name, const std::string& text) {
 core::Status LoadAndCompile(const std::string& path);
 
 TEST(Scene, ShippedScenesLoadAndCompile) {
-  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml",
-                        "benchmark_1000_rigid.yaml"}) {
+  for (const char* f :
+       {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml", "benchmark_1000_rigid.yaml",
+        "formation_keeping_80_wheeled.yaml", "rendezvous_80_wheeled_slow.yaml"}) {
     const auto s = LoadAndCompile(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
     EXPECT_TRUE(s.ok()) << f << ": " << (s.ok() ? "" : s.error().What());
   }
@@ -33,6 +35,8 @@ TEST(Scene, ShippedScenesLoadAndCompile) {
 // 5 cm) over their first seconds, where the spawns and the first contacts are, for three seeds.
 TEST(Scene, ShippedPhysicalScenesKeepBodiesOnTheFloor) {
   for (const auto& [file, horizon] : {std::pair{"formation_80_wheeled.yaml", "3s"},
+                                      std::pair{"formation_keeping_80_wheeled.yaml", "1s"},
+                                      std::pair{"rendezvous_80_wheeled_slow.yaml", "1s"},
                                       std::pair{"benchmark_1000_rigid.yaml", "0.5s"}}) {
     for (const int seed : {1, 2, 3}) {
       auto scene = LoadScene(
@@ -48,6 +52,26 @@ TEST(Scene, ShippedPhysicalScenesKeepBodiesOnTheFloor) {
       for (const auto& o : r->robots) ASSERT_LT(o.max_lift, kAirborneLift) << file;
     }
   }
+}
+
+// The slots layout puts every robot within its jitter of its own slot, and keeps that slot.
+TEST(Scene, SlotsLayoutStartsEachRobotNearItsOwnSlot) {
+  const auto path =
+      Write("qocsim_scene_slots.yaml",
+            "robots:\n  count: 12\n  layout: slots\n  jitter: 0.01\n  model: limited\n"
+            "formation:\n  shape: circle\n");
+  auto scene = LoadScene(path);
+  ASSERT_TRUE(scene.ok()) << scene.error().What();
+  auto e = CompileExperiment(*scene, Stage::kModel);
+  ASSERT_TRUE(e.ok()) << e.error().What();
+  ASSERT_EQ(e->offsets.size(), 12u);
+  double largest = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    const double dx = e->initial[i].x - e->offsets[i].x, dy = e->initial[i].y - e->offsets[i].y;
+    EXPECT_LE(std::max(std::abs(dx), std::abs(dy)), 0.01) << "robot " << i;
+    largest = std::max(largest, std::hypot(dx, dy));
+  }
+  EXPECT_GT(largest, 0.001);  // a disturbance, not the slots themselves
 }
 
 TEST(Scene, ReadsValuesAndResolvesBack) {
@@ -93,7 +117,7 @@ TEST(Scene, EveryKeyIsSettableWrittenAndDocumented) {
     const auto set = LoadScene(path, {key + "=" + value});
     EXPECT_TRUE(set.ok()) << key << ": " << (set.ok() ? "" : set.error().What());
   }
-  EXPECT_EQ(count, 56);
+  EXPECT_EQ(count, 57);
   const auto unknown = LoadScene(path, {"robots.colour=red"});
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().where, "--set robots.colour");
@@ -158,7 +182,8 @@ INSTANTIATE_TEST_SUITE_P(
         // A repeated key is named at its second line, with its first.
         BadCase{"robots:\n  count: 4\n  count: 5\n", "first at", 3},
         BadCase{"robots:\n  count: 4\nrobots:\n  count: 5\n", "robots: given twice", 3},
-        BadCase{"robots:\n  count: 4\n? [a, b]\n: 1\n", "plain names", 3}));
+        BadCase{"robots:\n  count: 4\n? [a, b]\n: 1\n", "plain names", 3},
+        BadCase{"robots:\n  layout: slots\n", "needs a formation", 2}));
 
 TEST(Scene, NotYamlOrMissing) {
   EXPECT_FALSE(LoadScene("/nonexistent/scene.yaml").ok());

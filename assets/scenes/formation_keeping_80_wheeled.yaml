@@ -1,0 +1,25 @@
+# Precision formation keeping, where the network matters: 80 wheeled AGVs hold a circle
+# formation, each starting up to 5 mm off its slot (the disturbance), at kappa N tau = 0.4. The
+# corrections need fast, small moves, so the loop's delay and losses show at every physical
+# level: with a perfect network the fleet AUC is 20-29% lower (Q_net 0.71-0.81, 2 seeds). At
+# larger offsets the acceleration limit takes over; at kappa N tau = 1 it saturates outright.
+robots:
+  count: 80
+  layout: slots
+  jitter: 0.005
+  model: wheeled
+formation:
+  shape: circle
+controller:
+  kappa: 0.5
+network:
+  pattern: UUUDD
+  backhaul:
+    sigma: 1ms
+scheduler:
+  scheme: 1
+  table_runs: 100
+simulation:
+  horizon: 3s
+  physics_dt: 1ms
+  seed: 1
