@@ -18,6 +18,7 @@ CommandRunner RegisterPaperCommand(CLI::App& app);
 CommandRunner RegisterRunCommand(CLI::App& app);
 CommandRunner RegisterValidateCommand(CLI::App& app);
 CommandRunner RegisterAblationCommand(CLI::App& app);
+CommandRunner RegisterValidityCommand(CLI::App& app);
 CommandRunner RegisterRenderCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
   CLI::App* ablation =
       app.add_subcommand("ablation", "Physical-effects ablation of a scene over several seeds");
   runners[ablation] = qocsim::app::RegisterAblationCommand(*ablation);
+  CLI::App* validity = app.add_subcommand(
+      "validity", "Where the QoC table predicts the physical AGVs: a map over gain and spread");
+  runners[validity] = qocsim::app::RegisterValidityCommand(*validity);
   CLI::App* render = app.add_subcommand(
       "render", "Render a recorded run again (frames, MP4) without simulating it");
   runners[render] = qocsim::app::RegisterRenderCommand(*render);

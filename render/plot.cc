@@ -91,7 +91,78 @@ void Extent(const Panel& panel, double& x0, double& x1, double& y0, double& y1) 
   }
 }
 
+// Viridis at t in [0, 1], by linear interpolation of five stops.
+std::string Viridis(double t) {
+  static constexpr double kStops[5][3] = {
+      {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}};
+  t = std::clamp(t, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  int rgb[3];
+  for (int c = 0; c < 3; ++c) {
+    rgb[c] = static_cast<int>(std::lround(kStops[i][c] + f * (kStops[i + 1][c] - kStops[i][c])));
+  }
+  return fmt::format("#{:02x}{:02x}{:02x}", rgb[0], rgb[1], rgb[2]);
+}
+
+void DrawHeatmap(const Panel& panel, int ox, int width, int height, std::string& svg) {
+  const Heatmap& h = *panel.heatmap;
+  const double px0 = ox + kLeft, px1 = ox + width - kRight;
+  const double py0 = height - kBottom, py1 = kTop;
+  const std::size_t nc = std::max<std::size_t>(1, h.columns.size());
+  const std::size_t nr = std::max<std::size_t>(1, h.rows.size());
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto scaled = [&](double v) { return h.log_scale ? std::log10(v) : v; };
+  for (double v : h.values) {
+    if (!std::isfinite(v) || (h.log_scale && v <= 0.0)) continue;
+    lo = std::min(lo, scaled(v));
+    hi = std::max(hi, scaled(v));
+  }
+  const double cw = (px1 - px0) / nc, ch = (py0 - py1) / nr;
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    for (std::size_t c = 0; c < h.columns.size(); ++c) {
+      const std::size_t k = r * h.columns.size() + c;
+      const double v = k < h.values.size() ? h.values[k] : std::nan("");
+      const bool ok = std::isfinite(v) && (!h.log_scale || v > 0.0);
+      const double t = ok && hi > lo ? (scaled(v) - lo) / (hi - lo) : 0.5;
+      const double x = px0 + c * cw, y = py0 - (r + 1) * ch;
+      svg += fmt::format("<rect x='{:.2f}' y='{:.2f}' width='{:.2f}' height='{:.2f}' fill='{}'/>",
+                         x, y, cw, ch, ok ? Viridis(t) : "#bbbbbb");
+      svg += fmt::format(
+          "<text x='{:.2f}' y='{:.2f}' text-anchor='middle' font-size='11' fill='{}'>{}</text>\n",
+          x + cw / 2, y + ch / 2 + 4, t > 0.6 ? "#000" : "#fff",
+          ok ? fmt::format("{:.3g}", v) : "–");
+    }
+  }
+  for (std::size_t k = 0; k < h.marked.size() && k < h.values.size(); ++k) {
+    if (!h.marked[k]) continue;
+    const std::size_t r = k / h.columns.size(), c = k % h.columns.size();
+    svg += fmt::format(
+        "<rect x='{:.2f}' y='{:.2f}' width='{:.2f}' height='{:.2f}' fill='none' stroke='#e6194b' "
+        "stroke-width='3'/>\n",
+        px0 + c * cw + 1.5, py0 - (r + 1) * ch + 1.5, cw - 3, ch - 3);
+  }
+  for (std::size_t c = 0; c < h.columns.size(); ++c) {
+    svg += fmt::format("<text x='{:.2f}' y='{}' text-anchor='middle'>{}</text>\n",
+                       px0 + (c + 0.5) * cw, py0 + 16, Escape(h.columns[c]));
+  }
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    svg += fmt::format("<text x='{}' y='{:.2f}' text-anchor='end'>{}</text>\n", px0 - 6,
+                       py0 - (r + 0.5) * ch + 4, Escape(h.rows[r]));
+  }
+  svg += fmt::format("<text x='{}' y='{}' text-anchor='middle' font-weight='bold'>{}</text>\n",
+                     (px0 + px1) / 2, kTop - 14, Escape(panel.title));
+  svg += fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", (px0 + px1) / 2,
+                     height - 14,
+                     Escape(panel.x_label +
+                            (h.mark_legend.empty() ? "" : "   (outlined: " + h.mark_legend + ")")));
+  svg +=
+      fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n",
+                  ox + 18, (py0 + py1) / 2, Escape(panel.y_label));
+}
+
 void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& svg) {
+  if (panel.heatmap) return DrawHeatmap(panel, ox, width, height, svg);
   double x0, x1, y0, y1;
   Extent(panel, x0, x1, y0, y1);
   const Axis ax{x0, x1, false}, ay{y0, y1, panel.log_y};

@@ -1,6 +1,7 @@
 #pragma once
 // Line plots for people, as SVG: one path for every figure qocsim writes (QoC table, per-run
 // disagreement curves, ablation, paper figures). No GL, no data knowledge.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,24 @@ struct Series {
   bool bars = false;  // draw as bars centred on x (bar series of a panel side by side)
 };
 
+// A heatmap drawn in a panel instead of its series: cells over labelled columns (x) and rows
+// (y), coloured by value (viridis, log or linear), each with its value written in it; marked
+// cells get a bold outline (a region, e.g. where an approximation holds).
+struct Heatmap {
+  std::vector<std::string> columns, rows;  // labels, x left to right, y bottom to top
+  std::vector<double> values;              // row-major: values[row * columns.size() + column]
+  std::vector<char> marked;                // empty, or one per value
+  bool log_scale = false;
+  std::string mark_legend;  // what an outlined cell means
+};
+
 struct Panel {
   std::string title, x_label, y_label;
   bool log_y = false;  // non-positive values are dropped on a log axis
   std::vector<Series> series;
   std::vector<std::pair<double, std::string>> x_ticks;  // labelled ticks instead of numbers
   bool y_from_zero = false;                             // linear axis starts at 0 (bars)
+  std::optional<Heatmap> heatmap;                       // drawn instead of the series
 };
 
 struct Figure {

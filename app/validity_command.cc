@@ -1,0 +1,108 @@
+// qocsim validity: where the paper's QoC table predicts the physical AGVs (sim/validity.h).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <memory>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "core/atomic_file.h"
+#include "render/plot.h"
+#include "sim/validity.h"
+
+namespace qocsim::app {
+namespace {
+
+struct ValidityOptions {
+  std::string scene, out = "out/validity", model;
+  std::vector<std::string> set;
+  sim::ValidityConfig config;
+};
+
+// Two heatmaps over (spread, gain): physical / ideal fleet AUC with the validity region
+// outlined, and the physical fleet's Q_net.
+render::Figure ValidityFigure(const sim::ValidityMap& m) {
+  render::Figure fig;
+  fig.title = fmt::format("Validity map of the QoC abstraction: {} ({} robots, {})", m.scene,
+                          m.robots, m.model);
+  render::Heatmap ratio, qnet;
+  for (double s : m.spreads) ratio.columns.push_back(fmt::format("x{:g}", s));
+  for (double g : m.gains) ratio.rows.push_back(fmt::format("{:g}", g));
+  qnet.columns = ratio.columns;
+  qnet.rows = ratio.rows;
+  ratio.log_scale = true;
+  for (const sim::ValidityCell& v : m.cells) {
+    ratio.values.push_back(v.ratio);
+    ratio.marked.push_back(v.ratio <= m.valid_ratio);
+    qnet.values.push_back(v.q_net_physical);
+    qnet.marked.push_back(v.q_net_physical < 0.95);
+  }
+  ratio.mark_legend = fmt::format("ratio <= {:g}: the table predicts the AGVs", m.valid_ratio);
+  qnet.mark_legend = "Q_net < 0.95: the network matters";
+  render::Panel a{
+      "physical / ideal fleet AUC", "initial spread (x the scene's)", "kappa N tau", false, {}};
+  a.heatmap = ratio;
+  render::Panel b{"Q_net of the physical fleet (perfect / scene's network)",
+                  "initial spread (x the scene's)",
+                  "kappa N tau",
+                  false,
+                  {}};
+  b.heatmap = qnet;
+  fig.panels = {a, b};
+  fig.panel_width = 620;
+  fig.height = 460;
+  return fig;
+}
+
+int Validity(const ValidityOptions& o) {
+  std::vector<std::string> overrides = o.set;
+  if (!o.model.empty()) overrides.push_back("robots.model=" + o.model);
+  auto scene = sim::LoadScene(o.scene, overrides);
+  if (!scene.ok()) return ReportError(scene.error());
+  std::fprintf(stderr, "qocsim validity: %zu cells, each its own table and plan...\n",
+               o.config.gains.size() * o.config.spreads.size());
+  auto plan = sim::PrepareValidity(*scene, o.config);
+  if (!plan.ok()) return ReportError(AsFlag(plan.error()));
+  const std::filesystem::path dir(o.out);
+  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  Progress progress("qocsim validity", "runs");
+  auto map = sim::RunValidity(
+      *plan, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  if (!map.ok()) return ReportError(map.error());
+  const std::string md = sim::ValidityMarkdown(*map);
+  core::OutputSet outputs(dir);
+  for (auto st :
+       {outputs.Stage("validity.csv", sim::ValidityCsv(*map)),
+        outputs.Stage("validity.json", sim::ValidityJson(*map)), outputs.Stage("validity.md", md),
+        outputs.Stage("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
+  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  std::printf("%s", md.c_str());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterValidityCommand(CLI::App& app) {
+  auto o = std::make_shared<ValidityOptions>();
+  app.add_option("scene", o->scene, "Scene file (YAML) with a physical model")->required();
+  app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  app.add_option("--gains", o->config.gains, "kappa N tau values (comma-separated)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--spreads", o->config.spreads,
+                 "initial spreads as multiples of the scene's (its square, spacing or jitter)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--seeds", o->config.seeds, "seeds per cell")->capture_default_str();
+  app.add_option("--valid-ratio", o->config.valid_ratio,
+                 "physical / ideal fleet AUC up to which the table predicts the AGVs")
+      ->capture_default_str();
+  app.add_option("--model", o->model, "override the scene's robots.model");
+  app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
+  return [o] { return Validity(*o); };
+}
+
+}  // namespace qocsim::app
