@@ -69,6 +69,11 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"stability --on-loss timeout", "--on-loss"},
       {"stability --sigma 0ms", "--sigma"},
       {"table --topology random_geometric --radius 0", "--radius"},
+      {"validity " + std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d2.yaml",
+       "robots.model"},
+      {"validity " + std::string(QOCSIM_SOURCE_DIR) +
+           "/assets/scenes/formation_keeping_80_wheeled.yaml --gains 0.1,-1",
+       "--gains"},
   };
   for (const auto& c : cases) {
     const Outcome o = Qocsim(c.args + " --out " + dir.string());
