@@ -187,6 +187,67 @@ class WheeledFleet final : public BulletFleet {
   double track_ = 0.5;
 };
 
+// Differential-drive AGVs as one Bullet body each (contacts with the floor and each other)
+// driven by a tyre model instead of hinged wheel bodies: each wheel's motor holds its surface
+// speed on the speed/acceleration profile, and the ground force at its contact follows the slip
+// between that surface and the ground, linear up to kSlipRef and then at the friction limit mu N
+// on the friction circle, capped by the motor's torque. No wheel bodies and no hinge
+// constraints, so the solver carries one body per AGV.
+class TyreFleet final : public BulletFleet {
+ public:
+  TyreFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
+      : BulletFleet(p, points.size()), v_(points.size()), w_(points.size()) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      physics::BoxSpec b;
+      b.length = p.length;
+      b.width = p.width;
+      b.height = p.height;
+      b.mass = p.mass;
+      b.x = points[i].x - p.lookahead * std::cos(yaw[i]);
+      b.y = points[i].y - p.lookahead * std::sin(yaw[i]);
+      b.yaw = yaw[i];
+      b.friction = 0.0;  // the tyre forces below are the only grip
+      bodies_.push_back(world_.AddBox(b));
+    }
+    track_ = std::max(0.1, p.width - 2 * kWheelRadius - 0.02);  // as the hinged wheels
+    max_drive_ = 1.5 * p.mass * p.a_max;  // per wheel: the hinged motors' torque / radius
+  }
+  void Step(double dt) override {
+    const double alpha_max = 2.0 * p_.a_max / p_.width;
+    const double load = p_.mass * 9.81 / 2;  // per wheel: the casters carry none
+    const double grip = p_.friction * load, stiffness = grip / kSlipRef;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const physics::PlanarState s = world_.State(bodies_[i]);
+      double v_ref, w_ref;
+      LookaheadToUnicycle(cmd_[i], s.yaw, p_.lookahead, v_ref, w_ref);
+      v_[i] = Toward(v_[i], Clamp(v_ref, p_.v_max), p_.a_max * dt);
+      w_[i] = Toward(w_[i], Clamp(w_ref, p_.omega_max), alpha_max * dt);
+      const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
+      double fx = 0, fy = 0, tz = 0;
+      for (const double side : {+1.0, -1.0}) {  // left wheel at +y in the body frame
+        const double surface = v_[i] - side * w_[i] * track_ / 2;  // turning left: left slower
+        const double rx = -sn * side * track_ / 2, ry = c * side * track_ / 2;
+        const double vcx = s.vx - s.wz * ry, vcy = s.vy + s.wz * rx;  // the contact's velocity
+        double f_long = stiffness * (surface - (c * vcx + sn * vcy));
+        double f_lat = -stiffness * (-sn * vcx + c * vcy);
+        const double f = std::hypot(f_long, f_lat);
+        if (f > grip) f_long *= grip / f, f_lat *= grip / f;
+        f_long = Clamp(f_long, max_drive_);
+        const double gx = c * f_long - sn * f_lat, gy = sn * f_long + c * f_lat;
+        fx += gx, fy += gy, tz += rx * gy - ry * gx;
+      }
+      world_.Push(bodies_[i], fx, fy, tz);
+    }
+    world_.Step(dt);
+  }
+
+ private:
+  static constexpr double kWheelRadius = 0.1;
+  static constexpr double kSlipRef = 0.05;  // [m/s] slip at which a tyre reaches mu N
+  std::vector<double> v_, w_;
+  double track_ = 0.5, max_drive_ = 0.0;
+};
+
 }  // namespace
 
 void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, double& omega) {
@@ -208,6 +269,8 @@ core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& 
       return std::unique_ptr<Fleet>(std::make_unique<RigidFleet>(p, points, yaw));
     case FleetKind::kWheeled:
       return std::unique_ptr<Fleet>(std::make_unique<WheeledFleet>(p, points, yaw));
+    case FleetKind::kTyre:
+      return std::unique_ptr<Fleet>(std::make_unique<TyreFleet>(p, points, yaw));
   }
   return core::BadInput("unknown AGV model", "robots.model");
 }

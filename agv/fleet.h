@@ -26,7 +26,7 @@ struct AgvParams {
   bool collisions = true;  // robot-robot contacts
 };
 
-enum class FleetKind { kLimited, kRigid, kWheeled };
+enum class FleetKind { kLimited, kRigid, kWheeled, kTyre };
 
 struct Pose {
   double x = 0, y = 0, yaw = 0;

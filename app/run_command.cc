@@ -263,7 +263,8 @@ CommandRunner RegisterRunCommand(CLI::App& app) {
   app.add_option("scene", o->scene, "Scene file (YAML)")->required();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   app.add_option("--seed", o->seed, "Override simulation.seed");
-  app.add_option("--model", o->model, "Override robots.model: ideal | limited | rigid | wheeled");
+  app.add_option("--model", o->model,
+                 "Override robots.model: ideal | limited | rigid | wheeled | tyre");
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
   app.add_flag("--no-reference", o->no_reference,
                "Skip the perfect-network run behind Q_net (halves the time of physical runs)");

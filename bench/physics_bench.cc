@@ -1,7 +1,10 @@
-// Physics cost per AGV-step and real-time factor at 1 kHz, for rigid and wheeled fleets of 80,
-// 500 and 1000 AGVs, beside the Bullet world stepping the same bodies with constant inputs
-// (no tracking controller, no look-ahead map: the baseline). Robots start on a 2 m grid and
-// drive toward its centre, so contacts build up as in a rendezvous.
+// Physics cost per AGV-step and real-time factor at 1 kHz, for rigid, hinged-wheel and tyre
+// fleets of 80, 500 and 1000 AGVs. Robots start on a 2 m grid facing its centre and drive
+// toward it, so contacts build up as in a rendezvous. Baselines, on the same workload in the
+// same run: for rigid and wheeled, the Bullet world stepping the same bodies with constant
+// inputs toward the centre (no tracking controller, no look-ahead map); for tyre, the hinged-wheel
+// fleet it replaces.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +18,13 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// Headings toward the grid's centre.
+std::vector<double> Inward(const std::vector<core::Point2>& pts) {
+  std::vector<double> yaw;
+  for (const auto& p : pts) yaw.push_back(std::atan2(-p.y, -p.x));
+  return yaw;
+}
+
 std::vector<core::Point2> Grid(int n) {
   const int w = static_cast<int>(std::ceil(std::sqrt(n)));
   std::vector<core::Point2> p;
@@ -24,7 +34,7 @@ std::vector<core::Point2> Grid(int n) {
 
 double TimeFleet(agv::FleetKind kind, int n, int steps) {
   const auto pts = Grid(n);
-  auto made = agv::MakeFleet(kind, {}, pts, std::vector<double>(n, 0.0));
+  auto made = agv::MakeFleet(kind, {}, pts, Inward(pts));
   std::unique_ptr<agv::Fleet> fleet = std::move(made.value());
   const auto start = Clock::now();
   for (int k = 0; k < steps; ++k) {
@@ -36,16 +46,17 @@ double TimeFleet(agv::FleetKind kind, int n, int steps) {
 
 double TimeBaseline(agv::FleetKind kind, int n, int steps) {
   const auto pts = Grid(n);
+  const auto yaw = Inward(pts);
   physics::World world(true);
   std::vector<int> bodies;
-  for (const auto& p : pts) {
+  for (std::size_t i = 0; i < pts.size(); ++i) {
     if (kind == agv::FleetKind::kRigid) {
       physics::BoxSpec b;
-      b.x = p.x, b.y = p.y;
+      b.x = pts[i].x, b.y = pts[i].y, b.yaw = yaw[i];
       bodies.push_back(world.AddBox(b));
     } else {
       physics::WheeledSpec w;
-      w.chassis.x = p.x, w.chassis.y = p.y;
+      w.chassis.x = pts[i].x, w.chassis.y = pts[i].y, w.chassis.yaw = yaw[i];
       w.track = 0.36;
       bodies.push_back(world.AddWheeled(w));
     }
@@ -54,7 +65,11 @@ double TimeBaseline(agv::FleetKind kind, int n, int steps) {
   for (int k = 0; k < steps; ++k) {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       if (kind == agv::FleetKind::kRigid) {
-        world.Push(bodies[i], -20.0 * pts[i].x, -20.0 * pts[i].y, 0.0);
+        // m a_max toward the centre, damped to v_max: the fleet's speeds and pile-up.
+        const physics::PlanarState st = world.State(bodies[i]);
+        const double r = std::max(1e-9, std::hypot(pts[i].x, pts[i].y));
+        world.Push(bodies[i], -67.0 * pts[i].x / r - 44.7 * st.vx,
+                   -67.0 * pts[i].y / r - 44.7 * st.vy, 0.0);
       } else {
         world.SetWheelSpeeds(bodies[i], 5.0, 5.0);
       }
@@ -68,16 +83,23 @@ double TimeBaseline(agv::FleetKind kind, int n, int steps) {
 
 int main() {
   std::printf(
-      "model,agvs,step_ms,us_per_agv_step,real_time_factor_1khz,baseline_step_ms,ratio_to_"
-      "baseline\n");
-  for (auto kind : {agv::FleetKind::kRigid, agv::FleetKind::kWheeled}) {
+      "model,agvs,step_ms,us_per_agv_step,real_time_factor_1khz,baseline,baseline_step_ms,"
+      "speedup_over_baseline\n");
+  const struct {
+    const char* name;
+    agv::FleetKind kind;
+  } models[] = {{"rigid", agv::FleetKind::kRigid},
+                {"wheeled", agv::FleetKind::kWheeled},
+                {"tyre", agv::FleetKind::kTyre}};
+  for (const auto& m : models) {
     for (int n : {80, 500, 1000}) {
       const int steps = n <= 80 ? 2000 : 500;
-      const double fleet = TimeFleet(kind, n, steps);
-      const double base = TimeBaseline(kind, n, steps);
-      std::printf("%s,%d,%.4f,%.3f,%.2f,%.4f,%.3f\n",
-                  kind == agv::FleetKind::kRigid ? "rigid" : "wheeled", n, fleet * 1e3,
-                  fleet * 1e6 / n, 0.001 / fleet, base * 1e3, fleet / base);
+      const double fleet = TimeFleet(m.kind, n, steps);
+      const bool tyre = m.kind == agv::FleetKind::kTyre;
+      const double base =
+          tyre ? TimeFleet(agv::FleetKind::kWheeled, n, steps) : TimeBaseline(m.kind, n, steps);
+      std::printf("%s,%d,%.4f,%.3f,%.2f,%s,%.4f,%.3f\n", m.name, n, fleet * 1e3, fleet * 1e6 / n,
+                  0.001 / fleet, tyre ? "wheeled fleet" : "plain Bullet", base * 1e3, base / fleet);
     }
   }
   return 0;

@@ -253,6 +253,8 @@ agv::FleetKind FleetKindOf(RobotModel model) {
       return agv::FleetKind::kLimited;
     case RobotModel::kRigid:
       return agv::FleetKind::kRigid;
+    case RobotModel::kTyre:
+      return agv::FleetKind::kTyre;
     default:
       return agv::FleetKind::kWheeled;
   }
@@ -264,7 +266,8 @@ namespace {
 constexpr core::EnumName<RobotModel> kModelNames[] = {{RobotModel::kIdeal, "ideal"},
                                                       {RobotModel::kLimited, "limited"},
                                                       {RobotModel::kRigid, "rigid"},
-                                                      {RobotModel::kWheeled, "wheeled"}};
+                                                      {RobotModel::kWheeled, "wheeled"},
+                                                      {RobotModel::kTyre, "tyre"}};
 }  // namespace
 
 const char* ToString(RobotModel model) { return core::NameOf(kModelNames, model); }

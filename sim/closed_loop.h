@@ -20,6 +20,7 @@ enum class RobotModel {
   kLimited,  // unicycle through the look-ahead mapping, speed and acceleration limits
   kRigid,    // Bullet rigid body tracking (v, omega) with a force/torque controller
   kWheeled,  // Bullet chassis with two motor-driven wheels and casters
+  kTyre,     // one Bullet body per AGV driven by a wheel-ground tyre-force model
 };
 const char* ToString(RobotModel model);
 core::Result<RobotModel> ParseRobotModel(const std::string& text);

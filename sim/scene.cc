@@ -56,7 +56,7 @@ void SceneFields(A& a, SceneConfig& s) {
             "slots layout: largest offset from the slot per axis [m] (uniform)");
     a.Field("model", r.model,
             f::Parsed<RobotModel>(ParseRobotModel, [](RobotModel m) { return ToString(m); }),
-            "ideal | limited | rigid | wheeled");
+            "ideal | limited | rigid | wheeled | tyre");
     a.Field("v_max", r.agv.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
     a.Field("a_max", r.agv.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
     a.Field("omega_max", r.agv.omega_max, f::Real(1e-6, 1e300), "yaw-rate limit [rad/s]");

@@ -63,7 +63,7 @@ TEST_P(StepResponse, TurnsTowardALateralCommand) {
 
 INSTANTIATE_TEST_SUITE_P(Models, StepResponse,
                          ::testing::Values(FleetKind::kLimited, FleetKind::kRigid,
-                                           FleetKind::kWheeled));
+                                           FleetKind::kWheeled, FleetKind::kTyre));
 
 TEST(RigidFleet, CountsCollisionsOnlyWhenContactsAreOn) {
   for (bool contacts : {true, false}) {
@@ -84,6 +84,81 @@ TEST(RigidFleet, CountsCollisionsOnlyWhenContactsAreOn) {
       EXPECT_GT(fleet->BodyPose(0).x, fleet->BodyPose(1).x);  // ghosts pass each other
     }
   }
+}
+
+// The tyre model (one body, wheel-ground forces from slip) against the hinged-wheel model on
+// the same manoeuvres: straight-line acceleration on a grippy and on a slippery floor (where
+// friction, not a_max, limits it), turning toward a lateral command and at the yaw-rate limit,
+// and a head-on collision. Tolerances: 5% of the value (+ 0.02 absolute).
+struct Trace {
+  std::vector<double> forward, yaw, yaw_rate;
+};
+
+Trace Drive(FleetKind kind, AgvParams p, core::Point2 command, int steps) {
+  auto fleet = Make(kind, {{0.3, 0.0}}, {0.0}, p);
+  Trace t;
+  for (int k = 1; k <= steps; ++k) {
+    fleet->SetCommand(0, command);
+    fleet->Step(0.001);
+    if (k % 250 == 0) {
+      const BodyMotion m = fleet->Motion(0);
+      t.forward.push_back(m.forward);
+      t.yaw.push_back(fleet->BodyPose(0).yaw);
+      t.yaw_rate.push_back(m.yaw_rate);
+    }
+  }
+  return t;
+}
+
+void ExpectClose(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_NEAR(a[k], b[k], 0.05 * std::abs(b[k]) + 0.02)
+        << what << " at " << 0.25 * (k + 1) << " s";
+  }
+}
+
+TEST(TyreFleet, MatchesTheHingedWheelsOnTheSameManoeuvres) {
+  for (const double friction : {0.8, 0.05}) {  // 0.05 g = 0.49 m/s^2 < a_max: friction-limited
+    AgvParams p;
+    p.friction = friction;
+    const Trace hinge = Drive(FleetKind::kWheeled, p, {3.0, 0.0}, 2000);
+    const Trace tyre = Drive(FleetKind::kTyre, p, {3.0, 0.0}, 2000);
+    ExpectClose(tyre.forward, hinge.forward, friction > 0.5 ? "speed, grip" : "speed, slip");
+    if (friction < 0.5) {
+      EXPECT_LT(tyre.forward[3], 0.6);  // 1 s at about mu g
+    }
+  }
+  for (const core::Point2 lateral : {core::Point2{0.0, 0.5}, core::Point2{0.0, 1.2}}) {
+    const Trace hinge = Drive(FleetKind::kWheeled, {}, lateral, 2000);
+    const Trace tyre = Drive(FleetKind::kTyre, {}, lateral, 2000);
+    ExpectClose(tyre.yaw, hinge.yaw, "yaw");
+    ExpectClose(tyre.forward, hinge.forward, "speed while turning");
+    for (double w : tyre.yaw_rate) EXPECT_LE(std::abs(w), 2.0 * 1.02);  // omega_max
+  }
+  // At 1.2 m/s sideways the look-ahead map asks for 4 rad/s: both turn at the 2 rad/s limit.
+  double hinge_peak = 0, tyre_peak = 0;
+  for (double w : Drive(FleetKind::kWheeled, {}, {0.0, 1.2}, 1000).yaw_rate)
+    hinge_peak = std::max(hinge_peak, std::abs(w));
+  for (double w : Drive(FleetKind::kTyre, {}, {0.0, 1.2}, 1000).yaw_rate)
+    tyre_peak = std::max(tyre_peak, std::abs(w));
+  EXPECT_NEAR(hinge_peak, 2.0, 0.1);
+  EXPECT_NEAR(tyre_peak, 2.0, 0.1);
+  // Head on: both stop against each other, nose to nose, without passing through.
+  double gap[2];
+  for (int m = 0; m < 2; ++m) {
+    auto fleet = Make(m == 0 ? FleetKind::kWheeled : FleetKind::kTyre, {{-1.2, 0.0}, {1.2, 0.0}},
+                      {0.0, M_PI});
+    for (int k = 0; k < 4000; ++k) {
+      fleet->SetCommand(0, {1.0, 0.0});
+      fleet->SetCommand(1, {-1.0, 0.0});
+      fleet->Step(0.001);
+    }
+    EXPECT_GE(fleet->collisions(), 1);
+    gap[m] = fleet->BodyPose(1).x - fleet->BodyPose(0).x;
+    EXPECT_GT(gap[m], AgvParams{}.length - 0.02);
+  }
+  EXPECT_NEAR(gap[1], gap[0], 0.05);
 }
 
 TEST(RigidFleet, TwoFreshWorldsGiveIdenticalBits) {
