@@ -52,7 +52,9 @@ TEST(LegalInitialStates, NoOverlapForEveryLayoutOver100Seeds) {
     for (const auto& [path, set] :
          {std::pair{base, std::vector<std::string>{s}},
           std::pair{base, std::vector<std::string>{s, "robots.layout=grid", "robots.spacing=1.9"}},
-          std::pair{csv_scene, std::vector<std::string>{s}}}) {
+          std::pair{csv_scene, std::vector<std::string>{s}},
+          std::pair{base, std::vector<std::string>{s, "robots.layout=slots", "robots.jitter=0.3",
+                                                   "formation.shape=circle"}}}) {
       const auto e = Compile(path, set);
       ASSERT_TRUE(e.ok()) << (e.ok() ? "" : e.error().What()) << " " << path;
       EXPECT_FALSE(FirstOverlap(kMir, e->initial, e->yaw, 0.2)) << "seed " << seed;
