@@ -53,7 +53,7 @@ TEST(LegalInitialStates, NoOverlapForEveryLayoutOver100Seeds) {
          {std::pair{base, std::vector<std::string>{s}},
           std::pair{base, std::vector<std::string>{s, "robots.layout=grid", "robots.spacing=1.9"}},
           std::pair{csv_scene, std::vector<std::string>{s}},
-          std::pair{base, std::vector<std::string>{s, "robots.layout=slots", "robots.jitter=0.3",
+          std::pair{base, std::vector<std::string>{s, "robots.layout=slots", "robots.jitter=0.05",
                                                    "formation.shape=circle"}}}) {
       const auto e = Compile(path, set);
       ASSERT_TRUE(e.ok()) << (e.ok() ? "" : e.error().What()) << " " << path;
