@@ -139,7 +139,11 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
 // whatever their headings (empty without a formation).
 core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s) {
   const int n = s.robots_count();
-  const double pitch = SlotPitch(FootprintOf(s), s.robots.clearance);
+  // Robots that start off their slots (layout slots) keep their clearance: up to jitter per
+  // axis each, so neighbours 2 sqrt(2) jitter further apart.
+  const double jitter =
+      s.robots.layout == Layout::kSlots ? 2 * std::sqrt(2.0) * s.robots.jitter : 0;
+  const double pitch = SlotPitch(FootprintOf(s), s.robots.clearance) + jitter;
   std::vector<core::Point2> out;
   if (s.formation.shape == Formation::kCircle) {
     // Default radius: neighbouring slots one pitch apart.
