@@ -9,10 +9,12 @@
 #include <string>
 
 #include "app/commands.h"
+#include "core/cleanup.h"
 
 int main(int argc, char** argv) {
   // A child that stops reading (ffmpeg failing) is an error reported by the write, not a signal.
   std::signal(SIGPIPE, SIG_IGN);
+  qocsim::core::InstallInterruptCleanup();  // SIGINT/SIGTERM leave no staged file behind
   std::string command_line = "qocsim";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
 

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "core/cleanup.h"
+
 namespace qocsim::core {
 namespace fs = std::filesystem;
 namespace {
@@ -51,13 +53,20 @@ Status WriteFileAtomically(const fs::path& path, std::string_view content) {
 
 OutputSet::~OutputSet() {
   std::error_code ec;
-  for (const auto& [tmp, final_path] : staged_) fs::remove(tmp, ec);
+  for (const auto& [tmp, final_path] : staged_) {
+    fs::remove(tmp, ec);
+    ReleaseTemporary(tmp.string());
+  }
 }
 
 Status OutputSet::Stage(const std::string& name, std::string_view content) {
   const fs::path final_path = dir_ / name;
   const fs::path tmp = TempNameFor(final_path);
-  QOCSIM_TRY(WriteAll(tmp, content));
+  RegisterTemporary(tmp.string());  // an interrupt removes it (core/cleanup.h)
+  if (auto st = WriteAll(tmp, content); !st.ok()) {
+    ReleaseTemporary(tmp.string());
+    return st;
+  }
   staged_.emplace_back(tmp, final_path);
   return Ok{};
 }
@@ -66,6 +75,7 @@ Status OutputSet::Commit() {
   for (const auto& [tmp, final_path] : staged_) {
     std::error_code ec;
     fs::rename(tmp, final_path, ec);
+    ReleaseTemporary(tmp.string());
     if (ec) {
       return RuntimeFailure(fmt::format("cannot rename into place: {}", ec.message()),
                             final_path.string());

@@ -7,12 +7,19 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/cleanup.h"
+
 namespace qocsim::render {
 
 core::Status WritePng(const Image& image, const std::string& path, int compression) {
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) return core::RuntimeFailure("cannot write", path);
+  core::RegisterTemporary(tmp);  // an interrupt removes it
+  struct Release {
+    const std::string& p;
+    ~Release() { core::ReleaseTemporary(p); }
+  } release{tmp};
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png_create_info_struct(png);
   if (setjmp(png_jmpbuf(png))) {
@@ -32,7 +39,10 @@ core::Status WritePng(const Image& image, const std::string& path, int compressi
   }
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fclose(f) != 0) return core::RuntimeFailure("write failed", path);
+  if (std::fclose(f) != 0) {
+    std::remove(tmp.c_str());
+    return core::RuntimeFailure("write failed", path);
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) return core::RuntimeFailure("cannot rename into place", path);

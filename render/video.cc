@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/cleanup.h"
+
 namespace qocsim::render {
 
 core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, int height,
@@ -47,6 +49,8 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
     close(fds[1]);
     return core::RuntimeFailure("cannot start ffmpeg (is it installed?)", path);
   }
+  core::RegisterChild(w.pid_);
+  core::RegisterTemporary(w.tmp_);  // an interrupt stops ffmpeg and removes its file
   w.pipe_ = fdopen(fds[1], "w");
   if (!w.pipe_) {
     close(fds[1]);
@@ -61,10 +65,11 @@ int VideoWriter::Finish() {
   std::fclose(pipe_);
   pipe_ = nullptr;
   int status = 0;
-  while (waitpid(pid_, &status, 0) == -1) {
-    if (errno != EINTR) return -1;
+  pid_t got;
+  while ((got = waitpid(pid_, &status, 0)) == -1 && errno == EINTR) {
   }
-  return status;
+  core::ReleaseChild(pid_);
+  return got == -1 ? -1 : status;
 }
 
 VideoWriter::VideoWriter(VideoWriter&& o) noexcept
@@ -83,6 +88,7 @@ VideoWriter::~VideoWriter() {
     Finish();
     std::error_code ec;
     std::filesystem::remove(tmp_, ec);
+    core::ReleaseTemporary(tmp_);
   }
 }
 
@@ -104,6 +110,7 @@ core::Status VideoWriter::Close() {
     return core::RuntimeFailure("ffmpeg failed to encode the video", path_);
   }
   std::filesystem::rename(tmp_, path_, ec);
+  core::ReleaseTemporary(tmp_);
   if (ec) return core::RuntimeFailure("cannot rename the video into place", path_);
   return core::Ok{};
 }

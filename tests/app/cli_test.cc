@@ -1,7 +1,10 @@
 // The qocsim binary end to end: exit codes, messages, outputs.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -351,6 +354,42 @@ TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("last frame"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(more));
+}
+
+// SIGTERM while the video is encoding: exit 143, ffmpeg stopped, no staged or partial file left
+// and no video under its name.
+TEST(Cli, AnInterruptedRunLeavesNoStagedFile) {
+  const fs::path scene = WriteScene("qocsim_cli_interrupt.yaml", kSmallScene);
+  const fs::path dir = FreshDir("qocsim_cli_interrupt");
+  fs::create_directories(dir);
+  const std::string video = (dir / "v.mp4").string(), tmp = video + ".tmp.mp4";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execl(QOCSIM_BINARY, "qocsim", "run", scene.c_str(), "--out", dir.c_str(), "--video",
+          video.c_str(), "--fps", "60", "--size", "1280x720", "--set", "simulation.horizon=4s",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool encoding = false;
+  for (int k = 0; k < 600 && !encoding; ++k) {  // up to 60 s for the encoder to start
+    encoding = fs::exists(tmp) && fs::file_size(tmp) > 0;
+    if (!encoding) usleep(100'000);
+  }
+  ASSERT_TRUE(encoding) << "the video never started";
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  usleep(300'000);  // ffmpeg's own exit
+  EXPECT_FALSE(fs::exists(tmp));
+  EXPECT_FALSE(fs::exists(video));
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
 }
 
 TEST(Cli, VideoBadInput) {
