@@ -42,6 +42,11 @@ Status EnsureDirectory(const fs::path& dir) {
                                 ec ? ec.message() : "a file of that name exists"),
                     dir.string());
   }
+  // Pre-flight: a directory we cannot write to fails now, not after the whole computation.
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) {
+    return BadInput(fmt::format("cannot write into the output directory: {}", std::strerror(errno)),
+                    dir.string());
+  }
   return Ok{};
 }
 

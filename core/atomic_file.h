@@ -12,7 +12,7 @@ namespace qocsim::core {
 
 Status WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
 
-// Creates the directory (and parents) or says why it cannot.
+// Creates the directory (and parents) and checks that it can be written, or says why not.
 Status EnsureDirectory(const std::filesystem::path& dir);
 
 // A set of files that appear together or not at all: each is staged under a temporary name and

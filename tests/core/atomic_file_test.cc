@@ -1,6 +1,7 @@
 #include "core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <sstream>
@@ -44,6 +45,19 @@ TEST(EnsureDirectory, FailsOnAFile) {
   ASSERT_TRUE(WriteFileAtomically(file, "x").ok());
   EXPECT_FALSE(EnsureDirectory(file).ok());
   fs::remove(file);
+}
+
+// A directory qocsim cannot write into fails at once (before any work), naming it.
+TEST(EnsureDirectory, FailsOnADirectoryItCannotWrite) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root writes anywhere";
+  const fs::path dir = fs::temp_directory_path() / "qocsim_atomic_test_readonly";
+  fs::create_directories(dir);
+  fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
+  const Status st = EnsureDirectory(dir);
+  fs::permissions(dir, fs::perms::owner_all);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().where, dir.string());
+  fs::remove_all(dir);
 }
 
 }  // namespace
