@@ -182,13 +182,23 @@ double Quantile(std::vector<float>& v, double q) {
   return v[k];
 }
 
+}  // namespace
+
+void ApplyAucMax(QocTable& table, double auc_max, double unstable_auc) {
+  table.auc_max = auc_max;
+  for (TableRow& row : table.rows) row.qoc = RobotQoc(row.auc_mean, auc_max, unstable_auc);
+}
+
+namespace {
+
 // AUC_max, the largest stable AUC of the table, and every row's QoC from it.
 QocTable FinishTable(const QocTableConfig& c, QocTable table) {
   const double threshold = c.consensus.unstable_auc;
+  double auc_max = 0.0;
   for (const TableRow& row : table.rows) {
-    if (row.auc_mean <= threshold) table.auc_max = std::max(table.auc_max, row.auc_mean);
+    if (row.auc_mean <= threshold) auc_max = std::max(auc_max, row.auc_mean);
   }
-  for (TableRow& row : table.rows) row.qoc = RobotQoc(row.auc_mean, table.auc_max, threshold);
+  ApplyAucMax(table, auc_max, threshold);
   return table;
 }
 

@@ -110,6 +110,10 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& config,
                                             std::shared_ptr<const network::DelayLaw> backhaul = {});
 core::Status ValidateQocTableConfig(const QocTableConfig& config);
 
+// Every row's QoC against `auc_max`: one AUC_max shared by several tables (the largest stable AUC
+// over all of them) makes their Q comparable.
+void ApplyAucMax(QocTable& table, double auc_max, double unstable_auc);
+
 // progress(done, total) is called serialised as runs complete.
 QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress = {});
 core::Result<QocTable> ComputeQocTable(const QocTableConfig& config,

@@ -37,7 +37,13 @@ struct PaperCase {
 
 struct PaperResults {
   std::vector<PaperCase> cases;
+  // Per distribution (d1, d2): the deterministic, reliability and stochastic curves of the
+  // e2e table, for the AUC-curve claim.
+  std::vector<std::pair<std::string, control::QocTable>> curves;
   PaperConfig config;
+  // One AUC_max for the whole evaluation: the largest stable AUC over every table it computed, so
+  // Q is comparable across patterns, distributions and rules.
+  double auc_max = 0.0;
 };
 
 core::Result<PaperResults> RunPaper(
@@ -45,7 +51,8 @@ core::Result<PaperResults> RunPaper(
 
 // A claim of the paper (docs/model.md §10) decided on one evaluation: the paper's words, the test
 // that decides it, the numbers it was decided on, and the verdict.
-enum class Verdict { kHolds, kDoesNotHold };
+// Inconclusive: the noise (the CIs) is larger than the margin by which the test passes or fails.
+enum class Verdict { kHolds, kDoesNotHold, kInconclusive };
 const char* ToString(Verdict verdict);
 
 struct ClaimNumber {
@@ -64,6 +71,7 @@ struct Claim {
   control::AucNormalisation normalisation = control::AucNormalisation::kRobot;
   std::vector<ClaimNumber> numbers;
   Verdict verdict = Verdict::kDoesNotHold;
+  std::string note;  // e.g. how a number compares with the paper's ("exceeds the paper's 32%")
 };
 
 // Every claim under every reliability rule of the evaluation, decided on the paper's per-robot

@@ -75,9 +75,13 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
     return s;
   });
   double included = 0, qoc = 0, auc = 0, energy = 0, unstable = 0;
-  std::vector<double> run_means, costs, spreads;
+  std::vector<double> run_means, costs, spreads, stable_auc, stable_energy;
   out.robot_qoc_sim.assign(n, 0.0);
   for (const RunSummary& s : runs) {
+    if (!s.diverged && s.included > 0) {
+      stable_auc.push_back(s.auc_sum / s.included);
+      stable_energy.push_back(s.energy_sum / s.included);
+    }
     costs.push_back(s.fleet.cost);
     spreads.push_back(s.fleet.delta0_sq);
     included += s.included;
@@ -94,6 +98,17 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
   out.energy_mean = energy / included;
   out.unstable_fraction = unstable / included;
   out.qoc_sim_ci95 = control::EstimateMean(run_means).ci95;
+  out.diverged_share = static_cast<double>(out.diverged_runs) / c.runs;
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  if (!stable_auc.empty()) {
+    out.auc_mean_stable = control::EstimateMean(stable_auc).mean;
+    out.energy_mean_stable = control::EstimateMean(stable_energy).mean;
+    out.auc_median_stable = median(stable_auc);
+    out.energy_median_stable = median(stable_energy);
+  }
   const control::Estimate fleet = control::EstimateRatio(costs, spreads);
   out.fleet_auc_sim = fleet.mean;
   out.fleet_auc_sim_ci95 = fleet.ci95;

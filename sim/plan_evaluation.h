@@ -26,10 +26,17 @@ struct PlanEvaluation {
   double qoc_sim_mean = 0.0;   // mean Q_i over robots and runs
   double qoc_sim_ci95 = 0.0;   // from the run means
   double delay_mean_ms = 0.0;  // mean planned d_e2e
-  double auc_mean = 0.0;
-  double energy_mean = 0.0;
+  double auc_mean = 0.0;       // over every run (infinite when a run diverged)
+  double energy_mean = 0.0;    // idem
   double unstable_fraction = 0.0;
   int diverged_runs = 0;
+  // What survives divergence: the share of runs that diverged, and the AUC and energy (each a
+  // run's mean over its robots) over the runs that did not, mean and median.
+  double diverged_share = 0.0;
+  double auc_mean_stable = std::numeric_limits<double>::quiet_NaN();
+  double auc_median_stable = std::numeric_limits<double>::quiet_NaN();
+  double energy_mean_stable = std::numeric_limits<double>::quiet_NaN();
+  double energy_median_stable = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> robot_qoc_sim;  // per robot, mean over runs
   // The fleet metric (sum_i J_i / sum_i |delta_i(0)|^2, docs/model.md §13), its QoC against the
   // same AUC_max. Predicted: exact moments of the loop with every robot's planned delay and
