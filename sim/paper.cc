@@ -195,8 +195,8 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
         {"q_dl", b.table.q_dl},
         {"backhaul_mean", core::FormatDuration(b.table.backhaul.mean_ns)},
         {"backhaul_bound", network::ToString(b.table.backhaul.bound)},
-        {"allow_split", b.allow_split},
-        {"split_note", b.allow_split ? "a robot's PRBs may be spread over several slots"
+        {"allow_split", b.AllowSplit()},
+        {"split_note", b.AllowSplit() ? "a robot's PRBs may be spread over several slots"
                                      : "each robot's packet in one slot per direction"}}},
       {"auc_max", results_auc_max},
       {"cases", cases},
@@ -514,7 +514,7 @@ std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims)
       network::ToString(r.config.base.cell.method), r.config.base.table.runs, r.config.sim_runs,
       r.config.base.table.seed,
       r.config.sigmas.size() * r.config.rules.size() * r.config.patterns.size(), r.auc_max,
-      r.config.base.allow_split
+      r.config.base.AllowSplit()
           ? "may be split: a robot's PRBs may be spread over several slots (`--split false` "
             "keeps each packet in one slot)"
           : "are not split: each robot's packet is in one slot per direction");

@@ -59,7 +59,7 @@ core::Result<scheduler::SlotProblem> MakeSlotProblem(const ScenarioConfig& c,
                   {m.dimensioning.ul.prb_per_robot, m.dimensioning.dl.prb_per_robot});
   p.qoc = std::move(*lookup);
   p.scheme = c.scheme;
-  p.allow_split = c.allow_split;
+  p.allow_split = c.AllowSplit();
   return p;
 }
 

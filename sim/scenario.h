@@ -12,13 +12,31 @@
 
 namespace qocsim::sim {
 
+// Whether a robot may spread its PRBs over several slots. auto: yes under the rate
+// dimensioning (a data rate, the paper's), no under tbs ("one transport block per slot carries
+// the whole packet").
+enum class SplitMode { kAuto, kYes, kNo };
+
 struct ScenarioConfig {
   network::DimensioningConfig cell;  // robots, bandwidth, mu, period, pattern, MCS, payload
   control::QocTableConfig table;     // consensus, runs, seed, backhaul, q_ul, q_dl
   scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
   scheduler::Scheme scheme = scheduler::Scheme::kMaxQoc;
-  bool allow_split = true;
+  SplitMode split = SplitMode::kAuto;
+  bool AllowSplit() const {
+    return split == SplitMode::kAuto ? cell.method == network::DimensioningMethod::kRate
+                                     : split == SplitMode::kYes;
+  }
 };
+
+template <typename A>
+void SplitField(A& a, SplitMode& split) {
+  a.Field("split", split,
+          core::fields::Choice<SplitMode>(
+              {{"auto", SplitMode::kAuto}, {"true", SplitMode::kYes}, {"false", SplitMode::kNo}}),
+          "a robot may spread its PRBs over several slots: auto (yes for rate, no for tbs "
+          "dimensioning) | true | false");
+}
 
 // A scenario ready to schedule, each part built once: the dimensioned cell, the slot grid, the
 // backhaul law and the QoC table of the reliability rule, compiled (not yet computed).
@@ -71,7 +89,7 @@ void Fields(A& a, ScenarioConfig& c) {
               scheduler::ParseReliabilityRule,
               [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
           "the backhaul deadline: alloc (d_alloc, slot-accurate) | e2e (d_e2e, the paper's table)");
-  a.Field("split", c.allow_split, f::Bool(), "a robot may spread its PRBs over several slots");
+  SplitField(a, c.split);
   a.Field("table_runs", c.table.runs, f::Int(2, 1'000'000'000),
           "Monte-Carlo runs per QoC-table point");
   TableMethodFields(a, c.table);

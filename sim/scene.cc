@@ -103,7 +103,7 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("table_runs", sc.table.runs, f::Int(2, 1'000'000'000),
             "Monte-Carlo runs per QoC-table point behind the plan");
     control::TableMethodFields(a, sc.table);
-    a.Field("split", sc.allow_split, f::Bool(), "a robot may spread its PRBs over several slots");
+    SplitField(a, sc.split);
   });
   a.Section("simulation", [&] {
     a.Field("horizon", sc.table.consensus.horizon_ns, f::Duration(),

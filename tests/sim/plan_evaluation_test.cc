@@ -99,6 +99,20 @@ TEST(EvaluatePlan, ExactFleetPredictionMatchesTheClosedLoop) {
   EXPECT_NEAR(eval->qoc_fleet_exact, (0.1 - eval->fleet_auc_exact) / 0.1, 1e-12);
 }
 
+// Splitting: auto splits under the rate dimensioning (a data rate), not under tbs (one transport
+// block per slot carries the whole packet); an explicit choice wins.
+TEST(Scenario, SplitFollowsTheDimensioningUnlessAsked) {
+  ScenarioConfig c;
+  EXPECT_TRUE(c.AllowSplit());
+  c.cell.method = network::DimensioningMethod::kTbs;
+  EXPECT_FALSE(c.AllowSplit());
+  c.split = SplitMode::kYes;
+  EXPECT_TRUE(c.AllowSplit());
+  c.cell.method = network::DimensioningMethod::kRate;
+  c.split = SplitMode::kNo;
+  EXPECT_FALSE(c.AllowSplit());
+}
+
 TEST(Scenario, PaperCellGivesTwoPrbsAndTheTable) {
   ScenarioConfig c;
   c.table.runs = 3;
