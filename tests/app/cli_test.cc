@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 
@@ -220,10 +222,23 @@ TEST(Cli, PaperWritesEveryCaseAndTheReport) {
   std::stringstream ss;
   ss << report.rdbuf();
   EXPECT_NE(ss.str().find("less control energy than scheme 4"), std::string::npos);
+  // The claims as values: every claim of the paper under both rules and both metrics, each with
+  // a verdict; one AUC_max; the splitting stated.
   std::ifstream results(dir / "results.json");
-  const std::string json((std::istreambuf_iterator<char>(results)), {});
-  EXPECT_NE(json.find("\"id\": \"energy.saving\""), std::string::npos);
-  EXPECT_NE(json.find("\"verdict\": "), std::string::npos);
+  const auto json = nlohmann::json::parse(results);
+  EXPECT_GT(json.at("auc_max").get<double>(), 0.0);
+  EXPECT_TRUE(json.at("parameters").contains("split_note"));
+  std::map<std::string, int> ids;
+  for (const auto& c : json.at("claims")) {
+    ++ids[c.at("id").get<std::string>()];
+    const std::string v = c.at("verdict").get<std::string>();
+    EXPECT_TRUE(v == "holds" || v == "does not hold" || v == "inconclusive") << v;
+  }
+  // Per rule and metric: the AUC curves of d1 and d2, 3 + 4 x 3 + 3 pattern claims, TDD, energy.
+  EXPECT_EQ(ids["auc.curves"], 2 * 2 * 2);
+  EXPECT_EQ(ids["d2.scheme1_best"], 2 * 2 * 3);
+  EXPECT_EQ(ids["energy.saving"], 2 * 2);
+  EXPECT_EQ(json.at("claims").size(), 2u * 2 * (2 + 3 * (1 + 4 + 1) + 2));
   EXPECT_NE(ss.str().find("Rule `alloc`"), std::string::npos);
   EXPECT_NE(ss.str().find("Rule `e2e`"), std::string::npos);
   for (const char* f : {"results.json", "qoc_per_scheme_alloc.svg", "delay_per_robot_e2e.svg",
