@@ -35,6 +35,8 @@ Status WriteAll(const fs::path& path, std::string_view content) {
 }  // namespace
 
 Status EnsureDirectory(const fs::path& dir) {
+  // Every command names its output directory --out; an empty one would name nothing.
+  if (dir.empty()) return BadInput("is an empty path: give a directory", "--out");
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {

@@ -86,6 +86,9 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
     EXPECT_NE(o.output.find(c.must_mention), std::string::npos) << c.args << "\n" << o.output;
     EXPECT_FALSE(fs::exists(dir)) << "bad input must not create outputs: " << c.args;
   }
+  const Outcome empty = Qocsim("table --curve deterministic --out ''");  // an empty directory
+  EXPECT_EQ(empty.code, 2) << empty.output;
+  EXPECT_NE(empty.output.find("--out"), std::string::npos) << empty.output;
 }
 
 TEST(Cli, TableWritesCsvJsonAndFigure) {
