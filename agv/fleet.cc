@@ -65,6 +65,25 @@ class LimitedFleet final : public Fleet {
   std::vector<Point2> cmd_;
 };
 
+// The AGV's body as a Bullet box, its axle `lookahead` behind the controlled point.
+physics::BoxSpec BodyBox(const AgvParams& p, Point2 point, double yaw) {
+  physics::BoxSpec b;
+  b.length = p.length;
+  b.width = p.width;
+  b.height = p.height;
+  b.mass = p.mass;
+  b.x = point.x - p.lookahead * std::cos(yaw);
+  b.y = point.y - p.lookahead * std::sin(yaw);
+  b.yaw = yaw;
+  return b;
+}
+
+// The drive of both wheeled models: wheels inside the footprint, motors with enough force for
+// a_max with margin (the tyres' friction is the real limit).
+constexpr double kWheelRadius = 0.1;  // [m]
+double Track(const AgvParams& p) { return std::max(0.1, p.width - 2 * kWheelRadius - 0.02); }
+double MaxWheelForce(const AgvParams& p) { return 1.5 * p.mass * p.a_max; }  // [N] per wheel
+
 // What the Bullet fleets share: the world, one body per AGV, and reading the controlled point.
 class BulletFleet : public Fleet {
  public:
@@ -103,14 +122,7 @@ class RigidFleet final : public BulletFleet {
   RigidFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
       : BulletFleet(p, points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
-      physics::BoxSpec b;
-      b.length = p.length;
-      b.width = p.width;
-      b.height = p.height;
-      b.mass = p.mass;
-      b.x = points[i].x - p.lookahead * std::cos(yaw[i]);
-      b.y = points[i].y - p.lookahead * std::sin(yaw[i]);
-      b.yaw = yaw[i];
+      physics::BoxSpec b = BodyBox(p, points[i], yaw[i]);
       bodies_.push_back(world_.AddBox(b));
     }
     inertia_z_ = p.mass * (p.length * p.length + p.width * p.width) / 12.0;
@@ -157,10 +169,9 @@ class WheeledFleet final : public BulletFleet {
       s.chassis.yaw = yaw[i];
       s.wheel_radius = kWheelRadius;
       s.wheel_mass = std::max(2.0, p.mass / 30.0);
-      s.track = std::max(0.1, p.width - 2 * kWheelRadius - 0.02);  // wheels inside the footprint
+      s.track = Track(p);
       s.wheel_friction = p.friction;
-      // Enough torque for a_max with margin; the tyres' friction is the real limit.
-      s.max_wheel_torque = 1.5 * p.mass * p.a_max * kWheelRadius;
+      s.max_wheel_torque = MaxWheelForce(p) * kWheelRadius;
       track_ = s.track;
       bodies_.push_back(world_.AddWheeled(s));
     }
@@ -182,7 +193,6 @@ class WheeledFleet final : public BulletFleet {
   }
 
  private:
-  static constexpr double kWheelRadius = 0.1;
   std::vector<double> v_, w_;
   double track_ = 0.5;
 };
@@ -198,19 +208,12 @@ class TyreFleet final : public BulletFleet {
   TyreFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
       : BulletFleet(p, points.size()), v_(points.size()), w_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
-      physics::BoxSpec b;
-      b.length = p.length;
-      b.width = p.width;
-      b.height = p.height;
-      b.mass = p.mass;
-      b.x = points[i].x - p.lookahead * std::cos(yaw[i]);
-      b.y = points[i].y - p.lookahead * std::sin(yaw[i]);
-      b.yaw = yaw[i];
+      physics::BoxSpec b = BodyBox(p, points[i], yaw[i]);
       b.friction = 0.0;  // the tyre forces below are the only grip
       bodies_.push_back(world_.AddBox(b));
     }
-    track_ = std::max(0.1, p.width - 2 * kWheelRadius - 0.02);  // as the hinged wheels
-    max_drive_ = 1.5 * p.mass * p.a_max;  // per wheel: the hinged motors' torque / radius
+    track_ = Track(p);
+    max_drive_ = MaxWheelForce(p);
   }
   void Step(double dt) override {
     const double alpha_max = 2.0 * p_.a_max / p_.width;
@@ -242,7 +245,6 @@ class TyreFleet final : public BulletFleet {
   }
 
  private:
-  static constexpr double kWheelRadius = 0.1;
   static constexpr double kSlipRef = 0.05;  // [m/s] slip at which a tyre reaches mu N
   std::vector<double> v_, w_;
   double track_ = 0.5, max_drive_ = 0.0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -197,7 +198,7 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
         {"backhaul_bound", network::ToString(b.table.backhaul.bound)},
         {"allow_split", b.AllowSplit()},
         {"split_note", b.AllowSplit() ? "a robot's PRBs may be spread over several slots"
-                                     : "each robot's packet in one slot per direction"}}},
+                                      : "each robot's packet in one slot per direction"}}},
       {"auc_max", results_auc_max},
       {"cases", cases},
       {"claims", claims_json},
@@ -518,49 +519,42 @@ std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims)
           ? "may be split: a robot's PRBs may be spread over several slots (`--split false` "
             "keeps each packet in one slot)"
           : "are not split: each robot's packet is in one slot per direction");
-  md +=
-      "## Mean QoC per case\n\n| rule | dist | pattern | scheme 1 | scheme 2 | scheme 3 | scheme 4 "
-      "|\n|---|---|---|---|---|---|---|\n";
-  for (ReliabilityRule rule : r.config.rules) {
-    for (const char* dist : {"d1", "d2"}) {
-      for (const auto& pattern : r.config.patterns) {
-        md += fmt::format("| {} | {} | {} |", scheduler::ToString(rule), dist, pattern);
-        for (int s = 1; s <= 4; ++s) {
-          const PaperCase* c = idx.Get(rule, dist, pattern, s);
-          md +=
-              c ? fmt::format(" {:.4f} ± {:.4f} (pred {:.4f}, {:.2f} ms{}) |", c->eval.qoc_sim_mean,
-                              c->eval.qoc_sim_ci95, c->eval.qoc_pred_mean, c->eval.delay_mean_ms,
-                              c->eval.diverged_share > 0 ? fmt::format(", {:.0f}% of runs diverged",
-                                                                       100 * c->eval.diverged_share)
-                                                         : "")
-                : " – |";
+  // A table of the cases, rule x distribution x pattern by scheme, one cell per case.
+  auto cases_table = [&](const std::string& heading,
+                         const std::function<std::string(const PlanEvaluation&)>& cell) {
+    md += heading +
+          "| rule | dist | pattern | scheme 1 | scheme 2 | scheme 3 | scheme 4 |\n"
+          "|---|---|---|---|---|---|---|\n";
+    for (ReliabilityRule rule : r.config.rules) {
+      for (const char* dist : {"d1", "d2"}) {
+        for (const auto& pattern : r.config.patterns) {
+          md += fmt::format("| {} | {} | {} |", scheduler::ToString(rule), dist, pattern);
+          for (int s = 1; s <= 4; ++s) {
+            const PaperCase* c = idx.Get(rule, dist, pattern, s);
+            md += c ? " " + cell(c->eval) + " |" : " – |";
+          }
+          md += "\n";
         }
-        md += "\n";
       }
     }
-  }
-  md +=
+  };
+  cases_table("## Mean QoC per case\n\n", [](const PlanEvaluation& e) {
+    return fmt::format("{:.4f} ± {:.4f} (pred {:.4f}, {:.2f} ms{})", e.qoc_sim_mean, e.qoc_sim_ci95,
+                       e.qoc_pred_mean, e.delay_mean_ms,
+                       e.diverged_share > 0
+                           ? fmt::format(", {:.0f}% of runs diverged", 100 * e.diverged_share)
+                           : "");
+  });
+  cases_table(
       "\n## Fleet QoC per case: predicted (exact) and simulated\n\n"
       "Q of the fleet AUC sum_i J_i / sum_i |delta_i(0)|^2 against the same AUC_max: predicted "
       "exactly by the moment recursion with every robot's planned delay and reliability and the "
       "rest before the first sample (docs/model.md §13), simulated over the closed-loop runs "
-      "(95% CI). Claims on the fleet metric are decided on the exact value where it exists.\n\n| "
-      "rule | dist | pattern | scheme 1 | scheme 2 | scheme 3 | scheme 4 "
-      "|\n|---|---|---|---|---|---|---|\n";
-  for (ReliabilityRule rule : r.config.rules) {
-    for (const char* dist : {"d1", "d2"}) {
-      for (const auto& pattern : r.config.patterns) {
-        md += fmt::format("| {} | {} | {} |", scheduler::ToString(rule), dist, pattern);
-        for (int s = 1; s <= 4; ++s) {
-          const PaperCase* c = idx.Get(rule, dist, pattern, s);
-          md += c ? fmt::format(" {:.4f} / {:.4f} ± {:.4f} |", c->eval.qoc_fleet_exact,
-                                c->eval.qoc_fleet_sim, c->eval.qoc_fleet_sim_ci95)
-                  : " – |";
-        }
-        md += "\n";
-      }
-    }
-  }
+      "(95% CI). Claims on the fleet metric are decided on the exact value where it exists.\n\n",
+      [](const PlanEvaluation& e) {
+        return fmt::format("{:.4f} / {:.4f} ± {:.4f}", e.qoc_fleet_exact, e.qoc_fleet_sim,
+                           e.qoc_fleet_sim_ci95);
+      });
   md += "\n";
   const std::vector<const Claim*> changed = VerdictChanges(claims);
   md += "## The paper's metric against the fleet metric\n\n";
