@@ -7,7 +7,7 @@
 // robot i's rows depend on its own loop outcome o_i and, through its command, on the outcomes of
 // its neighbours' uplinks. The outcomes are independent across robots and periods, so
 // Sigma = E[v v^T] (5N x 5N) follows an exact recursion: means where two robots differ,
-// own-outcome moments where they coincide (docs/model.md §13). One period costs O(N^2 d) for a
+// own-outcome moments where they coincide (docs/model.md §7). One period costs O(N^2 d) for a
 // graph of degree d, O(N^2) on the complete graph. A slot plan's per-robot delays and
 // reliabilities are covered; on_loss timeout and bursts are not (Monte-Carlo remains).
 #include <vector>

@@ -549,7 +549,7 @@ std::string PaperReport(const PaperResults& r, const std::vector<Claim>& claims)
       "\n## Fleet QoC per case: predicted (exact) and simulated\n\n"
       "Q of the fleet AUC sum_i J_i / sum_i |delta_i(0)|^2 against the same AUC_max: predicted "
       "exactly by the moment recursion with every robot's planned delay and reliability and the "
-      "rest before the first sample (docs/model.md §13), simulated over the closed-loop runs "
+      "rest before the first sample (docs/model.md §10), simulated over the closed-loop runs "
       "(95% CI). Claims on the fleet metric are decided on the exact value where it exists.\n\n",
       [](const PlanEvaluation& e) {
         return fmt::format("{:.4f} / {:.4f} ± {:.4f}", e.qoc_fleet_exact, e.qoc_fleet_sim,

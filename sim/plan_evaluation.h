@@ -38,7 +38,7 @@ struct PlanEvaluation {
   double energy_mean_stable = std::numeric_limits<double>::quiet_NaN();
   double energy_median_stable = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> robot_qoc_sim;  // per robot, mean over runs
-  // The fleet metric (sum_i J_i / sum_i |delta_i(0)|^2, docs/model.md §13), its QoC against the
+  // The fleet metric (sum_i J_i / sum_i |delta_i(0)|^2, docs/model.md §7), its QoC against the
   // same AUC_max. Predicted: exact moments of the loop with every robot's planned delay and
   // reliability and the rest before the first sample (NaN where exactness does not reach).
   // Simulated: over the closed-loop runs, with the delta-method CI.
