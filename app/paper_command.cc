@@ -114,31 +114,30 @@ int RunPaperCommand(const PaperOptions& o) {
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) {
     return ReportError(AsFlag(st.error()));
   }
-  const std::filesystem::path dir(o.out);
-  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim paper", "cases");
   auto results = sim::RunPaper(
       config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!results.ok()) return ReportError(results.error());
-  core::OutputSet outputs(dir);
   const std::vector<sim::Claim> claims = sim::EvaluateClaims(*results);
   std::vector<core::Status> staged{
-      outputs.Stage("results.json", sim::PaperCasesJson(*results, claims)),
-      outputs.Stage("results.csv", sim::PaperCasesCsv(*results)),
-      outputs.Stage("report.md", sim::PaperReport(*results, claims))};
+      outputs->Write("results.json", sim::PaperCasesJson(*results, claims)),
+      outputs->Write("results.csv", sim::PaperCasesCsv(*results)),
+      outputs->Write("report.md", sim::PaperReport(*results, claims))};
   for (auto rule : config.rules) {
     const std::string name = scheduler::ToString(rule);
-    staged.push_back(outputs.Stage("qoc_per_scheme_" + name + ".svg",
+    staged.push_back(outputs->Write("qoc_per_scheme_" + name + ".svg",
                                    render::RenderSvg(QocPerScheme(*results, rule))));
-    staged.push_back(outputs.Stage("delay_per_robot_" + name + ".svg",
+    staged.push_back(outputs->Write("delay_per_robot_" + name + ".svg",
                                    render::RenderSvg(DelayPerRobot(*results, rule))));
-    staged.push_back(outputs.Stage("qoc_vs_pattern_" + name + ".svg",
+    staged.push_back(outputs->Write("qoc_vs_pattern_" + name + ".svg",
                                    render::RenderSvg(QocVsPattern(*results, rule))));
   }
   for (const auto& st : staged) {
     if (!st.ok()) return ReportError(st.error());
   }
-  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   std::printf("wrote %s/results.json, results.csv, report.md and 6 figures (%zu cases)\n",
               o.out.c_str(), results->cases.size());
   return 0;

@@ -118,8 +118,10 @@ int RunScene(const RunOptions& o) {
   if (!run.ok()) return ReportError(run.error());
   if (auto st = ValidateVideoOptions(o.video); !st.ok()) return ReportError(st.error());
   const sim::SceneConfig* scene = &run->scene;
-  const std::filesystem::path dir(o.out);
-  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
+  auto video = VideoTargets::Prepare(o.video, &*outputs);
+  if (!video.ok()) return ReportError(video.error());
   std::fprintf(stderr, "qocsim run: %s: QoC table and slot plan...\n", o.scene.c_str());
   if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
@@ -136,29 +138,32 @@ int RunScene(const RunOptions& o) {
   }
   const sim::Recording recording = sim::MakeRecording(
       run->loop, *result, SlotTypes(run->problem.grid), run->problem.grid.slot_ns());
-  core::OutputSet outputs(dir);
-  for (auto st : {outputs.Stage("trajectory.csv", sim::TrajectoryCsv(recording)),
-                  outputs.Stage("recording.json", sim::RecordingJson(recording))}) {
+  for (auto st : {outputs->Write("trajectory.csv", sim::TrajectoryCsv(recording)),
+                  outputs->Write("recording.json", sim::RecordingJson(recording))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
   for (auto st :
-       {outputs.Stage("metrics.json", sim::MetricsJson(*run, *result, scene->robots.model,
-                                                       reference ? &*reference : nullptr)),
-        outputs.Stage("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
-        outputs.Stage("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
-        outputs.Stage("scene.resolved.yaml", sim::SceneToYaml(*scene)),
-        outputs.Stage("curves.svg",
+       {outputs->Write("metrics.json", sim::MetricsJson(*run, *result, scene->robots.model,
+                                                        reference ? &*reference : nullptr)),
+        outputs->Write("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
+        outputs->Write("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
+        outputs->Write("scene.resolved.yaml", sim::SceneToYaml(*scene)),
+        outputs->Write("curves.svg",
                       render::RenderSvg(CurvesFigure(
                           {{sim::ToString(scene->robots.model), curve}},
                           fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
                                       sim::ToString(scene->robots.model)))))}) {
     if (!st.ok()) return ReportError(st.error());
   }
-  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
-    if (auto st = RenderRecording(recording, o.video); !st.ok()) return ReportError(st.error());
+    if (auto st = RenderRecording(recording, video->staged()); !st.ok()) {
+      return ReportError(st.error());
+    }
+  }
+  for (auto st : {outputs->Publish(), video->Publish()}) {
+    if (!st.ok()) return ReportError(st.error());
   }
   const sim::FleetSummary f = sim::Summarise(*result);
   const agv::AgvParams& agv = scene->robots.agv;
@@ -204,8 +209,8 @@ int Ablation(const RunOptions& o) {
   if (!prepared.ok()) return ReportError(prepared.error());
   if (o.seeds < 2)
     return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.seeds), "--seeds"));
-  const std::filesystem::path dir(o.out);
-  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
   if (auto st = sim::CompileTo(*prepared, sim::Stage::kLoop); !st.ok()) {
     return ReportError(st.error());
   }
@@ -219,16 +224,16 @@ int Ablation(const RunOptions& o) {
     curves.emplace_back(l.level.name, sim::DisagreementCurves(l.first_seed));
   }
   const std::string md = sim::AblationMarkdown(*result);
-  core::OutputSet outputs(dir);
   for (auto stg :
-       {outputs.Stage("ablation.csv", sim::AblationCsv(*result)), outputs.Stage("ablation.md", md),
-        outputs.Stage("ablation.json", sim::AblationJson(*result)),
-        outputs.Stage("ablation.svg", render::RenderSvg(CurvesFigure(
-                                          curves, "Disagreement per effect level (seed 1)"))),
-        outputs.Stage("ablation_network.svg", render::RenderSvg(AblationNetworkFigure(*result)))}) {
+       {outputs->Write("ablation.csv", sim::AblationCsv(*result)),
+        outputs->Write("ablation.md", md), outputs->Write("ablation.json", sim::AblationJson(*result)),
+        outputs->Write("ablation.svg", render::RenderSvg(CurvesFigure(
+                                           curves, "Disagreement per effect level (seed 1)"))),
+        outputs->Write("ablation_network.svg",
+                       render::RenderSvg(AblationNetworkFigure(*result)))}) {
     if (!stg.ok()) return ReportError(stg.error());
   }
-  if (auto stc = outputs.Commit(); !stc.ok()) return ReportError(stc.error());
+  if (auto stc = outputs->Publish(); !stc.ok()) return ReportError(stc.error());
   std::printf("%s", md.c_str());
   return 0;
 }
@@ -240,7 +245,11 @@ int RenderDir(const std::string& dir, const VideoOptions& v) {
   if (auto st = ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
   auto recording = sim::LoadRecording(dir);
   if (!recording.ok()) return ReportError(recording.error());
-  if (auto st = RenderRecording(*recording, v); !st.ok()) return ReportError(st.error());
+  auto targets = VideoTargets::Prepare(v, nullptr);
+  if (!targets.ok()) return ReportError(targets.error());
+  for (auto st : {RenderRecording(*recording, targets->staged()), targets->Publish()}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
   std::printf("rendered %zu frames of %s%s%s\n", recording->frames.size(), dir.c_str(),
               v.video.empty() ? "" : (" to " + v.video).c_str(),
               v.frames_dir.empty() ? "" : (" and " + v.frames_dir).c_str());

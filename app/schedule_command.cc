@@ -30,10 +30,7 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   config.scheme = *scheme;
   if (auto st = sim::ValidateScenario(config); !st.ok()) return ReportError(AsFlag(st.error()));
   const std::filesystem::path out(o.out);
-  if (out.has_parent_path()) {
-    if (auto st = core::EnsureDirectory(out.parent_path()); !st.ok())
-      return ReportError(st.error());
-  }
+  if (auto st = core::CheckOutputFile(out, "--out"); !st.ok()) return ReportError(st.error());
   auto scenario = sim::BuildScenario(config);
   if (!scenario.ok()) return ReportError(scenario.error());
   auto plan = scheduler::Solve(scenario->problem, o.solve);

@@ -70,8 +70,8 @@ int RunStability(StabilityOptions& o, const std::string& command_line) {
   network::DelayLawConfig law = o.config.backhaul;
   law.hi_ns = o.config.period_ns;
   const std::string described = (*network::MakeDelayLaw(law))->Describe();
-  const std::filesystem::path dir(o.out);
-  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
   nlohmann::ordered_json json_rows = nlohmann::ordered_json::array();
   for (const auto& r : *rows) {
     json_rows.push_back({{"gain", r.gain},
@@ -87,13 +87,12 @@ int RunStability(StabilityOptions& o, const std::string& command_line) {
                                                   {"rows", json_rows}}
                                .dump(2) +
                            "\n";
-  core::OutputSet outputs(dir);
   for (auto st :
-       {outputs.Stage("stability.csv", Csv(*rows)), outputs.Stage("stability.json", json),
-        outputs.Stage("stability.svg", render::RenderSvg(Figure(*rows, o.config, described)))}) {
+       {outputs->Write("stability.csv", Csv(*rows)), outputs->Write("stability.json", json),
+        outputs->Write("stability.svg", render::RenderSvg(Figure(*rows, o.config, described)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
-  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   std::printf("wrote %s/stability.csv, stability.json, stability.svg (%zu points)\n", o.out.c_str(),
               rows->size());
   return 0;

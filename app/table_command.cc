@@ -34,20 +34,19 @@ int RunTable(TableOptions& o, const std::string& command_line) {
                  "p < 1 (robots that start near x_C); it grows with --runs. The median and p90 "
                  "are reported beside it; --normalisation fleet is well posed.\n");
   }
-  const std::filesystem::path out_dir(o.out);
-  if (auto st = core::EnsureDirectory(out_dir); !st.ok()) return ReportError(st.error());
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
 
   Progress progress("qocsim table", "runs");
   const control::QocTable table = control::ComputeQocTable(
       *model, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
 
-  core::OutputSet outputs(out_dir);
-  for (auto st : {outputs.Stage("table.csv", control::TableToCsv(table)),
-                  outputs.Stage("table.json", control::TableToJson(table, *config, command_line)),
-                  outputs.Stage("table.svg", render::RenderSvg(TableFigure(table, *config)))}) {
+  for (auto st : {outputs->Write("table.csv", control::TableToCsv(table)),
+                  outputs->Write("table.json", control::TableToJson(table, *config, command_line)),
+                  outputs->Write("table.svg", render::RenderSvg(TableFigure(table, *config)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
-  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   std::printf("wrote %s/table.csv, table.json, table.svg (%zu points, AUC_max %.6g s)\n",
               o.out.c_str(), table.rows.size(), table.auc_max);
   return 0;

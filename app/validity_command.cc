@@ -64,21 +64,20 @@ int Validity(const ValidityOptions& o) {
                o.config.gains.size() * o.config.spreads.size());
   auto plan = sim::PrepareValidity(*scene, o.config);
   if (!plan.ok()) return ReportError(AsFlag(plan.error()));
-  const std::filesystem::path dir(o.out);
-  if (auto st = core::EnsureDirectory(dir); !st.ok()) return ReportError(st.error());
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim validity", "runs");
   auto map = sim::RunValidity(
       *plan, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!map.ok()) return ReportError(map.error());
   const std::string md = sim::ValidityMarkdown(*map);
-  core::OutputSet outputs(dir);
   for (auto st :
-       {outputs.Stage("validity.csv", sim::ValidityCsv(*map)),
-        outputs.Stage("validity.json", sim::ValidityJson(*map)), outputs.Stage("validity.md", md),
-        outputs.Stage("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
+       {outputs->Write("validity.csv", sim::ValidityCsv(*map)),
+        outputs->Write("validity.json", sim::ValidityJson(*map)), outputs->Write("validity.md", md),
+        outputs->Write("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
-  if (auto st = outputs.Commit(); !st.ok()) return ReportError(st.error());
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   std::printf("%s", md.c_str());
   return 0;
 }

@@ -53,6 +53,45 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
   return core::Ok{};
 }
 
+core::Result<VideoTargets> VideoTargets::Prepare(const VideoOptions& o,
+                                                 const core::OutputDir* out) {
+  VideoTargets t;
+  t.staged_ = o;
+  if (!o.video.empty()) {
+    const auto inside = out ? out->StagedPath(o.video) : std::filesystem::path();
+    if (out && inside == out->staging()) {
+      return core::BadInput("is the output directory itself: give a file path", "--video");
+    }
+    if (inside.empty()) {
+      QOCSIM_TRY(core::CheckOutputFile(o.video, "--video"));
+    } else {
+      t.staged_.video = inside.string();
+    }
+  }
+  if (!o.frames_dir.empty()) {
+    const auto inside = out ? out->StagedPath(o.frames_dir) : std::filesystem::path();
+    if (inside.empty()) {
+      auto frames = core::OutputDir::Open(o.frames_dir, "--frames");
+      if (!frames.ok()) return frames.error();
+      t.frames_.emplace(std::move(*frames));
+      t.staged_.frames_dir = t.frames_->staging().string();
+    } else {
+      t.staged_.frames_dir = inside.string();
+    }
+  }
+  if (!t.staged_.video.empty() || !t.staged_.frames_dir.empty()) {
+    // Subdirectories of a staged output (e.g. --video out/videos/a.mp4) exist before ffmpeg opens.
+    const std::filesystem::path video_dir = std::filesystem::path(t.staged_.video).parent_path();
+    std::error_code ec;
+    if (!t.staged_.frames_dir.empty()) std::filesystem::create_directories(t.staged_.frames_dir, ec);
+    if (!ec && !video_dir.empty()) std::filesystem::create_directories(video_dir, ec);
+    if (ec) return core::RuntimeFailure("cannot create: " + ec.message(), o.frames_dir + o.video);
+  }
+  return t;
+}
+
+core::Status VideoTargets::Publish() { return frames_ ? frames_->Publish() : core::Ok{}; }
+
 render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,
                                  render::CameraPreset camera, const std::vector<double>& mean_delta,
                                  double extent) {
@@ -120,7 +159,6 @@ core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
     if (!v.ok()) return v.error();
     video.emplace(std::move(*v));
   }
-  if (!o.frames_dir.empty()) QOCSIM_TRY(core::EnsureDirectory(o.frames_dir));
   for (std::size_t f = 0; f < r.frames.size(); ++f) {
     const render::Image& img = (*renderer)->Draw(SceneOfFrame(r, f, camera, mean_delta, extent));
     if (video) QOCSIM_TRY(video->Add(img));

@@ -2,8 +2,10 @@
 // Frames and videos of a recorded run: the recording turned into render scenes (AGVs coloured
 // by their disagreement, a flash on a lost packet, the meeting point, trails, the live
 // disagreement curve and the slot timeline), drawn off screen, written as PNGs and/or MP4.
+#include <optional>
 #include <string>
 
+#include "core/atomic_file.h"
 #include "core/result.h"
 #include "render/render_scene.h"
 #include "sim/recording.h"
@@ -22,6 +24,21 @@ struct VideoOptions {
 
 // Checks the options (before any simulation).
 core::Status ValidateVideoOptions(const VideoOptions& o);
+
+// Where --video and --frames are written, checked before any work. Inside the command's output
+// directory (`out`, when it has one) they are staged with it and appear with it; outside it,
+// --frames is an output directory of its own (published by Publish()) and --video a file renamed
+// into place when encoded.
+class VideoTargets {
+ public:
+  static core::Result<VideoTargets> Prepare(const VideoOptions& o, const core::OutputDir* out);
+  const VideoOptions& staged() const { return staged_; }  // the options with the paths to write
+  core::Status Publish();
+
+ private:
+  VideoOptions staged_;
+  std::optional<core::OutputDir> frames_;
+};
 core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
 // The scene of frame f.
 render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,

@@ -1,10 +1,11 @@
 #pragma once
-// Output files are written to a temporary name beside the target and renamed into place, so an
-// interrupted or failed run never leaves a half-written file or clobbers an earlier good one.
+// Outputs appear whole or not at all. A single file is written to a temporary name beside it and
+// renamed into place. A command's output directory is written whole into a staging sibling and
+// published with one rename, so an interrupted or failed run never leaves a half-written result,
+// never mixes new files with an earlier run's, and never clobbers an earlier good one.
 #include <filesystem>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "core/result.h"
 
@@ -12,25 +13,44 @@ namespace qocsim::core {
 
 Status WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
 
-// Creates the directory (and parents) and checks that it can be written, or says why not.
-Status EnsureDirectory(const std::filesystem::path& dir);
+// Checks before any work that `path` can be written as a file: not a directory, its directory
+// present (or creatable) and writable. `flag` names the option in the error.
+Status CheckOutputFile(const std::filesystem::path& path, std::string_view flag);
 
-// A set of files that appear together or not at all: each is staged under a temporary name and
-// all are renamed in Commit(). Destroyed before Commit(), it removes what it staged.
-class OutputSet {
+// The name of the marker every published output directory holds (its file list): a directory
+// holding it is an earlier qocsim output that a rerun may replace.
+inline constexpr std::string_view kOutputMarker = ".qocsim-output";
+
+// A command's output directory. Open() checks the target before any work: it must be new, empty,
+// or an earlier qocsim output (it holds kOutputMarker); anything else is refused, so a rerun
+// never deletes files qocsim did not write. Every output (frames and video included) is written
+// into the staging sibling `.NAME.staging.PID`; Publish() writes the marker and puts the staging
+// directory in place with one rename (an exchange with the earlier run's directory, which is then
+// removed). Destroyed unpublished, or on SIGINT/SIGTERM, the staging directory is removed and the
+// target is as it was.
+class OutputDir {
  public:
-  explicit OutputSet(std::filesystem::path dir) : dir_(std::move(dir)) {}
-  ~OutputSet();
-  OutputSet(const OutputSet&) = delete;
-  OutputSet& operator=(const OutputSet&) = delete;
+  static Result<OutputDir> Open(const std::filesystem::path& target,
+                                std::string_view flag = "--out");
+  OutputDir(OutputDir&& o) noexcept;
+  OutputDir& operator=(OutputDir&&) = delete;
+  OutputDir(const OutputDir&) = delete;
+  ~OutputDir();
 
-  Status Stage(const std::string& name, std::string_view content);
-  Status Commit();
-  const std::filesystem::path& dir() const { return dir_; }
+  // Writes one file of the output (name relative to the directory, subdirectories created).
+  Status Write(const std::string& name, std::string_view content) const;
+  // Where a path the user gave (e.g. --video inside --out) is staged; nullopt-like empty path
+  // when it lies outside the target.
+  std::filesystem::path StagedPath(const std::filesystem::path& user_path) const;
+  Status Publish();
+
+  const std::filesystem::path& target() const { return target_; }
+  const std::filesystem::path& staging() const { return staging_; }
 
  private:
-  std::filesystem::path dir_;
-  std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // tmp, final
+  OutputDir(std::filesystem::path target, std::filesystem::path staging)
+      : target_(std::move(target)), staging_(std::move(staging)) {}
+  std::filesystem::path target_, staging_;  // absolute, normalised
 };
 
 }  // namespace qocsim::core

@@ -374,13 +374,14 @@ TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
   EXPECT_FALSE(fs::exists(more));
 }
 
-// SIGTERM while the video is encoding: exit 143, ffmpeg stopped, no staged or partial file left
-// and no video under its name.
+// SIGTERM while ffmpeg encodes: the staged run (its video included) is removed, the encoder
+// stopped, the earlier output left as it was.
 TEST(Cli, AnInterruptedRunLeavesNoStagedFile) {
   const fs::path scene = WriteScene("qocsim_cli_interrupt.yaml", kSmallScene);
-  const fs::path dir = FreshDir("qocsim_cli_interrupt");
-  fs::create_directories(dir);
-  const std::string video = (dir / "v.mp4").string(), tmp = video + ".tmp.mp4";
+  const fs::path parent = FreshDir("qocsim_cli_interrupt");
+  const fs::path dir = parent / "run";
+  fs::create_directories(dir);  // an empty output directory: it must stay empty
+  const std::string video = (dir / "v.mp4").string();
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -391,9 +392,10 @@ TEST(Cli, AnInterruptedRunLeavesNoStagedFile) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
+  const fs::path staged = parent / (".run.staging." + std::to_string(pid)) / "v.mp4.tmp.mp4";
   bool encoding = false;
   for (int k = 0; k < 600 && !encoding; ++k) {  // up to 60 s for the encoder to start
-    encoding = fs::exists(tmp) && fs::file_size(tmp) > 0;
+    encoding = fs::exists(staged) && fs::file_size(staged) > 0;
     if (!encoding) usleep(100'000);
   }
   ASSERT_TRUE(encoding) << "the video never started";
@@ -402,12 +404,8 @@ TEST(Cli, AnInterruptedRunLeavesNoStagedFile) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 143);
-  usleep(300'000);  // ffmpeg's own exit
-  EXPECT_FALSE(fs::exists(tmp));
-  EXPECT_FALSE(fs::exists(video));
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
-  }
+  EXPECT_TRUE(fs::is_empty(dir));
+  for (const auto& entry : fs::directory_iterator(parent)) EXPECT_EQ(entry.path(), dir);
 }
 
 TEST(Cli, VideoBadInput) {
