@@ -1,6 +1,7 @@
 #include "app/cli_util.h"
 
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +18,11 @@ core::Error AsFlag(core::Error e) {
   }
   e.where = FlagName(e.where);
   return e;
+}
+
+void AddForceFlag(CLI::App& app, bool& force) {
+  app.add_flag("--force", force,
+               "Run work estimated above the limits (3/4 of the memory, 12 h on one core)");
 }
 
 int ReportError(const core::Error& error) {

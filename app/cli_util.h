@@ -7,6 +7,10 @@
 #include "core/result.h"
 #include "core/units.h"
 
+namespace CLI {
+class App;
+}
+
 namespace qocsim::app {
 
 // Library errors name their own field ("mcs_table"); on the command line that is the flag of the
@@ -20,6 +24,9 @@ inline constexpr int kExitPhysicalFault = 3;
 // Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1
 // runtime).
 int ReportError(const core::Error& error);
+
+// --force: run work above the resource limits (core/resources.h).
+void AddForceFlag(CLI::App& app, bool& force);
 
 // Rate-limited progress on stderr: a live line on a terminal, a line per 10% otherwise.
 class Progress {

@@ -15,6 +15,7 @@
 #include "sim/ablation.h"
 #include "sim/experiment.h"
 #include "sim/recording.h"
+#include "sim/resources.h"
 #include "sim/run_io.h"
 
 namespace qocsim::app {
@@ -80,6 +81,7 @@ struct RunOptions {
   std::string model;
   int seeds = 3;
   bool no_reference = false;  // skip the perfect-network run
+  bool force = false;         // run work above the resource limits
   VideoOptions video;
 };
 
@@ -118,6 +120,17 @@ int RunScene(const RunOptions& o) {
   if (!run.ok()) return ReportError(run.error());
   if (auto st = ValidateVideoOptions(o.video); !st.ok()) return ReportError(st.error());
   const sim::SceneConfig* scene = &run->scene;
+  const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
+  core::WorkEstimate work =
+      sim::EstimateClosedLoops(*scene, o.no_reference ? 1 : 2, frame_interval_ns);
+  if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
+    const auto frames = static_cast<std::size_t>(scene->horizon_ns() / frame_interval_ns + 1);
+    work = core::Combine(work, RenderWork(frames, scene->robots_count(), o.video));
+  }
+  if (auto st = core::CheckResources(work, o.force, scene->Where("simulation.horizon"));
+      !st.ok()) {
+    return ReportError(st.error());
+  }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   auto video = VideoTargets::Prepare(o.video, &*outputs);
@@ -126,8 +139,8 @@ int RunScene(const RunOptions& o) {
   if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
-  auto result = sim::RunExperiment(*run, scene->robots.model, scene->seed(),
-                                   static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps)));
+  auto result =
+      sim::RunExperiment(*run, scene->robots.model, scene->seed(), frame_interval_ns);
   if (!result.ok()) return ReportError(result.error());
   std::optional<sim::ClosedLoopResult> reference;  // the same physics with a perfect network
   if (!o.no_reference) {
@@ -209,6 +222,12 @@ int Ablation(const RunOptions& o) {
   if (!prepared.ok()) return ReportError(prepared.error());
   if (o.seeds < 2)
     return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.seeds), "--seeds"));
+  const std::size_t runs = sim::AblationLevels().size() * static_cast<std::size_t>(o.seeds) * 2;
+  if (auto st = core::CheckResources(sim::EstimateClosedLoops(prepared->scene, runs, 0), o.force,
+                                     prepared->scene.Where("simulation.horizon"));
+      !st.ok()) {
+    return ReportError(st.error());
+  }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   if (auto st = sim::CompileTo(*prepared, sim::Stage::kLoop); !st.ok()) {
@@ -245,6 +264,11 @@ int RenderDir(const std::string& dir, const VideoOptions& v) {
   if (auto st = ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
   auto recording = sim::LoadRecording(dir);
   if (!recording.ok()) return ReportError(recording.error());
+  if (auto st = core::CheckResources(RenderWork(recording->frames.size(), recording->robots, v),
+                                     v.force, "--size");
+      !st.ok()) {
+    return ReportError(st.error());
+  }
   auto targets = VideoTargets::Prepare(v, nullptr);
   if (!targets.ok()) return ReportError(targets.error());
   for (auto st : {RenderRecording(*recording, targets->staged()), targets->Publish()}) {
@@ -264,6 +288,7 @@ CommandRunner RegisterRenderCommand(CLI::App& app) {
   app.add_option("dir", *dir, "Output directory of a qocsim run")->required();
   app.add_option("--video", v->video, "Write an MP4 (H.264)");
   AddVideoOptions(app, *v, false);
+  AddForceFlag(app, v->force);
   return [dir, v] { return RenderDir(*dir, *v); };
 }
 
@@ -277,6 +302,7 @@ CommandRunner RegisterRunCommand(CLI::App& app) {
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
   app.add_flag("--no-reference", o->no_reference,
                "Skip the perfect-network run behind Q_net (halves the time of physical runs)");
+  AddForceFlag(app, o->force);
   AddVideoOptions(app, o->video, true);
   return [o] { return RunScene(*o); };
 }
@@ -294,6 +320,7 @@ CommandRunner RegisterAblationCommand(CLI::App& app) {
   app.add_option("scene", o->scene, "Scene file (YAML)")->required();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   app.add_option("--seeds", o->seeds, "Seeds per effect level")->capture_default_str();
+  AddForceFlag(app, o->force);
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
   return [o] { return Ablation(*o); };
 }

@@ -1,6 +1,7 @@
 // qocsim table: the Monte-Carlo QoC table of docs/model.md §7, as CSV, JSON and a figure.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "app/cli_util.h"
@@ -11,6 +12,7 @@
 #include "control/qoc_table_io.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
+#include "sim/resources.h"
 
 namespace qocsim::app {
 namespace {
@@ -19,6 +21,7 @@ struct TableOptions {
   control::QocTableConfig config;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/table";
+  bool force = false;
 };
 
 int RunTable(TableOptions& o, const std::string& command_line) {
@@ -34,6 +37,11 @@ int RunTable(TableOptions& o, const std::string& command_line) {
                  "p < 1 (robots that start near x_C); it grows with --runs. The median and p90 "
                  "are reported beside it; --normalisation fleet is well posed.\n");
   }
+  if (auto st = core::CheckResources(sim::EstimateTable(*config, model->points.size()), o.force,
+                                     "--runs");
+      !st.ok()) {
+    return ReportError(st.error());
+  }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
 
@@ -47,6 +55,13 @@ int RunTable(TableOptions& o, const std::string& command_line) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
+  if (std::all_of(table.rows.begin(), table.rows.end(),
+                  [](const control::TableRow& r) { return r.unstable_fraction >= 1.0; })) {
+    std::fprintf(stderr,
+                 "qocsim table: warning: every point is unstable (infinite AUC, QoC 0): the gain "
+                 "kappa, the fleet or the delay is beyond the stability boundary (qocsim "
+                 "stability); lower --kappa or --robots\n");
+  }
   std::printf("wrote %s/table.csv, table.json, table.svg (%zu points, AUC_max %.6g s)\n",
               o.out.c_str(), table.rows.size(), table.auc_max);
   return 0;
@@ -59,6 +74,7 @@ CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_lin
   FlagBinder binder(app, o->flag_error);
   control::Fields(binder, o->config);
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  AddForceFlag(app, o->force);
   return [o, command_line] { return RunTable(*o, command_line); };
 }
 

@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "render/gl_renderer.h"
 #include "render/video.h"
+#include "sim/resources.h"
 
 namespace qocsim::app {
 namespace {
@@ -51,6 +52,12 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
     if (!mesh.ok()) return mesh.error();
   }
   return core::Ok{};
+}
+
+core::WorkEstimate RenderWork(std::size_t frames, int robots, const VideoOptions& o) {
+  const auto size = ParseSize(o.size);
+  return sim::EstimateRender(frames, robots, size.ok() ? size->first : 0,
+                             size.ok() ? size->second : 0);
 }
 
 core::Result<VideoTargets> VideoTargets::Prepare(const VideoOptions& o,

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/atomic_file.h"
+#include "core/resources.h"
 #include "core/result.h"
 #include "render/render_scene.h"
 #include "sim/recording.h"
@@ -20,10 +21,14 @@ struct VideoOptions {
   std::string mesh;                    // OBJ/glTF/STL (empty: a box)
   int msaa = 1;
   int fps = 30;
+  bool force = false;  // render work above the resource limits
 };
 
 // Checks the options (before any simulation).
 core::Status ValidateVideoOptions(const VideoOptions& o);
+
+// The work of drawing `frames` frames of `robots` AGVs (options already validated).
+core::WorkEstimate RenderWork(std::size_t frames, int robots, const VideoOptions& o);
 
 // Where --video and --frames are written, checked before any work. Inside the command's output
 // directory (`out`, when it has one) they are staged with it and appear with it; outside it,

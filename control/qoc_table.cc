@@ -149,11 +149,7 @@ core::Status CheckParameters(const QocTableConfig& c) {
 
 }  // namespace
 
-namespace {
-
-// The method a config resolves to: auto is exact where it covers the model and the
-// normalisation, Monte-Carlo elsewhere; an explicit exact that cannot apply is an error.
-core::Result<TableMethod> ResolveMethod(const QocTableConfig& c) {
+core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c) {
   const core::Status covered = CheckExactCovers(c.consensus);
   const bool fleet = c.normalisation == AucNormalisation::kFleet;
   switch (c.method) {
@@ -174,6 +170,8 @@ core::Result<TableMethod> ResolveMethod(const QocTableConfig& c) {
   }
   return TableMethod::kMonteCarlo;
 }
+
+namespace {
 
 double Quantile(std::vector<float>& v, double q) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -218,7 +216,7 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
     if (!law.ok()) return law.error();
     backhaul = std::move(*law);
   }
-  auto method = ResolveMethod(c);
+  auto method = ResolveTableMethod(c);
   if (!method.ok()) return method.error();
   auto points = MakePoints(c, *grid, *backhaul);
   if (!points.ok()) return points.error();

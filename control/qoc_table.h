@@ -109,6 +109,9 @@ struct QocTableModel {
 core::Result<QocTableModel> CompileQocTable(const QocTableConfig& config,
                                             std::shared_ptr<const network::DelayLaw> backhaul = {});
 core::Status ValidateQocTableConfig(const QocTableConfig& config);
+// The method a config resolves to: auto is exact where it covers the model and the
+// normalisation, Monte-Carlo elsewhere; an explicit exact that cannot apply is an error.
+core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& config);
 
 // Every row's QoC against `auc_max`: one AUC_max shared by several tables (the largest stable AUC
 // over all of them) makes their Q comparable.

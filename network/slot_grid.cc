@@ -18,6 +18,13 @@ core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
                     core::FormatDuration(grid.slot_ns_), core::FormatDuration(config.period_ns)),
         "period");
   }
+  if (config.period_ns / grid.slot_ns_ > kMaxSlotsPerPeriod) {
+    return BadInput(fmt::format("is {} slots of {}; at most {} slots per period (the slot plan "
+                                "and its solver grow with them)",
+                                config.period_ns / grid.slot_ns_,
+                                core::FormatDuration(grid.slot_ns_), kMaxSlotsPerPeriod),
+                    "period");
+  }
   if (config.pattern.empty()) return BadInput("must not be empty (e.g. UUUDD)", "pattern");
   for (std::size_t i = 0; i < config.pattern.size(); ++i) {
     const char c = config.pattern[i];

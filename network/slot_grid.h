@@ -32,6 +32,10 @@ struct SlotGridConfig {
   SpecialSlotSplit special;                   // symbol split of S slots
 };
 
+// A period of more slots is refused: the slot plan and its solver grow with the slots (the
+// paper's period is 20 slots; 10000 is 5 s at mu 1).
+inline constexpr long kMaxSlotsPerPeriod = 10000;
+
 class SlotGrid {
  public:
   static core::Result<SlotGrid> Make(const SlotGridConfig& config);

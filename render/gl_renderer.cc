@@ -261,16 +261,22 @@ const Image& Renderer::Draw(const RenderScene& s) {
     vp = Perspective(0.8f, w / h, 0.1f, 20 * e) *
          LookAt({cx - 0.2f * d, cy - d, 0.9f * d}, {cx, cy, 0}, {0, 0, 1});
   }
-  // Floor grid (1 m, every 5 m darker) and the meeting point.
+  // Floor grid and the meeting point. The grid step is 1 m, or the power of ten that keeps it
+  // under 100 lines per axis on a large scene (a 1 km scene: 10 m lines), every 5th darker.
   std::vector<FlatVertex> lines;
-  const int half = static_cast<int>(std::ceil(2 * e));
+  const float step = std::pow(10.0f, std::max(0.0f, std::ceil(std::log10(4 * e / 100))));
+  const int half = static_cast<int>(std::ceil(2 * e / step));
+  const float ox = std::round(cx / step) * step, oy = std::round(cy / step) * step;
+  auto shade = [step](float g) {  // darker on world multiples of 5 steps
+    return std::lround(g / step) % 5 == 0 ? 0.55f : 0.78f;
+  };
   for (int k = -half; k <= half; ++k) {
-    const float a = k % 5 == 0 ? 0.55f : 0.78f;
-    const float gx = std::round(cx) + k, gy = std::round(cy) + k;
-    lines.push_back({gx, cy - half, 0, a, a, a, 1});
-    lines.push_back({gx, cy + half, 0, a, a, a, 1});
-    lines.push_back({cx - half, gy, 0, a, a, a, 1});
-    lines.push_back({cx + half, gy, 0, a, a, a, 1});
+    const float gx = ox + k * step, gy = oy + k * step, reach = half * step;
+    const float ax = shade(gx), ay = shade(gy);
+    lines.push_back({gx, cy - reach, 0, ax, ax, ax, 1});
+    lines.push_back({gx, cy + reach, 0, ax, ax, ax, 1});
+    lines.push_back({cx - reach, gy, 0, ay, ay, ay, 1});
+    lines.push_back({cx + reach, gy, 0, ay, ay, ay, 1});
   }
   const float mx = static_cast<float>(s.meeting_point.x),
               my = static_cast<float>(s.meeting_point.y);

@@ -1,0 +1,38 @@
+#pragma once
+// Resource bounds derived from the work a command is asked for: its memory and time are
+// estimated from its parameters before anything is allocated, and work above the stated limits
+// is refused (exit 2) unless --force raises them. The estimates are coarse (the costs per unit
+// of work are measured on the reference machine, docs/performance.md); their purpose is to
+// refuse the absurd (a 10^7 s horizon, 10^6 table points) at once instead of running out of
+// memory hours later.
+#include <string>
+
+#include "core/result.h"
+
+namespace qocsim::core {
+
+struct WorkEstimate {
+  double bytes = 0;    // peak memory of the results held
+  double seconds = 0;  // wall time on one core
+  std::string what;    // the work, e.g. "80 robots x 200 periods x 2 runs"
+  std::string field;   // the parameter that drives it, named in the refusal (e.g. "--runs")
+};
+
+struct ResourceLimits {
+  double bytes;    // 3/4 of the physical memory
+  double seconds;  // 12 h
+};
+ResourceLimits DefaultLimits();
+
+// Two pieces of work done one after the other, their results held together.
+WorkEstimate Combine(const WorkEstimate& a, const WorkEstimate& b);
+
+// Refuses an estimate above the limits (exit 2): the error is at `where` (a flag, or a scene's
+// file:line) and names the field, the estimate, the limit and --force.
+Status CheckResources(const WorkEstimate& estimate, bool force, const std::string& where,
+                      const ResourceLimits& limits = DefaultLimits());
+
+std::string FormatBytes(double bytes);
+std::string FormatSeconds(double seconds);
+
+}  // namespace qocsim::core
