@@ -20,6 +20,21 @@ core::Error AsFlag(core::Error e) {
   return e;
 }
 
+core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
+                                                  const std::vector<std::string>& set,
+                                                  std::optional<std::uint64_t> seed,
+                                                  const std::string& model) {
+  std::vector<std::string> overrides = set;
+  if (seed) overrides.push_back(fmt::format("simulation.seed={}", *seed));
+  if (!model.empty()) {
+    if (auto m = sim::ParseRobotModel(model); !m.ok()) {
+      return core::BadInput(m.error().message, "--model");
+    }
+    overrides.push_back("robots.model=" + model);
+  }
+  return sim::LoadScene(scene, overrides);
+}
+
 void AddForceFlag(CLI::App& app, bool& force) {
   app.add_flag("--force", force,
                "Run work estimated above the limits (3/4 of the memory, 12 h on one core)");

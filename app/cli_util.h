@@ -2,10 +2,14 @@
 // Helpers shared by the subcommands: unit-carrying options, error reporting, progress.
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 #include "core/units.h"
+#include "sim/scene.h"
 
 namespace CLI {
 class App;
@@ -24,6 +28,13 @@ inline constexpr int kExitPhysicalFault = 3;
 // Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1
 // runtime).
 int ReportError(const core::Error& error);
+
+// Loads a scene with the command's overrides: --set key=value, then --seed and --model (checked
+// here, so an error names the flag the user gave).
+core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
+                                                  const std::vector<std::string>& set,
+                                                  std::optional<std::uint64_t> seed,
+                                                  const std::string& model);
 
 // --force: run work above the resource limits (core/resources.h).
 void AddForceFlag(CLI::App& app, bool& force);

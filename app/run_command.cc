@@ -101,16 +101,9 @@ void AddVideoOptions(CLI::App& app, VideoOptions& v, bool with_video_flag) {
   app.add_option("--mesh", v.mesh, "AGV mesh (OBJ, glTF, STL); default a box of the AGV's size");
 }
 
-core::Result<sim::SceneConfig> Load(const RunOptions& o) {
-  std::vector<std::string> overrides = o.set;
-  if (o.seed) overrides.push_back(fmt::format("simulation.seed={}", *o.seed));
-  if (!o.model.empty()) overrides.push_back("robots.model=" + o.model);
-  return sim::LoadScene(o.scene, overrides);
-}
-
 // The scene of a command, checked whole (every model compiled) before any output exists.
 core::Result<sim::Experiment> Compile(const RunOptions& o) {
-  auto scene = Load(o);
+  auto scene = LoadSceneWithFlags(o.scene, o.set, o.seed, o.model);
   if (!scene.ok()) return scene.error();
   return sim::CompileExperiment(*scene, sim::Stage::kModel);
 }

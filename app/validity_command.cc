@@ -56,9 +56,7 @@ render::Figure ValidityFigure(const sim::ValidityMap& m) {
 }
 
 int Validity(const ValidityOptions& o) {
-  std::vector<std::string> overrides = o.set;
-  if (!o.model.empty()) overrides.push_back("robots.model=" + o.model);
-  auto scene = sim::LoadScene(o.scene, overrides);
+  auto scene = LoadSceneWithFlags(o.scene, o.set, std::nullopt, o.model);
   if (!scene.ok()) return ReportError(scene.error());
   std::fprintf(stderr, "qocsim validity: %zu cells, each its own table and plan...\n",
                o.config.gains.size() * o.config.spreads.size());

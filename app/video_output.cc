@@ -49,7 +49,11 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
     return core::BadInput("must be 1, 2, 4 or 8", "--msaa");
   if (!o.mesh.empty()) {
     auto mesh = render::LoadMesh(o.mesh, 1.0, 1.0, 1.0);  // readable; fitted to the body later
-    if (!mesh.ok()) return mesh.error();
+    if (!mesh.ok()) {
+      core::Error e = mesh.error();
+      e.where = "--mesh " + e.where;
+      return e;
+    }
   }
   return core::Ok{};
 }

@@ -1,5 +1,8 @@
 #include "core/input_file.h"
 
+#include <charconv>
+#include <cmath>
+
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -39,6 +42,29 @@ Result<std::string> ReadInputFile(const std::string& path, std::uintmax_t max_by
   ::close(fd);
   data.resize(got);  // a file that shrank while read
   return data;
+}
+
+std::optional<std::vector<double>> ParseCsvNumbers(std::string_view line, std::size_t count) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  std::vector<double> values;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    std::string_view cell = line.substr(start, comma == std::string_view::npos ? line.npos
+                                                                               : comma - start);
+    while (!cell.empty() && cell.front() == ' ') cell.remove_prefix(1);
+    while (!cell.empty() && cell.back() == ' ') cell.remove_suffix(1);
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+    if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() || !std::isfinite(v))
+      return std::nullopt;
+    values.push_back(v);
+    if (values.size() > count) return std::nullopt;
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() != count) return std::nullopt;
+  return values;
 }
 
 }  // namespace qocsim::core

@@ -2,7 +2,10 @@
 // Every file qocsim reads goes through here: a regular file only (a FIFO would block forever, a
 // device like /dev/zero never ends, a directory is not data), no larger than the caller's cap.
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "core/result.h"
 
@@ -13,5 +16,9 @@ Result<std::string> ReadInputFile(const std::string& path, std::uintmax_t max_by
                                   const char* what);
 
 inline constexpr std::uintmax_t kMiB = 1024 * 1024;
+
+// One CSV line of exactly `count` finite numbers separated by commas (spaces around them and a
+// trailing '\r' allowed); nullopt for anything else: a missing or extra column, text, NaN, inf.
+std::optional<std::vector<double>> ParseCsvNumbers(std::string_view line, std::size_t count);
 
 }  // namespace qocsim::core

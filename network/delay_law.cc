@@ -161,29 +161,33 @@ core::Result<std::shared_ptr<const DelayLaw>> LoadEmpirical(const std::string& p
     if (line.empty() || line[0] == '#') continue;
     if (!header_seen) {
       header_seen = true;
-      if (line.rfind("lower_ms,upper_ms,weight", 0) != 0) {
+      if (line != "lower_ms,upper_ms,weight" && line != "lower_ms,upper_ms,weight\r") {
         return BadInput("the header must be 'lower_ms,upper_ms,weight'", where);
       }
       continue;
     }
-    std::istringstream row(line);
-    double lo = 0, hi = 0, w = 0;
-    char c1 = 0, c2 = 0;
-    if (!(row >> lo >> c1 >> hi >> c2 >> w) || c1 != ',' || c2 != ',') {
-      return BadInput("expected three numbers 'lower_ms,upper_ms,weight'", where);
-    }
-    if (!(lo >= 0.0) || !(hi > lo) || !std::isfinite(hi)) {
+    const auto row = core::ParseCsvNumbers(line, 3);
+    if (!row) return BadInput("expected three finite numbers 'lower_ms,upper_ms,weight'", where);
+    const double lo = (*row)[0], hi = (*row)[1], w = (*row)[2];
+    if (!(lo >= 0.0) || !(hi > lo)) {
       return BadInput(fmt::format("bin [{}, {}) ms: need 0 <= lower < upper", lo, hi), where);
     }
-    if (!lower.empty() && lo < upper.back()) {
-      return BadInput("bins must be in increasing order and must not overlap", where);
+    // Both in seconds: the bins are stored in seconds.
+    if (!lower.empty() && lo * 1e-3 < upper.back()) {
+      return BadInput(fmt::format("bin [{}, {}) ms starts before the previous one ends ({} ms): "
+                                  "bins must be in increasing order and must not overlap",
+                                  lo, hi, upper.back() * 1e3),
+                      where);
     }
-    if (!(w >= 0.0) || !std::isfinite(w)) return BadInput("weight must be >= 0", where);
+    if (!(w >= 0.0)) return BadInput("weight must be >= 0", where);
     lower.push_back(lo * 1e-3);
     upper.push_back(hi * 1e-3);
     weight.push_back(w);
   }
   const double total = std::accumulate(weight.begin(), weight.end(), 0.0);
+  if (!std::isfinite(total)) {
+    return BadInput("the weights add up to more than a double holds: scale them down", path);
+  }
   if (lower.empty() || !(total > 0.0)) {
     return BadInput("the histogram has no bins with positive weight", path);
   }
@@ -209,6 +213,11 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
     if (v < 0) return BadInput(fmt::format("must be >= 0, got {}", FormatDuration(v)), field);
     return core::Ok{};
   };
+  // A histogram given to another law would be silently unused: the user meant the empirical law.
+  if (c.kind != DelayLawKind::kEmpirical && !c.histogram_csv.empty()) {
+    return BadInput("is read only by the empirical law: set the law to empirical, or drop it",
+                    "histogram");
+  }
   switch (c.kind) {
     case DelayLawKind::kConstant:
       QOCSIM_TRY(non_negative(c.mean_ns, "mean"));

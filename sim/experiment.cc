@@ -110,14 +110,17 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
-    std::istringstream row(line);
-    core::Point2 p;
-    char comma = 0;
-    if (!(row >> p.x >> comma >> p.y) || comma != ',' || !std::isfinite(p.x) ||
-        !std::isfinite(p.y)) {
-      return core::BadInput("expected 'x,y' in metres", fmt::format("{}:{}", r.csv, line_no));
+    const auto row = core::ParseCsvNumbers(line, 2);
+    if (!row) {
+      return core::BadInput("expected 'x,y': two finite numbers in metres",
+                            fmt::format("{}:{}", r.csv, line_no));
     }
-    pts.push_back(p);
+    if (!(std::abs((*row)[0]) <= control::kMaxSquareSide &&
+          std::abs((*row)[1]) <= control::kMaxSquareSide)) {
+      return core::BadInput(fmt::format("a position beyond {} m", control::kMaxSquareSide),
+                            fmt::format("{}:{}", r.csv, line_no));
+    }
+    pts.push_back({(*row)[0], (*row)[1]});
   }
   if (static_cast<int>(pts.size()) != n) {
     return core::BadInput(fmt::format("has {} positions for robots.count = {}", pts.size(), n),

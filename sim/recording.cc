@@ -72,7 +72,16 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   }
   try {
     const auto j = nlohmann::json::parse(*meta);
-    r.robots = j.at("robots").get<int>();
+    for (const char* whole : {"robots", "slot_ns", "period_ns", "sample_offset_ns"}) {
+      if (!j.at(whole).is_number_integer()) {
+        return core::BadInput(fmt::format("{}: must be a whole number", whole), meta_path);
+      }
+    }
+    const auto robots = j.at("robots").get<std::int64_t>();  // range-checked before narrowing
+    if (robots < 1 || robots > 1'000'000) {
+      return core::BadInput("robots: must be in [1, 1000000]", meta_path);
+    }
+    r.robots = static_cast<int>(robots);
     r.consensus_point = {j.at("consensus_point").at(0).get<double>(),
                          j.at("consensus_point").at(1).get<double>()};
     for (const auto& o : j.at("offsets"))
@@ -119,16 +128,17 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   std::getline(traj, line);  // header
   int next_robot = 0;
   for (int line_no = 2; std::getline(traj, line); ++line_no) {
-    std::istringstream row(line);
-    double t, x, y, yaw;
-    int robot, lost;
-    char c1, c2, c3, c4, c5;
-    if (!(row >> t >> c1 >> robot >> c2 >> x >> c3 >> y >> c4 >> yaw >> c5 >> lost) || robot < 0 ||
-        robot >= r.robots || !std::isfinite(t) || !std::isfinite(x) || !std::isfinite(y) ||
-        !std::isfinite(yaw)) {
-      return core::BadInput("expected t_s,robot,x_m,y_m,yaw_rad,lost",
-                            fmt::format("{}:{}", traj_path, line_no));
+    const auto row = core::ParseCsvNumbers(line, 6);
+    const bool whole = row && (*row)[1] == std::floor((*row)[1]) && (*row)[1] >= 0 &&
+                       (*row)[1] < r.robots && ((*row)[5] == 0 || (*row)[5] == 1);
+    if (!whole) {
+      return core::BadInput(
+          fmt::format("expected t_s,robot,x_m,y_m,yaw_rad,lost (robot in [0, {}), lost 0 or 1)",
+                      r.robots),
+          fmt::format("{}:{}", traj_path, line_no));
     }
+    const double t = (*row)[0], x = (*row)[2], y = (*row)[3], yaw = (*row)[4];
+    const int robot = static_cast<int>((*row)[1]), lost = static_cast<int>((*row)[5]);
     if (robot != next_robot) {
       return core::BadInput(fmt::format("robot {} where robot {} was due (rows in robot order, "
                                         "every robot at every time)",

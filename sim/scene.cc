@@ -347,6 +347,9 @@ Status CheckScene(const SceneConfig& s) {
   if (rc.layout == Layout::kCsv && rc.csv.empty()) {
     return s.Fail("robots.csv", "layout csv needs a file");
   }
+  if (rc.layout != Layout::kCsv && !rc.csv.empty()) {  // it would be silently unused
+    return s.Fail("robots.csv", "is read only by layout csv: set robots.layout: csv, or drop it");
+  }
   if (rc.layout == Layout::kSlots && s.formation.shape == Formation::kNone) {
     return s.Fail("robots.layout", "layout slots needs a formation (formation.shape)");
   }
