@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "app/field_flags.h"
+#include "core/fields.h"
 
 namespace qocsim::app {
 
@@ -22,10 +23,15 @@ core::Error AsFlag(core::Error e) {
 
 core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
                                                   const std::vector<std::string>& set,
-                                                  std::optional<std::uint64_t> seed,
+                                                  const std::string& seed,
                                                   const std::string& model) {
   std::vector<std::string> overrides = set;
-  if (seed) overrides.push_back(fmt::format("simulation.seed={}", *seed));
+  if (!seed.empty()) {  // checked here: CLI11 would wrap -3 to 2^64 - 3
+    if (auto s = core::fields::Unsigned().parse(seed); !s.ok()) {
+      return core::BadInput(s.error().message, "--seed");
+    }
+    overrides.push_back("simulation.seed=" + seed);
+  }
   if (!model.empty()) {
     if (auto m = sim::ParseRobotModel(model); !m.ok()) {
       return core::BadInput(m.error().message, "--model");

@@ -33,7 +33,7 @@ int ReportError(const core::Error& error);
 // here, so an error names the flag the user gave).
 core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
                                                   const std::vector<std::string>& set,
-                                                  std::optional<std::uint64_t> seed,
+                                                  const std::string& seed,
                                                   const std::string& model);
 
 // --force: run work above the resource limits (core/resources.h).

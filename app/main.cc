@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    // The same form as every other error: "qocsim: error: <what>", then where to look.
+    std::fprintf(stderr, "qocsim: error: %s\nRun with --help for more information.\n", e.what());
     return 2;  // bad input
   }
   for (auto& [sub, runner] : runners) {

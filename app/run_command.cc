@@ -77,7 +77,7 @@ render::Figure AblationNetworkFigure(const sim::AblationResult& r) {
 struct RunOptions {
   std::string scene, out = "out/run";
   std::vector<std::string> set;
-  std::optional<std::uint64_t> seed;
+  std::string seed;  // checked as a whole number >= 0 (LoadSceneWithFlags)
   std::string model;
   int seeds = 3;
   bool no_reference = false;  // skip the perfect-network run

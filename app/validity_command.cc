@@ -56,7 +56,7 @@ render::Figure ValidityFigure(const sim::ValidityMap& m) {
 }
 
 int Validity(const ValidityOptions& o) {
-  auto scene = LoadSceneWithFlags(o.scene, o.set, std::nullopt, o.model);
+  auto scene = LoadSceneWithFlags(o.scene, o.set, "", o.model);
   if (!scene.ok()) return ReportError(scene.error());
   std::fprintf(stderr, "qocsim validity: %zu cells, each its own table and plan...\n",
                o.config.gains.size() * o.config.spreads.size());

@@ -87,6 +87,11 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
       aiVector3D n = mesh->HasNormals() ? mesh->mNormals[v] : aiVector3D(0, 0, 1);
       if (y_up) p = {p.x, -p.z, p.y}, n = {n.x, -n.z, n.y};
       const float xyz[6] = {p.x, p.y, p.z, n.x, n.y, n.z};
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        return core::BadInput(
+            fmt::format("vertex {} of mesh {} is not finite ({}, {}, {})", v, m, p.x, p.y, p.z),
+            path);
+      }
       for (int c = 0; c < 3; ++c)
         lo[c] = std::min(lo[c], double(xyz[c])), hi[c] = std::max(hi[c], double(xyz[c]));
       out.vertices.insert(out.vertices.end(), xyz, xyz + 6);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -64,6 +65,7 @@ std::string RecordingJson(const Recording& r) {
 
 core::Result<Recording> LoadRecording(const std::string& dir) {
   Recording r;
+  std::optional<std::int64_t> frames_declared;
   const std::string meta_path = dir + "/recording.json";
   auto meta = core::ReadInputFile(meta_path, 64 * core::kMiB, "recording.json");
   if (!meta.ok()) {
@@ -82,6 +84,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       return core::BadInput("robots: must be in [1, 1000000]", meta_path);
     }
     r.robots = static_cast<int>(robots);
+    if (j.contains("frames")) frames_declared = j.at("frames").get<std::int64_t>();
     r.consensus_point = {j.at("consensus_point").at(0).get<double>(),
                          j.at("consensus_point").at(1).get<double>()};
     for (const auto& o : j.at("offsets"))
@@ -163,6 +166,11 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     f.lost[robot] = static_cast<char>(lost != 0);
   }
   if (r.frames.empty()) return core::BadInput("no frames", traj_path);
+  if (frames_declared && *frames_declared != static_cast<std::int64_t>(r.frames.size())) {
+    return core::BadInput(fmt::format("has {} frames where recording.json says {}",
+                                      r.frames.size(), *frames_declared),
+                          traj_path);
+  }
   if (next_robot != 0) {
     return core::BadInput(
         fmt::format("the last frame stops at robot {} of {}", next_robot, r.robots), traj_path);

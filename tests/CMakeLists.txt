@@ -34,3 +34,11 @@ qocsim_add_test(app cli_test)
 target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
                                            QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test qocsim)
+# The catalogue of malformed inputs: one CTest entry (each process would otherwise list every
+# command's flags again to build the catalogue); a failure names its case.
+add_executable(malformed_inputs_test ${PROJECT_SOURCE_DIR}/tests/app/malformed_inputs_test.cc)
+target_link_libraries(malformed_inputs_test PRIVATE qocsim_sim GTest::gtest_main)
+target_compile_definitions(malformed_inputs_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>")
+add_dependencies(malformed_inputs_test qocsim)
+add_test(NAME malformed_inputs COMMAND malformed_inputs_test)
+set_tests_properties(malformed_inputs PROPERTIES LABELS quick)

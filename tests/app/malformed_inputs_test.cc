@@ -1,0 +1,430 @@
+// The catalogue of malformed inputs: every scene key, every --set key, every value flag of every
+// command, and every file qocsim reads (scene, layout, histogram, recording, trajectory, mesh,
+// output directories), each given something wrong. Each case asserts the exit code (2), that the
+// message names what is wrong (the flag, the key with its file:line, or the file), and that
+// nothing was written: no output directory, no file beside the inputs.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "sim/scene.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kFifo = "<fifo>";  // a file content that makes the file a FIFO
+
+struct BadInput {
+  std::string name;  // [A-Za-z0-9_] only: a test name
+  std::string args;  // {dir}: the case's directory; {out}: an output directory that must not appear
+  std::vector<std::pair<std::string, std::string>> files;  // written into {dir} first
+  std::string expect;                                      // in the message, after substitution
+};
+
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.args; }
+
+struct Outcome {
+  int code;
+  std::string output;
+};
+
+Outcome Qocsim(const std::string& args) {
+  const std::string cmd = std::string(QOCSIM_BINARY) + " " + args + " 2>&1 </dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string Substitute(std::string s, const fs::path& dir) {
+  s = std::regex_replace(s, std::regex("\\{out\\}"), (dir / "out").string());
+  return std::regex_replace(s, std::regex("\\{dir\\}"), dir.string());
+}
+
+std::string Identifier(std::string s) {
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return s;
+}
+
+// A small, quick scene: if a case were wrongly accepted, it would finish, not hang.
+const char* kScene =
+    "robots:\n  count: 4\n  square: 4\ncontroller:\n  kappa: 2\nscheduler:\n  table_runs: 3\n"
+    "simulation:\n  horizon: 0.2s\n";
+const char* kRecording =
+    "{\"robots\": 2, \"frames\": 2, \"consensus_point\": [0, 0], \"offsets\": [], "
+    "\"slot_types\": \"UUUDDUUUDDUUUDDUUUDD\", \"slot_ns\": 500000, \"period_ns\": 10000000, "
+    "\"sample_offset_ns\": 1000000, \"agv_size_m\": [0.89, 0.58, 0.35]}\n";
+const char* kTrajectory =
+    "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,1,1,0,0\n0,1,-1,-1,0,0\n0.1,0,0.5,0.5,0,0\n"
+    "0.1,1,-0.5,-0.5,0,1\n";
+const char* kHistogramHeader = "lower_ms,upper_ms,weight\n";
+
+// The value flags of a command, from its --help (so a new flag is covered by the catalogue).
+std::vector<std::string> ValueFlags(const std::string& command) {
+  const Outcome help = Qocsim(command + " --help");
+  std::vector<std::string> flags;
+  std::istringstream in(help.output);
+  std::string line;
+  const std::regex flag("^  (--[a-z0-9-]+) [A-Z]+");
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (std::regex_search(line, m, flag)) flags.push_back(m[1]);
+  }
+  return flags;
+}
+
+// Scene keys: each given a map where a value belongs, in the file (named with its file:line) and
+// each given a nonsense value with --set (named as --set KEY).
+void AddSceneKeyCases(std::vector<BadInput>& cases) {
+  std::istringstream keys(qocsim::sim::SceneKeys());
+  std::string line;
+  while (std::getline(keys, line)) {
+    const std::string key = line.substr(0, line.find('\t'));
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+      const std::size_t dot = key.find('.', start);
+      parts.push_back(key.substr(start, dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    std::string yaml;
+    for (std::size_t d = 0; d < parts.size(); ++d) {
+      yaml += std::string(2 * d, ' ') + parts[d] + (d + 1 < parts.size() ? ":\n" : ": {x: 1}\n");
+    }
+    cases.push_back({"scene_" + Identifier(key), "run {dir}/scene.yaml --out {out}",
+                     {{"scene.yaml", yaml}},
+                     "scene.yaml:" + std::to_string(parts.size()) + ": " + key});
+    std::string needs;  // what makes the key read at all
+    if (key == "robots.csv") needs = " --set robots.layout=csv";
+    if (key == "network.backhaul.histogram") needs = " --set network.backhaul.law=empirical";
+    cases.push_back({"set_" + Identifier(key),
+                     "run {dir}/scene.yaml" + needs + " --set '" + key + "=%bad%' --out {out}",
+                     {{"scene.yaml", kScene}},
+                     "--set " + key});
+  }
+}
+
+// Every value flag of every command given a value it cannot take. Paths are free text (they get
+// their own cases below); --set is covered per key.
+void AddFlagCases(std::vector<BadInput>& cases) {
+  const std::set<std::string> free_text{"--out", "--video", "--frames", "--set"};
+  struct Command {
+    std::string name, before, after;
+    std::vector<std::pair<std::string, std::string>> files;
+  };
+  const std::vector<Command> commands{
+      {"table", "", " --out {out}", {}},
+      {"stability", "", " --out {out}", {}},
+      {"dimension", "", "", {}},
+      {"tbs", "", "", {}},
+      {"schedule", "", " --out {out}/plan.json", {}},
+      {"paper", "", " --out {out}", {}},
+      {"run", " {dir}/scene.yaml", " --out {out}", {{"scene.yaml", kScene}}},
+      {"ablation", " {dir}/scene.yaml", " --out {out}", {{"scene.yaml", kScene}}},
+      {"validity", " {dir}/scene.yaml", " --out {out}", {{"scene.yaml", kScene}}},
+      {"render",
+       " {dir}/rec",
+       " --frames {out}",
+       {{"rec/recording.json", kRecording}, {"rec/trajectory.csv", kTrajectory}}},
+  };
+  for (const Command& c : commands) {
+    for (const std::string& flag : ValueFlags(c.name)) {
+      if (free_text.count(flag)) continue;
+      cases.push_back({"flag_" + c.name + "_" + Identifier(flag.substr(2)),
+                       c.name + c.before + " " + flag + " '%bad%'" + c.after, c.files, flag});
+    }
+  }
+}
+
+// The readers of files, the numbers that would wrap, the output paths.
+void AddFileCases(std::vector<BadInput>& cases) {
+  const std::string run = "run {dir}/scene.yaml --out {out}";
+  auto scene = [](const std::string& extra) { return std::string(kScene) + extra; };
+  auto emp = [&](const std::string& name, const std::string& histogram, const std::string& expect) {
+    cases.push_back({"histogram_" + name,
+                     "table --law empirical --histogram {dir}/h.csv --curve deterministic "
+                     "--out {out}",
+                     {{"h.csv", histogram}},
+                     expect});
+  };
+  const std::string h = kHistogramHeader;
+  emp("no_header", "0,1,1\n", "{dir}/h.csv:1");
+  emp("header_extra_column", "lower_ms,upper_ms,weight,note\n0,1,1\n", "{dir}/h.csv:1");
+  emp("text_value", h + "0,one,1\n", "{dir}/h.csv:2");
+  emp("extra_column", h + "0,1,1,7\n", "{dir}/h.csv:2");
+  emp("missing_column", h + "0,1\n", "{dir}/h.csv:2");
+  emp("nan_weight", h + "0,1,nan\n", "{dir}/h.csv:2");
+  emp("inf_upper", h + "0,inf,1\n", "{dir}/h.csv:2");
+  emp("negative_weight", h + "0,1,-1\n", "{dir}/h.csv:2");
+  emp("empty_bin", h + "1,1,1\n", "{dir}/h.csv:2");
+  emp("negative_lower", h + "-1,1,1\n", "{dir}/h.csv:2");
+  emp("overlapping_bins", h + "0,2,1\n1,3,1\n", "{dir}/h.csv:3");
+  emp("decreasing_bins", h + "2,3,1\n0,1,1\n", "{dir}/h.csv:3");
+  emp("all_zero", h + "0,1,0\n1,2,0\n", "no bins with positive weight");
+  emp("overflowing_total", h + "0,1,1e308\n1,2,1e308\n", "add up to more");
+  emp("empty_file", "", "no bins");
+  emp("fifo", kFifo, "{dir}/h.csv");
+  cases.push_back({"histogram_missing",
+                   "table --law empirical --histogram {dir}/none.csv --out {out}",
+                   {},
+                   "{dir}/none.csv"});
+  cases.push_back({"histogram_a_directory",
+                   "table --law empirical --histogram {dir} --out {out}",
+                   {},
+                   "{dir}"});
+  cases.push_back({"histogram_dev_zero",
+                   "table --law empirical --histogram /dev/zero --out {out}",
+                   {},
+                   "/dev/zero"});
+  cases.push_back({"histogram_without_empirical_law",
+                   "table --histogram {dir}/h.csv --out {out}",
+                   {{"h.csv", h + "0,1,1\n"}},
+                   "--histogram"});
+
+  const std::string csv_scene =
+      std::regex_replace(kScene, std::regex("  square: 4\n"), "  layout: csv\n  csv: pts.csv\n");
+  auto layout = [&](const std::string& name, const std::string& csv, const std::string& expect) {
+    cases.push_back({"layout_" + name, run, {{"scene.yaml", csv_scene}, {"pts.csv", csv}}, expect});
+  };
+  layout("too_few_rows", "0,0\n1,1\n", "has 2 positions for robots.count = 4");
+  layout("extra_column", "0,0,0\n1,1\n2,2\n3,3\n", "pts.csv:1");
+  layout("text", "0,0\n1,one\n2,2\n3,3\n", "pts.csv:2");
+  layout("nan", "0,0\nnan,1\n2,2\n3,3\n", "pts.csv:2");
+  layout("semicolon", "0;0\n1;1\n2;2\n3;3\n", "pts.csv:1");
+  layout("far_away", "0,0\n1,1\n2,2\n3,1e9\n", "pts.csv:4");
+  layout("fifo", kFifo, "pts.csv");
+  cases.push_back({"layout_missing_file",
+                   run,
+                   {{"scene.yaml", std::regex_replace(kScene, std::regex("  square: 4\n"),
+                                                      "  layout: csv\n  csv: none.csv\n")}},
+                   "none.csv"});
+  cases.push_back({"layout_csv_without_layout", run,
+                   {{"scene.yaml", scene("").replace(0, 8, "robots:\n  csv: pts.csv\n")},
+                    {"pts.csv", "0,0\n1,1\n2,2\n3,3\n"}},
+                   "robots.csv"});
+
+  auto scene_case = [&](const std::string& name, const std::string& text,
+                        const std::string& expect) {
+    cases.push_back({"scenefile_" + name, run, {{"scene.yaml", text}}, expect});
+  };
+  scene_case("not_yaml", "robots: [1,\n", "scene.yaml:");
+  scene_case("count_wraps", "robots:\n  count: 4294967300\n", "scene.yaml:2: robots.count");
+  scene_case("negative_seed", std::string(kScene) + "  seed: -1\n",
+             "scene.yaml:10: simulation.seed");
+  scene_case("duplicate_key", "robots:\n  count: 4\n  count: 5\n", "scene.yaml:3");
+  scene_case("complex_key", "robots:\n  count: 4\n? [a, b]\n: 1\n", "scene.yaml:3");
+  scene_case("unknown_section", "sensors:\n  lidar: true\n", "scene.yaml:1: sensors");
+  scene_case("unknown_key", "robots:\n  colour: red\n", "scene.yaml:2: robots.colour");
+  scene_case("a_list", "- robots\n", "scene.yaml: a scene is a mapping");
+  scene_case("horizon_without_unit", "simulation:\n  horizon: 2\n", "scene.yaml:2");
+  scene_case("period_not_whole_slots", "network:\n  period: 10.3ms\n", "scene.yaml:2");
+  scene_case("period_of_many_slots", "network:\n  period: 100000s\n", "slots per period");
+  scene_case("huge_square", "robots:\n  square: 1e300\n", "scene.yaml:2: robots.square");
+  scene_case("infinite_kappa", "controller:\n  kappa: .inf\n", "scene.yaml:2: controller.kappa");
+  scene_case("sinr_count", "robots:\n  count: 3\n  sinr_db: [1, 2]\n", "scene.yaml:3");
+  scene_case("slots_without_formation", "robots:\n  layout: slots\n", "scene.yaml:2");
+  scene_case("horizon_too_long", std::regex_replace(kScene, std::regex("0.2s"), "10000000s"),
+             "--force");
+  scene_case("fifo", kFifo, "scene.yaml");
+  cases.push_back({"scenefile_missing", "run {dir}/none.yaml --out {out}", {}, "none.yaml"});
+  cases.push_back({"scenefile_a_directory", "run {dir} --out {out}", {}, "{dir}"});
+  cases.push_back({"scenefile_dev_zero", "validate /dev/zero", {}, "/dev/zero"});
+  cases.push_back({"set_without_equals", "run {dir}/scene.yaml --set robots.count --out {out}",
+                   {{"scene.yaml", kScene}},
+                   "--set"});
+  cases.push_back({"set_empty_key_part", "run {dir}/scene.yaml --set robots..count=4 --out {out}",
+                   {{"scene.yaml", kScene}},
+                   "--set robots..count"});
+
+  auto rec = [&](const std::string& name, const std::string& meta, const std::string& traj,
+                 const std::string& expect) {
+    cases.push_back({"recording_" + name,
+                     "render {dir}/rec --size 160x90 --frames {out}",
+                     {{"rec/recording.json", meta}, {"rec/trajectory.csv", traj}},
+                     expect});
+  };
+  auto meta_with = [](const std::string& from, const std::string& to) {
+    return std::regex_replace(kRecording, std::regex(from), to);
+  };
+  rec("zero_period", meta_with("\"period_ns\": 10000000", "\"period_ns\": 0"), kTrajectory,
+      "period_ns");
+  rec("zero_slot", meta_with("\"slot_ns\": 500000", "\"slot_ns\": 0"), kTrajectory, "slot_ns");
+  rec("fractional_robots", meta_with("\"robots\": 2", "\"robots\": 2.5"), kTrajectory, "robots");
+  rec("huge_robots", meta_with("\"robots\": 2", "\"robots\": 2000000000"), kTrajectory, "robots");
+  rec("wrapping_robots", meta_with("\"robots\": 2", "\"robots\": 4294967298"), kTrajectory,
+      "robots");
+  rec("negative_offset", meta_with("\"sample_offset_ns\": 1000000", "\"sample_offset_ns\": -1"),
+      kTrajectory, "sample_offset_ns");
+  rec("empty_slot_types", meta_with("UUUDDUUUDDUUUDDUUUDD", ""), kTrajectory, "slot_types");
+  rec("zero_size", meta_with("0.89", "0"), kTrajectory, "agv_size_m");
+  rec("not_json", "{robots: 2", kTrajectory, "recording.json");
+  rec("missing_field", meta_with(", \"slot_ns\": 500000", ""), kTrajectory, "recording.json");
+  rec("frame_count_mismatch", meta_with("\"frames\": 2", "\"frames\": 3"), kTrajectory,
+      "trajectory.csv");
+  rec("robot_out_of_range", kRecording, std::string(kTrajectory) + "0.2,5,0,0,0,0\n",
+      "trajectory.csv:6");
+  rec("robot_out_of_order", kRecording,
+      "t_s,robot,x_m,y_m,yaw_rad,lost\n0,1,1,1,0,0\n0,0,-1,-1,0,0\n", "trajectory.csv:2");
+  rec("cut_frame", meta_with("\"frames\": 2", "\"frames\": 3"), std::string(kTrajectory) + "0.2,0,0,0,0,0\n", "last frame");
+  rec("nan_position", kRecording, "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,nan,1,0,0\n0,1,1,1,0,0\n",
+      "trajectory.csv:2");
+  rec("extra_column", kRecording, "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,1,1,0,0,9\n0,1,1,1,0,0\n",
+      "trajectory.csv:2");
+  rec("lost_not_a_flag", kRecording, "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,1,1,0,7\n0,1,1,1,0,0\n",
+      "trajectory.csv:2");
+  rec("no_frames", meta_with("\"frames\": 2, ", ""), "t_s,robot,x_m,y_m,yaw_rad,lost\n",
+      "no frames");
+  rec("trajectory_fifo", kRecording, kFifo, "trajectory.csv");
+  cases.push_back({"recording_missing", "render {dir} --frames {out}", {}, "recording.json"});
+
+  auto mesh = [&](const std::string& name, const std::string& file, const std::string& text,
+                  const std::string& expect) {
+    cases.push_back({"mesh_" + name,
+                     "run {dir}/scene.yaml --video {out}/v.mp4 --mesh {dir}/" + file +
+                         " --out {out}",
+                     {{"scene.yaml", kScene}, {file, text}},
+                     expect});
+  };
+  mesh("empty_obj", "agv.obj", "", "--mesh");
+  mesh("nan_vertex", "agv.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--mesh");
+  mesh("no_faces", "agv.obj", "v 0 0 0\nv 1 0 0\n", "--mesh");
+  mesh("unknown_format", "agv.blend", "BLENDER", "--mesh");
+  mesh("fifo", "agv.obj", kFifo, "--mesh");
+  mesh("gltf_escaping_its_directory", "agv.gltf",
+       "{\"asset\": {\"version\": \"2.0\"}, \"buffers\": [{\"uri\": "
+       "\"../../../../../../../../etc/passwd\", \"byteLength\": 36}]}",
+       "--mesh");
+  cases.push_back({"mesh_missing",
+                   "run {dir}/scene.yaml --video {out}/v.mp4 --mesh {dir}/none.obj --out {out}",
+                   {{"scene.yaml", kScene}},
+                   "--mesh"});
+
+  cases.push_back({"out_holds_foreign_files", "table --curve deterministic --out {dir}/mine",
+                   {{"mine/thesis.tex", "my thesis"}},
+                   "did not write"});
+  cases.push_back({"out_is_a_file", "table --curve deterministic --out {dir}/f",
+                   {{"f", "a file"}},
+                   "not a directory"});
+  cases.push_back({"out_is_empty", "table --curve deterministic --out ''", {}, "--out"});
+  cases.push_back({"out_is_root", "table --curve deterministic --out /", {}, "--out"});
+  cases.push_back({"frames_hold_foreign_files",
+                   "run {dir}/scene.yaml --out {out} --frames {dir}/mine",
+                   {{"scene.yaml", kScene}, {"mine/photo.png", "png"}},
+                   "--frames"});
+  cases.push_back({"video_is_a_directory",
+                   "run {dir}/scene.yaml --out {out} --video {dir}/d",
+                   {{"scene.yaml", kScene}, {"d/keep", "x"}},
+                   "--video"});
+  cases.push_back({"video_is_the_output_directory",
+                   "run {dir}/scene.yaml --out {out} --video {out}",
+                   {{"scene.yaml", kScene}},
+                   "--video"});
+  cases.push_back({"schedule_out_is_a_directory", "schedule --out {dir}/d",
+                   {{"d/keep", "x"}},
+                   "--out"});
+
+  // Numbers that would wrap or saturate, and resource bounds.
+  const std::vector<std::pair<std::string, std::string>> numbers{
+      {"table --robots 2000000000 --out {out}", "--robots"},
+      {"table --reliability-points 2000000000 --out {out}", "--reliability-points"},
+      {"table --runs '' --out {out}", "--runs"},
+      {"table --runs 4294967297 --out {out}", "--runs"},
+      {"table --threads 100000 --out {out}", "--threads"},
+      {"table --threads -1 --out {out}", "--threads"},
+      {"table --seed -1 --out {out}", "--seed"},
+      {"table --seed 18446744073709551616 --out {out}", "--seed"},
+      {"table --square inf --out {out}", "--square"},
+      {"table --square nan --out {out}", "--square"},
+      {"table --method montecarlo --runs 100000000 --out {out}", "--force"},
+      {"tbs --prbs 2000000000 --mcs 7", "--prbs"},
+      {"tbs --prbs 0 --mcs 7", "--prbs"},
+      {"tbs --prbs 10 --mcs 99", "--mcs"},
+      {"dimension --ul-symbols 15", "--ul-symbols"},
+      {"dimension --robots 0", "--robots"},
+      {"dimension --mu 9", "--mu"},
+      {"paper --runs 1 --out {out}", "--runs"},
+      {"ablation {dir}/scene.yaml --seeds 1 --out {out}", "--seeds"},
+      {"run {dir}/scene.yaml --seed -3 --out {out}", "--seed"},
+      {"run {dir}/scene.yaml --model hovercraft --out {out}", "--model"},
+      {"run {dir}/scene.yaml --size 99999x99999 --video {out}/v.mp4 --out {out}", "--size"},
+  };
+  for (const auto& [args, expect] : numbers) {
+    cases.push_back({"number_" + Identifier(args.substr(0, args.find(" --out"))), args,
+                     {{"scene.yaml", kScene}}, expect});
+  }
+}
+
+std::vector<BadInput> Catalogue() {
+  std::vector<BadInput> cases;
+  AddSceneKeyCases(cases);
+  AddFlagCases(cases);
+  AddFileCases(cases);
+  return cases;
+}
+
+class Malformed : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(Malformed, ExitsTwoNamingTheProblemAndWritesNothing) {
+  const BadInput& c = GetParam();
+  const fs::path dir = fs::temp_directory_path() / "qocsim_malformed" / c.name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::set<fs::path> inputs;
+  for (const auto& [name, content] : c.files) {
+    const fs::path path = dir / name;
+    fs::create_directories(path.parent_path());
+    if (content == kFifo) {
+      ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+    } else {
+      std::ofstream(path) << content;
+    }
+    for (fs::path p = path; p != dir; p = p.parent_path()) inputs.insert(p);
+  }
+  const std::string args = Substitute(c.args, dir);
+  const Outcome o = Qocsim(args);
+  EXPECT_EQ(o.code, 2) << args << "\n" << o.output;
+  const std::string expect = Substitute(c.expect, dir);
+  EXPECT_NE(o.output.find(expect), std::string::npos)
+      << args << "\nexpected to mention: " << expect << "\n" << o.output;
+  EXPECT_NE(o.output.find("qocsim: error: "), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("terminate called"), std::string::npos) << o.output;
+  // Nothing written: exactly the inputs are in the case's directory.
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    EXPECT_TRUE(inputs.count(e.path())) << "written by a refused command: " << e.path() << "\n"
+                                        << args;
+  }
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, Malformed, ::testing::ValuesIn(Catalogue()),
+                         [](const ::testing::TestParamInfo<BadInput>& param_info) {
+                           return param_info.param.name;
+                         });
+
+// The catalogue is as large as the issue asks (>= 150 inputs) and covers every reader.
+TEST(MalformedCatalogue, CoversEveryReaderWithAtLeast150Inputs) {
+  const std::vector<BadInput> cases = Catalogue();
+  EXPECT_GE(cases.size(), 150u);
+  std::set<std::string> names;
+  for (const auto& c : cases) EXPECT_TRUE(names.insert(c.name).second) << "twice: " << c.name;
+  for (const char* reader : {"scene_", "set_", "flag_", "histogram_", "layout_", "scenefile_",
+                             "recording_", "mesh_", "out_", "number_"}) {
+    EXPECT_TRUE(std::any_of(cases.begin(), cases.end(),
+                            [&](const BadInput& c) { return c.name.rfind(reader, 0) == 0; }))
+        << reader;
+  }
+}
+
+}  // namespace
