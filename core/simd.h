@@ -29,8 +29,15 @@ constexpr int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 
 }  // namespace qocsim::core::simd
 
-// Builds a function for AVX-512, AVX2 and baseline x86-64 and picks one at load time.
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+// Builds a function for AVX-512, AVX2 and baseline x86-64 and picks one at load time (GCC; not
+// under the sanitizers, whose clang build rejects the clones' vector ABI).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define QOCSIM_NO_SIMD_CLONES
+#endif
+#endif
+#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(QOCSIM_NO_SIMD_CLONES) && \
+    !defined(__clang__)
 #define QOCSIM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define QOCSIM_SIMD_CLONES

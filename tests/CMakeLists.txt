@@ -42,3 +42,12 @@ target_compile_definitions(malformed_inputs_test PRIVATE QOCSIM_BINARY="$<TARGET
 add_dependencies(malformed_inputs_test qocsim)
 add_test(NAME malformed_inputs COMMAND malformed_inputs_test)
 set_tests_properties(malformed_inputs PROPERTIES LABELS quick)
+
+# A short fuzz run of every libFuzzer target (scripts/fuzz: its own clang build in build-fuzz/).
+add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 60)
+set_tests_properties(fuzz_smoke PROPERTIES LABELS extensive TIMEOUT 3600)
+
+# Mutation testing: hand-made mutants in turn on a scratch copy (scripts/mutate); fails if the
+# quick suite lets a non-equivalent mutant survive.
+add_test(NAME mutation_score COMMAND ${PROJECT_SOURCE_DIR}/scripts/mutate)
+set_tests_properties(mutation_score PROPERTIES LABELS extensive TIMEOUT 7200)

@@ -37,6 +37,26 @@ Point2 Centroid(const std::vector<Point2>& p) {
   return c;
 }
 
+// The layout is uniform on [-side/2, side/2]^2: it fills the square (a shifted or shrunk square
+// leaves a margin empty) and its mean is 0 within 4 standard errors (side / sqrt(12 n) each).
+TEST(Consensus, UniformLayoutFillsTheCentredSquare) {
+  const int n = 20000;
+  const double side = 20.0;
+  core::RandomStream rng(7, {});
+  const std::vector<Point2> p = UniformSquareLayout(n, side, rng);
+  double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+  for (const auto& q : p) {
+    lo_x = std::min(lo_x, q.x), hi_x = std::max(hi_x, q.x);
+    lo_y = std::min(lo_y, q.y), hi_y = std::max(hi_y, q.y);
+  }
+  for (double lo : {lo_x, lo_y}) EXPECT_TRUE(lo >= -0.5 * side && lo < -0.499 * side) << lo;
+  for (double hi : {hi_x, hi_y}) EXPECT_TRUE(hi <= 0.5 * side && hi > 0.499 * side) << hi;
+  const Point2 c = Centroid(p);
+  const double se = side / std::sqrt(12.0 * n);
+  EXPECT_LT(std::abs(c.x), 4 * se);
+  EXPECT_LT(std::abs(c.y), 4 * se);
+}
+
 TEST(Consensus, DeadbeatLoopHasAucTauOverThree) {
   // d = 0, p = 1, kappa N tau = 1: every robot reaches the centroid in one period along a
   // straight line, so |delta(t)| = |delta(0)| (1 - t / tau) and AUC = tau / 3.

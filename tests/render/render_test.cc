@@ -84,6 +84,28 @@ TEST(Renderer, SameSceneSameBitsAndMsaaSmoothsEdges) {
   EXPECT_LT(diff->mean_abs, 15.0);  // ...but the picture stays the same
 }
 
+// The meeting point is a red ring of 0.6 m, measured in a top view: 2 * extent metres span the
+// image height, so a pixel is 2 * extent / height metres.
+TEST(Renderer, TheMeetingRingHasItsRadius) {
+  auto renderer = MakeRenderer(400, 400);
+  RenderScene s;
+  s.camera = CameraPreset::kTop;
+  s.extent = 2;
+  s.meeting_point = {0, 0};
+  const Image& img = renderer->Draw(s);
+  double sum = 0;
+  int count = 0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* px = &img.rgba[(static_cast<std::size_t>(y) * img.width + x) * 4];
+      const double r = std::hypot(x + 0.5 - 200, y + 0.5 - 200) * 2 * s.extent / img.height;
+      if (r < 1.5 && px[0] > 180 && px[1] < 80 && px[2] < 80) sum += r, ++count;
+    }
+  }
+  ASSERT_GT(count, 50);
+  EXPECT_NEAR(sum / count, 0.6, 0.03);
+}
+
 TEST(Renderer, BadSizesAreRejected) {
   EXPECT_FALSE(Renderer::Create({8, 8, 1}, BoxMesh(1, 1, 1)).ok());
   EXPECT_FALSE(Renderer::Create({320, 180, 3}, BoxMesh(1, 1, 1)).ok());
