@@ -164,6 +164,7 @@ void AddFileCases(std::vector<BadInput>& cases) {
   emp("header_extra_column", "lower_ms,upper_ms,weight,note\n0,1,1\n", "{dir}/h.csv:1");
   emp("text_value", h + "0,one,1\n", "{dir}/h.csv:2");
   emp("extra_column", h + "0,1,1,7\n", "{dir}/h.csv:2");
+  emp("unit_suffix", h + "0,1ms,1\n", "{dir}/h.csv:2");
   emp("missing_column", h + "0,1\n", "{dir}/h.csv:2");
   emp("nan_weight", h + "0,1,nan\n", "{dir}/h.csv:2");
   emp("inf_upper", h + "0,inf,1\n", "{dir}/h.csv:2");
@@ -203,6 +204,7 @@ void AddFileCases(std::vector<BadInput>& cases) {
   layout("text", "0,0\n1,one\n2,2\n3,3\n", "pts.csv:2");
   layout("nan", "0,0\nnan,1\n2,2\n3,3\n", "pts.csv:2");
   layout("semicolon", "0;0\n1;1\n2;2\n3;3\n", "pts.csv:1");
+  layout("unit_suffix", "0,0\n1m,1\n2,2\n3,3\n", "pts.csv:2");
   layout("far_away", "0,0\n1,1\n2,2\n3,1e9\n", "pts.csv:4");
   layout("fifo", kFifo, "pts.csv");
   cases.push_back({"layout_missing_file",

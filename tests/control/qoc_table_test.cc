@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "control/qoc_table_io.h"
 
 namespace qocsim::control {
@@ -116,13 +118,23 @@ TEST(QocTable, ReplaysOneSampleFromItsKey) {
   ASSERT_LT(table->rows[point].p, 1.0);
   double auc_sum[3] = {0, 0, 0};
   int included[3] = {0, 0, 0};
+  std::vector<float> aucs;
   for (int run = 2; run >= 0; --run) {
     const auto m = ReplayTableRun(c, point, run);
     ASSERT_TRUE(m.ok());
     for (const RobotMetrics& r : m->robots) {
-      if (!r.excluded) auc_sum[run] += r.auc, ++included[run];
+      if (!r.excluded) auc_sum[run] += r.auc, ++included[run], aucs.push_back(float(r.auc));
     }
   }
+  // The median and p90 are the lower order statistics: sorted[floor(q (n - 1))].
+  std::sort(aucs.begin(), aucs.end());
+  const auto at = [&](double q) { return aucs[std::size_t(q * double(aucs.size() - 1))]; };
+  const auto above = [&](double q) {  // the next order statistic up, where floor != ceil
+    return aucs[std::size_t(std::ceil(q * double(aucs.size() - 1)))];
+  };
+  ASSERT_TRUE(at(0.5) != above(0.5) || at(0.9) != above(0.9));  // the index matters here
+  EXPECT_EQ(table->rows[point].auc_median, at(0.5));
+  EXPECT_EQ(table->rows[point].auc_p90, at(0.9));
   EXPECT_NE(auc_sum[0], auc_sum[1]);  // different layouts and draws
   const double pooled = ((0.0 + auc_sum[0]) + auc_sum[1]) + auc_sum[2];
   EXPECT_EQ(table->rows[point].auc_mean, pooled / (included[0] + included[1] + included[2]));

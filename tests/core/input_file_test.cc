@@ -50,5 +50,16 @@ TEST(ReadInputFile, RefusesWhatIsNotABoundedRegularFile) {
   fs::remove(big);
 }
 
+// Exactly the columns asked for, each a finite number, spaces around cells and a CR allowed.
+TEST(ParseCsvNumbers, TakesExactlyTheColumnsAskedFor) {
+  const auto row = ParseCsvNumbers(" 0.5, -2e-3 ,7\r", 3);
+  ASSERT_TRUE(row.has_value());
+  EXPECT_EQ(*row, (std::vector<double>{0.5, -2e-3, 7}));
+  for (const char* bad : {"1,2", "1,2,3,4", "1,,3", "1,2,3,", "1,2ms,3", "1,two,3", "1,nan,3",
+                          "1,inf,3", "", "1;2;3", "0x1,2,3"}) {
+    EXPECT_FALSE(ParseCsvNumbers(bad, 3).has_value()) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace qocsim::core

@@ -39,9 +39,9 @@ MUTANTS = [
     dict(name="histogram overlap units", file="network/delay_law.cc",
          find="if (!lower.empty() && lo * 1e-3 < upper.back()) {",
          replace="if (!lower.empty() && lo < upper.back()) {"),
-    dict(name="CSV row column count", file="core/input_file.cc",
-         find="  if (values.size() != count) return std::nullopt;",
-         replace="  if (values.size() < count) return std::nullopt;"),
+    dict(name="CSV cell with a trailing unit", file="core/input_file.cc",
+         find="if (cell.empty() || ec != std::errc() || ptr != cell.data() + cell.size() ||",
+         replace="if (cell.empty() || ec != std::errc() ||"),
     dict(name="published output keeps the old run", file="core/atomic_file.cc",
          find="  // After an exchange the staging name holds the earlier run: removed with it.\n"
               "  fs::remove_all(staging_, ec);",

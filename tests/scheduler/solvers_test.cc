@@ -143,7 +143,7 @@ std::string Describe(const SlotPlan& plan) {
 void CompareWithMilp(int count, std::uint64_t seed) {
   const char* patterns[] = {"UUDDD", "UDUDD", "UUUDD", "UDDUD", "UUDUD", "DUUDD"};
   core::RandomStream rng(seed, {});
-  int compared = 0;
+  int compared = 0, timed_out = 0;
   for (int t = 0; t < count; ++t) {
     const bool split = t % 3 != 0;
     const network::SlotGrid g = Grid(patterns[t % 6], 0);  // 10 slots of 1 ms
@@ -170,6 +170,13 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     EXPECT_EQ(milp->status == PlanStatus::kInfeasible, cls->status == PlanStatus::kInfeasible)
         << "instance " << t;
     if (milp->status == PlanStatus::kInfeasible) continue;
+    if (milp->status == PlanStatus::kFeasible) {
+      // CBC stopped at its wall-clock limit (a sanitizer build on a loaded machine is ~10x
+      // slower): its incumbent is a lower bound on the optimum the class solver must reach.
+      EXPECT_GE(cls->objective, milp->objective - 1e-6) << "instance " << t;
+      ++timed_out;
+      continue;
+    }
     ASSERT_EQ(milp->status, PlanStatus::kOptimal) << "instance " << t;
     EXPECT_NEAR(cls->objective, milp->objective, 1e-6)
         << "instance " << t << " scheme " << static_cast<int>(scheme) << "\n"
@@ -189,6 +196,7 @@ void CompareWithMilp(int count, std::uint64_t seed) {
     ++compared;
   }
   EXPECT_GT(compared, count / 2);
+  EXPECT_LE(timed_out, count / 20) << "the MILP proved too few instances optimal";
 }
 
 TEST(Solvers, FastSolversMatchTheMilpOnRandomInstances) {
