@@ -90,13 +90,13 @@ core::Result<VideoTargets> VideoTargets::Prepare(const VideoOptions& o,
       t.staged_.frames_dir = inside.string();
     }
   }
-  if (!t.staged_.video.empty() || !t.staged_.frames_dir.empty()) {
-    // Subdirectories of a staged output (e.g. --video out/videos/a.mp4) exist before ffmpeg opens.
-    const std::filesystem::path video_dir = std::filesystem::path(t.staged_.video).parent_path();
+  // Directories of the staged paths (e.g. --video out/videos/a.mp4) exist before anything opens.
+  for (const std::filesystem::path& dir :
+       {std::filesystem::path(t.staged_.frames_dir),
+        std::filesystem::path(t.staged_.video).parent_path()}) {
     std::error_code ec;
-    if (!t.staged_.frames_dir.empty()) std::filesystem::create_directories(t.staged_.frames_dir, ec);
-    if (!ec && !video_dir.empty()) std::filesystem::create_directories(video_dir, ec);
-    if (ec) return core::RuntimeFailure("cannot create: " + ec.message(), o.frames_dir + o.video);
+    if (!dir.empty()) std::filesystem::create_directories(dir, ec);
+    if (ec) return core::RuntimeFailure("cannot create: " + ec.message(), dir.string());
   }
   return t;
 }

@@ -1,5 +1,7 @@
 // The qocsim binary end to end: exit codes, messages, outputs.
 #include <gtest/gtest.h>
+
+#include "tests/app/qocsim_process.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,20 +19,8 @@
 namespace {
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Outcome Qocsim(const std::string& args) {
-  const std::string cmd = std::string(QOCSIM_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using qocsim::testing::Outcome;
+using qocsim::testing::Qocsim;
 
 fs::path FreshDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / name;

@@ -4,6 +4,8 @@
 // message names what is wrong (the flag, the key with its file:line, or the file), and that
 // nothing was written: no output directory, no file beside the inputs.
 #include <gtest/gtest.h>
+
+#include "tests/app/qocsim_process.h"
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -31,20 +33,8 @@ struct BadInput {
 
 void PrintTo(const BadInput& c, std::ostream* os) { *os << c.args; }
 
-struct Outcome {
-  int code;
-  std::string output;
-};
-
-Outcome Qocsim(const std::string& args) {
-  const std::string cmd = std::string(QOCSIM_BINARY) + " " + args + " 2>&1 </dev/null";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using qocsim::testing::Outcome;
+using qocsim::testing::Qocsim;
 
 std::string Substitute(std::string s, const fs::path& dir) {
   s = std::regex_replace(s, std::regex("\\{out\\}"), (dir / "out").string());
