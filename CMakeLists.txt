@@ -38,6 +38,8 @@ pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -56,8 +58,9 @@ qocsim_add_module(scheduler DEPS qocsim_control PRIVATE_DEPS PkgConfig::CBC)
 qocsim_add_module(physics DEPS qocsim_core PRIVATE_DEPS PkgConfig::BULLET)
 qocsim_add_module(agv     DEPS qocsim_physics)
 qocsim_add_module(sim     DEPS qocsim_scheduler qocsim_agv PRIVATE_DEPS PkgConfig::YAMLCPP)
-qocsim_add_module(render  DEPS qocsim_core
-                  PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::ASSIMP PkgConfig::LIBPNG Eigen3::Eigen)
+qocsim_add_module(render  DEPS qocsim_core Eigen3::Eigen
+                  PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::EGL PkgConfig::FREETYPE
+                               PkgConfig::ASSIMP PkgConfig::LIBPNG)
 
 add_subdirectory(app)
 if(QOCSIM_BUILD_TESTS)

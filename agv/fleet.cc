@@ -22,8 +22,9 @@ class LimitedFleet final : public Fleet {
                const std::vector<double>& yaw)
       : p_(p), pose_(points.size()), v_(points.size()), w_(points.size()), cmd_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
-      pose_[i] = {points[i].x - p.lookahead * std::cos(yaw[i]),
-                  points[i].y - p.lookahead * std::sin(yaw[i]), yaw[i]};
+      pose_[i].x = points[i].x - p.lookahead * std::cos(yaw[i]);
+      pose_[i].y = points[i].y - p.lookahead * std::sin(yaw[i]);
+      pose_[i].yaw = yaw[i];
     }
   }
   void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
@@ -81,22 +82,22 @@ physics::BoxSpec BodyBox(const AgvParams& p, Point2 point, double yaw) {
 // The drive of both wheeled models: wheels inside the footprint, motors with enough force for
 // a_max with margin (the tyres' friction is the real limit).
 constexpr double kWheelRadius = 0.1;  // [m]
+constexpr double kWheelWidth = 0.06;  // [m], drawn only (the physics' wheels are spheres)
 double Track(const AgvParams& p) { return std::max(0.1, p.width - 2 * kWheelRadius - 0.02); }
 double MaxWheelForce(const AgvParams& p) { return 1.5 * p.mass * p.a_max; }  // [N] per wheel
 
 // What the Bullet fleets share: the world, one body per AGV, and reading the controlled point.
 class BulletFleet : public Fleet {
  public:
-  BulletFleet(const AgvParams& p, std::size_t n) : p_(p), world_(p.collisions), cmd_(n) {}
+  // `underside_z`: the box underside's height in the body's coordinates.
+  BulletFleet(const AgvParams& p, std::size_t n, double underside_z)
+      : p_(p), world_(p.collisions), cmd_(n), underside_z_(underside_z) {}
   void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
   Point2 Position(int i) const override {
     const physics::PlanarState s = world_.State(bodies_[i]);
     return {s.x + p_.lookahead * std::cos(s.yaw), s.y + p_.lookahead * std::sin(s.yaw)};
   }
-  Pose BodyPose(int i) const override {
-    const physics::PlanarState s = world_.State(bodies_[i]);
-    return {s.x, s.y, s.yaw};
-  }
+  Pose BodyPose(int i) const override { return world_.FramePose(bodies_[i], underside_z_); }
   BodyMotion Motion(int i) const override {
     const physics::PlanarState s = world_.State(bodies_[i]);
     return {s.vx,
@@ -114,13 +115,14 @@ class BulletFleet : public Fleet {
   physics::World world_;
   std::vector<int> bodies_;
   std::vector<Point2> cmd_;
+  double underside_z_;
 };
 
 // Rigid boxes in Bullet, tracked by a force/torque controller capped by traction.
 class RigidFleet final : public BulletFleet {
  public:
   RigidFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
-      : BulletFleet(p, points.size()) {
+      : BulletFleet(p, points.size(), -p.height / 2) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::BoxSpec b = BodyBox(p, points[i], yaw[i]);
       bodies_.push_back(world_.AddBox(b));
@@ -157,7 +159,7 @@ class WheeledFleet final : public BulletFleet {
  public:
   WheeledFleet(const AgvParams& p, const std::vector<Point2>& points,
                const std::vector<double>& yaw)
-      : BulletFleet(p, points.size()), v_(points.size()), w_(points.size()) {
+      : BulletFleet(p, points.size(), 0.0), v_(points.size()), w_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::WheeledSpec s;
       s.chassis.length = p.length;
@@ -191,6 +193,11 @@ class WheeledFleet final : public BulletFleet {
     }
     world_.Step(dt);
   }
+  // The wheel spheres at the axle, the chassis origin (its box rests on the axle).
+  std::vector<Wheel> Wheels() const override {
+    return {{0, track_ / 2, 0, kWheelRadius, kWheelWidth},
+            {0, -track_ / 2, 0, kWheelRadius, kWheelWidth}};
+  }
 
  private:
   std::vector<double> v_, w_;
@@ -206,7 +213,7 @@ class WheeledFleet final : public BulletFleet {
 class TyreFleet final : public BulletFleet {
  public:
   TyreFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
-      : BulletFleet(p, points.size()), v_(points.size()), w_(points.size()) {
+      : BulletFleet(p, points.size(), -p.height / 2), v_(points.size()), w_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::BoxSpec b = BodyBox(p, points[i], yaw[i]);
       b.friction = 0.0;  // the tyre forces below are the only grip
@@ -242,6 +249,11 @@ class TyreFleet final : public BulletFleet {
       world_.Push(bodies_[i], fx, fy, tz);
     }
     world_.Step(dt);
+  }
+  // The tyres' contacts are under the axle, inside the footprint of the box resting on the floor.
+  std::vector<Wheel> Wheels() const override {
+    return {{0, track_ / 2, kWheelRadius, kWheelRadius, kWheelWidth},
+            {0, -track_ / 2, kWheelRadius, kWheelRadius, kWheelWidth}};
   }
 
  private:

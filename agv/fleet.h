@@ -28,8 +28,13 @@ struct AgvParams {
 
 enum class FleetKind { kLimited, kRigid, kWheeled, kTyre };
 
-struct Pose {
-  double x = 0, y = 0, yaw = 0;
+// The chassis frame: origin at the centre of the body box's underside, +x forward, z up (the
+// frame AGV meshes are fitted in). z is 0 for a body resting on the floor.
+using Pose = core::Pose3;
+
+// A wheel in the chassis frame, for drawing: its centre, radius and width [m]; the axle is y.
+struct Wheel {
+  double x = 0, y = 0, z = 0, radius = 0, width = 0;
 };
 
 // How a body moves, for checking it against the declared limits and the floor.
@@ -49,6 +54,8 @@ class Fleet {
   virtual void Step(double dt) = 0;
   virtual Point2 Position(int i) const = 0;  // the controlled (look-ahead) point
   virtual Pose BodyPose(int i) const = 0;
+  // Where the model's wheels are (empty: the model has none).
+  virtual std::vector<Wheel> Wheels() const { return {}; }
   virtual BodyMotion Motion(int i) const = 0;
   virtual int size() const = 0;
   virtual long collisions() const { return 0; }

@@ -85,20 +85,27 @@ struct RunOptions {
   VideoOptions video;
 };
 
-std::string SlotTypes(const network::SlotGrid& grid) {
-  std::string types;
-  for (int j = 0; j < grid.slots_per_period(); ++j) types += static_cast<char>(grid.type(j));
-  return types;
-}
-
 void AddVideoOptions(CLI::App& app, VideoOptions& v, bool with_video_flag) {
   if (with_video_flag) app.add_option("--video", v.video, "Write an MP4 (H.264) of the run");
   app.add_option("--frames", v.frames_dir, "Write every frame as PNG into this directory");
   app.add_option("--fps", v.fps, "Frames per second (recording and video)")->capture_default_str();
   app.add_option("--size", v.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
-  app.add_option("--camera", v.camera, "top | perspective | follow")->capture_default_str();
+  app.add_option("--camera", v.camera, "top | perspective | follow (needs --follow)")
+      ->capture_default_str();
+  app.add_option("--follow", v.follow,
+                 "Robot id the follow camera follows; the overlay shows its planned slots");
+  app.add_option("--camera-path", v.camera_path,
+                 "Camera keyframes, CSV t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg");
   app.add_option("--msaa", v.msaa, "Multisampling: 1, 2, 4, 8")->capture_default_str();
   app.add_option("--mesh", v.mesh, "AGV mesh (OBJ, glTF, STL); default a box of the AGV's size");
+  app.add_option("--gl", v.gl, "Off-screen GL: auto (EGL device, EGL surfaceless, OSMesa) | egl | "
+                               "osmesa")
+      ->capture_default_str();
+  app.add_option("--font", v.font, "TrueType font of the overlay (default DejaVu Sans)");
+  app.add_option("--ideal-size", v.ideal_size, "Disc diameter of an ideal robot [m]")
+      ->capture_default_str();
+  app.add_flag("--show-lookahead", v.show_lookahead, "Mark each robot's controlled point");
+  app.add_flag("--no-overlay", v.no_overlay, "Frames without text, legend, inset or scale bar");
 }
 
 // The scene of a command, checked whole (every model compiled) before any output exists.
@@ -111,7 +118,9 @@ core::Result<sim::Experiment> Compile(const RunOptions& o) {
 int RunScene(const RunOptions& o) {
   auto run = Compile(o);
   if (!run.ok()) return ReportError(run.error());
-  if (auto st = ValidateVideoOptions(o.video); !st.ok()) return ReportError(st.error());
+  if (auto st = ValidateVideoOptions(o.video, run->scene.robots_count()); !st.ok()) {
+    return ReportError(st.error());
+  }
   const sim::SceneConfig* scene = &run->scene;
   const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
   core::WorkEstimate work =
@@ -143,7 +152,7 @@ int RunScene(const RunOptions& o) {
     reference = std::move(*perfect);
   }
   const sim::Recording recording = sim::MakeRecording(
-      run->loop, *result, SlotTypes(run->problem.grid), run->problem.grid.slot_ns());
+      *run, scene->robots.model, *result, std::filesystem::path(o.scene).stem().string());
   for (auto st : {outputs->Write("trajectory.csv", sim::TrajectoryCsv(recording)),
                   outputs->Write("recording.json", sim::RecordingJson(recording))}) {
     if (!st.ok()) return ReportError(st.error());
@@ -168,9 +177,8 @@ int RunScene(const RunOptions& o) {
       return ReportError(st.error());
     }
   }
-  for (auto st : {outputs->Publish(), video->Publish()}) {
-    if (!st.ok()) return ReportError(st.error());
-  }
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
+  if (auto st = video->Publish(); !st.ok()) return ReportError(st.error());
   const sim::FleetSummary f = sim::Summarise(*result);
   const agv::AgvParams& agv = scene->robots.agv;
   const std::string body =
@@ -257,6 +265,9 @@ int RenderDir(const std::string& dir, const VideoOptions& v) {
   if (auto st = ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
   auto recording = sim::LoadRecording(dir);
   if (!recording.ok()) return ReportError(recording.error());
+  if (auto st = ValidateVideoOptions(v, recording->robots); !st.ok()) {
+    return ReportError(st.error());
+  }
   if (auto st = core::CheckResources(RenderWork(recording->frames.size(), recording->robots, v),
                                      v.force, "--size");
       !st.ok()) {
@@ -264,9 +275,11 @@ int RenderDir(const std::string& dir, const VideoOptions& v) {
   }
   auto targets = VideoTargets::Prepare(v, nullptr);
   if (!targets.ok()) return ReportError(targets.error());
-  for (auto st : {RenderRecording(*recording, targets->staged()), targets->Publish()}) {
-    if (!st.ok()) return ReportError(st.error());
+  // In turn: nothing is published when the render fails.
+  if (auto st = RenderRecording(*recording, targets->staged()); !st.ok()) {
+    return ReportError(st.error());
   }
+  if (auto st = targets->Publish(); !st.ok()) return ReportError(st.error());
   std::printf("rendered %zu frames of %s%s%s\n", recording->frames.size(), dir.c_str(),
               v.video.empty() ? "" : (" to " + v.video).c_str(),
               v.frames_dir.empty() ? "" : (" and " + v.frames_dir).c_str());

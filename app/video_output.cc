@@ -8,12 +8,15 @@
 #include <optional>
 
 #include "core/atomic_file.h"
+#include "render/font.h"
 #include "render/gl_renderer.h"
 #include "render/video.h"
 #include "sim/resources.h"
 
 namespace qocsim::app {
 namespace {
+
+}  // namespace
 
 core::Result<std::pair<int, int>> ParseSize(const std::string& s) {
   int w = 0, h = 0;
@@ -26,16 +29,30 @@ core::Result<std::pair<int, int>> ParseSize(const std::string& s) {
   return std::pair{w, h};
 }
 
-core::Result<render::CameraPreset> ParseCamera(const std::string& s) {
-  if (s == "top") return render::CameraPreset::kTop;
-  if (s == "perspective") return render::CameraPreset::kPerspective;
-  if (s == "follow") return render::CameraPreset::kFollow;
+namespace {
+
+core::Result<CameraMode> ParseCamera(const std::string& s) {
+  if (s == "top") return CameraMode::kTop;
+  if (s == "perspective") return CameraMode::kPerspective;
+  if (s == "follow") return CameraMode::kFollow;
   return core::BadInput(fmt::format("'{}' is not top, perspective or follow", s), "--camera");
 }
 
 }  // namespace
 
-core::Status ValidateVideoOptions(const VideoOptions& o) {
+FrameOptions ToFrameOptions(const VideoOptions& o) {
+  FrameOptions f;
+  f.camera = *ParseCamera(o.camera);
+  f.follow = o.follow;
+  if (!o.camera_path.empty()) f.path = *LoadCameraPath(o.camera_path);
+  f.ideal_size = o.ideal_size;
+  f.show_lookahead = o.show_lookahead;
+  f.overlay = !o.no_overlay;
+  f.fps = o.fps;
+  return f;
+}
+
+core::Status ValidateVideoOptions(const VideoOptions& o, int robots) {
   auto size = ParseSize(o.size);
   if (!size.ok()) return size.error();
   if (!o.video.empty() && (size->first % 2 || size->second % 2)) {
@@ -43,6 +60,21 @@ core::Status ValidateVideoOptions(const VideoOptions& o) {
   }
   auto cam = ParseCamera(o.camera);
   if (!cam.ok()) return cam.error();
+  if (*cam == CameraMode::kFollow && o.follow < 0 && o.camera_path.empty()) {
+    return core::BadInput("follow needs --follow ROBOT", "--camera");
+  }
+  if (o.follow < -1 || (robots > 0 && o.follow >= robots)) {
+    return core::BadInput(
+        fmt::format("robot {} is not one of the {} robots (ids 0..{})", o.follow, robots,
+                    robots - 1),
+        "--follow");
+  }
+  if (!o.camera_path.empty()) QOCSIM_TRY(LoadCameraPath(o.camera_path));
+  if (!render::ParseGlBackend(o.gl).ok()) return render::ParseGlBackend(o.gl).error();
+  if (!(o.ideal_size > 0 && o.ideal_size <= 100)) {
+    return core::BadInput("must be in (0, 100] m", "--ideal-size");
+  }
+  if (!o.no_overlay) QOCSIM_TRY(render::Font::Load(o.font));
   if (o.fps < 1 || o.fps > 240)
     return core::BadInput(fmt::format("must be 1..240, got {}", o.fps), "--fps");
   if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8)
@@ -103,67 +135,28 @@ core::Result<VideoTargets> VideoTargets::Prepare(const VideoOptions& o,
 
 core::Status VideoTargets::Publish() { return frames_ ? frames_->Publish() : core::Ok{}; }
 
-render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,
-                                 render::CameraPreset camera, const std::vector<double>& mean_delta,
-                                 double extent) {
-  const sim::Frame& fr = r.frames[f];
-  render::RenderScene s;
-  s.camera = camera;
-  s.meeting_point = r.consensus_point;
-  s.extent = extent;
-  core::Point2 c;
-  for (const auto& p : fr.points) c.x += p.x / r.robots, c.y += p.y / r.robots;
-  s.centre = camera == render::CameraPreset::kFollow ? c : r.consensus_point;
-  for (int i = 0; i < r.robots; ++i) {
-    // Colour by disagreement relative to the start: green when met, red when as far as at t = 0.
-    const double d0 = std::max(sim::Disagreement(r, 0, i), 1e-9);
-    const float k = static_cast<float>(std::clamp(sim::Disagreement(r, f, i) / d0, 0.0, 1.0));
-    s.agvs.push_back({fr.points[i].x,
-                      fr.points[i].y,
-                      fr.yaw[i],
-                      {0.15f + 0.7f * k, 0.65f - 0.45f * k, 0.3f - 0.1f * k},
-                      fr.lost[i] != 0});
-  }
-  if (r.robots <= 200) {  // trails of the last second of simulated time
-    const double interval = r.frames.size() > 1 ? r.frames[1].t - r.frames[0].t : 1.0;
-    const std::size_t per_second = static_cast<std::size_t>(std::lround(1.0 / interval));
-    const std::size_t from = f >= per_second ? f - per_second : 0;
-    s.trails.resize(r.robots);
-    for (int i = 0; i < r.robots; ++i) {
-      for (std::size_t g = from; g <= f; ++g) s.trails[i].push_back(r.frames[g].points[i]);
-    }
-  }
-  s.curve_t_max = std::max(r.frames.back().t, 1e-9);
-  s.curve_value_max = std::max(mean_delta.front(), 1e-9);
-  for (std::size_t g = 0; g <= f; ++g)
-    s.curve_t.push_back(r.frames[g].t), s.curve_value.push_back(mean_delta[g]);
-  s.slot_pattern = r.pattern;
-  const auto t_ns = static_cast<core::TimeNs>(std::llround(fr.t * 1e9));
-  s.current_slot = static_cast<int>((t_ns % r.period_ns) / r.slot_ns);
-  return s;
-}
+namespace {
 
-core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
-  QOCSIM_TRY(ValidateVideoOptions(o));
-  const auto [w, h] = *ParseSize(o.size);
-  const render::CameraPreset camera = *ParseCamera(o.camera);
+// The renderer of a recording's frames (options already validated).
+core::Result<std::unique_ptr<render::Renderer>> MakeRenderer(const sim::Recording& r,
+                                                             const VideoOptions& o, int w, int h) {
   render::Mesh mesh = render::BoxMesh(r.length, r.width, r.height);
   if (!o.mesh.empty()) mesh = *render::LoadMesh(o.mesh, r.length, r.width, r.height);
-  auto renderer = render::Renderer::Create({w, h, o.msaa}, mesh);
+  return render::Renderer::Create(
+      {w, h, o.msaa, *render::ParseGlBackend(o.gl), !o.no_overlay, o.font}, mesh);
+}
+
+}  // namespace
+
+core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
+  QOCSIM_TRY(ValidateVideoOptions(o, r.robots));
+  const auto [w, h] = *ParseSize(o.size);
+  auto renderer = MakeRenderer(r, o, w, h);
   if (!renderer.ok()) return renderer.error();
-  std::vector<double> mean_delta;
-  for (std::size_t f = 0; f < r.frames.size(); ++f) {
-    double sum = 0;
-    for (int i = 0; i < r.robots; ++i) sum += sim::Disagreement(r, f, i);
-    mean_delta.push_back(sum / r.robots);
-  }
-  double extent = 2.0;
-  for (int i = 0; i < r.robots; ++i) {
-    const auto& p = r.frames.front().points[i];
-    extent =
-        std::max(extent, std::hypot(p.x - r.consensus_point.x, p.y - r.consensus_point.y) + 1.0);
-  }
-  if (camera == render::CameraPreset::kFollow) extent *= 0.6;
+  render::Renderer& gl = **renderer;
+  const FrameComposer frames(r, ToFrameOptions(o), w, h, [&gl](const std::string& t, int px) {
+    return gl.TextWidth(t, px);
+  });
   std::optional<render::VideoWriter> video;
   if (!o.video.empty()) {
     auto v = render::VideoWriter::Open(o.video, w, h, o.fps);
@@ -171,7 +164,7 @@ core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
     video.emplace(std::move(*v));
   }
   for (std::size_t f = 0; f < r.frames.size(); ++f) {
-    const render::Image& img = (*renderer)->Draw(SceneOfFrame(r, f, camera, mean_delta, extent));
+    const render::Image& img = gl.Draw(frames.Compose(f));
     if (video) QOCSIM_TRY(video->Add(img));
     if (!o.frames_dir.empty()) {
       QOCSIM_TRY(render::WritePng(img, fmt::format("{}/frame_{:05d}.png", o.frames_dir, f)));

@@ -1,14 +1,14 @@
 #pragma once
-// Frames and videos of a recorded run: the recording turned into render scenes (AGVs coloured
-// by their disagreement, a flash on a lost packet, the meeting point, trails, the live
-// disagreement curve and the slot timeline), drawn off screen, written as PNGs and/or MP4.
+// Frames and videos of a recorded run: the recording turned into render scenes
+// (app/frame_scene.h), drawn off screen, written as PNGs and/or MP4.
 #include <optional>
 #include <string>
 
 #include "core/atomic_file.h"
 #include "core/resources.h"
+#include "app/frame_scene.h"
 #include "core/result.h"
-#include "render/render_scene.h"
+#include "render/gl_renderer.h"
 #include "sim/recording.h"
 
 namespace qocsim::app {
@@ -18,14 +18,23 @@ struct VideoOptions {
   std::string frames_dir;  // PNG per frame (empty: none)
   std::string size = "1280x720";
   std::string camera = "perspective";  // top | perspective | follow
+  int follow = -1;                     // robot id (camera follow; its slots in the overlay)
+  std::string camera_path;             // keyframe CSV (app/frame_scene.h), replaces --camera
   std::string mesh;                    // OBJ/glTF/STL (empty: a box)
+  std::string gl = "auto";             // auto | egl | osmesa
+  std::string font;                    // TrueType file (empty: DejaVu Sans)
+  double ideal_size = 0.25;            // [m]
+  bool show_lookahead = false;
+  bool no_overlay = false;
   int msaa = 1;
   int fps = 30;
   bool force = false;  // render work above the resource limits
 };
 
-// Checks the options (before any simulation).
-core::Status ValidateVideoOptions(const VideoOptions& o);
+// Checks the options (before any simulation); `robots` > 0 checks --follow against it.
+core::Status ValidateVideoOptions(const VideoOptions& o, int robots = 0);
+// The frame options the video options give (already validated).
+FrameOptions ToFrameOptions(const VideoOptions& o);
 
 // The work of drawing `frames` frames of `robots` AGVs (options already validated).
 core::WorkEstimate RenderWork(std::size_t frames, int robots, const VideoOptions& o);
@@ -45,9 +54,8 @@ class VideoTargets {
   std::optional<core::OutputDir> frames_;
 };
 core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
-// The scene of frame f.
-render::RenderScene SceneOfFrame(const sim::Recording& r, std::size_t f,
-                                 render::CameraPreset camera, const std::vector<double>& mean_delta,
-                                 double extent);
+
+// The --size option as width and height.
+core::Result<std::pair<int, int>> ParseSize(const std::string& s);
 
 }  // namespace qocsim::app

@@ -23,22 +23,24 @@ int main(int argc, char** argv) {
     auto renderer = Renderer::Create({1280, 720, 1}, *mesh);
     if (!renderer.ok()) return 1;
     RenderScene s;
-    s.extent = std::sqrt(n) * 1.2;
-    s.slot_pattern = "UUUDDUUUDDUUUDDUUUDD";
+    s.camera.distance = std::sqrt(n) * 2.6;
+    s.floor_extent = std::sqrt(n) * 1.2;
     const int w = static_cast<int>(std::ceil(std::sqrt(n)));
     auto place = [&](int f) {
-      s.agvs.clear();
-      s.trails.assign(std::min(n, 200), {});
+      s.bodies.clear();
+      s.lines.clear();
       for (int i = 0; i < n; ++i) {
         const double x = (i % w - w / 2.0) * 2.2 + 0.01 * f, y = (i / w - w / 2.0) * 2.2;
-        s.agvs.push_back({x, y, 0.02 * f + i, {0.3f, 0.6f, 0.3f}, (i + f) % 37 == 0});
+        const Rgb c = (i + f) % 37 == 0 ? Rgb{1, 0.85f, 0.1f} : Rgb{0.3f, 0.6f, 0.3f};
+        s.bodies.push_back({{x, y, 0, 0, 0, 0.02 * f + i}, 1, 1, 1, c});
         if (i < 200) {
-          for (int k = 0; k < 30; ++k) s.trails[i].push_back({x - 0.01 * k, y});
+          for (int k = 0; k < 30; ++k) {
+            s.lines.push_back({static_cast<float>(x - 0.01 * k), static_cast<float>(y), 0.02f,
+                               static_cast<float>(x - 0.01 * (k + 1)), static_cast<float>(y),
+                               0.02f, {0.3f, 0.4f, 0.6f}});
+          }
         }
       }
-      s.curve_t.push_back(f);
-      s.curve_value.push_back(1.0 / (1 + f));
-      s.curve_t_max = 120;
     };
     const int frames = 120;
     auto start = Clock::now();
@@ -52,8 +54,6 @@ int main(int argc, char** argv) {
         (std::filesystem::temp_directory_path() / "qocsim_render_bench.mp4").string();
     auto video = VideoWriter::Open(path, 1280, 720, 30);
     if (!video.ok()) return 1;
-    s.curve_t.clear();
-    s.curve_value.clear();
     start = Clock::now();
     for (int f = 0; f < frames; ++f) {
       place(f);

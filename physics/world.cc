@@ -190,6 +190,14 @@ PlanarState World::State(int body) const {
   return {t.getOrigin().x(), t.getOrigin().y(), yaw, v.x(), v.y(), w.z(), t.getOrigin().z()};
 }
 
+core::Pose3 World::FramePose(int body, double local_z) const {
+  const btTransform& t = impl_->bodies[body]->getWorldTransform();
+  const btVector3 p = t * btVector3(0, 0, static_cast<btScalar>(local_z));
+  btScalar yaw, pitch, roll;
+  t.getBasis().getEulerZYX(yaw, pitch, roll);
+  return {p.x(), p.y(), p.z(), roll, pitch, yaw};
+}
+
 double World::RestHeight(int body) const { return impl_->rest_z[body]; }
 double World::Penetration(int body) const { return impl_->penetration[body]; }
 

@@ -4,6 +4,8 @@
 // a fresh world per run (docs/model.md §9; docs/performance.md has the measured costs).
 #include <memory>
 
+#include "core/geometry.h"
+
 namespace qocsim::physics {
 
 struct BoxSpec {
@@ -42,6 +44,8 @@ class World {
   // Force at the centre of mass [N] and yaw torque [N m] for the next step only.
   void Push(int body, double fx, double fy, double torque_z);
   PlanarState State(int body) const;
+  // The world pose of the frame at (0, 0, local_z) in the body's coordinates, rotated with it.
+  core::Pose3 FramePose(int body, double local_z) const;
   // Returns the chassis handle; its wheels are driven with SetWheelSpeeds.
   int AddWheeled(const WheeledSpec& spec);
   // Target wheel spin rates [rad/s] (positive rolls forward) for the next step.

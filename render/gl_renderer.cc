@@ -1,32 +1,107 @@
 #include "render/gl_renderer.h"
 
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
-#include <GL/glext.h>
-#include <GL/osmesa.h>
+#include <GL/glcorearb.h>
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <vector>
+
+#include "render/camera.h"
+#include "render/font.h"
 
 namespace qocsim::render {
 namespace {
 
+// Every GL function the renderer calls, resolved from its context (no link-time GL library:
+// EGL and OSMesa each hand out their own).
+#define QOCSIM_GL_FUNCTIONS(X)                                          \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                              \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                                \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                    \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                          \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                        \
+  X(PFNGLBINDTEXTUREPROC, BindTexture)                                  \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                          \
+  X(PFNGLBLENDFUNCPROC, BlendFunc)                                      \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                          \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                    \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)            \
+  X(PFNGLCLEARPROC, Clear)                                              \
+  X(PFNGLCLEARCOLORPROC, ClearColor)                                    \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                              \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                              \
+  X(PFNGLCREATESHADERPROC, CreateShader)                                \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                                \
+  X(PFNGLDISABLEPROC, Disable)                                          \
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                    \
+  X(PFNGLDRAWELEMENTSINSTANCEDPROC, DrawElementsInstanced)              \
+  X(PFNGLENABLEPROC, Enable)                                            \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)          \
+  X(PFNGLFINISHPROC, Finish)                                            \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)          \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                    \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                          \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                        \
+  X(PFNGLGENTEXTURESPROC, GenTextures)                                  \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                          \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                        \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                  \
+  X(PFNGLGETSTRINGPROC, GetString)                                      \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                    \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                  \
+  X(PFNGLPIXELSTOREIPROC, PixelStorei)                                  \
+  X(PFNGLREADPIXELSPROC, ReadPixels)                                    \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                  \
+  X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                    \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                              \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                      \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                        \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                    \
+  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                  \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                  \
+  X(PFNGLVIEWPORTPROC, Viewport)
+
+struct Gl {
+#define QOCSIM_GL_MEMBER(type, name) type name = nullptr;
+  QOCSIM_GL_FUNCTIONS(QOCSIM_GL_MEMBER)
+#undef QOCSIM_GL_MEMBER
+  // Returns the first function the context does not have (empty: all resolved).
+  std::string Load(const GlContext& c) {
+#define QOCSIM_GL_LOAD(type, name)                                        \
+  name = reinterpret_cast<type>(c.ProcAddress("gl" #name));               \
+  if (!name) return "gl" #name;
+    QOCSIM_GL_FUNCTIONS(QOCSIM_GL_LOAD)
+#undef QOCSIM_GL_LOAD
+    return "";
+  }
+};
+
+// Mesh instances: per-instance position, Z-Y-X Euler angles, per-axis scale and colour.
 constexpr const char* kMeshVs = R"(#version 330 core
 layout(location = 0) in vec3 pos;
 layout(location = 1) in vec3 normal;
-layout(location = 2) in vec3 pose;     // x, y, yaw
-layout(location = 3) in vec3 colour;
+layout(location = 2) in vec3 at;
+layout(location = 3) in vec3 rpy;
+layout(location = 4) in vec3 scale;
+layout(location = 5) in vec3 colour;
 uniform mat4 view_proj;
 out vec3 v_colour;
 out vec3 v_normal;
 void main() {
-  float c = cos(pose.z), s = sin(pose.z);
-  vec3 p = vec3(c * pos.x - s * pos.y + pose.x, s * pos.x + c * pos.y + pose.y, pos.z);
-  v_normal = vec3(c * normal.x - s * normal.y, s * normal.x + c * normal.y, normal.z);
+  float cr = cos(rpy.x), sr = sin(rpy.x), cp = cos(rpy.y), sp = sin(rpy.y);
+  float cy = cos(rpy.z), sy = sin(rpy.z);
+  mat3 r = mat3(cy * cp, sy * cp, -sp,
+                cy * sp * sr - sy * cr, sy * sp * sr + cy * cr, cp * sr,
+                cy * sp * cr + sy * sr, sy * sp * cr - cy * sr, cp * cr);
+  v_normal = r * (normal / scale);
   v_colour = colour;
-  gl_Position = view_proj * vec4(p, 1.0);
+  gl_Position = view_proj * vec4(r * (pos * scale) + at, 1.0);
 })";
 constexpr const char* kMeshFs = R"(#version 330 core
 in vec3 v_colour;
@@ -47,97 +122,210 @@ constexpr const char* kFlatFs = R"(#version 330 core
 in vec4 v_colour;
 out vec4 frag;
 void main() { frag = v_colour; })";
-
-GLuint Compile(GLenum type, const char* src, std::string& log) {
-  GLuint s = glCreateShader(type);
-  glShaderSource(s, 1, &src, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char buf[2048];
-    glGetShaderInfoLog(s, sizeof buf, nullptr, buf);
-    log += buf;
-  }
-  return s;
-}
-
-GLuint Program(const char* vs, const char* fs, std::string& log) {
-  GLuint p = glCreateProgram();
-  GLuint a = Compile(GL_VERTEX_SHADER, vs, log), b = Compile(GL_FRAGMENT_SHADER, fs, log);
-  glAttachShader(p, a);
-  glAttachShader(p, b);
-  glLinkProgram(p);
-  glDeleteShader(a);
-  glDeleteShader(b);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) log += "link failed";
-  return p;
-}
-
-Eigen::Matrix4f LookAt(const Eigen::Vector3f& eye, const Eigen::Vector3f& target,
-                       const Eigen::Vector3f& up) {
-  const Eigen::Vector3f f = (target - eye).normalized();
-  const Eigen::Vector3f s = f.cross(up).normalized();
-  const Eigen::Vector3f u = s.cross(f);
-  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
-}
-
-Eigen::Matrix4f Perspective(float fovy, float aspect, float near, float far) {
-  const float t = 1.0f / std::tan(fovy / 2);
-  Eigen::Matrix4f m = Eigen::Matrix4f::Zero();
-  m(0, 0) = t / aspect;
-  m(1, 1) = t;
-  m(2, 2) = (far + near) / (near - far);
-  m(2, 3) = 2 * far * near / (near - far);
-  m(3, 2) = -1;
-  return m;
-}
-
-Eigen::Matrix4f Ortho(float l, float r, float b, float t, float n, float f) {
-  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  m(0, 0) = 2 / (r - l);
-  m(1, 1) = 2 / (t - b);
-  m(2, 2) = -2 / (f - n);
-  m(0, 3) = -(r + l) / (r - l);
-  m(1, 3) = -(t + b) / (t - b);
-  m(2, 3) = -(f + n) / (f - n);
-  return m;
-}
+constexpr const char* kTextVs = R"(#version 330 core
+layout(location = 0) in vec2 pos;
+layout(location = 1) in vec2 uv;
+layout(location = 2) in vec3 colour;
+uniform mat4 view_proj;
+out vec2 v_uv;
+out vec3 v_colour;
+void main() { v_uv = uv; v_colour = colour; gl_Position = view_proj * vec4(pos, 0.0, 1.0); })";
+constexpr const char* kTextFs = R"(#version 330 core
+in vec2 v_uv;
+in vec3 v_colour;
+uniform sampler2D atlas;
+out vec4 frag;
+void main() { frag = vec4(v_colour, texture(atlas, v_uv).r); })";
 
 struct FlatVertex {
   float x, y, z, r, g, b, a;
+};
+struct TextVertex {
+  float x, y, u, v, r, g, b;
+};
+
+// A mesh drawn instanced.
+struct Batch {
+  GLuint vao = 0, vbo = 0, ebo = 0, instances = 0;
+  GLsizei indices = 0;
 };
 
 }  // namespace
 
 struct Renderer::Impl {
   RendererConfig config;
-  OSMesaContext ctx = nullptr;
-  std::vector<std::uint8_t> buffer;
+  std::unique_ptr<GlContext> context;
+  Gl gl;
+  std::unique_ptr<Font> font;
   Image image;
-  GLuint mesh_program = 0, flat_program = 0;
-  GLuint mesh_vao = 0, mesh_vbo = 0, mesh_ebo = 0, instance_vbo = 0;
-  GLuint flat_vao = 0, flat_vbo = 0;
-  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;
-  GLsizei mesh_indices = 0;
+  GLuint mesh_program = 0, flat_program = 0, text_program = 0;
+  Batch body, wheel, disc;
+  GLuint flat_vao = 0, flat_vbo = 0, text_vao = 0, text_vbo = 0;
+  GLuint fbo = 0, colour = 0, depth = 0;               // what is read back
+  GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;  // drawn into when multisampled
+  std::map<int, GLuint> atlas_textures;                 // per text size
+
+  GLuint Compile(GLenum type, const char* src, std::string& log) {
+    GLuint s = gl.CreateShader(type);
+    gl.ShaderSource(s, 1, &src, nullptr);
+    gl.CompileShader(s);
+    GLint ok = 0;
+    gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char buf[2048];
+      gl.GetShaderInfoLog(s, sizeof buf, nullptr, buf);
+      log += buf;
+    }
+    return s;
+  }
+
+  GLuint Program(const char* vs, const char* fs, std::string& log) {
+    GLuint p = gl.CreateProgram();
+    GLuint a = Compile(GL_VERTEX_SHADER, vs, log), b = Compile(GL_FRAGMENT_SHADER, fs, log);
+    gl.AttachShader(p, a);
+    gl.AttachShader(p, b);
+    gl.LinkProgram(p);
+    gl.DeleteShader(a);
+    gl.DeleteShader(b);
+    GLint ok = 0;
+    gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) log += "link failed";
+    return p;
+  }
+
+  Batch MakeBatch(const Mesh& mesh) {
+    Batch b;
+    gl.GenVertexArrays(1, &b.vao);
+    gl.BindVertexArray(b.vao);
+    gl.GenBuffers(1, &b.vbo);
+    gl.BindBuffer(GL_ARRAY_BUFFER, b.vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, mesh.vertices.size() * sizeof(float), mesh.vertices.data(),
+                  GL_STATIC_DRAW);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    gl.EnableVertexAttribArray(0);
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                           reinterpret_cast<void*>(3 * sizeof(float)));
+    gl.EnableVertexAttribArray(1);
+    gl.GenBuffers(1, &b.ebo);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, b.ebo);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(unsigned),
+                  mesh.indices.data(), GL_STATIC_DRAW);
+    b.indices = static_cast<GLsizei>(mesh.indices.size());
+    gl.GenBuffers(1, &b.instances);
+    gl.BindBuffer(GL_ARRAY_BUFFER, b.instances);
+    for (GLuint k = 0; k < 4; ++k) {  // at, rpy, scale, colour
+      gl.VertexAttribPointer(2 + k, 3, GL_FLOAT, GL_FALSE, 12 * sizeof(float),
+                             reinterpret_cast<void*>(3 * k * sizeof(float)));
+      gl.EnableVertexAttribArray(2 + k);
+      gl.VertexAttribDivisor(2 + k, 1);
+    }
+    return b;
+  }
+
+  void DrawInstances(const Batch& b, const std::vector<MeshInstance>& instances) {
+    if (instances.empty()) return;
+    std::vector<float> data;
+    data.reserve(instances.size() * 12);
+    for (const MeshInstance& m : instances) {
+      data.insert(data.end(),
+                  {static_cast<float>(m.pose.x), static_cast<float>(m.pose.y),
+                   static_cast<float>(m.pose.z), static_cast<float>(m.pose.roll),
+                   static_cast<float>(m.pose.pitch), static_cast<float>(m.pose.yaw), m.sx, m.sy,
+                   m.sz, m.colour.r, m.colour.g, m.colour.b});
+    }
+    gl.BindVertexArray(b.vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, b.instances);
+    gl.BufferData(GL_ARRAY_BUFFER, data.size() * sizeof(float), data.data(), GL_STREAM_DRAW);
+    gl.DrawElementsInstanced(GL_TRIANGLES, b.indices, GL_UNSIGNED_INT, nullptr,
+                             static_cast<GLsizei>(instances.size()));
+  }
 
   void DrawFlat(const std::vector<FlatVertex>& v, GLenum mode, const Eigen::Matrix4f& vp) {
     if (v.empty()) return;
-    glUseProgram(flat_program);
-    glUniformMatrix4fv(glGetUniformLocation(flat_program, "view_proj"), 1, GL_FALSE, vp.data());
-    glBindVertexArray(flat_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, flat_vbo);
-    glBufferData(GL_ARRAY_BUFFER, v.size() * sizeof(FlatVertex), v.data(), GL_STREAM_DRAW);
-    glDrawArrays(mode, 0, static_cast<GLsizei>(v.size()));
+    gl.UseProgram(flat_program);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(flat_program, "view_proj"), 1, GL_FALSE, vp.data());
+    gl.BindVertexArray(flat_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, flat_vbo);
+    gl.BufferData(GL_ARRAY_BUFFER, v.size() * sizeof(FlatVertex), v.data(), GL_STREAM_DRAW);
+    gl.DrawArrays(mode, 0, static_cast<GLsizei>(v.size()));
+  }
+
+  GLuint AtlasTexture(int size_px) {
+    auto found = atlas_textures.find(size_px);
+    if (found != atlas_textures.end()) return found->second;
+    const GlyphAtlas& a = font->Atlas(size_px);
+    GLuint tex = 0;
+    gl.GenTextures(1, &tex);
+    gl.BindTexture(GL_TEXTURE_2D, tex);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.TexImage2D(GL_TEXTURE_2D, 0, GL_R8, a.width, a.height, 0, GL_RED, GL_UNSIGNED_BYTE,
+                  a.alpha.data());
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    atlas_textures.emplace(size_px, tex);
+    return tex;
+  }
+
+  void DrawTexts(const std::vector<OverlayText>& texts, const Eigen::Matrix4f& pixels) {
+    if (texts.empty() || !font) return;
+    std::map<int, std::vector<TextVertex>> by_size;
+    for (const OverlayText& t : texts) {
+      const GlyphAtlas& a = font->Atlas(t.size_px);
+      const std::vector<unsigned char> cps = Latin1CodePoints(t.text);
+      float width = 0;
+      for (const unsigned char cp : cps) width += a.glyphs[cp].advance;
+      float pen = std::round(t.anchor == Anchor::kLeft     ? t.x
+                             : t.anchor == Anchor::kCentre ? t.x - width / 2
+                                                           : t.x - width);
+      const float base = std::round(t.y);
+      std::vector<TextVertex>& v = by_size[a.size_px];
+      for (const unsigned char cp : cps) {
+        const Glyph& g = a.glyphs[cp];
+        if (g.w > 0 && g.h > 0) {
+          const float x0 = pen + g.left, y0 = base - g.top, x1 = x0 + g.w, y1 = y0 + g.h;
+          const float u0 = static_cast<float>(g.x) / a.width, v0 = static_cast<float>(g.y) / a.height,
+                      u1 = static_cast<float>(g.x + g.w) / a.width,
+                      v1 = static_cast<float>(g.y + g.h) / a.height;
+          const TextVertex p00{x0, y0, u0, v0, t.colour.r, t.colour.g, t.colour.b},
+              p10{x1, y0, u1, v0, t.colour.r, t.colour.g, t.colour.b},
+              p11{x1, y1, u1, v1, t.colour.r, t.colour.g, t.colour.b},
+              p01{x0, y1, u0, v1, t.colour.r, t.colour.g, t.colour.b};
+          v.insert(v.end(), {p00, p10, p11, p00, p11, p01});
+        }
+        pen += g.advance;
+      }
+    }
+    gl.UseProgram(text_program);
+    gl.UniformMatrix4fv(gl.GetUniformLocation(text_program, "view_proj"), 1, GL_FALSE,
+                        pixels.data());
+    gl.Uniform1i(gl.GetUniformLocation(text_program, "atlas"), 0);
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindVertexArray(text_vao);
+    gl.BindBuffer(GL_ARRAY_BUFFER, text_vbo);
+    for (const auto& [size, v] : by_size) {
+      gl.BindTexture(GL_TEXTURE_2D, AtlasTexture(size));
+      gl.BufferData(GL_ARRAY_BUFFER, v.size() * sizeof(TextVertex), v.data(), GL_STREAM_DRAW);
+      gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size()));
+    }
+  }
+
+  // Colour and depth renderbuffers behind `fbo`, multisampled when samples > 1.
+  bool MakeFramebuffer(int samples, GLuint& f, GLuint& c, GLuint& d) {
+    const int w = config.width, h = config.height;
+    gl.GenFramebuffers(1, &f);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, f);
+    gl.GenRenderbuffers(1, &c);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, c);
+    samples > 1 ? gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h)
+                : gl.RenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, c);
+    gl.GenRenderbuffers(1, &d);
+    gl.BindRenderbuffer(GL_RENDERBUFFER, d);
+    samples > 1
+        ? gl.RenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, w, h)
+        : gl.RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, d);
+    return gl.CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
   }
 };
 
@@ -155,219 +343,142 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& c
   r->impl_ = std::make_unique<Impl>();
   Impl& m = *r->impl_;
   m.config = config;
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         24,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         3,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         3,
-                         0};
-  m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!m.ctx)
-    return core::RuntimeFailure("OSMesa could not create a GL 3.3 core context", "render");
-  m.buffer.resize(static_cast<std::size_t>(config.width) * config.height * 4);
-  if (!OSMesaMakeCurrent(m.ctx, m.buffer.data(), GL_UNSIGNED_BYTE, config.width, config.height)) {
-    return core::RuntimeFailure("OSMesaMakeCurrent failed", "render");
+  if (config.text) {
+    auto font = Font::Load(config.font);
+    if (!font.ok()) return font.error();
+    m.font = std::move(*font);
   }
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top
+  auto context = GlContext::Create(config.backend);
+  if (!context.ok()) return context.error();
+  m.context = std::move(*context);
+  if (const std::string missing = m.gl.Load(*m.context); !missing.empty()) {
+    return core::RuntimeFailure(fmt::format("{}: no {}", m.context->name(), missing), "--gl");
+  }
   std::string log;
-  m.mesh_program = Program(kMeshVs, kMeshFs, log);
-  m.flat_program = Program(kFlatVs, kFlatFs, log);
+  m.mesh_program = m.Program(kMeshVs, kMeshFs, log);
+  m.flat_program = m.Program(kFlatVs, kFlatFs, log);
+  m.text_program = m.Program(kTextVs, kTextFs, log);
   if (!log.empty()) return core::RuntimeFailure("shader: " + log, "render");
-  // The AGV mesh, instanced: per-instance pose and colour.
-  glGenVertexArrays(1, &m.mesh_vao);
-  glBindVertexArray(m.mesh_vao);
-  glGenBuffers(1, &m.mesh_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.mesh_vbo);
-  glBufferData(GL_ARRAY_BUFFER, mesh.vertices.size() * sizeof(float), mesh.vertices.data(),
-               GL_STATIC_DRAW);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                        reinterpret_cast<void*>(3 * sizeof(float)));
-  glEnableVertexAttribArray(1);
-  glGenBuffers(1, &m.mesh_ebo);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.mesh_ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.size() * sizeof(unsigned), mesh.indices.data(),
-               GL_STATIC_DRAW);
-  m.mesh_indices = static_cast<GLsizei>(mesh.indices.size());
-  glGenBuffers(1, &m.instance_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.instance_vbo);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(2);
-  glVertexAttribDivisor(2, 1);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
-                        reinterpret_cast<void*>(3 * sizeof(float)));
-  glEnableVertexAttribArray(3);
-  glVertexAttribDivisor(3, 1);
-  // Lines and overlays.
-  glGenVertexArrays(1, &m.flat_vao);
-  glBindVertexArray(m.flat_vao);
-  glGenBuffers(1, &m.flat_vbo);
-  glBindBuffer(GL_ARRAY_BUFFER, m.flat_vbo);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(FlatVertex), nullptr);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(FlatVertex),
-                        reinterpret_cast<void*>(3 * sizeof(float)));
-  glEnableVertexAttribArray(1);
-  if (config.msaa_samples > 1) {
-    glGenFramebuffers(1, &m.msaa_fbo);
-    glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
-    glGenRenderbuffers(1, &m.msaa_colour);
-    glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_colour);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, config.msaa_samples, GL_RGBA8, config.width,
-                                     config.height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.msaa_colour);
-    glGenRenderbuffers(1, &m.msaa_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, m.msaa_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, config.msaa_samples, GL_DEPTH_COMPONENT24,
-                                     config.width, config.height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.msaa_depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      return core::RuntimeFailure("multisampled framebuffer incomplete", "render");
-    }
+  m.body = m.MakeBatch(mesh);
+  m.wheel = m.MakeBatch(CylinderMesh(CylinderAxis::kY));
+  m.disc = m.MakeBatch(CylinderMesh(CylinderAxis::kZ));
+  m.gl.GenVertexArrays(1, &m.flat_vao);
+  m.gl.BindVertexArray(m.flat_vao);
+  m.gl.GenBuffers(1, &m.flat_vbo);
+  m.gl.BindBuffer(GL_ARRAY_BUFFER, m.flat_vbo);
+  m.gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(FlatVertex), nullptr);
+  m.gl.EnableVertexAttribArray(0);
+  m.gl.VertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(FlatVertex),
+                           reinterpret_cast<void*>(3 * sizeof(float)));
+  m.gl.EnableVertexAttribArray(1);
+  m.gl.GenVertexArrays(1, &m.text_vao);
+  m.gl.BindVertexArray(m.text_vao);
+  m.gl.GenBuffers(1, &m.text_vbo);
+  m.gl.BindBuffer(GL_ARRAY_BUFFER, m.text_vbo);
+  for (GLuint k = 0; k < 3; ++k) {  // pos, uv, colour
+    m.gl.VertexAttribPointer(k, k == 2 ? 3 : 2, GL_FLOAT, GL_FALSE, sizeof(TextVertex),
+                             reinterpret_cast<void*>(2 * k * sizeof(float)));
+    m.gl.EnableVertexAttribArray(k);
+  }
+  if (!m.MakeFramebuffer(1, m.fbo, m.colour, m.depth) ||
+      (config.msaa_samples > 1 &&
+       !m.MakeFramebuffer(config.msaa_samples, m.msaa_fbo, m.msaa_colour, m.msaa_depth))) {
+    return core::RuntimeFailure("framebuffer incomplete", "render");
   }
   m.image.width = config.width;
   m.image.height = config.height;
+  m.image.rgba.resize(static_cast<std::size_t>(config.width) * config.height * 4);
   return r;
 }
 
-Renderer::~Renderer() {
-  if (impl_ && impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+Renderer::~Renderer() = default;
+
+std::string Renderer::backend() const { return impl_->context->name(); }
+
+float Renderer::TextWidth(const std::string& utf8, int size_px) {
+  return impl_->font ? impl_->font->Width(utf8, size_px) : 0.0f;
 }
 
 const Image& Renderer::Draw(const RenderScene& s) {
   Impl& m = *impl_;
-  const float w = static_cast<float>(m.config.width), h = static_cast<float>(m.config.height);
-  OSMesaMakeCurrent(m.ctx, m.buffer.data(), GL_UNSIGNED_BYTE, m.config.width, m.config.height);
-  glBindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo);
-  glViewport(0, 0, m.config.width, m.config.height);
-  glClearColor(0.93f, 0.94f, 0.96f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  // Camera.
-  const float cx = static_cast<float>(s.centre.x), cy = static_cast<float>(s.centre.y);
-  const float e = static_cast<float>(std::max(s.extent, 1.0));
-  Eigen::Matrix4f vp;
-  if (s.camera == CameraPreset::kTop) {
-    vp = Ortho(cx - e * w / h, cx + e * w / h, cy - e, cy + e, -50, 50) *
-         LookAt({cx, cy, 10}, {cx, cy, 0}, {0, 1, 0});
-  } else {
-    const float d = s.camera == CameraPreset::kFollow ? 0.9f * e : 1.6f * e;
-    vp = Perspective(0.8f, w / h, 0.1f, 20 * e) *
-         LookAt({cx - 0.2f * d, cy - d, 0.9f * d}, {cx, cy, 0}, {0, 0, 1});
-  }
-  // Floor grid and the meeting point. The grid step is 1 m, or the power of ten that keeps it
-  // under 100 lines per axis on a large scene (a 1 km scene: 10 m lines), every 5th darker.
+  Gl& gl = m.gl;
+  const int wi = m.config.width, hi = m.config.height;
+  const auto w = static_cast<float>(wi), h = static_cast<float>(hi);
+  m.context->MakeCurrent();
+  gl.BindFramebuffer(GL_FRAMEBUFFER, m.msaa_fbo ? m.msaa_fbo : m.fbo);
+  gl.Viewport(0, 0, wi, hi);
+  gl.ClearColor(s.background.r, s.background.g, s.background.b, 1.0f);
+  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.Enable(GL_DEPTH_TEST);
+  // Drawn upside down in GL terms, so that glReadPixels' first row is the image's top.
+  Eigen::Matrix4f flip = Eigen::Matrix4f::Identity();
+  flip(1, 1) = -1;
+  const Eigen::Matrix4f vp = flip * ViewProjection(s.camera, wi, hi);
+  // Floor grid: 1 m, or the power of ten that keeps it under 100 lines per axis on a large
+  // scene (a 1 km scene: 10 m lines), every 5th darker.
   std::vector<FlatVertex> lines;
+  const float cx = static_cast<float>(s.floor_centre.x), cy = static_cast<float>(s.floor_centre.y);
+  const float e = static_cast<float>(std::max(s.floor_extent, 1.0));
   const float step = std::pow(10.0f, std::max(0.0f, std::ceil(std::log10(4 * e / 100))));
   const int half = static_cast<int>(std::ceil(2 * e / step));
   const float ox = std::round(cx / step) * step, oy = std::round(cy / step) * step;
-  auto shade = [step](float g) {  // darker on world multiples of 5 steps
-    return std::lround(g / step) % 5 == 0 ? 0.55f : 0.78f;
-  };
+  auto shade = [step](float g) { return std::lround(g / step) % 5 == 0 ? 0.62f : 0.82f; };
   for (int k = -half; k <= half; ++k) {
     const float gx = ox + k * step, gy = oy + k * step, reach = half * step;
     const float ax = shade(gx), ay = shade(gy);
-    lines.push_back({gx, cy - reach, 0, ax, ax, ax, 1});
-    lines.push_back({gx, cy + reach, 0, ax, ax, ax, 1});
-    lines.push_back({cx - reach, gy, 0, ay, ay, ay, 1});
-    lines.push_back({cx + reach, gy, 0, ay, ay, ay, 1});
+    lines.push_back({gx, oy - reach, 0, ax, ax, ax, 1});
+    lines.push_back({gx, oy + reach, 0, ax, ax, ax, 1});
+    lines.push_back({ox - reach, gy, 0, ay, ay, ay, 1});
+    lines.push_back({ox + reach, gy, 0, ay, ay, ay, 1});
   }
-  const float mx = static_cast<float>(s.meeting_point.x),
-              my = static_cast<float>(s.meeting_point.y);
-  for (int k = 0; k < 32; ++k) {  // a red ring of 0.6 m
-    const float a0 = 2 * static_cast<float>(M_PI) * k / 32,
-                a1 = 2 * static_cast<float>(M_PI) * (k + 1) / 32;
-    lines.push_back(
-        {mx + 0.6f * std::cos(a0), my + 0.6f * std::sin(a0), 0.01f, 0.85f, 0.1f, 0.1f, 1});
-    lines.push_back(
-        {mx + 0.6f * std::cos(a1), my + 0.6f * std::sin(a1), 0.01f, 0.85f, 0.1f, 0.1f, 1});
-  }
-  for (const auto& trail : s.trails) {
-    for (std::size_t k = 1; k < trail.size(); ++k) {
-      lines.push_back({static_cast<float>(trail[k - 1].x), static_cast<float>(trail[k - 1].y),
-                       0.02f, 0.3f, 0.4f, 0.6f, 1});
-      lines.push_back({static_cast<float>(trail[k].x), static_cast<float>(trail[k].y), 0.02f, 0.3f,
-                       0.4f, 0.6f, 1});
-    }
+  for (const WorldLine& l : s.lines) {
+    lines.push_back({l.x0, l.y0, l.z0, l.colour.r, l.colour.g, l.colour.b, 1});
+    lines.push_back({l.x1, l.y1, l.z1, l.colour.r, l.colour.g, l.colour.b, 1});
   }
   m.DrawFlat(lines, GL_LINES, vp);
-  // AGVs, one instanced draw.
-  std::vector<float> inst;
-  inst.reserve(s.agvs.size() * 6);
-  for (const AgvInstance& a : s.agvs) {
-    Rgb c = a.colour;
-    if (a.flash) c = {1.0f, 1.0f, 0.2f};
-    inst.insert(inst.end(), {static_cast<float>(a.x), static_cast<float>(a.y),
-                             static_cast<float>(a.yaw), c.r, c.g, c.b});
-  }
-  glUseProgram(m.mesh_program);
-  glUniformMatrix4fv(glGetUniformLocation(m.mesh_program, "view_proj"), 1, GL_FALSE, vp.data());
-  glBindVertexArray(m.mesh_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, m.instance_vbo);
-  glBufferData(GL_ARRAY_BUFFER, inst.size() * sizeof(float), inst.data(), GL_STREAM_DRAW);
-  glDrawElementsInstanced(GL_TRIANGLES, m.mesh_indices, GL_UNSIGNED_INT, nullptr,
-                          static_cast<GLsizei>(s.agvs.size()));
-  // Overlays in normalised device coordinates, on top.
-  glDisable(GL_DEPTH_TEST);
-  const Eigen::Matrix4f id = Eigen::Matrix4f::Identity();
-  std::vector<FlatVertex> tri, ov;
-  auto quad = [&](float x0, float y0, float x1, float y1, Rgb c, float alpha) {
-    const FlatVertex a{x0, y0, 0, c.r, c.g, c.b, alpha}, b{x1, y0, 0, c.r, c.g, c.b, alpha},
-        cc{x1, y1, 0, c.r, c.g, c.b, alpha}, d{x0, y1, 0, c.r, c.g, c.b, alpha};
+  gl.UseProgram(m.mesh_program);
+  gl.UniformMatrix4fv(gl.GetUniformLocation(m.mesh_program, "view_proj"), 1, GL_FALSE, vp.data());
+  m.DrawInstances(m.body, s.bodies);
+  m.DrawInstances(m.wheel, s.wheels);
+  m.DrawInstances(m.disc, s.discs);
+  // The overlay in pixels, on top.
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  Eigen::Matrix4f pixels = Eigen::Matrix4f::Identity();  // (px, py) -> NDC, then flipped
+  pixels(0, 0) = 2 / w;
+  pixels(0, 3) = -1;
+  pixels(1, 1) = -2 / h;
+  pixels(1, 3) = 1;
+  pixels = flip * pixels;
+  std::vector<FlatVertex> tri;
+  auto quad = [&tri](float x0, float y0, float x1, float y1, float x2, float y2, float x3,
+                     float y3, Rgb c, float alpha) {
+    const FlatVertex a{x0, y0, 0, c.r, c.g, c.b, alpha}, b{x1, y1, 0, c.r, c.g, c.b, alpha},
+        cc{x2, y2, 0, c.r, c.g, c.b, alpha}, d{x3, y3, 0, c.r, c.g, c.b, alpha};
     tri.insert(tri.end(), {a, b, cc, a, cc, d});
   };
-  // Disagreement curve panel, bottom left.
-  const float px0 = -0.97f, px1 = -0.42f, py0 = -0.97f, py1 = -0.57f;
-  quad(px0, py0, px1, py1, {1, 1, 1}, 1.0f);
-  if (!s.slot_pattern.empty()) {  // slot timeline, bottom right
-    const float tx0 = -0.35f, tx1 = 0.97f, ty0 = -0.97f, ty1 = -0.90f;
-    const float slot_w = (tx1 - tx0) / static_cast<float>(s.slot_pattern.size());
-    for (std::size_t j = 0; j < s.slot_pattern.size(); ++j) {
-      const char t = s.slot_pattern[j];
-      Rgb c = t == 'U'   ? Rgb{0.2f, 0.45f, 0.8f}
-              : t == 'D' ? Rgb{0.95f, 0.55f, 0.15f}
-                         : Rgb{0.6f, 0.6f, 0.6f};
-      if (static_cast<int>(j) == s.current_slot) c = {0.1f, 0.75f, 0.2f};
-      quad(tx0 + j * slot_w + 0.002f, ty0, tx0 + (j + 1) * slot_w - 0.002f, ty1, c, 1.0f);
-    }
+  for (const OverlayRect& r : s.rects) {
+    quad(r.x0, r.y0, r.x1, r.y0, r.x1, r.y1, r.x0, r.y1, r.colour, r.alpha);
   }
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  m.DrawFlat(tri, GL_TRIANGLES, id);
-  for (std::size_t k = 1; k < s.curve_t.size(); ++k) {
-    auto pt = [&](std::size_t i) {
-      const float x =
-          px0 + 0.02f + (px1 - px0 - 0.04f) * static_cast<float>(s.curve_t[i] / s.curve_t_max);
-      const float y = py0 + 0.02f +
-                      (py1 - py0 - 0.04f) *
-                          static_cast<float>(std::min(1.0, s.curve_value[i] / s.curve_value_max));
-      return FlatVertex{x, y, 0, 0.12f, 0.47f, 0.71f, 1};
-    };
-    ov.push_back(pt(k - 1));
-    ov.push_back(pt(k));
+  for (const OverlayLine& l : s.overlay_lines) {  // a line as a quad `width` wide
+    const float dx = l.x1 - l.x0, dy = l.y1 - l.y0, len = std::hypot(dx, dy);
+    if (len <= 0) continue;
+    const float nx = -dy / len * l.width / 2, ny = dx / len * l.width / 2;
+    quad(l.x0 + nx, l.y0 + ny, l.x1 + nx, l.y1 + ny, l.x1 - nx, l.y1 - ny, l.x0 - nx, l.y0 - ny,
+         l.colour, 1);
   }
-  const FlatVertex frame[] = {{px0, py0, 0, 0.2f, 0.2f, 0.2f, 1},
-                              {px1, py0, 0, 0.2f, 0.2f, 0.2f, 1},
-                              {px1, py1, 0, 0.2f, 0.2f, 0.2f, 1},
-                              {px0, py1, 0, 0.2f, 0.2f, 0.2f, 1}};
-  for (int k = 0; k < 4; ++k) ov.push_back(frame[k]), ov.push_back(frame[(k + 1) % 4]);
-  m.DrawFlat(ov, GL_LINES, id);
-  glDisable(GL_BLEND);
+  m.DrawFlat(tri, GL_TRIANGLES, pixels);
+  m.DrawTexts(s.texts, pixels);
+  gl.Disable(GL_BLEND);
   if (m.msaa_fbo) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, m.config.width, m.config.height, 0, 0, m.config.width, m.config.height,
-                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.msaa_fbo);
+    gl.BindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo);
+    gl.BlitFramebuffer(0, 0, wi, hi, 0, 0, wi, hi, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  glFinish();
-  // OSMesa's buffer is bottom-up in GL terms; with Y_UP = 0 row 0 is the top.
-  m.image.rgba = m.buffer;
+  gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo);
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.ReadPixels(0, 0, wi, hi, GL_RGBA, GL_UNSIGNED_BYTE, m.image.rgba.data());
   return m.image;
 }
 

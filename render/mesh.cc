@@ -139,4 +139,37 @@ Mesh BoxMesh(double length, double width, double height) {
   return m;
 }
 
+Mesh CylinderMesh(CylinderAxis axis, int segments) {
+  Mesh m;
+  // Built along z (radius r, z in [z0, z1]), then mapped to the axis: (x, y, z) -> (x, z, -y) is
+  // a rotation taking z to y.
+  const bool along_y = axis == CylinderAxis::kY;
+  const float r = along_y ? 1.0f : 0.5f, z0 = along_y ? -0.5f : 0.0f, z1 = along_y ? 0.5f : 1.0f;
+  auto add = [&](float x, float y, float z, float nx, float ny, float nz) {
+    if (along_y) {
+      m.vertices.insert(m.vertices.end(), {x, z, -y, nx, nz, -ny});
+    } else {
+      m.vertices.insert(m.vertices.end(), {x, y, z, nx, ny, nz});
+    }
+    return static_cast<unsigned>(m.vertices.size() / 6 - 1);
+  };
+  for (int k = 0; k < segments; ++k) {
+    const float a0 = 2 * static_cast<float>(M_PI) * k / segments,
+                a1 = 2 * static_cast<float>(M_PI) * (k + 1) / segments;
+    const float c0 = std::cos(a0), s0 = std::sin(a0), c1 = std::cos(a1), s1 = std::sin(a1);
+    // Side quad, outward normals.
+    const unsigned a = add(r * c0, r * s0, z0, c0, s0, 0), b = add(r * c1, r * s1, z0, c1, s1, 0),
+                   c = add(r * c1, r * s1, z1, c1, s1, 0), d = add(r * c0, r * s0, z1, c0, s0, 0);
+    m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+    // Caps.
+    const unsigned t0 = add(0, 0, z1, 0, 0, 1), t1 = add(r * c0, r * s0, z1, 0, 0, 1),
+                   t2 = add(r * c1, r * s1, z1, 0, 0, 1);
+    m.indices.insert(m.indices.end(), {t0, t1, t2});
+    const unsigned b0 = add(0, 0, z0, 0, 0, -1), b1 = add(r * c1, r * s1, z0, 0, 0, -1),
+                   b2 = add(r * c0, r * s0, z0, 0, 0, -1);
+    m.indices.insert(m.indices.end(), {b0, b1, b2});
+  }
+  return m;
+}
+
 }  // namespace qocsim::render

@@ -23,4 +23,9 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
 // A box with bevelled top, when no mesh file is wanted.
 Mesh BoxMesh(double length, double width, double height);
 
+// A closed cylinder of `segments` sides: along y, radius 1, y in [-0.5, 0.5] (a wheel), or along
+// z, radius 0.5, z in [0, 1] (a disc on the floor).
+enum class CylinderAxis { kY, kZ };
+Mesh CylinderMesh(CylinderAxis axis, int segments = 24);
+
 }  // namespace qocsim::render

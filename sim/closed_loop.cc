@@ -64,11 +64,12 @@ class ClosedLoop {
     return pts;
   }
 
-  std::vector<double> Headings() const {
-    if (!fleet_) return heading_;
+  // The physical bodies' frame of the current frame: their poses and headings.
+  void AddBodyFrame(core::TimeNs t) {
+    std::vector<core::Pose3> bodies(s_.n);
     std::vector<double> yaw(s_.n);
-    for (int i = 0; i < s_.n; ++i) yaw[i] = fleet_->BodyPose(i).yaw;
-    return yaw;
+    for (int i = 0; i < s_.n; ++i) bodies[i] = fleet_->BodyPose(i), yaw[i] = bodies[i].yaw;
+    frames_.Add(t, WorldPoints(), std::move(yaw), lost_, std::move(bodies));
   }
 
   // Robots stand still until the first sample.
@@ -87,14 +88,17 @@ class ClosedLoop {
 
   // The UL-lost / late / DL-lost split of the misses: u < q_ul * F(deadline) beat the deadline.
   void CountLosses() {
+    PeriodLosses& period = out_.period_losses.emplace_back();
     for (int i = 0; i < s_.n; ++i) {
       RobotOutcome& o = out_.robots[i];
       ++o.sent;
       lost_[i] = s_.delivered[i] == 0.0;
       if (s_.ul_ok[i] == 0.0) {
-        ++o.uplink_lost;
+        ++o.uplink_lost, ++period.uplink;
       } else if (lost_[i]) {
-        (s_.uniform[i] < su_.loops[i].q_ul * su_.backhaul_ok[i] ? o.downlink_lost : o.late)++;
+        const bool dl = s_.uniform[i] < su_.loops[i].q_ul * su_.backhaul_ok[i];
+        ++(dl ? o.downlink_lost : o.late);
+        ++(dl ? period.downlink : period.late);
       }
     }
   }
@@ -191,8 +195,7 @@ class ClosedLoop {
   }
 
   void RecordFramesUpTo(core::TimeNs t_ns) {
-    for (core::TimeNs t : frames_.TakeDue(t_ns, true))
-      frames_.Add(t, WorldPoints(), Headings(), lost_);
+    for (core::TimeNs t : frames_.TakeDue(t_ns, true)) AddBodyFrame(t);
   }
 
   ClosedLoopResult Finish() {
@@ -206,7 +209,7 @@ class ClosedLoop {
         frames_.Add(t, WorldPoints(), heading_, lost_);
       }
     }
-    if (fleet_) out_.collisions = fleet_->collisions();
+    if (fleet_) out_.collisions = fleet_->collisions(), out_.wheels = fleet_->Wheels();
     const control::RunMetrics m = control::FinishRun(model_, s_);
     out_.consensus_point = m.consensus_point;
     if (!su_.offsets.empty()) out_.offsets = s_.offset;

@@ -60,6 +60,11 @@ struct RobotOutcome : control::RobotMetrics {
 // A body this far above its rest height has left the floor: a physical fault of the run.
 inline constexpr double kAirborneLift = 0.05;  // [m]
 
+// How many robots' loops failed in one period, by where the packet was lost.
+struct PeriodLosses {
+  int uplink = 0, late = 0, downlink = 0;
+};
+
 struct ClosedLoopResult {
   std::vector<RobotOutcome> robots;  // unstable: the run diverged (not the table's AUC threshold)
   core::Point2 consensus_point;
@@ -76,6 +81,8 @@ struct ClosedLoopResult {
   double wall_s = 0;
   long physics_steps = 0;
   std::vector<Frame> frames;
+  std::vector<agv::Wheel> wheels;            // the model's, in the chassis frame (for drawing)
+  std::vector<PeriodLosses> period_losses;  // per period, from the first sample on
 };
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& setup, core::RandomLanes& rng);

@@ -1,6 +1,6 @@
 #pragma once
-// Frames for the renderer: every robot's controlled point, heading and whether its loop failed
-// in the current period, at a fixed interval of simulated time (never wall-clock time).
+// Frames for the renderer: every robot's controlled point, heading, body pose and whether its
+// loop failed in the current period, at a fixed interval of simulated time (never wall-clock).
 #include <vector>
 
 #include "core/geometry.h"
@@ -13,6 +13,7 @@ struct Frame {
   std::vector<core::Point2> points;
   std::vector<double> yaw;
   std::vector<char> lost;
+  std::vector<core::Pose3> bodies;  // each chassis frame (agv::Pose); empty for ideal robots
 };
 
 // Hands out the frame times 0, interval, 2 interval, ... up to the horizon, in order.
@@ -33,8 +34,9 @@ class FrameRecorder {
   }
 
   void Add(core::TimeNs t_ns, std::vector<core::Point2> points, std::vector<double> yaw,
-           const std::vector<char>& lost) {
-    frames_.push_back({core::ToSeconds(t_ns), std::move(points), std::move(yaw), lost});
+           const std::vector<char>& lost, std::vector<core::Pose3> bodies = {}) {
+    frames_.push_back(
+        {core::ToSeconds(t_ns), std::move(points), std::move(yaw), lost, std::move(bodies)});
   }
 
   std::vector<Frame> Take() { return std::move(frames_); }

@@ -9,24 +9,45 @@
 #include <sstream>
 
 #include "core/input_file.h"
+#include "sim/experiment.h"
 
 namespace qocsim::sim {
 
-Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result,
-                        const std::string& slot_types, core::TimeNs slot_ns) {
+Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoopResult& result,
+                        const std::string& scene_name) {
+  const ClosedLoopSetup& setup = run.loop;
   Recording r;
   r.frames = result.frames;
+  for (Frame& f : r.frames) {  // an ideal robot's body is its point, as trajectory.csv says
+    if (!f.bodies.empty()) continue;
+    for (std::size_t i = 0; i < f.points.size(); ++i) {
+      f.bodies.push_back({f.points[i].x, f.points[i].y, 0, 0, 0, f.yaw[i]});
+    }
+  }
   r.consensus_point = result.consensus_point;
-  const int n = setup.consensus.robots;
-  r.robots = n;
+  r.robots = setup.consensus.robots;
   r.offsets = result.offsets;
-  r.pattern = slot_types;
-  r.slot_ns = slot_ns;
+  const network::SlotGrid& grid = run.problem.grid;
+  for (int j = 0; j < grid.slots_per_period(); ++j) r.pattern += static_cast<char>(grid.type(j));
+  r.slot_ns = grid.slot_ns();
   r.period_ns = setup.consensus.period_ns;
   r.sample_offset_ns = setup.consensus.sample_offset_ns;
   r.length = setup.agv.length;
   r.width = setup.agv.width;
   r.height = setup.agv.height;
+  r.scene = scene_name;
+  r.model = ToString(model);
+  r.scheme = scheduler::ToString(run.scene.scenario.scheme);
+  r.rule = scheduler::ToString(run.scene.scenario.rule);
+  r.lookahead = setup.agv.lookahead;
+  r.wheels = result.wheels;
+  for (const scheduler::RobotPlan& p : run.plan.robots) {
+    auto& ul = r.ul_slots.emplace_back();
+    auto& dl = r.dl_slots.emplace_back();
+    for (const auto& a : p.ul) ul.push_back(a.slot);
+    for (const auto& a : p.dl) dl.push_back(a.slot);
+  }
+  r.period_losses = result.period_losses;
   return r;
 }
 
@@ -36,12 +57,21 @@ double Disagreement(const Recording& r, std::size_t f, int i) {
   return std::hypot(p.x - o.x - r.consensus_point.x, p.y - o.y - r.consensus_point.y);
 }
 
+namespace {
+constexpr const char* kHeaderV1 = "t_s,robot,x_m,y_m,yaw_rad,lost";
+constexpr const char* kHeaderV2 =
+    "t_s,robot,x_m,y_m,yaw_rad,lost,body_x_m,body_y_m,body_z_m,body_roll_rad,body_pitch_rad,"
+    "body_yaw_rad";
+}  // namespace
+
 std::string TrajectoryCsv(const Recording& r) {
-  std::string out = "t_s,robot,x_m,y_m,yaw_rad,lost\n";
+  std::string out = std::string(kHeaderV2) + "\n";
   for (const Frame& f : r.frames) {
     for (int i = 0; i < r.robots; ++i) {
-      out += fmt::format("{},{},{},{},{},{}\n", f.t, i, f.points[i].x, f.points[i].y, f.yaw[i],
-                         int(f.lost[i]));
+      const core::Pose3& b = f.bodies[i];
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t, i, f.points[i].x,
+                         f.points[i].y, f.yaw[i], int(f.lost[i]), b.x, b.y, b.z, b.roll, b.pitch,
+                         b.yaw);
     }
   }
   return out;
@@ -50,7 +80,7 @@ std::string TrajectoryCsv(const Recording& r) {
 std::string RecordingJson(const Recording& r) {
   nlohmann::ordered_json offsets = nlohmann::ordered_json::array();
   for (const auto& o : r.offsets) offsets.push_back({o.x, o.y});
-  return nlohmann::ordered_json{{"robots", r.robots},
+  const nlohmann::ordered_json base{{"robots", r.robots},
                                 {"frames", r.frames.size()},
                                 {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
                                 {"offsets", offsets},
@@ -58,9 +88,30 @@ std::string RecordingJson(const Recording& r) {
                                 {"slot_ns", r.slot_ns},
                                 {"period_ns", r.period_ns},
                                 {"sample_offset_ns", r.sample_offset_ns},
-                                {"agv_size_m", {r.length, r.width, r.height}}}
-             .dump(2) +
-         "\n";
+                                {"agv_size_m", {r.length, r.width, r.height}}};
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["format"] = r.format;
+  j.update(base);
+  j["scene"] = r.scene;
+  j["model"] = r.model;
+  j["scheme"] = r.scheme;
+  j["reliability_rule"] = r.rule;
+  j["lookahead_m"] = r.lookahead;
+  nlohmann::ordered_json wheels = nlohmann::ordered_json::array();
+  for (const agv::Wheel& w : r.wheels) wheels.push_back({w.x, w.y, w.z, w.radius, w.width});
+  j["wheels_m"] = wheels;  // x, y, z, radius, width in the chassis frame
+  j["ul_slots"] = r.ul_slots;
+  j["dl_slots"] = r.dl_slots;
+  nlohmann::ordered_json losses = {{"uplink", nlohmann::ordered_json::array()},
+                                   {"late", nlohmann::ordered_json::array()},
+                                   {"downlink", nlohmann::ordered_json::array()}};
+  for (const PeriodLosses& p : r.period_losses) {
+    losses["uplink"].push_back(p.uplink);
+    losses["late"].push_back(p.late);
+    losses["downlink"].push_back(p.downlink);
+  }
+  j["period_losses"] = losses;
+  return j.dump(2) + "\n";
 }
 
 core::Result<Recording> LoadRecording(const std::string& dir) {
@@ -96,6 +147,41 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     r.length = j.at("agv_size_m").at(0).get<double>();
     r.width = j.at("agv_size_m").at(1).get<double>();
     r.height = j.at("agv_size_m").at(2).get<double>();
+    r.format = 1;
+    if (j.contains("format")) {
+      if (!j.at("format").is_number_integer()) {
+        return core::BadInput("format: must be a whole number", meta_path);
+      }
+      const auto format = j.at("format").get<std::int64_t>();
+      if (format < 1 || format > kRecordingFormat) {
+        return core::BadInput(fmt::format("format: {} is not one this qocsim reads (1..{})",
+                                          format, kRecordingFormat),
+                              meta_path);
+      }
+      r.format = static_cast<int>(format);
+    }
+    if (r.format >= 2) {
+      r.scene = j.at("scene").get<std::string>();
+      r.model = j.at("model").get<std::string>();
+      r.scheme = j.at("scheme").get<std::string>();
+      r.rule = j.at("reliability_rule").get<std::string>();
+      r.lookahead = j.at("lookahead_m").get<double>();
+      for (const auto& w : j.at("wheels_m")) {
+        r.wheels.push_back({w.at(0).get<double>(), w.at(1).get<double>(), w.at(2).get<double>(),
+                            w.at(3).get<double>(), w.at(4).get<double>()});
+      }
+      r.ul_slots = j.at("ul_slots").get<std::vector<std::vector<int>>>();
+      r.dl_slots = j.at("dl_slots").get<std::vector<std::vector<int>>>();
+      const auto& losses = j.at("period_losses");
+      const auto ul = losses.at("uplink").get<std::vector<int>>();
+      const auto late = losses.at("late").get<std::vector<int>>();
+      const auto dl = losses.at("downlink").get<std::vector<int>>();
+      if (ul.size() != late.size() || ul.size() != dl.size()) {
+        return core::BadInput("period_losses: uplink, late and downlink differ in length",
+                              meta_path);
+      }
+      for (std::size_t k = 0; k < ul.size(); ++k) r.period_losses.push_back({ul[k], late[k], dl[k]});
+    }
   } catch (const std::exception& e) {
     return core::BadInput(fmt::format("unreadable: {}", e.what()), meta_path);
   }
@@ -123,21 +209,58 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   if (!std::isfinite(r.consensus_point.x) || !std::isfinite(r.consensus_point.y)) {
     return bad("consensus_point", "must be finite");
   }
+  if (r.format >= 2) {
+    if (!ParseRobotModel(r.model).ok()) return bad("model", "'" + r.model + "' is not a model");
+    if (!(r.lookahead >= 0.0 && r.lookahead < 1e3)) return bad("lookahead_m", "must be in [0, 1000)");
+    for (const agv::Wheel& w : r.wheels) {
+      const bool inside = std::abs(w.x) < 1e3 && std::abs(w.y) < 1e3 && std::abs(w.z) < 1e3;
+      if (!inside || !(w.radius > 0 && w.radius < 1e3) || !(w.width > 0 && w.width < 1e3)) {
+        return bad("wheels_m", "each wheel is x, y, z within 1 km, radius and width in (0, 1000)");
+      }
+    }
+    const int slots = static_cast<int>(r.pattern.size());
+    for (const auto* plan : {&r.ul_slots, &r.dl_slots}) {
+      const char* field = plan == &r.ul_slots ? "ul_slots" : "dl_slots";
+      if (!plan->empty() && static_cast<int>(plan->size()) != r.robots) {
+        return bad(field, fmt::format("{} robots' slots for {} robots", plan->size(), r.robots));
+      }
+      for (const auto& robot : *plan) {
+        for (const int s : robot) {
+          if (s < 0 || s >= slots) return bad(field, fmt::format("slot {} outside [0, {})", s, slots));
+        }
+      }
+    }
+    for (const PeriodLosses& p : r.period_losses) {
+      for (const int v : {p.uplink, p.late, p.downlink}) {
+        if (v < 0 || v > r.robots) return bad("period_losses", "counts must be in [0, robots]");
+      }
+    }
+  }
   const std::string traj_path = dir + "/trajectory.csv";
   auto traj_text = core::ReadInputFile(traj_path, 4096 * core::kMiB, "trajectory.csv");
   if (!traj_text.ok()) return traj_text.error();
   std::istringstream traj(*traj_text);
   std::string line;
-  std::getline(traj, line);  // header
+  std::getline(traj, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::string header = r.format >= 2 ? kHeaderV2 : kHeaderV1;
+  if (line != header) {
+    return core::BadInput(
+        fmt::format("the header must be {} (recording.json says format {}){}", header, r.format,
+                    r.format >= 2 && line == kHeaderV1 ? ": these are format 1's columns, "
+                                                         "without the body pose"
+                                                       : ""),
+        traj_path + ":1");
+  }
+  const std::size_t columns = r.format >= 2 ? 12 : 6;
   int next_robot = 0;
   for (int line_no = 2; std::getline(traj, line); ++line_no) {
-    const auto row = core::ParseCsvNumbers(line, 6);
+    const auto row = core::ParseCsvNumbers(line, columns);
     const bool whole = row && (*row)[1] == std::floor((*row)[1]) && (*row)[1] >= 0 &&
                        (*row)[1] < r.robots && ((*row)[5] == 0 || (*row)[5] == 1);
     if (!whole) {
       return core::BadInput(
-          fmt::format("expected t_s,robot,x_m,y_m,yaw_rad,lost (robot in [0, {}), lost 0 or 1)",
-                      r.robots),
+          fmt::format("expected {} (robot in [0, {}), lost 0 or 1)", header, r.robots),
           fmt::format("{}:{}", traj_path, line_no));
     }
     const double t = (*row)[0], x = (*row)[2], y = (*row)[3], yaw = (*row)[4];
@@ -155,6 +278,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       f.points.resize(r.robots);
       f.yaw.resize(r.robots);
       f.lost.resize(r.robots);
+      f.bodies.resize(r.robots);
       r.frames.push_back(std::move(f));
     }
     if (r.frames.empty())
@@ -164,6 +288,9 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     f.points[robot] = {x, y};
     f.yaw[robot] = yaw;
     f.lost[robot] = static_cast<char>(lost != 0);
+    f.bodies[robot] = columns == 12 ? core::Pose3{(*row)[6], (*row)[7], (*row)[8], (*row)[9],
+                                                  (*row)[10], (*row)[11]}
+                                    : core::Pose3{x, y, 0, 0, 0, yaw};
   }
   if (r.frames.empty()) return core::BadInput("no frames", traj_path);
   if (frames_declared && *frames_declared != static_cast<std::int64_t>(r.frames.size())) {

@@ -1,7 +1,12 @@
 #pragma once
 // A recorded run, enough to draw it again without simulating: the frames (controlled points,
-// headings, lost packets), the consensus point and formation offsets, the slot grid and the
-// AGV size. Stored as trajectory.csv and recording.json in the run's directory.
+// headings, body poses, lost packets), the consensus point and formation offsets, the slot grid
+// and plan, the losses per period, the AGV's size and wheels, and the labels a frame shows.
+// Stored as trajectory.csv and recording.json in the run's directory.
+//
+// Format 2 (this one) adds the body pose columns to trajectory.csv and the labels, wheels, plan
+// slots and period losses to recording.json. Format 1 recordings (no "format" key) still load:
+// their bodies are drawn at the controlled point, on the floor.
 #include <string>
 #include <vector>
 
@@ -10,18 +15,32 @@
 
 namespace qocsim::sim {
 
+struct Experiment;
+
+inline constexpr int kRecordingFormat = 2;
+
 struct Recording {
-  std::vector<Frame> frames;
+  int format = kRecordingFormat;
+  std::vector<Frame> frames;  // format 1: bodies at the controlled points, z = 0
   core::Point2 consensus_point;
   std::vector<core::Point2> offsets;                              // centred r_i (empty: rendezvous)
   std::string pattern;                                            // one char per slot of the period
   core::TimeNs slot_ns = 0, period_ns = 0, sample_offset_ns = 0;  // always from the run
   double length = 0, width = 0, height = 0;                       // AGV body [m]
   int robots = 0;
+  // Format 2 (empty or 0 in format 1 recordings).
+  std::string scene, model, scheme, rule;  // what the frames are labelled with
+  double lookahead = 0;                    // [m]
+  std::vector<agv::Wheel> wheels;          // in the chassis frame
+  std::vector<std::vector<int>> ul_slots, dl_slots;  // per robot, the plan's slots
+  std::vector<PeriodLosses> period_losses;           // per period from the first sample
+
+  bool ideal() const { return model == "ideal"; }
 };
 
-Recording MakeRecording(const ClosedLoopSetup& setup, const ClosedLoopResult& result,
-                        const std::string& slot_types, core::TimeNs slot_ns);
+// `scene_name` labels the frames (the scene file's name).
+Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoopResult& result,
+                        const std::string& scene_name);
 std::string TrajectoryCsv(const Recording& r);
 std::string RecordingJson(const Recording& r);
 core::Result<Recording> LoadRecording(const std::string& dir);

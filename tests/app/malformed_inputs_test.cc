@@ -59,6 +59,20 @@ const char* kRecording =
 const char* kTrajectory =
     "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,1,1,0,0\n0,1,-1,-1,0,0\n0.1,0,0.5,0.5,0,0\n"
     "0.1,1,-0.5,-0.5,0,1\n";
+// Format 2: the body pose columns, labels, wheels, plan slots and period losses.
+const std::string kRecording2 =
+    std::string("{\"format\": 2, ") + (kRecording + 1) +
+    "";  // completed below (the closing brace replaced)
+const std::string kRecording2Fields =
+    ", \"scene\": \"s\", \"model\": \"wheeled\", \"scheme\": \"max_qoc\", "
+    "\"reliability_rule\": \"alloc\", \"lookahead_m\": 0.3, "
+    "\"wheels_m\": [[0, 0.18, 0, 0.1, 0.06]], \"ul_slots\": [[0], [1]], "
+    "\"dl_slots\": [[3], [4]], \"period_losses\": {\"uplink\": [0, 1], \"late\": [0, 0], "
+    "\"downlink\": [1, 0]}}\n";
+const char* kTrajectory2 =
+    "t_s,robot,x_m,y_m,yaw_rad,lost,body_x_m,body_y_m,body_z_m,body_roll_rad,body_pitch_rad,"
+    "body_yaw_rad\n0,0,1,1,0,0,0.7,1,0.1,0,0,0\n0,1,-1,-1,0,0,-1.3,-1,0.1,0,0,0\n"
+    "0.1,0,0.5,0.5,0,0,0.2,0.5,0.1,0,0,0\n0.1,1,-0.5,-0.5,0,1,-0.8,-0.5,0.1,0,0,0\n";
 const char* kHistogramHeader = "lower_ms,upper_ms,weight\n";
 
 // The value flags of a command, from its --help (so a new flag is covered by the catalogue).
@@ -279,6 +293,42 @@ void AddFileCases(std::vector<BadInput>& cases) {
   rec("no_frames", meta_with("\"frames\": 2, ", ""), "t_s,robot,x_m,y_m,yaw_rad,lost\n",
       "no frames");
   rec("trajectory_fifo", kRecording, kFifo, "trajectory.csv");
+  const std::string v2 = kRecording2.substr(0, kRecording2.rfind('}')) + kRecording2Fields;
+  auto v2_with = [&](const std::string& from, const std::string& to) {
+    return std::regex_replace(v2, std::regex(from), to);
+  };
+  rec("v2_without_pose_columns", v2, kTrajectory, "format 1's columns");
+  rec("v2_newer_format", v2_with("\"format\": 2", "\"format\": 3"), kTrajectory2, "format");
+  rec("v2_unknown_model", v2_with("wheeled", "warp"), kTrajectory2, "model");
+  rec("v2_slot_outside_period", v2_with("\\[\\[3\\]", "[[99]"), kTrajectory2, "dl_slots");
+  rec("v2_negative_wheel", v2_with("0.1, 0.06", "-0.1, 0.06"), kTrajectory2, "wheels_m");
+  rec("v2_losses_above_robots", v2_with("\"late\": \\[0, 0\\]", "\"late\": [0, 9]"),
+      kTrajectory2, "period_losses");
+  rec("v2_losses_ragged", v2_with("\"late\": \\[0, 0\\]", "\"late\": [0]"), kTrajectory2,
+      "period_losses");
+  auto view = [&](const std::string& name, const std::string& flags, const std::string& expect,
+                  const std::vector<std::pair<std::string, std::string>>& extra = {}) {
+    std::vector<std::pair<std::string, std::string>> files = {{"rec/recording.json", v2},
+                                                              {"rec/trajectory.csv", kTrajectory2}};
+    files.insert(files.end(), extra.begin(), extra.end());
+    cases.push_back({"render_" + name, "render {dir}/rec --size 160x90 --frames {out} " + flags,
+                     files, expect});
+  };
+  view("follow_unknown_robot", "--camera follow --follow 2", "--follow");
+  view("follow_negative_robot", "--follow -3", "--follow");
+  view("follow_without_robot", "--camera follow", "--camera");
+  view("unknown_camera", "--camera drone", "--camera");
+  view("missing_font", "--font {dir}/none.ttf", "--font");
+  view("font_not_a_font", "--font {dir}/rec/trajectory.csv", "--font");
+  view("unknown_gl", "--gl vulkan", "--gl");
+  view("camera_path_header", "--camera-path {dir}/path.csv", "path.csv:1",
+       {{"path.csv", "t,x,y\n0,0,0\n"}});
+  view("camera_path_time_back", "--camera-path {dir}/path.csv", "path.csv:3",
+       {{"path.csv", "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg\n1,0,0,10,0,45\n"
+                     "0.5,0,0,10,0,45\n"}});
+  view("camera_path_below_floor", "--camera-path {dir}/path.csv", "path.csv:2",
+       {{"path.csv", "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg\n0,0,0,10,0,-5\n"}});
+  view("ideal_size_zero", "--ideal-size 0", "--ideal-size");
   cases.push_back({"recording_missing", "render {dir} --frames {out}", {}, "recording.json"});
 
   auto mesh = [&](const std::string& name, const std::string& file, const std::string& text,
