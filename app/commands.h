@@ -20,5 +20,6 @@ CommandRunner RegisterValidateCommand(CLI::App& app);
 CommandRunner RegisterAblationCommand(CLI::App& app);
 CommandRunner RegisterValidityCommand(CLI::App& app);
 CommandRunner RegisterRenderCommand(CLI::App& app);
+CommandRunner RegisterCompareCommand(CLI::App& app);
 
 }  // namespace qocsim::app

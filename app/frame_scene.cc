@@ -89,7 +89,7 @@ FrameComposer::FrameComposer(const sim::Recording& r, const FrameOptions& o, int
       o_(o),
       w_(width),
       h_(height),
-      ui_(static_cast<float>(height) / 720.0f),
+      ui_(std::min(static_cast<float>(height) / 720.0f, static_cast<float>(width) / 1000.0f)),
       text_width_(std::move(text_width)) {
   for (int i = 0; i < r.robots; ++i) {
     const auto& p = r.frames.front().points[i];

@@ -60,7 +60,7 @@ class FrameComposer {
   const sim::Recording& r_;
   FrameOptions o_;
   int w_, h_;
-  float ui_;  // overlay scale: 1 at 720 px high
+  float ui_;  // overlay scale: 1 at 720 px high and 1000 px wide
   TextWidthFn text_width_;
   double extent_ = 2;                          // half-size of the scene around the meeting point
   std::vector<double> mean_delta_;             // per frame [m]

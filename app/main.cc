@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand(
       "render", "Render a recorded run again (frames, MP4) without simulating it");
   runners[render] = qocsim::app::RegisterRenderCommand(*render);
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Variants of a scene on the same seed, rendered side by side and labelled");
+  runners[compare] = qocsim::app::RegisterCompareCommand(*compare);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

@@ -1,5 +1,7 @@
 #include "app/video_output.h"
 
+#include <CLI/CLI.hpp>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -149,29 +151,88 @@ core::Result<std::unique_ptr<render::Renderer>> MakeRenderer(const sim::Recordin
 }  // namespace
 
 core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
-  QOCSIM_TRY(ValidateVideoOptions(o, r.robots));
+  return RenderPanels({{&r, ""}}, o);
+}
+
+core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o) {
+  QOCSIM_TRY(ValidateVideoOptions(o, panels.front().recording->robots));
   const auto [w, h] = *ParseSize(o.size);
-  auto renderer = MakeRenderer(r, o, w, h);
-  if (!renderer.ok()) return renderer.error();
-  render::Renderer& gl = **renderer;
-  const FrameComposer frames(r, ToFrameOptions(o), w, h, [&gl](const std::string& t, int px) {
-    return gl.TextWidth(t, px);
-  });
+  const int n = static_cast<int>(panels.size());
+  if (w / n < 16) {
+    return core::BadInput(fmt::format("{} px do not hold {} panels of 16 px or more", w, n),
+                          "--size");
+  }
+  // Panel k spans columns [k w / n, (k + 1) w / n), each drawn by its own renderer.
+  struct Drawn {
+    std::unique_ptr<render::Renderer> gl;
+    std::unique_ptr<FrameComposer> frames;
+    int x0 = 0;
+  };
+  std::vector<Drawn> drawn;
+  for (int k = 0; k < n; ++k) {
+    const sim::Recording& r = *panels[k].recording;
+    const int x0 = k * w / n, pw = (k + 1) * w / n - x0;
+    auto renderer = MakeRenderer(r, o, pw, h);
+    if (!renderer.ok()) return renderer.error();
+    FrameOptions fo = ToFrameOptions(o);
+    fo.label = panels[k].label;
+    render::Renderer* gl = renderer->get();
+    auto composer = std::make_unique<FrameComposer>(
+        r, fo, pw, h, [gl](const std::string& t, int px) { return gl->TextWidth(t, px); });
+    drawn.push_back({std::move(*renderer), std::move(composer), x0});
+  }
   std::optional<render::VideoWriter> video;
   if (!o.video.empty()) {
     auto v = render::VideoWriter::Open(o.video, w, h, o.fps);
     if (!v.ok()) return v.error();
     video.emplace(std::move(*v));
   }
-  for (std::size_t f = 0; f < r.frames.size(); ++f) {
-    const render::Image& img = gl.Draw(frames.Compose(f));
-    if (video) QOCSIM_TRY(video->Add(img));
+  render::Image combined;
+  combined.width = w, combined.height = h;
+  combined.rgba.assign(static_cast<std::size_t>(w) * h * 4, 255);
+  const std::size_t frames = panels.front().recording->frames.size();
+  for (std::size_t f = 0; f < frames; ++f) {
+    const render::Image* img = nullptr;
+    for (Drawn& d : drawn) {
+      img = &d.gl->Draw(d.frames->Compose(f));
+      if (n == 1) break;
+      for (int y = 0; y < h; ++y) {
+        std::copy_n(&img->rgba[static_cast<std::size_t>(y) * img->width * 4], img->width * 4,
+                    &combined.rgba[(static_cast<std::size_t>(y) * w + d.x0) * 4]);
+      }
+    }
+    const render::Image& out = n == 1 ? *img : combined;
+    if (video) QOCSIM_TRY(video->Add(out));
     if (!o.frames_dir.empty()) {
-      QOCSIM_TRY(render::WritePng(img, fmt::format("{}/frame_{:05d}.png", o.frames_dir, f)));
+      QOCSIM_TRY(render::WritePng(out, fmt::format("{}/frame_{:05d}.png", o.frames_dir, f)));
     }
   }
   if (video) QOCSIM_TRY(video->Close());
   return core::Ok{};
 }
+
+void AddVideoOptions(CLI::App& app, VideoOptions& v, bool with_video_flag) {
+  if (with_video_flag) app.add_option("--video", v.video, "Write an MP4 (H.264) of the run");
+  app.add_option("--frames", v.frames_dir, "Write every frame as PNG into this directory");
+  app.add_option("--fps", v.fps, "Frames per second (recording and video)")->capture_default_str();
+  app.add_option("--size", v.size, "Frame size WIDTHxHEIGHT")->capture_default_str();
+  app.add_option("--camera", v.camera, "top | perspective | follow (needs --follow)")
+      ->capture_default_str();
+  app.add_option("--follow", v.follow,
+                 "Robot id the follow camera follows; the overlay shows its planned slots");
+  app.add_option("--camera-path", v.camera_path,
+                 "Camera keyframes, CSV t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg");
+  app.add_option("--msaa", v.msaa, "Multisampling: 1, 2, 4, 8")->capture_default_str();
+  app.add_option("--mesh", v.mesh, "AGV mesh (OBJ, glTF, STL); default a box of the AGV's size");
+  app.add_option("--gl", v.gl, "Off-screen GL: auto (EGL device, EGL surfaceless, OSMesa) | egl | "
+                               "osmesa")
+      ->capture_default_str();
+  app.add_option("--font", v.font, "TrueType font of the overlay (default DejaVu Sans)");
+  app.add_option("--ideal-size", v.ideal_size, "Disc diameter of an ideal robot [m]")
+      ->capture_default_str();
+  app.add_flag("--show-lookahead", v.show_lookahead, "Mark each robot's controlled point");
+  app.add_flag("--no-overlay", v.no_overlay, "Frames without text, legend, inset or scale bar");
+}
+
 
 }  // namespace qocsim::app

@@ -11,6 +11,10 @@
 #include "render/gl_renderer.h"
 #include "sim/recording.h"
 
+namespace CLI {
+class App;
+}
+
 namespace qocsim::app {
 
 struct VideoOptions {
@@ -54,6 +58,17 @@ class VideoTargets {
   std::optional<core::OutputDir> frames_;
 };
 core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
+
+// Runs drawn side by side, each panel labelled, into one video or frame sequence (the panels'
+// frame counts already checked equal).
+struct Panel {
+  const sim::Recording* recording;
+  std::string label;
+};
+core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o);
+
+// The frame and video flags of run, render and compare (--video only when `with_video_flag`).
+void AddVideoOptions(CLI::App& app, VideoOptions& v, bool with_video_flag);
 
 // The --size option as width and height.
 core::Result<std::pair<int, int>> ParseSize(const std::string& s);
