@@ -1,6 +1,7 @@
 // The qocsim binary end to end: exit codes, messages, outputs.
 #include <gtest/gtest.h>
 
+#include "render/image.h"
 #include "tests/app/qocsim_process.h"
 #include <sys/wait.h>
 #include <unistd.h>
@@ -362,6 +363,75 @@ TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("last frame"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(more));
+}
+
+// The recording holds the body pose: a rigid AGV's chassis frame rests on the floor (z = 0)
+// with its controlled point the look-ahead distance ahead of it along its heading; a format 1
+// recording (no pose columns) still renders.
+TEST(Cli, TheRecordingHoldsTheBodyPoseAndFormatOneStillRenders) {
+  const fs::path scene = WriteScene("qocsim_cli_pose.yaml", kSmallScene);
+  const fs::path dir = FreshDir("qocsim_cli_pose");
+  ASSERT_EQ(Qocsim("run " + scene.string() + " --no-reference --fps 10 --out " + dir.string() +
+                   " --frames " + (dir / "frames").string())
+                .code,
+            0);
+  std::istringstream traj(ReadFile(dir / "trajectory.csv"));
+  std::string line;
+  std::getline(traj, line);
+  ASSERT_NE(line.find("body_z_m,body_roll_rad,body_pitch_rad,body_yaw_rad"), std::string::npos);
+  int rows = 0;
+  std::string v1 = "t_s,robot,x_m,y_m,yaw_rad,lost\n";
+  while (std::getline(traj, line)) {
+    std::vector<double> c;
+    std::istringstream cells(line);
+    std::string first_six;
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      if (c.size() < 6) first_six += (c.empty() ? "" : ",") + cell;
+      c.push_back(std::stod(cell));
+    }
+    ASSERT_EQ(c.size(), 12u);
+    EXPECT_NEAR(c[8], 0.0, 1e-3);  // on the floor
+    EXPECT_NEAR(c[2] - c[6], 0.3 * std::cos(c[11]), 1e-6);
+    EXPECT_NEAR(c[3] - c[7], 0.3 * std::sin(c[11]), 1e-6);
+    ++rows;
+    v1 += first_six + "\n";
+  }
+  EXPECT_EQ(rows, 8 * 11);
+  const std::string meta = ReadFile(dir / "recording.json");
+  std::ofstream(dir / "recording.json") << std::regex_replace(meta, std::regex("\"format\": 2,"), "");
+  std::ofstream(dir / "trajectory.csv") << v1;
+  const Outcome old = Qocsim("render " + dir.string() + " --size 160x90 --frames " +
+                             (dir / "old").string());
+  EXPECT_EQ(old.code, 0) << old.output;
+  EXPECT_TRUE(fs::exists(dir / "old" / "frame_00010.png"));
+}
+
+// Comparison panels share the seed, so the same packets are lost in each; ideal robots meet
+// sooner than rigid ones; the frames hold both panels. A panel with another fleet is refused.
+TEST(Cli, CompareDrawsPanelsOnTheSamePacketDraws) {
+  const fs::path scene = WriteScene("qocsim_cli_compare.yaml", kSmallScene);
+  const fs::path dir = FreshDir("qocsim_cli_compare");
+  const Outcome o = Qocsim("compare " + scene.string() +
+                           " --panel 'ideal: robots.model=ideal' --panel 'rigid: ' --fps 10 "
+                           "--size 640x180 --out " + dir.string() + " --frames " +
+                           (dir / "frames").string());
+  ASSERT_EQ(o.code, 0) << o.output;
+  const auto j = nlohmann::json::parse(ReadFile(dir / "compare.json"));
+  ASSERT_EQ(j["panels"].size(), 2u);
+  EXPECT_EQ(j["panels"][0]["loops_lost"], j["panels"][1]["loops_lost"]);
+  EXPECT_LT(j["panels"][0]["fleet_auc_s"].get<double>(), j["panels"][1]["fleet_auc_s"].get<double>());
+  EXPECT_TRUE(fs::exists(dir / "panel_2" / "trajectory.csv"));
+  const auto frame = qocsim::render::ReadPng((dir / "frames" / "frame_00005.png").string());
+  ASSERT_TRUE(frame.ok());
+  EXPECT_EQ(frame->width, 640);
+  const fs::path refused = dir.string() + "_refused";
+  const Outcome bad = Qocsim("compare " + scene.string() +
+                             " --panel 'eight: ' --panel 'nine: robots.count=9' --size 640x180 "
+                             "--frames " + refused.string());
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--panel"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("robots"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(refused));
 }
 
 // SIGTERM while ffmpeg encodes: the staged run (its video included) is removed, the encoder
