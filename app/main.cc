@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/html_report.h"
 #include "core/cleanup.h"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   qocsim::core::InstallInterruptCleanup();  // SIGINT/SIGTERM leave no staged file behind
   std::string command_line = "qocsim";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  qocsim::app::SetCommandLine(command_line);
 
   CLI::App app{"qocsim " QOCSIM_VERSION
                ": multi-AGV rendezvous over a 5G edge loop, quality-of-control tables, slot "

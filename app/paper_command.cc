@@ -7,6 +7,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
+#include "app/html_report.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/paper.h"
@@ -121,19 +122,32 @@ int RunPaperCommand(const PaperOptions& o) {
       config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!results.ok()) return ReportError(results.error());
   const std::vector<sim::Claim> claims = sim::EvaluateClaims(*results);
-  std::vector<core::Status> staged{
-      outputs->Write("results.json", sim::PaperCasesJson(*results, claims)),
-      outputs->Write("results.csv", sim::PaperCasesCsv(*results)),
-      outputs->Write("report.md", sim::PaperReport(*results, claims))};
+  const std::string results_json = sim::PaperCasesJson(*results, claims);
+  const std::string report_md = sim::PaperReport(*results, claims);
+  std::vector<core::Status> staged{outputs->Write("results.json", results_json),
+                                   outputs->Write("results.csv", sim::PaperCasesCsv(*results)),
+                                   outputs->Write("report.md", report_md)};
+  HtmlReport report;
+  report.title = "qocsim paper: the paper's evaluation";
+  report.command_line = CommandLine();
+  report.seed = std::to_string(config.base.table.seed);  // the tables and closed loops derive theirs
+  report.text_title = "Claims and cases (report.md)";
+  report.text = report_md;
+  const auto all = nlohmann::ordered_json::parse(results_json);
+  if (all.contains("claims")) report.metrics = {{"claims", all.at("claims")}};
   for (auto rule : config.rules) {
     const std::string name = scheduler::ToString(rule);
-    staged.push_back(outputs->Write("qoc_per_scheme_" + name + ".svg",
-                                   render::RenderSvg(QocPerScheme(*results, rule))));
-    staged.push_back(outputs->Write("delay_per_robot_" + name + ".svg",
-                                   render::RenderSvg(DelayPerRobot(*results, rule))));
-    staged.push_back(outputs->Write("qoc_vs_pattern_" + name + ".svg",
-                                   render::RenderSvg(QocVsPattern(*results, rule))));
+    const std::pair<std::string, render::Figure> figures[] = {
+        {"qoc_per_scheme_" + name, QocPerScheme(*results, rule)},
+        {"delay_per_robot_" + name, DelayPerRobot(*results, rule)},
+        {"qoc_vs_pattern_" + name, QocVsPattern(*results, rule)}};
+    for (const auto& [file, figure] : figures) {
+      const std::string svg = render::RenderSvg(figure);
+      staged.push_back(outputs->Write(file + ".svg", svg));
+      report.figures.emplace_back(file + ".svg", svg);
+    }
   }
+  staged.push_back(outputs->Write("report.html", RenderHtmlReport(report)));
   for (const auto& st : staged) {
     if (!st.ok()) return ReportError(st.error());
   }

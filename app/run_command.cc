@@ -8,6 +8,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/html_report.h"
 #include "app/video_output.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
@@ -135,17 +136,33 @@ int RunScene(const RunOptions& o) {
     if (!st.ok()) return ReportError(st.error());
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
+  const std::string metrics = sim::MetricsJson(*run, *result, scene->robots.model,
+                                               reference ? &*reference : nullptr);
+  const std::string curves_svg = render::RenderSvg(CurvesFigure(
+      {{sim::ToString(scene->robots.model), curve}},
+      fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
+                  sim::ToString(scene->robots.model))));
+  const std::string resolved = sim::SceneToYaml(*scene);
+  HtmlReport report;
+  report.title = fmt::format("qocsim run: {}", o.scene);
+  report.command_line = CommandLine();
+  report.seed = std::to_string(scene->seed());
+  report.metrics = nlohmann::ordered_json::parse(metrics);
+  report.figures = {{"Disagreement |delta_i(t)| of every robot (curves.csv)", curves_svg}};
+  const auto video_inside = outputs->StagedPath(o.video.video);
+  if (!o.video.video.empty()) {  // relative to the report when inside --out, else as given
+    report.video = video_inside.empty()
+                       ? std::filesystem::absolute(o.video.video).string()
+                       : std::filesystem::relative(video_inside, outputs->staging()).string();
+  }
+  report.text_title = "Resolved scene (scene.resolved.yaml)";
+  report.text = resolved;
   for (auto st :
-       {outputs->Write("metrics.json", sim::MetricsJson(*run, *result, scene->robots.model,
-                                                        reference ? &*reference : nullptr)),
+       {outputs->Write("metrics.json", metrics),
         outputs->Write("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
         outputs->Write("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
-        outputs->Write("scene.resolved.yaml", sim::SceneToYaml(*scene)),
-        outputs->Write("curves.svg",
-                      render::RenderSvg(CurvesFigure(
-                          {{sim::ToString(scene->robots.model), curve}},
-                          fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
-                                      sim::ToString(scene->robots.model)))))}) {
+        outputs->Write("scene.resolved.yaml", resolved), outputs->Write("curves.svg", curves_svg),
+        outputs->Write("report.html", RenderHtmlReport(report))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
