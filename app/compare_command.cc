@@ -68,8 +68,8 @@ core::Result<PanelSpec> ParsePanel(const std::string& text) {
 
 int Compare(const CompareOptions& o) {
   if (o.panels.size() < 2 || o.panels.size() > 6) {
-    return ReportError(core::BadInput(
-        fmt::format("give 2 to 6 panels, got {}", o.panels.size()), "--panel"));
+    return ReportError(
+        core::BadInput(fmt::format("give 2 to 6 panels, got {}", o.panels.size()), "--panel"));
   }
   if (o.video.video.empty() && o.video.frames_dir.empty()) {
     return ReportError(core::BadInput("nothing to draw: give --video and/or --frames", "--video"));
@@ -116,7 +116,8 @@ int Compare(const CompareOptions& o) {
   if (auto st = ValidateVideoOptions(o.video, runs.front().scene.robots_count()); !st.ok()) {
     return ReportError(st.error());
   }
-  const auto frames = static_cast<std::size_t>(runs.front().scene.horizon_ns() / frame_interval_ns + 1);
+  const auto frames =
+      static_cast<std::size_t>(runs.front().scene.horizon_ns() / frame_interval_ns + 1);
   work = core::Combine(work, RenderWork(frames, runs.front().scene.robots_count(), o.video));
   if (auto st = core::CheckResources(work, o.force, "--panel"); !st.ok()) {
     return ReportError(st.error());
@@ -156,12 +157,12 @@ int Compare(const CompareOptions& o) {
                        {"diverged", result->diverged},
                        {"physical_fault", result->physical_fault}});
   }
-  if (auto st = outputs->Write("compare.json",
-                               nlohmann::ordered_json{{"scene", o.scene},
-                                                      {"seed", runs.front().scene.seed()},
-                                                      {"panels", summary}}
-                                       .dump(2) +
-                                   "\n");
+  if (auto st =
+          outputs->Write("compare.json", nlohmann::ordered_json{{"scene", o.scene},
+                                                                {"seed", runs.front().scene.seed()},
+                                                                {"panels", summary}}
+                                                 .dump(2) +
+                                             "\n");
       !st.ok()) {
     return ReportError(st.error());
   }

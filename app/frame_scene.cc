@@ -83,8 +83,8 @@ core::Result<std::vector<CameraKey>> LoadCameraPath(const std::string& path) {
   return keys;
 }
 
-FrameComposer::FrameComposer(const sim::Recording& r, const FrameOptions& o, int width,
-                             int height, TextWidthFn text_width)
+FrameComposer::FrameComposer(const sim::Recording& r, const FrameOptions& o, int width, int height,
+                             TextWidthFn text_width)
     : r_(r),
       o_(o),
       w_(width),
@@ -250,7 +250,8 @@ FrameComposer::Box FrameComposer::InsetBox(int corner) const {
 
 void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   const float u = ui_;
-  const int body = static_cast<int>(std::lround(14 * u)), small = static_cast<int>(std::lround(12 * u)),
+  const int body = static_cast<int>(std::lround(14 * u)),
+            small = static_cast<int>(std::lround(12 * u)),
             title = static_cast<int>(std::lround(18 * u));
   const double t = r_.frames[f].t;
   auto text = [&](std::string str, float x, float y, int size, Rgb c = kInk,
@@ -267,7 +268,8 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   long ul = 0, late = 0, dl = 0;
   std::size_t periods = 0;
   for (std::size_t k = 0; k < r_.period_losses.size(); ++k) {
-    const double start = core::ToSeconds(r_.sample_offset_ns + static_cast<core::TimeNs>(k) * r_.period_ns);
+    const double start =
+        core::ToSeconds(r_.sample_offset_ns + static_cast<core::TimeNs>(k) * r_.period_ns);
     if (start > t) break;
     ul += r_.period_losses[k].uplink, late += r_.period_losses[k].late,
         dl += r_.period_losses[k].downlink, ++periods;
@@ -321,8 +323,8 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
     const float y = 16 * u + 20 * u * k, sx = lx0 + 8 * u;
     if (items[k].ramp) {
       for (int j = 0; j < 10; ++j) {
-        s.rects.push_back({sx + 4 * u * j, y + 3 * u, sx + 4 * u * (j + 1), y + 15 * u,
-                           Ramp(j / 9.0f)});
+        s.rects.push_back(
+            {sx + 4 * u * j, y + 3 * u, sx + 4 * u * (j + 1), y + 15 * u, Ramp(j / 9.0f)});
       }
     } else {
       s.rects.push_back({sx, y + 3 * u, sx + 40 * u, y + 15 * u, items[k].colour});
@@ -382,16 +384,17 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
       worst = std::max(worst, static_cast<double>(p.uplink + p.late + p.downlink) / r_.robots);
     }
     const double scale = std::max(worst, 0.05);
-    text(fmt::format("loops failed per period, share of robots (top {:.0f}%): UL", 100 * scale), bx0,
-         sy0 + 15 * u, small);
-    float lx = bx0 + text_width_(
-                         fmt::format("loops failed per period, share of robots (top {:.0f}%): UL",
-                                     100 * scale),
-                         small);
+    text(fmt::format("loops failed per period, share of robots (top {:.0f}%): UL", 100 * scale),
+         bx0, sy0 + 15 * u, small);
+    float lx =
+        bx0 + text_width_(fmt::format("loops failed per period, share of robots (top {:.0f}%): UL",
+                                      100 * scale),
+                          small);
     const std::pair<Rgb, const char*> keys[] = {
         {kUplink, ""}, {kLate, " late (backhaul)"}, {kDownlink, " DL"}};
     for (const auto& [c, name] : keys) {
-      if (*name) text(name, lx + 4 * u, sy0 + 15 * u, small), lx += text_width_(name, small) + 4 * u;
+      if (*name)
+        text(name, lx + 4 * u, sy0 + 15 * u, small), lx += text_width_(name, small) + 4 * u;
       s.rects.push_back({lx + 4 * u, sy0 + 6 * u, lx + 16 * u, sy0 + 16 * u, c});
       lx += 16 * u;
     }

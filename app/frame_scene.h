@@ -24,13 +24,13 @@ struct CameraKey {
 
 struct FrameOptions {
   CameraMode camera = CameraMode::kPerspective;
-  int follow = -1;                // robot the camera follows and the overlay shows the slots of
-  std::vector<CameraKey> path;    // non-empty: the camera path, replacing `camera`
-  double ideal_size = 0.25;       // disc diameter of an ideal robot [m]
-  bool show_lookahead = false;    // a marker on each controlled point
-  bool overlay = true;            // text, legend, inset, scale bar, network strip
-  std::string label;              // a panel label above the title (comparison videos)
-  double fps = 30;                // video frames per second, for the real-time factor
+  int follow = -1;              // robot the camera follows and the overlay shows the slots of
+  std::vector<CameraKey> path;  // non-empty: the camera path, replacing `camera`
+  double ideal_size = 0.25;     // disc diameter of an ideal robot [m]
+  bool show_lookahead = false;  // a marker on each controlled point
+  bool overlay = true;          // text, legend, inset, scale bar, network strip
+  std::string label;            // a panel label above the title (comparison videos)
+  double fps = 30;              // video frames per second, for the real-time factor
 };
 
 // Reads a camera path: CSV with the header t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg,
@@ -42,8 +42,8 @@ using TextWidthFn = std::function<float(const std::string&, int)>;
 
 class FrameComposer {
  public:
-  FrameComposer(const sim::Recording& recording, const FrameOptions& options, int width,
-                int height, TextWidthFn text_width);
+  FrameComposer(const sim::Recording& recording, const FrameOptions& options, int width, int height,
+                TextWidthFn text_width);
   render::RenderScene Compose(std::size_t f) const;
   // Which corner the inset sits in (0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right).
   int inset_corner() const { return inset_corner_; }
@@ -62,10 +62,10 @@ class FrameComposer {
   int w_, h_;
   float ui_;  // overlay scale: 1 at 720 px high and 1000 px wide
   TextWidthFn text_width_;
-  double extent_ = 2;                          // half-size of the scene around the meeting point
-  std::vector<double> mean_delta_;             // per frame [m]
-  std::vector<double> fleet_auc_;              // per frame, sum_i int |delta_i|^2 / sum |delta_i(0)|^2
-  std::vector<double> d0_;                     // per robot |delta_i(0)|
+  double extent_ = 2;               // half-size of the scene around the meeting point
+  std::vector<double> mean_delta_;  // per frame [m]
+  std::vector<double> fleet_auc_;   // per frame, sum_i int |delta_i|^2 / sum |delta_i(0)|^2
+  std::vector<double> d0_;          // per robot |delta_i(0)|
   int inset_corner_ = 2;
 };
 

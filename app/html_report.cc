@@ -10,11 +10,20 @@ std::string Escape(const std::string& s) {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -28,8 +37,7 @@ std::string Cell(const nlohmann::ordered_json& v) {
 }
 
 // A key-value table of an object's scalars; its arrays of objects become tables of their own.
-void Tables(const std::string& name, const nlohmann::ordered_json& j, std::string& out,
-            bool top) {
+void Tables(const std::string& name, const nlohmann::ordered_json& j, std::string& out, bool top) {
   std::string rows;
   std::vector<std::pair<std::string, const nlohmann::ordered_json*>> nested;
   for (auto it = j.begin(); it != j.end(); ++it) {

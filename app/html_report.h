@@ -2,11 +2,10 @@
 // report.html: one self-contained file per run or paper evaluation, readable offline: the
 // figures inline as SVG, the metrics as tables, the video embedded by relative path (and
 // linked), the resolved scene, the command line, version and seed. No script, no network.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace qocsim::app {
 
@@ -16,7 +15,7 @@ struct HtmlReport {
   std::string seed;
   nlohmann::ordered_json metrics;  // tables: its objects' scalars, and arrays of objects as rows
   std::vector<std::pair<std::string, std::string>> figures;  // caption, SVG text
-  std::string video;           // path relative to the report (empty: none)
+  std::string video;             // path relative to the report (empty: none)
   std::string text_title, text;  // a preformatted section (the resolved scene, a report.md)
 };
 

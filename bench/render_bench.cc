@@ -28,7 +28,8 @@ sim::Recording Synthetic(int n) {
   r.scene = "bench", r.model = "wheeled", r.scheme = "max_qoc", r.rule = "alloc";
   r.wheels = {{0, 0.18, 0, 0.1, 0.06}, {0, -0.18, 0, 0.1, 0.06}};
   const int w = static_cast<int>(std::ceil(std::sqrt(n)));
-  for (int i = 0; i < n; ++i) r.offsets.push_back({(i % w - w / 2.0) * 2.2, (i / w - w / 2.0) * 2.2});
+  for (int i = 0; i < n; ++i)
+    r.offsets.push_back({(i % w - w / 2.0) * 2.2, (i / w - w / 2.0) * 2.2});
   r.ul_slots.assign(n, {0});
   r.dl_slots.assign(n, {3});
   for (int k = 0; k < 400; ++k) r.period_losses.push_back({k % 3, (k * 7) % 5, k % 2});
@@ -82,9 +83,8 @@ int main(int argc, char** argv) {
       render::Renderer& gl = **renderer;
       app::FrameOptions fo;
       fo.overlay = overlay;
-      const app::FrameComposer frames(rec, fo, 1280, 720, [&gl](const std::string& t, int px) {
-        return gl.TextWidth(t, px);
-      });
+      const app::FrameComposer frames(
+          rec, fo, 1280, 720, [&gl](const std::string& t, int px) { return gl.TextWidth(t, px); });
       auto start = Clock::now();
       for (std::size_t f = 0; f < rec.frames.size(); ++f) gl.Draw(frames.Compose(f));
       const double render_ms =

@@ -67,13 +67,13 @@ Eigen::Matrix4f ViewProjection(const Camera& c, int width, int height) {
   const float az = static_cast<float>(c.azimuth_deg * M_PI / 180);
   const float el = static_cast<float>(std::clamp(c.elevation_deg, 1.0, 89.0) * M_PI / 180);
   const Eigen::Vector3f eye =
-      target + d * Eigen::Vector3f(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                   std::sin(el));
+      target +
+      d * Eigen::Vector3f(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
   return Perspective(kFovY, aspect, 0.05f * d, 20 * d) * LookAt(eye, target, {0, 0, 1});
 }
 
-bool ProjectToPixel(const Eigen::Matrix4f& vp, int width, int height, double x, double y,
-                    double z, float& px, float& py) {
+bool ProjectToPixel(const Eigen::Matrix4f& vp, int width, int height, double x, double y, double z,
+                    float& px, float& py) {
   const Eigen::Vector4f clip =
       vp * Eigen::Vector4f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z), 1);
   if (clip.w() <= 0) return false;

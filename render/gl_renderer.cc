@@ -17,54 +17,54 @@ namespace {
 
 // Every GL function the renderer calls, resolved from its context (no link-time GL library:
 // EGL and OSMesa each hand out their own).
-#define QOCSIM_GL_FUNCTIONS(X)                                          \
-  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                              \
-  X(PFNGLATTACHSHADERPROC, AttachShader)                                \
-  X(PFNGLBINDBUFFERPROC, BindBuffer)                                    \
-  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                          \
-  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                        \
-  X(PFNGLBINDTEXTUREPROC, BindTexture)                                  \
-  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                          \
-  X(PFNGLBLENDFUNCPROC, BlendFunc)                                      \
-  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                          \
-  X(PFNGLBUFFERDATAPROC, BufferData)                                    \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)            \
-  X(PFNGLCLEARPROC, Clear)                                              \
-  X(PFNGLCLEARCOLORPROC, ClearColor)                                    \
-  X(PFNGLCOMPILESHADERPROC, CompileShader)                              \
-  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                              \
-  X(PFNGLCREATESHADERPROC, CreateShader)                                \
-  X(PFNGLDELETESHADERPROC, DeleteShader)                                \
-  X(PFNGLDISABLEPROC, Disable)                                          \
-  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                    \
-  X(PFNGLDRAWELEMENTSINSTANCEDPROC, DrawElementsInstanced)              \
-  X(PFNGLENABLEPROC, Enable)                                            \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)          \
-  X(PFNGLFINISHPROC, Finish)                                            \
-  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)          \
-  X(PFNGLGENBUFFERSPROC, GenBuffers)                                    \
-  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                          \
-  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                        \
-  X(PFNGLGENTEXTURESPROC, GenTextures)                                  \
-  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                          \
-  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                \
-  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                        \
-  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                  \
-  X(PFNGLGETSTRINGPROC, GetString)                                      \
-  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                    \
-  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                  \
-  X(PFNGLPIXELSTOREIPROC, PixelStorei)                                  \
-  X(PFNGLREADPIXELSPROC, ReadPixels)                                    \
-  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                  \
+#define QOCSIM_GL_FUNCTIONS(X)                                               \
+  X(PFNGLACTIVETEXTUREPROC, ActiveTexture)                                   \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                                     \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                         \
+  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                               \
+  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                             \
+  X(PFNGLBINDTEXTUREPROC, BindTexture)                                       \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                               \
+  X(PFNGLBLENDFUNCPROC, BlendFunc)                                           \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)                               \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                         \
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)                 \
+  X(PFNGLCLEARPROC, Clear)                                                   \
+  X(PFNGLCLEARCOLORPROC, ClearColor)                                         \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                                   \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                   \
+  X(PFNGLCREATESHADERPROC, CreateShader)                                     \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                                     \
+  X(PFNGLDISABLEPROC, Disable)                                               \
+  X(PFNGLDRAWARRAYSPROC, DrawArrays)                                         \
+  X(PFNGLDRAWELEMENTSINSTANCEDPROC, DrawElementsInstanced)                   \
+  X(PFNGLENABLEPROC, Enable)                                                 \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)               \
+  X(PFNGLFINISHPROC, Finish)                                                 \
+  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)               \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                         \
+  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                               \
+  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                             \
+  X(PFNGLGENTEXTURESPROC, GenTextures)                                       \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                               \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                     \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                             \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                       \
+  X(PFNGLGETSTRINGPROC, GetString)                                           \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                         \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                       \
+  X(PFNGLPIXELSTOREIPROC, PixelStorei)                                       \
+  X(PFNGLREADPIXELSPROC, ReadPixels)                                         \
+  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)                       \
   X(PFNGLRENDERBUFFERSTORAGEMULTISAMPLEPROC, RenderbufferStorageMultisample) \
-  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                \
-  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                    \
-  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                              \
-  X(PFNGLUNIFORM1IPROC, Uniform1i)                                      \
-  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                        \
-  X(PFNGLUSEPROGRAMPROC, UseProgram)                                    \
-  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                  \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                  \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                     \
+  X(PFNGLTEXIMAGE2DPROC, TexImage2D)                                         \
+  X(PFNGLTEXPARAMETERIPROC, TexParameteri)                                   \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                           \
+  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                             \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                         \
+  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                       \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                       \
   X(PFNGLVIEWPORTPROC, Viewport)
 
 struct Gl {
@@ -73,8 +73,8 @@ struct Gl {
 #undef QOCSIM_GL_MEMBER
   // Returns the first function the context does not have (empty: all resolved).
   std::string Load(const GlContext& c) {
-#define QOCSIM_GL_LOAD(type, name)                                        \
-  name = reinterpret_cast<type>(c.ProcAddress("gl" #name));               \
+#define QOCSIM_GL_LOAD(type, name)                          \
+  name = reinterpret_cast<type>(c.ProcAddress("gl" #name)); \
   if (!name) return "gl" #name;
     QOCSIM_GL_FUNCTIONS(QOCSIM_GL_LOAD)
 #undef QOCSIM_GL_LOAD
@@ -161,9 +161,9 @@ struct Renderer::Impl {
   GLuint mesh_program = 0, flat_program = 0, text_program = 0;
   Batch body, wheel, disc;
   GLuint flat_vao = 0, flat_vbo = 0, text_vao = 0, text_vbo = 0;
-  GLuint fbo = 0, colour = 0, depth = 0;               // what is read back
+  GLuint fbo = 0, colour = 0, depth = 0;                 // what is read back
   GLuint msaa_fbo = 0, msaa_colour = 0, msaa_depth = 0;  // drawn into when multisampled
-  std::map<int, GLuint> atlas_textures;                 // per text size
+  std::map<int, GLuint> atlas_textures;                  // per text size
 
   GLuint Compile(GLenum type, const char* src, std::string& log) {
     GLuint s = gl.CreateShader(type);
@@ -227,11 +227,10 @@ struct Renderer::Impl {
     std::vector<float> data;
     data.reserve(instances.size() * 12);
     for (const MeshInstance& m : instances) {
-      data.insert(data.end(),
-                  {static_cast<float>(m.pose.x), static_cast<float>(m.pose.y),
-                   static_cast<float>(m.pose.z), static_cast<float>(m.pose.roll),
-                   static_cast<float>(m.pose.pitch), static_cast<float>(m.pose.yaw), m.sx, m.sy,
-                   m.sz, m.colour.r, m.colour.g, m.colour.b});
+      data.insert(data.end(), {static_cast<float>(m.pose.x), static_cast<float>(m.pose.y),
+                               static_cast<float>(m.pose.z), static_cast<float>(m.pose.roll),
+                               static_cast<float>(m.pose.pitch), static_cast<float>(m.pose.yaw),
+                               m.sx, m.sy, m.sz, m.colour.r, m.colour.g, m.colour.b});
     }
     gl.BindVertexArray(b.vao);
     gl.BindBuffer(GL_ARRAY_BUFFER, b.instances);
@@ -283,7 +282,8 @@ struct Renderer::Impl {
         const Glyph& g = a.glyphs[cp];
         if (g.w > 0 && g.h > 0) {
           const float x0 = pen + g.left, y0 = base - g.top, x1 = x0 + g.w, y1 = y0 + g.h;
-          const float u0 = static_cast<float>(g.x) / a.width, v0 = static_cast<float>(g.y) / a.height,
+          const float u0 = static_cast<float>(g.x) / a.width,
+                      v0 = static_cast<float>(g.y) / a.height,
                       u1 = static_cast<float>(g.x + g.w) / a.width,
                       v1 = static_cast<float>(g.y + g.h) / a.height;
           const TextVertex p00{x0, y0, u0, v0, t.colour.r, t.colour.g, t.colour.b},
@@ -452,8 +452,8 @@ const Image& Renderer::Draw(const RenderScene& s) {
   pixels(1, 3) = 1;
   pixels = flip * pixels;
   std::vector<FlatVertex> tri;
-  auto quad = [&tri](float x0, float y0, float x1, float y1, float x2, float y2, float x3,
-                     float y3, Rgb c, float alpha) {
+  auto quad = [&tri](float x0, float y0, float x1, float y1, float x2, float y2, float x3, float y3,
+                     Rgb c, float alpha) {
     const FlatVertex a{x0, y0, 0, c.r, c.g, c.b, alpha}, b{x1, y1, 0, c.r, c.g, c.b, alpha},
         cc{x2, y2, 0, c.r, c.g, c.b, alpha}, d{x3, y3, 0, c.r, c.g, c.b, alpha};
     tri.insert(tri.end(), {a, b, cc, a, cc, d});

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <optional>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "core/input_file.h"
@@ -69,9 +69,9 @@ std::string TrajectoryCsv(const Recording& r) {
   for (const Frame& f : r.frames) {
     for (int i = 0; i < r.robots; ++i) {
       const core::Pose3& b = f.bodies[i];
-      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t, i, f.points[i].x,
-                         f.points[i].y, f.yaw[i], int(f.lost[i]), b.x, b.y, b.z, b.roll, b.pitch,
-                         b.yaw);
+      out +=
+          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t, i, f.points[i].x, f.points[i].y,
+                      f.yaw[i], int(f.lost[i]), b.x, b.y, b.z, b.roll, b.pitch, b.yaw);
     }
   }
   return out;
@@ -81,14 +81,14 @@ std::string RecordingJson(const Recording& r) {
   nlohmann::ordered_json offsets = nlohmann::ordered_json::array();
   for (const auto& o : r.offsets) offsets.push_back({o.x, o.y});
   const nlohmann::ordered_json base{{"robots", r.robots},
-                                {"frames", r.frames.size()},
-                                {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
-                                {"offsets", offsets},
-                                {"slot_types", r.pattern},
-                                {"slot_ns", r.slot_ns},
-                                {"period_ns", r.period_ns},
-                                {"sample_offset_ns", r.sample_offset_ns},
-                                {"agv_size_m", {r.length, r.width, r.height}}};
+                                    {"frames", r.frames.size()},
+                                    {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
+                                    {"offsets", offsets},
+                                    {"slot_types", r.pattern},
+                                    {"slot_ns", r.slot_ns},
+                                    {"period_ns", r.period_ns},
+                                    {"sample_offset_ns", r.sample_offset_ns},
+                                    {"agv_size_m", {r.length, r.width, r.height}}};
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   j["format"] = r.format;
   j.update(base);
@@ -154,8 +154,8 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       }
       const auto format = j.at("format").get<std::int64_t>();
       if (format < 1 || format > kRecordingFormat) {
-        return core::BadInput(fmt::format("format: {} is not one this qocsim reads (1..{})",
-                                          format, kRecordingFormat),
+        return core::BadInput(fmt::format("format: {} is not one this qocsim reads (1..{})", format,
+                                          kRecordingFormat),
                               meta_path);
       }
       r.format = static_cast<int>(format);
@@ -180,7 +180,8 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
         return core::BadInput("period_losses: uplink, late and downlink differ in length",
                               meta_path);
       }
-      for (std::size_t k = 0; k < ul.size(); ++k) r.period_losses.push_back({ul[k], late[k], dl[k]});
+      for (std::size_t k = 0; k < ul.size(); ++k)
+        r.period_losses.push_back({ul[k], late[k], dl[k]});
     }
   } catch (const std::exception& e) {
     return core::BadInput(fmt::format("unreadable: {}", e.what()), meta_path);
@@ -211,7 +212,8 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   }
   if (r.format >= 2) {
     if (!ParseRobotModel(r.model).ok()) return bad("model", "'" + r.model + "' is not a model");
-    if (!(r.lookahead >= 0.0 && r.lookahead < 1e3)) return bad("lookahead_m", "must be in [0, 1000)");
+    if (!(r.lookahead >= 0.0 && r.lookahead < 1e3))
+      return bad("lookahead_m", "must be in [0, 1000)");
     for (const agv::Wheel& w : r.wheels) {
       const bool inside = std::abs(w.x) < 1e3 && std::abs(w.y) < 1e3 && std::abs(w.z) < 1e3;
       if (!inside || !(w.radius > 0 && w.radius < 1e3) || !(w.width > 0 && w.width < 1e3)) {
@@ -226,7 +228,8 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       }
       for (const auto& robot : *plan) {
         for (const int s : robot) {
-          if (s < 0 || s >= slots) return bad(field, fmt::format("slot {} outside [0, {})", s, slots));
+          if (s < 0 || s >= slots)
+            return bad(field, fmt::format("slot {} outside [0, {})", s, slots));
         }
       }
     }
@@ -288,14 +291,14 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     f.points[robot] = {x, y};
     f.yaw[robot] = yaw;
     f.lost[robot] = static_cast<char>(lost != 0);
-    f.bodies[robot] = columns == 12 ? core::Pose3{(*row)[6], (*row)[7], (*row)[8], (*row)[9],
-                                                  (*row)[10], (*row)[11]}
+    f.bodies[robot] = columns == 12 ? core::Pose3{(*row)[6], (*row)[7],  (*row)[8],
+                                                  (*row)[9], (*row)[10], (*row)[11]}
                                     : core::Pose3{x, y, 0, 0, 0, yaw};
   }
   if (r.frames.empty()) return core::BadInput("no frames", traj_path);
   if (frames_declared && *frames_declared != static_cast<std::int64_t>(r.frames.size())) {
-    return core::BadInput(fmt::format("has {} frames where recording.json says {}",
-                                      r.frames.size(), *frames_declared),
+    return core::BadInput(fmt::format("has {} frames where recording.json says {}", r.frames.size(),
+                                      *frames_declared),
                           traj_path);
   }
   if (next_robot != 0) {

@@ -51,3 +51,11 @@ set_tests_properties(fuzz_smoke PROPERTIES LABELS extensive TIMEOUT 3600)
 # quick suite lets a non-equivalent mutant survive.
 add_test(NAME mutation_score COMMAND ${PROJECT_SOURCE_DIR}/scripts/mutate)
 set_tests_properties(mutation_score PROPERTIES LABELS extensive TIMEOUT 7200)
+
+# report.html in headless Chromium (installed by scripts/setup --browser).
+add_executable(report_browser_test ${PROJECT_SOURCE_DIR}/tests/app/report_browser_test.cc)
+target_link_libraries(report_browser_test PRIVATE qocsim_render GTest::gtest_main)
+target_compile_definitions(report_browser_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
+                                                       QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(report_browser_test qocsim)
+gtest_discover_tests(report_browser_test PROPERTIES LABELS extensive DISCOVERY_TIMEOUT 60)

@@ -28,7 +28,8 @@ RenderScene FixedScene() {
   for (int i = 0; i < 6; ++i) {
     const double a = i * 1.0472;
     MeshInstance m;
-    m.pose = {3 * std::cos(a), 3 * std::sin(a), i == 4 ? 1.0 : 0.0, 0, i == 5 ? 0.4 : 0.0, a + 1.57};
+    m.pose = {3 * std::cos(a),    3 * std::sin(a), i == 4 ? 1.0 : 0.0, 0,
+              i == 5 ? 0.4 : 0.0, a + 1.57};
     m.colour = i == 2 ? Rgb{1.0f, 0.85f, 0.1f} : Rgb{0.2f + 0.1f * i, 0.6f, 0.3f};
     s.bodies.push_back(m);
     for (const double side : {-0.19, 0.19}) {
@@ -134,9 +135,15 @@ TEST(Renderer, TheTopCameraHasItsScale) {
   s.camera.orthographic = true;
   s.camera.half_height = 2;
   for (int k = 0; k < 64; ++k) {
-    const float a0 = static_cast<float>(2 * M_PI * k / 64), a1 = static_cast<float>(2 * M_PI * (k + 1) / 64);
-    s.lines.push_back({0.6f * std::cos(a0), 0.6f * std::sin(a0), 0.01f, 0.6f * std::cos(a1),
-                       0.6f * std::sin(a1), 0.01f, {0.85f, 0.1f, 0.1f}});
+    const float a0 = static_cast<float>(2 * M_PI * k / 64),
+                a1 = static_cast<float>(2 * M_PI * (k + 1) / 64);
+    s.lines.push_back({0.6f * std::cos(a0),
+                       0.6f * std::sin(a0),
+                       0.01f,
+                       0.6f * std::cos(a1),
+                       0.6f * std::sin(a1),
+                       0.01f,
+                       {0.85f, 0.1f, 0.1f}});
   }
   const Image& img = renderer->Draw(s);
   double sum = 0;
@@ -144,7 +151,8 @@ TEST(Renderer, TheTopCameraHasItsScale) {
   for (int y = 0; y < img.height; ++y) {
     for (int x = 0; x < img.width; ++x) {
       const std::uint8_t* px = &img.rgba[(static_cast<std::size_t>(y) * img.width + x) * 4];
-      const double r = std::hypot(x + 0.5 - 200, y + 0.5 - 200) * 2 * s.camera.half_height / img.height;
+      const double r =
+          std::hypot(x + 0.5 - 200, y + 0.5 - 200) * 2 * s.camera.half_height / img.height;
       if (r < 1.5 && px[0] > 180 && px[1] < 80 && px[2] < 80) sum += r, ++count;
     }
   }
@@ -158,8 +166,9 @@ TEST(Renderer, TheTopCameraHasItsScale) {
 // is north in the top view.
 TEST(Renderer, BodiesAreDrawnAtTheirPose) {
   auto renderer = MakeRenderer(480, 270);
-  for (const core::Pose3 pose : {core::Pose3{1, 0.5, 0, 0, 0, 0.3}, core::Pose3{-2, 1, 1.5, 0.2, 0.3, 2.0},
-                                 core::Pose3{0.5, -1.5, 3, 0, 0, -1}}) {
+  for (const core::Pose3 pose :
+       {core::Pose3{1, 0.5, 0, 0, 0, 0.3}, core::Pose3{-2, 1, 1.5, 0.2, 0.3, 2.0},
+        core::Pose3{0.5, -1.5, 3, 0, 0, -1}}) {
     RenderScene s;
     s.camera.distance = 12;
     s.bodies.push_back({pose, 1, 1, 1, {0.9f, 0.1f, 0.9f}});
@@ -177,7 +186,8 @@ TEST(Renderer, BodiesAreDrawnAtTheirPose) {
   top.camera.orthographic = true;
   top.camera.half_height = 3;
   top.discs.push_back({{0, 2, 0, 0, 0, 0}, 0.5f, 0.5f, 0.05f, {0.1f, 0.2f, 0.95f}});
-  const Blob north = Find(renderer->Draw(top), [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 80; });
+  const Blob north =
+      Find(renderer->Draw(top), [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 80; });
   EXPECT_NEAR(north.y, 135 - 2.0 / 6 * 270, 3.0);  // above the centre row
   EXPECT_NEAR(north.x, 240, 3.0);
 }
@@ -200,7 +210,9 @@ TEST(Renderer, TextIsDrawnAtItsAnchorAndWidth) {
     const float width = renderer->TextWidth("qocsim 1.25 s", 24);
     ASSERT_GT(width, 100);
     EXPECT_NEAR(x1 - x0, width, 6);
-    const float expected_left = anchor == Anchor::kLeft ? 200 : anchor == Anchor::kCentre ? 200 - width / 2 : 200 - width;
+    const float expected_left = anchor == Anchor::kLeft     ? 200
+                                : anchor == Anchor::kCentre ? 200 - width / 2
+                                                            : 200 - width;
     EXPECT_NEAR(x0, expected_left, 4);
     EXPECT_LE(y1, 66);  // the baseline at 60 (the q's descender below it)
     EXPECT_GE(y0, 60 - 24);
@@ -316,7 +328,8 @@ TEST(Mesh, FilesAMeshNamesStayInItsDirectory) {
       "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
                      "min": [0, 0, 0], "max": [1, 1, 0]}],
       "bufferViews": [{"buffer": 0, "byteLength": 36}],
-      "buffers": [{"uri": ")" << uri << R"(", "byteLength": 36}]})";
+      "buffers": [{"uri": ")"
+                     << uri << R"(", "byteLength": 36}]})";
     return LoadMesh(p.string(), 1, 1, 1);
   };
   const auto inside = gltf("tri.bin");
