@@ -111,27 +111,37 @@ FrameComposer::FrameComposer(const sim::Recording& r, const FrameOptions& o, int
     fleet_auc_.push_back(auc);
     prev_t = r.frames[f].t, prev_sq = sq;
   }
+  // Losses of the periods started by each frame's time.
+  SoFar sum;
+  for (const sim::Frame& frame : r.frames) {
+    while (sum.periods < r.period_losses.size() &&
+           core::ToSeconds(r.sample_offset_ns +
+                           static_cast<core::TimeNs>(sum.periods) * r.period_ns) <= frame.t) {
+      const sim::PeriodLosses& p = r.period_losses[sum.periods++];
+      sum.uplink += p.uplink, sum.late += p.late, sum.downlink += p.downlink;
+    }
+    so_far_.push_back(sum);
+  }
   // The inset goes to the corner that hides the fewest robots over the run.
   if (o_.overlay) {
-    int best = -1;
-    long best_count = 0;
+    const int order[] = {2, 3, 1, 0};  // preferred first on a tie
+    long hidden[4] = {0, 0, 0, 0};
     const std::size_t every = std::max<std::size_t>(1, r.frames.size() / 50);
-    for (const int corner : {2, 3, 1, 0}) {
-      const Box b = InsetBox(corner);
-      long count = 0;
-      for (std::size_t f = 0; f < r.frames.size(); f += every) {
-        const Eigen::Matrix4f vp = render::ViewProjection(CameraAt(f), w_, h_);
-        for (const core::Pose3& p : r.frames[f].bodies) {
-          float px, py;
-          if (render::ProjectToPixel(vp, w_, h_, p.x, p.y, p.z, px, py) && px >= b.x0 &&
-              px <= b.x1 && py >= b.y0 && py <= b.y1) {
-            ++count;
-          }
+    for (std::size_t f = 0; f < r.frames.size(); f += every) {
+      const Eigen::Matrix4f vp = render::ViewProjection(CameraAt(f), w_, h_);
+      for (const core::Pose3& p : r.frames[f].bodies) {
+        float px, py;
+        if (!render::ProjectToPixel(vp, w_, h_, p.x, p.y, p.z, px, py)) continue;
+        for (const int corner : order) {
+          const Box box = InsetBox(corner);
+          hidden[corner] += px >= box.x0 && px <= box.x1 && py >= box.y0 && py <= box.y1;
         }
       }
-      if (best < 0 || count < best_count) best = corner, best_count = count;
     }
-    inset_corner_ = best;
+    inset_corner_ = order[0];
+    for (const int corner : order) {
+      if (hidden[corner] < hidden[inset_corner_]) inset_corner_ = corner;
+    }
   }
 }
 
@@ -265,15 +275,7 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
     s.overlay_lines.push_back({x0, y0, x1, y1, c, width * u});
   };
   // Title block, top left: what, when, how it is going.
-  long ul = 0, late = 0, dl = 0;
-  std::size_t periods = 0;
-  for (std::size_t k = 0; k < r_.period_losses.size(); ++k) {
-    const double start =
-        core::ToSeconds(r_.sample_offset_ns + static_cast<core::TimeNs>(k) * r_.period_ns);
-    if (start > t) break;
-    ul += r_.period_losses[k].uplink, late += r_.period_losses[k].late,
-        dl += r_.period_losses[k].downlink, ++periods;
-  }
+  const SoFar& so_far = so_far_[f];
   const double interval = r_.frames.size() > 1 ? r_.frames[1].t - r_.frames[0].t : 0;
   std::vector<std::string> lines;
   lines.push_back(o_.label.empty() ? (r_.scene.empty() ? "recorded run" : r_.scene) : o_.label);
@@ -286,8 +288,9 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   lines.push_back(fmt::format("t = {:.2f} s   ({:.2g}x real time)", t, interval * o_.fps));
   std::string status = fmt::format("fleet AUC so far {:.3g} s", fleet_auc_[f]);
   if (!r_.period_losses.empty()) {
-    status += fmt::format(", loops lost {}/{} (UL {}, late {}, DL {})", ul + late + dl,
-                          periods * r_.robots, ul, late, dl);
+    status += fmt::format(", loops lost {}/{} (UL {}, late {}, DL {})",
+                          so_far.uplink + so_far.late + so_far.downlink, so_far.periods * r_.robots,
+                          so_far.uplink, so_far.late, so_far.downlink);
   }
   lines.push_back(status);
   float title_w = 0;
@@ -296,7 +299,7 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   }
   panel(8 * u, 8 * u, 24 * u + title_w, 16 * u + 22 * u * lines.size());
   for (std::size_t k = 0; k < lines.size(); ++k) {
-    text(lines[k], 16 * u, 30 * u + 22 * u * k, k == 0 ? title : body, k == 0 ? kInk : kInk);
+    text(lines[k], 16 * u, 30 * u + 22 * u * k, k == 0 ? title : body);
   }
   // Legend, top right: every colour of the frame.
   struct Item {
@@ -384,12 +387,10 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
       worst = std::max(worst, static_cast<double>(p.uplink + p.late + p.downlink) / r_.robots);
     }
     const double scale = std::max(worst, 0.05);
-    text(fmt::format("loops failed per period, share of robots (top {:.0f}%): UL", 100 * scale),
-         bx0, sy0 + 15 * u, small);
-    float lx =
-        bx0 + text_width_(fmt::format("loops failed per period, share of robots (top {:.0f}%): UL",
-                                      100 * scale),
-                          small);
+    const std::string heading =
+        fmt::format("loops failed per period, share of robots (top {:.0f}%): UL", 100 * scale);
+    text(heading, bx0, sy0 + 15 * u, small);
+    float lx = bx0 + text_width_(heading, small);
     const std::pair<Rgb, const char*> keys[] = {
         {kUplink, ""}, {kLate, " late (backhaul)"}, {kDownlink, " DL"}};
     for (const auto& [c, name] : keys) {
@@ -445,8 +446,9 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   }
   text(fmt::format("{:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u, small - 1,
        kGrey, Anchor::kRight);
-  // Scale bar on the floor, in front of the view's target.
-  const double view = s.camera.orthographic ? s.camera.half_height : 0.45 * s.camera.distance;
+  // Scale bar on the floor, in front of the view's target; `view` is the half-height the camera
+  // shows there [m].
+  const double view = render::MetresPerPixel(s.camera, h_) * h_ / 2;
   const double len = NiceBelow(view / 2.5);
   const double bxw = s.camera.target_x - len / 2, byw = s.camera.target_y - 0.75 * view;
   const Eigen::Matrix4f vp = render::ViewProjection(s.camera, w_, h_);

@@ -66,6 +66,11 @@ class FrameComposer {
   std::vector<double> mean_delta_;  // per frame [m]
   std::vector<double> fleet_auc_;   // per frame, sum_i int |delta_i|^2 / sum |delta_i(0)|^2
   std::vector<double> d0_;          // per robot |delta_i(0)|
+  struct SoFar {                    // loops lost in the periods started so far
+    long uplink = 0, late = 0, downlink = 0;
+    std::size_t periods = 0;
+  };
+  std::vector<SoFar> so_far_;  // per frame
   int inset_corner_ = 2;
 };
 

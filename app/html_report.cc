@@ -2,38 +2,16 @@
 
 #include <fmt/format.h>
 
+#include "render/plot.h"
+
 namespace qocsim::app {
 namespace {
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string Cell(const nlohmann::ordered_json& v) {
-  if (v.is_string()) return Escape(v.get<std::string>());
+  if (v.is_string()) return render::XmlEscape(v.get<std::string>());
   if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
   if (v.is_null()) return "&ndash;";
-  return Escape(v.dump());
+  return render::XmlEscape(v.dump());
 }
 
 // A key-value table of an object's scalars; its arrays of objects become tables of their own.
@@ -45,12 +23,14 @@ void Tables(const std::string& name, const nlohmann::ordered_json& j, std::strin
     if (v.is_object() || (v.is_array() && !v.empty() && v.front().is_object())) {
       nested.emplace_back(it.key(), &v);
     } else {
-      rows += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", Escape(it.key()), Cell(v));
+      rows +=
+          fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", render::XmlEscape(it.key()), Cell(v));
     }
   }
   if (!rows.empty()) {
     out += fmt::format("<table class=\"kv\" id=\"{}\"><caption>{}</caption>\n{}</table>\n",
-                       top ? "metrics" : "metrics-" + Escape(name), Escape(name), rows);
+                       top ? "metrics" : "metrics-" + render::XmlEscape(name),
+                       render::XmlEscape(name), rows);
   }
   for (const auto& [key, v] : nested) {
     if (v->is_object()) {
@@ -60,7 +40,7 @@ void Tables(const std::string& name, const nlohmann::ordered_json& j, std::strin
     // Rows of objects: the first row's keys are the columns.
     std::string head, body;
     for (auto it = v->front().begin(); it != v->front().end(); ++it) {
-      if (!it.value().is_structured()) head += "<th>" + Escape(it.key()) + "</th>";
+      if (!it.value().is_structured()) head += "<th>" + render::XmlEscape(it.key()) + "</th>";
     }
     for (const auto& row : *v) {
       body += "<tr>";
@@ -73,7 +53,7 @@ void Tables(const std::string& name, const nlohmann::ordered_json& j, std::strin
     out += fmt::format(
         "<details><summary>{} ({} rows)</summary><table class=\"rows\" id=\"metrics-{}\">"
         "<thead><tr>{}</tr></thead><tbody>\n{}</tbody></table></details>\n",
-        Escape(key), v->size(), Escape(key), head, body);
+        render::XmlEscape(key), v->size(), render::XmlEscape(key), head, body);
   }
 }
 
@@ -88,7 +68,8 @@ void SetCommandLine(std::string command_line) { StoredCommandLine() = std::move(
 const std::string& CommandLine() { return StoredCommandLine(); }
 
 std::string RenderHtmlReport(const HtmlReport& r) {
-  std::string out = fmt::format(R"(<!DOCTYPE html>
+  std::string out =
+      fmt::format(R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <meta name="generator" content="qocsim {}">
 <title>{}</title>
@@ -109,13 +90,13 @@ dl.run dt {{ font-weight: bold; float: left; width: 9em; }} dl.run dd {{ margin-
 <dt>seed</dt><dd>{}</dd>
 </dl>
 )",
-                                QOCSIM_VERSION, Escape(r.title), Escape(r.title),
-                                Escape(r.command_line), QOCSIM_VERSION, Escape(r.seed));
+                  QOCSIM_VERSION, render::XmlEscape(r.title), render::XmlEscape(r.title),
+                  render::XmlEscape(r.command_line), QOCSIM_VERSION, render::XmlEscape(r.seed));
   if (!r.video.empty()) {
     out += fmt::format(
         "<h2>Video</h2>\n<video id=\"video\" controls width=\"960\" src=\"{0}\"></video>\n"
         "<p><a href=\"{0}\">{0}</a> (beside this report)</p>\n",
-        Escape(r.video));
+        render::XmlEscape(r.video));
   }
   if (!r.figures.empty()) out += "<h2>Figures</h2>\n";
   for (std::size_t k = 0; k < r.figures.size(); ++k) {
@@ -123,15 +104,15 @@ dl.run dt {{ font-weight: bold; float: left; width: 9em; }} dl.run dd {{ margin-
     const auto start = svg.find("<svg");  // inline: no XML declaration
     out += fmt::format("<figure id=\"figure-{}\">{}<figcaption>{}</figcaption></figure>\n", k + 1,
                        start == std::string::npos ? "" : svg.substr(start),
-                       Escape(r.figures[k].first));
+                       render::XmlEscape(r.figures[k].first));
   }
   if (!r.metrics.is_null()) {
     out += "<h2>Metrics</h2>\n";
     Tables("metrics", r.metrics, out, true);
   }
   if (!r.text.empty()) {
-    out += fmt::format("<h2>{}</h2>\n<pre id=\"text\">{}</pre>\n", Escape(r.text_title),
-                       Escape(r.text));
+    out += fmt::format("<h2>{}</h2>\n<pre id=\"text\">{}</pre>\n", render::XmlEscape(r.text_title),
+                       render::XmlEscape(r.text));
   }
   out += "</body></html>\n";
   return out;

@@ -271,8 +271,7 @@ struct Renderer::Impl {
     for (const OverlayText& t : texts) {
       const GlyphAtlas& a = font->Atlas(t.size_px);
       const std::vector<unsigned char> cps = Latin1CodePoints(t.text);
-      float width = 0;
-      for (const unsigned char cp : cps) width += a.glyphs[cp].advance;
+      const float width = font->Width(t.text, t.size_px);
       float pen = std::round(t.anchor == Anchor::kLeft     ? t.x
                              : t.anchor == Anchor::kCentre ? t.x - width / 2
                                                            : t.x - width);

@@ -13,29 +13,6 @@ constexpr const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                     "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 constexpr int kLeft = 70, kRight = 20, kTop = 48, kBottom = 56;
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string TickLabel(double v) {
   if (v == 0.0) return "0";
   const double a = std::abs(v);
@@ -144,21 +121,21 @@ void DrawHeatmap(const Panel& panel, int ox, int width, int height, std::string&
   }
   for (std::size_t c = 0; c < h.columns.size(); ++c) {
     svg += fmt::format("<text x='{:.2f}' y='{}' text-anchor='middle'>{}</text>\n",
-                       px0 + (c + 0.5) * cw, py0 + 16, Escape(h.columns[c]));
+                       px0 + (c + 0.5) * cw, py0 + 16, XmlEscape(h.columns[c]));
   }
   for (std::size_t r = 0; r < h.rows.size(); ++r) {
     svg += fmt::format("<text x='{}' y='{:.2f}' text-anchor='end'>{}</text>\n", px0 - 6,
-                       py0 - (r + 0.5) * ch + 4, Escape(h.rows[r]));
+                       py0 - (r + 0.5) * ch + 4, XmlEscape(h.rows[r]));
   }
   svg += fmt::format("<text x='{}' y='{}' text-anchor='middle' font-weight='bold'>{}</text>\n",
-                     (px0 + px1) / 2, kTop - 14, Escape(panel.title));
-  svg += fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", (px0 + px1) / 2,
-                     height - 14,
-                     Escape(panel.x_label +
-                            (h.mark_legend.empty() ? "" : "   (outlined: " + h.mark_legend + ")")));
+                     (px0 + px1) / 2, kTop - 14, XmlEscape(panel.title));
+  svg += fmt::format(
+      "<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", (px0 + px1) / 2, height - 14,
+      XmlEscape(panel.x_label +
+                (h.mark_legend.empty() ? "" : "   (outlined: " + h.mark_legend + ")")));
   svg +=
       fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n",
-                  ox + 18, (py0 + py1) / 2, Escape(panel.y_label));
+                  ox + 18, (py0 + py1) / 2, XmlEscape(panel.y_label));
 }
 
 void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& svg) {
@@ -182,7 +159,7 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
     svg += fmt::format(
         "<line x1='{0:.2f}' y1='{1}' x2='{0:.2f}' y2='{2}' stroke='#ddd'/>"
         "<text x='{0:.2f}' y='{3}' text-anchor='middle'>{4}</text>\n",
-        X(t), py0, py1, py0 + 16, Escape(label));
+        X(t), py0, py1, py0 + 16, XmlEscape(label));
   }
   std::vector<double> yticks;
   if (panel.log_y) {
@@ -198,12 +175,12 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
         px0, Y(t), px1, px0 - 6, Y(t) + 4, TickLabel(t));
   }
   svg += fmt::format("<text x='{}' y='{}' text-anchor='middle' font-weight='bold'>{}</text>\n",
-                     (px0 + px1) / 2, kTop - 14, Escape(panel.title));
+                     (px0 + px1) / 2, kTop - 14, XmlEscape(panel.title));
   svg += fmt::format("<text x='{}' y='{}' text-anchor='middle'>{}</text>\n", (px0 + px1) / 2,
-                     height - 14, Escape(panel.x_label));
+                     height - 14, XmlEscape(panel.x_label));
   svg +=
       fmt::format("<text transform='translate({},{}) rotate(-90)' text-anchor='middle'>{}</text>\n",
-                  ox + 18, (py0 + py1) / 2, Escape(panel.y_label));
+                  ox + 18, (py0 + py1) / 2, XmlEscape(panel.y_label));
 
   auto visible = [&](double y) { return std::isfinite(y) && (!panel.log_y || y > 0.0); };
   int colour_index = 0;
@@ -267,7 +244,7 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
         svg += fmt::format(
             "<path d='M{:.2f},{:.2f} l-4,8 h8 z' fill='{}'><title>{}: diverged at "
             "x = {}</title></path>\n",
-            tx, py1, colour, Escape(s.name), s.x[i]);
+            tx, py1, colour, XmlEscape(s.name), s.x[i]);
       }
     }
     for (const std::string& run : runs) {
@@ -295,7 +272,7 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
         "<line x1='{}' y1='{}' x2='{}' y2='{}' stroke='{}' stroke-width='2'{}/>"
         "<text x='{}' y='{}'>{}</text>\n",
         px1 - 170, ly, px1 - 146, ly, colour, s.dashed ? " stroke-dasharray='6,4'" : "", px1 - 140,
-        ly + 4, Escape(s.name));
+        ly + 4, XmlEscape(s.name));
   }
   if (any_diverged) {
     svg += fmt::format("<text x='{}' y='{}' font-size='11'>&#9650; diverged (infinite)</text>\n",
@@ -304,6 +281,29 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
 }
 
 }  // namespace
+
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
 
 std::vector<double> NiceTicks(double lo, double hi, int target) {
   if (!(hi > lo)) return {lo};
@@ -337,7 +337,7 @@ std::string RenderSvg(const Figure& figure) {
     svg += fmt::format(
         "<text x='{}' y='20' text-anchor='middle' font-size='15' "
         "font-weight='bold'>{}</text>\n",
-        width / 2, Escape(figure.title));
+        width / 2, XmlEscape(figure.title));
   }
   svg += fmt::format("<g transform='translate(0,{})'>\n", title_h);
   const int panel_width = width / panels;

@@ -47,6 +47,9 @@ struct Figure {
 // Self-contained SVG document.
 std::string RenderSvg(const Figure& figure);
 
+// Text as XML/HTML character data or an attribute value (& < > " escaped).
+std::string XmlEscape(const std::string& text);
+
 // "Nice" tick positions covering [lo, hi] (about `target` of them).
 std::vector<double> NiceTicks(double lo, double hi, int target = 6);
 
