@@ -1,6 +1,7 @@
 #pragma once
 // Binds a field list (core/fields.h) to command-line flags: key "q_ul" is flag "--q-ul", sections
-// are flattened ("backhaul.sigma" is "--sigma"), the default in the help is the config's own.
+// are flattened ("backhaul.sigma" is "--sigma") except the measured link's directions
+// ("uplink.law" is "--uplink-law"), the default in the help is the config's own.
 // A value that does not parse is kept as the first error, naming its flag, and reported after
 // CLI11 has parsed the line (exit 2, nothing written).
 #include <CLI/CLI.hpp>
@@ -24,14 +25,18 @@ class FlagBinder {
       : app_(app), error_(std::move(error)), skip_(std::move(skip)) {}
 
   template <typename F>
-  void Section(const char*, F&& visit) {
+  void Section(const char* name, F&& visit) {
+    const std::string section = name;
+    const bool prefixed = section == "uplink" || section == "downlink";
+    if (prefixed) prefix_ = section + ".";
     visit();
+    if (prefixed) prefix_.clear();
   }
 
   template <typename T>
   void Field(const char* key, T& value, const core::fields::Kind<T>& kind, const char* help) {
     if (skip_.count(key)) return;
-    const std::string flag = FlagName(key);
+    const std::string flag = FlagName(prefix_ + key);
     auto error = error_;
     app_.add_option_function<std::string>(
             flag,
@@ -48,7 +53,7 @@ class FlagBinder {
   void List(const char* key, std::vector<T>& values, const core::fields::Kind<T>& kind,
             const char* help) {
     if (skip_.count(key)) return;
-    const std::string flag = FlagName(key);
+    const std::string flag = FlagName(prefix_ + key);
     std::string defaults;
     for (const T& v : values) defaults += (defaults.empty() ? "" : ",") + kind.format(v);
     auto error = error_;
@@ -76,6 +81,7 @@ class FlagBinder {
   CLI::App& app_;
   std::shared_ptr<core::Status> error_;
   std::set<std::string> skip_;
+  std::string prefix_;  // of the current prefixed section
 };
 
 }  // namespace qocsim::app

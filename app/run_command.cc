@@ -17,6 +17,7 @@
 #include "sim/experiment.h"
 #include "sim/recording.h"
 #include "sim/resources.h"
+#include "sim/packet_trace.h"
 #include "sim/run_io.h"
 
 namespace qocsim::app {
@@ -83,6 +84,7 @@ struct RunOptions {
   int seeds = 3;
   bool no_reference = false;  // skip the perfect-network run
   bool force = false;         // run work above the resource limits
+  std::string trace;          // write every loop's packet history here
   VideoOptions video;
 };
 
@@ -115,8 +117,23 @@ int RunScene(const RunOptions& o) {
   if (!outputs.ok()) return ReportError(outputs.error());
   auto video = VideoTargets::Prepare(o.video, &*outputs);
   if (!video.ok()) return ReportError(video.error());
-  std::fprintf(stderr, "qocsim run: %s: QoC table and slot plan...\n", o.scene.c_str());
+  const bool timed = scene->scenario.PerPacketDelays();
+  const std::filesystem::path trace_inside = outputs->StagedPath(o.trace);
+  if (!o.trace.empty()) {
+    if (!timed) {
+      return ReportError(core::BadInput(
+          "the slot model draws no packet times: trace a scene with network.link: measured (or "
+          "network.trace)",
+          "--trace"));
+    }
+    if (trace_inside.empty()) {
+      if (auto st = core::CheckOutputFile(o.trace, "--trace"); !st.ok()) return ReportError(st.error());
+    }
+  }
+  std::fprintf(stderr, "qocsim run: %s: QoC table%s...\n", o.scene.c_str(),
+               timed ? "" : " and slot plan");
   if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
+  run->loop.keep_trace = !o.trace.empty();
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
   auto result =
@@ -160,10 +177,17 @@ int RunScene(const RunOptions& o) {
   for (auto st :
        {outputs->Write("metrics.json", metrics),
         outputs->Write("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
-        outputs->Write("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
+        timed ? core::Status(core::Ok{})
+              : outputs->Write("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
         outputs->Write("scene.resolved.yaml", resolved), outputs->Write("curves.svg", curves_svg),
         outputs->Write("report.html", RenderHtmlReport(report))}) {
     if (!st.ok()) return ReportError(st.error());
+  }
+  const std::string trace_csv = o.trace.empty() ? "" : sim::TraceCsv(result->trace);
+  if (!trace_inside.empty()) {
+    if (auto st = core::WriteFileAtomically(trace_inside, trace_csv); !st.ok()) {
+      return ReportError(st.error());
+    }
   }
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
@@ -173,6 +197,11 @@ int RunScene(const RunOptions& o) {
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   if (auto st = video->Publish(); !st.ok()) return ReportError(st.error());
+  if (!o.trace.empty() && trace_inside.empty()) {
+    if (auto st = core::WriteFileAtomically(o.trace, trace_csv); !st.ok()) {
+      return ReportError(st.error());
+    }
+  }
   const sim::FleetSummary f = sim::Summarise(*result);
   const agv::AgvParams& agv = scene->robots.agv;
   const std::string body =
@@ -189,12 +218,16 @@ int RunScene(const RunOptions& o) {
   std::printf(
       "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, energy %.6g commanded / %.6g achieved, "
       "peak speed %.3g m/s, %s"
-      "%ld/%ld packets lost (UL %ld, late %ld, DL %ld), %ld collisions, %.2fx real time%s; "
+      "%ld/%ld packets lost (UL %ld, late %ld, DL %ld)%s, %ld collisions, %.2fx real time%s; "
       "wrote %s\n",
       o.scene.c_str(), f.auc, sim::FleetAuc(*result),
       reference ? sim::FleetAuc(*reference) / sim::FleetAuc(*result) : std::nan(""), f.qoc,
       f.energy, f.achieved_energy, f.peak_speed, body.c_str(), f.ul_lost + f.late + f.dl_lost,
-      f.sent, f.ul_lost, f.late, f.dl_lost, result->collisions,
+      f.sent, f.ul_lost, f.late, f.dl_lost,
+      timed ? fmt::format(", {} applied late, {} out of order", f.applied_late, f.out_of_order)
+                  .c_str()
+            : "",
+      result->collisions,
       core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9), verdict.c_str(),
       o.out.c_str());
   // Written either way; the status says the numbers are not a converging planar fleet's.
@@ -297,6 +330,8 @@ CommandRunner RegisterRunCommand(CLI::App& app) {
   app.add_option("scene", o->scene, "Scene file (YAML)")->required();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   app.add_option("--seed", o->seed, "Override simulation.seed");
+  app.add_option("--trace", o->trace,
+                 "Write every loop's packet history (CSV, docs/model.md §4b; per-packet delays)");
   app.add_option("--model", o->model,
                  "Override robots.model: ideal | limited | rigid | wheeled | tyre");
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");

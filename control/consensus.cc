@@ -30,6 +30,7 @@ core::Result<ConsensusModel> ConsensusModel::Make(const ConsensusConfig& c) {
     return BadInput("must be > 0", "radius");
   }
   if (!(c.unstable_auc > 0.0)) return BadInput("must be > 0", "unstable_auc");
+  if (c.command_deadline_ns < 0) return BadInput("must be >= 0 (0: none)", "command_deadline");
   ConsensusModel m;
   m.config_ = c;
   m.horizon_s_ = core::ToSeconds(c.horizon_ns);

@@ -37,6 +37,16 @@ inline core::Result<OnLossConfig::Mode> ParseOnLoss(const std::string& text) {
   return core::ParseName(kOnLossNames, text, "loss policy");
 }
 
+// What happens to a command that arrives after the period it was computed for (docs/model.md
+// §4b; only loops with per-packet delays have such commands).
+enum class LateCommand { kDrop, kApplyIfNewer };
+inline constexpr core::EnumName<LateCommand> kLateCommandNames[] = {
+    {LateCommand::kDrop, "drop"}, {LateCommand::kApplyIfNewer, "apply_if_newer"}};
+inline const char* ToString(LateCommand mode) { return core::NameOf(kLateCommandNames, mode); }
+inline core::Result<LateCommand> ParseLateCommand(const std::string& text) {
+  return core::ParseName(kLateCommandNames, text, "late-command policy");
+}
+
 // One robot's loop: when its command takes effect and how likely the loop succeeds.
 struct LoopParams {
   core::TimeNs delay_ns = 0;  // d_e2e: sample to command taking effect, 0..period
@@ -61,7 +71,9 @@ struct ConsensusConfig {
   core::TimeNs sample_offset_ns = 0;                   // s0 * h: first sample time, < period
   TopologyConfig topology;
   OnLossConfig on_loss;
-  double unstable_auc = 1.0;      // AUC above this [s] counts as unstable
+  LateCommand late_command = LateCommand::kDrop;  // per-packet delays beyond the period
+  core::TimeNs command_deadline_ns = 0;  // from the sampling instant; 0: none (drop: the period)
+  double unstable_auc = 1.0;             // AUC above this [s] counts as unstable
   bool initial_centroid = false;  // x_C = centroid at t=0 instead of t=T
 };
 
@@ -159,6 +171,11 @@ void ControllerFields(A& a, ConsensusConfig& c) {
           "on a missed command: hold | zero | timeout");
   a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
           "timeout: missed periods a command is held");
+  a.Field("late_command", c.late_command,
+          f::Parsed<LateCommand>(ParseLateCommand, [](LateCommand m) { return ToString(m); }),
+          "per-packet delays: a command later than its period is dropped | apply_if_newer");
+  a.Field("command_deadline", c.command_deadline_ns, f::Duration(),
+          "per-packet delays: a command older than this from its sample is discarded (0: none)");
 }
 
 }  // namespace qocsim::control

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include "control/moments.h"
 #include "control/monte_carlo.h"
@@ -55,6 +56,9 @@ RunMetrics SimulatePoint(const QocTableConfig& c, const ConsensusModel& model, c
       UniformSquareLayout(c.consensus.robots, c.square_side, layout_rng);
   const std::vector<LoopParams> loops{point.loop};
   core::RandomLanes loop_rng(c.seed, {kLoopStream, point.key, run});
+  if (point.measured) {
+    return SimulateTimedRun(model, {&initial, nullptr, &loops}, *point.measured, loop_rng);
+  }
   return SimulateRun(model, {&initial, nullptr, &loops}, loop_rng);
 }
 
@@ -67,7 +71,8 @@ TableRow MakeRow(Curve curve, core::TimeNs d_e2e_ns, double p) {
 }
 
 core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c, const network::SlotGrid& grid,
-                                            const network::DelayLaw& backhaul) {
+                                            const network::DelayLaw& backhaul,
+                                            const std::shared_ptr<const MeasuredLink>& measured) {
   std::vector<Point> points;
   const core::TimeNs h = grid.slot_ns();
   const int slots = grid.slots_per_period();
@@ -105,6 +110,14 @@ core::Result<std::vector<Point>> MakePoints(const QocTableConfig& c, const netwo
           row.d_alloc_ns = alloc * h;
           points.push_back({row, lp, key(curve, j)});
         }
+        break;
+      }
+      case Curve::kMeasured: {
+        // The row shows the mean loop delay and the share of loops whose packets both arrive.
+        const double mean = MeanDelay(*measured->uplink) + MeanDelay(*measured->backhaul) +
+                            MeanDelay(*measured->downlink);
+        TableRow row = MakeRow(curve, std::llround(mean * 1e9), measured->q_ul * measured->q_dl);
+        points.push_back({row, LoopParams::SingleP(0, 1.0), key(curve, 0), measured});
         break;
       }
     }
@@ -149,8 +162,34 @@ core::Status CheckParameters(const QocTableConfig& c) {
 
 }  // namespace
 
+core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
+    const QocTableConfig& c, std::shared_ptr<const network::DelayLaw> backhaul) {
+  auto link = std::make_shared<MeasuredLink>();
+  link->backhaul = std::move(backhaul);
+  link->q_ul = c.q_ul, link->q_dl = c.q_dl;
+  for (auto [config, law, name] :
+       {std::tuple{&c.uplink, &link->uplink, "uplink"}, {&c.downlink, &link->downlink, "downlink"}}) {
+    auto made = network::MakeDelayLaw(*config);
+    if (!made.ok()) {
+      core::Error e = made.error();
+      // A field of the law is named under its direction; a file it read keeps its file:line.
+      if (!e.where.empty() && e.where.find_first_of("/:") == std::string::npos) {
+        e.where = fmt::format("{}.{}", name, e.where);
+      }
+      return e;
+    }
+    *law = std::move(*made);
+  }
+  return std::shared_ptr<const MeasuredLink>(std::move(link));
+}
+
 core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c) {
-  const core::Status covered = CheckExactCovers(c.consensus);
+  core::Status covered = CheckExactCovers(c.consensus);
+  if (covered.ok() && std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
+    covered = BadInput(
+        "the exact method does not cover per-packet delays (curve measured): use montecarlo",
+        "method");
+  }
   const bool fleet = c.normalisation == AucNormalisation::kFleet;
   switch (c.method) {
     case TableMethod::kAuto:
@@ -218,9 +257,15 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
   }
   auto method = ResolveTableMethod(c);
   if (!method.ok()) return method.error();
-  auto points = MakePoints(c, *grid, *backhaul);
+  std::shared_ptr<const MeasuredLink> measured;
+  if (std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
+    auto link = MakeMeasuredLink(c, backhaul);
+    if (!link.ok()) return link.error();
+    measured = std::move(*link);
+  }
+  auto points = MakePoints(c, *grid, *backhaul, measured);
   if (!points.ok()) return points.error();
-  QocTableModel m{c, std::move(*model), std::move(backhaul), std::move(*points)};
+  QocTableModel m{c, std::move(*model), std::move(backhaul), std::move(*points), measured};
   m.config.method = *method;
   return m;
 }
@@ -308,7 +353,8 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
-    if (const auto rho = MeanSquareRadius(model.consensus, points[j].loop); rho.ok()) {
+    if (const auto rho = MeanSquareRadius(model.consensus, points[j].loop);
+        rho.ok() && !points[j].measured) {
       row.ms_radius = *rho;
     }
     rows.push_back(row);
@@ -356,7 +402,8 @@ namespace {
 constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "deterministic"},
                                                  {Curve::kReliability, "reliability"},
                                                  {Curve::kStochastic, "stochastic"},
-                                                 {Curve::kGrid, "grid"}};
+                                                 {Curve::kGrid, "grid"},
+                                                 {Curve::kMeasured, "measured"}};
 constexpr core::EnumName<TableMethod> kMethodNames[] = {{TableMethod::kAuto, "auto"},
                                                         {TableMethod::kMonteCarlo, "montecarlo"},
                                                         {TableMethod::kExact, "exact"},

@@ -11,6 +11,7 @@
 
 #include "control/consensus.h"
 #include "control/monte_carlo.h"
+#include "control/timed_loop.h"
 #include "core/result.h"
 #include "network/delay_law.h"
 #include "network/slot_grid.h"
@@ -22,6 +23,7 @@ enum class Curve {
   kReliability,    // d = 0, single-p loop with p from 0 to 1
   kStochastic,     // delay d, p = q_ul * F_back(d) * q_dl (the e2e rule)
   kGrid,  // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
+  kMeasured,  // one point: the measured link, UL + D_back + DL drawn per packet (Monte-Carlo)
 };
 
 // How a table point's AUC is computed.
@@ -56,6 +58,14 @@ struct QocTableConfig {
   double q_ul = 0.99;                 // uplink success probability
   double q_dl = 0.99;                 // downlink success probability
   network::DelayLawConfig backhaul;   // D_back
+  // The measured link's one-way radio delays (curve measured; docs/model.md §4b).
+  network::DelayLawConfig uplink = ZeroDelay(), downlink = ZeroDelay();
+  static network::DelayLawConfig ZeroDelay() {
+    network::DelayLawConfig c;
+    c.kind = network::DelayLawKind::kConstant;
+    c.mean_ns = 0;
+    return c;
+  }
 };
 
 struct TableRow {
@@ -93,6 +103,7 @@ struct TablePoint {
   TableRow row;  // identity filled in; statistics after the runs
   LoopParams loop;
   std::uint64_t key;  // (curve, index within curve): independent of the other curves asked
+  std::shared_ptr<const MeasuredLink> measured;  // curve measured: per-packet delays
 };
 
 // A table ready to run: the checked config, the consensus model (N, tau, T), the backhaul law
@@ -102,6 +113,7 @@ struct QocTableModel {
   ConsensusModel consensus;
   std::shared_ptr<const network::DelayLaw> backhaul;
   std::vector<TablePoint> points;
+  std::shared_ptr<const MeasuredLink> measured;  // built when the curve measured is asked
 };
 
 // Checks every parameter (naming the field) and builds the model. `backhaul`, when given, is the
@@ -109,6 +121,9 @@ struct QocTableModel {
 core::Result<QocTableModel> CompileQocTable(const QocTableConfig& config,
                                             std::shared_ptr<const network::DelayLaw> backhaul = {});
 core::Status ValidateQocTableConfig(const QocTableConfig& config);
+// The measured link of a config: its uplink and downlink laws, `backhaul` and q_ul, q_dl.
+core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
+    const QocTableConfig& config, std::shared_ptr<const network::DelayLaw> backhaul);
 // The method a config resolves to: auto is exact where it covers the model and the
 // normalisation, Monte-Carlo elsewhere; an explicit exact that cannot apply is an error.
 core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& config);
@@ -154,7 +169,7 @@ void Fields(A& a, QocTableConfig& c) {
   namespace f = core::fields;
   TableMethodFields(a, c, "method");
   a.List("curve", c.curves, f::Parsed<Curve>(ParseCurve, [](Curve k) { return ToString(k); }),
-         "curves: deterministic, reliability, stochastic, grid (comma-separated)");
+         "curves: deterministic, reliability, stochastic, grid, measured (comma-separated)");
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");
   a.Field("robots", c.consensus.robots, f::Int(2, 1'000'000), "number of robots N");
   ControllerFields(a, c.consensus);
@@ -173,6 +188,8 @@ void Fields(A& a, QocTableConfig& c) {
           "worker threads (0: one per core); results do not change");
   a.Field("seed", c.seed, f::Unsigned(), "base seed");
   a.Section("backhaul", [&] { network::Fields(a, c.backhaul); });
+  a.Section("uplink", [&] { network::Fields(a, c.uplink); });
+  a.Section("downlink", [&] { network::Fields(a, c.downlink); });
 }
 
 }  // namespace qocsim::control

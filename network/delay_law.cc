@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
+#include <optional>
+#include <string_view>
+#include <utility>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -24,6 +28,7 @@ class ConstantLaw final : public DelayLaw {
   explicit ConstantLaw(core::TimeNs value) : value_ns_(value), value_(ToSeconds(value)) {}
   double Cdf(double d) const override { return d >= value_ ? 1.0 : 0.0; }
   double Sample(core::RandomStream&) const override { return value_; }
+  double Quantile(double) const override { return value_; }
   std::string Describe() const override {
     return fmt::format("constant({})", FormatDuration(value_ns_));
   }
@@ -58,6 +63,14 @@ class GaussianLaw final : public DelayLaw {
     return std::clamp(mean_ + sigma_ * core::NormalQuantile(u), lo_, hi_);
   }
 
+  double Quantile(double u) const override {
+    if (c_.bound == BoundMode::kClip) {
+      return std::clamp(mean_ + sigma_ * core::NormalQuantile(u), lo_, hi_);
+    }
+    return std::clamp(mean_ + sigma_ * core::NormalQuantile(cdf_lo_ + (cdf_hi_ - cdf_lo_) * u), lo_,
+                      hi_);
+  }
+
   std::string Describe() const override {
     return fmt::format("gaussian(mean={}, sigma={}, {} [{}, {}])", FormatDuration(c_.mean_ns),
                        FormatDuration(c_.sigma_ns), ToString(c_.bound), FormatDuration(c_.lo_ns),
@@ -79,6 +92,7 @@ class ExponentialLaw final : public DelayLaw {
   double Sample(core::RandomStream& rng) const override {
     return shift_ - mean_ * std::log(rng.UniformOpen());
   }
+  double Quantile(double u) const override { return shift_ - mean_ * std::log1p(-u); }
   std::string Describe() const override {
     return fmt::format("exponential(shift={}, mean={})", FormatDuration(c_.shift_ns),
                        FormatDuration(c_.mean_ns));
@@ -97,6 +111,9 @@ class ShiftedGammaLaw final : public DelayLaw {
   double Sample(core::RandomStream& rng) const override {
     return shift_ + scale_ * core::GammaPInverse(c_.shape, rng.UniformOpen());
   }
+  double Quantile(double u) const override {
+    return shift_ + scale_ * core::GammaPInverse(c_.shape, u);
+  }
   std::string Describe() const override {
     return fmt::format("shifted_gamma(shift={}, shape={}, scale={})", FormatDuration(c_.shift_ns),
                        c_.shape, FormatDuration(c_.scale_ns));
@@ -107,102 +124,456 @@ class ShiftedGammaLaw final : public DelayLaw {
   double shift_, scale_;
 };
 
-// Piecewise-uniform density over bins [lower, upper) with the given weights.
+// A measured law: piecewise uniform over bins [lower, upper), or atoms at per-packet samples.
 class EmpiricalLaw final : public DelayLaw {
  public:
-  EmpiricalLaw(std::string source, std::vector<double> lower, std::vector<double> upper,
-               std::vector<double> cumulative)
-      : source_(std::move(source)),
-        lower_(std::move(lower)),
-        upper_(std::move(upper)),
-        cumulative_(std::move(cumulative)) {}
+  EmpiricalLaw(std::string source, DelayHistogram h) : source_(std::move(source)), h_(std::move(h)) {
+    double running = 0.0;
+    const double total = std::accumulate(h_.weight.begin(), h_.weight.end(), 0.0);
+    for (double w : h_.weight) cumulative_.push_back((running += w) / total);
+    if (!cumulative_.empty()) cumulative_.back() = 1.0;
+  }
 
   double Cdf(double d) const override {
+    if (!h_.samples.empty()) {
+      const auto it = std::upper_bound(h_.samples.begin(), h_.samples.end(), d);
+      return static_cast<double>(it - h_.samples.begin()) / h_.samples.size();
+    }
     double below = 0.0;
-    for (std::size_t b = 0; b < lower_.size(); ++b) {
-      if (d < lower_[b]) return below;
-      if (d < upper_[b]) {
-        return below + (cumulative_[b] - below) * (d - lower_[b]) / (upper_[b] - lower_[b]);
+    for (std::size_t b = 0; b < h_.lower.size(); ++b) {
+      if (d < h_.lower[b]) return below;
+      if (d < h_.upper[b]) {
+        return below + (cumulative_[b] - below) * (d - h_.lower[b]) / (h_.upper[b] - h_.lower[b]);
       }
       below = cumulative_[b];
     }
     return 1.0;
   }
 
-  double Sample(core::RandomStream& rng) const override {
-    const double u = rng.Uniform();
+  double Sample(core::RandomStream& rng) const override { return Quantile(rng.Uniform()); }
+
+  double Quantile(double u) const override {
+    if (!h_.samples.empty()) {
+      const auto k = static_cast<std::size_t>(u * static_cast<double>(h_.samples.size()));
+      return h_.samples[std::min(k, h_.samples.size() - 1)];
+    }
     const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), u);
-    const std::size_t b = std::min<std::size_t>(it - cumulative_.begin(), lower_.size() - 1);
+    const std::size_t b = std::min<std::size_t>(it - cumulative_.begin(), h_.lower.size() - 1);
     const double below = b == 0 ? 0.0 : cumulative_[b - 1];
     const double within = (u - below) / (cumulative_[b] - below);
-    return lower_[b] + within * (upper_[b] - lower_[b]);
+    return h_.lower[b] + within * (h_.upper[b] - h_.lower[b]);
   }
 
   std::string Describe() const override {
-    return fmt::format("empirical({}, {} bins)", source_, lower_.size());
+    if (!h_.samples.empty()) {
+      return fmt::format("empirical({}, {} samples)", source_, h_.samples.size());
+    }
+    return fmt::format("empirical({}, {} bins)", source_, h_.lower.size());
   }
 
  private:
   std::string source_;
-  std::vector<double> lower_, upper_, cumulative_;  // seconds; cumulative weight at bin end
+  DelayHistogram h_;
+  std::vector<double> cumulative_;  // cumulative weight at each bin's end
 };
 
-core::Result<std::shared_ptr<const DelayLaw>> LoadEmpirical(const std::string& path) {
-  auto text = core::ReadInputFile(path, 64 * core::kMiB, "histogram file");
-  if (!text.ok()) return text.error();
-  std::istringstream in(*text);
-  std::vector<double> lower, upper, weight;
-  std::string line;
-  int line_no = 0;
+constexpr core::EnumName<TimeUnit> kUnitNames[] = {{TimeUnit::kUnset, "unset"},
+                                                   {TimeUnit::kNs, "ns"},
+                                                   {TimeUnit::kUs, "us"},
+                                                   {TimeUnit::kMs, "ms"},
+                                                   {TimeUnit::kS, "s"}};
+
+double SecondsPer(TimeUnit unit) {
+  switch (unit) {
+    case TimeUnit::kNs:
+      return 1e-9;
+    case TimeUnit::kUs:
+      return 1e-6;
+    case TimeUnit::kMs:
+      return 1e-3;
+    default:
+      return 1.0;
+  }
+}
+
+// Files of measured delays, row by row into bins (or samples), checked as they are read.
+class HistogramReader {
+ public:
+  explicit HistogramReader(std::string path) : path_(std::move(path)) {}
+
+  std::string Where(int line) const { return fmt::format("{}:{}", path_, line); }
+
+  // A bin [lo, hi) in seconds with weight w, read at `line`.
+  core::Status AddBin(double lo, double hi, double w, int line) {
+    if (!(lo >= 0.0) || !std::isfinite(hi) || !(hi > lo)) {
+      return BadInput(fmt::format("bin [{:.9g}, {:.9g}) s: need 0 <= lower < upper, finite", lo,
+                                  hi),
+                      Where(line));
+    }
+    if (!h_.lower.empty() && lo < h_.upper.back() * (1 - 1e-12)) {
+      return BadInput(fmt::format("bin [{:.9g}, {:.9g}) s starts before the previous one ends "
+                                  "({:.9g} s): bins must be in increasing order and must not "
+                                  "overlap",
+                                  lo, hi, h_.upper.back()),
+                      Where(line));
+    }
+    if (!(w >= 0.0) || !std::isfinite(w)) {
+      return BadInput(fmt::format("weight {} must be finite and >= 0", w), Where(line));
+    }
+    h_.lower.push_back(lo), h_.upper.push_back(hi), h_.weight.push_back(w);
+    return core::Ok{};
+  }
+
+  core::Status AddSample(double d, int line) {
+    if (!(d >= 0.0) || !std::isfinite(d)) {
+      return BadInput(fmt::format("delay {} must be finite and >= 0", d), Where(line));
+    }
+    h_.samples.push_back(d);
+    return core::Ok{};
+  }
+
+  core::Result<DelayHistogram> Finish() {
+    if (!h_.samples.empty()) {
+      std::sort(h_.samples.begin(), h_.samples.end());
+      return std::move(h_);
+    }
+    const double total = std::accumulate(h_.weight.begin(), h_.weight.end(), 0.0);
+    if (!std::isfinite(total)) {
+      return BadInput("the weights add up to more than a double holds: scale them down", path_);
+    }
+    if (h_.lower.empty() || !(total > 0.0)) {
+      return BadInput("the file has no bin with positive weight (or no sample)", path_);
+    }
+    return std::move(h_);
+  }
+
+ private:
+  std::string path_;
+  DelayHistogram h_;
+};
+
+std::vector<std::string_view> Lines(const std::string& text) {
+  std::vector<std::string_view> out;
+  std::string_view rest(text);
+  while (!rest.empty()) {
+    const std::size_t nl = rest.find('\n');
+    std::string_view line = rest.substr(0, nl);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    out.push_back(line);
+    if (nl == std::string_view::npos) break;
+    rest.remove_prefix(nl + 1);
+  }
+  return out;
+}
+
+bool Blank(std::string_view line) {
+  return line.find_first_not_of(" \t") == std::string_view::npos || line[0] == '#';
+}
+
+// Numbers separated by commas, tabs or spaces (exactly `count` of them, all finite).
+std::optional<std::vector<double>> ParseRow(std::string_view line, std::size_t count) {
+  std::string text(line);
+  for (char& ch : text) {
+    if (ch == '\t' || ch == ';') ch = ',';
+  }
+  if (text.find(',') == std::string::npos) {  // space separated
+    std::istringstream in(text);
+    std::string token, joined;
+    while (in >> token) joined += (joined.empty() ? "" : ",") + token;
+    text = joined;
+  }
+  return core::ParseCsvNumbers(text, count);
+}
+
+bool StartsNumeric(std::string_view line) {
+  const std::size_t k = line.find_first_not_of(" \t");
+  return k != std::string_view::npos &&
+         (std::isdigit(static_cast<unsigned char>(line[k])) || line[k] == '.' || line[k] == '-' ||
+          line[k] == '+');
+}
+
+std::size_t Columns(std::string_view line) {
+  std::string text(line);
+  std::size_t n = 0;
+  for (char ch : text) n += ch == ',' || ch == '\t' || ch == ';';
+  if (n > 0) return n + 1;
+  std::istringstream in(text);
+  std::string token;
+  while (in >> token) ++n;
+  return n;
+}
+
+core::Result<HistogramFormat> DetectFormat(const std::string& path, const std::string& text) {
+  for (std::string_view line : Lines(text)) {
+    if (Blank(line)) continue;
+    const std::string_view t = line.substr(line.find_first_not_of(" \t"));
+    if (t.rfind("<", 0) == 0) return HistogramFormat::kOmnetXml;
+    if (t.rfind("lower_ms", 0) == 0) return HistogramFormat::kBinsCsv;
+    if (t.rfind("number of samples", 0) == 0) return HistogramFormat::kCountsCsv;
+    if (!StartsNumeric(t)) break;
+    switch (Columns(t)) {
+      case 1:
+        return HistogramFormat::kSamples;
+      case 2:
+        return HistogramFormat::kTwoColumn;
+      default:
+        if (Columns(t) >= 4) return HistogramFormat::kCountsCsv;
+    }
+    break;
+  }
+  return BadInput(
+      "cannot tell the format of this file: set format (bins_csv, two_column, omnet_xml, "
+      "counts_csv, samples)",
+      path);
+}
+
+// Needs a unit the caller gives: the format does not carry one.
+core::Result<double> GivenUnit(const std::string& path, HistogramFormat format, TimeUnit unit) {
+  if (unit == TimeUnit::kUnset) {
+    return BadInput(fmt::format("a {} file does not say its unit: set unit (ns, us, ms or s)",
+                                ToString(format)),
+                    path);
+  }
+  return SecondsPer(unit);
+}
+
+core::Result<DelayHistogram> ReadBinsCsv(const std::string& path, const std::string& text,
+                                         TimeUnit unit) {
+  if (unit != TimeUnit::kUnset && unit != TimeUnit::kMs) {
+    return BadInput(fmt::format("a bins_csv file is in ms (its header says so), not {}",
+                                ToString(unit)),
+                    path);
+  }
+  HistogramReader r(path);
   bool header_seen = false;
-  while (std::getline(in, line)) {
+  int line_no = 0;
+  for (std::string_view line : Lines(text)) {
     ++line_no;
-    const std::string where = fmt::format("{}:{}", path, line_no);
     if (line.empty() || line[0] == '#') continue;
     if (!header_seen) {
       header_seen = true;
-      if (line != "lower_ms,upper_ms,weight" && line != "lower_ms,upper_ms,weight\r") {
-        return BadInput("the header must be 'lower_ms,upper_ms,weight'", where);
+      if (line != "lower_ms,upper_ms,weight") {
+        return BadInput("the header must be 'lower_ms,upper_ms,weight'", r.Where(line_no));
       }
       continue;
     }
     const auto row = core::ParseCsvNumbers(line, 3);
-    if (!row) return BadInput("expected three finite numbers 'lower_ms,upper_ms,weight'", where);
-    const double lo = (*row)[0], hi = (*row)[1], w = (*row)[2];
-    if (!(lo >= 0.0) || !(hi > lo)) {
-      return BadInput(fmt::format("bin [{}, {}) ms: need 0 <= lower < upper", lo, hi), where);
+    if (!row) {
+      return BadInput("expected three finite numbers 'lower_ms,upper_ms,weight'", r.Where(line_no));
     }
-    // Both in seconds: the bins are stored in seconds.
-    if (!lower.empty() && lo * 1e-3 < upper.back()) {
-      return BadInput(fmt::format("bin [{}, {}) ms starts before the previous one ends ({} ms): "
-                                  "bins must be in increasing order and must not overlap",
-                                  lo, hi, upper.back() * 1e3),
-                      where);
+    QOCSIM_TRY(r.AddBin((*row)[0] * 1e-3, (*row)[1] * 1e-3, (*row)[2], line_no));
+  }
+  return r.Finish();
+}
+
+core::Result<DelayHistogram> ReadTwoColumn(const std::string& path, const std::string& text,
+                                           double scale) {
+  HistogramReader r(path);
+  struct Row {
+    double lower, weight;
+    int line;
+  };
+  std::vector<Row> rows;
+  int line_no = 0;
+  for (std::string_view line : Lines(text)) {
+    ++line_no;
+    if (Blank(line)) continue;
+    const auto row = ParseRow(line, 2);
+    if (!row) {
+      return BadInput("expected two finite numbers: bin lower bound, relative count",
+                      r.Where(line_no));
     }
-    if (!(w >= 0.0)) return BadInput("weight must be >= 0", where);
-    lower.push_back(lo * 1e-3);
-    upper.push_back(hi * 1e-3);
-    weight.push_back(w);
+    rows.push_back({(*row)[0] * scale, (*row)[1], line_no});
   }
-  const double total = std::accumulate(weight.begin(), weight.end(), 0.0);
-  if (!std::isfinite(total)) {
-    return BadInput("the weights add up to more than a double holds: scale them down", path);
+  if (rows.size() < 2) {
+    return BadInput("needs at least two rows: a bin and the row that closes it", path);
   }
-  if (lower.empty() || !(total > 0.0)) {
-    return BadInput("the histogram has no bins with positive weight", path);
+  if (rows.back().weight != 0.0) {
+    return BadInput(fmt::format("the last row only closes the previous bin: its count must be 0, "
+                                "got {}",
+                                rows.back().weight),
+                    r.Where(rows.back().line));
   }
-  std::vector<double> cumulative(weight.size());
-  double running = 0.0;
-  for (std::size_t b = 0; b < weight.size(); ++b) {
-    running += weight[b];
-    cumulative[b] = running / total;
+  for (std::size_t b = 0; b + 1 < rows.size(); ++b) {
+    QOCSIM_TRY(r.AddBin(rows[b].lower, rows[b + 1].lower, rows[b].weight, rows[b].line));
   }
-  cumulative.back() = 1.0;
-  return std::shared_ptr<const DelayLaw>(std::make_shared<EmpiricalLaw>(
-      path, std::move(lower), std::move(upper), std::move(cumulative)));
+  return r.Finish();
+}
+
+// One number with an optional OMNeT++ time unit ("4.04698ms", "12us", "0.1s").
+core::Result<double> ParseOmnetTime(std::string_view text, TimeUnit unit) {
+  std::size_t k = 0;
+  while (k < text.size() && (std::isdigit(static_cast<unsigned char>(text[k])) ||
+                             std::strchr(".eE+-", text[k]) != nullptr)) {
+    // an 'e' followed by no digit is not an exponent ("1e" is not a number anyway)
+    ++k;
+  }
+  std::string number(text.substr(0, k));
+  const std::string_view suffix = text.substr(k);
+  const auto value = core::ParseCsvNumbers(number, 1);
+  if (!value) return BadInput(fmt::format("'{}' is not a number with a time unit", text));
+  double scale = 0.0;
+  if (suffix.empty()) {
+    if (unit == TimeUnit::kUnset) {
+      return BadInput(fmt::format("'{}' has no unit: write one (ms, us) or set unit", text));
+    }
+    scale = SecondsPer(unit);
+  } else {
+    for (const auto& [u, name] : kUnitNames) {
+      if (u != TimeUnit::kUnset && suffix == name) scale = SecondsPer(u);
+    }
+    if (scale == 0.0) return BadInput(fmt::format("'{}': unknown time unit", text));
+  }
+  return (*value)[0] * scale;
+}
+
+int LineOf(const std::string& text, std::size_t pos) {
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+}
+
+core::Result<DelayHistogram> ReadOmnetXml(const std::string& path, const std::string& text,
+                                          TimeUnit unit) {
+  HistogramReader r(path);
+  const std::size_t root = text.find("<histogram");
+  if (root == std::string::npos) return BadInput("no <histogram> element", path);
+  if (text.find("</histogram>", root) == std::string::npos) {
+    return BadInput("<histogram> is not closed", r.Where(LineOf(text, root)));
+  }
+  struct Bin {
+    double low, count;
+    int line;
+  };
+  std::vector<Bin> bins;
+  std::size_t pos = root;
+  while ((pos = text.find("<bin", pos + 1)) != std::string::npos) {
+    const int line = LineOf(text, pos);
+    const std::size_t close = text.find('>', pos);
+    const std::size_t end = text.find("</bin>", pos);
+    const std::size_t low = text.find("low=\"", pos);
+    if (close == std::string::npos || end == std::string::npos || low == std::string::npos ||
+        low > close) {
+      return BadInput("expected <bin low=\"VALUE\">COUNT</bin>", r.Where(line));
+    }
+    const std::size_t quote = text.find('"', low + 5);
+    if (quote == std::string::npos || quote > close) {
+      return BadInput("unterminated low attribute", r.Where(line));
+    }
+    auto t = ParseOmnetTime(std::string_view(text).substr(low + 5, quote - low - 5), unit);
+    if (!t.ok()) return BadInput(t.error().message, r.Where(line));
+    const auto count = core::ParseCsvNumbers(text.substr(close + 1, end - close - 1), 1);
+    if (!count) return BadInput("the bin's count must be one finite number", r.Where(line));
+    bins.push_back({*t, (*count)[0], line});
+    pos = end;
+  }
+  if (bins.size() < 2) {
+    return BadInput("needs at least two <bin> elements: a bin and the one that closes it", path);
+  }
+  if (bins.back().count != 0.0) {
+    return BadInput(fmt::format("the last <bin> only closes the previous one: its count must be "
+                                "0, got {}",
+                                bins.back().count),
+                    r.Where(bins.back().line));
+  }
+  for (std::size_t b = 0; b + 1 < bins.size(); ++b) {
+    QOCSIM_TRY(r.AddBin(bins[b].low, bins[b + 1].low, bins[b].count, bins[b].line));
+  }
+  return r.Finish();
+}
+
+core::Result<DelayHistogram> ReadCountsCsv(const std::string& path, const std::string& text,
+                                           double scale) {
+  HistogramReader r(path);
+  int line_no = 0;
+  bool header_seen = false;
+  for (std::string_view line : Lines(text)) {
+    ++line_no;
+    if (Blank(line)) continue;
+    if (!header_seen) {
+      header_seen = true;
+      if (!StartsNumeric(line)) continue;  // the header
+    }
+    // count, share, lower, upper, then any further columns (a rounded lower bound).
+    std::string row(line);
+    while (!row.empty() && row.back() == ',') row.pop_back();
+    const std::size_t columns = Columns(row);
+    if (columns < 4) {
+      return BadInput(fmt::format("expected at least four columns: count, share, lower bound, "
+                                  "upper bound; got {}",
+                                  columns),
+                      r.Where(line_no));
+    }
+    const auto numbers = ParseRow(row, columns);
+    if (!numbers) {
+      return BadInput("every column must be a finite number", r.Where(line_no));
+    }
+    QOCSIM_TRY(r.AddBin((*numbers)[2] * scale, (*numbers)[3] * scale, (*numbers)[0], line_no));
+  }
+  return r.Finish();
+}
+
+core::Result<DelayHistogram> ReadSamples(const std::string& path, const std::string& text,
+                                         double scale) {
+  HistogramReader r(path);
+  int line_no = 0;
+  bool first = true;
+  for (std::string_view line : Lines(text)) {
+    ++line_no;
+    if (Blank(line)) continue;
+    if (std::exchange(first, false) && !StartsNumeric(line)) continue;  // a header
+    const auto row = ParseRow(line, 1);
+    if (!row) return BadInput("expected one finite delay per line", r.Where(line_no));
+    QOCSIM_TRY(r.AddSample((*row)[0] * scale, line_no));
+  }
+  return r.Finish();
 }
 
 }  // namespace
+
+double DelayHistogram::Mean() const {
+  if (!samples.empty()) {
+    return std::accumulate(samples.begin(), samples.end(), 0.0) / samples.size();
+  }
+  double total = 0.0, moment = 0.0;
+  for (std::size_t b = 0; b < lower.size(); ++b) {
+    total += weight[b], moment += weight[b] * 0.5 * (lower[b] + upper[b]);
+  }
+  return moment / total;
+}
+
+double DelayHistogram::Quantile(double q) const {
+  return EmpiricalLaw("", *this).Quantile(q);
+}
+
+core::Result<DelayHistogram> ReadDelayHistogram(const std::string& path, HistogramFormat format,
+                                                TimeUnit unit) {
+  auto text = core::ReadInputFile(path, 64 * core::kMiB, "delay file");
+  if (!text.ok()) return text.error();
+  if (format == HistogramFormat::kAuto) {
+    auto detected = DetectFormat(path, *text);
+    if (!detected.ok()) return detected.error();
+    format = *detected;
+  }
+  switch (format) {
+    case HistogramFormat::kBinsCsv:
+      return ReadBinsCsv(path, *text, unit);
+    case HistogramFormat::kOmnetXml:
+      return ReadOmnetXml(path, *text, unit);
+    default:
+      break;
+  }
+  auto scale = GivenUnit(path, format, unit);
+  if (!scale.ok()) return scale.error();
+  if (format == HistogramFormat::kTwoColumn) return ReadTwoColumn(path, *text, *scale);
+  if (format == HistogramFormat::kCountsCsv) return ReadCountsCsv(path, *text, *scale);
+  return ReadSamples(path, *text, *scale);
+}
+
+double MeanDelay(const DelayLaw& law) {
+  constexpr int kPoints = 100000;
+  double sum = 0.0;
+  for (int k = 0; k < kPoints; ++k) sum += law.Quantile((k + 0.5) / kPoints);
+  return sum / kPoints;
+}
 
 core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig& c) {
   auto positive = [](core::TimeNs v, const char* field) -> core::Status {
@@ -214,7 +585,13 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
     return core::Ok{};
   };
   // A histogram given to another law would be silently unused: the user meant the empirical law.
-  if (c.kind != DelayLawKind::kEmpirical && !c.histogram_csv.empty()) {
+  if (c.kind != DelayLawKind::kEmpirical &&
+      (!c.histogram_csv.empty() || c.format != HistogramFormat::kAuto ||
+       c.unit != TimeUnit::kUnset)) {
+    if (c.histogram_csv.empty()) {
+      return BadInput("is read only by the empirical law: set the law to empirical, or drop it",
+                      c.format != HistogramFormat::kAuto ? "format" : "unit");
+    }
     return BadInput("is read only by the empirical law: set the law to empirical, or drop it",
                     "histogram");
   }
@@ -242,9 +619,13 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
       QOCSIM_TRY(positive(c.scale_ns, "scale"));
       QOCSIM_TRY(non_negative(c.shift_ns, "shift"));
       return std::shared_ptr<const DelayLaw>(std::make_shared<ShiftedGammaLaw>(c));
-    case DelayLawKind::kEmpirical:
-      if (c.histogram_csv.empty()) return BadInput("needs a CSV file", "histogram");
-      return LoadEmpirical(c.histogram_csv);
+    case DelayLawKind::kEmpirical: {
+      if (c.histogram_csv.empty()) return BadInput("needs a file of measured delays", "histogram");
+      auto h = ReadDelayHistogram(c.histogram_csv, c.format, c.unit);
+      if (!h.ok()) return h.error();
+      return std::shared_ptr<const DelayLaw>(
+          std::make_shared<EmpiricalLaw>(c.histogram_csv, std::move(*h)));
+    }
   }
   return BadInput("unknown delay law", "law");
 }
@@ -267,6 +648,20 @@ const char* ToString(BoundMode mode) { return core::NameOf(kBoundNames, mode); }
 const char* ToString(DelayLawKind kind) { return core::NameOf(kLawNames, kind); }
 core::Result<DelayLawKind> ParseDelayLawKind(const std::string& text) {
   return core::ParseName(kLawNames, text, "delay law");
+}
+namespace {
+constexpr core::EnumName<HistogramFormat> kFormatNames[] = {
+    {HistogramFormat::kAuto, "auto"},          {HistogramFormat::kBinsCsv, "bins_csv"},
+    {HistogramFormat::kTwoColumn, "two_column"}, {HistogramFormat::kOmnetXml, "omnet_xml"},
+    {HistogramFormat::kCountsCsv, "counts_csv"}, {HistogramFormat::kSamples, "samples"}};
+}  // namespace
+const char* ToString(HistogramFormat format) { return core::NameOf(kFormatNames, format); }
+core::Result<HistogramFormat> ParseHistogramFormat(const std::string& text) {
+  return core::ParseName(kFormatNames, text, "delay file format");
+}
+const char* ToString(TimeUnit unit) { return core::NameOf(kUnitNames, unit); }
+core::Result<TimeUnit> ParseTimeUnit(const std::string& text) {
+  return core::ParseName(kUnitNames, text, "time unit");
 }
 
 }  // namespace qocsim::network

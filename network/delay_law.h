@@ -1,6 +1,9 @@
 #pragma once
-// Laws of the backhaul + compute delay D_back (docs/model.md §4). Times are seconds in Cdf/Sample,
-// integer nanoseconds in the config.
+// Delay laws: the backhaul + compute delay D_back (docs/model.md §4) and the measured link's
+// one-way radio delays (§4b). Times are seconds in Cdf/Sample/Quantile, integer nanoseconds in
+// the config. Measured laws come from files in the formats of the field (§4b): qocsim's own
+// bins CSV, two-column bin/relative-count, OMNeT++ histogram XML, sample-count CSV with bin
+// bounds, and plain per-packet samples.
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +17,34 @@
 namespace qocsim::network {
 
 enum class DelayLawKind { kConstant, kGaussian, kExponential, kShiftedGamma, kEmpirical };
+
+// The file formats of measured delays (docs/model.md §4b).
+enum class HistogramFormat {
+  kAuto,       // from the content: header, column count, or an XML root
+  kBinsCsv,    // qocsim's: header lower_ms,upper_ms,weight; one bin per row
+  kTwoColumn,  // bin lower bound, relative count; the last row closes the previous bin (count 0)
+  kOmnetXml,   // <histogram><bin low="4.04698ms">13</bin>...; the last bin closes the previous one
+  kCountsCsv,  // header; rows count, share, lower bound, upper bound[, ...] (DETERMINISTIC6G)
+  kSamples,    // one per-packet delay per line
+};
+// The unit of a file's numbers when the file does not carry it.
+enum class TimeUnit { kUnset, kNs, kUs, kMs, kS };
+
+// A measured delay distribution, in seconds: bins [lower, upper) with weights (piecewise uniform
+// within a bin), or per-packet samples (each an atom of weight 1/n).
+struct DelayHistogram {
+  std::vector<double> lower, upper, weight;
+  std::vector<double> samples;  // sorted; non-empty for the samples format only
+  double Mean() const;
+  // The q-quantile of the piecewise-uniform (or sample) law, q in [0, 1].
+  double Quantile(double q) const;
+};
+
+// Reads a file of measured delays, naming file:line in every error. `unit` is needed by the
+// formats that do not carry one (two-column, counts CSV, samples) and must not contradict those
+// that do.
+core::Result<DelayHistogram> ReadDelayHistogram(const std::string& path, HistogramFormat format,
+                                                TimeUnit unit);
 // How a Gaussian is confined to [lo, hi]: truncated and renormalised, or clipped (mass piled at
 // the bounds). At sigma = 1 ms, clipping puts 30.9% of the mass at 0 (docs/model.md §4).
 enum class BoundMode { kTruncate, kClip };
@@ -29,7 +60,9 @@ struct DelayLawConfig {
   double shape = 2.0;                            // gamma shape k (> 0)
   core::TimeNs scale_ns = 250 * core::kNsPerUs;  // gamma scale theta (> 0)
   core::TimeNs shift_ns = 0;                     // exponential / gamma shift (>= 0)
-  std::string histogram_csv;                     // empirical: CSV lower_ms,upper_ms,weight
+  std::string histogram_csv;                     // empirical: the file (any HistogramFormat)
+  HistogramFormat format = HistogramFormat::kAuto;
+  TimeUnit unit = TimeUnit::kUnset;  // of the file's numbers, when the file does not say
 };
 
 class DelayLaw {
@@ -39,6 +72,8 @@ class DelayLaw {
   virtual double Cdf(double d) const = 0;
   // One draw, in seconds.
   virtual double Sample(core::RandomStream& rng) const = 0;
+  // The inverse CDF at u in (0, 1), in seconds: draws from a uniform given elsewhere.
+  virtual double Quantile(double u) const = 0;
   // Human-readable, with every parameter: "gaussian(mean=0.5ms, sigma=1ms, truncate [0ns, 10ms])".
   virtual std::string Describe() const = 0;
 };
@@ -51,6 +86,13 @@ core::Result<BoundMode> ParseBoundMode(const std::string& text);
 const char* ToString(BoundMode mode);
 const char* ToString(DelayLawKind kind);
 core::Result<DelayLawKind> ParseDelayLawKind(const std::string& text);
+const char* ToString(HistogramFormat format);
+core::Result<HistogramFormat> ParseHistogramFormat(const std::string& text);
+const char* ToString(TimeUnit unit);
+core::Result<TimeUnit> ParseTimeUnit(const std::string& text);
+
+// The mean of a law [s], by quadrature of its quantile function (1e5 midpoints).
+double MeanDelay(const DelayLaw& law);
 
 // D_back's fields (scene section network.backhaul; the flags of table, schedule and paper). The
 // bounds lo, hi are the control period's, set by whoever owns the period.
@@ -68,7 +110,14 @@ void Fields(A& a, DelayLawConfig& c) {
   a.Field("shape", c.shape, f::Real(1e-9, 1e300), "shifted_gamma shape k");
   a.Field("scale", c.scale_ns, f::Duration(), "shifted_gamma scale theta");
   a.Field("shift", c.shift_ns, f::Duration(), "exponential / shifted_gamma shift");
-  a.Field("histogram", c.histogram_csv, f::Path(), "empirical: CSV lower_ms,upper_ms,weight");
+  a.Field("histogram", c.histogram_csv, f::Path(), "empirical: the file of measured delays");
+  a.Field("format", c.format,
+          f::Parsed<HistogramFormat>(ParseHistogramFormat,
+                                     [](HistogramFormat h) { return ToString(h); }),
+          "empirical file: auto | bins_csv | two_column | omnet_xml | counts_csv | samples");
+  a.Field("unit", c.unit,
+          f::Parsed<TimeUnit>(ParseTimeUnit, [](TimeUnit u) { return ToString(u); }),
+          "empirical file's unit where it has none: ns | us | ms | s (unset: the file's own)");
 }
 
 }  // namespace qocsim::network

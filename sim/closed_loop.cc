@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "control/period.h"
 #include "control/segment.h"
@@ -31,6 +32,10 @@ class ClosedLoop {
         samples_(s_.n) {
     out_.robots.resize(s_.n);
     out_.delta.assign(s_.n, {});
+    if (su.measured || su.replay) {
+      timed_.emplace(c_, s_.n, su.keep_trace);
+      fates_.resize(s_.n);
+    }
   }
 
   ClosedLoopResult Run(core::RandomLanes& rng) {
@@ -41,11 +46,20 @@ class ClosedLoop {
       if (tk_ns >= c_.horizon_ns) break;
       const core::TimeNs len_ns = std::min(c_.period_ns, c_.horizon_ns - tk_ns);
       if (k > 0) Sample(core::ToSeconds(tk_ns));
-      control::DrawOutcomes(s_, rng);
-      const control::EdgeSums sums = control::ReceiveUplinks(s_);
-      CountLosses();
-      control::ComputeCommands(s_, sums);
-      fleet_ ? MovePhysics(len_ns) : MoveIdeal(tk_ns, len_ns);
+      if (timed_) {
+        DrawFates(k, rng);
+        const control::EdgeSums sums = timed_->Receive(s_, fates_);
+        control::ComputeCommands(s_, sums);
+        timed_->Send(s_, k, tk_ns, fates_);
+        CountTimedLosses();
+      } else {
+        control::DrawOutcomes(s_, rng);
+        const control::EdgeSums sums = control::ReceiveUplinks(s_);
+        CountLosses();
+        control::ComputeCommands(s_, sums);
+      }
+      fleet_ ? MovePhysics(tk_ns, len_ns) : MoveIdeal(tk_ns, len_ns);
+      if (timed_) timed_->EndPeriod(s_);
       const double t_end = core::ToSeconds(tk_ns + len_ns);
       if (control::CheckDivergence(s_, control::SquaredNorm(s_), t_end)) break;
     }
@@ -103,25 +117,66 @@ class ClosedLoop {
     }
   }
 
-  // Ideal robots: two exact straight segments each; frames interpolate them.
+  // Per-packet delays: this period's fates, drawn from the laws or read from the trace.
+  void DrawFates(std::int64_t k, core::RandomLanes& rng) {
+    if (su_.replay) {
+      std::copy_n(su_.replay->begin() + k * s_.n, s_.n, fates_.begin());
+      return;
+    }
+    if (!law_source_) law_source_.emplace(*su_.measured, rng);
+    (void)law_source_->Draw(k, fates_);  // drawing from laws cannot fail
+  }
+
+  void CountTimedLosses() {
+    PeriodLosses& period = out_.period_losses.emplace_back();
+    const auto& counts = timed_->counts();
+    for (int i = 0; i < s_.n; ++i) {
+      RobotOutcome& o = out_.robots[i];
+      ++o.sent;
+      const bool late = counts[i].late > o.late;
+      lost_[i] = !fates_[i].delivered() || late;
+      if (!fates_[i].ul_ok) {
+        ++o.uplink_lost, ++period.uplink;
+      } else if (!fates_[i].dl_ok) {
+        ++o.downlink_lost, ++period.downlink;
+      } else if (late) {
+        o.late = counts[i].late, ++period.late;
+      }
+    }
+  }
+
+  // Ideal robots: exact straight pieces each; frames interpolate them.
   void MoveIdeal(core::TimeNs tk_ns, core::TimeNs len_ns) {
     const std::vector<core::TimeNs> times = frames_.TakeDue(tk_ns + len_ns, false);
     std::vector<std::vector<core::Point2>> due(times.size(), std::vector<core::Point2>(s_.n));
     const double len = core::ToSeconds(len_ns);
+    std::vector<control::Piece> pieces;
     for (int i = 0; i < s_.n; ++i) {
-      const control::RobotSegments seg = control::MoveRobot(s_, i, len);
+      const core::Point2 start{s_.yx[i], s_.yy[i]};
+      pieces.clear();
+      if (timed_) {
+        control::MoveTimedRobot(s_, *timed_, i, tk_ns, len_ns, &pieces);
+      } else {
+        const control::RobotSegments seg = control::MoveRobot(s_, i, len);
+        pieces = {{0.0, seg.v_before}, {seg.switch_at, seg.v_after}};
+      }
       RobotOutcome& o = out_.robots[i];  // an ideal robot does what it is told
-      for (const auto& [v, t] :
-           {std::pair{seg.v_before, seg.switch_at}, std::pair{seg.v_after, len - seg.switch_at}}) {
+      for (std::size_t p = 0; p < pieces.size(); ++p) {
+        const double t = (p + 1 < pieces.size() ? pieces[p + 1].start : len) - pieces[p].start;
+        const core::Point2 v = pieces[p].v;
         o.achieved_energy += (v.x * v.x + v.y * v.y) * t;
         if (t > 0) o.peak_speed = std::max(o.peak_speed, std::hypot(v.x, v.y));
       }
       if (s_.cx[i] != 0.0 || s_.cy[i] != 0.0) heading_[i] = std::atan2(s_.cy[i], s_.cx[i]);
       for (std::size_t f = 0; f < times.size(); ++f) {
         const double u = core::ToSeconds(times[f] - tk_ns);
-        const double a = std::min(u, seg.switch_at), b = std::max(0.0, u - seg.switch_at);
-        due[f][i] = s_.World(i, seg.start.x + seg.v_before.x * a + seg.v_after.x * b,
-                             seg.start.y + seg.v_before.y * a + seg.v_after.y * b);
+        core::Point2 y = start;
+        for (std::size_t p = 0; p < pieces.size() && pieces[p].start < u; ++p) {
+          const double end = p + 1 < pieces.size() ? std::min(pieces[p + 1].start, u) : u;
+          y.x += pieces[p].v.x * (end - pieces[p].start);
+          y.y += pieces[p].v.y * (end - pieces[p].start);
+        }
+        due[f][i] = s_.World(i, y.x, y.y);
       }
     }
     for (std::size_t f = 0; f < times.size(); ++f) {
@@ -130,8 +185,15 @@ class ClosedLoop {
   }
 
   // Physics: a command takes effect at the first step at or after its arrival.
-  void MovePhysics(core::TimeNs len_ns) {
+  void MovePhysics(core::TimeNs tk_ns, core::TimeNs len_ns) {
     const long steps = len_ns / su_.dt_ns;
+    if (timed_) {
+      for (long m = 0; m < steps; ++m) {
+        for (int i = 0; i < s_.n; ++i) timed_->ApplyDue(s_, i, tk_ns + m * su_.dt_ns);
+        StepFleet(1);
+      }
+      return;
+    }
     std::vector<long> effect_step(s_.n);
     for (int i = 0; i < s_.n; ++i) {
       effect_step[i] = (su_.loops[i].delay_ns + su_.dt_ns - 1) / su_.dt_ns;
@@ -210,6 +272,14 @@ class ClosedLoop {
       }
     }
     if (fleet_) out_.collisions = fleet_->collisions(), out_.wheels = fleet_->Wheels();
+    if (timed_) {
+      timed_->Finish();
+      for (int i = 0; i < s_.n; ++i) {
+        out_.robots[i].applied_late = timed_->counts()[i].applied_late;
+        out_.robots[i].out_of_order = timed_->counts()[i].out_of_order;
+      }
+      out_.trace = timed_->records();
+    }
     const control::RunMetrics m = control::FinishRun(model_, s_);
     out_.consensus_point = m.consensus_point;
     if (!su_.offsets.empty()) out_.offsets = s_.offset;
@@ -248,6 +318,9 @@ class ClosedLoop {
   std::vector<char> lost_;            // this period's loop failed
   std::vector<std::vector<core::Point2>> samples_;
   ClosedLoopResult out_;
+  std::optional<control::TimedLoops> timed_;  // per-packet delays
+  std::optional<control::LawPacketSource> law_source_;
+  std::vector<control::PacketFate> fates_;
 };
 
 agv::FleetKind FleetKindOf(RobotModel model) {
@@ -281,6 +354,7 @@ core::Result<RobotModel> ParseRobotModel(const std::string& text) {
 ClosedLoopSetup WithPerfectNetwork(ClosedLoopSetup su) {
   for (auto& loop : su.loops) loop = control::LoopParams::SingleP(0, 1.0);
   for (double& f : su.backhaul_ok) f = 1.0;
+  su.measured.reset(), su.replay.reset(), su.keep_trace = false;
   return su;
 }
 
@@ -302,6 +376,15 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   }
   auto model = control::ConsensusModel::Make(c);
   if (!model.ok()) return model.error();
+  if (su.replay) {
+    const std::int64_t periods = (c.horizon_ns - c.sample_offset_ns + c.period_ns - 1) / c.period_ns;
+    if (static_cast<std::int64_t>(su.replay->size()) < periods * n) {
+      return core::BadInput(fmt::format("the trace has {} loops; the run needs {} periods x {} "
+                                        "robots",
+                                        su.replay->size(), periods, n),
+                            "trace");
+    }
+  }
   std::unique_ptr<agv::Fleet> fleet;
   if (su.model != RobotModel::kIdeal) {
     if (c.period_ns % su.dt_ns != 0) return core::BadInput("must divide the period", "physics_dt");

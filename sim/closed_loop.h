@@ -9,6 +9,7 @@
 
 #include "agv/fleet.h"
 #include "control/consensus.h"
+#include "control/timed_loop.h"
 #include "core/random.h"
 #include "core/result.h"
 #include "sim/frames.h"
@@ -37,6 +38,12 @@ struct ClosedLoopSetup {
   core::TimeNs dt_ns = core::kNsPerMs;  // physics step
   double auc_max = 1.0;                 // Q_i = (AUC_max - AUC_i) / AUC_max
   core::TimeNs frame_interval_ns = 0;   // record a frame this often (0: none)
+  // Per-packet delays (docs/model.md §4b): drawn from the measured link's laws, or replayed from
+  // a trace (one fate per robot and period, robot-major within a period). Both empty: the slot
+  // plan's loops above.
+  std::shared_ptr<const control::MeasuredLink> measured;
+  std::shared_ptr<const std::vector<control::PacketFate>> replay;
+  bool keep_trace = false;  // fill ClosedLoopResult::trace (per-packet delays only)
 };
 
 // A robot's run: control/'s metrics (AUC, energy, settling, excluded, unstable), its QoC and
@@ -55,6 +62,9 @@ struct RobotOutcome : control::RobotMetrics {
   double max_penetration = 0;  // deepest contact with the floor or a robot [m]
   double airborne_s = 0;       // time more than kAirborneLift above its rest height [s]
   long sent = 0, uplink_lost = 0, late = 0, downlink_lost = 0;
+  // Per-packet delays: commands applied in a later period, and discarded as older than the one
+  // applied (late above: discarded for arriving after their period or deadline).
+  long applied_late = 0, out_of_order = 0;
 };
 
 // A body this far above its rest height has left the floor: a physical fault of the run.
@@ -83,6 +93,7 @@ struct ClosedLoopResult {
   std::vector<Frame> frames;
   std::vector<agv::Wheel> wheels;            // the model's, in the chassis frame (for drawing)
   std::vector<PeriodLosses> period_losses;  // per period, from the first sample on
+  std::vector<control::LoopRecord> trace;   // every loop, when asked (per-packet delays)
 };
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& setup, core::RandomLanes& rng);

@@ -12,6 +12,7 @@
 #include "network/link_loss.h"
 #include "scheduler/solvers.h"
 #include "sim/footprint.h"
+#include "sim/packet_trace.h"
 
 namespace qocsim::sim {
 namespace {
@@ -234,6 +235,14 @@ core::Status CompileModel(Experiment& e) {
 core::Status CompilePlan(Experiment& e, const control::ProgressFn& progress) {
   const SceneConfig& s = e.scene;
   e.table = control::ComputeQocTable(e.model.table, progress);
+  if (s.scenario.PerPacketDelays()) {  // no slot plan: the grid only draws the pattern
+    e.problem.grid = e.model.grid;
+    e.problem.scheme = s.scenario.scheme;
+    e.plan.robots.assign(s.robots_count(), {});
+    e.plan.solver = "none (per-packet delays)";
+    e.link_success.assign(s.robots_count(), 1.0);
+    return core::Ok{};
+  }
   auto problem = MakeSlotProblem(s.scenario, e.model, e.table);
   if (!problem.ok()) return problem.error();
   e.problem = std::move(*problem);
@@ -269,6 +278,26 @@ core::Status CompileLoop(Experiment& e) {
   su.initial = e.initial;
   su.yaw = e.yaw;
   su.offsets = e.offsets;
+  const RobotsConfig& rc = s.robots;
+  su.agv = rc.agv;
+  su.dt_ns = s.physics_dt_ns;
+  su.model = rc.model;
+  su.auc_max = e.table.auc_max;
+  if (sc.PerPacketDelays()) {
+    su.consensus.sample_offset_ns = 0;
+    su.loops.assign(n, control::LoopParams::SingleP(0, 1.0));  // the timed loops decide
+    su.backhaul_ok.assign(n, 1.0);
+    if (sc.trace.empty()) {
+      su.measured = e.model.table.measured;
+    } else {
+      const control::ConsensusConfig& c = su.consensus;
+      const std::int64_t periods = (c.horizon_ns + c.period_ns - 1) / c.period_ns;
+      auto fates = ReadTrace(sc.trace, n, periods, c.period_ns, 0);
+      if (!fates.ok()) return fates.error();
+      su.replay = std::make_shared<const std::vector<control::PacketFate>>(std::move(*fates));
+    }
+    return core::Ok{};
+  }
   for (int i = 0; i < n; ++i) {
     const scheduler::RobotPlan& r = e.plan.robots[i];
     const core::TimeNs deadline =
@@ -278,11 +307,6 @@ core::Status CompileLoop(Experiment& e) {
     su.loops.push_back(control::LoopParams::Decomposed(r.d_e2e_ns, q_ul, f, q_dl));
     su.backhaul_ok.push_back(f);
   }
-  const RobotsConfig& rc = s.robots;
-  su.agv = rc.agv;
-  su.dt_ns = s.physics_dt_ns;
-  su.model = rc.model;
-  su.auc_max = e.table.auc_max;
   return core::Ok{};
 }
 

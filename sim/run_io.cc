@@ -19,6 +19,7 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
   FleetSummary f;
   for (const auto& o : r.robots) {
     f.sent += o.sent, f.ul_lost += o.uplink_lost, f.late += o.late, f.dl_lost += o.downlink_lost;
+    f.applied_late += o.applied_late, f.out_of_order += o.out_of_order;
     if (o.excluded) continue;
     ++f.included;
     f.auc += o.auc, f.qoc += o.qoc, f.energy += o.energy, f.unstable += o.unstable;
@@ -93,6 +94,7 @@ std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
 std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model,
                         const ClosedLoopResult* reference) {
   const FleetSummary f = Summarise(r);
+  const bool timed = run.scene.scenario.PerPacketDelays();
   const double fleet_auc = FleetAuc(r);
   const double perfect = reference ? FleetAuc(*reference) : std::nan("");
   ordered_json robots = ordered_json::array();
@@ -118,8 +120,11 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
                       {"uplink_lost", o.uplink_lost},
                       {"late", o.late},
                       {"downlink_lost", o.downlink_lost},
-                      {"d_e2e_ms", core::ToMs(run.plan.robots[i].d_e2e_ns)},
-                      {"p", run.loop.loops[i].p}});
+                      {"applied_late", o.applied_late},
+                      {"out_of_order", o.out_of_order},
+                      {"d_e2e_ms", timed ? ordered_json(nullptr)
+                                         : ordered_json(core::ToMs(run.plan.robots[i].d_e2e_ns))},
+                      {"p", timed ? ordered_json(nullptr) : ordered_json(run.loop.loops[i].p)}});
   }
   const double horizon = core::ToSeconds(run.scene.horizon_ns());
   ordered_json doc = {
@@ -157,6 +162,8 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
         {"uplink_lost", f.ul_lost},
         {"late", f.late},
         {"downlink_lost", f.dl_lost},
+        {"applied_late", f.applied_late},
+        {"out_of_order", f.out_of_order},
         {"collisions", r.collisions},
         {"diverged", r.diverged},
         {"diverged_reason", r.diverged_reason},
@@ -164,6 +171,7 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
         {"physics_steps", r.physics_steps}}},
       // The only part that changes from one identical run to the next.
       {"timing", {{"wall_s", r.wall_s}, {"real_time_factor", horizon / std::max(r.wall_s, 1e-9)}}},
+      {"link", timed ? (run.scene.scenario.trace.empty() ? "measured" : "trace") : "slots"},
       {"plan",
        {{"scheme", static_cast<int>(run.problem.scheme)},
         {"objective", run.plan.objective},

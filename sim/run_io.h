@@ -19,6 +19,7 @@ struct FleetSummary {
   double peak_body_speed = 0, peak_accel = 0, peak_yaw_rate = 0, max_lift = 0;
   double max_penetration = 0, airborne_s = 0;  // airborne: summed over the robots [s]
   long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
+  long applied_late = 0, out_of_order = 0;  // per-packet delays
   int included = 0, unstable = 0, settled = 0;
 };
 FleetSummary Summarise(const ClosedLoopResult& result);

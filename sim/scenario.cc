@@ -12,6 +12,12 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
   t.curves = {c.rule == scheduler::ReliabilityRule::kAlloc ? control::Curve::kGrid
                                                            : control::Curve::kStochastic};
   t.backhaul.hi_ns = c.cell.grid.period_ns;
+  if (c.PerPacketDelays()) {
+    // The paper's assumed network beside the measured one: AUC_max stays the paper's.
+    t.curves = {control::Curve::kStochastic, control::Curve::kMeasured};
+    // A Gaussian radio delay may exceed the period: confined to [0, 100 tau].
+    t.uplink.hi_ns = t.downlink.hi_ns = 100 * c.cell.grid.period_ns;
+  }
   return t;
 }
 
@@ -23,6 +29,27 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
   auto grid = network::SlotGrid::Make(c.cell.grid);
   if (!grid.ok()) return in("network", grid.error());
   m.grid = std::move(*grid);
+  const control::QocTableConfig table = TableConfigFor(c);
+  if (!c.PerPacketDelays()) {
+    for (auto [law, name] : {std::pair{&c.table.uplink, "network.uplink"},
+                             std::pair{&c.table.downlink, "network.downlink"}}) {
+      if (law->kind != network::DelayLawKind::kConstant || law->mean_ns != 0 ||
+          !law->histogram_csv.empty()) {
+        return in(name, core::BadInput("is read only by network.link: measured (the slot plan "
+                                       "sets the radio delays): set the link, or drop it",
+                                       "law"));
+      }
+    }
+  }
+  if (c.link == LinkModel::kMeasured) {  // no cell to dimension, no slot plan
+    auto law = network::MakeDelayLaw(table.backhaul);
+    if (!law.ok()) return in("network.backhaul", law.error());
+    m.backhaul = std::move(*law);
+    auto compiled = control::CompileQocTable(table, m.backhaul);
+    if (!compiled.ok()) return in("network", compiled.error());
+    m.table = std::move(*compiled);
+    return m;
+  }
   auto dim = network::Dimension(c.cell);
   if (!dim.ok()) return in("network", dim.error());
   if (dim->ul.prb_per_robot == 0 || dim->dl.prb_per_robot == 0) {
@@ -31,7 +58,6 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
                              "mcs"));
   }
   m.dimensioning = std::move(*dim);
-  const control::QocTableConfig table = TableConfigFor(c);
   auto law = network::MakeDelayLaw(table.backhaul);
   if (!law.ok()) return in("network.backhaul", law.error());
   m.backhaul = std::move(*law);

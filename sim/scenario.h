@@ -4,6 +4,7 @@
 // the slot problem is assembled from both.
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "control/qoc_table.h"
 #include "network/dimensioning.h"
@@ -17,12 +18,19 @@ namespace qocsim::sim {
 // the whole packet").
 enum class SplitMode { kAuto, kYes, kNo };
 
+// The radio link: the TDD slot grid with a slot plan (docs/model.md §3-§4), or measured one-way
+// delays drawn per packet with no plan (§4b).
+enum class LinkModel { kSlots, kMeasured };
+
 struct ScenarioConfig {
   network::DimensioningConfig cell;  // robots, bandwidth, mu, period, pattern, MCS, payload
   control::QocTableConfig table;     // consensus, runs, seed, backhaul, q_ul, q_dl
   scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
   scheduler::Scheme scheme = scheduler::Scheme::kMaxQoc;
   SplitMode split = SplitMode::kAuto;
+  LinkModel link = LinkModel::kSlots;
+  std::string trace;  // replay this packet trace instead of drawing (docs/model.md §4b)
+  bool PerPacketDelays() const { return link == LinkModel::kMeasured || !trace.empty(); }
   bool AllowSplit() const {
     return split == SplitMode::kAuto ? cell.method == network::DimensioningMethod::kRate
                                      : split == SplitMode::kYes;

@@ -95,6 +95,13 @@ void SceneFields(A& a, SceneConfig& s) {
                 [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
             "the backhaul deadline: alloc (d_alloc) | e2e (d_e2e)");
     a.Section("backhaul", [&] { network::Fields(a, sc.table.backhaul); });
+    a.Field("link", sc.link,
+            f::Choice<LinkModel>({{"slots", LinkModel::kSlots}, {"measured", LinkModel::kMeasured}}),
+            "slots (TDD grid and slot plan) | measured (UL, DL delays drawn per packet, no plan)");
+    a.Section("uplink", [&] { network::Fields(a, sc.table.uplink); });
+    a.Section("downlink", [&] { network::Fields(a, sc.table.downlink); });
+    a.Field("trace", sc.trace, f::Path(),
+            "replay this packet trace (qocsim run --trace) instead of drawing the packets");
   });
   a.Section("scheduler", [&] {
     a.Field("scheme", sc.scheme, SchemeKind(),
