@@ -47,13 +47,20 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
                           c.consensus.robots, how, table.backhaul);
   const std::string y_label = fmt::format(
       "{} AUC [s]", c.normalisation == control::AucNormalisation::kFleet ? "fleet" : "mean robot");
-  if (Has(c, Curve::kDeterministic) || Has(c, Curve::kStochastic)) {
+  if (Has(c, Curve::kDeterministic) || Has(c, Curve::kStochastic) || Has(c, Curve::kMeasured)) {
     render::Panel p{"AUC vs loop delay", "loop delay d_e2e [ms]", y_label, true, {}};
     if (Has(c, Curve::kDeterministic)) {
       p.series.push_back(CurveSeries(table, Curve::kDeterministic, false, "deterministic (p = 1)"));
     }
     if (Has(c, Curve::kStochastic)) {
       p.series.push_back(CurveSeries(table, Curve::kStochastic, false, "stochastic (p = F(d))"));
+    }
+    if (Has(c, Curve::kMeasured)) {  // one point, at its mean loop delay
+      render::Series m = CurveSeries(table, Curve::kMeasured, false,
+                                     fmt::format("measured link, {} (at its mean loop delay)",
+                                                 control::ToString(c.consensus.late_command)));
+      m.dashed = true;
+      p.series.push_back(m);
     }
     fig.panels.push_back(p);
   }

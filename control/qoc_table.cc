@@ -257,11 +257,19 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
   }
   auto method = ResolveTableMethod(c);
   if (!method.ok()) return method.error();
+  // The link is checked whether or not its curve is asked: nothing given is silently unused.
+  auto link = MakeMeasuredLink(c, backhaul);
+  if (!link.ok()) return link.error();
   std::shared_ptr<const MeasuredLink> measured;
   if (std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
-    auto link = MakeMeasuredLink(c, backhaul);
-    if (!link.ok()) return link.error();
     measured = std::move(*link);
+  } else {
+    for (auto [config, name] : {std::pair{&c.uplink, "uplink.law"}, {&c.downlink, "downlink.law"}}) {
+      if (!QocTableConfig::IsZeroDelay(*config)) {
+        return BadInput("is read only by the measured curve: add it to the curves, or drop it",
+                        name);
+      }
+    }
   }
   auto points = MakePoints(c, *grid, *backhaul, measured);
   if (!points.ok()) return points.error();

@@ -66,6 +66,12 @@ struct QocTableConfig {
     c.mean_ns = 0;
     return c;
   }
+  // Whether a direction is left at its default (no delay): the measured curve is not meant.
+  static bool IsZeroDelay(const network::DelayLawConfig& c) {
+    return c.kind == network::DelayLawKind::kConstant && c.mean_ns == 0 &&
+           c.histogram_csv.empty() && c.format == network::HistogramFormat::kAuto &&
+           c.unit == network::TimeUnit::kUnset;
+  }
 };
 
 struct TableRow {

@@ -242,7 +242,7 @@ class HistogramReader {
       return BadInput("the weights add up to more than a double holds: scale them down", path_);
     }
     if (h_.lower.empty() || !(total > 0.0)) {
-      return BadInput("the file has no bin with positive weight (or no sample)", path_);
+      return BadInput("the file has no bins with positive weight (or no samples)", path_);
     }
     return std::move(h_);
   }
@@ -304,22 +304,32 @@ std::size_t Columns(std::string_view line) {
 }
 
 core::Result<HistogramFormat> DetectFormat(const std::string& path, const std::string& text) {
+  bool header_seen = false;
   for (std::string_view line : Lines(text)) {
     if (Blank(line)) continue;
     const std::string_view t = line.substr(line.find_first_not_of(" \t"));
     if (t.rfind("<", 0) == 0) return HistogramFormat::kOmnetXml;
     if (t.rfind("lower_ms", 0) == 0) return HistogramFormat::kBinsCsv;
     if (t.rfind("number of samples", 0) == 0) return HistogramFormat::kCountsCsv;
-    if (!StartsNumeric(t)) break;
+    if (!StartsNumeric(t)) {
+      if (std::exchange(header_seen, true)) break;
+      continue;  // an unknown header: the first data row tells
+    }
     switch (Columns(t)) {
       case 1:
         return HistogramFormat::kSamples;
       case 2:
         return HistogramFormat::kTwoColumn;
+      case 3:  // qocsim's own bins without their header: the reader says so at this line
+        return HistogramFormat::kBinsCsv;
       default:
         if (Columns(t) >= 4) return HistogramFormat::kCountsCsv;
     }
     break;
+  }
+  const std::vector<std::string_view> lines = Lines(text);
+  if (std::all_of(lines.begin(), lines.end(), Blank)) {
+    return BadInput("the file is empty: no bins with positive weight", path);
   }
   return BadInput(
       "cannot tell the format of this file: set format (bins_csv, two_column, omnet_xml, "

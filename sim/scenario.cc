@@ -33,8 +33,7 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
   if (!c.PerPacketDelays()) {
     for (auto [law, name] : {std::pair{&c.table.uplink, "network.uplink"},
                              std::pair{&c.table.downlink, "network.downlink"}}) {
-      if (law->kind != network::DelayLawKind::kConstant || law->mean_ns != 0 ||
-          !law->histogram_csv.empty()) {
+      if (!control::QocTableConfig::IsZeroDelay(*law)) {
         return in(name, core::BadInput("is read only by network.link: measured (the slot plan "
                                        "sets the radio delays): set the link, or drop it",
                                        "law"));

@@ -492,3 +492,46 @@ TEST(Cli, VideoBadInput) {
 }
 
 }  // namespace
+
+namespace qocsim {
+namespace {
+
+// The shipped measured scene end to end: its trace, replayed through network.trace, drives the
+// same robots byte for byte, and the resolved scene runs again to the same numbers.
+TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
+  const std::string scene = std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
+  const std::string sets =
+      " --set simulation.horizon=0.5s --set controller.late_command=apply_if_newer";
+  const fs::path a = FreshDir("qocsim_cli_measured_a"), b = FreshDir("qocsim_cli_measured_b");
+  const fs::path b_trace = fs::temp_directory_path() / "qocsim_cli_measured_b_trace.csv";
+  fs::remove(b_trace);
+  const auto first = Qocsim("run " + scene + sets + " --out " + a.string() + " --trace " +
+                            (a / "trace.csv").string());
+  ASSERT_EQ(first.code, 0) << first.output;
+  EXPECT_NE(first.output.find("applied late"), std::string::npos);
+  EXPECT_FALSE(fs::exists(a / "plan.json"));  // no slot plan on a measured link
+  const std::string trace = ReadFile(a / "trace.csv");
+  EXPECT_EQ(trace.substr(0, trace.find('\n')),
+            "robot,period,t_sample_ns,ul_arrival_ns,edge_done_ns,dl_arrival_ns,command");
+  EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 1 + 80 * 50);
+  EXPECT_NE(trace.find(",applied_late\n"), std::string::npos);
+  const auto replay = Qocsim("run " + scene + sets + " --set network.trace=" +
+                             (a / "trace.csv").string() + " --out " + b.string() + " --trace " +
+                             b_trace.string());
+  ASSERT_EQ(replay.code, 0) << replay.output;
+  EXPECT_EQ(ReadFile(b_trace), trace);
+  EXPECT_EQ(ReadFile(b / "curves.csv"), ReadFile(a / "curves.csv"));
+  const auto ma = nlohmann::json::parse(ReadFile(a / "metrics.json"));
+  const auto mb = nlohmann::json::parse(ReadFile(b / "metrics.json"));
+  EXPECT_EQ(ma["link"], "measured");
+  EXPECT_EQ(mb["link"], "trace");
+  EXPECT_EQ(ma["fleet"], mb["fleet"]);
+  EXPECT_EQ(ma["robots"], mb["robots"]);
+  EXPECT_GT(ma["fleet"]["applied_late"].get<long>(), 80 * 50 / 2);
+  const fs::path c = FreshDir("qocsim_cli_measured_c");
+  ASSERT_EQ(Qocsim("run " + (a / "scene.resolved.yaml").string() + " --out " + c.string()).code, 0);
+  EXPECT_EQ(ReadFile(c / "curves.csv"), ReadFile(a / "curves.csv"));
+}
+
+}  // namespace
+}  // namespace qocsim

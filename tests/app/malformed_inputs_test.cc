@@ -181,6 +181,57 @@ void AddFileCases(std::vector<BadInput>& cases) {
   emp("overflowing_total", h + "0,1,1e308\n1,2,1e308\n", "add up to more");
   emp("empty_file", "", "no bins");
   emp("fifo", kFifo, "{dir}/h.csv");
+  // The measured formats and their units (docs/model.md §4b), through a measured scene.
+  const std::string measured =
+      "robots:\n  count: 2\n  square: 4\ncontroller:\n  kappa: 2\nscheduler:\n  table_runs: "
+      "3\nsimulation:\n  horizon: 0.05s\nnetwork:\n  link: measured\n  uplink:\n    law: "
+      "empirical\n    histogram: u.txt\n";
+  auto up = [&](const std::string& name, const std::string& extra, const std::string& file,
+                const std::string& expect) {
+    cases.push_back({"measured_" + name, run, {{"scene.yaml", measured + extra}, {"u.txt", file}},
+                     expect});
+  };
+  up("no_unit", "", "1 0.5\n2 0\n", "set unit");
+  up("unsorted_two_column", "    unit: ms\n", "3 0.5\n1 0.5\n2 0\n", "{dir}/u.txt:1");
+  up("last_row_not_closing", "    unit: ms\n", "1 0.5\n2 0.5\n", "{dir}/u.txt:2");
+  up("nan_sample", "    unit: ms\n    format: samples\n", "1\nnan\n", "{dir}/u.txt:2");
+  up("negative_sample", "    unit: ms\n    format: samples\n", "1\n-2\n", "{dir}/u.txt:2");
+  up("xml_unknown_unit", "", "<histogram><bin low=\"1ms\">1</bin><bin low=\"2m\">0</bin>"
+     "</histogram>", "unknown time unit");
+  up("counts_three_columns", "    unit: us\n    format: counts_csv\n", "h\n1,0,2\n",
+     "{dir}/u.txt:2");
+  up("fifo", "    unit: ms\n", kFifo, "{dir}/u.txt");
+  up("unknown_format", "    unit: ms\n    format: pcap\n", "1 1\n2 0\n", "network.uplink.format");
+  up("unknown_unit", "    unit: minutes\n", "1 1\n2 0\n", "network.uplink.unit");
+  cases.push_back({"uplink_on_a_slot_scene", run,
+                   {{"scene.yaml", scene("network:\n  uplink:\n    law: constant\n    mean: "
+                                         "5ms\n")}},
+                   "network.uplink"});
+  cases.push_back({"trace_on_a_slot_scene",
+                   "run {dir}/scene.yaml --out {out} --trace {dir}/t.csv",
+                   {{"scene.yaml", kScene}},
+                   "--trace"});
+  // Replayed traces: every row checked, file:line.
+  const std::string trace_scene =
+      "robots:\n  count: 2\n  square: 4\ncontroller:\n  kappa: 2\nscheduler:\n  table_runs: "
+      "3\nsimulation:\n  horizon: 0.02s\nnetwork:\n  link: measured\n  trace: t.csv\n";
+  const std::string th =
+      "robot,period,t_sample_ns,ul_arrival_ns,edge_done_ns,dl_arrival_ns,command\n";
+  auto trace = [&](const std::string& name, const std::string& rows, const std::string& expect) {
+    cases.push_back(
+        {"trace_" + name, run, {{"scene.yaml", trace_scene}, {"t.csv", rows}}, expect});
+  };
+  const std::string ok0 = "0,0,0,1000,2000,3000,applied\n1,0,0,1000,2000,3000,applied\n";
+  trace("no_header", ok0, "{dir}/t.csv:1");
+  trace("short", th + ok0, "needs 2 periods");
+  trace("wrong_robot", th + "1,0,0,1000,2000,3000,applied\n", "{dir}/t.csv:2");
+  trace("off_schedule", th + "0,0,5,1000,2000,3000,applied\n", "{dir}/t.csv:2");
+  trace("backwards", th + "0,0,0,3000,2000,3000,applied\n", "{dir}/t.csv:2");
+  trace("columns", th + "0,0,0,1000,2000,3000\n", "{dir}/t.csv:2");
+  trace("lost_with_times", th + "0,0,0,lost,2000,3000,uplink_lost\n", "{dir}/t.csv:2");
+  trace("unknown_fate", th + "0,0,0,1000,2000,3000,teleported\n", "{dir}/t.csv:2");
+  trace("text_time", th + "0,0,0,1ms,2000,3000,applied\n", "{dir}/t.csv:2");
+  trace("fifo", kFifo, "{dir}/t.csv");
   cases.push_back({"histogram_missing",
                    "table --law empirical --histogram {dir}/none.csv --out {out}",
                    {},

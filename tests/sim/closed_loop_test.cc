@@ -236,3 +236,98 @@ TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
 
 }  // namespace
 }  // namespace qocsim::sim
+
+namespace qocsim::sim {
+namespace {
+
+std::shared_ptr<const network::DelayLaw> Law(network::DelayLawKind kind, core::TimeNs mean,
+                                             core::TimeNs sigma = 0) {
+  network::DelayLawConfig c;
+  c.kind = kind;
+  c.mean_ns = mean;
+  if (sigma > 0) c.sigma_ns = sigma, c.hi_ns = 100 * core::kNsPerMs;
+  return *network::MakeDelayLaw(c);
+}
+
+ClosedLoopSetup MeasuredSetup(control::LateCommand late) {
+  ClosedLoopSetup s = MakeSetup(16, control::LoopParams::SingleP(0, 1.0));
+  s.consensus.sample_offset_ns = 0;
+  s.consensus.kappa = 0.5 / (16 * 0.010);
+  s.consensus.late_command = late;
+  auto link = std::make_shared<control::MeasuredLink>();
+  link->uplink = Law(network::DelayLawKind::kGaussian, 6 * core::kNsPerMs, 2 * core::kNsPerMs);
+  link->backhaul = Law(network::DelayLawKind::kExponential, core::kNsPerMs);
+  link->downlink = Law(network::DelayLawKind::kGaussian, 5 * core::kNsPerMs, 2 * core::kNsPerMs);
+  link->q_ul = link->q_dl = 0.95;
+  s.measured = link;
+  s.backhaul_ok.assign(16, 1.0);
+  return s;
+}
+
+// Per-packet delays: the ideal closed loop gives control/'s timed Monte-Carlo numbers for the
+// same stream, to the bit, under both late-command policies.
+TEST(ClosedLoop, MeasuredLinkIdealEqualsTheTimedMonteCarlo) {
+  for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
+    const ClosedLoopSetup s = MeasuredSetup(late);
+    core::RandomLanes a(9, {2}), b(9, {2});
+    const auto r = RunClosedLoop(s, a);
+    ASSERT_TRUE(r.ok());
+    const auto model = control::ConsensusModel::Make(s.consensus);
+    const control::RunMetrics m = control::SimulateTimedRun(
+        *model, {&s.initial, &s.offsets, &s.loops}, *s.measured, b);
+    long late_count = 0, applied_late = 0, out_of_order = 0;
+    for (int i = 0; i < 16; ++i) {
+      EXPECT_EQ(r->robots[i].auc, m.robots[i].auc) << i;
+      EXPECT_EQ(r->robots[i].energy, m.robots[i].energy) << i;
+      late_count += r->robots[i].late;
+      applied_late += r->robots[i].applied_late;
+      out_of_order += r->robots[i].out_of_order;
+    }
+    // UL + D_back + DL has mean 12 ms and sd ~3 ms: most loops exceed the 10 ms period.
+    if (late == control::LateCommand::kDrop) {
+      EXPECT_GT(late_count, 16 * 200 / 2);
+      EXPECT_EQ(applied_late + out_of_order, 0);
+    } else {
+      EXPECT_EQ(late_count, 0);
+      EXPECT_GT(applied_late, 16 * 200 / 2);
+      EXPECT_GT(out_of_order, 0);  // a short loop overtakes a long one now and then
+    }
+  }
+}
+
+// The trace of a run, replayed, drives the same robots: the same metrics and the same trace, for
+// ideal robots and for wheeled AGVs in Bullet.
+TEST(ClosedLoop, ATraceReplayedIsTheRunThatRecordedIt) {
+  for (RobotModel model : {RobotModel::kIdeal, RobotModel::kWheeled}) {
+    ClosedLoopSetup s = MeasuredSetup(control::LateCommand::kApplyIfNewer);
+    s.model = model;
+    s.keep_trace = true;
+    s.consensus.horizon_ns = 500 * core::kNsPerMs;
+    for (auto& p : s.initial) p.x *= 0.5, p.y *= 0.5;  // within the bodies' reach
+    core::RandomLanes a(4, {});
+    const auto recorded = RunClosedLoop(s, a);
+    ASSERT_TRUE(recorded.ok());
+    ASSERT_EQ(recorded->trace.size(), 16u * 50);
+    auto fates = std::make_shared<std::vector<control::PacketFate>>();
+    for (const auto& rec : recorded->trace) fates->push_back(rec.fate);
+    ClosedLoopSetup replay = s;
+    replay.measured.reset();
+    replay.replay = fates;
+    core::RandomLanes b(777, {});  // the replay draws nothing
+    const auto again = RunClosedLoop(replay, b);
+    ASSERT_TRUE(again.ok());
+    for (int i = 0; i < 16; ++i) {
+      EXPECT_EQ(again->robots[i].auc, recorded->robots[i].auc);
+      EXPECT_EQ(again->robots[i].out_of_order, recorded->robots[i].out_of_order);
+    }
+    for (std::size_t k = 0; k < recorded->trace.size(); ++k) {
+      EXPECT_EQ(again->trace[k].command, recorded->trace[k].command) << k;
+    }
+    replay.replay = std::make_shared<std::vector<control::PacketFate>>(fates->begin(),
+                                                                       fates->end() - 1);
+    EXPECT_FALSE(RunClosedLoop(replay, b).ok());  // one loop short
+  }
+}
+
+}  // namespace
+}  // namespace qocsim::sim

@@ -117,7 +117,8 @@ TEST(Scene, EveryKeyIsSettableWrittenAndDocumented) {
     const auto set = LoadScene(path, {key + "=" + value});
     EXPECT_TRUE(set.ok()) << key << ": " << (set.ok() ? "" : set.error().What());
   }
-  EXPECT_EQ(count, 57);
+  EXPECT_EQ(count, 83);  // 57 + late_command, command_deadline, backhaul.format, backhaul.unit,
+                         // link, trace and the 10 keys of uplink and of downlink
   const auto unknown = LoadScene(path, {"robots.colour=red"});
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().where, "--set robots.colour");
