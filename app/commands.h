@@ -21,5 +21,6 @@ CommandRunner RegisterAblationCommand(CLI::App& app);
 CommandRunner RegisterValidityCommand(CLI::App& app);
 CommandRunner RegisterRenderCommand(CLI::App& app);
 CommandRunner RegisterCompareCommand(CLI::App& app);
+CommandRunner RegisterPeriodsCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -61,6 +61,9 @@ int main(int argc, char** argv) {
   CLI::App* compare = app.add_subcommand(
       "compare", "Variants of a scene on the same seed, rendered side by side and labelled");
   runners[compare] = qocsim::app::RegisterCompareCommand(*compare);
+  CLI::App* periods = app.add_subcommand(
+      "periods", "A measured link's fleet AUC against the control period, both late policies");
+  runners[periods] = qocsim::app::RegisterPeriodsCommand(*periods);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

@@ -12,6 +12,7 @@
 #include "control/qoc_table_io.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
+#include "sim/experiment.h"
 #include "sim/resources.h"
 
 namespace qocsim::app {
@@ -22,10 +23,39 @@ struct TableOptions {
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/table";
   bool force = false;
+  std::string scene;  // the table of a scene's scenario instead of the flags'
+  std::vector<std::string> set;
+  std::vector<std::string> table_flags_given;  // with --scene, these are refused
 };
+
+// With --scene the table is the scene's (its curves, the measured link, tau, gain, runs from
+// scheduler.table_runs); --set changes it, and table flags would silently fight the scene.
+core::Status UseScene(TableOptions& o) {
+  if (!o.table_flags_given.empty()) {
+    return core::BadInput(
+        fmt::format("is not used with --scene: set it in the scene or with --set (e.g. --set "
+                    "scheduler.table_runs=1000)"),
+        o.table_flags_given.front());
+  }
+  auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
+  if (!scene.ok() && scene.error().where == o.scene) {  // the file itself, not a line in it
+    return core::BadInput(fmt::format("{}: {}", o.scene, scene.error().message), "--scene");
+  }
+  if (!scene.ok()) return scene.error();
+  auto compiled = sim::CompileExperiment(*scene, sim::Stage::kModel);
+  if (!compiled.ok()) return compiled.error();
+  o.config = compiled->model.table.config;
+  return core::Ok{};
+}
 
 int RunTable(TableOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
+  if (o.scene.empty() && !o.set.empty()) {
+    return ReportError(core::BadInput("needs --scene: it changes a scene's keys", "--set"));
+  }
+  if (!o.scene.empty()) {
+    if (auto st = UseScene(o); !st.ok()) return ReportError(st.error());
+  }
   control::QocTableConfig* config = &o.config;
   config->backhaul.hi_ns = config->consensus.period_ns;  // D_back confined to [0, tau]
   // Everything is validated before any output exists.
@@ -75,7 +105,21 @@ CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_lin
   control::Fields(binder, o->config);
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   AddForceFlag(app, o->force);
-  return [o, command_line] { return RunTable(*o, command_line); };
+  app.add_option("--scene", o->scene,
+                 "Compute the table of this scene (its curves, link, period and gain; "
+                 "scheduler.table_runs runs) instead of the flags'");
+  app.add_option("--set", o->set, "With --scene: override a scene value, key.path=value");
+  CLI::App* self = &app;
+  return [o, command_line, self] {
+    for (const CLI::Option* opt : self->get_options()) {
+      const std::string name = opt->get_name();
+      if (opt->count() > 0 && name != "--scene" && name != "--set" && name != "--out" &&
+          name != "--force" && name != "--help") {
+        o->table_flags_given.push_back(name);
+      }
+    }
+    return RunTable(*o, command_line);
+  };
 }
 
 }  // namespace qocsim::app

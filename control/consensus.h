@@ -115,6 +115,9 @@ struct RunMetrics {
   std::int64_t loops = 0;  // robot-periods
   std::int64_t uplinks_lost = 0;
   std::int64_t commands_lost = 0;  // uplink arrived but the command did not
+  // Per-packet delays (control/timed_loop.h): commands discarded as late, applied in a later
+  // period, and discarded as older than the one applied.
+  std::int64_t commands_late = 0, commands_applied_late = 0, commands_out_of_order = 0;
   bool diverged = false;           // positions became non-finite or exploded
   double diverged_at = std::numeric_limits<double>::quiet_NaN();  // [s]
 

@@ -28,6 +28,7 @@ struct RunSummary {
   int excluded = 0;
   bool diverged = false;
   std::vector<float> aucs;  // robot normalisation: the included robots' AUC, for quantiles
+  std::int64_t loops = 0, late = 0, applied_late = 0, out_of_order = 0;
 };
 
 RunSummary Summarise(const RunMetrics& m, bool keep_aucs) {
@@ -46,6 +47,8 @@ RunSummary Summarise(const RunMetrics& m, bool keep_aucs) {
     s.unstable += r.unstable;
   }
   s.diverged = m.diverged;
+  s.loops = m.loops, s.late = m.commands_late, s.applied_late = m.commands_applied_late;
+  s.out_of_order = m.commands_out_of_order;
   return s;
 }
 
@@ -335,8 +338,11 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     std::int64_t included = 0, unstable = 0;
     std::vector<double> run_means(runs), j_sums(runs), delta0_sums(runs);
     std::vector<float> aucs;
+    std::int64_t loops = 0, late = 0, applied_late = 0, out_of_order = 0;
     for (std::size_t r = 0; r < runs; ++r) {
       const RunSummary& s = summaries[j * runs + r];
+      loops += s.loops, late += s.late, applied_late += s.applied_late;
+      out_of_order += s.out_of_order;
       j_sums[r] = s.j_sum, delta0_sums[r] = s.delta0_sum;
       aucs.insert(aucs.end(), s.aucs.begin(), s.aucs.end());
       auc_sum += s.auc_sum;
@@ -349,6 +355,11 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     row.method = TableMethod::kMonteCarlo;
     row.normalisation = c.normalisation;
+    if (points[j].measured) {
+      const double n = static_cast<double>(loops);
+      row.late_share = late / n, row.applied_late_share = applied_late / n;
+      row.out_of_order_share = out_of_order / n;
+    }
     row.energy_mean = energy_sum / static_cast<double>(included);
     if (robot) {
       row.auc_mean = auc_sum / static_cast<double>(included);
@@ -376,6 +387,10 @@ QocTable ComputeQocTable(const QocTableModel& model, const ProgressFn& progress)
   const QocTableConfig& c = model.config;
   QocTable table;
   table.backhaul = model.backhaul->Describe();
+  if (model.measured) {
+    table.uplink = model.measured->uplink->Describe();
+    table.downlink = model.measured->downlink->Describe();
+  }
   if (c.method != TableMethod::kBoth) {
     table.rows = c.method == TableMethod::kExact ? ExactRows(model, progress)
                                                  : MonteCarloRows(model, progress);

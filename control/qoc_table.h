@@ -91,6 +91,11 @@ struct TableRow {
   double auc_p90 = std::numeric_limits<double>::quiet_NaN();
   // method both, Monte-Carlo rows: (Monte-Carlo AUC - exact AUC) / the Monte-Carlo CI.
   double diff_ci = std::numeric_limits<double>::quiet_NaN();
+  // curve measured: shares of the loops whose command was discarded as late, applied in a later
+  // period, discarded as out of order (NaN elsewhere).
+  double late_share = std::numeric_limits<double>::quiet_NaN();
+  double applied_late_share = std::numeric_limits<double>::quiet_NaN();
+  double out_of_order_share = std::numeric_limits<double>::quiet_NaN();
   double qoc = 0.0;                // (AUC_max - auc_mean) / AUC_max; 0 if unstable
   double energy_mean = 0.0;        // integral |u|^2 [m^2/s]
   double unstable_fraction = 0.0;  // robot-runs with AUC_i > threshold or diverged
@@ -102,6 +107,7 @@ struct QocTable {
   std::vector<TableRow> rows;
   double auc_max = 0.0;  // largest stable mean AUC of the table
   std::string backhaul;  // the delay law, described
+  std::string uplink, downlink;  // the measured link's laws, described (curve measured)
 };
 
 // One point of a table: its row identity and loop, and the key its streams derive from.

@@ -27,11 +27,12 @@ std::string TableToCsv(const QocTable& table) {
   std::string out = std::string(kTableCsvHeader) + "\n";
   for (const TableRow& r : table.rows) {
     out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
                     Num(core::ToMs(r.d_e2e_ns)), r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "",
                     Num(r.p), Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
                     Num(r.unstable_fraction), ToString(r.method), ToString(r.normalisation),
-                    Num(r.ms_radius), Num(r.auc_median), Num(r.auc_p90), Num(r.diff_ci));
+                    Num(r.ms_radius), Num(r.auc_median), Num(r.auc_p90), Num(r.diff_ci),
+                    Num(r.late_share), Num(r.applied_late_share), Num(r.out_of_order_share));
   }
   return out;
 }
@@ -57,12 +58,22 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
                     {"ms_radius", JsonNum(r.ms_radius)},
                     {"auc_median", JsonNum(r.auc_median)},
                     {"auc_p90", JsonNum(r.auc_p90)},
-                    {"diff_ci", JsonNum(r.diff_ci)}});
+                    {"diff_ci", JsonNum(r.diff_ci)},
+                    {"late_share", JsonNum(r.late_share)},
+                    {"applied_late_share", JsonNum(r.applied_late_share)},
+                    {"out_of_order_share", JsonNum(r.out_of_order_share)}});
   }
   const ConsensusConfig& k = c.consensus;
   ordered_json curves = ordered_json::array();
   for (Curve curve : c.curves) curves.push_back(ToString(curve));
   const network::DelayLawConfig& b = c.backhaul;
+  auto measured_law = [](const network::DelayLawConfig& d, const std::string& described) {
+    return ordered_json{{"law", network::ToString(d.kind)},
+                        {"described", described},
+                        {"histogram", d.histogram_csv},
+                        {"format", network::ToString(d.format)},
+                        {"unit", network::ToString(d.unit)}};
+  };
   ordered_json doc = {
       {"qocsim_version", QOCSIM_VERSION},
       {"command", command_line},
@@ -96,7 +107,11 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
           {"sigma", core::FormatDuration(b.sigma_ns)},
           {"lo", core::FormatDuration(b.lo_ns)},
           {"hi", core::FormatDuration(b.hi_ns)},
-          {"bound", network::ToString(b.bound)}}}}},
+          {"bound", network::ToString(b.bound)}}},
+        {"late_command", ToString(k.late_command)},
+        {"command_deadline", core::FormatDuration(k.command_deadline_ns)},
+        {"uplink", measured_law(c.uplink, table.uplink)},
+        {"downlink", measured_law(c.downlink, table.downlink)}}},
       {"auc_max", table.auc_max},
       {"rows", rows}};
   return doc.dump(2) + "\n";

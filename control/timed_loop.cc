@@ -184,7 +184,14 @@ RunMetrics SimulateTimedRun(const ConsensusModel& model, const RunInputs& in,
     loops.EndPeriod(s);
     if (CheckDivergence(s, SquaredNorm(s), core::ToSeconds(tk_ns + len_ns))) break;
   }
-  return FinishRun(model, s);
+  loops.Finish();
+  RunMetrics out = FinishRun(model, s);
+  for (const CommandCounts& k : loops.counts()) {
+    out.commands_late += k.late;
+    out.commands_applied_late += k.applied_late;
+    out.commands_out_of_order += k.out_of_order;
+  }
+  return out;
 }
 
 }  // namespace qocsim::control

@@ -159,8 +159,11 @@ class YamlReader {
     if (!value.ok()) return Fail(node, field, value.error().message);
     into = *value;
     if constexpr (std::is_same_v<T, std::string>) {
+      // A file named in the scene is relative to the scene; one given with --set, to the
+      // working directory, as any command-line path.
       if (kind.path && !into.empty() && !std::filesystem::path(into).is_absolute()) {
-        into = (std::filesystem::path(file_).parent_path() / into).string();
+        into = overridden_.count(field) ? std::filesystem::absolute(into).string()
+                                        : (std::filesystem::path(file_).parent_path() / into).string();
       }
     }
   }

@@ -533,5 +533,40 @@ TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
   EXPECT_EQ(ReadFile(c / "curves.csv"), ReadFile(a / "curves.csv"));
 }
 
+// The measured point of the scene's table, and the period sweep: at the paper's gain the 10 ms
+// loop is unstable, at 20 ms both policies converge (the loop of 13.9 ms fits).
+TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
+  const std::string scene = std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
+  const std::string small = " --set scheduler.table_runs=20 --set simulation.horizon=1s";
+  const fs::path t = FreshDir("qocsim_cli_measured_table");
+  ASSERT_EQ(Qocsim("table --scene " + scene + small + " --out " + t.string()).code, 0);
+  const std::string csv = ReadFile(t / "table.csv");
+  const std::size_t row = csv.find("\nmeasured,13.89");
+  ASSERT_NE(row, std::string::npos) << csv;
+  EXPECT_NE(csv.find(",0.9801,", row), std::string::npos);  // p = q_ul q_dl
+  const auto exact = Qocsim("table --scene " + scene + " --set scheduler.table_method=exact --out " +
+                            FreshDir("qocsim_cli_measured_exact").string());
+  EXPECT_EQ(exact.code, 2);
+  EXPECT_NE(exact.output.find("does not cover per-packet delays"), std::string::npos);
+  const fs::path p = FreshDir("qocsim_cli_measured_periods");
+  ASSERT_EQ(Qocsim("periods " + scene + small + " --periods 10ms,20ms --out " + p.string()).code, 0);
+  std::istringstream rows(ReadFile(p / "periods.csv"));
+  std::string line;
+  std::getline(rows, line);
+  std::map<std::string, double> auc;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> cells;
+    std::istringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 11u) << line;
+    auc[cells[0] + " " + cells[2]] = std::stod(cells[4]);
+  }
+  EXPECT_GT(auc["10 drop"], 1.0);
+  EXPECT_GT(auc["10 apply_if_newer"], 1.0);
+  EXPECT_LT(auc["20 drop"], 0.1);
+  EXPECT_LT(auc["20 apply_if_newer"], 0.1);
+  EXPECT_TRUE(fs::exists(p / "periods.svg"));
+}
+
 }  // namespace
 }  // namespace qocsim

@@ -1,0 +1,201 @@
+// qocsim periods: a measured link's fleet AUC against the control period under both
+// late-command policies, the gain scaled to keep kappa N tau, beside a perfect network at each
+// period (docs/model.md §4b, docs/measured_networks.md).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "control/qoc_table.h"
+#include "core/atomic_file.h"
+#include "render/plot.h"
+#include "sim/experiment.h"
+
+namespace qocsim::app {
+namespace {
+
+struct PeriodsOptions {
+  std::string scene, out = "out/periods";
+  std::vector<std::string> set;
+  std::string periods = "10ms,12ms,14ms,16ms,20ms,25ms,30ms";
+  double gain_product = 0.0;  // kappa N tau; 0: the scene's
+  bool force = false;
+};
+
+struct PeriodRow {
+  core::TimeNs period_ns = 0;
+  double kappa = 0.0;
+  control::LateCommand late = control::LateCommand::kDrop;
+  control::TableRow measured;
+  double perfect_auc = 0.0;
+};
+
+core::Result<std::vector<core::TimeNs>> ParsePeriods(const std::string& text, core::TimeNs slot) {
+  std::vector<core::TimeNs> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    auto d = core::ParseDuration(item);
+    if (!d.ok()) return core::BadInput(d.error().message, "--periods");
+    if (*d <= 0 || *d % slot != 0) {
+      return core::BadInput(fmt::format("'{}' is not a positive whole number of {} slots", item,
+                                        core::FormatDuration(slot)),
+                            "--periods");
+    }
+    out.push_back(*d);
+  }
+  if (out.empty()) return core::BadInput("no period given", "--periods");
+  return out;
+}
+
+// The scene's table at one period and policy: the measured point (Monte-Carlo) and a perfect
+// network's AUC at d = 0 (exact).
+core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs period,
+                                   double product, control::LateCommand late) {
+  sim::SceneConfig s = base;
+  s.scenario.cell.grid.period_ns = period;
+  control::ConsensusConfig& k = s.scenario.table.consensus;
+  k.kappa = product / (s.robots_count() * core::ToSeconds(period));
+  k.late_command = late;
+  auto e = sim::CompileExperiment(s, sim::Stage::kModel);
+  if (!e.ok()) return e.error();
+  control::QocTableConfig measured = e->model.table.config;
+  measured.curves = {control::Curve::kMeasured};
+  auto table = control::ComputeQocTable(measured);
+  if (!table.ok()) return table.error();
+  control::QocTableConfig perfect = measured;
+  perfect.curves = {control::Curve::kDeterministic};
+  perfect.method = control::TableMethod::kAuto;
+  perfect.uplink = perfect.downlink = control::QocTableConfig::ZeroDelay();
+  auto reference = control::ComputeQocTable(perfect);
+  if (!reference.ok()) return reference.error();
+  return PeriodRow{period, k.kappa, late, table->rows.front(), reference->rows.front().auc_mean};
+}
+
+std::string Num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "inf"; }
+
+std::string PeriodsCsv(const std::vector<PeriodRow>& rows) {
+  std::string out =
+      "period_ms,kappa,late_command,mean_loop_ms,fleet_auc,auc_ci95,diverged_runs,late_share,"
+      "applied_late_share,out_of_order_share,perfect_network_auc\n";
+  for (const PeriodRow& r : rows) {
+    const control::TableRow& m = r.measured;
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", core::ToMs(r.period_ns), r.kappa,
+                       control::ToString(r.late), core::ToMs(m.d_e2e_ns), Num(m.auc_mean),
+                       Num(m.auc_ci95), m.diverged_runs, m.late_share, m.applied_late_share,
+                       m.out_of_order_share, Num(r.perfect_auc));
+  }
+  return out;
+}
+
+render::Figure PeriodsFigure(const std::vector<PeriodRow>& rows, const std::string& title,
+                             double unstable_auc) {
+  render::Panel auc{fmt::format("fleet AUC (above {} s: unstable)", unstable_auc),
+                    "control period tau [ms]", "fleet AUC [s]", true, {}};
+  render::Panel shares{"what became of the commands", "control period tau [ms]",
+                       "share of loops", false, {}};
+  render::Series perfect{"perfect network", {}, {}, {}, {}, "", true, true};
+  for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
+    render::Series s{fmt::format("measured, {}", control::ToString(late)), {}, {}, {}, {}, "",
+                     false, true};
+    render::Series share{late == control::LateCommand::kDrop ? "late, discarded (drop)"
+                                                             : "late, applied (if newer)",
+                         {}, {}, {}, {}, "", false, true};
+    for (const PeriodRow& r : rows) {
+      if (r.late != late) continue;
+      const double x = core::ToMs(r.period_ns);
+      s.x.push_back(x), s.y.push_back(r.measured.auc_mean);  // inf: drawn as diverged
+      s.lo.push_back(r.measured.auc_mean - r.measured.auc_ci95);
+      s.hi.push_back(r.measured.auc_mean + r.measured.auc_ci95);
+      share.x.push_back(x);
+      share.y.push_back(late == control::LateCommand::kDrop ? r.measured.late_share
+                                                            : r.measured.applied_late_share);
+      if (late == control::LateCommand::kDrop) perfect.x.push_back(x), perfect.y.push_back(r.perfect_auc);
+    }
+    auc.series.push_back(s);
+    shares.series.push_back(share);
+  }
+  auc.series.push_back(perfect);
+  shares.y_from_zero = true;
+  render::Figure fig;
+  fig.title = title;
+  fig.panels = {auc, shares};
+  return fig;
+}
+
+int RunPeriods(const PeriodsOptions& o) {
+  auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
+  if (!scene.ok()) return ReportError(scene.error());
+  if (!scene->scenario.PerPacketDelays()) {
+    return ReportError(scene->Fail("network.link",
+                                   "qocsim periods needs per-packet delays: set it to measured "
+                                   "(or give network.trace)"));
+  }
+  if (!scene->scenario.trace.empty()) {
+    return ReportError(scene->Fail("network.trace",
+                                   "a trace is tied to its period: qocsim periods draws from "
+                                   "the measured laws"));
+  }
+  const core::TimeNs slot = network::SlotLengthNs(scene->scenario.cell.grid.mu);
+  auto periods = ParsePeriods(o.periods, slot);
+  if (!periods.ok()) return ReportError(periods.error());
+  if (o.gain_product < 0 || !std::isfinite(o.gain_product)) {
+    return ReportError(core::BadInput("must be > 0 (0: the scene's kappa N tau)", "--gain-product"));
+  }
+  const double product =
+      o.gain_product > 0 ? o.gain_product
+                         : scene->scenario.table.consensus.kappa * scene->robots_count() *
+                               core::ToSeconds(scene->period_ns());
+  // Every period is checked before any output exists.
+  for (core::TimeNs p : *periods) {
+    sim::SceneConfig s = *scene;
+    s.scenario.cell.grid.period_ns = p;
+    if (auto e = sim::CompileExperiment(s, sim::Stage::kModel); !e.ok()) {
+      return ReportError(e.error());
+    }
+  }
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
+  std::vector<PeriodRow> rows;
+  Progress progress("qocsim periods", "points");
+  const std::size_t total = 2 * periods->size();
+  for (core::TimeNs p : *periods) {
+    for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
+      auto row = ComputeRow(*scene, p, product, late);
+      if (!row.ok()) return ReportError(row.error());
+      rows.push_back(*row);
+      progress.Update(rows.size(), total);
+    }
+  }
+  const std::string title =
+      fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, {} runs)",
+                  o.scene, scene->robots_count(), product, scene->scenario.table.runs);
+  for (auto st : {outputs->Write("periods.csv", PeriodsCsv(rows)),
+                  outputs->Write("periods.svg",
+                                 render::RenderSvg(PeriodsFigure(
+                                     rows, title, scene->scenario.table.consensus.unstable_auc)))}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
+  std::printf("wrote %s/periods.csv, periods.svg (%zu points)\n", o.out.c_str(), rows.size());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterPeriodsCommand(CLI::App& app) {
+  auto o = std::make_shared<PeriodsOptions>();
+  app.add_option("scene", o->scene, "Scene with network.link: measured")->required();
+  app.add_option("--periods", o->periods, "Control periods, comma-separated")
+      ->capture_default_str();
+  app.add_option("--gain-product", o->gain_product,
+                 "kappa N tau kept at every period (0: the scene's)")
+      ->capture_default_str();
+  app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
+  app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  AddForceFlag(app, o->force);
+  return [o] { return RunPeriods(*o); };
+}
+
+}  // namespace qocsim::app
