@@ -279,7 +279,11 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   const double interval = r_.frames.size() > 1 ? r_.frames[1].t - r_.frames[0].t : 0;
   std::vector<std::string> lines;
   lines.push_back(o_.label.empty() ? (r_.scene.empty() ? "recorded run" : r_.scene) : o_.label);
-  if (r_.format >= 2) {
+  const bool slots = r_.link == "slots";
+  if (r_.format >= 2 && !slots) {
+    lines.push_back(fmt::format("{} robots, model {}, {} link, late commands: {}", r_.robots,
+                                r_.model, r_.link, r_.late_command));
+  } else if (r_.format >= 2) {
     lines.push_back(fmt::format("{} robots, model {}, scheme {} ({} rule), slots {}", r_.robots,
                                 r_.model, r_.scheme, r_.rule, r_.pattern));
   } else {
@@ -392,7 +396,9 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
     text(heading, bx0, sy0 + 15 * u, small);
     float lx = bx0 + text_width_(heading, small);
     const std::pair<Rgb, const char*> keys[] = {
-        {kUplink, ""}, {kLate, " late (backhaul)"}, {kDownlink, " DL"}};
+        {kUplink, ""},
+        {kLate, r_.link == "slots" ? " late (backhaul)" : " late (loop)"},
+        {kDownlink, " DL"}};
     for (const auto& [c, name] : keys) {
       if (*name)
         text(name, lx + 4 * u, sy0 + 15 * u, small), lx += text_width_(name, small) + 4 * u;
@@ -424,28 +430,35 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   }
   // The period's slots: U and D; the followed robot's planned slots drawn dark.
   const float gx0 = sx1 - slots_w - 6 * u, gx1 = sx1 - 10 * u;
-  const bool has_plan = o_.follow >= 0 && o_.follow < static_cast<int>(r_.ul_slots.size());
-  text(has_plan ? fmt::format("slots of a period, robot {}'s UL/DL dark", o_.follow)
-                : std::string("slots of a period: U uplink, D downlink"),
-       gx0, sy0 + 15 * u, small);
-  const float slot_w = (gx1 - gx0) / static_cast<float>(r_.pattern.size());
-  auto mine = [&](const std::vector<std::vector<int>>& plan, int j) {
-    return has_plan && std::count(plan[o_.follow].begin(), plan[o_.follow].end(), j) > 0;
-  };
-  for (std::size_t j = 0; j < r_.pattern.size(); ++j) {
-    const bool up = r_.pattern[j] == 'U';
-    Rgb c = up ? kUplink : kDownlink;
-    const bool used = mine(up ? r_.ul_slots : r_.dl_slots, static_cast<int>(j));
-    if (has_plan && !used) c = {0.5f + 0.5f * c.r, 0.5f + 0.5f * c.g, 0.5f + 0.5f * c.b};
-    if (used) c = {0.6f * c.r, 0.6f * c.g, 0.6f * c.b};
-    const float x0 = gx0 + slot_w * j + 1, x1 = gx0 + slot_w * (j + 1) - 1;
-    s.rects.push_back({x0, by0, x1, by1, c});
-    if (slot_w > 9 * u) {
-      text(up ? "U" : "D", (x0 + x1) / 2, by1 - 6 * u, small - 1, kPaper, Anchor::kCentre);
+  if (!slots) {  // per-packet delays: no slot plan to show
+    text(fmt::format("{} link: delays drawn per packet, no slot plan", r_.link), gx0, sy0 + 15 * u,
+         small);
+    text(fmt::format("period {:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u,
+         small - 1, kGrey, Anchor::kRight);
+  } else {
+    const bool has_plan = o_.follow >= 0 && o_.follow < static_cast<int>(r_.ul_slots.size());
+    text(has_plan ? fmt::format("slots of a period, robot {}'s UL/DL dark", o_.follow)
+                  : std::string("slots of a period: U uplink, D downlink"),
+         gx0, sy0 + 15 * u, small);
+    const float slot_w = (gx1 - gx0) / static_cast<float>(r_.pattern.size());
+    auto mine = [&](const std::vector<std::vector<int>>& plan, int j) {
+      return has_plan && std::count(plan[o_.follow].begin(), plan[o_.follow].end(), j) > 0;
+    };
+    for (std::size_t j = 0; j < r_.pattern.size(); ++j) {
+      const bool up = r_.pattern[j] == 'U';
+      Rgb c = up ? kUplink : kDownlink;
+      const bool used = mine(up ? r_.ul_slots : r_.dl_slots, static_cast<int>(j));
+      if (has_plan && !used) c = {0.5f + 0.5f * c.r, 0.5f + 0.5f * c.g, 0.5f + 0.5f * c.b};
+      if (used) c = {0.6f * c.r, 0.6f * c.g, 0.6f * c.b};
+      const float x0 = gx0 + slot_w * j + 1, x1 = gx0 + slot_w * (j + 1) - 1;
+      s.rects.push_back({x0, by0, x1, by1, c});
+      if (slot_w > 9 * u) {
+        text(up ? "U" : "D", (x0 + x1) / 2, by1 - 6 * u, small - 1, kPaper, Anchor::kCentre);
+      }
     }
+    text(fmt::format("{:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u, small - 1,
+         kGrey, Anchor::kRight);
   }
-  text(fmt::format("{:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u, small - 1,
-       kGrey, Anchor::kRight);
   // Scale bar on the floor, in front of the view's target; `view` is the half-height the camera
   // shows there [m].
   const double view = render::MetresPerPixel(s.camera, h_) * h_ / 2;

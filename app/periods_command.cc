@@ -92,16 +92,25 @@ std::string PeriodsCsv(const std::vector<PeriodRow>& rows) {
 render::Figure PeriodsFigure(const std::vector<PeriodRow>& rows, const std::string& title,
                              double unstable_auc) {
   render::Panel auc{fmt::format("fleet AUC (above {} s: unstable)", unstable_auc),
-                    "control period tau [ms]", "fleet AUC [s]", true, {}};
-  render::Panel shares{"what became of the commands", "control period tau [ms]",
-                       "share of loops", false, {}};
+                    "control period tau [ms]",
+                    "fleet AUC [s]",
+                    true,
+                    {}};
+  render::Panel shares{
+      "what became of the commands", "control period tau [ms]", "share of loops", false, {}};
   render::Series perfect{"perfect network", {}, {}, {}, {}, "", true, true};
   for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
-    render::Series s{fmt::format("measured, {}", control::ToString(late)), {}, {}, {}, {}, "",
-                     false, true};
-    render::Series share{late == control::LateCommand::kDrop ? "late, discarded (drop)"
-                                                             : "late, applied (if newer)",
-                         {}, {}, {}, {}, "", false, true};
+    render::Series s{
+        fmt::format("measured, {}", control::ToString(late)), {}, {}, {}, {}, "", false, true};
+    render::Series share{
+        late == control::LateCommand::kDrop ? "late, discarded (drop)" : "late, applied (if newer)",
+        {},
+        {},
+        {},
+        {},
+        "",
+        false,
+        true};
     for (const PeriodRow& r : rows) {
       if (r.late != late) continue;
       const double x = core::ToMs(r.period_ns);
@@ -111,7 +120,8 @@ render::Figure PeriodsFigure(const std::vector<PeriodRow>& rows, const std::stri
       share.x.push_back(x);
       share.y.push_back(late == control::LateCommand::kDrop ? r.measured.late_share
                                                             : r.measured.applied_late_share);
-      if (late == control::LateCommand::kDrop) perfect.x.push_back(x), perfect.y.push_back(r.perfect_auc);
+      if (late == control::LateCommand::kDrop)
+        perfect.x.push_back(x), perfect.y.push_back(r.perfect_auc);
     }
     auc.series.push_back(s);
     shares.series.push_back(share);
@@ -141,12 +151,13 @@ int RunPeriods(const PeriodsOptions& o) {
   auto periods = ParsePeriods(o.periods, slot);
   if (!periods.ok()) return ReportError(periods.error());
   if (o.gain_product < 0 || !std::isfinite(o.gain_product)) {
-    return ReportError(core::BadInput("must be > 0 (0: the scene's kappa N tau)", "--gain-product"));
+    return ReportError(
+        core::BadInput("must be > 0 (0: the scene's kappa N tau)", "--gain-product"));
   }
-  const double product =
-      o.gain_product > 0 ? o.gain_product
-                         : scene->scenario.table.consensus.kappa * scene->robots_count() *
-                               core::ToSeconds(scene->period_ns());
+  const double product = o.gain_product > 0
+                             ? o.gain_product
+                             : scene->scenario.table.consensus.kappa * scene->robots_count() *
+                                   core::ToSeconds(scene->period_ns());
   // Every period is checked before any output exists.
   for (core::TimeNs p : *periods) {
     sim::SceneConfig s = *scene;
@@ -171,10 +182,11 @@ int RunPeriods(const PeriodsOptions& o) {
   const std::string title =
       fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, {} runs)",
                   o.scene, scene->robots_count(), product, scene->scenario.table.runs);
-  for (auto st : {outputs->Write("periods.csv", PeriodsCsv(rows)),
-                  outputs->Write("periods.svg",
-                                 render::RenderSvg(PeriodsFigure(
-                                     rows, title, scene->scenario.table.consensus.unstable_auc)))}) {
+  for (auto st :
+       {outputs->Write("periods.csv", PeriodsCsv(rows)),
+        outputs->Write("periods.svg",
+                       render::RenderSvg(PeriodsFigure(
+                           rows, title, scene->scenario.table.consensus.unstable_auc)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

@@ -15,9 +15,9 @@
 #include "scheduler/plan_io.h"
 #include "sim/ablation.h"
 #include "sim/experiment.h"
+#include "sim/packet_trace.h"
 #include "sim/recording.h"
 #include "sim/resources.h"
-#include "sim/packet_trace.h"
 #include "sim/run_io.h"
 
 namespace qocsim::app {
@@ -109,8 +109,7 @@ int RunScene(const RunOptions& o) {
     const auto frames = static_cast<std::size_t>(scene->horizon_ns() / frame_interval_ns + 1);
     work = core::Combine(work, RenderWork(frames, scene->robots_count(), o.video));
   }
-  if (auto st = core::CheckResources(work, o.force, scene->Where("simulation.horizon"));
-      !st.ok()) {
+  if (auto st = core::CheckResources(work, o.force, scene->Where("simulation.horizon")); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
@@ -127,7 +126,8 @@ int RunScene(const RunOptions& o) {
           "--trace"));
     }
     if (trace_inside.empty()) {
-      if (auto st = core::CheckOutputFile(o.trace, "--trace"); !st.ok()) return ReportError(st.error());
+      if (auto st = core::CheckOutputFile(o.trace, "--trace"); !st.ok())
+        return ReportError(st.error());
     }
   }
   std::fprintf(stderr, "qocsim run: %s: QoC table%s...\n", o.scene.c_str(),
@@ -136,8 +136,7 @@ int RunScene(const RunOptions& o) {
   run->loop.keep_trace = !o.trace.empty();
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
-  auto result =
-      sim::RunExperiment(*run, scene->robots.model, scene->seed(), frame_interval_ns);
+  auto result = sim::RunExperiment(*run, scene->robots.model, scene->seed(), frame_interval_ns);
   if (!result.ok()) return ReportError(result.error());
   std::optional<sim::ClosedLoopResult> reference;  // the same physics with a perfect network
   if (!o.no_reference) {
@@ -153,12 +152,12 @@ int RunScene(const RunOptions& o) {
     if (!st.ok()) return ReportError(st.error());
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
-  const std::string metrics = sim::MetricsJson(*run, *result, scene->robots.model,
-                                               reference ? &*reference : nullptr);
-  const std::string curves_svg = render::RenderSvg(CurvesFigure(
-      {{sim::ToString(scene->robots.model), curve}},
-      fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
-                  sim::ToString(scene->robots.model))));
+  const std::string metrics =
+      sim::MetricsJson(*run, *result, scene->robots.model, reference ? &*reference : nullptr);
+  const std::string curves_svg = render::RenderSvg(
+      CurvesFigure({{sim::ToString(scene->robots.model), curve}},
+                   fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
+                               sim::ToString(scene->robots.model))));
   const std::string resolved = sim::SceneToYaml(*scene);
   HtmlReport report;
   report.title = fmt::format("qocsim run: {}", o.scene);
@@ -227,9 +226,8 @@ int RunScene(const RunOptions& o) {
       timed ? fmt::format(", {} applied late, {} out of order", f.applied_late, f.out_of_order)
                   .c_str()
             : "",
-      result->collisions,
-      core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9), verdict.c_str(),
-      o.out.c_str());
+      result->collisions, core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
+      verdict.c_str(), o.out.c_str());
   // Written either way; the status says the numbers are not a converging planar fleet's.
   if (result->diverged) return 1;
   return result->physical_fault.empty() ? 0 : kExitPhysicalFault;
@@ -273,7 +271,8 @@ int Ablation(const RunOptions& o) {
   const std::string md = sim::AblationMarkdown(*result);
   for (auto stg :
        {outputs->Write("ablation.csv", sim::AblationCsv(*result)),
-        outputs->Write("ablation.md", md), outputs->Write("ablation.json", sim::AblationJson(*result)),
+        outputs->Write("ablation.md", md),
+        outputs->Write("ablation.json", sim::AblationJson(*result)),
         outputs->Write("ablation.svg", render::RenderSvg(CurvesFigure(
                                            curves, "Disagreement per effect level (seed 1)"))),
         outputs->Write("ablation_network.svg",

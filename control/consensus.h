@@ -74,7 +74,7 @@ struct ConsensusConfig {
   LateCommand late_command = LateCommand::kDrop;  // per-packet delays beyond the period
   core::TimeNs command_deadline_ns = 0;  // from the sampling instant; 0: none (drop: the period)
   double unstable_auc = 1.0;             // AUC above this [s] counts as unstable
-  bool initial_centroid = false;  // x_C = centroid at t=0 instead of t=T
+  bool initial_centroid = false;         // x_C = centroid at t=0 instead of t=T
 };
 
 // Validated config, shared read-only by every run.
@@ -118,7 +118,7 @@ struct RunMetrics {
   // Per-packet delays (control/timed_loop.h): commands discarded as late, applied in a later
   // period, and discarded as older than the one applied.
   std::int64_t commands_late = 0, commands_applied_late = 0, commands_out_of_order = 0;
-  bool diverged = false;           // positions became non-finite or exploded
+  bool diverged = false;  // positions became non-finite or exploded
   double diverged_at = std::numeric_limits<double>::quiet_NaN();  // [s]
 
   // Mean AUC over robots that are not excluded.

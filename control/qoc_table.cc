@@ -170,8 +170,8 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
   auto link = std::make_shared<MeasuredLink>();
   link->backhaul = std::move(backhaul);
   link->q_ul = c.q_ul, link->q_dl = c.q_dl;
-  for (auto [config, law, name] :
-       {std::tuple{&c.uplink, &link->uplink, "uplink"}, {&c.downlink, &link->downlink, "downlink"}}) {
+  for (auto [config, law, name] : {std::tuple{&c.uplink, &link->uplink, "uplink"},
+                                   {&c.downlink, &link->downlink, "downlink"}}) {
     auto made = network::MakeDelayLaw(*config);
     if (!made.ok()) {
       core::Error e = made.error();
@@ -267,7 +267,8 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
   if (std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
     measured = std::move(*link);
   } else {
-    for (auto [config, name] : {std::pair{&c.uplink, "uplink.law"}, {&c.downlink, "downlink.law"}}) {
+    for (auto [config, name] :
+         {std::pair{&c.uplink, "uplink.law"}, {&c.downlink, "downlink.law"}}) {
       if (!QocTableConfig::IsZeroDelay(*config)) {
         return BadInput("is read only by the measured curve: add it to the curves, or drop it",
                         name);

@@ -22,7 +22,7 @@ enum class Curve {
   kDeterministic,  // delay d on the slot grid 0..tau, p = 1
   kReliability,    // d = 0, single-p loop with p from 0 to 1
   kStochastic,     // delay d, p = q_ul * F_back(d) * q_dl (the e2e rule)
-  kGrid,  // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
+  kGrid,      // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
   kMeasured,  // one point: the measured link, UL + D_back + DL drawn per packet (Monte-Carlo)
 };
 
@@ -105,8 +105,8 @@ struct TableRow {
 
 struct QocTable {
   std::vector<TableRow> rows;
-  double auc_max = 0.0;  // largest stable mean AUC of the table
-  std::string backhaul;  // the delay law, described
+  double auc_max = 0.0;          // largest stable mean AUC of the table
+  std::string backhaul;          // the delay law, described
   std::string uplink, downlink;  // the measured link's laws, described (curve measured)
 };
 

@@ -11,11 +11,13 @@
 namespace qocsim::control {
 namespace {
 
-constexpr core::EnumName<CommandFate> kFateNames[] = {
-    {CommandFate::kUplinkLost, "uplink_lost"}, {CommandFate::kDownlinkLost, "downlink_lost"},
-    {CommandFate::kLate, "late"},              {CommandFate::kOutOfOrder, "out_of_order"},
-    {CommandFate::kApplied, "applied"},        {CommandFate::kAppliedLate, "applied_late"},
-    {CommandFate::kInFlight, "in_flight"}};
+constexpr core::EnumName<CommandFate> kFateNames[] = {{CommandFate::kUplinkLost, "uplink_lost"},
+                                                      {CommandFate::kDownlinkLost, "downlink_lost"},
+                                                      {CommandFate::kLate, "late"},
+                                                      {CommandFate::kOutOfOrder, "out_of_order"},
+                                                      {CommandFate::kApplied, "applied"},
+                                                      {CommandFate::kAppliedLate, "applied_late"},
+                                                      {CommandFate::kInFlight, "in_flight"}};
 
 constexpr core::TimeNs kNever = std::numeric_limits<core::TimeNs>::max();
 

@@ -3,14 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstring>
-#include <optional>
-#include <string_view>
-#include <utility>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <numeric>
+#include <optional>
 #include <sstream>
+#include <string_view>
+#include <utility>
 
 #include "core/enum_names.h"
 #include "core/input_file.h"
@@ -127,7 +127,8 @@ class ShiftedGammaLaw final : public DelayLaw {
 // A measured law: piecewise uniform over bins [lower, upper), or atoms at per-packet samples.
 class EmpiricalLaw final : public DelayLaw {
  public:
-  EmpiricalLaw(std::string source, DelayHistogram h) : source_(std::move(source)), h_(std::move(h)) {
+  EmpiricalLaw(std::string source, DelayHistogram h)
+      : source_(std::move(source)), h_(std::move(h)) {
     double running = 0.0;
     const double total = std::accumulate(h_.weight.begin(), h_.weight.end(), 0.0);
     for (double w : h_.weight) cumulative_.push_back((running += w) / total);
@@ -206,9 +207,9 @@ class HistogramReader {
   // A bin [lo, hi) in seconds with weight w, read at `line`.
   core::Status AddBin(double lo, double hi, double w, int line) {
     if (!(lo >= 0.0) || !std::isfinite(hi) || !(hi > lo)) {
-      return BadInput(fmt::format("bin [{:.9g}, {:.9g}) s: need 0 <= lower < upper, finite", lo,
-                                  hi),
-                      Where(line));
+      return BadInput(
+          fmt::format("bin [{:.9g}, {:.9g}) s: need 0 <= lower < upper, finite", lo, hi),
+          Where(line));
     }
     if (!h_.lower.empty() && lo < h_.upper.back() * (1 - 1e-12)) {
       return BadInput(fmt::format("bin [{:.9g}, {:.9g}) s starts before the previous one ends "
@@ -287,9 +288,8 @@ std::optional<std::vector<double>> ParseRow(std::string_view line, std::size_t c
 
 bool StartsNumeric(std::string_view line) {
   const std::size_t k = line.find_first_not_of(" \t");
-  return k != std::string_view::npos &&
-         (std::isdigit(static_cast<unsigned char>(line[k])) || line[k] == '.' || line[k] == '-' ||
-          line[k] == '+');
+  return k != std::string_view::npos && (std::isdigit(static_cast<unsigned char>(line[k])) ||
+                                         line[k] == '.' || line[k] == '-' || line[k] == '+');
 }
 
 std::size_t Columns(std::string_view line) {
@@ -350,9 +350,8 @@ core::Result<double> GivenUnit(const std::string& path, HistogramFormat format, 
 core::Result<DelayHistogram> ReadBinsCsv(const std::string& path, const std::string& text,
                                          TimeUnit unit) {
   if (unit != TimeUnit::kUnset && unit != TimeUnit::kMs) {
-    return BadInput(fmt::format("a bins_csv file is in ms (its header says so), not {}",
-                                ToString(unit)),
-                    path);
+    return BadInput(
+        fmt::format("a bins_csv file is in ms (its header says so), not {}", ToString(unit)), path);
   }
   HistogramReader r(path);
   bool header_seen = false;
@@ -550,9 +549,7 @@ double DelayHistogram::Mean() const {
   return moment / total;
 }
 
-double DelayHistogram::Quantile(double q) const {
-  return EmpiricalLaw("", *this).Quantile(q);
-}
+double DelayHistogram::Quantile(double q) const { return EmpiricalLaw("", *this).Quantile(q); }
 
 core::Result<DelayHistogram> ReadDelayHistogram(const std::string& path, HistogramFormat format,
                                                 TimeUnit unit) {
@@ -661,9 +658,12 @@ core::Result<DelayLawKind> ParseDelayLawKind(const std::string& text) {
 }
 namespace {
 constexpr core::EnumName<HistogramFormat> kFormatNames[] = {
-    {HistogramFormat::kAuto, "auto"},          {HistogramFormat::kBinsCsv, "bins_csv"},
-    {HistogramFormat::kTwoColumn, "two_column"}, {HistogramFormat::kOmnetXml, "omnet_xml"},
-    {HistogramFormat::kCountsCsv, "counts_csv"}, {HistogramFormat::kSamples, "samples"}};
+    {HistogramFormat::kAuto, "auto"},
+    {HistogramFormat::kBinsCsv, "bins_csv"},
+    {HistogramFormat::kTwoColumn, "two_column"},
+    {HistogramFormat::kOmnetXml, "omnet_xml"},
+    {HistogramFormat::kCountsCsv, "counts_csv"},
+    {HistogramFormat::kSamples, "samples"}};
 }  // namespace
 const char* ToString(HistogramFormat format) { return core::NameOf(kFormatNames, format); }
 core::Result<HistogramFormat> ParseHistogramFormat(const std::string& text) {

@@ -377,7 +377,8 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
   auto model = control::ConsensusModel::Make(c);
   if (!model.ok()) return model.error();
   if (su.replay) {
-    const std::int64_t periods = (c.horizon_ns - c.sample_offset_ns + c.period_ns - 1) / c.period_ns;
+    const std::int64_t periods =
+        (c.horizon_ns - c.sample_offset_ns + c.period_ns - 1) / c.period_ns;
     if (static_cast<std::int64_t>(su.replay->size()) < periods * n) {
       return core::BadInput(fmt::format("the trace has {} loops; the run needs {} periods x {} "
                                         "robots",

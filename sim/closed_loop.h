@@ -91,7 +91,7 @@ struct ClosedLoopResult {
   double wall_s = 0;
   long physics_steps = 0;
   std::vector<Frame> frames;
-  std::vector<agv::Wheel> wheels;            // the model's, in the chassis frame (for drawing)
+  std::vector<agv::Wheel> wheels;           // the model's, in the chassis frame (for drawing)
   std::vector<PeriodLosses> period_losses;  // per period, from the first sample on
   std::vector<control::LoopRecord> trace;   // every loop, when asked (per-packet delays)
 };

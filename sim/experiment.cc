@@ -212,6 +212,17 @@ core::Status CompileModel(Experiment& e) {
   });
   if (!model.ok()) return model.error();
   e.model = std::move(*model);
+  if (s.scenario.link == LinkModel::kMeasured) {  // no slot plan: its keys would go unused
+    for (const std::string& key : KeysChangedFromDefaults(s)) {
+      const bool table_key = key == "scheduler.table_runs" || key == "scheduler.table_method" ||
+                             key == "scheduler.normalisation";
+      if ((key.rfind("scheduler.", 0) == 0 && !table_key) || key == "network.reliability_rule") {
+        return s.Fail(key,
+                      "network.link: measured has no slot plan (the scheduler does not apply): "
+                      "drop it, or use network.link: slots");
+      }
+    }
+  }
   const core::TimeNs h = e.model.grid.slot_ns(), dt = s.physics_dt_ns, tau = s.period_ns();
   if (h % dt != 0 && dt % h != 0) {
     return s.Fail("simulation.physics_dt",

@@ -104,9 +104,10 @@ core::Result<std::vector<control::PacketFate>> ReadTrace(const std::string& path
         return core::BadInput("dl_arrival_ns must be an integer or 'lost'", where);
       }
       if (ul < t_sample || edge < ul || (f.dl_ok && dl < edge)) {
-        return core::BadInput("times go backwards: need t_sample <= ul_arrival <= edge_done <= "
-                              "dl_arrival",
-                              where);
+        return core::BadInput(
+            "times go backwards: need t_sample <= ul_arrival <= edge_done <= "
+            "dl_arrival",
+            where);
       }
       f.ul_ns = ul - t_sample, f.back_ns = edge - ul, f.dl_ns = f.dl_ok ? dl - edge : 0;
     }

@@ -39,6 +39,10 @@ Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoo
   r.model = ToString(model);
   r.scheme = scheduler::ToString(run.scene.scenario.scheme);
   r.rule = scheduler::ToString(run.scene.scenario.rule);
+  if (run.scene.scenario.PerPacketDelays()) {
+    r.link = run.scene.scenario.trace.empty() ? "measured" : "trace";
+    r.late_command = control::ToString(run.scene.scenario.table.consensus.late_command);
+  }
   r.lookahead = setup.agv.lookahead;
   r.wheels = result.wheels;
   for (const scheduler::RobotPlan& p : run.plan.robots) {
@@ -96,6 +100,8 @@ std::string RecordingJson(const Recording& r) {
   j["model"] = r.model;
   j["scheme"] = r.scheme;
   j["reliability_rule"] = r.rule;
+  j["link"] = r.link;
+  j["late_command"] = r.late_command;
   j["lookahead_m"] = r.lookahead;
   nlohmann::ordered_json wheels = nlohmann::ordered_json::array();
   for (const agv::Wheel& w : r.wheels) wheels.push_back({w.x, w.y, w.z, w.radius, w.width});
@@ -165,6 +171,13 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       r.model = j.at("model").get<std::string>();
       r.scheme = j.at("scheme").get<std::string>();
       r.rule = j.at("reliability_rule").get<std::string>();
+      if (j.contains("link")) {  // written since per-packet delays; slots before
+        r.link = j.at("link").get<std::string>();
+        r.late_command = j.value("late_command", "");
+        if (r.link != "slots" && r.link != "measured" && r.link != "trace") {
+          return core::BadInput("link: must be slots, measured or trace", meta_path);
+        }
+      }
       r.lookahead = j.at("lookahead_m").get<double>();
       for (const auto& w : j.at("wheels_m")) {
         r.wheels.push_back({w.at(0).get<double>(), w.at(1).get<double>(), w.at(2).get<double>(),

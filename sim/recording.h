@@ -30,8 +30,11 @@ struct Recording {
   int robots = 0;
   // Format 2 (empty or 0 in format 1 recordings).
   std::string scene, model, scheme, rule;  // what the frames are labelled with
-  double lookahead = 0;                    // [m]
-  std::vector<agv::Wheel> wheels;          // in the chassis frame
+  // How commands travelled: slots (a slot plan), measured (per-packet delays), trace (replayed);
+  // "late_command" the policy for per-packet delays.
+  std::string link = "slots", late_command;
+  double lookahead = 0;                              // [m]
+  std::vector<agv::Wheel> wheels;                    // in the chassis frame
   std::vector<std::vector<int>> ul_slots, dl_slots;  // per robot, the plan's slots
   std::vector<PeriodLosses> period_losses;           // per period from the first sample
 

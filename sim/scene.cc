@@ -95,9 +95,10 @@ void SceneFields(A& a, SceneConfig& s) {
                 [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
             "the backhaul deadline: alloc (d_alloc) | e2e (d_e2e)");
     a.Section("backhaul", [&] { network::Fields(a, sc.table.backhaul); });
-    a.Field("link", sc.link,
-            f::Choice<LinkModel>({{"slots", LinkModel::kSlots}, {"measured", LinkModel::kMeasured}}),
-            "slots (TDD grid and slot plan) | measured (UL, DL delays drawn per packet, no plan)");
+    a.Field(
+        "link", sc.link,
+        f::Choice<LinkModel>({{"slots", LinkModel::kSlots}, {"measured", LinkModel::kMeasured}}),
+        "slots (TDD grid and slot plan) | measured (UL, DL delays drawn per packet, no plan)");
     a.Section("uplink", [&] { network::Fields(a, sc.table.uplink); });
     a.Section("downlink", [&] { network::Fields(a, sc.table.downlink); });
     a.Field("trace", sc.trace, f::Path(),
@@ -162,8 +163,9 @@ class YamlReader {
       // A file named in the scene is relative to the scene; one given with --set, to the
       // working directory, as any command-line path.
       if (kind.path && !into.empty() && !std::filesystem::path(into).is_absolute()) {
-        into = overridden_.count(field) ? std::filesystem::absolute(into).string()
-                                        : (std::filesystem::path(file_).parent_path() / into).string();
+        into = overridden_.count(field)
+                   ? std::filesystem::absolute(into).string()
+                   : (std::filesystem::path(file_).parent_path() / into).string();
       }
     }
   }
@@ -421,6 +423,19 @@ std::string SceneKeys() {
   KeyLister lister;
   SceneFields(lister, defaults);
   return lister.Take();
+}
+
+std::vector<std::string> KeysChangedFromDefaults(const SceneConfig& scene) {
+  SceneConfig copy = scene;
+  KeyLister lister;
+  SceneFields(lister, copy);
+  std::istringstream given(lister.Take()), defaults(SceneKeys());
+  std::vector<std::string> changed;
+  for (std::string a, b; std::getline(given, a) && std::getline(defaults, b);) {
+    const std::string key = a.substr(0, a.find('\t'));
+    if (a != b) changed.push_back(key);
+  }
+  return changed;
 }
 
 }  // namespace qocsim::sim

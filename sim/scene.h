@@ -72,5 +72,7 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
 std::string SceneToYaml(const SceneConfig& scene);
 // Every scene key with its default and meaning, one per line: key<TAB>default<TAB>meaning.
 std::string SceneKeys();
+// The keys whose value differs from the default, in field order.
+std::vector<std::string> KeysChangedFromDefaults(const SceneConfig& scene);
 
 }  // namespace qocsim::sim

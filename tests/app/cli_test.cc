@@ -1,8 +1,5 @@
 // The qocsim binary end to end: exit codes, messages, outputs.
 #include <gtest/gtest.h>
-
-#include "render/image.h"
-#include "tests/app/qocsim_process.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +13,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
+
+#include "render/image.h"
+#include "tests/app/qocsim_process.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -398,10 +398,11 @@ TEST(Cli, TheRecordingHoldsTheBodyPoseAndFormatOneStillRenders) {
   }
   EXPECT_EQ(rows, 8 * 11);
   const std::string meta = ReadFile(dir / "recording.json");
-  std::ofstream(dir / "recording.json") << std::regex_replace(meta, std::regex("\"format\": 2,"), "");
+  std::ofstream(dir / "recording.json")
+      << std::regex_replace(meta, std::regex("\"format\": 2,"), "");
   std::ofstream(dir / "trajectory.csv") << v1;
-  const Outcome old = Qocsim("render " + dir.string() + " --size 160x90 --frames " +
-                             (dir / "old").string());
+  const Outcome old =
+      Qocsim("render " + dir.string() + " --size 160x90 --frames " + (dir / "old").string());
   EXPECT_EQ(old.code, 0) << old.output;
   EXPECT_TRUE(fs::exists(dir / "old" / "frame_00010.png"));
 }
@@ -413,13 +414,14 @@ TEST(Cli, CompareDrawsPanelsOnTheSamePacketDraws) {
   const fs::path dir = FreshDir("qocsim_cli_compare");
   const Outcome o = Qocsim("compare " + scene.string() +
                            " --panel 'ideal: robots.model=ideal' --panel 'rigid: ' --fps 10 "
-                           "--size 640x180 --out " + dir.string() + " --frames " +
-                           (dir / "frames").string());
+                           "--size 640x180 --out " +
+                           dir.string() + " --frames " + (dir / "frames").string());
   ASSERT_EQ(o.code, 0) << o.output;
   const auto j = nlohmann::json::parse(ReadFile(dir / "compare.json"));
   ASSERT_EQ(j["panels"].size(), 2u);
   EXPECT_EQ(j["panels"][0]["loops_lost"], j["panels"][1]["loops_lost"]);
-  EXPECT_LT(j["panels"][0]["fleet_auc_s"].get<double>(), j["panels"][1]["fleet_auc_s"].get<double>());
+  EXPECT_LT(j["panels"][0]["fleet_auc_s"].get<double>(),
+            j["panels"][1]["fleet_auc_s"].get<double>());
   EXPECT_TRUE(fs::exists(dir / "panel_2" / "trajectory.csv"));
   const auto frame = qocsim::render::ReadPng((dir / "frames" / "frame_00005.png").string());
   ASSERT_TRUE(frame.ok());
@@ -427,7 +429,8 @@ TEST(Cli, CompareDrawsPanelsOnTheSamePacketDraws) {
   const fs::path refused = dir.string() + "_refused";
   const Outcome bad = Qocsim("compare " + scene.string() +
                              " --panel 'eight: ' --panel 'nine: robots.count=9' --size 640x180 "
-                             "--frames " + refused.string());
+                             "--frames " +
+                             refused.string());
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--panel"), std::string::npos) << bad.output;
   EXPECT_NE(bad.output.find("robots"), std::string::npos) << bad.output;
@@ -499,7 +502,8 @@ namespace {
 // The shipped measured scene end to end: its trace, replayed through network.trace, drives the
 // same robots byte for byte, and the resolved scene runs again to the same numbers.
 TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
-  const std::string scene = std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
+  const std::string scene =
+      std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
   const std::string sets =
       " --set simulation.horizon=0.5s --set controller.late_command=apply_if_newer";
   const fs::path a = FreshDir("qocsim_cli_measured_a"), b = FreshDir("qocsim_cli_measured_b");
@@ -515,9 +519,9 @@ TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
             "robot,period,t_sample_ns,ul_arrival_ns,edge_done_ns,dl_arrival_ns,command");
   EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 1 + 80 * 50);
   EXPECT_NE(trace.find(",applied_late\n"), std::string::npos);
-  const auto replay = Qocsim("run " + scene + sets + " --set network.trace=" +
-                             (a / "trace.csv").string() + " --out " + b.string() + " --trace " +
-                             b_trace.string());
+  const auto replay =
+      Qocsim("run " + scene + sets + " --set network.trace=" + (a / "trace.csv").string() +
+             " --out " + b.string() + " --trace " + b_trace.string());
   ASSERT_EQ(replay.code, 0) << replay.output;
   EXPECT_EQ(ReadFile(b_trace), trace);
   EXPECT_EQ(ReadFile(b / "curves.csv"), ReadFile(a / "curves.csv"));
@@ -528,6 +532,9 @@ TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
   EXPECT_EQ(ma["fleet"], mb["fleet"]);
   EXPECT_EQ(ma["robots"], mb["robots"]);
   EXPECT_GT(ma["fleet"]["applied_late"].get<long>(), 80 * 50 / 2);
+  const auto rec = nlohmann::json::parse(ReadFile(a / "recording.json"));
+  EXPECT_EQ(rec["link"], "measured");  // frames say so instead of drawing a slot plan
+  EXPECT_EQ(rec["late_command"], "apply_if_newer");
   const fs::path c = FreshDir("qocsim_cli_measured_c");
   ASSERT_EQ(Qocsim("run " + (a / "scene.resolved.yaml").string() + " --out " + c.string()).code, 0);
   EXPECT_EQ(ReadFile(c / "curves.csv"), ReadFile(a / "curves.csv"));
@@ -536,7 +543,8 @@ TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
 // The measured point of the scene's table, and the period sweep: at the paper's gain the 10 ms
 // loop is unstable, at 20 ms both policies converge (the loop of 13.9 ms fits).
 TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
-  const std::string scene = std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
+  const std::string scene =
+      std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
   const std::string small = " --set scheduler.table_runs=20 --set simulation.horizon=1s";
   const fs::path t = FreshDir("qocsim_cli_measured_table");
   ASSERT_EQ(Qocsim("table --scene " + scene + small + " --out " + t.string()).code, 0);
@@ -544,12 +552,14 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   const std::size_t row = csv.find("\nmeasured,13.89");
   ASSERT_NE(row, std::string::npos) << csv;
   EXPECT_NE(csv.find(",0.9801,", row), std::string::npos);  // p = q_ul q_dl
-  const auto exact = Qocsim("table --scene " + scene + " --set scheduler.table_method=exact --out " +
-                            FreshDir("qocsim_cli_measured_exact").string());
+  const auto exact =
+      Qocsim("table --scene " + scene + " --set scheduler.table_method=exact --out " +
+             FreshDir("qocsim_cli_measured_exact").string());
   EXPECT_EQ(exact.code, 2);
   EXPECT_NE(exact.output.find("does not cover per-packet delays"), std::string::npos);
   const fs::path p = FreshDir("qocsim_cli_measured_periods");
-  ASSERT_EQ(Qocsim("periods " + scene + small + " --periods 10ms,20ms --out " + p.string()).code, 0);
+  ASSERT_EQ(Qocsim("periods " + scene + small + " --periods 10ms,20ms --out " + p.string()).code,
+            0);
   std::istringstream rows(ReadFile(p / "periods.csv"));
   std::string line;
   std::getline(rows, line);

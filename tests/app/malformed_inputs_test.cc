@@ -4,8 +4,6 @@
 // message names what is wrong (the flag, the key with its file:line, or the file), and that
 // nothing was written: no output directory, no file beside the inputs.
 #include <gtest/gtest.h>
-
-#include "tests/app/qocsim_process.h"
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -18,6 +16,7 @@
 #include <sstream>
 
 #include "sim/scene.h"
+#include "tests/app/qocsim_process.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -60,9 +59,8 @@ const char* kTrajectory =
     "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,1,1,0,0\n0,1,-1,-1,0,0\n0.1,0,0.5,0.5,0,0\n"
     "0.1,1,-0.5,-0.5,0,1\n";
 // Format 2: the body pose columns, labels, wheels, plan slots and period losses.
-const std::string kRecording2 =
-    std::string("{\"format\": 2, ") + (kRecording + 1) +
-    "";  // completed below (the closing brace replaced)
+const std::string kRecording2 = std::string("{\"format\": 2, ") + (kRecording + 1) +
+                                "";  // completed below (the closing brace replaced)
 const std::string kRecording2Fields =
     ", \"scene\": \"s\", \"model\": \"wheeled\", \"scheme\": \"max_qoc\", "
     "\"reliability_rule\": \"alloc\", \"lookahead_m\": 0.3, "
@@ -107,7 +105,8 @@ void AddSceneKeyCases(std::vector<BadInput>& cases) {
     for (std::size_t d = 0; d < parts.size(); ++d) {
       yaml += std::string(2 * d, ' ') + parts[d] + (d + 1 < parts.size() ? ":\n" : ": {x: 1}\n");
     }
-    cases.push_back({"scene_" + Identifier(key), "run {dir}/scene.yaml --out {out}",
+    cases.push_back({"scene_" + Identifier(key),
+                     "run {dir}/scene.yaml --out {out}",
                      {{"scene.yaml", yaml}},
                      "scene.yaml:" + std::to_string(parts.size()) + ": " + key});
     std::string needs;  // what makes the key read at all
@@ -188,22 +187,30 @@ void AddFileCases(std::vector<BadInput>& cases) {
       "empirical\n    histogram: u.txt\n";
   auto up = [&](const std::string& name, const std::string& extra, const std::string& file,
                 const std::string& expect) {
-    cases.push_back({"measured_" + name, run, {{"scene.yaml", measured + extra}, {"u.txt", file}},
-                     expect});
+    cases.push_back(
+        {"measured_" + name, run, {{"scene.yaml", measured + extra}, {"u.txt", file}}, expect});
   };
   up("no_unit", "", "1 0.5\n2 0\n", "set unit");
   up("unsorted_two_column", "    unit: ms\n", "3 0.5\n1 0.5\n2 0\n", "{dir}/u.txt:1");
   up("last_row_not_closing", "    unit: ms\n", "1 0.5\n2 0.5\n", "{dir}/u.txt:2");
   up("nan_sample", "    unit: ms\n    format: samples\n", "1\nnan\n", "{dir}/u.txt:2");
   up("negative_sample", "    unit: ms\n    format: samples\n", "1\n-2\n", "{dir}/u.txt:2");
-  up("xml_unknown_unit", "", "<histogram><bin low=\"1ms\">1</bin><bin low=\"2m\">0</bin>"
-     "</histogram>", "unknown time unit");
+  up("xml_unknown_unit", "",
+     "<histogram><bin low=\"1ms\">1</bin><bin low=\"2m\">0</bin>"
+     "</histogram>",
+     "unknown time unit");
   up("counts_three_columns", "    unit: us\n    format: counts_csv\n", "h\n1,0,2\n",
      "{dir}/u.txt:2");
   up("fifo", "    unit: ms\n", kFifo, "{dir}/u.txt");
   up("unknown_format", "    unit: ms\n    format: pcap\n", "1 1\n2 0\n", "network.uplink.format");
   up("unknown_unit", "    unit: minutes\n", "1 1\n2 0\n", "network.uplink.unit");
-  cases.push_back({"uplink_on_a_slot_scene", run,
+  cases.push_back({"scheme_on_a_measured_scene",
+                   run,
+                   {{"scene.yaml",
+                     "robots:\n  count: 2\nscheduler:\n  scheme: 2\nnetwork:\n  link: measured\n"}},
+                   "scheduler.scheme: network.link: measured has no slot plan"});
+  cases.push_back({"uplink_on_a_slot_scene",
+                   run,
                    {{"scene.yaml", scene("network:\n  uplink:\n    law: constant\n    mean: "
                                          "5ms\n")}},
                    "network.uplink"});
@@ -218,8 +225,7 @@ void AddFileCases(std::vector<BadInput>& cases) {
   const std::string th =
       "robot,period,t_sample_ns,ul_arrival_ns,edge_done_ns,dl_arrival_ns,command\n";
   auto trace = [&](const std::string& name, const std::string& rows, const std::string& expect) {
-    cases.push_back(
-        {"trace_" + name, run, {{"scene.yaml", trace_scene}, {"t.csv", rows}}, expect});
+    cases.push_back({"trace_" + name, run, {{"scene.yaml", trace_scene}, {"t.csv", rows}}, expect});
   };
   const std::string ok0 = "0,0,0,1000,2000,3000,applied\n1,0,0,1000,2000,3000,applied\n";
   trace("no_header", ok0, "{dir}/t.csv:1");
@@ -267,7 +273,8 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    {{"scene.yaml", std::regex_replace(kScene, std::regex("  square: 4\n"),
                                                       "  layout: csv\n  csv: none.csv\n")}},
                    "none.csv"});
-  cases.push_back({"layout_csv_without_layout", run,
+  cases.push_back({"layout_csv_without_layout",
+                   run,
                    {{"scene.yaml", scene("").replace(0, 8, "robots:\n  csv: pts.csv\n")},
                     {"pts.csv", "0,0\n1,1\n2,2\n3,3\n"}},
                    "robots.csv"});
@@ -298,10 +305,12 @@ void AddFileCases(std::vector<BadInput>& cases) {
   cases.push_back({"scenefile_missing", "run {dir}/none.yaml --out {out}", {}, "none.yaml"});
   cases.push_back({"scenefile_a_directory", "run {dir} --out {out}", {}, "{dir}"});
   cases.push_back({"scenefile_dev_zero", "validate /dev/zero", {}, "/dev/zero"});
-  cases.push_back({"set_without_equals", "run {dir}/scene.yaml --set robots.count --out {out}",
+  cases.push_back({"set_without_equals",
+                   "run {dir}/scene.yaml --set robots.count --out {out}",
                    {{"scene.yaml", kScene}},
                    "--set"});
-  cases.push_back({"set_empty_key_part", "run {dir}/scene.yaml --set robots..count=4 --out {out}",
+  cases.push_back({"set_empty_key_part",
+                   "run {dir}/scene.yaml --set robots..count=4 --out {out}",
                    {{"scene.yaml", kScene}},
                    "--set robots..count"});
 
@@ -334,7 +343,8 @@ void AddFileCases(std::vector<BadInput>& cases) {
       "trajectory.csv:6");
   rec("robot_out_of_order", kRecording,
       "t_s,robot,x_m,y_m,yaw_rad,lost\n0,1,1,1,0,0\n0,0,-1,-1,0,0\n", "trajectory.csv:2");
-  rec("cut_frame", meta_with("\"frames\": 2", "\"frames\": 3"), std::string(kTrajectory) + "0.2,0,0,0,0,0\n", "last frame");
+  rec("cut_frame", meta_with("\"frames\": 2", "\"frames\": 3"),
+      std::string(kTrajectory) + "0.2,0,0,0,0,0\n", "last frame");
   rec("nan_position", kRecording, "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,nan,1,0,0\n0,1,1,1,0,0\n",
       "trajectory.csv:2");
   rec("extra_column", kRecording, "t_s,robot,x_m,y_m,yaw_rad,lost\n0,0,1,1,0,0,9\n0,1,1,1,0,0\n",
@@ -353,8 +363,8 @@ void AddFileCases(std::vector<BadInput>& cases) {
   rec("v2_unknown_model", v2_with("wheeled", "warp"), kTrajectory2, "model");
   rec("v2_slot_outside_period", v2_with("\\[\\[3\\]", "[[99]"), kTrajectory2, "dl_slots");
   rec("v2_negative_wheel", v2_with("0.1, 0.06", "-0.1, 0.06"), kTrajectory2, "wheels_m");
-  rec("v2_losses_above_robots", v2_with("\"late\": \\[0, 0\\]", "\"late\": [0, 9]"),
-      kTrajectory2, "period_losses");
+  rec("v2_losses_above_robots", v2_with("\"late\": \\[0, 0\\]", "\"late\": [0, 9]"), kTrajectory2,
+      "period_losses");
   rec("v2_losses_ragged", v2_with("\"late\": \\[0, 0\\]", "\"late\": [0]"), kTrajectory2,
       "period_losses");
   auto view = [&](const std::string& name, const std::string& flags, const std::string& expect,
@@ -375,8 +385,9 @@ void AddFileCases(std::vector<BadInput>& cases) {
   view("camera_path_header", "--camera-path {dir}/path.csv", "path.csv:1",
        {{"path.csv", "t,x,y\n0,0,0\n"}});
   view("camera_path_time_back", "--camera-path {dir}/path.csv", "path.csv:3",
-       {{"path.csv", "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg\n1,0,0,10,0,45\n"
-                     "0.5,0,0,10,0,45\n"}});
+       {{"path.csv",
+         "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg\n1,0,0,10,0,45\n"
+         "0.5,0,0,10,0,45\n"}});
   view("camera_path_below_floor", "--camera-path {dir}/path.csv", "path.csv:2",
        {{"path.csv", "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg\n0,0,0,10,0,-5\n"}});
   view("ideal_size_zero", "--ideal-size 0", "--ideal-size");
@@ -384,11 +395,11 @@ void AddFileCases(std::vector<BadInput>& cases) {
 
   auto mesh = [&](const std::string& name, const std::string& file, const std::string& text,
                   const std::string& expect) {
-    cases.push_back({"mesh_" + name,
-                     "run {dir}/scene.yaml --video {out}/v.mp4 --mesh {dir}/" + file +
-                         " --out {out}",
-                     {{"scene.yaml", kScene}, {file, text}},
-                     expect});
+    cases.push_back(
+        {"mesh_" + name,
+         "run {dir}/scene.yaml --video {out}/v.mp4 --mesh {dir}/" + file + " --out {out}",
+         {{"scene.yaml", kScene}, {file, text}},
+         expect});
   };
   mesh("empty_obj", "agv.obj", "", "--mesh");
   mesh("nan_vertex", "agv.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--mesh");
@@ -404,10 +415,12 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    {{"scene.yaml", kScene}},
                    "--mesh"});
 
-  cases.push_back({"out_holds_foreign_files", "table --curve deterministic --out {dir}/mine",
+  cases.push_back({"out_holds_foreign_files",
+                   "table --curve deterministic --out {dir}/mine",
                    {{"mine/thesis.tex", "my thesis"}},
                    "did not write"});
-  cases.push_back({"out_is_a_file", "table --curve deterministic --out {dir}/f",
+  cases.push_back({"out_is_a_file",
+                   "table --curve deterministic --out {dir}/f",
                    {{"f", "a file"}},
                    "not a directory"});
   cases.push_back({"out_is_empty", "table --curve deterministic --out ''", {}, "--out"});
@@ -424,9 +437,8 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    "run {dir}/scene.yaml --out {out} --video {out}",
                    {{"scene.yaml", kScene}},
                    "--video"});
-  cases.push_back({"schedule_out_is_a_directory", "schedule --out {dir}/d",
-                   {{"d/keep", "x"}},
-                   "--out"});
+  cases.push_back(
+      {"schedule_out_is_a_directory", "schedule --out {dir}/d", {{"d/keep", "x"}}, "--out"});
 
   // Numbers that would wrap or saturate, and resource bounds.
   const std::vector<std::pair<std::string, std::string>> numbers{
@@ -454,8 +466,10 @@ void AddFileCases(std::vector<BadInput>& cases) {
       {"run {dir}/scene.yaml --size 99999x99999 --video {out}/v.mp4 --out {out}", "--size"},
   };
   for (const auto& [args, expect] : numbers) {
-    cases.push_back({"number_" + Identifier(args.substr(0, args.find(" --out"))), args,
-                     {{"scene.yaml", kScene}}, expect});
+    cases.push_back({"number_" + Identifier(args.substr(0, args.find(" --out"))),
+                     args,
+                     {{"scene.yaml", kScene}},
+                     expect});
   }
 }
 
@@ -490,7 +504,8 @@ TEST_P(Malformed, ExitsTwoNamingTheProblemAndWritesNothing) {
   EXPECT_EQ(o.code, 2) << args << "\n" << o.output;
   const std::string expect = Substitute(c.expect, dir);
   EXPECT_NE(o.output.find(expect), std::string::npos)
-      << args << "\nexpected to mention: " << expect << "\n" << o.output;
+      << args << "\nexpected to mention: " << expect << "\n"
+      << o.output;
   EXPECT_NE(o.output.find("qocsim: error: "), std::string::npos) << o.output;
   EXPECT_EQ(o.output.find("terminate called"), std::string::npos) << o.output;
   // Nothing written: exactly the inputs are in the case's directory.
@@ -514,9 +529,9 @@ TEST(MalformedCatalogue, CoversEveryReaderWithAtLeast150Inputs) {
   for (const auto& c : cases) EXPECT_TRUE(names.insert(c.name).second) << "twice: " << c.name;
   for (const char* reader : {"scene_", "set_", "flag_", "histogram_", "layout_", "scenefile_",
                              "recording_", "mesh_", "out_", "number_"}) {
-    EXPECT_TRUE(std::any_of(cases.begin(), cases.end(),
-                            [&](const BadInput& c) { return c.name.rfind(reader, 0) == 0; }))
-        << reader;
+    EXPECT_TRUE(std::any_of(cases.begin(), cases.end(), [&](const BadInput& c) {
+      return c.name.rfind(reader, 0) == 0;
+    })) << reader;
   }
 }
 

@@ -22,7 +22,9 @@ ConsensusConfig TwoRobots(LateCommand late, core::TimeNs deadline = 0) {
   return c;
 }
 
-PacketFate Loop(core::TimeNs total_ns) { return {true, total_ns / 2, 0, true, total_ns - total_ns / 2}; }
+PacketFate Loop(core::TimeNs total_ns) {
+  return {true, total_ns / 2, 0, true, total_ns - total_ns / 2};
+}
 
 struct Fixture {
   explicit Fixture(const ConsensusConfig& c)

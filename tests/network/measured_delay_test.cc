@@ -43,8 +43,8 @@ constexpr double kMean = 2.625e-3, kMedian = 2.0e-3 + 2.0e-3 / 3.0;
 TEST(MeasuredDelay, EveryFormatReadsTheSameHistogram) {
   const auto bins = Read(Write("a.csv", "lower_ms,upper_ms,weight\n1,2,1\n2,4,3\n"),
                          HistogramFormat::kAuto, TimeUnit::kUnset);
-  const auto two = Read(Write("b.csv", "1.0\t0.25\n2.0\t0.75\n4.0\t0\n"), HistogramFormat::kAuto,
-                        TimeUnit::kMs);
+  const auto two =
+      Read(Write("b.csv", "1.0\t0.25\n2.0\t0.75\n4.0\t0\n"), HistogramFormat::kAuto, TimeUnit::kMs);
   const auto xml = Read(Write("c.xml",
                               "<histogram>\n  <bin low=\"1ms\">10</bin>\n  <bin low=\"2000us\">30"
                               "</bin>\n  <bin low=\"0.004s\">0</bin>\n</histogram>\n"),
@@ -63,8 +63,8 @@ TEST(MeasuredDelay, EveryFormatReadsTheSameHistogram) {
 }
 
 TEST(MeasuredDelay, SamplesAreAtomsWithTheirOwnMeanAndQuantiles) {
-  const auto h = Read(Write("s.txt", "delay_us\n300\n100\n200\n400\n"), HistogramFormat::kAuto,
-                      TimeUnit::kUs);
+  const auto h =
+      Read(Write("s.txt", "delay_us\n300\n100\n200\n400\n"), HistogramFormat::kAuto, TimeUnit::kUs);
   EXPECT_NEAR(h.Mean(), 250e-6, 1e-18);
   EXPECT_DOUBLE_EQ(h.Quantile(0.1), 100e-6);
   EXPECT_DOUBLE_EQ(h.Quantile(0.6), 300e-6);
@@ -90,8 +90,8 @@ TEST(MeasuredDelay, TheShippedFiveGDataHasItsPublishedMomentsAndQuantiles) {
        {Case{"5G-midband-Uplink_PD-Wireless-5G-2a.csv", 6.46985, 0.103, 6.378, 9.880},
         Case{"5G-midband-Downlink_PD-Wireless-5G-2a.csv", 5.62464, 0.141, 5.256, 10.755}}) {
     SCOPED_TRACE(c.file);
-    const auto h = Read(kData + "PD-Wireless-5G-2a/raw/" + c.file, HistogramFormat::kTwoColumn,
-                        TimeUnit::kMs);
+    const auto h =
+        Read(kData + "PD-Wireless-5G-2a/raw/" + c.file, HistogramFormat::kTwoColumn, TimeUnit::kMs);
     EXPECT_EQ(h.lower.size(), 100u);
     EXPECT_NEAR(h.Mean() * 1e3, c.atom_mean_ms + c.bin_ms / 2, 1e-4);
     for (auto [q, bin] : {std::pair{0.5, c.p50_bin_ms}, std::pair{0.99, c.p99_bin_ms}}) {
@@ -101,8 +101,9 @@ TEST(MeasuredDelay, TheShippedFiveGDataHasItsPublishedMomentsAndQuantiles) {
     }
   }
   // The FIFO response times: 59147 samples in 49 bins from 826.9 us, mean 1675.9 us.
-  const auto fifo = Read(kData + "ProcessingDelayDistribution2/raw/"
-                                 "cloud_application_latency_histogram_fifo.csv",
+  const auto fifo = Read(kData +
+                             "ProcessingDelayDistribution2/raw/"
+                             "cloud_application_latency_histogram_fifo.csv",
                          HistogramFormat::kAuto, TimeUnit::kUs);
   EXPECT_EQ(fifo.lower.size(), 49u);
   EXPECT_NEAR(fifo.lower.front(), 826.884e-6, 1e-12);
@@ -156,8 +157,8 @@ TEST(MeasuredDelay, MalformedFilesNameTheLineAndTheProblem) {
       {"0.001\n-0.002\n", F::kSamples, U::kS, ":2: delay"},
       {"<histogram><bin low=\"1\">3</bin><bin low=\"2ms\">0</bin></histogram>", F::kOmnetXml,
        U::kUnset, "has no unit"},
-      {"<histogram><bin low=\"1ms\">3</bin><bin low=\"2parsecs\">0</bin></histogram>",
-       F::kOmnetXml, U::kUnset, "unknown time unit"},
+      {"<histogram><bin low=\"1ms\">3</bin><bin low=\"2parsecs\">0</bin></histogram>", F::kOmnetXml,
+       U::kUnset, "unknown time unit"},
       {"<histogram><bin low=\"1ms\">3</bin>", F::kOmnetXml, U::kUnset, "not closed"},
       {"h,,l,u,\n5,0,1000\n", F::kCountsCsv, U::kUs, ":2: expected at least four columns"},
       {"lower_ms,upper_ms,weight\n1,2,1\n", F::kAuto, U::kUs, "is in ms"},

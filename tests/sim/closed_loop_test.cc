@@ -273,8 +273,8 @@ TEST(ClosedLoop, MeasuredLinkIdealEqualsTheTimedMonteCarlo) {
     const auto r = RunClosedLoop(s, a);
     ASSERT_TRUE(r.ok());
     const auto model = control::ConsensusModel::Make(s.consensus);
-    const control::RunMetrics m = control::SimulateTimedRun(
-        *model, {&s.initial, &s.offsets, &s.loops}, *s.measured, b);
+    const control::RunMetrics m =
+        control::SimulateTimedRun(*model, {&s.initial, &s.offsets, &s.loops}, *s.measured, b);
     long late_count = 0, applied_late = 0, out_of_order = 0;
     for (int i = 0; i < 16; ++i) {
       EXPECT_EQ(r->robots[i].auc, m.robots[i].auc) << i;
@@ -323,8 +323,8 @@ TEST(ClosedLoop, ATraceReplayedIsTheRunThatRecordedIt) {
     for (std::size_t k = 0; k < recorded->trace.size(); ++k) {
       EXPECT_EQ(again->trace[k].command, recorded->trace[k].command) << k;
     }
-    replay.replay = std::make_shared<std::vector<control::PacketFate>>(fates->begin(),
-                                                                       fates->end() - 1);
+    replay.replay =
+        std::make_shared<std::vector<control::PacketFate>>(fates->begin(), fates->end() - 1);
     EXPECT_FALSE(RunClosedLoop(replay, b).ok());  // one loop short
   }
 }
