@@ -76,6 +76,27 @@ render::Figure AblationNetworkFigure(const sim::AblationResult& r) {
   return fig;
 }
 
+// A trace inside --out must not replace one of the run's own files, the video or the frames.
+core::Status CheckTraceInside(const std::filesystem::path& staged, const core::OutputDir& out,
+                              const VideoOptions& video) {
+  const std::filesystem::path rel = staged.lexically_relative(out.staging());
+  for (const char* own : {"trajectory.csv", "recording.json", "metrics.json", "curves.csv",
+                          "plan.json", "scene.resolved.yaml", "curves.svg", "report.html"}) {
+    if (rel == own) {
+      return core::BadInput(fmt::format("would replace the run's own {}: give another name", own),
+                            "--trace");
+    }
+  }
+  const bool is_video = !video.video.empty() && staged == out.StagedPath(video.video);
+  const std::string frames =
+      video.frames_dir.empty() ? "" : out.StagedPath(video.frames_dir).string();
+  const bool in_frames = !frames.empty() && staged.string().rfind(frames, 0) == 0;
+  if (rel.empty() || rel == "." || is_video || in_frames) {
+    return core::BadInput("is the output directory, the video or inside the frames", "--trace");
+  }
+  return core::Ok{};
+}
+
 struct RunOptions {
   std::string scene, out = "out/run";
   std::vector<std::string> set;
@@ -128,6 +149,8 @@ int RunScene(const RunOptions& o) {
     if (trace_inside.empty()) {
       if (auto st = core::CheckOutputFile(o.trace, "--trace"); !st.ok())
         return ReportError(st.error());
+    } else if (auto st = CheckTraceInside(trace_inside, *outputs, o.video); !st.ok()) {
+      return ReportError(st.error());
     }
   }
   std::fprintf(stderr, "qocsim run: %s: QoC table%s...\n", o.scene.c_str(),
@@ -184,9 +207,8 @@ int RunScene(const RunOptions& o) {
   }
   const std::string trace_csv = o.trace.empty() ? "" : sim::TraceCsv(result->trace);
   if (!trace_inside.empty()) {
-    if (auto st = core::WriteFileAtomically(trace_inside, trace_csv); !st.ok()) {
-      return ReportError(st.error());
-    }
+    const std::string name = trace_inside.lexically_relative(outputs->staging()).string();
+    if (auto st = outputs->Write(name, trace_csv); !st.ok()) return ReportError(st.error());
   }
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());

@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(table_bench table_bench.cc)
 target_link_libraries(table_bench PRIVATE qocsim_control benchmark::benchmark)
+target_compile_definitions(table_bench PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(scheduler_scaling scheduler_scaling.cc)
 target_link_libraries(scheduler_scaling PRIVATE qocsim_sim)
 add_executable(physics_bench physics_bench.cc)

@@ -34,6 +34,52 @@ BENCHMARK_CAPTURE(BM_Run, stochastic_3ms,
     ->Arg(80)
     ->Arg(1000);
 
+// The per-packet (timed) kernel on the same work as deterministic_3ms above: a constant loop of
+// 3 ms (1 + 1 + 1 ms), which gives the same numbers (tests/control/timed_loop_test.cc); its
+// ratio to deterministic_3ms is the cost of drawing and queueing every packet. `measured_5g` is
+// the shipped 5G data (loop 13.9 ms, apply_if_newer).
+void BM_TimedRun(benchmark::State& state, bool measured) {
+  control::ConsensusConfig c;
+  c.robots = static_cast<int>(state.range(0));
+  c.kappa = 1.0 / (c.robots * 0.010);
+  c.late_command = control::LateCommand::kApplyIfNewer;
+  const auto model = *control::ConsensusModel::Make(c);
+  core::RandomStream layout(1, {});
+  const auto initial = control::UniformSquareLayout(c.robots, 20.0, layout);
+  const std::vector<control::LoopParams> loops{control::LoopParams::SingleP(0, 1.0)};
+  auto law = [](network::DelayLawConfig d) { return *network::MakeDelayLaw(d); };
+  network::DelayLawConfig one_ms;
+  one_ms.kind = network::DelayLawKind::kConstant;
+  one_ms.mean_ns = 1'000'000;
+  control::MeasuredLink link{law(one_ms), law(one_ms), law(one_ms), 1.0, 1.0};
+  if (measured) {
+    const std::string data = std::string(QOCSIM_SOURCE_DIR) + "/assets/data/deterministic6g/";
+    network::DelayLawConfig d;
+    d.kind = network::DelayLawKind::kEmpirical;
+    d.unit = network::TimeUnit::kMs;
+    d.histogram_csv = data + "PD-Wireless-5G-2a/raw/5G-midband-Uplink_PD-Wireless-5G-2a.csv";
+    link.uplink = law(d);
+    d.histogram_csv = data + "PD-Wireless-5G-2a/raw/5G-midband-Downlink_PD-Wireless-5G-2a.csv";
+    link.downlink = law(d);
+    d.unit = network::TimeUnit::kUs;
+    d.histogram_csv =
+        data + "ProcessingDelayDistribution2/raw/cloud_application_latency_histogram_fifo.csv";
+    link.backhaul = law(d);
+    link.q_ul = link.q_dl = 0.99;
+  }
+  std::uint64_t run = 0;
+  for (auto _ : state) {
+    core::RandomLanes rng(1, {run++});
+    benchmark::DoNotOptimize(
+        control::SimulateTimedRun(model, {&initial, nullptr, &loops}, link, rng));
+  }
+  const double robot_periods = static_cast<double>(state.iterations()) * c.robots * 200;
+  state.counters["time_per_robot_period"] =
+      benchmark::Counter(robot_periods, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_CAPTURE(BM_TimedRun, constant_3ms, false)->Arg(80)->Arg(1000);
+BENCHMARK_CAPTURE(BM_TimedRun, measured_5g, true)->Arg(80)->Arg(1000);
+
 // The paper-size table (deterministic, reliability and stochastic curves on the 0.5 ms grid,
 // N = 80, T = 2 s, 63 points) on one core, by the exact method and by qocsim's own Monte-Carlo
 // with 1000 runs: the same points in one run, so their ratio is the exact method's speed-up.

@@ -204,6 +204,16 @@ void AddFileCases(std::vector<BadInput>& cases) {
   up("fifo", "    unit: ms\n", kFifo, "{dir}/u.txt");
   up("unknown_format", "    unit: ms\n    format: pcap\n", "1 1\n2 0\n", "network.uplink.format");
   up("unknown_unit", "    unit: minutes\n", "1 1\n2 0\n", "network.uplink.unit");
+  const std::string tiny_measured =
+      "robots:\n  count: 2\nnetwork:\n  link: measured\nsimulation:\n  horizon: 0.05s\n";
+  cases.push_back({"trace_replaces_metrics",
+                   "run {dir}/scene.yaml --out {out} --trace {out}/metrics.json",
+                   {{"scene.yaml", tiny_measured}},
+                   "--trace: would replace the run's own metrics.json"});
+  cases.push_back({"trace_is_the_output_directory",
+                   "run {dir}/scene.yaml --out {out} --trace {out}",
+                   {{"scene.yaml", tiny_measured}},
+                   "--trace"});
   cases.push_back({"scheme_on_a_measured_scene",
                    run,
                    {{"scene.yaml",
