@@ -8,6 +8,8 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/curves_figure.h"
+#include "app/html_report.h"
 #include "app/video_output.h"
 #include "core/atomic_file.h"
 #include "sim/experiment.h"
@@ -127,6 +129,7 @@ int Compare(const CompareOptions& o) {
   auto video = VideoTargets::Prepare(o.video, &*outputs);
   if (!video.ok()) return ReportError(video.error());
   std::vector<sim::Recording> recordings;
+  std::vector<std::pair<std::string, sim::DisagreementCurve>> curves;
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
   const std::string name = std::filesystem::path(o.scene).stem().string();
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -144,6 +147,7 @@ int Compare(const CompareOptions& o) {
       if (!st.ok()) return ReportError(st.error());
     }
     const sim::FleetSummary f = sim::Summarise(*result);
+    curves.emplace_back(specs[k].label, sim::DisagreementCurves(*result));
     summary.push_back({{"label", specs[k].label},
                        {"directory", dir},
                        {"set", specs[k].set},
@@ -157,14 +161,22 @@ int Compare(const CompareOptions& o) {
                        {"diverged", result->diverged},
                        {"physical_fault", result->physical_fault}});
   }
-  if (auto st =
-          outputs->Write("compare.json", nlohmann::ordered_json{{"scene", o.scene},
-                                                                {"seed", runs.front().scene.seed()},
-                                                                {"panels", summary}}
-                                                 .dump(2) +
-                                             "\n");
-      !st.ok()) {
-    return ReportError(st.error());
+  const nlohmann::ordered_json doc{
+      {"scene", o.scene}, {"seed", runs.front().scene.seed()}, {"panels", summary}};
+  // report.html: the panels' metrics, their disagreement curves on one plot, the video.
+  const std::string curves_svg = render::RenderSvg(
+      CurvesFigure(curves, fmt::format("{}: {} panels on the same seed", o.scene, runs.size())));
+  HtmlReport report;
+  report.title = fmt::format("qocsim compare: {}", o.scene);
+  report.command_line = CommandLine();
+  report.seed = std::to_string(runs.front().scene.seed());
+  report.metrics = doc;
+  report.figures = {{"Mean disagreement of each panel (curves.svg)", curves_svg}};
+  report.video = ReportVideoPath(*outputs, o.video.video);
+  for (auto st : {outputs->Write("compare.json", doc.dump(2) + "\n"),
+                  outputs->Write("curves.svg", curves_svg),
+                  outputs->Write("report.html", RenderHtmlReport(report))}) {
+    if (!st.ok()) return ReportError(st.error());
   }
   std::vector<Panel> panels;
   for (std::size_t k = 0; k < recordings.size(); ++k) {

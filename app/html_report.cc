@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "render/plot.h"
 
 namespace qocsim::app {
@@ -116,6 +118,13 @@ dl.run dt {{ font-weight: bold; float: left; width: 9em; }} dl.run dd {{ margin-
   }
   out += "</body></html>\n";
   return out;
+}
+
+std::string ReportVideoPath(const core::OutputDir& out, const std::string& video) {
+  if (video.empty()) return "";
+  const auto inside = out.StagedPath(video);
+  return inside.empty() ? std::filesystem::absolute(video).string()
+                        : std::filesystem::relative(inside, out.staging()).string();
 }
 
 }  // namespace qocsim::app

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/atomic_file.h"
+
 namespace qocsim::app {
 
 struct HtmlReport {
@@ -20,6 +22,10 @@ struct HtmlReport {
 };
 
 std::string RenderHtmlReport(const HtmlReport& report);
+
+// Where a report in `out` finds `video`: relative to it when the video is inside the output
+// directory, else the absolute path; empty without a video.
+std::string ReportVideoPath(const core::OutputDir& out, const std::string& video);
 
 // The process's command line, for the record (quoted where a shell would need it).
 void SetCommandLine(std::string command_line);

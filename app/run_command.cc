@@ -8,6 +8,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/curves_figure.h"
 #include "app/html_report.h"
 #include "app/video_output.h"
 #include "core/atomic_file.h"
@@ -22,26 +23,6 @@
 
 namespace qocsim::app {
 namespace {
-
-render::Figure CurvesFigure(
-    const std::vector<std::pair<std::string, sim::DisagreementCurve>>& curves,
-    const std::string& title) {
-  render::Figure fig;
-  fig.title = title;
-  render::Panel panel{"disagreement |x_i - r_i - x_C|", "time [s]", "|delta| [m]", true, {}};
-  for (const auto& [name, c] : curves) {
-    render::Series s{name + " mean", c.t, c.mean, {}, {}, "", false, false};
-    panel.series.push_back(s);
-    if (curves.size() == 1) {
-      panel.series.push_back({"p50", c.t, c.p50, {}, {}, "", true, false});
-      panel.series.push_back({"p90", c.t, c.p90, {}, {}, "", true, false});
-      panel.series.push_back({"max", c.t, c.max, {}, {}, "", true, false});
-    }
-  }
-  fig.panels.push_back(panel);
-  fig.panel_width = 760;
-  return fig;
-}
 
 // The ablation's network effect: per level, the fleet AUC with a perfect network and with the
 // scene's, with their 95% CIs over seeds; and Q_net.
@@ -188,12 +169,7 @@ int RunScene(const RunOptions& o) {
   report.seed = std::to_string(scene->seed());
   report.metrics = nlohmann::ordered_json::parse(metrics);
   report.figures = {{"Disagreement |delta_i(t)| of every robot (curves.csv)", curves_svg}};
-  const auto video_inside = outputs->StagedPath(o.video.video);
-  if (!o.video.video.empty()) {  // relative to the report when inside --out, else as given
-    report.video = video_inside.empty()
-                       ? std::filesystem::absolute(o.video.video).string()
-                       : std::filesystem::relative(video_inside, outputs->staging()).string();
-  }
+  report.video = ReportVideoPath(*outputs, o.video.video);
   report.text_title = "Resolved scene (scene.resolved.yaml)";
   report.text = resolved;
   for (auto st :

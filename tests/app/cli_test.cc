@@ -423,6 +423,9 @@ TEST(Cli, CompareDrawsPanelsOnTheSamePacketDraws) {
   EXPECT_LT(j["panels"][0]["fleet_auc_s"].get<double>(),
             j["panels"][1]["fleet_auc_s"].get<double>());
   EXPECT_TRUE(fs::exists(dir / "panel_2" / "trajectory.csv"));
+  const std::string report = ReadFile(dir / "report.html");  // both panels' metrics and curves
+  EXPECT_NE(report.find("<svg"), std::string::npos);
+  EXPECT_NE(report.find(j["panels"][1]["label"].get<std::string>()), std::string::npos);
   const auto frame = qocsim::render::ReadPng((dir / "frames" / "frame_00005.png").string());
   ASSERT_TRUE(frame.ok());
   EXPECT_EQ(frame->width, 640);
