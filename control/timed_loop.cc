@@ -24,7 +24,8 @@ constexpr core::TimeNs kNever = std::numeric_limits<core::TimeNs>::max();
 // A uniform on [0, 1) moved into (0, 1) for the quantile functions.
 double Open(double u) { return u + 0x1.0p-54; }
 
-core::TimeNs ToNs(double seconds) { return std::llround(seconds * 1e9); }
+// Delays are >= 0 (every law's support is), so rounding is one addition and a truncation.
+core::TimeNs ToNs(double seconds) { return static_cast<core::TimeNs>(seconds * 1e9 + 0.5); }
 
 }  // namespace
 
@@ -99,7 +100,14 @@ void TimedLoops::Send(const RunState& s, std::int64_t k, core::TimeNs t_k_ns,
       SetFate(record, CommandFate::kLate);
       continue;
     }
-    pending_[i].push_back({t_k_ns + f.loop_ns(), k, s.ux[i], s.uy[i], record});
+    // Kept in arrival order; equal arrivals by period, so the newer one is applied last.
+    std::vector<Pending>& queue = pending_[i];
+    const Pending p{t_k_ns + f.loop_ns(), k, s.ux[i], s.uy[i], record};
+    const auto at =
+        std::upper_bound(queue.begin(), queue.end(), p, [](const Pending& a, const Pending& b) {
+          return a.arrival_ns != b.arrival_ns ? a.arrival_ns < b.arrival_ns : a.period < b.period;
+        });
+    queue.insert(at, p);
   }
 }
 
@@ -108,17 +116,12 @@ void TimedLoops::SetFate(std::size_t record, CommandFate fate) {
 }
 
 core::TimeNs TimedLoops::NextArrival(int i) const {
-  core::TimeNs next = kNever;
-  for (const Pending& p : pending_[i]) next = std::min(next, p.arrival_ns);
-  return next;
+  return pending_[i].empty() ? kNever : pending_[i].front().arrival_ns;
 }
 
 void TimedLoops::ApplyDue(RunState& s, int i, core::TimeNs t_ns) {
   std::vector<Pending>& queue = pending_[i];
-  // Arrival order; equal arrivals by period, so the newer one wins.
-  std::stable_sort(queue.begin(), queue.end(), [](const Pending& a, const Pending& b) {
-    return a.arrival_ns != b.arrival_ns ? a.arrival_ns < b.arrival_ns : a.period < b.period;
-  });
+  if (queue.empty() || queue.front().arrival_ns > t_ns) return;
   std::size_t done = 0;
   for (; done < queue.size() && queue[done].arrival_ns <= t_ns; ++done) {
     const Pending& p = queue[done];

@@ -133,6 +133,15 @@ class EmpiricalLaw final : public DelayLaw {
     const double total = std::accumulate(h_.weight.begin(), h_.weight.end(), 0.0);
     for (double w : h_.weight) cumulative_.push_back((running += w) / total);
     if (!cumulative_.empty()) cumulative_.back() = 1.0;
+    // A guide table (Chen and Asau): guide_[j] is the first bin whose cumulative weight exceeds
+    // j / size, so a draw starts its search there and scans on average about one bin.
+    guide_.resize(4 * cumulative_.size() + 1);
+    std::size_t b = 0;
+    for (std::size_t j = 0; j < guide_.size(); ++j) {
+      const double at = static_cast<double>(j) / static_cast<double>(guide_.size());
+      while (b + 1 < cumulative_.size() && cumulative_[b] <= at) ++b;
+      guide_[j] = b;
+    }
   }
 
   double Cdf(double d) const override {
@@ -158,8 +167,11 @@ class EmpiricalLaw final : public DelayLaw {
       const auto k = static_cast<std::size_t>(u * static_cast<double>(h_.samples.size()));
       return h_.samples[std::min(k, h_.samples.size() - 1)];
     }
-    const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), u);
-    const std::size_t b = std::min<std::size_t>(it - cumulative_.begin(), h_.lower.size() - 1);
+    // The first bin whose cumulative weight exceeds u (upper_bound), from the guide's start.
+    const auto j = std::min(static_cast<std::size_t>(u * static_cast<double>(guide_.size())),
+                            guide_.size() - 1);
+    std::size_t b = guide_[j];
+    while (b + 1 < cumulative_.size() && cumulative_[b] <= u) ++b;
     const double below = b == 0 ? 0.0 : cumulative_[b - 1];
     const double within = (u - below) / (cumulative_[b] - below);
     return h_.lower[b] + within * (h_.upper[b] - h_.lower[b]);
@@ -176,6 +188,7 @@ class EmpiricalLaw final : public DelayLaw {
   std::string source_;
   DelayHistogram h_;
   std::vector<double> cumulative_;  // cumulative weight at each bin's end
+  std::vector<std::size_t> guide_;  // where the search for a uniform starts (bins only)
 };
 
 constexpr core::EnumName<TimeUnit> kUnitNames[] = {{TimeUnit::kUnset, "unset"},
