@@ -24,8 +24,11 @@ constexpr core::TimeNs kNever = std::numeric_limits<core::TimeNs>::max();
 // A uniform on [0, 1) moved into (0, 1) for the quantile functions.
 double Open(double u) { return u + 0x1.0p-54; }
 
-// Delays are >= 0 (every law's support is), so rounding is one addition and a truncation.
-core::TimeNs ToNs(double seconds) { return static_cast<core::TimeNs>(seconds * 1e9 + 0.5); }
+// Delays are >= 0 (every law's support is), so rounding is one addition and a truncation; a
+// draw beyond a century (a heavy tail's) is held there, far past any horizon, not overflowed.
+core::TimeNs ToNs(double seconds) {
+  return static_cast<core::TimeNs>(std::min(seconds * 1e9 + 0.5, 3.2e18));
+}
 
 }  // namespace
 
