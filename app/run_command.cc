@@ -235,9 +235,15 @@ int Validate(const RunOptions& o) {
   auto run = Compile(o);
   if (!run.ok()) return ReportError(run.error());
   const sim::SceneConfig& scene = run->scene;
-  std::printf("%s: valid (%d robots, model %s, scheme %d, pattern %s)\n", o.scene.c_str(),
-              scene.robots_count(), sim::ToString(scene.robots.model),
-              static_cast<int>(scene.scenario.scheme), scene.scenario.cell.grid.pattern.c_str());
+  const std::string link =
+      scene.scenario.PerPacketDelays()
+          ? fmt::format("{} link, late commands {}",
+                        scene.scenario.trace.empty() ? "measured" : "trace-replay",
+                        control::ToString(scene.scenario.table.consensus.late_command))
+          : fmt::format("scheme {}, pattern {}", static_cast<int>(scene.scenario.scheme),
+                        scene.scenario.cell.grid.pattern);
+  std::printf("%s: valid (%d robots, model %s, %s)\n", o.scene.c_str(), scene.robots_count(),
+              sim::ToString(scene.robots.model), link.c_str());
   return 0;
 }
 
