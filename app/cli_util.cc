@@ -1,9 +1,9 @@
 #include "app/cli_util.h"
 
 #include <fmt/format.h>
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 
@@ -51,9 +51,10 @@ int ReportError(const core::Error& error) {
   return static_cast<int>(error.code);
 }
 
-Progress::Progress(std::string label, std::string unit)
+Progress::Progress(std::string label, std::string unit, std::size_t already)
     : label_(std::move(label)),
       unit_(std::move(unit)),
+      already_(already),
       tty_(::isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
@@ -62,16 +63,24 @@ void Progress::Update(std::size_t done, std::size_t total) {
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const int decile = total ? static_cast<int>(10 * done / total) : 10;
+  std::string eta;
+  if (done > already_ && done < total) {
+    const double left =
+        elapsed / static_cast<double>(done - already_) * static_cast<double>(total - done);
+    eta = left < 120    ? fmt::format(", ETA {:.0f} s", left)
+          : left < 7200 ? fmt::format(", ETA {:.0f} min", left / 60)
+                        : fmt::format(", ETA {:.1f} h", left / 3600);
+  }
   if (tty_) {
     if (done != total && now - last_ < std::chrono::milliseconds(200)) return;
     last_ = now;
-    std::fprintf(stderr, "\r%s: %zu/%zu %s (%d%%, %.1f s)%s", label_.c_str(), done, total,
+    std::fprintf(stderr, "\r%s: %zu/%zu %s (%d%%, %.1f s%s)   %s", label_.c_str(), done, total,
                  unit_.c_str(), total ? static_cast<int>(100 * done / total) : 100, elapsed,
-                 done == total ? "\n" : "");
+                 eta.c_str(), done == total ? "\n" : "");
   } else if (decile != last_decile_) {
     last_decile_ = decile;
-    std::fprintf(stderr, "%s: %zu/%zu %s (%d%%, %.1f s)\n", label_.c_str(), done, total,
-                 unit_.c_str(), decile * 10, elapsed);
+    std::fprintf(stderr, "%s: %zu/%zu %s (%d%%, %.1f s%s)\n", label_.c_str(), done, total,
+                 unit_.c_str(), decile * 10, elapsed, eta.c_str());
   }
 }
 

@@ -39,15 +39,17 @@ core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
 // --force: run work above the resource limits (core/resources.h).
 void AddForceFlag(CLI::App& app, bool& force);
 
-// Rate-limited progress on stderr: a live line on a terminal, a line per 10% otherwise.
+// Rate-limited progress on stderr with an ETA: a live line on a terminal, a line per 10%
+// otherwise. `already` units were done before (a resumed sweep): the ETA counts only this run's.
 class Progress {
  public:
-  Progress(std::string label, std::string unit);
+  Progress(std::string label, std::string unit, std::size_t already = 0);
   void Update(std::size_t done, std::size_t total);
 
  private:
   std::string label_, unit_;
   bool tty_;
+  std::size_t already_;
   int last_decile_ = -1;
   std::chrono::steady_clock::time_point start_, last_;
 };

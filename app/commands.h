@@ -22,5 +22,7 @@ CommandRunner RegisterValidityCommand(CLI::App& app);
 CommandRunner RegisterRenderCommand(CLI::App& app);
 CommandRunner RegisterCompareCommand(CLI::App& app);
 CommandRunner RegisterPeriodsCommand(CLI::App& app);
+CommandRunner RegisterSweepCommand(CLI::App& app);
+CommandRunner RegisterMergeCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -64,6 +64,12 @@ int main(int argc, char** argv) {
   CLI::App* periods = app.add_subcommand(
       "periods", "A measured link's fleet AUC against the control period, both late policies");
   runners[periods] = qocsim::app::RegisterPeriodsCommand(*periods);
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "A sweep spec's points and seeds: locally, one shard, or as a Slurm job array");
+  runners[sweep] = qocsim::app::RegisterSweepCommand(*sweep);
+  CLI::App* merge =
+      app.add_subcommand("merge", "Merge a sweep's shards into the results of one run");
+  runners[merge] = qocsim::app::RegisterMergeCommand(*merge);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

@@ -42,9 +42,9 @@ core::Status UseScene(TableOptions& o) {
     return core::BadInput(fmt::format("{}: {}", o.scene, scene.error().message), "--scene");
   }
   if (!scene.ok()) return scene.error();
-  auto compiled = sim::CompileExperiment(*scene, sim::Stage::kModel);
-  if (!compiled.ok()) return compiled.error();
-  o.config = compiled->model.table.config;
+  auto config = sim::SceneTableConfig(*scene);
+  if (!config.ok()) return config.error();
+  o.config = *config;
   return core::Ok{};
 }
 

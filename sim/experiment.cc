@@ -354,4 +354,12 @@ core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel mod
   return RunClosedLoop(su, rng);
 }
 
+core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene) {
+  auto compiled = CompileExperiment(scene, Stage::kModel);
+  if (!compiled.ok()) return compiled.error();
+  control::QocTableConfig config = compiled->model.table.config;
+  config.backhaul.hi_ns = config.consensus.period_ns;
+  return config;
+}
+
 }  // namespace qocsim::sim

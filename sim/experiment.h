@@ -41,6 +41,10 @@ core::Result<Experiment> CompileExperiment(const SceneConfig& scene, Stage stage
 core::Status CompileTo(Experiment& experiment, Stage stage,
                        const control::ProgressFn& table_progress = {});
 
+// The QoC table of a scene alone (`qocsim table --scene`): its scenario's table, D_back confined
+// to [0, tau] as every table's.
+core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene);
+
 // The closed loop of a compiled experiment with `model` and `seed` (the loop draws from (seed,
 // RUN)); `frame_interval_ns` > 0 records frames.
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, RobotModel model,

@@ -91,12 +91,53 @@ std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
   return out;
 }
 
-std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model,
-                        const ClosedLoopResult* reference) {
+ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
+                          const ClosedLoopResult* reference) {
   const FleetSummary f = Summarise(r);
-  const bool timed = run.scene.scenario.PerPacketDelays();
   const double fleet_auc = FleetAuc(r);
   const double perfect = reference ? FleetAuc(*reference) : std::nan("");
+  return ordered_json(
+      {{"auc_mean", Num(f.auc)},
+       {"fleet_auc", Num(fleet_auc)},
+       // Q_net = the perfect network's fleet AUC / this run's: 1 when the network costs nothing.
+       {"fleet_auc_perfect_network", Num(perfect)},
+       {"q_net", Num(perfect / fleet_auc)},
+       {"qoc_mean", f.qoc},
+       {"energy_mean", Num(f.energy)},
+       {"achieved_energy_mean", Num(f.achieved_energy)},
+       {"peak_speed_mps", f.peak_speed},
+       {"v_max_mps", run.scene.robots.agv.v_max},
+       {"saturation_share", f.saturation},
+       // The bodies against the declared limits and the floor (physics models).
+       {"peak_body_speed_mps", f.peak_body_speed},
+       {"peak_accel_mps2", f.peak_accel},
+       {"a_max_mps2", run.scene.robots.agv.a_max},
+       {"peak_yaw_rate_radps", f.peak_yaw_rate},
+       {"omega_max_radps", run.scene.robots.agv.omega_max},
+       {"max_lift_m", f.max_lift},
+       {"max_penetration_m", f.max_penetration},
+       {"airborne_robot_s", f.airborne_s},
+       {"physical_fault",
+        r.physical_fault.empty() ? ordered_json(nullptr) : ordered_json(r.physical_fault)},
+       {"settling_time_mean_s", Num(f.settling)},
+       {"settled_robots", f.settled},
+       {"unstable_robots", f.unstable},
+       {"packets_sent", f.sent},
+       {"uplink_lost", f.ul_lost},
+       {"late", f.late},
+       {"downlink_lost", f.dl_lost},
+       {"applied_late", f.applied_late},
+       {"out_of_order", f.out_of_order},
+       {"collisions", r.collisions},
+       {"diverged", r.diverged},
+       {"diverged_reason", r.diverged_reason},
+       {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
+       {"physics_steps", r.physics_steps}});
+}
+
+std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model,
+                        const ClosedLoopResult* reference) {
+  const bool timed = run.scene.scenario.PerPacketDelays();
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < r.robots.size(); ++i) {
     const auto& o = r.robots[i];
@@ -132,43 +173,7 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
       {"scene", run.scene.source},
       {"model", ToString(model)},
       {"seed", run.scene.seed()},
-      {"fleet",
-       {{"auc_mean", Num(f.auc)},
-        {"fleet_auc", Num(fleet_auc)},
-        // Q_net = the perfect network's fleet AUC / this run's: 1 when the network costs nothing.
-        {"fleet_auc_perfect_network", Num(perfect)},
-        {"q_net", Num(perfect / fleet_auc)},
-        {"qoc_mean", f.qoc},
-        {"energy_mean", Num(f.energy)},
-        {"achieved_energy_mean", Num(f.achieved_energy)},
-        {"peak_speed_mps", f.peak_speed},
-        {"v_max_mps", run.scene.robots.agv.v_max},
-        {"saturation_share", f.saturation},
-        // The bodies against the declared limits and the floor (physics models).
-        {"peak_body_speed_mps", f.peak_body_speed},
-        {"peak_accel_mps2", f.peak_accel},
-        {"a_max_mps2", run.scene.robots.agv.a_max},
-        {"peak_yaw_rate_radps", f.peak_yaw_rate},
-        {"omega_max_radps", run.scene.robots.agv.omega_max},
-        {"max_lift_m", f.max_lift},
-        {"max_penetration_m", f.max_penetration},
-        {"airborne_robot_s", f.airborne_s},
-        {"physical_fault",
-         r.physical_fault.empty() ? ordered_json(nullptr) : ordered_json(r.physical_fault)},
-        {"settling_time_mean_s", Num(f.settling)},
-        {"settled_robots", f.settled},
-        {"unstable_robots", f.unstable},
-        {"packets_sent", f.sent},
-        {"uplink_lost", f.ul_lost},
-        {"late", f.late},
-        {"downlink_lost", f.dl_lost},
-        {"applied_late", f.applied_late},
-        {"out_of_order", f.out_of_order},
-        {"collisions", r.collisions},
-        {"diverged", r.diverged},
-        {"diverged_reason", r.diverged_reason},
-        {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
-        {"physics_steps", r.physics_steps}}},
+      {"fleet", FleetMetrics(run, r, reference)},
       // The only part that changes from one identical run to the next.
       {"timing", {{"wall_s", r.wall_s}, {"real_time_factor", horizon / std::max(r.wall_s, 1e-9)}}},
       {"link", timed ? (run.scene.scenario.trace.empty() ? "measured" : "trace") : "slots"},

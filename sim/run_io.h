@@ -1,6 +1,7 @@
 #pragma once
 // What `qocsim run` writes of a closed-loop run: the fleet summary, the disagreement curves
 // (curves.csv) and metrics.json with its schema.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ std::string CurvesCsv(const ClosedLoopResult& result, bool per_robot);
 // metrics.json: per robot and for the fleet; the timing block is the only part that changes
 // from one identical run to the next.
 // `reference`: the same run with a perfect network (Q_net), when it was run.
+// The fleet block of metrics.json.
+nlohmann::ordered_json FleetMetrics(const Experiment& experiment, const ClosedLoopResult& result,
+                                    const ClosedLoopResult* reference = nullptr);
 std::string MetricsJson(const Experiment& experiment, const ClosedLoopResult& result,
                         RobotModel model, const ClosedLoopResult* reference = nullptr);
 

@@ -1,0 +1,511 @@
+// qocsim sweep / merge: a sweep spec's work items, locally, as shards, or as a Slurm job array;
+// shards merged into the bytes of one run.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "app/html_report.h"
+#include "app/slurm.h"
+#include "core/atomic_file.h"
+#include "core/input_file.h"
+#include "core/journal.h"
+#include "core/parallel.h"
+#include "sim/sweep.h"
+
+namespace qocsim::app {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+constexpr const char* kShardMarker = ".qocsim-sweep";
+constexpr const char* kSlurmMarker = ".qocsim-slurm";
+
+struct SweepOptions {
+  std::string spec, out, shard;
+  int threads = 0;
+  bool yes = false, slurm = false, submit = false;
+  SlurmOptions slurm_options;
+  std::vector<const CLI::Option*> slurm_only;  // refused without --slurm
+};
+
+// What a shard directory holds besides its journal: which sweep, which items.
+struct ShardIdentity {
+  std::string sweep_id, version, base, command_line;
+  std::size_t shard = 0, shards = 1, first = 0, last = 0, items = 0;
+};
+
+ordered_json ToJson(const ShardIdentity& s) {
+  return {{"format", 1},
+          {"sweep_id", s.sweep_id},
+          {"qocsim_version", s.version},
+          {"base", s.base},
+          {"shard", s.shard},
+          {"shards", s.shards},
+          {"first_item", s.first},
+          {"last_item", s.last},
+          {"items", s.items},
+          {"command_line", s.command_line}};
+}
+
+core::Result<ShardIdentity> ReadIdentity(const fs::path& dir) {
+  const fs::path marker = dir / kShardMarker;
+  std::error_code ec;
+  if (!fs::exists(marker, ec)) {
+    return core::BadInput("is not a qocsim sweep directory (no .qocsim-sweep)", dir.string());
+  }
+  auto text = core::ReadInputFile(marker.string(), core::kMiB, "sweep marker");
+  if (!text.ok()) return text.error();
+  const ordered_json j = ordered_json::parse(*text, nullptr, false);
+  ShardIdentity s;
+  try {
+    s.sweep_id = j.at("sweep_id").get<std::string>();
+    s.version = j.at("qocsim_version").get<std::string>();
+    s.base = j.at("base").get<std::string>();
+    s.command_line = j.at("command_line").get<std::string>();
+    s.shard = j.at("shard").get<std::size_t>();
+    s.shards = j.at("shards").get<std::size_t>();
+    s.first = j.at("first_item").get<std::size_t>();
+    s.last = j.at("last_item").get<std::size_t>();
+    s.items = j.at("items").get<std::size_t>();
+  } catch (const std::exception&) {
+    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
+  }
+  if (s.shards < 1 || s.shard >= s.shards || s.first > s.last || s.last > s.items) {
+    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
+  }
+  return s;
+}
+
+core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto whole = [](const std::string& t, std::size_t& v) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) {
+      return false;
+    }
+    v = std::stoul(t);
+    return true;
+  };
+  std::size_t k = 0, n = 0;
+  if (slash == std::string::npos || !whole(text.substr(0, slash), k) ||
+      !whole(text.substr(slash + 1), n)) {
+    return core::BadInput(fmt::format("'{}' is not K/N (shard K of N, 0 <= K < N)", text),
+                          "--shard");
+  }
+  if (n < 1) return core::BadInput("N must be >= 1", "--shard");
+  if (k >= n)
+    return core::BadInput(fmt::format("K must be below N (0..{}), got {}", n - 1, k), "--shard");
+  return std::make_pair(k, n);
+}
+
+// Creates the shard directory (spec and base copied, the marker written last) or checks that an
+// existing one is this very shard, to resume it.
+core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id,
+                             const sim::SweepSpec& spec) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", "--out");
+    if (fs::exists(dir / kShardMarker, ec)) {
+      auto held = ReadIdentity(dir);
+      if (!held.ok()) return core::BadInput(held.error().message, "--out");
+      if (held->sweep_id != id.sweep_id || held->shard != id.shard || held->shards != id.shards ||
+          held->first != id.first || held->last != id.last) {
+        return core::BadInput(
+            fmt::format("{} holds another sweep or shard (sweep {}, shard {}/{}); this is sweep {} "
+                        "shard {}/{}: give another --out",
+                        dir.string(), held->sweep_id, held->shard, held->shards, id.sweep_id,
+                        id.shard, id.shards),
+            "--out");
+      }
+      return core::Ok{};  // the same shard: resume it
+    }
+    if (!fs::is_empty(dir, ec)) {
+      return core::BadInput(fmt::format("{} is not empty and not a qocsim sweep: give a new "
+                                        "directory",
+                                        dir.string()),
+                            "--out");
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec)
+    return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out");
+  QOCSIM_TRY(core::WriteFileAtomically(dir / "spec.yaml", spec.text));
+  QOCSIM_TRY(core::WriteFileAtomically(dir / "base.yaml", spec.base_text));
+  return core::WriteFileAtomically(dir / kShardMarker, ToJson(id).dump(2) + "\n");
+}
+
+// Where each item's record is, over one or more journals.
+struct RecordIndex {
+  std::vector<fs::path> journals;
+  std::vector<std::pair<int, core::RecordSpan>> at;  // by item; journal -1: missing
+  core::Result<std::string> operator()(std::size_t item) const {
+    const auto& [j, span] = at[item];
+    if (j < 0) return core::RuntimeFailure(fmt::format("item {} has no record", item));
+    return core::ReadRecord(journals[static_cast<std::size_t>(j)], span);
+  }
+};
+
+// Adds a shard's journal to the index; counts its records in [first, last).
+core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t first, std::size_t last,
+                                       RecordIndex& index) {
+  const int j = static_cast<int>(index.journals.size());
+  index.journals.push_back(journal);
+  std::size_t count = 0;
+  std::error_code ec;
+  if (!fs::exists(journal, ec)) return count;
+  QOCSIM_TRY(core::ForEachRecord(
+      journal, [&](std::string_view record, core::RecordSpan span) -> core::Status {
+        auto item = sim::RecordItem(record);
+        if (!item.ok() || *item < first || *item >= last) {
+          return core::BadInput(
+              fmt::format("holds a record that is not one of its items [{}, {})", first, last),
+              journal.string());
+        }
+        if (index.at[*item].first >= 0) {
+          return core::BadInput(fmt::format("item {} is recorded twice", *item), journal.string());
+        }
+        index.at[*item] = {j, span};
+        ++count;
+        return core::Ok{};
+      }));
+  return count;
+}
+
+// The merged files into `out` (an output directory, published whole).
+core::Status WriteResults(const sim::SweepSpec& spec, const RecordIndex& index, const fs::path& out,
+                          const ordered_json& provenance) {
+  auto outputs = core::OutputDir::Open(out);
+  if (!outputs.ok()) return outputs.error();
+  QOCSIM_TRY(
+      sim::WriteSweepResults(spec, index, [&](const std::string& name, const std::string& content) {
+        return outputs->Write(name, content);
+      }));
+  QOCSIM_TRY(outputs->Write("provenance.json", provenance.dump(2) + "\n"));
+  return outputs->Publish();
+}
+
+// Runs the items of `id` not yet in its journal.
+core::Status RunShard(const sim::SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
+                      int threads, RecordIndex& index) {
+  auto journal = core::Journal::Open(dir / "journal.jsonl");
+  if (!journal.ok()) return journal.error();
+  index.at.assign(spec.items(), {-1, {}});
+  auto done = IndexJournal(dir / "journal.jsonl", id.first, id.last, index);
+  if (!done.ok()) return done.error();
+  std::vector<std::size_t> pending;
+  for (std::size_t i = id.first; i < id.last; ++i) {
+    if (index.at[i].first < 0) pending.push_back(i);
+  }
+  const std::size_t total = id.last - id.first;
+  if (*done > 0) {
+    std::fprintf(stderr, "qocsim sweep: resuming: %zu of %zu items already done\n", *done, total);
+  }
+  Progress progress("qocsim sweep", "items", *done);
+  std::mutex mutex;
+  std::optional<core::Error> failure;
+  std::atomic<bool> failed{false};
+  core::ParallelFor(
+      pending.size(), static_cast<unsigned>(threads),
+      [&](std::size_t k) {
+        if (failed) return;
+        const std::size_t item = pending[k];
+        auto record = sim::RunSweepItem(spec, item);
+        std::lock_guard<std::mutex> lock(mutex);
+        core::Status st = record.ok() ? journal->Append(*record) : core::Status(record.error());
+        if (!st.ok() && !failure) {
+          core::Error e = st.error();
+          const auto values = spec.PointValues(item / spec.runs());
+          e.message = fmt::format("{} (item {}, point {}: {})", e.message, item, item / spec.runs(),
+                                  fmt::join(values, ", "));
+          failure = e;
+          failed = true;
+        }
+      },
+      [&](std::size_t n) { progress.Update(*done + n, total); });
+  if (failure) return *failure;
+  // The new records' places, for the merge that follows an unsharded run.
+  index.journals.clear();
+  index.at.assign(spec.items(), {-1, {}});
+  auto all = IndexJournal(dir / "journal.jsonl", id.first, id.last, index);
+  if (!all.ok()) return all.error();
+  return core::Ok{};
+}
+
+std::string SelfPath() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? "qocsim" : self.string();
+}
+
+int Slurm(const SweepOptions& o, const sim::SweepSpec& spec) {
+  if (auto st = CheckSlurmOptions(o.slurm_options, spec.items()); !st.ok())
+    return ReportError(st.error());
+  const fs::path dir = fs::absolute(o.out).lexically_normal();
+  const std::string id = sim::SweepId(spec);
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec))
+      return ReportError(core::BadInput("exists and is not a directory", "--out"));
+    if (fs::exists(dir / kSlurmMarker, ec)) {
+      auto held = core::ReadInputFile((dir / kSlurmMarker).string(), core::kMiB, "slurm marker");
+      if (!held.ok() || held->find(id) == std::string::npos) {
+        return ReportError(core::BadInput(
+            fmt::format("{} holds the scripts of another sweep: give another --out", dir.string()),
+            "--out"));
+      }
+    } else if (!fs::is_empty(dir, ec)) {
+      return ReportError(core::BadInput(
+          fmt::format("{} is not empty and not a qocsim Slurm sweep: give a new directory",
+                      dir.string()),
+          "--out"));
+    }
+  }
+  const std::string spec_path = fs::absolute(o.spec).lexically_normal().string();
+  const SlurmScripts scripts = MakeSlurmScripts(o.slurm_options, SelfPath(), spec_path,
+                                                dir.string(), fs::current_path().string(), id);
+  fs::create_directories(dir / "slurm", ec);
+  fs::create_directories(dir / "shards", ec);
+  if (ec)
+    return ReportError(
+        core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out"));
+  const fs::path array = dir / "slurm" / "array.sbatch", merge = dir / "slurm" / "merge.sbatch";
+  for (auto st : {core::WriteFileAtomically(array, scripts.array),
+                  core::WriteFileAtomically(merge, scripts.merge),
+                  core::WriteFileAtomically(
+                      dir / kSlurmMarker,
+                      ordered_json{{"sweep_id", id}, {"spec", spec_path}}.dump(2) + "\n")}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
+  fs::permissions(array, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  fs::permissions(merge, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  std::printf("wrote %s (%d tasks, %zu work items) and %s\n", array.c_str(),
+              o.slurm_options.array_size, spec.items(), merge.c_str());
+  if (!o.submit) {
+    std::printf(
+        "submit with:\n  jid=$(sbatch --parsable %s)\n  sbatch --dependency=afterok:$jid %s\n"
+        "results: %s/results\n",
+        array.c_str(), merge.c_str(), dir.c_str());
+    return 0;
+  }
+  auto job = SubmitSbatch(array.string(), {});
+  if (!job.ok()) return ReportError(job.error());
+  auto merge_job = SubmitSbatch(merge.string(), {"--dependency=afterok:" + *job});
+  if (!merge_job.ok()) return ReportError(merge_job.error());
+  std::printf(
+      "submitted job array %s (%d tasks) and merge job %s (after all succeed); results: "
+      "%s/results\n",
+      job->c_str(), o.slurm_options.array_size, merge_job->c_str(), dir.c_str());
+  return 0;
+}
+
+int Sweep(const SweepOptions& o) {
+  auto spec = sim::LoadSweepSpec(o.spec);
+  if (!spec.ok()) return ReportError(spec.error());
+  if (spec->points() > spec->max_points && !o.yes) {
+    return ReportError(core::BadInput(
+        fmt::format("the spec makes {} points ({} work items), above max_points {}: pass --yes, or "
+                    "raise max_points in the spec",
+                    spec->points(), spec->items(), spec->max_points),
+        o.spec));
+  }
+  if (o.threads < 0)
+    return ReportError(core::BadInput("must be >= 0 (0: one per core)", "--threads"));
+  if (o.slurm) {
+    if (!o.shard.empty()) {
+      return ReportError(core::BadInput("is set by each Slurm task; not with --slurm", "--shard"));
+    }
+    return Slurm(o, *spec);
+  }
+  for (const CLI::Option* opt : o.slurm_only) {
+    if (opt->count() > 0) return ReportError(core::BadInput("needs --slurm", opt->get_name()));
+  }
+  std::size_t k = 0, n = 1;
+  if (!o.shard.empty()) {
+    auto shard = ParseShard(o.shard);
+    if (!shard.ok()) return ReportError(shard.error());
+    std::tie(k, n) = *shard;
+  }
+  ShardIdentity id;
+  id.sweep_id = sim::SweepId(*spec);
+  id.version = QOCSIM_VERSION;
+  id.base = spec->base;
+  id.command_line = CommandLine();
+  id.shard = k, id.shards = n, id.items = spec->items();
+  if (n == 1) {
+    id.last = spec->items();
+  } else {
+    auto costs = sim::PointCosts(*spec);
+    if (!costs.ok()) return ReportError(costs.error());
+    const sim::ItemRange r = sim::ShardItems(*costs, spec->runs(), k, n);
+    id.first = r.first, id.last = r.last;
+  }
+  const fs::path dir = fs::absolute(o.out).lexically_normal();
+  if (auto st = PrepareShardDir(dir, id, *spec); !st.ok()) return ReportError(st.error());
+  std::fprintf(stderr, "qocsim sweep: %zu points x %zu runs; %s items [%zu, %zu) into %s\n",
+               spec->points(), spec->runs(),
+               n == 1 ? std::string("all").c_str() : fmt::format("shard {}/{}:", k, n).c_str(),
+               id.first, id.last, dir.c_str());
+  RecordIndex index;
+  if (auto st = RunShard(*spec, id, dir, o.threads, index); !st.ok())
+    return ReportError(st.error());
+  if (n > 1) {
+    std::printf(
+        "shard %zu/%zu of sweep %s: %zu items done in %s; merge every shard with qocsim "
+        "merge DIR... --out DIR\n",
+        k, n, id.sweep_id.c_str(), id.last - id.first, dir.c_str());
+    return 0;
+  }
+  const ordered_json provenance = {{"sweep_id", id.sweep_id},
+                                   {"command_line", CommandLine()},
+                                   {"shards", ordered_json::array({ToJson(id)})}};
+  if (auto st = WriteResults(*spec, index, dir / "results", provenance); !st.ok()) {
+    return ReportError(st.error());
+  }
+  std::printf(
+      "sweep %s: %zu points, %zu items; wrote %s/results (sweep.csv, sweep.json, points/)\n",
+      id.sweep_id.c_str(), spec->points(), spec->items(), dir.c_str());
+  return 0;
+}
+
+int Merge(const std::vector<std::string>& dirs, const std::string& out) {
+  std::vector<ShardIdentity> ids;
+  for (const auto& d : dirs) {
+    auto id = ReadIdentity(d);
+    if (!id.ok()) return ReportError(id.error());
+    ids.push_back(*id);
+  }
+  const ShardIdentity& first = ids.front();
+  std::vector<int> holder(first.shards, -1);
+  for (std::size_t s = 0; s < ids.size(); ++s) {
+    const ShardIdentity& id = ids[s];
+    if (id.sweep_id != first.sweep_id || id.version != first.version) {
+      return ReportError(core::BadInput(
+          fmt::format(
+              "is sweep {} (qocsim {}), but {} is sweep {} (qocsim {}): shards of different "
+              "specs, scenes or versions do not merge",
+              id.sweep_id, id.version, dirs[0], first.sweep_id, first.version),
+          dirs[s]));
+    }
+    if (id.shards != first.shards || id.items != first.items) {
+      return ReportError(core::BadInput(
+          fmt::format("is shard {}/{}, but {} is shard {}/{}: shards of one split only", id.shard,
+                      id.shards, dirs[0], first.shard, first.shards),
+          dirs[s]));
+    }
+    if (holder[id.shard] >= 0) {
+      return ReportError(
+          core::BadInput(fmt::format("shard {}/{} is given twice: {} and {}", id.shard, id.shards,
+                                     dirs[static_cast<std::size_t>(holder[id.shard])], dirs[s]),
+                         dirs[s]));
+    }
+    holder[id.shard] = static_cast<int>(s);
+  }
+  std::vector<std::size_t> missing;
+  for (std::size_t k = 0; k < first.shards; ++k) {
+    if (holder[k] < 0) missing.push_back(k);
+  }
+  if (!missing.empty()) {
+    return ReportError(
+        core::BadInput(fmt::format("shard{} {} of {} {} missing (give every shard's directory)",
+                                   missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
+                                   first.shards, missing.size() > 1 ? "are" : "is"),
+                       "merge"));
+  }
+  std::size_t next = 0;  // the shards must tile [0, items)
+  for (std::size_t k = 0; k < first.shards; ++k) {
+    const ShardIdentity& id = ids[static_cast<std::size_t>(holder[k])];
+    if (id.first != next) {
+      return ReportError(core::BadInput(
+          fmt::format("shard {} starts at item {}, not {}: the shards were split differently", k,
+                      id.first, next),
+          dirs[static_cast<std::size_t>(holder[k])]));
+    }
+    next = id.last;
+  }
+  if (next != first.items) {
+    return ReportError(core::BadInput(
+        fmt::format("the shards cover items [0, {}) of {}", next, first.items), "merge"));
+  }
+  const fs::path spec_copy = fs::path(dirs[0]) / "spec.yaml";
+  auto spec_text = core::ReadInputFile(spec_copy.string(), core::kMiB, "sweep spec");
+  if (!spec_text.ok()) return ReportError(spec_text.error());
+  auto spec = sim::ParseSweepSpec(*spec_text, spec_copy.string());
+  if (!spec.ok()) return ReportError(spec.error());
+  auto base_text = core::ReadInputFile((fs::path(dirs[0]) / "base.yaml").string(), 16 * core::kMiB,
+                                       "base scene copy");
+  if (!base_text.ok()) return ReportError(base_text.error());
+  spec->base = first.base;
+  spec->base_text = *base_text;
+  if (sim::SweepId(*spec) != first.sweep_id || spec->items() != first.items) {
+    return ReportError(
+        core::BadInput("its spec.yaml or base.yaml no longer match its sweep id", dirs[0]));
+  }
+  RecordIndex index;
+  index.at.assign(spec->items(), {-1, {}});
+  ordered_json shards = ordered_json::array();
+  for (std::size_t k = 0; k < first.shards; ++k) {
+    const std::size_t s = static_cast<std::size_t>(holder[k]);
+    const ShardIdentity& id = ids[s];
+    auto count = IndexJournal(fs::path(dirs[s]) / "journal.jsonl", id.first, id.last, index);
+    if (!count.ok()) return ReportError(count.error());
+    if (*count != id.last - id.first) {
+      return ReportError(core::BadInput(
+          fmt::format("shard {}/{} has {} of its {} items: run it again (the same command resumes "
+                      "it) before merging",
+                      k, first.shards, *count, id.last - id.first),
+          dirs[s]));
+    }
+    ordered_json j = ToJson(id);
+    j["dir"] = fs::absolute(dirs[s]).lexically_normal().string();
+    shards.push_back(j);
+  }
+  const ordered_json provenance = {
+      {"sweep_id", first.sweep_id}, {"command_line", CommandLine()}, {"shards", shards}};
+  if (auto st = WriteResults(*spec, index, out, provenance); !st.ok())
+    return ReportError(st.error());
+  std::printf("merged %zu shards of sweep %s (%zu points, %zu items) into %s\n", first.shards,
+              first.sweep_id.c_str(), spec->points(), spec->items(), out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterSweepCommand(CLI::App& app) {
+  auto o = std::make_shared<SweepOptions>();
+  app.add_option("spec", o->spec, "Sweep spec (YAML: base scene, axes, seeds, metrics)")
+      ->required();
+  app.add_option("--out", o->out,
+                 "Sweep directory: journal, then results/ (a shard: its journal only; --slurm: "
+                 "the scripts, shards/ and results/)")
+      ->required();
+  app.add_option("--shard", o->shard, "Run only shard K of N (0 <= K < N), e.g. 2/8");
+  app.add_option("--threads", o->threads, "Worker threads (0: one per core)");
+  app.add_flag("--yes", o->yes, "Run a spec with more points than its max_points");
+  app.add_flag("--slurm", o->slurm, "Write a Slurm job array (one shard per task) and merge job");
+  o->slurm_only = {
+      app.add_option("--partition", o->slurm_options.partition, "--slurm: the partition"),
+      app.add_option("--time", o->slurm_options.time,
+                     "--slurm: each task's time limit (Slurm's format, default 1:00:00)"),
+      app.add_option("--cpus", o->slurm_options.cpus, "--slurm: CPUs (threads) per task"),
+      app.add_option("--array-size", o->slurm_options.array_size,
+                     "--slurm: tasks (shards), default 4"),
+      app.add_flag("--submit", o->submit, "--slurm: submit both jobs with sbatch")};
+  return [o] { return Sweep(*o); };
+}
+
+CommandRunner RegisterMergeCommand(CLI::App& app) {
+  auto dirs = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  app.add_option("dirs", *dirs, "Every shard's directory")->required();
+  app.add_option("--out", *out, "Output directory of the merged results")->required();
+  return [dirs, out] { return Merge(*dirs, *out); };
+}
+
+}  // namespace qocsim::app

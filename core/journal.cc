@@ -1,0 +1,133 @@
+#include "core/journal.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+namespace qocsim::core {
+namespace {
+
+Error SystemError(const std::filesystem::path& path, const char* what) {
+  return RuntimeFailure(fmt::format("cannot {}: {}", what, std::strerror(errno)), path.string());
+}
+
+// The length of the file up to and including its last newline.
+Result<std::uint64_t> CompleteLength(int fd, const std::filesystem::path& path) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return SystemError(path, "stat");
+  if (!S_ISREG(st.st_mode)) return BadInput("a journal must be a regular file", path.string());
+  std::uint64_t end = static_cast<std::uint64_t>(st.st_size);
+  char buffer[4096];
+  while (end > 0) {
+    const std::uint64_t from = end > sizeof buffer ? end - sizeof buffer : 0;
+    const auto n = static_cast<std::size_t>(end - from);
+    if (::pread(fd, buffer, n, static_cast<off_t>(from)) != static_cast<ssize_t>(n)) {
+      return SystemError(path, "read");
+    }
+    for (std::size_t i = n; i > 0; --i) {
+      if (buffer[i - 1] == '\n') return from + i;
+    }
+    end = from;
+  }
+  return std::uint64_t{0};
+}
+
+}  // namespace
+
+Result<Journal> Journal::Open(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) return SystemError(path, "open the journal");
+  Journal journal(fd, path);
+  // Two processes appending to one journal would each skip the other's work: the second is refused.
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    return BadInput("another process is writing this journal (the same sweep or shard is running)",
+                    path.string());
+  }
+  auto complete = CompleteLength(fd, path);
+  if (!complete.ok()) return complete.error();
+  if (::ftruncate(fd, static_cast<off_t>(*complete)) != 0 || ::fsync(fd) != 0) {
+    return SystemError(path, "cut the torn last record");
+  }
+  if (::lseek(fd, 0, SEEK_END) < 0) return SystemError(path, "seek");
+  // The directory entry of a new journal must be durable too.
+  const int dir = ::open(path.parent_path().empty() ? "." : path.parent_path().c_str(),
+                         O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+  return journal;
+}
+
+Journal::~Journal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status Journal::Append(std::string_view record) {
+  if (record.find('\n') != std::string_view::npos) {
+    return RuntimeFailure("a journal record holds a newline", path_.string());
+  }
+  std::string line(record);
+  line += '\n';
+  for (std::size_t done = 0; done < line.size();) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return SystemError(path_, "append to the journal");
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fdatasync(fd_) != 0) return SystemError(path_, "sync the journal");
+  return Ok{};
+}
+
+Status ForEachRecord(const std::filesystem::path& path,
+                     const std::function<Status(std::string_view, RecordSpan)>& visit) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), path.string());
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    return BadInput("a journal must be a regular file", path.string());
+  }
+  std::vector<char> buffer(1 << 20);
+  std::string pending;  // the start of a line that continues in the next block
+  std::uint64_t line_start = 0, offset = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return SystemError(path, "read the journal");
+    if (n == 0) return Ok{};  // what is pending is a torn last line
+    std::size_t from = 0;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      if (buffer[i] != '\n') continue;
+      pending.append(buffer.data() + from, i - from);
+      const RecordSpan span{line_start, pending.size()};
+      if (auto st2 = visit(pending, span); !st2.ok()) return st2;
+      line_start = offset + i + 1;
+      pending.clear();
+      from = i + 1;
+    }
+    pending.append(buffer.data() + from, static_cast<std::size_t>(n) - from);
+    offset += static_cast<std::uint64_t>(n);
+  }
+}
+
+Result<std::string> ReadRecord(const std::filesystem::path& path, RecordSpan span) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), path.string());
+  std::string record(span.size, '\0');
+  const ssize_t n = ::pread(fd, record.data(), span.size, static_cast<off_t>(span.offset));
+  ::close(fd);
+  if (n != static_cast<ssize_t>(span.size)) return SystemError(path, "read a journal record");
+  return record;
+}
+
+}  // namespace qocsim::core
