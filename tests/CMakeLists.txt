@@ -3,6 +3,7 @@ qocsim_add_test(core random_test)
 qocsim_add_test(core atomic_file_test)
 qocsim_add_test(core input_file_test)
 qocsim_add_test(core resources_test)
+qocsim_add_test(core journal_test)
 qocsim_add_test(network delay_law_test)
 qocsim_add_test(network measured_delay_test)
 target_compile_definitions(measured_delay_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -28,6 +29,8 @@ qocsim_add_test(sim paper_test)
 qocsim_add_test(sim footprint_test)
 qocsim_add_test(sim ablation_test)
 qocsim_add_test(sim validity_test)
+qocsim_add_test(sim sweep_test)
+target_compile_definitions(sweep_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(scene_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 qocsim_add_test(agv fleet_test)
 qocsim_add_test(render plot_test)
@@ -45,6 +48,11 @@ target_compile_definitions(malformed_inputs_test PRIVATE QOCSIM_BINARY="$<TARGET
 add_dependencies(malformed_inputs_test qocsim)
 add_test(NAME malformed_inputs COMMAND malformed_inputs_test)
 set_tests_properties(malformed_inputs PROPERTIES LABELS quick)
+
+# A sweep as a job array on a real single-node Slurm, started and stopped by the script.
+add_test(NAME slurm_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_sweep_test.sh
+                                  $<TARGET_FILE:qocsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_sweep PROPERTIES LABELS extensive TIMEOUT 1200)
 
 # A short fuzz run of every libFuzzer target (scripts/fuzz: its own clang build in build-fuzz/).
 add_test(NAME fuzz_smoke COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz 60)

@@ -1,4 +1,5 @@
 // The qocsim binary end to end: exit codes, messages, outputs.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -583,3 +584,174 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
 
 }  // namespace
 }  // namespace qocsim
+
+// Sweeps (docs/sweeps.md): a spec on the paper's d1 scene, 4 points x 3 seeds.
+namespace sweep {
+
+fs::path WriteSpec(const std::string& name, const std::string& seeds = "{from: 1, count: 3}") {
+  return WriteScene(name, "base: " + std::string(QOCSIM_SOURCE_DIR) +
+                              "/assets/scenes/paper_d1.yaml\n"
+                              "set: {simulation.horizon: 0.5s, robots.count: 12}\n"
+                              "axes:\n"
+                              "  - key: controller.kappa\n"
+                              "    values: [0.5, 1.25]\n"
+                              "  - zip:\n"
+                              "      - {key: network.q_ul, values: [0.9, 0.99]}\n"
+                              "      - {key: network.q_dl, values: [0.9, 0.99]}\n"
+                              "seeds: " +
+                              seeds +
+                              "\n"
+                              "outputs: [metrics, curves]\n");
+}
+
+// Every file under `dir` but provenance.json (the one that records the commands run), by name.
+std::map<std::string, std::string> Results(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = fs::relative(e.path(), dir).string();
+    if (e.is_regular_file() && name != "provenance.json") files[name] = ReadFile(e.path());
+  }
+  return files;
+}
+
+std::string ShardsArg(const fs::path& root, int n) {
+  std::string dirs;
+  for (int k = 0; k < n; ++k) dirs += " " + (root / std::to_string(k)).string();
+  return dirs;
+}
+
+Outcome RunShards(const fs::path& spec, const fs::path& root, int n) {
+  for (int k = 0; k < n; ++k) {
+    const auto r = Qocsim(fmt::format("sweep {} --shard {}/{} --out {}", spec.string(), k, n,
+                                      (root / std::to_string(k)).string()));
+    if (r.code != 0) return r;
+  }
+  return {0, ""};
+}
+
+}  // namespace sweep
+
+TEST(Cli, ASweepMergedFromShardsIsTheBytesOfOneRunAndItsItemsAreQocsimRuns) {
+  const fs::path spec = sweep::WriteSpec("qocsim_cli_sweep_spec.yaml");
+  const fs::path local = FreshDir("qocsim_cli_sweep_local");
+  const auto one = Qocsim("sweep " + spec.string() + " --out " + local.string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const auto reference = sweep::Results(local / "results");
+  ASSERT_EQ(reference.count("sweep.csv"), 1u);
+  EXPECT_EQ(std::count(reference.at("sweep.csv").begin(), reference.at("sweep.csv").end(), '\n'),
+            5);
+  EXPECT_EQ(reference.count("points/3/curves.csv"), 1u);
+  for (int n : {2, 5}) {
+    const fs::path root = FreshDir("qocsim_cli_sweep_shards" + std::to_string(n));
+    const auto shards = sweep::RunShards(spec, root, n);
+    ASSERT_EQ(shards.code, 0) << shards.output;
+    const fs::path merged = root / "merged";
+    const auto merge = Qocsim("merge" + sweep::ShardsArg(root, n) + " --out " + merged.string());
+    ASSERT_EQ(merge.code, 0) << merge.output;
+    EXPECT_EQ(sweep::Results(merged), reference) << n << " shards";
+  }
+  // An item is `qocsim run` of its point and seed: point 3 (kappa 1.25, q 0.99), seed 2.
+  const fs::path run = FreshDir("qocsim_cli_sweep_run");
+  const auto direct = Qocsim("run " + std::string(QOCSIM_SOURCE_DIR) +
+                             "/assets/scenes/paper_d1.yaml --set simulation.horizon=0.5s --set "
+                             "robots.count=12 --set controller.kappa=1.25 --set network.q_ul=0.99 "
+                             "--set network.q_dl=0.99 --seed 2 --no-reference --out " +
+                             run.string());
+  ASSERT_EQ(direct.code, 0) << direct.output;
+  const auto point = nlohmann::json::parse(reference.at("points/3/metrics.json"));
+  EXPECT_EQ(point["per_run"][1]["seed"], 2);
+  EXPECT_EQ(point["per_run"][1]["fleet"],
+            nlohmann::json::parse(ReadFile(run / "metrics.json"))["fleet"]);
+}
+
+TEST(Cli, AnInterruptedSweepResumesToTheSameBytesAndAnotherSweepIsRefusedItsDirectory) {
+  const fs::path spec = sweep::WriteSpec("qocsim_cli_sweep_resume.yaml");
+  const fs::path whole = FreshDir("qocsim_cli_sweep_whole"), cut = FreshDir("qocsim_cli_sweep_cut");
+  ASSERT_EQ(Qocsim("sweep " + spec.string() + " --out " + whole.string()).code, 0);
+  // The state a kill -9 leaves: 5 records whole, the 6th cut in the middle, no results yet.
+  fs::create_directories(cut);
+  for (const char* f : {".qocsim-sweep", "spec.yaml", "base.yaml"}) fs::copy(whole / f, cut / f);
+  std::istringstream lines(ReadFile(whole / "journal.jsonl"));
+  std::string journal, line;
+  for (int i = 0; i < 6 && std::getline(lines, line); ++i) {
+    journal += i < 5 ? line + "\n" : line.substr(0, line.size() / 2);
+  }
+  std::ofstream(cut / "journal.jsonl") << journal;
+  const auto resumed = Qocsim("sweep " + spec.string() + " --out " + cut.string());
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resuming: 5 of 12 items already done"), std::string::npos)
+      << resumed.output;
+  EXPECT_EQ(sweep::Results(cut / "results"), sweep::Results(whole / "results"));
+  // The same directory for a sweep with other seeds: refused, nothing changed.
+  const fs::path other = sweep::WriteSpec("qocsim_cli_sweep_other.yaml", "[4, 5]");
+  const std::string before = ReadFile(cut / "journal.jsonl");
+  const auto refused = Qocsim("sweep " + other.string() + " --out " + cut.string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.output.find("holds another sweep or shard"), std::string::npos)
+      << refused.output;
+  EXPECT_EQ(ReadFile(cut / "journal.jsonl"), before);
+}
+
+TEST(Cli, MergeRefusesAMissingDuplicatedForeignOrUnfinishedShardAndWritesNothing) {
+  const fs::path spec = sweep::WriteSpec("qocsim_cli_sweep_merge.yaml");
+  const fs::path root = FreshDir("qocsim_cli_sweep_merge");
+  ASSERT_EQ(sweep::RunShards(spec, root, 3).code, 0);
+  const fs::path foreign = FreshDir("qocsim_cli_sweep_foreign");
+  ASSERT_EQ(
+      sweep::RunShards(sweep::WriteSpec("qocsim_cli_sweep_foreign.yaml", "[7, 8, 9]"), foreign, 3)
+          .code,
+      0);
+  const fs::path out = FreshDir("qocsim_cli_sweep_merge_out");
+  const std::string s0 = (root / "0").string(), s1 = (root / "1").string(),
+                    s2 = (root / "2").string();
+  struct Case {
+    std::string dirs, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {s0 + " " + s1, "shard 2 of 3 is missing"},
+           {s0 + " " + s1 + " " + s1 + " " + s2, "shard 1/3 is given twice"},
+           {s0 + " " + (foreign / "1").string() + " " + s2, "shards of different specs"},
+           {s0 + " " + (fs::temp_directory_path()).string(), "is not a qocsim sweep directory"},
+       }) {
+    const auto r = Qocsim("merge " + c.dirs + " --out " + out.string());
+    EXPECT_EQ(r.code, 2) << c.dirs;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  // Shard 1 cut short (a task still running, or killed): merge says to finish it.
+  const std::string journal = ReadFile(root / "1" / "journal.jsonl");
+  std::ofstream(root / "1" / "journal.jsonl") << journal.substr(0, journal.find('\n') + 1);
+  const auto unfinished = Qocsim("merge " + s0 + " " + s1 + " " + s2 + " --out " + out.string());
+  EXPECT_EQ(unfinished.code, 2);
+  EXPECT_NE(unfinished.output.find("shard 1/3 has 1 of its"), std::string::npos)
+      << unfinished.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// The generated job array without Slurm: each task run by hand with its SLURM_ARRAY_TASK_ID,
+// then the merge job; tests/slurm/slurm_sweep_test.sh submits the same scripts to a real Slurm.
+TEST(Cli, TheSlurmScriptsRunOneShardPerTaskIdAndMergeToTheLocalBytes) {
+  const fs::path spec = sweep::WriteSpec("qocsim_cli_sweep_slurm.yaml");
+  const fs::path local = FreshDir("qocsim_cli_sweep_slurm_local"),
+                 cluster = FreshDir("qocsim_cli_sweep_slurm");
+  ASSERT_EQ(Qocsim("sweep " + spec.string() + " --out " + local.string()).code, 0);
+  const auto written = Qocsim("sweep " + spec.string() +
+                              " --slurm --array-size 3 --cpus 1 --time "
+                              "0:30:00 --partition batch --out " +
+                              cluster.string());
+  ASSERT_EQ(written.code, 0) << written.output;
+  const std::string array = ReadFile(cluster / "slurm" / "array.sbatch");
+  EXPECT_NE(array.find("#SBATCH --array=0-2\n"), std::string::npos) << array;
+  EXPECT_NE(array.find("#SBATCH --partition=batch\n"), std::string::npos);
+  EXPECT_NE(array.find("#SBATCH --time=0:30:00\n"), std::string::npos);
+  EXPECT_NE(array.find("--shard \"${SLURM_ARRAY_TASK_ID}/3\""), std::string::npos);
+  for (int k = 0; k < 3; ++k) {
+    const std::string cmd = fmt::format("SLURM_ARRAY_TASK_ID={} bash {} > /dev/null 2>&1", k,
+                                        (cluster / "slurm" / "array.sbatch").string());
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  const std::string merge =
+      "bash " + (cluster / "slurm" / "merge.sbatch").string() + " > /dev/null";
+  ASSERT_EQ(std::system(merge.c_str()), 0);
+  EXPECT_EQ(sweep::Results(cluster / "results"), sweep::Results(local / "results"));
+}

@@ -51,6 +51,8 @@ std::string Identifier(std::string s) {
 const char* kScene =
     "robots:\n  count: 4\n  square: 4\ncontroller:\n  kappa: 2\nscheduler:\n  table_runs: 3\n"
     "simulation:\n  horizon: 0.2s\n";
+const char* kSpec =
+    "base: scene.yaml\naxes:\n  - key: controller.kappa\n    values: [1, 2]\nseeds: [1, 2]\n";
 const char* kRecording =
     "{\"robots\": 2, \"frames\": 2, \"consensus_point\": [0, 0], \"offsets\": [], "
     "\"slot_types\": \"UUUDDUUUDDUUUDDUUUDD\", \"slot_ns\": 500000, \"period_ns\": 10000000, "
@@ -137,6 +139,7 @@ void AddFlagCases(std::vector<BadInput>& cases) {
       {"run", " {dir}/scene.yaml", " --out {out}", {{"scene.yaml", kScene}}},
       {"ablation", " {dir}/scene.yaml", " --out {out}", {{"scene.yaml", kScene}}},
       {"validity", " {dir}/scene.yaml", " --out {out}", {{"scene.yaml", kScene}}},
+      {"sweep", " {dir}/spec.yaml", " --out {out}", {{"scene.yaml", kScene}, {"spec.yaml", kSpec}}},
       {"render",
        " {dir}/rec",
        " --frames {out}",
@@ -149,6 +152,72 @@ void AddFlagCases(std::vector<BadInput>& cases) {
                        c.name + c.before + " " + flag + " '%bad%'" + c.after, c.files, flag});
     }
   }
+}
+
+// Sweep specs (docs/sweeps.md) and the sweep's own flags: each names the spec's line or the flag.
+void AddSweepCases(std::vector<BadInput>& cases) {
+  auto spec = [&](const std::string& name, const std::string& text, const std::string& expect,
+                  const std::string& flags = "") {
+    cases.push_back({"sweep_" + name,
+                     "sweep {dir}/spec.yaml" + flags + " --out {out}",
+                     {{"scene.yaml", kScene}, {"spec.yaml", text}},
+                     expect});
+  };
+  const std::string axis = "axes:\n  - key: controller.kappa\n    values: [1, 2]\n";
+  spec("not_yaml", "base: [\n", "{dir}/spec.yaml:");
+  spec("no_base", axis, "base: missing");
+  spec("base_missing_file", "base: nowhere.yaml\n" + axis, "base:");
+  spec("unknown_top_key", "base: scene.yaml\nfoo: 1\n" + axis,
+       "{dir}/spec.yaml:2: foo: unknown key");
+  spec("no_axes", "base: scene.yaml\n", "axes: missing");
+  spec("empty_axes", "base: scene.yaml\naxes: []\n", "{dir}/spec.yaml:2: axes:");
+  spec("unknown_scene_key", "base: scene.yaml\naxes:\n  - key: controller.kapa\n    values: [1]\n",
+       "{dir}/spec.yaml:3: axes[0].key: 'controller.kapa' is not a scene key");
+  spec("empty_values", "base: scene.yaml\naxes:\n  - key: controller.kappa\n    values: []\n",
+       "{dir}/spec.yaml:4: axes[0].values: must be a non-empty list");
+  spec("bad_value", "base: scene.yaml\naxes:\n  - key: controller.kappa\n    values: [1, -3]\n",
+       "{dir}/spec.yaml:4: axes[0] value -3: controller.kappa");
+  spec("key_twice",
+       "base: scene.yaml\nset: {controller.kappa: 1}\naxes:\n  - key: controller.kappa\n    "
+       "values: [1]\n",
+       "{dir}/spec.yaml:4: axes[0].key: 'controller.kappa' is given twice");
+  spec("range_backwards",
+       "base: scene.yaml\naxes:\n  - key: controller.kappa\n    range: {from: 2, to: 1, step: "
+       "0.5}\n",
+       "{dir}/spec.yaml:4: axes[0].range: to (1) is below from (2)");
+  spec("range_zero_step",
+       "base: scene.yaml\naxes:\n  - key: controller.kappa\n    range: {from: 1, to: 2, step: 0}\n",
+       "axes[0].range.step: must be > 0");
+  spec("zip_lengths",
+       "base: scene.yaml\naxes:\n  - zip:\n      - {key: network.q_ul, values: [0.9, 0.99]}\n  "
+       "    - {key: network.q_dl, values: [0.9]}\n",
+       "{dir}/spec.yaml:5: axes[0].zip[1]: 1 values, but the zip's first axis has 2");
+  spec("seeds_empty", "base: scene.yaml\n" + axis + "seeds: []\n",
+       "{dir}/spec.yaml:5: seeds: must not be empty");
+  spec("seeds_negative", "base: scene.yaml\n" + axis + "seeds: [1, -2]\n",
+       "seeds[1]: '-2' is not a whole number");
+  spec("seeds_twice", "base: scene.yaml\n" + axis + "seeds: [3, 3]\n",
+       "seeds[1]: 3 is given twice");
+  spec("unknown_metric", "base: scene.yaml\n" + axis + "metrics: [fleet_aux]\n",
+       "{dir}/spec.yaml:5: metrics: 'fleet_aux' is not a fleet metric");
+  spec("table_with_seeds", "base: scene.yaml\ncompute: table\n" + axis + "seeds: [1]\n",
+       "seeds: a table is one item per point");
+  spec("unknown_compute", "base: scene.yaml\ncompute: walk\n" + axis,
+       "{dir}/spec.yaml:2: compute:");
+  spec("too_many_points", "base: scene.yaml\nmax_points: 1\n" + axis,
+       "above max_points 1: pass --yes");
+  spec("shard_k_equals_n", std::string(kSpec), "--shard", " --shard 2/2");
+  spec("shard_zero_n", std::string(kSpec), "--shard", " --shard 0/0");
+  spec("shard_not_k_of_n", std::string(kSpec), "--shard", " --shard 1");
+  spec("slurm_bad_time", std::string(kSpec), "--time", " --slurm --time 1:99:00");
+  spec("slurm_bad_partition", std::string(kSpec), "--partition", " --slurm --partition 'a b'");
+  spec("slurm_array_too_large", std::string(kSpec), "--array-size", " --slurm --array-size 5000");
+  spec("slurm_more_tasks_than_items", std::string(kSpec), "--array-size",
+       " --slurm --array-size 5");
+  spec("slurm_with_shard", std::string(kSpec), "--shard", " --slurm --shard 0/2");
+  spec("submit_without_slurm", std::string(kSpec), "--submit", " --submit");
+  spec("cpus_without_slurm", std::string(kSpec), "--cpus", " --cpus 2");
+  spec("fifo", kFifo, "{dir}/spec.yaml");
 }
 
 // The readers of files, the numbers that would wrap, the output paths.
@@ -488,6 +557,7 @@ std::vector<BadInput> Catalogue() {
   AddSceneKeyCases(cases);
   AddFlagCases(cases);
   AddFileCases(cases);
+  AddSweepCases(cases);
   return cases;
 }
 

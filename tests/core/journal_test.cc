@@ -1,0 +1,86 @@
+#include "core/journal.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace qocsim::core {
+namespace {
+
+std::filesystem::path Scratch(const std::string& name) {
+  auto dir =
+      std::filesystem::temp_directory_path() / ("qocsim_journal_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::filesystem::remove(path);
+  return path;
+}
+
+std::vector<std::string> Records(const std::filesystem::path& path) {
+  std::vector<std::string> out;
+  EXPECT_TRUE(ForEachRecord(path, [&](std::string_view r, RecordSpan span) {
+                out.emplace_back(r);
+                auto back = ReadRecord(path, span);  // the span reads the same bytes back
+                EXPECT_TRUE(back.ok());
+                EXPECT_EQ(*back, r);
+                return Status(Ok{});
+              }).ok());
+  return out;
+}
+
+TEST(Journal, RecordsSurviveReopeningAndATornLastLineIsDropped) {
+  const auto path = Scratch("torn.jsonl");
+  {
+    auto j = Journal::Open(path);
+    ASSERT_TRUE(j.ok());
+    ASSERT_TRUE(j->Append("{\"item\":0}").ok());
+    ASSERT_TRUE(j->Append("{\"item\":1}").ok());
+  }
+  {  // a kill in the middle of a write leaves a line without its newline
+    std::ofstream f(path, std::ios::app);
+    f << "{\"item\":2,\"resu";
+  }
+  EXPECT_EQ(Records(path), (std::vector<std::string>{"{\"item\":0}", "{\"item\":1}"}));
+  {
+    auto j = Journal::Open(path);  // cuts the torn line off, then appends after the last record
+    ASSERT_TRUE(j.ok());
+    ASSERT_TRUE(j->Append("{\"item\":2}").ok());
+  }
+  EXPECT_EQ(Records(path),
+            (std::vector<std::string>{"{\"item\":0}", "{\"item\":1}", "{\"item\":2}"}));
+  EXPECT_EQ(std::filesystem::file_size(path), 33u);
+}
+
+TEST(Journal, LongRecordsCrossTheReadBlocks) {
+  const auto path = Scratch("long.jsonl");
+  const std::string big(3'000'000, 'x');  // longer than the 1 MiB read block
+  {
+    auto j = Journal::Open(path);
+    ASSERT_TRUE(j.ok());
+    ASSERT_TRUE(j->Append("a").ok());
+    ASSERT_TRUE(j->Append(big).ok());
+    ASSERT_TRUE(j->Append("b").ok());
+  }
+  const auto r = Records(path);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[1], big);
+  EXPECT_EQ(r[2], "b");
+}
+
+TEST(Journal, ASecondWriterIsRefusedAndANewlineInARecordIsAnError) {
+  const auto path = Scratch("locked.jsonl");
+  auto first = Journal::Open(path);
+  ASSERT_TRUE(first.ok());
+  auto second = Journal::Open(path);
+  ASSERT_FALSE(second.ok());
+  EXPECT_NE(second.error().message.find("another process"), std::string::npos);
+  EXPECT_FALSE(first->Append("two\nlines").ok());
+  EXPECT_TRUE(Records(path).empty());
+}
+
+}  // namespace
+}  // namespace qocsim::core
