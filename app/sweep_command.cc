@@ -17,6 +17,7 @@
 #include "core/input_file.h"
 #include "core/journal.h"
 #include "core/parallel.h"
+#include "render/plot.h"
 #include "sim/sweep.h"
 
 namespace qocsim::app {
@@ -178,15 +179,66 @@ core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t firs
   return count;
 }
 
+// sweep.svg (compute: run): the first two metrics against the first axis, one series per value
+// of the other axes, with their 95% CIs.
+render::Figure SweepFigure(const sim::SweepSpec& spec, const sim::SweepSummary& summary) {
+  const sim::SweepAxis& first = spec.axes.front();
+  const std::size_t n0 = first.values.size(), rest = spec.points() / n0;
+  std::vector<double> x(n0);
+  bool numeric = true;
+  for (std::size_t i = 0; i < n0; ++i) {
+    char* end = nullptr;
+    x[i] = std::strtod(first.values[i][0].c_str(), &end);
+    numeric = numeric && end != first.values[i][0].c_str() && std::isfinite(x[i]);
+  }
+  const auto keys = spec.AxisKeys();
+  render::Figure fig;
+  fig.title = fmt::format("Sweep over {} ({} points, {} seeds each)", first.keys[0], spec.points(),
+                          spec.runs());
+  for (std::size_t m = 0; m < std::min<std::size_t>(2, spec.metrics.size()); ++m) {
+    render::Panel panel{
+        spec.metrics[m], first.keys[0], spec.metrics[m] + " (mean, 95% CI)", false, {}};
+    panel.log_y = spec.metrics[m].find("auc") != std::string::npos;
+    for (std::size_t r = 0; r < rest; ++r) {
+      render::Series s;
+      const auto values = spec.PointValues(r);  // point r: first axis at its first value
+      for (std::size_t k = first.keys.size(); k < keys.size(); ++k) {
+        const std::string leaf = keys[k].substr(keys[k].rfind('.') + 1);  // q_ul, not network.q_ul
+        s.name += (s.name.empty() ? "" : ", ") + leaf + " " + values[k];
+      }
+      if (s.name.empty()) s.name = spec.metrics[m];
+      for (std::size_t i = 0; i < n0; ++i) {
+        const std::size_t p = i * rest + r;
+        const double mean = summary.mean[p][m], ci = summary.ci95[p][m];
+        if (!std::isfinite(mean)) continue;  // a point with no mean (a diverged run)
+        s.x.push_back(numeric ? x[i] : static_cast<double>(i + 1));
+        s.y.push_back(mean);
+        s.lo.push_back(std::isfinite(ci) ? mean - ci : mean);
+        s.hi.push_back(std::isfinite(ci) ? mean + ci : mean);
+      }
+      panel.series.push_back(std::move(s));
+    }
+    if (!numeric) {
+      for (std::size_t i = 0; i < n0; ++i) panel.x_ticks.emplace_back(i + 1.0, first.values[i][0]);
+    }
+    fig.panels.push_back(std::move(panel));
+  }
+  return fig;
+}
+
 // The merged files into `out` (an output directory, published whole).
 core::Status WriteResults(const sim::SweepSpec& spec, const RecordIndex& index, const fs::path& out,
                           const ordered_json& provenance) {
   auto outputs = core::OutputDir::Open(out);
   if (!outputs.ok()) return outputs.error();
-  QOCSIM_TRY(
-      sim::WriteSweepResults(spec, index, [&](const std::string& name, const std::string& content) {
-        return outputs->Write(name, content);
-      }));
+  auto summary = sim::WriteSweepResults(
+      spec, index, [&](const std::string& name, const std::string& content, bool append) {
+        return append ? outputs->Append(name, content) : outputs->Write(name, content);
+      });
+  if (!summary.ok()) return summary.error();
+  if (spec.compute == sim::SweepCompute::kRun) {
+    QOCSIM_TRY(outputs->Write("sweep.svg", render::RenderSvg(SweepFigure(spec, *summary))));
+  }
   QOCSIM_TRY(outputs->Write("provenance.json", provenance.dump(2) + "\n"));
   return outputs->Publish();
 }
@@ -229,6 +281,7 @@ core::Status RunShard(const sim::SweepSpec& spec, const ShardIdentity& id, const
         }
       },
       [&](std::size_t n) { progress.Update(*done + n, total); });
+  if (auto st = journal->Sync(); !st.ok() && !failure) failure = st.error();
   if (failure) return *failure;
   // The new records' places, for the merge that follows an unsharded run.
   index.journals.clear();

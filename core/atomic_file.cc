@@ -17,8 +17,8 @@ namespace qocsim::core {
 namespace fs = std::filesystem;
 namespace {
 
-Status WriteAll(const fs::path& path, std::string_view content) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
+Status WriteAll(const fs::path& path, std::string_view content, const char* mode = "wb") {
+  std::FILE* f = std::fopen(path.c_str(), mode);
   if (f == nullptr) {
     return RuntimeFailure(fmt::format("cannot write: {}", std::strerror(errno)), path.string());
   }
@@ -66,8 +66,7 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
     const std::string pid_text = f.substr(prefix.size());
     if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), ::isdigit)) continue;
     const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 &&
-        errno == ESRCH) {
+    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
       fs::remove_all(e.path(), ec);
     }
   }
@@ -98,8 +97,7 @@ Status WriteFileAtomically(const fs::path& path, std::string_view content) {
     fs::rename(tmp, path, ec);
     if (ec) {
       fs::remove(tmp, ec);
-      st = RuntimeFailure(fmt::format("cannot rename into place: {}", ec.message()),
-                          path.string());
+      st = RuntimeFailure(fmt::format("cannot rename into place: {}", ec.message()), path.string());
     }
   }
   ReleaseTemporary(tmp.string());
@@ -123,9 +121,9 @@ Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag)
   if (target.empty()) return BadInput("is an empty path: give a directory", std::string(flag));
   const fs::path abs = Normalised(target);
   if (!abs.has_filename() || abs == abs.root_path()) {
-    return BadInput(fmt::format("'{}' cannot be replaced: give a directory of its own",
-                                target.string()),
-                    std::string(flag));
+    return BadInput(
+        fmt::format("'{}' cannot be replaced: give a directory of its own", target.string()),
+        std::string(flag));
   }
   std::error_code ec;
   if (fs::exists(abs, ec)) {
@@ -176,6 +174,12 @@ Status OutputDir::Write(const std::string& name, std::string_view content) const
   return WriteAll(path, content);
 }
 
+Status OutputDir::Append(const std::string& name, std::string_view content) const {
+  const fs::path path = staging_ / name;
+  QOCSIM_TRY(CreateDirectories(path.parent_path()));
+  return WriteAll(path, content, "ab");
+}
+
 fs::path OutputDir::StagedPath(const fs::path& user_path) const {
   if (user_path.empty()) return {};
   const fs::path rel = Normalised(user_path).lexically_relative(target_);
@@ -190,11 +194,10 @@ Status OutputDir::Publish() {
   if (!fs::exists(target_, ec)) {
     fs::rename(staging_, target_, ec);
     if (ec) return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), where);
-  } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(),
-                         RENAME_EXCHANGE) != 0) {
+  } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) !=
+             0) {
     if (errno != EINVAL && errno != ENOSYS) {
-      return RuntimeFailure(fmt::format("cannot move into place: {}", std::strerror(errno)),
-                            where);
+      return RuntimeFailure(fmt::format("cannot move into place: {}", std::strerror(errno)), where);
     }
     // A file system without an atomic exchange: two renames, the earlier run kept until then.
     const fs::path old = target_.parent_path() / (staging_.filename().string() + ".old");

@@ -39,6 +39,8 @@ class OutputDir {
 
   // Writes one file of the output (name relative to the directory, subdirectories created).
   Status Write(const std::string& name, std::string_view content) const;
+  // Appends to one file of the output (created if new): a long file written as it is made.
+  Status Append(const std::string& name, std::string_view content) const;
   // Where a path the user gave (e.g. --video inside --out) is staged; nullopt-like empty path
   // when it lies outside the target.
   std::filesystem::path StagedPath(const std::filesystem::path& user_path) const;

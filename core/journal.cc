@@ -40,10 +40,17 @@ Result<std::uint64_t> CompleteLength(int fd, const std::filesystem::path& path) 
 
 }  // namespace
 
-Result<Journal> Journal::Open(const std::filesystem::path& path) {
+namespace {
+double Now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+Result<Journal> Journal::Open(const std::filesystem::path& path, double sync_interval_s) {
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) return SystemError(path, "open the journal");
-  Journal journal(fd, path);
+  Journal journal(fd, path, sync_interval_s);
+  journal.last_sync_ = Now();
   // Two processes appending to one journal would each skip the other's work: the second is refused.
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     return BadInput("another process is writing this journal (the same sweep or shard is running)",
@@ -66,7 +73,16 @@ Result<Journal> Journal::Open(const std::filesystem::path& path) {
 }
 
 Journal::~Journal() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  if (unsynced_) ::fdatasync(fd_);
+  ::close(fd_);
+}
+
+Status Journal::Sync() {
+  if (unsynced_ && ::fdatasync(fd_) != 0) return SystemError(path_, "sync the journal");
+  unsynced_ = false;
+  last_sync_ = Now();
+  return Ok{};
 }
 
 Status Journal::Append(std::string_view record) {
@@ -81,8 +97,8 @@ Status Journal::Append(std::string_view record) {
     if (n <= 0) return SystemError(path_, "append to the journal");
     done += static_cast<std::size_t>(n);
   }
-  if (::fdatasync(fd_) != 0) return SystemError(path_, "sync the journal");
-  return Ok{};
+  unsynced_ = true;
+  return Now() - last_sync_ >= interval_ ? Sync() : Status(Ok{});
 }
 
 Status ForEachRecord(const std::filesystem::path& path,

@@ -1,7 +1,10 @@
 #pragma once
-// An append-only file of records, one per line, each on disk (fdatasync) before Append returns,
-// so a process killed at any instant (SIGKILL, power loss) leaves every record it reported
-// written whole. A last line cut short by such a kill has no newline; Open drops it.
+// An append-only file of records, one per line. A record is in the kernel when Append returns
+// (a process killed at any instant, SIGKILL included, loses none) and on disk (fdatasync) within
+// `sync_interval` of it, or at Sync() and on destruction (group commit: one sync for the records
+// of an interval, not one each). A power loss can lose the records of the last interval: a
+// sweep redoes them when resumed. A last line cut short has no newline; Open drops it.
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -16,19 +19,28 @@ class Journal {
  public:
   // Opens `path` for appending, creating it, locked against a second writer; a torn last line
   // is cut off first.
-  static Result<Journal> Open(const std::filesystem::path& path);
-  Journal(Journal&& o) noexcept : fd_(o.fd_), path_(std::move(o.path_)) { o.fd_ = -1; }
+  static Result<Journal> Open(const std::filesystem::path& path, double sync_interval_s = 1.0);
+  Journal(Journal&& o) noexcept
+      : fd_(o.fd_), path_(std::move(o.path_)), interval_(o.interval_), last_sync_(o.last_sync_) {
+    o.fd_ = -1;
+  }
   Journal& operator=(Journal&&) = delete;
   Journal(const Journal&) = delete;
   ~Journal();
 
-  // Appends one record (no newline in it) and makes it durable. Not thread-safe.
+  // Appends one record (no newline in it). Not thread-safe.
   Status Append(std::string_view record);
+  // Every record appended so far on disk.
+  Status Sync();
 
  private:
-  Journal(int fd, std::filesystem::path path) : fd_(fd), path_(std::move(path)) {}
+  Journal(int fd, std::filesystem::path path, double interval)
+      : fd_(fd), path_(std::move(path)), interval_(interval) {}
   int fd_;
   std::filesystem::path path_;
+  double interval_;       // [s]; 0: every record synced before Append returns
+  double last_sync_ = 0;  // steady clock [s]
+  bool unsynced_ = false;
 };
 
 // Where a record lies in its journal file.

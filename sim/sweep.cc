@@ -179,10 +179,9 @@ class SpecParser {
   core::Status CheckKey(const std::string& key, const std::string& field, const YAML::Node& node,
                         std::set<std::string>& used) {
     if (!SceneKeySet().count(key)) {
-      return BadInput(fmt::format("{}: '{}' is not a scene key (qocsim validate --keys lists "
-                                  "them; docs/scenes.md)",
-                                  field, key),
-                      At(path_, node));
+      return BadInput(
+          fmt::format("{}: '{}' is not a scene key (docs/scenes.md lists them)", field, key),
+          At(path_, node));
     }
     if (!used.insert(key).second) {
       return BadInput(fmt::format("{}: '{}' is given twice (in set or another axis)", field, key),
@@ -617,9 +616,9 @@ core::Result<std::size_t> RecordItem(std::string_view record) {
   return BadInput("not a sweep record (it does not begin {\"item\":N,)");
 }
 
-core::Status WriteSweepResults(
+core::Result<SweepSummary> WriteSweepResults(
     const SweepSpec& spec, const std::function<core::Result<std::string>(std::size_t)>& record,
-    const std::function<core::Status(const std::string&, const std::string&)>& write) {
+    const OutputWriter& write) {
   const bool run = spec.compute == SweepCompute::kRun;
   const auto keys = spec.AxisKeys();
   const std::size_t points = spec.points(), runs = spec.runs();
@@ -633,7 +632,10 @@ core::Status WriteSweepResults(
     csv += std::string(",") + control::kTableCsvHeader;
   }
   csv += "\n";
+  SweepSummary summary;
   for (std::size_t p = 0; p < points; ++p) {
+    QOCSIM_TRY(write("sweep.csv", csv, p > 0));  // the header, then each point's rows
+    csv.clear();
     const auto values = spec.PointValues(p);
     std::string prefix = std::to_string(p);
     for (const auto& v : values) prefix += "," + CsvField(v);
@@ -654,7 +656,7 @@ core::Status WriteSweepResults(
     }
     if (!run) {
       const std::string table = items[0].value("table_csv", "");
-      QOCSIM_TRY(write(dir + "table.csv", table));
+      QOCSIM_TRY(write(dir + "table.csv", table, false));
       std::istringstream lines(table);
       std::string line;
       std::getline(lines, line);  // the header
@@ -687,9 +689,16 @@ core::Status WriteSweepResults(
         csv += "," + Number(point["fleet"][m]["mean"]) + "," + Number(point["fleet"][m]["ci95"]);
       }
     }
+    summary.mean.emplace_back();
+    summary.ci95.emplace_back();
+    for (const auto& m : spec.metrics) {
+      const auto& e = point["fleet"][m];
+      summary.mean.back().push_back(e["mean"].is_number() ? e["mean"].get<double>() : std::nan(""));
+      summary.ci95.back().push_back(e["ci95"].is_number() ? e["ci95"].get<double>() : std::nan(""));
+    }
     csv += "\n";
     point["per_run"] = std::move(per_run);
-    QOCSIM_TRY(write(dir + "metrics.json", point.dump(2) + "\n"));
+    QOCSIM_TRY(write(dir + "metrics.json", point.dump(2) + "\n", false));
     if (spec.curves) {
       const auto& t = items[0]["curve"]["t"];
       std::string curves = "time_s,mean_m";
@@ -709,14 +718,14 @@ core::Status WriteSweepResults(
         curves +=
             fmt::format("{},{}{}\n", t[s].get<double>(), sum / static_cast<double>(runs), cols);
       }
-      QOCSIM_TRY(write(dir + "curves.csv", curves));
+      QOCSIM_TRY(write(dir + "curves.csv", curves, false));
     }
   }
   ordered_json axes = ordered_json::array();
   for (const auto& a : spec.axes) axes.push_back({{"keys", a.keys}, {"values", a.values}});
   ordered_json set = ordered_json::object();
   for (const auto& [k, v] : spec.set) set[k] = v;
-  const ordered_json summary = {
+  const ordered_json about = {
       {"format", 1},
       {"qocsim_version", QOCSIM_VERSION},
       {"sweep_id", SweepId(spec)},
@@ -733,9 +742,10 @@ core::Status WriteSweepResults(
                       : ordered_json{"table"}},
       {"reference", spec.reference},
       {"reproduce", "qocsim sweep spec.yaml --out DIR (see provenance.json for the commands run)"}};
-  QOCSIM_TRY(write("sweep.csv", csv));
-  QOCSIM_TRY(write("sweep.json", summary.dump(2) + "\n"));
-  return write("spec.yaml", spec.text);
+  QOCSIM_TRY(write("sweep.csv", csv, points > 0));
+  QOCSIM_TRY(write("sweep.json", about.dump(2) + "\n", false));
+  QOCSIM_TRY(write("spec.yaml", spec.text, false));
+  return summary;
 }
 
 }  // namespace qocsim::sim

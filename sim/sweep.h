@@ -80,10 +80,16 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item);
 // The item index of a record (from its prefix; the record is checked whole when merged).
 core::Result<std::size_t> RecordItem(std::string_view record);
 
-// The merged results of every item: `record(i)` gives item i's record, `write(name, content)`
-// writes one output file. Files: sweep.csv, sweep.json, spec.yaml, points/<p>/...
-core::Status WriteSweepResults(
+// The merged results of every item: `record(i)` gives item i's record, `write(name, content,
+// append)` writes (or appends to) one output file. Files: sweep.csv, sweep.json, spec.yaml,
+// points/<p>/... One point's records are held at a time; sweep.csv is appended point by point.
+using OutputWriter = std::function<core::Status(const std::string&, const std::string&, bool)>;
+// What a figure of the sweep needs (compute: run): each point's mean and CI of spec.metrics.
+struct SweepSummary {
+  std::vector<std::vector<double>> mean, ci95;  // [point][metric]; NaN: no mean
+};
+core::Result<SweepSummary> WriteSweepResults(
     const SweepSpec& spec, const std::function<core::Result<std::string>(std::size_t)>& record,
-    const std::function<core::Status(const std::string&, const std::string&)>& write);
+    const OutputWriter& write);
 
 }  // namespace qocsim::sim

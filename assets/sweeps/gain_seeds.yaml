@@ -12,5 +12,5 @@ axes:
       - {key: network.q_ul, values: [0.9, 0.99]}
       - {key: network.q_dl, values: [0.9, 0.99]}
 seeds: {from: 1, count: 8}
-metrics: [fleet_auc, qoc_mean, settling_time_mean_s, uplink_lost, late, downlink_lost]
+metrics: [fleet_auc, settling_time_mean_s, qoc_mean, uplink_lost, late, downlink_lost]
 outputs: [metrics, curves]

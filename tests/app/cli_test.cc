@@ -690,6 +690,24 @@ TEST(Cli, AnInterruptedSweepResumesToTheSameBytesAndAnotherSweepIsRefusedItsDire
   EXPECT_NE(refused.output.find("holds another sweep or shard"), std::string::npos)
       << refused.output;
   EXPECT_EQ(ReadFile(cut / "journal.jsonl"), before);
+  // A real kill -9 in the middle of a longer sweep (40 seeds), then the same command again.
+  const fs::path longer = sweep::WriteSpec("qocsim_cli_sweep_killed.yaml", "{from: 1, count: 40}");
+  const fs::path killed = FreshDir("qocsim_cli_sweep_killed"),
+                 calm = FreshDir("qocsim_cli_sweep_calm");
+  ASSERT_EQ(Qocsim("sweep " + longer.string() + " --out " + calm.string()).code, 0);
+  const std::string journal_path = (killed / "journal.jsonl").string();
+  const std::string kill = "(" + std::string(QOCSIM_BINARY) + " sweep " + longer.string() +
+                           " --out " + killed.string() +
+                           " >/dev/null 2>&1 & pid=$!; for i in $(seq 400); do "
+                           "[ \"$(wc -l < " +
+                           journal_path +
+                           " 2>/dev/null || echo 0)\" -ge 10 ] "
+                           "&& break; sleep 0.02; done; kill -9 $pid; wait $pid) 2>/dev/null";
+  std::system(kill.c_str());
+  const auto after = Qocsim("sweep " + longer.string() + " --out " + killed.string());
+  ASSERT_EQ(after.code, 0) << after.output;
+  EXPECT_NE(after.output.find("resuming:"), std::string::npos) << after.output;
+  EXPECT_EQ(sweep::Results(killed / "results"), sweep::Results(calm / "results"));
 }
 
 TEST(Cli, MergeRefusesAMissingDuplicatedForeignOrUnfinishedShardAndWritesNothing) {

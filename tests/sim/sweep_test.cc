@@ -136,10 +136,12 @@ TEST(SweepResults, PointsAggregateTheirSeedsWithTheCiAndAMissingMetricHasNoMean)
         .dump();
   };
   std::map<std::string, std::string> files;
-  ASSERT_TRUE(WriteSweepResults(*spec, record, [&](const std::string& n, const std::string& c) {
-                files[n] = c;
-                return core::Status(core::Ok{});
-              }).ok());
+  ASSERT_TRUE(WriteSweepResults(*spec, record,
+                                [&](const std::string& n, const std::string& c, bool append) {
+                                  files[n] = append ? files[n] + c : c;
+                                  return core::Status(core::Ok{});
+                                })
+                  .ok());
   const double ci = 1.96 * 1.0 / std::sqrt(3.0);  // sample sd of {1,2,3} is 1
   EXPECT_EQ(files["sweep.csv"],
             fmt::format("point,controller.kappa,runs,diverged_runs,fleet_auc_mean,fleet_auc_ci95,"
@@ -153,7 +155,7 @@ TEST(SweepResults, PointsAggregateTheirSeedsWithTheCiAndAMissingMetricHasNoMean)
   EXPECT_EQ(files["spec.yaml"], spec->text);
   // A damaged record (the wrong item) is refused, not merged.
   auto wrong = [&](std::size_t item) { return record(item == 4 ? 5 : item); };
-  EXPECT_FALSE(WriteSweepResults(*spec, wrong, [](const std::string&, const std::string&) {
+  EXPECT_FALSE(WriteSweepResults(*spec, wrong, [](const std::string&, const std::string&, bool) {
                  return core::Status(core::Ok{});
                }).ok());
 }
