@@ -48,8 +48,8 @@ class Progress {
 
  private:
   std::string label_, unit_;
-  bool tty_;
   std::size_t already_;
+  bool tty_;
   int last_decile_ = -1;
   std::chrono::steady_clock::time_point start_, last_;
 };

@@ -17,6 +17,7 @@
 #include "control/monte_carlo.h"
 #include "control/qoc_table_io.h"
 #include "core/input_file.h"
+#include "scheduler/plan_io.h"
 #include "sim/experiment.h"
 #include "sim/resources.h"
 #include "sim/run_io.h"
@@ -74,10 +75,12 @@ class SpecParser {
         s.compute = SweepCompute::kRun;
       } else if (c.IsScalar() && c.Scalar() == "table") {
         s.compute = SweepCompute::kTable;
+      } else if (c.IsScalar() && c.Scalar() == "plan") {
+        s.compute = SweepCompute::kPlan;
       } else {
         return BadInput(
-            "compute: must be run (a closed loop per seed) or table (the scene's QoC "
-            "table)",
+            "compute: must be run (a closed loop per seed), table (the scene's QoC table) or plan "
+            "(its slot plan)",
             At(path_, c));
       }
     }
@@ -105,9 +108,9 @@ class SpecParser {
       s.axes.push_back(std::move(axis));
     }
     if (const YAML::Node seeds = root["seeds"]) {
-      if (s.compute == SweepCompute::kTable) {
+      if (s.compute != SweepCompute::kRun) {
         return BadInput(
-            "seeds: a table is one item per point (its runs are the table's, "
+            "seeds: a table or a plan is one item per point (a table's runs are "
             "scheduler.table_runs); sweep simulation.seed as an axis instead",
             At(path_, seeds));
       }
@@ -141,11 +144,12 @@ class SpecParser {
         const std::string v = name.IsScalar() ? name.Scalar() : "?";
         if (v == "curves" && s.compute == SweepCompute::kRun) {
           s.curves = true;
-        } else if (v != "metrics" && v != "table") {
-          return BadInput(fmt::format("outputs: '{}' is not an output of compute {} (metrics{})", v,
-                                      s.compute == SweepCompute::kRun ? "run" : "table",
-                                      s.compute == SweepCompute::kRun ? ", curves" : ", table"),
-                          At(path_, name));
+        } else if (v != "metrics" && v != "table" && v != "plan") {
+          return BadInput(
+              fmt::format("outputs: '{}' is not an output (metrics and curves for compute run; a "
+                          "table or a plan is always written)",
+                          v),
+              At(path_, name));
         }
       }
     }
@@ -154,7 +158,7 @@ class SpecParser {
         return BadInput("reference: must be true or false", At(path_, r));
       }
       s.reference = r.Scalar() == "true";
-      if (s.reference && s.compute == SweepCompute::kTable) {
+      if (s.reference && s.compute != SweepCompute::kRun) {
         return BadInput("reference: a perfect-network twin is a closed-loop run's (compute: run)",
                         At(path_, r));
       }
@@ -497,6 +501,12 @@ core::Result<SweepSpec> LoadSweepSpec(const std::string& path) {
     if (!scene.ok()) return AtValue(scene.error(), where, what);
     auto compiled = CompileExperiment(*scene, Stage::kModel);
     if (!compiled.ok()) return AtValue(compiled.error(), where, what);
+    if (spec->compute == SweepCompute::kPlan && scene->scenario.PerPacketDelays()) {
+      return BadInput(fmt::format("compute: plan, but {} has a measured or replayed link (no slot "
+                                  "plan): use compute run or table",
+                                  what),
+                      where);
+    }
     return core::Ok{};
   };
   QOCSIM_TRY(check(fixed, path, "base with set"));
@@ -529,12 +539,14 @@ core::Result<std::vector<double>> PointCosts(const SweepSpec& spec) {
     if (spec.compute == SweepCompute::kRun) {
       costs.push_back(EstimateClosedLoops(*scene, spec.reference ? 2 : 1, 0).seconds +
                       EstimateTable(scene->scenario.table, 1).seconds);
-    } else {
+    } else if (spec.compute == SweepCompute::kTable) {
       auto config = SceneTableConfig(*scene);
       if (!config.ok()) return config.error();
       auto model = control::CompileQocTable(*config);
       if (!model.ok()) return model.error();
       costs.push_back(EstimateTable(*config, model->points.size()).seconds);
+    } else {  // a plan: its table, then a solve of about the same cost or less
+      costs.push_back(2 * EstimateTable(scene->scenario.table, 1).seconds);
     }
   }
   return costs;
@@ -583,6 +595,30 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
     record["table_csv"] = control::TableToCsv(*table);
     return record.dump();
   }
+  if (spec.compute == SweepCompute::kPlan) {
+    if (scene->scenario.PerPacketDelays()) {
+      return BadInput("a measured or replayed link has no slot plan: use compute run or table",
+                      "compute");
+    }
+    auto experiment = CompileExperiment(*scene, Stage::kPlan);
+    if (!experiment.ok()) return experiment.error();
+    scheduler::SlotPlan plan = experiment->plan;
+    plan.solve_ms = 0;  // the one part that changes from one identical solve to the next
+    double q = 0, d = 0;
+    for (const auto& r : plan.robots) q += r.q, d += core::ToMs(r.d_e2e_ns);
+    const double n = std::max<double>(1, static_cast<double>(plan.robots.size()));
+    record["plan"] = {{"scheme", static_cast<int>(experiment->problem.scheme)},
+                      {"objective", plan.objective},
+                      {"status", scheduler::ToString(plan.status)},
+                      {"solver", plan.solver},
+                      {"gap", plan.gap},
+                      {"s0", plan.s0},
+                      {"su", plan.su},
+                      {"q_mean", q / n},
+                      {"d_e2e_mean_ms", d / n}};
+    record["plan_json"] = scheduler::PlanToJson(experiment->problem, plan);
+    return record.dump();
+  }
   auto experiment = CompileExperiment(*scene, Stage::kLoop);
   if (!experiment.ok()) return experiment.error();
   const RobotModel model = scene->robots.model;
@@ -628,6 +664,8 @@ core::Result<SweepSummary> WriteSweepResults(
   if (run) {
     csv += ",runs,diverged_runs";
     for (const auto& m : spec.metrics) csv += fmt::format(",{0}_mean,{0}_ci95", m);
+  } else if (spec.compute == SweepCompute::kPlan) {
+    csv += ",scheme,objective,status,solver,gap,s0,su,q_mean,d_e2e_mean_ms";
   } else {
     csv += std::string(",") + control::kTableCsvHeader;
   }
@@ -653,6 +691,16 @@ core::Result<SweepSummary> WriteSweepResults(
         return core::RuntimeFailure(fmt::format("the record of item {} is damaged", i));
       }
       items.push_back(std::move(j));
+    }
+    if (spec.compute == SweepCompute::kPlan) {
+      const ordered_json& plan = items[0]["plan"];
+      QOCSIM_TRY(write(dir + "plan.json", items[0].value("plan_json", ""), false));
+      csv += prefix;
+      for (const auto& [k, v] : plan.items()) {
+        csv += "," + (v.is_string() ? CsvField(v.get<std::string>()) : v.dump());
+      }
+      csv += "\n";
+      continue;
     }
     if (!run) {
       const std::string table = items[0].value("table_csv", "");
@@ -731,7 +779,9 @@ core::Result<SweepSummary> WriteSweepResults(
       {"sweep_id", SweepId(spec)},
       {"spec", "spec.yaml"},
       {"base", spec.base},
-      {"compute", run ? "run" : "table"},
+      {"compute", run                                    ? "run"
+                  : spec.compute == SweepCompute::kTable ? "table"
+                                                         : "plan"},
       {"set", set},
       {"axes", axes},
       {"points", points},
@@ -739,7 +789,7 @@ core::Result<SweepSummary> WriteSweepResults(
       {"seeds", spec.seeds},
       {"metrics", spec.metrics},
       {"outputs", run ? (spec.curves ? ordered_json{"metrics", "curves"} : ordered_json{"metrics"})
-                      : ordered_json{"table"}},
+                      : ordered_json{spec.compute == SweepCompute::kTable ? "table" : "plan"}},
       {"reference", spec.reference},
       {"reproduce", "qocsim sweep spec.yaml --out DIR (see provenance.json for the commands run)"}};
   QOCSIM_TRY(write("sweep.csv", csv, points > 0));

@@ -15,7 +15,7 @@
 
 namespace qocsim::sim {
 
-enum class SweepCompute { kRun, kTable };
+enum class SweepCompute { kRun, kTable, kPlan };
 
 // One axis: a key with its values, or several keys zipped (advanced together).
 struct SweepAxis {
@@ -31,7 +31,8 @@ struct SweepSpec {
   std::string base;    // the base scene, absolute
   std::string base_text;
   std::vector<std::pair<std::string, std::string>> set;  // fixed overrides of every point
-  SweepCompute compute = SweepCompute::kRun;
+  SweepCompute compute =
+      SweepCompute::kRun;            // run: closed loops; table: QoC tables; plan: slot plans
   std::vector<SweepAxis> axes;       // the first varies slowest
   std::vector<std::uint64_t> seeds;  // run: one item per seed; empty: the scene's own seed
   std::vector<std::string> metrics;  // run: the fleet metrics of sweep.csv, with their CIs

@@ -773,3 +773,24 @@ TEST(Cli, TheSlurmScriptsRunOneShardPerTaskIdAndMergeToTheLocalBytes) {
   ASSERT_EQ(std::system(merge.c_str()), 0);
   EXPECT_EQ(sweep::Results(cluster / "results"), sweep::Results(local / "results"));
 }
+
+// compute: plan: one slot plan per point; the solver's time is left out, so shards merge to the
+// same bytes, and a scene without a slot plan (a measured link) is refused before any work.
+TEST(Cli, APlanSweepGivesOnePlanPerSchemeAndMergesByteForByte) {
+  const std::string spec = std::string(QOCSIM_SOURCE_DIR) + "/assets/sweeps/schemes_patterns.yaml";
+  const fs::path local = FreshDir("qocsim_cli_plan_local"), root = FreshDir("qocsim_cli_plan");
+  const auto one = Qocsim("sweep " + spec + " --out " + local.string());
+  ASSERT_EQ(one.code, 0) << one.output;
+  const std::string csv = ReadFile(local / "results" / "sweep.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "point,scheduler.scheme,network.pattern,scheme,objective,status,solver,gap,s0,su,"
+            "q_mean,d_e2e_mean_ms");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 13);
+  const auto plan =
+      nlohmann::json::parse(ReadFile(local / "results" / "points" / "00" / "plan.json"));
+  EXPECT_EQ(plan["solve_ms"], 0.0);
+  ASSERT_EQ(sweep::RunShards(spec, root, 3).code, 0);
+  ASSERT_EQ(Qocsim("merge" + sweep::ShardsArg(root, 3) + " --out " + (root / "m").string()).code,
+            0);
+  EXPECT_EQ(sweep::Results(root / "m"), sweep::Results(local / "results"));
+}

@@ -201,7 +201,7 @@ void AddSweepCases(std::vector<BadInput>& cases) {
   spec("unknown_metric", "base: scene.yaml\n" + axis + "metrics: [fleet_aux]\n",
        "{dir}/spec.yaml:5: metrics: 'fleet_aux' is not a fleet metric");
   spec("table_with_seeds", "base: scene.yaml\ncompute: table\n" + axis + "seeds: [1]\n",
-       "seeds: a table is one item per point");
+       "seeds: a table or a plan is one item per point");
   spec("unknown_compute", "base: scene.yaml\ncompute: walk\n" + axis,
        "{dir}/spec.yaml:2: compute:");
   spec("too_many_points", "base: scene.yaml\nmax_points: 1\n" + axis,
@@ -218,6 +218,11 @@ void AddSweepCases(std::vector<BadInput>& cases) {
   spec("submit_without_slurm", std::string(kSpec), "--submit", " --submit");
   spec("cpus_without_slurm", std::string(kSpec), "--cpus", " --cpus 2");
   spec("fifo", kFifo, "{dir}/spec.yaml");
+  cases.push_back({"sweep_plan_of_a_measured_link",
+                   "sweep {dir}/spec.yaml --out {out}",
+                   {{"scene.yaml", std::string(kScene) + "network:\n  link: measured\n"},
+                    {"spec.yaml", "base: scene.yaml\ncompute: plan\n" + axis}},
+                   "compute: plan, but"});
 }
 
 // The readers of files, the numbers that would wrap, the output paths.
