@@ -794,3 +794,18 @@ TEST(Cli, APlanSweepGivesOnePlanPerSchemeAndMergesByteForByte) {
             0);
   EXPECT_EQ(sweep::Results(root / "m"), sweep::Results(local / "results"));
 }
+
+// compute: table: a point's table.csv is `qocsim table --scene` of that point, byte for byte.
+TEST(Cli, ATableSweepPointIsTheScenesTable) {
+  const std::string spec = std::string(QOCSIM_SOURCE_DIR) + "/assets/sweeps/table_period.yaml";
+  const fs::path sweep_dir = FreshDir("qocsim_cli_table_sweep"),
+                 table = FreshDir("qocsim_cli_table_one");
+  ASSERT_EQ(Qocsim("sweep " + spec + " --threads 1 --out " + sweep_dir.string()).code, 0);
+  const auto direct = Qocsim("table --scene " + std::string(QOCSIM_SOURCE_DIR) +
+                             "/assets/scenes/paper_d1.yaml --set scheduler.table_runs=100 --set "
+                             "network.period=20ms --out " +
+                             table.string());
+  ASSERT_EQ(direct.code, 0) << direct.output;
+  EXPECT_EQ(ReadFile(sweep_dir / "results" / "points" / "1" / "table.csv"),
+            ReadFile(table / "table.csv"));
+}
