@@ -110,8 +110,7 @@ SlurmScripts MakeSlurmScripts(const SlurmOptions& o, const std::string& qocsim,
       "exec {} sweep {} --shard \"${{SLURM_ARRAY_TASK_ID}}/{}\" --threads "
       "\"${{SLURM_CPUS_PER_TASK:-{}}}\" --out {}/shards/\"${{SLURM_ARRAY_TASK_ID}}\"\n",
       sweep_id, ShellQuote(qocsim), ShellQuote(spec), n, o.cpus, ShellQuote(dir));
-  SlurmOptions one = o;
-  s.merge = Header(one, "qocsim-merge-" + tag, dir + "/slurm/merge.log", workdir);
+  s.merge = Header(o, "qocsim-merge-" + tag, dir + "/slurm/merge.log", workdir);
   s.merge += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
   std::string shards;
   for (int k = 0; k < n; ++k) shards += " " + ShellQuote(fmt::format("{}/shards/{}", dir, k));

@@ -270,9 +270,11 @@ core::Status RunShard(const sim::SweepSpec& spec, const ShardIdentity& id, const
         const std::size_t item = pending[k];
         auto record = sim::RunSweepItem(spec, item);
         std::lock_guard<std::mutex> lock(mutex);
-        core::Status st = record.ok() ? journal->Append(*record) : core::Status(record.error());
-        if (!st.ok() && !failure) {
-          core::Error e = st.error();
+        auto span =
+            record.ok() ? journal->Append(*record) : core::Result<core::RecordSpan>(record.error());
+        if (span.ok()) index.at[item] = {0, *span};  // where the merge reads it back
+        if (!span.ok() && !failure) {
+          core::Error e = span.error();
           const auto values = spec.PointValues(item / spec.runs());
           e.message = fmt::format("{} (item {}, point {}: {})", e.message, item, item / spec.runs(),
                                   fmt::join(values, ", "));
@@ -283,11 +285,6 @@ core::Status RunShard(const sim::SweepSpec& spec, const ShardIdentity& id, const
       [&](std::size_t n) { progress.Update(*done + n, total); });
   if (auto st = journal->Sync(); !st.ok() && !failure) failure = st.error();
   if (failure) return *failure;
-  // The new records' places, for the merge that follows an unsharded run.
-  index.journals.clear();
-  index.at.assign(spec.items(), {-1, {}});
-  auto all = IndexJournal(dir / "journal.jsonl", id.first, id.last, index);
-  if (!all.ok()) return all.error();
   return core::Ok{};
 }
 

@@ -62,6 +62,7 @@ Result<Journal> Journal::Open(const std::filesystem::path& path, double sync_int
     return SystemError(path, "cut the torn last record");
   }
   if (::lseek(fd, 0, SEEK_END) < 0) return SystemError(path, "seek");
+  journal.size_ = *complete;
   // The directory entry of a new journal must be durable too.
   const int dir = ::open(path.parent_path().empty() ? "." : path.parent_path().c_str(),
                          O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -85,7 +86,7 @@ Status Journal::Sync() {
   return Ok{};
 }
 
-Status Journal::Append(std::string_view record) {
+Result<RecordSpan> Journal::Append(std::string_view record) {
   if (record.find('\n') != std::string_view::npos) {
     return RuntimeFailure("a journal record holds a newline", path_.string());
   }
@@ -97,8 +98,11 @@ Status Journal::Append(std::string_view record) {
     if (n <= 0) return SystemError(path_, "append to the journal");
     done += static_cast<std::size_t>(n);
   }
+  const RecordSpan span{size_, record.size()};
+  size_ += line.size();
   unsynced_ = true;
-  return Now() - last_sync_ >= interval_ ? Sync() : Status(Ok{});
+  if (Now() - last_sync_ >= interval_) QOCSIM_TRY(Sync());
+  return span;
 }
 
 Status ForEachRecord(const std::filesystem::path& path,

@@ -15,21 +15,31 @@
 
 namespace qocsim::core {
 
+// Where a record lies in its journal file.
+struct RecordSpan {
+  std::uint64_t offset = 0, size = 0;
+};
+
 class Journal {
  public:
   // Opens `path` for appending, creating it, locked against a second writer; a torn last line
   // is cut off first.
   static Result<Journal> Open(const std::filesystem::path& path, double sync_interval_s = 1.0);
   Journal(Journal&& o) noexcept
-      : fd_(o.fd_), path_(std::move(o.path_)), interval_(o.interval_), last_sync_(o.last_sync_) {
+      : fd_(o.fd_),
+        path_(std::move(o.path_)),
+        interval_(o.interval_),
+        last_sync_(o.last_sync_),
+        unsynced_(o.unsynced_),
+        size_(o.size_) {
     o.fd_ = -1;
   }
   Journal& operator=(Journal&&) = delete;
   Journal(const Journal&) = delete;
   ~Journal();
 
-  // Appends one record (no newline in it). Not thread-safe.
-  Status Append(std::string_view record);
+  // Appends one record (no newline in it): where it lies in the file. Not thread-safe.
+  Result<RecordSpan> Append(std::string_view record);
   // Every record appended so far on disk.
   Status Sync();
 
@@ -41,11 +51,7 @@ class Journal {
   double interval_;       // [s]; 0: every record synced before Append returns
   double last_sync_ = 0;  // steady clock [s]
   bool unsynced_ = false;
-};
-
-// Where a record lies in its journal file.
-struct RecordSpan {
-  std::uint64_t offset = 0, size = 0;
+  std::uint64_t size_ = 0;  // of the file: where the next record goes
 };
 
 // Calls visit(record, span) for every complete line of a journal, in file order, without holding

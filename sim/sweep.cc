@@ -562,21 +562,18 @@ ItemRange ShardItems(const std::vector<double>& point_costs, std::size_t runs, s
     const double mid = (before + cost / 2) / total * static_cast<double>(n);
     return std::min(n - 1, static_cast<std::size_t>(mid));
   };
-  ItemRange range{items, items};
+  ItemRange range{items, items};  // the first item of shard >= k, the first of shard > k
   double before = 0;
-  bool started = false;
   for (std::size_t i = 0; i < items; ++i) {
     const double cost = std::max(point_costs[i / runs], 1e-9);
     const std::size_t s = shard_of(before, cost);
-    if (s == k && !started) range.first = i, started = true;
+    if (s >= k && range.first == items) range.first = i;
     if (s > k) {
-      if (!started) range.first = i;
       range.last = i;
-      return range;
+      break;
     }
     before += cost;
   }
-  if (!started) range.first = items;
   return range;
 }
 

@@ -660,6 +660,15 @@ TEST(Cli, ASweepMergedFromShardsIsTheBytesOfOneRunAndItsItemsAreQocsimRuns) {
   ASSERT_EQ(direct.code, 0) << direct.output;
   const auto point = nlohmann::json::parse(reference.at("points/3/metrics.json"));
   EXPECT_EQ(point["per_run"][1]["seed"], 2);
+  // Every metric a spec may name is in the record (the list is kept beside run_io's): a number,
+  // or null where the run has none (q_net without a reference run).
+  const auto& fleet = point["per_run"][1]["fleet"];
+  for (const auto& [name, estimate] : point["fleet"].items()) {
+    ASSERT_TRUE(fleet.contains(name)) << name;
+    EXPECT_TRUE(fleet[name].is_number() || (fleet[name].is_null() && name.find("q_net") == 0) ||
+                (fleet[name].is_null() && name == "fleet_auc_perfect_network"))
+        << name;
+  }
   EXPECT_EQ(point["per_run"][1]["fleet"],
             nlohmann::json::parse(ReadFile(run / "metrics.json"))["fleet"]);
 }

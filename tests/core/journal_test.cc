@@ -48,7 +48,10 @@ TEST(Journal, RecordsSurviveReopeningAndATornLastLineIsDropped) {
   {
     auto j = Journal::Open(path);  // cuts the torn line off, then appends after the last record
     ASSERT_TRUE(j.ok());
-    ASSERT_TRUE(j->Append("{\"item\":2}").ok());
+    auto span = j->Append("{\"item\":2}");
+    ASSERT_TRUE(span.ok());
+    EXPECT_EQ(span->offset, 22u);  // after the two whole records; the torn line is gone
+    EXPECT_EQ(*ReadRecord(path, *span), "{\"item\":2}");
   }
   EXPECT_EQ(Records(path),
             (std::vector<std::string>{"{\"item\":0}", "{\"item\":1}", "{\"item\":2}"}));
