@@ -14,6 +14,13 @@ option(QOCSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(QOCSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QOCSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(QOCSIM_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz)" OFF)
+option(QOCSIM_PYTHON "Build the Python module (python/) when python3-dev, pybind11 and numpy are found" ON)
+if(QOCSIM_SANITIZE OR QOCSIM_FUZZ)
+  set(QOCSIM_PYTHON OFF)  # an instrumented extension needs the runtime preloaded into python3
+endif()
+if(QOCSIM_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the module links the static module libraries
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(Warnings)
@@ -63,6 +70,9 @@ qocsim_add_module(render  DEPS qocsim_core Eigen3::Eigen
                                PkgConfig::ASSIMP PkgConfig::LIBPNG)
 
 add_subdirectory(app)
+if(QOCSIM_PYTHON)
+  add_subdirectory(python)
+endif()
 if(QOCSIM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

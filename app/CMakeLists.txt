@@ -7,3 +7,4 @@ target_link_libraries(qocsim_app PUBLIC qocsim_sim qocsim_render CLI11::CLI11)
 
 add_executable(qocsim main.cc)
 target_link_libraries(qocsim PRIVATE qocsim_app)
+install(TARGETS qocsim RUNTIME DESTINATION bin)

@@ -18,6 +18,10 @@ namespace qocsim::app {
 // The flag of a library field: "q_ul" -> "--q-ul", "on_loss.timeout" -> "--on-loss-timeout".
 std::string FlagName(const std::string& key);
 
+// What a section adds to its keys' names: "uplink." and "downlink." (the measured link's two
+// directions share their field list), nothing for the other sections.
+std::string SectionPrefix(const std::string& section);
+
 class FlagBinder {
  public:
   // `skip`: keys this command sets itself (qocsim paper sweeps pattern and sigma).
@@ -26,11 +30,10 @@ class FlagBinder {
 
   template <typename F>
   void Section(const char* name, F&& visit) {
-    const std::string section = name;
-    const bool prefixed = section == "uplink" || section == "downlink";
-    if (prefixed) prefix_ = section + ".";
+    const std::string outer = prefix_;
+    if (const std::string inner = SectionPrefix(name); !inner.empty()) prefix_ = inner;
     visit();
-    if (prefixed) prefix_.clear();
+    prefix_ = outer;
   }
 
   template <typename T>

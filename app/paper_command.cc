@@ -8,6 +8,7 @@
 #include "app/commands.h"
 #include "app/field_flags.h"
 #include "app/html_report.h"
+#include "app/requests.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/paper.h"
@@ -130,7 +131,8 @@ int RunPaperCommand(const PaperOptions& o) {
   HtmlReport report;
   report.title = "qocsim paper: the paper's evaluation";
   report.command_line = CommandLine();
-  report.seed = std::to_string(config.base.table.seed);  // the tables and closed loops derive theirs
+  report.seed =
+      std::to_string(config.base.table.seed);  // the tables and closed loops derive theirs
   report.text_title = "Claims and cases (report.md)";
   report.text = report_md;
   const auto all = nlohmann::ordered_json::parse(results_json);
@@ -162,11 +164,8 @@ int RunPaperCommand(const PaperOptions& o) {
 CommandRunner RegisterPaperCommand(CLI::App& app) {
   auto o = std::make_shared<PaperOptions>();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
-  FlagBinder binder(app, o->flag_error, {"pattern", "sigma"});  // swept by the evaluation
-  binder.Field("runs", o->config.sim_runs, core::fields::Int(2, 1'000'000'000),
-               "closed-loop Monte-Carlo runs per case");
-  sim::Fields(binder, o->config.base);
-  scheduler::Fields(binder, o->config.solve);
+  FlagBinder binder(app, o->flag_error, kPaperKeysSwept);
+  Fields(binder, o->config);
   return [o] { return RunPaperCommand(*o); };
 }
 

@@ -7,6 +7,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
+#include "app/requests.h"
 #include "app/table_figure.h"
 #include "control/qoc_table.h"
 #include "control/qoc_table_io.h"
@@ -16,51 +17,51 @@
 #include "sim/resources.h"
 
 namespace qocsim::app {
+
+// With a scene the table is the scene's (its curves, the measured link, tau, gain, runs from
+// scheduler.table_runs); set changes it, and table fields would silently fight the scene.
+core::Result<control::QocTableModel> CompileTable(const TableRequest& request) {
+  control::QocTableConfig config = request.config;
+  if (request.scene.empty() && !request.set.empty()) {
+    return core::BadInput(fmt::format("needs {}: it changes a scene's keys", request.scene_name),
+                          request.set_name);
+  }
+  if (!request.scene.empty()) {
+    if (!request.fields_given.empty()) {
+      return core::BadInput(fmt::format("is not used with {0}: set it in the scene or with {1} "
+                                        "(e.g. {1} scheduler.table_runs=1000)",
+                                        request.scene_name, request.set_name),
+                            request.fields_given.front());
+    }
+    auto scene = LoadSceneWithFlags(request.scene, request.set, "", "");
+    if (!scene.ok() && scene.error().where == request.scene) {  // the file, not a line in it
+      return core::BadInput(fmt::format("{}: {}", request.scene, scene.error().message),
+                            request.scene_name);
+    }
+    if (!scene.ok()) return scene.error();
+    auto scene_config = sim::SceneTableConfig(*scene);
+    if (!scene_config.ok()) return scene_config.error();
+    config = *scene_config;
+  }
+  config.backhaul.hi_ns = config.consensus.period_ns;  // D_back confined to [0, tau]
+  return control::CompileQocTable(config);
+}
+
 namespace {
 
 struct TableOptions {
-  control::QocTableConfig config;  // the flags write straight into it
+  TableRequest request;  // the flags write straight into its config
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/table";
   bool force = false;
-  std::string scene;  // the table of a scene's scenario instead of the flags'
-  std::vector<std::string> set;
-  std::vector<std::string> table_flags_given;  // with --scene, these are refused
 };
-
-// With --scene the table is the scene's (its curves, the measured link, tau, gain, runs from
-// scheduler.table_runs); --set changes it, and table flags would silently fight the scene.
-core::Status UseScene(TableOptions& o) {
-  if (!o.table_flags_given.empty()) {
-    return core::BadInput(
-        fmt::format("is not used with --scene: set it in the scene or with --set (e.g. --set "
-                    "scheduler.table_runs=1000)"),
-        o.table_flags_given.front());
-  }
-  auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
-  if (!scene.ok() && scene.error().where == o.scene) {  // the file itself, not a line in it
-    return core::BadInput(fmt::format("{}: {}", o.scene, scene.error().message), "--scene");
-  }
-  if (!scene.ok()) return scene.error();
-  auto config = sim::SceneTableConfig(*scene);
-  if (!config.ok()) return config.error();
-  o.config = *config;
-  return core::Ok{};
-}
 
 int RunTable(TableOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
-  if (o.scene.empty() && !o.set.empty()) {
-    return ReportError(core::BadInput("needs --scene: it changes a scene's keys", "--set"));
-  }
-  if (!o.scene.empty()) {
-    if (auto st = UseScene(o); !st.ok()) return ReportError(st.error());
-  }
-  control::QocTableConfig* config = &o.config;
-  config->backhaul.hi_ns = config->consensus.period_ns;  // D_back confined to [0, tau]
   // Everything is validated before any output exists.
-  auto model = control::CompileQocTable(*config);
+  auto model = CompileTable(o.request);
   if (!model.ok()) return ReportError(AsFlag(model.error()));
+  const control::QocTableConfig* config = &model->config;
   if (config->normalisation == control::AucNormalisation::kRobot) {
     std::fprintf(stderr,
                  "qocsim table: warning: the per-robot mean AUC has no finite expectation for "
@@ -102,20 +103,20 @@ int RunTable(TableOptions& o, const std::string& command_line) {
 CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_line) {
   auto o = std::make_shared<TableOptions>();
   FlagBinder binder(app, o->flag_error);
-  control::Fields(binder, o->config);
+  control::Fields(binder, o->request.config);
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   AddForceFlag(app, o->force);
-  app.add_option("--scene", o->scene,
+  app.add_option("--scene", o->request.scene,
                  "Compute the table of this scene (its curves, link, period and gain; "
                  "scheduler.table_runs runs) instead of the flags'");
-  app.add_option("--set", o->set, "With --scene: override a scene value, key.path=value");
+  app.add_option("--set", o->request.set, "With --scene: override a scene value, key.path=value");
   CLI::App* self = &app;
   return [o, command_line, self] {
     for (const CLI::Option* opt : self->get_options()) {
       const std::string name = opt->get_name();
       if (opt->count() > 0 && name != "--scene" && name != "--set" && name != "--out" &&
           name != "--force" && name != "--help") {
-        o->table_flags_given.push_back(name);
+        o->request.fields_given.push_back(name);
       }
     }
     return RunTable(*o, command_line);

@@ -67,7 +67,7 @@ Kind<double> Real(double min, double max) {
 
 Kind<TimeNs> Duration() {
   return {[](const std::string& s) { return ParseDuration(s); },
-          [](const TimeNs& t) { return FormatDuration(t); }};
+          [](const TimeNs& t) { return FormatDuration(t); }, false, "s"};
 }
 
 Kind<double> Seconds() {
@@ -78,7 +78,18 @@ Kind<double> Seconds() {
           },
           [](const double& sec) {
             return FormatDuration(static_cast<TimeNs>(std::llround(sec * 1e9)));
-          }};
+          },
+          false, "s"};
+}
+
+Kind<double> Frequency() {
+  return {[](const std::string& s) { return ParseFrequency(s); },
+          [](const double& hz) { return FormatReal(hz / 1e6) + "MHz"; }, false, "Hz"};
+}
+
+Kind<double> DataSize() {
+  return {[](const std::string& s) { return ParseDataSize(s); },
+          [](const double& bits) { return FormatReal(bits) + "bit"; }, false, "bit"};
 }
 
 Kind<bool> Bool() {

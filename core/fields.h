@@ -28,6 +28,9 @@ struct Kind {
   std::function<Result<T>(const std::string&)> parse;
   std::function<std::string(const T&)> format;
   bool path = false;  // a file: relative to the scene that names it
+  // The SI unit a bare number means where a value is not text (the Python API: durations in s,
+  // frequencies in Hz, sizes in bit); empty: a bare number is the value itself.
+  const char* si_unit = "";
 };
 
 Result<double> ParseReal(const std::string& text);
@@ -38,7 +41,9 @@ Kind<int> Int(int min, int max);
 Kind<std::uint64_t> Unsigned();
 Kind<double> Real(double min, double max);
 Kind<TimeNs> Duration();
-Kind<double> Seconds();  // a duration with its unit, held as seconds
+Kind<double> Seconds();    // a duration with its unit, held as seconds
+Kind<double> Frequency();  // "50MHz", held as hertz
+Kind<double> DataSize();   // "640B", held as bits
 Kind<bool> Bool();
 Kind<std::string> Text();
 Kind<std::string> Path();

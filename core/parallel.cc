@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <system_error>
 #include <thread>
@@ -19,13 +20,20 @@ void ParallelFor(std::size_t count, unsigned threads, const std::function<void(s
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex done_mutex;
+  std::exception_ptr failure;  // the first; the other workers stop taking indices
   auto worker = [&] {
-    for (std::size_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
-      body(i);
-      if (on_done) {
-        std::lock_guard lock(done_mutex);
-        on_done(++done);
+    try {
+      for (std::size_t i = next.fetch_add(1); i < count; i = next.fetch_add(1)) {
+        body(i);
+        if (on_done) {
+          std::lock_guard lock(done_mutex);
+          on_done(++done);
+        }
       }
+    } catch (...) {
+      std::lock_guard lock(done_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(count);
     }
   };
   std::vector<std::thread> pool;
@@ -38,6 +46,7 @@ void ParallelFor(std::size_t count, unsigned threads, const std::function<void(s
   }
   worker();
   for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace qocsim::core

@@ -7,8 +7,11 @@
 
 namespace qocsim::core {
 
-// threads == 0 means one per hardware core; more than the cores are capped to them. on_done (optional) is called, serialised, after
-// each index completes with the number completed so far (for progress reports).
+// An exception from body or on_done (a cancelled progress report) stops the loop: the workers
+// take no further index, and the first exception is rethrown to the caller once they joined.
+// threads == 0 means one per hardware core; more than the cores are capped to them. on_done
+// (optional) is called, serialised, after each index completes with the number completed so far
+// (for progress reports).
 void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& body,
                  const std::function<void(std::size_t)>& on_done = {});
 

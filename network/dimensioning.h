@@ -105,11 +105,8 @@ template <typename A>
 void CellFields(A& a, DimensioningConfig& c) {
   namespace f = core::fields;
   a.Field("mu", c.grid.mu, f::Int(0, 4), "NR numerology: SCS 15 * 2^mu kHz, slot 1 ms / 2^mu");
-  a.Field(
-      "bandwidth", c.bandwidth_hz,
-      f::Kind<double>{[](const std::string& s) { return core::ParseFrequency(s); },
-                      [](const double& hz) { return core::fields::FormatReal(hz / 1e6) + "MHz"; }},
-      "channel bandwidth (TS 38.101-1/-2 tables), e.g. 50MHz");
+  a.Field("bandwidth", c.bandwidth_hz, f::Frequency(),
+          "channel bandwidth (TS 38.101-1/-2 tables), e.g. 50MHz");
   a.Field("period", c.grid.period_ns, f::Duration(), "control period tau, whole slots");
   a.Field("pattern", c.grid.pattern, f::Text(),
           "TDD pattern over U/D/S, repeated from each period");
@@ -117,11 +114,8 @@ void CellFields(A& a, DimensioningConfig& c) {
   a.Field("mcs_table", c.link.mcs_table,
           f::Choice<McsTable>({{"1", McsTable::kQam64}, {"2", McsTable::kQam256}}),
           "1: 64QAM (TS 38.214 Table 5.1.3.1-1), 2: 256QAM (Table 5.1.3.1-2)");
-  a.Field(
-      "payload", c.link.payload_bits,
-      f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
-                      [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
-      "packet per robot, per period and direction, e.g. 640B");
+  a.Field("payload", c.link.payload_bits, f::DataSize(),
+          "packet per robot, per period and direction, e.g. 640B");
   a.Field("dimensioning", c.method,
           f::Parsed<DimensioningMethod>(ParseDimensioningMethod,
                                         [](DimensioningMethod m) { return ToString(m); }),
@@ -132,11 +126,8 @@ void CellFields(A& a, DimensioningConfig& c) {
 template <typename A>
 void LinkFields(A& a, LinkConfig& c) {
   namespace f = core::fields;
-  a.Field(
-      "headers", c.header_bits,
-      f::Kind<double>{[](const std::string& s) { return core::ParseDataSize(s); },
-                      [](const double& bits) { return core::fields::FormatReal(bits) + "bit"; }},
-      "protocol headers added to each packet, e.g. 48B");
+  a.Field("headers", c.header_bits, f::DataSize(),
+          "protocol headers added to each packet, e.g. 48B");
   a.Field("split", c.split_slots, f::Int(1, 1000), "tbs: spread each packet over this many slots");
   a.Field("layers", c.layers, f::Int(1, 4), "MIMO layers v");
   a.Field("ul_symbols", c.ul_symbols, f::Int(1, 14), "tbs: PUSCH symbols per slot");

@@ -1,0 +1,387 @@
+// qocsim._qocsim: the library behind the CLI, for Python (the package python/qocsim wraps it).
+// Each function fills the request its command fills (app/requests.h), from keyword arguments
+// named as the command's flags, so the validation, the messages and the numbers are the CLI's.
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "app/cli_util.h"
+#include "app/requests.h"
+#include "control/qoc_table_io.h"
+#include "core/resources.h"
+#include "python/kwargs.h"
+#include "scheduler/plan_io.h"
+#include "sim/ablation.h"
+#include "sim/experiment.h"
+#include "sim/paper.h"
+#include "sim/recording.h"
+#include "sim/resources.h"
+#include "sim/run_io.h"
+#include "sim/scene.h"
+
+namespace qocsim::python {
+namespace {
+
+// Ctrl-C while the work runs without the GIL: Python's handler only sets a flag, so the caller's
+// thread looks at it between work items (every 20 ms at most) and the work stops by exception.
+struct Cancelled {};
+
+class Interruptible {
+ public:
+  control::ProgressFn Progress() {
+    return [this](std::size_t, std::size_t) { Poll(); };
+  }
+  void Poll() {
+    if (std::this_thread::get_id() != caller_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(20)) return;
+    last_ = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw Cancelled{};  // KeyboardInterrupt is now set
+  }
+
+ private:
+  std::thread::id caller_ = std::this_thread::get_id();
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+// Runs `work(interrupt)` without the GIL; raises KeyboardInterrupt when it was cancelled and the
+// work's error as ValueError / RuntimeError.
+template <typename F>
+auto WithoutGil(F&& work) {
+  Interruptible interrupt;
+  std::optional<decltype(work(interrupt))> result;
+  {
+    py::gil_scoped_release release;
+    try {
+      result.emplace(work(interrupt));
+    } catch (const Cancelled&) {
+    }
+  }
+  if (!result) throw py::error_already_set();
+  if (!result->ok()) Raise(result->error());
+  return std::move(**result);
+}
+
+// A numpy array over `values` without a copy: the array owns the vector.
+py::array_t<double> Adopt(std::vector<double> values, std::vector<py::ssize_t> shape = {}) {
+  auto* owned = new std::vector<double>(std::move(values));
+  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  if (shape.empty()) shape = {static_cast<py::ssize_t>(owned->size())};
+  return py::array_t<double>(shape, owned->data(), owner);
+}
+
+
+// ---- table -------------------------------------------------------------------------------------
+
+py::dict TableColumns(const control::QocTable& table) {
+  const std::size_t n = table.rows.size();
+  std::vector<double> d_e2e(n), d_alloc(n), p(n), ms_radius(n), auc_mean(n), auc_ci95(n),
+      auc_median(n), auc_p90(n), diff_ci(n), late(n), applied_late(n), out_of_order(n), qoc(n),
+      energy(n), unstable(n), diverged(n), excluded(n);
+  py::list curve, method, normalisation;
+  for (std::size_t i = 0; i < n; ++i) {
+    const control::TableRow& r = table.rows[i];
+    curve.append(control::ToString(r.curve));
+    method.append(control::ToString(r.method));
+    normalisation.append(control::ToString(r.normalisation));
+    d_e2e[i] = core::ToSeconds(r.d_e2e_ns);
+    d_alloc[i] =
+        r.d_alloc_ns ? core::ToSeconds(*r.d_alloc_ns) : std::numeric_limits<double>::quiet_NaN();
+    p[i] = r.p, ms_radius[i] = r.ms_radius, auc_mean[i] = r.auc_mean, auc_ci95[i] = r.auc_ci95;
+    auc_median[i] = r.auc_median, auc_p90[i] = r.auc_p90, diff_ci[i] = r.diff_ci;
+    late[i] = r.late_share, applied_late[i] = r.applied_late_share;
+    out_of_order[i] = r.out_of_order_share, qoc[i] = r.qoc, energy[i] = r.energy_mean;
+    unstable[i] = r.unstable_fraction, diverged[i] = r.diverged_runs;
+    excluded[i] = static_cast<double>(r.excluded_robots);
+  }
+  py::dict c;
+  c["curve"] = py::array(curve), c["method"] = py::array(method);
+  c["normalisation"] = py::array(normalisation);
+  c["d_e2e"] = Adopt(d_e2e), c["d_alloc"] = Adopt(d_alloc), c["p"] = Adopt(p);
+  c["auc_mean"] = Adopt(auc_mean), c["auc_ci95"] = Adopt(auc_ci95);
+  c["auc_median"] = Adopt(auc_median), c["auc_p90"] = Adopt(auc_p90);
+  c["diff_ci"] = Adopt(diff_ci), c["ms_radius"] = Adopt(ms_radius), c["qoc"] = Adopt(qoc);
+  c["energy_mean"] = Adopt(energy), c["unstable_fraction"] = Adopt(unstable);
+  c["diverged_runs"] = Adopt(diverged).attr("astype")("int64");
+  c["excluded_robots"] = Adopt(excluded).attr("astype")("int64");
+  c["late_share"] = Adopt(late), c["applied_late_share"] = Adopt(applied_late);
+  c["out_of_order_share"] = Adopt(out_of_order);
+  return c;
+}
+
+py::dict Table(std::optional<std::string> scene, std::vector<std::string> overrides, bool force,
+               const py::kwargs& kwargs) {
+  app::TableRequest request;
+  KwargsBinder binder;
+  control::Fields(binder, request.config);
+  binder.Apply(kwargs, "table");
+  for (const auto& [key, value] : kwargs) request.fields_given.push_back(key.cast<std::string>());
+  request.scene = scene.value_or("");
+  request.set = std::move(overrides);
+  request.scene_name = "scene", request.set_name = "overrides";
+  auto model = app::CompileTable(request);
+  if (!model.ok()) Raise(model.error());
+  if (auto st = core::CheckResources(sim::EstimateTable(model->config, model->points.size()), force,
+                                     "runs");
+      !st.ok()) {
+    Raise(st.error());
+  }
+  control::QocTable table =
+      WithoutGil([&](Interruptible& interrupt) -> core::Result<control::QocTable> {
+        return control::ComputeQocTable(*model, interrupt.Progress());
+      });
+  py::dict result;
+  result["columns"] = TableColumns(table);
+  result["auc_max"] = table.auc_max;
+  result["backhaul"] = table.backhaul;
+  result["csv"] = control::TableToCsv(table);
+  result["json"] = control::TableToJson(table, model->config, "qocsim.table()");
+  return result;
+}
+
+// ---- dimension, tbs -----------------------------------------------------------------------------
+
+std::string Dimension(std::optional<double> sinr, double target_bler, const py::kwargs& kwargs) {
+  app::DimensionRequest request;
+  KwargsBinder binder;
+  app::Fields(binder, request);
+  binder.Apply(kwargs, "dimension");
+  request.sinr_db = sinr;
+  request.target_bler = target_bler;
+  auto report = app::Dimension(request);
+  if (!report.ok()) Raise(report.error());
+  return app::ToJson(*report).dump(2);
+}
+
+std::string Tbs(const py::kwargs& kwargs) {
+  app::TbsRequest request;
+  KwargsBinder binder;
+  app::Fields(binder, request);
+  binder.Apply(kwargs, "tbs");
+  auto report = app::Tbs(request);
+  if (!report.ok()) Raise(report.error());
+  return app::ToJson(*report).dump(2);
+}
+
+// ---- schedule -----------------------------------------------------------------------------------
+
+py::dict Schedule(int scheme, const py::kwargs& kwargs) {
+  app::ScheduleRequest request;
+  request.scheme = scheme;
+  KwargsBinder binder;
+  sim::Fields(binder, request.config);
+  scheduler::Fields(binder, request.solve);
+  binder.Apply(kwargs, "schedule");
+  app::ScheduleReport report = WithoutGil([&](Interruptible&) { return app::Schedule(request); });
+  const std::size_t n = report.plan.robots.size();
+  std::vector<double> d_e2e(n), d_alloc(n), p(n), q(n), ul_prbs(n), dl_prbs(n), e2e(n), alloc(n);
+  py::list ul_slots, dl_slots;
+  for (std::size_t i = 0; i < n; ++i) {
+    const scheduler::RobotPlan& r = report.plan.robots[i];
+    d_e2e[i] = core::ToSeconds(r.d_e2e_ns), d_alloc[i] = core::ToSeconds(r.d_alloc_ns);
+    p[i] = r.p, q[i] = r.q, e2e[i] = r.e2e_slots, alloc[i] = r.alloc_slots;
+    py::list ul, dl;
+    for (const auto& a : r.ul) ul.append(a.slot), ul_prbs[i] += a.prbs;
+    for (const auto& a : r.dl) dl.append(a.slot), dl_prbs[i] += a.prbs;
+    ul_slots.append(ul), dl_slots.append(dl);
+  }
+  py::dict robots;
+  robots["d_e2e"] = Adopt(d_e2e), robots["d_alloc"] = Adopt(d_alloc);
+  robots["e2e_slots"] = Adopt(e2e).attr("astype")("int64");
+  robots["alloc_slots"] = Adopt(alloc).attr("astype")("int64");
+  robots["p"] = Adopt(p), robots["q"] = Adopt(q);
+  robots["ul_prbs"] = Adopt(ul_prbs).attr("astype")("int64");
+  robots["dl_prbs"] = Adopt(dl_prbs).attr("astype")("int64");
+  robots["ul_slots"] = ul_slots, robots["dl_slots"] = dl_slots;
+  py::dict result;
+  result["robots"] = robots;
+  result["json"] = app::PlanJson(report, "qocsim.schedule()");
+  return result;
+}
+
+// ---- scenes and runs ----------------------------------------------------------------------------
+
+struct Scene {
+  sim::SceneConfig config;
+  std::string path;
+  std::vector<std::string> overrides;  // key.path=value, as --set
+};
+
+// `set`: key.path=value, as --set.
+Scene LoadScene(const std::string& path, std::vector<std::string> set) {
+  auto scene = sim::LoadScene(path, set);
+  if (!scene.ok()) Raise(scene.error(), false);  // names the file, the line or the --set
+  return Scene{std::move(*scene), path, std::move(set)};
+}
+
+struct RunOutput {
+  sim::Experiment experiment;
+  sim::ClosedLoopResult result;
+  std::optional<sim::ClosedLoopResult> reference;
+  std::string scene_name;
+};
+
+py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
+             std::optional<std::string> model, bool reference, double frame_interval, bool force) {
+  std::vector<std::string> set = scene.overrides;  // then --seed and --model, as the CLI
+  if (seed) set.push_back("simulation.seed=" + std::to_string(*seed));
+  if (model) {
+    if (auto m = sim::ParseRobotModel(*model); !m.ok()) {
+      Raise(core::BadInput(m.error().message, "model"));
+    }
+    set.push_back("robots.model=" + *model);
+  }
+  sim::SceneConfig config = scene.config;
+  if (seed || model) {
+    auto reloaded = sim::LoadScene(scene.path, set);
+    if (!reloaded.ok()) Raise(reloaded.error(), false);
+    config = std::move(*reloaded);
+  }
+  if (!(frame_interval >= 0.0)) Raise(core::BadInput("must be >= 0 [s]", "frame_interval"));
+  const auto frame_ns = static_cast<core::TimeNs>(std::llround(frame_interval * 1e9));
+  auto experiment = sim::CompileExperiment(config, sim::Stage::kModel);
+  if (!experiment.ok()) Raise(experiment.error());
+  const sim::SceneConfig& s = experiment->scene;
+  if (auto st = core::CheckResources(sim::EstimateClosedLoops(s, reference ? 2 : 1, frame_ns),
+                                     force, s.Where("simulation.horizon"));
+      !st.ok()) {
+    Raise(st.error());
+  }
+  auto out = std::make_shared<RunOutput>();
+  out->experiment = std::move(*experiment);
+  out->scene_name = std::filesystem::path(scene.path).stem().string();
+  WithoutGil([&](Interruptible& interrupt) -> core::Status {
+    sim::Experiment& e = out->experiment;
+    if (auto st = sim::CompileTo(e, sim::Stage::kLoop, interrupt.Progress()); !st.ok()) return st;
+    interrupt.Poll();
+    auto result = sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), frame_ns);
+    if (!result.ok()) return result.error();
+    out->result = std::move(*result);
+    if (reference) {
+      interrupt.Poll();
+      auto perfect = sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), 0, true);
+      if (!perfect.ok()) return perfect.error();
+      out->reference = std::move(*perfect);
+    }
+    return core::Ok{};
+  });
+  const sim::Experiment& e = out->experiment;
+  const sim::ClosedLoopResult& r = out->result;
+  py::dict run;
+  run["metrics"] =
+      sim::MetricsJson(e, r, e.scene.robots.model, out->reference ? &*out->reference : nullptr);
+  run["curves_csv"] = sim::CurvesCsv(r, e.scene.per_robot_curves);
+  sim::DisagreementCurve curve = sim::DisagreementCurves(r);
+  py::dict curves;
+  curves["t"] = Adopt(std::move(curve.t)), curves["mean"] = Adopt(std::move(curve.mean));
+  curves["p50"] = Adopt(std::move(curve.p50)), curves["p90"] = Adopt(std::move(curve.p90));
+  curves["max"] = Adopt(std::move(curve.max));
+  run["curves"] = curves;
+  const std::size_t samples = r.times.size(), robots = r.delta.size();
+  std::vector<double> delta(samples * robots);
+  for (std::size_t i = 0; i < robots; ++i) {
+    for (std::size_t k = 0; k < samples && k < r.delta[i].size(); ++k) {
+      delta[k * robots + i] = r.delta[i][k];
+    }
+  }
+  run["delta"] = Adopt(std::move(delta),
+                       {static_cast<py::ssize_t>(samples), static_cast<py::ssize_t>(robots)});
+  if (frame_ns > 0) {
+    const sim::Recording rec = sim::MakeRecording(e, e.scene.robots.model, r, out->scene_name);
+    const std::size_t frames = rec.frames.size();
+    std::vector<double> xyy(frames * robots * 3), t(frames);
+    for (std::size_t f = 0; f < frames; ++f) {
+      t[f] = rec.frames[f].t;
+      for (std::size_t i = 0; i < robots; ++i) {
+        double* v = &xyy[(f * robots + i) * 3];
+        v[0] = rec.frames[f].points[i].x, v[1] = rec.frames[f].points[i].y;
+        v[2] = rec.frames[f].yaw[i];
+      }
+    }
+    run["trajectory"] = Adopt(
+        std::move(xyy), {static_cast<py::ssize_t>(frames), static_cast<py::ssize_t>(robots), 3});
+    run["trajectory_t"] = Adopt(std::move(t));
+    run["trajectory_csv"] = sim::TrajectoryCsv(rec);
+  }
+  return run;
+}
+
+// ---- paper, ablation
+// -----------------------------------------------------------------------------
+
+py::dict Paper(const py::kwargs& kwargs) {
+  sim::PaperConfig config;
+  KwargsBinder binder(app::kPaperKeysSwept);
+  app::Fields(binder, config);
+  binder.Apply(kwargs, "paper");
+  if (auto st = sim::ValidateScenario(config.base); !st.ok()) Raise(st.error());
+  sim::PaperResults results = WithoutGil(
+      [&](Interruptible& interrupt) { return sim::RunPaper(config, interrupt.Progress()); });
+  const std::vector<sim::Claim> claims = sim::EvaluateClaims(results);
+  py::dict r;
+  r["json"] = sim::PaperCasesJson(results, claims);
+  r["csv"] = sim::PaperCasesCsv(results);
+  r["report"] = sim::PaperReport(results, claims);
+  return r;
+}
+
+py::dict Ablation(const Scene& scene, int seeds, bool force) {
+  if (seeds < 2) Raise(core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds"));
+  auto experiment = sim::CompileExperiment(scene.config, sim::Stage::kModel);
+  if (!experiment.ok()) Raise(experiment.error());
+  const std::size_t runs = sim::AblationLevels().size() * static_cast<std::size_t>(seeds) * 2;
+  if (auto st = core::CheckResources(sim::EstimateClosedLoops(experiment->scene, runs, 0), force,
+                                     experiment->scene.Where("simulation.horizon"));
+      !st.ok()) {
+    Raise(st.error());
+  }
+  sim::AblationResult result =
+      WithoutGil([&](Interruptible& interrupt) -> core::Result<sim::AblationResult> {
+        if (auto st = sim::CompileTo(*experiment, sim::Stage::kLoop, interrupt.Progress());
+            !st.ok()) {
+          return st.error();
+        }
+        return sim::RunAblation(*experiment, seeds, interrupt.Progress());
+      });
+  py::dict r;
+  r["json"] = sim::AblationJson(result);
+  r["csv"] = sim::AblationCsv(result);
+  r["markdown"] = sim::AblationMarkdown(result);
+  return r;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_qocsim, m) {
+  m.doc() = "qocsim's library: QoC tables, 5G NR dimensioning, slot plans and closed-loop runs";
+  m.attr("version") = QOCSIM_VERSION;
+  m.def("table", &Table, py::arg("scene") = py::none(),
+        py::arg("overrides") = std::vector<std::string>{}, py::arg("force") = false);
+  m.def("dimension", &Dimension, py::arg("sinr") = py::none(), py::arg("target_bler") = 0.1);
+  m.def("tbs", &Tbs);
+  m.def("schedule", &Schedule, py::arg("scheme") = 1);
+  py::class_<Scene>(m, "Scene")
+      .def_property_readonly("path", [](const Scene& s) { return s.path; })
+      .def_property_readonly("robots", [](const Scene& s) { return s.config.robots_count(); })
+      .def_property_readonly("model",
+                             [](const Scene& s) { return sim::ToString(s.config.robots.model); })
+      .def_property_readonly("seed", [](const Scene& s) { return s.config.seed(); })
+      .def_property_readonly("horizon",
+                             [](const Scene& s) { return core::ToSeconds(s.config.horizon_ns()); })
+      .def("yaml", [](const Scene& s) { return sim::SceneToYaml(s.config); });
+  m.def("load_scene", &LoadScene, py::arg("path"), py::arg("overrides"));
+  m.def("paper", &Paper);
+  m.def("ablation", &Ablation, py::arg("scene"), py::arg("seeds") = 3, py::arg("force") = false);
+  m.def("run", &Run, py::arg("scene"), py::arg("seed") = py::none(), py::arg("model") = py::none(),
+        py::arg("reference") = true, py::arg("frame_interval") = 0.0, py::arg("force") = false);
+}
+
+}  // namespace qocsim::python

@@ -1,0 +1,165 @@
+"""qocsim: QoC tables, 5G NR dimensioning, slot plans and closed-loop multi-AGV runs.
+
+Every function takes the keyword arguments of its command's flags, named without "--" and
+with "_" (``--q-ul`` is ``q_ul``). A value is a str as on the command line (``"10ms"``), or a
+number in SI units: durations in seconds, frequencies in Hz, sizes in bits. Results carry
+durations in seconds and numpy arrays. Bad input raises ValueError (TypeError for a wrong type
+or an unknown argument) with the message the CLI prints. See docs/python.md.
+"""
+import json
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional
+
+import numpy as np
+
+from . import _qocsim
+from ._qocsim import Scene
+
+__version__ = _qocsim.version
+__all__ = ["table", "dimension", "tbs", "schedule", "load_scene", "run", "paper", "ablation",
+           "Table", "Plan",
+           "Run", "Scene"]
+
+
+@dataclass(frozen=True)
+class Table:
+    """A QoC table (qocsim table): one row per (curve, delay, reliability) point.
+
+    Arrays, one entry per row: curve, method, normalisation (str); d_e2e, d_alloc [s] (NaN when
+    the point has no allocation delay); p; auc_mean, auc_ci95, auc_median, auc_p90 [s]; qoc;
+    energy_mean [m^2/s]; unstable_fraction; ms_radius; diff_ci; late_share, applied_late_share,
+    out_of_order_share; diverged_runs, excluded_robots (int).
+    """
+    columns: Dict[str, np.ndarray]
+    auc_max: float
+    backhaul: str
+    parameters: Dict[str, Any]  # table.json's, with the seed
+    csv: str  # table.csv, byte for byte what qocsim table writes
+
+    def __getattr__(self, name):
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __len__(self):
+        return len(self.columns["p"])
+
+    def of_curve(self, name: str) -> Dict[str, np.ndarray]:
+        """The rows of one curve ("deterministic", "reliability", "stochastic", "grid", ...)."""
+        keep = self.columns["curve"] == name
+        return {k: v[keep] for k, v in self.columns.items()}
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A slot plan (qocsim schedule). robots: arrays per robot (d_e2e, d_alloc [s], e2e_slots,
+    alloc_slots, p, q, ul_prbs, dl_prbs) and lists of slot indices (ul_slots, dl_slots);
+    document: plan.json as a dict (status, solver, objective, the parameters, ...)."""
+    robots: Dict[str, Any]
+    document: Dict[str, Any]
+    json: str  # plan.json as qocsim schedule writes it
+
+    @property
+    def objective(self) -> float:
+        return self.document["objective"]
+
+
+@dataclass(frozen=True)
+class Run:
+    """A closed-loop run (qocsim run). metrics: metrics.json as a dict; curves: t [s] and the
+    mean, p50, p90, max of |delta_i| [m] over the robots; delta: (samples, robots) |delta_i(t)|
+    [m] at curves["t"]; trajectory: (frames, robots, 3) x [m], y [m], yaw [rad] at
+    trajectory_t [s] (None unless frame_interval > 0)."""
+    metrics: Dict[str, Any]
+    curves: Dict[str, np.ndarray]
+    delta: np.ndarray
+    curves_csv: str
+    trajectory: Optional[np.ndarray] = None
+    trajectory_t: Optional[np.ndarray] = None
+    trajectory_csv: Optional[str] = None
+
+
+def table(scene: Optional[str] = None, overrides: Optional[Dict[str, Any]] = None,
+          force: bool = False, **fields) -> Table:
+    """The Monte-Carlo (or exact) QoC table of the fields, or of a scene with its overrides
+    (qocsim table [--scene S --set k=v]). Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+    r = _qocsim.table(scene=None if scene is None else str(scene),
+                      overrides=_override_list(overrides), force=force, **fields)
+    doc = json.loads(r["json"])
+    return Table(r["columns"], r["auc_max"], r["backhaul"], {**doc["parameters"], "seed": doc["seed"]},
+                 r["csv"])
+
+
+def dimension(sinr: Optional[float] = None, target_bler: float = 0.1, **fields) -> Dict[str, Any]:
+    """PRBs per robot, slots per period and the largest fleet: qocsim dimension --json."""
+    return json.loads(_qocsim.dimension(sinr=sinr, target_bler=target_bler, **fields))
+
+
+def tbs(**fields) -> Dict[str, Any]:
+    """The transport block of one allocation: qocsim tbs --json."""
+    return json.loads(_qocsim.tbs(**fields))
+
+
+def schedule(scheme: int = 1, **fields) -> Plan:
+    """One slot plan of one scheme (1 max QoC, 2 min delay, 3 max delay, 4 min delay with
+    Q > 0): qocsim schedule. Releases the GIL."""
+    r = _qocsim.schedule(scheme=scheme, **fields)
+    return Plan(r["robots"], json.loads(r["json"]), r["json"])
+
+
+def load_scene(path, overrides: Optional[Dict[str, Any]] = None) -> Scene:
+    """A scene file with overrides {"key.path": value} (qocsim run --set key.path=value). Scene
+    values carry their units as text, as in the file: {"network.period": "10ms"}."""
+    return _qocsim.load_scene(str(path), _override_list(overrides))
+
+
+def run(scene, seed: Optional[int] = None, model: Optional[str] = None, reference: bool = True,
+        frame_interval: float = 0.0, force: bool = False) -> Run:
+    """The closed loop of a scene (a Scene or a path): qocsim run [--seed] [--model]
+    [--no-reference when reference=False]. frame_interval [s] > 0 records the trajectory.
+    Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
+        raise TypeError(f"seed: expected an int, got {type(seed).__name__}")
+    if seed is not None and seed < 0:
+        raise ValueError(f"seed: must be >= 0, got {seed}")
+    if not isinstance(scene, Scene):
+        scene = load_scene(scene)
+    r = _qocsim.run(scene, seed=None if seed is None else int(seed), model=model,
+                    reference=reference, frame_interval=float(frame_interval), force=force)
+    return Run(json.loads(r["metrics"]), r["curves"], r["delta"], r["curves_csv"],
+               r.get("trajectory"), r.get("trajectory_t"), r.get("trajectory_csv"))
+
+
+def _override_list(overrides) -> List[str]:
+    if overrides is None:
+        return []
+    if not isinstance(overrides, dict):
+        raise TypeError(f"overrides: expected a dict, got {type(overrides).__name__}")
+    out = []
+    for key, value in overrides.items():
+        if isinstance(value, bool):
+            value = "true" if value else "false"
+        out.append(f"{key}={value}")
+    return out
+
+
+def paper(**fields) -> Dict[str, Any]:
+    """The paper's whole evaluation (qocsim paper): {"cases": [...], "claims": [...], ...} as
+    results.json, "csv" (results.csv) and "report" (report.md). Takes qocsim paper's flags
+    (runs, robots, table_runs, ...). Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+    r = _qocsim.paper(**fields)
+    doc = json.loads(r["json"])
+    doc["csv"], doc["report"] = r["csv"], r["report"]
+    return doc
+
+
+def ablation(scene, seeds: int = 3, force: bool = False) -> Dict[str, Any]:
+    """The physical-effects ablation of a scene (qocsim ablation --seeds): ablation.json as a
+    dict, with "csv" and "markdown" (ablation.csv, ablation.md)."""
+    if not isinstance(scene, Scene):
+        scene = load_scene(scene)
+    r = _qocsim.ablation(scene, seeds=seeds, force=force)
+    doc = json.loads(r["json"])
+    doc["csv"], doc["markdown"] = r["csv"], r["markdown"]
+    return doc

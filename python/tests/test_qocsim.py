@@ -1,0 +1,267 @@
+"""qocsim's Python module against its CLI: the same numbers for the same parameters and seed,
+the same messages for bad input, nothing written by a call that raised, the GIL released,
+Ctrl-C honoured, no references leaked."""
+import _thread
+import csv
+import ctypes
+import io
+import json
+import os
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import qocsim
+
+SMALL_TABLE = dict(robots=8, runs=40, seed=3, reliability_points=5,
+                   curve=["deterministic", "reliability", "stochastic"])
+SMALL_TABLE_FLAGS = ["--robots", "8", "--runs", "40", "--seed", "3", "--reliability-points", "5",
+                     "--curve", "deterministic,reliability,stochastic"]
+
+
+def read_csv(text):
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+# ---- tbs and dimension ---------------------------------------------------------------------------
+
+def test_tbs_is_the_cli_json_and_the_hand_computed_block(cli):
+    # 10 PRBs, MCS 5 of table 1 (Qm 2, R 379/1024), 14 symbols, 12 DM-RS REs: N_RE = 1560,
+    # N_info = 1560 * 379/1024 * 2 = 1154.77 -> TBS 1160 (TS 38.214 Table 5.1.3.2-1).
+    r = qocsim.tbs(prbs=10, mcs=5)
+    assert r == cli.json("tbs", "--prbs", 10, "--mcs", 5, "--json")
+    assert r["tbs"] == 1160 and r["n_re"] == 1560
+    assert qocsim.tbs(prbs=273, qm=8, rate=948) == cli.json(
+        "tbs", "--prbs", 273, "--qm", 8, "--rate", 948, "--json")
+
+
+def test_dimension_takes_si_numbers_or_the_cli_text(cli):
+    flags = ["dimension", "--robots", 40, "--bandwidth", "100MHz", "--period", "5ms",
+             "--payload", "640B", "--json"]
+    expected = cli.json(*flags)
+    assert qocsim.dimension(robots=40, bandwidth=100e6, period=0.005, payload=5120) == expected
+    assert qocsim.dimension(robots=40, bandwidth="100MHz", period="5ms", payload="640B") == expected
+    assert qocsim.dimension(sinr=12.5) == cli.json("dimension", "--sinr", 12.5, "--json")
+
+
+# ---- table ---------------------------------------------------------------------------------------
+
+def test_table_is_the_cli_table_byte_for_byte(cli, tmp_path):
+    cli("table", *SMALL_TABLE_FLAGS, "--out", tmp_path / "t")
+    t = qocsim.table(**SMALL_TABLE)
+    assert t.csv == (tmp_path / "t" / "table.csv").read_text()
+    rows = read_csv(t.csv)
+    assert len(t) == len(rows) and len(rows) > 10
+    for name, column in [("p", "p"), ("auc_mean", "auc_mean"), ("qoc", "qoc"),
+                         ("auc_ci95", "auc_ci95"), ("unstable_fraction", "unstable_fraction")]:
+        np.testing.assert_array_equal(t.columns[name], [float(r[column]) for r in rows])
+    # Durations in seconds: the CSV's whole nanoseconds (d_e2e_ms * 1e6) times 1e-9.
+    np.testing.assert_array_equal(t.d_e2e, [round(float(r["d_e2e_ms"]) * 1e6) * 1e-9 for r in rows])
+    assert list(t.curve) == [r["curve"] for r in rows]
+    doc = json.loads((tmp_path / "t" / "table.json").read_text())
+    assert t.auc_max == doc["auc_max"]
+
+
+def test_table_paper_claims_auc_grows_with_delay_and_falls_with_reliability():
+    t = qocsim.table(robots=8, runs=200, seed=1, reliability_points=6,
+                     curve=["deterministic", "reliability"], method="exact")
+    det, rel = t.of_curve("deterministic"), t.of_curve("reliability")
+    assert np.all(np.diff(det["auc_mean"]) > 0), det["auc_mean"]
+    assert np.all(np.diff(rel["auc_mean"][1:]) < 0), rel["auc_mean"]  # p = 0 never converges
+    assert np.all(det["method"] == "exact")
+    np.testing.assert_array_equal(det["auc_ci95"], 0.0)  # exact: no sampling, no interval
+
+
+def test_table_of_a_scene_is_qocsim_table_scene(cli, tmp_path, assets):
+    scene = assets / "scenes" / "paper_d1.yaml"
+    cli("table", "--scene", scene, "--set", "scheduler.table_runs=20", "--out", tmp_path / "t")
+    t = qocsim.table(scene=scene, overrides={"scheduler.table_runs": 20})
+    assert t.csv == (tmp_path / "t" / "table.csv").read_text()
+
+
+def test_table_durations_in_seconds_equal_the_cli_text(cli):
+    a = qocsim.table(robots=4, runs=10, curve="deterministic", period=0.02, horizon=1.5)
+    b = qocsim.table(robots=4, runs=10, curve="deterministic", period="20ms", horizon="1500ms")
+    assert a.csv == b.csv
+    assert a.d_e2e.max() == pytest.approx(0.02)
+
+
+# ---- schedule ------------------------------------------------------------------------------------
+
+def test_schedule_is_the_cli_plan(cli, tmp_path):
+    flags = ["--robots", 20, "--table-runs", 30, "--scheme", 1]
+    cli("schedule", *flags, "--out", tmp_path / "plan.json")
+    expected = json.loads((tmp_path / "plan.json").read_text())
+    plan = qocsim.schedule(robots=20, table_runs=30, scheme=1)
+    for doc in (expected, plan.document):  # what differs: how it was asked, how long it took
+        doc.pop("solve_ms", None)
+        doc.get("parameters", {}).pop("command", None)
+    assert plan.document == expected
+    robots = plan.robots
+    assert len(robots["q"]) == 20
+    assert plan.objective == pytest.approx(robots["q"].sum(), rel=1e-12)  # scheme 1: sum of Q
+    np.testing.assert_array_less(0, robots["ul_prbs"])
+    assert all(min(dl) > max(ul) for ul, dl in zip(robots["ul_slots"], robots["dl_slots"]))
+
+
+# ---- runs ----------------------------------------------------------------------------------------
+
+def test_run_is_qocsim_run_of_the_same_seed(cli, tmp_path, assets):
+    scene_path = assets / "scenes" / "paper_d1.yaml"
+    cli("run", scene_path, "--seed", 4, "--no-reference", "--set", "scheduler.table_runs=30",
+        "--out", tmp_path / "r")
+    scene = qocsim.load_scene(scene_path, {"scheduler.table_runs": 30})
+    assert scene.robots == 80 and scene.model == "ideal" and scene.horizon == 2.0
+    r = qocsim.run(scene, seed=4, reference=False, frame_interval=1 / 30)
+    assert r.curves_csv == (tmp_path / "r" / "curves.csv").read_text()
+    assert r.trajectory_csv == (tmp_path / "r" / "trajectory.csv").read_text()
+    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    for doc in (metrics, r.metrics):
+        doc.pop("timing", None)
+    assert r.metrics == metrics
+    rows = read_csv(r.curves_csv)
+    np.testing.assert_array_equal(r.curves["t"], [float(x["time_s"]) for x in rows])
+    np.testing.assert_array_equal(r.curves["max"], [float(x["max_m"]) for x in rows])
+    assert r.delta.shape == (len(rows), 80)
+    np.testing.assert_array_equal(r.delta.max(axis=1), r.curves["max"])
+    assert r.trajectory.shape == (61, 80, 3)  # 2 s at 30 frames/s, both ends
+    # Rendezvous: every robot ends much closer to the meeting point than it started.
+    assert np.all(r.delta[-1] < 0.1 * r.delta[0])
+
+
+def test_run_arrays_are_not_copies():
+    r = qocsim.run(qocsim.load_scene(os.path.join(os.environ["QOCSIM_ASSETS"],
+                                                  "scenes/paper_d1.yaml"),
+                                     {"scheduler.table_runs": 10, "simulation.horizon": "0.2s"}),
+                   seed=1, reference=False)
+    for name in list(r.curves):
+        a = r.curves.pop(name)
+        assert not a.flags.owndata and a.base is not None  # a view of the C++ vector
+        base = a.base
+        del a
+        assert sys.getrefcount(base) == 2  # only `base` holds it now: freed with the array
+
+
+def test_same_seed_same_numbers_whatever_the_threads():
+    a = qocsim.table(**SMALL_TABLE, threads=1)
+    b = qocsim.table(**SMALL_TABLE, threads=2)
+    assert a.csv == b.csv
+
+
+# ---- bad input -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs, flags, argument", [
+    (dict(runs=1), ["table", "--runs", "1"], "runs"),
+    (dict(period="10"), ["table", "--period", "10"], "period"),
+    (dict(q_ul=1.5), ["table", "--q-ul", "1.5"], "q_ul"),
+    (dict(curve="straight"), ["table", "--curve", "straight"], "curve"),
+    (dict(robots=2.5), ["table", "--robots", "2.5"], "robots"),
+])
+def test_table_errors_raise_the_cli_message(cli, tmp_path, kwargs, flags, argument):
+    os.chdir(tmp_path)
+    message = cli.error(*flags).split(": ", 1)[1]
+    with pytest.raises(ValueError) as e:
+        qocsim.table(**kwargs)
+    assert str(e.value) == f"{argument}: {message}"
+    assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_unknown_arguments_and_wrong_types_raise_type_error():
+    with pytest.raises(TypeError, match="unexpected keyword argument 'robot'"):
+        qocsim.table(robot=8)
+    with pytest.raises(TypeError, match="^runs: expected a str, a number or a bool, got list"):
+        qocsim.table(runs=[1, 2])
+    with pytest.raises(TypeError, match="seed"):
+        qocsim.run("x.yaml", seed="1")
+
+
+def test_other_functions_raise_the_cli_messages(cli, assets, tmp_path):
+    msg = cli.error("tbs", "--prbs", 10, "--qm", 3, "--rate", 500).split(": ", 1)[1]
+    with pytest.raises(ValueError, match=f"^qm: {msg}$"):
+        qocsim.tbs(prbs=10, qm=3, rate=500)
+    msg = cli.error("dimension", "--robots", 0).split(": ", 1)[1]
+    with pytest.raises(ValueError, match=rf"^robots: {msg.replace('[', '.').replace(']', '.')}$"):
+        qocsim.dimension(robots=0)
+    with pytest.raises(ValueError, match="scheme"):
+        qocsim.schedule(scheme=7)
+    with pytest.raises(ValueError, match="no-such.yaml"):
+        qocsim.load_scene(tmp_path / "no-such.yaml")
+    with pytest.raises(ValueError, match="robots.count"):
+        qocsim.load_scene(assets / "scenes" / "paper_d1.yaml", {"robots.count": -3})
+    with pytest.raises(ValueError, match="^runs: is not used with scene"):
+        qocsim.table(scene=assets / "scenes" / "paper_d1.yaml", runs=10)
+
+
+# ---- the GIL, Ctrl-C, references -----------------------------------------------------------------
+
+def test_a_long_table_releases_the_gil():
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    start = len(ticks)
+    qocsim.table(robots=40, runs=300, seed=2, curve="stochastic", method="montecarlo", threads=1)
+    during = len(ticks) - start
+    stop.set()
+    thread.join()
+    assert during > 20  # the other thread ran while the table computed
+
+
+def test_ctrl_c_interrupts_a_table():
+    work = dict(robots=40, seed=2, curve="stochastic", method="montecarlo", threads=1)
+    t0 = time.monotonic()
+    qocsim.table(runs=100, **work)
+    per_run = (time.monotonic() - t0) / 100
+    runs = int(60 / per_run)  # a table of about a minute
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        qocsim.table(runs=runs, **work)
+    assert time.monotonic() - t0 < 20  # stopped, not run to the end
+    timer.join()
+
+
+class MallInfo2(ctypes.Structure):
+    _fields_ = [(name, ctypes.c_size_t) for name in (
+        "arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks", "fsmblks", "uordblks",
+        "fordblks", "keepcost")]
+
+
+def allocated_bytes():
+    """Bytes malloc has handed out and not had back (glibc's mallinfo2): C++ memory too."""
+    mallinfo2 = ctypes.CDLL(None).mallinfo2
+    mallinfo2.restype = MallInfo2
+    info = mallinfo2()
+    return info.uordblks + info.hblkhd
+
+
+def test_no_references_leak_over_1000_calls():
+    name = "".join(["prb", "s"])  # a fresh string: its count is ours alone
+    fields = {name: 10}
+    scene = dict(robots=2, runs=2, reliability_points=2, curve="reliability", method="exact")
+    for _ in range(10):  # warm-up: imports, caches
+        qocsim.tbs(mcs=5, **fields), qocsim.table(**scene)
+    before, allocated = sys.getrefcount(name), allocated_bytes()
+    for _ in range(1000):
+        qocsim.tbs(mcs=5, **fields)
+        t = qocsim.table(**scene)
+    assert sys.getrefcount(name) == before
+    # A table's 17 C++ vectors of 2 doubles are over 600 B: 0.6 MB over 1000 calls if leaked.
+    assert allocated_bytes() - allocated < 100e3
+    columns = t.columns
+    for key in list(columns):
+        a = columns.pop(key)
+        if a.base is not None:
+            base = a.base
+            del a
+            assert sys.getrefcount(base) == 2, key  # freed with its array
