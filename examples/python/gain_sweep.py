@@ -48,7 +48,10 @@ ok = div == 0
 fig, ax = plt.subplots(figsize=(5.5, 3.6), constrained_layout=True)
 ax.errorbar(k[ok] * 80 * 0.01, auc[ok], yerr=ci[ok], fmt="o-", capsize=3)
 ax.set(xlabel="kappa N tau", ylabel="fleet AUC [s]", yscale="log",
-       title="Closed loop over 5G (paper d1): fleet AUC against the gain")
+       title=f"Paper d1 closed loop, {len(seeds)} seeds a gain (95% CIs)")
+for kk, d in zip(k[~ok], div[~ok]):
+    ax.annotate(f"kappa N tau = {kk * 80 * 0.01:g}: {d}/{len(seeds)} runs diverged",
+                xy=(0.98, 0.95), xycoords="axes fraction", ha="right", va="top")
 fig.savefig(out / "gain_sweep.png", dpi=120)
 print(f"wrote {out / 'gain_sweep.png'}")
 

@@ -151,6 +151,40 @@ def test_same_seed_same_numbers_whatever_the_threads():
     assert a.csv == b.csv
 
 
+# ---- paper, ablation ----------------------------------------------------------------------------
+
+def test_paper_is_qocsim_paper_with_its_claims(cli, tmp_path):
+    cli("paper", "--runs", 2, "--table-runs", 20, "--robots", 10, "--out", tmp_path / "p")
+    expected = json.loads((tmp_path / "p" / "results.json").read_text())
+    r = qocsim.paper(runs=2, table_runs=20, robots=10)
+    assert r["report"] == (tmp_path / "p" / "report.md").read_text()
+    for doc in (expected, r):
+        for case in doc["cases"]:
+            case.pop("solve_ms")  # the solver's wall-clock time
+    assert r["cases"] == expected["cases"] and r["claims"] == expected["claims"]
+    assert len(r["cases"]) == 48  # 2 rules x d1, d2 x 3 patterns x 4 schemes
+    assert {c["verdict"] for c in r["claims"]} <= {"holds", "does not hold", "inconclusive"}
+    with pytest.raises(TypeError, match="unexpected keyword argument 'pattern'"):
+        qocsim.paper(pattern="UDUUD")  # the evaluation sweeps it
+
+
+def test_ablation_is_qocsim_ablation(cli, tmp_path, assets):
+    scene = assets / "scenes" / "paper_d1.yaml"
+    sets = {"simulation.horizon": "0.2s", "scheduler.table_runs": 20}
+    cli("ablation", scene, "--seeds", 2, *[a for k, v in sets.items() for a in ("--set", f"{k}={v}")],
+        "--out", tmp_path / "a")
+    expected = json.loads((tmp_path / "a" / "ablation.json").read_text())
+    r = qocsim.ablation(qocsim.load_scene(scene, sets), seeds=2)
+    for doc in (expected, r):
+        doc.pop("scene")  # as it was named
+        for level in doc["levels"]:
+            level.pop("real_time_factor")  # wall-clock
+    assert {k: r[k] for k in expected} == expected
+    assert [l["level"] for l in r["levels"]][0] == "ideal"
+    with pytest.raises(ValueError, match="^seeds: must be >= 2, got 1$"):
+        qocsim.ablation(qocsim.load_scene(scene, sets), seeds=1)
+
+
 # ---- bad input -----------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("kwargs, flags, argument", [
