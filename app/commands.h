@@ -24,5 +24,6 @@ CommandRunner RegisterCompareCommand(CLI::App& app);
 CommandRunner RegisterPeriodsCommand(CLI::App& app);
 CommandRunner RegisterSweepCommand(CLI::App& app);
 CommandRunner RegisterMergeCommand(CLI::App& app);
+CommandRunner RegisterBenchmarkCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
   CLI::App* merge =
       app.add_subcommand("merge", "Merge a sweep's shards into the results of one run");
   runners[merge] = qocsim::app::RegisterMergeCommand(*merge);
+  CLI::App* benchmark = app.add_subcommand(
+      "benchmark", "The benchmark suite against its reference results: one verdict per scene");
+  runners[benchmark] = qocsim::app::RegisterBenchmarkCommand(*benchmark);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

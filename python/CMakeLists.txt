@@ -18,7 +18,6 @@ message(STATUS "qocsim: Python module for ${Python_EXECUTABLE} (${Python_VERSION
 # The package in the build tree: PYTHONPATH=build/python.
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/qocsim)
 pybind11_add_module(qocsim_python MODULE NO_EXTRAS module.cc kwargs.cc)  # no LTO: a quick link
-target_compile_definitions(qocsim_python PRIVATE QOCSIM_VERSION="${PROJECT_VERSION}")
 set_target_properties(qocsim_python PROPERTIES OUTPUT_NAME _qocsim
                                                LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(qocsim_python PRIVATE qocsim_app)

@@ -70,3 +70,16 @@ target_compile_definitions(report_browser_test PRIVATE QOCSIM_BINARY="$<TARGET_F
                                                        QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(report_browser_test qocsim)
 gtest_discover_tests(report_browser_test PROPERTIES LABELS extensive DISCOVERY_TIMEOUT 60)
+
+# The benchmark suite against assets/benchmarks/reference.json: a scientific regression fails
+# (exit 1); performance is reported in benchmark.md, not judged. The quick suite in every CI run.
+add_test(NAME benchmark_quick
+         COMMAND qocsim benchmark --suite quick
+                 --suite-file ${PROJECT_SOURCE_DIR}/assets/benchmarks/suite.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/benchmark-quick)
+set_tests_properties(benchmark_quick PROPERTIES LABELS quick TIMEOUT 1800)
+add_test(NAME benchmark_full
+         COMMAND qocsim benchmark --suite full
+                 --suite-file ${PROJECT_SOURCE_DIR}/assets/benchmarks/suite.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/benchmark-full)
+set_tests_properties(benchmark_full PROPERTIES LABELS extensive TIMEOUT 3600)

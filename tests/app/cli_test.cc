@@ -818,3 +818,133 @@ TEST(Cli, ATableSweepPointIsTheScenesTable) {
   EXPECT_EQ(ReadFile(sweep_dir / "results" / "points" / "1" / "table.csv"),
             ReadFile(table / "table.csv"));
 }
+
+// ---- qocsim benchmark ---------------------------------------------------------------------------
+
+// A two-benchmark suite on small fleets, beside its reference.
+fs::path SmallBenchmarkSuite(const fs::path& dir) {
+  fs::create_directories(dir);
+  const std::string scenes = std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes";
+  std::ofstream(dir / "suite.yaml") << fmt::format(
+      "benchmarks:\n"
+      "  - name: eight\n"
+      "    purpose: 8 ideal robots\n"
+      "    scene: {0}/paper_d1.yaml\n"
+      "    set: {{robots.count: 8, controller.kappa: 12.5, simulation.horizon: 0.5s}}\n"
+      "    seeds: 4\n"
+      "    suite: quick\n"
+      "    metrics: [fleet_auc, qoc_mean, late]\n"
+      "  - name: sixteen_d2\n"
+      "    purpose: 16 ideal robots on d2\n"
+      "    scene: {0}/paper_d2.yaml\n"
+      "    set: {{robots.count: 16, controller.kappa: 6.25, simulation.horizon: 0.5s}}\n"
+      "    seeds: 3\n"
+      "    suite: full\n"
+      "    metrics: [fleet_auc, uplink_lost]\n",
+      scenes);
+  return dir / "suite.yaml";
+}
+
+nlohmann::json ReadJson(const fs::path& p) { return nlohmann::json::parse(ReadFile(p)); }
+
+TEST(Cli, BenchmarkAgainstItsOwnReferenceIsOkAndReproducesEveryMetricBitForBit) {
+  const fs::path dir = FreshDir("qocsim_bench_ok");
+  const fs::path suite = SmallBenchmarkSuite(dir);
+  const std::string base = fmt::format("benchmark --suite-file {} ", suite.string());
+  ASSERT_EQ(Qocsim(base + "--suite full --write-reference " + (dir / "reference.json").string() +
+                   " --out " + (dir / "unused").string())
+                .code,
+            0);
+  EXPECT_FALSE(fs::exists(dir / "unused" / "benchmark.json"));  // a reference run compares nothing
+  const Outcome a = Qocsim(base + "--suite full --threads 1 --out " + (dir / "a").string());
+  ASSERT_EQ(a.code, 0) << a.output;
+  const Outcome b = Qocsim(base + "--suite full --threads 2 --out " + (dir / "b").string());
+  ASSERT_EQ(b.code, 0) << b.output;
+  const nlohmann::json ja = ReadJson(dir / "a" / "benchmark.json"),
+                       jb = ReadJson(dir / "b" / "benchmark.json");
+  EXPECT_EQ(ja["verdict"], "ok");
+  ASSERT_EQ(ja["benchmarks"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(ja["benchmarks"][i]["metrics"], jb["benchmarks"][i]["metrics"]);  // the same bits
+    for (const auto& m : ja["benchmarks"][i]["metrics"]) {
+      EXPECT_EQ(m["now"], m["reference"]) << m["metric"];
+    }
+  }
+  // The quick suite is the quick benchmark alone; --only one of them.
+  const Outcome quick = Qocsim(base + "--out " + (dir / "q").string());
+  ASSERT_EQ(quick.code, 0) << quick.output;
+  EXPECT_EQ(ReadJson(dir / "q" / "benchmark.json")["benchmarks"].size(), 1u);
+  const Outcome only = Qocsim(base + "--only sixteen_d2 --out " + (dir / "o").string());
+  ASSERT_EQ(only.code, 0) << only.output;
+  EXPECT_EQ(ReadJson(dir / "o" / "benchmark.json")["benchmarks"][0]["benchmark"], "sixteen_d2");
+}
+
+TEST(Cli, APerturbedReferenceMakesThatBenchmarkRegressWithExitOne) {
+  const fs::path dir = FreshDir("qocsim_bench_regress");
+  const fs::path suite = SmallBenchmarkSuite(dir);
+  const std::string base = fmt::format("benchmark --suite-file {} --suite full ", suite.string());
+  ASSERT_EQ(Qocsim(base + "--write-reference " + (dir / "reference.json").string()).code, 0);
+  nlohmann::json ref = ReadJson(dir / "reference.json");
+  auto& auc = ref["benchmarks"]["sixteen_d2"]["metrics"]["fleet_auc"];
+  // Just beyond the combined CI (the run's CI equals the reference's: sqrt(2) ci).
+  auc["mean"] = auc["mean"].get<double>() + 1.5 * auc["ci95"].get<double>();
+  std::ofstream(dir / "reference.json") << ref.dump(2);
+  const Outcome r = Qocsim(base + "--out " + (dir / "out").string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  const nlohmann::json out = ReadJson(dir / "out" / "benchmark.json");
+  EXPECT_EQ(out["verdict"], "regressed");
+  EXPECT_EQ(out["benchmarks"][0]["verdict"], "ok");
+  EXPECT_EQ(out["benchmarks"][1]["verdict"], "regressed");
+  EXPECT_NE(r.output.find("sixteen_d2"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "out" / "benchmark.md").find("**regressed**"), std::string::npos);
+  // Inside the combined CI it is noise.
+  auc["mean"] = auc["mean"].get<double>() - 1.0 * auc["ci95"].get<double>();
+  std::ofstream(dir / "reference.json") << ref.dump(2);
+  EXPECT_EQ(Qocsim(base + "--out " + (dir / "out2").string()).code, 0);
+}
+
+TEST(Cli, BenchmarkBadInputExitsTwoNamingItAndWritesNothing) {
+  const fs::path dir = FreshDir("qocsim_bench_bad");
+  const fs::path suite = SmallBenchmarkSuite(dir);
+  const std::string base = fmt::format("benchmark --suite-file {} ", suite.string());
+  ASSERT_EQ(
+      Qocsim(base + "--suite full --write-reference " + (dir / "reference.json").string()).code, 0);
+  const nlohmann::json good = ReadJson(dir / "reference.json");
+  auto with_reference = [&](const nlohmann::json& ref, const std::string& name) {
+    std::ofstream(dir / name) << ref.dump(2);
+    return base + "--reference " + (dir / name).string() + " ";
+  };
+  nlohmann::json missing = good, extra = good, wrong = good, seeds = good;
+  missing["benchmarks"].erase("eight");
+  extra["benchmarks"]["nine"] = good["benchmarks"]["eight"];
+  wrong["benchmarks"]["eight"]["metrics"]["fleet_auc"] = {{"average", 1.0}};
+  seeds["benchmarks"]["eight"]["seeds"] = 7;
+  struct Case {
+    std::string args, mention;
+  } cases[] = {
+      {base + "--only nope", "'nope' is not a benchmark"},
+      {base + "--suite huge", "--suite: 'huge' is not a suite"},
+      {with_reference(missing, "missing.json"), "benchmarks.eight: missing"},
+      {with_reference(extra, "extra.json"), "'nine' is not a benchmark"},
+      {with_reference(wrong, "wrong.json"), "benchmarks.eight.metrics.fleet_auc"},
+      {with_reference(seeds, "seeds.json"),
+       "benchmarks.eight.seeds: 7 in the reference, 4 in the suite"},
+      {"benchmark --suite-file " + (dir / "none.yaml").string(), "none.yaml"},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = Qocsim(c.args + " --out " + (dir / "out").string());
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.mention), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
+  }
+  // A suite file's errors name the line.
+  std::ofstream(dir / "broken.yaml")
+      << "benchmarks:\n  - name: x\n    purpose: p\n    scene: "
+         "nowhere.yaml\n    suite: quick\n    metrics: [fleet_aucc]\n";
+  const Outcome r = Qocsim("benchmark --suite-file " + (dir / "broken.yaml").string() + " --out " +
+                           (dir / "out").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("broken.yaml:6: metrics: 'fleet_aucc' is not a fleet metric"),
+            std::string::npos)
+      << r.output;
+}
