@@ -15,6 +15,7 @@
 #include "network/dimensioning.h"
 #include "network/tbs.h"
 #include "scheduler/solvers.h"
+#include "sim/experiment.h"
 #include "sim/paper.h"
 #include "sim/scenario.h"
 
@@ -40,6 +41,11 @@ void Fields(A& a, sim::PaperConfig& c) {
   sim::Fields(a, c.base);
   scheduler::Fields(a, c.solve);
 }
+
+// qocsim ablation: the seeds (>= 2, named `seeds_name`) and the work estimate of every level's
+// runs, checked before anything is written.
+core::Status CheckAblation(const sim::Experiment& experiment, int seeds, bool force,
+                           const std::string& seeds_name);
 
 // qocsim schedule: one plan of one scheme.
 struct ScheduleRequest {

@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/curves_figure.h"
 #include "app/html_report.h"
+#include "app/requests.h"
 #include "app/video_output.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
@@ -247,15 +248,22 @@ int Validate(const RunOptions& o) {
   return 0;
 }
 
+}  // namespace
+
+core::Status CheckAblation(const sim::Experiment& experiment, int seeds, bool force,
+                           const std::string& seeds_name) {
+  if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), seeds_name);
+  const std::size_t runs = sim::AblationLevels().size() * static_cast<std::size_t>(seeds) * 2;
+  return core::CheckResources(sim::EstimateClosedLoops(experiment.scene, runs, 0), force,
+                              experiment.scene.Where("simulation.horizon"));
+}
+
+namespace {
+
 int Ablation(const RunOptions& o) {
   auto prepared = Compile(o);
   if (!prepared.ok()) return ReportError(prepared.error());
-  if (o.seeds < 2)
-    return ReportError(core::BadInput(fmt::format("must be >= 2, got {}", o.seeds), "--seeds"));
-  const std::size_t runs = sim::AblationLevels().size() * static_cast<std::size_t>(o.seeds) * 2;
-  if (auto st = core::CheckResources(sim::EstimateClosedLoops(prepared->scene, runs, 0), o.force,
-                                     prepared->scene.Where("simulation.horizon"));
-      !st.ok()) {
+  if (auto st = CheckAblation(*prepared, o.seeds, o.force, "--seeds"); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);

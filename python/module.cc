@@ -78,7 +78,6 @@ py::array_t<double> Adopt(std::vector<double> values, std::vector<py::ssize_t> s
   return py::array_t<double>(shape, owned->data(), owner);
 }
 
-
 // ---- table -------------------------------------------------------------------------------------
 
 py::dict TableColumns(const control::QocTable& table) {
@@ -334,14 +333,10 @@ py::dict Paper(const py::kwargs& kwargs) {
 }
 
 py::dict Ablation(const Scene& scene, int seeds, bool force) {
-  if (seeds < 2) Raise(core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds"));
   auto experiment = sim::CompileExperiment(scene.config, sim::Stage::kModel);
   if (!experiment.ok()) Raise(experiment.error());
-  const std::size_t runs = sim::AblationLevels().size() * static_cast<std::size_t>(seeds) * 2;
-  if (auto st = core::CheckResources(sim::EstimateClosedLoops(experiment->scene, runs, 0), force,
-                                     experiment->scene.Where("simulation.horizon"));
-      !st.ok()) {
-    Raise(st.error());
+  if (auto st = app::CheckAblation(*experiment, seeds, force, "seeds"); !st.ok()) {
+    Raise(st.error(), false);  // the scene's file:line, or the argument as named
   }
   sim::AblationResult result =
       WithoutGil([&](Interruptible& interrupt) -> core::Result<sim::AblationResult> {
