@@ -9,7 +9,6 @@
 //     100-point one: results are streamed to disk, so memory does not grow with the points.
 // Prints CSV: what,items,seconds,per_item_ms,ratio_or_rss_mib
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,7 +18,9 @@
 #include <fstream>
 
 #include "core/atomic_file.h"
+#include "core/input_file.h"
 #include "core/journal.h"
+#include "core/resources.h"
 #include "sim/experiment.h"
 #include "sim/run_io.h"
 #include "sim/sweep.h"
@@ -98,11 +99,7 @@ Bookkeeping ThroughSweep(const sim::SweepSpec& spec, const fs::path& work) {
   return b;
 }
 
-double PeakRssMib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
+double PeakRssMib() { return core::PeakResidentBytes() / static_cast<double>(core::kMiB); }
 
 }  // namespace
 

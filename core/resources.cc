@@ -1,7 +1,11 @@
 #include "core/resources.h"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <fstream>
+#include <string>
 
 namespace qocsim::core {
 
@@ -44,6 +48,23 @@ Status CheckResources(const WorkEstimate& e, bool force, const std::string& wher
   return BadInput(fmt::format("{} needs {}: reduce {}, or pass --force to run it anyway", e.what,
                               need, e.field),
                   where);
+}
+
+double PeakResidentBytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) * 1024.0;  // "... kB"
+  }
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) * 1024.0;
+}
+
+bool ResetPeakResident() {
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";  // reset the peak resident set size to the current one
+  clear.flush();
+  return clear.good();
 }
 
 }  // namespace qocsim::core

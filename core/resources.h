@@ -32,6 +32,14 @@ WorkEstimate Combine(const WorkEstimate& a, const WorkEstimate& b);
 Status CheckResources(const WorkEstimate& estimate, bool force, const std::string& where,
                       const ResourceLimits& limits = DefaultLimits());
 
+// The process's peak resident memory [bytes] since the last ResetPeakResident (else since it
+// started): Linux's VmHWM, getrusage's maximum elsewhere.
+double PeakResidentBytes();
+// Starts a new peak from the current resident set, so that the next PeakResidentBytes is one
+// piece of work's (Linux: /proc/self/clear_refs). False where the kernel does not allow it: the
+// peak then stays the process's.
+bool ResetPeakResident();
+
 std::string FormatBytes(double bytes);
 std::string FormatSeconds(double seconds);
 

@@ -30,7 +30,8 @@ core::Result<GilbertElliottConfig> GilbertElliottConfig::FromLossAndBurst(double
   c.p_good_to_bad = loss * c.p_bad_to_good / (1.0 - loss);
   if (c.p_good_to_bad > 1.0) {
     return BadInput(
-        fmt::format("a loss of {} needs bursts longer than {} packets", loss, mean_burst),
+        fmt::format("a loss of {} needs a mean burst of at least {:.4g} packets, got {}", loss,
+                    loss / (1.0 - loss), mean_burst),
         "mean_burst");
   }
   c.loss_good = 0.0;

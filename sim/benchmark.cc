@@ -1,7 +1,6 @@
 #include "sim/benchmark.h"
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include "control/monte_carlo.h"
 #include "core/input_file.h"
 #include "core/parallel.h"
+#include "core/resources.h"
 #include "sim/experiment.h"
 #include "sim/scene.h"
 #include "sim/sweep.h"
@@ -30,6 +30,7 @@ using nlohmann::ordered_json;
 
 constexpr const char* kPlanObjective = "plan_objective";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string At(const std::string& path, const YAML::Node& node) {
   const YAML::Mark m = node.Mark();
@@ -211,6 +212,7 @@ core::Result<BenchmarkResult> RunBenchmark(const Benchmark& b, unsigned threads,
   const std::size_t items = spec.items();
   std::vector<core::Result<std::string>> records(items, core::BadInput("not run"));
   std::vector<double> wall(items, 0.0);
+  core::ResetPeakResident();  // this benchmark's peak, not the suite's so far
   core::ParallelFor(
       items, threads,
       [&](std::size_t i) {
@@ -248,9 +250,7 @@ core::Result<BenchmarkResult> RunBenchmark(const Benchmark& b, unsigned threads,
   r.real_time_factor = horizon_s * static_cast<double>(items) / total_wall;
   r.us_per_robot_period =
       total_wall * 1e6 / (static_cast<double>(items) * r.robots * std::max(1.0, periods));
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  r.peak_rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  r.peak_rss_mib = core::PeakResidentBytes() / static_cast<double>(core::kMiB);
   return r;
 }
 
@@ -346,6 +346,12 @@ std::string BenchmarkReferenceJson(const std::vector<BenchmarkResult>& results,
          "\n";
 }
 
+double MetricVerdict::Deviation() const {
+  const bool now_nan = std::isnan(now.mean), ref_nan = std::isnan(reference.mean);
+  if (now_nan || ref_nan) return now_nan == ref_nan ? 0.0 : kInf;
+  return std::abs(now.mean - reference.mean) / tolerance;
+}
+
 BenchmarkVerdict Compare(const BenchmarkResult& now, const BenchmarkResult& reference) {
   BenchmarkVerdict v;
   v.result = now;
@@ -355,13 +361,11 @@ BenchmarkVerdict Compare(const BenchmarkResult& now, const BenchmarkResult& refe
     m.reference = ref;
     const auto found = now.metrics.find(name);
     m.now = found == now.metrics.end() ? Measured{kNaN, kNaN} : found->second;
-    if (std::isnan(m.now.mean) || std::isnan(ref.mean)) {
-      m.regressed = std::isnan(m.now.mean) != std::isnan(ref.mean);  // one side undefined
-    } else {
+    if (!std::isnan(m.now.mean) && !std::isnan(ref.mean)) {
       m.tolerance = std::hypot(m.now.ci95, ref.ci95);
       if (m.tolerance == 0) m.tolerance = 1e-9 * std::max(1.0, std::abs(ref.mean));
-      m.regressed = std::abs(m.now.mean - ref.mean) > m.tolerance;
     }
+    m.regressed = m.Deviation() > 1.0;
     v.regressed = v.regressed || m.regressed;
     v.metrics.push_back(m);
   }
@@ -381,6 +385,7 @@ std::string BenchmarkJson(const std::vector<BenchmarkVerdict>& verdicts,
                          {"now", ToJson(m.now)},
                          {"reference", ToJson(m.reference)},
                          {"tolerance", Number(m.tolerance)},
+                         {"deviation", Number(m.Deviation())},
                          {"verdict", m.regressed ? "regressed" : "ok"}});
     }
     regressed = regressed || v.regressed;

@@ -48,7 +48,7 @@ struct BenchmarkResult {
   int seeds = 0, robots = 0;
   std::map<std::string, Measured> metrics;  // the benchmark's metrics and plan_objective
   // Performance: simulated over wall-clock time, wall-clock per robot and control period, the
-  // process's peak resident memory after the benchmark.
+  // peak resident memory while it ran (the process's where the kernel cannot reset the peak).
   double real_time_factor = 0, us_per_robot_period = 0, peak_rss_mib = 0;
 };
 
@@ -72,8 +72,10 @@ std::string BenchmarkReferenceJson(const std::vector<BenchmarkResult>& results,
 struct MetricVerdict {
   std::string metric;
   Measured now, reference;
-  double tolerance = 0;  // sqrt(ci^2 + ci_ref^2), or 1e-9 relative when both are exact
-  bool regressed = false;
+  double tolerance = 0;    // sqrt(ci^2 + ci_ref^2), or 1e-9 relative when both are exact
+  bool regressed = false;  // Deviation() > 1
+  // |now - reference| in tolerances: 0 when both are undefined (NaN), infinite when one is.
+  double Deviation() const;
 };
 struct BenchmarkVerdict {
   BenchmarkResult result;

@@ -29,7 +29,8 @@ class ClosedLoop {
         heading_(s_.n, 0.0),
         body_forward_(s_.n, 0.0),
         lost_(s_.n, 0),
-        samples_(s_.n) {
+        samples_(s_.n),
+        channel_rng_(su.channel_seed, {}) {
     out_.robots.resize(s_.n);
     out_.delta.assign(s_.n, {});
     if (su.measured || su.replay) {
@@ -53,6 +54,7 @@ class ClosedLoop {
         timed_->Send(s_, k, tk_ns, fates_);
         CountTimedLosses();
       } else {
+        if (!su_.uplink_channels.empty()) StepChannels();
         control::DrawOutcomes(s_, rng);
         const control::EdgeSums sums = control::ReceiveUplinks(s_);
         CountLosses();
@@ -100,7 +102,33 @@ class ClosedLoop {
     }
   }
 
-  // The UL-lost / late / DL-lost split of the misses: u < q_ul * F(deadline) beat the deadline.
+  // The radio outcome of this period's packets from each robot's channels: the loop's radio
+  // probabilities become 0 or 1, so the period's uniform decides only the backhaul deadline.
+  // The channels start in their stationary state.
+  void StepChannels() {
+    if (channel_state_.empty()) {
+      channel_state_.resize(2 * s_.n);
+      for (int i = 0; i < s_.n; ++i) {
+        channel_state_[2 * i].bad =
+            channel_rng_.Uniform() < network::BadStateProbability(su_.uplink_channels[i]);
+        channel_state_[2 * i + 1].bad =
+            channel_rng_.Uniform() < network::BadStateProbability(su_.downlink_channels[i]);
+      }
+    }
+    dl_radio_lost_.resize(s_.n);
+    for (int i = 0; i < s_.n; ++i) {
+      const bool ul_lost =
+          network::GilbertElliottLost(su_.uplink_channels[i], channel_state_[2 * i], channel_rng_);
+      const bool dl_lost = network::GilbertElliottLost(su_.downlink_channels[i],
+                                                       channel_state_[2 * i + 1], channel_rng_);
+      s_.q_ul[i] = ul_lost ? 0.0 : 1.0;
+      s_.p[i] = ul_lost || dl_lost ? 0.0 : su_.backhaul_ok[i];
+      dl_radio_lost_[i] = !ul_lost && dl_lost;
+    }
+  }
+
+  // The UL-lost / late / DL-lost split of the misses: u < q_ul * F(deadline) beat the deadline
+  // (with channels, the downlink's own outcome).
   void CountLosses() {
     PeriodLosses& period = out_.period_losses.emplace_back();
     for (int i = 0; i < s_.n; ++i) {
@@ -110,7 +138,9 @@ class ClosedLoop {
       if (s_.ul_ok[i] == 0.0) {
         ++o.uplink_lost, ++period.uplink;
       } else if (lost_[i]) {
-        const bool dl = s_.uniform[i] < su_.loops[i].q_ul * su_.backhaul_ok[i];
+        const bool dl = dl_radio_lost_.empty()
+                            ? s_.uniform[i] < su_.loops[i].q_ul * su_.backhaul_ok[i]
+                            : dl_radio_lost_[i] != 0;
         ++(dl ? o.downlink_lost : o.late);
         ++(dl ? period.downlink : period.late);
       }
@@ -321,6 +351,9 @@ class ClosedLoop {
   std::optional<control::TimedLoops> timed_;  // per-packet delays
   std::optional<control::LawPacketSource> law_source_;
   std::vector<control::PacketFate> fates_;
+  core::RandomStream channel_rng_;                           // bursty losses
+  std::vector<network::GilbertElliottState> channel_state_;  // UL, DL of robot i at 2i, 2i + 1
+  std::vector<char> dl_radio_lost_;                          // this period's downlink was lost
 };
 
 agv::FleetKind FleetKindOf(RobotModel model) {
@@ -355,6 +388,7 @@ ClosedLoopSetup WithPerfectNetwork(ClosedLoopSetup su) {
   for (auto& loop : su.loops) loop = control::LoopParams::SingleP(0, 1.0);
   for (double& f : su.backhaul_ok) f = 1.0;
   su.measured.reset(), su.replay.reset(), su.keep_trace = false;
+  su.uplink_channels.clear(), su.downlink_channels.clear();
   return su;
 }
 
@@ -373,6 +407,18 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       (!su.offsets.empty() && static_cast<int>(su.offsets.size()) != n)) {
     return core::BadInput("one initial position, loop and backhaul probability per robot",
                           "robots");
+  }
+  if (su.uplink_channels.size() != su.downlink_channels.size() ||
+      (!su.uplink_channels.empty() &&
+       (static_cast<int>(su.uplink_channels.size()) != n || su.measured || su.replay))) {
+    return core::BadInput(
+        "one uplink and one downlink channel per robot, on the slot plan's loops only",
+        "loss_model");
+  }
+  for (const auto* channels : {&su.uplink_channels, &su.downlink_channels}) {
+    for (const network::GilbertElliottConfig& channel : *channels) {
+      QOCSIM_TRY(network::Validate(channel));
+    }
   }
   auto model = control::ConsensusModel::Make(c);
   if (!model.ok()) return model.error();

@@ -12,6 +12,7 @@
 #include "control/timed_loop.h"
 #include "core/random.h"
 #include "core/result.h"
+#include "network/link_loss.h"
 #include "sim/frames.h"
 
 namespace qocsim::sim {
@@ -44,6 +45,11 @@ struct ClosedLoopSetup {
   std::shared_ptr<const control::MeasuredLink> measured;
   std::shared_ptr<const std::vector<control::PacketFate>> replay;
   bool keep_trace = false;  // fill ClosedLoopResult::trace (per-packet delays only)
+  // Bursty radio losses (docs/model.md §4c): each robot's uplink and downlink are
+  // Gilbert-Elliott channels, stepped once a period, that decide the radio part of its loop; the
+  // backhaul deadline stays random. Empty: independent losses at the loops' q_ul, q_dl.
+  std::vector<network::GilbertElliottConfig> uplink_channels, downlink_channels;
+  std::uint64_t channel_seed = 0;  // the channels' own stream: the other draws do not change
 };
 
 // A robot's run: control/'s metrics (AUC, energy, settling, excluded, unstable), its QoC and

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -19,6 +20,7 @@ namespace {
 
 constexpr std::uint64_t kHeadingStream = 0x48454144ULL;  // "HEAD"
 constexpr std::uint64_t kRunStream = 0x52554EULL;        // "RUN"
+constexpr std::uint64_t kChannelStream = 0x4348414EULL;  // "CHAN"
 
 Footprint FootprintOf(const SceneConfig& s) {
   return {s.robots.agv.length, s.robots.agv.width, s.robots.agv.lookahead};
@@ -223,6 +225,17 @@ core::Status CompileModel(Experiment& e) {
       }
     }
   }
+  if (s.loss.model == LossModel::kGilbertElliott && s.scenario.PerPacketDelays()) {
+    return s.Fail("network.loss_model",
+                  "gilbert_elliott shapes the slot plan's losses; per-packet delays (network.link: "
+                  "measured, network.trace) bring their own");
+  }
+  if (s.loss.model == LossModel::kBernoulli) {
+    const std::vector<std::string> changed = KeysChangedFromDefaults(s);
+    if (std::find(changed.begin(), changed.end(), "network.loss_burst") != changed.end()) {
+      return s.Fail("network.loss_burst", "is read only by network.loss_model: gilbert_elliott");
+    }
+  }
   const core::TimeNs h = e.model.grid.slot_ns(), dt = s.physics_dt_ns, tau = s.period_ns();
   if (h % dt != 0 && dt % h != 0) {
     return s.Fail("simulation.physics_dt",
@@ -278,6 +291,14 @@ core::Status CompilePlan(Experiment& e, const control::ProgressFn& progress) {
   return core::Ok{};
 }
 
+// A link direction with long-run loss `loss` in bursts of `mean_burst` packets; the two ends
+// (never, always lost) have no bursts to shape.
+core::Result<network::GilbertElliottConfig> BurstyChannel(double loss, double mean_burst) {
+  if (loss <= 0.0) return network::GilbertElliottConfig{0.0, 1.0, 0.0, 1.0};
+  if (loss >= 1.0) return network::GilbertElliottConfig{1.0, 0.0, 0.0, 1.0};
+  return network::GilbertElliottConfig::FromLossAndBurst(loss, mean_burst);
+}
+
 // Stage kLoop: every robot's loop from its planned delays, link and backhaul deadline.
 core::Status CompileLoop(Experiment& e) {
   const SceneConfig& s = e.scene;
@@ -317,6 +338,14 @@ core::Status CompileLoop(Experiment& e) {
     const double q_ul = sc.table.q_ul * e.link_success[i], q_dl = sc.table.q_dl * e.link_success[i];
     su.loops.push_back(control::LoopParams::Decomposed(r.d_e2e_ns, q_ul, f, q_dl));
     su.backhaul_ok.push_back(f);
+    if (s.loss.model == LossModel::kGilbertElliott) {
+      for (auto [q, channels] :
+           {std::pair{q_ul, &su.uplink_channels}, std::pair{q_dl, &su.downlink_channels}}) {
+        auto channel = BurstyChannel(1.0 - q, s.loss.mean_burst);
+        if (!channel.ok()) return s.Fail("network.loss_burst", channel.error().message);
+        channels->push_back(*channel);
+      }
+    }
   }
   return core::Ok{};
 }
@@ -351,6 +380,7 @@ core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel mod
   su.model = model;
   su.frame_interval_ns = frame_interval_ns;
   core::RandomLanes rng(seed, {kRunStream});
+  su.channel_seed = core::RandomStream(seed, {kChannelStream}).NextU64();
   return RunClosedLoop(su, rng);
 }
 

@@ -89,6 +89,13 @@ void SceneFields(A& a, SceneConfig& s) {
     network::CellFields(a, sc.cell);
     a.Field("q_ul", sc.table.q_ul, f::Real(0.0, 1.0), "uplink success probability");
     a.Field("q_dl", sc.table.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+    a.Field("loss_model", s.loss.model,
+            f::Choice<LossModel>({{"bernoulli", LossModel::kBernoulli},
+                                  {"gilbert_elliott", LossModel::kGilbertElliott}}),
+            "the closed loop's radio losses: bernoulli (independent, as the QoC table assumes) | "
+            "gilbert_elliott (bursts, the same long-run q_ul, q_dl)");
+    a.Field("loss_burst", s.loss.mean_burst, f::Real(1.0, 1e9),
+            "gilbert_elliott: mean length of a loss burst [periods]");
     a.Field("reliability_rule", sc.rule,
             f::Parsed<scheduler::ReliabilityRule>(
                 scheduler::ParseReliabilityRule,

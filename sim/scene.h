@@ -33,6 +33,14 @@ struct RobotsConfig {
   std::vector<double> sinr_db;  // one value for all, or one per robot; empty: use network.mcs
 };
 
+// How the radio loses packets in the closed loop (docs/model.md §4c): independently at q_ul,
+// q_dl (the QoC table's assumption), or in bursts with the same long-run rates.
+enum class LossModel { kBernoulli, kGilbertElliott };
+struct LossConfig {
+  LossModel model = LossModel::kBernoulli;
+  double mean_burst = 4.0;  // gilbert_elliott: mean length of a loss burst [periods]
+};
+
 struct FormationConfig {
   Formation shape = Formation::kNone;
   double radius = 0.0;   // circle radius [m]; 0: sized for the robots to fit
@@ -50,6 +58,7 @@ struct SceneConfig {
   std::map<std::string, std::string> locations;
   RobotsConfig robots;
   FormationConfig formation;
+  LossConfig loss;          // the closed loop's radio losses
   ScenarioConfig scenario;  // cell, controller, links, backhaul, rule, scheme, split, table
   scheduler::SolveOptions solve;
   core::TimeNs physics_dt_ns = core::kNsPerMs;  // a divisor or multiple of the slot

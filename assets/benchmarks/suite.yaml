@@ -47,6 +47,13 @@ benchmarks:
     seeds: 3
     suite: quick
     metrics: [fleet_auc, qoc_mean, late]
+  - name: paper_d1_80_bursty
+    purpose: the d1 cell with Gilbert-Elliott losses (the same 1% per direction, bursts of 10)
+    scene: ../scenes/paper_d1.yaml
+    set: {network.loss_model: gilbert_elliott, network.loss_burst: 10}
+    seeds: 8
+    suite: quick
+    metrics: [fleet_auc, qoc_mean, settling_time_mean_s, uplink_lost, late, downlink_lost]
   - name: lossless_80_ideal
     purpose: a perfect link (no loss, no backhaul delay; the slot plan's delay remains)
     scene: ../scenes/paper_d1.yaml

@@ -897,6 +897,18 @@ TEST(Cli, APerturbedReferenceMakesThatBenchmarkRegressWithExitOne) {
   EXPECT_EQ(out["benchmarks"][1]["verdict"], "regressed");
   EXPECT_NE(r.output.find("sixteen_d2"), std::string::npos);
   EXPECT_NE(ReadFile(dir / "out" / "benchmark.md").find("**regressed**"), std::string::npos);
+  for (const auto& m : out["benchmarks"][1]["metrics"]) {  // 1.5 ci over sqrt(2) ci
+    EXPECT_NEAR(m["deviation"].get<double>(), m["metric"] == "fleet_auc" ? 1.5 / std::sqrt(2.0) : 0,
+                1e-6)
+        << m["metric"];
+  }
+  // The report: the verdicts' tables, the deviations' figure and benchmark.md.
+  const std::string html = ReadFile(dir / "out" / "benchmark.html");
+  EXPECT_NE(html.find("qocsim benchmark: the full suite"), std::string::npos);
+  EXPECT_NE(html.find("largest deviation"), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("regressed"), std::string::npos);
+  EXPECT_NE(html.find("sixteen_d2"), std::string::npos);
   // Inside the combined CI it is noise.
   auc["mean"] = auc["mean"].get<double>() - 1.0 * auc["ci95"].get<double>();
   std::ofstream(dir / "reference.json") << ref.dump(2);

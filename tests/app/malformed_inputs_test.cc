@@ -298,6 +298,33 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    {{"scene.yaml", scene("network:\n  uplink:\n    law: constant\n    mean: "
                                          "5ms\n")}},
                    "network.uplink"});
+  // Bursty losses (docs/model.md §4c): their keys where they apply, bursts a loss allows.
+  cases.push_back({"loss_burst_without_gilbert_elliott",
+                   run,
+                   {{"scene.yaml", scene("network:\n  loss_burst: 5\n")}},
+                   "{dir}/scene.yaml:11: network.loss_burst: is read only by "
+                   "network.loss_model: gilbert_elliott"});
+  cases.push_back({"gilbert_elliott_on_a_measured_scene",
+                   run,
+                   {{"scene.yaml",
+                     "robots:\n  count: 2\nnetwork:\n  link: measured\n  loss_model: "
+                     "gilbert_elliott\n"}},
+                   "network.loss_model: gilbert_elliott shapes the slot plan's losses"});
+  cases.push_back({"loss_burst_below_one_packet",
+                   run,
+                   {{"scene.yaml", scene("network:\n  loss_model: gilbert_elliott\n  "
+                                         "loss_burst: 0.5\n")}},
+                   "network.loss_burst"});
+  cases.push_back({"loss_burst_too_short_for_the_loss",
+                   run,
+                   {{"scene.yaml", scene("network:\n  loss_model: gilbert_elliott\n  "
+                                         "loss_burst: 1\n  q_ul: 0.3\n")}},
+                   "network.loss_burst: a loss of 0.7 needs a mean burst of at least 2.333 "
+                   "packets, got 1"});
+  cases.push_back({"unknown_loss_model",
+                   run,
+                   {{"scene.yaml", scene("network:\n  loss_model: bursty\n")}},
+                   "network.loss_model"});
   cases.push_back({"trace_on_a_slot_scene",
                    "run {dir}/scene.yaml --out {out} --trace {dir}/t.csv",
                    {{"scene.yaml", kScene}},

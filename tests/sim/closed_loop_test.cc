@@ -218,6 +218,61 @@ TEST(ClosedLoop, PerfectNetworkReference) {
   for (const auto& o : lossy->robots) EXPECT_FALSE(o.unstable);  // converging, whatever its AUC
 }
 
+// The mean length of the runs of uplink losses in `periods` (one robot's 0/1 losses).
+double MeanUplinkBurst(const std::vector<PeriodLosses>& periods) {
+  double bursts = 0, lost = 0;
+  for (std::size_t k = 0; k < periods.size(); ++k) {
+    lost += periods[k].uplink;
+    if (periods[k].uplink == 1 && (k == 0 || periods[k - 1].uplink == 0)) ++bursts;
+  }
+  return lost / bursts;
+}
+
+// Gilbert-Elliott channels keep the loop's long-run rates (UL 10%, DL 10% of what the uplink
+// delivered, late 20% of the rest) but lose in runs of mean 1 / p_bad_to_good = 5 periods, where
+// independent losses give 1 / (1 - 0.1) = 1.11. A never-losing channel loses nothing; the
+// channels' seed alone moves the losses.
+TEST(ClosedLoop, GilbertElliottChannelsLoseInBurstsAtTheLoopsRates) {
+  ClosedLoopSetup s = MakeSetup(2, control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.9));
+  s.loops[1] = control::LoopParams::SingleP(0, 1.0);
+  s.backhaul_ok = {0.8, 1.0};
+  s.consensus.horizon_ns = 200 * core::kNsPerS;  // 20,000 periods
+  core::RandomLanes independent_rng(5, {});
+  const auto independent = RunClosedLoop(s, independent_rng);
+  ASSERT_TRUE(independent.ok());
+  EXPECT_NEAR(MeanUplinkBurst(independent->period_losses), 1.0 / 0.9, 0.1);
+
+  const auto bursty = network::GilbertElliottConfig::FromLossAndBurst(0.1, 5.0);
+  ASSERT_TRUE(bursty.ok());
+  const network::GilbertElliottConfig never{0.0, 1.0, 0.0, 1.0};
+  s.uplink_channels = s.downlink_channels = {*bursty, never};
+  s.channel_seed = 11;
+  core::RandomLanes rng(5, {});
+  const auto r = RunClosedLoop(s, rng);
+  ASSERT_TRUE(r.ok()) << r.error().What();
+  const RobotOutcome& o = r->robots[0];
+  ASSERT_EQ(o.sent, 20'000);
+  // About 400 bursts: the mean's standard error is sqrt(0.8) * 5 / 20 = 0.22.
+  EXPECT_NEAR(MeanUplinkBurst(r->period_losses), 5.0, 1.0);
+  EXPECT_NEAR(o.uplink_lost / 20'000.0, 0.1, 0.03);
+  EXPECT_NEAR(o.downlink_lost / 20'000.0, 0.9 * 0.1, 0.03);
+  EXPECT_NEAR(o.late / 20'000.0, 0.9 * 0.9 * 0.2, 0.03);
+  EXPECT_EQ(r->robots[1].uplink_lost + r->robots[1].late + r->robots[1].downlink_lost, 0);
+
+  core::RandomLanes same_rng(5, {}), other_rng(5, {});
+  const auto same = RunClosedLoop(s, same_rng);
+  s.channel_seed = 12;
+  const auto other = RunClosedLoop(s, other_rng);
+  ASSERT_TRUE(same.ok() && other.ok());
+  EXPECT_EQ(same->robots[0].uplink_lost, o.uplink_lost);
+  EXPECT_EQ(FleetAuc(*same), FleetAuc(*r));
+  EXPECT_NE(other->robots[0].uplink_lost, o.uplink_lost);
+
+  s.downlink_channels.pop_back();  // one short
+  core::RandomLanes bad_rng(5, {});
+  EXPECT_FALSE(RunClosedLoop(s, bad_rng).ok());
+}
+
 TEST(ClosedLoop, LossesSplitIntoUplinkLateAndDownlink) {
   ClosedLoopSetup s = MakeSetup(16, control::LoopParams::Decomposed(2'500'000, 0.9, 0.8, 0.9));
   s.backhaul_ok.assign(16, 0.8);
