@@ -1,9 +1,10 @@
 // Physics cost per AGV-step and real-time factor at 1 kHz, for rigid, hinged-wheel and tyre
 // fleets of 80, 500 and 1000 AGVs. Robots start on a 2 m grid facing its centre and drive
 // toward it, so contacts build up as in a rendezvous. Baselines, on the same workload in the
-// same run: for rigid and wheeled, the Bullet world stepping the same bodies with constant
-// inputs toward the centre (no tracking controller, no look-ahead map); for tyre, the hinged-wheel
-// fleet it replaces.
+// same run: for rigid, the Bullet world stepping the same bodies with constant inputs toward the
+// centre (no tracking controller, no look-ahead map); for wheeled, the same with Bullet's default
+// per-island solve, which physics::World replaces by one group; for tyre, the hinged-wheel fleet
+// it replaces.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -47,7 +48,9 @@ double TimeFleet(agv::FleetKind kind, int n, int steps) {
 double TimeBaseline(agv::FleetKind kind, int n, int steps) {
   const auto pts = Grid(n);
   const auto yaw = Inward(pts);
-  physics::World world(true);
+  const bool wheeled = kind == agv::FleetKind::kWheeled;
+  physics::World world(
+      true, wheeled ? physics::World::Islands::kPerIsland : physics::World::Islands::kOneGroup);
   std::vector<int> bodies;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (kind == agv::FleetKind::kRigid) {
@@ -79,6 +82,17 @@ double TimeBaseline(agv::FleetKind kind, int n, int steps) {
   return std::chrono::duration<double>(Clock::now() - start).count() / steps;
 }
 
+const char* BaselineName(agv::FleetKind kind) {
+  switch (kind) {
+    case agv::FleetKind::kTyre:
+      return "wheeled fleet";
+    case agv::FleetKind::kWheeled:
+      return "plain Bullet per island";
+    default:
+      return "plain Bullet";
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -99,7 +113,7 @@ int main() {
       const double base =
           tyre ? TimeFleet(agv::FleetKind::kWheeled, n, steps) : TimeBaseline(m.kind, n, steps);
       std::printf("%s,%d,%.4f,%.3f,%.2f,%s,%.4f,%.3f\n", m.name, n, fleet * 1e3, fleet * 1e6 / n,
-                  0.001 / fleet, tyre ? "wheeled fleet" : "plain Bullet", base * 1e3, base / fleet);
+                  0.001 / fleet, BaselineName(m.kind), base * 1e3, base / fleet);
     }
   }
   return 0;

@@ -1,5 +1,6 @@
 #include "physics/world.h"
 
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -41,8 +42,9 @@ struct World::Impl {
   bool robot_contacts;
 };
 
-World::World(bool robot_contacts) : impl_(std::make_unique<Impl>()) {
+World::World(bool robot_contacts, Islands islands) : impl_(std::make_unique<Impl>()) {
   impl_->robot_contacts = robot_contacts;
+  impl_->world.getSimulationIslandManager()->setSplitIslands(islands == Islands::kPerIsland);
   impl_->world.setGravity(btVector3(0, 0, -9.81));
   impl_->world.getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;  // reproducible
   btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, &impl_->floor_shape);

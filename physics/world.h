@@ -35,7 +35,13 @@ struct WheeledSpec {
 class World {
  public:
   // `robot_contacts`: whether bodies collide with each other (they always rest on the floor).
-  explicit World(bool robot_contacts);
+  // How the constraint solver takes the world's islands (bodies linked by contacts or joints).
+  // Bullet's default solves each island on its own, but finds an island's joints by scanning
+  // every joint of the world: N hinged AGVs, N islands, cost N^2. Islands share no movable
+  // body, so one group solves the same equations; per island is kept as the benchmarks'
+  // baseline (docs/performance.md).
+  enum class Islands { kOneGroup, kPerIsland };
+  explicit World(bool robot_contacts, Islands islands = Islands::kOneGroup);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;

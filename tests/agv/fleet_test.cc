@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
+
+#include "physics/world.h"
 
 namespace qocsim::agv {
 namespace {
@@ -174,6 +177,36 @@ TEST(RigidFleet, TwoFreshWorldsGiveIdenticalBits) {
   const auto a = run(), b = run();
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.y, b.y);
+}
+
+// One solver group solves the equations Bullet's per-island solve does: hinged AGVs apart (one
+// island each) follow the same trajectories to the bit, turning at different wheel speeds.
+TEST(World, OneSolverGroupMatchesThePerIslandSolveBitForBit) {
+  auto run = [](physics::World::Islands islands) {
+    physics::World world(true, islands);
+    std::vector<int> chassis;
+    for (int i = 0; i < 5; ++i) {
+      physics::WheeledSpec w;
+      w.chassis.x = 3.0 * i, w.chassis.y = 0.5 * i, w.chassis.yaw = 0.7 * i;
+      w.track = 0.36;
+      chassis.push_back(world.AddWheeled(w));
+    }
+    for (int k = 0; k < 500; ++k) {
+      for (int i = 0; i < 5; ++i) world.SetWheelSpeeds(chassis[i], 2.0 + i, 4.0 - 0.5 * i);
+      world.Step(0.001);
+    }
+    std::vector<physics::PlanarState> states;
+    for (int c : chassis) states.push_back(world.State(c));
+    return states;
+  };
+  const auto one = run(physics::World::Islands::kOneGroup);
+  const auto per_island = run(physics::World::Islands::kPerIsland);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(one[i].x, per_island[i].x) << i;
+    EXPECT_EQ(one[i].y, per_island[i].y) << i;
+    EXPECT_EQ(one[i].yaw, per_island[i].yaw) << i;
+    EXPECT_GT(std::hypot(one[i].x - 3.0 * i, one[i].y - 0.5 * i), 0.05) << i;  // it drove
+  }
 }
 
 }  // namespace
