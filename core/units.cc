@@ -83,7 +83,8 @@ Result<double> ParseDataSize(std::string_view text) {
 std::string FormatDuration(TimeNs t) {
   // Seconds from 1 s up, milliseconds below (the unit of this domain), each with at most three
   // decimals: 2s, 1.5s, 10ms, 0.25ms, 34.5ms; finer values in us or ns.
-  auto exact = [t](TimeNs scale) { return (t * 1000) % scale == 0; };
+  // A whole number of thousandths of `scale` (t * 1000 would overflow past 106 days).
+  auto exact = [t](TimeNs scale) { return t % (scale / 1000) == 0; };
   auto in = [t](TimeNs scale, const char* unit) {
     return fmt::format("{}{}", static_cast<double>(t) / static_cast<double>(scale), unit);
   };

@@ -260,13 +260,13 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
   WithoutGil([&](Interruptible& interrupt) -> core::Status {
     sim::Experiment& e = out->experiment;
     if (auto st = sim::CompileTo(e, sim::Stage::kLoop, interrupt.Progress()); !st.ok()) return st;
-    interrupt.Poll();
-    auto result = sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), frame_ns);
+    const auto poll = [&interrupt] { interrupt.Poll(); };
+    auto result =
+        sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), frame_ns, false, poll);
     if (!result.ok()) return result.error();
     out->result = std::move(*result);
     if (reference) {
-      interrupt.Poll();
-      auto perfect = sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), 0, true);
+      auto perfect = sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), 0, true, poll);
       if (!perfect.ok()) return perfect.error();
       out->reference = std::move(*perfect);
     }

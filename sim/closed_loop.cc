@@ -45,6 +45,7 @@ class ClosedLoop {
     for (std::int64_t k = 0;; ++k) {
       const core::TimeNs tk_ns = c_.sample_offset_ns + k * c_.period_ns;
       if (tk_ns >= c_.horizon_ns) break;
+      if (su_.before_period) su_.before_period();
       const core::TimeNs len_ns = std::min(c_.period_ns, c_.horizon_ns - tk_ns);
       if (k > 0) Sample(core::ToSeconds(tk_ns));
       if (timed_) {

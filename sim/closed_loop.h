@@ -4,6 +4,7 @@
 // physical ones step their fleet at a fixed dt and take it at the first step at or after its
 // arrival. With the ideal model it gives the numbers of control/'s Monte-Carlo for the same seed.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,8 @@ struct ClosedLoopSetup {
   // backhaul deadline stays random. Empty: independent losses at the loops' q_ul, q_dl.
   std::vector<network::GilbertElliottConfig> uplink_channels, downlink_channels;
   std::uint64_t channel_seed = 0;  // the channels' own stream: the other draws do not change
+  // Called before each period, e.g. to look for Ctrl-C; it stops the run by throwing.
+  std::function<void()> before_period;
 };
 
 // A robot's run: control/'s metrics (AUC, energy, settling, excluded, unstable), its QoC and

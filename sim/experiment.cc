@@ -375,8 +375,10 @@ core::Status CompileTo(Experiment& e, Stage stage, const control::ProgressFn& ta
 
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel model,
                                              std::uint64_t seed, core::TimeNs frame_interval_ns,
-                                             bool perfect_network) {
+                                             bool perfect_network,
+                                             std::function<void()> before_period) {
   ClosedLoopSetup su = perfect_network ? WithPerfectNetwork(e.loop) : e.loop;
+  su.before_period = std::move(before_period);
   su.model = model;
   su.frame_interval_ns = frame_interval_ns;
   core::RandomLanes rng(seed, {kRunStream});

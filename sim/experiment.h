@@ -46,9 +46,10 @@ core::Status CompileTo(Experiment& experiment, Stage stage,
 core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene);
 
 // The closed loop of a compiled experiment with `model` and `seed` (the loop draws from (seed,
-// RUN)); `frame_interval_ns` > 0 records frames.
+// RUN)); `frame_interval_ns` > 0 records frames. `before_period` as in ClosedLoopSetup.
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, RobotModel model,
                                              std::uint64_t seed, core::TimeNs frame_interval_ns = 0,
-                                             bool perfect_network = false);
+                                             bool perfect_network = false,
+                                             std::function<void()> before_period = {});
 
 }  // namespace qocsim::sim

@@ -265,6 +265,26 @@ def test_ctrl_c_interrupts_a_table():
     timer.join()
 
 
+def test_ctrl_c_interrupts_a_closed_loop(assets):
+    # 8 hinged-wheel AGVs for 400 s: a closed loop of about a minute, checked every period. The
+    # same scene with ideal robots times its table and plan, so that Ctrl-C comes in the loop.
+    keys = {"robots.count": 8, "controller.kappa": 12.5, "scheduler.table_runs": 20,
+            "simulation.horizon": "400s"}
+    scene = assets / "scenes" / "paper_d1.yaml"
+    t0 = time.monotonic()
+    qocsim.run(qocsim.load_scene(scene, {**keys, "robots.model": "ideal"}), seed=1,
+               reference=False)
+    setup = time.monotonic() - t0
+    wheeled = qocsim.load_scene(scene, {**keys, "robots.model": "wheeled"})
+    timer = threading.Timer(setup + 1.0, _thread.interrupt_main)
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        qocsim.run(wheeled, seed=1, reference=False)
+    assert time.monotonic() - t0 < setup + 20  # stopped inside the loop, not at its end
+    timer.join()
+
+
 class MallInfo2(ctypes.Structure):
     _fields_ = [(name, ctypes.c_size_t) for name in (
         "arena", "ordblks", "smblks", "hblks", "hblkhd", "usmblks", "fsmblks", "uordblks",

@@ -54,6 +54,12 @@ TEST(FormatDuration, RoundTrips) {
   EXPECT_EQ(FormatDuration(0), "0s");
   EXPECT_EQ(FormatDuration(2'000'000'000), "2s");
   EXPECT_EQ(FormatDuration(123), "123ns");
+  // Past 106 days t * 1000 would overflow (UBSan caught it on a 10^7 s horizon).
+  EXPECT_EQ(FormatDuration(TimeNs{10'000'000} * kNsPerS), "10000000s");
+  const TimeNs long_odd = TimeNs{10'000'000} * kNsPerS + kNsPerMs;
+  EXPECT_EQ(FormatDuration(long_odd), "10000000.001s");
+  EXPECT_EQ(*ParseDuration(FormatDuration(long_odd)), long_odd);
+  EXPECT_EQ(FormatDuration(-1'500'000), "-1.5ms");
 }
 
 }  // namespace
