@@ -230,11 +230,8 @@ core::Status CompileModel(Experiment& e) {
                   "gilbert_elliott shapes the slot plan's losses; per-packet delays (network.link: "
                   "measured, network.trace) bring their own");
   }
-  if (s.loss.model == LossModel::kBernoulli) {
-    const std::vector<std::string> changed = KeysChangedFromDefaults(s);
-    if (std::find(changed.begin(), changed.end(), "network.loss_burst") != changed.end()) {
-      return s.Fail("network.loss_burst", "is read only by network.loss_model: gilbert_elliott");
-    }
+  if (s.loss.model == LossModel::kBernoulli && s.loss.mean_burst != LossConfig{}.mean_burst) {
+    return s.Fail("network.loss_burst", "is read only by network.loss_model: gilbert_elliott");
   }
   const core::TimeNs h = e.model.grid.slot_ns(), dt = s.physics_dt_ns, tau = s.period_ns();
   if (h % dt != 0 && dt % h != 0) {
