@@ -13,11 +13,9 @@
 namespace qocsim::app {
 
 core::Error AsFlag(core::Error e) {
-  if (e.where.empty() || e.where.rfind("--", 0) == 0 || e.where.find('/') != std::string::npos ||
-      e.where.find(':') != std::string::npos) {
-    return e;
-  }
+  if (!e.AtField()) return e;
   e.where = FlagName(e.where);
+  e.kind = core::WhereKind::kFlag;
   return e;
 }
 

@@ -11,13 +11,24 @@
 #include "app/commands.h"
 #include "app/html_report.h"
 #include "core/cleanup.h"
+#include "core/input_file.h"
 
 int main(int argc, char** argv) {
   // A child that stops reading (ffmpeg failing) is an error reported by the write, not a signal.
   std::signal(SIGPIPE, SIG_IGN);
   qocsim::core::InstallInterruptCleanup();  // SIGINT/SIGTERM leave no staged file behind
   std::string command_line = "qocsim";
-  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  for (int i = 1; i < argc; ++i) {
+    // Paths and labels go into JSON and HTML, which hold UTF-8 only: refused before any work.
+    if (const auto bad = qocsim::core::FirstInvalidUtf8(argv[i])) {
+      std::fprintf(stderr,
+                   "qocsim: error: argument %d is not UTF-8 (byte %zu): paths and labels must be "
+                   "UTF-8\n",
+                   i, *bad);
+      return 2;
+    }
+    command_line += std::string(" ") + argv[i];
+  }
   qocsim::app::SetCommandLine(command_line);
 
   CLI::App app{"qocsim " QOCSIM_VERSION

@@ -59,16 +59,24 @@ render::Figure AblationNetworkFigure(const sim::AblationResult& r) {
 }
 
 // A trace inside --out must not replace one of the run's own files, the video or the frames.
-core::Status CheckTraceInside(const std::filesystem::path& staged, const core::OutputDir& out,
-                              const VideoOptions& video) {
+// A user path staged inside --out (--video, --trace) must not take one of the run's own files.
+core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::OutputDir& out,
+                             const char* flag) {
   const std::filesystem::path rel = staged.lexically_relative(out.staging());
   for (const char* own : {"trajectory.csv", "recording.json", "metrics.json", "curves.csv",
                           "plan.json", "scene.resolved.yaml", "curves.svg", "report.html"}) {
     if (rel == own) {
       return core::BadInput(fmt::format("would replace the run's own {}: give another name", own),
-                            "--trace");
+                            flag);
     }
   }
+  return core::Ok{};
+}
+
+core::Status CheckTraceInside(const std::filesystem::path& staged, const core::OutputDir& out,
+                              const VideoOptions& video) {
+  QOCSIM_TRY(CheckNotOwnFile(staged, out, "--trace"));
+  const std::filesystem::path rel = staged.lexically_relative(out.staging());
   const bool is_video = !video.video.empty() && staged == out.StagedPath(video.video);
   const std::string frames =
       video.frames_dir.empty() ? "" : out.StagedPath(video.frames_dir).string();
@@ -119,6 +127,10 @@ int RunScene(const RunOptions& o) {
   if (!outputs.ok()) return ReportError(outputs.error());
   auto video = VideoTargets::Prepare(o.video, &*outputs);
   if (!video.ok()) return ReportError(video.error());
+  if (const auto inside = outputs->StagedPath(o.video.video); !inside.empty()) {
+    if (auto st = CheckNotOwnFile(inside, *outputs, "--video"); !st.ok())
+      return ReportError(st.error());
+  }
   const bool timed = scene->scenario.PerPacketDelays();
   const std::filesystem::path trace_inside = outputs->StagedPath(o.trace);
   if (!o.trace.empty()) {

@@ -106,28 +106,15 @@ core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& 
   return std::make_pair(k, n);
 }
 
-// Creates the shard directory (spec and base copied, the marker written last) or checks that an
-// existing one is this very shard, to resume it.
+// Claims the shard directory (the marker created exclusively, so of two sweeps started into one
+// new directory only one owns it) or checks that an existing one is this very shard, to resume
+// it; then the spec and base are copied beside it.
 core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id,
                              const sim::SweepSpec& spec) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", "--out");
-    if (fs::exists(dir / kShardMarker, ec)) {
-      auto held = ReadIdentity(dir);
-      if (!held.ok()) return core::BadInput(held.error().message, "--out");
-      if (held->sweep_id != id.sweep_id || held->shard != id.shard || held->shards != id.shards ||
-          held->first != id.first || held->last != id.last) {
-        return core::BadInput(
-            fmt::format("{} holds another sweep or shard (sweep {}, shard {}/{}); this is sweep {} "
-                        "shard {}/{}: give another --out",
-                        dir.string(), held->sweep_id, held->shard, held->shards, id.sweep_id,
-                        id.shard, id.shards),
-            "--out");
-      }
-      return core::Ok{};  // the same shard: resume it
-    }
-    if (!fs::is_empty(dir, ec)) {
+    if (!fs::exists(dir / kShardMarker, ec) && !fs::is_empty(dir, ec)) {
       return core::BadInput(fmt::format("{} is not empty and not a qocsim sweep: give a new "
                                         "directory",
                                         dir.string()),
@@ -137,9 +124,24 @@ core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id,
   fs::create_directories(dir, ec);
   if (ec)
     return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out");
+  auto claimed = core::CreateFileExclusively(dir / kShardMarker, ToJson(id).dump(2) + "\n");
+  if (!claimed.ok()) return claimed.error();
+  if (!*claimed) {
+    auto held = ReadIdentity(dir);
+    if (!held.ok()) return core::BadInput(held.error().message, "--out");
+    if (held->sweep_id != id.sweep_id || held->shard != id.shard || held->shards != id.shards ||
+        held->first != id.first || held->last != id.last) {
+      return core::BadInput(
+          fmt::format("{} holds another sweep or shard (sweep {}, shard {}/{}); this is sweep {} "
+                      "shard {}/{}: give another --out",
+                      dir.string(), held->sweep_id, held->shard, held->shards, id.sweep_id,
+                      id.shard, id.shards),
+          "--out");
+    }
+  }
+  // Rewritten on resume too: a kill right after the claim left only the marker.
   QOCSIM_TRY(core::WriteFileAtomically(dir / "spec.yaml", spec.text));
-  QOCSIM_TRY(core::WriteFileAtomically(dir / "base.yaml", spec.base_text));
-  return core::WriteFileAtomically(dir / kShardMarker, ToJson(id).dump(2) + "\n");
+  return core::WriteFileAtomically(dir / "base.yaml", spec.base_text);
 }
 
 // Where each item's record is, over one or more journals.
@@ -488,7 +490,7 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
   if (!spec_text.ok()) return ReportError(spec_text.error());
   auto spec = sim::ParseSweepSpec(*spec_text, spec_copy.string());
   if (!spec.ok()) return ReportError(spec.error());
-  auto base_text = core::ReadInputFile((fs::path(dirs[0]) / "base.yaml").string(), 16 * core::kMiB,
+  auto base_text = core::ReadInputFile((fs::path(dirs[0]) / "base.yaml").string(), sim::kMaxSceneBytes,
                                        "base scene copy");
   if (!base_text.ok()) return ReportError(base_text.error());
   spec->base = first.base;

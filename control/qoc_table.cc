@@ -176,9 +176,7 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
     if (!made.ok()) {
       core::Error e = made.error();
       // A field of the law is named under its direction; a file it read keeps its file:line.
-      if (!e.where.empty() && e.where.find_first_of("/:") == std::string::npos) {
-        e.where = fmt::format("{}.{}", name, e.where);
-      }
+      if (e.AtField()) e.where = fmt::format("{}.{}", name, e.where);
       return e;
     }
     *law = std::move(*made);

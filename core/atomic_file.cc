@@ -4,11 +4,17 @@
 #include <fmt/format.h>
 #include <signal.h>
 #include <stdio.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <set>
 #include <vector>
 
 #include "core/cleanup.h"
@@ -56,20 +62,116 @@ Status CreateDirectories(const fs::path& dir) {
   return Ok{};
 }
 
-// Staging directories of runs killed with SIGKILL (their process is gone) are litter: removed.
-void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
+constexpr std::string_view kLockSuffix = ".lock", kOldSuffix = ".old";
+
+bool EndsWith(std::string_view s, std::string_view tail) {
+  return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
+}
+
+// True when some process holds the lock file's flock: its staging directory is alive. flock
+// works across PID namespaces and, on NFS, across hosts, where a PID says nothing.
+bool LockHeld(const fs::path& lock) {
+  const int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
+// Staging litter of runs that died (SIGKILL, power loss) is removed, and the one state the
+// two-rename publish (file systems without an exchange) can be cut in is repaired: the target
+// gone and the earlier run under ID.old, which is put back, as a failed run leaves it.
+void RecoverStaleStaging(const fs::path& parent, const fs::path& target, const std::string& name) {
   const std::string prefix = fmt::format(".{}.staging.", name);
+  std::set<std::string> ids;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
-    const std::string f = e.path().filename().string();
+    std::string f = e.path().filename().string();
     if (f.rfind(prefix, 0) != 0) continue;
-    const std::string pid_text = f.substr(prefix.size());
-    if (pid_text.empty() || !std::all_of(pid_text.begin(), pid_text.end(), ::isdigit)) continue;
-    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      fs::remove_all(e.path(), ec);
+    for (std::string_view tail : {kLockSuffix, kOldSuffix}) {
+      if (EndsWith(f, tail)) f.resize(f.size() - tail.size());
+    }
+    ids.insert(f);
+  }
+  for (const std::string& id : ids) {
+    const fs::path staging = parent / id, lock = parent / (id + std::string(kLockSuffix)),
+                   old = parent / (id + std::string(kOldSuffix));
+    const std::string owner = id.substr(prefix.size());
+    const bool legacy = !owner.empty() && std::all_of(owner.begin(), owner.end(), ::isdigit);
+    if (LockHeld(lock)) continue;
+    if (legacy && !fs::exists(lock, ec)) {  // a staging name of an older qocsim: PID only
+      const long pid = std::strtol(owner.c_str(), nullptr, 10);
+      if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    }
+    if (fs::exists(old, ec)) {
+      if (!fs::exists(target, ec)) fs::rename(old, target, ec);
+      fs::remove_all(old, ec);
+    }
+    fs::remove_all(staging, ec);
+    fs::remove(lock, ec);
+  }
+}
+
+// The files a published output lists in its marker, or nullopt when it has none.
+std::optional<std::set<std::string>> ListedFiles(const fs::path& dir) {
+  std::ifstream in(dir / kOutputMarker);
+  if (!in) return std::nullopt;
+  std::set<std::string> files;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != '#') files.insert(line);
+  }
+  return files;
+}
+
+// The target must hold only what its marker lists (regular files and their directories): a file
+// the user added, or a link, is named and refused, never deleted by the replacement.
+Status CheckOnlyListedFiles(const fs::path& dir, const fs::path& shown, std::string_view flag) {
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(dir, ec);
+  if (status.type() == fs::file_type::not_found) return Ok{};
+  if (!fs::is_directory(status)) {  // a live link was resolved by Normalised: this one dangles
+    return BadInput(fmt::format("'{}' exists and is not a directory ({})", shown.string(),
+                                fs::is_symlink(status) ? "a link to nothing" : "a file"),
+                    std::string(flag));
+  }
+  struct stat here {}, above {};
+  if (::stat(dir.c_str(), &here) == 0 && ::stat(dir.parent_path().c_str(), &above) == 0 &&
+      here.st_dev != above.st_dev) {
+    return BadInput(fmt::format("'{}' is a mount point, which cannot be replaced: give a "
+                                "directory inside it",
+                                shown.string()),
+                    std::string(flag));
+  }
+  if (fs::is_empty(dir, ec)) return Ok{};
+  const auto listed = ListedFiles(dir);
+  if (!listed) {
+    return BadInput(
+        fmt::format("'{}' holds files qocsim did not write (no {} in it); a command replaces "
+                    "its output directory whole: give a new or empty directory",
+                    shown.string(), kOutputMarker),
+        std::string(flag));
+  }
+  std::set<std::string> dirs;
+  for (const auto& f : *listed) {
+    for (fs::path p = fs::path(f).parent_path(); !p.empty(); p = p.parent_path()) {
+      dirs.insert(p.string());
     }
   }
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::end(it);
+       it.increment(ec)) {
+    const std::string rel = it->path().lexically_relative(dir).string();
+    const fs::file_status st = it->symlink_status(ec);
+    const bool ours = rel == kOutputMarker || (fs::is_regular_file(st) && listed->count(rel)) ||
+                      (fs::is_directory(st) && dirs.count(rel));
+    if (!ours) {
+      return BadInput(fmt::format("'{}' holds {}, which the earlier qocsim output there did not "
+                                  "write; move it out (a rerun replaces the directory whole)",
+                                  shown.string(), rel),
+                      std::string(flag));
+    }
+  }
+  if (ec) return RuntimeFailure(fmt::format("cannot list: {}", ec.message()), shown.string());
+  return Ok{};
 }
 
 std::string FileList(const fs::path& dir) {
@@ -87,9 +189,18 @@ std::string FileList(const fs::path& dir) {
 
 }  // namespace
 
+std::string UniqueSuffix() {
+  std::random_device device;
+  return fmt::format("{}.{:08x}", static_cast<long>(::getpid()), device());
+}
+
+fs::path TemporarySibling(const fs::path& path) {
+  return path.parent_path() / fmt::format(".{}.tmp.{}{}", path.filename().string(), UniqueSuffix(),
+                                          path.extension().string());
+}
+
 Status WriteFileAtomically(const fs::path& path, std::string_view content) {
-  const fs::path tmp = path.parent_path() / fmt::format(".{}.tmp.{}", path.filename().string(),
-                                                        static_cast<long>(::getpid()));
+  const fs::path tmp = TemporarySibling(path);
   RegisterTemporary(tmp.string());  // an interrupt removes it (core/cleanup.h)
   Status st = WriteAll(tmp, content);
   if (st.ok()) {
@@ -102,6 +213,25 @@ Status WriteFileAtomically(const fs::path& path, std::string_view content) {
   }
   ReleaseTemporary(tmp.string());
   return st;
+}
+
+Result<bool> CreateFileExclusively(const fs::path& path, std::string_view content) {
+  const fs::path tmp = TemporarySibling(path);
+  RegisterTemporary(tmp.string());
+  Status st = WriteAll(tmp, content);
+  bool created = false;
+  if (st.ok()) {
+    if (::link(tmp.c_str(), path.c_str()) == 0) {
+      created = true;
+    } else if (errno != EEXIST) {
+      st = RuntimeFailure(fmt::format("cannot create: {}", std::strerror(errno)), path.string());
+    }
+  }
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  ReleaseTemporary(tmp.string());
+  if (!st.ok()) return st.error();
+  return created;
 }
 
 Status CheckOutputFile(const fs::path& path, std::string_view flag) {
@@ -126,46 +256,64 @@ Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag)
         std::string(flag));
   }
   std::error_code ec;
-  if (fs::exists(abs, ec)) {
-    if (!fs::is_directory(abs)) {
-      return BadInput(fmt::format("'{}' exists and is not a directory", target.string()),
-                      std::string(flag));
-    }
-    if (!fs::is_empty(abs, ec) && !fs::exists(abs / kOutputMarker)) {
-      return BadInput(
-          fmt::format("'{}' holds files qocsim did not write (no {} in it); a command replaces "
-                      "its output directory whole: give a new or empty directory",
-                      target.string(), kOutputMarker),
-          std::string(flag));
-    }
-    QOCSIM_TRY(CheckWritableDirectory(abs, "output directory"));
-  }
   const fs::path parent = abs.parent_path();
   QOCSIM_TRY(CreateDirectories(parent));
   QOCSIM_TRY(CheckWritableDirectory(parent, "directory of the output directory"));
   const std::string name = abs.filename().string();
-  RemoveStaleStaging(parent, name);
-  const fs::path staging =
-      parent / fmt::format(".{}.staging.{}", name, static_cast<long>(::getpid()));
-  fs::remove_all(staging, ec);
-  if (!fs::create_directory(staging, ec) || ec) {
-    return RuntimeFailure(fmt::format("cannot create the staging directory: {}", ec.message()),
-                          staging.string());
+  RecoverStaleStaging(parent, abs, name);
+  QOCSIM_TRY(CheckOnlyListedFiles(abs, target, flag));
+  if (fs::exists(abs, ec)) QOCSIM_TRY(CheckWritableDirectory(abs, "output directory"));
+  // The lock first, under a temporary name, then renamed: no other process ever sees the lock
+  // file unlocked while its owner lives, nor a staging directory without its lock.
+  const std::string id = fmt::format(".{}.staging.{}", name, UniqueSuffix());
+  const fs::path lock = parent / (id + std::string(kLockSuffix)), staging = parent / id;
+  const fs::path lock_tmp = TemporarySibling(lock);
+  const int fd = ::open(lock_tmp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0 || ::rename(lock_tmp.c_str(), lock.c_str())) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    ::unlink(lock_tmp.c_str());
+    return BadInput(fmt::format("cannot stage the output beside it in {}: {}", parent.string(), why),
+                    std::string(flag));
   }
-  RegisterTemporary(staging.string());  // an interrupt removes it (core/cleanup.h)
-  return OutputDir(abs, staging);
+  OutputDir out(abs, staging, lock, fd);
+  if (!fs::create_directory(staging, ec) || ec) {
+    return BadInput(fmt::format("cannot stage the output beside it in {}: {}", parent.string(),
+                                ec.message()),
+                    std::string(flag));
+  }
+  // An interrupt removes both (core/cleanup.h), in this order: the lock last.
+  RegisterTemporary(staging.string());
+  RegisterTemporary(lock.string());
+  return out;
 }
 
 OutputDir::OutputDir(OutputDir&& o) noexcept
-    : target_(std::move(o.target_)), staging_(std::move(o.staging_)) {
+    : target_(std::move(o.target_)),
+      staging_(std::move(o.staging_)),
+      lock_(std::move(o.lock_)),
+      lock_fd_(o.lock_fd_) {
   o.staging_.clear();
+  o.lock_.clear();
+  o.lock_fd_ = -1;
 }
 
-OutputDir::~OutputDir() {
-  if (staging_.empty()) return;
+OutputDir::~OutputDir() { Release(); }
+
+void OutputDir::Release() {
   std::error_code ec;
-  fs::remove_all(staging_, ec);
-  ReleaseTemporary(staging_.string());
+  if (!staging_.empty()) {
+    fs::remove_all(staging_, ec);
+    ReleaseTemporary(staging_.string());
+    staging_.clear();
+  }
+  if (!lock_.empty()) {
+    fs::remove(lock_, ec);
+    ReleaseTemporary(lock_.string());
+    lock_.clear();
+  }
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
 }
 
 Status OutputDir::Write(const std::string& name, std::string_view content) const {
@@ -188,6 +336,8 @@ fs::path OutputDir::StagedPath(const fs::path& user_path) const {
 }
 
 Status OutputDir::Publish() {
+  // Again, just before replacing it: a file put into the target while the run worked is kept.
+  QOCSIM_TRY(CheckOnlyListedFiles(target_, target_, "--out"));
   QOCSIM_TRY(WriteAll(staging_ / kOutputMarker, FileList(staging_)));
   std::error_code ec;
   const std::string where = target_.string();
@@ -199,17 +349,16 @@ Status OutputDir::Publish() {
     if (errno != EINVAL && errno != ENOSYS) {
       return RuntimeFailure(fmt::format("cannot move into place: {}", std::strerror(errno)), where);
     }
-    // A file system without an atomic exchange: two renames, the earlier run kept until then.
+    // A file system without an atomic exchange: two renames, the earlier run kept until then
+    // (a kill between them is repaired by the next Open: RecoverStaleStaging).
     const fs::path old = target_.parent_path() / (staging_.filename().string() + ".old");
     fs::rename(target_, old, ec);
     if (!ec) fs::rename(staging_, target_, ec);
     if (ec) return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), where);
     fs::remove_all(old, ec);
   }
-  // After an exchange the staging name holds the earlier run: removed with it.
-  fs::remove_all(staging_, ec);
-  ReleaseTemporary(staging_.string());
-  staging_.clear();
+  // After an exchange the staging name holds the earlier run: removed with it, then the lock.
+  Release();
   return Ok{};
 }
 

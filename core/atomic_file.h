@@ -13,6 +13,17 @@ namespace qocsim::core {
 
 Status WriteFileAtomically(const std::filesystem::path& path, std::string_view content);
 
+// Creates `path` whole with `content` unless it exists: true when this call created it, false
+// when it was there (or another process created it first). Written to a temporary name and
+// linked into place, so the file is never seen half-written.
+Result<bool> CreateFileExclusively(const std::filesystem::path& path, std::string_view content);
+
+// "PID.RANDOM": unique among processes, also of other PID namespaces sharing a file system.
+std::string UniqueSuffix();
+// A temporary name beside `path` (".NAME.tmp.PID.RANDOM.EXT": the extension kept for tools
+// that read the format from it).
+std::filesystem::path TemporarySibling(const std::filesystem::path& path);
+
 // Checks before any work that `path` can be written as a file: not a directory, its directory
 // present (or creatable) and writable. `flag` names the option in the error.
 Status CheckOutputFile(const std::filesystem::path& path, std::string_view flag);
@@ -22,12 +33,14 @@ Status CheckOutputFile(const std::filesystem::path& path, std::string_view flag)
 inline constexpr std::string_view kOutputMarker = ".qocsim-output";
 
 // A command's output directory. Open() checks the target before any work: it must be new, empty,
-// or an earlier qocsim output (it holds kOutputMarker); anything else is refused, so a rerun
-// never deletes files qocsim did not write. Every output (frames and video included) is written
-// into the staging sibling `.NAME.staging.PID`; Publish() writes the marker and puts the staging
-// directory in place with one rename (an exchange with the earlier run's directory, which is then
-// removed). Destroyed unpublished, or on SIGINT/SIGTERM, the staging directory is removed and the
-// target is as it was.
+// or an earlier qocsim output holding exactly what its kOutputMarker lists; anything else (a
+// foreign directory, a file the user added) is refused naming it, so a rerun never deletes files
+// qocsim did not write. Every output (frames and video included) is written into the staging
+// sibling `.NAME.staging.PID.RANDOM`, whose owner holds a flock on `.NAME.staging.PID.RANDOM.lock`
+// (how another run tells live staging from litter). Publish() checks the target again, writes the
+// marker and puts the staging directory in place with one rename (an exchange with the earlier
+// run's directory, which is then removed). Destroyed unpublished, or on SIGINT/SIGTERM, the staging
+// directory is removed and the target is as it was.
 class OutputDir {
  public:
   static Result<OutputDir> Open(const std::filesystem::path& target,
@@ -50,9 +63,15 @@ class OutputDir {
   const std::filesystem::path& staging() const { return staging_; }
 
  private:
-  OutputDir(std::filesystem::path target, std::filesystem::path staging)
-      : target_(std::move(target)), staging_(std::move(staging)) {}
-  std::filesystem::path target_, staging_;  // absolute, normalised
+  OutputDir(std::filesystem::path target, std::filesystem::path staging,
+            std::filesystem::path lock, int lock_fd)
+      : target_(std::move(target)),
+        staging_(std::move(staging)),
+        lock_(std::move(lock)),
+        lock_fd_(lock_fd) {}
+  void Release();  // removes the staging directory, then the lock
+  std::filesystem::path target_, staging_, lock_;  // absolute, normalised
+  int lock_fd_ = -1;                                // holds the flock on lock_
 };
 
 }  // namespace qocsim::core

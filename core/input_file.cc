@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -18,18 +19,19 @@ Result<std::string> ReadInputFile(const std::string& path, std::uintmax_t max_by
   // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on the open file.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    return BadInput(fmt::format("cannot open {}: {}", what, std::strerror(errno)), path);
+    return BadInput(fmt::format("cannot open {}: {}", what, std::strerror(errno)), path,
+                    WhereKind::kFile);
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    return BadInput(fmt::format("the {} is not a regular file", what), path);
+    return BadInput(fmt::format("the {} is not a regular file", what), path, WhereKind::kFile);
   }
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
     ::close(fd);
     return BadInput(fmt::format("the {} is {} bytes, over the limit of {} MiB", what, st.st_size,
                                 max_bytes / kMiB),
-                    path);
+                    path, WhereKind::kFile);
   }
   std::string data(static_cast<std::size_t>(st.st_size), '\0');
   std::size_t got = 0;
@@ -42,6 +44,52 @@ Result<std::string> ReadInputFile(const std::string& path, std::uintmax_t max_by
   ::close(fd);
   data.resize(got);  // a file that shrank while read
   return data;
+}
+
+std::optional<std::size_t> FirstInvalidUtf8(std::string_view text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;  // overlong
+      if (c == 0xED) hi = 0x9F;  // surrogates
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;  // overlong
+      if (c == 0xF4) hi = 0x8F;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + len > n || b[i + 1] < lo || b[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k) {
+      if (b[i + k] < 0x80 || b[i + k] > 0xBF) return i;
+    }
+    i += len;
+  }
+  return std::nullopt;
+}
+
+Result<std::string> ReadYamlFile(const std::string& path, std::uintmax_t max_bytes,
+                                 const char* what) {
+  auto text = ReadInputFile(path, max_bytes, what);
+  if (!text.ok()) return text.error();
+  if (const auto bad = FirstInvalidUtf8(*text)) {
+    const auto line = 1 + std::count(text->begin(), text->begin() + static_cast<long>(*bad), '\n');
+    return BadInput(fmt::format("the {} is not UTF-8 (byte {} is not part of a character)", what,
+                                *bad),
+                    fmt::format("{}:{}", path, line), WhereKind::kFile);
+  }
+  return text;
 }
 
 std::optional<std::vector<double>> ParseCsvNumbers(std::string_view line, std::size_t count) {

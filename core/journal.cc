@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <boost/crc.hpp>
 #include <cerrno>
 #include <cstring>
 #include <vector>
@@ -36,6 +37,27 @@ Result<std::uint64_t> CompleteLength(int fd, const std::filesystem::path& path) 
     end = from;
   }
   return std::uint64_t{0};
+}
+
+// A line is the record, a tab and the record's CRC32C in 8 hex digits.
+constexpr std::size_t kChecksumSize = 9;
+
+std::string Checksum(std::string_view record) {
+  boost::crc_optimal<32, 0x1EDC6F41, 0xFFFFFFFF, 0xFFFFFFFF, true, true> crc;  // CRC32C
+  crc.process_bytes(record.data(), record.size());
+  return fmt::format("\t{:08x}", crc.checksum());
+}
+
+// The record of a whole line (without its newline), or an error when its checksum does not hold.
+Result<std::string_view> Verified(std::string_view line, const std::filesystem::path& path,
+                                  const std::string& where) {
+  if (line.size() >= kChecksumSize && line[line.size() - kChecksumSize] == '\t') {
+    const std::string_view record = line.substr(0, line.size() - kChecksumSize);
+    if (line.substr(record.size()) == Checksum(record)) return record;
+  }
+  return BadInput("a journal record is damaged (its checksum does not match); it is not used: "
+                  "delete that line to redo its item",
+                  fmt::format("{}:{}", path.string(), where));
 }
 
 }  // namespace
@@ -91,6 +113,7 @@ Result<RecordSpan> Journal::Append(std::string_view record) {
     return RuntimeFailure("a journal record holds a newline", path_.string());
   }
   std::string line(record);
+  line += Checksum(record);
   line += '\n';
   for (std::size_t done = 0; done < line.size();) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
@@ -119,7 +142,7 @@ Status ForEachRecord(const std::filesystem::path& path,
   }
   std::vector<char> buffer(1 << 20);
   std::string pending;  // the start of a line that continues in the next block
-  std::uint64_t line_start = 0, offset = 0;
+  std::uint64_t line_start = 0, offset = 0, line_number = 0;
   for (;;) {
     const ssize_t n = ::read(fd, buffer.data(), buffer.size());
     if (n < 0 && errno == EINTR) continue;
@@ -129,8 +152,10 @@ Status ForEachRecord(const std::filesystem::path& path,
     for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
       if (buffer[i] != '\n') continue;
       pending.append(buffer.data() + from, i - from);
-      const RecordSpan span{line_start, pending.size()};
-      if (auto st2 = visit(pending, span); !st2.ok()) return st2;
+      auto record = Verified(pending, path, std::to_string(++line_number));
+      if (!record.ok()) return record.error();
+      const RecordSpan span{line_start, record->size()};
+      if (auto st2 = visit(*record, span); !st2.ok()) return st2;
       line_start = offset + i + 1;
       pending.clear();
       from = i + 1;
@@ -143,11 +168,13 @@ Status ForEachRecord(const std::filesystem::path& path,
 Result<std::string> ReadRecord(const std::filesystem::path& path, RecordSpan span) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), path.string());
-  std::string record(span.size, '\0');
-  const ssize_t n = ::pread(fd, record.data(), span.size, static_cast<off_t>(span.offset));
+  std::string line(span.size + kChecksumSize, '\0');
+  const ssize_t n = ::pread(fd, line.data(), line.size(), static_cast<off_t>(span.offset));
   ::close(fd);
-  if (n != static_cast<ssize_t>(span.size)) return SystemError(path, "read a journal record");
-  return record;
+  if (n != static_cast<ssize_t>(line.size())) return SystemError(path, "read a journal record");
+  auto record = Verified(line, path, fmt::format("byte {}", span.offset));
+  if (!record.ok()) return record.error();
+  return std::string(*record);
 }
 
 }  // namespace qocsim::core

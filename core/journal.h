@@ -3,7 +3,8 @@
 // (a process killed at any instant, SIGKILL included, loses none) and on disk (fdatasync) within
 // `sync_interval` of it, or at Sync() and on destruction (group commit: one sync for the records
 // of an interval, not one each). A power loss can lose the records of the last interval: a
-// sweep redoes them when resumed. A last line cut short has no newline; Open drops it.
+// sweep redoes them when resumed. A last line cut short has no newline; Open drops it. Each line
+// carries its record's CRC32C: a record changed on disk is an error naming its line, never read.
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -15,7 +16,7 @@
 
 namespace qocsim::core {
 
-// Where a record lies in its journal file.
+// Where a record lies in its journal file (its checksum follows it).
 struct RecordSpan {
   std::uint64_t offset = 0, size = 0;
 };

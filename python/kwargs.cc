@@ -15,8 +15,9 @@ std::string ArgumentName(const std::string& key) {
 }
 
 core::Error AsArgument(core::Error error) {
-  error = app::AsFlag(std::move(error));
-  if (error.where.rfind("--", 0) == 0) error.where = ArgumentName(error.where.substr(2));
+  if (error.AtField()) error.where = ArgumentName(error.where);
+  else if (error.kind == core::WhereKind::kFlag && error.where.rfind("--", 0) == 0)
+    error.where = ArgumentName(error.where.substr(2));
   return error;
 }
 

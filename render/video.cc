@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "core/cleanup.h"
 
 namespace qocsim::render {
@@ -22,7 +23,7 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
     return core::BadInput("width and height must be even for H.264", "size");
   VideoWriter w;
   w.path_ = path;
-  w.tmp_ = path + ".tmp.mp4";
+  w.tmp_ = core::TemporarySibling(path).string();  // two runs onto one path never share it
   w.width_ = width;
   w.height_ = height;
   // ffmpeg from an argument vector, never a shell: the path is one argument whatever it holds
@@ -33,7 +34,7 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
                                 "-f",      "rawvideo",  "-pix_fmt",   "rgba",     "-s",
                                 size,      "-r",        rate,         "-i",       "pipe:0",
                                 "-c:v",    "libx264",   "-preset",    "veryfast", "-pix_fmt",
-                                "yuv420p", "-movflags", "+faststart", out};
+                                "yuv420p", "-movflags", "+faststart", "-f", "mp4", out};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -139,7 +139,7 @@ std::string Format(const Measured& m) {
 }  // namespace
 
 core::Result<BenchmarkSuite> LoadBenchmarkSuite(const std::string& path) {
-  auto text = core::ReadInputFile(path, core::kMiB, "benchmark suite");
+  auto text = core::ReadYamlFile(path, core::kMiB, "benchmark suite");
   if (!text.ok()) return text.error();
   YAML::Node root;
   try {

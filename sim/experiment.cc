@@ -209,8 +209,7 @@ core::Status CompileModel(Experiment& e) {
   const SceneConfig& s = e.scene;
   auto model = CompileScenario(s.scenario, [&](const char* section, const core::Error& err) {
     // A library error names its own field ("sigma"), or a file it read (file:line).
-    const bool is_field = !err.where.empty() && err.where.find_first_of("/:") == std::string::npos;
-    return is_field ? s.Fail(fmt::format("{}.{}", section, err.where), err.message) : err;
+    return err.AtField() ? s.Fail(fmt::format("{}.{}", section, err.where), err.message) : err;
   });
   if (!model.ok()) return model.error();
   e.model = std::move(*model);

@@ -25,6 +25,16 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
   auto in = [&](const char* section, const core::Error& e) {
     return locate ? locate(section, e) : e;
   };
+  // The QoC table's own keys (its flags: --method, --runs) as the scene names them.
+  auto in_table = [&](const char* section, core::Error e) {
+    if (!e.AtField()) return in(section, e);
+    if (e.where == "method" || e.where == "runs") e.where = "table_" + e.where;
+    if (e.where == "table_method" || e.where == "table_runs" || e.where == "normalisation") {
+      return in("scheduler", e);
+    }
+    if (e.where == "horizon" || e.where == "seed") return in("simulation", e);
+    return in(section, e);
+  };
   ScenarioModel m;
   auto grid = network::SlotGrid::Make(c.cell.grid);
   if (!grid.ok()) return in("network", grid.error());
@@ -45,7 +55,7 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
     if (!law.ok()) return in("network.backhaul", law.error());
     m.backhaul = std::move(*law);
     auto compiled = control::CompileQocTable(table, m.backhaul);
-    if (!compiled.ok()) return in("network", compiled.error());
+    if (!compiled.ok()) return in_table("network", compiled.error());
     m.table = std::move(*compiled);
     return m;
   }
@@ -61,7 +71,7 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
   if (!law.ok()) return in("network.backhaul", law.error());
   m.backhaul = std::move(*law);
   auto compiled = control::CompileQocTable(table, m.backhaul);
-  if (!compiled.ok()) return in("controller", compiled.error());
+  if (!compiled.ok()) return in_table("controller", compiled.error());
   m.table = std::move(*compiled);
   return m;
 }

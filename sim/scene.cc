@@ -143,6 +143,7 @@ class YamlReader {
 
   template <typename F>
   void Section(const char* key, F&& visit) {
+    top().known.push_back(key);
     if (!status_.ok()) return;
     const std::string field = Join(key);
     YAML::Node node = top().node[key];
@@ -152,7 +153,6 @@ class YamlReader {
     visit();
     CheckUnknownKeys();
     stack_.pop_back();
-    top().known.push_back(key);
   }
 
   template <typename T>
@@ -227,10 +227,13 @@ class YamlReader {
     const YAML::Mark m = node.Mark();
     return m.is_null() ? file_ : fmt::format("{}:{}", file_, m.line + 1);
   }
+  // The first error wins: what is checked after it (unknown keys) must not replace it.
   void Fail(const YAML::Node& node, const std::string& field, const std::string& problem) {
+    if (!status_.ok()) return;
     status_ = BadInput(fmt::format("{}: {}", field, problem), Mark(node, field));
   }
   void CheckUnknownKeys() {
+    if (!status_.ok()) return;
     const Level& level = top();
     std::map<std::string, YAML::Node> seen;  // yaml-cpp keeps both of a repeated key
     for (const auto& kv : level.node) {
@@ -381,7 +384,7 @@ Status CheckScene(const SceneConfig& s) {
 
 core::Result<SceneConfig> LoadScene(const std::string& path,
                                     const std::vector<std::string>& overrides) {
-  auto text = core::ReadInputFile(path, 16 * core::kMiB, "scene file");
+  auto text = core::ReadYamlFile(path, kMaxSceneBytes, "scene file");
   if (!text.ok()) return text.error();
   YAML::Node root;
   try {

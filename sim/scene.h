@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/consensus.h"
+#include "core/input_file.h"
 #include "core/result.h"
 #include "network/delay_law.h"
 #include "network/dimensioning.h"
@@ -75,6 +76,10 @@ struct SceneConfig {
 };
 
 // Reads a scene; `overrides` are "dotted.key=value" pairs applied on top (--set).
+// A scene file's size cap, checked before parsing: yaml-cpp holds ~90x a file's size, so a 1 MiB
+// scene (an SINR list for 10^5 robots) costs ~100 MB, a 15 MiB one 1.3 GB before any check.
+inline constexpr std::uintmax_t kMaxSceneBytes = core::kMiB;
+
 core::Result<SceneConfig> LoadScene(const std::string& path,
                                     const std::vector<std::string>& overrides = {});
 // The scene with every value resolved, as YAML that LoadScene reads back to the same config.

@@ -479,7 +479,7 @@ core::Result<SweepSpec> ParseSweepSpec(const std::string& text, const std::strin
 }
 
 core::Result<SweepSpec> LoadSweepSpec(const std::string& path) {
-  auto text = core::ReadInputFile(path, core::kMiB, "sweep spec");
+  auto text = core::ReadYamlFile(path, core::kMiB, "sweep spec");
   if (!text.ok()) return text.error();
   auto spec = ParseSweepSpec(*text, path);
   if (!spec.ok()) return spec.error();
@@ -488,7 +488,7 @@ core::Result<SweepSpec> LoadSweepSpec(const std::string& path) {
                    base.is_absolute() ? base : std::filesystem::path(path).parent_path() / base)
                    .lexically_normal()
                    .string();
-  auto base_text = core::ReadInputFile(spec->base, 16 * core::kMiB, "base scene");
+  auto base_text = core::ReadYamlFile(spec->base, kMaxSceneBytes, "base scene");
   if (!base_text.ok()) {
     return BadInput(fmt::format("base: {}: {}", spec->base, base_text.error().message), path);
   }
@@ -730,14 +730,13 @@ core::Result<SweepSummary> WriteSweepResults(
         return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
       };
       point["fleet"][m] = {{"mean", num(e.mean)}, {"ci95", num(e.ci95)}, {"runs", samples.size()}};
-      if (std::find(spec.metrics.begin(), spec.metrics.end(), m) != spec.metrics.end()) {
-        csv += "," + Number(point["fleet"][m]["mean"]) + "," + Number(point["fleet"][m]["ci95"]);
-      }
     }
     summary.mean.emplace_back();
     summary.ci95.emplace_back();
+    // The row's metric columns in the header's order: the spec's, not SweepMetricNames'.
     for (const auto& m : spec.metrics) {
       const auto& e = point["fleet"][m];
+      csv += "," + Number(e["mean"]) + "," + Number(e["ci95"]);
       summary.mean.back().push_back(e["mean"].is_number() ? e["mean"].get<double>() : std::nan(""));
       summary.ci95.back().push_back(e["ci95"].is_number() ? e["ci95"].get<double>() : std::nan(""));
     }

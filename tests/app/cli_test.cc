@@ -459,10 +459,23 @@ TEST(Cli, AnInterruptedRunLeavesNoStagedFile) {
           static_cast<char*>(nullptr));
     _exit(127);
   }
-  const fs::path staged = parent / (".run.staging." + std::to_string(pid)) / "v.mp4.tmp.mp4";
+  // The staged video: .run.staging.PID.RANDOM/.v.mp4.tmp.PID.RANDOM.mp4
+  auto encoding_started = [&] {
+    const std::string prefix = ".run.staging." + std::to_string(pid) + ".";
+    std::error_code ec;
+    for (const auto& d : fs::directory_iterator(parent, ec)) {
+      const std::string name = d.path().filename().string();
+      if (name.rfind(prefix, 0) != 0 || !d.is_directory()) continue;
+      for (const auto& f : fs::directory_iterator(d.path(), ec)) {
+        if (f.path().filename().string().rfind(".v.mp4.tmp.", 0) == 0 && f.file_size(ec) > 0)
+          return true;
+      }
+    }
+    return false;
+  };
   bool encoding = false;
   for (int k = 0; k < 600 && !encoding; ++k) {  // up to 60 s for the encoder to start
-    encoding = fs::exists(staged) && fs::file_size(staged) > 0;
+    encoding = encoding_started();
     if (!encoding) usleep(100'000);
   }
   ASSERT_TRUE(encoding) << "the video never started";

@@ -22,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kFifo = "<fifo>";  // a file content that makes the file a FIFO
+constexpr const char* kDangling = "<dangling>";  // ... a link to nothing
 
 struct BadInput {
   std::string name;  // [A-Za-z0-9_] only: a test name
@@ -551,6 +552,54 @@ void AddFileCases(std::vector<BadInput>& cases) {
   cases.push_back(
       {"schedule_out_is_a_directory", "schedule --out {dir}/d", {{"d/keep", "x"}}, "--out"});
 
+  // The first error wins, named as given (issue: "network.backhaul: unknown key" for a bad
+  // network.q_ul), on scenes with backhaul, uplink and downlink blocks.
+  const std::string blocks =
+      std::string(kScene) +
+      "network:\n  link: measured\n  backhaul:\n    law: gaussian\n    sigma: 1ms\n"
+      "  uplink:\n    law: constant\n    mean: 2ms\n  downlink:\n    law: constant\n"
+      "    mean: 3ms\n";
+  for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"network.q_ul=2", "--set network.q_ul: network.q_ul: must be in [0, 1]"},
+           {"network.period=10", "--set network.period"},
+           {"network.backhaul.sigma=-1ms", "--set network.backhaul.sigma"},
+           {"network.uplink.law=foo", "--set network.uplink.law"},
+           {"scheduler.table_method=exact", "--set scheduler.table_method"}}) {
+    cases.push_back({"set_first_error_" + Identifier(set),
+                     "validate {dir}/scene.yaml --set " + set,
+                     {{"scene.yaml", blocks}},
+                     expect});
+  }
+  // A file named without a directory is named as the file, not turned into a flag.
+  cases.push_back({"histogram_bare_file_name",
+                   "table --law empirical --histogram h_zero.csv --out {out}",
+                   {},
+                   "h_zero.csv: cannot open"});
+  // Invalid UTF-8 in a path, a label or a scene: refused before any work.
+  cases.push_back({"out_not_utf8", "table --curve deterministic --out \"{dir}/$(printf '\\377')\"", {},
+                   "not UTF-8"});
+  cases.push_back({"scenefile_not_utf8",
+                   "validate {dir}/scene.yaml",
+                   {{"scene.yaml", std::string(kScene) + "# caf\xe9\n"}},
+                   "scene.yaml:10"});
+  // Targets that can never be replaced fail before the work, with exit 2.
+  cases.push_back({"out_is_a_dangling_link",
+                   "table --curve deterministic --out {dir}/link",
+                   {{"link", kDangling}},
+                   "link to nothing"});
+  cases.push_back({"out_is_a_mount_point", "table --curve deterministic --out /proc", {},
+                   "mount point"});
+  cases.push_back({"out_holds_a_user_file",
+                   "table --curve deterministic --out {dir}/earlier",
+                   {{"earlier/.qocsim-output", "# qocsim\ntable.csv\n"},
+                    {"earlier/table.csv", "x"},
+                    {"earlier/notes.txt", "mine"}},
+                   "notes.txt"});
+  cases.push_back({"video_is_the_runs_own_file",
+                   "run {dir}/scene.yaml --out {out} --video {out}/metrics.json",
+                   {{"scene.yaml", kScene}},
+                   "--video: would replace the run's own metrics.json"});
+
   // Numbers that would wrap or saturate, and resource bounds.
   const std::vector<std::pair<std::string, std::string>> numbers{
       {"table --robots 2000000000 --out {out}", "--robots"},
@@ -606,6 +655,8 @@ TEST_P(Malformed, ExitsTwoNamingTheProblemAndWritesNothing) {
     fs::create_directories(path.parent_path());
     if (content == kFifo) {
       ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+    } else if (content == kDangling) {
+      fs::create_symlink(dir / "nowhere", path);
     } else {
       std::ofstream(path) << content;
     }

@@ -1,7 +1,9 @@
 #include "core/atomic_file.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -42,7 +44,7 @@ TEST(OutputDir, NothingAppearsBeforePublishAndAnUnpublishedRunLeavesNothing) {
     ASSERT_TRUE(out->Write("a.txt", "a").ok());
     ASSERT_TRUE(out->Write("frames/f0.png", "f").ok());
     EXPECT_FALSE(fs::exists(parent / "run"));
-    EXPECT_EQ(Entries(parent), 1u);  // the staging sibling only
+    EXPECT_EQ(Entries(parent), 2u);  // the staging sibling and its lock only
   }
   EXPECT_EQ(Entries(parent), 0u);
   fs::remove_all(parent);
@@ -119,6 +121,112 @@ TEST(OutputDir, StagesPathsInsideTheTargetOnly) {
   EXPECT_EQ(out->StagedPath(parent / "run"), out->staging());
   EXPECT_TRUE(out->StagedPath(parent / "other.mp4").empty());
   EXPECT_TRUE(out->StagedPath(parent / "runner" / "v.mp4").empty());
+  fs::remove_all(parent);
+}
+
+// A rerun into an earlier output that holds a file the user added (or a link) is refused naming
+// it, at open and again at publish, and the file is kept.
+TEST(OutputDir, ARerunOverAUserAddedFileIsRefusedAndKeepsIt) {
+  const fs::path parent = Scratch("user_file");
+  const fs::path run = parent / "run";
+  auto publish = [&]() -> Status {
+    auto out = OutputDir::Open(run);
+    if (!out.ok()) return out.error();
+    QOCSIM_TRY(out->Write("metrics.json", "{}"));
+    QOCSIM_TRY(out->Write("frames/f0.png", "png"));
+    return out->Publish();
+  };
+  ASSERT_TRUE(publish().ok());
+  ASSERT_TRUE(publish().ok());  // a rerun over its own files: fine
+  std::ofstream(run / "notes.txt") << "mine";
+  Status st = publish();
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().where, "--out");
+  EXPECT_NE(st.error().message.find("notes.txt"), std::string::npos) << st.error().message;
+  EXPECT_EQ(Read(run / "notes.txt"), "mine");
+  fs::remove(run / "notes.txt");
+  fs::create_directory_symlink(parent, run / "frames" / "link");  // a link is not ours either
+  EXPECT_FALSE(publish().ok());
+  fs::remove(run / "frames" / "link");
+  // A file put into the target while the run works: refused at publish, kept.
+  auto out = OutputDir::Open(run);
+  ASSERT_TRUE(out.ok());
+  ASSERT_TRUE(out->Write("metrics.json", "{\"new\": 1}").ok());
+  std::ofstream(run / "frames" / "late.txt") << "mine too";
+  st = out->Publish();
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("frames/late.txt"), std::string::npos) << st.error().message;
+  EXPECT_EQ(Read(run / "frames" / "late.txt"), "mine too");
+  EXPECT_EQ(Read(run / "metrics.json"), "{}");  // the earlier output as it was
+  fs::remove_all(parent);
+}
+
+// Liveness is a flock, not a PID: a staging directory whose lock is held stays, one whose lock
+// is free is litter.
+TEST(OutputDir, AStagingDirectoryIsLiveWhileItsLockIsHeld) {
+  const fs::path parent = Scratch("locked");
+  const fs::path live = parent / ".run.staging.1.00000001", dead = parent / ".run.staging.1.2";
+  for (const fs::path& d : {live, dead}) {
+    fs::create_directories(d);
+    std::ofstream(d.string() + ".lock") << "";
+  }
+  const int fd = ::open((live.string() + ".lock").c_str(), O_RDONLY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);  // another owner, alive (another PID namespace or host)
+  {
+    auto out = OutputDir::Open(parent / "run");
+    ASSERT_TRUE(out.ok());
+  }
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead.string() + ".lock"));
+  ::close(fd);
+  fs::remove_all(parent);
+}
+
+// Without rename-exchange (NFS) publish renames twice; a kill between them leaves the target
+// gone and the earlier output under ID.old. The next run puts it back before anything else.
+TEST(OutputDir, TheNextRunRepairsAPublishCutBetweenItsTwoRenames) {
+  const fs::path parent = Scratch("cut_publish");
+  const fs::path run = parent / "run";
+  {
+    auto first = OutputDir::Open(run);
+    ASSERT_TRUE(first.ok());
+    ASSERT_TRUE(first->Write("a.txt", "earlier").ok());
+    ASSERT_TRUE(first->Publish().ok());
+  }
+  const std::string id = ".run.staging.77.0badf00d";
+  fs::rename(run, parent / (id + ".old"));         // the first rename happened
+  fs::create_directories(parent / id);             // the new output, complete but not in place
+  std::ofstream(parent / id / "a.txt") << "newer";
+  std::ofstream(parent / (id + ".lock")) << "";    // its owner killed: nobody holds the lock
+  auto out = OutputDir::Open(run);
+  ASSERT_TRUE(out.ok()) << out.error().What();
+  EXPECT_EQ(Read(run / "a.txt"), "earlier");
+  EXPECT_FALSE(fs::exists(parent / (id + ".old")));
+  EXPECT_FALSE(fs::exists(parent / id));
+  fs::remove_all(parent);
+}
+
+TEST(OutputDir, RefusesADanglingLinkAndAMountPointBeforeAnyWork) {
+  const fs::path parent = Scratch("targets");
+  fs::create_directory_symlink(parent / "nowhere", parent / "dangling");
+  auto dangling = OutputDir::Open(parent / "dangling");
+  ASSERT_FALSE(dangling.ok());
+  EXPECT_NE(dangling.error().message.find("link"), std::string::npos);
+  EXPECT_EQ(dangling.error().code, ErrorCode::kBadInput);
+  auto mount = OutputDir::Open("/proc");
+  ASSERT_FALSE(mount.ok());
+  EXPECT_EQ(mount.error().code, ErrorCode::kBadInput);
+  fs::remove_all(parent);
+}
+
+TEST(CreateFileExclusively, OnlyTheFirstCreatesAndTheFileIsWhole) {
+  const fs::path parent = Scratch("exclusive");
+  EXPECT_TRUE(*CreateFileExclusively(parent / "claim", "first"));
+  EXPECT_FALSE(*CreateFileExclusively(parent / "claim", "second"));
+  EXPECT_EQ(Read(parent / "claim"), "first");
+  EXPECT_EQ(Entries(parent), 1u);  // no temporary left
   fs::remove_all(parent);
 }
 

@@ -50,12 +50,44 @@ TEST(Journal, RecordsSurviveReopeningAndATornLastLineIsDropped) {
     ASSERT_TRUE(j.ok());
     auto span = j->Append("{\"item\":2}");
     ASSERT_TRUE(span.ok());
-    EXPECT_EQ(span->offset, 22u);  // after the two whole records; the torn line is gone
+    EXPECT_EQ(span->offset, 40u);  // after two lines of 10 + 9 (checksum) + 1; the torn one is gone
     EXPECT_EQ(*ReadRecord(path, *span), "{\"item\":2}");
   }
   EXPECT_EQ(Records(path),
             (std::vector<std::string>{"{\"item\":0}", "{\"item\":1}", "{\"item\":2}"}));
-  EXPECT_EQ(std::filesystem::file_size(path), 33u);
+  EXPECT_EQ(std::filesystem::file_size(path), 60u);
+}
+
+// Each line ends in a tab and its record's CRC32C ("123456789" -> e3069283, RFC 3720's check
+// value); a changed digit or a deleted field is reported with its line and never read.
+TEST(Journal, ADamagedRecordIsReportedWithItsLineAndNeverRead) {
+  const auto path = Scratch("damaged.jsonl");
+  {
+    auto j = Journal::Open(path);
+    ASSERT_TRUE(j.ok());
+    ASSERT_TRUE(j->Append("123456789").ok());
+    ASSERT_TRUE(j->Append("{\"item\":1,\"auc\":0.25}").ok());
+  }
+  std::string text;
+  {
+    std::ifstream f(path);
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  EXPECT_EQ(text.substr(0, 19), "123456789\te3069283\n");
+  auto damage = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    std::ofstream(path, std::ios::trunc) << t;
+  };
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"0.25", "0.35"},
+                                 {",\"auc\":0.25", ""}}) {
+    damage(from, to);
+    const Status st = ForEachRecord(path, [](std::string_view, RecordSpan) { return Status(Ok{}); });
+    ASSERT_FALSE(st.ok()) << from;
+    EXPECT_EQ(st.error().where, path.string() + ":2");
+    EXPECT_NE(st.error().message.find("checksum"), std::string::npos);
+    EXPECT_FALSE(ReadRecord(path, RecordSpan{20, 23}).ok());  // the span of line 2
+  }
 }
 
 TEST(Journal, LongRecordsCrossTheReadBlocks) {

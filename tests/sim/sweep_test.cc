@@ -160,5 +160,41 @@ TEST(SweepResults, PointsAggregateTheirSeedsWithTheCiAndAMissingMetricHasNoMean)
                }).ok());
 }
 
+// The spec's metric order is not SweepMetricNames' order: each column still holds its own metric.
+TEST(SweepResults, ColumnsFollowTheSpecsMetricOrderNotTheInternalOne) {
+  auto spec = ParseSweepSpec(
+      "base: s.yaml\naxes:\n  - key: controller.kappa\n    values: [1]\nseeds: [1, 2]\n"
+      "metrics: [uplink_lost, qoc_mean, fleet_auc]\n",
+      "spec.yaml");
+  ASSERT_TRUE(spec.ok()) << spec.error().What();
+  auto record = [&](std::size_t item) -> core::Result<std::string> {
+    nlohmann::ordered_json fleet = nlohmann::ordered_json::object();
+    for (const auto& m : SweepMetricNames()) fleet[m] = 0.0;
+    fleet["fleet_auc"] = 0.25 + 0.5 * static_cast<double>(item);  // 0.25, 0.75: mean 0.5
+    fleet["qoc_mean"] = 0.125;
+    fleet["uplink_lost"] = 3.0 + 2 * static_cast<double>(item);  // 3, 5: mean 4
+    fleet["diverged"] = false;
+    return nlohmann::ordered_json{{"item", item},
+                                  {"point", 0},
+                                  {"seed", item + 1},
+                                  {"fleet", fleet},
+                                  {"plan", {{"objective", 1.0}}}}
+        .dump();
+  };
+  std::map<std::string, std::string> files;
+  ASSERT_TRUE(WriteSweepResults(*spec, record,
+                                [&](const std::string& n, const std::string& c, bool append) {
+                                  files[n] = append ? files[n] + c : c;
+                                  return core::Status(core::Ok{});
+                                })
+                  .ok());
+  // sample sd of {3, 5} is sqrt(2), of {0.25, 0.75} sqrt(2)/4; CI = 1.96 sd / sqrt(2)
+  EXPECT_EQ(files["sweep.csv"],
+            fmt::format("point,controller.kappa,runs,diverged_runs,uplink_lost_mean,uplink_lost_ci95,"
+                        "qoc_mean_mean,qoc_mean_ci95,fleet_auc_mean,fleet_auc_ci95\n"
+                        "0,1,2,0,4,{},0.125,0,0.5,{}\n",
+                        1.96, 1.96 / 4));
+}
+
 }  // namespace
 }  // namespace qocsim::sim
