@@ -369,6 +369,34 @@ TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
 // The recording holds the body pose: a rigid AGV's chassis frame rests on the floor (z = 0)
 // with its controlled point the look-ahead distance ahead of it along its heading; a format 1
 // recording (no pose columns) still renders.
+// Two runs at once with the same --video outside their --out: each encodes into its own
+// temporary name, so whichever renames last, the published MP4 is one whole video.
+TEST(Cli, TwoConcurrentRunsOntoOneVideoPublishAWholeFile) {
+  const fs::path scene = WriteScene("qocsim_cli_video_pair.yaml", kSmallScene);
+  const fs::path dir = FreshDir("qocsim_cli_video_pair");
+  fs::create_directories(dir);
+  const fs::path video = dir / "shared.mp4";
+  const std::string both = fmt::format(
+      "for k in a b; do ({0} run {1} --fps 20 --size 320x180 --out {2}/$k --video {3} "
+      ">/dev/null 2>&1; echo $? > {2}/$k.rc) & done; wait",
+      QOCSIM_BINARY, scene.string(), dir.string(), video.string());
+  std::system(both.c_str());
+  EXPECT_EQ(ReadFile(dir / "a.rc"), "0\n");
+  EXPECT_EQ(ReadFile(dir / "b.rc"), "0\n");
+  FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                      "stream=nb_read_frames -of csv=p=0 " + video.string() + " 2>&1")
+                         .c_str(),
+                     "r");
+  std::array<char, 256> buf{};
+  std::string probe;
+  while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
+  pclose(pipe);
+  EXPECT_EQ(probe, "21\n");  // 1 s at 20 fps, whole
+  for (const auto& e : fs::directory_iterator(dir)) {  // no temporary left behind
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}
+
 TEST(Cli, TheRecordingHoldsTheBodyPoseAndFormatOneStillRenders) {
   const fs::path scene = WriteScene("qocsim_cli_pose.yaml", kSmallScene);
   const fs::path dir = FreshDir("qocsim_cli_pose");
@@ -730,6 +758,110 @@ TEST(Cli, AnInterruptedSweepResumesToTheSameBytesAndAnotherSweepIsRefusedItsDire
   ASSERT_EQ(after.code, 0) << after.output;
   EXPECT_NE(after.output.find("resuming:"), std::string::npos) << after.output;
   EXPECT_EQ(sweep::Results(killed / "results"), sweep::Results(calm / "results"));
+}
+
+// sweep.csv against an independent reading of the journal, on every shipped spec: each CSV cell
+// of a run sweep is the plain mean over the point's seeds of the journal's value of the metric
+// its column names; of a plan sweep, the record's plan value of that name.
+TEST(Cli, EveryShippedSweepsCsvColumnHoldsTheJournalsValueOfItsName) {
+  for (const char* name : {"gain_seeds", "schemes_patterns", "table_period"}) {
+    const fs::path dir = FreshDir(std::string("qocsim_cli_sweep_csv_") + name);
+    const auto r = Qocsim(fmt::format("sweep {}/assets/sweeps/{}.yaml --out {}", QOCSIM_SOURCE_DIR,
+                                      name, dir.string()));
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::map<std::size_t, std::vector<nlohmann::json>> records;  // by point
+    std::istringstream journal(ReadFile(dir / "journal.jsonl"));
+    for (std::string line; std::getline(journal, line);) {
+      const auto j = nlohmann::json::parse(line.substr(0, line.rfind('\t')));  // tab, CRC32C
+      records[j["point"].get<std::size_t>()].push_back(j);
+    }
+    std::istringstream csv(ReadFile(dir / "results" / "sweep.csv"));
+    std::string header;
+    std::getline(csv, header);
+    std::vector<std::string> columns;
+    for (std::size_t at = 0; at != std::string::npos;) {
+      const std::size_t comma = header.find(',', at);
+      columns.push_back(header.substr(at, comma == std::string::npos ? comma : comma - at));
+      at = comma == std::string::npos ? comma : comma + 1;
+    }
+    std::size_t checked = 0;
+    std::map<std::size_t, std::size_t> table_rows;  // point -> rows seen (a table sweep)
+    for (std::string row; std::getline(csv, row);) {
+      std::vector<std::string> cells;
+      std::stringstream ss(row);
+      for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+      const std::size_t point = std::stoul(cells[0]);
+      const auto& items = records.at(point);
+      if (items[0].contains("table_csv")) {  // the point's table row by row, after the axes
+        std::istringstream table(items[0]["table_csv"].get<std::string>());
+        std::string line;
+        for (std::size_t k = 0; k <= table_rows[point] + 1; ++k) std::getline(table, line);
+        ++table_rows[point];
+        EXPECT_EQ(row.substr(row.size() - line.size()), line) << name << " point " << point;
+        EXPECT_NE(line, "");
+        ++checked;
+        continue;
+      }
+      for (std::size_t c = 0; c < columns.size() && c < cells.size(); ++c) {
+        const std::string& col = columns[c];
+        if (col.size() > 5 && col.substr(col.size() - 5) == "_mean" && items[0].contains("fleet")) {
+          const std::string metric = col.substr(0, col.size() - 5);
+          double sum = 0;
+          for (const auto& j : items) sum += j["fleet"][metric].get<double>();
+          EXPECT_NEAR(std::stod(cells[c]), sum / static_cast<double>(items.size()),
+                      1e-12 * std::max(1.0, std::abs(sum)))
+              << name << " column " << col;
+          ++checked;
+        } else if (items[0].contains("plan") && items[0]["plan"].contains(col) &&
+                   items[0]["plan"][col].is_number()) {
+          EXPECT_EQ(std::stod(cells[c]), items[0]["plan"][col].get<double>())
+              << name << " column " << col;
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GT(checked, 0u) << name;
+  }
+}
+
+// Two different sweeps started at once into one new directory: one claims it, the other is
+// refused (exit 2); the results are the claimer's, labelled with its spec.
+TEST(Cli, TwoSweepsStartedIntoOneNewDirectoryLeaveOneOwner) {
+  const fs::path a = sweep::WriteSpec("qocsim_cli_sweep_race_a.yaml", "[1, 2]");
+  const fs::path b = sweep::WriteSpec("qocsim_cli_sweep_race_b.yaml", "[3, 4]");
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    const fs::path dir = FreshDir("qocsim_cli_sweep_race");
+    const std::string both = fmt::format(
+        "({0} sweep {1} --out {3} >/dev/null 2>&1; echo $? > {3}.a) & "
+        "({0} sweep {2} --out {3} >/dev/null 2>&1; echo $? > {3}.b) & wait",
+        QOCSIM_BINARY, a.string(), b.string(), dir.string());
+    std::system(both.c_str());
+    const int ca = std::stoi(ReadFile(dir.string() + ".a")),
+              cb = std::stoi(ReadFile(dir.string() + ".b"));
+    EXPECT_TRUE((ca == 0 && cb == 2) || (ca == 2 && cb == 0)) << ca << " " << cb;
+    const std::string winner = ReadFile(ca == 0 ? a : b);
+    EXPECT_EQ(ReadFile(dir / "results" / "spec.yaml"), winner);
+    const auto seeds = nlohmann::json::parse(ReadFile(dir / "results" / "sweep.json"))["seeds"];
+    EXPECT_EQ(seeds, ca == 0 ? nlohmann::json({1, 2}) : nlohmann::json({3, 4}));
+  }
+}
+
+// A record changed on disk is never merged: the resume names its line.
+TEST(Cli, ADamagedJournalRecordIsReportedWithItsLineAndNotMerged) {
+  const fs::path spec = sweep::WriteSpec("qocsim_cli_sweep_damaged.yaml", "[1, 2]");
+  const fs::path dir = FreshDir("qocsim_cli_sweep_damaged");
+  ASSERT_EQ(Qocsim("sweep " + spec.string() + " --out " + dir.string()).code, 0);
+  std::string journal = ReadFile(dir / "journal.jsonl");
+  const std::size_t third = journal.find('\n', journal.find('\n') + 1) + 1;
+  const std::size_t digit = journal.find_first_of("123456789", journal.find("fleet_auc", third));
+  journal[digit] = journal[digit] == '9' ? '8' : static_cast<char>(journal[digit] + 1);
+  std::ofstream(dir / "journal.jsonl") << journal;
+  fs::remove_all(dir / "results");
+  const auto r = Qocsim("sweep " + spec.string() + " --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("journal.jsonl:3: a journal record is damaged"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "results"));
 }
 
 TEST(Cli, MergeRefusesAMissingDuplicatedForeignOrUnfinishedShardAndWritesNothing) {
