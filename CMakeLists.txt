@@ -66,7 +66,8 @@ qocsim_add_module(physics DEPS qocsim_core PRIVATE_DEPS PkgConfig::BULLET)
 qocsim_add_module(agv     DEPS qocsim_physics)
 qocsim_add_module(sim     DEPS qocsim_scheduler qocsim_agv PRIVATE_DEPS PkgConfig::YAMLCPP)
 qocsim_add_module(render  DEPS qocsim_core Eigen3::Eigen
-                  PRIVATE_DEPS PkgConfig::OSMESA PkgConfig::EGL PkgConfig::FREETYPE
+                  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::OSMESA PkgConfig::EGL
+                               PkgConfig::FREETYPE
                                PkgConfig::ASSIMP PkgConfig::LIBPNG)
 
 add_subdirectory(app)

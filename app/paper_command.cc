@@ -11,6 +11,7 @@
 #include "app/requests.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
+#include "sim/resources.h"
 #include "sim/paper.h"
 
 namespace qocsim::app {
@@ -20,6 +21,7 @@ struct PaperOptions {
   sim::PaperConfig config;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/paper";
+  bool force = false;
 };
 
 using sim::PaperCase;
@@ -116,6 +118,9 @@ int RunPaperCommand(const PaperOptions& o) {
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) {
     return ReportError(AsFlag(st.error()));
   }
+  if (auto st = core::CheckResources(sim::EstimatePaper(config), o.force, "--runs"); !st.ok()) {
+    return ReportError(st.error());
+  }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim paper", "cases");
@@ -164,6 +169,7 @@ int RunPaperCommand(const PaperOptions& o) {
 CommandRunner RegisterPaperCommand(CLI::App& app) {
   auto o = std::make_shared<PaperOptions>();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  AddForceFlag(app, o->force);
   FlagBinder binder(app, o->flag_error, kPaperKeysSwept);
   Fields(binder, o->config);
   return [o] { return RunPaperCommand(*o); };

@@ -265,9 +265,7 @@ int Validate(const RunOptions& o) {
 core::Status CheckAblation(const sim::Experiment& experiment, int seeds, bool force,
                            const std::string& seeds_name) {
   if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), seeds_name);
-  const std::size_t runs = sim::AblationLevels().size() * static_cast<std::size_t>(seeds) * 2;
-  return core::CheckResources(sim::EstimateClosedLoops(experiment.scene, runs, 0), force,
-                              experiment.scene.Where("simulation.horizon"));
+  return core::CheckResources(sim::EstimateAblation(experiment.scene, seeds), force, seeds_name);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 #include "control/stability.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
+#include "sim/resources.h"
 
 namespace qocsim::app {
 namespace {
@@ -19,6 +20,7 @@ struct StabilityOptions {
   control::StabilityConfig config;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/stability";
+  bool force = false;
 };
 
 std::string Csv(const std::vector<control::StabilityRow>& rows) {
@@ -65,6 +67,10 @@ render::Figure Figure(const std::vector<control::StabilityRow>& rows,
 
 int RunStability(StabilityOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
+  if (auto st = core::CheckResources(sim::EstimateStability(o.config), o.force, "--gains");
+      !st.ok()) {
+    return ReportError(st.error());
+  }
   auto rows = control::ComputeStability(o.config);
   if (!rows.ok()) return ReportError(AsFlag(rows.error()));
   network::DelayLawConfig law = o.config.backhaul;
@@ -105,6 +111,7 @@ CommandRunner RegisterStabilityCommand(CLI::App& app, const std::string& command
   FlagBinder binder(app, o->flag_error);
   control::Fields(binder, o->config);
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  AddForceFlag(app, o->force);
   return [o, command_line] { return RunStability(*o, command_line); };
 }
 

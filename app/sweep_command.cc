@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/input_file.h"
 #include "core/journal.h"
+#include "core/resources.h"
 #include "core/parallel.h"
 #include "render/plot.h"
 #include "sim/sweep.h"
@@ -369,6 +370,17 @@ int Sweep(const SweepOptions& o) {
   }
   if (o.threads < 0)
     return ReportError(core::BadInput("must be >= 0 (0: one per core)", "--threads"));
+  auto costs = sim::PointCosts(*spec);
+  if (!costs.ok()) return ReportError(costs.error());
+  double core_seconds = 0;
+  for (double c : *costs) core_seconds += c * static_cast<double>(spec->runs());
+  if (core_seconds > spec->max_core_hours * 3600 && !o.yes) {
+    return ReportError(core::BadInput(
+        fmt::format("the spec's {} work items are estimated at {} on one core, above "
+                    "max_core_hours {}: pass --yes, or raise max_core_hours in the spec",
+                    spec->items(), core::FormatSeconds(core_seconds), spec->max_core_hours),
+        o.spec, core::WhereKind::kFile));
+  }
   if (o.slurm) {
     if (!o.shard.empty()) {
       return ReportError(core::BadInput("is set by each Slurm task; not with --slurm", "--shard"));
@@ -393,8 +405,6 @@ int Sweep(const SweepOptions& o) {
   if (n == 1) {
     id.last = spec->items();
   } else {
-    auto costs = sim::PointCosts(*spec);
-    if (!costs.ok()) return ReportError(costs.error());
     const sim::ItemRange r = sim::ShardItems(*costs, spec->runs(), k, n);
     id.first = r.first, id.last = r.last;
   }
@@ -539,7 +549,9 @@ CommandRunner RegisterSweepCommand(CLI::App& app) {
       ->required();
   app.add_option("--shard", o->shard, "Run only shard K of N (0 <= K < N), e.g. 2/8");
   app.add_option("--threads", o->threads, "Worker threads (0: one per core)");
-  app.add_flag("--yes", o->yes, "Run a spec with more points than its max_points");
+  app.add_flag("--yes", o->yes,
+               "Run a spec with more points than its max_points or more work than its "
+               "max_core_hours");
   app.add_flag("--slurm", o->slurm, "Write a Slurm job array (one shard per task) and merge job");
   o->slurm_only = {
       app.add_option("--partition", o->slurm_options.partition, "--slurm: the partition"),

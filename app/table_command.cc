@@ -68,8 +68,9 @@ int RunTable(TableOptions& o, const std::string& command_line) {
                  "p < 1 (robots that start near x_C); it grows with --runs. The median and p90 "
                  "are reported beside it; --normalisation fleet is well posed.\n");
   }
-  if (auto st = core::CheckResources(sim::EstimateTable(*config, model->points.size()), o.force,
-                                     "--runs");
+  const core::WorkEstimate work = sim::EstimateTable(*config, model->points.size());
+  if (auto st = core::CheckResources(work, o.force,
+                                     work.field.rfind("--", 0) == 0 ? work.field : "--curve");
       !st.ok()) {
     return ReportError(st.error());
   }

@@ -9,6 +9,7 @@
 #include "app/commands.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
+#include "sim/resources.h"
 #include "sim/validity.h"
 
 namespace qocsim::app {
@@ -18,6 +19,7 @@ struct ValidityOptions {
   std::string scene, out = "out/validity", model;
   std::vector<std::string> set;
   sim::ValidityConfig config;
+  bool force = false;
 };
 
 // Two heatmaps over (spread, gain): physical / ideal fleet AUC with the validity region
@@ -58,6 +60,11 @@ render::Figure ValidityFigure(const sim::ValidityMap& m) {
 int Validity(const ValidityOptions& o) {
   auto scene = LoadSceneWithFlags(o.scene, o.set, "", o.model);
   if (!scene.ok()) return ReportError(scene.error());
+  if (auto st = core::CheckResources(sim::EstimateValidity(*scene, scene->robots.model, o.config),
+                                     o.force, "--seeds");
+      !st.ok()) {
+    return ReportError(st.error());
+  }
   std::fprintf(stderr, "qocsim validity: %zu cells, each its own table and plan...\n",
                o.config.gains.size() * o.config.spreads.size());
   auto plan = sim::PrepareValidity(*scene, o.config);
@@ -99,6 +106,7 @@ CommandRunner RegisterValidityCommand(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--model", o->model, "override the scene's robots.model");
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
+  AddForceFlag(app, o->force);
   return [o] { return Validity(*o); };
 }
 

@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace qocsim::render {
 namespace {
@@ -41,6 +44,37 @@ class ConfinedIOSystem : public Assimp::DefaultIOSystem {
   fs::path root_;
 };
 
+// glTF declares its buffers' and accessors' sizes, and assimp allocates what they declare before
+// reading a byte: a 540-byte file asking for a 3 GB buffer is refused here, before assimp.
+core::Status CheckGltfSizes(const std::string& path, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  if (ext == ".glb") {  // 12-byte header, then the JSON chunk: length, type "JSON", data
+    if (text.size() < 20) return core::Ok{};  // assimp reports it
+    std::uint32_t length = 0;
+    std::memcpy(&length, text.data() + 12, 4);
+    text = text.substr(20, std::min<std::size_t>(length, text.size() - 20));
+  }
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return core::Ok{};  // assimp reports it
+  auto declared = [&](const char* array, const char* key, double limit) -> core::Status {
+    if (!j.contains(array) || !j[array].is_array()) return core::Ok{};
+    for (const auto& item : j[array]) {
+      if (!item.is_object() || !item.contains(key)) continue;
+      const auto& v = item[key];
+      if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= limit)) {
+        return core::BadInput(fmt::format("a glTF {} declares {} {}, over the limit of {}", array,
+                                          key, v.dump(), limit),
+                              path, core::WhereKind::kFile);
+      }
+    }
+    return core::Ok{};
+  };
+  QOCSIM_TRY(declared("buffers", "byteLength", static_cast<double>(kMaxMeshFileBytes)));
+  QOCSIM_TRY(declared("bufferViews", "byteLength", static_cast<double>(kMaxMeshFileBytes)));
+  return declared("accessors", "count", 3.0 * static_cast<double>(kMaxMeshVertices));
+}
+
 }  // namespace
 
 core::Result<Mesh> LoadMesh(const std::string& path, double length, double width, double height) {
@@ -60,6 +94,7 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
     return core::BadInput(fmt::format("'{}' meshes are not accepted (OBJ, glTF, STL only)", ext),
                           path);
   }
+  if (ext == ".gltf" || ext == ".glb") QOCSIM_TRY(CheckGltfSizes(path, ext));
   Assimp::Importer importer;
   importer.SetIOHandler(new ConfinedIOSystem(fs::absolute(path).parent_path()));  // owned by it
   const aiScene* scene = importer.ReadFile(

@@ -217,6 +217,10 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   if (r.pattern.empty() || r.pattern.find_first_not_of("UD") != std::string::npos) {
     return bad("slot_types", "must be a non-empty string of U and D");
   }
+  if (static_cast<core::TimeNs>(r.pattern.size()) != r.period_ns / r.slot_ns) {
+    return bad("slot_types", fmt::format("has {} slots, the period {} (period_ns / slot_ns)",
+                                         r.pattern.size(), r.period_ns / r.slot_ns));
+  }
   for (const double v : {r.length, r.width, r.height}) {
     if (!(v > 0.0 && v < 1e3)) return bad("agv_size_m", "sizes must be in (0, 1000) m");
   }

@@ -54,12 +54,13 @@ class SpecParser {
   core::Status Parse(const YAML::Node& root, SweepSpec& s) {
     if (!root.IsMap()) return BadInput("a sweep spec is a mapping (base, axes, ...)", path_);
     static const std::set<std::string> known = {
-        "base", "set", "compute", "axes", "seeds", "metrics", "outputs", "reference", "max_points"};
+        "base", "set", "compute", "axes", "seeds", "metrics", "outputs", "reference", "max_points",
+        "max_core_hours"};
     for (const auto& kv : root) {
       const std::string key = kv.first.Scalar();
       if (!known.count(key)) {
         return BadInput(fmt::format("{}: unknown key (known: base, set, compute, axes, seeds, "
-                                    "metrics, outputs, reference, max_points)",
+                                    "metrics, outputs, reference, max_points, max_core_hours)",
                                     key),
                         At(path_, kv.first));
       }
@@ -169,6 +170,13 @@ class SpecParser {
         return BadInput("max_points: must be a whole number >= 1", At(path_, mp));
       }
       s.max_points = v;
+    }
+    if (const YAML::Node mh = root["max_core_hours"]) {
+      auto v = mh.IsScalar() ? core::fields::ParseReal(mh.Scalar()) : core::Result<double>(0.0);
+      if (!v.ok() || !(*v > 0) || !std::isfinite(*v)) {
+        return BadInput("max_core_hours: must be a number of hours > 0", At(path_, mh));
+      }
+      s.max_core_hours = *v;
     }
     return core::Ok{};
   }
@@ -538,7 +546,7 @@ core::Result<std::vector<double>> PointCosts(const SweepSpec& spec) {
     if (!scene.ok()) return scene.error();
     if (spec.compute == SweepCompute::kRun) {
       costs.push_back(EstimateClosedLoops(*scene, spec.reference ? 2 : 1, 0).seconds +
-                      EstimateTable(scene->scenario.table, 1).seconds);
+                      EstimateCompile(*scene).seconds);
     } else if (spec.compute == SweepCompute::kTable) {
       auto config = SceneTableConfig(*scene);
       if (!config.ok()) return config.error();
@@ -546,7 +554,7 @@ core::Result<std::vector<double>> PointCosts(const SweepSpec& spec) {
       if (!model.ok()) return model.error();
       costs.push_back(EstimateTable(*config, model->points.size()).seconds);
     } else {  // a plan: its table, then a solve of about the same cost or less
-      costs.push_back(2 * EstimateTable(scene->scenario.table, 1).seconds);
+      costs.push_back(EstimateCompile(*scene).seconds);
     }
   }
   return costs;

@@ -39,6 +39,7 @@ struct SweepSpec {
   bool curves = false;               // run: each point's mean disagreement curve
   bool reference = false;            // run: each item also runs with a perfect network (Q_net)
   std::size_t max_points = 10000;    // more need --yes
+  double max_core_hours = 12;        // estimated work above it [h on one core] needs --yes
 
   std::size_t points() const;
   std::size_t runs() const {

@@ -83,3 +83,9 @@ add_test(NAME benchmark_full
                  --suite-file ${PROJECT_SOURCE_DIR}/assets/benchmarks/suite.yaml
                  --out ${CMAKE_CURRENT_BINARY_DIR}/benchmark-full)
 set_tests_properties(benchmark_full PROPERTIES LABELS extensive TIMEOUT 3600)
+
+# The resource estimates against the peak RSS of the shipped scenes and commands (a minute).
+qocsim_add_test(app resource_estimates_test LABEL extensive)
+target_compile_definitions(resource_estimates_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
+                                                           QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(resource_estimates_test qocsim)

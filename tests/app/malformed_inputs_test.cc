@@ -167,6 +167,10 @@ void AddSweepCases(std::vector<BadInput>& cases) {
   const std::string axis = "axes:\n  - key: controller.kappa\n    values: [1, 2]\n";
   spec("not_yaml", "base: [\n", "{dir}/spec.yaml:");
   spec("no_base", axis, "base: missing");
+  spec("work_above_max_core_hours", "base: scene.yaml\n" + axis + "seeds: {from: 1, count: 10000000}\n",
+       "above max_core_hours 12: pass --yes");
+  spec("max_core_hours_zero", "base: scene.yaml\n" + axis + "max_core_hours: 0\n",
+       "max_core_hours: must be a number of hours > 0");
   spec("base_missing_file", "base: nowhere.yaml\n" + axis, "base:");
   spec("unknown_top_key", "base: scene.yaml\nfoo: 1\n" + axis,
        "{dir}/spec.yaml:2: foo: unknown key");
@@ -504,6 +508,23 @@ void AddFileCases(std::vector<BadInput>& cases) {
        {{"path.csv", "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg\n0,0,0,10,0,-5\n"}});
   view("ideal_size_zero", "--ideal-size 0", "--ideal-size");
   cases.push_back({"recording_missing", "render {dir} --frames {out}", {}, "recording.json"});
+  {  // a slot-type list shorter than the period (20 slots of 0.5 ms in 10 ms)
+    std::string short_types = kRecording;
+    short_types.replace(short_types.find("UUUDDUUUDDUUUDDUUUDD"), 20, "UUUDD");
+    cases.push_back({"recording_slot_types_short_of_the_period",
+                     "render {dir}/rec --frames {out}",
+                     {{"rec/recording.json", short_types}, {"rec/trajectory.csv", kTrajectory}},
+                     "slot_types"});
+  }
+  // A 540-byte glTF that declares a 3 GB buffer: refused before assimp allocates it.
+  cases.push_back({"mesh_gltf_declares_a_huge_buffer",
+                   "run {dir}/scene.yaml --video {out}/v.mp4 --mesh {dir}/agv.gltf --out {out}",
+                   {{"scene.yaml", kScene},
+                    {"agv.gltf",
+                     "{\"asset\": {\"version\": \"2.0\"}, \"buffers\": [{\"uri\": "
+                     "\"data:application/octet-stream;base64,AAAA\", \"byteLength\": "
+                     "3000000000}]}"}},
+                   "byteLength"});
 
   auto mesh = [&](const std::string& name, const std::string& file, const std::string& text,
                   const std::string& expect) {
@@ -624,6 +645,12 @@ void AddFileCases(std::vector<BadInput>& cases) {
       {"run {dir}/scene.yaml --seed -3 --out {out}", "--seed"},
       {"run {dir}/scene.yaml --model hovercraft --out {out}", "--model"},
       {"run {dir}/scene.yaml --size 99999x99999 --video {out}/v.mp4 --out {out}", "--size"},
+      // Work refused before it starts (sim/resources.h), each naming what drives it.
+      {"run {dir}/scene.yaml --set robots.count=80 --set simulation.horizon=40000s --out {out}",
+       "simulation.horizon"},
+      {"table --topology ring --robots 1500 --out {out}", "reduce --robots"},
+      {"ablation {dir}/scene.yaml --seeds 1000000 --out {out}", "--seeds"},
+      {"paper --runs 100000000 --out {out}", "--runs"},
   };
   for (const auto& [args, expect] : numbers) {
     cases.push_back({"number_" + Identifier(args.substr(0, args.find(" --out"))),
