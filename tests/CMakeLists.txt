@@ -89,3 +89,9 @@ qocsim_add_test(app resource_estimates_test LABEL extensive)
 target_compile_definitions(resource_estimates_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
                                                            QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(resource_estimates_test qocsim)
+
+# 1000 randomised commands with kills, concurrent pairs and user files: every output whole or
+# absent, no user file lost (about a minute).
+add_test(NAME output_soak COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/soak/output_soak.py
+                                  $<TARGET_FILE:qocsim> 1000 1)
+set_tests_properties(output_soak PROPERTIES LABELS extensive TIMEOUT 1800)
