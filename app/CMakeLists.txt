@@ -3,7 +3,7 @@ list(REMOVE_ITEM app_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 # The subcommands as a library, so tests can call them without a process.
 add_library(qocsim_app STATIC ${app_sources})
 target_include_directories(qocsim_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qocsim_app PUBLIC qocsim_sim qocsim_render CLI11::CLI11)
+target_link_libraries(qocsim_app PUBLIC qocsim_api qocsim_viz qocsim_batch qocsim_studies CLI11::CLI11)
 
 add_executable(qocsim main.cc)
 target_link_libraries(qocsim PRIVATE qocsim_app)

@@ -6,11 +6,11 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/html_report.h"
+#include "batch/benchmark.h"
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "render/plot.h"
-#include "sim/benchmark.h"
+#include "viz/html_report.h"
 
 namespace qocsim::app {
 namespace {
@@ -29,7 +29,7 @@ struct BenchmarkOptions {
 
 // Each benchmark's largest metric deviation in tolerances (above 1: regressed), as bars over the
 // benchmarks' numbers in the tables.
-std::string DeviationSvg(const std::vector<sim::BenchmarkVerdict>& verdicts) {
+std::string DeviationSvg(const std::vector<batch::BenchmarkVerdict>& verdicts) {
   render::Series worst{.name = "largest deviation", .bars = true};
   render::Series limit{
       .name = "regression threshold", .color = "#c0392b", .dashed = true, .markers = false};
@@ -50,12 +50,12 @@ std::string DeviationSvg(const std::vector<sim::BenchmarkVerdict>& verdicts) {
 }
 
 // benchmark.html: the verdicts as tables, the deviations' figure, and benchmark.md.
-std::string BenchmarkHtml(const std::vector<sim::BenchmarkVerdict>& verdicts,
+std::string BenchmarkHtml(const std::vector<batch::BenchmarkVerdict>& verdicts,
                           const std::string& title, const std::string& markdown) {
   nlohmann::ordered_json benchmarks = nlohmann::ordered_json::array(),
                          metrics = nlohmann::ordered_json::array();
   for (std::size_t k = 0; k < verdicts.size(); ++k) {
-    const sim::BenchmarkVerdict& v = verdicts[k];
+    const batch::BenchmarkVerdict& v = verdicts[k];
     benchmarks.push_back({{"#", k + 1},
                           {"benchmark", v.result.name},
                           {"verdict", v.regressed ? "regressed" : "ok"},
@@ -74,9 +74,9 @@ std::string BenchmarkHtml(const std::vector<sim::BenchmarkVerdict>& verdicts,
                          {"verdict", m.regressed ? "regressed" : "ok"}});
     }
   }
-  HtmlReport report;
+  viz::HtmlReport report;
   report.title = "qocsim benchmark: " + title;
-  report.command_line = CommandLine();
+  report.command_line = viz::CommandLine();
   report.seed = "1 to each benchmark's seeds";
   report.metrics = {{"benchmarks", benchmarks}, {"metrics", metrics}};
   report.figures = {
@@ -85,23 +85,23 @@ std::string BenchmarkHtml(const std::vector<sim::BenchmarkVerdict>& verdicts,
        DeviationSvg(verdicts)}};
   report.text_title = "benchmark.md";
   report.text = markdown;
-  return RenderHtmlReport(report);
+  return viz::RenderHtmlReport(report);
 }
 
 int RunBenchmarkCommand(const BenchmarkOptions& o) {
   if (o.threads < 0) return ReportError(core::BadInput("must be >= 0", "--threads"));
-  auto suite = sim::LoadBenchmarkSuite(o.suite_file);
+  auto suite = batch::LoadBenchmarkSuite(o.suite_file);
   if (!suite.ok()) return ReportError(suite.error());
-  auto selected = sim::SelectBenchmarks(*suite, o.suite, o.only);
+  auto selected = batch::SelectBenchmarks(*suite, o.suite, o.only);
   if (!selected.ok()) return ReportError(selected.error());
   const std::string reference_path =
       !o.reference.empty()
           ? o.reference
           : (std::filesystem::path(o.suite_file).parent_path() / "reference.json").string();
   // A new reference is written from scratch; otherwise the reference must match the suite.
-  sim::BenchmarkReference reference;
+  batch::BenchmarkReference reference;
   if (o.write_reference.empty()) {
-    auto loaded = sim::LoadBenchmarkReference(reference_path, *suite);
+    auto loaded = batch::LoadBenchmarkReference(reference_path, *suite);
     if (!loaded.ok()) return ReportError(loaded.error());
     reference = std::move(*loaded);
   } else if (auto st = core::CheckOutputFile(o.write_reference, "--write-reference"); !st.ok()) {
@@ -115,20 +115,21 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
   }
 
   std::size_t total = 0, done = 0;
-  for (const sim::Benchmark* b : *selected) total += static_cast<std::size_t>(b->seeds);
+  for (const batch::Benchmark* b : *selected) total += static_cast<std::size_t>(b->seeds);
   Progress progress("qocsim benchmark", "runs");
-  std::vector<sim::BenchmarkResult> results;
-  std::vector<sim::BenchmarkVerdict> verdicts;
-  for (const sim::Benchmark* b : *selected) {
-    auto r = sim::RunBenchmark(*b, static_cast<unsigned>(o.threads),
-                               [&] { progress.Update(++done, total); });
+  std::vector<batch::BenchmarkResult> results;
+  std::vector<batch::BenchmarkVerdict> verdicts;
+  for (const batch::Benchmark* b : *selected) {
+    auto r = batch::RunBenchmark(*b, static_cast<unsigned>(o.threads),
+                                 [&] { progress.Update(++done, total); });
     if (!r.ok())
       return ReportError(
           core::Error{r.error().code, fmt::format("{}: {}", b->name, r.error().What()), b->where});
-    if (o.write_reference.empty()) verdicts.push_back(sim::Compare(*r, reference.results[b->name]));
+    if (o.write_reference.empty())
+      verdicts.push_back(batch::Compare(*r, reference.results[b->name]));
     results.push_back(std::move(*r));
   }
-  const std::string machine = sim::DescribeMachine();
+  const std::string machine = batch::DescribeMachine();
   if (!o.write_reference.empty()) {
     if (results.size() != suite->benchmarks.size()) {
       std::fprintf(stderr,
@@ -137,7 +138,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
                    results.size(), suite->benchmarks.size());
     }
     if (auto st = core::WriteFileAtomically(o.write_reference,
-                                            sim::BenchmarkReferenceJson(results, machine));
+                                            batch::BenchmarkReferenceJson(results, machine));
         !st.ok()) {
       return ReportError(st.error());
     }
@@ -145,11 +146,11 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
                 results.size());
     return 0;
   }
-  const std::string markdown = sim::BenchmarkMarkdown(verdicts, reference, machine);
+  const std::string markdown = batch::BenchmarkMarkdown(verdicts, reference, machine);
   const std::string title =
       o.only.empty() ? fmt::format("the {} suite", o.suite) : fmt::format("benchmark {}", o.only);
   for (auto st :
-       {outputs->Write("benchmark.json", sim::BenchmarkJson(verdicts, reference, machine)),
+       {outputs->Write("benchmark.json", batch::BenchmarkJson(verdicts, reference, machine)),
         outputs->Write("benchmark.md", markdown),
         outputs->Write("benchmark.html", BenchmarkHtml(verdicts, title, markdown))}) {
     if (!st.ok()) return ReportError(st.error());

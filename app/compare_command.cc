@@ -8,14 +8,15 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/curves_figure.h"
-#include "app/html_report.h"
-#include "app/video_output.h"
+#include "app/video_flags.h"
 #include "core/atomic_file.h"
 #include "sim/experiment.h"
 #include "sim/recording.h"
 #include "sim/resources.h"
 #include "sim/run_io.h"
+#include "viz/curves_figure.h"
+#include "viz/html_report.h"
+#include "viz/video_output.h"
 
 namespace qocsim::app {
 namespace {
@@ -24,7 +25,7 @@ struct CompareOptions {
   std::string scene, out = "out/compare", seed;
   std::vector<std::string> panels;  // "LABEL: key=value; key=value"
   bool force = false;
-  VideoOptions video;
+  viz::VideoOptions video;
 };
 
 // One panel: its label, its scene overrides, whether its network is perfect.
@@ -115,18 +116,18 @@ int Compare(const CompareOptions& o) {
     specs.push_back(std::move(*spec));
     runs.push_back(std::move(*run));
   }
-  if (auto st = ValidateVideoOptions(o.video, runs.front().scene.robots_count()); !st.ok()) {
+  if (auto st = viz::ValidateVideoOptions(o.video, runs.front().scene.robots_count()); !st.ok()) {
     return ReportError(st.error());
   }
   const auto frames =
       static_cast<std::size_t>(runs.front().scene.horizon_ns() / frame_interval_ns + 1);
-  work = core::Combine(work, RenderWork(frames, runs.front().scene.robots_count(), o.video));
+  work = core::Combine(work, viz::RenderWork(frames, runs.front().scene.robots_count(), o.video));
   if (auto st = core::CheckResources(work, o.force, "--panel"); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
-  auto video = VideoTargets::Prepare(o.video, &*outputs);
+  auto video = viz::VideoTargets::Prepare(o.video, &*outputs);
   if (!video.ok()) return ReportError(video.error());
   std::vector<sim::Recording> recordings;
   std::vector<std::pair<std::string, sim::DisagreementCurve>> curves;
@@ -164,27 +165,28 @@ int Compare(const CompareOptions& o) {
   const nlohmann::ordered_json doc{
       {"scene", o.scene}, {"seed", runs.front().scene.seed()}, {"panels", summary}};
   // report.html: the panels' metrics, their disagreement curves on one plot, the video.
-  const std::string curves_svg = render::RenderSvg(
-      CurvesFigure(curves, fmt::format("{}: {} panels on the same seed", o.scene, runs.size())));
-  HtmlReport report;
+  const std::string curves_svg = render::RenderSvg(viz::CurvesFigure(
+      curves, fmt::format("{}: {} panels on the same seed", o.scene, runs.size())));
+  viz::HtmlReport report;
   report.title = fmt::format("qocsim compare: {}", o.scene);
-  report.command_line = CommandLine();
+  report.command_line = viz::CommandLine();
   report.seed = std::to_string(runs.front().scene.seed());
   report.metrics = doc;
   report.figures = {{"Mean disagreement of each panel (curves.svg)", curves_svg}};
-  report.video = ReportVideoPath(*outputs, o.video.video);
+  report.video = viz::ReportVideoPath(*outputs, o.video.video);
   for (auto st : {outputs->Write("compare.json", doc.dump(2) + "\n"),
                   outputs->Write("curves.svg", curves_svg),
-                  outputs->Write("report.html", RenderHtmlReport(report))}) {
+                  outputs->Write("report.html", viz::RenderHtmlReport(report))}) {
     if (!st.ok()) return ReportError(st.error());
   }
-  std::vector<Panel> panels;
+  std::vector<viz::Panel> panels;
   for (std::size_t k = 0; k < recordings.size(); ++k) {
     panels.push_back({&recordings[k], specs[k].label});
   }
   std::fprintf(stderr, "qocsim compare: rendering %zu frames of %zu panels...\n",
                recordings.front().frames.size(), panels.size());
-  if (auto st = RenderPanels(panels, video->staged()); !st.ok()) return ReportError(st.error());
+  if (auto st = viz::RenderPanels(panels, video->staged()); !st.ok())
+    return ReportError(st.error());
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   if (auto st = video->Publish(); !st.ok()) return ReportError(st.error());
   for (const auto& p : summary) {

@@ -5,124 +5,25 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "api/requests.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
-#include "app/requests.h"
 #include "network/link_loss.h"
 
 namespace qocsim::app {
 
-core::Result<DimensionReport> Dimension(const DimensionRequest& request) {
-  DimensionReport report{request.cell, {}, std::nullopt};
-  network::DimensioningConfig& c = report.config;
-  if (request.sinr_db) {  // the SINR picks the MCS
-    auto mcs = network::HighestMcsFor(c.link.mcs_table, *request.sinr_db, request.target_bler);
-    if (!mcs.ok()) {
-      return core::BadInput(mcs.error().message,
-                            mcs.error().where == "target_bler" ? "target_bler" : "sinr");
-    }
-    c.link.mcs = *mcs;
-  }
-  auto r = network::Dimension(c);
-  if (!r.ok()) return r.error();
-  report.result = std::move(*r);
-  if (request.sinr_db) {
-    report.block_error = *network::BlockErrorRate(c.link.mcs_table, c.link.mcs, *request.sinr_db);
-  }
-  return report;
-}
-
-nlohmann::ordered_json ToJson(const DimensionReport& report) {
-  const network::DimensioningConfig& c = report.config;
-  const network::DimensioningResult& r = report.result;
-  nlohmann::ordered_json suggestions = nlohmann::ordered_json::array();
-  for (const auto& s : r.suggestions) {
-    suggestions.push_back({{"field", s.field}, {"value", s.value}, {"detail", s.detail}});
-  }
-  return {{"method", network::ToString(c.method)},
-          {"robots", c.robots},
-          {"mcs", c.link.mcs},
-          {"block_error", report.block_error ? nlohmann::ordered_json(*report.block_error)
-                                             : nlohmann::ordered_json(nullptr)},
-          {"prb_capacity", r.prb_capacity},
-          {"prb_exact_ul", r.ul.prb_exact},
-          {"prb_exact_dl", r.dl.prb_exact},
-          {"prb_per_robot_ul", r.ul.prb_per_robot},
-          {"prb_per_robot_dl", r.dl.prb_per_robot},
-          {"tbs_ul", r.ul.tbs_bits},
-          {"tbs_dl", r.dl.tbs_bits},
-          {"robots_per_slot_ul", r.ul.robots_per_slot},
-          {"robots_per_slot_dl", r.dl.robots_per_slot},
-          {"ul_slots_per_period", r.ul.slots_needed},
-          {"dl_slots_per_period", r.dl.slots_needed},
-          {"ul_slots_available", r.ul.slots_available},
-          {"dl_slots_available", r.dl.slots_available},
-          {"max_robots", r.max_robots},
-          {"feasible", r.feasible},
-          {"suggestions", suggestions}};
-}
-
-core::Result<TbsReport> Tbs(const TbsRequest& o) {
-  network::TbsParams p;
-  if (o.mcs >= 0) {
-    if (o.qm != 0 || o.rate_x1024 != 0) {
-      return core::BadInput("give either --mcs or --qm with --rate, not both", "mcs");
-    }
-    auto table = network::ParseMcsTable(o.mcs_table);
-    if (!table.ok()) return core::BadInput(table.error().message, "mcs_table");
-    auto m = network::LookupMcs(*table, o.mcs);
-    if (!m.ok()) return m.error();
-    p.qm = m->qm;
-    p.rate = m->rate();
-  } else {
-    if (o.qm == 0 || o.rate_x1024 == 0) {
-      return core::BadInput("give --mcs, or --qm with --rate (R x 1024)", "mcs");
-    }
-    p.qm = o.qm;
-    p.rate = o.rate_x1024 / 1024.0;
-  }
-  p.prbs = o.prbs;
-  p.symbols = o.symbols;
-  p.dmrs_re = o.dmrs_re;
-  p.overhead_re = o.overhead_re;
-  p.layers = o.layers;
-  p.scaling = o.scaling;
-  auto r = network::ComputeTbs(p);
-  if (!r.ok()) {
-    core::Error e = r.error();
-    if (e.where == "rate") e.message += " (--rate is R x 1024)";
-    return e;
-  }
-  return TbsReport{p, *r};
-}
-
-nlohmann::ordered_json ToJson(const TbsReport& report) {
-  const network::TbsResult& r = report.result;
-  const network::TbsParams& p = report.params;
-  return {{"tbs", r.tbs},
-          {"n_info", r.n_info},
-          {"n_info_quantized", r.n_info_quantized},
-          {"n_re", r.n_re},
-          {"code_blocks", r.code_blocks},
-          {"base_graph", r.base_graph},
-          {"qm", p.qm},
-          {"rate", p.rate},
-          {"prbs", p.prbs},
-          {"layers", p.layers}};
-}
-
 namespace {
 
 struct DimensionOptions {
-  DimensionRequest request;  // the flags write straight into it
+  api::DimensionRequest request;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   bool json = false;
 };
 
 int RunDimension(const DimensionOptions& o) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
-  auto report = Dimension(o.request);
+  auto report = api::Dimension(o.request);
   if (!report.ok()) return ReportError(AsFlag(report.error()));
   if (o.json) {
     std::printf("%s\n", ToJson(*report).dump(2).c_str());
@@ -167,14 +68,14 @@ int RunDimension(const DimensionOptions& o) {
 }
 
 struct TbsOptions {
-  TbsRequest request;  // the flags write straight into it
+  api::TbsRequest request;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   bool json = false;
 };
 
 int RunTbs(const TbsOptions& o) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
-  auto report = Tbs(o.request);
+  auto report = api::Tbs(o.request);
   if (!report.ok()) return ReportError(AsFlag(report.error()));
   if (o.json) {
     std::printf("%s\n", ToJson(*report).dump(2).c_str());

@@ -11,10 +11,6 @@ std::string FlagName(const std::string& key) {
   return "--" + flag;
 }
 
-std::string SectionPrefix(const std::string& section) {
-  return section == "uplink" || section == "downlink" ? section + "." : "";
-}
-
 std::string FlagBinder::Describe(const char* help, const std::string& value) {
   const std::string text = help;
   return value.empty() ? text : text + " (default " + value + ")";

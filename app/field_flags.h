@@ -18,10 +18,6 @@ namespace qocsim::app {
 // The flag of a library field: "q_ul" -> "--q-ul", "on_loss.timeout" -> "--on-loss-timeout".
 std::string FlagName(const std::string& key);
 
-// What a section adds to its keys' names: "uplink." and "downlink." (the measured link's two
-// directions share their field list), nothing for the other sections.
-std::string SectionPrefix(const std::string& section);
-
 class FlagBinder {
  public:
   // `skip`: keys this command sets itself (qocsim paper sweeps pattern and sigma).
@@ -31,7 +27,8 @@ class FlagBinder {
   template <typename F>
   void Section(const char* name, F&& visit) {
     const std::string outer = prefix_;
-    if (const std::string inner = SectionPrefix(name); !inner.empty()) prefix_ = inner;
+    if (const std::string inner = core::fields::SectionPrefix(name); !inner.empty())
+      prefix_ = inner;
     visit();
     prefix_ = outer;
   }

@@ -9,9 +9,9 @@
 #include <string>
 
 #include "app/commands.h"
-#include "app/html_report.h"
 #include "core/cleanup.h"
 #include "core/input_file.h"
+#include "viz/html_report.h"
 
 int main(int argc, char** argv) {
   // A child that stops reading (ffmpeg failing) is an error reported by the write, not a signal.
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     }
     command_line += std::string(" ") + argv[i];
   }
-  qocsim::app::SetCommandLine(command_line);
+  qocsim::viz::SetCommandLine(command_line);
 
   CLI::App app{"qocsim " QOCSIM_VERSION
                ": multi-AGV rendezvous over a 5G edge loop, quality-of-control tables, slot "

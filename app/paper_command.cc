@@ -4,28 +4,28 @@
 #include <filesystem>
 #include <map>
 
+#include "api/requests.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
-#include "app/html_report.h"
-#include "app/requests.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/resources.h"
-#include "sim/paper.h"
+#include "studies/paper.h"
+#include "viz/html_report.h"
 
 namespace qocsim::app {
 namespace {
 
 struct PaperOptions {
-  sim::PaperConfig config;  // the flags write straight into it
+  studies::PaperConfig config;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/paper";
   bool force = false;
 };
 
-using sim::PaperCase;
-using sim::PaperResults;
+using studies::PaperCase;
+using studies::PaperResults;
 
 // One bar at x: a case's simulated mean QoC with its 95% CI.
 void AddQocBar(render::Series& s, double x, const PaperCase& c) {
@@ -114,28 +114,28 @@ render::Figure QocVsPattern(const PaperResults& r, scheduler::ReliabilityRule ru
 
 int RunPaperCommand(const PaperOptions& o) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
-  const sim::PaperConfig& config = o.config;
+  const studies::PaperConfig& config = o.config;
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) {
     return ReportError(AsFlag(st.error()));
   }
-  if (auto st = core::CheckResources(sim::EstimatePaper(config), o.force, "--runs"); !st.ok()) {
+  if (auto st = core::CheckResources(studies::EstimatePaper(config), o.force, "--runs"); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim paper", "cases");
-  auto results = sim::RunPaper(
+  auto results = studies::RunPaper(
       config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!results.ok()) return ReportError(results.error());
-  const std::vector<sim::Claim> claims = sim::EvaluateClaims(*results);
-  const std::string results_json = sim::PaperCasesJson(*results, claims);
-  const std::string report_md = sim::PaperReport(*results, claims);
+  const std::vector<studies::Claim> claims = studies::EvaluateClaims(*results);
+  const std::string results_json = studies::PaperCasesJson(*results, claims);
+  const std::string report_md = studies::PaperReport(*results, claims);
   std::vector<core::Status> staged{outputs->Write("results.json", results_json),
-                                   outputs->Write("results.csv", sim::PaperCasesCsv(*results)),
+                                   outputs->Write("results.csv", studies::PaperCasesCsv(*results)),
                                    outputs->Write("report.md", report_md)};
-  HtmlReport report;
+  viz::HtmlReport report;
   report.title = "qocsim paper: the paper's evaluation";
-  report.command_line = CommandLine();
+  report.command_line = viz::CommandLine();
   report.seed =
       std::to_string(config.base.table.seed);  // the tables and closed loops derive theirs
   report.text_title = "Claims and cases (report.md)";
@@ -154,7 +154,7 @@ int RunPaperCommand(const PaperOptions& o) {
       report.figures.emplace_back(file + ".svg", svg);
     }
   }
-  staged.push_back(outputs->Write("report.html", RenderHtmlReport(report)));
+  staged.push_back(outputs->Write("report.html", viz::RenderHtmlReport(report)));
   for (const auto& st : staged) {
     if (!st.ok()) return ReportError(st.error());
   }
@@ -170,8 +170,8 @@ CommandRunner RegisterPaperCommand(CLI::App& app) {
   auto o = std::make_shared<PaperOptions>();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   AddForceFlag(app, o->force);
-  FlagBinder binder(app, o->flag_error, kPaperKeysSwept);
-  Fields(binder, o->config);
+  FlagBinder binder(app, o->flag_error, api::kPaperKeysSwept);
+  api::Fields(binder, o->config);
   return [o] { return RunPaperCommand(*o); };
 }
 

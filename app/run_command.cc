@@ -6,28 +6,29 @@
 #include <filesystem>
 #include <optional>
 
+#include "api/requests.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/curves_figure.h"
-#include "app/html_report.h"
-#include "app/requests.h"
-#include "app/video_output.h"
+#include "app/video_flags.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "scheduler/plan_io.h"
-#include "sim/ablation.h"
 #include "sim/experiment.h"
 #include "sim/packet_trace.h"
 #include "sim/recording.h"
 #include "sim/resources.h"
 #include "sim/run_io.h"
+#include "studies/ablation.h"
+#include "viz/curves_figure.h"
+#include "viz/html_report.h"
+#include "viz/video_output.h"
 
 namespace qocsim::app {
 namespace {
 
 // The ablation's network effect: per level, the fleet AUC with a perfect network and with the
 // scene's, with their 95% CIs over seeds; and Q_net.
-render::Figure AblationNetworkFigure(const sim::AblationResult& r) {
+render::Figure AblationNetworkFigure(const studies::AblationResult& r) {
   render::Figure fig;
   fig.title = fmt::format("What the network costs at each effect level ({} seeds)", r.seeds);
   render::Panel auc{"fleet AUC", "effect level", "fleet AUC [s]", false, {}};
@@ -74,7 +75,7 @@ core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::Ou
 }
 
 core::Status CheckTraceInside(const std::filesystem::path& staged, const core::OutputDir& out,
-                              const VideoOptions& video) {
+                              const viz::VideoOptions& video) {
   QOCSIM_TRY(CheckNotOwnFile(staged, out, "--trace"));
   const std::filesystem::path rel = staged.lexically_relative(out.staging());
   const bool is_video = !video.video.empty() && staged == out.StagedPath(video.video);
@@ -96,7 +97,7 @@ struct RunOptions {
   bool no_reference = false;  // skip the perfect-network run
   bool force = false;         // run work above the resource limits
   std::string trace;          // write every loop's packet history here
-  VideoOptions video;
+  viz::VideoOptions video;
 };
 
 // The scene of a command, checked whole (every model compiled) before any output exists.
@@ -109,7 +110,7 @@ core::Result<sim::Experiment> Compile(const RunOptions& o) {
 int RunScene(const RunOptions& o) {
   auto run = Compile(o);
   if (!run.ok()) return ReportError(run.error());
-  if (auto st = ValidateVideoOptions(o.video, run->scene.robots_count()); !st.ok()) {
+  if (auto st = viz::ValidateVideoOptions(o.video, run->scene.robots_count()); !st.ok()) {
     return ReportError(st.error());
   }
   const sim::SceneConfig* scene = &run->scene;
@@ -118,14 +119,14 @@ int RunScene(const RunOptions& o) {
       sim::EstimateClosedLoops(*scene, o.no_reference ? 1 : 2, frame_interval_ns);
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     const auto frames = static_cast<std::size_t>(scene->horizon_ns() / frame_interval_ns + 1);
-    work = core::Combine(work, RenderWork(frames, scene->robots_count(), o.video));
+    work = core::Combine(work, viz::RenderWork(frames, scene->robots_count(), o.video));
   }
   if (auto st = core::CheckResources(work, o.force, scene->Where("simulation.horizon")); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
-  auto video = VideoTargets::Prepare(o.video, &*outputs);
+  auto video = viz::VideoTargets::Prepare(o.video, &*outputs);
   if (!video.ok()) return ReportError(video.error());
   if (const auto inside = outputs->StagedPath(o.video.video); !inside.empty()) {
     if (auto st = CheckNotOwnFile(inside, *outputs, "--video"); !st.ok())
@@ -172,17 +173,17 @@ int RunScene(const RunOptions& o) {
   const std::string metrics =
       sim::MetricsJson(*run, *result, scene->robots.model, reference ? &*reference : nullptr);
   const std::string curves_svg = render::RenderSvg(
-      CurvesFigure({{sim::ToString(scene->robots.model), curve}},
-                   fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
-                               sim::ToString(scene->robots.model))));
+      viz::CurvesFigure({{sim::ToString(scene->robots.model), curve}},
+                        fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
+                                    sim::ToString(scene->robots.model))));
   const std::string resolved = sim::SceneToYaml(*scene);
-  HtmlReport report;
+  viz::HtmlReport report;
   report.title = fmt::format("qocsim run: {}", o.scene);
-  report.command_line = CommandLine();
+  report.command_line = viz::CommandLine();
   report.seed = std::to_string(scene->seed());
   report.metrics = nlohmann::ordered_json::parse(metrics);
   report.figures = {{"Disagreement |delta_i(t)| of every robot (curves.csv)", curves_svg}};
-  report.video = ReportVideoPath(*outputs, o.video.video);
+  report.video = viz::ReportVideoPath(*outputs, o.video.video);
   report.text_title = "Resolved scene (scene.resolved.yaml)";
   report.text = resolved;
   for (auto st :
@@ -191,7 +192,7 @@ int RunScene(const RunOptions& o) {
         timed ? core::Status(core::Ok{})
               : outputs->Write("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
         outputs->Write("scene.resolved.yaml", resolved), outputs->Write("curves.svg", curves_svg),
-        outputs->Write("report.html", RenderHtmlReport(report))}) {
+        outputs->Write("report.html", viz::RenderHtmlReport(report))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   const std::string trace_csv = o.trace.empty() ? "" : sim::TraceCsv(result->trace);
@@ -201,7 +202,7 @@ int RunScene(const RunOptions& o) {
   }
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
-    if (auto st = RenderRecording(recording, video->staged()); !st.ok()) {
+    if (auto st = viz::RenderRecording(recording, video->staged()); !st.ok()) {
       return ReportError(st.error());
     }
   }
@@ -262,18 +263,12 @@ int Validate(const RunOptions& o) {
 
 }  // namespace
 
-core::Status CheckAblation(const sim::Experiment& experiment, int seeds, bool force,
-                           const std::string& seeds_name) {
-  if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), seeds_name);
-  return core::CheckResources(sim::EstimateAblation(experiment.scene, seeds), force, seeds_name);
-}
-
 namespace {
 
 int Ablation(const RunOptions& o) {
   auto prepared = Compile(o);
   if (!prepared.ok()) return ReportError(prepared.error());
-  if (auto st = CheckAblation(*prepared, o.seeds, o.force, "--seeds"); !st.ok()) {
+  if (auto st = api::CheckAblation(*prepared, o.seeds, o.force, "--seeds"); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
@@ -282,7 +277,7 @@ int Ablation(const RunOptions& o) {
     return ReportError(st.error());
   }
   Progress progress("qocsim ablation", "runs");
-  auto result = sim::RunAblation(*prepared, o.seeds, [&](std::size_t done, std::size_t total) {
+  auto result = studies::RunAblation(*prepared, o.seeds, [&](std::size_t done, std::size_t total) {
     progress.Update(done, total);
   });
   if (!result.ok()) return ReportError(result.error());
@@ -290,12 +285,12 @@ int Ablation(const RunOptions& o) {
   for (const auto& l : result->levels) {
     curves.emplace_back(l.level.name, sim::DisagreementCurves(l.first_seed));
   }
-  const std::string md = sim::AblationMarkdown(*result);
+  const std::string md = studies::AblationMarkdown(*result);
   for (auto stg :
-       {outputs->Write("ablation.csv", sim::AblationCsv(*result)),
+       {outputs->Write("ablation.csv", studies::AblationCsv(*result)),
         outputs->Write("ablation.md", md),
-        outputs->Write("ablation.json", sim::AblationJson(*result)),
-        outputs->Write("ablation.svg", render::RenderSvg(CurvesFigure(
+        outputs->Write("ablation.json", studies::AblationJson(*result)),
+        outputs->Write("ablation.svg", render::RenderSvg(viz::CurvesFigure(
                                            curves, "Disagreement per effect level (seed 1)"))),
         outputs->Write("ablation_network.svg",
                        render::RenderSvg(AblationNetworkFigure(*result)))}) {
@@ -306,25 +301,25 @@ int Ablation(const RunOptions& o) {
   return 0;
 }
 
-int RenderDir(const std::string& dir, const VideoOptions& v) {
+int RenderDir(const std::string& dir, const viz::VideoOptions& v) {
   if (v.video.empty() && v.frames_dir.empty()) {
     return ReportError(core::BadInput("nothing to write: give --video and/or --frames", "--video"));
   }
-  if (auto st = ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
+  if (auto st = viz::ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
   auto recording = sim::LoadRecording(dir);
   if (!recording.ok()) return ReportError(recording.error());
-  if (auto st = ValidateVideoOptions(v, recording->robots); !st.ok()) {
+  if (auto st = viz::ValidateVideoOptions(v, recording->robots); !st.ok()) {
     return ReportError(st.error());
   }
-  if (auto st = core::CheckResources(RenderWork(recording->frames.size(), recording->robots, v),
-                                     v.force, "--size");
+  if (auto st = core::CheckResources(
+          viz::RenderWork(recording->frames.size(), recording->robots, v), v.force, "--size");
       !st.ok()) {
     return ReportError(st.error());
   }
-  auto targets = VideoTargets::Prepare(v, nullptr);
+  auto targets = viz::VideoTargets::Prepare(v, nullptr);
   if (!targets.ok()) return ReportError(targets.error());
   // In turn: nothing is published when the render fails.
-  if (auto st = RenderRecording(*recording, targets->staged()); !st.ok()) {
+  if (auto st = viz::RenderRecording(*recording, targets->staged()); !st.ok()) {
     return ReportError(st.error());
   }
   if (auto st = targets->Publish(); !st.ok()) return ReportError(st.error());
@@ -338,7 +333,7 @@ int RenderDir(const std::string& dir, const VideoOptions& v) {
 
 CommandRunner RegisterRenderCommand(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
-  auto v = std::make_shared<VideoOptions>();
+  auto v = std::make_shared<viz::VideoOptions>();
   app.add_option("dir", *dir, "Output directory of a qocsim run")->required();
   app.add_option("--video", v->video, "Write an MP4 (H.264)");
   AddVideoOptions(app, *v, false);

@@ -4,48 +4,20 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "api/requests.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
-#include "app/requests.h"
 #include "core/atomic_file.h"
 #include "scheduler/plan_io.h"
 #include "sim/scenario.h"
 
 namespace qocsim::app {
 
-core::Result<ScheduleReport> Schedule(const ScheduleRequest& request) {
-  sim::ScenarioConfig config = request.config;
-  auto scheme = scheduler::ParseScheme(request.scheme);
-  if (!scheme.ok()) return core::BadInput(scheme.error().message, "scheme");
-  config.scheme = *scheme;
-  if (auto st = sim::ValidateScenario(config); !st.ok()) return st.error();
-  auto scenario = sim::BuildScenario(config);
-  if (!scenario.ok()) return scenario.error();
-  auto plan = scheduler::Solve(scenario->problem, request.solve);
-  if (!plan.ok()) return plan.error();
-  return ScheduleReport{config, std::move(*scenario), std::move(*plan)};
-}
-
-std::string PlanJson(const ScheduleReport& report, const std::string& command) {
-  const sim::ScenarioConfig& config = report.config;
-  const std::string parameters =
-      nlohmann::ordered_json{{"command", command},
-                             {"robots", config.cell.robots},
-                             {"ul_prbs", report.scenario.dimensioning.ul.prb_per_robot},
-                             {"dl_prbs", report.scenario.dimensioning.dl.prb_per_robot},
-                             {"sigma", core::FormatDuration(config.table.backhaul.sigma_ns)},
-                             {"table_runs", config.table.runs},
-                             {"seed", config.table.seed},
-                             {"auc_max", report.scenario.table.auc_max}}
-          .dump();
-  return scheduler::PlanToJson(report.scenario.problem, report.plan, parameters);
-}
-
 namespace {
 
 struct ScheduleOptions {
-  ScheduleRequest request;  // the flags write straight into it
+  api::ScheduleRequest request;  // the flags write straight into it
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/plan.json";
 };
@@ -60,12 +32,12 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
     return ReportError(AsFlag(st.error()));
   const std::filesystem::path out(o.out);
   if (auto st = core::CheckOutputFile(out, "--out"); !st.ok()) return ReportError(st.error());
-  auto report = Schedule(o.request);
+  auto report = api::Schedule(o.request);
   if (!report.ok()) return ReportError(AsFlag(report.error()));
   const sim::ScenarioConfig& config = report->config;
   const scheduler::SlotPlan* plan = &report->plan;
   const auto scheme = config.scheme;
-  if (auto st = core::WriteFileAtomically(out, PlanJson(*report, command_line)); !st.ok()) {
+  if (auto st = core::WriteFileAtomically(out, api::PlanJson(*report, command_line)); !st.ok()) {
     return ReportError(st.error());
   }
   std::printf(

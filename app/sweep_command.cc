@@ -11,15 +11,15 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
-#include "app/html_report.h"
-#include "app/slurm.h"
+#include "batch/slurm.h"
+#include "batch/sweep.h"
 #include "core/atomic_file.h"
 #include "core/input_file.h"
 #include "core/journal.h"
-#include "core/resources.h"
 #include "core/parallel.h"
+#include "core/resources.h"
 #include "render/plot.h"
-#include "sim/sweep.h"
+#include "viz/html_report.h"
 
 namespace qocsim::app {
 namespace {
@@ -111,7 +111,7 @@ core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& 
 // new directory only one owns it) or checks that an existing one is this very shard, to resume
 // it; then the spec and base are copied beside it.
 core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id,
-                             const sim::SweepSpec& spec) {
+                             const batch::SweepSpec& spec) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", "--out");
@@ -166,7 +166,7 @@ core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t firs
   if (!fs::exists(journal, ec)) return count;
   QOCSIM_TRY(core::ForEachRecord(
       journal, [&](std::string_view record, core::RecordSpan span) -> core::Status {
-        auto item = sim::RecordItem(record);
+        auto item = batch::RecordItem(record);
         if (!item.ok() || *item < first || *item >= last) {
           return core::BadInput(
               fmt::format("holds a record that is not one of its items [{}, {})", first, last),
@@ -184,8 +184,8 @@ core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t firs
 
 // sweep.svg (compute: run): the first two metrics against the first axis, one series per value
 // of the other axes, with their 95% CIs.
-render::Figure SweepFigure(const sim::SweepSpec& spec, const sim::SweepSummary& summary) {
-  const sim::SweepAxis& first = spec.axes.front();
+render::Figure SweepFigure(const batch::SweepSpec& spec, const batch::SweepSummary& summary) {
+  const batch::SweepAxis& first = spec.axes.front();
   const std::size_t n0 = first.values.size(), rest = spec.points() / n0;
   std::vector<double> x(n0);
   bool numeric = true;
@@ -230,16 +230,16 @@ render::Figure SweepFigure(const sim::SweepSpec& spec, const sim::SweepSummary& 
 }
 
 // The merged files into `out` (an output directory, published whole).
-core::Status WriteResults(const sim::SweepSpec& spec, const RecordIndex& index, const fs::path& out,
-                          const ordered_json& provenance) {
+core::Status WriteResults(const batch::SweepSpec& spec, const RecordIndex& index,
+                          const fs::path& out, const ordered_json& provenance) {
   auto outputs = core::OutputDir::Open(out);
   if (!outputs.ok()) return outputs.error();
-  auto summary = sim::WriteSweepResults(
+  auto summary = batch::WriteSweepResults(
       spec, index, [&](const std::string& name, const std::string& content, bool append) {
         return append ? outputs->Append(name, content) : outputs->Write(name, content);
       });
   if (!summary.ok()) return summary.error();
-  if (spec.compute == sim::SweepCompute::kRun) {
+  if (spec.compute == batch::SweepCompute::kRun) {
     QOCSIM_TRY(outputs->Write("sweep.svg", render::RenderSvg(SweepFigure(spec, *summary))));
   }
   QOCSIM_TRY(outputs->Write("provenance.json", provenance.dump(2) + "\n"));
@@ -247,7 +247,7 @@ core::Status WriteResults(const sim::SweepSpec& spec, const RecordIndex& index, 
 }
 
 // Runs the items of `id` not yet in its journal.
-core::Status RunShard(const sim::SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
+core::Status RunShard(const batch::SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
                       int threads, RecordIndex& index) {
   auto journal = core::Journal::Open(dir / "journal.jsonl");
   if (!journal.ok()) return journal.error();
@@ -271,7 +271,7 @@ core::Status RunShard(const sim::SweepSpec& spec, const ShardIdentity& id, const
       [&](std::size_t k) {
         if (failed) return;
         const std::size_t item = pending[k];
-        auto record = sim::RunSweepItem(spec, item);
+        auto record = batch::RunSweepItem(spec, item);
         std::lock_guard<std::mutex> lock(mutex);
         auto span =
             record.ok() ? journal->Append(*record) : core::Result<core::RecordSpan>(record.error());
@@ -297,11 +297,11 @@ std::string SelfPath() {
   return ec ? "qocsim" : self.string();
 }
 
-int Slurm(const SweepOptions& o, const sim::SweepSpec& spec) {
+int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
   if (auto st = CheckSlurmOptions(o.slurm_options, spec.items()); !st.ok())
     return ReportError(st.error());
   const fs::path dir = fs::absolute(o.out).lexically_normal();
-  const std::string id = sim::SweepId(spec);
+  const std::string id = batch::SweepId(spec);
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
@@ -359,7 +359,7 @@ int Slurm(const SweepOptions& o, const sim::SweepSpec& spec) {
 }
 
 int Sweep(const SweepOptions& o) {
-  auto spec = sim::LoadSweepSpec(o.spec);
+  auto spec = batch::LoadSweepSpec(o.spec);
   if (!spec.ok()) return ReportError(spec.error());
   if (spec->points() > spec->max_points && !o.yes) {
     return ReportError(core::BadInput(
@@ -370,7 +370,7 @@ int Sweep(const SweepOptions& o) {
   }
   if (o.threads < 0)
     return ReportError(core::BadInput("must be >= 0 (0: one per core)", "--threads"));
-  auto costs = sim::PointCosts(*spec);
+  auto costs = batch::PointCosts(*spec);
   if (!costs.ok()) return ReportError(costs.error());
   double core_seconds = 0;
   for (double c : *costs) core_seconds += c * static_cast<double>(spec->runs());
@@ -397,15 +397,15 @@ int Sweep(const SweepOptions& o) {
     std::tie(k, n) = *shard;
   }
   ShardIdentity id;
-  id.sweep_id = sim::SweepId(*spec);
+  id.sweep_id = batch::SweepId(*spec);
   id.version = QOCSIM_VERSION;
   id.base = spec->base;
-  id.command_line = CommandLine();
+  id.command_line = viz::CommandLine();
   id.shard = k, id.shards = n, id.items = spec->items();
   if (n == 1) {
     id.last = spec->items();
   } else {
-    const sim::ItemRange r = sim::ShardItems(*costs, spec->runs(), k, n);
+    const batch::ItemRange r = batch::ShardItems(*costs, spec->runs(), k, n);
     id.first = r.first, id.last = r.last;
   }
   const fs::path dir = fs::absolute(o.out).lexically_normal();
@@ -425,7 +425,7 @@ int Sweep(const SweepOptions& o) {
     return 0;
   }
   const ordered_json provenance = {{"sweep_id", id.sweep_id},
-                                   {"command_line", CommandLine()},
+                                   {"command_line", viz::CommandLine()},
                                    {"shards", ordered_json::array({ToJson(id)})}};
   if (auto st = WriteResults(*spec, index, dir / "results", provenance); !st.ok()) {
     return ReportError(st.error());
@@ -498,14 +498,14 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
   const fs::path spec_copy = fs::path(dirs[0]) / "spec.yaml";
   auto spec_text = core::ReadInputFile(spec_copy.string(), core::kMiB, "sweep spec");
   if (!spec_text.ok()) return ReportError(spec_text.error());
-  auto spec = sim::ParseSweepSpec(*spec_text, spec_copy.string());
+  auto spec = batch::ParseSweepSpec(*spec_text, spec_copy.string());
   if (!spec.ok()) return ReportError(spec.error());
-  auto base_text = core::ReadInputFile((fs::path(dirs[0]) / "base.yaml").string(), sim::kMaxSceneBytes,
-                                       "base scene copy");
+  auto base_text = core::ReadInputFile((fs::path(dirs[0]) / "base.yaml").string(),
+                                       sim::kMaxSceneBytes, "base scene copy");
   if (!base_text.ok()) return ReportError(base_text.error());
   spec->base = first.base;
   spec->base_text = *base_text;
-  if (sim::SweepId(*spec) != first.sweep_id || spec->items() != first.items) {
+  if (batch::SweepId(*spec) != first.sweep_id || spec->items() != first.items) {
     return ReportError(
         core::BadInput("its spec.yaml or base.yaml no longer match its sweep id", dirs[0]));
   }
@@ -529,7 +529,7 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
     shards.push_back(j);
   }
   const ordered_json provenance = {
-      {"sweep_id", first.sweep_id}, {"command_line", CommandLine()}, {"shards", shards}};
+      {"sweep_id", first.sweep_id}, {"command_line", viz::CommandLine()}, {"shards", shards}};
   if (auto st = WriteResults(*spec, index, out, provenance); !st.ok())
     return ReportError(st.error());
   std::printf("merged %zu shards of sweep %s (%zu points, %zu items) into %s\n", first.shards,

@@ -4,53 +4,24 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "api/requests.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/field_flags.h"
-#include "app/requests.h"
-#include "app/table_figure.h"
 #include "control/qoc_table.h"
 #include "control/qoc_table_io.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/experiment.h"
 #include "sim/resources.h"
+#include "viz/table_figure.h"
 
 namespace qocsim::app {
-
-// With a scene the table is the scene's (its curves, the measured link, tau, gain, runs from
-// scheduler.table_runs); set changes it, and table fields would silently fight the scene.
-core::Result<control::QocTableModel> CompileTable(const TableRequest& request) {
-  control::QocTableConfig config = request.config;
-  if (request.scene.empty() && !request.set.empty()) {
-    return core::BadInput(fmt::format("needs {}: it changes a scene's keys", request.scene_name),
-                          request.set_name);
-  }
-  if (!request.scene.empty()) {
-    if (!request.fields_given.empty()) {
-      return core::BadInput(fmt::format("is not used with {0}: set it in the scene or with {1} "
-                                        "(e.g. {1} scheduler.table_runs=1000)",
-                                        request.scene_name, request.set_name),
-                            request.fields_given.front());
-    }
-    auto scene = LoadSceneWithFlags(request.scene, request.set, "", "");
-    if (!scene.ok() && scene.error().where == request.scene) {  // the file, not a line in it
-      return core::BadInput(fmt::format("{}: {}", request.scene, scene.error().message),
-                            request.scene_name);
-    }
-    if (!scene.ok()) return scene.error();
-    auto scene_config = sim::SceneTableConfig(*scene);
-    if (!scene_config.ok()) return scene_config.error();
-    config = *scene_config;
-  }
-  config.backhaul.hi_ns = config.consensus.period_ns;  // D_back confined to [0, tau]
-  return control::CompileQocTable(config);
-}
 
 namespace {
 
 struct TableOptions {
-  TableRequest request;  // the flags write straight into its config
+  api::TableRequest request;  // the flags write straight into its config
   std::shared_ptr<core::Status> flag_error = std::make_shared<core::Status>(core::Ok{});
   std::string out = "out/table";
   bool force = false;
@@ -59,7 +30,7 @@ struct TableOptions {
 int RunTable(TableOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
   // Everything is validated before any output exists.
-  auto model = CompileTable(o.request);
+  auto model = api::CompileTable(o.request);
   if (!model.ok()) return ReportError(AsFlag(model.error()));
   const control::QocTableConfig* config = &model->config;
   if (config->normalisation == control::AucNormalisation::kRobot) {
@@ -81,9 +52,10 @@ int RunTable(TableOptions& o, const std::string& command_line) {
   const control::QocTable table = control::ComputeQocTable(
       *model, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
 
-  for (auto st : {outputs->Write("table.csv", control::TableToCsv(table)),
-                  outputs->Write("table.json", control::TableToJson(table, *config, command_line)),
-                  outputs->Write("table.svg", render::RenderSvg(TableFigure(table, *config)))}) {
+  for (auto st :
+       {outputs->Write("table.csv", control::TableToCsv(table)),
+        outputs->Write("table.json", control::TableToJson(table, *config, command_line)),
+        outputs->Write("table.svg", render::RenderSvg(viz::TableFigure(table, *config)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

@@ -1,4 +1,4 @@
-// qocsim validity: where the paper's QoC table predicts the physical AGVs (sim/validity.h).
+// qocsim validity: where the paper's QoC table predicts the physical AGVs (studies/validity.h).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -10,7 +10,7 @@
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/resources.h"
-#include "sim/validity.h"
+#include "studies/validity.h"
 
 namespace qocsim::app {
 namespace {
@@ -18,13 +18,13 @@ namespace {
 struct ValidityOptions {
   std::string scene, out = "out/validity", model;
   std::vector<std::string> set;
-  sim::ValidityConfig config;
+  studies::ValidityConfig config;
   bool force = false;
 };
 
 // Two heatmaps over (spread, gain): physical / ideal fleet AUC with the validity region
 // outlined, and the physical fleet's Q_net.
-render::Figure ValidityFigure(const sim::ValidityMap& m) {
+render::Figure ValidityFigure(const studies::ValidityMap& m) {
   render::Figure fig;
   fig.title = fmt::format("Validity map of the QoC abstraction: {} ({} robots, {})", m.scene,
                           m.robots, m.model);
@@ -34,7 +34,7 @@ render::Figure ValidityFigure(const sim::ValidityMap& m) {
   qnet.columns = ratio.columns;
   qnet.rows = ratio.rows;
   ratio.log_scale = true;
-  for (const sim::ValidityCell& v : m.cells) {
+  for (const studies::ValidityCell& v : m.cells) {
     ratio.values.push_back(v.ratio);
     ratio.marked.push_back(v.ratio <= m.valid_ratio);
     qnet.values.push_back(v.q_net_physical);
@@ -60,26 +60,26 @@ render::Figure ValidityFigure(const sim::ValidityMap& m) {
 int Validity(const ValidityOptions& o) {
   auto scene = LoadSceneWithFlags(o.scene, o.set, "", o.model);
   if (!scene.ok()) return ReportError(scene.error());
-  if (auto st = core::CheckResources(sim::EstimateValidity(*scene, scene->robots.model, o.config),
-                                     o.force, "--seeds");
+  if (auto st = core::CheckResources(
+          studies::EstimateValidity(*scene, scene->robots.model, o.config), o.force, "--seeds");
       !st.ok()) {
     return ReportError(st.error());
   }
   std::fprintf(stderr, "qocsim validity: %zu cells, each its own table and plan...\n",
                o.config.gains.size() * o.config.spreads.size());
-  auto plan = sim::PrepareValidity(*scene, o.config);
+  auto plan = studies::PrepareValidity(*scene, o.config);
   if (!plan.ok()) return ReportError(AsFlag(plan.error()));
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim validity", "runs");
-  auto map = sim::RunValidity(
+  auto map = studies::RunValidity(
       *plan, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!map.ok()) return ReportError(map.error());
-  const std::string md = sim::ValidityMarkdown(*map);
-  for (auto st :
-       {outputs->Write("validity.csv", sim::ValidityCsv(*map)),
-        outputs->Write("validity.json", sim::ValidityJson(*map)), outputs->Write("validity.md", md),
-        outputs->Write("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
+  const std::string md = studies::ValidityMarkdown(*map);
+  for (auto st : {outputs->Write("validity.csv", studies::ValidityCsv(*map)),
+                  outputs->Write("validity.json", studies::ValidityJson(*map)),
+                  outputs->Write("validity.md", md),
+                  outputs->Write("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

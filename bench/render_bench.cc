@@ -9,9 +9,9 @@
 #include <cstring>
 #include <filesystem>
 
-#include "app/frame_scene.h"
 #include "render/gl_renderer.h"
 #include "render/video.h"
+#include "viz/frame_scene.h"
 
 using namespace qocsim;
 using Clock = std::chrono::steady_clock;
@@ -81,9 +81,9 @@ int main(int argc, char** argv) {
         return 1;
       }
       render::Renderer& gl = **renderer;
-      app::FrameOptions fo;
+      viz::FrameOptions fo;
       fo.overlay = overlay;
-      const app::FrameComposer frames(
+      const viz::FrameComposer frames(
           rec, fo, 1280, 720, [&gl](const std::string& t, int px) { return gl.TextWidth(t, px); });
       auto start = Clock::now();
       for (std::size_t f = 0; f < rec.frames.size(); ++f) gl.Draw(frames.Compose(f));

@@ -17,13 +17,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "batch/sweep.h"
 #include "core/atomic_file.h"
 #include "core/input_file.h"
 #include "core/journal.h"
 #include "core/resources.h"
 #include "sim/experiment.h"
 #include "sim/run_io.h"
-#include "sim/sweep.h"
 
 namespace {
 using namespace qocsim;
@@ -35,10 +35,10 @@ double Seconds(const std::function<void()>& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-sim::SweepSpec Spec(const fs::path& dir, const std::string& text) {
+batch::SweepSpec Spec(const fs::path& dir, const std::string& text) {
   const fs::path p = dir / "spec.yaml";
   std::ofstream(p) << text;
-  auto spec = sim::LoadSweepSpec(p.string());
+  auto spec = batch::LoadSweepSpec(p.string());
   if (!spec.ok()) {
     std::fprintf(stderr, "%s\n", spec.error().What().c_str());
     std::exit(1);
@@ -46,7 +46,7 @@ sim::SweepSpec Spec(const fs::path& dir, const std::string& text) {
   return *spec;
 }
 
-void Direct(const sim::SweepSpec& spec) {
+void Direct(const batch::SweepSpec& spec) {
   for (std::size_t i = 0; i < spec.items(); ++i) {
     auto scene = sim::LoadScene(spec.base, spec.ItemOverrides(i));
     scene->scenario.table.threads = 1;
@@ -63,7 +63,7 @@ struct Bookkeeping {
 };
 
 // The sweep's path for every item, then its merge into `out`.
-Bookkeeping ThroughSweep(const sim::SweepSpec& spec, const fs::path& work) {
+Bookkeeping ThroughSweep(const batch::SweepSpec& spec, const fs::path& work) {
   Bookkeeping b;
   fs::remove_all(work);
   fs::create_directories(work);
@@ -73,7 +73,7 @@ Bookkeeping ThroughSweep(const sim::SweepSpec& spec, const fs::path& work) {
     auto opened = core::Journal::Open(journal_path);
     core::Journal& journal = *opened;
     for (std::size_t i = 0; i < spec.items(); ++i) {
-      const std::string record = *sim::RunSweepItem(spec, i);
+      const std::string record = *batch::RunSweepItem(spec, i);
       b.journal += Seconds([&] {
         if (!journal.Append(record).ok()) std::exit(1);
       });
@@ -84,12 +84,12 @@ Bookkeeping ThroughSweep(const sim::SweepSpec& spec, const fs::path& work) {
   }
   const auto merge_start = std::chrono::steady_clock::now();
   (void)core::ForEachRecord(journal_path, [&](std::string_view r, core::RecordSpan s) {
-    spans[*sim::RecordItem(r)] = s;
+    spans[*batch::RecordItem(r)] = s;
     return core::Status(core::Ok{});
   });
   auto opened = core::OutputDir::Open(work / "results");
   core::OutputDir& out = *opened;
-  const auto st = sim::WriteSweepResults(
+  const auto st = batch::WriteSweepResults(
       spec, [&](std::size_t i) { return core::ReadRecord(journal_path, spans[i]); },
       [&](const std::string& n, const std::string& c, bool append) {
         return append ? out.Append(n, c) : out.Write(n, c);
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   std::printf("what,items,seconds,per_item_ms,ratio_or_rss_mib\n");
   // Items of about 40 ms (the scene as shipped) and of about 10 ms (a shorter run and table).
   for (const char* set : {"", "set: {simulation.horizon: 0.5s, scheduler.table_runs: 40}\n"}) {
-    const sim::SweepSpec runs =
+    const batch::SweepSpec runs =
         Spec(dir, base + set +
                       "axes:\n  - key: controller.kappa\n    values: [0.75, 1.0, 1.25]\n"
                       "seeds: {from: 1, count: 8}\n");
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
     row("sweep_merge", merge, merge / direct);
   }
   for (int points : {100, 1000}) {
-    const sim::SweepSpec table =
+    const batch::SweepSpec table =
         Spec(dir, base + fmt::format("compute: table\naxes:\n  - key: controller.kappa\n    range: "
                                      "{{from: 0.01, to: {}, step: 0.01}}\n",
                                      0.01 * points));

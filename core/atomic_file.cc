@@ -134,7 +134,8 @@ Status CheckOnlyListedFiles(const fs::path& dir, const fs::path& shown, std::str
                                 fs::is_symlink(status) ? "a link to nothing" : "a file"),
                     std::string(flag));
   }
-  struct stat here {}, above {};
+  struct stat here {
+  }, above{};
   if (::stat(dir.c_str(), &here) == 0 && ::stat(dir.parent_path().c_str(), &above) == 0 &&
       here.st_dev != above.st_dev) {
     return BadInput(fmt::format("'{}' is a mount point, which cannot be replaced: give a "
@@ -273,14 +274,15 @@ Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag)
     const std::string why = std::strerror(errno);
     if (fd >= 0) ::close(fd);
     ::unlink(lock_tmp.c_str());
-    return BadInput(fmt::format("cannot stage the output beside it in {}: {}", parent.string(), why),
-                    std::string(flag));
+    return BadInput(
+        fmt::format("cannot stage the output beside it in {}: {}", parent.string(), why),
+        std::string(flag));
   }
   OutputDir out(abs, staging, lock, fd);
   if (!fs::create_directory(staging, ec) || ec) {
-    return BadInput(fmt::format("cannot stage the output beside it in {}: {}", parent.string(),
-                                ec.message()),
-                    std::string(flag));
+    return BadInput(
+        fmt::format("cannot stage the output beside it in {}: {}", parent.string(), ec.message()),
+        std::string(flag));
   }
   // An interrupt removes both (core/cleanup.h), in this order: the lock last.
   RegisterTemporary(staging.string());

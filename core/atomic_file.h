@@ -63,15 +63,15 @@ class OutputDir {
   const std::filesystem::path& staging() const { return staging_; }
 
  private:
-  OutputDir(std::filesystem::path target, std::filesystem::path staging,
-            std::filesystem::path lock, int lock_fd)
+  OutputDir(std::filesystem::path target, std::filesystem::path staging, std::filesystem::path lock,
+            int lock_fd)
       : target_(std::move(target)),
         staging_(std::move(staging)),
         lock_(std::move(lock)),
         lock_fd_(lock_fd) {}
-  void Release();  // removes the staging directory, then the lock
+  void Release();                                  // removes the staging directory, then the lock
   std::filesystem::path target_, staging_, lock_;  // absolute, normalised
-  int lock_fd_ = -1;                                // holds the flock on lock_
+  int lock_fd_ = -1;                               // holds the flock on lock_
 };
 
 }  // namespace qocsim::core

@@ -22,6 +22,12 @@
 
 namespace qocsim::core::fields {
 
+// What a section adds to its keys' names: "uplink." and "downlink." (the measured link's two
+// directions share their field list), nothing for the other sections.
+inline std::string SectionPrefix(const std::string& section) {
+  return section == "uplink" || section == "downlink" ? section + "." : "";
+}
+
 // How a field of type T is read from text and written back (Format(Parse(s)) reads back equal).
 template <typename T>
 struct Kind {

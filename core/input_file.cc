@@ -1,8 +1,5 @@
 #include "core/input_file.h"
 
-#include <charconv>
-#include <cmath>
-
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -10,6 +7,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 
 namespace qocsim::core {
@@ -85,9 +84,9 @@ Result<std::string> ReadYamlFile(const std::string& path, std::uintmax_t max_byt
   if (!text.ok()) return text.error();
   if (const auto bad = FirstInvalidUtf8(*text)) {
     const auto line = 1 + std::count(text->begin(), text->begin() + static_cast<long>(*bad), '\n');
-    return BadInput(fmt::format("the {} is not UTF-8 (byte {} is not part of a character)", what,
-                                *bad),
-                    fmt::format("{}:{}", path, line), WhereKind::kFile);
+    return BadInput(
+        fmt::format("the {} is not UTF-8 (byte {} is not part of a character)", what, *bad),
+        fmt::format("{}:{}", path, line), WhereKind::kFile);
   }
   return text;
 }
@@ -98,8 +97,8 @@ std::optional<std::vector<double>> ParseCsvNumbers(std::string_view line, std::s
   std::size_t start = 0;
   for (;;) {
     const std::size_t comma = line.find(',', start);
-    std::string_view cell = line.substr(start, comma == std::string_view::npos ? line.npos
-                                                                               : comma - start);
+    std::string_view cell =
+        line.substr(start, comma == std::string_view::npos ? line.npos : comma - start);
     while (!cell.empty() && cell.front() == ' ') cell.remove_prefix(1);
     while (!cell.empty() && cell.back() == ' ') cell.remove_suffix(1);
     double v = 0;

@@ -55,9 +55,10 @@ Result<std::string_view> Verified(std::string_view line, const std::filesystem::
     const std::string_view record = line.substr(0, line.size() - kChecksumSize);
     if (line.substr(record.size()) == Checksum(record)) return record;
   }
-  return BadInput("a journal record is damaged (its checksum does not match); it is not used: "
-                  "delete that line to redo its item",
-                  fmt::format("{}:{}", path.string(), where));
+  return BadInput(
+      "a journal record is damaged (its checksum does not match); it is not used: "
+      "delete that line to redo its item",
+      fmt::format("{}:{}", path.string(), where));
 }
 
 }  // namespace

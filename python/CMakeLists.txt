@@ -20,7 +20,7 @@ set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/qocsim)
 pybind11_add_module(qocsim_python MODULE NO_EXTRAS module.cc kwargs.cc)  # no LTO: a quick link
 set_target_properties(qocsim_python PROPERTIES OUTPUT_NAME _qocsim
                                                LIBRARY_OUTPUT_DIRECTORY ${package_dir})
-target_link_libraries(qocsim_python PRIVATE qocsim_app)
+target_link_libraries(qocsim_python PRIVATE qocsim_api)
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qocsim/*.py)
 foreach(source ${package_sources})
   get_filename_component(name ${source} NAME)

@@ -4,20 +4,23 @@
 
 #include <algorithm>
 
-#include "app/cli_util.h"
-
 namespace qocsim::python {
 
+// A keyword argument from its field key: "on_loss.timeout" -> "on_loss_timeout".
 std::string ArgumentName(const std::string& key) {
-  std::string name = app::FlagName(key).substr(2);
-  std::replace(name.begin(), name.end(), '-', '_');
+  std::string name = key;
+  std::replace(name.begin(), name.end(), '.', '_');
   return name;
 }
 
 core::Error AsArgument(core::Error error) {
-  if (error.AtField()) error.where = ArgumentName(error.where);
-  else if (error.kind == core::WhereKind::kFlag && error.where.rfind("--", 0) == 0)
-    error.where = ArgumentName(error.where.substr(2));
+  if (error.AtField()) {
+    error.where = ArgumentName(error.where);
+  } else if (error.kind != core::WhereKind::kFile && error.where.rfind("--", 0) == 0) {
+    std::string name = error.where.substr(2);  // a flag the library named: --ul-symbols
+    std::replace(name.begin(), name.end(), '-', '_');
+    error.where = name;
+  }
   return error;
 }
 

@@ -13,7 +13,6 @@
 #include <utility>
 #include <vector>
 
-#include "app/field_flags.h"
 #include "core/fields.h"
 #include "core/result.h"
 
@@ -44,7 +43,8 @@ class KwargsBinder {
   template <typename F>
   void Section(const char* name, F&& visit) {
     const std::string outer = prefix_;
-    if (const std::string inner = app::SectionPrefix(name); !inner.empty()) prefix_ = inner;
+    if (const std::string inner = core::fields::SectionPrefix(name); !inner.empty())
+      prefix_ = inner;
     visit();
     prefix_ = outer;
   }

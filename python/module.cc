@@ -1,5 +1,5 @@
 // qocsim._qocsim: the library behind the CLI, for Python (the package python/qocsim wraps it).
-// Each function fills the request its command fills (app/requests.h), from keyword arguments
+// Each function fills the request its command fills (api/requests.h), from keyword arguments
 // named as the command's flags, so the validation, the messages and the numbers are the CLI's.
 #include <fmt/format.h>
 #include <pybind11/numpy.h>
@@ -12,19 +12,18 @@
 #include <optional>
 #include <thread>
 
-#include "app/cli_util.h"
-#include "app/requests.h"
+#include "api/requests.h"
 #include "control/qoc_table_io.h"
 #include "core/resources.h"
 #include "python/kwargs.h"
 #include "scheduler/plan_io.h"
-#include "sim/ablation.h"
 #include "sim/experiment.h"
-#include "sim/paper.h"
 #include "sim/recording.h"
 #include "sim/resources.h"
 #include "sim/run_io.h"
 #include "sim/scene.h"
+#include "studies/ablation.h"
+#include "studies/paper.h"
 
 namespace qocsim::python {
 namespace {
@@ -118,7 +117,7 @@ py::dict TableColumns(const control::QocTable& table) {
 
 py::dict Table(std::optional<std::string> scene, std::vector<std::string> overrides, bool force,
                const py::kwargs& kwargs) {
-  app::TableRequest request;
+  api::TableRequest request;
   KwargsBinder binder;
   control::Fields(binder, request.config);
   binder.Apply(kwargs, "table");
@@ -126,7 +125,7 @@ py::dict Table(std::optional<std::string> scene, std::vector<std::string> overri
   request.scene = scene.value_or("");
   request.set = std::move(overrides);
   request.scene_name = "scene", request.set_name = "overrides";
-  auto model = app::CompileTable(request);
+  auto model = api::CompileTable(request);
   if (!model.ok()) Raise(model.error());
   if (auto st = core::CheckResources(sim::EstimateTable(model->config, model->points.size()), force,
                                      "runs");
@@ -149,37 +148,37 @@ py::dict Table(std::optional<std::string> scene, std::vector<std::string> overri
 // ---- dimension, tbs -----------------------------------------------------------------------------
 
 std::string Dimension(std::optional<double> sinr, double target_bler, const py::kwargs& kwargs) {
-  app::DimensionRequest request;
+  api::DimensionRequest request;
   KwargsBinder binder;
-  app::Fields(binder, request);
+  api::Fields(binder, request);
   binder.Apply(kwargs, "dimension");
   request.sinr_db = sinr;
   request.target_bler = target_bler;
-  auto report = app::Dimension(request);
+  auto report = api::Dimension(request);
   if (!report.ok()) Raise(report.error());
-  return app::ToJson(*report).dump(2);
+  return api::ToJson(*report).dump(2);
 }
 
 std::string Tbs(const py::kwargs& kwargs) {
-  app::TbsRequest request;
+  api::TbsRequest request;
   KwargsBinder binder;
-  app::Fields(binder, request);
+  api::Fields(binder, request);
   binder.Apply(kwargs, "tbs");
-  auto report = app::Tbs(request);
+  auto report = api::Tbs(request);
   if (!report.ok()) Raise(report.error());
-  return app::ToJson(*report).dump(2);
+  return api::ToJson(*report).dump(2);
 }
 
 // ---- schedule -----------------------------------------------------------------------------------
 
 py::dict Schedule(int scheme, const py::kwargs& kwargs) {
-  app::ScheduleRequest request;
+  api::ScheduleRequest request;
   request.scheme = scheme;
   KwargsBinder binder;
   sim::Fields(binder, request.config);
   scheduler::Fields(binder, request.solve);
   binder.Apply(kwargs, "schedule");
-  app::ScheduleReport report = WithoutGil([&](Interruptible&) { return app::Schedule(request); });
+  api::ScheduleReport report = WithoutGil([&](Interruptible&) { return api::Schedule(request); });
   const std::size_t n = report.plan.robots.size();
   std::vector<double> d_e2e(n), d_alloc(n), p(n), q(n), ul_prbs(n), dl_prbs(n), e2e(n), alloc(n);
   py::list ul_slots, dl_slots;
@@ -202,7 +201,7 @@ py::dict Schedule(int scheme, const py::kwargs& kwargs) {
   robots["ul_slots"] = ul_slots, robots["dl_slots"] = dl_slots;
   py::dict result;
   result["robots"] = robots;
-  result["json"] = app::PlanJson(report, "qocsim.schedule()");
+  result["json"] = api::PlanJson(report, "qocsim.schedule()");
   return result;
 }
 
@@ -317,39 +316,39 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
 // -----------------------------------------------------------------------------
 
 py::dict Paper(const py::kwargs& kwargs) {
-  sim::PaperConfig config;
-  KwargsBinder binder(app::kPaperKeysSwept);
-  app::Fields(binder, config);
+  studies::PaperConfig config;
+  KwargsBinder binder(api::kPaperKeysSwept);
+  api::Fields(binder, config);
   binder.Apply(kwargs, "paper");
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) Raise(st.error());
-  sim::PaperResults results = WithoutGil(
-      [&](Interruptible& interrupt) { return sim::RunPaper(config, interrupt.Progress()); });
-  const std::vector<sim::Claim> claims = sim::EvaluateClaims(results);
+  studies::PaperResults results = WithoutGil(
+      [&](Interruptible& interrupt) { return studies::RunPaper(config, interrupt.Progress()); });
+  const std::vector<studies::Claim> claims = studies::EvaluateClaims(results);
   py::dict r;
-  r["json"] = sim::PaperCasesJson(results, claims);
-  r["csv"] = sim::PaperCasesCsv(results);
-  r["report"] = sim::PaperReport(results, claims);
+  r["json"] = studies::PaperCasesJson(results, claims);
+  r["csv"] = studies::PaperCasesCsv(results);
+  r["report"] = studies::PaperReport(results, claims);
   return r;
 }
 
 py::dict Ablation(const Scene& scene, int seeds, bool force) {
   auto experiment = sim::CompileExperiment(scene.config, sim::Stage::kModel);
   if (!experiment.ok()) Raise(experiment.error());
-  if (auto st = app::CheckAblation(*experiment, seeds, force, "seeds"); !st.ok()) {
+  if (auto st = api::CheckAblation(*experiment, seeds, force, "seeds"); !st.ok()) {
     Raise(st.error(), false);  // the scene's file:line, or the argument as named
   }
-  sim::AblationResult result =
-      WithoutGil([&](Interruptible& interrupt) -> core::Result<sim::AblationResult> {
+  studies::AblationResult result =
+      WithoutGil([&](Interruptible& interrupt) -> core::Result<studies::AblationResult> {
         if (auto st = sim::CompileTo(*experiment, sim::Stage::kLoop, interrupt.Progress());
             !st.ok()) {
           return st.error();
         }
-        return sim::RunAblation(*experiment, seeds, interrupt.Progress());
+        return studies::RunAblation(*experiment, seeds, interrupt.Progress());
       });
   py::dict r;
-  r["json"] = sim::AblationJson(result);
-  r["csv"] = sim::AblationCsv(result);
-  r["markdown"] = sim::AblationMarkdown(result);
+  r["json"] = studies::AblationJson(result);
+  r["csv"] = studies::AblationCsv(result);
+  r["markdown"] = studies::AblationMarkdown(result);
   return r;
 }
 

@@ -30,11 +30,11 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
   // (quotes, semicolons), and "file:" keeps a name with a colon or a leading dash a plain file.
   const std::string size = fmt::format("{}x{}", width, height), rate = std::to_string(fps);
   const std::string out = "file:" + w.tmp_;
-  std::vector<std::string> args{"ffmpeg",  "-nostdin",  "-loglevel",  "error",    "-y",
-                                "-f",      "rawvideo",  "-pix_fmt",   "rgba",     "-s",
-                                size,      "-r",        rate,         "-i",       "pipe:0",
-                                "-c:v",    "libx264",   "-preset",    "veryfast", "-pix_fmt",
-                                "yuv420p", "-movflags", "+faststart", "-f", "mp4", out};
+  std::vector<std::string> args{
+      "ffmpeg",    "-nostdin",   "-loglevel", "error",   "-y",       "-f",       "rawvideo",
+      "-pix_fmt",  "rgba",       "-s",        size,      "-r",       rate,       "-i",
+      "pipe:0",    "-c:v",       "libx264",   "-preset", "veryfast", "-pix_fmt", "yuv420p",
+      "-movflags", "+faststart", "-f",        "mp4",     out};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

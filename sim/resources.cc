@@ -5,20 +5,23 @@
 #include <algorithm>
 
 #include "network/slot_grid.h"
-#include "sim/ablation.h"
 
 namespace qocsim::sim {
 namespace {
 
 // Costs per unit of work, measured on the reference machine (docs/performance.md), rounded up.
 constexpr double kLoopSecondsPerRobotPeriod = 250e-9;  // ideal robots, the period's stages
-double BodySecondsPerStep(RobotModel m) {  // one body, one physics step
+double BodySecondsPerStep(RobotModel m) {              // one body, one physics step
   switch (m) {
     case RobotModel::kIdeal:
-    case RobotModel::kLimited: return 0;
-    case RobotModel::kRigid: return 1.5e-6;
-    case RobotModel::kTyre: return 1.5e-6;
-    case RobotModel::kWheeled: return 7e-6;
+    case RobotModel::kLimited:
+      return 0;
+    case RobotModel::kRigid:
+      return 1.5e-6;
+    case RobotModel::kTyre:
+      return 1.5e-6;
+    case RobotModel::kWheeled:
+      return 7e-6;
   }
   return 7e-6;
 }
@@ -37,41 +40,45 @@ constexpr double kHeldRunBytesPerRobot = 500;
 // A recorded frame per robot: the pose, point and flags, and its trajectory.csv and
 // recording.json text (measured: 30 and 60 fps against 1 fps, 379 B).
 constexpr double kFrameBytesPerRobot = 400;
-constexpr double kRenderSecondsPerPixel = 250e-9;  // OSMesa, software
+constexpr double kRenderSecondsPerPixel = 250e-9;     // OSMesa, software
 constexpr double kStabilitySecondsPerRadius = 25e-6;  // one mean-square radius, decomposed
-// One slot plan of 80 robots (CBC, scheme 1; measured 5-20 ms), and the mean over the paper's
-// 48 cases, where schemes 2-4 and the d2 law take longer (measured 7.2 s for the 48 at 10 runs).
-constexpr double kPlanSolveSeconds = 20e-3, kPaperCaseSeconds = 0.13;
+// One slot plan of 80 robots (CBC, scheme 1; measured 5-20 ms).
+constexpr double kPlanSolveSeconds = 20e-3;
 
-// The grid curve behind a plan: a point per (d_e2e, d_alloc) pair, at most slots^2 / 2.
+double Periods(core::TimeNs horizon_ns, core::TimeNs period_ns) {
+  return static_cast<double>(horizon_ns) /
+             static_cast<double>(std::max<core::TimeNs>(1, period_ns)) +
+         1;
+}
+
+}  // namespace
+
 std::size_t GridPoints(core::TimeNs period_ns, int mu) {
   const double slots = static_cast<double>(period_ns) /
                        static_cast<double>(network::SlotLengthNs(std::clamp(mu, 0, 6)));
   return static_cast<std::size_t>(std::clamp(slots * (slots + 1) / 2, 1.0, 1e9));
 }
 
-double Periods(core::TimeNs horizon_ns, core::TimeNs period_ns) {
-  return static_cast<double>(horizon_ns) / static_cast<double>(std::max<core::TimeNs>(1, period_ns)) + 1;
+double SampledRunSeconds(int robots, double periods, double runs) {
+  return runs * robots * periods * kTableSecondsPerRobotPeriod;
 }
 
-}  // namespace
-
-core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel model,
-                                       std::size_t runs, core::TimeNs frame_interval_ns,
-                                       std::size_t held) {
+core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel model, std::size_t runs,
+                                       core::TimeNs frame_interval_ns, std::size_t held) {
   const double n = scene.robots_count(), horizon = static_cast<double>(scene.horizon_ns());
   const double periods = Periods(scene.horizon_ns(), scene.period_ns());
-  const double steps = horizon / static_cast<double>(std::max<core::TimeNs>(1, scene.physics_dt_ns));
+  const double steps =
+      horizon / static_cast<double>(std::max<core::TimeNs>(1, scene.physics_dt_ns));
   const double frames =
       frame_interval_ns > 0 ? horizon / static_cast<double>(frame_interval_ns) + 1 : 0;
   core::WorkEstimate e;
-  const double per_run = n * periods * kLoopSecondsPerRobotPeriod + n * steps * BodySecondsPerStep(model);
+  const double per_run =
+      n * periods * kLoopSecondsPerRobotPeriod + n * steps * BodySecondsPerStep(model);
   e.seconds = static_cast<double>(runs) * per_run;
   const double extra = static_cast<double>(std::max<std::size_t>(held, 1) - 1);
   e.bytes = kBaseResidentBytes +
             n * periods * (kFirstRunBytesPerRobotPeriod + extra * kHeldRunBytesPerRobotPeriod) +
-            extra * n * kHeldRunBytesPerRobot +
-            n * frames * kFrameBytesPerRobot;
+            extra * n * kHeldRunBytesPerRobot + n * frames * kFrameBytesPerRobot;
   e.what = fmt::format("{} robots x {:.3g} periods x {} run(s){}", scene.robots_count(), periods,
                        runs, frames > 0 ? fmt::format(" and {:.3g} frames", frames) : "");
   e.field = "simulation.horizon";
@@ -85,9 +92,9 @@ core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, std::size_t run
 
 core::WorkEstimate EstimateCompile(const SceneConfig& scene) {
   const bool measured = scene.scenario.PerPacketDelays();
-  core::WorkEstimate e = EstimateTable(
-      scene.scenario.table,
-      measured ? 1 : GridPoints(scene.period_ns(), scene.scenario.cell.grid.mu));
+  core::WorkEstimate e =
+      EstimateTable(scene.scenario.table,
+                    measured ? 1 : GridPoints(scene.period_ns(), scene.scenario.cell.grid.mu));
   if (!measured) e.seconds += kPlanSolveSeconds;
   return e;
 }
@@ -108,8 +115,8 @@ core::WorkEstimate EstimateTable(const control::QocTableConfig& c, std::size_t p
   // Per sampled run: AUC, energy, flags; per point: its row; the dense moments: a few 2N x 2N.
   e.bytes = kBaseResidentBytes + (sampled ? p * c.runs * 3 * 8 : 0) + p * 1024 +
             (exact && dense ? 8 * 4 * n * n * 8 : 0);
-  e.what = sampled ? fmt::format("{} points x {} runs x {} robots x {:.3g} periods", points,
-                                 c.runs, c.consensus.robots, periods)
+  e.what = sampled ? fmt::format("{} points x {} runs x {} robots x {:.3g} periods", points, c.runs,
+                                 c.consensus.robots, periods)
                    : fmt::format("{} exact points x {:.3g} periods{}", points, periods,
                                  dense ? fmt::format(" x {} robots cubed (dense graph)", n) : "");
   e.field = sampled ? "--runs" : dense ? "--robots" : "the table's points";
@@ -126,54 +133,10 @@ core::WorkEstimate EstimateRender(std::size_t frames, int robots, int width, int
   return e;
 }
 
-core::WorkEstimate EstimateAblation(const SceneConfig& scene, int seeds) {
-  const std::size_t runs = 2 * static_cast<std::size_t>(std::max(seeds, 0));
-  const std::size_t levels = AblationLevels().size();
-  core::WorkEstimate e;
-  for (const AblationLevel& level : AblationLevels()) {
-    e.seconds += EstimateClosedLoops(scene, level.model, runs, 0).seconds;
-  }
-  // Every run's result is held until the levels' statistics are taken.
-  e.bytes = EstimateClosedLoops(scene, RobotModel::kIdeal, 1, 0, levels * runs).bytes;
-  e.what = fmt::format("{} levels x {} seeds x 2 (perfect network) runs of {} robots", levels,
-                       seeds, scene.robots_count());
-  e.field = "--seeds";
-  return e;
-}
-
-core::WorkEstimate EstimateValidity(const SceneConfig& scene, RobotModel physical,
-                                    const ValidityConfig& c) {
-  const std::size_t cells = c.gains.size() * c.spreads.size();
-  const std::size_t per_kind = cells * 2 * static_cast<std::size_t>(std::max(c.seeds, 0));
-  core::WorkEstimate e;
-  e.seconds = EstimateClosedLoops(scene, RobotModel::kIdeal, per_kind, 0).seconds +
-              EstimateClosedLoops(scene, physical, per_kind, 0).seconds;
-  e.bytes = EstimateClosedLoops(scene, RobotModel::kIdeal, 1, 0, 2 * per_kind).bytes;
-  e.what = fmt::format("{} cells x {} seeds x 4 runs of {} robots", cells, c.seeds,
-                       scene.robots_count());
-  e.field = "--gains, --spreads or --seeds";
-  return e;
-}
-
-core::WorkEstimate EstimatePaper(const PaperConfig& c) {
-  const control::QocTableConfig& t = c.base.table;
-  const double tables = static_cast<double>(c.sigmas.size() * c.rules.size() * c.patterns.size());
-  const double cases = 4 * tables;
-  const std::size_t grid_points = GridPoints(t.consensus.period_ns, c.base.cell.grid.mu);
-  const core::WorkEstimate table = EstimateTable(t, grid_points);
-  const double n = t.consensus.robots, periods = Periods(t.consensus.horizon_ns, t.consensus.period_ns);
-  core::WorkEstimate e;
-  e.seconds = tables * table.seconds +
-              cases * (kPaperCaseSeconds + c.sim_runs * n * periods * kTableSecondsPerRobotPeriod);
-  e.bytes = table.bytes + static_cast<double>(c.sim_runs) * n * 8 * 4;
-  e.what = fmt::format("{:.0f} tables of {} points and {:.0f} cases x {} runs of {} robots",
-                       tables, grid_points, cases, c.sim_runs, t.consensus.robots);
-  e.field = "--runs";
-  return e;
-}
-
 core::WorkEstimate EstimateStability(const control::StabilityConfig& c) {
-  const double delays = static_cast<double>(c.period_ns) / static_cast<double>(network::SlotLengthNs(std::clamp(c.mu, 0, 6))) + 1;
+  const double delays = static_cast<double>(c.period_ns) /
+                            static_cast<double>(network::SlotLengthNs(std::clamp(c.mu, 0, 6))) +
+                        1;
   core::WorkEstimate e;
   e.seconds = static_cast<double>(c.gains.size()) * delays * 52 * kStabilitySecondsPerRadius;
   e.bytes = kBaseResidentBytes + static_cast<double>(c.gains.size()) * delays * 64;

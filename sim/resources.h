@@ -3,7 +3,8 @@
 // (core/resources.h). Every command that can be asked for unbounded work has its estimate here:
 // closed loops (run, compare, ablation, validity), QoC tables (complete graph: the reduced
 // recursion or Monte-Carlo; other graphs: the dense recursion, N^3 per period), the paper's
-// evaluation, the stability map and a sweep's items. The costs per unit are measured on the
+// evaluation, the stability map and a sweep's items; the studies' own (ablation, validity,
+// paper) beside each study, from these. The costs per unit are measured on the
 // reference machine (docs/performance.md, "Resource estimates"); a test runs the shipped scenes
 // and commands at a few sizes and checks the measured peak RSS against these.
 #include <cstddef>
@@ -11,9 +12,7 @@
 #include "control/qoc_table.h"
 #include "control/stability.h"
 #include "core/resources.h"
-#include "sim/paper.h"
 #include "sim/scene.h"
-#include "sim/validity.h"
 
 namespace qocsim::sim {
 
@@ -23,9 +22,8 @@ inline constexpr double kBaseResidentBytes = 80.0 * 1024 * 1024;
 // `runs` closed loops of the scene with `model` (a run and its perfect-network twin: 2), the
 // first recording frames every `frame_interval_ns` (0: none); `held` runs keep their curves
 // until the end (a study's statistics), the rest are dropped as they finish.
-core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel model,
-                                       std::size_t runs, core::TimeNs frame_interval_ns,
-                                       std::size_t held = 0);
+core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel model, std::size_t runs,
+                                       core::TimeNs frame_interval_ns, std::size_t held = 0);
 // The same with the scene's own model, every run held (run, compare).
 core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, std::size_t runs,
                                        core::TimeNs frame_interval_ns);
@@ -36,13 +34,10 @@ core::WorkEstimate EstimateCompile(const SceneConfig& scene);
 core::WorkEstimate EstimateTable(const control::QocTableConfig& config, std::size_t points);
 // Drawing `frames` frames of `robots` AGVs at width x height.
 core::WorkEstimate EstimateRender(std::size_t frames, int robots, int width, int height);
-// qocsim ablation: every effect level, `seeds` seeds, each with its perfect-network twin.
-core::WorkEstimate EstimateAblation(const SceneConfig& scene, int seeds);
-// qocsim validity: every (gain, spread) cell, its seeds, ideal and physical, each with its twin.
-core::WorkEstimate EstimateValidity(const SceneConfig& scene, RobotModel physical,
-                                    const ValidityConfig& config);
-// qocsim paper: a table per (rule, law, pattern), then per scheme a plan and its runs.
-core::WorkEstimate EstimatePaper(const PaperConfig& config);
+// `runs` Monte-Carlo kernel runs (the plan evaluation's, 8 lanes) of `robots` over `periods`.
+double SampledRunSeconds(int robots, double periods, double runs);
+// Points of the grid curve behind a plan: one per (d_e2e, d_alloc) pair, at most slots^2 / 2.
+std::size_t GridPoints(core::TimeNs period_ns, int mu);
 // qocsim stability: a bisection per (gain, delay).
 core::WorkEstimate EstimateStability(const control::StabilityConfig& config);
 

@@ -384,14 +384,15 @@ TEST(Cli, TwoConcurrentRunsOntoOneVideoPublishAWholeFile) {
   EXPECT_EQ(ReadFile(dir / "a.rc"), "0\n");
   EXPECT_EQ(ReadFile(dir / "b.rc"), "0\n");
   FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=nb_read_frames -of csv=p=0 " + video.string() + " 2>&1")
+                      "stream=nb_read_frames -of csv=p=0 " +
+                      video.string() + " 2>&1")
                          .c_str(),
                      "r");
   std::array<char, 256> buf{};
   std::string probe;
   while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
   pclose(pipe);
-  EXPECT_EQ(probe, "21\n");  // 1 s at 20 fps, whole
+  EXPECT_EQ(probe, "21\n");                            // 1 s at 20 fps, whole
   for (const auto& e : fs::directory_iterator(dir)) {  // no temporary left behind
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
   }

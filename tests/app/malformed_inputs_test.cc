@@ -21,7 +21,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-constexpr const char* kFifo = "<fifo>";  // a file content that makes the file a FIFO
+constexpr const char* kFifo = "<fifo>";          // a file content that makes the file a FIFO
 constexpr const char* kDangling = "<dangling>";  // ... a link to nothing
 
 struct BadInput {
@@ -167,7 +167,8 @@ void AddSweepCases(std::vector<BadInput>& cases) {
   const std::string axis = "axes:\n  - key: controller.kappa\n    values: [1, 2]\n";
   spec("not_yaml", "base: [\n", "{dir}/spec.yaml:");
   spec("no_base", axis, "base: missing");
-  spec("work_above_max_core_hours", "base: scene.yaml\n" + axis + "seeds: {from: 1, count: 10000000}\n",
+  spec("work_above_max_core_hours",
+       "base: scene.yaml\n" + axis + "seeds: {from: 1, count: 10000000}\n",
        "above max_core_hours 12: pass --yes");
   spec("max_core_hours_zero", "base: scene.yaml\n" + axis + "max_core_hours: 0\n",
        "max_core_hours: must be a number of hours > 0");
@@ -597,7 +598,9 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    {},
                    "h_zero.csv: cannot open"});
   // Invalid UTF-8 in a path, a label or a scene: refused before any work.
-  cases.push_back({"out_not_utf8", "table --curve deterministic --out \"{dir}/$(printf '\\377')\"", {},
+  cases.push_back({"out_not_utf8",
+                   "table --curve deterministic --out \"{dir}/$(printf '\\377')\"",
+                   {},
                    "not UTF-8"});
   cases.push_back({"scenefile_not_utf8",
                    "validate {dir}/scene.yaml",
@@ -608,8 +611,8 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    "table --curve deterministic --out {dir}/link",
                    {{"link", kDangling}},
                    "link to nothing"});
-  cases.push_back({"out_is_a_mount_point", "table --curve deterministic --out /proc", {},
-                   "mount point"});
+  cases.push_back(
+      {"out_is_a_mount_point", "table --curve deterministic --out /proc", {}, "mount point"});
   cases.push_back({"out_holds_a_user_file",
                    "table --curve deterministic --out {dir}/earlier",
                    {{"earlier/.qocsim-output", "# qocsim\ntable.csv\n"},

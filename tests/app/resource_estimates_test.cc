@@ -16,6 +16,9 @@
 #include "control/qoc_table.h"
 #include "sim/resources.h"
 #include "sim/scene.h"
+#include "studies/ablation.h"
+#include "studies/paper.h"
+#include "studies/validity.h"
 
 namespace qocsim {
 namespace {
@@ -69,9 +72,10 @@ void Expect(const std::string& what, const core::WorkEstimate& estimate,
   const Measured m = Run(all);
   ASSERT_EQ(m.code, 0) << what;
   const double memory = m.rss_bytes / estimate.bytes, time = m.seconds / estimate.seconds;
-  std::printf("%-44s RSS %7.1f MiB, estimate %7.1f MiB (x%.2f); %6.2f s, estimate %6.2f s (x%.2f)\n",
-              what.c_str(), m.rss_bytes / 1048576, estimate.bytes / 1048576, memory, m.seconds,
-              estimate.seconds, time);
+  std::printf(
+      "%-44s RSS %7.1f MiB, estimate %7.1f MiB (x%.2f); %6.2f s, estimate %6.2f s (x%.2f)\n",
+      what.c_str(), m.rss_bytes / 1048576, estimate.bytes / 1048576, memory, m.seconds,
+      estimate.seconds, time);
   EXPECT_LE(memory, 1.5) << what;
   EXPECT_GE(memory, 1 / 1.5) << what;
   fs::remove_all(out);
@@ -107,7 +111,7 @@ TEST(ResourceEstimates, StudiesAndTablesAreWithinOneAndAHalfTimesOfTheirMemory) 
     const sim::SceneConfig s = Load("paper_d1", set);
     for (int seeds : {2, 4}) {
       Expect(fmt::format("ablation paper_d1 2s --seeds {}", seeds),
-             sim::EstimateAblation(s, seeds),
+             studies::EstimateAblation(s, seeds),
              {"ablation", Scene("paper_d1"), "--set", set[0], "--seeds", std::to_string(seeds)});
     }
   }
@@ -126,17 +130,17 @@ TEST(ResourceEstimates, StudiesAndTablesAreWithinOneAndAHalfTimesOfTheirMemory) 
     Expect("stability", sim::EstimateStability(c), {"stability"});
   }
   {
-    sim::PaperConfig c;
+    studies::PaperConfig c;
     c.sim_runs = 10;
-    Expect("paper --runs 10", sim::EstimatePaper(c), {"paper", "--runs", "10"});
+    Expect("paper --runs 10", studies::EstimatePaper(c), {"paper", "--runs", "10"});
   }
   {
     const std::vector<std::string> set{"simulation.horizon=2s"};
     const sim::SceneConfig s = Load("formation_keeping_80_wheeled", set);
-    sim::ValidityConfig c;
+    studies::ValidityConfig c;
     c.gains = {0.4};
     c.spreads = {1};
-    Expect("validity formation_keeping 2s, 1 cell", sim::EstimateValidity(s, s.robots.model, c),
+    Expect("validity formation_keeping 2s, 1 cell", studies::EstimateValidity(s, s.robots.model, c),
            {"validity", Scene("formation_keeping_80_wheeled"), "--set", set[0], "--gains", "0.4",
             "--spreads", "1"});
   }

@@ -196,10 +196,10 @@ TEST(OutputDir, TheNextRunRepairsAPublishCutBetweenItsTwoRenames) {
     ASSERT_TRUE(first->Publish().ok());
   }
   const std::string id = ".run.staging.77.0badf00d";
-  fs::rename(run, parent / (id + ".old"));         // the first rename happened
-  fs::create_directories(parent / id);             // the new output, complete but not in place
+  fs::rename(run, parent / (id + ".old"));  // the first rename happened
+  fs::create_directories(parent / id);      // the new output, complete but not in place
   std::ofstream(parent / id / "a.txt") << "newer";
-  std::ofstream(parent / (id + ".lock")) << "";    // its owner killed: nobody holds the lock
+  std::ofstream(parent / (id + ".lock")) << "";  // its owner killed: nobody holds the lock
   auto out = OutputDir::Open(run);
   ASSERT_TRUE(out.ok()) << out.error().What();
   EXPECT_EQ(Read(run / "a.txt"), "earlier");

@@ -79,10 +79,11 @@ TEST(Journal, ADamagedRecordIsReportedWithItsLineAndNeverRead) {
     t.replace(t.find(from), from.size(), to);
     std::ofstream(path, std::ios::trunc) << t;
   };
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"0.25", "0.35"},
-                                 {",\"auc\":0.25", ""}}) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"0.25", "0.35"}, {",\"auc\":0.25", ""}}) {
     damage(from, to);
-    const Status st = ForEachRecord(path, [](std::string_view, RecordSpan) { return Status(Ok{}); });
+    const Status st =
+        ForEachRecord(path, [](std::string_view, RecordSpan) { return Status(Ok{}); });
     ASSERT_FALSE(st.ok()) << from;
     EXPECT_EQ(st.error().where, path.string() + ":2");
     EXPECT_NE(st.error().message.find("checksum"), std::string::npos);

@@ -1,0 +1,805 @@
+#include "batch/sweep.h"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <boost/uuid/name_generator_sha1.hpp>
+#include <boost/uuid/uuid_io.hpp>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "control/monte_carlo.h"
+#include "control/qoc_table_io.h"
+#include "core/input_file.h"
+#include "scheduler/plan_io.h"
+#include "sim/experiment.h"
+#include "sim/resources.h"
+#include "sim/run_io.h"
+#include "sim/scene.h"
+
+namespace qocsim::batch {
+namespace {
+
+using core::BadInput;
+using nlohmann::ordered_json;
+
+constexpr const char* kSeedKey = "simulation.seed";
+
+std::string At(const std::string& path, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  return m.is_null() ? path : fmt::format("{}:{}", path, m.line + 1);
+}
+
+const std::set<std::string>& SceneKeySet() {
+  static const std::set<std::string> keys = [] {
+    std::set<std::string> k;
+    std::istringstream lines(sim::SceneKeys());
+    for (std::string line; std::getline(lines, line);) k.insert(line.substr(0, line.find('\t')));
+    return k;
+  }();
+  return keys;
+}
+
+// One parser pass over a spec: each error names the key and its line.
+class SpecParser {
+ public:
+  SpecParser(const std::string& path) : path_(path) {}
+
+  core::Status Parse(const YAML::Node& root, SweepSpec& s) {
+    if (!root.IsMap()) return BadInput("a sweep spec is a mapping (base, axes, ...)", path_);
+    static const std::set<std::string> known = {
+        "base",    "set",     "compute",   "axes",       "seeds",
+        "metrics", "outputs", "reference", "max_points", "max_core_hours"};
+    for (const auto& kv : root) {
+      const std::string key = kv.first.Scalar();
+      if (!known.count(key)) {
+        return BadInput(fmt::format("{}: unknown key (known: base, set, compute, axes, seeds, "
+                                    "metrics, outputs, reference, max_points, max_core_hours)",
+                                    key),
+                        At(path_, kv.first));
+      }
+    }
+    const YAML::Node base = root["base"];
+    if (!base) return BadInput("base: missing: the scene file every point starts from", path_);
+    if (!base.IsScalar() || base.Scalar().empty()) {
+      return BadInput("base: must be a scene file name", At(path_, base));
+    }
+    s.base = base.Scalar();
+    if (const YAML::Node c = root["compute"]) {
+      if (c.IsScalar() && c.Scalar() == "run") {
+        s.compute = SweepCompute::kRun;
+      } else if (c.IsScalar() && c.Scalar() == "table") {
+        s.compute = SweepCompute::kTable;
+      } else if (c.IsScalar() && c.Scalar() == "plan") {
+        s.compute = SweepCompute::kPlan;
+      } else {
+        return BadInput(
+            "compute: must be run (a closed loop per seed), table (the scene's QoC table) or plan "
+            "(its slot plan)",
+            At(path_, c));
+      }
+    }
+    std::set<std::string> used;
+    if (const YAML::Node set = root["set"]) {
+      if (!set.IsMap())
+        return BadInput("set: must be a mapping of scene keys to values", At(path_, set));
+      for (const auto& kv : set) {
+        const std::string key = kv.first.Scalar();
+        QOCSIM_TRY(CheckKey(key, "set." + key, kv.first, used));
+        if (!kv.second.IsScalar()) {
+          return BadInput(fmt::format("set.{}: must be a single value", key), At(path_, kv.second));
+        }
+        s.set.emplace_back(key, kv.second.Scalar());
+      }
+    }
+    const YAML::Node axes = root["axes"];
+    if (!axes) return BadInput("axes: missing: give at least one axis (key and values)", path_);
+    if (!axes.IsSequence() || axes.size() == 0) {
+      return BadInput("axes: must be a non-empty list of axes", At(path_, axes));
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      SweepAxis axis;
+      QOCSIM_TRY(ParseAxis(axes[a], fmt::format("axes[{}]", a), used, axis));
+      s.axes.push_back(std::move(axis));
+    }
+    if (const YAML::Node seeds = root["seeds"]) {
+      if (s.compute != SweepCompute::kRun) {
+        return BadInput(
+            "seeds: a table or a plan is one item per point (a table's runs are "
+            "scheduler.table_runs); sweep simulation.seed as an axis instead",
+            At(path_, seeds));
+      }
+      if (used.count(kSeedKey)) {
+        return BadInput("seeds: simulation.seed is already an axis or set", At(path_, seeds));
+      }
+      QOCSIM_TRY(ParseSeeds(seeds, s.seeds));
+    }
+    s.metrics = {"fleet_auc",     "qoc_mean",  "settling_time_mean_s", "uplink_lost", "late",
+                 "downlink_lost", "collisions"};
+    if (const YAML::Node m = root["metrics"]) {
+      if (!m.IsSequence() || m.size() == 0) {
+        return BadInput("metrics: must be a non-empty list of fleet metric names", At(path_, m));
+      }
+      s.metrics.clear();
+      for (const auto& name : m) {
+        const auto& names = SweepMetricNames();
+        if (!name.IsScalar() ||
+            std::find(names.begin(), names.end(), name.Scalar()) == names.end()) {
+          return BadInput(
+              fmt::format("metrics: '{}' is not a fleet metric (one of: {})",
+                          name.IsScalar() ? name.Scalar() : "?", fmt::join(names, ", ")),
+              At(path_, name));
+        }
+        s.metrics.push_back(name.Scalar());
+      }
+    }
+    if (const YAML::Node o = root["outputs"]) {
+      if (!o.IsSequence()) return BadInput("outputs: must be a list", At(path_, o));
+      for (const auto& name : o) {
+        const std::string v = name.IsScalar() ? name.Scalar() : "?";
+        if (v == "curves" && s.compute == SweepCompute::kRun) {
+          s.curves = true;
+        } else if (v != "metrics" && v != "table" && v != "plan") {
+          return BadInput(
+              fmt::format("outputs: '{}' is not an output (metrics and curves for compute run; a "
+                          "table or a plan is always written)",
+                          v),
+              At(path_, name));
+        }
+      }
+    }
+    if (const YAML::Node r = root["reference"]) {
+      if (!r.IsScalar() || (r.Scalar() != "true" && r.Scalar() != "false")) {
+        return BadInput("reference: must be true or false", At(path_, r));
+      }
+      s.reference = r.Scalar() == "true";
+      if (s.reference && s.compute != SweepCompute::kRun) {
+        return BadInput("reference: a perfect-network twin is a closed-loop run's (compute: run)",
+                        At(path_, r));
+      }
+    }
+    if (const YAML::Node mp = root["max_points"]) {
+      std::size_t v = 0;
+      if (!mp.IsScalar() || !ParseCount(mp.Scalar(), v) || v == 0) {
+        return BadInput("max_points: must be a whole number >= 1", At(path_, mp));
+      }
+      s.max_points = v;
+    }
+    if (const YAML::Node mh = root["max_core_hours"]) {
+      auto v = mh.IsScalar() ? core::fields::ParseReal(mh.Scalar()) : core::Result<double>(0.0);
+      if (!v.ok() || !(*v > 0) || !std::isfinite(*v)) {
+        return BadInput("max_core_hours: must be a number of hours > 0", At(path_, mh));
+      }
+      s.max_core_hours = *v;
+    }
+    return core::Ok{};
+  }
+
+ private:
+  static bool ParseCount(const std::string& text, std::size_t& v) {
+    const auto* end = text.data() + text.size();
+    const auto r = std::from_chars(text.data(), end, v);
+    return r.ec == std::errc() && r.ptr == end;
+  }
+
+  core::Status CheckKey(const std::string& key, const std::string& field, const YAML::Node& node,
+                        std::set<std::string>& used) {
+    if (!SceneKeySet().count(key)) {
+      return BadInput(
+          fmt::format("{}: '{}' is not a scene key (docs/scenes.md lists them)", field, key),
+          At(path_, node));
+    }
+    if (!used.insert(key).second) {
+      return BadInput(fmt::format("{}: '{}' is given twice (in set or another axis)", field, key),
+                      At(path_, node));
+    }
+    return core::Ok{};
+  }
+
+  core::Status ParseValues(const YAML::Node& node, const std::string& field,
+                           std::vector<std::string>& values, std::vector<std::string>& where) {
+    if (const YAML::Node list = node["values"]) {
+      if (node["range"]) {
+        return BadInput(fmt::format("{}: give values or range, not both", field), At(path_, list));
+      }
+      if (!list.IsSequence() || list.size() == 0) {
+        return BadInput(fmt::format("{}.values: must be a non-empty list", field), At(path_, list));
+      }
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        if (!list[i].IsScalar()) {
+          return BadInput(fmt::format("{}.values[{}]: must be a single value", field, i),
+                          At(path_, list[i]));
+        }
+        values.push_back(list[i].Scalar());
+        where.push_back(At(path_, list[i]));
+      }
+      return core::Ok{};
+    }
+    const YAML::Node range = node["range"];
+    if (!range)
+      return BadInput(fmt::format("{}: needs values (a list) or range", field), At(path_, node));
+    if (!range.IsMap()) {
+      return BadInput(fmt::format("{}.range: must be {{from, to, step[, unit]}}", field),
+                      At(path_, range));
+    }
+    double v[3];
+    const char* names[3] = {"from", "to", "step"};
+    for (int k = 0; k < 3; ++k) {
+      const YAML::Node n = range[names[k]];
+      if (!n || !n.IsScalar()) {
+        return BadInput(fmt::format("{}.range.{}: missing", field, names[k]), At(path_, range));
+      }
+      const std::string& t = n.Scalar();
+      const auto r = std::from_chars(t.data(), t.data() + t.size(), v[k]);
+      if (r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v[k])) {
+        return BadInput(fmt::format("{}.range.{}: '{}' is not a number", field, names[k], t),
+                        At(path_, n));
+      }
+    }
+    for (const auto& kv : range) {
+      const std::string k = kv.first.Scalar();
+      if (k != "from" && k != "to" && k != "step" && k != "unit") {
+        return BadInput(fmt::format("{}.range: unknown key '{}' (from, to, step, unit)", field, k),
+                        At(path_, kv.first));
+      }
+    }
+    const std::string unit = range["unit"] ? range["unit"].Scalar() : "";
+    if (!(v[2] > 0)) {
+      return BadInput(fmt::format("{}.range.step: must be > 0", field), At(path_, range["step"]));
+    }
+    if (v[1] < v[0]) {
+      return BadInput(fmt::format("{}.range: to ({}) is below from ({})", field, v[1], v[0]),
+                      At(path_, range["to"]));
+    }
+    const double count = std::floor((v[1] - v[0]) / v[2] * (1 + 1e-12) + 1e-9) + 1;
+    if (count > 1e7) {
+      return BadInput(fmt::format("{}.range: {:.3g} values", field, count), At(path_, range));
+    }
+    for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
+      values.push_back(fmt::format("{:.12g}{}", v[0] + static_cast<double>(i) * v[2], unit));
+      where.push_back(At(path_, range));
+    }
+    return core::Ok{};
+  }
+
+  core::Status ParseAxis(const YAML::Node& node, const std::string& field,
+                         std::set<std::string>& used, SweepAxis& axis) {
+    axis.where = At(path_, node);
+    if (!node.IsMap()) {
+      return BadInput(
+          fmt::format("{}: an axis is {{key, values}}, {{key, range}} or {{zip: [...]}}", field),
+          axis.where);
+    }
+    std::vector<std::pair<YAML::Node, std::string>> parts;  // (node, its field name)
+    if (const YAML::Node zip = node["zip"]) {
+      if (node.size() != 1) {
+        return BadInput(fmt::format("{}: a zip axis holds only zip", field), axis.where);
+      }
+      if (!zip.IsSequence() || zip.size() < 2) {
+        return BadInput(fmt::format("{}.zip: must list at least two axes", field), At(path_, zip));
+      }
+      for (std::size_t z = 0; z < zip.size(); ++z) {
+        parts.emplace_back(zip[z], fmt::format("{}.zip[{}]", field, z));
+      }
+    } else {
+      parts.emplace_back(node, field);
+    }
+    std::vector<std::vector<std::string>> columns, wheres;
+    for (const auto& [part, name] : parts) {
+      if (!part.IsMap()) {
+        return BadInput(fmt::format("{}: must be {{key, values}} or {{key, range}}", name),
+                        At(path_, part));
+      }
+      for (const auto& kv : part) {
+        const std::string k = kv.first.Scalar();
+        if (k != "key" && k != "values" && k != "range") {
+          return BadInput(fmt::format("{}: unknown key '{}' (key, values, range, zip)", name, k),
+                          At(path_, kv.first));
+        }
+      }
+      const YAML::Node key = part["key"];
+      if (!key || !key.IsScalar()) {
+        return BadInput(fmt::format("{}.key: missing: the scene key to vary", name),
+                        At(path_, part));
+      }
+      QOCSIM_TRY(CheckKey(key.Scalar(), name + ".key", key, used));
+      axis.keys.push_back(key.Scalar());
+      columns.emplace_back();
+      wheres.emplace_back();
+      QOCSIM_TRY(ParseValues(part, name, columns.back(), wheres.back()));
+      if (columns.back().size() != columns.front().size()) {
+        return BadInput(fmt::format("{}: {} values, but the zip's first axis has {}: zipped axes "
+                                    "advance together",
+                                    name, columns.back().size(), columns.front().size()),
+                        At(path_, part));
+      }
+    }
+    for (std::size_t i = 0; i < columns.front().size(); ++i) {
+      std::vector<std::string> row;
+      std::string where = wheres.front()[i];
+      for (const auto& c : columns) row.push_back(c[i]);
+      axis.values.push_back(std::move(row));
+      axis.value_where.push_back(where);
+    }
+    return core::Ok{};
+  }
+
+  core::Status ParseSeeds(const YAML::Node& node, std::vector<std::uint64_t>& seeds) {
+    auto whole = [&](const YAML::Node& n, const std::string& field) -> core::Result<std::uint64_t> {
+      std::uint64_t v = 0;
+      const std::string t = n.IsScalar() ? n.Scalar() : "";
+      const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+      if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size()) {
+        return BadInput(fmt::format("{}: '{}' is not a whole number >= 0", field, t), At(path_, n));
+      }
+      return v;
+    };
+    if (node.IsSequence()) {
+      if (node.size() == 0) return BadInput("seeds: must not be empty", At(path_, node));
+      std::set<std::uint64_t> seen;
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        auto v = whole(node[i], fmt::format("seeds[{}]", i));
+        if (!v.ok()) return v.error();
+        if (!seen.insert(*v).second) {
+          return BadInput(fmt::format("seeds[{}]: {} is given twice", i, *v), At(path_, node[i]));
+        }
+        seeds.push_back(*v);
+      }
+      return core::Ok{};
+    }
+    if (!node.IsMap() || !node["from"] || !node["count"] || node.size() != 2) {
+      return BadInput("seeds: must be a list of seeds or {from, count}", At(path_, node));
+    }
+    auto from = whole(node["from"], "seeds.from");
+    if (!from.ok()) return from.error();
+    auto count = whole(node["count"], "seeds.count");
+    if (!count.ok()) return count.error();
+    if (*count < 1 || *count > 10'000'000) {
+      return BadInput("seeds.count: must be 1..10000000", At(path_, node["count"]));
+    }
+    if (*from > UINT64_MAX - *count) {
+      return BadInput("seeds: from + count wraps around", At(path_, node["from"]));
+    }
+    for (std::uint64_t k = 0; k < *count; ++k) seeds.push_back(*from + k);
+    return core::Ok{};
+  }
+
+  std::string path_;
+};
+
+std::string CsvField(const std::string& v) {
+  if (v.find_first_of(",\"\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string Number(const ordered_json& v) {
+  return v.is_number() ? fmt::format("{}", v.get<double>()) : "";
+}
+
+// A scene error about an override names the spec's line of the value instead.
+core::Error AtValue(core::Error e, const std::string& where, const std::string& what) {
+  if (e.where.rfind("--set ", 0) == 0 || e.where.empty()) {
+    e.message = fmt::format("{}: {}", what, e.message);
+    e.where = where;
+  } else {
+    e.message = fmt::format("{} (with {}): {}", e.where, what, e.message);
+    e.where = where;
+  }
+  return e;
+}
+
+}  // namespace
+
+const std::vector<std::string>& SweepMetricNames() {
+  static const std::vector<std::string> names = {"auc_mean",
+                                                 "fleet_auc",
+                                                 "fleet_auc_perfect_network",
+                                                 "q_net",
+                                                 "qoc_mean",
+                                                 "energy_mean",
+                                                 "achieved_energy_mean",
+                                                 "peak_speed_mps",
+                                                 "saturation_share",
+                                                 "peak_body_speed_mps",
+                                                 "peak_accel_mps2",
+                                                 "peak_yaw_rate_radps",
+                                                 "max_lift_m",
+                                                 "max_penetration_m",
+                                                 "airborne_robot_s",
+                                                 "settling_time_mean_s",
+                                                 "settled_robots",
+                                                 "unstable_robots",
+                                                 "packets_sent",
+                                                 "uplink_lost",
+                                                 "late",
+                                                 "downlink_lost",
+                                                 "applied_late",
+                                                 "out_of_order",
+                                                 "collisions",
+                                                 "physics_steps"};
+  return names;
+}
+
+std::size_t SweepSpec::points() const {
+  std::size_t n = 1;
+  for (const auto& a : axes) n *= a.values.size();
+  return n;
+}
+
+std::vector<std::string> SweepSpec::AxisKeys() const {
+  std::vector<std::string> keys;
+  for (const auto& a : axes) keys.insert(keys.end(), a.keys.begin(), a.keys.end());
+  return keys;
+}
+
+std::vector<std::string> SweepSpec::PointValues(std::size_t p) const {
+  std::vector<std::size_t> index(axes.size());
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    index[a] = p % axes[a].values.size();
+    p /= axes[a].values.size();
+  }
+  std::vector<std::string> values;
+  for (std::size_t a = 0; a < axes.size(); ++a) {
+    const auto& row = axes[a].values[index[a]];
+    values.insert(values.end(), row.begin(), row.end());
+  }
+  return values;
+}
+
+std::vector<std::string> SweepSpec::ItemOverrides(std::size_t item) const {
+  std::vector<std::string> o;
+  for (const auto& [k, v] : set) o.push_back(k + "=" + v);
+  const std::size_t p = item / runs();
+  const auto keys = AxisKeys();
+  const auto values = PointValues(p);
+  for (std::size_t k = 0; k < keys.size(); ++k) o.push_back(keys[k] + "=" + values[k]);
+  if (!seeds.empty()) o.push_back(fmt::format("{}={}", kSeedKey, seeds[item % runs()]));
+  return o;
+}
+
+core::Result<SweepSpec> ParseSweepSpec(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    return BadInput(fmt::format("not valid YAML: {}", e.msg),
+                    fmt::format("{}:{}", path, e.mark.line + 1));
+  } catch (const YAML::Exception& e) {
+    return BadInput(fmt::format("cannot read: {}", e.what()), path);
+  }
+  SweepSpec spec;
+  spec.source = path;
+  spec.text = text;
+  try {
+    QOCSIM_TRY(SpecParser(path).Parse(root, spec));
+  } catch (const YAML::Exception& e) {
+    return BadInput(fmt::format("malformed spec: {}", e.msg), path);
+  }
+  return spec;
+}
+
+core::Result<SweepSpec> LoadSweepSpec(const std::string& path) {
+  auto text = core::ReadYamlFile(path, core::kMiB, "sweep spec");
+  if (!text.ok()) return text.error();
+  auto spec = ParseSweepSpec(*text, path);
+  if (!spec.ok()) return spec.error();
+  const std::filesystem::path base(spec->base);
+  spec->base = std::filesystem::absolute(
+                   base.is_absolute() ? base : std::filesystem::path(path).parent_path() / base)
+                   .lexically_normal()
+                   .string();
+  auto base_text = core::ReadYamlFile(spec->base, sim::kMaxSceneBytes, "base scene");
+  if (!base_text.ok()) {
+    return BadInput(fmt::format("base: {}: {}", spec->base, base_text.error().message), path);
+  }
+  spec->base_text = *base_text;
+  std::vector<std::string> fixed;
+  for (const auto& [k, v] : spec->set) fixed.push_back(k + "=" + v);
+  auto check = [&](std::vector<std::string> overrides, const std::string& where,
+                   const std::string& what) -> core::Status {
+    auto scene = sim::LoadScene(spec->base, overrides);
+    if (!scene.ok()) return AtValue(scene.error(), where, what);
+    auto compiled = sim::CompileExperiment(*scene, sim::Stage::kModel);
+    if (!compiled.ok()) return AtValue(compiled.error(), where, what);
+    if (spec->compute == SweepCompute::kPlan && scene->scenario.PerPacketDelays()) {
+      return BadInput(fmt::format("compute: plan, but {} has a measured or replayed link (no slot "
+                                  "plan): use compute run or table",
+                                  what),
+                      where);
+    }
+    return core::Ok{};
+  };
+  QOCSIM_TRY(check(fixed, path, "base with set"));
+  for (std::size_t a = 0; a < spec->axes.size(); ++a) {
+    const SweepAxis& axis = spec->axes[a];
+    for (std::size_t i = 0; i < axis.values.size(); ++i) {
+      std::vector<std::string> o = fixed;
+      for (std::size_t k = 0; k < axis.keys.size(); ++k)
+        o.push_back(axis.keys[k] + "=" + axis.values[i][k]);
+      QOCSIM_TRY(check(o, axis.value_where[i],
+                       fmt::format("axes[{}] value {}", a, fmt::join(axis.values[i], ", "))));
+    }
+  }
+  return spec;
+}
+
+std::string SweepId(const SweepSpec& spec) {
+  const boost::uuids::name_generator_sha1 digest(boost::uuids::ns::url());
+  const std::string identity =
+      fmt::format("qocsim {}\n{}\n{}\n{}", QOCSIM_VERSION, spec.base, spec.text, spec.base_text);
+  return boost::uuids::to_string(digest(identity));
+}
+
+core::Result<std::vector<double>> PointCosts(const SweepSpec& spec) {
+  std::vector<double> costs;
+  costs.reserve(spec.points());
+  for (std::size_t p = 0; p < spec.points(); ++p) {
+    auto scene = sim::LoadScene(spec.base, spec.ItemOverrides(p * spec.runs()));
+    if (!scene.ok()) return scene.error();
+    if (spec.compute == SweepCompute::kRun) {
+      costs.push_back(sim::EstimateClosedLoops(*scene, spec.reference ? 2 : 1, 0).seconds +
+                      sim::EstimateCompile(*scene).seconds);
+    } else if (spec.compute == SweepCompute::kTable) {
+      auto config = sim::SceneTableConfig(*scene);
+      if (!config.ok()) return config.error();
+      auto model = control::CompileQocTable(*config);
+      if (!model.ok()) return model.error();
+      costs.push_back(sim::EstimateTable(*config, model->points.size()).seconds);
+    } else {  // a plan: its table, then a solve of about the same cost or less
+      costs.push_back(sim::EstimateCompile(*scene).seconds);
+    }
+  }
+  return costs;
+}
+
+ItemRange ShardItems(const std::vector<double>& point_costs, std::size_t runs, std::size_t k,
+                     std::size_t n) {
+  const std::size_t items = point_costs.size() * runs;
+  double total = 0;
+  for (double c : point_costs) total += std::max(c, 1e-9) * static_cast<double>(runs);
+  // An item belongs to the shard its cost's midpoint falls in: contiguous, deterministic.
+  auto shard_of = [&](double before, double cost) {
+    const double mid = (before + cost / 2) / total * static_cast<double>(n);
+    return std::min(n - 1, static_cast<std::size_t>(mid));
+  };
+  ItemRange range{items, items};  // the first item of shard >= k, the first of shard > k
+  double before = 0;
+  for (std::size_t i = 0; i < items; ++i) {
+    const double cost = std::max(point_costs[i / runs], 1e-9);
+    const std::size_t s = shard_of(before, cost);
+    if (s >= k && range.first == items) range.first = i;
+    if (s > k) {
+      range.last = i;
+      break;
+    }
+    before += cost;
+  }
+  return range;
+}
+
+core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) {
+  const std::size_t p = item / spec.runs();
+  auto scene = sim::LoadScene(spec.base, spec.ItemOverrides(item));
+  if (!scene.ok()) return scene.error();
+  scene->scenario.table.threads = 1;  // the items are the parallel work
+  ordered_json record = {{"item", item}, {"point", p}};
+  if (spec.compute == SweepCompute::kTable) {
+    auto config = sim::SceneTableConfig(*scene);
+    if (!config.ok()) return config.error();
+    config->threads = 1;
+    auto table = control::ComputeQocTable(*config);
+    if (!table.ok()) return table.error();
+    record["table_csv"] = control::TableToCsv(*table);
+    return record.dump();
+  }
+  if (spec.compute == SweepCompute::kPlan) {
+    if (scene->scenario.PerPacketDelays()) {
+      return BadInput("a measured or replayed link has no slot plan: use compute run or table",
+                      "compute");
+    }
+    auto experiment = sim::CompileExperiment(*scene, sim::Stage::kPlan);
+    if (!experiment.ok()) return experiment.error();
+    scheduler::SlotPlan plan = experiment->plan;
+    plan.solve_ms = 0;  // the one part that changes from one identical solve to the next
+    double q = 0, d = 0;
+    for (const auto& r : plan.robots) q += r.q, d += core::ToMs(r.d_e2e_ns);
+    const double n = std::max<double>(1, static_cast<double>(plan.robots.size()));
+    record["plan"] = {{"scheme", static_cast<int>(experiment->problem.scheme)},
+                      {"objective", plan.objective},
+                      {"status", scheduler::ToString(plan.status)},
+                      {"solver", plan.solver},
+                      {"gap", plan.gap},
+                      {"s0", plan.s0},
+                      {"su", plan.su},
+                      {"q_mean", q / n},
+                      {"d_e2e_mean_ms", d / n}};
+    record["plan_json"] = scheduler::PlanToJson(experiment->problem, plan);
+    return record.dump();
+  }
+  auto experiment = sim::CompileExperiment(*scene, sim::Stage::kLoop);
+  if (!experiment.ok()) return experiment.error();
+  const sim::RobotModel model = scene->robots.model;
+  auto result = sim::RunExperiment(*experiment, model, scene->seed());
+  if (!result.ok()) return result.error();
+  std::optional<sim::ClosedLoopResult> reference;
+  if (spec.reference) {
+    auto perfect = sim::RunExperiment(*experiment, model, scene->seed(), 0, true);
+    if (!perfect.ok()) return perfect.error();
+    reference = std::move(*perfect);
+  }
+  record["seed"] = scene->seed();
+  record["fleet"] = sim::FleetMetrics(*experiment, *result, reference ? &*reference : nullptr);
+  record["plan"] = {{"objective", experiment->plan.objective},
+                    {"status", scheduler::ToString(experiment->plan.status)}};
+  if (spec.curves) {
+    const sim::DisagreementCurve c = sim::DisagreementCurves(*result);
+    record["curve"] = {{"t", c.t}, {"mean", c.mean}};
+  }
+  return record.dump();
+}
+
+core::Result<std::size_t> RecordItem(std::string_view record) {
+  constexpr std::string_view prefix = "{\"item\":";
+  std::size_t item = 0;
+  if (record.substr(0, prefix.size()) == prefix) {
+    const char* from = record.data() + prefix.size();
+    const auto r = std::from_chars(from, record.data() + record.size(), item);
+    if (r.ec == std::errc() && r.ptr != from && *r.ptr == ',') return item;
+  }
+  return BadInput("not a sweep record (it does not begin {\"item\":N,)");
+}
+
+core::Result<SweepSummary> WriteSweepResults(
+    const SweepSpec& spec, const std::function<core::Result<std::string>(std::size_t)>& record,
+    const OutputWriter& write) {
+  const bool run = spec.compute == SweepCompute::kRun;
+  const auto keys = spec.AxisKeys();
+  const std::size_t points = spec.points(), runs = spec.runs();
+  const int width = static_cast<int>(std::to_string(std::max<std::size_t>(points, 1) - 1).size());
+  std::string csv = "point";
+  for (const auto& k : keys) csv += "," + CsvField(k);
+  if (run) {
+    csv += ",runs,diverged_runs";
+    for (const auto& m : spec.metrics) csv += fmt::format(",{0}_mean,{0}_ci95", m);
+  } else if (spec.compute == SweepCompute::kPlan) {
+    csv += ",scheme,objective,status,solver,gap,s0,su,q_mean,d_e2e_mean_ms";
+  } else {
+    csv += std::string(",") + control::kTableCsvHeader;
+  }
+  csv += "\n";
+  SweepSummary summary;
+  for (std::size_t p = 0; p < points; ++p) {
+    QOCSIM_TRY(write("sweep.csv", csv, p > 0));  // the header, then each point's rows
+    csv.clear();
+    const auto values = spec.PointValues(p);
+    std::string prefix = std::to_string(p);
+    for (const auto& v : values) prefix += "," + CsvField(v);
+    const std::string dir = fmt::format("points/{:0{}}/", p, width);
+    ordered_json point = {{"point", p}, {"values", ordered_json::object()}};
+    for (std::size_t k = 0; k < keys.size(); ++k) point["values"][keys[k]] = values[k];
+    std::vector<ordered_json> items;
+    for (std::size_t r = 0; r < runs; ++r) {
+      const std::size_t i = p * runs + r;
+      auto text = record(i);
+      if (!text.ok()) return text.error();
+      ordered_json j = ordered_json::parse(*text, nullptr, false);
+      if (j.is_discarded() || !j.is_object() || j.value("item", SIZE_MAX) != i ||
+          j.value("point", SIZE_MAX) != p) {
+        return core::RuntimeFailure(fmt::format("the record of item {} is damaged", i));
+      }
+      items.push_back(std::move(j));
+    }
+    if (spec.compute == SweepCompute::kPlan) {
+      const ordered_json& plan = items[0]["plan"];
+      QOCSIM_TRY(write(dir + "plan.json", items[0].value("plan_json", ""), false));
+      csv += prefix;
+      for (const auto& [k, v] : plan.items()) {
+        csv += "," + (v.is_string() ? CsvField(v.get<std::string>()) : v.dump());
+      }
+      csv += "\n";
+      continue;
+    }
+    if (!run) {
+      const std::string table = items[0].value("table_csv", "");
+      QOCSIM_TRY(write(dir + "table.csv", table, false));
+      std::istringstream lines(table);
+      std::string line;
+      std::getline(lines, line);  // the header
+      while (std::getline(lines, line)) csv += prefix + "," + line + "\n";
+      continue;
+    }
+    std::size_t diverged = 0;
+    ordered_json per_run = ordered_json::array();
+    for (const auto& j : items) {
+      diverged += j["fleet"].value("diverged", false) ? 1 : 0;
+      per_run.push_back({{"seed", j["seed"]}, {"fleet", j["fleet"]}, {"plan", j["plan"]}});
+    }
+    point["runs"] = runs;
+    point["diverged_runs"] = diverged;
+    point["fleet"] = ordered_json::object();
+    csv += fmt::format("{},{},{}", prefix, runs, diverged);
+    for (const auto& m : SweepMetricNames()) {
+      std::vector<double> samples;
+      for (const auto& j : items) {
+        if (j["fleet"][m].is_number()) samples.push_back(j["fleet"][m].get<double>());
+      }
+      // A metric some run lacks (a diverged AUC, a robot never settled) has no mean.
+      const control::Estimate e =
+          samples.size() == runs ? control::EstimateMean(samples) : control::Estimate{};
+      auto num = [](double v) {
+        return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
+      };
+      point["fleet"][m] = {{"mean", num(e.mean)}, {"ci95", num(e.ci95)}, {"runs", samples.size()}};
+    }
+    summary.mean.emplace_back();
+    summary.ci95.emplace_back();
+    // The row's metric columns in the header's order: the spec's, not SweepMetricNames'.
+    for (const auto& m : spec.metrics) {
+      const auto& e = point["fleet"][m];
+      csv += "," + Number(e["mean"]) + "," + Number(e["ci95"]);
+      summary.mean.back().push_back(e["mean"].is_number() ? e["mean"].get<double>() : std::nan(""));
+      summary.ci95.back().push_back(e["ci95"].is_number() ? e["ci95"].get<double>() : std::nan(""));
+    }
+    csv += "\n";
+    point["per_run"] = std::move(per_run);
+    QOCSIM_TRY(write(dir + "metrics.json", point.dump(2) + "\n", false));
+    if (spec.curves) {
+      const auto& t = items[0]["curve"]["t"];
+      std::string curves = "time_s,mean_m";
+      for (const auto& j : items)
+        curves += fmt::format(",seed{}_m", j["seed"].get<std::uint64_t>());
+      curves += "\n";
+      for (std::size_t s = 0; s < t.size(); ++s) {
+        double sum = 0;
+        std::string cols;
+        for (const auto& j : items) {
+          const auto& mean = j["curve"]["mean"];
+          const double v =
+              s < mean.size() && mean[s].is_number() ? mean[s].get<double>() : std::nan("");
+          sum += v;
+          cols += fmt::format(",{}", v);
+        }
+        curves +=
+            fmt::format("{},{}{}\n", t[s].get<double>(), sum / static_cast<double>(runs), cols);
+      }
+      QOCSIM_TRY(write(dir + "curves.csv", curves, false));
+    }
+  }
+  ordered_json axes = ordered_json::array();
+  for (const auto& a : spec.axes) axes.push_back({{"keys", a.keys}, {"values", a.values}});
+  ordered_json set = ordered_json::object();
+  for (const auto& [k, v] : spec.set) set[k] = v;
+  const ordered_json about = {
+      {"format", 1},
+      {"qocsim_version", QOCSIM_VERSION},
+      {"sweep_id", SweepId(spec)},
+      {"spec", "spec.yaml"},
+      {"base", spec.base},
+      {"compute", run                                    ? "run"
+                  : spec.compute == SweepCompute::kTable ? "table"
+                                                         : "plan"},
+      {"set", set},
+      {"axes", axes},
+      {"points", points},
+      {"runs_per_point", runs},
+      {"seeds", spec.seeds},
+      {"metrics", spec.metrics},
+      {"outputs", run ? (spec.curves ? ordered_json{"metrics", "curves"} : ordered_json{"metrics"})
+                      : ordered_json{spec.compute == SweepCompute::kTable ? "table" : "plan"}},
+      {"reference", spec.reference},
+      {"reproduce", "qocsim sweep spec.yaml --out DIR (see provenance.json for the commands run)"}};
+  QOCSIM_TRY(write("sweep.csv", csv, points > 0));
+  QOCSIM_TRY(write("sweep.json", about.dump(2) + "\n", false));
+  QOCSIM_TRY(write("spec.yaml", spec.text, false));
+  return summary;
+}
+
+}  // namespace qocsim::batch

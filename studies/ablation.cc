@@ -1,0 +1,174 @@
+#include "studies/ablation.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "sim/resources.h"
+#include "sim/run_io.h"
+
+namespace qocsim::studies {
+namespace {
+
+using nlohmann::ordered_json;
+
+ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+struct SeedRun {
+  core::Result<sim::ClosedLoopResult> result = core::RuntimeFailure("not run");
+};
+
+}  // namespace
+
+const std::vector<AblationLevel>& AblationLevels() {
+  static const std::vector<AblationLevel> levels{{"ideal", sim::RobotModel::kIdeal, false},
+                                                 {"+limits", sim::RobotModel::kLimited, false},
+                                                 {"+rigid body", sim::RobotModel::kRigid, false},
+                                                 {"+wheels", sim::RobotModel::kWheeled, false},
+                                                 {"+collisions", sim::RobotModel::kWheeled, true}};
+  return levels;
+}
+
+core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int seeds,
+                                         const control::ProgressFn& progress) {
+  if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds");
+  const std::vector<AblationLevel>& levels = AblationLevels();
+  const std::uint64_t seed = experiment.scene.seed();
+  // Work item (level, 2 k + perfect): seed k with the scene's network, then with a perfect one.
+  const std::vector<SeedRun> runs = control::RunMonteCarlo<SeedRun>(
+      levels.size(), 2 * static_cast<std::size_t>(seeds), 0,
+      [&](std::size_t l, std::size_t k) {
+        sim::Experiment level = experiment;
+        level.loop.agv.collisions = levels[l].collisions;
+        return SeedRun{sim::RunExperiment(level, levels[l].model, seed + k / 2, 0, k % 2 == 1)};
+      },
+      progress);
+  AblationResult out;
+  out.scene = experiment.scene.source;
+  out.robots = experiment.scene.robots_count();
+  out.seeds = seeds;
+  const double horizon = core::ToSeconds(experiment.scene.horizon_ns());
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    LevelResult lr;
+    lr.level = levels[l];
+    std::vector<double> auc, q, energy, achieved, settling, fleet, perfect, q_net;
+    for (int k = 0; k < seeds; ++k) {
+      const auto& r = runs[l * 2 * seeds + 2 * k].result;
+      const auto& p = runs[l * 2 * seeds + 2 * k + 1].result;
+      if (!r.ok()) return r.error();
+      if (!p.ok()) return p.error();
+      const sim::FleetSummary f = Summarise(*r);
+      auc.push_back(f.auc), q.push_back(f.qoc), energy.push_back(f.energy);
+      achieved.push_back(f.achieved_energy);
+      settling.push_back(f.settling);
+      fleet.push_back(sim::FleetAuc(*r));
+      perfect.push_back(sim::FleetAuc(*p));
+      q_net.push_back(perfect.back() / fleet.back());
+      lr.collisions_mean += r->collisions;
+      lr.real_time_factor += horizon / std::max(r->wall_s, 1e-9);
+      lr.physical_faults += !r->physical_fault.empty() + !p->physical_fault.empty();
+      lr.diverged += r->diverged + p->diverged;
+    }
+    lr.auc = control::EstimateMean(auc);
+    lr.qoc = control::EstimateMean(q);
+    lr.energy = control::EstimateMean(energy);
+    lr.achieved_energy = control::EstimateMean(achieved);
+    lr.settling = control::EstimateMean(settling);
+    lr.fleet_auc = control::EstimateMean(fleet);
+    lr.fleet_auc_perfect = control::EstimateMean(perfect);
+    lr.q_net = control::EstimateMean(q_net);
+    lr.collisions_mean /= seeds;
+    lr.real_time_factor /= seeds;
+    lr.first_seed = *runs[l * 2 * seeds].result;
+    out.levels.push_back(std::move(lr));
+  }
+  return out;
+}
+
+std::string AblationCsv(const AblationResult& r) {
+  std::string csv =
+      "level,auc_mean,auc_ci95,qoc_mean,qoc_ci95,energy_mean,energy_ci95,settling_s,collisions_"
+      "mean,real_time_factor,achieved_energy_mean,fleet_auc_mean,fleet_auc_ci95,fleet_auc_perfect_"
+      "mean,fleet_auc_perfect_ci95,q_net_mean,q_net_ci95,physical_faults,diverged_runs\n";
+  for (const LevelResult& l : r.levels) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", l.level.name,
+                       l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
+                       l.settling.mean, l.collisions_mean, l.real_time_factor,
+                       l.achieved_energy.mean, l.fleet_auc.mean, l.fleet_auc.ci95,
+                       l.fleet_auc_perfect.mean, l.fleet_auc_perfect.ci95, l.q_net.mean,
+                       l.q_net.ci95, l.physical_faults, l.diverged);
+  }
+  return csv;
+}
+
+std::string AblationMarkdown(const AblationResult& r) {
+  std::string md = fmt::format(
+      "# Physical-effects ablation: {}\n\n{} robots, {} seeds per level, the same packet "
+      "trace at every level.\n\n| level | AUC [s] | QoC | energy | settling [s] | collisions | x "
+      "real time |\n|---|---|---|---|---|---|---|\n",
+      r.scene, r.robots, r.seeds);
+  for (const LevelResult& l : r.levels) {
+    md += fmt::format(
+        "| {} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} ± {:.2g} | {:.3f} | {:.1f} | {:.1f} |\n",
+        l.level.name, l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
+        l.settling.mean, l.collisions_mean, l.real_time_factor);
+  }
+  md +=
+      "\n## What the network costs at each level\n\nThe fleet AUC (sum_i J_i / sum_i "
+      "|delta_i(0)|^2) with the scene's network and with a perfect one (no delay, no loss) on the "
+      "same physics and seeds; Q_net = perfect / actual per seed (1: the network costs "
+      "nothing).\n\n| level | fleet AUC, perfect network [s] | fleet AUC, scene's network [s] | "
+      "Q_net | achieved energy | faults | diverged |\n|---|---|---|---|---|---|---|\n";
+  for (const LevelResult& l : r.levels) {
+    md += fmt::format(
+        "| {} | {:.5g} ± {:.2g} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} | {} | {} |\n",
+        l.level.name, l.fleet_auc_perfect.mean, l.fleet_auc_perfect.ci95, l.fleet_auc.mean,
+        l.fleet_auc.ci95, l.q_net.mean, l.q_net.ci95, l.achieved_energy.mean, l.physical_faults,
+        l.diverged);
+  }
+  return md;
+}
+
+std::string AblationJson(const AblationResult& r) {
+  ordered_json levels = ordered_json::array();
+  for (const LevelResult& l : r.levels) {
+    levels.push_back({{"level", l.level.name},
+                      {"auc_mean", Num(l.auc.mean)},
+                      {"auc_ci95", Num(l.auc.ci95)},
+                      {"qoc_mean", l.qoc.mean},
+                      {"qoc_ci95", l.qoc.ci95},
+                      {"energy_mean", Num(l.energy.mean)},
+                      {"energy_ci95", Num(l.energy.ci95)},
+                      {"settling_s", Num(l.settling.mean)},
+                      {"collisions_mean", l.collisions_mean},
+                      {"real_time_factor", l.real_time_factor},
+                      {"achieved_energy_mean", Num(l.achieved_energy.mean)},
+                      {"fleet_auc_mean", Num(l.fleet_auc.mean)},
+                      {"fleet_auc_ci95", Num(l.fleet_auc.ci95)},
+                      {"fleet_auc_perfect_mean", Num(l.fleet_auc_perfect.mean)},
+                      {"fleet_auc_perfect_ci95", Num(l.fleet_auc_perfect.ci95)},
+                      {"q_net_mean", Num(l.q_net.mean)},
+                      {"q_net_ci95", Num(l.q_net.ci95)},
+                      {"physical_faults", l.physical_faults},
+                      {"diverged_runs", l.diverged}});
+  }
+  return ordered_json{{"scene", r.scene}, {"seeds", r.seeds}, {"levels", levels}}.dump(2) + "\n";
+}
+
+core::WorkEstimate EstimateAblation(const sim::SceneConfig& scene, int seeds) {
+  const std::size_t runs = 2 * static_cast<std::size_t>(std::max(seeds, 0));
+  const std::size_t levels = AblationLevels().size();
+  core::WorkEstimate e;
+  for (const AblationLevel& level : AblationLevels()) {
+    e.seconds += sim::EstimateClosedLoops(scene, level.model, runs, 0).seconds;
+  }
+  // Every run's result is held until the levels' statistics are taken.
+  e.bytes = sim::EstimateClosedLoops(scene, sim::RobotModel::kIdeal, 1, 0, levels * runs).bytes;
+  e.what = fmt::format("{} levels x {} seeds x 2 (perfect network) runs of {} robots", levels,
+                       seeds, scene.robots_count());
+  e.field = "--seeds";
+  return e;
+}
+
+}  // namespace qocsim::studies

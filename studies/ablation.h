@@ -1,0 +1,57 @@
+#pragma once
+// The physical-effects ablation (docs/model.md §9): the same scene, plan and packet trace (same
+// seeds, same draws) run at each effect level, from the ideal integrator to wheeled AGVs with
+// robot-robot collisions, with each metric's mean and 95% CI over the seeds. Every run is
+// repeated with a perfect network (no delay, no loss) on the same physics and seed, so each
+// level also says what the network costs there (Q_net).
+#include <string>
+#include <vector>
+
+#include "control/monte_carlo.h"
+#include "core/resources.h"
+#include "sim/closed_loop.h"
+#include "sim/experiment.h"
+
+namespace qocsim::studies {
+
+struct AblationLevel {
+  const char* name;
+  sim::RobotModel model;
+  bool collisions;
+};
+
+// ideal -> + speed/acceleration limits -> + rigid-body dynamics -> + wheels with friction and
+// slip -> + robot-robot collisions.
+const std::vector<AblationLevel>& AblationLevels();
+
+struct LevelResult {
+  AblationLevel level{};
+  control::Estimate auc, qoc, energy, settling;  // over seeds
+  control::Estimate achieved_energy;
+  // The fleet AUC with the scene's network and with a perfect one, and per seed their ratio
+  // Q_net = perfect / actual (1: the network costs nothing at this level).
+  control::Estimate fleet_auc, fleet_auc_perfect, q_net;
+  int physical_faults = 0;  // runs (of either network) in which a body left the floor
+  int diverged = 0;         // runs that diverged
+  double collisions_mean = 0.0;
+  double real_time_factor = 0.0;     // mean over seeds
+  sim::ClosedLoopResult first_seed;  // for the curves figure
+};
+
+struct AblationResult {
+  std::string scene;
+  int robots = 0, seeds = 0;
+  std::vector<LevelResult> levels;
+};
+
+// Seeds scene seed, seed + 1, ..., seed + seeds - 1 at every level.
+core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int seeds,
+                                         const control::ProgressFn& progress = {});
+
+std::string AblationCsv(const AblationResult& result);
+std::string AblationMarkdown(const AblationResult& result);
+std::string AblationJson(const AblationResult& result);
+
+// Its work (sim/resources.h): every level's own model, `seeds` seeds, each with its twin.
+core::WorkEstimate EstimateAblation(const sim::SceneConfig& scene, int seeds);
+}  // namespace qocsim::studies

@@ -1,0 +1,67 @@
+#include "studies/ablation.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <utility>
+
+#include "sim/scene.h"
+
+namespace qocsim::studies {
+namespace {
+
+sim::Experiment SmallExperiment() {
+  const auto path = std::filesystem::temp_directory_path() / "qocsim_ablation_scene.yaml";
+  std::ofstream(path) << "robots:\n  count: 6\n  model: wheeled\n  layout: uniform\n  square: 12\n"
+                         "controller:\n  kappa: 2\nscheduler:\n  table_runs: 3\n"
+                         "simulation:\n  horizon: 1s\n";
+  auto scene = sim::LoadScene(path.string());
+  EXPECT_TRUE(scene.ok()) << scene.error().What();
+  auto e = sim::CompileExperiment(*scene, sim::Stage::kLoop);
+  EXPECT_TRUE(e.ok()) << e.error().What();
+  return std::move(*e);
+}
+
+// The levels in order, each with the scene's network and a perfect one: the perfect half is the
+// same run as sim::RunExperiment's perfect network; the network costs the ideal fleet something (a
+// lossy, delayed link); the speed limits slow a saturated fleet's convergence at every network;
+// no body leaves the floor; and the same call gives the same numbers.
+TEST(Ablation, LevelsWithAndWithoutTheNetwork) {
+  const sim::Experiment e = SmallExperiment();
+  const auto r = RunAblation(e, 2);
+  ASSERT_TRUE(r.ok()) << r.error().What();
+  ASSERT_EQ(r->levels.size(), 5u);
+  const char* names[] = {"ideal", "+limits", "+rigid body", "+wheels", "+collisions"};
+  for (int l = 0; l < 5; ++l) {
+    const LevelResult& level = r->levels[l];
+    EXPECT_STREQ(level.level.name, names[l]);
+    EXPECT_EQ(level.physical_faults, 0) << names[l];
+    EXPECT_EQ(level.diverged, 0) << names[l];
+    EXPECT_GT(level.q_net.mean, 0.0);
+  }
+  const LevelResult &ideal = r->levels[0], &limits = r->levels[1];
+  EXPECT_LT(ideal.q_net.mean, 1.0);  // the scene's network delays and loses packets
+  EXPECT_GT(ideal.fleet_auc.mean, ideal.fleet_auc_perfect.mean);
+  EXPECT_GT(limits.fleet_auc.mean, ideal.fleet_auc.mean);
+  EXPECT_GT(limits.fleet_auc_perfect.mean, ideal.fleet_auc_perfect.mean);
+  for (const auto& [model, level] : {std::pair{sim::RobotModel::kIdeal, &ideal},
+                                     std::pair{sim::RobotModel::kLimited, &limits}}) {
+    double perfect = 0.0, ratio = 0.0;
+    for (const std::uint64_t seed : {e.scene.seed(), e.scene.seed() + 1}) {
+      const auto p = sim::RunExperiment(e, model, seed, 0, true);
+      const auto a = sim::RunExperiment(e, model, seed, 0, false);
+      ASSERT_TRUE(p.ok() && a.ok());
+      perfect += sim::FleetAuc(*p) / 2;
+      ratio += sim::FleetAuc(*p) / sim::FleetAuc(*a) / 2;
+    }
+    EXPECT_DOUBLE_EQ(level->fleet_auc_perfect.mean, perfect);
+    EXPECT_DOUBLE_EQ(level->q_net.mean, ratio);
+  }
+  const auto again = RunAblation(e, 2);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(AblationCsv(*r).substr(0, 200), AblationCsv(*again).substr(0, 200));
+}
+
+}  // namespace
+}  // namespace qocsim::studies

@@ -1,0 +1,69 @@
+#pragma once
+// Frames and videos of a recorded run: the recording turned into render scenes
+// (viz/frame_scene.h), drawn off screen, written as PNGs and/or MP4.
+#include <optional>
+#include <string>
+
+#include "core/atomic_file.h"
+#include "core/resources.h"
+#include "core/result.h"
+#include "render/gl_renderer.h"
+#include "sim/recording.h"
+#include "viz/frame_scene.h"
+
+namespace qocsim::viz {
+
+struct VideoOptions {
+  std::string video;       // MP4 path (empty: none)
+  std::string frames_dir;  // PNG per frame (empty: none)
+  std::string size = "1280x720";
+  std::string camera = "perspective";  // top | perspective | follow
+  int follow = -1;                     // robot id (camera follow; its slots in the overlay)
+  std::string camera_path;             // keyframe CSV (viz/frame_scene.h), replaces --camera
+  std::string mesh;                    // OBJ/glTF/STL (empty: a box)
+  std::string gl = "auto";             // auto | egl | osmesa
+  std::string font;                    // TrueType file (empty: DejaVu Sans)
+  double ideal_size = 0.25;            // [m]
+  bool show_lookahead = false;
+  bool no_overlay = false;
+  int msaa = 1;
+  int fps = 30;
+  bool force = false;  // render work above the resource limits
+};
+
+// Checks the options (before any simulation); `robots` > 0 checks --follow against it.
+core::Status ValidateVideoOptions(const VideoOptions& o, int robots = 0);
+// The frame options the video options give (already validated).
+FrameOptions ToFrameOptions(const VideoOptions& o);
+
+// The work of drawing `frames` frames of `robots` AGVs (options already validated).
+core::WorkEstimate RenderWork(std::size_t frames, int robots, const VideoOptions& o);
+
+// Where --video and --frames are written, checked before any work. Inside the command's output
+// directory (`out`, when it has one) they are staged with it and appear with it; outside it,
+// --frames is an output directory of its own (published by Publish()) and --video a file renamed
+// into place when encoded.
+class VideoTargets {
+ public:
+  static core::Result<VideoTargets> Prepare(const VideoOptions& o, const core::OutputDir* out);
+  const VideoOptions& staged() const { return staged_; }  // the options with the paths to write
+  core::Status Publish();
+
+ private:
+  VideoOptions staged_;
+  std::optional<core::OutputDir> frames_;
+};
+core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
+
+// Runs drawn side by side, each panel labelled, into one video or frame sequence (the panels'
+// frame counts already checked equal).
+struct Panel {
+  const sim::Recording* recording;
+  std::string label;
+};
+core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o);
+
+// The --size option as width and height.
+core::Result<std::pair<int, int>> ParseSize(const std::string& s);
+
+}  // namespace qocsim::viz
