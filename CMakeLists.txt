@@ -73,7 +73,8 @@ qocsim_add_module(render  DEPS qocsim_core Eigen3::Eigen
 # The top floors, one way: app, python -> viz, api -> studies, batch -> sim.
 qocsim_add_module(studies DEPS qocsim_sim)
 qocsim_add_module(batch   DEPS qocsim_sim Boost::headers PRIVATE_DEPS PkgConfig::YAMLCPP)
-qocsim_add_module(viz     DEPS qocsim_sim qocsim_render nlohmann_json::nlohmann_json)
+qocsim_add_module(viz     DEPS qocsim_batch qocsim_studies qocsim_render
+                          nlohmann_json::nlohmann_json)
 qocsim_add_module(api     DEPS qocsim_studies qocsim_sim)
 
 add_subdirectory(app)

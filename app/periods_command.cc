@@ -12,6 +12,8 @@
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/experiment.h"
+#include "studies/periods.h"
+#include "viz/periods_figure.h"
 
 namespace qocsim::app {
 namespace {
@@ -22,14 +24,6 @@ struct PeriodsOptions {
   std::string periods = "10ms,12ms,14ms,16ms,20ms,25ms,30ms";
   double gain_product = 0.0;  // kappa N tau; 0: the scene's
   bool force = false;
-};
-
-struct PeriodRow {
-  core::TimeNs period_ns = 0;
-  double kappa = 0.0;
-  control::LateCommand late = control::LateCommand::kDrop;
-  control::TableRow measured;
-  double perfect_auc = 0.0;
 };
 
 core::Result<std::vector<core::TimeNs>> ParsePeriods(const std::string& text, core::TimeNs slot) {
@@ -47,91 +41,6 @@ core::Result<std::vector<core::TimeNs>> ParsePeriods(const std::string& text, co
   }
   if (out.empty()) return core::BadInput("no period given", "--periods");
   return out;
-}
-
-// The scene's table at one period and policy: the measured point (Monte-Carlo) and a perfect
-// network's AUC at d = 0 (exact).
-core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs period,
-                                   double product, control::LateCommand late) {
-  sim::SceneConfig s = base;
-  s.scenario.cell.grid.period_ns = period;
-  control::ConsensusConfig& k = s.scenario.table.consensus;
-  k.kappa = product / (s.robots_count() * core::ToSeconds(period));
-  k.late_command = late;
-  auto e = sim::CompileExperiment(s, sim::Stage::kModel);
-  if (!e.ok()) return e.error();
-  control::QocTableConfig measured = e->model.table.config;
-  measured.curves = {control::Curve::kMeasured};
-  auto table = control::ComputeQocTable(measured);
-  if (!table.ok()) return table.error();
-  control::QocTableConfig perfect = measured;
-  perfect.curves = {control::Curve::kDeterministic};
-  perfect.method = control::TableMethod::kAuto;
-  perfect.uplink = perfect.downlink = control::QocTableConfig::ZeroDelay();
-  auto reference = control::ComputeQocTable(perfect);
-  if (!reference.ok()) return reference.error();
-  return PeriodRow{period, k.kappa, late, table->rows.front(), reference->rows.front().auc_mean};
-}
-
-std::string Num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "inf"; }
-
-std::string PeriodsCsv(const std::vector<PeriodRow>& rows) {
-  std::string out =
-      "period_ms,kappa,late_command,mean_loop_ms,fleet_auc,auc_ci95,diverged_runs,late_share,"
-      "applied_late_share,out_of_order_share,perfect_network_auc\n";
-  for (const PeriodRow& r : rows) {
-    const control::TableRow& m = r.measured;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", core::ToMs(r.period_ns), r.kappa,
-                       control::ToString(r.late), core::ToMs(m.d_e2e_ns), Num(m.auc_mean),
-                       Num(m.auc_ci95), m.diverged_runs, m.late_share, m.applied_late_share,
-                       m.out_of_order_share, Num(r.perfect_auc));
-  }
-  return out;
-}
-
-render::Figure PeriodsFigure(const std::vector<PeriodRow>& rows, const std::string& title,
-                             double unstable_auc) {
-  render::Panel auc{fmt::format("fleet AUC (above {} s: unstable)", unstable_auc),
-                    "control period tau [ms]",
-                    "fleet AUC [s]",
-                    true,
-                    {}};
-  render::Panel shares{
-      "what became of the commands", "control period tau [ms]", "share of loops", false, {}};
-  render::Series perfect{"perfect network", {}, {}, {}, {}, "", true, true};
-  for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
-    render::Series s{
-        fmt::format("measured, {}", control::ToString(late)), {}, {}, {}, {}, "", false, true};
-    render::Series share{
-        late == control::LateCommand::kDrop ? "late, discarded (drop)" : "late, applied (if newer)",
-        {},
-        {},
-        {},
-        {},
-        "",
-        false,
-        true};
-    for (const PeriodRow& r : rows) {
-      if (r.late != late) continue;
-      const double x = core::ToMs(r.period_ns);
-      s.x.push_back(x), s.y.push_back(r.measured.auc_mean);  // inf: drawn as diverged
-      s.lo.push_back(r.measured.auc_mean - r.measured.auc_ci95);
-      s.hi.push_back(r.measured.auc_mean + r.measured.auc_ci95);
-      share.x.push_back(x);
-      share.y.push_back(late == control::LateCommand::kDrop ? r.measured.late_share
-                                                            : r.measured.applied_late_share);
-      if (late == control::LateCommand::kDrop)
-        perfect.x.push_back(x), perfect.y.push_back(r.perfect_auc);
-    }
-    auc.series.push_back(s);
-    shares.series.push_back(share);
-  }
-  auc.series.push_back(perfect);
-  shares.y_from_zero = true;
-  render::Figure fig;
-  fig.title = title;
-  fig.panels = {auc, shares};
-  return fig;
 }
 
 int RunPeriods(const PeriodsOptions& o) {
@@ -168,12 +77,12 @@ int RunPeriods(const PeriodsOptions& o) {
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
-  std::vector<PeriodRow> rows;
+  std::vector<studies::PeriodRow> rows;
   Progress progress("qocsim periods", "points");
   const std::size_t total = 2 * periods->size();
   for (core::TimeNs p : *periods) {
     for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
-      auto row = ComputeRow(*scene, p, product, late);
+      auto row = studies::ComputeRow(*scene, p, product, late);
       if (!row.ok()) return ReportError(row.error());
       rows.push_back(*row);
       progress.Update(rows.size(), total);
@@ -183,9 +92,9 @@ int RunPeriods(const PeriodsOptions& o) {
       fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, {} runs)",
                   o.scene, scene->robots_count(), product, scene->scenario.table.runs);
   for (auto st :
-       {outputs->Write("periods.csv", PeriodsCsv(rows)),
+       {outputs->Write("periods.csv", studies::PeriodsCsv(rows)),
         outputs->Write("periods.svg",
-                       render::RenderSvg(PeriodsFigure(
+                       render::RenderSvg(viz::PeriodsFigure(
                            rows, title, scene->scenario.table.consensus.unstable_auc)))}) {
     if (!st.ok()) return ReportError(st.error());
   }

@@ -3,23 +3,22 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <filesystem>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "batch/shard.h"
 #include "batch/slurm.h"
 #include "batch/sweep.h"
 #include "core/atomic_file.h"
 #include "core/input_file.h"
 #include "core/journal.h"
-#include "core/parallel.h"
 #include "core/resources.h"
 #include "render/plot.h"
 #include "viz/html_report.h"
+#include "viz/sweep_figure.h"
 
 namespace qocsim::app {
 namespace {
@@ -27,7 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-constexpr const char* kShardMarker = ".qocsim-sweep";
 constexpr const char* kSlurmMarker = ".qocsim-slurm";
 
 struct SweepOptions {
@@ -37,54 +35,6 @@ struct SweepOptions {
   SlurmOptions slurm_options;
   std::vector<const CLI::Option*> slurm_only;  // refused without --slurm
 };
-
-// What a shard directory holds besides its journal: which sweep, which items.
-struct ShardIdentity {
-  std::string sweep_id, version, base, command_line;
-  std::size_t shard = 0, shards = 1, first = 0, last = 0, items = 0;
-};
-
-ordered_json ToJson(const ShardIdentity& s) {
-  return {{"format", 1},
-          {"sweep_id", s.sweep_id},
-          {"qocsim_version", s.version},
-          {"base", s.base},
-          {"shard", s.shard},
-          {"shards", s.shards},
-          {"first_item", s.first},
-          {"last_item", s.last},
-          {"items", s.items},
-          {"command_line", s.command_line}};
-}
-
-core::Result<ShardIdentity> ReadIdentity(const fs::path& dir) {
-  const fs::path marker = dir / kShardMarker;
-  std::error_code ec;
-  if (!fs::exists(marker, ec)) {
-    return core::BadInput("is not a qocsim sweep directory (no .qocsim-sweep)", dir.string());
-  }
-  auto text = core::ReadInputFile(marker.string(), core::kMiB, "sweep marker");
-  if (!text.ok()) return text.error();
-  const ordered_json j = ordered_json::parse(*text, nullptr, false);
-  ShardIdentity s;
-  try {
-    s.sweep_id = j.at("sweep_id").get<std::string>();
-    s.version = j.at("qocsim_version").get<std::string>();
-    s.base = j.at("base").get<std::string>();
-    s.command_line = j.at("command_line").get<std::string>();
-    s.shard = j.at("shard").get<std::size_t>();
-    s.shards = j.at("shards").get<std::size_t>();
-    s.first = j.at("first_item").get<std::size_t>();
-    s.last = j.at("last_item").get<std::size_t>();
-    s.items = j.at("items").get<std::size_t>();
-  } catch (const std::exception&) {
-    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
-  }
-  if (s.shards < 1 || s.shard >= s.shards || s.first > s.last || s.last > s.items) {
-    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
-  }
-  return s;
-}
 
 core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& text) {
   const auto slash = text.find('/');
@@ -107,130 +57,8 @@ core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& 
   return std::make_pair(k, n);
 }
 
-// Claims the shard directory (the marker created exclusively, so of two sweeps started into one
-// new directory only one owns it) or checks that an existing one is this very shard, to resume
-// it; then the spec and base are copied beside it.
-core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id,
-                             const batch::SweepSpec& spec) {
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", "--out");
-    if (!fs::exists(dir / kShardMarker, ec) && !fs::is_empty(dir, ec)) {
-      return core::BadInput(fmt::format("{} is not empty and not a qocsim sweep: give a new "
-                                        "directory",
-                                        dir.string()),
-                            "--out");
-    }
-  }
-  fs::create_directories(dir, ec);
-  if (ec)
-    return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out");
-  auto claimed = core::CreateFileExclusively(dir / kShardMarker, ToJson(id).dump(2) + "\n");
-  if (!claimed.ok()) return claimed.error();
-  if (!*claimed) {
-    auto held = ReadIdentity(dir);
-    if (!held.ok()) return core::BadInput(held.error().message, "--out");
-    if (held->sweep_id != id.sweep_id || held->shard != id.shard || held->shards != id.shards ||
-        held->first != id.first || held->last != id.last) {
-      return core::BadInput(
-          fmt::format("{} holds another sweep or shard (sweep {}, shard {}/{}); this is sweep {} "
-                      "shard {}/{}: give another --out",
-                      dir.string(), held->sweep_id, held->shard, held->shards, id.sweep_id,
-                      id.shard, id.shards),
-          "--out");
-    }
-  }
-  // Rewritten on resume too: a kill right after the claim left only the marker.
-  QOCSIM_TRY(core::WriteFileAtomically(dir / "spec.yaml", spec.text));
-  return core::WriteFileAtomically(dir / "base.yaml", spec.base_text);
-}
-
-// Where each item's record is, over one or more journals.
-struct RecordIndex {
-  std::vector<fs::path> journals;
-  std::vector<std::pair<int, core::RecordSpan>> at;  // by item; journal -1: missing
-  core::Result<std::string> operator()(std::size_t item) const {
-    const auto& [j, span] = at[item];
-    if (j < 0) return core::RuntimeFailure(fmt::format("item {} has no record", item));
-    return core::ReadRecord(journals[static_cast<std::size_t>(j)], span);
-  }
-};
-
-// Adds a shard's journal to the index; counts its records in [first, last).
-core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t first, std::size_t last,
-                                       RecordIndex& index) {
-  const int j = static_cast<int>(index.journals.size());
-  index.journals.push_back(journal);
-  std::size_t count = 0;
-  std::error_code ec;
-  if (!fs::exists(journal, ec)) return count;
-  QOCSIM_TRY(core::ForEachRecord(
-      journal, [&](std::string_view record, core::RecordSpan span) -> core::Status {
-        auto item = batch::RecordItem(record);
-        if (!item.ok() || *item < first || *item >= last) {
-          return core::BadInput(
-              fmt::format("holds a record that is not one of its items [{}, {})", first, last),
-              journal.string());
-        }
-        if (index.at[*item].first >= 0) {
-          return core::BadInput(fmt::format("item {} is recorded twice", *item), journal.string());
-        }
-        index.at[*item] = {j, span};
-        ++count;
-        return core::Ok{};
-      }));
-  return count;
-}
-
-// sweep.svg (compute: run): the first two metrics against the first axis, one series per value
-// of the other axes, with their 95% CIs.
-render::Figure SweepFigure(const batch::SweepSpec& spec, const batch::SweepSummary& summary) {
-  const batch::SweepAxis& first = spec.axes.front();
-  const std::size_t n0 = first.values.size(), rest = spec.points() / n0;
-  std::vector<double> x(n0);
-  bool numeric = true;
-  for (std::size_t i = 0; i < n0; ++i) {
-    char* end = nullptr;
-    x[i] = std::strtod(first.values[i][0].c_str(), &end);
-    numeric = numeric && end != first.values[i][0].c_str() && std::isfinite(x[i]);
-  }
-  const auto keys = spec.AxisKeys();
-  render::Figure fig;
-  fig.title = fmt::format("Sweep over {} ({} points, {} seeds each)", first.keys[0], spec.points(),
-                          spec.runs());
-  for (std::size_t m = 0; m < std::min<std::size_t>(2, spec.metrics.size()); ++m) {
-    render::Panel panel{
-        spec.metrics[m], first.keys[0], spec.metrics[m] + " (mean, 95% CI)", false, {}};
-    panel.log_y = spec.metrics[m].find("auc") != std::string::npos;
-    for (std::size_t r = 0; r < rest; ++r) {
-      render::Series s;
-      const auto values = spec.PointValues(r);  // point r: first axis at its first value
-      for (std::size_t k = first.keys.size(); k < keys.size(); ++k) {
-        const std::string leaf = keys[k].substr(keys[k].rfind('.') + 1);  // q_ul, not network.q_ul
-        s.name += (s.name.empty() ? "" : ", ") + leaf + " " + values[k];
-      }
-      if (s.name.empty()) s.name = spec.metrics[m];
-      for (std::size_t i = 0; i < n0; ++i) {
-        const std::size_t p = i * rest + r;
-        const double mean = summary.mean[p][m], ci = summary.ci95[p][m];
-        if (!std::isfinite(mean)) continue;  // a point with no mean (a diverged run)
-        s.x.push_back(numeric ? x[i] : static_cast<double>(i + 1));
-        s.y.push_back(mean);
-        s.lo.push_back(std::isfinite(ci) ? mean - ci : mean);
-        s.hi.push_back(std::isfinite(ci) ? mean + ci : mean);
-      }
-      panel.series.push_back(std::move(s));
-    }
-    if (!numeric) {
-      for (std::size_t i = 0; i < n0; ++i) panel.x_ticks.emplace_back(i + 1.0, first.values[i][0]);
-    }
-    fig.panels.push_back(std::move(panel));
-  }
-  return fig;
-}
-
 // The merged files into `out` (an output directory, published whole).
-core::Status WriteResults(const batch::SweepSpec& spec, const RecordIndex& index,
+core::Status WriteResults(const batch::SweepSpec& spec, const batch::RecordIndex& index,
                           const fs::path& out, const ordered_json& provenance) {
   auto outputs = core::OutputDir::Open(out);
   if (!outputs.ok()) return outputs.error();
@@ -240,55 +68,10 @@ core::Status WriteResults(const batch::SweepSpec& spec, const RecordIndex& index
       });
   if (!summary.ok()) return summary.error();
   if (spec.compute == batch::SweepCompute::kRun) {
-    QOCSIM_TRY(outputs->Write("sweep.svg", render::RenderSvg(SweepFigure(spec, *summary))));
+    QOCSIM_TRY(outputs->Write("sweep.svg", render::RenderSvg(viz::SweepFigure(spec, *summary))));
   }
   QOCSIM_TRY(outputs->Write("provenance.json", provenance.dump(2) + "\n"));
   return outputs->Publish();
-}
-
-// Runs the items of `id` not yet in its journal.
-core::Status RunShard(const batch::SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
-                      int threads, RecordIndex& index) {
-  auto journal = core::Journal::Open(dir / "journal.jsonl");
-  if (!journal.ok()) return journal.error();
-  index.at.assign(spec.items(), {-1, {}});
-  auto done = IndexJournal(dir / "journal.jsonl", id.first, id.last, index);
-  if (!done.ok()) return done.error();
-  std::vector<std::size_t> pending;
-  for (std::size_t i = id.first; i < id.last; ++i) {
-    if (index.at[i].first < 0) pending.push_back(i);
-  }
-  const std::size_t total = id.last - id.first;
-  if (*done > 0) {
-    std::fprintf(stderr, "qocsim sweep: resuming: %zu of %zu items already done\n", *done, total);
-  }
-  Progress progress("qocsim sweep", "items", *done);
-  std::mutex mutex;
-  std::optional<core::Error> failure;
-  std::atomic<bool> failed{false};
-  core::ParallelFor(
-      pending.size(), static_cast<unsigned>(threads),
-      [&](std::size_t k) {
-        if (failed) return;
-        const std::size_t item = pending[k];
-        auto record = batch::RunSweepItem(spec, item);
-        std::lock_guard<std::mutex> lock(mutex);
-        auto span =
-            record.ok() ? journal->Append(*record) : core::Result<core::RecordSpan>(record.error());
-        if (span.ok()) index.at[item] = {0, *span};  // where the merge reads it back
-        if (!span.ok() && !failure) {
-          core::Error e = span.error();
-          const auto values = spec.PointValues(item / spec.runs());
-          e.message = fmt::format("{} (item {}, point {}: {})", e.message, item, item / spec.runs(),
-                                  fmt::join(values, ", "));
-          failure = e;
-          failed = true;
-        }
-      },
-      [&](std::size_t n) { progress.Update(*done + n, total); });
-  if (auto st = journal->Sync(); !st.ok() && !failure) failure = st.error();
-  if (failure) return *failure;
-  return core::Ok{};
 }
 
 std::string SelfPath() {
@@ -396,7 +179,7 @@ int Sweep(const SweepOptions& o) {
     if (!shard.ok()) return ReportError(shard.error());
     std::tie(k, n) = *shard;
   }
-  ShardIdentity id;
+  batch::ShardIdentity id;
   id.sweep_id = batch::SweepId(*spec);
   id.version = QOCSIM_VERSION;
   id.base = spec->base;
@@ -409,13 +192,25 @@ int Sweep(const SweepOptions& o) {
     id.first = r.first, id.last = r.last;
   }
   const fs::path dir = fs::absolute(o.out).lexically_normal();
-  if (auto st = PrepareShardDir(dir, id, *spec); !st.ok()) return ReportError(st.error());
+  if (auto st = batch::PrepareShardDir(dir, id, *spec); !st.ok()) return ReportError(st.error());
   std::fprintf(stderr, "qocsim sweep: %zu points x %zu runs; %s items [%zu, %zu) into %s\n",
                spec->points(), spec->runs(),
                n == 1 ? std::string("all").c_str() : fmt::format("shard {}/{}:", k, n).c_str(),
                id.first, id.last, dir.c_str());
-  RecordIndex index;
-  if (auto st = RunShard(*spec, id, dir, o.threads, index); !st.ok())
+  batch::RecordIndex index;
+  std::optional<Progress> progress;
+  auto report = [&](std::size_t done, std::size_t total, bool resumed) {
+    if (resumed) {
+      if (done > 0) {
+        std::fprintf(stderr, "qocsim sweep: resuming: %zu of %zu items already done\n", done,
+                     total);
+      }
+      progress.emplace("qocsim sweep", "items", done);
+    } else {
+      progress->Update(done, total);
+    }
+  };
+  if (auto st = batch::RunShard(*spec, id, dir, o.threads, index, report); !st.ok())
     return ReportError(st.error());
   if (n > 1) {
     std::printf(
@@ -426,7 +221,7 @@ int Sweep(const SweepOptions& o) {
   }
   const ordered_json provenance = {{"sweep_id", id.sweep_id},
                                    {"command_line", viz::CommandLine()},
-                                   {"shards", ordered_json::array({ToJson(id)})}};
+                                   {"shards", ordered_json::array({batch::ToJson(id)})}};
   if (auto st = WriteResults(*spec, index, dir / "results", provenance); !st.ok()) {
     return ReportError(st.error());
   }
@@ -437,16 +232,16 @@ int Sweep(const SweepOptions& o) {
 }
 
 int Merge(const std::vector<std::string>& dirs, const std::string& out) {
-  std::vector<ShardIdentity> ids;
+  std::vector<batch::ShardIdentity> ids;
   for (const auto& d : dirs) {
-    auto id = ReadIdentity(d);
+    auto id = batch::ReadIdentity(d);
     if (!id.ok()) return ReportError(id.error());
     ids.push_back(*id);
   }
-  const ShardIdentity& first = ids.front();
+  const batch::ShardIdentity& first = ids.front();
   std::vector<int> holder(first.shards, -1);
   for (std::size_t s = 0; s < ids.size(); ++s) {
-    const ShardIdentity& id = ids[s];
+    const batch::ShardIdentity& id = ids[s];
     if (id.sweep_id != first.sweep_id || id.version != first.version) {
       return ReportError(core::BadInput(
           fmt::format(
@@ -482,7 +277,7 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
   }
   std::size_t next = 0;  // the shards must tile [0, items)
   for (std::size_t k = 0; k < first.shards; ++k) {
-    const ShardIdentity& id = ids[static_cast<std::size_t>(holder[k])];
+    const batch::ShardIdentity& id = ids[static_cast<std::size_t>(holder[k])];
     if (id.first != next) {
       return ReportError(core::BadInput(
           fmt::format("shard {} starts at item {}, not {}: the shards were split differently", k,
@@ -509,13 +304,13 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
     return ReportError(
         core::BadInput("its spec.yaml or base.yaml no longer match its sweep id", dirs[0]));
   }
-  RecordIndex index;
+  batch::RecordIndex index;
   index.at.assign(spec->items(), {-1, {}});
   ordered_json shards = ordered_json::array();
   for (std::size_t k = 0; k < first.shards; ++k) {
     const std::size_t s = static_cast<std::size_t>(holder[k]);
-    const ShardIdentity& id = ids[s];
-    auto count = IndexJournal(fs::path(dirs[s]) / "journal.jsonl", id.first, id.last, index);
+    const batch::ShardIdentity& id = ids[s];
+    auto count = batch::IndexJournal(fs::path(dirs[s]) / "journal.jsonl", id.first, id.last, index);
     if (!count.ok()) return ReportError(count.error());
     if (*count != id.last - id.first) {
       return ReportError(core::BadInput(
@@ -524,7 +319,7 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
                       k, first.shards, *count, id.last - id.first),
           dirs[s]));
     }
-    ordered_json j = ToJson(id);
+    ordered_json j = batch::ToJson(id);
     j["dir"] = fs::absolute(dirs[s]).lexically_normal().string();
     shards.push_back(j);
   }

@@ -1,0 +1,172 @@
+#include "batch/shard.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <atomic>
+#include <mutex>
+#include <optional>
+
+#include "core/atomic_file.h"
+#include "core/input_file.h"
+#include "core/parallel.h"
+
+namespace qocsim::batch {
+
+namespace fs = std::filesystem;
+
+nlohmann::ordered_json ToJson(const ShardIdentity& s) {
+  return {{"format", 1},
+          {"sweep_id", s.sweep_id},
+          {"qocsim_version", s.version},
+          {"base", s.base},
+          {"shard", s.shard},
+          {"shards", s.shards},
+          {"first_item", s.first},
+          {"last_item", s.last},
+          {"items", s.items},
+          {"command_line", s.command_line}};
+}
+
+core::Result<ShardIdentity> ReadIdentity(const fs::path& dir) {
+  const fs::path marker = dir / kShardMarker;
+  std::error_code ec;
+  if (!fs::exists(marker, ec)) {
+    return core::BadInput("is not a qocsim sweep directory (no .qocsim-sweep)", dir.string());
+  }
+  auto text = core::ReadInputFile(marker.string(), core::kMiB, "sweep marker");
+  if (!text.ok()) return text.error();
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(*text, nullptr, false);
+  ShardIdentity s;
+  try {
+    s.sweep_id = j.at("sweep_id").get<std::string>();
+    s.version = j.at("qocsim_version").get<std::string>();
+    s.base = j.at("base").get<std::string>();
+    s.command_line = j.at("command_line").get<std::string>();
+    s.shard = j.at("shard").get<std::size_t>();
+    s.shards = j.at("shards").get<std::size_t>();
+    s.first = j.at("first_item").get<std::size_t>();
+    s.last = j.at("last_item").get<std::size_t>();
+    s.items = j.at("items").get<std::size_t>();
+  } catch (const std::exception&) {
+    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
+  }
+  if (s.shards < 1 || s.shard >= s.shards || s.first > s.last || s.last > s.items) {
+    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
+  }
+  return s;
+}
+
+// Claims the shard directory (the marker created exclusively, so of two sweeps started into one
+// new directory only one owns it) or checks that an existing one is this very shard, to resume
+// it; then the spec and base are copied beside it.
+core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id, const SweepSpec& spec) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", "--out");
+    if (!fs::exists(dir / kShardMarker, ec) && !fs::is_empty(dir, ec)) {
+      return core::BadInput(fmt::format("{} is not empty and not a qocsim sweep: give a new "
+                                        "directory",
+                                        dir.string()),
+                            "--out");
+    }
+  }
+  fs::create_directories(dir, ec);
+  if (ec)
+    return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out");
+  auto claimed = core::CreateFileExclusively(dir / kShardMarker, ToJson(id).dump(2) + "\n");
+  if (!claimed.ok()) return claimed.error();
+  if (!*claimed) {
+    auto held = ReadIdentity(dir);
+    if (!held.ok()) return core::BadInput(held.error().message, "--out");
+    if (held->sweep_id != id.sweep_id || held->shard != id.shard || held->shards != id.shards ||
+        held->first != id.first || held->last != id.last) {
+      return core::BadInput(
+          fmt::format("{} holds another sweep or shard (sweep {}, shard {}/{}); this is sweep {} "
+                      "shard {}/{}: give another --out",
+                      dir.string(), held->sweep_id, held->shard, held->shards, id.sweep_id,
+                      id.shard, id.shards),
+          "--out");
+    }
+  }
+  // Rewritten on resume too: a kill right after the claim left only the marker.
+  QOCSIM_TRY(core::WriteFileAtomically(dir / "spec.yaml", spec.text));
+  return core::WriteFileAtomically(dir / "base.yaml", spec.base_text);
+}
+
+// Adds a shard's journal to the index; counts its records in [first, last).
+core::Result<std::string> RecordIndex::operator()(std::size_t item) const {
+  const auto& [j, span] = at[item];
+  if (j < 0) return core::RuntimeFailure(fmt::format("item {} has no record", item));
+  return core::ReadRecord(journals[static_cast<std::size_t>(j)], span);
+}
+
+core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t first, std::size_t last,
+                                       RecordIndex& index) {
+  const int j = static_cast<int>(index.journals.size());
+  index.journals.push_back(journal);
+  std::size_t count = 0;
+  std::error_code ec;
+  if (!fs::exists(journal, ec)) return count;
+  QOCSIM_TRY(core::ForEachRecord(
+      journal, [&](std::string_view record, core::RecordSpan span) -> core::Status {
+        auto item = RecordItem(record);
+        if (!item.ok() || *item < first || *item >= last) {
+          return core::BadInput(
+              fmt::format("holds a record that is not one of its items [{}, {})", first, last),
+              journal.string());
+        }
+        if (index.at[*item].first >= 0) {
+          return core::BadInput(fmt::format("item {} is recorded twice", *item), journal.string());
+        }
+        index.at[*item] = {j, span};
+        ++count;
+        return core::Ok{};
+      }));
+  return count;
+}
+
+core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
+                      int threads, RecordIndex& index, const ShardProgress& progress) {
+  auto journal = core::Journal::Open(dir / "journal.jsonl");
+  if (!journal.ok()) return journal.error();
+  index.at.assign(spec.items(), {-1, {}});
+  auto done = IndexJournal(dir / "journal.jsonl", id.first, id.last, index);
+  if (!done.ok()) return done.error();
+  std::vector<std::size_t> pending;
+  for (std::size_t i = id.first; i < id.last; ++i) {
+    if (index.at[i].first < 0) pending.push_back(i);
+  }
+  const std::size_t total = id.last - id.first;
+  if (progress) progress(*done, total, true);
+  std::mutex mutex;
+  std::optional<core::Error> failure;
+  std::atomic<bool> failed{false};
+  core::ParallelFor(
+      pending.size(), static_cast<unsigned>(threads),
+      [&](std::size_t k) {
+        if (failed) return;
+        const std::size_t item = pending[k];
+        auto record = RunSweepItem(spec, item);
+        std::lock_guard<std::mutex> lock(mutex);
+        auto span =
+            record.ok() ? journal->Append(*record) : core::Result<core::RecordSpan>(record.error());
+        if (span.ok()) index.at[item] = {0, *span};  // where the merge reads it back
+        if (!span.ok() && !failure) {
+          core::Error e = span.error();
+          const auto values = spec.PointValues(item / spec.runs());
+          e.message = fmt::format("{} (item {}, point {}: {})", e.message, item, item / spec.runs(),
+                                  fmt::join(values, ", "));
+          failure = e;
+          failed = true;
+        }
+      },
+      [&](std::size_t n) {
+        if (progress) progress(*done + n, total, false);
+      });
+  if (auto st = journal->Sync(); !st.ok() && !failure) failure = st.error();
+  if (failure) return *failure;
+  return core::Ok{};
+}
+
+}  // namespace qocsim::batch

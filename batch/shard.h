@@ -1,0 +1,57 @@
+#pragma once
+// A sweep's shard on disk: its directory (the spec and base copied beside a `.qocsim-sweep`
+// identity, claimed exclusively), its journal of records, the index of where each item's record
+// lies over one or more journals, and the run of the items it does not hold yet.
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "batch/sweep.h"
+#include "core/journal.h"
+#include "core/result.h"
+
+namespace qocsim::batch {
+
+inline constexpr const char* kShardMarker = ".qocsim-sweep";
+
+// What a shard directory holds besides its journal: which sweep, which items.
+struct ShardIdentity {
+  std::string sweep_id, version, base, command_line;
+  std::size_t shard = 0, shards = 1, first = 0, last = 0, items = 0;
+};
+nlohmann::ordered_json ToJson(const ShardIdentity& s);
+// The identity a shard directory holds; an error names the directory.
+core::Result<ShardIdentity> ReadIdentity(const std::filesystem::path& dir);
+
+// Claims the shard directory (the marker created exclusively, so of two sweeps started into one
+// new directory only one owns it) or checks that an existing one is this very shard, to resume
+// it; then the spec and base are copied beside it. Errors name --out.
+core::Status PrepareShardDir(const std::filesystem::path& dir, const ShardIdentity& id,
+                             const SweepSpec& spec);
+
+// Where each item's record is, over one or more journals.
+struct RecordIndex {
+  std::vector<std::filesystem::path> journals;
+  std::vector<std::pair<int, core::RecordSpan>> at;  // by item; journal -1: missing
+  core::Result<std::string> operator()(std::size_t item) const;
+};
+
+// Adds a shard's journal to the index; counts its records in [first, last).
+core::Result<std::size_t> IndexJournal(const std::filesystem::path& journal, std::size_t first,
+                                       std::size_t last, RecordIndex& index);
+
+// Progress of a shard's run: items done of its total; `resumed` once, before any item, with the
+// items the journal already held.
+using ShardProgress = std::function<void(std::size_t done, std::size_t total, bool resumed)>;
+
+// Runs the items of `id` not yet in its journal on `threads` threads (0: one per core), each
+// record appended as it finishes; `index` then holds every item of the shard.
+core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id,
+                      const std::filesystem::path& dir, int threads, RecordIndex& index,
+                      const ShardProgress& progress = {});
+
+}  // namespace qocsim::batch

@@ -1,0 +1,28 @@
+#pragma once
+// qocsim periods: a measured link's fleet AUC against the control period under both late-command
+// policies, the gain scaled to keep kappa N tau, beside a perfect network at each period.
+#include <string>
+#include <vector>
+
+#include "control/qoc_table.h"
+#include "core/result.h"
+#include "sim/scene.h"
+
+namespace qocsim::studies {
+
+struct PeriodRow {
+  core::TimeNs period_ns = 0;
+  double kappa = 0.0;
+  control::LateCommand late = control::LateCommand::kDrop;
+  control::TableRow measured;
+  double perfect_auc = 0.0;
+};
+
+// The scene's table at one period and policy: the measured point (Monte-Carlo) and a perfect
+// network's AUC at d = 0 (exact).
+core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs period,
+                                   double product, control::LateCommand late);
+// periods.csv, a row per (period, policy).
+std::string PeriodsCsv(const std::vector<PeriodRow>& rows);
+
+}  // namespace qocsim::studies

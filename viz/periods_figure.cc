@@ -1,0 +1,52 @@
+#include "viz/periods_figure.h"
+
+#include <fmt/format.h>
+
+namespace qocsim::viz {
+
+render::Figure PeriodsFigure(const std::vector<studies::PeriodRow>& rows, const std::string& title,
+                             double unstable_auc) {
+  render::Panel auc{fmt::format("fleet AUC (above {} s: unstable)", unstable_auc),
+                    "control period tau [ms]",
+                    "fleet AUC [s]",
+                    true,
+                    {}};
+  render::Panel shares{
+      "what became of the commands", "control period tau [ms]", "share of loops", false, {}};
+  render::Series perfect{"perfect network", {}, {}, {}, {}, "", true, true};
+  for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
+    render::Series s{
+        fmt::format("measured, {}", control::ToString(late)), {}, {}, {}, {}, "", false, true};
+    render::Series share{
+        late == control::LateCommand::kDrop ? "late, discarded (drop)" : "late, applied (if newer)",
+        {},
+        {},
+        {},
+        {},
+        "",
+        false,
+        true};
+    for (const studies::PeriodRow& r : rows) {
+      if (r.late != late) continue;
+      const double x = core::ToMs(r.period_ns);
+      s.x.push_back(x), s.y.push_back(r.measured.auc_mean);  // inf: drawn as diverged
+      s.lo.push_back(r.measured.auc_mean - r.measured.auc_ci95);
+      s.hi.push_back(r.measured.auc_mean + r.measured.auc_ci95);
+      share.x.push_back(x);
+      share.y.push_back(late == control::LateCommand::kDrop ? r.measured.late_share
+                                                            : r.measured.applied_late_share);
+      if (late == control::LateCommand::kDrop)
+        perfect.x.push_back(x), perfect.y.push_back(r.perfect_auc);
+    }
+    auc.series.push_back(s);
+    shares.series.push_back(share);
+  }
+  auc.series.push_back(perfect);
+  shares.y_from_zero = true;
+  render::Figure fig;
+  fig.title = title;
+  fig.panels = {auc, shares};
+  return fig;
+}
+
+}  // namespace qocsim::viz
