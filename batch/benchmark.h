@@ -1,9 +1,9 @@
 #pragma once
-// The benchmark suite (assets/benchmarks/, docs/benchmarks.md): fixed scenes, each run over a
-// stated number of seeds, their fleet metrics with 95% CIs compared with a reference in the
-// repository. A difference beyond the combined uncertainty of the two is a regression; inside it
-// is noise. Performance is reported as ratios to the reference, never judged: it depends on the
-// machine.
+// The benchmark suite (assets/benchmarks/, described in assets/benchmarks/README.md): fixed scenes,
+// each run over a stated number of seeds, their fleet metrics with 95% CIs compared with a
+// reference in the repository. A difference beyond the combined uncertainty of the two is a
+// regression; inside it is noise. Performance is reported as ratios to the reference, never judged:
+// it depends on the machine.
 #include <cstdint>
 #include <functional>
 #include <map>

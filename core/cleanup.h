@@ -12,8 +12,8 @@ namespace qocsim::core {
 // Installs the SIGINT/SIGTERM handlers (once, from main).
 void InstallInterruptCleanup();
 
-// Registers a temporary file or directory until Release; false when the registry is full (the file is then
-// only removed by its owner).
+// Registers a temporary file or directory until Release; false when the registry is full (the file
+// is then only removed by its owner).
 bool RegisterTemporary(const std::string& path);
 void ReleaseTemporary(const std::string& path);
 

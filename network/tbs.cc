@@ -24,8 +24,7 @@ core::Result<TbsResult> ComputeTbs(const TbsParams& p) {
   using core::BadInput;
   // A carrier has at most 275 PRBs (TS 38.101 tables 5.3.2-1); above, N_RE would overflow.
   if (p.prbs < 1 || p.prbs > 275) {
-    return BadInput(fmt::format("must be in [1, 275] (a carrier's PRBs), got {}", p.prbs),
-                    "prbs");
+    return BadInput(fmt::format("must be in [1, 275] (a carrier's PRBs), got {}", p.prbs), "prbs");
   }
   if (p.qm != 1 && p.qm != 2 && p.qm != 4 && p.qm != 6 && p.qm != 8) {
     return BadInput(fmt::format("must be 1, 2, 4, 6 or 8, got {}", p.qm), "qm");

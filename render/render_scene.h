@@ -60,8 +60,8 @@ struct OverlayText {  // UTF-8; (x, y) is the baseline at the anchor
 struct RenderScene {
   Camera camera;
   Rgb background{0.93f, 0.94f, 0.96f};
-  core::Point2 floor_centre;   // the floor grid around it
-  double floor_extent = 20.0;  // half-size of the floor grid [m]
+  core::Point2 floor_centre;         // the floor grid around it
+  double floor_extent = 20.0;        // half-size of the floor grid [m]
   std::vector<MeshInstance> bodies;  // the AGV mesh
   std::vector<MeshInstance> wheels;  // a cylinder of radius 1 and width 1 along y
   std::vector<MeshInstance> discs;   // a cylinder of diameter 1 and height 1 along z

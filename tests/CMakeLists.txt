@@ -99,3 +99,11 @@ set_tests_properties(output_soak PROPERTIES LABELS extensive TIMEOUT 1800)
 # The folders' include graph against the layering (scripts/check_layers).
 add_test(NAME layering COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS quick)
+
+# Every repository path the docs, README and comments name exists (scripts/check_docs_paths).
+add_test(NAME docs_paths COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_docs_paths ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_paths PROPERTIES LABELS quick)
+
+# Every C++ file as .clang-format writes it (scripts/check_format).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format ${PROJECT_SOURCE_DIR})
+set_tests_properties(format PROPERTIES LABELS quick)

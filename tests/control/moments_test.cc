@@ -142,10 +142,8 @@ TEST(ExactFleetAuc, EqualsABruteForceOverEveryLossPattern) {
 // its own delay and reliabilities (as a slot plan gives them), hold and zero.
 TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
   const std::vector<Point2> layout{{1.0, -2.0}, {-3.0, 0.5}, {4.0, 1.5}, {0.25, 3.0}};
-  const std::vector<LoopParams> loops{{2'000'000, 0.9, 0.7},
-                                      {10'000'000, 0.8, 0.8},
-                                      {0, 0.95, 0.6},
-                                      {7'500'000, 1.0, 0.9}};
+  const std::vector<LoopParams> loops{
+      {2'000'000, 0.9, 0.7}, {10'000'000, 0.8, 0.8}, {0, 0.95, 0.6}, {7'500'000, 1.0, 0.9}};
   for (const bool ring : {true, false}) {
     for (const bool hold : {true, false}) {
       ConsensusConfig c;
@@ -159,8 +157,8 @@ TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
       ASSERT_TRUE(exact.ok()) << exact.error().What();
       std::vector<double> xs, ys;
       for (const Point2& q : layout) xs.push_back(q.x), ys.push_back(q.y);
-      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa), loops,
-                                3, 0.010, 0.006, hold, {xs, ys});
+      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa), loops, 3,
+                                0.010, 0.006, hold, {xs, ys});
       for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << "robot " << i;
         EXPECT_NEAR(exact->delta0_sq[i], b.delta0[i], 1e-12 * b.delta0[i]) << "robot " << i;
