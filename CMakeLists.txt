@@ -58,7 +58,7 @@ if(QOCSIM_BUILD_TESTS)
 endif()
 
 # One call per module; DEPS are the modules (and libraries) it may use.
-qocsim_add_module(core    DEPS fmt::fmt Threads::Threads Boost::headers)
+qocsim_add_module(core    DEPS fmt::fmt Threads::Threads Boost::headers nlohmann_json::nlohmann_json)
 qocsim_add_module(network DEPS qocsim_core)
 qocsim_add_module(control DEPS qocsim_network nlohmann_json::nlohmann_json PRIVATE_DEPS Eigen3::Eigen)
 qocsim_add_module(scheduler DEPS qocsim_control PRIVATE_DEPS PkgConfig::CBC)

@@ -17,6 +17,7 @@
 #include "batch/sweep.h"
 #include "control/monte_carlo.h"
 #include "core/input_file.h"
+#include "core/json.h"
 #include "core/parallel.h"
 #include "core/resources.h"
 #include "sim/experiment.h"
@@ -120,14 +121,12 @@ std::vector<std::string> Overrides(const Benchmark& b) {
   return out;
 }
 
-ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
-
 double NumberOf(const ordered_json& v) {
   return v.is_number() ? v.get<double>() : kNaN;  // null: undefined (diverged)
 }
 
 ordered_json ToJson(const Measured& m) {
-  return {{"mean", Number(m.mean)}, {"ci95", Number(m.ci95)}};
+  return {{"mean", core::JsonNumber(m.mean)}, {"ci95", core::JsonNumber(m.ci95)}};
 }
 
 std::string Format(const Measured& m) {
@@ -337,9 +336,9 @@ std::string BenchmarkReferenceJson(const std::vector<BenchmarkResult>& results,
                    {"robots", r.robots},
                    {"metrics", metrics},
                    {"performance",
-                    {{"real_time_factor", Number(r.real_time_factor)},
-                     {"us_per_robot_period", Number(r.us_per_robot_period)},
-                     {"peak_rss_mib", Number(r.peak_rss_mib)}}}};
+                    {{"real_time_factor", core::JsonNumber(r.real_time_factor)},
+                     {"us_per_robot_period", core::JsonNumber(r.us_per_robot_period)},
+                     {"peak_rss_mib", core::JsonNumber(r.peak_rss_mib)}}}};
   }
   return ordered_json{{"qocsim_version", QOCSIM_VERSION}, {"machine", machine}, {"benchmarks", all}}
              .dump(2) +
@@ -384,8 +383,8 @@ std::string BenchmarkJson(const std::vector<BenchmarkVerdict>& verdicts,
       metrics.push_back({{"metric", m.metric},
                          {"now", ToJson(m.now)},
                          {"reference", ToJson(m.reference)},
-                         {"tolerance", Number(m.tolerance)},
-                         {"deviation", Number(m.Deviation())},
+                         {"tolerance", core::JsonNumber(m.tolerance)},
+                         {"deviation", core::JsonNumber(m.Deviation())},
                          {"verdict", m.regressed ? "regressed" : "ok"}});
     }
     regressed = regressed || v.regressed;
@@ -395,11 +394,11 @@ std::string BenchmarkJson(const std::vector<BenchmarkVerdict>& verdicts,
                     {"robots", v.result.robots},
                     {"metrics", metrics},
                     {"performance",
-                     {{"real_time_factor", Number(v.result.real_time_factor)},
-                      {"us_per_robot_period", Number(v.result.us_per_robot_period)},
-                      {"peak_rss_mib", Number(v.result.peak_rss_mib)},
-                      {"real_time_factor_ratio", Number(v.rtf_ratio)},
-                      {"time_ratio", Number(v.time_ratio)}}}});
+                     {{"real_time_factor", core::JsonNumber(v.result.real_time_factor)},
+                      {"us_per_robot_period", core::JsonNumber(v.result.us_per_robot_period)},
+                      {"peak_rss_mib", core::JsonNumber(v.result.peak_rss_mib)},
+                      {"real_time_factor_ratio", core::JsonNumber(v.rtf_ratio)},
+                      {"time_ratio", core::JsonNumber(v.time_ratio)}}}});
   }
   return ordered_json{{"qocsim_version", QOCSIM_VERSION},
                       {"verdict", regressed ? "regressed" : "ok"},

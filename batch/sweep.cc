@@ -17,6 +17,7 @@
 #include "control/monte_carlo.h"
 #include "control/qoc_table_io.h"
 #include "core/input_file.h"
+#include "core/json.h"
 #include "scheduler/plan_io.h"
 #include "sim/experiment.h"
 #include "sim/resources.h"
@@ -734,10 +735,9 @@ core::Result<SweepSummary> WriteSweepResults(
       // A metric some run lacks (a diverged AUC, a robot never settled) has no mean.
       const control::Estimate e =
           samples.size() == runs ? control::EstimateMean(samples) : control::Estimate{};
-      auto num = [](double v) {
-        return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
-      };
-      point["fleet"][m] = {{"mean", num(e.mean)}, {"ci95", num(e.ci95)}, {"runs", samples.size()}};
+      point["fleet"][m] = {{"mean", core::JsonNumber(e.mean)},
+                           {"ci95", core::JsonNumber(e.ci95)},
+                           {"runs", samples.size()}};
     }
     summary.mean.emplace_back();
     summary.ci95.emplace_back();

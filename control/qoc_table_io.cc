@@ -5,6 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/json.h"
+
 namespace qocsim::control {
 namespace {
 
@@ -15,10 +17,6 @@ std::string Num(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return fmt::format("{}", v);
-}
-
-ordered_json JsonNum(double v) {
-  return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr);
 }
 
 }  // namespace
@@ -46,22 +44,22 @@ std::string TableToJson(const QocTable& table, const QocTableConfig& c,
                     {"d_alloc_ms", r.d_alloc_ns ? ordered_json(core::ToMs(*r.d_alloc_ns))
                                                 : ordered_json(nullptr)},
                     {"p", r.p},
-                    {"auc_mean", JsonNum(r.auc_mean)},
-                    {"auc_ci95", JsonNum(r.auc_ci95)},
+                    {"auc_mean", core::JsonNumber(r.auc_mean)},
+                    {"auc_ci95", core::JsonNumber(r.auc_ci95)},
                     {"qoc", r.qoc},
-                    {"energy_mean", JsonNum(r.energy_mean)},
+                    {"energy_mean", core::JsonNumber(r.energy_mean)},
                     {"unstable_fraction", r.unstable_fraction},
                     {"diverged_runs", r.diverged_runs},
                     {"excluded_robots", r.excluded_robots},
                     {"method", ToString(r.method)},
                     {"normalisation", ToString(r.normalisation)},
-                    {"ms_radius", JsonNum(r.ms_radius)},
-                    {"auc_median", JsonNum(r.auc_median)},
-                    {"auc_p90", JsonNum(r.auc_p90)},
-                    {"diff_ci", JsonNum(r.diff_ci)},
-                    {"late_share", JsonNum(r.late_share)},
-                    {"applied_late_share", JsonNum(r.applied_late_share)},
-                    {"out_of_order_share", JsonNum(r.out_of_order_share)}});
+                    {"ms_radius", core::JsonNumber(r.ms_radius)},
+                    {"auc_median", core::JsonNumber(r.auc_median)},
+                    {"auc_p90", core::JsonNumber(r.auc_p90)},
+                    {"diff_ci", core::JsonNumber(r.diff_ci)},
+                    {"late_share", core::JsonNumber(r.late_share)},
+                    {"applied_late_share", core::JsonNumber(r.applied_late_share)},
+                    {"out_of_order_share", core::JsonNumber(r.out_of_order_share)}});
   }
   const ConsensusConfig& k = c.consensus;
   ordered_json curves = ordered_json::array();

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/json.h"
+
 namespace qocsim::sim {
 namespace {
 
 using nlohmann::ordered_json;
-
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 }  // namespace
 
@@ -97,14 +97,14 @@ ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
   const double fleet_auc = FleetAuc(r);
   const double perfect = reference ? FleetAuc(*reference) : std::nan("");
   return ordered_json(
-      {{"auc_mean", Num(f.auc)},
-       {"fleet_auc", Num(fleet_auc)},
+      {{"auc_mean", core::JsonNumber(f.auc)},
+       {"fleet_auc", core::JsonNumber(fleet_auc)},
        // Q_net = the perfect network's fleet AUC / this run's: 1 when the network costs nothing.
-       {"fleet_auc_perfect_network", Num(perfect)},
-       {"q_net", Num(perfect / fleet_auc)},
+       {"fleet_auc_perfect_network", core::JsonNumber(perfect)},
+       {"q_net", core::JsonNumber(perfect / fleet_auc)},
        {"qoc_mean", f.qoc},
-       {"energy_mean", Num(f.energy)},
-       {"achieved_energy_mean", Num(f.achieved_energy)},
+       {"energy_mean", core::JsonNumber(f.energy)},
+       {"achieved_energy_mean", core::JsonNumber(f.achieved_energy)},
        {"peak_speed_mps", f.peak_speed},
        {"v_max_mps", run.scene.robots.agv.v_max},
        {"saturation_share", f.saturation},
@@ -119,7 +119,7 @@ ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
        {"airborne_robot_s", f.airborne_s},
        {"physical_fault",
         r.physical_fault.empty() ? ordered_json(nullptr) : ordered_json(r.physical_fault)},
-       {"settling_time_mean_s", Num(f.settling)},
+       {"settling_time_mean_s", core::JsonNumber(f.settling)},
        {"settled_robots", f.settled},
        {"unstable_robots", f.unstable},
        {"packets_sent", f.sent},
@@ -142,7 +142,7 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
   for (std::size_t i = 0; i < r.robots.size(); ++i) {
     const auto& o = r.robots[i];
     robots.push_back({{"robot", i},
-                      {"auc", Num(o.auc)},
+                      {"auc", core::JsonNumber(o.auc)},
                       {"qoc", o.qoc},
                       {"energy", o.energy},
                       {"achieved_energy", o.achieved_energy},
@@ -154,7 +154,7 @@ std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotM
                       {"max_lift_m", o.max_lift},
                       {"max_penetration_m", o.max_penetration},
                       {"airborne_s", o.airborne_s},
-                      {"settling_time_s", Num(o.settling_time)},
+                      {"settling_time_s", core::JsonNumber(o.settling_time)},
                       {"excluded", o.excluded},
                       {"unstable", o.unstable},
                       {"packets_sent", o.sent},

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "core/json.h"
 #include "sim/resources.h"
 #include "sim/run_io.h"
 
@@ -12,8 +13,6 @@ namespace qocsim::studies {
 namespace {
 
 using nlohmann::ordered_json;
-
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 struct SeedRun {
   core::Result<sim::ClosedLoopResult> result = core::RuntimeFailure("not run");
@@ -134,22 +133,22 @@ std::string AblationJson(const AblationResult& r) {
   ordered_json levels = ordered_json::array();
   for (const LevelResult& l : r.levels) {
     levels.push_back({{"level", l.level.name},
-                      {"auc_mean", Num(l.auc.mean)},
-                      {"auc_ci95", Num(l.auc.ci95)},
+                      {"auc_mean", core::JsonNumber(l.auc.mean)},
+                      {"auc_ci95", core::JsonNumber(l.auc.ci95)},
                       {"qoc_mean", l.qoc.mean},
                       {"qoc_ci95", l.qoc.ci95},
-                      {"energy_mean", Num(l.energy.mean)},
-                      {"energy_ci95", Num(l.energy.ci95)},
-                      {"settling_s", Num(l.settling.mean)},
+                      {"energy_mean", core::JsonNumber(l.energy.mean)},
+                      {"energy_ci95", core::JsonNumber(l.energy.ci95)},
+                      {"settling_s", core::JsonNumber(l.settling.mean)},
                       {"collisions_mean", l.collisions_mean},
                       {"real_time_factor", l.real_time_factor},
-                      {"achieved_energy_mean", Num(l.achieved_energy.mean)},
-                      {"fleet_auc_mean", Num(l.fleet_auc.mean)},
-                      {"fleet_auc_ci95", Num(l.fleet_auc.ci95)},
-                      {"fleet_auc_perfect_mean", Num(l.fleet_auc_perfect.mean)},
-                      {"fleet_auc_perfect_ci95", Num(l.fleet_auc_perfect.ci95)},
-                      {"q_net_mean", Num(l.q_net.mean)},
-                      {"q_net_ci95", Num(l.q_net.ci95)},
+                      {"achieved_energy_mean", core::JsonNumber(l.achieved_energy.mean)},
+                      {"fleet_auc_mean", core::JsonNumber(l.fleet_auc.mean)},
+                      {"fleet_auc_ci95", core::JsonNumber(l.fleet_auc.ci95)},
+                      {"fleet_auc_perfect_mean", core::JsonNumber(l.fleet_auc_perfect.mean)},
+                      {"fleet_auc_perfect_ci95", core::JsonNumber(l.fleet_auc_perfect.ci95)},
+                      {"q_net_mean", core::JsonNumber(l.q_net.mean)},
+                      {"q_net_ci95", core::JsonNumber(l.q_net.ci95)},
                       {"physical_faults", l.physical_faults},
                       {"diverged_runs", l.diverged}});
   }

@@ -8,16 +8,13 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/json.h"
 #include "sim/resources.h"
 
 namespace qocsim::studies {
 namespace {
 
 using scheduler::ReliabilityRule;
-
-nlohmann::ordered_json Number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
 
 // The same claim decided on the fleet metric.
 const Claim* FleetTwin(const std::vector<Claim>& claims, const Claim& c) {
@@ -122,42 +119,39 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
   using nlohmann::ordered_json;
   ordered_json cases = ordered_json::array();
   for (const PaperCase& c : r.cases) {
-    cases.push_back(
-        {{"rule", scheduler::ToString(c.rule)},
-         {"distribution", c.distribution},
-         {"sigma_ms", core::ToMs(c.sigma_ns)},
-         {"pattern", c.pattern},
-         {"scheme", c.scheme},
-         {"solver", c.solver},
-         {"status", scheduler::ToString(c.status)},
-         {"solve_ms", c.solve_ms},
-         {"qoc_pred_mean", c.eval.qoc_pred_mean},
-         {"qoc_sim_mean", c.eval.qoc_sim_mean},
-         {"qoc_sim_ci95", c.eval.qoc_sim_ci95},
-         {"delay_mean_ms", c.eval.delay_mean_ms},
-         {"auc_mean",
-          std::isfinite(c.eval.auc_mean) ? ordered_json(c.eval.auc_mean) : ordered_json(nullptr)},
-         {"energy_mean", std::isfinite(c.eval.energy_mean) ? ordered_json(c.eval.energy_mean)
-                                                           : ordered_json(nullptr)},
-         {"unstable_fraction", c.eval.unstable_fraction},
-         {"diverged_share", c.eval.diverged_share},
-         {"auc_mean_stable", Number(c.eval.auc_mean_stable)},
-         {"auc_median_stable", Number(c.eval.auc_median_stable)},
-         {"energy_mean_stable", Number(c.eval.energy_mean_stable)},
-         {"energy_median_stable", Number(c.eval.energy_median_stable)},
-         {"fleet_auc_exact", Number(c.eval.fleet_auc_exact)},
-         {"qoc_fleet_exact", Number(c.eval.qoc_fleet_exact)},
-         {"fleet_auc_sim", Number(c.eval.fleet_auc_sim)},
-         {"fleet_auc_sim_ci95", Number(c.eval.fleet_auc_sim_ci95)},
-         {"qoc_fleet_sim", Number(c.eval.qoc_fleet_sim)},
-         {"qoc_fleet_sim_ci95", Number(c.eval.qoc_fleet_sim_ci95)},
-         {"robot_delay_ms", c.robot_delay_ms}});
+    cases.push_back({{"rule", scheduler::ToString(c.rule)},
+                     {"distribution", c.distribution},
+                     {"sigma_ms", core::ToMs(c.sigma_ns)},
+                     {"pattern", c.pattern},
+                     {"scheme", c.scheme},
+                     {"solver", c.solver},
+                     {"status", scheduler::ToString(c.status)},
+                     {"solve_ms", c.solve_ms},
+                     {"qoc_pred_mean", c.eval.qoc_pred_mean},
+                     {"qoc_sim_mean", c.eval.qoc_sim_mean},
+                     {"qoc_sim_ci95", c.eval.qoc_sim_ci95},
+                     {"delay_mean_ms", c.eval.delay_mean_ms},
+                     {"auc_mean", core::JsonNumber(c.eval.auc_mean)},
+                     {"energy_mean", core::JsonNumber(c.eval.energy_mean)},
+                     {"unstable_fraction", c.eval.unstable_fraction},
+                     {"diverged_share", c.eval.diverged_share},
+                     {"auc_mean_stable", core::JsonNumber(c.eval.auc_mean_stable)},
+                     {"auc_median_stable", core::JsonNumber(c.eval.auc_median_stable)},
+                     {"energy_mean_stable", core::JsonNumber(c.eval.energy_mean_stable)},
+                     {"energy_median_stable", core::JsonNumber(c.eval.energy_median_stable)},
+                     {"fleet_auc_exact", core::JsonNumber(c.eval.fleet_auc_exact)},
+                     {"qoc_fleet_exact", core::JsonNumber(c.eval.qoc_fleet_exact)},
+                     {"fleet_auc_sim", core::JsonNumber(c.eval.fleet_auc_sim)},
+                     {"fleet_auc_sim_ci95", core::JsonNumber(c.eval.fleet_auc_sim_ci95)},
+                     {"qoc_fleet_sim", core::JsonNumber(c.eval.qoc_fleet_sim)},
+                     {"qoc_fleet_sim_ci95", core::JsonNumber(c.eval.qoc_fleet_sim_ci95)},
+                     {"robot_delay_ms", c.robot_delay_ms}});
   }
   ordered_json claims_json = ordered_json::array();
   for (const Claim& c : claims) {
     ordered_json numbers = ordered_json::object();
     for (const ClaimNumber& n : c.numbers) {
-      numbers[n.name] = std::isfinite(n.value) ? ordered_json(n.value) : ordered_json(nullptr);
+      numbers[n.name] = core::JsonNumber(n.value);
     }
     claims_json.push_back({{"id", c.id},
                            {"rule", scheduler::ToString(c.rule)},

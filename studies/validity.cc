@@ -5,14 +5,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/json.h"
 #include "sim/resources.h"
 
 namespace qocsim::studies {
 namespace {
 
 using nlohmann::ordered_json;
-
-ordered_json Num(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 // The layout parameter that sets the initial spread.
 double* SpreadParameter(sim::SceneConfig& s) {
@@ -145,13 +144,13 @@ std::string ValidityJson(const ValidityMap& m) {
                      {"kappa", v.kappa},
                      {"spread", v.spread},
                      {"spread_m", v.spread_m},
-                     {"fleet_auc_ideal", Num(v.ideal)},
-                     {"fleet_auc_ideal_perfect", Num(v.ideal_perfect)},
-                     {"fleet_auc_physical", Num(v.physical)},
-                     {"fleet_auc_physical_perfect", Num(v.physical_perfect)},
-                     {"ratio", Num(v.ratio)},
-                     {"q_net_ideal", Num(v.q_net_ideal)},
-                     {"q_net_physical", Num(v.q_net_physical)},
+                     {"fleet_auc_ideal", core::JsonNumber(v.ideal)},
+                     {"fleet_auc_ideal_perfect", core::JsonNumber(v.ideal_perfect)},
+                     {"fleet_auc_physical", core::JsonNumber(v.physical)},
+                     {"fleet_auc_physical_perfect", core::JsonNumber(v.physical_perfect)},
+                     {"ratio", core::JsonNumber(v.ratio)},
+                     {"q_net_ideal", core::JsonNumber(v.q_net_ideal)},
+                     {"q_net_physical", core::JsonNumber(v.q_net_physical)},
                      {"valid", v.ratio <= m.valid_ratio},
                      {"physical_faults", v.faults},
                      {"diverged_runs", v.diverged}});
