@@ -126,12 +126,15 @@ int RunScene(const RunOptions& o) {
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
+  for (const auto& [path, flag] :
+       {std::pair{o.video.video, "--video"}, std::pair{o.video.frames_dir, "--frames"}}) {
+    if (const auto inside = outputs->StagedPath(path); !inside.empty()) {
+      if (auto st = CheckNotOwnFile(inside, *outputs, flag); !st.ok())
+        return ReportError(st.error());
+    }
+  }
   auto video = viz::VideoTargets::Prepare(o.video, &*outputs);
   if (!video.ok()) return ReportError(video.error());
-  if (const auto inside = outputs->StagedPath(o.video.video); !inside.empty()) {
-    if (auto st = CheckNotOwnFile(inside, *outputs, "--video"); !st.ok())
-      return ReportError(st.error());
-  }
   const bool timed = scene->scenario.PerPacketDelays();
   const std::filesystem::path trace_inside = outputs->StagedPath(o.trace);
   if (!o.trace.empty()) {

@@ -164,18 +164,15 @@ void ControllerFields(A& a, ConsensusConfig& c) {
   namespace f = core::fields;
   using Mode = OnLossConfig::Mode;
   a.Field("kappa", c.kappa, f::Real(1e-9, 1e300), "consensus gain [1/s]");
-  a.Field("topology", c.topology.kind,
-          f::Parsed<TopologyKind>(ParseTopology, [](TopologyKind k) { return ToString(k); }),
+  a.Field("topology", c.topology.kind, f::Named<TopologyKind>(ParseTopology),
           "complete | ring | grid | random_geometric");
   a.Field("radius", c.topology.radius, f::Real(1e-6, 1e300),
           "random_geometric: link radius at t = 0 [m]");
-  a.Field("on_loss", c.on_loss.mode,
-          f::Parsed<Mode>(ParseOnLoss, [](Mode m) { return ToString(m); }),
+  a.Field("on_loss", c.on_loss.mode, f::Named<Mode>(ParseOnLoss),
           "on a missed command: hold | zero | timeout");
   a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
           "timeout: missed periods a command is held");
-  a.Field("late_command", c.late_command,
-          f::Parsed<LateCommand>(ParseLateCommand, [](LateCommand m) { return ToString(m); }),
+  a.Field("late_command", c.late_command, f::Named<LateCommand>(ParseLateCommand),
           "per-packet delays: a command later than its period is dropped | apply_if_newer");
   a.Field("command_deadline", c.command_deadline_ns, f::Duration(),
           "per-packet delays: a command older than this from its sample is discarded (0: none)");

@@ -165,13 +165,10 @@ core::Result<Curve> ParseCurve(const std::string& text);
 template <typename A>
 void TableMethodFields(A& a, QocTableConfig& c, const char* method_key = "table_method") {
   namespace f = core::fields;
-  a.Field(method_key, c.method,
-          f::Parsed<TableMethod>(ParseTableMethod, [](TableMethod m) { return ToString(m); }),
+  a.Field(method_key, c.method, f::Named<TableMethod>(ParseTableMethod),
           "QoC table: auto (exact where it applies) | exact (moment recursion) | montecarlo | "
           "both (table only)");
-  a.Field("normalisation", c.normalisation,
-          f::Parsed<AucNormalisation>(ParseAucNormalisation,
-                                      [](AucNormalisation n) { return ToString(n); }),
+  a.Field("normalisation", c.normalisation, f::Named<AucNormalisation>(ParseAucNormalisation),
           "AUC: fleet (sum J / sum |delta(0)|^2) | robot (the paper's per-robot mean)");
 }
 
@@ -180,7 +177,7 @@ template <typename A>
 void Fields(A& a, QocTableConfig& c) {
   namespace f = core::fields;
   TableMethodFields(a, c, "method");
-  a.List("curve", c.curves, f::Parsed<Curve>(ParseCurve, [](Curve k) { return ToString(k); }),
+  a.List("curve", c.curves, f::Named<Curve>(ParseCurve),
          "curves: deterministic, reliability, stochastic, grid, measured (comma-separated)");
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");
   a.Field("robots", c.consensus.robots, f::Int(2, 1'000'000), "number of robots N");

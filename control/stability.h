@@ -40,7 +40,7 @@ void Fields(A& a, StabilityConfig& c) {
   a.List("gains", c.gains, f::Real(1e-6, 1e6), "kappa N tau, one curve each (comma-separated)");
   a.Field("period", c.period_ns, f::Duration(), "control period tau");
   a.Field("mu", c.mu, f::Int(0, 4), "NR numerology: the delay step is one slot, 1 ms / 2^mu");
-  a.Field("on_loss", c.on_loss, f::Parsed<Mode>(ParseOnLoss, [](Mode m) { return ToString(m); }),
+  a.Field("on_loss", c.on_loss, f::Named<Mode>(ParseOnLoss),
           "on a missed command: hold | zero (timeout is not exact)");
   a.Field("q_ul", c.q_ul, f::Real(0.0, 1.0), "uplink success probability (the law's curve)");
   a.Field("q_dl", c.q_dl, f::Real(0.0, 1.0), "downlink success probability (the law's curve)");

@@ -76,12 +76,13 @@ Kind<E> Choice(std::initializer_list<std::pair<const char*, E>> options) {
   return k;
 }
 
-// A type with its module's Parse and ToString.
-template <typename T, typename P, typename F>
-Kind<T> Parsed(P parse, F to_string) {
-  Kind<T> k;
-  k.parse = [parse](const std::string& s) -> Result<T> { return parse(s); };
-  k.format = [to_string](const T& v) { return std::string(to_string(v)); };
+// An enumeration by its module's Parse function and ToString (found by argument-dependent
+// lookup in the enumeration's namespace): the names are the module's one table (core/enum_names.h).
+template <typename E, typename P>
+Kind<E> Named(P parse) {
+  Kind<E> k;
+  k.parse = [parse](const std::string& s) -> Result<E> { return parse(s); };
+  k.format = [](const E& v) { return std::string(ToString(v)); };
   return k;
 }
 

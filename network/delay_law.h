@@ -99,24 +99,19 @@ double MeanDelay(const DelayLaw& law);
 template <typename A>
 void Fields(A& a, DelayLawConfig& c) {
   namespace f = core::fields;
-  a.Field("law", c.kind,
-          f::Parsed<DelayLawKind>(ParseDelayLawKind, [](DelayLawKind k) { return ToString(k); }),
+  a.Field("law", c.kind, f::Named<DelayLawKind>(ParseDelayLawKind),
           "backhaul delay law: gaussian | constant | exponential | shifted_gamma | empirical");
   a.Field("mean", c.mean_ns, f::Duration(), "gaussian / exponential mean, constant value");
   a.Field("sigma", c.sigma_ns, f::Duration(), "gaussian standard deviation");
-  a.Field("bound", c.bound,
-          f::Parsed<BoundMode>(ParseBoundMode, [](BoundMode m) { return ToString(m); }),
+  a.Field("bound", c.bound, f::Named<BoundMode>(ParseBoundMode),
           "gaussian kept in [0, period]: truncate (renormalised) | clip (mass at the bounds)");
   a.Field("shape", c.shape, f::Real(1e-9, 1e300), "shifted_gamma shape k");
   a.Field("scale", c.scale_ns, f::Duration(), "shifted_gamma scale theta");
   a.Field("shift", c.shift_ns, f::Duration(), "exponential / shifted_gamma shift");
   a.Field("histogram", c.histogram_csv, f::Path(), "empirical: the file of measured delays");
-  a.Field("format", c.format,
-          f::Parsed<HistogramFormat>(ParseHistogramFormat,
-                                     [](HistogramFormat h) { return ToString(h); }),
+  a.Field("format", c.format, f::Named<HistogramFormat>(ParseHistogramFormat),
           "empirical file: auto | bins_csv | two_column | omnet_xml | counts_csv | samples");
-  a.Field("unit", c.unit,
-          f::Parsed<TimeUnit>(ParseTimeUnit, [](TimeUnit u) { return ToString(u); }),
+  a.Field("unit", c.unit, f::Named<TimeUnit>(ParseTimeUnit),
           "empirical file's unit where it has none: ns | us | ms | s (unset: the file's own)");
 }
 

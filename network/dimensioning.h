@@ -116,9 +116,7 @@ void CellFields(A& a, DimensioningConfig& c) {
           "1: 64QAM (TS 38.214 Table 5.1.3.1-1), 2: 256QAM (Table 5.1.3.1-2)");
   a.Field("payload", c.link.payload_bits, f::DataSize(),
           "packet per robot, per period and direction, e.g. 640B");
-  a.Field("dimensioning", c.method,
-          f::Parsed<DimensioningMethod>(ParseDimensioningMethod,
-                                        [](DimensioningMethod m) { return ToString(m); }),
+  a.Field("dimensioning", c.method, f::Named<DimensioningMethod>(ParseDimensioningMethod),
           "PRBs per robot: rate (TS 38.306 §4.1.2, the paper's) | tbs (one TB per slot)");
 }
 

@@ -33,8 +33,7 @@ core::Result<SolverKind> ParseSolverKind(const std::string& text);
 template <typename A>
 void Fields(A& a, SolveOptions& c) {
   namespace f = core::fields;
-  a.Field("solver", c.solver,
-          f::Parsed<SolverKind>(ParseSolverKind, [](SolverKind k) { return ToString(k); }),
+  a.Field("solver", c.solver, f::Named<SolverKind>(ParseSolverKind),
           "auto | greedy | class | milp");
   a.Field("time_limit", c.time_limit_s, f::Seconds(), "wall-clock limit per CBC solve");
 }

@@ -93,9 +93,7 @@ void Fields(A& a, ScenarioConfig& c) {
   control::ControllerFields(a, c.table.consensus);
   a.Field("horizon", c.table.consensus.horizon_ns, f::Duration(), "horizon T of the QoC table");
   a.Field("reliability_rule", c.rule,
-          f::Parsed<scheduler::ReliabilityRule>(
-              scheduler::ParseReliabilityRule,
-              [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
+          f::Named<scheduler::ReliabilityRule>(scheduler::ParseReliabilityRule),
           "the backhaul deadline: alloc (d_alloc, slot-accurate) | e2e (d_e2e, the paper's table)");
   SplitField(a, c.split);
   a.Field("table_runs", c.table.runs, f::Int(2, 1'000'000'000),

@@ -54,8 +54,7 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("csv", r.csv, f::Path(), "csv layout: file of x,y lines [m], relative to the scene");
     a.Field("jitter", r.jitter, f::Real(0.0, 1e3),
             "slots layout: largest offset from the slot per axis [m] (uniform)");
-    a.Field("model", r.model,
-            f::Parsed<RobotModel>(ParseRobotModel, [](RobotModel m) { return ToString(m); }),
+    a.Field("model", r.model, f::Named<RobotModel>(ParseRobotModel),
             "ideal | limited | rigid | wheeled | tyre");
     a.Field("v_max", r.agv.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
     a.Field("a_max", r.agv.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
@@ -97,9 +96,7 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("loss_burst", s.loss.mean_burst, f::Real(1.0, 1e9),
             "gilbert_elliott: mean length of a loss burst [periods]");
     a.Field("reliability_rule", sc.rule,
-            f::Parsed<scheduler::ReliabilityRule>(
-                scheduler::ParseReliabilityRule,
-                [](scheduler::ReliabilityRule r) { return scheduler::ToString(r); }),
+            f::Named<scheduler::ReliabilityRule>(scheduler::ParseReliabilityRule),
             "the backhaul deadline: alloc (d_alloc) | e2e (d_e2e)");
     a.Section("backhaul", [&] { network::Fields(a, sc.table.backhaul); });
     a.Field(

@@ -623,6 +623,10 @@ void AddFileCases(std::vector<BadInput>& cases) {
                    "run {dir}/scene.yaml --out {out} --video {out}/metrics.json",
                    {{"scene.yaml", kScene}},
                    "--video: would replace the run's own metrics.json"});
+  cases.push_back({"frames_is_the_runs_own_file",
+                   "run {dir}/scene.yaml --out {out} --frames {out}/trajectory.csv",
+                   {{"scene.yaml", kScene}},
+                   "--frames: would replace the run's own trajectory.csv"});
 
   // Numbers that would wrap or saturate, and resource bounds.
   const std::vector<std::pair<std::string, std::string>> numbers{

@@ -97,7 +97,10 @@ TEST(ResourceEstimates, RunsOfTheShippedScenesAreWithinOneAndAHalfTimesOfTheirMe
            sim::EstimateClosedLoops(s, 1, core::kNsPerS),
            {"run", Scene("paper_d2"), "--set", set[0], "--fps", "1", "--no-reference"});
   }
-  for (const char* name : {"formation_80_wheeled", "rendezvous_80_wheeled_slow"}) {
+  // Every shipped scene, with its own model, over 3 s.
+  for (const char* name :
+       {"paper_d1", "formation_80_wheeled", "formation_keeping_80_wheeled",
+        "rendezvous_80_wheeled_slow", "measured_5g_midband", "benchmark_1000_rigid"}) {
     const std::vector<std::string> set{"simulation.horizon=3s"};
     const sim::SceneConfig s = Load(name, set);
     Expect(fmt::format("run {} 3s --no-reference", name), sim::EstimateClosedLoops(s, 1, kFrameNs),
