@@ -178,4 +178,23 @@ void ControllerFields(A& a, ConsensusConfig& c) {
           "per-packet delays: a command older than this from its sample is discarded (0: none)");
 }
 
+// Leaves that several field lists share (the scene, the table's, stability's, schedule's and the
+// paper's flags), each declared once here with its one range.
+template <typename A>
+void LinkReliabilityFields(A& a, double& q_ul, double& q_dl) {
+  namespace f = core::fields;
+  a.Field("q_ul", q_ul, f::Real(0.0, 1.0), "uplink success probability");
+  a.Field("q_dl", q_dl, f::Real(0.0, 1.0), "downlink success probability");
+}
+template <typename A>
+void HorizonField(A& a, core::TimeNs& horizon_ns) {
+  a.Field("horizon", horizon_ns, core::fields::Duration(),
+          "T, of the runs (closed loop and QoC table alike)");
+}
+template <typename A>
+void SeedField(A& a, std::uint64_t& seed) {
+  a.Field("seed", seed, core::fields::Unsigned(),
+          "base seed: layouts, headings, table points and packets derive from it");
+}
+
 }  // namespace qocsim::control

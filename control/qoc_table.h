@@ -182,7 +182,7 @@ void Fields(A& a, QocTableConfig& c) {
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");
   a.Field("robots", c.consensus.robots, f::Int(2, 1'000'000), "number of robots N");
   ControllerFields(a, c.consensus);
-  a.Field("horizon", c.consensus.horizon_ns, f::Duration(), "horizon T");
+  HorizonField(a, c.consensus.horizon_ns);
   a.Field("period", c.consensus.period_ns, f::Duration(), "control period tau");
   a.Field("unstable_auc", c.consensus.unstable_auc, f::Real(1e-12, 1e300),
           "AUC [s] above which a robot is unstable");
@@ -190,12 +190,11 @@ void Fields(A& a, QocTableConfig& c) {
   a.Field("pattern", c.slot_grid.pattern, f::Text(), "TDD pattern over U/D, for the grid curve");
   a.Field("reliability_points", c.reliability_points, f::Int(2, 1'000'000),
           "points of the reliability curve");
-  a.Field("q_ul", c.q_ul, f::Real(0.0, 1.0), "uplink success probability");
-  a.Field("q_dl", c.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+  LinkReliabilityFields(a, c.q_ul, c.q_dl);
   a.Field("square", c.square_side, f::Real(1e-3, kMaxSquareSide), "side of the initial square [m]");
   a.Field("threads", c.threads, f::Int(0, 4096),
           "worker threads (0: one per core); results do not change");
-  a.Field("seed", c.seed, f::Unsigned(), "base seed");
+  SeedField(a, c.seed);
   a.Section("backhaul", [&] { network::Fields(a, c.backhaul); });
   a.Section("uplink", [&] { network::Fields(a, c.uplink); });
   a.Section("downlink", [&] { network::Fields(a, c.downlink); });

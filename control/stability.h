@@ -42,8 +42,7 @@ void Fields(A& a, StabilityConfig& c) {
   a.Field("mu", c.mu, f::Int(0, 4), "NR numerology: the delay step is one slot, 1 ms / 2^mu");
   a.Field("on_loss", c.on_loss, f::Named<Mode>(ParseOnLoss),
           "on a missed command: hold | zero (timeout is not exact)");
-  a.Field("q_ul", c.q_ul, f::Real(0.0, 1.0), "uplink success probability (the law's curve)");
-  a.Field("q_dl", c.q_dl, f::Real(0.0, 1.0), "downlink success probability (the law's curve)");
+  LinkReliabilityFields(a, c.q_ul, c.q_dl);  // the law's curve
   a.Section("backhaul", [&] { network::Fields(a, c.backhaul); });
 }
 

@@ -62,7 +62,9 @@ Status CreateDirectories(const fs::path& dir) {
   return Ok{};
 }
 
-constexpr std::string_view kLockSuffix = ".lock", kOldSuffix = ".old";
+// A staging directory ID has its lock ID.lock (created as ID.lock.new, then renamed) and, in a
+// publish cut between its two renames, the earlier output under ID.old.
+constexpr std::string_view kLockSuffix = ".lock", kNewLockSuffix = ".lock.new", kOldSuffix = ".old";
 
 bool EndsWith(std::string_view s, std::string_view tail) {
   return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
@@ -88,17 +90,21 @@ void RecoverStaleStaging(const fs::path& parent, const fs::path& target, const s
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     std::string f = e.path().filename().string();
     if (f.rfind(prefix, 0) != 0) continue;
-    for (std::string_view tail : {kLockSuffix, kOldSuffix}) {
-      if (EndsWith(f, tail)) f.resize(f.size() - tail.size());
+    for (std::string_view tail : {kNewLockSuffix, kLockSuffix, kOldSuffix}) {
+      if (EndsWith(f, tail)) {
+        f.resize(f.size() - tail.size());
+        break;
+      }
     }
     ids.insert(f);
   }
   for (const std::string& id : ids) {
     const fs::path staging = parent / id, lock = parent / (id + std::string(kLockSuffix)),
+                   new_lock = parent / (id + std::string(kNewLockSuffix)),
                    old = parent / (id + std::string(kOldSuffix));
     const std::string owner = id.substr(prefix.size());
     const bool legacy = !owner.empty() && std::all_of(owner.begin(), owner.end(), ::isdigit);
-    if (LockHeld(lock)) continue;
+    if (LockHeld(lock) || LockHeld(new_lock)) continue;
     if (legacy && !fs::exists(lock, ec)) {  // a staging name of an older qocsim: PID only
       const long pid = std::strtol(owner.c_str(), nullptr, 10);
       if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
@@ -109,6 +115,7 @@ void RecoverStaleStaging(const fs::path& parent, const fs::path& target, const s
     }
     fs::remove_all(staging, ec);
     fs::remove(lock, ec);
+    fs::remove(new_lock, ec);
   }
 }
 
@@ -264,19 +271,36 @@ Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag)
   RecoverStaleStaging(parent, abs, name);
   QOCSIM_TRY(CheckOnlyListedFiles(abs, target, flag));
   if (fs::exists(abs, ec)) QOCSIM_TRY(CheckWritableDirectory(abs, "output directory"));
-  // The lock first, under a temporary name, then renamed: no other process ever sees the lock
-  // file unlocked while its owner lives, nor a staging directory without its lock.
-  const std::string id = fmt::format(".{}.staging.{}", name, UniqueSuffix());
-  const fs::path lock = parent / (id + std::string(kLockSuffix)), staging = parent / id;
-  const fs::path lock_tmp = TemporarySibling(lock);
-  const int fd = ::open(lock_tmp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0 || ::rename(lock_tmp.c_str(), lock.c_str())) {
-    const std::string why = std::strerror(errno);
-    if (fd >= 0) ::close(fd);
-    ::unlink(lock_tmp.c_str());
-    return BadInput(
-        fmt::format("cannot stage the output beside it in {}: {}", parent.string(), why),
-        std::string(flag));
+  // The lock first, as ID.lock.new, locked, then renamed: no other process sees ID.lock unlocked
+  // while its owner lives, nor a staging directory without its lock. A sweeper may remove the new
+  // lock in the instant between its creation and its flock: then this takes another ID.
+  std::string id;
+  fs::path lock, staging;
+  int fd = -1;
+  for (int attempt = 0; attempt < 4 && fd < 0; ++attempt) {
+    id = fmt::format(".{}.staging.{}", name, UniqueSuffix());
+    lock = parent / (id + std::string(kLockSuffix));
+    staging = parent / id;
+    const fs::path new_lock = parent / (id + std::string(kNewLockSuffix));
+    RegisterTemporary(new_lock.string());  // an interrupt removes it (core/cleanup.h)
+    fd = ::open(new_lock.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    const bool locked = fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0 &&
+                        ::rename(new_lock.c_str(), lock.c_str()) == 0;
+    const int error = errno;
+    ReleaseTemporary(new_lock.string());
+    if (!locked) {
+      if (fd >= 0) ::close(fd);
+      fd = -1;
+      ::unlink(new_lock.c_str());
+      if (error == ENOENT) continue;  // swept away before its flock: another ID
+      return BadInput(fmt::format("cannot stage the output beside it in {}: {}", parent.string(),
+                                  std::strerror(error)),
+                      std::string(flag));
+    }
+  }
+  if (fd < 0) {
+    return BadInput(fmt::format("cannot stage the output beside it in {}", parent.string()),
+                    std::string(flag));
   }
   OutputDir out(abs, staging, lock, fd);
   if (!fs::create_directory(staging, ec) || ec) {

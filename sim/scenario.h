@@ -91,7 +91,7 @@ void Fields(A& a, ScenarioConfig& c) {
   a.Field("robots", c.cell.robots, f::Int(1, 1'000'000), "fleet size");
   network::CellFields(a, c.cell);
   control::ControllerFields(a, c.table.consensus);
-  a.Field("horizon", c.table.consensus.horizon_ns, f::Duration(), "horizon T of the QoC table");
+  control::HorizonField(a, c.table.consensus.horizon_ns);
   a.Field("reliability_rule", c.rule,
           f::Named<scheduler::ReliabilityRule>(scheduler::ParseReliabilityRule),
           "the backhaul deadline: alloc (d_alloc, slot-accurate) | e2e (d_e2e, the paper's table)");
@@ -99,10 +99,9 @@ void Fields(A& a, ScenarioConfig& c) {
   a.Field("table_runs", c.table.runs, f::Int(2, 1'000'000'000),
           "Monte-Carlo runs per QoC-table point");
   TableMethodFields(a, c.table);
-  a.Field("q_ul", c.table.q_ul, f::Real(0.0, 1.0), "uplink success probability");
-  a.Field("q_dl", c.table.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+  control::LinkReliabilityFields(a, c.table.q_ul, c.table.q_dl);
   a.Field("threads", c.table.threads, f::Int(0, 4096), "worker threads (0: one per core)");
-  a.Field("seed", c.table.seed, f::Unsigned(), "base seed");
+  control::SeedField(a, c.table.seed);
   a.Section("backhaul", [&] { network::Fields(a, c.table.backhaul); });
 }
 

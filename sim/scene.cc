@@ -86,8 +86,7 @@ void SceneFields(A& a, SceneConfig& s) {
   a.Section("controller", [&] { control::ControllerFields(a, sc.table.consensus); });
   a.Section("network", [&] {
     network::CellFields(a, sc.cell);
-    a.Field("q_ul", sc.table.q_ul, f::Real(0.0, 1.0), "uplink success probability");
-    a.Field("q_dl", sc.table.q_dl, f::Real(0.0, 1.0), "downlink success probability");
+    control::LinkReliabilityFields(a, sc.table.q_ul, sc.table.q_dl);
     a.Field("loss_model", s.loss.model,
             f::Choice<LossModel>({{"bernoulli", LossModel::kBernoulli},
                                   {"gilbert_elliott", LossModel::kGilbertElliott}}),
@@ -118,12 +117,10 @@ void SceneFields(A& a, SceneConfig& s) {
     SplitField(a, sc.split);
   });
   a.Section("simulation", [&] {
-    a.Field("horizon", sc.table.consensus.horizon_ns, f::Duration(),
-            "T, of the closed loop and of the QoC table behind the plan");
+    control::HorizonField(a, sc.table.consensus.horizon_ns);
     a.Field("physics_dt", s.physics_dt_ns, f::Duration(),
             "physics step: divides or is a multiple of the slot, divides the period");
-    a.Field("seed", sc.table.seed, f::Unsigned(),
-            "layouts, headings, table and packet trace derive from it");
+    control::SeedField(a, sc.table.seed);
   });
   a.Section("outputs", [&] {
     a.Field("per_robot_curves", s.per_robot_curves, f::Bool(), "per-robot columns in curves.csv");
