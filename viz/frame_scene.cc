@@ -258,22 +258,45 @@ FrameComposer::Box FrameComposer::InsetBox(int corner) const {
   return {x0, y0, x0 + bw, y0 + bh};
 }
 
+// Draws the overlay's primitives into a frame's scene, in units of its scale.
+struct FrameComposer::Pen {
+  render::RenderScene& s;
+  float u;
+  int body, small, title;
+  void Text(std::string str, float x, float y, int size, Rgb c = kInk,
+            Anchor a = Anchor::kLeft) const {
+    s.texts.push_back({std::move(str), x, y, size, c, a});
+  }
+  void Panel(float x0, float y0, float x1, float y1) const {
+    s.rects.push_back({x0, y0, x1, y1, kPaper, 0.82f});
+  }
+  void Line(float x0, float y0, float x1, float y1, Rgb c, float width = 1) const {
+    s.overlay_lines.push_back({x0, y0, x1, y1, c, width * u});
+  }
+};
+
+FrameComposer::Strip FrameComposer::StripBox() const {
+  const float u = ui_;
+  const float y0 = h_ - 82 * u, y1 = h_ - 8 * u, x0 = 8 * u, x1 = w_ - 8 * u;
+  return {x0, y0, x1, y1, std::min(360 * u, 0.35f * w_), y0 + 22 * u, y1 - 18 * u};
+}
+
 void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   const float u = ui_;
-  const int body = static_cast<int>(std::lround(14 * u)),
-            small = static_cast<int>(std::lround(12 * u)),
-            title = static_cast<int>(std::lround(18 * u));
+  const Pen pen{s, u, static_cast<int>(std::lround(14 * u)), static_cast<int>(std::lround(12 * u)),
+                static_cast<int>(std::lround(18 * u))};
+  AddTitle(pen, f);
+  AddLegend(pen);
+  AddInset(pen, f);
+  AddLossStrip(pen, f);
+  AddSlotBar(pen);
+  AddScaleBar(pen);
+}
+
+void FrameComposer::AddTitle(const Pen& pen, std::size_t f) const {
+  const int body = pen.body, title = pen.title;
+  const float u = pen.u;
   const double t = r_.frames[f].t;
-  auto text = [&](std::string str, float x, float y, int size, Rgb c = kInk,
-                  Anchor a = Anchor::kLeft) {
-    s.texts.push_back({std::move(str), x, y, size, c, a});
-  };
-  auto panel = [&](float x0, float y0, float x1, float y1) {
-    s.rects.push_back({x0, y0, x1, y1, kPaper, 0.82f});
-  };
-  auto line = [&](float x0, float y0, float x1, float y1, Rgb c, float width = 1) {
-    s.overlay_lines.push_back({x0, y0, x1, y1, c, width * u});
-  };
   // Title block, top left: what, when, how it is going.
   const SoFar& so_far = so_far_[f];
   const double interval = r_.frames.size() > 1 ? r_.frames[1].t - r_.frames[0].t : 0;
@@ -301,10 +324,15 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   for (std::size_t k = 0; k < lines.size(); ++k) {
     title_w = std::max(title_w, text_width_(lines[k], k == 0 ? title : body));
   }
-  panel(8 * u, 8 * u, 24 * u + title_w, 16 * u + 22 * u * lines.size());
+  pen.Panel(8 * u, 8 * u, 24 * u + title_w, 16 * u + 22 * u * lines.size());
   for (std::size_t k = 0; k < lines.size(); ++k) {
-    text(lines[k], 16 * u, 30 * u + 22 * u * k, k == 0 ? title : body);
+    pen.Text(lines[k], 16 * u, 30 * u + 22 * u * k, k == 0 ? title : body);
   }
+}
+
+void FrameComposer::AddLegend(const Pen& pen) const {
+  const float u = pen.u;
+  const int small = pen.small;
   // Legend, top right: every colour of the frame.
   struct Item {
     Rgb colour;
@@ -325,24 +353,30 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
   float legend_w = 0;
   for (const Item& it : items) legend_w = std::max(legend_w, text_width_(it.what, small));
   const float lx1 = w_ - 8 * u, lx0 = lx1 - legend_w - 62 * u;
-  panel(lx0, 8 * u, lx1, 16 * u + 20 * u * items.size());
+  pen.Panel(lx0, 8 * u, lx1, 16 * u + 20 * u * items.size());
   for (std::size_t k = 0; k < items.size(); ++k) {
     const float y = 16 * u + 20 * u * k, sx = lx0 + 8 * u;
     if (items[k].ramp) {
       for (int j = 0; j < 10; ++j) {
-        s.rects.push_back(
+        pen.s.rects.push_back(
             {sx + 4 * u * j, y + 3 * u, sx + 4 * u * (j + 1), y + 15 * u, Ramp(j / 9.0f)});
       }
     } else {
-      s.rects.push_back({sx, y + 3 * u, sx + 40 * u, y + 15 * u, items[k].colour});
+      pen.s.rects.push_back({sx, y + 3 * u, sx + 40 * u, y + 15 * u, items[k].colour});
     }
-    text(items[k].what, sx + 50 * u, y + 14 * u, small);
+    pen.Text(items[k].what, sx + 50 * u, y + 14 * u, small);
   }
+}
+
+void FrameComposer::AddInset(const Pen& pen, std::size_t f) const {
+  const float u = pen.u;
+  const int small = pen.small;
+  const double t = r_.frames[f].t;
   // Disagreement inset: log scale, axes with units, the current time marked.
   const Box b = InsetBox(inset_corner_);
-  panel(b.x0, b.y0, b.x1, b.y1);
+  pen.Panel(b.x0, b.y0, b.x1, b.y1);
   const float px0 = b.x0 + 46 * u, px1 = b.x1 - 10 * u, py0 = b.y0 + 24 * u, py1 = b.y1 - 26 * u;
-  text("mean |d| [m] (log scale) against t [s]", b.x0 + 8 * u, b.y0 + 16 * u, small);
+  pen.Text("mean |d| [m] (log scale) against t [s]", b.x0 + 8 * u, b.y0 + 16 * u, small);
   double lo = 1e300, hi = 0;
   for (const double d : mean_delta_) {
     if (d > 0) lo = std::min(lo, d), hi = std::max(hi, d);
@@ -360,31 +394,35 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
     const int step = top_dec - bottom_dec > 3 ? 2 : 1;
     for (double dec = bottom_dec; dec <= top_dec; dec += step) {
       const float y = Y(std::pow(10.0, dec));
-      line(px0, y, px1, y, {0.85f, 0.85f, 0.88f});
-      text(fmt::format("1e{}", static_cast<int>(dec)), px0 - 4 * u, y + 4 * u, small - 1, kGrey,
-           Anchor::kRight);
+      pen.Line(px0, y, px1, y, {0.85f, 0.85f, 0.88f});
+      pen.Text(fmt::format("1e{}", static_cast<int>(dec)), px0 - 4 * u, y + 4 * u, small - 1, kGrey,
+               Anchor::kRight);
     }
     const double t_step = NiceBelow(t_max / 3);
     for (double tt = 0; tt <= t_max * 1.0001; tt += t_step) {
-      line(X(tt), py1, X(tt), py1 + 4 * u, kGrey);
-      text(fmt::format("{:g}", tt), X(tt), py1 + 16 * u, small - 1, kGrey, Anchor::kCentre);
+      pen.Line(X(tt), py1, X(tt), py1 + 4 * u, kGrey);
+      pen.Text(fmt::format("{:g}", tt), X(tt), py1 + 16 * u, small - 1, kGrey, Anchor::kCentre);
     }
-    line(px0, py0, px0, py1, kGrey);
-    line(px0, py1, px1, py1, kGrey);
+    pen.Line(px0, py0, px0, py1, kGrey);
+    pen.Line(px0, py1, px1, py1, kGrey);
     for (std::size_t g = 1; g <= f; ++g) {
-      line(X(r_.frames[g - 1].t), Y(mean_delta_[g - 1]), X(r_.frames[g].t), Y(mean_delta_[g]),
-           kUplink, 2);
+      pen.Line(X(r_.frames[g - 1].t), Y(mean_delta_[g - 1]), X(r_.frames[g].t), Y(mean_delta_[g]),
+               kUplink, 2);
     }
-    line(X(t), py0, X(t), py1, kInk);
+    pen.Line(X(t), py0, X(t), py1, kInk);
   }
+}
+
+void FrameComposer::AddLossStrip(const Pen& pen, std::size_t f) const {
+  const float u = pen.u;
+  const int small = pen.small;
+  const double t = r_.frames[f].t;
   // Network strip, bottom: per period the share of robots whose UL, backhaul or DL failed, over
-  // the whole run, the current period marked; beside it the period's slots (and the followed
-  // robot's in the plan).
-  const float sy0 = h_ - 82 * u, sy1 = h_ - 8 * u, sx0 = 8 * u, sx1 = w_ - 8 * u;
-  panel(sx0, sy0, sx1, sy1);
-  const float slots_w = std::min(360 * u, 0.35f * w_);
-  const float bx0 = sx0 + 10 * u, bx1 = sx1 - slots_w - 20 * u, by0 = sy0 + 22 * u,
-              by1 = sy1 - 18 * u;
+  // the whole run, the current period marked; beside it the period's slots (AddSlotBar).
+  const Strip g = StripBox();
+  const float sy0 = g.y0, sy1 = g.y1, by0 = g.by0, by1 = g.by1;
+  const float bx0 = g.x0 + 10 * u, bx1 = g.x1 - g.slots_w - 20 * u;
+  pen.Panel(g.x0, g.y0, g.x1, g.y1);
   if (!r_.period_losses.empty()) {
     double worst = 0;
     for (const auto& p : r_.period_losses) {
@@ -393,7 +431,7 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
     const double scale = std::max(worst, 0.05);
     const std::string heading =
         fmt::format("loops failed per period, share of robots (top {:.0f}%): UL", 100 * scale);
-    text(heading, bx0, sy0 + 15 * u, small);
+    pen.Text(heading, bx0, sy0 + 15 * u, small);
     float lx = bx0 + text_width_(heading, small);
     const std::pair<Rgb, const char*> keys[] = {
         {kUplink, ""},
@@ -401,8 +439,8 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
         {kDownlink, " DL"}};
     for (const auto& [c, name] : keys) {
       if (*name)
-        text(name, lx + 4 * u, sy0 + 15 * u, small), lx += text_width_(name, small) + 4 * u;
-      s.rects.push_back({lx + 4 * u, sy0 + 6 * u, lx + 16 * u, sy0 + 16 * u, c});
+        pen.Text(name, lx + 4 * u, sy0 + 15 * u, small), lx += text_width_(name, small) + 4 * u;
+      pen.s.rects.push_back({lx + 4 * u, sy0 + 6 * u, lx + 16 * u, sy0 + 16 * u, c});
       lx += 16 * u;
     }
     const std::size_t n = r_.period_losses.size();
@@ -415,31 +453,39 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
       for (const auto& [count, c] : parts) {
         if (count == 0) continue;
         const float hgt = static_cast<float>(count / (r_.robots * scale)) * (by1 - by0);
-        s.rects.push_back({bx0 + bar * k, y - hgt, bx0 + bar * (k + 1), y, c});
+        pen.s.rects.push_back({bx0 + bar * k, y - hgt, bx0 + bar * (k + 1), y, c});
         y -= hgt;
       }
     }
-    line(bx0, by1, bx1, by1, kGrey);
+    pen.Line(bx0, by1, bx1, by1, kGrey);
     const double t_max = std::max(r_.frames.back().t, 1e-9);
     const float cx = bx0 + static_cast<float>(t / t_max) * (bx1 - bx0);
-    line(cx, by0 - 2 * u, cx, by1 + 2 * u, kInk, 1.5f);
-    text("0", bx0, sy1 - 4 * u, small - 1, kGrey);
-    text(Seconds(t_max), bx1, sy1 - 4 * u, small - 1, kGrey, Anchor::kRight);
+    pen.Line(cx, by0 - 2 * u, cx, by1 + 2 * u, kInk, 1.5f);
+    pen.Text("0", bx0, sy1 - 4 * u, small - 1, kGrey);
+    pen.Text(Seconds(t_max), bx1, sy1 - 4 * u, small - 1, kGrey, Anchor::kRight);
   } else {
-    text("no per-period losses in this recording (format 1)", bx0, sy0 + 15 * u, small, kGrey);
+    pen.Text("no per-period losses in this recording (format 1)", bx0, sy0 + 15 * u, small, kGrey);
   }
+}
+
+void FrameComposer::AddSlotBar(const Pen& pen) const {
+  const float u = pen.u;
+  const int small = pen.small;
+  const Strip g = StripBox();
+  const float sy0 = g.y0, sy1 = g.y1, sx1 = g.x1, slots_w = g.slots_w, by0 = g.by0, by1 = g.by1;
+  const bool slots = r_.link == "slots";
   // The period's slots: U and D; the followed robot's planned slots drawn dark.
   const float gx0 = sx1 - slots_w - 6 * u, gx1 = sx1 - 10 * u;
   if (!slots) {  // per-packet delays: no slot plan to show
-    text(fmt::format("{} link: delays drawn per packet, no slot plan", r_.link), gx0, sy0 + 15 * u,
-         small);
-    text(fmt::format("period {:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u,
-         small - 1, kGrey, Anchor::kRight);
+    pen.Text(fmt::format("{} link: delays drawn per packet, no slot plan", r_.link), gx0,
+             sy0 + 15 * u, small);
+    pen.Text(fmt::format("period {:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u,
+             small - 1, kGrey, Anchor::kRight);
   } else {
     const bool has_plan = o_.follow >= 0 && o_.follow < static_cast<int>(r_.ul_slots.size());
-    text(has_plan ? fmt::format("slots of a period, robot {}'s UL/DL dark", o_.follow)
-                  : std::string("slots of a period: U uplink, D downlink"),
-         gx0, sy0 + 15 * u, small);
+    pen.Text(has_plan ? fmt::format("slots of a period, robot {}'s UL/DL dark", o_.follow)
+                      : std::string("slots of a period: U uplink, D downlink"),
+             gx0, sy0 + 15 * u, small);
     const float slot_w = (gx1 - gx0) / static_cast<float>(r_.pattern.size());
     auto mine = [&](const std::vector<std::vector<int>>& plan, int j) {
       return has_plan && std::count(plan[o_.follow].begin(), plan[o_.follow].end(), j) > 0;
@@ -451,28 +497,34 @@ void FrameComposer::AddOverlay(render::RenderScene& s, std::size_t f) const {
       if (has_plan && !used) c = {0.5f + 0.5f * c.r, 0.5f + 0.5f * c.g, 0.5f + 0.5f * c.b};
       if (used) c = {0.6f * c.r, 0.6f * c.g, 0.6f * c.b};
       const float x0 = gx0 + slot_w * j + 1, x1 = gx0 + slot_w * (j + 1) - 1;
-      s.rects.push_back({x0, by0, x1, by1, c});
+      pen.s.rects.push_back({x0, by0, x1, by1, c});
       if (slot_w > 9 * u) {
-        text(up ? "U" : "D", (x0 + x1) / 2, by1 - 6 * u, small - 1, kPaper, Anchor::kCentre);
+        pen.Text(up ? "U" : "D", (x0 + x1) / 2, by1 - 6 * u, small - 1, kPaper, Anchor::kCentre);
       }
     }
-    text(fmt::format("{:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u, small - 1,
-         kGrey, Anchor::kRight);
+    pen.Text(fmt::format("{:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u,
+             small - 1, kGrey, Anchor::kRight);
   }
+}
+
+void FrameComposer::AddScaleBar(const Pen& pen) const {
+  const float u = pen.u;
+  const int body = pen.body;
+  const float sy0 = StripBox().y0;
   // Scale bar on the floor, in front of the view's target; `view` is the half-height the camera
   // shows there [m].
-  const double view = render::MetresPerPixel(s.camera, h_) * h_ / 2;
+  const double view = render::MetresPerPixel(pen.s.camera, h_) * h_ / 2;
   const double len = NiceBelow(view / 2.5);
-  const double bxw = s.camera.target_x - len / 2, byw = s.camera.target_y - 0.75 * view;
-  const Eigen::Matrix4f vp = render::ViewProjection(s.camera, w_, h_);
+  const double bxw = pen.s.camera.target_x - len / 2, byw = pen.s.camera.target_y - 0.75 * view;
+  const Eigen::Matrix4f vp = render::ViewProjection(pen.s.camera, w_, h_);
   float ax, ay, bxp, byp;
   if (render::ProjectToPixel(vp, w_, h_, bxw, byw, 0, ax, ay) &&
       render::ProjectToPixel(vp, w_, h_, bxw + len, byw, 0, bxp, byp) && ay < sy0 && byp < sy0) {
-    line(ax, ay, bxp, byp, kInk, 3);
-    line(ax, ay - 5 * u, ax, ay + 5 * u, kInk, 2);
-    line(bxp, byp - 5 * u, bxp, byp + 5 * u, kInk, 2);
-    text(fmt::format("{:g} m", len), (ax + bxp) / 2, std::min(ay, byp) - 8 * u, body, kInk,
-         Anchor::kCentre);
+    pen.Line(ax, ay, bxp, byp, kInk, 3);
+    pen.Line(ax, ay - 5 * u, ax, ay + 5 * u, kInk, 2);
+    pen.Line(bxp, byp - 5 * u, bxp, byp + 5 * u, kInk, 2);
+    pen.Text(fmt::format("{:g} m", len), (ax + bxp) / 2, std::min(ay, byp) - 8 * u, body, kInk,
+             Anchor::kCentre);
   }
 }
 

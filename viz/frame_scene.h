@@ -51,11 +51,23 @@ class FrameComposer {
  private:
   render::Camera CameraAt(std::size_t f) const;
   void AddWorld(render::RenderScene& s, std::size_t f) const;
+  // The overlay, one panel each: title, legend, inset, loss strip, slot bar, scale bar.
   void AddOverlay(render::RenderScene& s, std::size_t f) const;
+  struct Pen;
+  void AddTitle(const Pen& pen, std::size_t f) const;
+  void AddLegend(const Pen& pen) const;
+  void AddInset(const Pen& pen, std::size_t f) const;
+  void AddLossStrip(const Pen& pen, std::size_t f) const;
+  void AddSlotBar(const Pen& pen) const;
+  void AddScaleBar(const Pen& pen) const;
   struct Box {
     float x0, y0, x1, y1;
   };
   Box InsetBox(int corner) const;
+  struct Strip {  // the bottom strip [px]: its box, the slot bar's width, the bars' top and bottom
+    float x0, y0, x1, y1, slots_w, by0, by1;
+  };
+  Strip StripBox() const;
 
   const sim::Recording& r_;
   FrameOptions o_;
