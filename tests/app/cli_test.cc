@@ -255,6 +255,20 @@ fs::path WriteScene(const std::string& name, const std::string& text) {
   return p;
 }
 
+// ffprobe's stream entries of a video's first stream, counting its frames (errors included).
+std::string Probe(const fs::path& video, const std::string& entries) {
+  FILE* pipe =
+      popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=" + entries +
+             " -of csv=p=0 " + video.string() + " 2>&1")
+                .c_str(),
+            "r");
+  std::array<char, 256> buf{};
+  std::string probe;
+  while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
+  pclose(pipe);
+  return probe;
+}
+
 const char* kSmallScene =
     "robots:\n  count: 8\n  model: rigid\n  layout: uniform\n  square: 10\n"
     "controller:\n  kappa: 2\nscheduler:\n  table_runs: 3\nsimulation:\n  horizon: 1s\n";
@@ -328,16 +342,8 @@ TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
                            dir.string() + " --video " + (dir / "run.mp4").string() + " --mesh " +
                            QOCSIM_SOURCE_DIR + "/assets/meshes/agv.obj");
   ASSERT_EQ(o.code, 0) << o.output;
-  FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=nb_read_frames,width,height -of csv=p=0 " +
-                      (dir / "run.mp4").string())
-                         .c_str(),
-                     "r");
-  std::array<char, 256> buf{};
-  std::string probe;
-  while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
-  pclose(pipe);
-  EXPECT_EQ(probe, "320,180,11\n");  // 1 s at 10 fps: frames at 0, 0.1, ..., 1.0 s
+  EXPECT_EQ(Probe(dir / "run.mp4", "nb_read_frames,width,height"),
+            "320,180,11\n");  // 1 s at 10 fps: frames at 0, 0.1, ..., 1.0 s
   const fs::path frames = dir / "again";
   const Outcome r = Qocsim("render " + dir.string() + " --size 160x90 --frames " + frames.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -383,16 +389,7 @@ TEST(Cli, TwoConcurrentRunsOntoOneVideoPublishAWholeFile) {
   std::system(both.c_str());
   EXPECT_EQ(ReadFile(dir / "a.rc"), "0\n");
   EXPECT_EQ(ReadFile(dir / "b.rc"), "0\n");
-  FILE* pipe = popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                      "stream=nb_read_frames -of csv=p=0 " +
-                      video.string() + " 2>&1")
-                         .c_str(),
-                     "r");
-  std::array<char, 256> buf{};
-  std::string probe;
-  while (std::fgets(buf.data(), buf.size(), pipe)) probe += buf.data();
-  pclose(pipe);
-  EXPECT_EQ(probe, "21\n");                            // 1 s at 20 fps, whole
+  EXPECT_EQ(Probe(video, "nb_read_frames"), "21\n");   // 1 s at 20 fps, whole
   for (const auto& e : fs::directory_iterator(dir)) {  // no temporary left behind
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
   }

@@ -106,6 +106,14 @@ TEST(SweepShards, TileTheItemsForAnyCountAndBalanceTheirCost) {
   }
 }
 
+// The results' files written into `files` by name (appends appended).
+OutputWriter IntoMap(std::map<std::string, std::string>& files) {
+  return [&files](const std::string& n, const std::string& c, bool append) {
+    files[n] = append ? files[n] + c : c;
+    return core::Status(core::Ok{});
+  };
+}
+
 TEST(SweepRecords, TheItemIsReadFromTheRecordsPrefix) {
   EXPECT_EQ(*RecordItem("{\"item\":42,\"point\":3}"), 42u);
   EXPECT_FALSE(RecordItem("{\"item\":,\"point\":3}").ok());
@@ -136,12 +144,7 @@ TEST(SweepResults, PointsAggregateTheirSeedsWithTheCiAndAMissingMetricHasNoMean)
         .dump();
   };
   std::map<std::string, std::string> files;
-  ASSERT_TRUE(WriteSweepResults(*spec, record,
-                                [&](const std::string& n, const std::string& c, bool append) {
-                                  files[n] = append ? files[n] + c : c;
-                                  return core::Status(core::Ok{});
-                                })
-                  .ok());
+  ASSERT_TRUE(WriteSweepResults(*spec, record, IntoMap(files)).ok());
   const double ci = 1.96 * 1.0 / std::sqrt(3.0);  // sample sd of {1,2,3} is 1
   EXPECT_EQ(files["sweep.csv"],
             fmt::format("point,controller.kappa,runs,diverged_runs,fleet_auc_mean,fleet_auc_ci95,"
@@ -182,12 +185,7 @@ TEST(SweepResults, ColumnsFollowTheSpecsMetricOrderNotTheInternalOne) {
         .dump();
   };
   std::map<std::string, std::string> files;
-  ASSERT_TRUE(WriteSweepResults(*spec, record,
-                                [&](const std::string& n, const std::string& c, bool append) {
-                                  files[n] = append ? files[n] + c : c;
-                                  return core::Status(core::Ok{});
-                                })
-                  .ok());
+  ASSERT_TRUE(WriteSweepResults(*spec, record, IntoMap(files)).ok());
   // sample sd of {3, 5} is sqrt(2), of {0.25, 0.75} sqrt(2)/4; CI = 1.96 sd / sqrt(2)
   EXPECT_EQ(
       files["sweep.csv"],
