@@ -112,7 +112,7 @@ int Compare(const CompareOptions& o) {
         return ReportError(differs("horizon_ns", a.horizon_ns(), b.horizon_ns()));
       }
     }
-    work = core::Combine(work, sim::EstimateClosedLoops(run->scene, 1, frame_interval_ns));
+    work = core::Combine(work, sim::EstimateRun(run->scene, 1, frame_interval_ns));
     specs.push_back(std::move(*spec));
     runs.push_back(std::move(*run));
   }

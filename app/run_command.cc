@@ -59,8 +59,8 @@ render::Figure AblationNetworkFigure(const studies::AblationResult& r) {
   return fig;
 }
 
-// A trace inside --out must not replace one of the run's own files, the video or the frames.
-// A user path staged inside --out (--video, --trace) must not take one of the run's own files.
+// A user path staged inside --out (--video, --frames, --trace) must not take one of the run's own
+// files.
 core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::OutputDir& out,
                              const char* flag) {
   const std::filesystem::path rel = staged.lexically_relative(out.staging());
@@ -74,6 +74,7 @@ core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::Ou
   return core::Ok{};
 }
 
+// A trace inside --out must not replace one of the run's own files, the video or the frames.
 core::Status CheckTraceInside(const std::filesystem::path& staged, const core::OutputDir& out,
                               const viz::VideoOptions& video) {
   QOCSIM_TRY(CheckNotOwnFile(staged, out, "--trace"));
@@ -115,8 +116,7 @@ int RunScene(const RunOptions& o) {
   }
   const sim::SceneConfig* scene = &run->scene;
   const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
-  core::WorkEstimate work =
-      sim::EstimateClosedLoops(*scene, o.no_reference ? 1 : 2, frame_interval_ns);
+  core::WorkEstimate work = sim::EstimateRun(*scene, o.no_reference ? 1 : 2, frame_interval_ns);
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     const auto frames = static_cast<std::size_t>(scene->horizon_ns() / frame_interval_ns + 1);
     work = core::Combine(work, viz::RenderWork(frames, scene->robots_count(), o.video));

@@ -302,7 +302,7 @@ Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag)
     return BadInput(fmt::format("cannot stage the output beside it in {}", parent.string()),
                     std::string(flag));
   }
-  OutputDir out(abs, staging, lock, fd);
+  OutputDir out(abs, staging, lock, fd, flag);
   if (!fs::create_directory(staging, ec) || ec) {
     return BadInput(
         fmt::format("cannot stage the output beside it in {}: {}", parent.string(), ec.message()),
@@ -318,7 +318,8 @@ OutputDir::OutputDir(OutputDir&& o) noexcept
     : target_(std::move(o.target_)),
       staging_(std::move(o.staging_)),
       lock_(std::move(o.lock_)),
-      lock_fd_(o.lock_fd_) {
+      lock_fd_(o.lock_fd_),
+      flag_(std::move(o.flag_)) {
   o.staging_.clear();
   o.lock_.clear();
   o.lock_fd_ = -1;
@@ -363,7 +364,7 @@ fs::path OutputDir::StagedPath(const fs::path& user_path) const {
 
 Status OutputDir::Publish() {
   // Again, just before replacing it: a file put into the target while the run worked is kept.
-  QOCSIM_TRY(CheckOnlyListedFiles(target_, target_, "--out"));
+  QOCSIM_TRY(CheckOnlyListedFiles(target_, target_, flag_));
   QOCSIM_TRY(WriteAll(staging_ / kOutputMarker, FileList(staging_)));
   std::error_code ec;
   const std::string where = target_.string();
@@ -377,7 +378,8 @@ Status OutputDir::Publish() {
     }
     // A file system without an atomic exchange: two renames, the earlier run kept until then
     // (a kill between them is repaired by the next Open: RecoverStaleStaging).
-    const fs::path old = target_.parent_path() / (staging_.filename().string() + ".old");
+    const fs::path old =
+        target_.parent_path() / (staging_.filename().string() + std::string(kOldSuffix));
     fs::rename(target_, old, ec);
     if (!ec) fs::rename(staging_, target_, ec);
     if (ec) return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), where);

@@ -64,14 +64,16 @@ class OutputDir {
 
  private:
   OutputDir(std::filesystem::path target, std::filesystem::path staging, std::filesystem::path lock,
-            int lock_fd)
+            int lock_fd, std::string_view flag)
       : target_(std::move(target)),
         staging_(std::move(staging)),
         lock_(std::move(lock)),
-        lock_fd_(lock_fd) {}
+        lock_fd_(lock_fd),
+        flag_(flag) {}
   void Release();                                  // removes the staging directory, then the lock
   std::filesystem::path target_, staging_, lock_;  // absolute, normalised
   int lock_fd_ = -1;                               // holds the flock on lock_
+  std::string flag_;                               // the option that named the target, in errors
 };
 
 }  // namespace qocsim::core

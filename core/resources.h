@@ -11,8 +11,13 @@
 
 namespace qocsim::core {
 
+// What a qocsim process holds before any work (the binary, its libraries, Bullet, GL, fonts;
+// measured 66-76 MiB): once per process, not per piece of work, and negligible beside the
+// limits, so the checks leave it out; PeakBytes adds it to compare with a measured peak RSS.
+inline constexpr double kProcessBaseBytes = 80.0 * 1024 * 1024;
+
 struct WorkEstimate {
-  double bytes = 0;    // peak memory of the results held
+  double bytes = 0;    // peak memory of the results held (kProcessBaseBytes not included)
   double seconds = 0;  // wall time on one core
   std::string what;    // the work, e.g. "80 robots x 200 periods x 2 runs"
   std::string field;   // the parameter that drives it, named in the refusal (e.g. "--runs")
@@ -26,6 +31,9 @@ ResourceLimits DefaultLimits();
 
 // Two pieces of work done one after the other, their results held together.
 WorkEstimate Combine(const WorkEstimate& a, const WorkEstimate& b);
+
+// The peak resident memory a process doing `estimate` reaches: its bytes and the base.
+inline double PeakBytes(const WorkEstimate& estimate) { return estimate.bytes + kProcessBaseBytes; }
 
 // Refuses an estimate above the limits (exit 2): the error is at `where` (a flag, or a scene's
 // file:line) and names the field, the estimate, the limit and --force.

@@ -248,8 +248,8 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
   auto experiment = sim::CompileExperiment(config, sim::Stage::kModel);
   if (!experiment.ok()) Raise(experiment.error());
   const sim::SceneConfig& s = experiment->scene;
-  if (auto st = core::CheckResources(sim::EstimateClosedLoops(s, reference ? 2 : 1, frame_ns),
-                                     force, s.Where("simulation.horizon"));
+  if (auto st = core::CheckResources(sim::EstimateRun(s, reference ? 2 : 1, frame_ns), force,
+                                     s.Where("simulation.horizon"));
       !st.ok()) {
     Raise(st.error());
   }

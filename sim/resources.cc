@@ -76,8 +76,7 @@ core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel mode
       n * periods * kLoopSecondsPerRobotPeriod + n * steps * BodySecondsPerStep(model);
   e.seconds = static_cast<double>(runs) * per_run;
   const double extra = static_cast<double>(std::max<std::size_t>(held, 1) - 1);
-  e.bytes = kBaseResidentBytes +
-            n * periods * (kFirstRunBytesPerRobotPeriod + extra * kHeldRunBytesPerRobotPeriod) +
+  e.bytes = n * periods * (kFirstRunBytesPerRobotPeriod + extra * kHeldRunBytesPerRobotPeriod) +
             extra * n * kHeldRunBytesPerRobot + n * frames * kFrameBytesPerRobot;
   e.what = fmt::format("{} robots x {:.3g} periods x {} run(s){}", scene.robots_count(), periods,
                        runs, frames > 0 ? fmt::format(" and {:.3g} frames", frames) : "");
@@ -88,6 +87,14 @@ core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel mode
 core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, std::size_t runs,
                                        core::TimeNs frame_interval_ns) {
   return EstimateClosedLoops(scene, scene.robots.model, runs, frame_interval_ns, runs);
+}
+
+core::WorkEstimate EstimateRun(const SceneConfig& scene, std::size_t runs,
+                               core::TimeNs frame_interval_ns) {
+  core::WorkEstimate e =
+      core::Combine(EstimateCompile(scene), EstimateClosedLoops(scene, runs, frame_interval_ns));
+  e.field = "simulation.horizon";
+  return e;
 }
 
 core::WorkEstimate EstimateCompile(const SceneConfig& scene) {
@@ -113,8 +120,8 @@ core::WorkEstimate EstimateTable(const control::QocTableConfig& c, std::size_t p
   e.seconds = (sampled ? p * c.runs * n * periods * kTableSecondsPerRobotPeriod : 0) +
               (exact ? p * periods * exact_per_period : 0);
   // Per sampled run: AUC, energy, flags; per point: its row; the dense moments: a few 2N x 2N.
-  e.bytes = kBaseResidentBytes + (sampled ? p * c.runs * 3 * 8 : 0) + p * 1024 +
-            (exact && dense ? 8 * 4 * n * n * 8 : 0);
+  e.bytes =
+      (sampled ? p * c.runs * 3 * 8 : 0) + p * 1024 + (exact && dense ? 8 * 4 * n * n * 8 : 0);
   e.what = sampled ? fmt::format("{} points x {} runs x {} robots x {:.3g} periods", points, c.runs,
                                  c.consensus.robots, periods)
                    : fmt::format("{} exact points x {:.3g} periods{}", points, periods,
@@ -139,7 +146,7 @@ core::WorkEstimate EstimateStability(const control::StabilityConfig& c) {
                         1;
   core::WorkEstimate e;
   e.seconds = static_cast<double>(c.gains.size()) * delays * 52 * kStabilitySecondsPerRadius;
-  e.bytes = kBaseResidentBytes + static_cast<double>(c.gains.size()) * delays * 64;
+  e.bytes = static_cast<double>(c.gains.size()) * delays * 64;
   e.what = fmt::format("{} gains x {:.3g} delays", c.gains.size(), delays);
   e.field = "--gains, --period or --mu";
   return e;

@@ -16,9 +16,6 @@
 
 namespace qocsim::sim {
 
-// What qocsim holds before any work: the binary, its libraries, Bullet, GL, fonts.
-inline constexpr double kBaseResidentBytes = 80.0 * 1024 * 1024;
-
 // `runs` closed loops of the scene with `model` (a run and its perfect-network twin: 2), the
 // first recording frames every `frame_interval_ns` (0: none); `held` runs keep their curves
 // until the end (a study's statistics), the rest are dropped as they finish.
@@ -27,6 +24,10 @@ core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, RobotModel mode
 // The same with the scene's own model, every run held (run, compare).
 core::WorkEstimate EstimateClosedLoops(const SceneConfig& scene, std::size_t runs,
                                        core::TimeNs frame_interval_ns);
+// qocsim run (and a panel of compare, Python's run): the scene compiled (EstimateCompile), then
+// `runs` closed loops with its model, every run held.
+core::WorkEstimate EstimateRun(const SceneConfig& scene, std::size_t runs,
+                               core::TimeNs frame_interval_ns);
 // Compiling the scene's experiment: the QoC table behind its plan (a point per slot pair) and
 // the plan's solve (none for a measured link).
 core::WorkEstimate EstimateCompile(const SceneConfig& scene);

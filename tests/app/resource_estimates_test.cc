@@ -71,11 +71,12 @@ void Expect(const std::string& what, const core::WorkEstimate& estimate,
   all.insert(all.end(), {"--out", out.string()});
   const Measured m = Run(all);
   ASSERT_EQ(m.code, 0) << what;
-  const double memory = m.rss_bytes / estimate.bytes, time = m.seconds / estimate.seconds;
+  const double peak = core::PeakBytes(estimate);
+  const double memory = m.rss_bytes / peak, time = m.seconds / estimate.seconds;
   std::printf(
       "%-44s RSS %7.1f MiB, estimate %7.1f MiB (x%.2f); %6.2f s, estimate %6.2f s (x%.2f)\n",
-      what.c_str(), m.rss_bytes / 1048576, estimate.bytes / 1048576, memory, m.seconds,
-      estimate.seconds, time);
+      what.c_str(), m.rss_bytes / 1048576, peak / 1048576, memory, m.seconds, estimate.seconds,
+      time);
   EXPECT_LE(memory, 1.5) << what;
   EXPECT_GE(memory, 1 / 1.5) << what;
   fs::remove_all(out);
@@ -87,14 +88,13 @@ TEST(ResourceEstimates, RunsOfTheShippedScenesAreWithinOneAndAHalfTimesOfTheirMe
   for (const char* horizon : {"80s", "320s", "640s"}) {
     const std::vector<std::string> set{std::string("simulation.horizon=") + horizon};
     const sim::SceneConfig s = Load("paper_d2", set);
-    Expect(fmt::format("run paper_d2 {}", horizon), sim::EstimateClosedLoops(s, 2, kFrameNs),
+    Expect(fmt::format("run paper_d2 {}", horizon), sim::EstimateRun(s, 2, kFrameNs),
            {"run", Scene("paper_d2"), "--set", set[0]});
   }
   {
     const std::vector<std::string> set{"simulation.horizon=640s"};
     const sim::SceneConfig s = Load("paper_d2", set);
-    Expect("run paper_d2 640s --fps 1 --no-reference",
-           sim::EstimateClosedLoops(s, 1, core::kNsPerS),
+    Expect("run paper_d2 640s --fps 1 --no-reference", sim::EstimateRun(s, 1, core::kNsPerS),
            {"run", Scene("paper_d2"), "--set", set[0], "--fps", "1", "--no-reference"});
   }
   // Every shipped scene, with its own model, over 3 s.
@@ -103,7 +103,7 @@ TEST(ResourceEstimates, RunsOfTheShippedScenesAreWithinOneAndAHalfTimesOfTheirMe
         "rendezvous_80_wheeled_slow", "measured_5g_midband", "benchmark_1000_rigid"}) {
     const std::vector<std::string> set{"simulation.horizon=3s"};
     const sim::SceneConfig s = Load(name, set);
-    Expect(fmt::format("run {} 3s --no-reference", name), sim::EstimateClosedLoops(s, 1, kFrameNs),
+    Expect(fmt::format("run {} 3s --no-reference", name), sim::EstimateRun(s, 1, kFrameNs),
            {"run", Scene(name), "--set", set[0], "--no-reference"});
   }
 }

@@ -158,6 +158,15 @@ TEST(OutputDir, ARerunOverAUserAddedFileIsRefusedAndKeepsIt) {
   EXPECT_NE(st.error().message.find("frames/late.txt"), std::string::npos) << st.error().message;
   EXPECT_EQ(Read(run / "frames" / "late.txt"), "mine too");
   EXPECT_EQ(Read(run / "metrics.json"), "{}");  // the earlier output as it was
+  // The refusal at publish names the option that named the target.
+  ASSERT_FALSE(OutputDir::Open(run, "--frames").ok());
+  fs::remove(run / "frames" / "late.txt");
+  auto frames = OutputDir::Open(run, "--frames");
+  ASSERT_TRUE(frames.ok()) << frames.error().What();
+  std::ofstream(run / "late.txt") << "mine";
+  st = frames->Publish();
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().where, "--frames");
   fs::remove_all(parent);
 }
 
