@@ -75,7 +75,7 @@ qocsim_add_module(studies DEPS qocsim_sim)
 qocsim_add_module(batch   DEPS qocsim_sim Boost::headers PRIVATE_DEPS PkgConfig::YAMLCPP)
 qocsim_add_module(viz     DEPS qocsim_batch qocsim_studies qocsim_render
                           nlohmann_json::nlohmann_json)
-qocsim_add_module(api     DEPS qocsim_studies qocsim_sim)
+qocsim_add_module(api     DEPS qocsim_studies qocsim_batch qocsim_sim)
 
 add_subdirectory(app)
 if(QOCSIM_PYTHON)

@@ -25,5 +25,6 @@ CommandRunner RegisterPeriodsCommand(CLI::App& app);
 CommandRunner RegisterSweepCommand(CLI::App& app);
 CommandRunner RegisterMergeCommand(CLI::App& app);
 CommandRunner RegisterBenchmarkCommand(CLI::App& app);
+CommandRunner RegisterColumnsCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
   CLI::App* benchmark = app.add_subcommand(
       "benchmark", "The benchmark suite against its reference results: one verdict per scene");
   runners[benchmark] = qocsim::app::RegisterBenchmarkCommand(*benchmark);
+  CLI::App* columns = app.add_subcommand(
+      "columns", "What each column of each table qocsim writes means, with its unit");
+  runners[columns] = qocsim::app::RegisterColumnsCommand(*columns);
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

@@ -23,16 +23,6 @@ struct StabilityOptions {
   bool force = false;
 };
 
-std::string Csv(const std::vector<control::StabilityRow>& rows) {
-  std::string csv = "gain,d_ms,p_star,p_law,rho_law,law_stable\n";
-  for (const auto& r : rows) {
-    csv += fmt::format("{},{},{},{},{},{}\n", r.gain, core::ToMs(r.delay_ns),
-                       std::isnan(r.p_star) ? "nan" : fmt::format("{}", r.p_star), r.p_law,
-                       r.rho_law, r.rho_law < 1.0 ? 1 : 0);
-  }
-  return csv;
-}
-
 render::Figure Figure(const std::vector<control::StabilityRow>& rows,
                       const control::StabilityConfig& c, const std::string& law) {
   render::Figure fig;
@@ -94,7 +84,8 @@ int RunStability(StabilityOptions& o, const std::string& command_line) {
                                .dump(2) +
                            "\n";
   for (auto st :
-       {outputs->Write("stability.csv", Csv(*rows)), outputs->Write("stability.json", json),
+       {outputs->Write("stability.csv", core::Csv(control::StabilityColumns(), *rows)),
+        outputs->Write("stability.json", json),
         outputs->Write("stability.svg", render::RenderSvg(Figure(*rows, o.config, described)))}) {
     if (!st.ok()) return ReportError(st.error());
   }

@@ -36,7 +36,7 @@ render::Figure ValidityFigure(const studies::ValidityMap& m) {
   ratio.log_scale = true;
   for (const studies::ValidityCell& v : m.cells) {
     ratio.values.push_back(v.ratio);
-    ratio.marked.push_back(v.ratio <= m.valid_ratio);
+    ratio.marked.push_back(v.valid);
     qnet.values.push_back(v.q_net_physical);
     qnet.marked.push_back(v.q_net_physical < 0.95);
   }

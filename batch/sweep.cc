@@ -16,6 +16,7 @@
 
 #include "control/monte_carlo.h"
 #include "control/qoc_table_io.h"
+#include "core/columns.h"
 #include "core/input_file.h"
 #include "core/json.h"
 #include "scheduler/plan_io.h"
@@ -610,18 +611,7 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
     if (!experiment.ok()) return experiment.error();
     scheduler::SlotPlan plan = experiment->plan;
     plan.solve_ms = 0;  // the one part that changes from one identical solve to the next
-    double q = 0, d = 0;
-    for (const auto& r : plan.robots) q += r.q, d += core::ToMs(r.d_e2e_ns);
-    const double n = std::max<double>(1, static_cast<double>(plan.robots.size()));
-    record["plan"] = {{"scheme", static_cast<int>(experiment->problem.scheme)},
-                      {"objective", plan.objective},
-                      {"status", scheduler::ToString(plan.status)},
-                      {"solver", plan.solver},
-                      {"gap", plan.gap},
-                      {"s0", plan.s0},
-                      {"su", plan.su},
-                      {"q_mean", q / n},
-                      {"d_e2e_mean_ms", d / n}};
+    record["plan"] = core::JsonObject(PlanSummaryColumns(), {experiment->problem.scheme, &plan});
     record["plan_json"] = scheduler::PlanToJson(experiment->problem, plan);
     return record.dump();
   }
@@ -645,6 +635,39 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
     record["curve"] = {{"t", c.t}, {"mean", c.mean}};
   }
   return record.dump();
+}
+
+const core::Columns<PlanSummary>& PlanSummaryColumns() {
+  using core::Cell, core::CellKind;
+  using P = PlanSummary;
+  auto mean = [](const P& p, auto of) {
+    double sum = 0;
+    for (const auto& r : p.plan->robots) sum += of(r);
+    return Cell(sum / std::max<double>(1, static_cast<double>(p.plan->robots.size())));
+  };
+  static const core::Columns<PlanSummary> columns = {
+      {"scheme", "", CellKind::kInteger, "the scheduling scheme (1-4)",
+       [](const P& p) { return core::Integer(static_cast<int>(p.scheme)); }},
+      {"objective", "", CellKind::kNumber, "the plan's total QoC",
+       [](const P& p) { return Cell(p.plan->objective); }},
+      {"status", "", CellKind::kText, "the plan's status",
+       [](const P& p) { return Cell(std::string(scheduler::ToString(p.plan->status))); }},
+      {"solver", "", CellKind::kText, "the solver that planned it",
+       [](const P& p) { return Cell(p.plan->solver); }},
+      {"gap", "", CellKind::kNumber, "the solver's relative optimality gap",
+       [](const P& p) { return Cell(p.plan->gap); }},
+      {"s0", "", CellKind::kInteger, "the plan's s0",
+       [](const P& p) { return core::Integer(p.plan->s0); }},
+      {"su", "", CellKind::kInteger, "the plan's su",
+       [](const P& p) { return core::Integer(p.plan->su); }},
+      {"q_mean", "", CellKind::kNumber, "mean planned q over robots",
+       [mean](const P& p) { return mean(p, [](const scheduler::RobotPlan& r) { return r.q; }); }},
+      {"d_e2e_mean_ms", "ms", CellKind::kNumber, "mean planned d_e2e over robots",
+       [mean](const P& p) {
+         return mean(p, [](const scheduler::RobotPlan& r) { return core::ToMs(r.d_e2e_ns); });
+       }},
+  };
+  return columns;
 }
 
 core::Result<std::size_t> RecordItem(std::string_view record) {
@@ -671,9 +694,9 @@ core::Result<SweepSummary> WriteSweepResults(
     csv += ",runs,diverged_runs";
     for (const auto& m : spec.metrics) csv += fmt::format(",{0}_mean,{0}_ci95", m);
   } else if (spec.compute == SweepCompute::kPlan) {
-    csv += ",scheme,objective,status,solver,gap,s0,su,q_mean,d_e2e_mean_ms";
+    csv += "," + core::CsvHeader(PlanSummaryColumns());
   } else {
-    csv += std::string(",") + control::kTableCsvHeader;
+    csv += std::string(",") + control::TableCsvHeader();
   }
   csv += "\n";
   SweepSummary summary;

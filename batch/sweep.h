@@ -11,7 +11,9 @@
 #include <utility>
 #include <vector>
 
+#include "core/columns.h"
 #include "core/result.h"
+#include "scheduler/slot_problem.h"
 
 namespace qocsim::batch {
 
@@ -81,6 +83,13 @@ ItemRange ShardItems(const std::vector<double>& point_costs, std::size_t runs, s
 core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item);
 // The item index of a record (from its prefix; the record is checked whole when merged).
 core::Result<std::size_t> RecordItem(std::string_view record);
+
+// A compute-plan point's summary: its record's "plan" object and its sweep.csv columns.
+struct PlanSummary {
+  scheduler::Scheme scheme;
+  const scheduler::SlotPlan* plan;
+};
+const core::Columns<PlanSummary>& PlanSummaryColumns();
 
 // The merged results of every item: `record(i)` gives item i's record, `write(name, content,
 // append)` writes (or appends to) one output file. Files: sweep.csv, sweep.json, spec.yaml,

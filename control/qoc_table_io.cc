@@ -5,62 +5,68 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/columns.h"
 #include "core/json.h"
 
 namespace qocsim::control {
-namespace {
 
 using nlohmann::ordered_json;
 
-// Shortest round-trip decimal; non-finite values as text so a CSV reader still parses them.
-std::string Num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);
+const core::Columns<TableRow>& TableColumns() {
+  using core::Cell, core::CellKind;
+  static const core::Columns<TableRow> columns = {
+      {"curve", "", CellKind::kText, "deterministic, reliability, stochastic or measured",
+       [](const TableRow& r) { return Cell(std::string(ToString(r.curve))); }},
+      {"d_e2e_ms", "ms", CellKind::kNumber, "the loop's end-to-end delay",
+       [](const TableRow& r) { return Cell(core::ToMs(r.d_e2e_ns)); }},
+      {"d_alloc_ms", "ms", CellKind::kNumber, "the allocation delay (grid points only)",
+       [](const TableRow& r) {
+         return r.d_alloc_ns ? Cell(core::ToMs(*r.d_alloc_ns)) : Cell(core::NoValue{});
+       }},
+      {"p", "", CellKind::kNumber, "loop reliability", [](const TableRow& r) { return Cell(r.p); }},
+      {"auc_mean", "s", CellKind::kNumber, "mean AUC (exact: the fleet AUC)",
+       [](const TableRow& r) { return Cell(r.auc_mean); }},
+      {"auc_ci95", "s", CellKind::kNumber, "95% CI half-width of auc_mean (exact: 0)",
+       [](const TableRow& r) { return Cell(r.auc_ci95); }},
+      {"qoc", "", CellKind::kNumber, "(AUC_max - auc_mean) / AUC_max; 0 if unstable",
+       [](const TableRow& r) { return Cell(r.qoc); }},
+      {"energy_mean", "m^2/s", CellKind::kNumber, "mean control effort, integral |u|^2",
+       [](const TableRow& r) { return Cell(r.energy_mean); }},
+      {"unstable_fraction", "", CellKind::kNumber, "share of robot-runs unstable or diverged",
+       [](const TableRow& r) { return Cell(r.unstable_fraction); }},
+      {"method", "", CellKind::kText, "the method that computed the row",
+       [](const TableRow& r) { return Cell(std::string(ToString(r.method))); }},
+      {"normalisation", "", CellKind::kText, "fleet or robot",
+       [](const TableRow& r) { return Cell(std::string(ToString(r.normalisation))); }},
+      {"ms_radius", "", CellKind::kNumber, "mean-square spectral radius per period (< 1: stable)",
+       [](const TableRow& r) { return Cell(r.ms_radius); }},
+      {"auc_median", "s", CellKind::kNumber, "median robot AUC (robot normalisation)",
+       [](const TableRow& r) { return Cell(r.auc_median); }},
+      {"auc_p90", "s", CellKind::kNumber, "90th percentile robot AUC (robot normalisation)",
+       [](const TableRow& r) { return Cell(r.auc_p90); }},
+      {"diff_ci", "", CellKind::kNumber, "(Monte-Carlo - exact) / Monte-Carlo CI (method both)",
+       [](const TableRow& r) { return Cell(r.diff_ci); }},
+      {"late_share", "", CellKind::kNumber, "share of loops whose late command was discarded",
+       [](const TableRow& r) { return Cell(r.late_share); }},
+      {"applied_late_share", "", CellKind::kNumber, "share of loops applied in a later period",
+       [](const TableRow& r) { return Cell(r.applied_late_share); }},
+      {"out_of_order_share", "", CellKind::kNumber, "share of loops discarded as out of order",
+       [](const TableRow& r) { return Cell(r.out_of_order_share); }},
+      {"diverged_runs", "", CellKind::kInteger, "runs that diverged",
+       [](const TableRow& r) { return core::Integer(r.diverged_runs); }},
+      {"excluded_robots", "", CellKind::kInteger, "robot-runs with |delta(0)| ~ 0, not counted",
+       [](const TableRow& r) { return core::Integer(r.excluded_robots); }},
+  };
+  return columns;
 }
 
-}  // namespace
+std::string TableCsvHeader() { return core::CsvHeader(TableColumns()); }
 
-std::string TableToCsv(const QocTable& table) {
-  std::string out = std::string(kTableCsvHeader) + "\n";
-  for (const TableRow& r : table.rows) {
-    out +=
-        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", ToString(r.curve),
-                    Num(core::ToMs(r.d_e2e_ns)), r.d_alloc_ns ? Num(core::ToMs(*r.d_alloc_ns)) : "",
-                    Num(r.p), Num(r.auc_mean), Num(r.auc_ci95), Num(r.qoc), Num(r.energy_mean),
-                    Num(r.unstable_fraction), ToString(r.method), ToString(r.normalisation),
-                    Num(r.ms_radius), Num(r.auc_median), Num(r.auc_p90), Num(r.diff_ci),
-                    Num(r.late_share), Num(r.applied_late_share), Num(r.out_of_order_share));
-  }
-  return out;
-}
+std::string TableToCsv(const QocTable& table) { return core::Csv(TableColumns(), table.rows); }
 
 std::string TableToJson(const QocTable& table, const QocTableConfig& c,
                         const std::string& command_line) {
-  ordered_json rows = ordered_json::array();
-  for (const TableRow& r : table.rows) {
-    rows.push_back({{"curve", ToString(r.curve)},
-                    {"d_e2e_ms", core::ToMs(r.d_e2e_ns)},
-                    {"d_alloc_ms", r.d_alloc_ns ? ordered_json(core::ToMs(*r.d_alloc_ns))
-                                                : ordered_json(nullptr)},
-                    {"p", r.p},
-                    {"auc_mean", core::JsonNumber(r.auc_mean)},
-                    {"auc_ci95", core::JsonNumber(r.auc_ci95)},
-                    {"qoc", r.qoc},
-                    {"energy_mean", core::JsonNumber(r.energy_mean)},
-                    {"unstable_fraction", r.unstable_fraction},
-                    {"diverged_runs", r.diverged_runs},
-                    {"excluded_robots", r.excluded_robots},
-                    {"method", ToString(r.method)},
-                    {"normalisation", ToString(r.normalisation)},
-                    {"ms_radius", core::JsonNumber(r.ms_radius)},
-                    {"auc_median", core::JsonNumber(r.auc_median)},
-                    {"auc_p90", core::JsonNumber(r.auc_p90)},
-                    {"diff_ci", core::JsonNumber(r.diff_ci)},
-                    {"late_share", core::JsonNumber(r.late_share)},
-                    {"applied_late_share", core::JsonNumber(r.applied_late_share)},
-                    {"out_of_order_share", core::JsonNumber(r.out_of_order_share)}});
-  }
+  const ordered_json rows = core::JsonArray(TableColumns(), table.rows);
   const ConsensusConfig& k = c.consensus;
   ordered_json curves = ordered_json::array();
   for (Curve curve : c.curves) curves.push_back(ToString(curve));

@@ -3,13 +3,13 @@
 #include <string>
 
 #include "control/qoc_table.h"
+#include "core/columns.h"
 
 namespace qocsim::control {
 
-inline constexpr const char* kTableCsvHeader =
-    "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method,"
-    "normalisation,ms_radius,auc_median,auc_p90,diff_ci,late_share,applied_late_share,"
-    "out_of_order_share";
+// The table's columns, in CSV order: the CSV, the JSON rows and the Python columns follow it.
+const core::Columns<TableRow>& TableColumns();
+std::string TableCsvHeader();
 
 std::string TableToCsv(const QocTable& table);
 // `command_line` is recorded so a reader can rerun it; may be empty.

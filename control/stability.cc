@@ -54,4 +54,23 @@ core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& 
   return rows;
 }
 
+const core::Columns<StabilityRow>& StabilityColumns() {
+  using core::Cell, core::CellKind;
+  using R = StabilityRow;
+  static const core::Columns<StabilityRow> columns = {
+      {"gain", "", CellKind::kNumber, "kappa N tau", [](const R& r) { return Cell(r.gain); }},
+      {"d_ms", "ms", CellKind::kNumber, "the loop delay",
+       [](const R& r) { return Cell(core::ToMs(r.delay_ns)); }},
+      {"p_star", "", CellKind::kNumber, "smallest stable reliability (nan: none)",
+       [](const R& r) { return Cell(r.p_star); }},
+      {"p_law", "", CellKind::kNumber, "q_ul F_back(d) q_dl",
+       [](const R& r) { return Cell(r.p_law); }},
+      {"rho_law", "", CellKind::kNumber, "mean-square radius at p_law",
+       [](const R& r) { return Cell(r.rho_law); }},
+      {"law_stable", "", CellKind::kFlag, "rho_law < 1",
+       [](const R& r) { return Cell(r.rho_law < 1.0); }},
+  };
+  return columns;
+}
+
 }  // namespace qocsim::control

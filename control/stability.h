@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "control/consensus.h"
+#include "core/columns.h"
 #include "core/fields.h"
 #include "network/delay_law.h"
 
@@ -31,6 +32,9 @@ struct StabilityRow {
 };
 
 core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& config);
+
+// stability.csv's columns.
+const core::Columns<StabilityRow>& StabilityColumns();
 
 template <typename A>
 void Fields(A& a, StabilityConfig& c) {

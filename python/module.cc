@@ -12,6 +12,7 @@
 #include <optional>
 #include <thread>
 
+#include "api/outputs.h"
 #include "api/requests.h"
 #include "control/qoc_table_io.h"
 #include "core/resources.h"
@@ -79,40 +80,50 @@ py::array_t<double> Adopt(std::vector<double> values, std::vector<py::ssize_t> s
 
 // ---- table -------------------------------------------------------------------------------------
 
-py::dict TableColumns(const control::QocTable& table) {
-  const std::size_t n = table.rows.size();
-  std::vector<double> d_e2e(n), d_alloc(n), p(n), ms_radius(n), auc_mean(n), auc_ci95(n),
-      auc_median(n), auc_p90(n), diff_ci(n), late(n), applied_late(n), out_of_order(n), qoc(n),
-      energy(n), unstable(n), diverged(n), excluded(n);
-  py::list curve, method, normalisation;
-  for (std::size_t i = 0; i < n; ++i) {
-    const control::TableRow& r = table.rows[i];
-    curve.append(control::ToString(r.curve));
-    method.append(control::ToString(r.method));
-    normalisation.append(control::ToString(r.normalisation));
-    d_e2e[i] = core::ToSeconds(r.d_e2e_ns);
-    d_alloc[i] =
-        r.d_alloc_ns ? core::ToSeconds(*r.d_alloc_ns) : std::numeric_limits<double>::quiet_NaN();
-    p[i] = r.p, ms_radius[i] = r.ms_radius, auc_mean[i] = r.auc_mean, auc_ci95[i] = r.auc_ci95;
-    auc_median[i] = r.auc_median, auc_p90[i] = r.auc_p90, diff_ci[i] = r.diff_ci;
-    late[i] = r.late_share, applied_late[i] = r.applied_late_share;
-    out_of_order[i] = r.out_of_order_share, qoc[i] = r.qoc, energy[i] = r.energy_mean;
-    unstable[i] = r.unstable_fraction, diverged[i] = r.diverged_runs;
-    excluded[i] = static_cast<double>(r.excluded_robots);
+// One numpy array per declared column (core::Columns): numbers as float (an empty cell is NaN),
+// integers as int64, flags as bool, text as str. Python gives durations in seconds: a column
+// NAME_ms becomes NAME, in seconds.
+template <class Row, class Rows>
+py::dict ColumnArrays(const core::Columns<Row>& columns, const Rows& rows) {
+  py::dict out;
+  for (const auto& column : columns) {
+    std::vector<double> numbers;
+    py::list texts;
+    for (const Row& row : rows) {
+      const core::Cell cell = column.value(row);
+      if (const auto* text = std::get_if<std::string>(&cell)) {
+        texts.append(*text);
+      } else if (const auto* d = std::get_if<double>(&cell)) {
+        numbers.push_back(*d);
+      } else if (const auto* i = std::get_if<std::int64_t>(&cell)) {
+        numbers.push_back(static_cast<double>(*i));
+      } else if (const auto* b = std::get_if<bool>(&cell)) {
+        numbers.push_back(*b ? 1.0 : 0.0);
+      } else {
+        numbers.push_back(std::numeric_limits<double>::quiet_NaN());
+      }
+    }
+    std::string name(column.name);
+    if (column.unit == "ms" && name.size() > 3 && name.ends_with("_ms")) {
+      name.resize(name.size() - 3);
+      for (double& v : numbers) v *= 1e-3;
+    }
+    switch (column.kind) {
+      case core::CellKind::kText:
+        out[name.c_str()] = py::array(texts);
+        break;
+      case core::CellKind::kNumber:
+        out[name.c_str()] = Adopt(std::move(numbers));
+        break;
+      case core::CellKind::kInteger:
+        out[name.c_str()] = Adopt(std::move(numbers)).attr("astype")("int64");
+        break;
+      case core::CellKind::kFlag:
+        out[name.c_str()] = Adopt(std::move(numbers)).attr("astype")("bool");
+        break;
+    }
   }
-  py::dict c;
-  c["curve"] = py::array(curve), c["method"] = py::array(method);
-  c["normalisation"] = py::array(normalisation);
-  c["d_e2e"] = Adopt(d_e2e), c["d_alloc"] = Adopt(d_alloc), c["p"] = Adopt(p);
-  c["auc_mean"] = Adopt(auc_mean), c["auc_ci95"] = Adopt(auc_ci95);
-  c["auc_median"] = Adopt(auc_median), c["auc_p90"] = Adopt(auc_p90);
-  c["diff_ci"] = Adopt(diff_ci), c["ms_radius"] = Adopt(ms_radius), c["qoc"] = Adopt(qoc);
-  c["energy_mean"] = Adopt(energy), c["unstable_fraction"] = Adopt(unstable);
-  c["diverged_runs"] = Adopt(diverged).attr("astype")("int64");
-  c["excluded_robots"] = Adopt(excluded).attr("astype")("int64");
-  c["late_share"] = Adopt(late), c["applied_late_share"] = Adopt(applied_late);
-  c["out_of_order_share"] = Adopt(out_of_order);
-  return c;
+  return out;
 }
 
 py::dict Table(std::optional<std::string> scene, std::vector<std::string> overrides, bool force,
@@ -137,7 +148,7 @@ py::dict Table(std::optional<std::string> scene, std::vector<std::string> overri
         return control::ComputeQocTable(*model, interrupt.Progress());
       });
   py::dict result;
-  result["columns"] = TableColumns(table);
+  result["columns"] = ColumnArrays(control::TableColumns(), table.rows);
   result["auc_max"] = table.auc_max;
   result["backhaul"] = table.backhaul;
   result["csv"] = control::TableToCsv(table);
@@ -357,6 +368,13 @@ py::dict Ablation(const Scene& scene, int seeds, bool force) {
 PYBIND11_MODULE(_qocsim, m) {
   m.doc() = "qocsim's library: QoC tables, 5G NR dimensioning, slot plans and closed-loop runs";
   m.attr("version") = QOCSIM_VERSION;
+  // The declared columns of an output (qocsim columns FILE), for the result types' docstrings.
+  m.def("output_columns", [](const std::string& file) {
+    for (const api::OutputTable& t : api::OutputTables()) {
+      if (t.file == file) return t.columns;
+    }
+    throw py::value_error(file + " is not an output qocsim writes");
+  });
   m.def("table", &Table, py::arg("scene") = py::none(),
         py::arg("overrides") = std::vector<std::string>{}, py::arg("force") = false);
   m.def("dimension", &Dimension, py::arg("sinr") = py::none(), py::arg("target_bler") = 0.1);

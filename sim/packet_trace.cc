@@ -27,18 +27,43 @@ bool ParseInt(const std::string& text, std::int64_t& out) {
 
 }  // namespace
 
+const core::Columns<control::LoopRecord>& TraceColumns() {
+  using core::Cell, core::CellKind;
+  using R = control::LoopRecord;
+  // Arrival times as whole nanoseconds from the run's start, `lost` where the packet was lost,
+  // empty after a lost uplink.
+  auto ul = [](const R& r) { return r.t_sample_ns + r.fate.ul_ns; };
+  auto edge = [ul](const R& r) { return ul(r) + r.fate.back_ns; };
+  static const core::Columns<control::LoopRecord> columns = {
+      {"robot", "", CellKind::kInteger, "the robot",
+       [](const R& r) { return core::Integer(r.robot); }},
+      {"period", "", CellKind::kInteger, "the period index",
+       [](const R& r) { return core::Integer(r.period); }},
+      {"t_sample_ns", "ns", CellKind::kInteger, "when the robot sampled its position",
+       [](const R& r) { return core::Integer(r.t_sample_ns); }},
+      {"ul_arrival_ns", "ns", CellKind::kInteger, "uplink arrival at the edge, or lost",
+       [ul](const R& r) {
+         return r.fate.ul_ok ? core::Integer(ul(r)) : Cell(std::string("lost"));
+       }},
+      {"edge_done_ns", "ns", CellKind::kInteger, "the command left the edge (after the backhaul)",
+       [edge](const R& r) {
+         return r.fate.ul_ok ? core::Integer(edge(r)) : Cell(core::NoValue{});
+       }},
+      {"dl_arrival_ns", "ns", CellKind::kInteger, "downlink arrival at the robot, or lost",
+       [edge](const R& r) {
+         if (!r.fate.ul_ok) return Cell(core::NoValue{});
+         return r.fate.dl_ok ? core::Integer(edge(r) + r.fate.dl_ns) : Cell(std::string("lost"));
+       }},
+      {"command", "", CellKind::kText, "what became of the command",
+       [](const R& r) { return Cell(std::string(control::ToString(r.command))); }},
+  };
+  return columns;
+}
+
+std::string TraceHeader() { return core::CsvHeader(TraceColumns()); }
+
 std::string TraceCsv(const std::vector<control::LoopRecord>& records) {
-  std::string out = std::string(kTraceHeader) + "\n";
-  for (const control::LoopRecord& r : records) {
-    const control::PacketFate& f = r.fate;
-    const core::TimeNs ul = r.t_sample_ns + f.ul_ns, edge = ul + f.back_ns, dl = edge + f.dl_ns;
-    std::string times = !f.ul_ok   ? "lost,,"
-                        : !f.dl_ok ? fmt::format("{},{},lost", ul, edge)
-                                   : fmt::format("{},{},{}", ul, edge, dl);
-    out += fmt::format("{},{},{},{},{}\n", r.robot, r.period, r.t_sample_ns, times,
-                       control::ToString(r.command));
-  }
-  return out;
+  return core::Csv(TraceColumns(), records);
 }
 
 core::Result<std::vector<control::PacketFate>> ReadTrace(const std::string& path, int robots,
@@ -59,8 +84,8 @@ core::Result<std::vector<control::PacketFate>> ReadTrace(const std::string& path
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
-      if (line != kTraceHeader) {
-        return core::BadInput(fmt::format("the header must be '{}'", kTraceHeader), where);
+      if (line != TraceHeader()) {
+        return core::BadInput(fmt::format("the header must be '{}'", TraceHeader()), where);
       }
       header = true;
       continue;
@@ -116,7 +141,7 @@ core::Result<std::vector<control::PacketFate>> ReadTrace(const std::string& path
     }
     fates.push_back(f);
   }
-  if (!header) return core::BadInput(fmt::format("no header '{}'", kTraceHeader), path);
+  if (!header) return core::BadInput(fmt::format("no header '{}'", TraceHeader()), path);
   if (static_cast<std::int64_t>(fates.size()) < wanted) {
     return core::BadInput(fmt::format("has {} loops; the run needs {} periods x {} robots = {}",
                                       fates.size(), periods, robots, wanted),

@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "control/timed_loop.h"
+#include "core/columns.h"
 #include "core/result.h"
 
 namespace qocsim::sim {
 
-inline constexpr const char* kTraceHeader =
-    "robot,period,t_sample_ns,ul_arrival_ns,edge_done_ns,dl_arrival_ns,command";
+// The trace's columns: the writer, the reader's header check and the docs follow them.
+const core::Columns<control::LoopRecord>& TraceColumns();
+std::string TraceHeader();
 
 std::string TraceCsv(const std::vector<control::LoopRecord>& records);
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/columns.h"
 #include "core/input_file.h"
 #include "sim/experiment.h"
 
@@ -61,22 +62,52 @@ double Disagreement(const Recording& r, std::size_t f, int i) {
   return std::hypot(p.x - o.x - r.consensus_point.x, p.y - o.y - r.consensus_point.y);
 }
 
+const core::Columns<TrajectoryRow>& TrajectoryColumns() {
+  using core::Cell, core::CellKind;
+  using R = TrajectoryRow;
+  static const core::Columns<TrajectoryRow> columns = {
+      {"t_s", "s", CellKind::kNumber, "frame time", [](const R& r) { return Cell(r.frame->t); }},
+      {"robot", "", CellKind::kInteger, "the robot",
+       [](const R& r) { return core::Integer(r.robot); }},
+      {"x_m", "m", CellKind::kNumber, "controlled point x",
+       [](const R& r) { return Cell(r.frame->points[r.robot].x); }},
+      {"y_m", "m", CellKind::kNumber, "controlled point y",
+       [](const R& r) { return Cell(r.frame->points[r.robot].y); }},
+      {"yaw_rad", "rad", CellKind::kNumber, "heading",
+       [](const R& r) { return Cell(r.frame->yaw[r.robot]); }},
+      {"lost", "", CellKind::kInteger, "1 if the robot's last packet was lost",
+       [](const R& r) { return core::Integer(r.frame->lost[r.robot] != 0); }},
+      {"body_x_m", "m", CellKind::kNumber, "body centre x",
+       [](const R& r) { return Cell(r.frame->bodies[r.robot].x); }},
+      {"body_y_m", "m", CellKind::kNumber, "body centre y",
+       [](const R& r) { return Cell(r.frame->bodies[r.robot].y); }},
+      {"body_z_m", "m", CellKind::kNumber, "body centre z",
+       [](const R& r) { return Cell(r.frame->bodies[r.robot].z); }},
+      {"body_roll_rad", "rad", CellKind::kNumber, "body roll",
+       [](const R& r) { return Cell(r.frame->bodies[r.robot].roll); }},
+      {"body_pitch_rad", "rad", CellKind::kNumber, "body pitch",
+       [](const R& r) { return Cell(r.frame->bodies[r.robot].pitch); }},
+      {"body_yaw_rad", "rad", CellKind::kNumber, "body yaw",
+       [](const R& r) { return Cell(r.frame->bodies[r.robot].yaw); }},
+  };
+  return columns;
+}
+
 namespace {
-constexpr const char* kHeaderV1 = "t_s,robot,x_m,y_m,yaw_rad,lost";
-constexpr const char* kHeaderV2 =
-    "t_s,robot,x_m,y_m,yaw_rad,lost,body_x_m,body_y_m,body_z_m,body_roll_rad,body_pitch_rad,"
-    "body_yaw_rad";
+// Format 1 recordings hold the first six columns.
+constexpr std::size_t kFormat1Columns = 6;
+
+std::string TrajectoryHeader(int format) {
+  auto columns = TrajectoryColumns();
+  if (format < 2) columns.resize(kFormat1Columns);
+  return core::CsvHeader(columns);
+}
 }  // namespace
 
 std::string TrajectoryCsv(const Recording& r) {
-  std::string out = std::string(kHeaderV2) + "\n";
+  std::string out = TrajectoryHeader(kRecordingFormat) + "\n";
   for (const Frame& f : r.frames) {
-    for (int i = 0; i < r.robots; ++i) {
-      const core::Pose3& b = f.bodies[i];
-      out +=
-          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", f.t, i, f.points[i].x, f.points[i].y,
-                      f.yaw[i], int(f.lost[i]), b.x, b.y, b.z, b.roll, b.pitch, b.yaw);
-    }
+    for (int i = 0; i < r.robots; ++i) out += core::CsvLine(TrajectoryColumns(), {&f, i}) + "\n";
   }
   return out;
 }
@@ -263,16 +294,17 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   std::string line;
   std::getline(traj, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  const std::string header = r.format >= 2 ? kHeaderV2 : kHeaderV1;
+  const std::string header = TrajectoryHeader(r.format);
   if (line != header) {
     return core::BadInput(
         fmt::format("the header must be {} (recording.json says format {}){}", header, r.format,
-                    r.format >= 2 && line == kHeaderV1 ? ": these are format 1's columns, "
-                                                         "without the body pose"
-                                                       : ""),
+                    r.format >= 2 && line == TrajectoryHeader(1)
+                        ? ": these are format 1's columns, "
+                          "without the body pose"
+                        : ""),
         traj_path + ":1");
   }
-  const std::size_t columns = r.format >= 2 ? 12 : 6;
+  const std::size_t columns = r.format >= 2 ? TrajectoryColumns().size() : kFormat1Columns;
   int next_robot = 0;
   for (int line_no = 2; std::getline(traj, line); ++line_no) {
     const auto row = core::ParseCsvNumbers(line, columns);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/columns.h"
 #include "core/result.h"
 #include "sim/closed_loop.h"
 
@@ -44,6 +45,12 @@ struct Recording {
 // `scene_name` labels the frames (the scene file's name).
 Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoopResult& result,
                         const std::string& scene_name);
+// trajectory.csv: a row per (frame, robot), in these columns (format 1: the first six).
+struct TrajectoryRow {
+  const Frame* frame;
+  int robot;
+};
+const core::Columns<TrajectoryRow>& TrajectoryColumns();
 std::string TrajectoryCsv(const Recording& r);
 std::string RecordingJson(const Recording& r);
 core::Result<Recording> LoadRecording(const std::string& dir);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/columns.h"
 #include "core/json.h"
 
 namespace qocsim::sim {
@@ -75,20 +76,28 @@ DisagreementCurve DisagreementCurves(const ClosedLoopResult& r) {
 }
 
 std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
+  using core::Cell, core::CellKind;
   const DisagreementCurve c = DisagreementCurves(r);
-  std::string out = "time_s,mean_m,p50_m,p90_m,max_m";
+  // A row is a sample index; the per-robot columns depend on the fleet.
+  auto of = [](const std::vector<double>& v) {
+    return [&v](const std::size_t& k) { return Cell(v[k]); };
+  };
+  core::Columns<std::size_t> columns = {
+      {"time_s", "s", CellKind::kNumber, "sample time", of(c.t)},
+      {"mean_m", "m", CellKind::kNumber, "mean |delta_i| over robots", of(c.mean)},
+      {"p50_m", "m", CellKind::kNumber, "median |delta_i|", of(c.p50)},
+      {"p90_m", "m", CellKind::kNumber, "90th percentile |delta_i|", of(c.p90)},
+      {"max_m", "m", CellKind::kNumber, "largest |delta_i|", of(c.max)}};
+  std::vector<std::string> names;
   if (per_robot) {
-    for (std::size_t i = 0; i < r.delta.size(); ++i) out += fmt::format(",robot{}_m", i);
-  }
-  out += "\n";
-  for (std::size_t k = 0; k < c.t.size(); ++k) {
-    out += fmt::format("{},{},{},{},{}", c.t[k], c.mean[k], c.p50[k], c.p90[k], c.max[k]);
-    if (per_robot) {
-      for (const auto& robot : r.delta) out += fmt::format(",{}", robot[k]);
+    for (std::size_t i = 0; i < r.delta.size(); ++i) names.push_back(fmt::format("robot{}_m", i));
+    for (std::size_t i = 0; i < r.delta.size(); ++i) {
+      columns.push_back({names[i], "m", CellKind::kNumber, "|delta_i| of robot i", of(r.delta[i])});
     }
-    out += "\n";
   }
-  return out;
+  std::vector<std::size_t> rows(c.t.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) rows[k] = k;
+  return core::Csv(columns, rows);
 }
 
 ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,

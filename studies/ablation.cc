@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "core/columns.h"
 #include "core/json.h"
 #include "sim/resources.h"
 #include "sim/run_io.h"
@@ -85,21 +86,57 @@ core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int 
   return out;
 }
 
-std::string AblationCsv(const AblationResult& r) {
-  std::string csv =
-      "level,auc_mean,auc_ci95,qoc_mean,qoc_ci95,energy_mean,energy_ci95,settling_s,collisions_"
-      "mean,real_time_factor,achieved_energy_mean,fleet_auc_mean,fleet_auc_ci95,fleet_auc_perfect_"
-      "mean,fleet_auc_perfect_ci95,q_net_mean,q_net_ci95,physical_faults,diverged_runs\n";
-  for (const LevelResult& l : r.levels) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", l.level.name,
-                       l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
-                       l.settling.mean, l.collisions_mean, l.real_time_factor,
-                       l.achieved_energy.mean, l.fleet_auc.mean, l.fleet_auc.ci95,
-                       l.fleet_auc_perfect.mean, l.fleet_auc_perfect.ci95, l.q_net.mean,
-                       l.q_net.ci95, l.physical_faults, l.diverged);
-  }
-  return csv;
+const core::Columns<LevelResult>& AblationColumns() {
+  using core::Cell, core::CellKind;
+  static const core::Columns<LevelResult> columns = {
+      {"level", "", CellKind::kText, "the physical-effects level",
+       [](const LevelResult& l) { return Cell(std::string(l.level.name)); }},
+      {"auc_mean", "s", CellKind::kNumber, "mean robot AUC, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.auc.mean); }},
+      {"auc_ci95", "s", CellKind::kNumber, "95% CI half-width of auc_mean",
+       [](const LevelResult& l) { return Cell(l.auc.ci95); }},
+      {"qoc_mean", "", CellKind::kNumber, "QoC, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.qoc.mean); }},
+      {"qoc_ci95", "", CellKind::kNumber, "95% CI half-width of qoc_mean",
+       [](const LevelResult& l) { return Cell(l.qoc.ci95); }},
+      {"energy_mean", "m^2/s", CellKind::kNumber,
+       "commanded control effort, integral |u|^2, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.energy.mean); }},
+      {"energy_ci95", "m^2/s", CellKind::kNumber, "95% CI half-width of energy_mean",
+       [](const LevelResult& l) { return Cell(l.energy.ci95); }},
+      {"settling_s", "s", CellKind::kNumber, "settling time, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.settling.mean); }},
+      {"collisions_mean", "", CellKind::kNumber, "collision events per run, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.collisions_mean); }},
+      {"real_time_factor", "", CellKind::kNumber, "simulated time / wall time, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.real_time_factor); }},
+      {"achieved_energy_mean", "m^2/s", CellKind::kNumber,
+       "achieved control effort, integral |v|^2, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.achieved_energy.mean); }},
+      {"fleet_auc_mean", "s", CellKind::kNumber,
+       "fleet AUC with the scene's network, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.fleet_auc.mean); }},
+      {"fleet_auc_ci95", "s", CellKind::kNumber, "95% CI half-width of fleet_auc_mean",
+       [](const LevelResult& l) { return Cell(l.fleet_auc.ci95); }},
+      {"fleet_auc_perfect_mean", "s", CellKind::kNumber,
+       "fleet AUC with a perfect network, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.fleet_auc_perfect.mean); }},
+      {"fleet_auc_perfect_ci95", "s", CellKind::kNumber,
+       "95% CI half-width of fleet_auc_perfect_mean",
+       [](const LevelResult& l) { return Cell(l.fleet_auc_perfect.ci95); }},
+      {"q_net_mean", "", CellKind::kNumber, "Q_net = perfect / scene's network, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.q_net.mean); }},
+      {"q_net_ci95", "", CellKind::kNumber, "95% CI half-width of q_net_mean",
+       [](const LevelResult& l) { return Cell(l.q_net.ci95); }},
+      {"physical_faults", "", CellKind::kInteger, "runs in which a body left the floor",
+       [](const LevelResult& l) { return core::Integer(l.physical_faults); }},
+      {"diverged_runs", "", CellKind::kInteger, "runs that diverged",
+       [](const LevelResult& l) { return core::Integer(l.diverged); }},
+  };
+  return columns;
 }
+
+std::string AblationCsv(const AblationResult& r) { return core::Csv(AblationColumns(), r.levels); }
 
 std::string AblationMarkdown(const AblationResult& r) {
   std::string md = fmt::format(
@@ -130,28 +167,7 @@ std::string AblationMarkdown(const AblationResult& r) {
 }
 
 std::string AblationJson(const AblationResult& r) {
-  ordered_json levels = ordered_json::array();
-  for (const LevelResult& l : r.levels) {
-    levels.push_back({{"level", l.level.name},
-                      {"auc_mean", core::JsonNumber(l.auc.mean)},
-                      {"auc_ci95", core::JsonNumber(l.auc.ci95)},
-                      {"qoc_mean", l.qoc.mean},
-                      {"qoc_ci95", l.qoc.ci95},
-                      {"energy_mean", core::JsonNumber(l.energy.mean)},
-                      {"energy_ci95", core::JsonNumber(l.energy.ci95)},
-                      {"settling_s", core::JsonNumber(l.settling.mean)},
-                      {"collisions_mean", l.collisions_mean},
-                      {"real_time_factor", l.real_time_factor},
-                      {"achieved_energy_mean", core::JsonNumber(l.achieved_energy.mean)},
-                      {"fleet_auc_mean", core::JsonNumber(l.fleet_auc.mean)},
-                      {"fleet_auc_ci95", core::JsonNumber(l.fleet_auc.ci95)},
-                      {"fleet_auc_perfect_mean", core::JsonNumber(l.fleet_auc_perfect.mean)},
-                      {"fleet_auc_perfect_ci95", core::JsonNumber(l.fleet_auc_perfect.ci95)},
-                      {"q_net_mean", core::JsonNumber(l.q_net.mean)},
-                      {"q_net_ci95", core::JsonNumber(l.q_net.ci95)},
-                      {"physical_faults", l.physical_faults},
-                      {"diverged_runs", l.diverged}});
-  }
+  const ordered_json levels = core::JsonArray(AblationColumns(), r.levels);
   return ordered_json{{"scene", r.scene}, {"seeds", r.seeds}, {"levels", levels}}.dump(2) + "\n";
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/monte_carlo.h"
+#include "core/columns.h"
 #include "core/resources.h"
 #include "sim/closed_loop.h"
 #include "sim/experiment.h"
@@ -48,6 +49,8 @@ struct AblationResult {
 core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int seeds,
                                          const control::ProgressFn& progress = {});
 
+// The levels table: the CSV and the JSON levels follow it.
+const core::Columns<LevelResult>& AblationColumns();
 std::string AblationCsv(const AblationResult& result);
 std::string AblationMarkdown(const AblationResult& result);
 std::string AblationJson(const AblationResult& result);

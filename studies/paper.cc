@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/columns.h"
 #include "core/json.h"
 #include "sim/resources.h"
 
@@ -119,33 +120,8 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
   using nlohmann::ordered_json;
   ordered_json cases = ordered_json::array();
   for (const PaperCase& c : r.cases) {
-    cases.push_back({{"rule", scheduler::ToString(c.rule)},
-                     {"distribution", c.distribution},
-                     {"sigma_ms", core::ToMs(c.sigma_ns)},
-                     {"pattern", c.pattern},
-                     {"scheme", c.scheme},
-                     {"solver", c.solver},
-                     {"status", scheduler::ToString(c.status)},
-                     {"solve_ms", c.solve_ms},
-                     {"qoc_pred_mean", c.eval.qoc_pred_mean},
-                     {"qoc_sim_mean", c.eval.qoc_sim_mean},
-                     {"qoc_sim_ci95", c.eval.qoc_sim_ci95},
-                     {"delay_mean_ms", c.eval.delay_mean_ms},
-                     {"auc_mean", core::JsonNumber(c.eval.auc_mean)},
-                     {"energy_mean", core::JsonNumber(c.eval.energy_mean)},
-                     {"unstable_fraction", c.eval.unstable_fraction},
-                     {"diverged_share", c.eval.diverged_share},
-                     {"auc_mean_stable", core::JsonNumber(c.eval.auc_mean_stable)},
-                     {"auc_median_stable", core::JsonNumber(c.eval.auc_median_stable)},
-                     {"energy_mean_stable", core::JsonNumber(c.eval.energy_mean_stable)},
-                     {"energy_median_stable", core::JsonNumber(c.eval.energy_median_stable)},
-                     {"fleet_auc_exact", core::JsonNumber(c.eval.fleet_auc_exact)},
-                     {"qoc_fleet_exact", core::JsonNumber(c.eval.qoc_fleet_exact)},
-                     {"fleet_auc_sim", core::JsonNumber(c.eval.fleet_auc_sim)},
-                     {"fleet_auc_sim_ci95", core::JsonNumber(c.eval.fleet_auc_sim_ci95)},
-                     {"qoc_fleet_sim", core::JsonNumber(c.eval.qoc_fleet_sim)},
-                     {"qoc_fleet_sim_ci95", core::JsonNumber(c.eval.qoc_fleet_sim_ci95)},
-                     {"robot_delay_ms", c.robot_delay_ms}});
+    cases.push_back(core::JsonObject(PaperCaseColumns(), c));
+    cases.back()["robot_delay_ms"] = c.robot_delay_ms;
   }
   ordered_json claims_json = ordered_json::array();
   for (const Claim& c : claims) {
@@ -202,25 +178,69 @@ std::string PaperCasesJson(const PaperResults& r, const std::vector<Claim>& clai
   return doc.dump(2) + "\n";
 }
 
-std::string PaperCasesCsv(const PaperResults& r) {
-  std::string out =
-      "rule,distribution,sigma_ms,pattern,scheme,solver,status,solve_ms,qoc_pred_mean,qoc_sim_mean,"
-      "qoc_sim_ci95,delay_mean_ms,auc_mean,energy_mean,unstable_fraction,fleet_auc_exact,"
-      "qoc_fleet_exact,fleet_auc_sim,fleet_auc_sim_ci95,qoc_fleet_sim,qoc_fleet_sim_ci95,"
-      "diverged_share,auc_mean_stable,auc_median_stable,energy_mean_stable,energy_median_stable\n";
-  for (const PaperCase& c : r.cases) {
-    const PlanEvaluation& e = c.eval;
-    out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-        scheduler::ToString(c.rule), c.distribution, core::ToMs(c.sigma_ns), c.pattern, c.scheme,
-        c.solver, scheduler::ToString(c.status), c.solve_ms, e.qoc_pred_mean, e.qoc_sim_mean,
-        e.qoc_sim_ci95, e.delay_mean_ms, e.auc_mean, e.energy_mean, e.unstable_fraction,
-        e.fleet_auc_exact, e.qoc_fleet_exact, e.fleet_auc_sim, e.fleet_auc_sim_ci95,
-        e.qoc_fleet_sim, e.qoc_fleet_sim_ci95, e.diverged_share, e.auc_mean_stable,
-        e.auc_median_stable, e.energy_mean_stable, e.energy_median_stable);
-  }
-  return out;
+const core::Columns<PaperCase>& PaperCaseColumns() {
+  using core::Cell, core::CellKind;
+  using C = PaperCase;
+  static const core::Columns<PaperCase> columns = {
+      {"rule", "", CellKind::kText, "the reliability rule (alloc or e2e)",
+       [](const C& c) { return Cell(std::string(scheduler::ToString(c.rule))); }},
+      {"distribution", "", CellKind::kText, "the robot distribution (d1, d2)",
+       [](const C& c) { return Cell(c.distribution); }},
+      {"sigma_ms", "ms", CellKind::kNumber, "the backhaul's delay spread",
+       [](const C& c) { return Cell(core::ToMs(c.sigma_ns)); }},
+      {"pattern", "", CellKind::kText, "the TDD pattern",
+       [](const C& c) { return Cell(c.pattern); }},
+      {"scheme", "", CellKind::kInteger, "the scheduling scheme (1-4)",
+       [](const C& c) { return core::Integer(c.scheme); }},
+      {"solver", "", CellKind::kText, "the solver that planned it",
+       [](const C& c) { return Cell(c.solver); }},
+      {"status", "", CellKind::kText, "the plan's status",
+       [](const C& c) { return Cell(std::string(scheduler::ToString(c.status))); }},
+      {"solve_ms", "ms", CellKind::kNumber, "the solver's wall time",
+       [](const C& c) { return Cell(c.solve_ms); }},
+      {"qoc_pred_mean", "", CellKind::kNumber, "mean planned q",
+       [](const C& c) { return Cell(c.eval.qoc_pred_mean); }},
+      {"qoc_sim_mean", "", CellKind::kNumber, "mean Q_i over robots and runs",
+       [](const C& c) { return Cell(c.eval.qoc_sim_mean); }},
+      {"qoc_sim_ci95", "", CellKind::kNumber, "95% CI half-width of qoc_sim_mean",
+       [](const C& c) { return Cell(c.eval.qoc_sim_ci95); }},
+      {"delay_mean_ms", "ms", CellKind::kNumber, "mean planned d_e2e",
+       [](const C& c) { return Cell(c.eval.delay_mean_ms); }},
+      {"auc_mean", "s", CellKind::kNumber, "mean AUC over every run (infinite if one diverged)",
+       [](const C& c) { return Cell(c.eval.auc_mean); }},
+      {"energy_mean", "m^2/s", CellKind::kNumber, "mean control effort over every run",
+       [](const C& c) { return Cell(c.eval.energy_mean); }},
+      {"unstable_fraction", "", CellKind::kNumber, "share of robot-runs unstable",
+       [](const C& c) { return Cell(c.eval.unstable_fraction); }},
+      {"fleet_auc_exact", "s", CellKind::kNumber, "fleet AUC, exact moments of the plan",
+       [](const C& c) { return Cell(c.eval.fleet_auc_exact); }},
+      {"qoc_fleet_exact", "", CellKind::kNumber, "QoC of fleet_auc_exact",
+       [](const C& c) { return Cell(c.eval.qoc_fleet_exact); }},
+      {"fleet_auc_sim", "s", CellKind::kNumber, "fleet AUC of the closed-loop runs",
+       [](const C& c) { return Cell(c.eval.fleet_auc_sim); }},
+      {"fleet_auc_sim_ci95", "s", CellKind::kNumber, "95% CI half-width of fleet_auc_sim",
+       [](const C& c) { return Cell(c.eval.fleet_auc_sim_ci95); }},
+      {"qoc_fleet_sim", "", CellKind::kNumber, "QoC of fleet_auc_sim",
+       [](const C& c) { return Cell(c.eval.qoc_fleet_sim); }},
+      {"qoc_fleet_sim_ci95", "", CellKind::kNumber, "95% CI half-width of qoc_fleet_sim",
+       [](const C& c) { return Cell(c.eval.qoc_fleet_sim_ci95); }},
+      {"diverged_share", "", CellKind::kNumber, "share of runs that diverged",
+       [](const C& c) { return Cell(c.eval.diverged_share); }},
+      {"auc_mean_stable", "s", CellKind::kNumber, "mean AUC over the runs that did not diverge",
+       [](const C& c) { return Cell(c.eval.auc_mean_stable); }},
+      {"auc_median_stable", "s", CellKind::kNumber, "median AUC over the runs that did not diverge",
+       [](const C& c) { return Cell(c.eval.auc_median_stable); }},
+      {"energy_mean_stable", "m^2/s", CellKind::kNumber,
+       "mean control effort over the runs that did not diverge",
+       [](const C& c) { return Cell(c.eval.energy_mean_stable); }},
+      {"energy_median_stable", "m^2/s", CellKind::kNumber,
+       "median control effort over the runs that did not diverge",
+       [](const C& c) { return Cell(c.eval.energy_median_stable); }},
+  };
+  return columns;
 }
+
+std::string PaperCasesCsv(const PaperResults& r) { return core::Csv(PaperCaseColumns(), r.cases); }
 
 namespace {
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/columns.h"
 #include "core/resources.h"
 #include "scheduler/solvers.h"
 #include "sim/scenario.h"
@@ -83,6 +84,8 @@ std::vector<Claim> EvaluateClaims(const PaperResults& results);
 std::vector<const Claim*> VerdictChanges(const std::vector<Claim>& claims);
 
 std::string PaperCasesJson(const PaperResults& results, const std::vector<Claim>& claims);
+// cases.csv and the JSON cases (which add robot_delay_ms) follow these columns.
+const core::Columns<PaperCase>& PaperCaseColumns();
 std::string PaperCasesCsv(const PaperResults& results);
 // report.md: the cases, then every claim with its test, numbers and verdict.
 std::string PaperReport(const PaperResults& results, const std::vector<Claim>& claims);

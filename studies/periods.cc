@@ -4,13 +4,10 @@
 
 #include <cmath>
 
+#include "core/columns.h"
 #include "sim/experiment.h"
 
 namespace qocsim::studies {
-namespace {
-std::string Num(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "inf"; }
-}  // namespace
-
 core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs period,
                                    double product, control::LateCommand late) {
   sim::SceneConfig s = base;
@@ -33,18 +30,38 @@ core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs pe
   return PeriodRow{period, k.kappa, late, table->rows.front(), reference->rows.front().auc_mean};
 }
 
+const core::Columns<PeriodRow>& PeriodColumns() {
+  using core::Cell, core::CellKind;
+  using R = PeriodRow;
+  static const core::Columns<PeriodRow> columns = {
+      {"period_ms", "ms", CellKind::kNumber, "the control period",
+       [](const R& r) { return Cell(core::ToMs(r.period_ns)); }},
+      {"kappa", "1/s", CellKind::kNumber, "the consensus gain",
+       [](const R& r) { return Cell(r.kappa); }},
+      {"late_command", "", CellKind::kText, "what a command later than its period does",
+       [](const R& r) { return Cell(std::string(control::ToString(r.late))); }},
+      {"mean_loop_ms", "ms", CellKind::kNumber, "the measured link's mean loop delay",
+       [](const R& r) { return Cell(core::ToMs(r.measured.d_e2e_ns)); }},
+      {"fleet_auc", "s", CellKind::kNumber, "fleet AUC over the measured link (Monte-Carlo)",
+       [](const R& r) { return Cell(r.measured.auc_mean); }},
+      {"auc_ci95", "s", CellKind::kNumber, "95% CI half-width of fleet_auc",
+       [](const R& r) { return Cell(r.measured.auc_ci95); }},
+      {"diverged_runs", "", CellKind::kInteger, "runs that diverged",
+       [](const R& r) { return core::Integer(r.measured.diverged_runs); }},
+      {"late_share", "", CellKind::kNumber, "share of loops whose late command was discarded",
+       [](const R& r) { return Cell(r.measured.late_share); }},
+      {"applied_late_share", "", CellKind::kNumber, "share of loops applied in a later period",
+       [](const R& r) { return Cell(r.measured.applied_late_share); }},
+      {"out_of_order_share", "", CellKind::kNumber, "share of loops discarded as out of order",
+       [](const R& r) { return Cell(r.measured.out_of_order_share); }},
+      {"perfect_network_auc", "s", CellKind::kNumber, "fleet AUC of a perfect network (exact)",
+       [](const R& r) { return Cell(r.perfect_auc); }},
+  };
+  return columns;
+}
+
 std::string PeriodsCsv(const std::vector<PeriodRow>& rows) {
-  std::string out =
-      "period_ms,kappa,late_command,mean_loop_ms,fleet_auc,auc_ci95,diverged_runs,late_share,"
-      "applied_late_share,out_of_order_share,perfect_network_auc\n";
-  for (const PeriodRow& r : rows) {
-    const control::TableRow& m = r.measured;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", core::ToMs(r.period_ns), r.kappa,
-                       control::ToString(r.late), core::ToMs(m.d_e2e_ns), Num(m.auc_mean),
-                       Num(m.auc_ci95), m.diverged_runs, m.late_share, m.applied_late_share,
-                       m.out_of_order_share, Num(r.perfect_auc));
-  }
-  return out;
+  return core::Csv(PeriodColumns(), rows);
 }
 
 }  // namespace qocsim::studies

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "control/qoc_table.h"
+#include "core/columns.h"
 #include "core/result.h"
 #include "sim/scene.h"
 
@@ -22,7 +23,8 @@ struct PeriodRow {
 // network's AUC at d = 0 (exact).
 core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs period,
                                    double product, control::LateCommand late);
-// periods.csv, a row per (period, policy).
+// periods.csv, a row per (period, policy), in these columns.
+const core::Columns<PeriodRow>& PeriodColumns();
 std::string PeriodsCsv(const std::vector<PeriodRow>& rows);
 
 }  // namespace qocsim::studies

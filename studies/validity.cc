@@ -5,6 +5,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "core/columns.h"
 #include "core/json.h"
 #include "sim/resources.h"
 
@@ -118,43 +119,52 @@ core::Result<ValidityMap> RunValidity(const ValidityPlan& plan,
     v.ratio = v.physical / v.ideal;
     v.q_net_ideal = v.ideal_perfect / v.ideal;
     v.q_net_physical = v.physical_perfect / v.physical;
+    v.valid = v.ratio <= c.valid_ratio;
     map.cells.push_back(v);
   }
   return map;
 }
 
-std::string ValidityCsv(const ValidityMap& m) {
-  std::string csv =
-      "gain,kappa,spread,spread_m,fleet_auc_ideal,fleet_auc_ideal_perfect,fleet_auc_physical,"
-      "fleet_auc_physical_perfect,ratio,q_net_ideal,q_net_physical,valid,physical_faults,"
-      "diverged_runs\n";
-  for (const ValidityCell& v : m.cells) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", v.gain, v.kappa, v.spread,
-                       v.spread_m, v.ideal, v.ideal_perfect, v.physical, v.physical_perfect,
-                       v.ratio, v.q_net_ideal, v.q_net_physical, v.ratio <= m.valid_ratio ? 1 : 0,
-                       v.faults, v.diverged);
-  }
-  return csv;
+const core::Columns<ValidityCell>& ValidityColumns() {
+  using core::Cell, core::CellKind;
+  using V = ValidityCell;
+  static const core::Columns<ValidityCell> columns = {
+      {"gain", "", CellKind::kNumber, "kappa N tau", [](const V& v) { return Cell(v.gain); }},
+      {"kappa", "1/s", CellKind::kNumber, "the consensus gain",
+       [](const V& v) { return Cell(v.kappa); }},
+      {"spread", "", CellKind::kNumber, "layout multiplier",
+       [](const V& v) { return Cell(v.spread); }},
+      {"spread_m", "m", CellKind::kNumber, "the layout parameter it gives",
+       [](const V& v) { return Cell(v.spread_m); }},
+      {"fleet_auc_ideal", "s", CellKind::kNumber, "ideal robots, the scene's network",
+       [](const V& v) { return Cell(v.ideal); }},
+      {"fleet_auc_ideal_perfect", "s", CellKind::kNumber, "ideal robots, a perfect network",
+       [](const V& v) { return Cell(v.ideal_perfect); }},
+      {"fleet_auc_physical", "s", CellKind::kNumber, "the scene's robots and network",
+       [](const V& v) { return Cell(v.physical); }},
+      {"fleet_auc_physical_perfect", "s", CellKind::kNumber,
+       "the scene's robots, a perfect network",
+       [](const V& v) { return Cell(v.physical_perfect); }},
+      {"ratio", "", CellKind::kNumber, "fleet_auc_physical / fleet_auc_ideal",
+       [](const V& v) { return Cell(v.ratio); }},
+      {"q_net_ideal", "", CellKind::kNumber, "Q_net of ideal robots",
+       [](const V& v) { return Cell(v.q_net_ideal); }},
+      {"q_net_physical", "", CellKind::kNumber, "Q_net of the scene's robots",
+       [](const V& v) { return Cell(v.q_net_physical); }},
+      {"valid", "", CellKind::kFlag, "ratio <= valid_ratio: the table predicts the robots",
+       [](const V& v) { return Cell(v.valid); }},
+      {"physical_faults", "", CellKind::kInteger, "physical runs in which a body left the floor",
+       [](const V& v) { return core::Integer(v.faults); }},
+      {"diverged_runs", "", CellKind::kInteger, "physical runs that diverged",
+       [](const V& v) { return core::Integer(v.diverged); }},
+  };
+  return columns;
 }
 
+std::string ValidityCsv(const ValidityMap& m) { return core::Csv(ValidityColumns(), m.cells); }
+
 std::string ValidityJson(const ValidityMap& m) {
-  ordered_json cells = ordered_json::array();
-  for (const ValidityCell& v : m.cells) {
-    cells.push_back({{"gain", v.gain},
-                     {"kappa", v.kappa},
-                     {"spread", v.spread},
-                     {"spread_m", v.spread_m},
-                     {"fleet_auc_ideal", core::JsonNumber(v.ideal)},
-                     {"fleet_auc_ideal_perfect", core::JsonNumber(v.ideal_perfect)},
-                     {"fleet_auc_physical", core::JsonNumber(v.physical)},
-                     {"fleet_auc_physical_perfect", core::JsonNumber(v.physical_perfect)},
-                     {"ratio", core::JsonNumber(v.ratio)},
-                     {"q_net_ideal", core::JsonNumber(v.q_net_ideal)},
-                     {"q_net_physical", core::JsonNumber(v.q_net_physical)},
-                     {"valid", v.ratio <= m.valid_ratio},
-                     {"physical_faults", v.faults},
-                     {"diverged_runs", v.diverged}});
-  }
+  const ordered_json cells = core::JsonArray(ValidityColumns(), m.cells);
   return ordered_json{{"qocsim_version", QOCSIM_VERSION},
                       {"scene", m.scene},
                       {"model", m.model},
@@ -181,8 +191,8 @@ std::string ValidityMarkdown(const ValidityMap& m) {
     md += fmt::format("| {:g} |", m.gains[g]);
     for (std::size_t s = 0; s < m.spreads.size(); ++s) {
       const ValidityCell& v = m.cells[g * m.spreads.size() + s];
-      md += fmt::format(" {:.3g}{} ({:.3f}){} |", v.ratio, v.ratio <= m.valid_ratio ? "*" : "",
-                        v.q_net_physical, v.faults ? " fault" : "");
+      md += fmt::format(" {:.3g}{} ({:.3f}){} |", v.ratio, v.valid ? "*" : "", v.q_net_physical,
+                        v.faults ? " fault" : "");
     }
     md += "\n";
   }

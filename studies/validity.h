@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/monte_carlo.h"
+#include "core/columns.h"
 #include "core/resources.h"
 #include "sim/experiment.h"
 #include "sim/scene.h"
@@ -33,6 +34,7 @@ struct ValidityCell {
   double ratio = 0;        // physical / ideal, with the scene's network
   double q_net_ideal = 0;  // ideal_perfect / ideal
   double q_net_physical = 0;
+  bool valid = false;            // ratio <= valid_ratio
   int faults = 0, diverged = 0;  // physical runs
 };
 
@@ -45,6 +47,9 @@ struct ValidityMap {
 };
 
 // Every cell compiled (its own table and plan), so all input is checked before any run.
+// The cells table: the CSV and the JSON cells follow it.
+const core::Columns<ValidityCell>& ValidityColumns();
+
 struct ValidityPlan {
   sim::SceneConfig scene;
   ValidityConfig config;

@@ -25,10 +25,10 @@ __all__ = ["table", "dimension", "tbs", "schedule", "load_scene", "run", "paper"
 class Table:
     """A QoC table (qocsim table): one row per (curve, delay, reliability) point.
 
-    Arrays, one entry per row: curve, method, normalisation (str); d_e2e, d_alloc [s] (NaN when
-    the point has no allocation delay); p; auc_mean, auc_ci95, auc_median, auc_p90 [s]; qoc;
-    energy_mean [m^2/s]; unstable_fraction; ms_radius; diff_ci; late_share, applied_late_share,
-    out_of_order_share; diverged_runs, excluded_robots (int).
+    columns: a numpy array per column of table.csv, one entry per row (text as str, integers as
+    int64); a column NAME_ms is NAME here, in seconds (d_e2e, d_alloc: NaN when the point has no
+    allocation delay). The columns, from the declaration the CSV is written from:
+
     """
     columns: Dict[str, np.ndarray]
     auc_max: float
@@ -49,6 +49,9 @@ class Table:
         """The rows of one curve ("deterministic", "reliability", "stochastic", "grid", ...)."""
         keep = self.columns["curve"] == name
         return {k: v[keep] for k, v in self.columns.items()}
+
+
+Table.__doc__ += _qocsim.output_columns("table.csv")
 
 
 @dataclass(frozen=True)

@@ -58,8 +58,10 @@ def test_table_is_the_cli_table_byte_for_byte(cli, tmp_path):
     for name, column in [("p", "p"), ("auc_mean", "auc_mean"), ("qoc", "qoc"),
                          ("auc_ci95", "auc_ci95"), ("unstable_fraction", "unstable_fraction")]:
         np.testing.assert_array_equal(t.columns[name], [float(r[column]) for r in rows])
-    # Durations in seconds: the CSV's whole nanoseconds (d_e2e_ms * 1e6) times 1e-9.
-    np.testing.assert_array_equal(t.d_e2e, [round(float(r["d_e2e_ms"]) * 1e6) * 1e-9 for r in rows])
+    # Durations in seconds: the CSV's column d_e2e_ms times 1e-3, under the name d_e2e.
+    np.testing.assert_array_equal(t.d_e2e, [float(r["d_e2e_ms"]) * 1e-3 for r in rows])
+    np.testing.assert_array_equal(t.diverged_runs, [int(r["diverged_runs"]) for r in rows])
+    assert set(t.columns) == {c.removesuffix("_ms") for c in rows[0]}
     assert list(t.curve) == [r["curve"] for r in rows]
     doc = json.loads((tmp_path / "t" / "table.json").read_text())
     assert t.auc_max == doc["auc_max"]

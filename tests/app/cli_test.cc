@@ -335,6 +335,21 @@ TEST(Cli, MalformedScenesExitTwoWithFileAndLine) {
       0);
 }
 
+TEST(Cli, DocsOutputsIsWhatQocsimColumnsPrints) {
+  std::ifstream in(std::string(QOCSIM_SOURCE_DIR) + "/docs/outputs.md");
+  std::stringstream docs;
+  docs << in.rdbuf();
+  const Outcome all = Qocsim("columns");
+  EXPECT_EQ(all.code, 0);
+  EXPECT_EQ(all.output, docs.str()) << "regenerate: qocsim columns > docs/outputs.md";
+  const Outcome one = Qocsim("columns table.csv");
+  EXPECT_EQ(one.code, 0);
+  EXPECT_NE(one.output.find("| `d_alloc_ms` | ms |"), std::string::npos) << one.output;
+  const Outcome bad = Qocsim("columns tabel.csv");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.output.find("file: 'tabel.csv' is not an output"), std::string::npos);
+}
+
 TEST(Cli, RunWritesAVideoAndRenderRedrawsIt) {
   const fs::path scene = WriteScene("qocsim_cli_video.yaml", kSmallScene);
   const fs::path dir = FreshDir("qocsim_cli_video");
