@@ -8,6 +8,7 @@
 #include "core/columns.h"
 #include "sim/packet_trace.h"
 #include "sim/recording.h"
+#include "sim/run_io.h"
 #include "studies/ablation.h"
 #include "studies/paper.h"
 #include "studies/periods.h"
@@ -22,6 +23,13 @@ const std::vector<OutputTable>& OutputTables() {
        MarkdownColumns(control::TableColumns())},
       {"stability.csv", "qocsim stability; a row per (gain, delay)",
        MarkdownColumns(control::StabilityColumns())},
+      {"metrics.json (fleet)",
+       "qocsim run; the fleet block's metrics, then the declared limits (v_max_mps, a_max_mps2, "
+       "omega_max_radps), physical_fault, diverged, diverged_reason and consensus_point; the "
+       "metrics a sweep may average",
+       MarkdownColumns(sim::FleetMetricColumns())},
+      {"metrics.json (robots)", "qocsim run; an object per robot",
+       MarkdownColumns(sim::RobotMetricColumns())},
       {"trajectory.csv", "qocsim run; a row per (frame, robot)",
        MarkdownColumns(sim::TrajectoryColumns())},
       {"trace.csv", "qocsim run --trace, read by network.trace; a row per (period, robot)",

@@ -401,32 +401,11 @@ core::Error AtValue(core::Error e, const std::string& where, const std::string& 
 }  // namespace
 
 const std::vector<std::string>& SweepMetricNames() {
-  static const std::vector<std::string> names = {"auc_mean",
-                                                 "fleet_auc",
-                                                 "fleet_auc_perfect_network",
-                                                 "q_net",
-                                                 "qoc_mean",
-                                                 "energy_mean",
-                                                 "achieved_energy_mean",
-                                                 "peak_speed_mps",
-                                                 "saturation_share",
-                                                 "peak_body_speed_mps",
-                                                 "peak_accel_mps2",
-                                                 "peak_yaw_rate_radps",
-                                                 "max_lift_m",
-                                                 "max_penetration_m",
-                                                 "airborne_robot_s",
-                                                 "settling_time_mean_s",
-                                                 "settled_robots",
-                                                 "unstable_robots",
-                                                 "packets_sent",
-                                                 "uplink_lost",
-                                                 "late",
-                                                 "downlink_lost",
-                                                 "applied_late",
-                                                 "out_of_order",
-                                                 "collisions",
-                                                 "physics_steps"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const auto& c : sim::FleetMetricColumns()) out.emplace_back(c.name);
+    return out;
+  }();
   return names;
 }
 

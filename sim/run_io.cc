@@ -100,82 +100,147 @@ std::string CurvesCsv(const ClosedLoopResult& r, bool per_robot) {
   return core::Csv(columns, rows);
 }
 
+const core::Columns<FleetRow>& FleetMetricColumns() {
+  using core::Cell, core::CellKind;
+  using R = FleetRow;
+  auto number = [](std::string_view name, std::string_view unit, std::string_view meaning,
+                   double FleetSummary::*field) {
+    return core::Column<FleetRow>{name, unit, CellKind::kNumber, meaning,
+                                  [field](const R& r) { return Cell(r.summary.*field); }};
+  };
+  auto count = [](std::string_view name, std::string_view meaning, auto FleetSummary::*field) {
+    return core::Column<FleetRow>{name, "", CellKind::kInteger, meaning,
+                                  [field](const R& r) { return core::Integer(r.summary.*field); }};
+  };
+  static const core::Columns<FleetRow> columns = {
+      number("auc_mean", "s", "mean robot AUC", &FleetSummary::auc),
+      {"fleet_auc", "s", CellKind::kNumber, "sum_i J_i / sum_i |delta_i(0)|^2",
+       [](const R& r) { return Cell(r.fleet_auc); }},
+      {"fleet_auc_perfect_network", "s", CellKind::kNumber,
+       "fleet AUC of the same run with a perfect network (when it was run)",
+       [](const R& r) { return Cell(r.perfect_auc); }},
+      {"q_net", "", CellKind::kNumber, "fleet_auc_perfect_network / fleet_auc (1: free network)",
+       [](const R& r) { return Cell(r.perfect_auc / r.fleet_auc); }},
+      number("qoc_mean", "", "mean robot QoC", &FleetSummary::qoc),
+      number("energy_mean", "m^2/s", "mean commanded control effort, integral |u|^2",
+             &FleetSummary::energy),
+      number("achieved_energy_mean", "m^2/s", "mean achieved control effort, integral |v|^2",
+             &FleetSummary::achieved_energy),
+      number("peak_speed_mps", "m/s", "the fastest controlled point", &FleetSummary::peak_speed),
+      number("saturation_share", "", "share of robot-time with the command above v_max",
+             &FleetSummary::saturation),
+      number("peak_body_speed_mps", "m/s", "the fastest body", &FleetSummary::peak_body_speed),
+      number("peak_accel_mps2", "m/s^2", "the largest body acceleration over one step",
+             &FleetSummary::peak_accel),
+      number("peak_yaw_rate_radps", "rad/s", "the largest body yaw rate",
+             &FleetSummary::peak_yaw_rate),
+      number("max_lift_m", "m", "the highest a body rose off the floor", &FleetSummary::max_lift),
+      number("max_penetration_m", "m", "the deepest contact penetration",
+             &FleetSummary::max_penetration),
+      number("airborne_robot_s", "s", "time bodies spent off the floor, summed over robots",
+             &FleetSummary::airborne_s),
+      number("settling_time_mean_s", "s", "mean settling time of the settled robots",
+             &FleetSummary::settling),
+      count("settled_robots", "robots that settled", &FleetSummary::settled),
+      count("unstable_robots", "robots unstable", &FleetSummary::unstable),
+      count("packets_sent", "loops started", &FleetSummary::sent),
+      count("uplink_lost", "uplink packets lost", &FleetSummary::ul_lost),
+      count("late", "commands discarded as late", &FleetSummary::late),
+      count("downlink_lost", "downlink packets lost", &FleetSummary::dl_lost),
+      count("applied_late", "commands applied in a later period", &FleetSummary::applied_late),
+      count("out_of_order", "commands discarded as out of order", &FleetSummary::out_of_order),
+      {"collisions", "", CellKind::kInteger, "collision events between bodies",
+       [](const R& r) { return core::Integer(r.result->collisions); }},
+      {"physics_steps", "", CellKind::kInteger, "physics steps taken",
+       [](const R& r) { return core::Integer(r.result->physics_steps); }},
+  };
+  return columns;
+}
+
 ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
                           const ClosedLoopResult* reference) {
-  const FleetSummary f = Summarise(r);
-  const double fleet_auc = FleetAuc(r);
-  const double perfect = reference ? FleetAuc(*reference) : std::nan("");
-  return ordered_json(
-      {{"auc_mean", core::JsonNumber(f.auc)},
-       {"fleet_auc", core::JsonNumber(fleet_auc)},
-       // Q_net = the perfect network's fleet AUC / this run's: 1 when the network costs nothing.
-       {"fleet_auc_perfect_network", core::JsonNumber(perfect)},
-       {"q_net", core::JsonNumber(perfect / fleet_auc)},
-       {"qoc_mean", f.qoc},
-       {"energy_mean", core::JsonNumber(f.energy)},
-       {"achieved_energy_mean", core::JsonNumber(f.achieved_energy)},
-       {"peak_speed_mps", f.peak_speed},
-       {"v_max_mps", run.scene.robots.agv.v_max},
-       {"saturation_share", f.saturation},
-       // The bodies against the declared limits and the floor (physics models).
-       {"peak_body_speed_mps", f.peak_body_speed},
-       {"peak_accel_mps2", f.peak_accel},
-       {"a_max_mps2", run.scene.robots.agv.a_max},
-       {"peak_yaw_rate_radps", f.peak_yaw_rate},
-       {"omega_max_radps", run.scene.robots.agv.omega_max},
-       {"max_lift_m", f.max_lift},
-       {"max_penetration_m", f.max_penetration},
-       {"airborne_robot_s", f.airborne_s},
-       {"physical_fault",
-        r.physical_fault.empty() ? ordered_json(nullptr) : ordered_json(r.physical_fault)},
-       {"settling_time_mean_s", core::JsonNumber(f.settling)},
-       {"settled_robots", f.settled},
-       {"unstable_robots", f.unstable},
-       {"packets_sent", f.sent},
-       {"uplink_lost", f.ul_lost},
-       {"late", f.late},
-       {"downlink_lost", f.dl_lost},
-       {"applied_late", f.applied_late},
-       {"out_of_order", f.out_of_order},
-       {"collisions", r.collisions},
-       {"diverged", r.diverged},
-       {"diverged_reason", r.diverged_reason},
-       {"consensus_point", {r.consensus_point.x, r.consensus_point.y}},
-       {"physics_steps", r.physics_steps}});
+  const FleetRow row{&r, Summarise(r), FleetAuc(r),
+                     reference ? FleetAuc(*reference) : std::nan("")};
+  ordered_json out = core::JsonObject(FleetMetricColumns(), row);
+  // The declared limits beside the metrics, and what is not a number.
+  const agv::AgvParams& agv = run.scene.robots.agv;
+  out["v_max_mps"] = agv.v_max;
+  out["a_max_mps2"] = agv.a_max;
+  out["omega_max_radps"] = agv.omega_max;
+  out["physical_fault"] =
+      r.physical_fault.empty() ? ordered_json(nullptr) : ordered_json(r.physical_fault);
+  out["diverged"] = r.diverged;
+  out["diverged_reason"] = r.diverged_reason;
+  out["consensus_point"] = {r.consensus_point.x, r.consensus_point.y};
+  return out;
+}
+
+const core::Columns<RobotRow>& RobotMetricColumns() {
+  using core::Cell, core::CellKind;
+  using R = RobotRow;
+  auto number = [](std::string_view name, std::string_view unit, std::string_view meaning,
+                   double RobotOutcome::*field) {
+    return core::Column<RobotRow>{name, unit, CellKind::kNumber, meaning,
+                                  [field](const R& r) { return Cell(r.outcome->*field); }};
+  };
+  auto count = [](std::string_view name, std::string_view meaning, auto RobotOutcome::*field) {
+    return core::Column<RobotRow>{name, "", CellKind::kInteger, meaning,
+                                  [field](const R& r) { return core::Integer(r.outcome->*field); }};
+  };
+  auto flag = [](std::string_view name, std::string_view meaning, bool RobotOutcome::*field) {
+    return core::Column<RobotRow>{name, "", CellKind::kFlag, meaning,
+                                  [field](const R& r) { return Cell(r.outcome->*field); }};
+  };
+  static const core::Columns<RobotRow> columns = {
+      {"robot", "", CellKind::kInteger, "the robot",
+       [](const R& r) { return core::Integer(r.index); }},
+      number("auc", "s", "the robot's AUC", &RobotOutcome::auc),
+      number("qoc", "", "(AUC_max - AUC) / AUC_max; 0 when unstable", &RobotOutcome::qoc),
+      number("energy", "m^2/s", "commanded control effort, integral |u|^2", &RobotOutcome::energy),
+      number("achieved_energy", "m^2/s", "achieved control effort, integral |v|^2",
+             &RobotOutcome::achieved_energy),
+      number("peak_speed_mps", "m/s", "the controlled point's peak speed",
+             &RobotOutcome::peak_speed),
+      number("saturated_s", "s", "time with the commanded speed above v_max",
+             &RobotOutcome::saturated_s),
+      number("peak_body_speed_mps", "m/s", "the body's peak speed", &RobotOutcome::peak_body_speed),
+      number("peak_accel_mps2", "m/s^2", "the body's largest acceleration over one step",
+             &RobotOutcome::peak_accel),
+      number("peak_yaw_rate_radps", "rad/s", "the body's largest yaw rate",
+             &RobotOutcome::peak_yaw_rate),
+      number("max_lift_m", "m", "the highest the body rose off the floor", &RobotOutcome::max_lift),
+      number("max_penetration_m", "m", "the deepest contact penetration",
+             &RobotOutcome::max_penetration),
+      number("airborne_s", "s", "time off the floor", &RobotOutcome::airborne_s),
+      number("settling_time_s", "s", "when |delta| settled (nan: never)",
+             &RobotOutcome::settling_time),
+      flag("excluded", "|delta(0)| ~ 0: not counted in the fleet's means", &RobotOutcome::excluded),
+      flag("unstable", "AUC above the threshold, or diverged", &RobotOutcome::unstable),
+      count("packets_sent", "loops started", &RobotOutcome::sent),
+      count("uplink_lost", "uplink packets lost", &RobotOutcome::uplink_lost),
+      count("late", "commands discarded as late", &RobotOutcome::late),
+      count("downlink_lost", "downlink packets lost", &RobotOutcome::downlink_lost),
+      count("applied_late", "commands applied in a later period", &RobotOutcome::applied_late),
+      count("out_of_order", "commands discarded as out of order", &RobotOutcome::out_of_order),
+      {"d_e2e_ms", "ms", CellKind::kNumber, "the planned loop delay (empty: per-packet delays)",
+       [](const R& r) {
+         return r.timed ? Cell(core::NoValue{})
+                        : Cell(core::ToMs(r.run->plan.robots[r.index].d_e2e_ns));
+       }},
+      {"p", "", CellKind::kNumber, "the planned loop reliability (empty: per-packet delays)",
+       [](const R& r) {
+         return r.timed ? Cell(core::NoValue{}) : Cell(r.run->loop.loops[r.index].p);
+       }},
+  };
+  return columns;
 }
 
 std::string MetricsJson(const Experiment& run, const ClosedLoopResult& r, RobotModel model,
                         const ClosedLoopResult* reference) {
   const bool timed = run.scene.scenario.PerPacketDelays();
-  ordered_json robots = ordered_json::array();
-  for (std::size_t i = 0; i < r.robots.size(); ++i) {
-    const auto& o = r.robots[i];
-    robots.push_back({{"robot", i},
-                      {"auc", core::JsonNumber(o.auc)},
-                      {"qoc", o.qoc},
-                      {"energy", o.energy},
-                      {"achieved_energy", o.achieved_energy},
-                      {"peak_speed_mps", o.peak_speed},
-                      {"saturated_s", o.saturated_s},
-                      {"peak_body_speed_mps", o.peak_body_speed},
-                      {"peak_accel_mps2", o.peak_accel},
-                      {"peak_yaw_rate_radps", o.peak_yaw_rate},
-                      {"max_lift_m", o.max_lift},
-                      {"max_penetration_m", o.max_penetration},
-                      {"airborne_s", o.airborne_s},
-                      {"settling_time_s", core::JsonNumber(o.settling_time)},
-                      {"excluded", o.excluded},
-                      {"unstable", o.unstable},
-                      {"packets_sent", o.sent},
-                      {"uplink_lost", o.uplink_lost},
-                      {"late", o.late},
-                      {"downlink_lost", o.downlink_lost},
-                      {"applied_late", o.applied_late},
-                      {"out_of_order", o.out_of_order},
-                      {"d_e2e_ms", timed ? ordered_json(nullptr)
-                                         : ordered_json(core::ToMs(run.plan.robots[i].d_e2e_ns))},
-                      {"p", timed ? ordered_json(nullptr) : ordered_json(run.loop.loops[i].p)}});
-  }
+  std::vector<RobotRow> rows;
+  for (std::size_t i = 0; i < r.robots.size(); ++i) rows.push_back({&run, &r.robots[i], i, timed});
+  const ordered_json robots = core::JsonArray(RobotMetricColumns(), rows);
   const double horizon = core::ToSeconds(run.scene.horizon_ns());
   ordered_json doc = {
       {"qocsim_version", QOCSIM_VERSION},

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/columns.h"
 #include "sim/closed_loop.h"
 #include "sim/experiment.h"
 
@@ -37,9 +38,24 @@ std::string CurvesCsv(const ClosedLoopResult& result, bool per_robot);
 // metrics.json: per robot and for the fleet; the timing block is the only part that changes
 // from one identical run to the next.
 // `reference`: the same run with a perfect network (Q_net), when it was run.
-// The fleet block of metrics.json.
+// The fleet block of metrics.json: its numeric metrics (what a sweep may average) in these
+// columns, then the declared limits, the fault, divergence and the consensus point.
+struct FleetRow {
+  const ClosedLoopResult* result;
+  FleetSummary summary;
+  double fleet_auc, perfect_auc;  // perfect: NaN when the twin was not run
+};
+const core::Columns<FleetRow>& FleetMetricColumns();
 nlohmann::ordered_json FleetMetrics(const Experiment& experiment, const ClosedLoopResult& result,
                                     const ClosedLoopResult* reference = nullptr);
+// metrics.json's robots, in these columns.
+struct RobotRow {
+  const Experiment* run;
+  const RobotOutcome* outcome;
+  std::size_t index;
+  bool timed;  // per-packet delays: no planned delay or reliability
+};
+const core::Columns<RobotRow>& RobotMetricColumns();
 std::string MetricsJson(const Experiment& experiment, const ClosedLoopResult& result,
                         RobotModel model, const ClosedLoopResult* reference = nullptr);
 
