@@ -37,7 +37,7 @@ core::Result<control::QocTableModel> CompileTable(const TableRequest& request) {
     if (!scene_config.ok()) return scene_config.error();
     config = *scene_config;
   }
-  config.backhaul.hi_ns = config.consensus.period_ns;  // D_back confined to [0, tau]
+  config.backhaul = network::BackhaulWithinPeriod(config.backhaul, config.consensus.period_ns);
   return control::CompileQocTable(config);
 }
 

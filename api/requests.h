@@ -70,7 +70,7 @@ struct DimensionRequest {
 
 template <typename A>
 void Fields(A& a, DimensionRequest& r) {
-  a.Field("robots", r.cell.robots, core::fields::Int(1, 1'000'000), "fleet size");
+  network::FleetSizeField(a, r.cell.robots);
   network::CellFields(a, r.cell);
   network::LinkFields(a, r.cell.link);
 }

@@ -157,15 +157,12 @@ int RunScene(const RunOptions& o) {
   run->loop.keep_trace = !o.trace.empty();
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
-  auto result = sim::RunExperiment(*run, scene->robots.model, scene->seed(), frame_interval_ns);
-  if (!result.ok()) return ReportError(result.error());
-  std::optional<sim::ClosedLoopResult> reference;  // the same physics with a perfect network
-  if (!o.no_reference) {
+  auto runs = sim::RunSceneWithTwin(*run, !o.no_reference, frame_interval_ns, {}, [] {
     std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
-    auto perfect = sim::RunExperiment(*run, scene->robots.model, scene->seed(), 0, true);
-    if (!perfect.ok()) return ReportError(perfect.error());
-    reference = std::move(*perfect);
-  }
+  });
+  if (!runs.ok()) return ReportError(runs.error());
+  const sim::ClosedLoopResult* result = &runs->result;
+  const sim::ClosedLoopResult* reference = runs->twin();
   const sim::Recording recording = sim::MakeRecording(
       *run, scene->robots.model, *result, std::filesystem::path(o.scene).stem().string());
   for (auto st : {outputs->Write("trajectory.csv", sim::TrajectoryCsv(recording)),
@@ -173,8 +170,7 @@ int RunScene(const RunOptions& o) {
     if (!st.ok()) return ReportError(st.error());
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
-  const std::string metrics =
-      sim::MetricsJson(*run, *result, scene->robots.model, reference ? &*reference : nullptr);
+  const std::string metrics = sim::MetricsJson(*run, *result, scene->robots.model, reference);
   const std::string curves_svg = render::RenderSvg(
       viz::CurvesFigure({{sim::ToString(scene->robots.model), curve}},
                         fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),

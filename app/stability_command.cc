@@ -63,9 +63,9 @@ int RunStability(StabilityOptions& o, const std::string& command_line) {
   }
   auto rows = control::ComputeStability(o.config);
   if (!rows.ok()) return ReportError(AsFlag(rows.error()));
-  network::DelayLawConfig law = o.config.backhaul;
-  law.hi_ns = o.config.period_ns;
-  const std::string described = (*network::MakeDelayLaw(law))->Describe();
+  const std::string described =
+      (*network::MakeDelayLaw(network::BackhaulWithinPeriod(o.config.backhaul, o.config.period_ns)))
+          ->Describe();
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   nlohmann::ordered_json json_rows = nlohmann::ordered_json::array();

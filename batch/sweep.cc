@@ -596,17 +596,12 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
   }
   auto experiment = sim::CompileExperiment(*scene, sim::Stage::kLoop);
   if (!experiment.ok()) return experiment.error();
-  const sim::RobotModel model = scene->robots.model;
-  auto result = sim::RunExperiment(*experiment, model, scene->seed());
-  if (!result.ok()) return result.error();
-  std::optional<sim::ClosedLoopResult> reference;
-  if (spec.reference) {
-    auto perfect = sim::RunExperiment(*experiment, model, scene->seed(), 0, true);
-    if (!perfect.ok()) return perfect.error();
-    reference = std::move(*perfect);
-  }
+  auto runs = sim::RunSceneWithTwin(*experiment, spec.reference);
+  if (!runs.ok()) return runs.error();
+  const sim::ClosedLoopResult* result = &runs->result;
+  const sim::ClosedLoopResult* reference = runs->twin();
   record["seed"] = scene->seed();
-  record["fleet"] = sim::FleetMetrics(*experiment, *result, reference ? &*reference : nullptr);
+  record["fleet"] = sim::FleetMetrics(*experiment, *result, reference);
   record["plan"] = {{"objective", experiment->plan.objective},
                     {"status", scheduler::ToString(experiment->plan.status)}};
   if (spec.curves) {

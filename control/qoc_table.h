@@ -14,6 +14,7 @@
 #include "control/timed_loop.h"
 #include "core/result.h"
 #include "network/delay_law.h"
+#include "network/dimensioning.h"
 #include "network/slot_grid.h"
 
 namespace qocsim::control {
@@ -180,10 +181,10 @@ void Fields(A& a, QocTableConfig& c) {
   a.List("curve", c.curves, f::Named<Curve>(ParseCurve),
          "curves: deterministic, reliability, stochastic, grid, measured (comma-separated)");
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");
-  a.Field("robots", c.consensus.robots, f::Int(2, 1'000'000), "number of robots N");
+  network::FleetSizeField(a, c.consensus.robots);
   ControllerFields(a, c.consensus);
   HorizonField(a, c.consensus.horizon_ns);
-  a.Field("period", c.consensus.period_ns, f::Duration(), "control period tau");
+  network::PeriodField(a, c.consensus.period_ns);
   a.Field("unstable_auc", c.consensus.unstable_auc, f::Real(1e-12, 1e300),
           "AUC [s] above which a robot is unstable");
   a.Field("mu", c.slot_grid.mu, f::Int(0, 4), "NR numerology (slot = 1 ms / 2^mu): the delay step");

@@ -12,10 +12,7 @@ core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& 
   if (c.gains.empty()) return core::BadInput("give at least one gain", "gains");
   auto grid = network::SlotGrid::Make({c.mu, c.period_ns, "UD"});  // only the slot length is used
   if (!grid.ok()) return grid.error();
-  network::DelayLawConfig law_config = c.backhaul;
-  law_config.lo_ns = 0;
-  law_config.hi_ns = c.period_ns;
-  auto law = network::MakeDelayLaw(law_config);
+  auto law = network::MakeDelayLaw(network::BackhaulWithinPeriod(c.backhaul, c.period_ns));
   if (!law.ok()) return law.error();
   std::vector<StabilityRow> rows;
   for (double gain : c.gains) {

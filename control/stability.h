@@ -9,6 +9,7 @@
 #include "core/columns.h"
 #include "core/fields.h"
 #include "network/delay_law.h"
+#include "network/dimensioning.h"
 
 namespace qocsim::control {
 
@@ -40,9 +41,9 @@ template <typename A>
 void Fields(A& a, StabilityConfig& c) {
   namespace f = core::fields;
   using Mode = OnLossConfig::Mode;
-  a.Field("robots", c.robots, f::Int(2, 1'000'000), "number of robots N");
+  network::FleetSizeField(a, c.robots);
   a.List("gains", c.gains, f::Real(1e-6, 1e6), "kappa N tau, one curve each (comma-separated)");
-  a.Field("period", c.period_ns, f::Duration(), "control period tau");
+  network::PeriodField(a, c.period_ns);
   a.Field("mu", c.mu, f::Int(0, 4), "NR numerology: the delay step is one slot, 1 ms / 2^mu");
   a.Field("on_loss", c.on_loss, f::Named<Mode>(ParseOnLoss),
           "on a missed command: hold | zero (timeout is not exact)");

@@ -65,6 +65,13 @@ struct DelayLawConfig {
   TimeUnit unit = TimeUnit::kUnset;  // of the file's numbers, when the file does not say
 };
 
+// The backhaul delay D_back confined to [lo, tau]: a command that has not left the edge by the
+// end of its period is lost (docs/model.md §4). Every backhaul law the loop sees passes here.
+inline DelayLawConfig BackhaulWithinPeriod(DelayLawConfig law, core::TimeNs period_ns) {
+  law.hi_ns = period_ns;
+  return law;
+}
+
 class DelayLaw {
  public:
   virtual ~DelayLaw() = default;

@@ -101,13 +101,26 @@ const char* ToString(DimensioningMethod method);
 
 // The cell's fields (scene section network; the flags of dimension, schedule and paper). The
 // fleet size is the robots' own field.
+// Leaves every fleet's field list shares (the scene, the table's, stability's, dimension's,
+// schedule's and the paper's flags), each declared once here with its one range.
+inline constexpr int kMaxRobots = 1'000'000;
+// N: a consensus needs two robots, so every command asks for two or more.
+template <typename A>
+void FleetSizeField(A& a, int& robots, const char* key = "robots") {
+  a.Field(key, robots, core::fields::Int(2, kMaxRobots), "N, the fleet size");
+}
+template <typename A>
+void PeriodField(A& a, core::TimeNs& period_ns) {
+  a.Field("period", period_ns, core::fields::Duration(), "control period tau, whole slots");
+}
+
 template <typename A>
 void CellFields(A& a, DimensioningConfig& c) {
   namespace f = core::fields;
   a.Field("mu", c.grid.mu, f::Int(0, 4), "NR numerology: SCS 15 * 2^mu kHz, slot 1 ms / 2^mu");
   a.Field("bandwidth", c.bandwidth_hz, f::Frequency(),
           "channel bandwidth (TS 38.101-1/-2 tables), e.g. 50MHz");
-  a.Field("period", c.grid.period_ns, f::Duration(), "control period tau, whole slots");
+  PeriodField(a, c.grid.period_ns);
   a.Field("pattern", c.grid.pattern, f::Text(),
           "TDD pattern over U/D/S, repeated from each period");
   a.Field("mcs", c.link.mcs, f::Int(0, 31), "MCS index (TS 38.214 §5.1.3.1)");

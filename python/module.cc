@@ -271,15 +271,10 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
     sim::Experiment& e = out->experiment;
     if (auto st = sim::CompileTo(e, sim::Stage::kLoop, interrupt.Progress()); !st.ok()) return st;
     const auto poll = [&interrupt] { interrupt.Poll(); };
-    auto result =
-        sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), frame_ns, false, poll);
-    if (!result.ok()) return result.error();
-    out->result = std::move(*result);
-    if (reference) {
-      auto perfect = sim::RunExperiment(e, e.scene.robots.model, e.scene.seed(), 0, true, poll);
-      if (!perfect.ok()) return perfect.error();
-      out->reference = std::move(*perfect);
-    }
+    auto runs = sim::RunSceneWithTwin(e, reference, frame_ns, poll);
+    if (!runs.ok()) return runs.error();
+    out->result = std::move(runs->result);
+    out->reference = std::move(runs->perfect_twin);
     return core::Ok{};
   });
   const sim::Experiment& e = out->experiment;

@@ -382,11 +382,28 @@ core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel mod
   return RunClosedLoop(su, rng);
 }
 
+core::Result<SceneRun> RunSceneWithTwin(const Experiment& e, bool twin,
+                                        core::TimeNs frame_interval_ns,
+                                        const std::function<void()>& before_period,
+                                        const std::function<void()>& before_twin) {
+  const RobotModel model = e.scene.robots.model;
+  auto result = RunExperiment(e, model, e.scene.seed(), frame_interval_ns, false, before_period);
+  if (!result.ok()) return result.error();
+  SceneRun run{std::move(*result), std::nullopt};
+  if (twin) {
+    if (before_twin) before_twin();
+    auto perfect = RunExperiment(e, model, e.scene.seed(), 0, true, before_period);
+    if (!perfect.ok()) return perfect.error();
+    run.perfect_twin = std::move(*perfect);
+  }
+  return run;
+}
+
 core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene) {
   auto compiled = CompileExperiment(scene, Stage::kModel);
   if (!compiled.ok()) return compiled.error();
   control::QocTableConfig config = compiled->model.table.config;
-  config.backhaul.hi_ns = config.consensus.period_ns;
+  config.backhaul = network::BackhaulWithinPeriod(config.backhaul, config.consensus.period_ns);
   return config;
 }
 

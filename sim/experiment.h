@@ -4,6 +4,8 @@
 // set-up. Each command stops at the stage it needs; nothing is built twice. Errors found while
 // compiling name the scene key that has to change, with its file:line.
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "control/qoc_table.h"
@@ -51,5 +53,18 @@ core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, Robot
                                              std::uint64_t seed, core::TimeNs frame_interval_ns = 0,
                                              bool perfect_network = false,
                                              std::function<void()> before_period = {});
+
+// A scene's run as `qocsim run`, Python's run and a sweep item make it: its closed loop with the
+// scene's model and seed and, when `twin`, the same physics and seed with a perfect network (no
+// delay, no loss), whose fleet AUC gives Q_net. Frames are recorded for the first only.
+struct SceneRun {
+  ClosedLoopResult result;
+  std::optional<ClosedLoopResult> perfect_twin;
+  const ClosedLoopResult* twin() const { return perfect_twin ? &*perfect_twin : nullptr; }
+};
+core::Result<SceneRun> RunSceneWithTwin(const Experiment& experiment, bool twin,
+                                        core::TimeNs frame_interval_ns = 0,
+                                        const std::function<void()>& before_period = {},
+                                        const std::function<void()>& before_twin = {});
 
 }  // namespace qocsim::sim

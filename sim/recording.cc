@@ -10,6 +10,7 @@
 
 #include "core/columns.h"
 #include "core/input_file.h"
+#include "network/dimensioning.h"
 #include "sim/experiment.h"
 
 namespace qocsim::sim {
@@ -168,8 +169,9 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       }
     }
     const auto robots = j.at("robots").get<std::int64_t>();  // range-checked before narrowing
-    if (robots < 1 || robots > 1'000'000) {
-      return core::BadInput("robots: must be in [1, 1000000]", meta_path);
+    if (robots < 1 || robots > network::kMaxRobots) {
+      return core::BadInput(fmt::format("robots: must be in [1, {}]", network::kMaxRobots),
+                            meta_path);
     }
     r.robots = static_cast<int>(robots);
     if (j.contains("frames")) frames_declared = j.at("frames").get<std::int64_t>();
@@ -234,7 +236,9 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   auto bad = [&](const char* field, const std::string& problem) {
     return core::BadInput(fmt::format("{}: {}", field, problem), meta_path);
   };
-  if (r.robots < 1 || r.robots > 1'000'000) return bad("robots", "must be in [1, 1000000]");
+  if (r.robots < 1 || r.robots > network::kMaxRobots) {
+    return bad("robots", fmt::format("must be in [1, {}]", network::kMaxRobots));
+  }
   if (!r.offsets.empty() && static_cast<int>(r.offsets.size()) != r.robots) {
     return bad("offsets", fmt::format("{} offsets for {} robots", r.offsets.size(), r.robots));
   }

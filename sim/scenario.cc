@@ -11,7 +11,7 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
   t.slot_grid = c.cell.grid;
   t.curves = {c.rule == scheduler::ReliabilityRule::kAlloc ? control::Curve::kGrid
                                                            : control::Curve::kStochastic};
-  t.backhaul.hi_ns = c.cell.grid.period_ns;
+  t.backhaul = network::BackhaulWithinPeriod(t.backhaul, c.cell.grid.period_ns);
   if (c.PerPacketDelays()) {
     // The paper's assumed network beside the measured one: AUC_max stays the paper's.
     t.curves = {control::Curve::kStochastic, control::Curve::kMeasured};

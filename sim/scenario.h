@@ -88,7 +88,7 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& config);
 template <typename A>
 void Fields(A& a, ScenarioConfig& c) {
   namespace f = core::fields;
-  a.Field("robots", c.cell.robots, f::Int(1, 1'000'000), "fleet size");
+  network::FleetSizeField(a, c.cell.robots);
   network::CellFields(a, c.cell);
   control::ControllerFields(a, c.table.consensus);
   control::HorizonField(a, c.table.consensus.horizon_ns);

@@ -40,7 +40,7 @@ template <typename A>
 void SceneFields(A& a, SceneConfig& s) {
   a.Section("robots", [&] {
     RobotsConfig& r = s.robots;
-    a.Field("count", s.scenario.cell.robots, f::Int(2, 1'000'000), "N, the fleet size");
+    network::FleetSizeField(a, s.scenario.cell.robots, "count");
     a.Field("layout", r.layout,
             f::Choice<Layout>({{"uniform", Layout::kUniform},
                                {"grid", Layout::kGrid},

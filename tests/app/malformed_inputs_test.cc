@@ -646,6 +646,10 @@ void AddFileCases(std::vector<BadInput>& cases) {
       {"tbs --prbs 10 --mcs 99", "--mcs"},
       {"dimension --ul-symbols 15", "--ul-symbols"},
       {"dimension --robots 0", "--robots"},
+      // One fleet-size field for every command: a consensus needs two robots.
+      {"dimension --robots 1", "--robots: must be in [2, 1000000]"},
+      {"stability --robots 1 --out {out}", "--robots: must be in [2, 1000000]"},
+      {"schedule --robots 1 --out {out}", "--robots: must be in [2, 1000000]"},
       {"dimension --mu 9", "--mu"},
       {"paper --runs 1 --out {out}", "--runs"},
       {"ablation {dir}/scene.yaml --seeds 1 --out {out}", "--seeds"},
