@@ -11,6 +11,7 @@ endif()
 
 option(QOCSIM_WERROR "Treat warnings as errors" OFF)
 option(QOCSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(QOCSIM_TSAN "Build with ThreadSanitizer (scripts/test --tsan)" OFF)
 option(QOCSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QOCSIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(QOCSIM_FUZZ "Build the libFuzzer targets (clang; scripts/fuzz)" OFF)

@@ -149,7 +149,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
   const std::string markdown = batch::BenchmarkMarkdown(verdicts, reference, machine);
   const std::string title =
       o.only.empty() ? fmt::format("the {} suite", o.suite) : fmt::format("benchmark {}", o.only);
-  for (auto st :
+  for (const auto& st :
        {outputs->Write("benchmark.json", batch::BenchmarkJson(verdicts, reference, machine)),
         outputs->Write("benchmark.md", markdown),
         outputs->Write("benchmark.html", BenchmarkHtml(verdicts, title, markdown))}) {

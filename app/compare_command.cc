@@ -142,9 +142,10 @@ int Compare(const CompareOptions& o) {
     if (!result.ok()) return ReportError(result.error());
     recordings.push_back(sim::MakeRecording(run, run.scene.robots.model, *result, name));
     const std::string dir = fmt::format("panel_{}", k + 1);
-    for (auto st : {outputs->Write(dir + "/trajectory.csv", sim::TrajectoryCsv(recordings.back())),
-                    outputs->Write(dir + "/recording.json", sim::RecordingJson(recordings.back())),
-                    outputs->Write(dir + "/scene.resolved.yaml", sim::SceneToYaml(run.scene))}) {
+    for (const auto& st :
+         {outputs->Write(dir + "/trajectory.csv", sim::TrajectoryCsv(recordings.back())),
+          outputs->Write(dir + "/recording.json", sim::RecordingJson(recordings.back())),
+          outputs->Write(dir + "/scene.resolved.yaml", sim::SceneToYaml(run.scene))}) {
       if (!st.ok()) return ReportError(st.error());
     }
     const sim::FleetSummary f = sim::Summarise(*result);
@@ -174,9 +175,9 @@ int Compare(const CompareOptions& o) {
   report.metrics = doc;
   report.figures = {{"Mean disagreement of each panel (curves.svg)", curves_svg}};
   report.video = viz::ReportVideoPath(*outputs, o.video.video);
-  for (auto st : {outputs->Write("compare.json", doc.dump(2) + "\n"),
-                  outputs->Write("curves.svg", curves_svg),
-                  outputs->Write("report.html", viz::RenderHtmlReport(report))}) {
+  for (const auto& st : {outputs->Write("compare.json", doc.dump(2) + "\n"),
+                         outputs->Write("curves.svg", curves_svg),
+                         outputs->Write("report.html", viz::RenderHtmlReport(report))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   std::vector<viz::Panel> panels;

@@ -91,7 +91,7 @@ int RunPeriods(const PeriodsOptions& o) {
   const std::string title =
       fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, {} runs)",
                   o.scene, scene->robots_count(), product, scene->scenario.table.runs);
-  for (auto st :
+  for (const auto& st :
        {outputs->Write("periods.csv", studies::PeriodsCsv(rows)),
         outputs->Write("periods.svg",
                        render::RenderSvg(viz::PeriodsFigure(

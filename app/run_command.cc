@@ -165,8 +165,8 @@ int RunScene(const RunOptions& o) {
   const sim::ClosedLoopResult* reference = runs->twin();
   const sim::Recording recording = sim::MakeRecording(
       *run, scene->robots.model, *result, std::filesystem::path(o.scene).stem().string());
-  for (auto st : {outputs->Write("trajectory.csv", sim::TrajectoryCsv(recording)),
-                  outputs->Write("recording.json", sim::RecordingJson(recording))}) {
+  for (const auto& st : {outputs->Write("trajectory.csv", sim::TrajectoryCsv(recording)),
+                         outputs->Write("recording.json", sim::RecordingJson(recording))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
@@ -185,7 +185,7 @@ int RunScene(const RunOptions& o) {
   report.video = viz::ReportVideoPath(*outputs, o.video.video);
   report.text_title = "Resolved scene (scene.resolved.yaml)";
   report.text = resolved;
-  for (auto st :
+  for (const auto& st :
        {outputs->Write("metrics.json", metrics),
         outputs->Write("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
         timed ? core::Status(core::Ok{})
@@ -285,7 +285,7 @@ int Ablation(const RunOptions& o) {
     curves.emplace_back(l.level.name, sim::DisagreementCurves(l.first_seed));
   }
   const std::string md = studies::AblationMarkdown(*result);
-  for (auto stg :
+  for (const auto& stg :
        {outputs->Write("ablation.csv", studies::AblationCsv(*result)),
         outputs->Write("ablation.md", md),
         outputs->Write("ablation.json", studies::AblationJson(*result)),

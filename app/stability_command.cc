@@ -83,7 +83,7 @@ int RunStability(StabilityOptions& o, const std::string& command_line) {
                                                   {"rows", json_rows}}
                                .dump(2) +
                            "\n";
-  for (auto st :
+  for (const auto& st :
        {outputs->Write("stability.csv", core::Csv(control::StabilityColumns(), *rows)),
         outputs->Write("stability.json", json),
         outputs->Write("stability.svg", render::RenderSvg(Figure(*rows, o.config, described)))}) {

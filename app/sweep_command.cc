@@ -112,11 +112,11 @@ int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
     return ReportError(
         core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out"));
   const fs::path array = dir / "slurm" / "array.sbatch", merge = dir / "slurm" / "merge.sbatch";
-  for (auto st : {core::WriteFileAtomically(array, scripts.array),
-                  core::WriteFileAtomically(merge, scripts.merge),
-                  core::WriteFileAtomically(
-                      dir / kSlurmMarker,
-                      ordered_json{{"sweep_id", id}, {"spec", spec_path}}.dump(2) + "\n")}) {
+  for (const auto& st : {core::WriteFileAtomically(array, scripts.array),
+                         core::WriteFileAtomically(merge, scripts.merge),
+                         core::WriteFileAtomically(
+                             dir / kSlurmMarker,
+                             ordered_json{{"sweep_id", id}, {"spec", spec_path}}.dump(2) + "\n")}) {
     if (!st.ok()) return ReportError(st.error());
   }
   fs::permissions(array, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);

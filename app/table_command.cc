@@ -52,7 +52,7 @@ int RunTable(TableOptions& o, const std::string& command_line) {
   const control::QocTable table = control::ComputeQocTable(
       *model, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
 
-  for (auto st :
+  for (const auto& st :
        {outputs->Write("table.csv", control::TableToCsv(table)),
         outputs->Write("table.json", control::TableToJson(table, *config, command_line)),
         outputs->Write("table.svg", render::RenderSvg(viz::TableFigure(table, *config)))}) {

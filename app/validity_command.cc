@@ -76,10 +76,10 @@ int Validity(const ValidityOptions& o) {
       *plan, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!map.ok()) return ReportError(map.error());
   const std::string md = studies::ValidityMarkdown(*map);
-  for (auto st : {outputs->Write("validity.csv", studies::ValidityCsv(*map)),
-                  outputs->Write("validity.json", studies::ValidityJson(*map)),
-                  outputs->Write("validity.md", md),
-                  outputs->Write("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
+  for (const auto& st : {outputs->Write("validity.csv", studies::ValidityCsv(*map)),
+                         outputs->Write("validity.json", studies::ValidityJson(*map)),
+                         outputs->Write("validity.md", md),
+                         outputs->Write("validity.svg", render::RenderSvg(ValidityFigure(*map)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

@@ -268,7 +268,8 @@ core::Result<BenchmarkReference> LoadBenchmarkReference(const std::string& path,
   ref.qocsim_version =
       doc["qocsim_version"].is_string() ? doc["qocsim_version"].get<std::string>() : "";
   const ordered_json& all = doc["benchmarks"];
-  for (const auto& [name, entry] : all.items()) {
+  for (const auto& item : all.items()) {
+    const std::string& name = item.key();  // not a structured binding: a lambda captures it
     if (std::none_of(suite.benchmarks.begin(), suite.benchmarks.end(),
                      [&](const Benchmark& b) { return b.name == name; })) {
       return BadInput(fmt::format("benchmarks: '{}' is not a benchmark of {}", name, suite.path),

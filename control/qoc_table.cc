@@ -275,7 +275,7 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
   }
   auto points = MakePoints(c, *grid, *backhaul, measured);
   if (!points.ok()) return points.error();
-  QocTableModel m{c, std::move(*model), std::move(backhaul), std::move(*points), measured};
+  QocTableModel m{c, *model, std::move(backhaul), std::move(*points), measured};
   m.config.method = *method;
   return m;
 }

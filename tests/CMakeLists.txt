@@ -105,6 +105,15 @@ set_tests_properties(layering PROPERTIES LABELS quick)
 add_test(NAME docs_paths COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_docs_paths ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs_paths PROPERTIES LABELS quick)
 
+# clang-tidy's small clean set (.clang-tidy) on every source file (scripts/check_tidy).
+add_test(NAME tidy COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_tidy ${CMAKE_BINARY_DIR})
+set_tests_properties(tidy PROPERTIES LABELS quick TIMEOUT 900)
+
+# The threaded suites under ThreadSanitizer, in their own build (scripts/test --tsan).
+add_test(NAME thread_sanitizer COMMAND ${PROJECT_SOURCE_DIR}/scripts/test --tsan
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(thread_sanitizer PROPERTIES LABELS extensive TIMEOUT 7200)
+
 # Every C++ file as .clang-format writes it (scripts/check_format).
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format ${PROJECT_SOURCE_DIR})
 set_tests_properties(format PROPERTIES LABELS quick)
