@@ -5,22 +5,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "agv/drive.h"
 #include "physics/world.h"
 
 namespace qocsim::agv {
 namespace {
 
 double Clamp(double v, double limit) { return std::clamp(v, -limit, limit); }
-double Toward(double current, double target, double max_step) {
-  return current + std::clamp(target - current, -max_step, max_step);
-}
 
 // Kinematic unicycles with speed, yaw-rate and acceleration limits.
 class LimitedFleet final : public Fleet {
  public:
   LimitedFleet(const AgvParams& p, const std::vector<Point2>& points,
                const std::vector<double>& yaw)
-      : p_(p), pose_(points.size()), v_(points.size()), w_(points.size()), cmd_(points.size()) {
+      : p_(p),
+        shaper_(p, DriveTrack(p)),
+        pose_(points.size()),
+        drive_(points.size()),
+        cmd_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       pose_[i].x = points[i].x - p.lookahead * std::cos(yaw[i]);
       pose_[i].y = points[i].y - p.lookahead * std::sin(yaw[i]);
@@ -29,22 +31,18 @@ class LimitedFleet final : public Fleet {
   }
   void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
   void Step(double dt) override {
-    // Wheel acceleration a_max bounds the yaw acceleration by 2 a_max / width.
-    const double alpha_max = 2.0 * p_.a_max / p_.width;
     for (std::size_t i = 0; i < pose_.size(); ++i) {
-      double v_ref, w_ref;
-      LookaheadToUnicycle(cmd_[i], pose_[i].yaw, p_.lookahead, v_ref, w_ref);
-      v_[i] = Toward(v_[i], Clamp(v_ref, p_.v_max), p_.a_max * dt);
-      w_[i] = Toward(w_[i], Clamp(w_ref, p_.omega_max), alpha_max * dt);
+      shaper_.Step(cmd_[i], pose_[i].yaw, dt, drive_[i]);
       // Exact unicycle motion over dt for constant (v, w).
+      const double v = drive_[i].v, w = drive_[i].omega;
       Pose& q = pose_[i];
-      if (std::abs(w_[i]) < 1e-12) {
-        q.x += v_[i] * dt * std::cos(q.yaw);
-        q.y += v_[i] * dt * std::sin(q.yaw);
+      if (std::abs(w) < 1e-12) {
+        q.x += v * dt * std::cos(q.yaw);
+        q.y += v * dt * std::sin(q.yaw);
       } else {
-        const double yaw1 = q.yaw + w_[i] * dt;
-        q.x += v_[i] / w_[i] * (std::sin(yaw1) - std::sin(q.yaw));
-        q.y -= v_[i] / w_[i] * (std::cos(yaw1) - std::cos(q.yaw));
+        const double yaw1 = q.yaw + w * dt;
+        q.x += v / w * (std::sin(yaw1) - std::sin(q.yaw));
+        q.y -= v / w * (std::cos(yaw1) - std::cos(q.yaw));
         q.yaw = yaw1;
       }
     }
@@ -55,14 +53,16 @@ class LimitedFleet final : public Fleet {
   }
   Pose BodyPose(int i) const override { return pose_[i]; }
   BodyMotion Motion(int i) const override {
-    return {v_[i] * std::cos(pose_[i].yaw), v_[i] * std::sin(pose_[i].yaw), v_[i], w_[i], 0.0, 0.0};
+    const double v = drive_[i].v;
+    return {v * std::cos(pose_[i].yaw), v * std::sin(pose_[i].yaw), v, drive_[i].omega, 0.0, 0.0};
   }
   int size() const override { return static_cast<int>(pose_.size()); }
 
  private:
   AgvParams p_;
+  DriveShaper shaper_;
   std::vector<Pose> pose_;
-  std::vector<double> v_, w_;
+  std::vector<DriveState> drive_;
   std::vector<Point2> cmd_;
 };
 
@@ -81,9 +81,7 @@ physics::BoxSpec BodyBox(const AgvParams& p, Point2 point, double yaw) {
 
 // The drive of both wheeled models: wheels inside the footprint, motors with enough force for
 // a_max with margin (the tyres' friction is the real limit).
-constexpr double kWheelRadius = 0.1;  // [m]
 constexpr double kWheelWidth = 0.06;  // [m], drawn only (the physics' wheels are spheres)
-double Track(const AgvParams& p) { return std::max(0.1, p.width - 2 * kWheelRadius - 0.02); }
 double MaxWheelForce(const AgvParams& p) { return 1.5 * p.mass * p.a_max; }  // [N] per wheel
 
 // What the Bullet fleets share: the world, one body per AGV, and reading the controlled point.
@@ -91,7 +89,14 @@ class BulletFleet : public Fleet {
  public:
   // `underside_z`: the box underside's height in the body's coordinates.
   BulletFleet(const AgvParams& p, std::size_t n, double underside_z)
-      : p_(p), world_(p.collisions), cmd_(n), underside_z_(underside_z) {}
+      : p_(p),
+        shaper_(p, DriveTrack(p)),
+        world_(p.collisions),
+        cmd_(n),
+        drive_(n),
+        underside_z_(underside_z) {
+    world_.SetSolverIterations(p.solver_iterations);
+  }
   void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
   Point2 Position(int i) const override {
     const physics::PlanarState s = world_.State(bodies_[i]);
@@ -111,10 +116,18 @@ class BulletFleet : public Fleet {
   long collisions() const override { return world_.TotalContacts(); }
 
  protected:
+  // The shaped (v, omega) of robot i after this step's command, at its body's heading now.
+  const DriveState& Shape(std::size_t i, double yaw, double dt) {
+    shaper_.Step(cmd_[i], yaw, dt, drive_[i]);
+    return drive_[i];
+  }
+
   AgvParams p_;
+  DriveShaper shaper_;
   physics::World world_;
   std::vector<int> bodies_;
   std::vector<Point2> cmd_;
+  std::vector<DriveState> drive_;
   double underside_z_;
 };
 
@@ -134,16 +147,17 @@ class RigidFleet final : public BulletFleet {
     const double drive = std::min(traction, p_.mass * p_.a_max);  // motors: a_max at full mass
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       const physics::PlanarState s = world_.State(bodies_[i]);
-      double v_ref, w_ref;
-      LookaheadToUnicycle(cmd_[i], s.yaw, p_.lookahead, v_ref, w_ref);
-      v_ref = Clamp(v_ref, p_.v_max);
-      w_ref = Clamp(w_ref, p_.omega_max);
+      const DriveState& ref = Shape(i, s.yaw, dt);
       const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
       const double v_fwd = c * s.vx + sn * s.vy, v_side = -sn * s.vx + c * s.vy;
-      // Reach the reference within one step, within what the tyres and motors can give.
-      double f_fwd = Clamp(p_.mass * (v_ref - v_fwd) / dt, drive);
-      double f_side = Clamp(-p_.mass * v_side / dt, traction);
-      const double tz = Clamp(inertia_z_ * (w_ref - s.wz) / dt, drive * p_.width / 2);
+      // Reach the shaped reference within one step, within what the tyres and motors can give:
+      // the planar force on the friction circle |f| <= mu m g, the drive along the heading.
+      double f_fwd = Clamp(p_.mass * (ref.v - v_fwd) / dt, drive);
+      double f_side = -p_.mass * v_side / dt;
+      if (const double f = std::hypot(f_fwd, f_side); f > traction) {
+        f_fwd *= traction / f, f_side *= traction / f;
+      }
+      const double tz = Clamp(inertia_z_ * (ref.omega - s.wz) / dt, drive * p_.width / 2);
       world_.Push(bodies_[i], c * f_fwd - sn * f_side, sn * f_fwd + c * f_side, tz);
     }
     world_.Step(dt);
@@ -159,7 +173,7 @@ class WheeledFleet final : public BulletFleet {
  public:
   WheeledFleet(const AgvParams& p, const std::vector<Point2>& points,
                const std::vector<double>& yaw)
-      : BulletFleet(p, points.size(), 0.0), v_(points.size()), w_(points.size()) {
+      : BulletFleet(p, points.size(), 0.0) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::WheeledSpec s;
       s.chassis.length = p.length;
@@ -171,7 +185,7 @@ class WheeledFleet final : public BulletFleet {
       s.chassis.yaw = yaw[i];
       s.wheel_radius = kWheelRadius;
       s.wheel_mass = std::max(2.0, p.mass / 30.0);
-      s.track = Track(p);
+      s.track = shaper_.track();
       s.wheel_friction = p.friction;
       s.max_wheel_torque = MaxWheelForce(p) * kWheelRadius;
       track_ = s.track;
@@ -179,16 +193,11 @@ class WheeledFleet final : public BulletFleet {
     }
   }
   void Step(double dt) override {
-    const double alpha_max = 2.0 * p_.a_max / p_.width;
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const physics::PlanarState s = world_.State(bodies_[i]);
-      double v_ref, w_ref;
-      LookaheadToUnicycle(cmd_[i], s.yaw, p_.lookahead, v_ref, w_ref);
-      // Motor profiles: the wheel-speed references respect the speed and acceleration limits.
-      v_[i] = Toward(v_[i], Clamp(v_ref, p_.v_max), p_.a_max * dt);
-      w_[i] = Toward(w_[i], Clamp(w_ref, p_.omega_max), alpha_max * dt);
-      const double left = (v_[i] - w_[i] * track_ / 2) / kWheelRadius;
-      const double right = (v_[i] + w_[i] * track_ / 2) / kWheelRadius;
+      // Motor profiles: the wheel-speed references of the shaped (v, omega).
+      const DriveState& ref = Shape(i, world_.State(bodies_[i]).yaw, dt);
+      const double left = (ref.v - ref.omega * track_ / 2) / kWheelRadius;
+      const double right = (ref.v + ref.omega * track_ / 2) / kWheelRadius;
       world_.SetWheelSpeeds(bodies_[i], left, right);
     }
     world_.Step(dt);
@@ -200,49 +209,50 @@ class WheeledFleet final : public BulletFleet {
   }
 
  private:
-  std::vector<double> v_, w_;
   double track_ = 0.5;
 };
 
 // Differential-drive AGVs as one Bullet body each (contacts with the floor and each other)
 // driven by a tyre model instead of hinged wheel bodies: each wheel's motor holds its surface
-// speed on the speed/acceleration profile, and the ground force at its contact follows the slip
-// between that surface and the ground, linear up to kSlipRef and then at the friction limit mu N
-// on the friction circle, capped by the motor's torque. No wheel bodies and no hinge
-// constraints, so the solver carries one body per AGV.
+// speed on the shaped profile, and the ground force at its contact is Coulomb friction: the
+// force that makes the contact roll without slip within this step (no sideways slip either)
+// while it is within mu N on the friction circle and the motor's force, and mu N (sliding)
+// beyond. No wheel bodies and no hinge constraints, so the solver carries one body per AGV.
 class TyreFleet final : public BulletFleet {
  public:
   TyreFleet(const AgvParams& p, const std::vector<Point2>& points, const std::vector<double>& yaw)
-      : BulletFleet(p, points.size(), -p.height / 2), v_(points.size()), w_(points.size()) {
+      : BulletFleet(p, points.size(), -p.height / 2) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       physics::BoxSpec b = BodyBox(p, points[i], yaw[i]);
       b.friction = 0.0;  // the tyre forces below are the only grip
       bodies_.push_back(world_.AddBox(b));
     }
-    track_ = Track(p);
+    track_ = shaper_.track();
     max_drive_ = MaxWheelForce(p);
+    inertia_z_ = p.mass * (p.length * p.length + p.width * p.width) / 12.0;
   }
   void Step(double dt) override {
-    const double alpha_max = 2.0 * p_.a_max / p_.width;
-    const double load = p_.mass * 9.81 / 2;  // per wheel: the casters carry none
-    const double grip = p_.friction * load, stiffness = grip / kSlipRef;
+    const double grip = p_.friction * p_.mass * kGravity / 2;  // per wheel: the casters carry none
+    const double half = track_ / 2;
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       const physics::PlanarState s = world_.State(bodies_[i]);
-      double v_ref, w_ref;
-      LookaheadToUnicycle(cmd_[i], s.yaw, p_.lookahead, v_ref, w_ref);
-      v_[i] = Toward(v_[i], Clamp(v_ref, p_.v_max), p_.a_max * dt);
-      w_[i] = Toward(w_[i], Clamp(w_ref, p_.omega_max), alpha_max * dt);
+      const DriveState& ref = Shape(i, s.yaw, dt);
       const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
+      const double v_fwd = c * s.vx + sn * s.vy, v_side = -sn * s.vx + c * s.vy;
+      // What rolling without slip at both contacts needs over this step: the body at the
+      // profile's (v, omega), no sideways velocity; shared between the wheels.
+      const double f_fwd = p_.mass * (ref.v - v_fwd) / dt;
+      const double f_side = -p_.mass * v_side / dt;
+      const double torque = inertia_z_ * (ref.omega - s.wz) / dt;
       double fx = 0, fy = 0, tz = 0;
       for (const double side : {+1.0, -1.0}) {  // left wheel at +y in the body frame
-        const double surface = v_[i] - side * w_[i] * track_ / 2;  // turning left: left slower
-        const double rx = -sn * side * track_ / 2, ry = c * side * track_ / 2;
-        const double vcx = s.vx - s.wz * ry, vcy = s.vy + s.wz * rx;  // the contact's velocity
-        double f_long = stiffness * (surface - (c * vcx + sn * vcy));
-        double f_lat = -stiffness * (-sn * vcx + c * vcy);
-        const double f = std::hypot(f_long, f_lat);
-        if (f > grip) f_long *= grip / f, f_lat *= grip / f;
+        double f_long = f_fwd / 2 - side * torque / track_;
+        double f_lat = f_side / 2;
+        if (const double f = std::hypot(f_long, f_lat); f > grip) {
+          f_long *= grip / f, f_lat *= grip / f;  // sliding: Coulomb friction at mu N
+        }
         f_long = Clamp(f_long, max_drive_);
+        const double rx = -sn * side * half, ry = c * side * half;
         const double gx = c * f_long - sn * f_lat, gy = sn * f_long + c * f_lat;
         fx += gx, fy += gy, tz += rx * gy - ry * gx;
       }
@@ -257,9 +267,7 @@ class TyreFleet final : public BulletFleet {
   }
 
  private:
-  static constexpr double kSlipRef = 0.05;  // [m/s] slip at which a tyre reaches mu N
-  std::vector<double> v_, w_;
-  double track_ = 0.5, max_drive_ = 0.0;
+  double track_ = 0.5, max_drive_ = 0.0, inertia_z_ = 1.0;
 };
 
 }  // namespace

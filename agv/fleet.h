@@ -22,8 +22,11 @@ struct AgvParams {
   double omega_max = 2.0;                                          // [rad/s]
   double lookahead = 0.3;                                          // [m]
   double length = 0.89, width = 0.58, height = 0.35, mass = 67.0;  // MiR100-like body [m], [kg]
-  double friction = 0.8;   // traction coefficient (rigid: caps the tracking forces)
-  bool collisions = true;  // robot-robot contacts
+  double friction = 0.8;       // traction coefficient (rigid: caps the tracking forces)
+  double lateral_accel = 0.0;  // |v omega| limit [m/s^2]; 0: a_max (agv/drive.h)
+  double rest_speed = 0.001;   // commands slower than this bring the robot to rest [m/s]
+  bool collisions = true;      // robot-robot contacts
+  int solver_iterations = 10;  // Bullet's constraint-solver iterations per physics step
 };
 
 enum class FleetKind { kLimited, kRigid, kWheeled, kTyre };

@@ -30,14 +30,15 @@ constexpr int Padded(int n) { return (n + kLanes - 1) / kLanes * kLanes; }
 }  // namespace qocsim::core::simd
 
 // Builds a function for AVX-512, AVX2 and baseline x86-64 and picks one at load time (GCC; not
-// under the sanitizers, whose clang build rejects the clones' vector ABI).
+// under the sanitizers: clang's build rejects the clones' vector ABI, and ThreadSanitizer's
+// instrumented resolvers run before its runtime is up and crash at load time).
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define QOCSIM_NO_SIMD_CLONES
 #endif
 #endif
-#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(QOCSIM_NO_SIMD_CLONES) && \
-    !defined(__clang__)
+#if defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && \
+    !defined(QOCSIM_NO_SIMD_CLONES) && !defined(__clang__)
 #define QOCSIM_SIMD_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define QOCSIM_SIMD_CLONES

@@ -53,6 +53,10 @@ World::World(bool robot_contacts, Islands islands) : impl_(std::make_unique<Impl
   impl_->world.addRigidBody(impl_->floor.get(), kFloorGroup, kRobotGroup);
 }
 
+void World::SetSolverIterations(int iterations) {
+  impl_->world.getSolverInfo().m_numIterations = iterations;
+}
+
 World::~World() {
   for (auto& h : impl_->hinges) impl_->world.removeConstraint(h.get());
   for (auto& b : impl_->bodies) impl_->world.removeRigidBody(b.get());

@@ -42,6 +42,10 @@ class World {
   // baseline (docs/performance.md).
   enum class Islands { kOneGroup, kPerIsland };
   explicit World(bool robot_contacts, Islands islands = Islands::kOneGroup);
+  // Bullet's sequential-impulse iterations per step (default 10). A hinged wheel chain
+  // (chassis - hinge - wheel - floor) converges slowly: docs/model.md §9 gives the measured
+  // effect on the wheeled model.
+  void SetSolverIterations(int iterations);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;

@@ -59,6 +59,10 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("v_max", r.agv.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
     a.Field("a_max", r.agv.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
     a.Field("omega_max", r.agv.omega_max, f::Real(1e-6, 1e300), "yaw-rate limit [rad/s]");
+    a.Field("lateral_accel", r.agv.lateral_accel, f::Real(0.0, 1e300),
+            "lateral acceleration limit |v omega| of the shaped command [m/s^2]; 0: a_max");
+    a.Field("rest_speed", r.agv.rest_speed, f::Real(0.0, 1e300),
+            "commands slower than this bring the robot to rest [m/s]");
     a.Field("lookahead", r.agv.lookahead, f::Real(1e-3, 1e300),
             "controlled point ahead of the axle [m]");
     a.Field("length", r.agv.length, f::Real(0.05, 10), "body length [m]");
@@ -120,6 +124,9 @@ void SceneFields(A& a, SceneConfig& s) {
     control::HorizonField(a, sc.table.consensus.horizon_ns);
     a.Field("physics_dt", s.physics_dt_ns, f::Duration(),
             "physics step: divides or is a multiple of the slot, divides the period");
+    a.Field("solver_iterations", s.robots.agv.solver_iterations, f::Int(1, 10'000),
+            "Bullet's constraint-solver iterations per physics step (the wheeled model converges "
+            "slowly: docs/model.md §9)");
     control::SeedField(a, sc.table.seed);
   });
   a.Section("outputs", [&] {

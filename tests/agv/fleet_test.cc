@@ -139,14 +139,16 @@ TEST(TyreFleet, MatchesTheHingedWheelsOnTheSameManoeuvres) {
     ExpectClose(tyre.forward, hinge.forward, "speed while turning");
     for (double w : tyre.yaw_rate) EXPECT_LE(std::abs(w), 2.0 * 1.02);  // omega_max
   }
-  // At 1.2 m/s sideways the look-ahead map asks for 4 rad/s: both turn at the 2 rad/s limit.
+  // At 1.2 m/s sideways the look-ahead map asks for 4 rad/s: both turn near the 2 rad/s limit
+  // (the shaper's lateral limit |v omega| <= a_max caps it once the speed builds), alike.
   double hinge_peak = 0, tyre_peak = 0;
   for (double w : Drive(FleetKind::kWheeled, {}, {0.0, 1.2}, 1000).yaw_rate)
     hinge_peak = std::max(hinge_peak, std::abs(w));
   for (double w : Drive(FleetKind::kTyre, {}, {0.0, 1.2}, 1000).yaw_rate)
     tyre_peak = std::max(tyre_peak, std::abs(w));
-  EXPECT_NEAR(hinge_peak, 2.0, 0.1);
-  EXPECT_NEAR(tyre_peak, 2.0, 0.1);
+  EXPECT_GT(hinge_peak, 1.8);
+  EXPECT_LE(hinge_peak, 2.0 * 1.02);
+  EXPECT_NEAR(tyre_peak, hinge_peak, 0.05 * hinge_peak);
   // Head on: both stop against each other, nose to nose, without passing through.
   double gap[2];
   for (int m = 0; m < 2; ++m) {

@@ -174,7 +174,8 @@ TEST(ClosedLoop, BodiesStayWithinTheirLimitsAndOnTheFloor) {
       EXPECT_LT(o.max_lift, 0.005) << ToString(model);
       EXPECT_EQ(o.airborne_s, 0.0);
     }
-    EXPECT_GT(fastest, (1 - slack) * s.agv.v_max) << ToString(model);  // the limit is reached
+    // The limit is reached (within the last step's rate limit for the kinematic model).
+    EXPECT_GT(fastest, (1 - std::max(slack, 1e-3)) * s.agv.v_max) << ToString(model);
   }
 }
 
