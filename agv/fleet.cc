@@ -13,6 +13,13 @@ namespace {
 
 double Clamp(double v, double limit) { return std::clamp(v, -limit, limit); }
 
+// A differential drive that gives its body the forward force f [N] and yaw torque tz [N m]
+// while moving at (v, omega): the power its motors deliver and the larger wheel torque.
+DriveOutput DriveOf(double f, double tz, double v, double omega, double track) {
+  const double torque = (std::abs(f) / 2 + std::abs(tz) / track) * kWheelRadius;
+  return {f * v + tz * omega, torque};
+}
+
 // Kinematic unicycles with speed, yaw-rate and acceleration limits.
 class LimitedFleet final : public Fleet {
  public:
@@ -22,6 +29,7 @@ class LimitedFleet final : public Fleet {
         shaper_(p, DriveTrack(p)),
         pose_(points.size()),
         drive_(points.size()),
+        output_(points.size()),
         cmd_(points.size()) {
     for (std::size_t i = 0; i < points.size(); ++i) {
       pose_[i].x = points[i].x - p.lookahead * std::cos(yaw[i]);
@@ -31,8 +39,13 @@ class LimitedFleet final : public Fleet {
   }
   void SetCommand(int i, Point2 u) override { cmd_[i] = u; }
   void Step(double dt) override {
+    const double inertia_z = p_.mass * (p_.length * p_.length + p_.width * p_.width) / 12.0;
     for (std::size_t i = 0; i < pose_.size(); ++i) {
+      const DriveState before = drive_[i];
       shaper_.Step(cmd_[i], pose_[i].yaw, dt, drive_[i]);
+      output_[i] = DriveOf(p_.mass * (drive_[i].v - before.v) / dt,
+                           inertia_z * (drive_[i].omega - before.omega) / dt, drive_[i].v,
+                           drive_[i].omega, shaper_.track());
       // Exact unicycle motion over dt for constant (v, w).
       const double v = drive_[i].v, w = drive_[i].omega;
       Pose& q = pose_[i];
@@ -56,6 +69,7 @@ class LimitedFleet final : public Fleet {
     const double v = drive_[i].v;
     return {v * std::cos(pose_[i].yaw), v * std::sin(pose_[i].yaw), v, drive_[i].omega, 0.0, 0.0};
   }
+  DriveOutput Drive(int i) const override { return output_[i]; }
   int size() const override { return static_cast<int>(pose_.size()); }
 
  private:
@@ -63,6 +77,7 @@ class LimitedFleet final : public Fleet {
   DriveShaper shaper_;
   std::vector<Pose> pose_;
   std::vector<DriveState> drive_;
+  std::vector<DriveOutput> output_;  // over the last step
   std::vector<Point2> cmd_;
 };
 
@@ -94,6 +109,7 @@ class BulletFleet : public Fleet {
         world_(p.collisions),
         cmd_(n),
         drive_(n),
+        output_(n),
         underside_z_(underside_z) {
     world_.SetSolverIterations(p.solver_iterations);
   }
@@ -112,6 +128,7 @@ class BulletFleet : public Fleet {
             s.z - world_.RestHeight(bodies_[i]),
             world_.Penetration(bodies_[i])};
   }
+  DriveOutput Drive(int i) const override { return output_[i]; }
   int size() const override { return static_cast<int>(bodies_.size()); }
   long collisions() const override { return world_.TotalContacts(); }
 
@@ -128,6 +145,7 @@ class BulletFleet : public Fleet {
   std::vector<int> bodies_;
   std::vector<Point2> cmd_;
   std::vector<DriveState> drive_;
+  std::vector<DriveOutput> output_;  // over the last step
   double underside_z_;
 };
 
@@ -158,6 +176,7 @@ class RigidFleet final : public BulletFleet {
         f_fwd *= traction / f, f_side *= traction / f;
       }
       const double tz = Clamp(inertia_z_ * (ref.omega - s.wz) / dt, drive * p_.width / 2);
+      output_[i] = DriveOf(f_fwd, tz, v_fwd, s.wz, shaper_.track());
       world_.Push(bodies_[i], c * f_fwd - sn * f_side, sn * f_fwd + c * f_side, tz);
     }
     world_.Step(dt);
@@ -201,6 +220,10 @@ class WheeledFleet final : public BulletFleet {
       world_.SetWheelSpeeds(bodies_[i], left, right);
     }
     world_.Step(dt);
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const physics::WheelDrive d = world_.Drive(bodies_[i]);
+      output_[i] = {d.power, std::max(std::abs(d.torque[0]), std::abs(d.torque[1]))};
+    }
   }
   // The wheel spheres at the axle, the chassis origin (its box rests on the axle).
   std::vector<Wheel> Wheels() const override {
@@ -245,6 +268,7 @@ class TyreFleet final : public BulletFleet {
       const double f_side = -p_.mass * v_side / dt;
       const double torque = inertia_z_ * (ref.omega - s.wz) / dt;
       double fx = 0, fy = 0, tz = 0;
+      output_[i] = {};
       for (const double side : {+1.0, -1.0}) {  // left wheel at +y in the body frame
         double f_long = f_fwd / 2 - side * torque / track_;
         double f_lat = f_side / 2;
@@ -252,6 +276,9 @@ class TyreFleet final : public BulletFleet {
           f_long *= grip / f, f_lat *= grip / f;  // sliding: Coulomb friction at mu N
         }
         f_long = Clamp(f_long, max_drive_);
+        // The motor holds the wheel's surface at the profile's speed against f_long.
+        output_[i].power += f_long * (ref.v - side * ref.omega * half);
+        output_[i].torque = std::max(output_[i].torque, std::abs(f_long) * kWheelRadius);
         const double rx = -sn * side * half, ry = c * side * half;
         const double gx = c * f_long - sn * f_lat, gy = sn * f_long + c * f_lat;
         fx += gx, fy += gy, tz += rx * gy - ry * gx;

@@ -49,6 +49,13 @@ struct BodyMotion {
   double penetration = 0;  // deepest contact in the last step [m]
 };
 
+// What a robot's drive did over the last step: the mechanical power its motors delivered [W]
+// (negative when braking) and its largest wheel torque [N m] (magnitude).
+struct DriveOutput {
+  double power = 0;
+  double torque = 0;
+};
+
 class Fleet {
  public:
   virtual ~Fleet() = default;
@@ -60,6 +67,7 @@ class Fleet {
   // Where the model's wheels are (empty: the model has none).
   virtual std::vector<Wheel> Wheels() const { return {}; }
   virtual BodyMotion Motion(int i) const = 0;
+  virtual DriveOutput Drive(int i) const = 0;
   virtual int size() const = 0;
   virtual long collisions() const { return 0; }
 };

@@ -218,16 +218,19 @@ int RunScene(const RunOptions& o) {
       scene->robots.model == sim::RobotModel::kIdeal
           ? ""
           : fmt::format(
-                "bodies: peak {:.3g} m/s (v_max {:.3g}), {:.3g} m/s^2 (a_max {:.3g}), "
-                "{:.3g} rad/s (omega_max {:.3g}), lift {:.3g} m, penetration {:.3g} m, ",
-                f.peak_body_speed, agv.v_max, f.peak_accel, agv.a_max, f.peak_yaw_rate,
-                agv.omega_max, f.max_lift, f.max_penetration);
+                "bodies: peak speed {:.3g} m/s (v_max {:.3g}), drive acceleration {:.3g} m/s^2 "
+                "(a_max {:.3g}; one-step peak {:.3g}), lateral {:.3g} m/s^2, wheel {:.3g} m/s, "
+                "{:.3g} rad/s (omega_max {:.3g}), drive energy {:.4g} J, lift {:.3g} m, "
+                "penetration {:.3g} m, ",
+                f.peak_body_speed, agv.v_max, f.drive_peak_accel, agv.a_max, f.peak_accel,
+                f.peak_lateral_accel, f.peak_wheel_speed, f.peak_yaw_rate, agv.omega_max,
+                f.drive_energy, f.max_lift, f.max_penetration);
   std::string verdict;
   if (result->diverged) verdict += ", DIVERGED: " + result->diverged_reason;
   if (!result->physical_fault.empty()) verdict += ", PHYSICAL FAULT: " + result->physical_fault;
   std::printf(
-      "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, energy %.6g commanded / %.6g achieved, "
-      "peak speed %.3g m/s, %s"
+      "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, control effort %.6g commanded / "
+      "%.6g achieved m^2/s, controlled point peak speed %.3g m/s, %s"
       "%ld/%ld packets lost (UL %ld, late %ld, DL %ld)%s, %ld collisions, %.2fx real time%s; "
       "wrote %s\n",
       o.scene.c_str(), f.auc, sim::FleetAuc(*result),

@@ -30,7 +30,7 @@ const core::Columns<TableRow>& TableColumns() {
        [](const TableRow& r) { return Cell(r.auc_ci95); }},
       {"qoc", "", CellKind::kNumber, "(AUC_max - auc_mean) / AUC_max; 0 if unstable",
        [](const TableRow& r) { return Cell(r.qoc); }},
-      {"energy_mean", "m^2/s", CellKind::kNumber, "mean control effort, integral |u|^2",
+      {"control_effort_mean", "m^2/s", CellKind::kNumber, "mean control effort, integral |u|^2",
        [](const TableRow& r) { return Cell(r.energy_mean); }},
       {"unstable_fraction", "", CellKind::kNumber, "share of robot-runs unstable or diverged",
        [](const TableRow& r) { return Cell(r.unstable_fraction); }},

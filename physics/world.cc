@@ -30,6 +30,8 @@ struct World::Impl {
     btHingeConstraint* left;
     btHingeConstraint* right;
     double max_impulse_per_s;  // max torque
+    // The constraint forces of each hinge after a step: about the axle, only the motor acts.
+    std::unique_ptr<btJointFeedback> feedback[2];
   };
   std::vector<std::unique_ptr<btHingeConstraint>> hinges;
   std::map<int, Wheels> wheels;  // chassis body -> its motors
@@ -166,7 +168,13 @@ int World::AddWheeled(const WheeledSpec& w) {
     impl_->penetration.push_back(0.0);
   }
   impl_->shapes.push_back(std::move(wheel_shape));
-  impl_->wheels[handle] = {motors[0], motors[1], w.max_wheel_torque};
+  Impl::Wheels& drive = impl_->wheels[handle];
+  drive = {motors[0], motors[1], w.max_wheel_torque, {}};
+  for (int side = 0; side < 2; ++side) {
+    drive.feedback[side] = std::make_unique<btJointFeedback>();
+    motors[side]->setJointFeedback(drive.feedback[side].get());
+    motors[side]->enableFeedback(true);
+  }
   impl_->world.getSolverInfo().m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
   return handle;
 }
@@ -178,6 +186,23 @@ void World::SetWheelSpeeds(int chassis, double left, double right) {
   // Its limit is an impulse per step (torque * dt), set in Step().
   w.left->enableAngularMotor(true, static_cast<btScalar>(-left), 0);
   w.right->enableAngularMotor(true, static_cast<btScalar>(-right), 0);
+}
+
+WheelDrive World::Drive(int chassis) const {
+  const auto& w = impl_->wheels.at(chassis);
+  WheelDrive out;
+  const btRigidBody* body = impl_->bodies[chassis].get();
+  const btVector3 axle = body->getWorldTransform().getBasis().getColumn(1);  // chassis +y
+  for (int side = 0; side < 2; ++side) {
+    const btHingeConstraint* hinge = side == 0 ? w.left : w.right;
+    const btRigidBody& wheel = hinge->getRigidBodyB();
+    // A forward roll is a negative spin about +y (SetWheelSpeeds): both signs flipped.
+    const double torque = -w.feedback[side]->m_appliedTorqueBodyB.dot(axle);
+    const double spin = -(wheel.getAngularVelocity() - body->getAngularVelocity()).dot(axle);
+    out.torque[side] = torque;
+    out.power += torque * spin;
+  }
+  return out;
 }
 
 void World::Push(int body, double fx, double fy, double torque_z) {

@@ -15,6 +15,13 @@ struct BoxSpec {
   double friction = 0.0;                           // box-floor friction (0: tracked by forces)
 };
 
+// A differential drive's motors over the last step: each wheel's torque [N m] (left, right;
+// positive drives forward) and the mechanical power they delivered together [W].
+struct WheelDrive {
+  double torque[2] = {0, 0};
+  double power = 0;
+};
+
 struct PlanarState {
   double x = 0, y = 0, yaw = 0;   // pose
   double vx = 0, vy = 0, wz = 0;  // world-frame velocity, yaw rate
@@ -60,6 +67,8 @@ class World {
   int AddWheeled(const WheeledSpec& spec);
   // Target wheel spin rates [rad/s] (positive rolls forward) for the next step.
   void SetWheelSpeeds(int chassis, double left, double right);
+  // What the wheel motors did in the last step.
+  WheelDrive Drive(int chassis) const;
 
   void Step(double dt);
   // The body's origin height at spawn: z - RestHeight is how far it left the floor.

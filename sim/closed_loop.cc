@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "agv/drive.h"
 #include "control/period.h"
 #include "control/segment.h"
 #include "core/enum_names.h"
@@ -28,6 +29,8 @@ class ClosedLoop {
         frames_(su.frame_interval_ns, c_.horizon_ns),
         heading_(s_.n, 0.0),
         body_forward_(s_.n, 0.0),
+        forward_history_(s_.n, std::vector<double>(WindowSteps(su))),
+        track_(agv::DriveTrack(su.agv)),
         lost_(s_.n, 0),
         samples_(s_.n),
         channel_rng_(su.channel_seed, {}) {
@@ -274,6 +277,20 @@ class ClosedLoop {
     // accelerates for it).
     o.peak_accel = std::max(o.peak_accel, std::abs(m.forward - body_forward_[i]) / dt);
     body_forward_[i] = m.forward;
+    // The forward speed kDriveAccelWindow ago, from a ring of the last steps' speeds.
+    std::vector<double>& ring = forward_history_[i];
+    const std::size_t slot = out_.physics_steps % ring.size();
+    if (out_.physics_steps >= static_cast<long>(ring.size())) {
+      o.drive_peak_accel =
+          std::max(o.drive_peak_accel, std::abs(m.forward - ring[slot]) / (ring.size() * dt));
+    }
+    ring[slot] = m.forward;
+    o.peak_lateral_accel = std::max(o.peak_lateral_accel, std::abs(m.forward * m.yaw_rate));
+    o.peak_wheel_speed =
+        std::max(o.peak_wheel_speed, std::abs(m.forward) + std::abs(m.yaw_rate) * track_ / 2);
+    const agv::DriveOutput d = fleet_->Drive(i);
+    o.drive_energy += std::max(d.power, 0.0) * dt;
+    o.peak_motor_torque = std::max(o.peak_motor_torque, d.torque);
     o.peak_yaw_rate = std::max(o.peak_yaw_rate, std::abs(m.yaw_rate));
     o.max_lift = std::max(o.max_lift, m.lift);
     o.max_penetration = std::max(o.max_penetration, m.penetration);
@@ -287,8 +304,10 @@ class ClosedLoop {
     }
   }
 
+  // The frames due by the physics step that ends at t_ns, stamped with that step's time (the
+  // poses are the step's, so finite differences of trajectory.csv are the bodies' own).
   void RecordFramesUpTo(core::TimeNs t_ns) {
-    for (core::TimeNs t : frames_.TakeDue(t_ns, true)) AddBodyFrame(t);
+    for (std::size_t k = frames_.TakeDue(t_ns, true).size(); k > 0; --k) AddBodyFrame(t_ns);
   }
 
   ClosedLoopResult Finish() {
@@ -346,7 +365,13 @@ class ClosedLoop {
   FrameRecorder frames_;
   std::vector<double> heading_;       // ideal robots face their command
   std::vector<double> body_forward_;  // forward body speeds after the last physics step
-  std::vector<char> lost_;            // this period's loop failed
+  static std::size_t WindowSteps(const ClosedLoopSetup& su) {
+    const double dt = core::ToSeconds(std::max<core::TimeNs>(su.dt_ns, 1));
+    return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(kDriveAccelWindow / dt)));
+  }
+  std::vector<std::vector<double>> forward_history_;  // per robot, the last window's speeds
+  double track_;
+  std::vector<char> lost_;  // this period's loop failed
   std::vector<std::vector<core::Point2>> samples_;
   ClosedLoopResult out_;
   std::optional<control::TimedLoops> timed_;  // per-packet delays

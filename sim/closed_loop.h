@@ -65,16 +65,29 @@ struct RobotOutcome : control::RobotMetrics {
   double saturated_s = 0;      // time with the commanded speed above v_max [s] (physics models)
   // The body against its declared limits and the floor (physics models; 0 for ideal robots).
   double peak_body_speed = 0;  // planar speed of the body [m/s], against v_max
-  double peak_accel = 0;       // of the forward speed, over one physics step [m/s^2], vs a_max
-  double peak_yaw_rate = 0;    // [rad/s], against omega_max
-  double max_lift = 0;         // highest above its rest height [m]
-  double max_penetration = 0;  // deepest contact with the floor or a robot [m]
-  double airborne_s = 0;       // time more than kAirborneLift above its rest height [s]
+  // The largest change of the forward speed over one physics step [m/s^2]: a contact impulse
+  // shows here (it grows as the step shrinks), so it is not the drive's acceleration.
+  double peak_accel = 0;
+  // The drive's peak acceleration: the forward speed's change over kDriveAccelWindow [m/s^2],
+  // against a_max.
+  double drive_peak_accel = 0;
+  double peak_lateral_accel = 0;  // |v omega| of the body [m/s^2], against lateral_accel
+  double peak_wheel_speed = 0;    // |v| + |omega| track / 2 [m/s], against v_max
+  double drive_energy = 0;        // mechanical work the motors delivered (braking not counted) [J]
+  double peak_motor_torque = 0;   // the largest wheel torque [N m]
+  double peak_yaw_rate = 0;       // [rad/s], against omega_max
+  double max_lift = 0;            // highest above its rest height [m]
+  double max_penetration = 0;     // deepest contact with the floor or a robot [m]
+  double airborne_s = 0;          // time more than kAirborneLift above its rest height [s]
   long sent = 0, uplink_lost = 0, late = 0, downlink_lost = 0;
   // Per-packet delays: commands applied in a later period, and discarded as older than the one
   // applied (late above: discarded for arriving after their period or deadline).
   long applied_late = 0, out_of_order = 0;
 };
+
+// The window over which the drive's acceleration is measured: long against a contact impulse
+// (one step), short against a_max's ramps.
+inline constexpr double kDriveAccelWindow = 0.05;  // [s]
 
 // A body this far above its rest height has left the floor: a physical fault of the run.
 inline constexpr double kAirborneLift = 0.05;  // [m]

@@ -20,6 +20,9 @@ struct FleetSummary {
   // The extremes over the robots' bodies (physics models).
   double peak_body_speed = 0, peak_accel = 0, peak_yaw_rate = 0, max_lift = 0;
   double max_penetration = 0, airborne_s = 0;  // airborne: summed over the robots [s]
+  double drive_peak_accel = 0, peak_lateral_accel = 0, peak_wheel_speed = 0;
+  double peak_motor_torque = 0;  // [N m]
+  double drive_energy = 0;       // summed over the robots [J]
   long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
   long applied_late = 0, out_of_order = 0;  // per-packet delays
   int included = 0, unstable = 0, settled = 0;

@@ -68,7 +68,7 @@ benchmarks:
           scheduler.table_runs: 20}
     seeds: 2
     suite: quick
-    metrics: [fleet_auc, qoc_mean, saturation_share, peak_speed_mps]
+    metrics: [fleet_auc, qoc_mean, saturation_share, point_peak_speed_mps]
   - name: grid_80_ideal
     purpose: the grid topology
     scene: ../scenes/paper_d1.yaml
@@ -97,21 +97,21 @@ benchmarks:
     scene: ../scenes/formation_keeping_80_wheeled.yaml
     seeds: 2
     suite: full
-    metrics: [fleet_auc, qoc_mean, collisions, peak_body_speed_mps, peak_accel_mps2]
+    metrics: [fleet_auc, qoc_mean, collisions, body_peak_speed_mps, drive_peak_accel_mps2, peak_step_accel_mps2]
   - name: formation_80_tyre
     purpose: the same formation with the tyre-force model
     scene: ../scenes/formation_keeping_80_wheeled.yaml
     set: {robots.model: tyre}
     seeds: 3
     suite: quick
-    metrics: [fleet_auc, qoc_mean, collisions, peak_body_speed_mps, peak_accel_mps2]
+    metrics: [fleet_auc, qoc_mean, collisions, body_peak_speed_mps, drive_peak_accel_mps2, peak_step_accel_mps2]
   - name: rendezvous_80_rigid
     purpose: rigid-body AGVs (force and torque tracking) meeting on the d1 cell
     scene: ../scenes/paper_d1.yaml
     set: {robots.model: rigid}
     seeds: 2
     suite: full
-    metrics: [fleet_auc, qoc_mean, collisions, peak_body_speed_mps]
+    metrics: [fleet_auc, qoc_mean, collisions, body_peak_speed_mps]
   - name: rendezvous_1000_rigid
     purpose: scale, 1000 rigid AGVs
     scene: ../scenes/benchmark_1000_rigid.yaml

@@ -287,7 +287,7 @@ TEST(Cli, RunWritesEveryOutputAndRepeatsItself) {
   EXPECT_EQ(strip_timing(ReadFile(a / "metrics.json")), strip_timing(ReadFile(b / "metrics.json")));
   const std::string metrics = ReadFile(a / "metrics.json");
   for (const char* key :
-       {"\"auc_mean\"", "\"qoc_mean\"", "\"energy_mean\"", "\"settling_time_mean_s\"",
+       {"\"auc_mean\"", "\"qoc_mean\"", "\"control_effort_mean\"", "\"settling_time_mean_s\"",
         "\"packets_sent\"", "\"late\"", "\"collisions\"", "\"real_time_factor\""}) {
     EXPECT_NE(metrics.find(key), std::string::npos) << key;
   }

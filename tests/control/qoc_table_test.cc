@@ -286,11 +286,11 @@ TEST(QocTableIo, CsvHasTheDocumentedColumns) {
   const auto t = ComputeQocTable(c);
   ASSERT_TRUE(t.ok());
   const std::string csv = TableToCsv(*t);
-  EXPECT_EQ(
-      csv.substr(0, csv.find('\n')),
-      "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,energy_mean,unstable_fraction,method,"
-      "normalisation,ms_radius,auc_median,auc_p90,diff_ci,late_share,applied_late_share,"
-      "out_of_order_share,diverged_runs,excluded_robots");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "curve,d_e2e_ms,d_alloc_ms,p,auc_mean,auc_ci95,qoc,control_effort_mean,unstable_"
+            "fraction,method,"
+            "normalisation,ms_radius,auc_median,auc_p90,diff_ci,late_share,applied_late_share,"
+            "out_of_order_share,diverged_runs,excluded_robots");
   EXPECT_NE(csv.find("\ndeterministic,0.5,,1,"), std::string::npos);
 }
 
