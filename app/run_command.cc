@@ -95,6 +95,7 @@ struct RunOptions {
   std::string seed;  // checked as a whole number >= 0 (LoadSceneWithFlags)
   std::string model;
   int seeds = 3;
+  bool fixed_layout = false;  // ablation: every seed on the scene seed's layout
   bool no_reference = false;  // skip the perfect-network run
   bool force = false;         // run work above the resource limits
   std::string trace;          // write every loop's packet history here
@@ -279,9 +280,9 @@ int Ablation(const RunOptions& o) {
     return ReportError(st.error());
   }
   Progress progress("qocsim ablation", "runs");
-  auto result = studies::RunAblation(*prepared, o.seeds, [&](std::size_t done, std::size_t total) {
-    progress.Update(done, total);
-  });
+  auto result = studies::RunAblation(
+      *prepared, o.seeds,
+      [&](std::size_t done, std::size_t total) { progress.Update(done, total); }, o.fixed_layout);
   if (!result.ok()) return ReportError(result.error());
   std::vector<std::pair<std::string, sim::DisagreementCurve>> curves;
   for (const auto& l : result->levels) {
@@ -373,6 +374,9 @@ CommandRunner RegisterAblationCommand(CLI::App& app) {
   app.add_option("scene", o->scene, "Scene file (YAML)")->required();
   app.add_option("--out", o->out, "Output directory")->capture_default_str();
   app.add_option("--seeds", o->seeds, "Seeds per effect level")->capture_default_str();
+  app.add_flag("--fixed-layout", o->fixed_layout,
+               "Every seed on the scene seed's layout and headings (seeds then vary the packets "
+               "only)");
   AddForceFlag(app, o->force);
   app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
   return [o] { return Ablation(*o); };

@@ -35,7 +35,9 @@ render::Figure ValidityFigure(const studies::ValidityMap& m) {
   qnet.rows = ratio.rows;
   ratio.log_scale = true;
   for (const studies::ValidityCell& v : m.cells) {
-    ratio.values.push_back(v.ratio);
+    // A growing loop has no ratio the table could predict: grey, labelled with its growth.
+    ratio.values.push_back(v.unstable ? std::nan("") : v.ratio);
+    ratio.text.push_back(v.unstable ? fmt::format("unstable {:+.2f}/s", v.growth_rate) : "");
     ratio.marked.push_back(v.valid);
     qnet.values.push_back(v.q_net_physical);
     qnet.marked.push_back(v.q_net_physical < 0.95);
@@ -101,6 +103,9 @@ CommandRunner RegisterValidityCommand(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--seeds", o->config.seeds, "seeds per cell")->capture_default_str();
+  app.add_flag("--fixed-layout", o->config.fixed_layout,
+               "Every seed on the scene seed's layout and headings (seeds then vary the packets "
+               "only)");
   app.add_option("--valid-ratio", o->config.valid_ratio,
                  "physical / ideal fleet AUC up to which the table predicts the AGVs")
       ->capture_default_str();

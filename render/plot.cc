@@ -108,7 +108,9 @@ void DrawHeatmap(const Panel& panel, int ox, int width, int height, std::string&
       svg += fmt::format(
           "<text x='{:.2f}' y='{:.2f}' text-anchor='middle' font-size='11' fill='{}'>{}</text>\n",
           x + cw / 2, y + ch / 2 + 4, t > 0.6 ? "#000" : "#fff",
-          ok ? fmt::format("{:.3g}", v) : "–");
+          k < h.text.size() && !h.text[k].empty() ? h.text[k]
+          : ok                                    ? fmt::format("{:.3g}", v)
+                                                  : "–");
     }
   }
   for (std::size_t k = 0; k < h.marked.size() && k < h.values.size(); ++k) {

@@ -24,6 +24,7 @@ struct Heatmap {
   std::vector<std::string> columns, rows;  // labels, x left to right, y bottom to top
   std::vector<double> values;              // row-major: values[row * columns.size() + column]
   std::vector<char> marked;                // empty, or one per value
+  std::vector<std::string> text;           // empty, or one per value: shown instead of a number
   bool log_scale = false;
   std::string mark_legend;  // what an outlined cell means
 };

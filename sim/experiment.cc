@@ -204,6 +204,21 @@ core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
   return assigned;
 }
 
+// The scene seed's draws: the headings, the initial layout and the formation offsets.
+core::Status DrawLayout(Experiment& e) {
+  const SceneConfig& s = e.scene;
+  e.yaw.clear();
+  core::RandomStream heading(s.seed(), {kHeadingStream});
+  for (int i = 0; i < s.robots_count(); ++i) e.yaw.push_back(heading.Uniform(-M_PI, M_PI));
+  auto initial = InitialLayout(s, e.yaw);
+  if (!initial.ok()) return initial.error();
+  e.initial = std::move(*initial);
+  auto offsets = Offsets(s, e.initial);
+  if (!offsets.ok()) return offsets.error();
+  e.offsets = std::move(*offsets);
+  return core::Ok{};
+}
+
 // Stage kModel: every check, and the parts that need no table.
 core::Status CompileModel(Experiment& e) {
   const SceneConfig& s = e.scene;
@@ -240,15 +255,7 @@ core::Status CompileModel(Experiment& e) {
   }
   if (dt > tau || tau % dt != 0)
     return s.Fail("simulation.physics_dt", "must divide the control period");
-  core::RandomStream heading(s.seed(), {kHeadingStream});
-  for (int i = 0; i < s.robots_count(); ++i) e.yaw.push_back(heading.Uniform(-M_PI, M_PI));
-  auto initial = InitialLayout(s, e.yaw);
-  if (!initial.ok()) return initial.error();
-  e.initial = std::move(*initial);
-  auto offsets = Offsets(s, e.initial);
-  if (!offsets.ok()) return offsets.error();
-  e.offsets = std::move(*offsets);
-  return core::Ok{};
+  return DrawLayout(e);
 }
 
 // Stage kPlan: the table, the problem with per-robot links, the plan.
@@ -367,6 +374,17 @@ core::Status CompileTo(Experiment& e, Stage stage, const control::ProgressFn& ta
     e.stage = Stage::kLoop;
   }
   return core::Ok{};
+}
+
+core::Result<Experiment> WithLayoutOf(const Experiment& e, std::uint64_t seed) {
+  Experiment out = e;
+  out.scene.scenario.table.seed = seed;
+  QOCSIM_TRY(DrawLayout(out));
+  if (out.stage >= Stage::kLoop) {
+    out.loop = {};  // built again from the new layout
+    QOCSIM_TRY(CompileLoop(out));
+  }
+  return out;
 }
 
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& e, RobotModel model,

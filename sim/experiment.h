@@ -47,6 +47,11 @@ core::Status CompileTo(Experiment& experiment, Stage stage,
 // to [0, tau] as every table's.
 core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene);
 
+// The same compiled experiment (its table and slot plan) with the headings, initial layout and
+// formation offsets that `seed` draws: the ablation's and validity map's seed k varies the
+// layout as well as the packets.
+core::Result<Experiment> WithLayoutOf(const Experiment& experiment, std::uint64_t seed);
+
 // The closed loop of a compiled experiment with `model` and `seed` (the loop draws from (seed,
 // RUN)); `frame_interval_ns` > 0 records frames. `before_period` as in ClosedLoopSetup.
 core::Result<ClosedLoopResult> RunExperiment(const Experiment& experiment, RobotModel model,

@@ -52,6 +52,23 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
   return f;
 }
 
+double DisagreementGrowthRate(const ClosedLoopResult& r) {
+  if (r.diverged || r.times.empty() || r.delta.empty()) return std::nan("");
+  const double half = r.times.back() / 2;
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (std::size_t k = 0; k < r.times.size(); ++k) {
+    if (r.times[k] < half) continue;
+    double worst = 0;
+    for (const auto& robot : r.delta) worst = std::max(worst, robot[k]);
+    if (!(worst > 0) || !std::isfinite(worst)) continue;
+    const double t = r.times[k], y = std::log(worst);
+    n += 1, st += t, sy += y, stt += t * t, sty += t * y;
+  }
+  const double denominator = n * stt - st * st;
+  if (n < 4 || !(denominator > 0)) return std::nan("");
+  return (n * sty - st * sy) / denominator;
+}
+
 namespace {
 
 double Percentile(std::vector<double> v, double p) {
@@ -162,6 +179,12 @@ const core::Columns<FleetRow>& FleetMetricColumns() {
              &FleetSummary::settling),
       count("settled_robots", "robots that settled", &FleetSummary::settled),
       count("unstable_robots", "robots unstable", &FleetSummary::unstable),
+      {"growth_rate_per_s", "1/s", CellKind::kNumber,
+       "slope of ln max |delta| over the run's last half (> 0.1: unstable by growth)",
+       [](const R& r) { return Cell(DisagreementGrowthRate(*r.result)); }},
+      {"unstable_growth", "", CellKind::kInteger,
+       "1 if the disagreement grows (growth_rate_per_s > 0.1), else 0: a sweep's mean is the share",
+       [](const R& r) { return core::Integer(GrowsUnstably(DisagreementGrowthRate(*r.result))); }},
       count("packets_sent", "loops started", &FleetSummary::sent),
       count("uplink_lost", "uplink packets lost", &FleetSummary::ul_lost),
       count("late", "commands discarded as late", &FleetSummary::late),

@@ -29,6 +29,16 @@ struct FleetSummary {
 };
 FleetSummary Summarise(const ClosedLoopResult& result);
 
+// Instability by growth: the least-squares slope of ln max_i |delta_i(t)| over the last half of
+// the run [1/s]. A converging loop has a negative slope, one at its noise floor about 0; a loop
+// whose disagreement grows (an unstable or limit-cycling loop on its way out) a positive one.
+// NaN for a run too short to fit (fewer than 4 samples in its last half) or that diverged.
+double DisagreementGrowthRate(const ClosedLoopResult& result);
+// The rate above which a run is unstable: ln max |delta| rising by 0.1 per second (10% a
+// second; the validity map's kappa N tau = 0.8 cells grow at about 0.4 /s).
+inline constexpr double kUnstableGrowthPerS = 0.1;
+inline bool GrowsUnstably(double growth_rate) { return growth_rate > kUnstableGrowthPerS; }
+
 // |delta| over time: mean and percentiles over the robots at every sample.
 struct DisagreementCurve {
   std::vector<double> t, mean, p50, p90, max;

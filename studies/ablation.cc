@@ -31,15 +31,26 @@ const std::vector<AblationLevel>& AblationLevels() {
 }
 
 core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int seeds,
-                                         const control::ProgressFn& progress) {
+                                         const control::ProgressFn& progress, bool fixed_layout) {
   if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds");
   const std::vector<AblationLevel>& levels = AblationLevels();
   const std::uint64_t seed = experiment.scene.seed();
+  // Seed k's own headings and layout (the same at every level), drawn before any run.
+  std::vector<sim::Experiment> layouts;
+  for (int k = 0; k < seeds; ++k) {
+    if (fixed_layout || k == 0) {
+      layouts.push_back(experiment);
+      continue;
+    }
+    auto drawn = sim::WithLayoutOf(experiment, seed + k);
+    if (!drawn.ok()) return drawn.error();
+    layouts.push_back(std::move(*drawn));
+  }
   // Work item (level, 2 k + perfect): seed k with the scene's network, then with a perfect one.
   const std::vector<SeedRun> runs = control::RunMonteCarlo<SeedRun>(
       levels.size(), 2 * static_cast<std::size_t>(seeds), 0,
       [&](std::size_t l, std::size_t k) {
-        sim::Experiment level = experiment;
+        sim::Experiment level = layouts[k / 2];
         level.loop.agv.collisions = levels[l].collisions;
         return SeedRun{sim::RunExperiment(level, levels[l].model, seed + k / 2, 0, k % 2 == 1)};
       },

@@ -45,9 +45,12 @@ struct AblationResult {
   std::vector<LevelResult> levels;
 };
 
-// Seeds scene seed, seed + 1, ..., seed + seeds - 1 at every level.
+// Seeds scene seed, seed + 1, ..., seed + seeds - 1 at every level. Seed k draws its own
+// headings, initial layout and packets (seed 0 is the scene's), so the CIs cover layout
+// variance; `fixed_layout` keeps the scene seed's layout for every seed (packets only).
 core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int seeds,
-                                         const control::ProgressFn& progress = {});
+                                         const control::ProgressFn& progress = {},
+                                         bool fixed_layout = false);
 
 // The levels table: the CSV and the JSON levels follow it.
 const core::Columns<LevelResult>& AblationColumns();

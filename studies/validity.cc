@@ -8,6 +8,7 @@
 #include "core/columns.h"
 #include "core/json.h"
 #include "sim/resources.h"
+#include "sim/run_io.h"
 
 namespace qocsim::studies {
 namespace {
@@ -86,11 +87,24 @@ core::Result<ValidityMap> RunValidity(const ValidityPlan& plan,
   const double n_tau = scene.robots_count() * core::ToSeconds(scene.period_ns());
   // Work item (cell, 4 seed + kind): kind 0 ideal, 1 ideal perfect, 2 physical, 3 physical perfect.
   const std::size_t per_cell = 4 * static_cast<std::size_t>(c.seeds);
+  // Seed k's own headings and layout in every cell (the scene seed's for k = 0).
+  std::vector<std::vector<sim::Experiment>> layouts(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    for (int k = 0; k < c.seeds; ++k) {
+      if (c.fixed_layout || k == 0) {
+        layouts[i].push_back(cells[i]);
+        continue;
+      }
+      auto drawn = sim::WithLayoutOf(cells[i], scene.seed() + k);
+      if (!drawn.ok()) return drawn.error();
+      layouts[i].push_back(std::move(*drawn));
+    }
+  }
   const std::vector<CellRun> runs = control::RunMonteCarlo<CellRun>(
       cells.size(), per_cell, 0,
       [&](std::size_t i, std::size_t k) {
         const bool physical = k % 4 >= 2, perfect = k % 2 == 1;
-        return CellRun{sim::RunExperiment(cells[i],
+        return CellRun{sim::RunExperiment(layouts[i][k / 4],
                                           physical ? scene.robots.model : sim::RobotModel::kIdeal,
                                           scene.seed() + k / 4, 0, perfect)};
       },
@@ -115,11 +129,16 @@ core::Result<ValidityMap> RunValidity(const ValidityPlan& plan,
       if (!r.ok()) return r.error();
       *sums[k % 4] += sim::FleetAuc(*r) / c.seeds;
       if (k % 4 >= 2) v.faults += !r->physical_fault.empty(), v.diverged += r->diverged;
+      if (k % 4 == 2) {
+        const double rate = sim::DisagreementGrowthRate(*r);
+        v.growth_rate = k == 2 ? rate : std::max(v.growth_rate, rate);
+        v.unstable = v.unstable || sim::GrowsUnstably(rate) || r->diverged;
+      }
     }
     v.ratio = v.physical / v.ideal;
     v.q_net_ideal = v.ideal_perfect / v.ideal;
     v.q_net_physical = v.physical_perfect / v.physical;
-    v.valid = v.ratio <= c.valid_ratio;
+    v.valid = v.ratio <= c.valid_ratio && !v.unstable;
     map.cells.push_back(v);
   }
   return map;
@@ -151,7 +170,14 @@ const core::Columns<ValidityCell>& ValidityColumns() {
        [](const V& v) { return Cell(v.q_net_ideal); }},
       {"q_net_physical", "", CellKind::kNumber, "Q_net of the scene's robots",
        [](const V& v) { return Cell(v.q_net_physical); }},
-      {"valid", "", CellKind::kFlag, "ratio <= valid_ratio: the table predicts the robots",
+      {"unstable", "", CellKind::kFlag,
+       "the physical loop's disagreement grows (growth_rate_per_s > 0.1) or diverged",
+       [](const V& v) { return Cell(v.unstable); }},
+      {"growth_rate_per_s", "1/s", CellKind::kNumber,
+       "slope of ln max |delta| over the physical run's last half, largest over seeds",
+       [](const V& v) { return Cell(v.growth_rate); }},
+      {"valid", "", CellKind::kFlag,
+       "stable and ratio <= valid_ratio: the table predicts the robots",
        [](const V& v) { return Cell(v.valid); }},
       {"physical_faults", "", CellKind::kInteger, "physical runs in which a body left the floor",
        [](const V& v) { return core::Integer(v.faults); }},
@@ -180,7 +206,9 @@ std::string ValidityMarkdown(const ValidityMap& m) {
   std::string md = fmt::format(
       "# Validity map of the QoC abstraction: {}\n\n{} robots, model {}, {} seed(s) per cell. "
       "Each cell: physical / ideal fleet AUC (the table assumes ideal robots; * marks a ratio "
-      "<= {}, where it predicts the AGVs) and, in brackets, the physical fleet's Q_net (perfect "
+      "<= {}, where it predicts the AGVs), or `unstable` with the growth rate of ln max |delta| "
+      "where the physical loop's disagreement grows and, in brackets, the physical fleet's Q_net "
+      "(perfect "
       "network / scene's network; 1: the network costs nothing).\n\n| kappa N tau \\\\ spread |",
       m.scene, m.robots, m.model, m.seeds, m.valid_ratio);
   for (double s : m.spreads) md += fmt::format(" x{:g} |", s);
@@ -191,6 +219,10 @@ std::string ValidityMarkdown(const ValidityMap& m) {
     md += fmt::format("| {:g} |", m.gains[g]);
     for (std::size_t s = 0; s < m.spreads.size(); ++s) {
       const ValidityCell& v = m.cells[g * m.spreads.size() + s];
+      if (v.unstable) {
+        md += fmt::format(" unstable ({:+.2f}/s){} |", v.growth_rate, v.faults ? " fault" : "");
+        continue;
+      }
       md += fmt::format(" {:.3g}{} ({:.3f}){} |", v.ratio, v.valid ? "*" : "", v.q_net_physical,
                         v.faults ? " fault" : "");
     }

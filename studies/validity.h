@@ -20,7 +20,8 @@ struct ValidityConfig {
   // Multipliers of the scene's initial spread: its square (uniform), spacing (grid) or jitter
   // (slots) layout parameter.
   std::vector<double> spreads{0.25, 0.5, 1.0, 2.0, 4.0};
-  int seeds = 1;  // per cell, from the scene's seed on
+  int seeds = 1;  // per cell, from the scene's seed on; seed k draws its own layout and packets
+  bool fixed_layout = false;  // every seed on the scene seed's layout (packets only)
   // A cell is inside the abstraction's validity region when physical / ideal fleet AUC is at most
   // this.
   double valid_ratio = 1.25;
@@ -34,7 +35,11 @@ struct ValidityCell {
   double ratio = 0;        // physical / ideal, with the scene's network
   double q_net_ideal = 0;  // ideal_perfect / ideal
   double q_net_physical = 0;
-  bool valid = false;            // ratio <= valid_ratio
+  // The physical loop with the scene's network grows (sim::GrowsUnstably) in some seed: its AUC
+  // is a transient's, not a ratio the table could predict. growth_rate: the largest over seeds.
+  bool unstable = false;
+  double growth_rate = 0;        // [1/s]
+  bool valid = false;            // ratio <= valid_ratio, and not unstable
   int faults = 0, diverged = 0;  // physical runs
 };
 

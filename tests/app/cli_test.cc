@@ -720,7 +720,8 @@ TEST(Cli, ASweepMergedFromShardsIsTheBytesOfOneRunAndItsItemsAreQocsimRuns) {
   for (const auto& [name, estimate] : point["fleet"].items()) {
     ASSERT_TRUE(fleet.contains(name)) << name;
     EXPECT_TRUE(fleet[name].is_number() || (fleet[name].is_null() && name.find("q_net") == 0) ||
-                (fleet[name].is_null() && name == "fleet_auc_perfect_network"))
+                (fleet[name].is_null() && name == "fleet_auc_perfect_network") ||
+                (fleet[name].is_null() && name == "growth_rate_per_s"))
         << name;
   }
   EXPECT_EQ(point["per_run"][1]["fleet"],

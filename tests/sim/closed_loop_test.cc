@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "control/consensus.h"
+#include "sim/run_io.h"
 
 namespace qocsim::sim {
 namespace {
@@ -383,6 +384,41 @@ TEST(ClosedLoop, ATraceReplayedIsTheRunThatRecordedIt) {
         std::make_shared<std::vector<control::PacketFate>>(fates->begin(), fates->end() - 1);
     EXPECT_FALSE(RunClosedLoop(replay, b).ok());  // one loop short
   }
+}
+
+}  // namespace
+}  // namespace qocsim::sim
+
+namespace qocsim::sim {
+namespace {
+
+// Instability by growth, against hand-made disagreements: the slope of ln max |delta| over the
+// last half is the exponent of an exponential (rising, decaying), 0 at a floor, NaN after
+// divergence; above 0.1 /s the run grows unstably.
+TEST(Growth, IsTheSlopeOfLogMaxDisagreementOverTheLastHalf) {
+  auto run = [](auto delta_of_t) {
+    ClosedLoopResult r;
+    r.delta.assign(2, {});
+    for (int k = 0; k <= 300; ++k) {
+      const double t = 0.01 * k;
+      r.times.push_back(t);
+      r.delta[0].push_back(delta_of_t(t));
+      r.delta[1].push_back(0.5 * delta_of_t(t));  // the max is robot 0's
+    }
+    return r;
+  };
+  const ClosedLoopResult rising = run([](double t) { return 0.004 * std::exp(0.44 * t); });
+  const ClosedLoopResult decaying = run([](double t) { return std::exp(-2.0 * t); });
+  const ClosedLoopResult floor = run([](double) { return 1e-4; });
+  EXPECT_NEAR(DisagreementGrowthRate(rising), 0.44, 1e-9);
+  EXPECT_NEAR(DisagreementGrowthRate(decaying), -2.0, 1e-9);
+  EXPECT_NEAR(DisagreementGrowthRate(floor), 0.0, 1e-9);
+  EXPECT_TRUE(GrowsUnstably(DisagreementGrowthRate(rising)));
+  EXPECT_FALSE(GrowsUnstably(DisagreementGrowthRate(decaying)));
+  EXPECT_FALSE(GrowsUnstably(DisagreementGrowthRate(floor)));
+  ClosedLoopResult diverged = rising;
+  diverged.diverged = true;
+  EXPECT_TRUE(std::isnan(DisagreementGrowthRate(diverged)));
 }
 
 }  // namespace

@@ -49,8 +49,11 @@ TEST(Ablation, LevelsWithAndWithoutTheNetwork) {
                                      std::pair{sim::RobotModel::kLimited, &limits}}) {
     double perfect = 0.0, ratio = 0.0;
     for (const std::uint64_t seed : {e.scene.seed(), e.scene.seed() + 1}) {
-      const auto p = sim::RunExperiment(e, model, seed, 0, true);
-      const auto a = sim::RunExperiment(e, model, seed, 0, false);
+      // Seed k on its own layout: the scene's for the first, seed k's draw for the next.
+      const auto layout = sim::WithLayoutOf(e, seed);
+      ASSERT_TRUE(layout.ok());
+      const auto p = sim::RunExperiment(*layout, model, seed, 0, true);
+      const auto a = sim::RunExperiment(*layout, model, seed, 0, false);
       ASSERT_TRUE(p.ok() && a.ok());
       perfect += sim::FleetAuc(*p) / 2;
       ratio += sim::FleetAuc(*p) / sim::FleetAuc(*a) / 2;
@@ -61,6 +64,26 @@ TEST(Ablation, LevelsWithAndWithoutTheNetwork) {
   const auto again = RunAblation(e, 2);
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(AblationCsv(*r).substr(0, 200), AblationCsv(*again).substr(0, 200));
+}
+
+// Seeds that vary the layout: with a physical model the perfect network's fleet AUC differs
+// between the two layouts (CI above 0); with the layout fixed it is the same run twice (CI 0).
+TEST(Ablation, SeedsDrawTheirOwnLayoutUnlessItIsFixed) {
+  const sim::Experiment e = SmallExperiment();
+  const auto drawn = RunAblation(e, 2);
+  const auto fixed = RunAblation(e, 2, {}, true);
+  ASSERT_TRUE(drawn.ok() && fixed.ok());
+  const LevelResult &moving = drawn->levels[1], &still = fixed->levels[1];  // +limits
+  EXPECT_GT(moving.fleet_auc_perfect.ci95, 0.0);
+  EXPECT_EQ(still.fleet_auc_perfect.ci95, 0.0);
+  // The first seed is the scene's layout either way.
+  const auto first = sim::WithLayoutOf(e, e.scene.seed());
+  ASSERT_TRUE(first.ok());
+  EXPECT_EQ(first->initial.size(), e.initial.size());
+  for (std::size_t i = 0; i < e.initial.size(); ++i) {
+    EXPECT_EQ(first->initial[i].x, e.initial[i].x);
+    EXPECT_EQ(first->yaw[i], e.yaw[i]);
+  }
 }
 
 }  // namespace
