@@ -88,6 +88,27 @@ std::string BenchmarkHtml(const std::vector<batch::BenchmarkVerdict>& verdicts,
   return viz::RenderHtmlReport(report);
 }
 
+// One line per benchmark (and one per regressed metric); returns how many regressed.
+std::size_t PrintVerdicts(const std::vector<batch::BenchmarkVerdict>& verdicts,
+                          const std::string& out) {
+  std::size_t regressed = 0;
+  for (const auto& v : verdicts) {
+    std::printf("%-36s %-9s real-time x%.4g (%.3gx the reference's)\n", v.result.name.c_str(),
+                v.regressed ? "REGRESSED" : "ok", v.result.real_time_factor, v.rtf_ratio);
+    for (const auto& m : v.metrics) {
+      if (m.regressed) {
+        std::printf("  %s: %.6g, reference %.6g +- %.2g (tolerance %.2g)\n", m.metric.c_str(),
+                    m.now.mean, m.reference.mean, m.reference.ci95, m.tolerance);
+      }
+    }
+    regressed += v.regressed ? 1 : 0;
+  }
+  std::printf(
+      "%zu of %zu benchmarks regressed; wrote %s/benchmark.md, benchmark.json, benchmark.html\n",
+      regressed, verdicts.size(), out.c_str());
+  return regressed;
+}
+
 int RunBenchmarkCommand(const BenchmarkOptions& o) {
   if (o.threads < 0) return ReportError(core::BadInput("must be >= 0", "--threads"));
   auto suite = batch::LoadBenchmarkSuite(o.suite_file);
@@ -156,21 +177,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
-  std::size_t regressed = 0;
-  for (const auto& v : verdicts) {
-    std::printf("%-36s %-9s real-time x%.4g (%.3gx the reference's)\n", v.result.name.c_str(),
-                v.regressed ? "REGRESSED" : "ok", v.result.real_time_factor, v.rtf_ratio);
-    for (const auto& m : v.metrics) {
-      if (m.regressed) {
-        std::printf("  %s: %.6g, reference %.6g +- %.2g (tolerance %.2g)\n", m.metric.c_str(),
-                    m.now.mean, m.reference.mean, m.reference.ci95, m.tolerance);
-      }
-    }
-    regressed += v.regressed ? 1 : 0;
-  }
-  std::printf(
-      "%zu of %zu benchmarks regressed; wrote %s/benchmark.md, benchmark.json, benchmark.html\n",
-      regressed, verdicts.size(), o.out.c_str());
+  const std::size_t regressed = PrintVerdicts(verdicts, o.out);
   return regressed > 0 ? kExitRegressed : 0;
 }
 

@@ -69,30 +69,22 @@ core::Result<PanelSpec> ParsePanel(const std::string& text) {
   return p;
 }
 
-int Compare(const CompareOptions& o) {
-  if (o.panels.size() < 2 || o.panels.size() > 6) {
-    return ReportError(
-        core::BadInput(fmt::format("give 2 to 6 panels, got {}", o.panels.size()), "--panel"));
-  }
-  if (o.video.video.empty() && o.video.frames_dir.empty()) {
-    return ReportError(core::BadInput("nothing to draw: give --video and/or --frames", "--video"));
-  }
-  // Every panel's scene compiled, and comparable, before any output exists.
-  std::vector<PanelSpec> specs;
-  std::vector<sim::Experiment> runs;
-  core::WorkEstimate work;
-  const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
+// Every panel's scene compiled, and comparable (one fleet over one time), before any output
+// exists; `work` gains each panel's run.
+core::Status CompilePanels(const CompareOptions& o, core::TimeNs frame_interval_ns,
+                           std::vector<PanelSpec>& specs, std::vector<sim::Experiment>& runs,
+                           core::WorkEstimate& work) {
   for (const std::string& text : o.panels) {
     auto spec = ParsePanel(text);
-    if (!spec.ok()) return ReportError(spec.error());
+    if (!spec.ok()) return spec.error();
     auto scene = LoadSceneWithFlags(o.scene, spec->set, o.seed, "");
     if (!scene.ok()) {
       core::Error e = scene.error();
       e.message = fmt::format("panel '{}': {}", spec->label, e.message);
-      return ReportError(e);
+      return e;
     }
     auto run = sim::CompileExperiment(*scene, sim::Stage::kModel);
-    if (!run.ok()) return ReportError(run.error());
+    if (!run.ok()) return run.error();
     if (!runs.empty()) {
       const sim::SceneConfig& a = runs.front().scene;
       const sim::SceneConfig& b = run->scene;
@@ -103,18 +95,76 @@ int Compare(const CompareOptions& o) {
                               "--panel");
       };
       if (a.robots_count() != b.robots_count()) {
-        return ReportError(differs("robots", a.robots_count(), b.robots_count()));
+        return differs("robots", a.robots_count(), b.robots_count());
       }
       if (a.period_ns() != b.period_ns()) {
-        return ReportError(differs("period_ns", a.period_ns(), b.period_ns()));
+        return differs("period_ns", a.period_ns(), b.period_ns());
       }
       if (a.horizon_ns() != b.horizon_ns()) {
-        return ReportError(differs("horizon_ns", a.horizon_ns(), b.horizon_ns()));
+        return differs("horizon_ns", a.horizon_ns(), b.horizon_ns());
       }
     }
     work = core::Combine(work, sim::EstimateRun(run->scene, 1, frame_interval_ns));
     specs.push_back(std::move(*spec));
     runs.push_back(std::move(*run));
+  }
+  return core::Ok{};
+}
+
+// Each panel's closed loop, its recording and files under panel_K/, and its summary.
+core::Status RunPanels(const CompareOptions& o, core::TimeNs frame_interval_ns,
+                       const std::vector<PanelSpec>& specs, std::vector<sim::Experiment>& runs,
+                       core::OutputDir& outputs, std::vector<sim::Recording>& recordings,
+                       std::vector<std::pair<std::string, sim::DisagreementCurve>>& curves,
+                       nlohmann::ordered_json& summary) {
+  const std::string name = std::filesystem::path(o.scene).stem().string();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    sim::Experiment& run = runs[k];
+    std::fprintf(stderr, "qocsim compare: panel '%s'...\n", specs[k].label.c_str());
+    QOCSIM_TRY(sim::CompileTo(run, sim::Stage::kLoop));
+    auto result = sim::RunExperiment(run, run.scene.robots.model, run.scene.seed(),
+                                     frame_interval_ns, specs[k].perfect_network);
+    if (!result.ok()) return result.error();
+    recordings.push_back(sim::MakeRecording(run, run.scene.robots.model, *result, name));
+    const std::string dir = fmt::format("panel_{}", k + 1);
+    for (const auto& st :
+         {outputs.Write(dir + "/trajectory.csv", sim::TrajectoryCsv(recordings.back())),
+          outputs.Write(dir + "/recording.json", sim::RecordingJson(recordings.back())),
+          outputs.Write(dir + "/scene.resolved.yaml", sim::SceneToYaml(run.scene))}) {
+      QOCSIM_TRY(st);
+    }
+    const sim::FleetSummary f = sim::Summarise(*result);
+    curves.emplace_back(specs[k].label, sim::DisagreementCurves(*result));
+    summary.push_back({{"label", specs[k].label},
+                       {"directory", dir},
+                       {"set", specs[k].set},
+                       {"perfect_network", specs[k].perfect_network},
+                       {"model", sim::ToString(run.scene.robots.model)},
+                       {"fleet_auc_s", sim::FleetAuc(*result)},
+                       {"qoc", f.qoc},
+                       {"loops_lost", f.ul_lost + f.late + f.dl_lost},
+                       {"loops_sent", f.sent},
+                       {"collisions", result->collisions},
+                       {"diverged", result->diverged},
+                       {"physical_fault", result->physical_fault}});
+  }
+  return core::Ok{};
+}
+
+int Compare(const CompareOptions& o) {
+  if (o.panels.size() < 2 || o.panels.size() > 6) {
+    return ReportError(
+        core::BadInput(fmt::format("give 2 to 6 panels, got {}", o.panels.size()), "--panel"));
+  }
+  if (o.video.video.empty() && o.video.frames_dir.empty()) {
+    return ReportError(core::BadInput("nothing to draw: give --video and/or --frames", "--video"));
+  }
+  std::vector<PanelSpec> specs;
+  std::vector<sim::Experiment> runs;
+  core::WorkEstimate work;
+  const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
+  if (auto st = CompilePanels(o, frame_interval_ns, specs, runs, work); !st.ok()) {
+    return ReportError(st.error());
   }
   if (auto st = viz::ValidateVideoOptions(o.video, runs.front().scene.robots_count()); !st.ok()) {
     return ReportError(st.error());
@@ -132,36 +182,9 @@ int Compare(const CompareOptions& o) {
   std::vector<sim::Recording> recordings;
   std::vector<std::pair<std::string, sim::DisagreementCurve>> curves;
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
-  const std::string name = std::filesystem::path(o.scene).stem().string();
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    sim::Experiment& run = runs[k];
-    std::fprintf(stderr, "qocsim compare: panel '%s'...\n", specs[k].label.c_str());
-    if (auto st = sim::CompileTo(run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
-    auto result = sim::RunExperiment(run, run.scene.robots.model, run.scene.seed(),
-                                     frame_interval_ns, specs[k].perfect_network);
-    if (!result.ok()) return ReportError(result.error());
-    recordings.push_back(sim::MakeRecording(run, run.scene.robots.model, *result, name));
-    const std::string dir = fmt::format("panel_{}", k + 1);
-    for (const auto& st :
-         {outputs->Write(dir + "/trajectory.csv", sim::TrajectoryCsv(recordings.back())),
-          outputs->Write(dir + "/recording.json", sim::RecordingJson(recordings.back())),
-          outputs->Write(dir + "/scene.resolved.yaml", sim::SceneToYaml(run.scene))}) {
-      if (!st.ok()) return ReportError(st.error());
-    }
-    const sim::FleetSummary f = sim::Summarise(*result);
-    curves.emplace_back(specs[k].label, sim::DisagreementCurves(*result));
-    summary.push_back({{"label", specs[k].label},
-                       {"directory", dir},
-                       {"set", specs[k].set},
-                       {"perfect_network", specs[k].perfect_network},
-                       {"model", sim::ToString(run.scene.robots.model)},
-                       {"fleet_auc_s", sim::FleetAuc(*result)},
-                       {"qoc", f.qoc},
-                       {"loops_lost", f.ul_lost + f.late + f.dl_lost},
-                       {"loops_sent", f.sent},
-                       {"collisions", result->collisions},
-                       {"diverged", result->diverged},
-                       {"physical_fault", result->physical_fault}});
+  if (auto st = RunPanels(o, frame_interval_ns, specs, runs, *outputs, recordings, curves, summary);
+      !st.ok()) {
+    return ReportError(st.error());
   }
   const nlohmann::ordered_json doc{
       {"scene", o.scene}, {"seed", runs.front().scene.seed()}, {"panels", summary}};

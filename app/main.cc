@@ -3,20 +3,77 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <map>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "core/cleanup.h"
 #include "core/input_file.h"
 #include "viz/html_report.h"
 
-int main(int argc, char** argv) {
-  // A child that stops reading (ffmpeg failing) is an error reported by the write, not a signal.
-  std::signal(SIGPIPE, SIG_IGN);
-  qocsim::core::InstallInterruptCleanup();  // SIGINT/SIGTERM leave no staged file behind
+namespace {
+
+using qocsim::app::CommandRunner;
+
+// Every subcommand: its name, its one-line help and the function that registers it.
+struct Subcommand {
+  const char* name;
+  const char* help;
+  std::function<CommandRunner(CLI::App&, const std::string& command_line)> add;
+};
+
+template <CommandRunner (*Register)(CLI::App&)>
+CommandRunner Plain(CLI::App& app, const std::string&) {
+  return Register(app);
+}
+
+const std::vector<Subcommand>& Subcommands() {
+  namespace a = qocsim::app;
+  static const std::vector<Subcommand> all = {
+      {"table", "Monte-Carlo QoC table: AUC vs loop delay and reliability",
+       a::RegisterTableCommand},
+      {"stability", "Mean-square stability region in the (delay, reliability) plane, exactly",
+       a::RegisterStabilityCommand},
+      {"dimension", "PRBs per robot, slots per period, and the largest fleet a 5G NR cell carries",
+       Plain<a::RegisterDimensionCommand>},
+      {"tbs", "Transport block size of one allocation (TS 38.214)", Plain<a::RegisterTbsCommand>},
+      {"schedule", "Slot plan of one scheme (the paper's ILP, solved exactly)",
+       a::RegisterScheduleCommand},
+      {"paper", "The paper's whole evaluation: 2 rules x 2 delay laws x 3 patterns x 4 schemes",
+       Plain<a::RegisterPaperCommand>},
+      {"run", "Run a scene: slot plan, then the closed loop with its robot model",
+       Plain<a::RegisterRunCommand>},
+      {"validate", "Check a scene file (errors name the field and file:line)",
+       Plain<a::RegisterValidateCommand>},
+      {"ablation", "Physical-effects ablation of a scene over several seeds",
+       Plain<a::RegisterAblationCommand>},
+      {"validity", "Where the QoC table predicts the physical AGVs: a map over gain and spread",
+       Plain<a::RegisterValidityCommand>},
+      {"render", "Render a recorded run again (frames, MP4) without simulating it",
+       Plain<a::RegisterRenderCommand>},
+      {"compare", "Variants of a scene on the same seed, rendered side by side and labelled",
+       Plain<a::RegisterCompareCommand>},
+      {"periods", "A measured link's fleet AUC against the control period, both late policies",
+       Plain<a::RegisterPeriodsCommand>},
+      {"sweep", "A sweep spec's points and seeds: locally, one shard, or as a Slurm job array",
+       Plain<a::RegisterSweepCommand>},
+      {"merge", "Merge a sweep's shards into the results of one run",
+       Plain<a::RegisterMergeCommand>},
+      {"benchmark", "The benchmark suite against its reference results: one verdict per scene",
+       Plain<a::RegisterBenchmarkCommand>},
+      {"columns", "What each column of each table qocsim writes means, with its unit",
+       Plain<a::RegisterColumnsCommand>},
+  };
+  return all;
+}
+
+// The command line as one string, or the exit code when an argument is not UTF-8.
+std::optional<std::string> CommandLine(int argc, char** argv) {
   std::string command_line = "qocsim";
   for (int i = 1; i < argc; ++i) {
     // Paths and labels go into JSON and HTML, which hold UTF-8 only: refused before any work.
@@ -25,68 +82,58 @@ int main(int argc, char** argv) {
                    "qocsim: error: argument %d is not UTF-8 (byte %zu): paths and labels must be "
                    "UTF-8\n",
                    i, *bad);
-      return 2;
+      return std::nullopt;
     }
     command_line += std::string(" ") + argv[i];
   }
-  qocsim::viz::SetCommandLine(command_line);
+  return command_line;
+}
+
+// Runs the parsed subcommand: nothing escapes as an abort; input the checks missed is exit 2, a
+// fault of qocsim exit 1.
+int RunParsed(const std::map<CLI::App*, CommandRunner>& runners) {
+  for (const auto& [sub, runner] : runners) {
+    if (!sub->parsed()) continue;
+    try {
+      return runner();
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr,
+                   "qocsim %s: error: not enough memory for the work asked for (fewer robots, "
+                   "points, runs or a shorter horizon)\n",
+                   sub->get_name().c_str());
+      return 2;
+    } catch (const std::length_error&) {
+      std::fprintf(stderr, "qocsim %s: error: the work asked for is too large to hold\n",
+                   sub->get_name().c_str());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "qocsim %s: internal error: %s\n", sub->get_name().c_str(), e.what());
+      return 1;
+    }
+  }
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // A child that stops reading (ffmpeg failing) is an error reported by the write, not a signal.
+  std::signal(SIGPIPE, SIG_IGN);
+  qocsim::core::InstallInterruptCleanup();  // SIGINT/SIGTERM leave no staged file behind
+  const std::optional<std::string> command_line = CommandLine(argc, argv);
+  if (!command_line) return 2;
+  qocsim::viz::SetCommandLine(*command_line);
 
   CLI::App app{"qocsim " QOCSIM_VERSION
                ": multi-AGV rendezvous over a 5G edge loop, quality-of-control tables, slot "
                "scheduling and physics"};
   app.set_version_flag("--version", "qocsim " QOCSIM_VERSION);
   app.require_subcommand(1);
-  std::map<CLI::App*, qocsim::app::CommandRunner> runners;
-  CLI::App* table =
-      app.add_subcommand("table", "Monte-Carlo QoC table: AUC vs loop delay and reliability");
-  runners[table] = qocsim::app::RegisterTableCommand(*table, command_line);
-  CLI::App* stability = app.add_subcommand(
-      "stability", "Mean-square stability region in the (delay, reliability) plane, exactly");
-  runners[stability] = qocsim::app::RegisterStabilityCommand(*stability, command_line);
-  CLI::App* dimension = app.add_subcommand(
-      "dimension", "PRBs per robot, slots per period, and the largest fleet a 5G NR cell carries");
-  runners[dimension] = qocsim::app::RegisterDimensionCommand(*dimension);
-  CLI::App* tbs = app.add_subcommand("tbs", "Transport block size of one allocation (TS 38.214)");
-  runners[tbs] = qocsim::app::RegisterTbsCommand(*tbs);
-  CLI::App* schedule =
-      app.add_subcommand("schedule", "Slot plan of one scheme (the paper's ILP, solved exactly)");
-  runners[schedule] = qocsim::app::RegisterScheduleCommand(*schedule, command_line);
-  CLI::App* paper = app.add_subcommand(
-      "paper", "The paper's whole evaluation: 2 rules x 2 delay laws x 3 patterns x 4 schemes");
-  runners[paper] = qocsim::app::RegisterPaperCommand(*paper);
-  CLI::App* run = app.add_subcommand(
-      "run", "Run a scene: slot plan, then the closed loop with its robot model");
-  runners[run] = qocsim::app::RegisterRunCommand(*run);
-  CLI::App* validate =
-      app.add_subcommand("validate", "Check a scene file (errors name the field and file:line)");
-  runners[validate] = qocsim::app::RegisterValidateCommand(*validate);
-  CLI::App* ablation =
-      app.add_subcommand("ablation", "Physical-effects ablation of a scene over several seeds");
-  runners[ablation] = qocsim::app::RegisterAblationCommand(*ablation);
-  CLI::App* validity = app.add_subcommand(
-      "validity", "Where the QoC table predicts the physical AGVs: a map over gain and spread");
-  runners[validity] = qocsim::app::RegisterValidityCommand(*validity);
-  CLI::App* render = app.add_subcommand(
-      "render", "Render a recorded run again (frames, MP4) without simulating it");
-  runners[render] = qocsim::app::RegisterRenderCommand(*render);
-  CLI::App* compare = app.add_subcommand(
-      "compare", "Variants of a scene on the same seed, rendered side by side and labelled");
-  runners[compare] = qocsim::app::RegisterCompareCommand(*compare);
-  CLI::App* periods = app.add_subcommand(
-      "periods", "A measured link's fleet AUC against the control period, both late policies");
-  runners[periods] = qocsim::app::RegisterPeriodsCommand(*periods);
-  CLI::App* sweep = app.add_subcommand(
-      "sweep", "A sweep spec's points and seeds: locally, one shard, or as a Slurm job array");
-  runners[sweep] = qocsim::app::RegisterSweepCommand(*sweep);
-  CLI::App* merge =
-      app.add_subcommand("merge", "Merge a sweep's shards into the results of one run");
-  runners[merge] = qocsim::app::RegisterMergeCommand(*merge);
-  CLI::App* benchmark = app.add_subcommand(
-      "benchmark", "The benchmark suite against its reference results: one verdict per scene");
-  runners[benchmark] = qocsim::app::RegisterBenchmarkCommand(*benchmark);
-  CLI::App* columns = app.add_subcommand(
-      "columns", "What each column of each table qocsim writes means, with its unit");
-  runners[columns] = qocsim::app::RegisterColumnsCommand(*columns);
+  std::map<CLI::App*, CommandRunner> runners;
+  for (const Subcommand& c : Subcommands()) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    runners[sub] = c.add(*sub, *command_line);
+  }
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {
@@ -111,25 +158,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "qocsim: error: %s\nRun with --help for more information.\n", e.what());
     return 2;  // bad input
   }
-  for (auto& [sub, runner] : runners) {
-    if (!sub->parsed()) continue;
-    // Nothing escapes as an abort: input the checks missed is exit 2, a fault of qocsim exit 1.
-    try {
-      return runner();
-    } catch (const std::bad_alloc&) {
-      std::fprintf(stderr,
-                   "qocsim %s: error: not enough memory for the work asked for (fewer robots, "
-                   "points, runs or a shorter horizon)\n",
-                   sub->get_name().c_str());
-      return 2;
-    } catch (const std::length_error&) {
-      std::fprintf(stderr, "qocsim %s: error: the work asked for is too large to hold\n",
-                   sub->get_name().c_str());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "qocsim %s: internal error: %s\n", sub->get_name().c_str(), e.what());
-      return 1;
-    }
-  }
-  return 2;
+  return RunParsed(runners);
 }

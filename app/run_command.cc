@@ -109,69 +109,42 @@ core::Result<sim::Experiment> Compile(const RunOptions& o) {
   return sim::CompileExperiment(*scene, sim::Stage::kModel);
 }
 
-int RunScene(const RunOptions& o) {
-  auto run = Compile(o);
-  if (!run.ok()) return ReportError(run.error());
-  if (auto st = viz::ValidateVideoOptions(o.video, run->scene.robots_count()); !st.ok()) {
-    return ReportError(st.error());
-  }
-  const sim::SceneConfig* scene = &run->scene;
-  const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
-  core::WorkEstimate work = sim::EstimateRun(*scene, o.no_reference ? 1 : 2, frame_interval_ns);
-  if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
-    const auto frames = static_cast<std::size_t>(scene->horizon_ns() / frame_interval_ns + 1);
-    work = core::Combine(work, viz::RenderWork(frames, scene->robots_count(), o.video));
-  }
-  if (auto st = core::CheckResources(work, o.force, scene->Where("simulation.horizon")); !st.ok()) {
-    return ReportError(st.error());
-  }
-  auto outputs = core::OutputDir::Open(o.out);
-  if (!outputs.ok()) return ReportError(outputs.error());
+// The --video, --frames and --trace targets, checked before any work: none may be a file the
+// run itself writes, and a trace needs per-packet delays.
+core::Status CheckRunTargets(const RunOptions& o, const sim::SceneConfig& scene,
+                             const core::OutputDir& outputs) {
   for (const auto& [path, flag] :
        {std::pair{o.video.video, "--video"}, std::pair{o.video.frames_dir, "--frames"}}) {
-    if (const auto inside = outputs->StagedPath(path); !inside.empty()) {
-      if (auto st = CheckNotOwnFile(inside, *outputs, flag); !st.ok())
-        return ReportError(st.error());
+    if (const auto inside = outputs.StagedPath(path); !inside.empty()) {
+      QOCSIM_TRY(CheckNotOwnFile(inside, outputs, flag));
     }
   }
-  auto video = viz::VideoTargets::Prepare(o.video, &*outputs);
-  if (!video.ok()) return ReportError(video.error());
+  if (o.trace.empty()) return core::Ok{};
+  if (!scene.scenario.PerPacketDelays()) {
+    return core::BadInput(
+        "the slot model draws no packet times: trace a scene with network.link: measured (or "
+        "network.trace)",
+        "--trace");
+  }
+  const std::filesystem::path trace_inside = outputs.StagedPath(o.trace);
+  if (trace_inside.empty()) return core::CheckOutputFile(o.trace, "--trace");
+  return CheckTraceInside(trace_inside, outputs, o.video);
+}
+
+// A run's files into its staged output directory: the recording, metrics, curves, plan, resolved
+// scene and report.
+core::Status WriteRunFiles(const RunOptions& o, const sim::Experiment& run,
+                           const sim::SceneRun& runs, const sim::Recording& recording,
+                           core::OutputDir& outputs) {
+  const sim::SceneConfig* scene = &run.scene;
+  const sim::ClosedLoopResult* result = &runs.result;
   const bool timed = scene->scenario.PerPacketDelays();
-  const std::filesystem::path trace_inside = outputs->StagedPath(o.trace);
-  if (!o.trace.empty()) {
-    if (!timed) {
-      return ReportError(core::BadInput(
-          "the slot model draws no packet times: trace a scene with network.link: measured (or "
-          "network.trace)",
-          "--trace"));
-    }
-    if (trace_inside.empty()) {
-      if (auto st = core::CheckOutputFile(o.trace, "--trace"); !st.ok())
-        return ReportError(st.error());
-    } else if (auto st = CheckTraceInside(trace_inside, *outputs, o.video); !st.ok()) {
-      return ReportError(st.error());
-    }
-  }
-  std::fprintf(stderr, "qocsim run: %s: QoC table%s...\n", o.scene.c_str(),
-               timed ? "" : " and slot plan");
-  if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
-  run->loop.keep_trace = !o.trace.empty();
-  std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
-               sim::ToString(scene->robots.model));
-  auto runs = sim::RunSceneWithTwin(*run, !o.no_reference, frame_interval_ns, {}, [] {
-    std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
-  });
-  if (!runs.ok()) return ReportError(runs.error());
-  const sim::ClosedLoopResult* result = &runs->result;
-  const sim::ClosedLoopResult* reference = runs->twin();
-  const sim::Recording recording = sim::MakeRecording(
-      *run, scene->robots.model, *result, std::filesystem::path(o.scene).stem().string());
-  for (const auto& st : {outputs->Write("trajectory.csv", sim::TrajectoryCsv(recording)),
-                         outputs->Write("recording.json", sim::RecordingJson(recording))}) {
-    if (!st.ok()) return ReportError(st.error());
+  for (const auto& st : {outputs.Write("trajectory.csv", sim::TrajectoryCsv(recording)),
+                         outputs.Write("recording.json", sim::RecordingJson(recording))}) {
+    QOCSIM_TRY(st);
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
-  const std::string metrics = sim::MetricsJson(*run, *result, scene->robots.model, reference);
+  const std::string metrics = sim::MetricsJson(run, *result, scene->robots.model, runs.twin());
   const std::string curves_svg = render::RenderSvg(
       viz::CurvesFigure({{sim::ToString(scene->robots.model), curve}},
                         fmt::format("{} ({} robots, {})", o.scene, scene->robots_count(),
@@ -183,36 +156,25 @@ int RunScene(const RunOptions& o) {
   report.seed = std::to_string(scene->seed());
   report.metrics = nlohmann::ordered_json::parse(metrics);
   report.figures = {{"Disagreement |delta_i(t)| of every robot (curves.csv)", curves_svg}};
-  report.video = viz::ReportVideoPath(*outputs, o.video.video);
+  report.video = viz::ReportVideoPath(outputs, o.video.video);
   report.text_title = "Resolved scene (scene.resolved.yaml)";
   report.text = resolved;
   for (const auto& st :
-       {outputs->Write("metrics.json", metrics),
-        outputs->Write("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
+       {outputs.Write("metrics.json", metrics),
+        outputs.Write("curves.csv", sim::CurvesCsv(*result, scene->per_robot_curves)),
         timed ? core::Status(core::Ok{})
-              : outputs->Write("plan.json", scheduler::PlanToJson(run->problem, run->plan)),
-        outputs->Write("scene.resolved.yaml", resolved), outputs->Write("curves.svg", curves_svg),
-        outputs->Write("report.html", viz::RenderHtmlReport(report))}) {
-    if (!st.ok()) return ReportError(st.error());
+              : outputs.Write("plan.json", scheduler::PlanToJson(run.problem, run.plan)),
+        outputs.Write("scene.resolved.yaml", resolved), outputs.Write("curves.svg", curves_svg),
+        outputs.Write("report.html", viz::RenderHtmlReport(report))}) {
+    QOCSIM_TRY(st);
   }
-  const std::string trace_csv = o.trace.empty() ? "" : sim::TraceCsv(result->trace);
-  if (!trace_inside.empty()) {
-    const std::string name = trace_inside.lexically_relative(outputs->staging()).string();
-    if (auto st = outputs->Write(name, trace_csv); !st.ok()) return ReportError(st.error());
-  }
-  if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
-    std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
-    if (auto st = viz::RenderRecording(recording, video->staged()); !st.ok()) {
-      return ReportError(st.error());
-    }
-  }
-  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
-  if (auto st = video->Publish(); !st.ok()) return ReportError(st.error());
-  if (!o.trace.empty() && trace_inside.empty()) {
-    if (auto st = core::WriteFileAtomically(o.trace, trace_csv); !st.ok()) {
-      return ReportError(st.error());
-    }
-  }
+  return core::Ok{};
+}
+
+// The one-line summary of a run on stdout.
+void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
+                     const sim::ClosedLoopResult* result, const sim::ClosedLoopResult* reference) {
+  const bool timed = scene->scenario.PerPacketDelays();
   const sim::FleetSummary f = sim::Summarise(*result);
   const agv::AgvParams& agv = scene->robots.agv;
   const std::string body =
@@ -243,6 +205,67 @@ int RunScene(const RunOptions& o) {
             : "",
       result->collisions, core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
       verdict.c_str(), o.out.c_str());
+}
+
+int RunScene(const RunOptions& o) {
+  auto run = Compile(o);
+  if (!run.ok()) return ReportError(run.error());
+  if (auto st = viz::ValidateVideoOptions(o.video, run->scene.robots_count()); !st.ok()) {
+    return ReportError(st.error());
+  }
+  const sim::SceneConfig* scene = &run->scene;
+  const auto frame_interval_ns = static_cast<core::TimeNs>(std::llround(1e9 / o.video.fps));
+  core::WorkEstimate work = sim::EstimateRun(*scene, o.no_reference ? 1 : 2, frame_interval_ns);
+  if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
+    const auto frames = static_cast<std::size_t>(scene->horizon_ns() / frame_interval_ns + 1);
+    work = core::Combine(work, viz::RenderWork(frames, scene->robots_count(), o.video));
+  }
+  if (auto st = core::CheckResources(work, o.force, scene->Where("simulation.horizon")); !st.ok()) {
+    return ReportError(st.error());
+  }
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
+  if (auto st = CheckRunTargets(o, *scene, *outputs); !st.ok()) return ReportError(st.error());
+  auto video = viz::VideoTargets::Prepare(o.video, &*outputs);
+  if (!video.ok()) return ReportError(video.error());
+  const bool timed = scene->scenario.PerPacketDelays();
+  const std::filesystem::path trace_inside = outputs->StagedPath(o.trace);
+  std::fprintf(stderr, "qocsim run: %s: QoC table%s...\n", o.scene.c_str(),
+               timed ? "" : " and slot plan");
+  if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
+  run->loop.keep_trace = !o.trace.empty();
+  std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
+               sim::ToString(scene->robots.model));
+  auto runs = sim::RunSceneWithTwin(*run, !o.no_reference, frame_interval_ns, {}, [] {
+    std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
+  });
+  if (!runs.ok()) return ReportError(runs.error());
+  const sim::ClosedLoopResult* result = &runs->result;
+  const sim::ClosedLoopResult* reference = runs->twin();
+  const sim::Recording recording = sim::MakeRecording(
+      *run, scene->robots.model, *result, std::filesystem::path(o.scene).stem().string());
+  if (auto st = WriteRunFiles(o, *run, *runs, recording, *outputs); !st.ok()) {
+    return ReportError(st.error());
+  }
+  const std::string trace_csv = o.trace.empty() ? "" : sim::TraceCsv(result->trace);
+  if (!trace_inside.empty()) {
+    const std::string name = trace_inside.lexically_relative(outputs->staging()).string();
+    if (auto st = outputs->Write(name, trace_csv); !st.ok()) return ReportError(st.error());
+  }
+  if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
+    std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
+    if (auto st = viz::RenderRecording(recording, video->staged()); !st.ok()) {
+      return ReportError(st.error());
+    }
+  }
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
+  if (auto st = video->Publish(); !st.ok()) return ReportError(st.error());
+  if (!o.trace.empty() && trace_inside.empty()) {
+    if (auto st = core::WriteFileAtomically(o.trace, trace_csv); !st.ok()) {
+      return ReportError(st.error());
+    }
+  }
+  PrintRunSummary(o, scene, result, reference);
   // Written either way; the status says the numbers are not a converging planar fleet's.
   if (result->diverged) return 1;
   return result->physical_fault.empty() ? 0 : kExitPhysicalFault;

@@ -141,29 +141,38 @@ int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
   return 0;
 }
 
-int Sweep(const SweepOptions& o) {
-  auto spec = batch::LoadSweepSpec(o.spec);
-  if (!spec.ok()) return ReportError(spec.error());
+// The spec's size against its max_points and max_core_hours (--yes passes both); returns each
+// point's estimated cost.
+core::Result<std::vector<double>> CheckSweepBudget(const SweepOptions& o,
+                                                   const batch::SweepSpec& s) {
+  const batch::SweepSpec* spec = &s;
   if (spec->points() > spec->max_points && !o.yes) {
-    return ReportError(core::BadInput(
+    return core::BadInput(
         fmt::format("the spec makes {} points ({} work items), above max_points {}: pass --yes, or "
                     "raise max_points in the spec",
                     spec->points(), spec->items(), spec->max_points),
-        o.spec));
+        o.spec);
   }
-  if (o.threads < 0)
-    return ReportError(core::BadInput("must be >= 0 (0: one per core)", "--threads"));
+  if (o.threads < 0) return core::BadInput("must be >= 0 (0: one per core)", "--threads");
   auto costs = batch::PointCosts(*spec);
-  if (!costs.ok()) return ReportError(costs.error());
+  if (!costs.ok()) return costs.error();
   double core_seconds = 0;
   for (double c : *costs) core_seconds += c * static_cast<double>(spec->runs());
   if (core_seconds > spec->max_core_hours * 3600 && !o.yes) {
-    return ReportError(core::BadInput(
+    return core::BadInput(
         fmt::format("the spec's {} work items are estimated at {} on one core, above "
                     "max_core_hours {}: pass --yes, or raise max_core_hours in the spec",
                     spec->items(), core::FormatSeconds(core_seconds), spec->max_core_hours),
-        o.spec, core::WhereKind::kFile));
+        o.spec, core::WhereKind::kFile);
   }
+  return costs;
+}
+
+int Sweep(const SweepOptions& o) {
+  auto spec = batch::LoadSweepSpec(o.spec);
+  if (!spec.ok()) return ReportError(spec.error());
+  auto costs = CheckSweepBudget(o, *spec);
+  if (!costs.ok()) return ReportError(costs.error());
   if (o.slurm) {
     if (!o.shard.empty()) {
       return ReportError(core::BadInput("is set by each Slurm task; not with --slurm", "--shard"));
@@ -239,57 +248,9 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
     ids.push_back(*id);
   }
   const batch::ShardIdentity& first = ids.front();
-  std::vector<int> holder(first.shards, -1);
-  for (std::size_t s = 0; s < ids.size(); ++s) {
-    const batch::ShardIdentity& id = ids[s];
-    if (id.sweep_id != first.sweep_id || id.version != first.version) {
-      return ReportError(core::BadInput(
-          fmt::format(
-              "is sweep {} (qocsim {}), but {} is sweep {} (qocsim {}): shards of different "
-              "specs, scenes or versions do not merge",
-              id.sweep_id, id.version, dirs[0], first.sweep_id, first.version),
-          dirs[s]));
-    }
-    if (id.shards != first.shards || id.items != first.items) {
-      return ReportError(core::BadInput(
-          fmt::format("is shard {}/{}, but {} is shard {}/{}: shards of one split only", id.shard,
-                      id.shards, dirs[0], first.shard, first.shards),
-          dirs[s]));
-    }
-    if (holder[id.shard] >= 0) {
-      return ReportError(
-          core::BadInput(fmt::format("shard {}/{} is given twice: {} and {}", id.shard, id.shards,
-                                     dirs[static_cast<std::size_t>(holder[id.shard])], dirs[s]),
-                         dirs[s]));
-    }
-    holder[id.shard] = static_cast<int>(s);
-  }
-  std::vector<std::size_t> missing;
-  for (std::size_t k = 0; k < first.shards; ++k) {
-    if (holder[k] < 0) missing.push_back(k);
-  }
-  if (!missing.empty()) {
-    return ReportError(
-        core::BadInput(fmt::format("shard{} {} of {} {} missing (give every shard's directory)",
-                                   missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
-                                   first.shards, missing.size() > 1 ? "are" : "is"),
-                       "merge"));
-  }
-  std::size_t next = 0;  // the shards must tile [0, items)
-  for (std::size_t k = 0; k < first.shards; ++k) {
-    const batch::ShardIdentity& id = ids[static_cast<std::size_t>(holder[k])];
-    if (id.first != next) {
-      return ReportError(core::BadInput(
-          fmt::format("shard {} starts at item {}, not {}: the shards were split differently", k,
-                      id.first, next),
-          dirs[static_cast<std::size_t>(holder[k])]));
-    }
-    next = id.last;
-  }
-  if (next != first.items) {
-    return ReportError(core::BadInput(
-        fmt::format("the shards cover items [0, {}) of {}", next, first.items), "merge"));
-  }
+  auto holders = batch::ShardHolders(ids, dirs);
+  if (!holders.ok()) return ReportError(holders.error());
+  const std::vector<int>& holder = *holders;
   const fs::path spec_copy = fs::path(dirs[0]) / "spec.yaml";
   auto spec_text = core::ReadInputFile(spec_copy.string(), core::kMiB, "sweep spec");
   if (!spec_text.ok()) return ReportError(spec_text.error());

@@ -169,4 +169,62 @@ core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::
   return core::Ok{};
 }
 
+// Which directory holds shard k of one split (holder[k]): every shard of one sweep, version and
+// split, each once, tiling [0, items).
+core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& ids,
+                                            const std::vector<std::string>& dirs) {
+  const ShardIdentity& first = ids.front();
+  std::vector<int> holder(first.shards, -1);
+  for (std::size_t s = 0; s < ids.size(); ++s) {
+    const ShardIdentity& id = ids[s];
+    if (id.sweep_id != first.sweep_id || id.version != first.version) {
+      return core::BadInput(
+          fmt::format(
+              "is sweep {} (qocsim {}), but {} is sweep {} (qocsim {}): shards of different "
+              "specs, scenes or versions do not merge",
+              id.sweep_id, id.version, dirs[0], first.sweep_id, first.version),
+          dirs[s]);
+    }
+    if (id.shards != first.shards || id.items != first.items) {
+      return core::BadInput(
+          fmt::format("is shard {}/{}, but {} is shard {}/{}: shards of one split only", id.shard,
+                      id.shards, dirs[0], first.shard, first.shards),
+          dirs[s]);
+    }
+    if (holder[id.shard] >= 0) {
+      return core::BadInput(
+          fmt::format("shard {}/{} is given twice: {} and {}", id.shard, id.shards,
+                      dirs[static_cast<std::size_t>(holder[id.shard])], dirs[s]),
+          dirs[s]);
+    }
+    holder[id.shard] = static_cast<int>(s);
+  }
+  std::vector<std::size_t> missing;
+  for (std::size_t k = 0; k < first.shards; ++k) {
+    if (holder[k] < 0) missing.push_back(k);
+  }
+  if (!missing.empty()) {
+    return core::BadInput(fmt::format("shard{} {} of {} {} missing (give every shard's directory)",
+                                      missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
+                                      first.shards, missing.size() > 1 ? "are" : "is"),
+                          "merge");
+  }
+  std::size_t next = 0;  // the shards must tile [0, items)
+  for (std::size_t k = 0; k < first.shards; ++k) {
+    const ShardIdentity& id = ids[static_cast<std::size_t>(holder[k])];
+    if (id.first != next) {
+      return core::BadInput(
+          fmt::format("shard {} starts at item {}, not {}: the shards were split differently", k,
+                      id.first, next),
+          dirs[static_cast<std::size_t>(holder[k])]);
+    }
+    next = id.last;
+  }
+  if (next != first.items) {
+    return core::BadInput(fmt::format("the shards cover items [0, {}) of {}", next, first.items),
+                          "merge");
+  }
+  return holder;
+}
+
 }  // namespace qocsim::batch

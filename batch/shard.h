@@ -54,4 +54,10 @@ core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id,
                       const std::filesystem::path& dir, int threads, RecordIndex& index,
                       const ShardProgress& progress = {});
 
+// qocsim merge's check of its shards: which of `dirs` holds shard k (the result's k-th entry),
+// every shard of one sweep, version and split given once, tiling [0, items); an error names the
+// directory at fault.
+core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& ids,
+                                            const std::vector<std::string>& dirs);
+
 }  // namespace qocsim::batch
