@@ -36,27 +36,6 @@ struct SweepOptions {
   std::vector<const CLI::Option*> slurm_only;  // refused without --slurm
 };
 
-core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& text) {
-  const auto slash = text.find('/');
-  auto whole = [](const std::string& t, std::size_t& v) {
-    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) {
-      return false;
-    }
-    v = std::stoul(t);
-    return true;
-  };
-  std::size_t k = 0, n = 0;
-  if (slash == std::string::npos || !whole(text.substr(0, slash), k) ||
-      !whole(text.substr(slash + 1), n)) {
-    return core::BadInput(fmt::format("'{}' is not K/N (shard K of N, 0 <= K < N)", text),
-                          "--shard");
-  }
-  if (n < 1) return core::BadInput("N must be >= 1", "--shard");
-  if (k >= n)
-    return core::BadInput(fmt::format("K must be below N (0..{}), got {}", n - 1, k), "--shard");
-  return std::make_pair(k, n);
-}
-
 // The merged files into `out` (an output directory, published whole).
 core::Status WriteResults(const batch::SweepSpec& spec, const batch::RecordIndex& index,
                           const fs::path& out, const ordered_json& provenance) {
@@ -184,7 +163,7 @@ int Sweep(const SweepOptions& o) {
   }
   std::size_t k = 0, n = 1;
   if (!o.shard.empty()) {
-    auto shard = ParseShard(o.shard);
+    auto shard = batch::ParseShard(o.shard);
     if (!shard.ok()) return ReportError(shard.error());
     std::tie(k, n) = *shard;
   }
@@ -251,20 +230,8 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
   auto holders = batch::ShardHolders(ids, dirs);
   if (!holders.ok()) return ReportError(holders.error());
   const std::vector<int>& holder = *holders;
-  const fs::path spec_copy = fs::path(dirs[0]) / "spec.yaml";
-  auto spec_text = core::ReadInputFile(spec_copy.string(), core::kMiB, "sweep spec");
-  if (!spec_text.ok()) return ReportError(spec_text.error());
-  auto spec = batch::ParseSweepSpec(*spec_text, spec_copy.string());
+  auto spec = batch::ReadShardSpec(dirs[0], first);
   if (!spec.ok()) return ReportError(spec.error());
-  auto base_text = core::ReadInputFile((fs::path(dirs[0]) / "base.yaml").string(),
-                                       sim::kMaxSceneBytes, "base scene copy");
-  if (!base_text.ok()) return ReportError(base_text.error());
-  spec->base = first.base;
-  spec->base_text = *base_text;
-  if (batch::SweepId(*spec) != first.sweep_id || spec->items() != first.items) {
-    return ReportError(
-        core::BadInput("its spec.yaml or base.yaml no longer match its sweep id", dirs[0]));
-  }
   batch::RecordIndex index;
   index.at.assign(spec->items(), {-1, {}});
   ordered_json shards = ordered_json::array();

@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/input_file.h"
 #include "core/parallel.h"
+#include "sim/scene.h"
 
 namespace qocsim::batch {
 
@@ -225,6 +226,48 @@ core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& id
                           "merge");
   }
   return holder;
+}
+
+// K/N of --shard.
+core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  auto whole = [](const std::string& t, std::size_t& v) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) {
+      return false;
+    }
+    v = std::stoul(t);
+    return true;
+  };
+  std::size_t k = 0, n = 0;
+  if (slash == std::string::npos || !whole(text.substr(0, slash), k) ||
+      !whole(text.substr(slash + 1), n)) {
+    return core::BadInput(fmt::format("'{}' is not K/N (shard K of N, 0 <= K < N)", text),
+                          "--shard");
+  }
+  if (n < 1) return core::BadInput("N must be >= 1", "--shard");
+  if (k >= n)
+    return core::BadInput(fmt::format("K must be below N (0..{}), got {}", n - 1, k), "--shard");
+  return std::make_pair(k, n);
+}
+
+// The spec a shard directory was run with (its spec.yaml and base.yaml copies), checked
+// against the shard's sweep id.
+core::Result<SweepSpec> ReadShardSpec(const std::string& dir, const ShardIdentity& id) {
+  namespace fs = std::filesystem;
+  const fs::path spec_copy = fs::path(dir) / "spec.yaml";
+  auto spec_text = core::ReadInputFile(spec_copy.string(), core::kMiB, "sweep spec");
+  if (!spec_text.ok()) return spec_text.error();
+  auto spec = ParseSweepSpec(*spec_text, spec_copy.string());
+  if (!spec.ok()) return spec.error();
+  auto base_text = core::ReadInputFile((fs::path(dir) / "base.yaml").string(), sim::kMaxSceneBytes,
+                                       "base scene copy");
+  if (!base_text.ok()) return base_text.error();
+  spec->base = id.base;
+  spec->base_text = *base_text;
+  if (SweepId(*spec) != id.sweep_id || spec->items() != id.items) {
+    return core::BadInput("its spec.yaml or base.yaml no longer match its sweep id", dir);
+  }
+  return std::move(*spec);
 }
 
 }  // namespace qocsim::batch

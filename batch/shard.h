@@ -60,4 +60,10 @@ core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id,
 core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& ids,
                                             const std::vector<std::string>& dirs);
 
+// --shard K/N: shard K of N, 0 <= K < N.
+core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& text);
+// The spec a shard directory was run with (its spec.yaml and base.yaml copies), checked against
+// its identity's sweep id.
+core::Result<SweepSpec> ReadShardSpec(const std::string& dir, const ShardIdentity& id);
+
 }  // namespace qocsim::batch
