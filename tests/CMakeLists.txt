@@ -98,6 +98,13 @@ add_test(NAME output_soak COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/soak/outpu
                                   $<TARGET_FILE:qocsim> 1000 1)
 set_tests_properties(output_soak PROPERTIES LABELS extensive TIMEOUT 1800)
 
+# The tyre model against the converged hinged model on every shipped wheeled scene, seeds 1-5:
+# fleet AUC, settling time and Q_net within 5% (about 14 min on 2 cores).
+add_test(NAME tyre_matrix COMMAND /usr/bin/python3
+         ${PROJECT_SOURCE_DIR}/tests/physics_validation/tyre_matrix.py $<TARGET_FILE:qocsim>
+         ${PROJECT_SOURCE_DIR}/assets)
+set_tests_properties(tyre_matrix PROPERTIES LABELS extensive TIMEOUT 3600)
+
 # The folders' include graph against the layering (scripts/check_layers).
 add_test(NAME layering COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering PROPERTIES LABELS quick)
