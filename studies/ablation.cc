@@ -153,7 +153,8 @@ std::string AblationCsv(const AblationResult& r) { return core::Csv(AblationColu
 std::string AblationMarkdown(const AblationResult& r) {
   std::string md = fmt::format(
       "# Physical-effects ablation: {}\n\n{} robots, {} seeds per level, the same packet "
-      "trace at every level.\n\n| level | AUC [s] | QoC | control effort [m^2/s] | settling [s] | collisions | x "
+      "trace at every level.\n\n| level | AUC [s] | QoC | control effort [m^2/s] | settling [s] | "
+      "collisions | x "
       "real time |\n|---|---|---|---|---|---|---|\n",
       r.scene, r.robots, r.seeds);
   for (const LevelResult& l : r.levels) {
@@ -167,7 +168,8 @@ std::string AblationMarkdown(const AblationResult& r) {
       "|delta_i(0)|^2) with the scene's network and with a perfect one (no delay, no loss) on the "
       "same physics and seeds; Q_net = perfect / actual per seed (1: the network costs "
       "nothing).\n\n| level | fleet AUC, perfect network [s] | fleet AUC, scene's network [s] | "
-      "Q_net | achieved control effort [m^2/s] | faults | diverged |\n|---|---|---|---|---|---|---|\n";
+      "Q_net | achieved control effort [m^2/s] | faults | diverged "
+      "|\n|---|---|---|---|---|---|---|\n";
   for (const LevelResult& l : r.levels) {
     md += fmt::format(
         "| {} | {:.5g} ± {:.2g} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} | {} | {} |\n",
