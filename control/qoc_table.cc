@@ -247,9 +247,7 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
   auto model = ConsensusModel::Make(c.consensus);
   if (!model.ok()) return model.error();
   QOCSIM_TRY(CheckParameters(c));
-  network::SlotGridConfig grid_config = c.slot_grid;
-  grid_config.period_ns = c.consensus.period_ns;  // tau is the consensus model's
-  auto grid = network::SlotGrid::Make(grid_config);
+  auto grid = network::SlotGrid::Make(c.slot_grid.WithPeriod(c.consensus.period_ns));
   if (!grid.ok()) return grid.error();
   if (!backhaul) {
     auto law = network::MakeDelayLaw(c.backhaul);

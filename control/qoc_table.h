@@ -52,13 +52,13 @@ struct QocTableConfig {
   std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
   int runs = 1000;  // Monte-Carlo runs per point, >= 2
   std::uint64_t seed = 1;
-  int threads = 0;                    // 0: one per core; results do not depend on it
-  double square_side = 20.0;          // initial layout: uniform in this square [m]
-  network::SlotGridConfig slot_grid;  // mu sets the delay step; pattern for kGrid
-  int reliability_points = 21;        // p = 0, 1/(n-1), ..., 1
-  double q_ul = 0.99;                 // uplink success probability
-  double q_dl = 0.99;                 // downlink success probability
-  network::DelayLawConfig backhaul;   // D_back
+  int threads = 0;                   // 0: one per core; results do not depend on it
+  double square_side = 20.0;         // initial layout: uniform in this square [m]
+  network::SlotPattern slot_grid;    // mu sets the delay step; pattern for kGrid (tau: consensus)
+  int reliability_points = 21;       // p = 0, 1/(n-1), ..., 1
+  double q_ul = 0.99;                // uplink success probability
+  double q_dl = 0.99;                // downlink success probability
+  network::DelayLawConfig backhaul;  // D_back
   // The measured link's one-way radio delays (curve measured; docs/model.md §4b).
   network::DelayLawConfig uplink = ZeroDelay(), downlink = ZeroDelay();
   static network::DelayLawConfig ZeroDelay() {

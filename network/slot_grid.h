@@ -32,6 +32,20 @@ struct SlotGridConfig {
   SpecialSlotSplit special;                   // symbol split of S slots
 };
 
+// A slot grid without its period: what a config that holds tau elsewhere (the QoC table's
+// consensus) keeps, so tau has one holder there.
+struct SlotPattern {
+  int mu = 1;
+  std::string pattern = "UUUDD";
+  SpecialSlotSplit special;
+  SlotGridConfig WithPeriod(core::TimeNs period_ns) const {
+    return {mu, period_ns, pattern, special};
+  }
+  static SlotPattern Of(const SlotGridConfig& grid) {
+    return {grid.mu, grid.pattern, grid.special};
+  }
+};
+
 // A period of more slots is refused: the slot plan and its solver grow with the slots (the
 // paper's period is 20 slots; 10000 is 5 s at mu 1).
 inline constexpr long kMaxSlotsPerPeriod = 10000;

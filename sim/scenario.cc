@@ -8,7 +8,7 @@ control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
   control::QocTableConfig t = c.table;
   t.consensus.robots = c.cell.robots;
   t.consensus.period_ns = c.cell.grid.period_ns;
-  t.slot_grid = c.cell.grid;
+  t.slot_grid = network::SlotPattern::Of(c.cell.grid);
   t.curves = {c.rule == scheduler::ReliabilityRule::kAlloc ? control::Curve::kGrid
                                                            : control::Curve::kStochastic};
   t.backhaul = network::BackhaulWithinPeriod(t.backhaul, c.cell.grid.period_ns);
