@@ -25,7 +25,7 @@ sim::Recording Synthetic(int n) {
   r.pattern = "UUUDDUUUDDUUUDDUUUDD";
   r.slot_ns = 500'000, r.period_ns = 10'000'000, r.sample_offset_ns = 1'000'000;
   r.length = 0.89, r.width = 0.58, r.height = 0.35, r.lookahead = 0.3;
-  r.scene = "bench", r.model = "wheeled", r.scheme = "max_qoc", r.rule = "alloc";
+  r.scene = "bench", r.model = sim::RobotModel::kWheeled, r.scheme = "max_qoc", r.rule = "alloc";
   r.wheels = {{0, 0.18, 0, 0.1, 0.06}, {0, -0.18, 0, 0.1, 0.06}};
   const int w = static_cast<int>(std::ceil(std::sqrt(n)));
   for (int i = 0; i < n; ++i)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/columns.h"
+#include "core/enum_names.h"
 #include "core/input_file.h"
 #include "network/dimensioning.h"
 #include "sim/experiment.h"
@@ -38,11 +39,11 @@ Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoo
   r.width = setup.agv.width;
   r.height = setup.agv.height;
   r.scene = scene_name;
-  r.model = ToString(model);
+  r.model = model;
   r.scheme = scheduler::ToString(run.scene.scenario.scheme);
   r.rule = scheduler::ToString(run.scene.scenario.rule);
   if (run.scene.scenario.PerPacketDelays()) {
-    r.link = run.scene.scenario.trace.empty() ? "measured" : "trace";
+    r.link = run.scene.scenario.trace.empty() ? RecordedLink::kMeasured : RecordedLink::kTrace;
     r.late_command = control::ToString(run.scene.scenario.table.consensus.late_command);
   }
   r.lookahead = setup.agv.lookahead;
@@ -55,6 +56,17 @@ Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoo
   }
   r.period_losses = result.period_losses;
   return r;
+}
+
+namespace {
+constexpr core::EnumName<RecordedLink> kLinkNames[] = {{RecordedLink::kSlots, "slots"},
+                                                       {RecordedLink::kMeasured, "measured"},
+                                                       {RecordedLink::kTrace, "trace"}};
+}  // namespace
+
+const char* ToString(RecordedLink link) { return core::NameOf(kLinkNames, link); }
+core::Result<RecordedLink> ParseRecordedLink(const std::string& text) {
+  return core::ParseName(kLinkNames, text, "link");
 }
 
 double Disagreement(const Recording& r, std::size_t f, int i) {
@@ -129,10 +141,10 @@ std::string RecordingJson(const Recording& r) {
   j["format"] = r.format;
   j.update(base);
   j["scene"] = r.scene;
-  j["model"] = r.model;
+  j["model"] = r.model_name();
   j["scheme"] = r.scheme;
   j["reliability_rule"] = r.rule;
-  j["link"] = r.link;
+  j["link"] = ToString(r.link);
   j["late_command"] = r.late_command;
   j["lookahead_m"] = r.lookahead;
   nlohmann::ordered_json wheels = nlohmann::ordered_json::array();
@@ -201,15 +213,17 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     }
     if (r.format >= 2) {
       r.scene = j.at("scene").get<std::string>();
-      r.model = j.at("model").get<std::string>();
+      const std::string model = j.at("model").get<std::string>();
+      auto parsed = ParseRobotModel(model);
+      if (!parsed.ok()) return core::BadInput("model: '" + model + "' is not a model", meta_path);
+      r.model = *parsed;
       r.scheme = j.at("scheme").get<std::string>();
       r.rule = j.at("reliability_rule").get<std::string>();
       if (j.contains("link")) {  // written since per-packet delays; slots before
-        r.link = j.at("link").get<std::string>();
+        auto link = ParseRecordedLink(j.at("link").get<std::string>());
+        if (!link.ok()) return core::BadInput("link: must be slots, measured or trace", meta_path);
+        r.link = *link;
         r.late_command = j.value("late_command", "");
-        if (r.link != "slots" && r.link != "measured" && r.link != "trace") {
-          return core::BadInput("link: must be slots, measured or trace", meta_path);
-        }
       }
       r.lookahead = j.at("lookahead_m").get<double>();
       for (const auto& w : j.at("wheels_m")) {
@@ -263,7 +277,6 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     return bad("consensus_point", "must be finite");
   }
   if (r.format >= 2) {
-    if (!ParseRobotModel(r.model).ok()) return bad("model", "'" + r.model + "' is not a model");
     if (!(r.lookahead >= 0.0 && r.lookahead < 1e3))
       return bad("lookahead_m", "must be in [0, 1000)");
     for (const agv::Wheel& w : r.wheels) {

@@ -7,6 +7,7 @@
 // Format 2 (this one) adds the body pose columns to trajectory.csv and the labels, wheels, plan
 // slots and period losses to recording.json. Format 1 recordings (no "format" key) still load:
 // their bodies are drawn at the controlled point, on the floor.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ struct Experiment;
 
 inline constexpr int kRecordingFormat = 2;
 
+// How a recorded run's commands travelled: a slot plan, per-packet delays drawn from a measured
+// link, or a replayed packet trace.
+enum class RecordedLink { kSlots, kMeasured, kTrace };
+const char* ToString(RecordedLink link);
+core::Result<RecordedLink> ParseRecordedLink(const std::string& text);
+
 struct Recording {
   int format = kRecordingFormat;
   std::vector<Frame> frames;  // format 1: bodies at the controlled points, z = 0
@@ -30,16 +37,17 @@ struct Recording {
   double length = 0, width = 0, height = 0;                       // AGV body [m]
   int robots = 0;
   // Format 2 (empty or 0 in format 1 recordings).
-  std::string scene, model, scheme, rule;  // what the frames are labelled with
-  // How commands travelled: slots (a slot plan), measured (per-packet delays), trace (replayed);
-  // "late_command" the policy for per-packet delays.
-  std::string link = "slots", late_command;
+  std::string scene, scheme, rule;  // what the frames are labelled with
+  std::optional<RobotModel> model;  // none in format 1 recordings (drawn as AGV bodies)
+  RecordedLink link = RecordedLink::kSlots;
+  std::string late_command;                          // the policy for per-packet delays
   double lookahead = 0;                              // [m]
   std::vector<agv::Wheel> wheels;                    // in the chassis frame
   std::vector<std::vector<int>> ul_slots, dl_slots;  // per robot, the plan's slots
   std::vector<PeriodLosses> period_losses;           // per period from the first sample
 
-  bool ideal() const { return model == "ideal"; }
+  bool ideal() const { return model == RobotModel::kIdeal; }
+  const char* model_name() const { return model ? ToString(*model) : ""; }
 };
 
 // `scene_name` labels the frames (the scene file's name).

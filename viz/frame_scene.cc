@@ -302,13 +302,13 @@ void FrameComposer::AddTitle(const Pen& pen, std::size_t f) const {
   const double interval = r_.frames.size() > 1 ? r_.frames[1].t - r_.frames[0].t : 0;
   std::vector<std::string> lines;
   lines.push_back(o_.label.empty() ? (r_.scene.empty() ? "recorded run" : r_.scene) : o_.label);
-  const bool slots = r_.link == "slots";
+  const bool slots = r_.link == sim::RecordedLink::kSlots;
   if (r_.format >= 2 && !slots) {
     lines.push_back(fmt::format("{} robots, model {}, {} link, late commands: {}", r_.robots,
-                                r_.model, r_.link, r_.late_command));
+                                r_.model_name(), sim::ToString(r_.link), r_.late_command));
   } else if (r_.format >= 2) {
     lines.push_back(fmt::format("{} robots, model {}, scheme {} ({} rule), slots {}", r_.robots,
-                                r_.model, r_.scheme, r_.rule, r_.pattern));
+                                r_.model_name(), r_.scheme, r_.rule, r_.pattern));
   } else {
     lines.push_back(fmt::format("{} robots, slots {}", r_.robots, r_.pattern));
   }
@@ -435,7 +435,7 @@ void FrameComposer::AddLossStrip(const Pen& pen, std::size_t f) const {
     float lx = bx0 + text_width_(heading, small);
     const std::pair<Rgb, const char*> keys[] = {
         {kUplink, ""},
-        {kLate, r_.link == "slots" ? " late (backhaul)" : " late (loop)"},
+        {kLate, r_.link == sim::RecordedLink::kSlots ? " late (backhaul)" : " late (loop)"},
         {kDownlink, " DL"}};
     for (const auto& [c, name] : keys) {
       if (*name)
@@ -473,12 +473,12 @@ void FrameComposer::AddSlotBar(const Pen& pen) const {
   const int small = pen.small;
   const Strip g = StripBox();
   const float sy0 = g.y0, sy1 = g.y1, sx1 = g.x1, slots_w = g.slots_w, by0 = g.by0, by1 = g.by1;
-  const bool slots = r_.link == "slots";
+  const bool slots = r_.link == sim::RecordedLink::kSlots;
   // The period's slots: U and D; the followed robot's planned slots drawn dark.
   const float gx0 = sx1 - slots_w - 6 * u, gx1 = sx1 - 10 * u;
   if (!slots) {  // per-packet delays: no slot plan to show
-    pen.Text(fmt::format("{} link: delays drawn per packet, no slot plan", r_.link), gx0,
-             sy0 + 15 * u, small);
+    pen.Text(fmt::format("{} link: delays drawn per packet, no slot plan", sim::ToString(r_.link)),
+             gx0, sy0 + 15 * u, small);
     pen.Text(fmt::format("period {:g} ms", core::ToSeconds(r_.period_ns) * 1e3), gx1, sy1 - 4 * u,
              small - 1, kGrey, Anchor::kRight);
   } else {
