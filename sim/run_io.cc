@@ -16,6 +16,51 @@ using nlohmann::ordered_json;
 
 }  // namespace
 
+namespace {
+
+// The per-robot extremes whose fleet value is the largest over the robots: one name, unit and
+// meaning for metrics.json's robots and its fleet, and the reduction in Summarise.
+struct Extreme {
+  std::string_view name, unit, meaning;
+  double RobotOutcome::*robot;
+  double FleetSummary::*fleet;
+};
+constexpr Extreme kExtremes[] = {
+    {"point_peak_speed_mps", "m/s", "peak speed of the controlled (look-ahead) point",
+     &RobotOutcome::peak_speed, &FleetSummary::peak_speed},
+    {"body_peak_speed_mps", "m/s", "peak planar speed of the body", &RobotOutcome::peak_body_speed,
+     &FleetSummary::peak_body_speed},
+    {"drive_peak_accel_mps2", "m/s^2",
+     "largest forward-speed change over 50 ms (the drive's acceleration)",
+     &RobotOutcome::drive_peak_accel, &FleetSummary::drive_peak_accel},
+    {"peak_step_accel_mps2", "m/s^2",
+     "largest forward-speed change over one physics step (contact impulses)",
+     &RobotOutcome::peak_accel, &FleetSummary::peak_accel},
+    {"peak_lateral_accel_mps2", "m/s^2", "largest |v omega| of the body",
+     &RobotOutcome::peak_lateral_accel, &FleetSummary::peak_lateral_accel},
+    {"peak_wheel_speed_mps", "m/s", "fastest wheel surface, |v| + |omega| track / 2",
+     &RobotOutcome::peak_wheel_speed, &FleetSummary::peak_wheel_speed},
+    {"peak_yaw_rate_radps", "rad/s", "largest yaw rate of the body", &RobotOutcome::peak_yaw_rate,
+     &FleetSummary::peak_yaw_rate},
+    {"peak_motor_torque_nm", "N m", "largest wheel torque", &RobotOutcome::peak_motor_torque,
+     &FleetSummary::peak_motor_torque},
+    {"max_lift_m", "m", "highest the body rose off the floor", &RobotOutcome::max_lift,
+     &FleetSummary::max_lift},
+    {"max_penetration_m", "m", "deepest contact penetration", &RobotOutcome::max_penetration,
+     &FleetSummary::max_penetration},
+};
+
+// The columns of kExtremes for a row type, read through `of`.
+template <class Row, class Of>
+void AppendExtremes(core::Columns<Row>& columns, Of of) {
+  for (const Extreme& e : kExtremes) {
+    columns.push_back({e.name, e.unit, core::CellKind::kNumber, e.meaning,
+                       [e, of](const Row& r) { return core::Cell(of(r, e)); }});
+  }
+}
+
+}  // namespace
+
 FleetSummary Summarise(const ClosedLoopResult& r) {
   FleetSummary f;
   for (const auto& o : r.robots) {
@@ -28,18 +73,9 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
     if (std::isfinite(o.settling_time)) f.settling += o.settling_time, ++f.settled;
   }
   for (const auto& o : r.robots) {
-    f.peak_speed = std::max(f.peak_speed, o.peak_speed);
+    for (const Extreme& e : kExtremes) f.*e.fleet = std::max(f.*e.fleet, o.*e.robot);
     f.saturation += o.saturated_s;
-    f.peak_body_speed = std::max(f.peak_body_speed, o.peak_body_speed);
-    f.peak_accel = std::max(f.peak_accel, o.peak_accel);
-    f.drive_peak_accel = std::max(f.drive_peak_accel, o.drive_peak_accel);
-    f.peak_lateral_accel = std::max(f.peak_lateral_accel, o.peak_lateral_accel);
-    f.peak_wheel_speed = std::max(f.peak_wheel_speed, o.peak_wheel_speed);
-    f.peak_motor_torque = std::max(f.peak_motor_torque, o.peak_motor_torque);
     f.drive_energy += o.drive_energy;
-    f.peak_yaw_rate = std::max(f.peak_yaw_rate, o.peak_yaw_rate);
-    f.max_lift = std::max(f.max_lift, o.max_lift);
-    f.max_penetration = std::max(f.max_penetration, o.max_penetration);
     f.airborne_s += o.airborne_s;
   }
   const double length = r.times.empty() ? 0.0 : r.times.back();  // T, or when it diverged
@@ -134,75 +170,60 @@ const core::Columns<FleetRow>& FleetMetricColumns() {
     return core::Column<FleetRow>{name, "", CellKind::kInteger, meaning,
                                   [field](const R& r) { return core::Integer(r.summary.*field); }};
   };
-  static const core::Columns<FleetRow> columns = {
-      number("auc_mean", "s", "mean robot AUC", &FleetSummary::auc),
-      {"fleet_auc", "s", CellKind::kNumber, "sum_i J_i / sum_i |delta_i(0)|^2",
-       [](const R& r) { return Cell(r.fleet_auc); }},
-      {"fleet_auc_perfect_network", "s", CellKind::kNumber,
-       "fleet AUC of the same run with a perfect network (when it was run)",
-       [](const R& r) { return Cell(r.perfect_auc); }},
-      {"q_net", "", CellKind::kNumber, "fleet_auc_perfect_network / fleet_auc (1: free network)",
-       [](const R& r) { return Cell(r.perfect_auc / r.fleet_auc); }},
-      number("qoc_mean", "", "mean robot QoC", &FleetSummary::qoc),
-      number("control_effort_mean", "m^2/s", "mean commanded control effort, integral |u|^2",
-             &FleetSummary::energy),
-      number("achieved_control_effort_mean", "m^2/s",
-             "mean achieved control effort, integral |v|^2 of the controlled point",
-             &FleetSummary::achieved_energy),
-      number("drive_energy_j", "J", "mechanical work the drives delivered, summed over robots",
-             &FleetSummary::drive_energy),
-      number("peak_motor_torque_nm", "N m", "the largest wheel torque",
-             &FleetSummary::peak_motor_torque),
-      number("point_peak_speed_mps", "m/s", "the fastest controlled (look-ahead) point",
-             &FleetSummary::peak_speed),
-      number("saturation_share", "", "share of robot-time with the command above v_max",
-             &FleetSummary::saturation),
-      number("body_peak_speed_mps", "m/s", "the fastest body", &FleetSummary::peak_body_speed),
-      number("drive_peak_accel_mps2", "m/s^2",
-             "the largest forward-speed change over 50 ms (the drive's acceleration)",
-             &FleetSummary::drive_peak_accel),
-      number("peak_step_accel_mps2", "m/s^2",
-             "the largest forward-speed change over one physics step (contact impulses)",
-             &FleetSummary::peak_accel),
-      number("peak_lateral_accel_mps2", "m/s^2", "the largest |v omega| of a body",
-             &FleetSummary::peak_lateral_accel),
-      number("peak_wheel_speed_mps", "m/s", "the fastest wheel surface, |v| + |omega| track / 2",
-             &FleetSummary::peak_wheel_speed),
-      number("peak_yaw_rate_radps", "rad/s", "the largest body yaw rate",
-             &FleetSummary::peak_yaw_rate),
-      number("max_lift_m", "m", "the highest a body rose off the floor", &FleetSummary::max_lift),
-      number("max_penetration_m", "m", "the deepest contact penetration",
-             &FleetSummary::max_penetration),
-      number("airborne_robot_s", "s", "time bodies spent off the floor, summed over robots",
-             &FleetSummary::airborne_s),
-      number("settling_time_mean_s", "s", "mean settling time of the settled robots",
-             &FleetSummary::settling),
-      count("settled_robots", "robots that settled", &FleetSummary::settled),
-      count("unstable_robots", "robots unstable", &FleetSummary::unstable),
-      {"growth_rate_per_s", "1/s", CellKind::kNumber,
-       "slope of ln max |delta| over the run's last half (> 0.1: unstable by growth)",
-       [](const R& r) { return Cell(DisagreementGrowthRate(*r.result)); }},
-      {"unstable_growth", "", CellKind::kInteger,
-       "1 if the disagreement grows (growth_rate_per_s > 0.1), else 0: a sweep's mean is the share",
-       [](const R& r) { return core::Integer(GrowsUnstably(DisagreementGrowthRate(*r.result))); }},
-      count("packets_sent", "loops started", &FleetSummary::sent),
-      count("uplink_lost", "uplink packets lost", &FleetSummary::ul_lost),
-      count("late", "commands discarded as late", &FleetSummary::late),
-      count("downlink_lost", "downlink packets lost", &FleetSummary::dl_lost),
-      count("applied_late", "commands applied in a later period", &FleetSummary::applied_late),
-      count("out_of_order", "commands discarded as out of order", &FleetSummary::out_of_order),
-      {"collisions", "", CellKind::kInteger, "collision events between bodies",
-       [](const R& r) { return core::Integer(r.result->collisions); }},
-      {"physics_steps", "", CellKind::kInteger, "physics steps taken",
-       [](const R& r) { return core::Integer(r.result->physics_steps); }},
-  };
+  static const core::Columns<FleetRow> columns = [&] {
+    core::Columns<FleetRow> c = {
+        number("auc_mean", "s", "mean robot AUC", &FleetSummary::auc),
+        {"fleet_auc", "s", CellKind::kNumber, "sum_i J_i / sum_i |delta_i(0)|^2",
+         [](const R& r) { return Cell(r.fleet_auc); }},
+        {"fleet_auc_perfect_network", "s", CellKind::kNumber,
+         "fleet AUC of the same run with a perfect network (when it was run)",
+         [](const R& r) { return Cell(r.perfect_auc); }},
+        {"q_net", "", CellKind::kNumber, "fleet_auc_perfect_network / fleet_auc (1: free network)",
+         [](const R& r) { return Cell(r.perfect_auc / r.fleet_auc); }},
+        number("qoc_mean", "", "mean robot QoC", &FleetSummary::qoc),
+        number("control_effort_mean", "m^2/s", "mean commanded control effort, integral |u|^2",
+               &FleetSummary::energy),
+        number("achieved_control_effort_mean", "m^2/s",
+               "mean achieved control effort, integral |v|^2 of the controlled point",
+               &FleetSummary::achieved_energy),
+        number("drive_energy_j", "J", "mechanical work the drives delivered, summed over robots",
+               &FleetSummary::drive_energy),
+        number("saturation_share", "", "share of robot-time with the command above v_max",
+               &FleetSummary::saturation),
+        number("airborne_robot_s", "s", "time bodies spent off the floor, summed over robots",
+               &FleetSummary::airborne_s),
+        number("settling_time_mean_s", "s", "mean settling time of the settled robots",
+               &FleetSummary::settling),
+        count("settled_robots", "robots that settled", &FleetSummary::settled),
+        count("unstable_robots", "robots unstable", &FleetSummary::unstable),
+        {"growth_rate_per_s", "1/s", CellKind::kNumber,
+         "slope of ln max |delta| over the run's last half (> 0.1: unstable by growth)",
+         [](const R& r) { return Cell(r.growth_rate); }},
+        {"unstable_growth", "", CellKind::kInteger,
+         "1 if the disagreement grows (growth_rate_per_s > 0.1), else 0: a sweep's mean is the "
+         "share",
+         [](const R& r) { return core::Integer(GrowsUnstably(r.growth_rate)); }},
+        count("packets_sent", "loops started", &FleetSummary::sent),
+        count("uplink_lost", "uplink packets lost", &FleetSummary::ul_lost),
+        count("late", "commands discarded as late", &FleetSummary::late),
+        count("downlink_lost", "downlink packets lost", &FleetSummary::dl_lost),
+        count("applied_late", "commands applied in a later period", &FleetSummary::applied_late),
+        count("out_of_order", "commands discarded as out of order", &FleetSummary::out_of_order),
+        {"collisions", "", CellKind::kInteger, "collision events between bodies",
+         [](const R& r) { return core::Integer(r.result->collisions); }},
+        {"physics_steps", "", CellKind::kInteger, "physics steps taken",
+         [](const R& r) { return core::Integer(r.result->physics_steps); }},
+    };
+    AppendExtremes(c, [](const R& r, const Extreme& e) { return r.summary.*e.fleet; });
+    return c;
+  }();
   return columns;
 }
 
 ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
                           const ClosedLoopResult* reference) {
-  const FleetRow row{&r, Summarise(r), FleetAuc(r),
-                     reference ? FleetAuc(*reference) : std::nan("")};
+  const FleetRow row{&r, Summarise(r), FleetAuc(r), reference ? FleetAuc(*reference) : std::nan(""),
+                     DisagreementGrowthRate(r)};
   ordered_json out = core::JsonObject(FleetMetricColumns(), row);
   // The declared limits beside the metrics, and what is not a number.
   const agv::AgvParams& agv = run.scene.robots.agv;
@@ -233,59 +254,45 @@ const core::Columns<RobotRow>& RobotMetricColumns() {
     return core::Column<RobotRow>{name, "", CellKind::kFlag, meaning,
                                   [field](const R& r) { return Cell(r.outcome->*field); }};
   };
-  static const core::Columns<RobotRow> columns = {
-      {"robot", "", CellKind::kInteger, "the robot",
-       [](const R& r) { return core::Integer(r.index); }},
-      number("auc", "s", "the robot's AUC", &RobotOutcome::auc),
-      number("qoc", "", "(AUC_max - AUC) / AUC_max; 0 when unstable", &RobotOutcome::qoc),
-      number("control_effort", "m^2/s", "commanded control effort, integral |u|^2",
-             &RobotOutcome::energy),
-      number("achieved_control_effort", "m^2/s", "achieved control effort, integral |v|^2",
-             &RobotOutcome::achieved_energy),
-      number("drive_energy_j", "J", "mechanical work the drive delivered",
-             &RobotOutcome::drive_energy),
-      number("peak_motor_torque_nm", "N m", "the largest wheel torque",
-             &RobotOutcome::peak_motor_torque),
-      number("point_peak_speed_mps", "m/s", "the controlled point's peak speed",
-             &RobotOutcome::peak_speed),
-      number("saturated_s", "s", "time with the commanded speed above v_max",
-             &RobotOutcome::saturated_s),
-      number("body_peak_speed_mps", "m/s", "the body's peak speed", &RobotOutcome::peak_body_speed),
-      number("drive_peak_accel_mps2", "m/s^2", "the largest forward-speed change over 50 ms",
-             &RobotOutcome::drive_peak_accel),
-      number("peak_step_accel_mps2", "m/s^2",
-             "the largest forward-speed change over one physics step (contact impulses)",
-             &RobotOutcome::peak_accel),
-      number("peak_lateral_accel_mps2", "m/s^2", "the largest |v omega|",
-             &RobotOutcome::peak_lateral_accel),
-      number("peak_wheel_speed_mps", "m/s", "the fastest wheel surface",
-             &RobotOutcome::peak_wheel_speed),
-      number("peak_yaw_rate_radps", "rad/s", "the body's largest yaw rate",
-             &RobotOutcome::peak_yaw_rate),
-      number("max_lift_m", "m", "the highest the body rose off the floor", &RobotOutcome::max_lift),
-      number("max_penetration_m", "m", "the deepest contact penetration",
-             &RobotOutcome::max_penetration),
-      number("airborne_s", "s", "time off the floor", &RobotOutcome::airborne_s),
-      number("settling_time_s", "s", "when |delta| settled (nan: never)",
-             &RobotOutcome::settling_time),
-      flag("excluded", "|delta(0)| ~ 0: not counted in the fleet's means", &RobotOutcome::excluded),
-      flag("unstable", "AUC above the threshold, or diverged", &RobotOutcome::unstable),
-      count("packets_sent", "loops started", &RobotOutcome::sent),
-      count("uplink_lost", "uplink packets lost", &RobotOutcome::uplink_lost),
-      count("late", "commands discarded as late", &RobotOutcome::late),
-      count("downlink_lost", "downlink packets lost", &RobotOutcome::downlink_lost),
-      count("applied_late", "commands applied in a later period", &RobotOutcome::applied_late),
-      count("out_of_order", "commands discarded as out of order", &RobotOutcome::out_of_order),
-      {"d_e2e_ms", "ms", CellKind::kNumber, "the planned loop delay (empty: per-packet delays)",
-       [](const R& r) {
-         return r.timed ? Cell(core::NoValue{})
-                        : Cell(core::ToMs(r.run->plan.robots[r.index].d_e2e_ns));
-       }},
-      {"p", "", CellKind::kNumber, "the planned loop reliability (empty: per-packet delays)",
-       [](const R& r) {
-         return r.timed ? Cell(core::NoValue{}) : Cell(r.run->loop.loops[r.index].p);
-       }},
-  };
+  static const core::Columns<RobotRow> columns = [&] {
+    core::Columns<RobotRow> c = {
+        {"robot", "", CellKind::kInteger, "the robot",
+         [](const R& r) { return core::Integer(r.index); }},
+        number("auc", "s", "the robot's AUC", &RobotOutcome::auc),
+        number("qoc", "", "(AUC_max - AUC) / AUC_max; 0 when unstable", &RobotOutcome::qoc),
+        number("control_effort", "m^2/s", "commanded control effort, integral |u|^2",
+               &RobotOutcome::energy),
+        number("achieved_control_effort", "m^2/s", "achieved control effort, integral |v|^2",
+               &RobotOutcome::achieved_energy),
+        number("drive_energy_j", "J", "mechanical work the drive delivered",
+               &RobotOutcome::drive_energy),
+        number("saturated_s", "s", "time with the commanded speed above v_max",
+               &RobotOutcome::saturated_s),
+        number("airborne_s", "s", "time off the floor", &RobotOutcome::airborne_s),
+        number("settling_time_s", "s", "when |delta| settled (nan: never)",
+               &RobotOutcome::settling_time),
+        flag("excluded", "|delta(0)| ~ 0: not counted in the fleet's means",
+             &RobotOutcome::excluded),
+        flag("unstable", "AUC above the threshold, or diverged", &RobotOutcome::unstable),
+        count("packets_sent", "loops started", &RobotOutcome::sent),
+        count("uplink_lost", "uplink packets lost", &RobotOutcome::uplink_lost),
+        count("late", "commands discarded as late", &RobotOutcome::late),
+        count("downlink_lost", "downlink packets lost", &RobotOutcome::downlink_lost),
+        count("applied_late", "commands applied in a later period", &RobotOutcome::applied_late),
+        count("out_of_order", "commands discarded as out of order", &RobotOutcome::out_of_order),
+        {"d_e2e_ms", "ms", CellKind::kNumber, "the planned loop delay (empty: per-packet delays)",
+         [](const R& r) {
+           return r.timed ? Cell(core::NoValue{})
+                          : Cell(core::ToMs(r.run->plan.robots[r.index].d_e2e_ns));
+         }},
+        {"p", "", CellKind::kNumber, "the planned loop reliability (empty: per-packet delays)",
+         [](const R& r) {
+           return r.timed ? Cell(core::NoValue{}) : Cell(r.run->loop.loops[r.index].p);
+         }},
+    };
+    AppendExtremes(c, [](const R& r, const Extreme& e) { return r.outcome->*e.robot; });
+    return c;
+  }();
   return columns;
 }
 

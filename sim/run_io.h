@@ -57,6 +57,7 @@ struct FleetRow {
   const ClosedLoopResult* result;
   FleetSummary summary;
   double fleet_auc, perfect_auc;  // perfect: NaN when the twin was not run
+  double growth_rate;             // DisagreementGrowthRate, found once per row
 };
 const core::Columns<FleetRow>& FleetMetricColumns();
 nlohmann::ordered_json FleetMetrics(const Experiment& experiment, const ClosedLoopResult& result,
