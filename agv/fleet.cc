@@ -130,13 +130,24 @@ class BulletFleet : public Fleet {
   }
   DriveOutput Drive(int i) const override { return output_[i]; }
   int size() const override { return static_cast<int>(bodies_.size()); }
-  long collisions() const override { return world_.TotalContacts(); }
+  std::vector<ContactEpisode> Contacts() const override {
+    std::vector<ContactEpisode> out = world_.Contacts();
+    for (ContactEpisode& e : out) e.a = RobotOf(e.a), e.b = RobotOf(e.b);
+    return out;
+  }
+  bool InContact(int i) const override { return world_.Touching(bodies_[i]); }
 
  protected:
   // The shaped (v, omega) of robot i after this step's command, at its body's heading now.
   const DriveState& Shape(std::size_t i, double yaw, double dt) {
     shaper_.Step(cmd_[i], yaw, dt, drive_[i]);
     return drive_[i];
+  }
+
+  // The robot whose chassis has this handle (the handles grow with the robot index).
+  int RobotOf(int handle) const {
+    return static_cast<int>(std::lower_bound(bodies_.begin(), bodies_.end(), handle) -
+                            bodies_.begin());
   }
 
   AgvParams p_;

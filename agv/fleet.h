@@ -11,6 +11,7 @@
 
 #include "core/geometry.h"
 #include "core/result.h"
+#include "physics/world.h"
 
 namespace qocsim::agv {
 
@@ -28,6 +29,8 @@ struct AgvParams {
   bool collisions = true;      // robot-robot contacts
   int solver_iterations = 10;  // Bullet's constraint-solver iterations per physics step
 };
+
+using physics::ContactEpisode;
 
 enum class FleetKind { kLimited, kRigid, kWheeled, kTyre };
 
@@ -69,7 +72,10 @@ class Fleet {
   virtual BodyMotion Motion(int i) const = 0;
   virtual DriveOutput Drive(int i) const = 0;
   virtual int size() const = 0;
-  virtual long collisions() const { return 0; }
+  // Robot-robot contact episodes so far, a and b robot indices (none for kinematic models).
+  virtual std::vector<ContactEpisode> Contacts() const { return {}; }
+  // Whether robot i touched another robot in the last step.
+  virtual bool InContact(int /*i*/) const { return false; }
 };
 
 // (v, omega) that move the look-ahead point of a body at `yaw` with velocity u.

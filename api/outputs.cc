@@ -32,6 +32,8 @@ const std::vector<OutputTable>& OutputTables() {
        MarkdownColumns(sim::RobotMetricColumns())},
       {"trajectory.csv", "qocsim run; a row per (frame, robot)",
        MarkdownColumns(sim::TrajectoryColumns())},
+      {"contacts.csv", "qocsim run; a row per robot-robot contact episode (physics models)",
+       MarkdownColumns(sim::ContactColumns())},
       {"trace.csv", "qocsim run --trace, read by network.trace; a row per (period, robot)",
        MarkdownColumns(sim::TraceColumns())},
       {"ablation.csv", "qocsim ablation; a row per physical-effects level; ablation.json's levels",

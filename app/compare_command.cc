@@ -144,7 +144,9 @@ core::Status RunPanels(const CompareOptions& o, core::TimeNs frame_interval_ns,
                        {"qoc", f.qoc},
                        {"loops_lost", f.ul_lost + f.late + f.dl_lost},
                        {"loops_sent", f.sent},
-                       {"collisions", result->collisions},
+                       {"contact_episodes", f.contact_episodes},
+                       {"safety_interventions", f.safety_interventions},
+                       {"deadlocks", f.deadlocks},
                        {"diverged", result->diverged},
                        {"physical_fault", result->physical_fault}});
   }
@@ -214,10 +216,13 @@ int Compare(const CompareOptions& o) {
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
   if (auto st = video->Publish(); !st.ok()) return ReportError(st.error());
   for (const auto& p : summary) {
-    std::printf("%-24s fleet AUC %.6g s, QoC %.4f, %ld/%ld loops lost, %ld collisions\n",
-                p["label"].get<std::string>().c_str(), p["fleet_auc_s"].get<double>(),
-                p["qoc"].get<double>(), p["loops_lost"].get<long>(), p["loops_sent"].get<long>(),
-                p["collisions"].get<long>());
+    std::printf(
+        "%-24s fleet AUC %.6g s, QoC %.4f, %ld/%ld loops lost, %ld contact episodes, %ld safety "
+        "interventions, %ld deadlocks\n",
+        p["label"].get<std::string>().c_str(), p["fleet_auc_s"].get<double>(),
+        p["qoc"].get<double>(), p["loops_lost"].get<long>(), p["loops_sent"].get<long>(),
+        p["contact_episodes"].get<long>(), p["safety_interventions"].get<long>(),
+        p["deadlocks"].get<long>());
   }
   std::printf("wrote %s\n", o.out.c_str());
   return 0;

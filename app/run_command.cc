@@ -64,7 +64,7 @@ render::Figure AblationNetworkFigure(const studies::AblationResult& r) {
 core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::OutputDir& out,
                              const char* flag) {
   const std::filesystem::path rel = staged.lexically_relative(out.staging());
-  for (const char* own : {"trajectory.csv", "recording.json", "metrics.json", "curves.csv",
+  for (const char* own : {"trajectory.csv", "recording.json", "metrics.json", "curves.csv", "contacts.csv",
                           "plan.json", "scene.resolved.yaml", "curves.svg", "report.html"}) {
     if (rel == own) {
       return core::BadInput(fmt::format("would replace the run's own {}: give another name", own),
@@ -140,7 +140,8 @@ core::Status WriteRunFiles(const RunOptions& o, const sim::Experiment& run,
   const sim::ClosedLoopResult* result = &runs.result;
   const bool timed = scene->scenario.PerPacketDelays();
   for (const auto& st : {outputs.Write("trajectory.csv", sim::TrajectoryCsv(recording)),
-                         outputs.Write("recording.json", sim::RecordingJson(recording))}) {
+                         outputs.Write("recording.json", sim::RecordingJson(recording)),
+                         outputs.Write("contacts.csv", sim::ContactsCsv(*result))}) {
     QOCSIM_TRY(st);
   }
   const sim::DisagreementCurve curve = sim::DisagreementCurves(*result);
@@ -188,13 +189,27 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
                 f.peak_body_speed, agv.v_max, f.drive_peak_accel, agv.a_max, f.peak_accel,
                 f.peak_lateral_accel, f.peak_wheel_speed, f.peak_yaw_rate, agv.omega_max,
                 f.drive_energy, f.max_lift, f.max_penetration);
+  std::string contacts;
+  if (scene->robots.model != sim::RobotModel::kIdeal) {
+    contacts = fmt::format(", {} contact episodes ({} pairs, closing up to {:.3g} m/s), least gap "
+                           "{:.3g} m",
+                           f.contact_episodes, f.contact_pairs, f.max_closing_speed, f.least_gap);
+    if (scene->robots.safety.mode != agv::SafetyMode::kOff) {
+      contacts += fmt::format(", safety: {} interventions, {:.4g} robot-s held, {} deadlocks",
+                              f.safety_interventions, f.safety_stopped_s, f.deadlocks);
+    }
+  }
   std::string verdict;
+  if (result->deadlocked_at_end > 0) {
+    verdict += fmt::format(", ENDED DEADLOCKED: {} robots held by the safety layer",
+                           result->deadlocked_at_end);
+  }
   if (result->diverged) verdict += ", DIVERGED: " + result->diverged_reason;
   if (!result->physical_fault.empty()) verdict += ", PHYSICAL FAULT: " + result->physical_fault;
   std::printf(
       "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, control effort %.6g commanded / "
       "%.6g achieved m^2/s, controlled point peak speed %.3g m/s, %s"
-      "%ld/%ld packets lost (UL %ld, late %ld, DL %ld)%s, %ld collisions, %.2fx real time%s; "
+      "%ld/%ld packets lost (UL %ld, late %ld, DL %ld)%s%s, %.2fx real time%s; "
       "wrote %s\n",
       o.scene.c_str(), f.auc, sim::FleetAuc(*result),
       reference ? sim::FleetAuc(*reference) / sim::FleetAuc(*result) : std::nan(""), f.qoc,
@@ -203,7 +218,7 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
       timed ? fmt::format(", {} applied late, {} out of order", f.applied_late, f.out_of_order)
                   .c_str()
             : "",
-      result->collisions, core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
+      contacts.c_str(), core::ToSeconds(scene->horizon_ns()) / std::max(result->wall_s, 1e-9),
       verdict.c_str(), o.out.c_str());
 }
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 #include <utility>
 #include <vector>
 
@@ -38,7 +37,11 @@ struct World::Impl {
   int wheel_bodies_start = 1 << 30;
   std::vector<std::unique_ptr<btDefaultMotionState>> motions;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
-  std::set<std::pair<int, int>> touching;  // robot pairs in contact after the last step
+  std::vector<ContactEpisode> contacts;
+  std::map<std::pair<int, int>, std::size_t> episode;  // pair -> its latest episode
+  std::vector<char> touching;                          // per body handle, in the last step
+  double time = 0;
+  long steps = 0;
   std::vector<double> rest_z;              // per body handle
   std::vector<double> penetration;         // per body handle, deepest in the last step [m]
   bool robot_contacts;
@@ -237,10 +240,14 @@ void World::Step(double dt) {
     w.left->setMaxMotorImpulse(static_cast<btScalar>(w.max_impulse_per_s * dt));
     w.right->setMaxMotorImpulse(static_cast<btScalar>(w.max_impulse_per_s * dt));
   }
+  // Velocities before the step: a first contact's closing speed is the one the solver removes.
+  std::vector<btVector3> before(impl_->bodies.size());
+  for (std::size_t k = 0; k < before.size(); ++k) before[k] = impl_->bodies[k]->getLinearVelocity();
   impl_->world.stepSimulation(static_cast<btScalar>(dt), 0);  // exactly one fixed step
+  impl_->time = static_cast<double>(++impl_->steps) * dt;  // fixed dt: no summed drift
 
-  std::set<std::pair<int, int>> now;
   std::fill(impl_->penetration.begin(), impl_->penetration.end(), 0.0);
+  impl_->touching.assign(impl_->bodies.size(), 0);
   const int manifolds = impl_->dispatcher.getNumManifolds();
   for (int m = 0; m < manifolds; ++m) {
     const btPersistentManifold* pm = impl_->dispatcher.getManifoldByIndexInternal(m);
@@ -259,16 +266,40 @@ void World::Step(double dt) {
     if (a == impl_->floor.get() || b == impl_->floor.get()) continue;
     if (a->getUserIndex() == b->getUserIndex()) continue;  // a robot's own parts
     bool touching = false;
-    for (int c = 0; c < pm->getNumContacts(); ++c)
-      touching |= pm->getContactPoint(c).getDistance() <= 0.0;
+    double impulse = 0.0;
+    btVector3 normal(0, 0, 0);
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      const btManifoldPoint& pt = pm->getContactPoint(c);
+      if (pt.getDistance() > 0.0) continue;
+      touching = true;
+      impulse += pt.getAppliedImpulse();
+      normal = pt.m_normalWorldOnB;
+    }
     if (!touching) continue;
-    const int i = a->getUserIndex(), j = b->getUserIndex();
-    now.insert({std::min(i, j), std::max(i, j)});
+    const int i = std::min(a->getUserIndex(), b->getUserIndex());
+    const int j = std::max(a->getUserIndex(), b->getUserIndex());
+    impl_->touching[i] = impl_->touching[j] = 1;
+    const double force = impulse / dt;
+    auto found = impl_->episode.find({i, j});
+    if (found != impl_->episode.end() &&
+        impl_->time - impl_->contacts[found->second].end < kContactEpisodeGap + dt / 2) {
+      ContactEpisode& e = impl_->contacts[found->second];
+      e.end = impl_->time;
+      e.peak_force = std::max(e.peak_force, force);
+      continue;
+    }
+    // The normal points from b to a: the bodies close when a moves against it relative to b.
+    const btVector3 rel = before[a->getUserIndex()] - before[b->getUserIndex()];
+    const double closing = std::max(0.0, -static_cast<double>(rel.dot(normal)));
+    impl_->episode[{i, j}] = impl_->contacts.size();
+    impl_->contacts.push_back({i, j, impl_->time - dt, impl_->time, closing, force});
   }
-  new_contacts_ = 0;
-  for (const auto& pair : now) new_contacts_ += impl_->touching.count(pair) == 0;
-  total_contacts_ += new_contacts_;
-  impl_->touching = std::move(now);
 }
+
+const std::vector<ContactEpisode>& World::Contacts() const { return impl_->contacts; }
+bool World::Touching(int body) const {
+  return body < static_cast<int>(impl_->touching.size()) && impl_->touching[body] != 0;
+}
+double World::time() const { return impl_->time; }
 
 }  // namespace qocsim::physics

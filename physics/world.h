@@ -3,6 +3,7 @@
 // handles, poses and velocities plain numbers. Fixed dt, one solver step per call, no sleeping,
 // a fresh world per run (docs/model.md §9; docs/performance.md has the measured costs).
 #include <memory>
+#include <vector>
 
 #include "core/geometry.h"
 
@@ -21,6 +22,17 @@ struct WheelDrive {
   double torque[2] = {0, 0};
   double power = 0;
 };
+
+// One contact between two robots: from the step they first touch to the last step they touch,
+// gaps shorter than kContactEpisodeGap merged (a body that bounces and is pushed back is one
+// crash, whatever the physics step).
+struct ContactEpisode {
+  int a = 0, b = 0;                 // body handles, a < b
+  double start = 0, end = 0;        // [s]: the start of the first touching step, the end of the last
+  double closing_speed = 0;         // relative speed along the contact normal before it [m/s]
+  double peak_force = 0;            // the largest contact impulse of one step / dt [N]
+};
+inline constexpr double kContactEpisodeGap = 0.25;  // [s]
 
 struct PlanarState {
   double x = 0, y = 0, yaw = 0;   // pose
@@ -76,15 +88,15 @@ class World {
   // The deepest contact of the body (its wheels included) in the last step, with the floor or
   // another robot [m] (0 if none penetrates).
   double Penetration(int body) const;
-  // Robot-robot contacts that started during the last step.
-  int NewContacts() const { return new_contacts_; }
-  long TotalContacts() const { return total_contacts_; }
+  // Every robot-robot contact episode so far, in order of start (the last ones may go on).
+  const std::vector<ContactEpisode>& Contacts() const;
+  // Whether the body touched another robot in the last step.
+  bool Touching(int body) const;
+  double time() const;  // simulated time: the sum of the steps [s]
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  int new_contacts_ = 0;
-  long total_contacts_ = 0;
 };
 
 }  // namespace qocsim::physics

@@ -32,6 +32,9 @@ class ClosedLoop {
         forward_history_(s_.n, std::vector<double>(WindowSteps(su))),
         track_(agv::DriveTrack(su.agv)),
         lost_(s_.n, 0),
+        commands_(s_.n),
+        sensed_(s_.n),
+        footprints_(s_.n),
         samples_(s_.n),
         channel_rng_(su.channel_seed, {}) {
     out_.robots.resize(s_.n);
@@ -39,6 +42,10 @@ class ClosedLoop {
     if (su.measured || su.replay) {
       timed_.emplace(c_, s_.n, su.keep_trace);
       fates_.resize(s_.n);
+    }
+    if (fleet_) {
+      for (RobotOutcome& o : out_.robots) o.least_gap = kGapCap;
+      if (su.safety.mode != agv::SafetyMode::kOff) safety_.emplace(su.safety, su.agv, s_.n);
     }
   }
 
@@ -84,12 +91,19 @@ class ClosedLoop {
     return pts;
   }
 
-  // The physical bodies' frame of the current frame: their poses and headings.
+  // The physical bodies' frame of the current frame: their poses, headings, what the safety
+  // layer does to them and whether they touch another robot.
   void AddBodyFrame(core::TimeNs t) {
     std::vector<core::Pose3> bodies(s_.n);
     std::vector<double> yaw(s_.n);
     for (int i = 0; i < s_.n; ++i) bodies[i] = fleet_->BodyPose(i), yaw[i] = bodies[i].yaw;
-    frames_.Add(t, WorldPoints(), std::move(yaw), lost_, std::move(bodies));
+    Frame& f = frames_.Add(t, WorldPoints(), std::move(yaw), lost_, std::move(bodies));
+    f.contact.resize(s_.n);
+    for (int i = 0; i < s_.n; ++i) f.contact[i] = fleet_->InContact(i);
+    if (safety_) {
+      f.safety.resize(s_.n);
+      for (int i = 0; i < s_.n; ++i) f.safety[i] = static_cast<char>(safety_->state(i));
+    }
   }
 
   // Robots stand still until the first sample.
@@ -247,10 +261,20 @@ class ClosedLoop {
   void StepFleet(long steps) {
     const double dt = core::ToSeconds(su_.dt_ns);
     for (long m = 0; m < steps; ++m) {
-      for (int i = 0; i < s_.n; ++i) fleet_->SetCommand(i, {s_.cx[i], s_.cy[i]});
+      for (int i = 0; i < s_.n; ++i) commands_[i] = {s_.cx[i], s_.cy[i]};
+      if (safety_) {
+        for (int i = 0; i < s_.n; ++i) {
+          const agv::BodyMotion motion = fleet_->Motion(i);
+          sensed_[i] = {fleet_->Position(i), fleet_->BodyPose(i).yaw, motion.forward,
+                        motion.yaw_rate};
+        }
+        safety_->Filter(core::ToSeconds(out_.physics_steps * su_.dt_ns), dt, sensed_, commands_);
+      }
+      for (int i = 0; i < s_.n; ++i) fleet_->SetCommand(i, commands_[i]);
       const std::vector<double> ax = s_.yx, ay = s_.yy;
       fleet_->Step(dt);
       ++out_.physics_steps;
+      MeasureGaps();
       for (int i = 0; i < s_.n; ++i) {
         const core::Point2 p = fleet_->Position(i);
         s_.yx[i] = p.x - s_.offset[i].x - s_.shift.x;
@@ -265,6 +289,24 @@ class ClosedLoop {
         CheckBody(i, dt);
       }
       RecordFramesUpTo(out_.physics_steps * su_.dt_ns);
+    }
+  }
+
+  // The least gap of each body to any other after a physics step (exact rectangles).
+  void MeasureGaps() {
+    for (int i = 0; i < s_.n; ++i) {
+      const core::Point2 p = fleet_->Position(i);
+      const double yaw = fleet_->BodyPose(i).yaw;
+      footprints_[i] = {{p.x - su_.agv.lookahead * std::cos(yaw),
+                         p.y - su_.agv.lookahead * std::sin(yaw)},
+                        yaw,
+                        su_.agv.length / 2,
+                        su_.agv.width / 2};
+    }
+    least_.assign(s_.n, kGapCap);
+    agv::LowerLeastGaps(footprints_, kGapCap, least_);
+    for (int i = 0; i < s_.n; ++i) {
+      out_.robots[i].least_gap = std::min(out_.robots[i].least_gap, least_[i]);
     }
   }
 
@@ -321,7 +363,16 @@ class ClosedLoop {
         frames_.Add(t, WorldPoints(), heading_, lost_);
       }
     }
-    if (fleet_) out_.collisions = fleet_->collisions(), out_.wheels = fleet_->Wheels();
+    if (fleet_) {
+      out_.contacts = fleet_->Contacts(), out_.wheels = fleet_->Wheels();
+      for (const agv::ContactEpisode& e : out_.contacts) {
+        ++out_.robots[e.a].contact_episodes, ++out_.robots[e.b].contact_episodes;
+      }
+    }
+    if (safety_) {
+      out_.deadlocked_at_end = safety_->deadlocked();
+      for (int i = 0; i < s_.n; ++i) out_.robots[i].safety = safety_->stats(i);
+    }
     if (timed_) {
       timed_->Finish();
       for (int i = 0; i < s_.n; ++i) {
@@ -372,6 +423,11 @@ class ClosedLoop {
   std::vector<std::vector<double>> forward_history_;  // per robot, the last window's speeds
   double track_;
   std::vector<char> lost_;  // this period's loop failed
+  std::optional<agv::SafetyLayer> safety_;  // physics models with a safety layer
+  std::vector<core::Point2> commands_;      // this step's commands after the safety layer
+  std::vector<agv::SensedBody> sensed_;     // what the safety layer senses this step
+  std::vector<core::Rectangle> footprints_;
+  std::vector<double> least_;               // this step's least gap per robot
   std::vector<std::vector<core::Point2>> samples_;
   ClosedLoopResult out_;
   std::optional<control::TimedLoops> timed_;  // per-packet delays

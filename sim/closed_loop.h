@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "agv/fleet.h"
+#include "agv/safety.h"
 #include "control/consensus.h"
 #include "control/timed_loop.h"
 #include "core/random.h"
@@ -37,6 +38,7 @@ struct ClosedLoopSetup {
   std::vector<core::Point2> offsets;       // formation offsets (empty: rendezvous)
   RobotModel model = RobotModel::kIdeal;
   agv::AgvParams agv;
+  agv::SafetyParams safety;  // the on-board safety layer (physics models)
   core::TimeNs dt_ns = core::kNsPerMs;  // physics step
   double auc_max = 1.0;                 // Q_i = (AUC_max - AUC_i) / AUC_max
   core::TimeNs frame_interval_ns = 0;   // record a frame this often (0: none)
@@ -79,6 +81,11 @@ struct RobotOutcome : control::RobotMetrics {
   double max_lift = 0;            // highest above its rest height [m]
   double max_penetration = 0;     // deepest contact with the floor or a robot [m]
   double airborne_s = 0;          // time more than kAirborneLift above its rest height [s]
+  agv::SafetyStats safety;        // what the safety layer did (zero when it is off)
+  // The least gap between its body and any other over the run [m], up to kGapCap (physics
+  // models; kGapCap: kGapCap or more).
+  double least_gap = 0;
+  long contact_episodes = 0;  // contact episodes it took part in
   long sent = 0, uplink_lost = 0, late = 0, downlink_lost = 0;
   // Per-packet delays: commands applied in a later period, and discarded as older than the one
   // applied (late above: discarded for arriving after their period or deadline).
@@ -88,6 +95,9 @@ struct RobotOutcome : control::RobotMetrics {
 // The window over which the drive's acceleration is measured: long against a contact impulse
 // (one step), short against a_max's ramps.
 inline constexpr double kDriveAccelWindow = 0.05;  // [s]
+
+// Gaps between bodies are measured up to this [m]: a pair farther apart is not measured.
+inline constexpr double kGapCap = 2.0;
 
 // A body this far above its rest height has left the floor: a physical fault of the run.
 inline constexpr double kAirborneLift = 0.05;  // [m]
@@ -101,7 +111,8 @@ struct ClosedLoopResult {
   std::vector<RobotOutcome> robots;  // unstable: the run diverged (not the table's AUC threshold)
   core::Point2 consensus_point;
   std::vector<core::Point2> offsets;  // the centred formation offsets the run used
-  long collisions = 0;
+  std::vector<agv::ContactEpisode> contacts;  // robot-robot contact episodes, by start
+  int deadlocked_at_end = 0;                   // robots the safety layer held deadlocked at T
   bool diverged = false;
   std::string diverged_reason;
   double diverged_at = 0;

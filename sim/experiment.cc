@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "control/monte_carlo.h"
+#include "core/assignment.h"
 #include "core/input_file.h"
 #include "network/link_loss.h"
 #include "scheduler/solvers.h"
@@ -65,6 +66,30 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
 
 core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s);
 
+// A file of x,y lines [m] (lines starting '#' or 'x' skipped), each named by file:line.
+core::Result<std::vector<core::Point2>> ReadPointsCsv(const std::string& path, const char* what) {
+  auto text = core::ReadInputFile(path, 64 * core::kMiB, what);
+  if (!text.ok()) return text.error();
+  std::vector<core::Point2> pts;
+  std::istringstream in(*text);
+  std::string line;
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+    const auto row = core::ParseCsvNumbers(line, 2);
+    if (!row) {
+      return core::BadInput("expected 'x,y': two finite numbers in metres",
+                            fmt::format("{}:{}", path, line_no));
+    }
+    if (!(std::abs((*row)[0]) <= control::kMaxSquareSide &&
+          std::abs((*row)[1]) <= control::kMaxSquareSide)) {
+      return core::BadInput(fmt::format("a position beyond {} m", control::kMaxSquareSide),
+                            fmt::format("{}:{}", path, line_no));
+    }
+    pts.push_back({(*row)[0], (*row)[1]});
+  }
+  return pts;
+}
+
 core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
                                                       const std::vector<double>& yaw) {
   const RobotsConfig& r = s.robots;
@@ -107,24 +132,9 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
     }
     return pts;
   }
-  auto text = core::ReadInputFile(r.csv, 64 * core::kMiB, "layout file");
-  if (!text.ok()) return text.error();
-  std::istringstream in(*text);
-  std::string line;
-  for (int line_no = 1; std::getline(in, line); ++line_no) {
-    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
-    const auto row = core::ParseCsvNumbers(line, 2);
-    if (!row) {
-      return core::BadInput("expected 'x,y': two finite numbers in metres",
-                            fmt::format("{}:{}", r.csv, line_no));
-    }
-    if (!(std::abs((*row)[0]) <= control::kMaxSquareSide &&
-          std::abs((*row)[1]) <= control::kMaxSquareSide)) {
-      return core::BadInput(fmt::format("a position beyond {} m", control::kMaxSquareSide),
-                            fmt::format("{}:{}", r.csv, line_no));
-    }
-    pts.push_back({(*row)[0], (*row)[1]});
-  }
+  auto read = ReadPointsCsv(r.csv, "layout file");
+  if (!read.ok()) return read.error();
+  pts = std::move(*read);
   if (static_cast<int>(pts.size()) != n) {
     return core::BadInput(fmt::format("has {} positions for robots.count = {}", pts.size(), n),
                           r.csv);
@@ -164,6 +174,25 @@ core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s) {
     for (int i = 0; i < n; ++i) {
       out.push_back({radius * std::cos(2 * M_PI * i / n), radius * std::sin(2 * M_PI * i / n)});
     }
+  } else if (s.formation.shape == Formation::kCsv) {
+    auto read = ReadPointsCsv(s.formation.csv, "formation file");
+    if (!read.ok()) return read.error();
+    out = std::move(*read);
+    if (static_cast<int>(out.size()) != n) {
+      return core::BadInput(fmt::format("has {} slots for robots.count = {}", out.size(), n),
+                            s.formation.csv);
+    }
+    for (std::size_t j = 1; j < out.size(); ++j) {
+      for (std::size_t i = 0; i < j; ++i) {
+        const double d = std::hypot(out[i].x - out[j].x, out[i].y - out[j].y);
+        if (HasBodies(s) && d < pitch * (1 - 1e-12)) {
+          return core::BadInput(fmt::format("slots {} and {} (data rows {} and {}) are {:.3g} m "
+                                            "apart: the bodies need {:.3g} m",
+                                            i, j, i + 1, j + 1, d, pitch),
+                                s.formation.csv);
+        }
+      }
+    }
   } else if (s.formation.shape == Formation::kGrid) {
     if (s.formation.spacing < pitch) {
       return s.Fail("formation.spacing", fmt::format("slots {} m apart: the bodies need {:.3g} m",
@@ -179,16 +208,34 @@ core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s) {
 }
 
 // Formation offsets. Robots that start at the slots (layout slots) keep their own; otherwise
-// slots are handed out by bearing around the centroid so robots do not cross the formation to
-// reach their slot: the k-th robot by initial bearing gets the k-th slot by bearing.
+// formation.assignment hands the slots out: given (robot i, slot i), optimal (least summed
+// squared distance from each robot to its slot around the centroid: straight paths to the slots
+// then never cross) or bearing (the k-th robot by initial bearing around the centroid gets the
+// k-th slot by bearing).
 core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
                                                 const std::vector<core::Point2>& initial) {
   const int n = s.robots_count();
   auto slots = FormationSlots(s);
-  if (!slots.ok() || slots->empty() || s.robots.layout == Layout::kSlots) return slots;
+  if (!slots.ok() || slots->empty() || s.robots.layout == Layout::kSlots ||
+      s.formation.assignment == Assignment::kGiven) {
+    return slots;
+  }
   const std::vector<core::Point2>& out = *slots;
   core::Point2 c;
   for (const auto& p : initial) c.x += p.x / n, c.y += p.y / n;
+  std::vector<core::Point2> assigned(n);
+  if (s.formation.assignment == Assignment::kOptimal) {
+    std::vector<std::vector<double>> cost(n, std::vector<double>(n));
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const double dx = c.x + out[j].x - initial[i].x, dy = c.y + out[j].y - initial[i].y;
+        cost[i][j] = dx * dx + dy * dy;
+      }
+    }
+    const std::vector<int> slot = core::MinCostAssignment(cost);
+    for (int i = 0; i < n; ++i) assigned[i] = out[slot[i]];
+    return assigned;
+  }
   auto by_bearing = [](const std::vector<core::Point2>& pts, core::Point2 centre) {
     std::vector<int> order(pts.size());
     std::iota(order.begin(), order.end(), 0);
@@ -199,7 +246,6 @@ core::Result<std::vector<core::Point2>> Offsets(const SceneConfig& s,
     return order;
   };
   const std::vector<int> robots = by_bearing(initial, c), slots_order = by_bearing(out, {0, 0});
-  std::vector<core::Point2> assigned(n);
   for (int k = 0; k < n; ++k) assigned[robots[k]] = out[slots_order[k]];
   return assigned;
 }
@@ -315,6 +361,7 @@ core::Status CompileLoop(Experiment& e) {
   su.offsets = e.offsets;
   const RobotsConfig& rc = s.robots;
   su.agv = rc.agv;
+  su.safety = rc.safety;
   su.dt_ns = s.physics_dt_ns;
   su.model = rc.model;
   su.auc_max = e.table.auc_max;

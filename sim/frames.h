@@ -14,6 +14,8 @@ struct Frame {
   std::vector<double> yaw;
   std::vector<char> lost;
   std::vector<core::Pose3> bodies;  // each chassis frame (agv::Pose); empty for ideal robots
+  std::vector<char> safety;         // agv::SafetyState per robot; empty: no safety layer
+  std::vector<char> contact;        // touching another robot (physics models)
 };
 
 // Hands out the frame times 0, interval, 2 interval, ... up to the horizon, in order.
@@ -33,10 +35,10 @@ class FrameRecorder {
     return due;
   }
 
-  void Add(core::TimeNs t_ns, std::vector<core::Point2> points, std::vector<double> yaw,
-           const std::vector<char>& lost, std::vector<core::Pose3> bodies = {}) {
-    frames_.push_back(
-        {core::ToSeconds(t_ns), std::move(points), std::move(yaw), lost, std::move(bodies)});
+  Frame& Add(core::TimeNs t_ns, std::vector<core::Point2> points, std::vector<double> yaw,
+             const std::vector<char>& lost, std::vector<core::Pose3> bodies = {}) {
+    return frames_.emplace_back(Frame{core::ToSeconds(t_ns), std::move(points), std::move(yaw),
+                                      lost, std::move(bodies), {}, {}});
   }
 
   std::vector<Frame> Take() { return std::move(frames_); }

@@ -102,17 +102,31 @@ const core::Columns<TrajectoryRow>& TrajectoryColumns() {
        [](const R& r) { return Cell(r.frame->bodies[r.robot].pitch); }},
       {"body_yaw_rad", "rad", CellKind::kNumber, "body yaw",
        [](const R& r) { return Cell(r.frame->bodies[r.robot].yaw); }},
+      {"safety", "", CellKind::kInteger,
+       "what the safety layer does: 0 nothing, 1 slows, 2 holds, 3 holds deadlocked",
+       [](const R& r) {
+         return core::Integer(r.frame->safety.empty() ? 0 : r.frame->safety[r.robot]);
+       }},
+      {"contact", "", CellKind::kInteger, "1 if the body touches another robot",
+       [](const R& r) {
+         return core::Integer(!r.frame->contact.empty() && r.frame->contact[r.robot] != 0);
+       }},
   };
   return columns;
 }
 
 namespace {
-// Format 1 recordings hold the first six columns.
-constexpr std::size_t kFormat1Columns = 6;
+// Format 1 recordings hold the first six columns, format 2 the first twelve (no safety and
+// contact).
+constexpr std::size_t kFormat1Columns = 6, kFormat2Columns = 12;
+
+std::size_t TrajectoryColumnCount(int format) {
+  return format < 2 ? kFormat1Columns : format < 3 ? kFormat2Columns : TrajectoryColumns().size();
+}
 
 std::string TrajectoryHeader(int format) {
   auto columns = TrajectoryColumns();
-  if (format < 2) columns.resize(kFormat1Columns);
+  columns.resize(TrajectoryColumnCount(format));
   return core::CsvHeader(columns);
 }
 }  // namespace
@@ -321,16 +335,20 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
                         : ""),
         traj_path + ":1");
   }
-  const std::size_t columns = r.format >= 2 ? TrajectoryColumns().size() : kFormat1Columns;
+  const std::size_t columns = TrajectoryColumnCount(r.format);
   int next_robot = 0;
   for (int line_no = 2; std::getline(traj, line); ++line_no) {
     const auto row = core::ParseCsvNumbers(line, columns);
+    const bool flags = !row || columns <= kFormat2Columns ||
+                       ((*row)[12] == std::floor((*row)[12]) && (*row)[12] >= 0 &&
+                        (*row)[12] <= 3 && ((*row)[13] == 0 || (*row)[13] == 1));
     const bool whole = row && (*row)[1] == std::floor((*row)[1]) && (*row)[1] >= 0 &&
-                       (*row)[1] < r.robots && ((*row)[5] == 0 || (*row)[5] == 1);
+                       (*row)[1] < r.robots && ((*row)[5] == 0 || (*row)[5] == 1) && flags;
     if (!whole) {
-      return core::BadInput(
-          fmt::format("expected {} (robot in [0, {}), lost 0 or 1)", header, r.robots),
-          fmt::format("{}:{}", traj_path, line_no));
+      return core::BadInput(fmt::format("expected {} (robot in [0, {}), lost 0 or 1, safety 0..3, "
+                                        "contact 0 or 1)",
+                                        header, r.robots),
+                            fmt::format("{}:{}", traj_path, line_no));
     }
     const double t = (*row)[0], x = (*row)[2], y = (*row)[3], yaw = (*row)[4];
     const int robot = static_cast<int>((*row)[1]), lost = static_cast<int>((*row)[5]);
@@ -348,6 +366,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       f.yaw.resize(r.robots);
       f.lost.resize(r.robots);
       f.bodies.resize(r.robots);
+      if (columns > kFormat2Columns) f.safety.resize(r.robots), f.contact.resize(r.robots);
       r.frames.push_back(std::move(f));
     }
     if (r.frames.empty())
@@ -357,9 +376,13 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     f.points[robot] = {x, y};
     f.yaw[robot] = yaw;
     f.lost[robot] = static_cast<char>(lost != 0);
-    f.bodies[robot] = columns == 12 ? core::Pose3{(*row)[6], (*row)[7],  (*row)[8],
-                                                  (*row)[9], (*row)[10], (*row)[11]}
-                                    : core::Pose3{x, y, 0, 0, 0, yaw};
+    f.bodies[robot] = columns >= kFormat2Columns ? core::Pose3{(*row)[6], (*row)[7],  (*row)[8],
+                                                               (*row)[9], (*row)[10], (*row)[11]}
+                                                 : core::Pose3{x, y, 0, 0, 0, yaw};
+    if (columns > kFormat2Columns) {
+      f.safety[robot] = static_cast<char>((*row)[12]);
+      f.contact[robot] = static_cast<char>((*row)[13]);
+    }
   }
   if (r.frames.empty()) return core::BadInput("no frames", traj_path);
   if (frames_declared && *frames_declared != static_cast<std::int64_t>(r.frames.size())) {

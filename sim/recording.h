@@ -4,9 +4,11 @@
 // and plan, the losses per period, the AGV's size and wheels, and the labels a frame shows.
 // Stored as trajectory.csv and recording.json in the run's directory.
 //
-// Format 2 (this one) adds the body pose columns to trajectory.csv and the labels, wheels, plan
-// slots and period losses to recording.json. Format 1 recordings (no "format" key) still load:
-// their bodies are drawn at the controlled point, on the floor.
+// Format 3 (this one) adds what the safety layer does to each robot and whether it touches
+// another to trajectory.csv. Format 2 added the body pose columns to trajectory.csv and the
+// labels, wheels, plan slots and period losses to recording.json. Older recordings still load:
+// format 2 without safety marks, format 1 (no "format" key) with the bodies drawn at the
+// controlled point, on the floor.
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,7 +21,7 @@ namespace qocsim::sim {
 
 struct Experiment;
 
-inline constexpr int kRecordingFormat = 2;
+inline constexpr int kRecordingFormat = 3;
 
 // How a recorded run's commands travelled: a slot plan, per-packet delays drawn from a measured
 // link, or a replayed packet trace.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "core/columns.h"
 #include "core/json.h"
@@ -78,6 +79,25 @@ FleetSummary Summarise(const ClosedLoopResult& r) {
     f.drive_energy += o.drive_energy;
     f.airborne_s += o.airborne_s;
   }
+  f.least_gap = r.robots.empty() ? 0.0 : kGapCap;
+  for (const auto& o : r.robots) {
+    f.safety_slowed_s += o.safety.slowed_s, f.safety_stopped_s += o.safety.stopped_s;
+    f.deadlocked_s += o.safety.deadlocked_s, f.deadlocks += o.safety.deadlocks;
+    f.safety_interventions += o.safety.interventions;
+    f.least_gap = std::min(f.least_gap, o.least_gap);
+  }
+  for (const auto& robot : r.delta) {
+    if (!robot.empty()) f.final_max_disagreement = std::max(f.final_max_disagreement, robot.back());
+  }
+  std::set<std::pair<int, int>> pairs;
+  for (const agv::ContactEpisode& e : r.contacts) {
+    pairs.insert({e.a, e.b});
+    f.contact_time += e.end - e.start;
+    f.max_closing_speed = std::max(f.max_closing_speed, e.closing_speed);
+    f.peak_contact_force = std::max(f.peak_contact_force, e.peak_force);
+  }
+  f.contact_pairs = static_cast<long>(pairs.size());
+  f.contact_episodes = static_cast<long>(r.contacts.size());
   const double length = r.times.empty() ? 0.0 : r.times.back();  // T, or when it diverged
   if (length > 0 && !r.robots.empty()) f.saturation /= length * r.robots.size();
   if (f.included) {
@@ -209,8 +229,37 @@ const core::Columns<FleetRow>& FleetMetricColumns() {
         count("downlink_lost", "downlink packets lost", &FleetSummary::dl_lost),
         count("applied_late", "commands applied in a later period", &FleetSummary::applied_late),
         count("out_of_order", "commands discarded as out of order", &FleetSummary::out_of_order),
-        {"collisions", "", CellKind::kInteger, "collision events between bodies",
-         [](const R& r) { return core::Integer(r.result->collisions); }},
+        count("contact_pairs", "robot pairs that touched", &FleetSummary::contact_pairs),
+        count("contact_episodes", "robot-robot contact episodes (gaps under 0.25 s merged)",
+              &FleetSummary::contact_episodes),
+        number("contact_time_s", "s", "the contact episodes' durations, summed",
+               &FleetSummary::contact_time),
+        number("max_closing_speed_mps", "m/s",
+               "the largest closing speed along the contact normal at a first contact",
+               &FleetSummary::max_closing_speed),
+        number("peak_contact_force_n", "N",
+               "the largest robot-robot contact impulse of one physics step / dt",
+               &FleetSummary::peak_contact_force),
+        number("least_gap_m", "m",
+               "the least gap between two bodies over the run (exact footprints; 2: 2 m or more)",
+               &FleetSummary::least_gap),
+        number("final_max_disagreement_m", "m",
+               "max_i |delta_i(T)|: the farthest any robot ends from its slot",
+               &FleetSummary::final_max_disagreement),
+        count("safety_interventions", "times the safety layer started to act, summed over robots",
+              &FleetSummary::safety_interventions),
+        number("safety_slowed_robot_s", "s",
+               "time robots were slowed by the safety layer, summed over robots",
+               &FleetSummary::safety_slowed_s),
+        number("safety_stopped_robot_s", "s",
+               "time robots were held (stopped) by the safety layer, summed over robots",
+               &FleetSummary::safety_stopped_s),
+        count("deadlocks", "deadlocks detected (held > deadlock_time while commanded to move)",
+              &FleetSummary::deadlocks),
+        number("deadlocked_robot_s", "s", "time robots spent deadlocked, summed over robots",
+               &FleetSummary::deadlocked_s),
+        {"deadlocked_at_end", "", CellKind::kInteger, "robots deadlocked when the run ended",
+         [](const R& r) { return core::Integer(r.result->deadlocked_at_end); }},
         {"physics_steps", "", CellKind::kInteger, "physics steps taken",
          [](const R& r) { return core::Integer(r.result->physics_steps); }},
     };
@@ -237,6 +286,30 @@ ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
   out["consensus_point"] = {r.consensus_point.x, r.consensus_point.y};
   return out;
 }
+
+const core::Columns<agv::ContactEpisode>& ContactColumns() {
+  using core::Cell, core::CellKind;
+  using E = agv::ContactEpisode;
+  static const core::Columns<E> columns = {
+      {"robot_a", "", CellKind::kInteger, "the pair's lower robot index",
+       [](const E& e) { return core::Integer(e.a); }},
+      {"robot_b", "", CellKind::kInteger, "the pair's higher robot index",
+       [](const E& e) { return core::Integer(e.b); }},
+      {"start_s", "s", CellKind::kNumber, "start of the first touching physics step",
+       [](const E& e) { return Cell(e.start); }},
+      {"end_s", "s", CellKind::kNumber,
+       "end of the last touching step (touches less than 0.25 s apart are one episode)",
+       [](const E& e) { return Cell(e.end); }},
+      {"closing_speed_mps", "m/s", CellKind::kNumber,
+       "relative speed along the contact normal before the first touch",
+       [](const E& e) { return Cell(e.closing_speed); }},
+      {"peak_force_n", "N", CellKind::kNumber, "the largest contact impulse of one step / dt",
+       [](const E& e) { return Cell(e.peak_force); }},
+  };
+  return columns;
+}
+
+std::string ContactsCsv(const ClosedLoopResult& r) { return core::Csv(ContactColumns(), r.contacts); }
 
 const core::Columns<RobotRow>& RobotMetricColumns() {
   using core::Cell, core::CellKind;
@@ -269,6 +342,20 @@ const core::Columns<RobotRow>& RobotMetricColumns() {
         number("saturated_s", "s", "time with the commanded speed above v_max",
                &RobotOutcome::saturated_s),
         number("airborne_s", "s", "time off the floor", &RobotOutcome::airborne_s),
+        count("contact_episodes", "contact episodes it took part in",
+              &RobotOutcome::contact_episodes),
+        number("least_gap_m", "m", "its least gap to any other body (2: 2 m or more)",
+               &RobotOutcome::least_gap),
+        {"safety_interventions", "", CellKind::kInteger, "times the safety layer started to act",
+         [](const R& r) { return core::Integer(r.outcome->safety.interventions); }},
+        {"safety_slowed_s", "s", CellKind::kNumber, "time slowed by the safety layer",
+         [](const R& r) { return Cell(r.outcome->safety.slowed_s); }},
+        {"safety_stopped_s", "s", CellKind::kNumber, "time held by the safety layer",
+         [](const R& r) { return Cell(r.outcome->safety.stopped_s); }},
+        {"deadlocks", "", CellKind::kInteger, "deadlocks detected",
+         [](const R& r) { return core::Integer(r.outcome->safety.deadlocks); }},
+        {"deadlocked_s", "s", CellKind::kNumber, "time deadlocked",
+         [](const R& r) { return Cell(r.outcome->safety.deadlocked_s); }},
         number("settling_time_s", "s", "when |delta| settled (nan: never)",
                &RobotOutcome::settling_time),
         flag("excluded", "|delta(0)| ~ 0: not counted in the fleet's means",

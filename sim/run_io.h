@@ -26,6 +26,15 @@ struct FleetSummary {
   long sent = 0, ul_lost = 0, late = 0, dl_lost = 0;
   long applied_late = 0, out_of_order = 0;  // per-packet delays
   int included = 0, unstable = 0, settled = 0;
+  // Contacts between robots (physics models): distinct pairs, episodes, their summed duration
+  // [s], the largest closing speed at a first contact [m/s] and contact force [N].
+  long contact_pairs = 0, contact_episodes = 0;
+  double contact_time = 0, max_closing_speed = 0, peak_contact_force = 0;
+  // The safety layer, summed over the robots: robot-seconds slowed, held and deadlocked.
+  double safety_slowed_s = 0, safety_stopped_s = 0, deadlocked_s = 0;
+  long safety_interventions = 0, deadlocks = 0;
+  double least_gap = 0;            // between any two bodies over the run [m], up to kGapCap
+  double final_max_disagreement = 0;  // max_i |delta_i(T)| [m]: the farthest from its slot
 };
 FleetSummary Summarise(const ClosedLoopResult& result);
 
@@ -62,6 +71,10 @@ struct FleetRow {
 const core::Columns<FleetRow>& FleetMetricColumns();
 nlohmann::ordered_json FleetMetrics(const Experiment& experiment, const ClosedLoopResult& result,
                                     const ClosedLoopResult* reference = nullptr);
+// contacts.csv: a row per robot-robot contact episode, in these columns.
+const core::Columns<agv::ContactEpisode>& ContactColumns();
+std::string ContactsCsv(const ClosedLoopResult& result);
+
 // metrics.json's robots, in these columns.
 struct RobotRow {
   const Experiment* run;

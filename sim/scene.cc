@@ -33,6 +33,37 @@ f::Kind<scheduler::Scheme> SchemeKind() {
           [](const scheduler::Scheme& v) { return std::to_string(static_cast<int>(v)); }};
 }
 
+// robots.safety: the on-board safety layer (agv/safety.h; docs/model.md §9b).
+template <typename A>
+void SafetyFields(A& a, agv::SafetyParams& p) {
+  a.Field("mode", p.mode,
+          f::Choice<agv::SafetyMode>({{"off", agv::SafetyMode::kOff},
+                                      {"fields", agv::SafetyMode::kFields},
+                                      {"barrier", agv::SafetyMode::kBarrier}}),
+          "off | fields (laser-scanner protective and warning fields) | barrier (a safety filter "
+          "on the controlled point); physics models only");
+  a.Field("sensor_range", p.sensor_range, f::Real(0.1, 1e3),
+          "neighbours sensed within this distance of the body centre [m]");
+  a.Field("scan_period", p.scan_period, f::Real(1e-4, 10), "sensing period [s]");
+  a.Field("reaction_time", p.reaction_time, f::Real(0.0, 10),
+          "fields: from a scan to the drive's reaction [s]");
+  a.Field("margin", p.margin, f::Real(0.0, 10),
+          "protective field beyond the stopping distance; the barrier's extra gap [m]");
+  a.Field("warning_extra", p.warning_extra, f::Real(0.0, 100),
+          "fields: warning field beyond the protective one [m]");
+  a.Field("slow_speed", p.slow_speed, f::Real(1e-3, 100),
+          "fields: speed in a warning field and at restart [m/s]");
+  a.Field("dwell", p.dwell, f::Real(0.0, 100),
+          "fields: protective field clear this long before a restart [s]");
+  a.Field("barrier_gain", p.barrier_gain, f::Real(1e-3, 1e3),
+          "barrier: gain of the barrier condition [1/s]");
+  a.Field("deadlock_time", p.deadlock_time, f::Real(0.01, 1e3),
+          "held this long while commanded to move: deadlocked [s]");
+  a.Field("detour_angle", p.detour_angle, f::Real(0.0, 3.0),
+          "deadlock resolution: clockwise turn of the command [rad]");
+  a.Field("detour_time", p.detour_time, f::Real(0.0, 1e3), "deadlock resolution: its duration [s]");
+}
+
 // The scene's field list: its sections, each made of the library's own field lists plus the
 // keys that only a scene has. Every archive (the YAML reader, the YAML writer, the key lister)
 // visits it; defaults are the config structs' own.
@@ -75,16 +106,27 @@ void SceneFields(A& a, SceneConfig& s) {
             "physical models: least gap between two bodies at t = 0 and at formation slots [m]");
     a.List("sinr_db", r.sinr_db, f::Real(-1e300, 1e300),
            "SINR [dB], one value or one per robot: per-robot MCS, PRBs and q");
+    a.Section("safety", [&] { SafetyFields(a, r.safety); });
   });
   a.Section("formation", [&] {
     FormationConfig& c = s.formation;
     a.Field("shape", c.shape,
             f::Choice<Formation>({{"none", Formation::kNone},
                                   {"circle", Formation::kCircle},
-                                  {"grid", Formation::kGrid}}),
-            "none (rendezvous) | circle | grid");
+                                  {"grid", Formation::kGrid},
+                                  {"csv", Formation::kCsv}}),
+            "none (rendezvous) | circle | grid | csv (file csv)");
     a.Field("radius", c.radius, f::Real(0.0, 1e300), "circle radius [m] (0: sized to fit)");
     a.Field("spacing", c.spacing, f::Real(1e-3, 1e300), "grid spacing [m]");
+    a.Field("csv", c.csv, f::Path(),
+            "csv shape: file of x,y slot lines around the consensus point [m], relative to the "
+            "scene");
+    a.Field("assignment", c.assignment,
+            f::Choice<Assignment>({{"bearing", Assignment::kBearing},
+                                   {"optimal", Assignment::kOptimal},
+                                   {"given", Assignment::kGiven}}),
+            "robots to slots: optimal (least summed squared distance: straight paths do not "
+            "cross) | bearing (k-th by bearing around the centroid) | given (robot i to slot i)");
   });
   ScenarioConfig& sc = s.scenario;
   a.Section("controller", [&] { control::ControllerFields(a, sc.table.consensus); });
@@ -372,6 +414,19 @@ Status CheckScene(const SceneConfig& s) {
   }
   if (rc.layout != Layout::kCsv && !rc.csv.empty()) {  // it would be silently unused
     return s.Fail("robots.csv", "is read only by layout csv: set robots.layout: csv, or drop it");
+  }
+  if (s.formation.shape == Formation::kCsv && s.formation.csv.empty()) {
+    return s.Fail("formation.csv", "shape csv needs a file");
+  }
+  if (s.formation.shape != Formation::kCsv && !s.formation.csv.empty()) {
+    return s.Fail("formation.csv", "is read only by shape csv: set formation.shape: csv, or drop it");
+  }
+  if (s.formation.assignment == Assignment::kGiven && s.formation.shape != Formation::kCsv) {
+    return s.Fail("formation.assignment", "given needs slots of your own (formation.shape: csv)");
+  }
+  if (rc.model == RobotModel::kIdeal && rc.safety.mode != agv::SafetyMode::kOff) {
+    return s.Fail("robots.safety.mode",
+                  "the ideal model has no body to keep safe: use a physics model (robots.model)");
   }
   if (rc.layout == Layout::kSlots && s.formation.shape == Formation::kNone) {
     return s.Fail("robots.layout", "layout slots needs a formation (formation.shape)");

@@ -19,7 +19,11 @@
 namespace qocsim::sim {
 
 enum class Layout { kUniform, kGrid, kCsv, kSlots };
-enum class Formation { kNone, kCircle, kGrid };
+enum class Formation { kNone, kCircle, kGrid, kCsv };
+// How robots get their formation slots: by bearing around the centroid, by the assignment of
+// least summed squared distance (straight paths to the slots then never cross), or robot i to
+// slot i (csv slots, e.g. a crossing).
+enum class Assignment { kBearing, kOptimal, kGiven };
 
 // The fleet: its size is the scenario's (scenario.cell.robots), everything else is here.
 struct RobotsConfig {
@@ -30,6 +34,7 @@ struct RobotsConfig {
   double jitter = 0.02;  // slots layout: each robot up to this far from its slot, per axis [m]
   RobotModel model = RobotModel::kIdeal;
   agv::AgvParams agv;           // limits, look-ahead, body, friction, contacts
+  agv::SafetyParams safety;     // the on-board safety layer (physics models)
   double clearance = 0.2;       // physical models: least gap between two bodies at t = 0 [m]
   std::vector<double> sinr_db;  // one value for all, or one per robot; empty: use network.mcs
 };
@@ -46,6 +51,8 @@ struct FormationConfig {
   Formation shape = Formation::kNone;
   double radius = 0.0;   // circle radius [m]; 0: sized for the robots to fit
   double spacing = 1.5;  // grid spacing [m]
+  std::string csv;       // csv slots: x,y per line around the origin [m]
+  Assignment assignment = Assignment::kOptimal;
 };
 
 // A whole experiment. Each quantity has one home: N is scenario.cell.robots, tau

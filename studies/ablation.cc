@@ -22,11 +22,13 @@ struct SeedRun {
 }  // namespace
 
 const std::vector<AblationLevel>& AblationLevels() {
-  static const std::vector<AblationLevel> levels{{"ideal", sim::RobotModel::kIdeal, false},
-                                                 {"+limits", sim::RobotModel::kLimited, false},
-                                                 {"+rigid body", sim::RobotModel::kRigid, false},
-                                                 {"+wheels", sim::RobotModel::kWheeled, false},
-                                                 {"+collisions", sim::RobotModel::kWheeled, true}};
+  static const std::vector<AblationLevel> levels{
+      {"ideal", sim::RobotModel::kIdeal, false, false},
+      {"+limits", sim::RobotModel::kLimited, false, false},
+      {"+rigid body", sim::RobotModel::kRigid, false, false},
+      {"+wheels", sim::RobotModel::kWheeled, false, false},
+      {"+collisions", sim::RobotModel::kWheeled, true, false},
+      {"+safety", sim::RobotModel::kWheeled, true, true}};
   return levels;
 }
 
@@ -52,6 +54,12 @@ core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int 
       [&](std::size_t l, std::size_t k) {
         sim::Experiment level = layouts[k / 2];
         level.loop.agv.collisions = levels[l].collisions;
+        agv::SafetyParams& safety = level.loop.safety;
+        if (!levels[l].safety) {
+          safety.mode = agv::SafetyMode::kOff;
+        } else if (safety.mode == agv::SafetyMode::kOff) {
+          safety.mode = agv::SafetyMode::kBarrier;
+        }
         return SeedRun{sim::RunExperiment(level, levels[l].model, seed + k / 2, 0, k % 2 == 1)};
       },
       progress);
@@ -76,7 +84,8 @@ core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int 
       fleet.push_back(sim::FleetAuc(*r));
       perfect.push_back(sim::FleetAuc(*p));
       q_net.push_back(perfect.back() / fleet.back());
-      lr.collisions_mean += r->collisions;
+      lr.contact_episodes_mean += static_cast<double>(r->contacts.size());
+      lr.deadlocks_mean += static_cast<double>(f.deadlocks);
       lr.real_time_factor += horizon / std::max(r->wall_s, 1e-9);
       lr.physical_faults += !r->physical_fault.empty() + !p->physical_fault.empty();
       lr.diverged += r->diverged + p->diverged;
@@ -89,7 +98,8 @@ core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int 
     lr.fleet_auc = control::EstimateMean(fleet);
     lr.fleet_auc_perfect = control::EstimateMean(perfect);
     lr.q_net = control::EstimateMean(q_net);
-    lr.collisions_mean /= seeds;
+    lr.contact_episodes_mean /= seeds;
+    lr.deadlocks_mean /= seeds;
     lr.real_time_factor /= seeds;
     lr.first_seed = *runs[l * 2 * seeds].result;
     out.levels.push_back(std::move(lr));
@@ -118,8 +128,12 @@ const core::Columns<LevelResult>& AblationColumns() {
        [](const LevelResult& l) { return Cell(l.energy.ci95); }},
       {"settling_s", "s", CellKind::kNumber, "settling time, mean over seeds",
        [](const LevelResult& l) { return Cell(l.settling.mean); }},
-      {"collisions_mean", "", CellKind::kNumber, "collision events per run, mean over seeds",
-       [](const LevelResult& l) { return Cell(l.collisions_mean); }},
+      {"contact_episodes_mean", "", CellKind::kNumber,
+       "robot-robot contact episodes per run, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.contact_episodes_mean); }},
+      {"deadlocks_mean", "", CellKind::kNumber,
+       "deadlocks the safety layer detected per run, mean over seeds",
+       [](const LevelResult& l) { return Cell(l.deadlocks_mean); }},
       {"real_time_factor", "", CellKind::kNumber, "simulated time / wall time, mean over seeds",
        [](const LevelResult& l) { return Cell(l.real_time_factor); }},
       {"achieved_control_effort_mean", "m^2/s", CellKind::kNumber,
@@ -154,14 +168,14 @@ std::string AblationMarkdown(const AblationResult& r) {
   std::string md = fmt::format(
       "# Physical-effects ablation: {}\n\n{} robots, {} seeds per level, the same packet "
       "trace at every level.\n\n| level | AUC [s] | QoC | control effort [m^2/s] | settling [s] | "
-      "collisions | x "
-      "real time |\n|---|---|---|---|---|---|---|\n",
+      "contact episodes | deadlocks | x real time |\n|---|---|---|---|---|---|---|---|\n",
       r.scene, r.robots, r.seeds);
   for (const LevelResult& l : r.levels) {
     md += fmt::format(
-        "| {} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} ± {:.2g} | {:.3f} | {:.1f} | {:.1f} |\n",
+        "| {} | {:.5g} ± {:.2g} | {:.4f} ± {:.2g} | {:.5g} ± {:.2g} | {:.3f} | {:.1f} | {:.1f} | "
+        "{:.1f} |\n",
         l.level.name, l.auc.mean, l.auc.ci95, l.qoc.mean, l.qoc.ci95, l.energy.mean, l.energy.ci95,
-        l.settling.mean, l.collisions_mean, l.real_time_factor);
+        l.settling.mean, l.contact_episodes_mean, l.deadlocks_mean, l.real_time_factor);
   }
   md +=
       "\n## What the network costs at each level\n\nThe fleet AUC (sum_i J_i / sum_i "

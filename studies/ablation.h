@@ -1,7 +1,7 @@
 #pragma once
 // The physical-effects ablation (docs/model.md §9): the same scene, plan and packet trace (same
 // seeds, same draws) run at each effect level, from the ideal integrator to wheeled AGVs with
-// robot-robot collisions, with each metric's mean and 95% CI over the seeds. Every run is
+// robot-robot collisions and then their on-board safety layer, with each metric's mean and 95% CI over the seeds. Every run is
 // repeated with a perfect network (no delay, no loss) on the same physics and seed, so each
 // level also says what the network costs there (Q_net).
 #include <string>
@@ -19,10 +19,12 @@ struct AblationLevel {
   const char* name;
   sim::RobotModel model;
   bool collisions;
+  bool safety;  // the scene's safety layer (barrier if the scene has none); off below
 };
 
 // ideal -> + speed/acceleration limits -> + rigid-body dynamics -> + wheels with friction and
-// slip -> + robot-robot collisions.
+// slip -> + robot-robot collisions -> + the on-board safety layer. Each level adds one effect;
+// safety comes last because it acts on contacts the level before shows.
 const std::vector<AblationLevel>& AblationLevels();
 
 struct LevelResult {
@@ -34,7 +36,8 @@ struct LevelResult {
   control::Estimate fleet_auc, fleet_auc_perfect, q_net;
   int physical_faults = 0;  // runs (of either network) in which a body left the floor
   int diverged = 0;         // runs that diverged
-  double collisions_mean = 0.0;
+  double contact_episodes_mean = 0.0;  // per run, mean over seeds
+  double deadlocks_mean = 0.0;
   double real_time_factor = 0.0;     // mean over seeds
   sim::ClosedLoopResult first_seed;  // for the curves figure
 };

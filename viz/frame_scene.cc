@@ -18,6 +18,8 @@ using render::Rgb;
 // Every colour a frame uses, named once: the legend explains each.
 constexpr Rgb kMet{0.15f, 0.65f, 0.3f}, kFar{0.85f, 0.2f, 0.2f};  // disagreement ramp ends
 constexpr Rgb kLostFlash{1.0f, 0.85f, 0.1f};
+// The safety layer holding a robot, holding it deadlocked, and a body touching another.
+constexpr Rgb kHeld{0.1f, 0.7f, 0.85f}, kDeadlocked{0.8f, 0.15f, 0.7f}, kContact{0.08f, 0.08f, 0.1f};
 constexpr Rgb kWheel{0.16f, 0.16f, 0.18f};
 constexpr Rgb kMarker{0.05f, 0.05f, 0.05f};
 constexpr Rgb kTrail{0.3f, 0.4f, 0.6f};
@@ -209,7 +211,13 @@ void FrameComposer::AddWorld(render::RenderScene& s, std::size_t f) const {
   }
   for (int i = 0; i < r_.robots; ++i) {
     const float k = static_cast<float>(std::clamp(Disagreement(r_, f, i) / d0_[i], 0.0, 1.0));
-    const Rgb colour = fr.lost[i] ? kLostFlash : Ramp(k);
+    const char safety = fr.safety.empty() ? 0 : fr.safety[i];
+    const bool touching = !fr.contact.empty() && fr.contact[i] != 0;
+    const Rgb colour = touching                                 ? kContact
+                       : safety == char(agv::SafetyState::kDeadlocked) ? kDeadlocked
+                       : safety == char(agv::SafetyState::kStopped)    ? kHeld
+                       : fr.lost[i]                                   ? kLostFlash
+                                                                      : Ramp(k);
     if (r_.ideal()) {  // a point robot: a disc of its own size
       render::MeshInstance disc;
       disc.pose = {fr.points[i].x, fr.points[i].y, 0, 0, 0, 0};
@@ -343,6 +351,13 @@ void FrameComposer::AddLegend(const Pen& pen) const {
                              {kLostFlash, "its loop failed this period"},
                              {r_.offsets.empty() ? kMeeting : kSlotRing,
                               r_.offsets.empty() ? "meeting point" : "formation slots"}};
+  if (!r_.frames.empty() && !r_.frames.front().safety.empty()) {
+    items.push_back({kHeld, "held by its safety layer"});
+    items.push_back({kDeadlocked, "held, deadlocked"});
+  }
+  if (!r_.ideal() && !r_.frames.empty() && !r_.frames.front().contact.empty()) {
+    items.push_back({kContact, "touching another robot"});
+  }
   if (r_.robots <= 200) items.push_back({kTrail, "path of the last 1 s"});
   if (!r_.ideal() && !r_.wheels.empty()) items.push_back({kWheel, "wheels"});
   if (o_.follow >= 0) items.push_back({kInk, fmt::format("robot {} (followed)", o_.follow)});

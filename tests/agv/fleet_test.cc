@@ -80,10 +80,13 @@ TEST(RigidFleet, CountsCollisionsOnlyWhenContactsAreOn) {
       fleet->Step(0.001);
     }
     if (contacts) {
-      EXPECT_GE(fleet->collisions(), 1);
+      // One crash: they touch and push against each other to the end, one episode.
+      ASSERT_EQ(fleet->Contacts().size(), 1u);
+      EXPECT_NEAR(fleet->Contacts()[0].end, 4.0, 1e-9);
+      EXPECT_GT(fleet->Contacts()[0].closing_speed, 0.5);
       EXPECT_LT(fleet->BodyPose(0).x, fleet->BodyPose(1).x);  // they did not pass through
     } else {
-      EXPECT_EQ(fleet->collisions(), 0);
+      EXPECT_TRUE(fleet->Contacts().empty());
       EXPECT_GT(fleet->BodyPose(0).x, fleet->BodyPose(1).x);  // ghosts pass each other
     }
   }
@@ -159,7 +162,7 @@ TEST(TyreFleet, MatchesTheHingedWheelsOnTheSameManoeuvres) {
       fleet->SetCommand(1, {-1.0, 0.0});
       fleet->Step(0.001);
     }
-    EXPECT_GE(fleet->collisions(), 1);
+    EXPECT_EQ(fleet->Contacts().size(), 1u);
     gap[m] = fleet->BodyPose(1).x - fleet->BodyPose(0).x;
     EXPECT_GT(gap[m], AgvParams{}.length - 0.02);
   }

@@ -288,7 +288,7 @@ TEST(Cli, RunWritesEveryOutputAndRepeatsItself) {
   const std::string metrics = ReadFile(a / "metrics.json");
   for (const char* key :
        {"\"auc_mean\"", "\"qoc_mean\"", "\"control_effort_mean\"", "\"settling_time_mean_s\"",
-        "\"packets_sent\"", "\"late\"", "\"collisions\"", "\"real_time_factor\""}) {
+        "\"packets_sent\"", "\"late\"", "\"contact_episodes\"", "\"real_time_factor\""}) {
     EXPECT_NE(metrics.find(key), std::string::npos) << key;
   }
   // The resolved scene runs again to the same result.
