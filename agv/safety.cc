@@ -93,7 +93,8 @@ void SafetyLayer::Scan(double t, const std::vector<SensedBody>& bodies) {
     for (int j = i + 1; j < n; ++j) {
       const Point2 d{bodies[i].point.x - bodies[j].point.x, bodies[i].point.y - bodies[j].point.y};
       // Controlled points within range + 2 lookahead: the centres may be within range.
-      if (Norm(d) <= p_.sensor_range + 2 * agv_.lookahead) near[i].push_back(j), near[j].push_back(i);
+      if (Norm(d) <= p_.sensor_range + 2 * agv_.lookahead)
+        near[i].push_back(j), near[j].push_back(i);
     }
   }
   if (p_.mode == SafetyMode::kFields) {
@@ -160,8 +161,8 @@ void SafetyLayer::ScanFields(int i, double t, const std::vector<SensedBody>& bod
     if (r.stop_at < 0 && FieldOccupied(b, dir, StoppingDistance(speed), turning, bodies, near)) {
       r.stop_at = t + p_.reaction_time;
     }
-    r.slowed = FieldOccupied(b, dir, StoppingDistance(speed) + p_.warning_extra, false, bodies,
-                             near);
+    r.slowed =
+        FieldOccupied(b, dir, StoppingDistance(speed) + p_.warning_extra, false, bodies, near);
     return;
   }
   // Stopped: turning in place is allowed while the swept disc is clear; the restart waits for
@@ -187,7 +188,8 @@ Point2 SafetyLayer::ApplyFields(int i, double, const SensedBody& body, Point2 u)
     return {k * across.x, k * across.y};
   }
   const double speed = Norm(u);
-  if (r.slowed && speed > p_.slow_speed) return {u.x * p_.slow_speed / speed, u.y * p_.slow_speed / speed};
+  if (r.slowed && speed > p_.slow_speed)
+    return {u.x * p_.slow_speed / speed, u.y * p_.slow_speed / speed};
   return u;
 }
 
@@ -231,13 +233,15 @@ void LowerLeastGaps(const std::vector<core::Rectangle>& rects, double cap,
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return rects[a].centre.x < rects[b].centre.x; });
   double radius = 0;
-  for (const core::Rectangle& r : rects) radius = std::max(radius, std::hypot(r.half_length, r.half_width));
+  for (const core::Rectangle& r : rects)
+    radius = std::max(radius, std::hypot(r.half_length, r.half_width));
   for (std::size_t a = 0; a < n; ++a) {
     const core::Rectangle& ra = rects[order[a]];
     for (std::size_t b = a + 1; b < n; ++b) {
       const core::Rectangle& rb = rects[order[b]];
       if (rb.centre.x - ra.centre.x > cap + 2 * radius) break;
-      if (std::hypot(rb.centre.x - ra.centre.x, rb.centre.y - ra.centre.y) > cap + 2 * radius) continue;
+      if (std::hypot(rb.centre.x - ra.centre.x, rb.centre.y - ra.centre.y) > cap + 2 * radius)
+        continue;
       const double g = core::Gap(ra, rb);
       least[order[a]] = std::min(least[order[a]], g);
       least[order[b]] = std::min(least[order[b]], g);

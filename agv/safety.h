@@ -6,20 +6,21 @@
 //   fields:  a safety laser scanner's protective and warning fields ahead of the body in its
 //            direction of travel, against the neighbours' bodies and, for a moving neighbour,
 //            its own protective field (the space it may take before it stops: two robots
-//            crossing or meeting head-on both stop before their paths meet). The protective field is the stopping distance at the current
-//            speed plus a margin, S(v) = v (T_scan + T_react) + v^2 / (2 a_max) + margin; a
-//            neighbour in it stops the robot T_react after the scan (translation only: turning
-//            in place stays allowed while the disc the body sweeps is clear), and it restarts
-//            once the field at the restart speed has been clear for a dwell time. A neighbour
-//            in the warning field (the protective one plus warning_extra) slows it to
-//            slow_speed.
+//            crossing or meeting head-on both stop before their paths meet). The protective field
+//            is the stopping distance at the current speed plus a margin, S(v) = v (T_scan +
+//            T_react) + v^2 / (2 a_max) + margin; a neighbour in it stops the robot T_react after
+//            the scan (translation only: turning in place stays allowed while the disc the body
+//            sweeps is clear), and it restarts once the field at the restart speed has been clear
+//            for a dwell time. A neighbour in the warning field (the protective one plus
+//            warning_extra) slows it to slow_speed.
 //   barrier: a safety filter on the controlled point (the look-ahead point, x' = u): the
 //            command closest to the consensus one subject to, for every neighbour j in range,
 //            -2 (P_i - P_j) . u <= gain h_ij / 2 with h_ij = |P_i - P_j|^2 - D^2, each robot
 //            taking half of the pair's constraint (as the Robotarium's barrier certificates on
 //            the same look-ahead map); h is taken as max(h, 0) (a pair spawned inside D may not
-//            close in), so u = 0 is always feasible. D = body diagonal + 2 lookahead + margin, so bodies do not
-//            touch at any headings while h >= 0. The 2-D quadratic program is solved exactly.
+//            close in), so u = 0 is always feasible. D = body diagonal + 2 lookahead + margin, so
+//            bodies do not touch at any headings while h >= 0. The 2-D quadratic program is solved
+//            exactly.
 // Deadlocks: a robot held (stopped, or its command cut below a quarter) for deadlock_time while
 // the consensus still moves it is deadlocked, and resolved by a rule:
 //   barrier: a right-hand detour, its consensus command turned clockwise by detour_angle for
@@ -41,17 +42,17 @@ enum class SafetyMode { kOff, kFields, kBarrier };
 // cycle 40 ms, response time about 0.1 s with the drive's reaction; docs/model.md §9b).
 struct SafetyParams {
   SafetyMode mode = SafetyMode::kOff;
-  double sensor_range = 5.0;    // neighbours sensed within this distance of the body centre [m]
-  double scan_period = 0.04;    // [s]
-  double reaction_time = 0.1;   // from a scan to the drive's reaction [s]
-  double margin = 0.1;          // protective field beyond the stopping distance; barrier gap [m]
-  double warning_extra = 1.0;   // warning field beyond the protective one [m]
-  double slow_speed = 0.3;      // speed within a warning field and at restart [m/s]
-  double dwell = 0.5;           // protective field clear this long before a restart [s]
-  double barrier_gain = 1.0;    // [1/s]
-  double deadlock_time = 3.0;   // held this long while commanded to move: deadlocked [s]
-  double detour_angle = 1.0;    // clockwise turn of the command in a detour [rad]
-  double detour_time = 2.0;     // [s]
+  double sensor_range = 5.0;   // neighbours sensed within this distance of the body centre [m]
+  double scan_period = 0.04;   // [s]
+  double reaction_time = 0.1;  // from a scan to the drive's reaction [s]
+  double margin = 0.1;         // protective field beyond the stopping distance; barrier gap [m]
+  double warning_extra = 1.0;  // warning field beyond the protective one [m]
+  double slow_speed = 0.3;     // speed within a warning field and at restart [m/s]
+  double dwell = 0.5;          // protective field clear this long before a restart [s]
+  double barrier_gain = 1.0;   // [1/s]
+  double deadlock_time = 3.0;  // held this long while commanded to move: deadlocked [s]
+  double detour_angle = 1.0;   // clockwise turn of the command in a detour [rad]
+  double detour_time = 2.0;    // [s]
 };
 
 // What the layer does to a robot now, for frames and counts (ordered by severity).
@@ -67,7 +68,7 @@ struct SafetyStats {
 
 // A robot's body as the layer senses it.
 struct SensedBody {
-  core::Point2 point;   // the controlled (look-ahead) point
+  core::Point2 point;  // the controlled (look-ahead) point
   double yaw = 0.0;
   double forward = 0.0;  // forward speed [m/s]
   double yaw_rate = 0.0;
@@ -95,16 +96,16 @@ class SafetyLayer {
  private:
   struct Robot {
     SafetyState state = SafetyState::kFree;
-    bool stopped = false;     // fields: the protective stop holds
-    double stop_at = -1;      // fields: when the pending stop takes effect [s] (< 0: none)
-    double clear_since = -1;  // fields: the restart field clear since [s]
-    bool slowed = false;      // fields: a neighbour in the warning field
-    bool may_turn = true;     // fields, stopped: the disc the body sweeps is clear
-    double dir = 1;           // fields: the direction of travel asked for (+1 forward)
+    bool stopped = false;      // fields: the protective stop holds
+    double stop_at = -1;       // fields: when the pending stop takes effect [s] (< 0: none)
+    double clear_since = -1;   // fields: the restart field clear since [s]
+    bool slowed = false;       // fields: a neighbour in the warning field
+    bool may_turn = true;      // fields, stopped: the disc the body sweeps is clear
+    double dir = 1;            // fields: the direction of travel asked for (+1 forward)
     bool turn_wanted = false;  // fields: the command turns the body
-    double held_since = -1;   // held continuously since [s]
+    double held_since = -1;    // held continuously since [s]
     double detour_until = -1;
-    bool counted = false;     // this hold's deadlock was counted
+    bool counted = false;         // this hold's deadlock was counted
     std::vector<core::Point2> a;  // barrier: the constraints a . u <= b from the last scan
     std::vector<double> b;
     SafetyStats stats;

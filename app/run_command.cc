@@ -64,8 +64,9 @@ render::Figure AblationNetworkFigure(const studies::AblationResult& r) {
 core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::OutputDir& out,
                              const char* flag) {
   const std::filesystem::path rel = staged.lexically_relative(out.staging());
-  for (const char* own : {"trajectory.csv", "recording.json", "metrics.json", "curves.csv", "contacts.csv",
-                          "plan.json", "scene.resolved.yaml", "curves.svg", "report.html"}) {
+  for (const char* own :
+       {"trajectory.csv", "recording.json", "metrics.json", "curves.csv", "contacts.csv",
+        "plan.json", "scene.resolved.yaml", "curves.svg", "report.html"}) {
     if (rel == own) {
       return core::BadInput(fmt::format("would replace the run's own {}: give another name", own),
                             flag);
@@ -191,9 +192,10 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
                 f.drive_energy, f.max_lift, f.max_penetration);
   std::string contacts;
   if (scene->robots.model != sim::RobotModel::kIdeal) {
-    contacts = fmt::format(", {} contact episodes ({} pairs, closing up to {:.3g} m/s), least gap "
-                           "{:.3g} m",
-                           f.contact_episodes, f.contact_pairs, f.max_closing_speed, f.least_gap);
+    contacts = fmt::format(
+        ", {} contact episodes ({} pairs, closing up to {:.3g} m/s), least gap "
+        "{:.3g} m",
+        f.contact_episodes, f.contact_pairs, f.max_closing_speed, f.least_gap);
     if (scene->robots.safety.mode != agv::SafetyMode::kOff) {
       contacts += fmt::format(", safety: {} interventions, {:.4g} robot-s held, {} deadlocks",
                               f.safety_interventions, f.safety_stopped_s, f.deadlocks);

@@ -122,8 +122,8 @@ class SpecParser {
       }
       QOCSIM_TRY(ParseSeeds(seeds, s.seeds));
     }
-    s.metrics = {"fleet_auc",     "qoc_mean",  "settling_time_mean_s", "uplink_lost", "late",
-                 "downlink_lost", "contact_episodes"};
+    s.metrics = {"fleet_auc", "qoc_mean",      "settling_time_mean_s", "uplink_lost",
+                 "late",      "downlink_lost", "contact_episodes"};
     if (const YAML::Node m = root["metrics"]) {
       if (!m.IsSequence() || m.size() == 0) {
         return BadInput("metrics: must be a non-empty list of fleet metric names", At(path_, m));

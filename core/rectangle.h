@@ -7,8 +7,8 @@ namespace qocsim::core {
 
 struct Rectangle {
   Point2 centre;
-  double yaw = 0.0;                              // of the length axis [rad]
-  double half_length = 0.0, half_width = 0.0;    // [m]
+  double yaw = 0.0;                            // of the length axis [rad]
+  double half_length = 0.0, half_width = 0.0;  // [m]
 };
 
 // Whether a and b share any point (separating axes).

@@ -42,8 +42,8 @@ struct World::Impl {
   std::vector<char> touching;                          // per body handle, in the last step
   double time = 0;
   long steps = 0;
-  std::vector<double> rest_z;              // per body handle
-  std::vector<double> penetration;         // per body handle, deepest in the last step [m]
+  std::vector<double> rest_z;       // per body handle
+  std::vector<double> penetration;  // per body handle, deepest in the last step [m]
   bool robot_contacts;
 };
 
@@ -244,7 +244,7 @@ void World::Step(double dt) {
   std::vector<btVector3> before(impl_->bodies.size());
   for (std::size_t k = 0; k < before.size(); ++k) before[k] = impl_->bodies[k]->getLinearVelocity();
   impl_->world.stepSimulation(static_cast<btScalar>(dt), 0);  // exactly one fixed step
-  impl_->time = static_cast<double>(++impl_->steps) * dt;  // fixed dt: no summed drift
+  impl_->time = static_cast<double>(++impl_->steps) * dt;     // fixed dt: no summed drift
 
   std::fill(impl_->penetration.begin(), impl_->penetration.end(), 0.0);
   impl_->touching.assign(impl_->bodies.size(), 0);

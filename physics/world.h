@@ -27,10 +27,10 @@ struct WheelDrive {
 // gaps shorter than kContactEpisodeGap merged (a body that bounces and is pushed back is one
 // crash, whatever the physics step).
 struct ContactEpisode {
-  int a = 0, b = 0;                 // body handles, a < b
-  double start = 0, end = 0;        // [s]: the start of the first touching step, the end of the last
-  double closing_speed = 0;         // relative speed along the contact normal before it [m/s]
-  double peak_force = 0;            // the largest contact impulse of one step / dt [N]
+  int a = 0, b = 0;           // body handles, a < b
+  double start = 0, end = 0;  // [s]: the start of the first touching step, the end of the last
+  double closing_speed = 0;   // relative speed along the contact normal before it [m/s]
+  double peak_force = 0;      // the largest contact impulse of one step / dt [N]
 };
 inline constexpr double kContactEpisodeGap = 0.25;  // [s]
 

@@ -297,11 +297,11 @@ class ClosedLoop {
     for (int i = 0; i < s_.n; ++i) {
       const core::Point2 p = fleet_->Position(i);
       const double yaw = fleet_->BodyPose(i).yaw;
-      footprints_[i] = {{p.x - su_.agv.lookahead * std::cos(yaw),
-                         p.y - su_.agv.lookahead * std::sin(yaw)},
-                        yaw,
-                        su_.agv.length / 2,
-                        su_.agv.width / 2};
+      footprints_[i] = {
+          {p.x - su_.agv.lookahead * std::cos(yaw), p.y - su_.agv.lookahead * std::sin(yaw)},
+          yaw,
+          su_.agv.length / 2,
+          su_.agv.width / 2};
     }
     least_.assign(s_.n, kGapCap);
     agv::LowerLeastGaps(footprints_, kGapCap, least_);
@@ -422,12 +422,12 @@ class ClosedLoop {
   }
   std::vector<std::vector<double>> forward_history_;  // per robot, the last window's speeds
   double track_;
-  std::vector<char> lost_;  // this period's loop failed
+  std::vector<char> lost_;                  // this period's loop failed
   std::optional<agv::SafetyLayer> safety_;  // physics models with a safety layer
   std::vector<core::Point2> commands_;      // this step's commands after the safety layer
   std::vector<agv::SensedBody> sensed_;     // what the safety layer senses this step
   std::vector<core::Rectangle> footprints_;
-  std::vector<double> least_;               // this step's least gap per robot
+  std::vector<double> least_;  // this step's least gap per robot
   std::vector<std::vector<core::Point2>> samples_;
   ClosedLoopResult out_;
   std::optional<control::TimedLoops> timed_;  // per-packet delays

@@ -38,7 +38,7 @@ struct ClosedLoopSetup {
   std::vector<core::Point2> offsets;       // formation offsets (empty: rendezvous)
   RobotModel model = RobotModel::kIdeal;
   agv::AgvParams agv;
-  agv::SafetyParams safety;  // the on-board safety layer (physics models)
+  agv::SafetyParams safety;             // the on-board safety layer (physics models)
   core::TimeNs dt_ns = core::kNsPerMs;  // physics step
   double auc_max = 1.0;                 // Q_i = (AUC_max - AUC_i) / AUC_max
   core::TimeNs frame_interval_ns = 0;   // record a frame this often (0: none)
@@ -110,9 +110,9 @@ struct PeriodLosses {
 struct ClosedLoopResult {
   std::vector<RobotOutcome> robots;  // unstable: the run diverged (not the table's AUC threshold)
   core::Point2 consensus_point;
-  std::vector<core::Point2> offsets;  // the centred formation offsets the run used
+  std::vector<core::Point2> offsets;          // the centred formation offsets the run used
   std::vector<agv::ContactEpisode> contacts;  // robot-robot contact episodes, by start
-  int deadlocked_at_end = 0;                   // robots the safety layer held deadlocked at T
+  int deadlocked_at_end = 0;                  // robots the safety layer held deadlocked at T
   bool diverged = false;
   std::string diverged_reason;
   double diverged_at = 0;

@@ -37,8 +37,8 @@ class FrameRecorder {
 
   Frame& Add(core::TimeNs t_ns, std::vector<core::Point2> points, std::vector<double> yaw,
              const std::vector<char>& lost, std::vector<core::Pose3> bodies = {}) {
-    return frames_.emplace_back(Frame{core::ToSeconds(t_ns), std::move(points), std::move(yaw),
-                                      lost, std::move(bodies), {}, {}});
+    return frames_.emplace_back(Frame{
+        core::ToSeconds(t_ns), std::move(points), std::move(yaw), lost, std::move(bodies), {}, {}});
   }
 
   std::vector<Frame> Take() { return std::move(frames_); }

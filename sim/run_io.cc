@@ -309,7 +309,9 @@ const core::Columns<agv::ContactEpisode>& ContactColumns() {
   return columns;
 }
 
-std::string ContactsCsv(const ClosedLoopResult& r) { return core::Csv(ContactColumns(), r.contacts); }
+std::string ContactsCsv(const ClosedLoopResult& r) {
+  return core::Csv(ContactColumns(), r.contacts);
+}
 
 const core::Columns<RobotRow>& RobotMetricColumns() {
   using core::Cell, core::CellKind;

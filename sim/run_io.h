@@ -33,7 +33,7 @@ struct FleetSummary {
   // The safety layer, summed over the robots: robot-seconds slowed, held and deadlocked.
   double safety_slowed_s = 0, safety_stopped_s = 0, deadlocked_s = 0;
   long safety_interventions = 0, deadlocks = 0;
-  double least_gap = 0;            // between any two bodies over the run [m], up to kGapCap
+  double least_gap = 0;               // between any two bodies over the run [m], up to kGapCap
   double final_max_disagreement = 0;  // max_i |delta_i(T)| [m]: the farthest from its slot
 };
 FleetSummary Summarise(const ClosedLoopResult& result);

@@ -419,7 +419,8 @@ Status CheckScene(const SceneConfig& s) {
     return s.Fail("formation.csv", "shape csv needs a file");
   }
   if (s.formation.shape != Formation::kCsv && !s.formation.csv.empty()) {
-    return s.Fail("formation.csv", "is read only by shape csv: set formation.shape: csv, or drop it");
+    return s.Fail("formation.csv",
+                  "is read only by shape csv: set formation.shape: csv, or drop it");
   }
   if (s.formation.assignment == Assignment::kGiven && s.formation.shape != Formation::kCsv) {
     return s.Fail("formation.assignment", "given needs slots of your own (formation.shape: csv)");

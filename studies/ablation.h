@@ -1,9 +1,9 @@
 #pragma once
 // The physical-effects ablation (docs/model.md §9): the same scene, plan and packet trace (same
 // seeds, same draws) run at each effect level, from the ideal integrator to wheeled AGVs with
-// robot-robot collisions and then their on-board safety layer, with each metric's mean and 95% CI over the seeds. Every run is
-// repeated with a perfect network (no delay, no loss) on the same physics and seed, so each
-// level also says what the network costs there (Q_net).
+// robot-robot collisions and then their on-board safety layer, with each metric's mean and 95% CI
+// over the seeds. Every run is repeated with a perfect network (no delay, no loss) on the same
+// physics and seed, so each level also says what the network costs there (Q_net).
 #include <string>
 #include <vector>
 
@@ -34,8 +34,8 @@ struct LevelResult {
   // The fleet AUC with the scene's network and with a perfect one, and per seed their ratio
   // Q_net = perfect / actual (1: the network costs nothing at this level).
   control::Estimate fleet_auc, fleet_auc_perfect, q_net;
-  int physical_faults = 0;  // runs (of either network) in which a body left the floor
-  int diverged = 0;         // runs that diverged
+  int physical_faults = 0;             // runs (of either network) in which a body left the floor
+  int diverged = 0;                    // runs that diverged
   double contact_episodes_mean = 0.0;  // per run, mean over seeds
   double deadlocks_mean = 0.0;
   double real_time_factor = 0.0;     // mean over seeds

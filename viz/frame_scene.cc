@@ -19,7 +19,8 @@ using render::Rgb;
 constexpr Rgb kMet{0.15f, 0.65f, 0.3f}, kFar{0.85f, 0.2f, 0.2f};  // disagreement ramp ends
 constexpr Rgb kLostFlash{1.0f, 0.85f, 0.1f};
 // The safety layer holding a robot, holding it deadlocked, and a body touching another.
-constexpr Rgb kHeld{0.1f, 0.7f, 0.85f}, kDeadlocked{0.8f, 0.15f, 0.7f}, kContact{0.08f, 0.08f, 0.1f};
+constexpr Rgb kHeld{0.1f, 0.7f, 0.85f}, kDeadlocked{0.8f, 0.15f, 0.7f},
+    kContact{0.08f, 0.08f, 0.1f};
 constexpr Rgb kWheel{0.16f, 0.16f, 0.18f};
 constexpr Rgb kMarker{0.05f, 0.05f, 0.05f};
 constexpr Rgb kTrail{0.3f, 0.4f, 0.6f};
@@ -213,11 +214,11 @@ void FrameComposer::AddWorld(render::RenderScene& s, std::size_t f) const {
     const float k = static_cast<float>(std::clamp(Disagreement(r_, f, i) / d0_[i], 0.0, 1.0));
     const char safety = fr.safety.empty() ? 0 : fr.safety[i];
     const bool touching = !fr.contact.empty() && fr.contact[i] != 0;
-    const Rgb colour = touching                                 ? kContact
+    const Rgb colour = touching                                        ? kContact
                        : safety == char(agv::SafetyState::kDeadlocked) ? kDeadlocked
                        : safety == char(agv::SafetyState::kStopped)    ? kHeld
-                       : fr.lost[i]                                   ? kLostFlash
-                                                                      : Ramp(k);
+                       : fr.lost[i]                                    ? kLostFlash
+                                                                       : Ramp(k);
     if (r_.ideal()) {  // a point robot: a disc of its own size
       render::MeshInstance disc;
       disc.pose = {fr.points[i].x, fr.points[i].y, 0, 0, 0, 0};
