@@ -20,6 +20,13 @@ constexpr double kChanged = 1e-3;  // [m/s]
 constexpr double kTurning = 0.05;  // [rad/s]
 constexpr double kFeasibleTol = 1e-9;
 
+// The velocity of a body's controlled point: forward speed along the heading plus the turn's
+// sweep of the look-ahead arm.
+Point2 PointVelocity(const SensedBody& b, double lookahead) {
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  return {b.forward * c - b.yaw_rate * lookahead * s, b.forward * s + b.yaw_rate * lookahead * c};
+}
+
 }  // namespace
 
 SafetyLayer::SafetyLayer(const SafetyParams& safety, const AgvParams& agv, int robots)
@@ -118,9 +125,13 @@ void SafetyLayer::Scan(double t, const std::vector<SensedBody>& bodies) {
       const Point2 d{bodies[i].point.x - bodies[j].point.x, bodies[i].point.y - bodies[j].point.y};
       const double h = Dot(d, d) - barrier_distance_ * barrier_distance_;
       r.a.push_back({-2 * d.x, -2 * d.y});
-      // Inside the barrier (bodies spawned closer than D): do not close in (h' >= 0), so u = 0
-      // is always feasible.
-      r.b.push_back(p_.barrier_gain * std::max(h, 0.0) / 2);
+      // Inside the barrier (bodies spawned closer than D): do not close in (h' >= 0). A
+      // neighbour that moves away (sensed) makes room at its own rate: robots in a moving crowd
+      // are not slowed as if the others stood still. b >= 0 either way, so u = 0 stays
+      // feasible.
+      const Point2 vj = PointVelocity(bodies[j], agv_.lookahead);
+      const double receding = std::max(0.0, -2 * Dot(d, vj));
+      r.b.push_back(p_.barrier_gain * std::max(h, 0.0) / 2 + receding);
     }
   }
 }
@@ -145,7 +156,14 @@ bool SafetyLayer::FieldOccupied(const SensedBody& body, double dir, double lengt
     if (core::Overlap(field, other)) return true;
     // A moving neighbour may take the space of its own protective field before it stops.
     if (moving_[j] && core::Overlap(field, protective_[j])) return true;
-    if (turning && core::Gap(other, self.centre) < sweep_radius_ + p_.margin) return true;
+    if (turning) {  // the disc the body sweeps, against the other's body or, turning, its disc
+      if (core::Gap(other, self.centre) < sweep_radius_ + p_.margin) return true;
+      if (std::abs(bodies[j].yaw_rate) > kTurning &&
+          std::hypot(other.centre.x - self.centre.x, other.centre.y - self.centre.y) <
+              2 * sweep_radius_ + p_.margin) {
+        return true;
+      }
+    }
   }
   return false;
 }

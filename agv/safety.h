@@ -18,7 +18,9 @@
 //            -2 (P_i - P_j) . u <= gain h_ij / 2 with h_ij = |P_i - P_j|^2 - D^2, each robot
 //            taking half of the pair's constraint (as the Robotarium's barrier certificates on
 //            the same look-ahead map); h is taken as max(h, 0) (a pair spawned inside D may not
-//            close in), so u = 0 is always feasible. D = body diagonal + 2 lookahead + margin, so
+//            close in), and a neighbour sensed moving away adds its own opening rate
+//            max(0, -2 (P_i - P_j) . v_j) to the bound, so u = 0 is always feasible and a robot
+//            following another is not slowed as if it stood still. D = body diagonal + 2 lookahead + margin, so
 //            bodies do not touch at any headings while h >= 0. The 2-D quadratic program is solved
 //            exactly.
 // Deadlocks: a robot held (stopped, or its command cut below a quarter) for deadlock_time while
@@ -49,7 +51,7 @@ struct SafetyParams {
   double warning_extra = 1.0;  // warning field beyond the protective one [m]
   double slow_speed = 0.3;     // speed within a warning field and at restart [m/s]
   double dwell = 0.5;          // protective field clear this long before a restart [s]
-  double barrier_gain = 1.0;   // [1/s]
+  double barrier_gain = 2.0;   // [1/s]
   double deadlock_time = 3.0;  // held this long while commanded to move: deadlocked [s]
   double detour_angle = 1.0;   // clockwise turn of the command in a detour [rad]
   double detour_time = 2.0;    // [s]

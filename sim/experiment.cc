@@ -33,7 +33,8 @@ bool HasBodies(const SceneConfig& s) { return s.robots.model != RobotModel::kIde
 
 // Uniform in the square; bodies by rejection: a draw whose body is not clear of the robots
 // already placed is drawn again, within a budget of draws. Without overlaps the layout is the
-// same as the points' one.
+// same as the points' one. With the barrier safety layer the controlled points also start at
+// least its distance apart (agv/safety.h), where its guarantee holds.
 core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
                                                       const std::vector<double>& yaw) {
   const RobotsConfig& r = s.robots;
@@ -42,14 +43,19 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
   if (!HasBodies(s)) return control::UniformSquareLayout(n, r.square, rng);
   const Footprint f = FootprintOf(s);
   std::vector<core::Point2> pts;
+  const double apart =
+      r.safety.mode == agv::SafetyMode::kBarrier ? SlotPitch(f, r.safety.margin) : 0.0;
   const long budget = 1000L * n;
   long draws = 0;
   while (static_cast<int>(pts.size()) < n) {
     if (++draws > budget) {
       return s.Fail("robots.square",
-                    fmt::format("{} bodies {} m apart do not fit a {} m square ({} placed after "
+                    fmt::format("{} bodies {} m apart{} do not fit a {} m square ({} placed after "
                                 "{} draws): enlarge robots.square or lower robots.clearance",
-                                n, r.clearance, r.square, pts.size(), budget));
+                                n, r.clearance,
+                                apart > 0 ? fmt::format(" (points {:.3g} m apart: the barrier)", apart)
+                                          : "",
+                                r.square, pts.size(), budget));
     }
     core::Point2 p;
     p.x = rng.Uniform(-0.5 * r.square, 0.5 * r.square);
@@ -57,7 +63,8 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
     const std::size_t i = pts.size();
     bool clear = true;
     for (std::size_t j = 0; j < i && clear; ++j) {
-      clear = Clear(f, pts[j], yaw[j], p, yaw[i], r.clearance);
+      clear = Clear(f, pts[j], yaw[j], p, yaw[i], r.clearance) &&
+              std::hypot(p.x - pts[j].x, p.y - pts[j].y) >= apart;
     }
     if (clear) pts.push_back(p);
   }

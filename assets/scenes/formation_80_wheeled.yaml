@@ -6,6 +6,8 @@ robots:
   layout: uniform
   square: 30
   model: wheeled
+  safety:
+    mode: barrier
   v_max: 1.5
   a_max: 1.0
   lookahead: 0.3
@@ -22,6 +24,6 @@ scheduler:
   scheme: 1
   table_runs: 100
 simulation:
-  horizon: 20s
+  horizon: 30s
   physics_dt: 1ms
   seed: 1

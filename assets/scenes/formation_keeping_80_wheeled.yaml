@@ -9,6 +9,8 @@ robots:
   layout: slots
   jitter: 0.005
   model: wheeled
+  safety:
+    mode: barrier
 formation:
   shape: circle
 controller:

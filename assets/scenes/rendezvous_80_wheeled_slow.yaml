@@ -8,6 +8,8 @@ robots:
   layout: grid
   spacing: 3
   model: wheeled
+  safety:
+    mode: barrier
   friction: 0.15
 controller:
   kappa: 0.0025
