@@ -33,8 +33,9 @@ bool HasBodies(const SceneConfig& s) { return s.robots.model != RobotModel::kIde
 
 // Uniform in the square; bodies by rejection: a draw whose body is not clear of the robots
 // already placed is drawn again, within a budget of draws. Without overlaps the layout is the
-// same as the points' one. With the barrier safety layer the controlled points also start at
-// least its distance apart (agv/safety.h), where its guarantee holds.
+// same as the points' one. The controlled points also start at least the barrier's distance
+// apart (body diagonal + 2 lookahead + robots.safety.margin, agv/safety.h), where its guarantee
+// holds, whatever the safety mode: the modes of one scene and seed start from the same layout.
 core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
                                                       const std::vector<double>& yaw) {
   const RobotsConfig& r = s.robots;
@@ -43,8 +44,7 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
   if (!HasBodies(s)) return control::UniformSquareLayout(n, r.square, rng);
   const Footprint f = FootprintOf(s);
   std::vector<core::Point2> pts;
-  const double apart =
-      r.safety.mode == agv::SafetyMode::kBarrier ? SlotPitch(f, r.safety.margin) : 0.0;
+  const double apart = SlotPitch(f, r.safety.margin);
   const long budget = 1000L * n;
   long draws = 0;
   while (static_cast<int>(pts.size()) < n) {
@@ -53,8 +53,7 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
                     fmt::format("{} bodies {} m apart{} do not fit a {} m square ({} placed after "
                                 "{} draws): enlarge robots.square or lower robots.clearance",
                                 n, r.clearance,
-                                apart > 0 ? fmt::format(" (points {:.3g} m apart: the barrier)", apart)
-                                          : "",
+                                fmt::format(" (controlled points {:.3g} m apart)", apart),
                                 r.square, pts.size(), budget));
     }
     core::Point2 p;

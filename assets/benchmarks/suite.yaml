@@ -97,27 +97,27 @@ benchmarks:
     scene: ../scenes/formation_keeping_80_wheeled.yaml
     seeds: 2
     suite: full
-    metrics: [fleet_auc, qoc_mean, collisions, body_peak_speed_mps, drive_peak_accel_mps2, peak_step_accel_mps2]
+    metrics: [fleet_auc, qoc_mean, contact_episodes, body_peak_speed_mps, drive_peak_accel_mps2, peak_step_accel_mps2]
   - name: formation_80_tyre
     purpose: the same formation with the tyre-force model
     scene: ../scenes/formation_keeping_80_wheeled.yaml
     set: {robots.model: tyre}
     seeds: 3
     suite: quick
-    metrics: [fleet_auc, qoc_mean, collisions, body_peak_speed_mps, drive_peak_accel_mps2, peak_step_accel_mps2]
+    metrics: [fleet_auc, qoc_mean, contact_episodes, body_peak_speed_mps, drive_peak_accel_mps2, peak_step_accel_mps2]
   - name: rendezvous_80_rigid
     purpose: rigid-body AGVs (force and torque tracking) meeting on the d1 cell
     scene: ../scenes/paper_d1.yaml
     set: {robots.model: rigid}
     seeds: 2
     suite: full
-    metrics: [fleet_auc, qoc_mean, collisions, body_peak_speed_mps]
+    metrics: [fleet_auc, qoc_mean, contact_episodes, body_peak_speed_mps]
   - name: rendezvous_1000_rigid
     purpose: scale, 1000 rigid AGVs
     scene: ../scenes/benchmark_1000_rigid.yaml
     seeds: 2
     suite: full
-    metrics: [fleet_auc, qoc_mean, collisions]
+    metrics: [fleet_auc, qoc_mean, contact_episodes]
   - name: measured_10000_ideal
     purpose: scale, 10,000 ideal robots over the measured network (no slot plan to dimension)
     scene: ../scenes/measured_5g_midband.yaml

@@ -57,6 +57,27 @@ TEST(ClosestFeasible, ProjectsOnOneConstraintAndOntoACorner) {
   EXPECT_EQ(out.y, 0.0);
 }
 
+TEST(SafetyLayer, PassesTheCommandThroughWhenNoConstraintIsActive) {
+  // Two robots 4 m apart driving side by side (parallel, 1 m/s): the barrier's h = 16 - D^2 is
+  // positive and neither closes in, so the filtered command is the consensus one, bit for bit;
+  // fields see nothing ahead. A third robot beyond sensor range is not a neighbour.
+  for (SafetyMode mode : {SafetyMode::kBarrier, SafetyMode::kFields}) {
+    SafetyParams p;
+    p.mode = mode;
+    SafetyLayer layer(p, AgvParams{}, 3);
+    const std::vector<SensedBody> bodies = {
+        {{0, 0}, 0.0, 1.0, 0.0}, {{0, 4}, 0.0, 1.0, 0.0}, {{30, 0}, M_PI, 1.0, 0.0}};
+    std::vector<Point2> u = {{1.0, 0.0}, {1.0, 0.0}, {1.0, 0.0}};
+    const std::vector<Point2> before = u;
+    for (int k = 0; k < 10; ++k) layer.Filter(k * 0.001, 0.001, bodies, u);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(u[i].x, before[i].x);
+      EXPECT_EQ(u[i].y, before[i].y);
+      EXPECT_EQ(layer.state(i), SafetyState::kFree);
+    }
+  }
+}
+
 // Robots driven by a proportional law toward goals, through the safety layer, in the wheeled
 // model: what the closed loop does, without the network.
 struct Drill {

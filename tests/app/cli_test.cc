@@ -423,25 +423,38 @@ TEST(Cli, TheRecordingHoldsTheBodyPoseAndFormatOneStillRenders) {
   ASSERT_NE(line.find("body_z_m,body_roll_rad,body_pitch_rad,body_yaw_rad"), std::string::npos);
   int rows = 0;
   std::string v1 = "t_s,robot,x_m,y_m,yaw_rad,lost\n";
+  std::string v2 = line.substr(0, line.find(",safety")) + "\n";
   while (std::getline(traj, line)) {
     std::vector<double> c;
     std::istringstream cells(line);
-    std::string first_six;
+    std::string first_six, first_twelve;
     for (std::string cell; std::getline(cells, cell, ',');) {
       if (c.size() < 6) first_six += (c.empty() ? "" : ",") + cell;
+      if (c.size() < 12) first_twelve += (c.empty() ? "" : ",") + cell;
       c.push_back(std::stod(cell));
     }
-    ASSERT_EQ(c.size(), 12u);
+    ASSERT_EQ(c.size(), 14u);
+    EXPECT_EQ(c[12], 0.0);  // no safety layer in this scene
+    EXPECT_TRUE(c[13] == 0.0 || c[13] == 1.0);
     EXPECT_NEAR(c[8], 0.0, 1e-3);  // on the floor
     EXPECT_NEAR(c[2] - c[6], 0.3 * std::cos(c[11]), 1e-6);
     EXPECT_NEAR(c[3] - c[7], 0.3 * std::sin(c[11]), 1e-6);
     ++rows;
     v1 += first_six + "\n";
+    v2 += first_twelve + "\n";
   }
   EXPECT_EQ(rows, 8 * 11);
   const std::string meta = ReadFile(dir / "recording.json");
+  // Format 2: the body poses without the safety and contact columns.
   std::ofstream(dir / "recording.json")
-      << std::regex_replace(meta, std::regex("\"format\": 2,"), "");
+      << std::regex_replace(meta, std::regex("\"format\": 3,"), "\"format\": 2,");
+  std::ofstream(dir / "trajectory.csv") << v2;
+  const Outcome two =
+      Qocsim("render " + dir.string() + " --size 160x90 --frames " + (dir / "two").string());
+  EXPECT_EQ(two.code, 0) << two.output;
+  EXPECT_TRUE(fs::exists(dir / "two" / "frame_00010.png"));
+  std::ofstream(dir / "recording.json")
+      << std::regex_replace(meta, std::regex("\"format\": 3,"), "");
   std::ofstream(dir / "trajectory.csv") << v1;
   const Outcome old =
       Qocsim("render " + dir.string() + " --size 160x90 --frames " + (dir / "old").string());

@@ -14,14 +14,20 @@ import sys
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 
-# (name, scene, overrides, asserted): collisions on formation_80_wheeled jam some seeds' fleets
-# in pile-ups whose outcome differs between any two contact models (docs/performance.md), so
-# that row is reported and the collision-free one asserted.
-SCENES = [("formation_keeping_80_wheeled", "formation_keeping_80_wheeled", [], True),
+# (name, scene, overrides, asserted): the drive models compared on the fleet's own dynamics, so
+# the safety layer is off (its stops are the same decision in every model but land on different
+# bodies) and the matrix is the one measured before it (horizon 20 s). Collisions on
+# formation_80_wheeled jam some seeds' fleets in pile-ups whose outcome differs between any two
+# contact models (docs/performance.md), so that row is reported and the collision-free one
+# asserted.
+NO_SAFETY = ["robots.safety.mode=off"]
+SCENES = [("formation_keeping_80_wheeled", "formation_keeping_80_wheeled", NO_SAFETY, True),
           ("formation_80_wheeled, no collisions", "formation_80_wheeled",
-           ["robots.collisions=false"], True),
-          ("formation_80_wheeled", "formation_80_wheeled", [], False),
-          ("rendezvous_80_wheeled_slow", "rendezvous_80_wheeled_slow", [], True)]
+           NO_SAFETY + ["robots.collisions=false", "simulation.horizon=20s",
+                        "formation.assignment=bearing"], True),
+          ("formation_80_wheeled", "formation_80_wheeled",
+           NO_SAFETY + ["simulation.horizon=20s", "formation.assignment=bearing"], False),
+          ("rendezvous_80_wheeled_slow", "rendezvous_80_wheeled_slow", NO_SAFETY, True)]
 METRICS = ["fleet_auc", "settling_time_mean_s", "q_net"]
 TOLERANCE = 0.05
 PERIOD_S = 0.01  # settling is found at the period samples: it is known to one period

@@ -117,9 +117,10 @@ TEST(Scene, EveryKeyIsSettableWrittenAndDocumented) {
     const auto set = LoadScene(path, {key + "=" + value});
     EXPECT_TRUE(set.ok()) << key << ": " << (set.ok() ? "" : set.error().What());
   }
-  EXPECT_EQ(count, 88);  // 57 + lateral_accel, rest_speed, solver_iterations, late_command,
-                         // command_deadline, backhaul.format, backhaul.unit, link, trace, the 10
-                         // keys of uplink and of downlink, loss_model and loss_burst
+  EXPECT_EQ(count, 102);  // 57 + lateral_accel, rest_speed, solver_iterations, late_command,
+                          // command_deadline, backhaul.format, backhaul.unit, link, trace, the 10
+                          // keys of uplink and of downlink, loss_model and loss_burst, the 12
+                          // keys of robots.safety, formation.csv and formation.assignment
   const auto unknown = LoadScene(path, {"robots.colour=red"});
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().where, "--set robots.colour");

@@ -31,9 +31,9 @@ TEST(Ablation, LevelsWithAndWithoutTheNetwork) {
   const sim::Experiment e = SmallExperiment();
   const auto r = RunAblation(e, 2);
   ASSERT_TRUE(r.ok()) << r.error().What();
-  ASSERT_EQ(r->levels.size(), 5u);
-  const char* names[] = {"ideal", "+limits", "+rigid body", "+wheels", "+collisions"};
-  for (int l = 0; l < 5; ++l) {
+  ASSERT_EQ(r->levels.size(), 6u);
+  const char* names[] = {"ideal", "+limits", "+rigid body", "+wheels", "+collisions", "+safety"};
+  for (int l = 0; l < 6; ++l) {
     const LevelResult& level = r->levels[l];
     EXPECT_STREQ(level.level.name, names[l]);
     EXPECT_EQ(level.physical_faults, 0) << names[l];
@@ -41,6 +41,9 @@ TEST(Ablation, LevelsWithAndWithoutTheNetwork) {
     EXPECT_GT(level.q_net.mean, 0.0);
   }
   const LevelResult &ideal = r->levels[0], &limits = r->levels[1];
+  // Below +collisions bodies pass through each other; +safety keeps them from touching.
+  EXPECT_EQ(r->levels[3].contact_episodes_mean, 0.0);
+  EXPECT_LE(r->levels[5].contact_episodes_mean, r->levels[4].contact_episodes_mean);
   EXPECT_LT(ideal.q_net.mean, 1.0);  // the scene's network delays and loses packets
   EXPECT_GT(ideal.fleet_auc.mean, ideal.fleet_auc_perfect.mean);
   EXPECT_GT(limits.fleet_auc.mean, ideal.fleet_auc.mean);
