@@ -20,9 +20,9 @@
 //            the same look-ahead map); h is taken as max(h, 0) (a pair spawned inside D may not
 //            close in), and a neighbour sensed moving away adds its own opening rate
 //            max(0, -2 (P_i - P_j) . v_j) to the bound, so u = 0 is always feasible and a robot
-//            following another is not slowed as if it stood still. D = body diagonal + 2 lookahead + margin, so
-//            bodies do not touch at any headings while h >= 0. The 2-D quadratic program is solved
-//            exactly.
+//            following another is not slowed as if it stood still. D = body diagonal + 2 lookahead
+//            + margin, so bodies do not touch at any headings while h >= 0. The 2-D quadratic
+//            program is solved exactly.
 // Deadlocks: a robot held (stopped, or its command cut below a quarter) for deadlock_time while
 // the consensus still moves it is deadlocked, and resolved by a rule:
 //   barrier: a right-hand detour, its consensus command turned clockwise by detour_angle for

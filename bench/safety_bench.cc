@@ -31,9 +31,9 @@ double Time(const sim::Experiment& e, long* interventions) {
 }  // namespace
 
 int main() {
-  auto scene = sim::LoadScene(std::string(QOCSIM_SOURCE_DIR) +
-                                  "/assets/scenes/formation_80_wheeled.yaml",
-                              {"simulation.horizon=5s", "robots.collisions=false"});
+  auto scene =
+      sim::LoadScene(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/formation_80_wheeled.yaml",
+                     {"simulation.horizon=5s", "robots.collisions=false"});
   if (!scene.ok()) return std::fprintf(stderr, "%s\n", scene.error().What().c_str()), 1;
   auto compiled = sim::CompileExperiment(*scene);
   if (!compiled.ok()) return std::fprintf(stderr, "%s\n", compiled.error().What().c_str()), 1;

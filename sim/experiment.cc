@@ -49,12 +49,12 @@ core::Result<std::vector<core::Point2>> UniformLayout(const SceneConfig& s,
   long draws = 0;
   while (static_cast<int>(pts.size()) < n) {
     if (++draws > budget) {
-      return s.Fail("robots.square",
-                    fmt::format("{} bodies {} m apart{} do not fit a {} m square ({} placed after "
-                                "{} draws): enlarge robots.square or lower robots.clearance",
-                                n, r.clearance,
-                                fmt::format(" (controlled points {:.3g} m apart)", apart),
-                                r.square, pts.size(), budget));
+      return s.Fail(
+          "robots.square",
+          fmt::format("{} bodies {} m apart{} do not fit a {} m square ({} placed after "
+                      "{} draws): enlarge robots.square or lower robots.clearance",
+                      n, r.clearance, fmt::format(" (controlled points {:.3g} m apart)", apart),
+                      r.square, pts.size(), budget));
     }
     core::Point2 p;
     p.x = rng.Uniform(-0.5 * r.square, 0.5 * r.square);
