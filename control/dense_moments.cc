@@ -271,7 +271,6 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
     for (int i = 0; i < n; ++i) s.middleCols<kK>(kK * i) = s.middleCols<kK>(kK * i) * m.transpose();
   }
   DenseExact out;
-  const double spread0 = Spread(s, n);
   const std::vector<RobotPeriod> full = periods(core::ToSeconds(c.period_ns));
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
@@ -283,7 +282,8 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
       Step(s, periods(core::ToSeconds(len_ns)), same, gain, ws, s2, energy);
     }
     const double spread = Spread(s, n);
-    if (!std::isfinite(spread) || !std::isfinite(s2.sum()) || spread > 1e12 * spread0) {
+    // Finite-horizon moments of an unstable loop are finite: only an overflow ends the run.
+    if (!std::isfinite(spread) || !std::isfinite(s2.sum())) {
       out.diverged = true;
       break;
     }

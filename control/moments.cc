@@ -447,9 +447,12 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   Eigen::Matrix<double, dim, 1> x = ToVector(s);
   Eigen::Matrix<double, dim + 2, 1> next;
   double s2 = s.s2, energy = s.energy;
+  // The moments of a mean-square unstable loop grow, but over a finite horizon their expected
+  // AUC is finite (ms_radius says whether the loop is stable): only an overflow of double ends
+  // the recursion.
   auto diverged = [&] {
     const double spread = x(kSpreadOwn) - x(kSpreadPair);  // D_yy - O_yy
-    return !std::isfinite(s2) || !std::isfinite(spread) || spread > 1e12 * var;
+    return !std::isfinite(s2) || !std::isfinite(spread);
   };
   // Whole periods [sample_offset + k tau, + tau) inside the horizon, then a short last one.
   const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;

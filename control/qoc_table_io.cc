@@ -12,6 +12,15 @@ namespace qocsim::control {
 
 using nlohmann::ordered_json;
 
+namespace {
+
+// NaN in these fields means the quantity does not apply to the row: an empty cell (JSON null).
+core::Cell IfApplies(double v) {
+  return std::isnan(v) ? core::Cell(core::NoValue{}) : core::Cell(v);
+}
+
+}  // namespace
+
 const core::Columns<TableRow>& TableColumns() {
   using core::Cell, core::CellKind;
   static const core::Columns<TableRow> columns = {
@@ -39,19 +48,19 @@ const core::Columns<TableRow>& TableColumns() {
       {"normalisation", "", CellKind::kText, "fleet or robot",
        [](const TableRow& r) { return Cell(std::string(ToString(r.normalisation))); }},
       {"ms_radius", "", CellKind::kNumber, "mean-square spectral radius per period (< 1: stable)",
-       [](const TableRow& r) { return Cell(r.ms_radius); }},
+       [](const TableRow& r) { return IfApplies(r.ms_radius); }},
       {"auc_median", "s", CellKind::kNumber, "median robot AUC (robot normalisation)",
-       [](const TableRow& r) { return Cell(r.auc_median); }},
+       [](const TableRow& r) { return IfApplies(r.auc_median); }},
       {"auc_p90", "s", CellKind::kNumber, "90th percentile robot AUC (robot normalisation)",
-       [](const TableRow& r) { return Cell(r.auc_p90); }},
+       [](const TableRow& r) { return IfApplies(r.auc_p90); }},
       {"diff_ci", "", CellKind::kNumber, "(Monte-Carlo - exact) / Monte-Carlo CI (method both)",
-       [](const TableRow& r) { return Cell(r.diff_ci); }},
+       [](const TableRow& r) { return IfApplies(r.diff_ci); }},
       {"late_share", "", CellKind::kNumber, "share of loops whose late command was discarded",
-       [](const TableRow& r) { return Cell(r.late_share); }},
+       [](const TableRow& r) { return IfApplies(r.late_share); }},
       {"applied_late_share", "", CellKind::kNumber, "share of loops applied in a later period",
-       [](const TableRow& r) { return Cell(r.applied_late_share); }},
+       [](const TableRow& r) { return IfApplies(r.applied_late_share); }},
       {"out_of_order_share", "", CellKind::kNumber, "share of loops discarded as out of order",
-       [](const TableRow& r) { return Cell(r.out_of_order_share); }},
+       [](const TableRow& r) { return IfApplies(r.out_of_order_share); }},
       {"diverged_runs", "", CellKind::kInteger, "runs that diverged",
        [](const TableRow& r) { return core::Integer(r.diverged_runs); }},
       {"excluded_robots", "", CellKind::kInteger, "robot-runs with |delta(0)| ~ 0, not counted",

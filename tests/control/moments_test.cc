@@ -138,6 +138,33 @@ TEST(ExactFleetAuc, EqualsABruteForceOverEveryLossPattern) {
   }
 }
 
+// A mean-square unstable loop has a finite expected AUC over a finite horizon: the exact value,
+// not inf. kappa N tau = 1 with a one-period delay is marginal, and losses make it unstable; the
+// brute force over every loss pattern gives the same number. The paper's d = 0, p = 0.5 point
+// (radius about 1.26) over T = 2 s is finite too.
+TEST(ExactFleetAuc, UnstablePointsHaveTheirFiniteHorizonAuc) {
+  const double tau = 0.010;
+  const int n = 2, periods = 6;
+  const double kappa = 1.0 / (n * tau);
+  const auto model = Model(n, kappa, periods * 10 * core::kNsPerMs, OnLossConfig::Mode::kHold);
+  const LoopParams loop{10 * core::kNsPerMs, 0.7, 0.5};
+  const auto exact = ExactFleetAuc(model, loop, 20.0);
+  ASSERT_TRUE(exact.ok()) << exact.error().What();
+  EXPECT_GT(exact->ms_radius, 1.0);
+  EXPECT_FALSE(exact->diverged);
+  const Brute b =
+      Enumerate(CompleteGains(n, kappa), {loop}, periods, tau, tau, true, UnitLayouts(n));
+  EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc);
+
+  const auto paper = Model(80, 1.0 / (80 * tau), 2 * core::kNsPerS);
+  const auto half = ExactFleetAuc(paper, LoopParams::SingleP(0, 0.5), 20.0);
+  ASSERT_TRUE(half.ok());
+  EXPECT_NEAR(half->ms_radius, 1.26, 0.01);
+  EXPECT_FALSE(half->diverged);
+  EXPECT_TRUE(std::isfinite(half->fleet_auc));
+  EXPECT_GT(half->fleet_auc, 1.0);  // far above the paper's 1 s threshold: QoC 0
+}
+
 // The dense form, for a given layout, per robot: a ring and the complete graph, every robot with
 // its own delay and reliabilities (as a slot plan gives them), hold and zero.
 TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
@@ -240,10 +267,14 @@ TEST(ExactFleetAuc, MeanSquareRadiusMatchesTheOnePeriodDelayClosedForm) {
   EXPECT_NEAR(*MeanSquareRadius(deadbeat, LoopParams::SingleP(0, 1.0)), 0.0, 1e-9);
   EXPECT_LT(*MeanSquareRadius(deadbeat, LoopParams::SingleP(2 * core::kNsPerMs, 0.95)), 1.0);
   EXPECT_GT(*MeanSquareRadius(deadbeat, LoopParams::SingleP(2 * core::kNsPerMs, 0.3)), 1.0);
-  // The table's own verdicts agree: a radius above 1 is a point whose moments diverge.
+  // The table's own verdicts agree: a radius above 1 is a point whose moments grow, so its
+  // finite-horizon AUC is far above a stable point's (it stays a number: only an overflow of
+  // double is a divergence).
   const auto diverging = ExactFleetAuc(deadbeat, LoopParams::SingleP(0, 0.3), 20.0);
+  const auto stable = ExactFleetAuc(deadbeat, LoopParams::SingleP(0, 0.95), 20.0);
   EXPECT_GT(diverging->ms_radius, 1.0);
-  EXPECT_TRUE(diverging->diverged);
+  EXPECT_FALSE(diverging->diverged);
+  EXPECT_GT(diverging->fleet_auc, 1e3 * stable->fleet_auc);
 }
 
 // The stability map's boundary is where the radius crosses 1, and a marginal loop (kappa N tau
