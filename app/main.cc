@@ -127,7 +127,8 @@ int main(int argc, char** argv) {
   CLI::App app{"qocsim " QOCSIM_VERSION
                ": multi-AGV rendezvous over a 5G edge loop, quality-of-control tables, slot "
                "scheduling and physics"};
-  app.set_version_flag("--version", "qocsim " QOCSIM_VERSION);
+  app.set_version_flag("--version",
+                       "qocsim " QOCSIM_VERSION " (configured from git " QOCSIM_BUILD_ID ")");
   app.require_subcommand(1);
   std::map<CLI::App*, CommandRunner> runners;
   for (const Subcommand& c : Subcommands()) {

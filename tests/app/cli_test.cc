@@ -34,7 +34,7 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(Qocsim("--help").code, 0);
   const Outcome v = Qocsim("--version");
   EXPECT_EQ(v.code, 0);
-  EXPECT_NE(v.output.find("qocsim " QOCSIM_VERSION), std::string::npos);
+  EXPECT_NE(v.output.find("qocsim " QOCSIM_VERSION " (configured from git "), std::string::npos);
   EXPECT_EQ(Qocsim("table --help").code, 0);
 }
 
