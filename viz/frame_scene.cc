@@ -321,7 +321,9 @@ void FrameComposer::AddTitle(const Pen& pen, std::size_t f) const {
   } else {
     lines.push_back(fmt::format("{} robots, slots {}", r_.robots, r_.pattern));
   }
-  lines.push_back(fmt::format("t = {:.2f} s   ({:.2g}x real time)", t, interval * o_.fps));
+  // The video's speed against simulated time (not the computation's real-time factor).
+  lines.push_back(
+      fmt::format("t = {:.2f} s   (video at {:.2g}x simulated time)", t, interval * o_.fps));
   std::string status = fmt::format("fleet AUC so far {:.3g} s", fleet_auc_[f]);
   if (!r_.period_losses.empty()) {
     status += fmt::format(", loops lost {}/{} (UL {}, late {}, DL {})",
