@@ -23,9 +23,9 @@ std::string Write(const std::string& name, const std::string& text) {
 core::Status LoadAndCompile(const std::string& path);
 
 TEST(Scene, ShippedScenesLoadAndCompile) {
-  for (const char* f :
-       {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml", "benchmark_1000_rigid.yaml",
-        "formation_keeping_80_wheeled.yaml", "rendezvous_80_wheeled_slow.yaml"}) {
+  for (const char* f : {"paper_d1.yaml", "paper_d2.yaml", "formation_80_wheeled.yaml",
+                        "benchmark_1000_rigid.yaml", "formation_keeping_80_wheeled.yaml",
+                        "rendezvous_80_wheeled_slow.yaml", "crossing_16_wheeled.yaml"}) {
     const auto s = LoadAndCompile(std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/" + f);
     EXPECT_TRUE(s.ok()) << f << ": " << (s.ok() ? "" : s.error().What());
   }
@@ -186,7 +186,42 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"robots:\n  count: 4\n  count: 5\n", "first at", 3},
         BadCase{"robots:\n  count: 4\nrobots:\n  count: 5\n", "robots: given twice", 3},
         BadCase{"robots:\n  count: 4\n? [a, b]\n: 1\n", "plain names", 3},
-        BadCase{"robots:\n  layout: slots\n", "needs a formation", 2}));
+        BadCase{"robots:\n  layout: slots\n", "needs a formation", 2},
+        // The safety layer needs a body; formation csv needs its file; given needs csv slots.
+        BadCase{"robots:\n  safety:\n    mode: barrier\n", "robots.safety.mode: the ideal model",
+                3},
+        BadCase{"robots:\n  model: wheeled\n  safety:\n    mode: shield\n", "robots.safety.mode",
+                4},
+        BadCase{"robots:\n  model: wheeled\n  safety:\n    barrier_gain: 0\n",
+                "robots.safety.barrier_gain", 4},
+        BadCase{"formation:\n  shape: csv\n", "formation.csv: shape csv needs a file", 2},
+        BadCase{"formation:\n  shape: circle\n  assignment: given\n", "formation.assignment", 3}));
+
+// Formation slots from a file: read as the layout file is, each slot pair at least one slot
+// pitch apart, else an error naming the rows.
+TEST(Scene, CsvFormationSlotsAreCheckedAndGivenInOrder) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/qocsim_slots_near.csv") << "x,y\n0,0\n1,0\n4,0\n";
+  std::ofstream(dir + "/qocsim_slots_ok.csv") << "x,y\n-4,0\n0,0\n4,0\n";
+  std::ofstream(dir + "/qocsim_start.csv") << "x,y\n4,0\n0,4\n-4,0\n";
+  const std::string common =
+      "robots:\n  count: 3\n  model: wheeled\n  layout: csv\n  csv: " + dir +
+      "/qocsim_start.csv\nformation:\n  shape: csv\n  assignment: given\n  csv: ";
+  const auto near = LoadAndCompile(
+      Write("qocsim_scene_csv_near.yaml", common + dir + "/qocsim_slots_near.csv\n"));
+  ASSERT_FALSE(near.ok());
+  EXPECT_NE(near.error().message.find("data rows 1 and 2"), std::string::npos)
+      << near.error().What();
+  auto scene =
+      LoadScene(Write("qocsim_scene_csv_ok.yaml", common + dir + "/qocsim_slots_ok.csv\n"));
+  ASSERT_TRUE(scene.ok()) << scene.error().What();
+  const auto e = CompileExperiment(*scene, Stage::kModel);
+  ASSERT_TRUE(e.ok()) << e.error().What();
+  // Given: robot i takes slot i, whatever the distances (robot 0 at x = 4 goes to x = -4).
+  ASSERT_EQ(e->offsets.size(), 3u);
+  EXPECT_EQ(e->offsets[0].x, -4.0);
+  EXPECT_EQ(e->offsets[2].x, 4.0);
+}
 
 TEST(Scene, NotYamlOrMissing) {
   EXPECT_FALSE(LoadScene("/nonexistent/scene.yaml").ok());
