@@ -125,8 +125,8 @@ void SceneFields(A& a, SceneConfig& s) {
             f::Choice<Assignment>({{"bearing", Assignment::kBearing},
                                    {"optimal", Assignment::kOptimal},
                                    {"given", Assignment::kGiven}}),
-            "robots to slots: bearing (k-th by bearing around the centroid) | optimal (least "
-            "summed squared distance: straight paths do not cross) | given (robot i to slot i)");
+            "robots to slots: optimal (least summed squared distance: straight paths do not "
+            "cross) | bearing (k-th by bearing around the centroid) | given (robot i to slot i)");
   });
   ScenarioConfig& sc = s.scenario;
   a.Section("controller", [&] { control::ControllerFields(a, sc.table.consensus); });

@@ -52,7 +52,7 @@ struct FormationConfig {
   double radius = 0.0;   // circle radius [m]; 0: sized for the robots to fit
   double spacing = 1.5;  // grid spacing [m]
   std::string csv;       // csv slots: x,y per line around the origin [m]
-  Assignment assignment = Assignment::kBearing;
+  Assignment assignment = Assignment::kOptimal;
 };
 
 // A whole experiment. Each quantity has one home: N is scenario.cell.robots, tau

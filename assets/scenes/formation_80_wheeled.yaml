@@ -14,6 +14,9 @@ robots:
   collisions: true
 formation:
   shape: circle
+  # On this circle the bearing rule collides less than the optimal assignment (seeds 1-10, 20 s,
+  # no safety layer: 5 contact episodes against 8; equal with the barrier): docs/scenes.md.
+  assignment: bearing
 controller:
   kappa: 0.1
 network:
