@@ -82,4 +82,27 @@ void Progress::Update(std::size_t done, std::size_t total) {
   }
 }
 
+std::string NearestName(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::min<std::size_t>(2, (word.size() + 1) / 2);
+  for (const std::string& c : candidates) {
+    // Levenshtein distance, one row at a time.
+    std::vector<std::size_t> row(c.size() + 1);
+    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= word.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= c.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (word[i - 1] != c[j - 1])});
+        diagonal = up;
+      }
+    }
+    if (row[c.size()] < best_d || (best.empty() && row[c.size()] == best_d)) {
+      best = c, best_d = row[c.size()];
+    }
+  }
+  return best;
+}
+
 }  // namespace qocsim::app

@@ -39,6 +39,10 @@ core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
 // --force: run work above the resource limits (core/resources.h).
 void AddForceFlag(CLI::App& app, bool& force);
 
+// The candidate nearest `word` by edit distance, if it is near enough to be a typo (at most 2
+// edits, and fewer than half the word's letters); empty otherwise.
+std::string NearestName(const std::string& word, const std::vector<std::string>& candidates);
+
 // Rate-limited progress on stderr with an ETA: a live line on a terminal, a line per 10%
 // otherwise. `already` units were done before (a resumed sweep): the ETA counts only this run's.
 class Progress {

@@ -1,5 +1,6 @@
 // qocsim: physics-based multi-AGV rendezvous over 5G, and the QoC tools behind it.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/cleanup.h"
 #include "core/input_file.h"
@@ -114,6 +116,30 @@ int RunParsed(const std::map<CLI::App*, CommandRunner>& runners) {
   return 2;
 }
 
+// "did you mean '--sigma'?" for the first --flag the command does not know, if one is near.
+std::string FlagSuggestion(CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return "";
+  CLI::App* sub = nullptr;
+  for (auto* s : app.get_subcommands({})) {
+    if (s->get_name() == argv[1]) sub = s;
+  }
+  if (!sub) return "";
+  std::vector<std::string> names;
+  for (const CLI::Option* opt : sub->get_options()) {
+    for (const std::string& n : opt->get_lnames()) names.push_back(n);
+  }
+  for (int k = 2; k < argc; ++k) {
+    const std::string arg = argv[k];
+    if (arg.rfind("--", 0) != 0 || arg.size() < 3) continue;
+    const std::string name = arg.substr(2, arg.find('=') - 2);
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    const std::string near = qocsim::app::NearestName(name, names);
+    if (!near.empty()) return "'--" + name + "': did you mean '--" + near + "'?\n";
+    return "";
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,7 +169,11 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
-    std::fprintf(stderr, "qocsim: error: unknown command '%s' (try qocsim --help)\n", argv[1]);
+    std::vector<std::string> names;
+    for (const auto* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    const std::string near = qocsim::app::NearestName(argv[1], names);
+    std::fprintf(stderr, "qocsim: error: unknown command '%s'%s (try qocsim --help)\n", argv[1],
+                 near.empty() ? "" : (": did you mean '" + near + "'?").c_str());
     return 2;
   }
   try {
@@ -155,8 +185,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // The same form as every other error: "qocsim: error: <what>", then where to look.
-    std::fprintf(stderr, "qocsim: error: %s\nRun with --help for more information.\n", e.what());
+    // The same form as every other error: "qocsim: error: <what>", then where to look, and the
+    // flag meant when an unknown one is a typo of it.
+    std::fprintf(stderr, "qocsim: error: %s\n%sRun with --help for more information.\n", e.what(),
+                 FlagSuggestion(app, argc, argv).c_str());
     return 2;  // bad input
   }
   return RunParsed(runners);

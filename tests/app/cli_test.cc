@@ -53,6 +53,9 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --pattern UXD --curve grid", "--pattern"},
       {"table --runs many", "--runs"},
       {"nosuchcommand", "nosuchcommand"},
+      // A typo of a command or a flag is named with what was meant.
+      {"tabel", "did you mean 'table'?"},
+      {"table --sigmaa 1ms", "did you mean '--sigma'?"},
       {"table --bound squash", "--bound"},
       {"table --q-ul 2", "--q-ul"},
       {"table --square 0", "--square"},
