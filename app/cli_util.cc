@@ -76,6 +76,8 @@ void Progress::Update(std::size_t done, std::size_t total) {
                  unit_.c_str(), total ? static_cast<int>(100 * done / total) : 100, elapsed,
                  eta.c_str(), done == total ? "\n" : "");
   } else if (decile != last_decile_) {
+    // Work done within a second needs no progress: only its last line.
+    if (done != total && elapsed < 1.0) return;
     last_decile_ = decile;
     std::fprintf(stderr, "%s: %zu/%zu %s (%d%%, %.1f s%s)\n", label_.c_str(), done, total,
                  unit_.c_str(), decile * 10, elapsed, eta.c_str());

@@ -44,7 +44,8 @@ void AddForceFlag(CLI::App& app, bool& force);
 std::string NearestName(const std::string& word, const std::vector<std::string>& candidates);
 
 // Rate-limited progress on stderr with an ETA: a live line on a terminal, a line per 10%
-// otherwise. `already` units were done before (a resumed sweep): the ETA counts only this run's.
+// otherwise (from the first second on: faster work prints only its last line). `already` units were
+// done before (a resumed sweep): the ETA counts only this run's.
 class Progress {
  public:
   Progress(std::string label, std::string unit, std::size_t already = 0);

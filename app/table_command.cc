@@ -48,7 +48,9 @@ int RunTable(TableOptions& o, const std::string& command_line) {
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
 
-  Progress progress("qocsim table", "runs");
+  // The exact method computes points; Monte-Carlo (and the Monte-Carlo half of both) runs.
+  Progress progress("qocsim table",
+                    model->config.method == control::TableMethod::kExact ? "points" : "runs");
   const control::QocTable table = control::ComputeQocTable(
       *model, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
 
