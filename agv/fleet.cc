@@ -310,6 +310,10 @@ class TyreFleet final : public BulletFleet {
 
 }  // namespace
 
+core::Rectangle BodyFootprint(const AgvParams& p, Point2 point, double yaw) {
+  return core::RectangleBehind(point, yaw, p.lookahead, p.length / 2, p.width / 2);
+}
+
 void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, double& omega) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   v = c * u.x + s * u.y;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/geometry.h"
+#include "core/rectangle.h"
 #include "core/result.h"
 #include "physics/world.h"
 
@@ -77,6 +78,9 @@ class Fleet {
   // Whether robot i touched another robot in the last step.
   virtual bool InContact(int /*i*/) const { return false; }
 };
+
+// The body's footprint on the floor when its controlled point is at `point`, heading `yaw`.
+core::Rectangle BodyFootprint(const AgvParams& params, Point2 point, double yaw);
 
 // (v, omega) that move the look-ahead point of a body at `yaw` with velocity u.
 void LookaheadToUnicycle(Point2 u, double yaw, double lookahead, double& v, double& omega);

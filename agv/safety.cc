@@ -32,19 +32,14 @@ Point2 PointVelocity(const SensedBody& b, double lookahead) {
 SafetyLayer::SafetyLayer(const SafetyParams& safety, const AgvParams& agv, int robots)
     : p_(safety),
       agv_(agv),
-      barrier_distance_(std::hypot(agv.length, agv.width) + 2 * agv.lookahead + safety.margin),
+      barrier_distance_(
+          core::HeadingFreeDistance(agv.length / 2, agv.width / 2, agv.lookahead, safety.margin)),
       sweep_radius_(std::hypot(agv.length, agv.width) / 2),
       robots_(robots) {}
 
 double SafetyLayer::StoppingDistance(double speed) const {
   const double v = std::abs(speed);
   return v * (p_.scan_period + p_.reaction_time) + v * v / (2 * agv_.a_max) + p_.margin;
-}
-
-core::Rectangle SafetyLayer::Footprint(Point2 point, double yaw) const {
-  const Point2 centre{point.x - agv_.lookahead * std::cos(yaw),
-                      point.y - agv_.lookahead * std::sin(yaw)};
-  return {centre, yaw, agv_.length / 2, agv_.width / 2};
 }
 
 int SafetyLayer::deadlocked() const {
@@ -87,7 +82,7 @@ void SafetyLayer::Filter(double t, double dt, const std::vector<SensedBody>& bod
     r.turn_wanted = std::abs(across) / agv_.lookahead > kTurning;
     const Point2 out = p_.mode == SafetyMode::kBarrier
                            ? ClosestFeasible(nominal, r.a, r.b)
-                           : ApplyFields(static_cast<int>(i), t, bodies[i], nominal);
+                           : ApplyFields(static_cast<int>(i), bodies[i], nominal);
     Account(static_cast<int>(i), t, dt, nominal, out);
     u[i] = out;
   }
@@ -137,7 +132,7 @@ void SafetyLayer::Scan(double t, const std::vector<SensedBody>& bodies) {
 }
 
 core::Rectangle SafetyLayer::Field(const SensedBody& body, double dir, double length) const {
-  const core::Rectangle self = Footprint(body.point, body.yaw);
+  const core::Rectangle self = BodyFootprint(agv_, body.point, body.yaw);
   const double c = std::cos(body.yaw), s = std::sin(body.yaw);
   const double reach = self.half_length + length / 2;  // field centre ahead of the body centre
   return {{self.centre.x + dir * reach * c, self.centre.y + dir * reach * s},
@@ -149,10 +144,10 @@ core::Rectangle SafetyLayer::Field(const SensedBody& body, double dir, double le
 bool SafetyLayer::FieldOccupied(const SensedBody& body, double dir, double length, bool turning,
                                 const std::vector<SensedBody>& bodies,
                                 const std::vector<int>& near) const {
-  const core::Rectangle self = Footprint(body.point, body.yaw);
+  const core::Rectangle self = BodyFootprint(agv_, body.point, body.yaw);
   const core::Rectangle field = Field(body, dir, length);
   for (int j : near) {
-    const core::Rectangle other = Footprint(bodies[j].point, bodies[j].yaw);
+    const core::Rectangle other = BodyFootprint(agv_, bodies[j].point, bodies[j].yaw);
     if (core::Overlap(field, other)) return true;
     // A moving neighbour may take the space of its own protective field before it stops.
     if (moving_[j] && core::Overlap(field, protective_[j])) return true;
@@ -196,7 +191,7 @@ void SafetyLayer::ScanFields(int i, double t, const std::vector<SensedBody>& bod
   }
 }
 
-Point2 SafetyLayer::ApplyFields(int i, double, const SensedBody& body, Point2 u) const {
+Point2 SafetyLayer::ApplyFields(int i, const SensedBody& body, Point2 u) const {
   const Robot& r = robots_[i];
   if (r.stopped) {
     if (!r.may_turn) return {0, 0};

@@ -90,8 +90,6 @@ class SafetyLayer {
 
   // The protective field's length beyond the body at forward speed |v| [m].
   double StoppingDistance(double speed) const;
-  // The footprint of a body whose controlled point is `point`, heading yaw.
-  core::Rectangle Footprint(core::Point2 point, double yaw) const;
   // The barrier's least distance between controlled points [m].
   double BarrierDistance() const { return barrier_distance_; }
 
@@ -115,7 +113,7 @@ class SafetyLayer {
   void Scan(double t, const std::vector<SensedBody>& bodies);
   void ScanFields(int i, double t, const std::vector<SensedBody>& bodies,
                   const std::vector<int>& near);
-  core::Point2 ApplyFields(int i, double t, const SensedBody& body, core::Point2 u) const;
+  core::Point2 ApplyFields(int i, const SensedBody& body, core::Point2 u) const;
   // Whether a neighbour's footprint meets the field of length `length` ahead of body i
   // (direction `dir`: +1 forward, -1 backward), or, turning, the disc its body sweeps.
   // The field of `length` ahead of the body in direction dir (+1 forward, -1 backward).

@@ -65,4 +65,16 @@ double Gap(const Rectangle& r, Point2 p) {
   return std::hypot(along, across);
 }
 
+Rectangle RectangleBehind(Point2 point, double yaw, double offset, double half_length,
+                          double half_width) {
+  return {{point.x - offset * std::cos(yaw), point.y - offset * std::sin(yaw)},
+          yaw,
+          half_length,
+          half_width};
+}
+
+double HeadingFreeDistance(double half_length, double half_width, double offset, double gap) {
+  return 2 * std::hypot(half_length, half_width) + 2 * offset + gap;
+}
+
 }  // namespace qocsim::core

@@ -20,4 +20,14 @@ double Gap(const Rectangle& a, const Rectangle& b);
 // The least distance from p to the rectangle [m]; 0 inside it.
 double Gap(const Rectangle& r, Point2 p);
 
+// The rectangle of a body whose reference point lies `offset` ahead of its centre along `yaw`
+// (an AGV's footprint from its controlled point).
+Rectangle RectangleBehind(Point2 point, double yaw, double offset, double half_length,
+                          double half_width);
+
+// How far apart two such reference points must be for the rectangles to be at least `gap` apart
+// whatever their headings: each rectangle lies within its circumscribed circle, around a centre
+// `offset` from its point.
+double HeadingFreeDistance(double half_length, double half_width, double offset, double gap);
+
 }  // namespace qocsim::core

@@ -42,8 +42,9 @@ struct World::Impl {
   std::vector<char> touching;                          // per body handle, in the last step
   double time = 0;
   long steps = 0;
-  std::vector<double> rest_z;       // per body handle
-  std::vector<double> penetration;  // per body handle, deepest in the last step [m]
+  std::vector<btVector3> velocity_before;  // per body handle, reused by every step
+  std::vector<double> rest_z;              // per body handle
+  std::vector<double> penetration;         // per body handle, deepest in the last step [m]
   bool robot_contacts;
 };
 
@@ -241,7 +242,8 @@ void World::Step(double dt) {
     w.right->setMaxMotorImpulse(static_cast<btScalar>(w.max_impulse_per_s * dt));
   }
   // Velocities before the step: a first contact's closing speed is the one the solver removes.
-  std::vector<btVector3> before(impl_->bodies.size());
+  std::vector<btVector3>& before = impl_->velocity_before;
+  before.resize(impl_->bodies.size());
   for (std::size_t k = 0; k < before.size(); ++k) before[k] = impl_->bodies[k]->getLinearVelocity();
   impl_->world.stepSimulation(static_cast<btScalar>(dt), 0);  // exactly one fixed step
   impl_->time = static_cast<double>(++impl_->steps) * dt;     // fixed dt: no summed drift

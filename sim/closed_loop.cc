@@ -34,6 +34,7 @@ class ClosedLoop {
         lost_(s_.n, 0),
         commands_(s_.n),
         sensed_(s_.n),
+        motion_(s_.n),
         footprints_(s_.n),
         samples_(s_.n),
         channel_rng_(su.channel_seed, {}) {
@@ -262,21 +263,18 @@ class ClosedLoop {
     const double dt = core::ToSeconds(su_.dt_ns);
     for (long m = 0; m < steps; ++m) {
       for (int i = 0; i < s_.n; ++i) commands_[i] = {s_.cx[i], s_.cy[i]};
-      if (safety_) {
-        for (int i = 0; i < s_.n; ++i) {
-          const agv::BodyMotion motion = fleet_->Motion(i);
-          sensed_[i] = {fleet_->Position(i), fleet_->BodyPose(i).yaw, motion.forward,
-                        motion.yaw_rate};
-        }
+      if (safety_) {  // it senses the bodies as the last step left them
+        if (out_.physics_steps == 0) ObserveBodies();
         safety_->Filter(core::ToSeconds(out_.physics_steps * su_.dt_ns), dt, sensed_, commands_);
       }
       for (int i = 0; i < s_.n; ++i) fleet_->SetCommand(i, commands_[i]);
       const std::vector<double> ax = s_.yx, ay = s_.yy;
       fleet_->Step(dt);
       ++out_.physics_steps;
+      ObserveBodies();
       MeasureGaps();
       for (int i = 0; i < s_.n; ++i) {
-        const core::Point2 p = fleet_->Position(i);
+        const core::Point2 p = sensed_[i].point;
         s_.yx[i] = p.x - s_.offset[i].x - s_.shift.x;
         s_.yy[i] = p.y - s_.offset[i].y - s_.shift.y;
         control::AdvanceChord(ax[i], ay[i], s_.yx[i], s_.yy[i], s_.cx[i], s_.cy[i], dt, s_.s2[i],
@@ -292,17 +290,20 @@ class ClosedLoop {
     }
   }
 
-  // The least gap of each body to any other after a physics step (exact rectangles).
-  void MeasureGaps() {
+  // Each body's controlled point, heading, motion and footprint, read once per physics step:
+  // the safety layer's sensing, the gaps and the limit checks share them.
+  void ObserveBodies() {
     for (int i = 0; i < s_.n; ++i) {
       const core::Point2 p = fleet_->Position(i);
       const double yaw = fleet_->BodyPose(i).yaw;
-      footprints_[i] = {
-          {p.x - su_.agv.lookahead * std::cos(yaw), p.y - su_.agv.lookahead * std::sin(yaw)},
-          yaw,
-          su_.agv.length / 2,
-          su_.agv.width / 2};
+      motion_[i] = fleet_->Motion(i);
+      sensed_[i] = {p, yaw, motion_[i].forward, motion_[i].yaw_rate};
+      footprints_[i] = agv::BodyFootprint(su_.agv, p, yaw);
     }
+  }
+
+  // The least gap of each body to any other after a physics step (exact rectangles).
+  void MeasureGaps() {
     least_.assign(s_.n, kGapCap);
     agv::LowerLeastGaps(footprints_, kGapCap, least_);
     for (int i = 0; i < s_.n; ++i) {
@@ -312,7 +313,7 @@ class ClosedLoop {
 
   // The body against its limits and the floor after a physics step.
   void CheckBody(int i, double dt) {
-    const agv::BodyMotion m = fleet_->Motion(i);
+    const agv::BodyMotion& m = motion_[i];
     RobotOutcome& o = out_.robots[i];
     o.peak_body_speed = std::max(o.peak_body_speed, std::hypot(m.vx, m.vy));
     // The forward speed's change is what a_max limits (v omega turns the velocity, no wheel
@@ -426,6 +427,7 @@ class ClosedLoop {
   std::optional<agv::SafetyLayer> safety_;  // physics models with a safety layer
   std::vector<core::Point2> commands_;      // this step's commands after the safety layer
   std::vector<agv::SensedBody> sensed_;     // what the safety layer senses this step
+  std::vector<agv::BodyMotion> motion_;     // each body's motion after the last step
   std::vector<core::Rectangle> footprints_;
   std::vector<double> least_;  // this step's least gap per robot
   std::vector<std::vector<core::Point2>> samples_;

@@ -1,35 +1,29 @@
 #include "sim/footprint.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "core/rectangle.h"
 
 namespace qocsim::sim {
 namespace {
 
-// Half-extent of a rectangle (half length hl along yaw, half width hw) projected on a unit axis.
-double Radius(double hl, double hw, double yaw, double ax, double ay) {
-  return hl * std::abs(std::cos(yaw) * ax + std::sin(yaw) * ay) +
-         hw * std::abs(-std::sin(yaw) * ax + std::cos(yaw) * ay);
+core::Rectangle Body(const Footprint& f, core::Point2 p, double yaw, double grow) {
+  return core::RectangleBehind(p, yaw, f.lookahead, f.length / 2 + grow, f.width / 2 + grow);
 }
 
 }  // namespace
 
 core::Point2 BodyCentre(const Footprint& f, core::Point2 p, double yaw) {
-  return {p.x - f.lookahead * std::cos(yaw), p.y - f.lookahead * std::sin(yaw)};
+  return Body(f, p, yaw, 0.0).centre;
 }
 
 bool Clear(const Footprint& f, core::Point2 a, double ya, core::Point2 b, double yb,
            double clearance) {
-  const core::Point2 ca = BodyCentre(f, a, ya), cb = BodyCentre(f, b, yb);
-  const double hl = f.length / 2 + clearance / 2, hw = f.width / 2 + clearance / 2;
-  const double dx = cb.x - ca.x, dy = cb.y - ca.y;
-  if (std::hypot(dx, dy) > 2 * std::hypot(hl, hw)) return true;  // circles apart
-  for (double axis_yaw : {ya, ya + M_PI / 2, yb, yb + M_PI / 2}) {
-    const double ax = std::cos(axis_yaw), ay = std::sin(axis_yaw);
-    const double gap = std::abs(dx * ax + dy * ay);
-    if (gap > Radius(hl, hw, ya, ax, ay) + Radius(hl, hw, yb, ax, ay)) return true;
-  }
-  return false;
+  const core::Rectangle ra = Body(f, a, ya, clearance / 2), rb = Body(f, b, yb, clearance / 2);
+  const double dx = rb.centre.x - ra.centre.x, dy = rb.centre.y - ra.centre.y;
+  // Circles apart: no need for the separating axes.
+  if (std::hypot(dx, dy) > 2 * std::hypot(ra.half_length, ra.half_width)) return true;
+  return !core::Overlap(ra, rb);
 }
 
 std::optional<std::pair<int, int>> FirstOverlap(const Footprint& f,
@@ -46,7 +40,7 @@ std::optional<std::pair<int, int>> FirstOverlap(const Footprint& f,
 }
 
 double SlotPitch(const Footprint& f, double clearance) {
-  return std::hypot(f.length, f.width) + 2 * f.lookahead + clearance;
+  return core::HeadingFreeDistance(f.length / 2, f.width / 2, f.lookahead, clearance);
 }
 
 }  // namespace qocsim::sim

@@ -113,7 +113,7 @@ DrillResult RunDrill(const Drill& d, SafetyMode mode, double seconds, double dt 
       const BodyMotion m = fleet.Motion(i);
       sensed[i] = {p, fleet.BodyPose(i).yaw, m.forward, m.yaw_rate};
       u[i] = {0.5 * (d.goal[i].x - p.x), 0.5 * (d.goal[i].y - p.y)};
-      rects[i] = layer.Footprint(p, sensed[i].yaw);
+      rects[i] = BodyFootprint(agv, p, sensed[i].yaw);
     }
     LowerLeastGaps(rects, 2.0, least);
     layer.Filter(k * dt, dt, sensed, u);

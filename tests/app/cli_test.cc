@@ -448,21 +448,18 @@ TEST(Cli, TheRecordingHoldsTheBodyPoseAndFormatOneStillRenders) {
   }
   EXPECT_EQ(rows, 8 * 11);
   const std::string meta = ReadFile(dir / "recording.json");
-  // Format 2: the body poses without the safety and contact columns.
-  std::ofstream(dir / "recording.json")
-      << std::regex_replace(meta, std::regex("\"format\": 3,"), "\"format\": 2,");
-  std::ofstream(dir / "trajectory.csv") << v2;
-  const Outcome two =
-      Qocsim("render " + dir.string() + " --size 160x90 --frames " + (dir / "two").string());
-  EXPECT_EQ(two.code, 0) << two.output;
-  EXPECT_TRUE(fs::exists(dir / "two" / "frame_00010.png"));
-  std::ofstream(dir / "recording.json")
-      << std::regex_replace(meta, std::regex("\"format\": 3,"), "");
-  std::ofstream(dir / "trajectory.csv") << v1;
-  const Outcome old =
-      Qocsim("render " + dir.string() + " --size 160x90 --frames " + (dir / "old").string());
-  EXPECT_EQ(old.code, 0) << old.output;
-  EXPECT_TRUE(fs::exists(dir / "old" / "frame_00010.png"));
+  // Format 2 (the body poses without the safety and contact columns) and format 1 (no "format"
+  // key, the first six columns) still render.
+  for (const auto& [format, rows_text, frames] :
+       {std::tuple{std::string("\"format\": 2,"), v2, "two"}, {std::string(""), v1, "old"}}) {
+    std::ofstream(dir / "recording.json")
+        << std::regex_replace(meta, std::regex("\"format\": 3,"), format);
+    std::ofstream(dir / "trajectory.csv") << rows_text;
+    const Outcome o =
+        Qocsim("render " + dir.string() + " --size 160x90 --frames " + (dir / frames).string());
+    EXPECT_EQ(o.code, 0) << frames << ": " << o.output;
+    EXPECT_TRUE(fs::exists(dir / frames / "frame_00010.png")) << frames;
+  }
 }
 
 // Comparison panels share the seed, so the same packets are lost in each; ideal robots meet
