@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "control/dense_moments.h"
+#include "network/delay_sum.h"
 
 namespace qocsim::control {
 namespace {
@@ -25,6 +26,7 @@ struct Outcome {
   double prob;
   double stale;      // 1: uplink lost
   double delivered;  // 1: the command arrives
+  double before;     // when the new (or held, or no) command takes effect, from the sample [s]
 };
 
 // Linear forms over the random vector w of a conditioned expectation: the named robots' states
@@ -88,7 +90,7 @@ double Quad(const Form<W>& a, const Gram<W>& g, const Form<W>& b) {
 }
 
 struct Period {
-  double kappa, n, hold, len, before, after;
+  double kappa, n, hold, len;
 };
 
 // The period's results of the robot whose state sits at `a` in w, with outcome `oa`; the other
@@ -117,11 +119,12 @@ RobotForms<W> Advance(const Period& p, int a, const Outcome& oa, int b, const Ou
   f.c_old = Unit<W>(a + kC);
   // The delivered command, or the held one (hold), or none (zero).
   f.c_new = Axpy((1.0 - oa.delivered) * p.hold, f.c_old, Scale(oa.delivered, u));
-  f.next[kY] = Axpy(p.after, f.c_new, Axpy(p.before, f.c_old, f.y));
+  const double before = oa.before, after = p.len - oa.before;
+  f.next[kY] = Axpy(after, f.c_new, Axpy(before, f.c_old, f.y));
   f.next[kH] = h_a;
   f.next[kC] = f.c_new;
-  f.next[kI] = Axpy(p.after * p.after / 2.0, f.c_new,
-                    Axpy(p.before * p.before / 2.0 + p.before * p.after, f.c_old,
+  f.next[kI] = Axpy(after * after / 2.0, f.c_new,
+                    Axpy(before * before / 2.0 + before * after, f.c_old,
                          Axpy(p.len, f.y, Unit<W>(a + kI))));
   f.next[kY0] = Unit<W>(a + kY0);
   return f;
@@ -207,8 +210,8 @@ std::unique_ptr<PeriodMap> Prepare(const Period& p, const std::vector<Outcome>& 
   auto map = std::make_unique<PeriodMap>();
   map->n = p.n;
   map->q_ul = q_ul;
-  const double b = p.before, e = p.after;
   for (const Outcome& oa : outcomes) {
+    const double b = oa.before, e = p.len - oa.before;
     const RobotForms<kOne> f = Advance<kOne>(p, 0, oa, -1, nullptr, kK);
     for (int k = 0; k < kK; ++k) {
       for (int l = k; l < kK; ++l) AddOuter(oa.prob, f.next[k], f.next[l], map->d[k][l]);
@@ -254,11 +257,17 @@ State Step(const State& s, const PeriodMap& map) {
   return next;
 }
 
-std::vector<Outcome> Outcomes(const LoopParams& loop) {
+// One robot's outcomes in a period of length `len`: uplink lost, uplink only (the command lost or
+// late), and the command taking effect at each instant of the law's rule.
+std::vector<Outcome> Outcomes(const LoopLaw& law, double len) {
   std::vector<Outcome> outcomes;
-  for (const Outcome o : {Outcome{1.0 - loop.q_ul, 1.0, 0.0}, Outcome{loop.q_ul - loop.p, 0.0, 0.0},
-                          Outcome{loop.p, 0.0, 1.0}}) {
+  const double miss_at = std::min(law.miss_at, len);
+  for (const Outcome o : {Outcome{1.0 - law.q_ul, 1.0, 0.0, miss_at},
+                          Outcome{law.q_ul - law.delivered, 0.0, 0.0, miss_at}}) {
     if (o.prob > 0.0) outcomes.push_back(o);
+  }
+  for (const SwitchNode& node : law.instants(len)) {
+    if (node.prob > 0.0) outcomes.push_back({node.prob, 0.0, 1.0, node.at});
   }
   return outcomes;
 }
@@ -319,16 +328,10 @@ Eigen::MatrixXd Linearise(const Period& p, const std::vector<Outcome>& outcomes,
   return t;
 }
 
-Period FullPeriod(const ConsensusModel& model, const LoopParams& loop) {
+Period MakePeriod(const ConsensusModel& model, double len) {
   const ConsensusConfig& c = model.config();
-  const double tau = core::ToSeconds(c.period_ns);
-  const double before = std::min(core::ToSeconds(loop.delay_ns), tau);
-  return {c.kappa,
-          static_cast<double>(c.robots),
-          c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0,
-          tau,
-          before,
-          tau - before};
+  return {c.kappa, static_cast<double>(c.robots),
+          c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0, len};
 }
 
 // The spectral radius of one whole period's map `t` on the second moments of (y, x_hat,
@@ -363,17 +366,102 @@ double SpectralRadius(const Eigen::MatrixXd& t) {
   return Eigen::EigenSolver<Eigen::MatrixXd>(q, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
+// Two instants and their probabilities whose moments up to the third are m (E[t^r 1{...}],
+// r = 0..3, of a measure on [0, len]): the two-point Gauss rule of that measure, exact for the
+// cubic polynomials in the switch instant that a period's moments and integrals are. (Only
+// E[I I^T] is quartic in it; it feeds nothing.) One point where the measure is an atom.
+std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double len) {
+  if (!(m[0] > 0.0)) return {};
+  // In units of len, about the mean: central moments c2 (the variance) and c3.
+  const double mean = m[1] / m[0] / len;
+  const double r2 = m[2] / m[0] / (len * len), r3 = m[3] / m[0] / (len * len * len);
+  const double c2 = r2 - mean * mean;
+  const double c3 = r3 - 3.0 * mean * r2 + 2.0 * mean * mean * mean;
+  if (!(c2 > 1e-13)) return {{m[0], mean * len}};
+  // The nodes are the roots of x^2 - (c3 / c2) x - c2, the weights fix the mean at 0.
+  const double half = c3 / (2.0 * c2);
+  const double root = std::sqrt(half * half + c2);
+  const double lo = half - root, hi = half + root;
+  return {{m[0] * hi / (hi - lo), std::clamp(mean + lo, 0.0, 1.0) * len},
+          {-m[0] * lo / (hi - lo), std::clamp(mean + hi, 0.0, 1.0) * len}};
+}
+
+core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
+  if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
+  return core::BadInput(
+      fmt::format("{} is computed on the complete graph only, not {}", what,
+                  ToString(c.topology.kind)),
+      "topology");
+}
+
 }  // namespace
 
-core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop) {
-  QOCSIM_TRY(CheckExactCovers(model.config()));
-  if (model.config().topology.kind != TopologyKind::kComplete) {
-    return core::BadInput(fmt::format("the mean-square radius is computed on the complete graph "
-                                      "only, not {}",
-                                      ToString(model.config().topology.kind)),
-                          "topology");
+LoopLaw FixedLoopLaw(const LoopParams& loop) {
+  LoopLaw law;
+  law.q_ul = loop.q_ul;
+  law.delivered = loop.p;
+  law.miss_at = core::ToSeconds(loop.delay_ns);
+  law.instants = [p = loop.p, d = law.miss_at](double len) {
+    return std::vector<SwitchNode>{{p, std::min(d, len)}};
+  };
+  return law;
+}
+
+core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLink& link) {
+  std::vector<std::vector<network::UniformPiece>> pieces;
+  for (auto [law, name] : {std::pair{link.uplink.get(), "uplink.law"},
+                           {link.backhaul.get(), "backhaul.law"},
+                           {link.downlink.get(), "downlink.law"}}) {
+    pieces.push_back(law->Pieces());
+    if (pieces.back().empty()) {
+      return core::BadInput(
+          fmt::format("the exact method takes measured (empirical) or constant delays, not {} "
+                      "(use the Monte-Carlo method)",
+                      law->Describe()),
+          name);
+    }
   }
-  return SpectralRadius(Linearise(FullPeriod(model, loop), Outcomes(loop), loop.q_ul));
+  auto sum = std::make_shared<const network::DelaySum>(std::move(pieces));
+  const double period = core::ToSeconds(c.period_ns);
+  // A command takes effect only by this long after its sample (drop: within its period).
+  double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
+                                              : std::numeric_limits<double>::infinity();
+  if (c.late_command == LateCommand::kDrop) deadline = std::min(deadline, period);
+  deadline = std::min(deadline, sum->Max());
+  if (deadline > period) {
+    return core::BadInput(
+        fmt::format("the exact method covers commands that take effect within their period; with "
+                    "apply_if_newer a loop of up to {} crosses periods (set late_command: drop, a "
+                    "command_deadline of at most the period, or use the Monte-Carlo method)",
+                    fmt::format("{:.3g} ms", sum->Max() * 1e3)),
+        "late_command");
+  }
+  const network::PartialMoments within = sum->Below(deadline);
+  const double arrive = link.q_ul * link.q_dl;
+  LoopLaw law;
+  law.q_ul = link.q_ul;
+  law.delivered = arrive * within[0];
+  law.late = arrive * (1.0 - within[0]);
+  law.miss_at = std::numeric_limits<double>::infinity();  // a miss ends with its period
+  law.instants = [sum, within, arrive, deadline](double len) {
+    // The instant min(L, len) over {L <= deadline}: L below len, or len for the rest.
+    network::PartialMoments m = len < deadline ? sum->Below(len) : within;
+    const double rest = within[0] - m[0];
+    for (int r = 0; r < 4; ++r) m[r] = arrive * (m[r] + rest * std::pow(len, r));
+    return TwoPointRule(m, len);
+  };
+  return law;
+}
+
+core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopLaw& law) {
+  QOCSIM_TRY(CheckExactCovers(model.config()));
+  QOCSIM_TRY(CheckCompleteGraph(model.config(), "the mean-square radius"));
+  const double tau = core::ToSeconds(model.config().period_ns);
+  return SpectralRadius(Linearise(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul));
+}
+
+core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop) {
+  return MeanSquareRadius(model, FixedLoopLaw(loop));
 }
 
 core::Status CheckExactCovers(const ConsensusConfig& c) {
@@ -396,21 +484,29 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   const ConsensusConfig& c = model.config();
   QOCSIM_TRY(CheckExactCovers(c));
   if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
-  if (c.topology.kind != TopologyKind::kComplete) {
-    auto dense = ExactForUniformSquare(model, {loop}, square_side);
-    if (!dense.ok()) return dense.error();
-    ExactPoint out;
-    out.fleet_auc = dense->fleet_auc;
-    out.diverged = dense->diverged;
-    double energy = 0.0;
-    for (double e : dense->energy) energy += e / c.robots;
-    out.energy_mean = energy;
-    out.ms_radius = std::numeric_limits<double>::quiet_NaN();
-    return out;
+  if (c.topology.kind == TopologyKind::kComplete) {
+    return ExactFleetAuc(model, FixedLoopLaw(loop), square_side);
   }
+  auto dense = ExactForUniformSquare(model, {loop}, square_side);
+  if (!dense.ok()) return dense.error();
+  ExactPoint out;
+  out.fleet_auc = dense->fleet_auc;
+  out.diverged = dense->diverged;
+  double energy = 0.0;
+  for (double e : dense->energy) energy += e / c.robots;
+  out.energy_mean = energy;
+  out.ms_radius = std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLaw& law,
+                                       double square_side) {
+  const ConsensusConfig& c = model.config();
+  QOCSIM_TRY(CheckExactCovers(c));
+  QOCSIM_TRY(CheckCompleteGraph(c, "the exact AUC of this loop"));
+  if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
   const double n = c.robots;
   // The loop outcomes of one robot in one period (docs/model.md §4).
-  const std::vector<Outcome> outcomes = Outcomes(loop);
   // Uniform in the square, per coordinate: variance side^2 / 12, independent robots.
   const double var = square_side * square_side / 12.0;
   State s;
@@ -425,8 +521,8 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   s.d[kI][kY0] = s.d[kY0][kI] = rest * var;
   s.d[kI][kH] = s.d[kH][kI] = rest * var;
   ExactPoint out;
-  const Period full = FullPeriod(model, loop);
-  const Eigen::MatrixXd t = Linearise(full, outcomes, loop.q_ul);
+  const double tau = core::ToSeconds(c.period_ns);
+  const Eigen::MatrixXd t = Linearise(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul);
   out.ms_radius = SpectralRadius(t);
   constexpr int dim = kK * (kK + 1);                              // the upper triangles of D and O
   constexpr int kSpreadOwn = 0, kSpreadPair = kK * (kK + 1) / 2;  // D[y][y], O[y][y]
@@ -467,10 +563,8 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
   }
   if (last_ns > 0 && !diverged()) {
     const double len = core::ToSeconds(last_ns);
-    const double before = std::min(full.before, len);
-    const State last = Step(
-        FromVector(x, s2, energy),
-        *Prepare({full.kappa, full.n, full.hold, len, before, len - before}, outcomes, loop.q_ul));
+    const State last = Step(FromVector(x, s2, energy),
+                            *Prepare(MakePeriod(model, len), Outcomes(law, len), law.q_ul));
     x = ToVector(last);
     s2 = last.s2, energy = last.energy;
   }

@@ -10,11 +10,20 @@
 // recursion carries D = E[v_i v_i^T] and O = E[v_i v_j^T] (i != j): 30 numbers whatever N.
 //
 // Covered: complete graph, identical robots, a deterministic delay, single-p and decomposed
-// outcomes, on_loss hold and zero, x_C the final or the initial centroid. Fixed graphs (ring,
-// grid) and per-robot loops take the dense form (control/dense_moments.h). Not covered
-// (Monte-Carlo remains): timeout (the missed count is not linear), bursts, random per-period
-// delays, random_geometric graphs averaged over layouts.
+// outcomes, on_loss hold and zero, x_C the final or the initial centroid, and per-packet random
+// delays of a measured link where a command takes effect within its own period or never (the
+// switch instant is random: a period's map is cubic in it, so a two-point rule with its first
+// three moments is exact). Fixed graphs (ring, grid) and per-robot loops take the dense form
+// (control/dense_moments.h). Not covered (Monte-Carlo remains): loops that carry a state from
+// period to period of their own robot (timeout's missed count, Gilbert-Elliott bursts, commands
+// applied in a later period): that state correlates each robot with the others' past through
+// the commands, so second moments conditioned on one robot's or one pair's state do not close
+// (docs/model.md §7); random_geometric graphs averaged over layouts.
+#include <functional>
+#include <vector>
+
 #include "control/consensus.h"
+#include "control/timed_loop.h"
 #include "core/result.h"
 
 namespace qocsim::control {
@@ -29,14 +38,43 @@ struct ExactPoint {
   bool diverged = false;  // the moments grew past 1e12 initial spreads or became non-finite
 };
 
+// One robot's loop in one period as the exact engine sees it: the uplink arrives with probability
+// q_ul; the new command takes effect with probability `delivered`, at an instant from the sample
+// that may be random. A fixed loop (a slot plan's delay d) takes effect at d; a measured one
+// (per-packet UL + D_back + DL, docs/model.md §4b) when its packets arrive.
+struct SwitchNode {
+  double prob, at;  // at [s] from the sample
+};
+struct LoopLaw {
+  double q_ul = 1.0;
+  double delivered = 1.0;
+  double late = 0.0;  // P(the command arrives after its deadline and is discarded)
+  // When a period without a new command switches (to no command, on_loss zero) [s]: a fixed
+  // loop's delay; the period's end for per-packet delays (the closed loop's rule).
+  double miss_at = 0.0;
+  // For a period of length len: instants and probabilities with the moments, up to the third,
+  // of the instant the new command takes effect (clipped to len). Probabilities sum to delivered.
+  std::function<std::vector<SwitchNode>(double len)> instants;
+};
+LoopLaw FixedLoopLaw(const LoopParams& loop);
+// The measured link under the controller's late policy, exactly (partial moments of the sum of
+// its three laws): covered where every command takes effect within its own period or never
+// (late_command drop, or a command_deadline of at most the period, or a link that is never
+// later than the period) and the laws are empirical or constant.
+core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& config, const MeasuredLink& link);
+
 // The fleet AUC of `loop` for robots i.i.d. uniform in a `square_side` square (the table's
 // layouts): the reduced recursion on the complete graph, the dense one on other fixed graphs.
 // An error names the feature the exact method does not cover.
 core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopParams& loop,
                                        double square_side);
+// The same for any loop law, on the complete graph.
+core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLaw& law,
+                                       double square_side);
 
 // The mean-square spectral radius alone (for stability maps), complete graph.
 core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop);
+core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopLaw& law);
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).
 core::Status CheckExactCovers(const ConsensusConfig& config);

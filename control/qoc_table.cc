@@ -184,12 +184,26 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
   return std::shared_ptr<const MeasuredLink>(std::move(link));
 }
 
-core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c) {
+core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const MeasuredLink* link) {
   core::Status covered = CheckExactCovers(c.consensus);
   if (covered.ok() && std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
-    covered = BadInput(
-        "the exact method does not cover per-packet delays (curve measured): use montecarlo",
-        "method");
+    std::shared_ptr<const MeasuredLink> built;
+    if (!link) {
+      auto backhaul = network::MakeDelayLaw(c.backhaul);
+      if (!backhaul.ok()) return backhaul.error();
+      auto made = MakeMeasuredLink(c, std::move(*backhaul));
+      if (!made.ok()) return made.error();
+      built = std::move(*made);
+      link = built.get();
+    }
+    if (c.consensus.topology.kind != TopologyKind::kComplete) {
+      covered = BadInput(
+          "the exact method covers per-packet delays (curve measured) on the complete graph only "
+          "(use the Monte-Carlo method)",
+          "topology");
+    } else if (auto law = MeasuredLoopLaw(c.consensus, *link); !law.ok()) {
+      covered = law.error();
+    }
   }
   const bool fleet = c.normalisation == AucNormalisation::kFleet;
   switch (c.method) {
@@ -254,11 +268,11 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
     if (!law.ok()) return law.error();
     backhaul = std::move(*law);
   }
-  auto method = ResolveTableMethod(c);
-  if (!method.ok()) return method.error();
   // The link is checked whether or not its curve is asked: nothing given is silently unused.
   auto link = MakeMeasuredLink(c, backhaul);
   if (!link.ok()) return link.error();
+  auto method = ResolveTableMethod(c, link->get());
+  if (!method.ok()) return method.error();
   std::shared_ptr<const MeasuredLink> measured;
   if (std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
     measured = std::move(*link);
@@ -300,7 +314,16 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
       [&](std::size_t j, std::size_t) {
         TableRow row = model.points[j].row;
         row.method = TableMethod::kExact;
-        const ExactPoint e = *ExactFleetAuc(model.consensus, model.points[j].loop, c.square_side);
+        const TablePoint& point = model.points[j];
+        ExactPoint e;
+        if (point.measured) {
+          const LoopLaw law = *MeasuredLoopLaw(model.consensus.config(), *point.measured);
+          e = *ExactFleetAuc(model.consensus, law, c.square_side);
+          // Within its period or never: no command is applied late or out of order.
+          row.late_share = law.late, row.applied_late_share = 0.0, row.out_of_order_share = 0.0;
+        } else {
+          e = *ExactFleetAuc(model.consensus, point.loop, c.square_side);
+        }
         row.auc_mean = e.fleet_auc;
         row.ms_radius = e.ms_radius;
         row.energy_mean = e.energy_mean;
@@ -369,8 +392,11 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
-    if (const auto rho = MeanSquareRadius(model.consensus, points[j].loop);
-        rho.ok() && !points[j].measured) {
+    const auto law = points[j].measured
+                         ? MeasuredLoopLaw(model.consensus.config(), *points[j].measured)
+                         : core::Result<LoopLaw>(FixedLoopLaw(points[j].loop));
+    if (const auto rho = law.ok() ? MeanSquareRadius(model.consensus, *law) : law.error();
+        rho.ok()) {
       row.ms_radius = *rho;
     }
     rows.push_back(row);

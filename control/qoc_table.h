@@ -139,7 +139,9 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
     const QocTableConfig& config, std::shared_ptr<const network::DelayLaw> backhaul);
 // The method a config resolves to: auto is exact where it covers the model and the
 // normalisation, Monte-Carlo elsewhere; an explicit exact that cannot apply is an error.
-core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& config);
+// `link`: the measured link already built from the config (else built here when asked).
+core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& config,
+                                             const MeasuredLink* link = nullptr);
 
 // Every row's QoC against `auc_max`: one AUC_max shared by several tables (the largest stable AUC
 // over all of them) makes their Q comparable.

@@ -12,14 +12,10 @@ namespace qocsim::control {
 
 using nlohmann::ordered_json;
 
-namespace {
-
-// NaN in these fields means the quantity does not apply to the row: an empty cell (JSON null).
-core::Cell IfApplies(double v) {
-  return std::isnan(v) ? core::Cell(core::NoValue{}) : core::Cell(v);
-}
-
-}  // namespace
+// Empty cells: NaN where a quantity does not apply (IfApplies), and a Monte-Carlo mean over runs
+// of which one diverged (stopped at 1e6 initial spreads), which does not exist (IfFinite):
+// diverged_runs says why. Exact values are always finite.
+using core::IfApplies, core::IfFinite;
 
 const core::Columns<TableRow>& TableColumns() {
   using core::Cell, core::CellKind;
@@ -33,14 +29,15 @@ const core::Columns<TableRow>& TableColumns() {
          return r.d_alloc_ns ? Cell(core::ToMs(*r.d_alloc_ns)) : Cell(core::NoValue{});
        }},
       {"p", "", CellKind::kNumber, "loop reliability", [](const TableRow& r) { return Cell(r.p); }},
-      {"auc_mean", "s", CellKind::kNumber, "mean AUC (exact: the fleet AUC)",
-       [](const TableRow& r) { return Cell(r.auc_mean); }},
+      {"auc_mean", "s", CellKind::kNumber,
+       "mean AUC (exact: the fleet AUC; empty: a Monte-Carlo run diverged, no estimate)",
+       [](const TableRow& r) { return IfFinite(r.auc_mean); }},
       {"auc_ci95", "s", CellKind::kNumber, "95% CI half-width of auc_mean (exact: 0)",
-       [](const TableRow& r) { return Cell(r.auc_ci95); }},
+       [](const TableRow& r) { return IfFinite(r.auc_ci95); }},
       {"qoc", "", CellKind::kNumber, "(AUC_max - auc_mean) / AUC_max; 0 if unstable",
        [](const TableRow& r) { return Cell(r.qoc); }},
       {"control_effort_mean", "m^2/s", CellKind::kNumber, "mean control effort, integral |u|^2",
-       [](const TableRow& r) { return Cell(r.energy_mean); }},
+       [](const TableRow& r) { return IfFinite(r.energy_mean); }},
       {"unstable_fraction", "", CellKind::kNumber, "share of robot-runs unstable or diverged",
        [](const TableRow& r) { return Cell(r.unstable_fraction); }},
       {"method", "", CellKind::kText, "the method that computed the row",
@@ -54,7 +51,7 @@ const core::Columns<TableRow>& TableColumns() {
       {"auc_p90", "s", CellKind::kNumber, "90th percentile robot AUC (robot normalisation)",
        [](const TableRow& r) { return IfApplies(r.auc_p90); }},
       {"diff_ci", "", CellKind::kNumber, "(Monte-Carlo - exact) / Monte-Carlo CI (method both)",
-       [](const TableRow& r) { return IfApplies(r.diff_ci); }},
+       [](const TableRow& r) { return IfFinite(r.diff_ci); }},
       {"late_share", "", CellKind::kNumber, "share of loops whose late command was discarded",
        [](const TableRow& r) { return IfApplies(r.late_share); }},
       {"applied_late_share", "", CellKind::kNumber, "share of loops applied in a later period",

@@ -23,6 +23,11 @@ using Cell = std::variant<NoValue, double, std::int64_t, bool, std::string>;
 
 enum class CellKind { kNumber, kInteger, kFlag, kText };
 
+// NaN: the quantity does not apply to the row.
+inline Cell IfApplies(double v) { return std::isnan(v) ? Cell(NoValue{}) : Cell(v); }
+// Not finite: no estimate exists (a Monte-Carlo mean over runs of which one diverged).
+inline Cell IfFinite(double v) { return std::isfinite(v) ? Cell(v) : Cell(NoValue{}); }
+
 template <class Row>
 struct Column {
   std::string_view name;  // the CSV header and JSON key

@@ -32,6 +32,7 @@ class ConstantLaw final : public DelayLaw {
   std::string Describe() const override {
     return fmt::format("constant({})", FormatDuration(value_ns_));
   }
+  std::vector<UniformPiece> Pieces() const override { return {{value_, value_, 1.0}}; }
 
  private:
   core::TimeNs value_ns_;
@@ -182,6 +183,21 @@ class EmpiricalLaw final : public DelayLaw {
       return fmt::format("empirical({}, {} samples)", source_, h_.samples.size());
     }
     return fmt::format("empirical({}, {} bins)", source_, h_.lower.size());
+  }
+
+  std::vector<UniformPiece> Pieces() const override {
+    std::vector<UniformPiece> pieces;
+    if (!h_.samples.empty()) {
+      const double w = 1.0 / static_cast<double>(h_.samples.size());
+      for (double x : h_.samples) pieces.push_back({x, x, w});
+      return pieces;
+    }
+    double below = 0.0;  // weights from the cumulative sums the draws use
+    for (std::size_t b = 0; b < h_.lower.size(); ++b) {
+      if (cumulative_[b] > below) pieces.push_back({h_.lower[b], h_.upper[b], cumulative_[b] - below});
+      below = cumulative_[b];
+    }
+    return pieces;
   }
 
  private:

@@ -72,6 +72,12 @@ inline DelayLawConfig BackhaulWithinPeriod(DelayLawConfig law, core::TimeNs peri
   return law;
 }
 
+// A piece of a law written as a mixture of uniforms: weight on [lower, upper], an atom where
+// lower == upper (exact computations on measured laws, network/delay_sum.h).
+struct UniformPiece {
+  double lower = 0.0, upper = 0.0, weight = 0.0;
+};
+
 class DelayLaw {
  public:
   virtual ~DelayLaw() = default;
@@ -83,6 +89,9 @@ class DelayLaw {
   virtual double Quantile(double u) const = 0;
   // Human-readable, with every parameter: "gaussian(mean=0.5ms, sigma=1ms, truncate [0ns, 10ms])".
   virtual std::string Describe() const = 0;
+  // The law as uniform pieces whose weights sum to 1, for the laws that are one (constant,
+  // empirical); empty for the others.
+  virtual std::vector<UniformPiece> Pieces() const { return {}; }
 };
 
 // Validates the config (naming the field) and builds the law.

@@ -612,7 +612,10 @@ TEST(Cli, TheMeasuredSceneRunsAndItsTraceReplaysByteForByte) {
 }
 
 // The measured point of the scene's table, and the period sweep: at the paper's gain the 10 ms
-// loop is unstable, at 20 ms both policies converge (the loop of 13.9 ms fits).
+// loop is unstable, at 20 ms both policies converge (the loop of 13.9 ms fits). Under drop the
+// row is exact by default (a command takes effect within its period or never); apply_if_newer
+// applies commands periods late, which only Monte-Carlo covers: asked exactly, it is refused
+// naming the policy.
 TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   const std::string scene =
       std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
@@ -622,30 +625,47 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   const std::string csv = ReadFile(t / "table.csv");
   const std::size_t row = csv.find("\nmeasured,13.89");
   ASSERT_NE(row, std::string::npos) << csv;
-  EXPECT_NE(csv.find(",0.9801,", row), std::string::npos);  // p = q_ul q_dl
-  const auto exact =
-      Qocsim("table --scene " + scene + " --set scheduler.table_method=exact --out " +
-             FreshDir("qocsim_cli_measured_exact").string());
+  const std::string measured = csv.substr(row + 1, csv.find('\n', row + 1) - row - 1);
+  EXPECT_NE(measured.find(",0.9801,"), std::string::npos) << measured;  // p = q_ul q_dl
+  EXPECT_NE(measured.find(",exact,"), std::string::npos) << measured;
+  EXPECT_EQ(csv.find("nan"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("inf"), std::string::npos) << csv;
+  const auto exact = Qocsim("table --scene " + scene +
+                            " --set scheduler.table_method=exact"
+                            " --set controller.late_command=apply_if_newer --out " +
+                            FreshDir("qocsim_cli_measured_exact").string());
   EXPECT_EQ(exact.code, 2);
-  EXPECT_NE(exact.output.find("does not cover per-packet delays"), std::string::npos);
+  EXPECT_NE(exact.output.find("late_command"), std::string::npos) << exact.output;
+  EXPECT_NE(exact.output.find("crosses periods"), std::string::npos) << exact.output;
   const fs::path p = FreshDir("qocsim_cli_measured_periods");
   ASSERT_EQ(Qocsim("periods " + scene + small + " --periods 10ms,20ms --out " + p.string()).code,
             0);
   std::istringstream rows(ReadFile(p / "periods.csv"));
   std::string line;
   std::getline(rows, line);
+  std::map<std::string, int> column;
+  {
+    std::istringstream in(line);
+    int k = 0;
+    for (std::string cell; std::getline(in, cell, ',');) column[cell] = k++;
+  }
   std::map<std::string, double> auc;
+  std::map<std::string, std::string> method;
   while (std::getline(rows, line)) {
     std::vector<std::string> cells;
     std::istringstream in(line);
     for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 11u) << line;
-    auc[cells[0] + " " + cells[2]] = std::stod(cells[4]);
+    ASSERT_EQ(cells.size(), column.size()) << line;
+    const std::string key = cells[column["period_ms"]] + " " + cells[column["late_command"]];
+    auc[key] = std::stod(cells[column["fleet_auc"]]);
+    method[key] = cells[column["method"]];
   }
   EXPECT_GT(auc["10 drop"], 1.0);
   EXPECT_GT(auc["10 apply_if_newer"], 1.0);
   EXPECT_LT(auc["20 drop"], 0.1);
   EXPECT_LT(auc["20 apply_if_newer"], 0.1);
+  EXPECT_EQ(method["20 drop"], "exact");
+  EXPECT_EQ(method["20 apply_if_newer"], "montecarlo");
   EXPECT_TRUE(fs::exists(p / "periods.svg"));
 }
 

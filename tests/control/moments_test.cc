@@ -3,11 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "control/dense_moments.h"
 #include "control/monte_carlo.h"
 #include "control/stability.h"
+#include "control/timed_loop.h"
+#include "network/delay_law.h"
 
 namespace qocsim::control {
 namespace {
@@ -22,10 +27,9 @@ ConsensusModel Model(int n, double kappa, core::TimeNs horizon_ns,
   return *ConsensusModel::Make(c);
 }
 
-// An independent brute force: every loss pattern of every robot in every period, each run in
-// closed form, from given initial positions (one coordinate each) under the gain matrix k
-// (u = k x_hat). Returns per robot the expected J_i and |delta_i(0)|^2, summed over the layouts.
-// Outcomes per robot and period: 0 uplink lost, 1 uplink only, 2 delivered.
+// An independent brute force: every outcome of every robot in every period, each run in closed
+// form, from given initial positions (one coordinate each) under the gain matrix k (u = k x_hat).
+// Returns per robot the expected J_i and |delta_i(0)|^2, summed over the layouts.
 struct Brute {
   std::vector<double> cost, delta0;
   double Ratio() const {
@@ -51,21 +55,43 @@ Gains RingGains(int n, double kappa) {
   return k;
 }
 
-Brute Enumerate(const Gains& k, const std::vector<LoopParams>& loops, int periods, double tau,
-                double len_last, bool hold, const std::vector<std::vector<double>>& layouts) {
+// One robot's outcome in a period: its probability, whether the edge got its position, whether
+// its command takes effect, and when the period's switch happens from the sample [s] (clipped to
+// the period; a miss switches to the held command, or to none).
+struct Spec {
+  double prob;
+  bool fresh, delivered;
+  double before;
+};
+using Specs = std::vector<std::vector<Spec>>;  // per robot, or one list for all
+
+// A fixed loop's outcomes: uplink lost, uplink only, delivered, all switching at its delay.
+Specs FixedSpecs(const std::vector<LoopParams>& loops) {
+  Specs out;
+  for (const LoopParams& l : loops) {
+    const double d = l.delay_ns * 1e-9;
+    out.push_back({{1.0 - l.q_ul, false, false, d}, {l.q_ul - l.p, true, false, d},
+                   {l.p, true, true, d}});
+  }
+  return out;
+}
+
+Brute Enumerate(const Gains& k, const Specs& specs, int periods, double tau, double len_last,
+                bool hold, const std::vector<std::vector<double>>& layouts) {
   const int n = static_cast<int>(k.size());
   const int cells = n * periods;
+  auto robot_specs = [&](int i) -> const std::vector<Spec>& { return specs[i % specs.size()]; };
   long patterns = 1;
-  for (int c = 0; c < cells; ++c) patterns *= 3;
+  for (int c = 0; c < cells; ++c) patterns *= static_cast<long>(robot_specs(c % n).size());
   Brute out{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
-  std::vector<int> o(cells);
+  std::vector<const Spec*> o(cells);
   for (long code = 0; code < patterns; ++code) {
     double w = 1.0;
     long rest = code;
     for (int c = 0; c < cells; ++c) {
-      o[c] = static_cast<int>(rest % 3), rest /= 3;
-      const LoopParams& l = loops[(c % n) % loops.size()];
-      w *= o[c] == 0 ? 1.0 - l.q_ul : o[c] == 1 ? l.q_ul - l.p : l.p;
+      const std::vector<Spec>& list = robot_specs(c % n);
+      o[c] = &list[rest % static_cast<long>(list.size())], rest /= static_cast<long>(list.size());
+      w *= o[c]->prob;
     }
     if (w == 0.0) continue;
     for (const std::vector<double>& start : layouts) {
@@ -73,15 +99,16 @@ Brute Enumerate(const Gains& k, const std::vector<LoopParams>& loops, int period
       for (int p = 0; p < periods; ++p) {
         const double len = p + 1 == periods ? len_last : tau;
         for (int i = 0; i < n; ++i) {
-          if (o[p * n + i] != 0) h[i] = y[i];
+          if (o[p * n + i]->fresh) h[i] = y[i];
         }
         for (int i = 0; i < n; ++i) {
           u[i] = 0.0;
           for (int j = 0; j < n; ++j) u[i] += k[i][j] * h[j];
         }
         for (int i = 0; i < n; ++i) {
-          const double before = std::min(loops[i % loops.size()].delay_ns * 1e-9, len);
-          const double c_new = o[p * n + i] == 2 ? u[i] : (hold ? c[i] : 0.0);
+          const Spec& spec = *o[p * n + i];
+          const double before = std::min(spec.before, len);
+          const double c_new = spec.delivered ? u[i] : (hold ? c[i] : 0.0);
           // Two straight segments: velocity c[i] for `before`, then c_new.
           auto segment = [&](double v, double t) {
             s2[i] += y[i] * y[i] * t + y[i] * v * t * t + v * v * t * t * t / 3.0;
@@ -130,7 +157,7 @@ TEST(ExactFleetAuc, EqualsABruteForceOverEveryLossPattern) {
     const LoopParams loop{static_cast<core::TimeNs>(k.delay_ms * 1e6), k.q_ul, k.p};
     const auto exact = ExactFleetAuc(model, loop, 20.0);
     ASSERT_TRUE(exact.ok()) << exact.error().What();
-    const Brute b = Enumerate(CompleteGains(k.n, kappa), {loop}, k.periods, tau,
+    const Brute b = Enumerate(CompleteGains(k.n, kappa), FixedSpecs({loop}), k.periods, tau,
                               k.len_last_ms * 1e-3, k.hold, UnitLayouts(k.n));
     // The brute force sums up to 3^12 patterns: its own rounding is about 1e-12.
     EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc)
@@ -153,7 +180,7 @@ TEST(ExactFleetAuc, UnstablePointsHaveTheirFiniteHorizonAuc) {
   EXPECT_GT(exact->ms_radius, 1.0);
   EXPECT_FALSE(exact->diverged);
   const Brute b =
-      Enumerate(CompleteGains(n, kappa), {loop}, periods, tau, tau, true, UnitLayouts(n));
+      Enumerate(CompleteGains(n, kappa), FixedSpecs({loop}), periods, tau, tau, true, UnitLayouts(n));
   EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc);
 
   const auto paper = Model(80, 1.0 / (80 * tau), 2 * core::kNsPerS);
@@ -184,7 +211,7 @@ TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
       ASSERT_TRUE(exact.ok()) << exact.error().What();
       std::vector<double> xs, ys;
       for (const Point2& q : layout) xs.push_back(q.x), ys.push_back(q.y);
-      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa), loops, 3,
+      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa), FixedSpecs(loops), 3,
                                 0.010, 0.006, hold, {xs, ys});
       for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << "robot " << i;
@@ -296,6 +323,158 @@ TEST(Stability, BoundaryIsWhereTheRadiusCrossesOne) {
     EXPECT_GT(r.p_star, 0.5);  // hold at the deadbeat gain needs more than half the loops
   }
   EXPECT_TRUE(std::isnan(rows->back().p_star));
+}
+
+// A law of atoms (value [s], weight), for the brute force below.
+class AtomLaw final : public network::DelayLaw {
+ public:
+  explicit AtomLaw(std::vector<network::UniformPiece> atoms) : atoms_(std::move(atoms)) {}
+  double Cdf(double d) const override {
+    double p = 0;
+    for (const auto& a : atoms_) p += a.lower <= d ? a.weight : 0.0;
+    return p;
+  }
+  double Sample(core::RandomStream&) const override { return atoms_.front().lower; }
+  double Quantile(double) const override { return atoms_.front().lower; }
+  std::string Describe() const override { return "atoms"; }
+  std::vector<network::UniformPiece> Pieces() const override { return atoms_; }
+
+ private:
+  std::vector<network::UniformPiece> atoms_;
+};
+
+std::shared_ptr<const network::DelayLaw> Atoms(std::vector<std::pair<double, double>> ms_weight) {
+  std::vector<network::UniformPiece> atoms;
+  for (auto [ms, w] : ms_weight) atoms.push_back({ms * 1e-3, ms * 1e-3, w});
+  return std::make_shared<AtomLaw>(std::move(atoms));
+}
+
+// Per-packet delays: a measured link of atoms (UL 1, 3, 8 ms; D_back 0.5 ms; DL 0.5, 2.5 ms),
+// loops of 2, 4, 6, 9 ms applied at their arrival and 11 ms dropped as late. The brute force
+// enumerates every robot's loop in every period (6 outcomes); the exact engine sees only the
+// first three moments of the arrival instant (a two-point rule), which must suffice. Hold and
+// zero (a missed period ends with no command), a short last period that a 9 ms loop outlasts.
+TEST(ExactFleetAuc, PerPacketDelaysEqualABruteForceOverEveryArrival) {
+  MeasuredLink link;
+  link.uplink = Atoms({{1, 0.5}, {3, 0.3}, {8, 0.2}});
+  link.backhaul = Atoms({{0.5, 1.0}});
+  link.downlink = Atoms({{0.5, 0.6}, {2.5, 0.4}});
+  link.q_ul = 0.95, link.q_dl = 0.9;
+  const double a = link.q_ul * link.q_dl;
+  const std::vector<Spec> specs{{1 - link.q_ul, false, false, 1.0},
+                                {link.q_ul - a + a * 0.08, true, false, 1.0},  // lost or late
+                                {a * 0.30, true, true, 0.002},
+                                {a * 0.38, true, true, 0.004},
+                                {a * 0.12, true, true, 0.006},
+                                {a * 0.12, true, true, 0.009}};
+  const double tau = 0.010;
+  for (auto [len_last_ms, hold] : {std::pair{7.0, true}, {10.0, false}, {4.0, false}}) {
+    const int n = 2, periods = 3;
+    const double kappa = 1.0 / (n * tau);
+    const core::TimeNs horizon = 20 * core::kNsPerMs + static_cast<core::TimeNs>(len_last_ms * 1e6);
+    const auto model =
+        Model(n, kappa, horizon, hold ? OnLossConfig::Mode::kHold : OnLossConfig::Mode::kZero);
+    const auto law = MeasuredLoopLaw(model.config(), link);
+    ASSERT_TRUE(law.ok()) << law.error().What();
+    EXPECT_NEAR(law->delivered, a * 0.92, 1e-15);
+    EXPECT_NEAR(law->late, a * 0.08, 1e-15);
+    const auto exact = ExactFleetAuc(model, *law, 20.0);
+    ASSERT_TRUE(exact.ok()) << exact.error().What();
+    const Brute b = Enumerate(CompleteGains(n, kappa), {specs}, periods, tau, len_last_ms * 1e-3,
+                              hold, UnitLayouts(n));
+    EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-12 * b.Ratio())
+        << "last " << len_last_ms << " hold " << hold;
+  }
+}
+
+// What the exact method cannot take is refused by name: a command applied in a later period
+// (apply_if_newer past the period), a law that is not piecewise uniform, a graph other than
+// the complete one. A deadline within the period makes apply_if_newer exact again.
+TEST(ExactFleetAuc, PerPacketDelaysRefuseWhatTheyDoNotCover) {
+  MeasuredLink link;
+  link.uplink = Atoms({{4, 1.0}});
+  link.backhaul = Atoms({{0.5, 1.0}});
+  link.downlink = Atoms({{6, 1.0}});  // loops of 10.5 ms
+  ConsensusConfig c;
+  c.robots = 4;
+  c.late_command = LateCommand::kApplyIfNewer;
+  auto refused = MeasuredLoopLaw(c, link);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().where, "late_command");
+  EXPECT_NE(refused.error().message.find("10.5 ms"), std::string::npos) << refused.error().What();
+  c.command_deadline_ns = 10 * core::kNsPerMs;
+  const auto within = MeasuredLoopLaw(c, link);
+  ASSERT_TRUE(within.ok());
+  EXPECT_EQ(within->delivered, 0.0);  // every loop later than the deadline
+  EXPECT_EQ(within->late, 1.0);
+  network::DelayLawConfig gaussian;
+  link.uplink = *network::MakeDelayLaw(gaussian);
+  c.late_command = LateCommand::kDrop;
+  const auto smooth = MeasuredLoopLaw(c, link);
+  ASSERT_FALSE(smooth.ok());
+  EXPECT_EQ(smooth.error().where, "uplink.law");
+  link.uplink = Atoms({{1, 1.0}});
+  c.topology.kind = TopologyKind::kRing;
+  const auto model = *ConsensusModel::Make(c);
+  const auto ring = ExactFleetAuc(model, *MeasuredLoopLaw(c, link), 20.0);
+  ASSERT_FALSE(ring.ok());
+  EXPECT_EQ(ring.error().where, "topology");
+}
+
+// Measured laws as the files give them (piecewise-uniform bins), loops of 0.5 to 1.4 periods
+// under drop and under a 9 ms deadline: the timed Monte-Carlo kernel (per-packet draws, its own
+// code) lies within its CI of the exact value.
+TEST(ExactFleetAuc, PerPacketDelaysAgreeWithTheTimedMonteCarlo) {
+  const std::string dir = ::testing::TempDir();
+  auto bins = [&](const std::string& name, const std::string& rows) {
+    const std::string path = dir + "/qocsim_moments_" + name + ".csv";
+    std::ofstream(path) << "lower_ms,upper_ms,weight\n" << rows;
+    network::DelayLawConfig law;
+    law.kind = network::DelayLawKind::kEmpirical;
+    law.histogram_csv = path;
+    return *network::MakeDelayLaw(law);
+  };
+  MeasuredLink link;
+  link.uplink = bins("ul", "1,2,0.3\n2,4,0.5\n4,9,0.2\n");
+  link.backhaul = bins("back", "0.2,0.4,0.7\n0.4,1.5,0.3\n");
+  link.downlink = bins("dl", "1,1.5,0.6\n1.5,4,0.4\n");
+  link.q_ul = 0.98, link.q_dl = 0.97;
+  for (auto [late, deadline_ms] : {std::pair{LateCommand::kDrop, 0}, {LateCommand::kApplyIfNewer, 9}}) {
+    ConsensusConfig config;
+    config.robots = 20;
+    config.kappa = 0.7 / (20 * 0.010);
+    config.late_command = late;
+    config.command_deadline_ns = deadline_ms * core::kNsPerMs;
+    config.horizon_ns = core::kNsPerS;
+    const auto model = *ConsensusModel::Make(config);
+    const auto law = MeasuredLoopLaw(config, link);
+    ASSERT_TRUE(law.ok()) << law.error().What();
+    const auto exact = ExactFleetAuc(model, *law, 20.0);
+    ASSERT_TRUE(exact.ok());
+    EXPECT_LT(exact->ms_radius, 1.0);
+    const int runs = 400;
+    std::vector<double> a(runs), b(runs);
+    const std::vector<LoopParams> unused{LoopParams::SingleP(0, 1.0)};
+    for (int r = 0; r < runs; ++r) {
+      core::RandomStream layout_rng = LayoutStream(11, r);
+      const auto layout = UniformSquareLayout(20, 20.0, layout_rng);
+      core::RandomLanes rng(11, {kLoopStream, static_cast<std::uint64_t>(r)});
+      const RunMetrics m = SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
+      for (int i = 0; i < 20; ++i) {
+        const double dx = layout[i].x - m.consensus_point.x, dy = layout[i].y - m.consensus_point.y;
+        a[r] += m.robots[i].auc * (dx * dx + dy * dy);
+        b[r] += dx * dx + dy * dy;
+      }
+    }
+    double sa = 0, sb = 0;
+    for (int r = 0; r < runs; ++r) sa += a[r], sb += b[r];
+    const double ratio = sa / sb;
+    std::vector<double> residual(runs);
+    for (int r = 0; r < runs; ++r) residual[r] = (a[r] - ratio * b[r]) / (sb / runs);
+    const double ci = EstimateMean(residual).ci95;
+    EXPECT_NEAR(ratio, exact->fleet_auc, ci) << ToString(late);
+    EXPECT_LT(ci, 0.05 * exact->fleet_auc);
+  }
 }
 
 // The Monte-Carlo kernel's fleet metric (sum of J over sum of |delta(0)|^2, over runs) lies
