@@ -89,7 +89,8 @@ int RunPeriods(const PeriodsOptions& o) {
     }
   }
   const std::string title =
-      fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, {} runs)",
+      fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, "
+                  "Monte-Carlo {} runs)",
                   o.scene, scene->robots_count(), product, scene->scenario.table.runs);
   for (const auto& st :
        {outputs->Write("periods.csv", studies::PeriodsCsv(rows)),

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "control/consensus.h"
+#include "control/moments.h"
 #include "control/qoc_table.h"
 
 namespace {
@@ -34,51 +35,92 @@ BENCHMARK_CAPTURE(BM_Run, stochastic_3ms,
     ->Arg(80)
     ->Arg(1000);
 
+// The shipped 5G data: one-way uplink and downlink of PD-Wireless-5G-2a, D_back of the cloud
+// application (loop 13.9 ms on average), q_ul = q_dl = 0.99.
+control::MeasuredLink ShippedLink() {
+  auto law = [](network::DelayLawConfig d) { return *network::MakeDelayLaw(d); };
+  const std::string data = std::string(QOCSIM_SOURCE_DIR) + "/assets/data/deterministic6g/";
+  network::DelayLawConfig d;
+  d.kind = network::DelayLawKind::kEmpirical;
+  d.unit = network::TimeUnit::kMs;
+  control::MeasuredLink link;
+  d.histogram_csv = data + "PD-Wireless-5G-2a/raw/5G-midband-Uplink_PD-Wireless-5G-2a.csv";
+  link.uplink = law(d);
+  d.histogram_csv = data + "PD-Wireless-5G-2a/raw/5G-midband-Downlink_PD-Wireless-5G-2a.csv";
+  link.downlink = law(d);
+  d.unit = network::TimeUnit::kUs;
+  d.histogram_csv =
+      data + "ProcessingDelayDistribution2/raw/cloud_application_latency_histogram_fifo.csv";
+  link.backhaul = law(d);
+  link.q_ul = link.q_dl = 0.99;
+  return link;
+}
+
+control::ConsensusModel PaperFleet(int robots, control::LateCommand late) {
+  control::ConsensusConfig c;
+  c.robots = robots;
+  c.kappa = 1.0 / (c.robots * 0.010);
+  c.late_command = late;
+  return *control::ConsensusModel::Make(c);
+}
+
 // The per-packet (timed) kernel on the same work as deterministic_3ms above: a constant loop of
 // 3 ms (1 + 1 + 1 ms), which gives the same numbers (tests/control/timed_loop_test.cc); its
 // ratio to deterministic_3ms is the cost of drawing and queueing every packet. `measured_5g` is
-// the shipped 5G data (loop 13.9 ms, apply_if_newer).
-void BM_TimedRun(benchmark::State& state, bool measured) {
-  control::ConsensusConfig c;
-  c.robots = static_cast<int>(state.range(0));
-  c.kappa = 1.0 / (c.robots * 0.010);
-  c.late_command = control::LateCommand::kApplyIfNewer;
-  const auto model = *control::ConsensusModel::Make(c);
+// the shipped 5G data under apply_if_newer, `measured_5g_drop` under drop (the shipped scene).
+void BM_TimedRun(benchmark::State& state, bool measured, control::LateCommand late) {
+  const auto model = PaperFleet(static_cast<int>(state.range(0)), late);
+  const int n = model.config().robots;
   core::RandomStream layout(1, {});
-  const auto initial = control::UniformSquareLayout(c.robots, 20.0, layout);
+  const auto initial = control::UniformSquareLayout(n, 20.0, layout);
   const std::vector<control::LoopParams> loops{control::LoopParams::SingleP(0, 1.0)};
-  auto law = [](network::DelayLawConfig d) { return *network::MakeDelayLaw(d); };
   network::DelayLawConfig one_ms;
   one_ms.kind = network::DelayLawKind::kConstant;
   one_ms.mean_ns = 1'000'000;
-  control::MeasuredLink link{law(one_ms), law(one_ms), law(one_ms), 1.0, 1.0};
-  if (measured) {
-    const std::string data = std::string(QOCSIM_SOURCE_DIR) + "/assets/data/deterministic6g/";
-    network::DelayLawConfig d;
-    d.kind = network::DelayLawKind::kEmpirical;
-    d.unit = network::TimeUnit::kMs;
-    d.histogram_csv = data + "PD-Wireless-5G-2a/raw/5G-midband-Uplink_PD-Wireless-5G-2a.csv";
-    link.uplink = law(d);
-    d.histogram_csv = data + "PD-Wireless-5G-2a/raw/5G-midband-Downlink_PD-Wireless-5G-2a.csv";
-    link.downlink = law(d);
-    d.unit = network::TimeUnit::kUs;
-    d.histogram_csv =
-        data + "ProcessingDelayDistribution2/raw/cloud_application_latency_histogram_fifo.csv";
-    link.backhaul = law(d);
-    link.q_ul = link.q_dl = 0.99;
-  }
+  const auto ms = *network::MakeDelayLaw(one_ms);
+  const control::MeasuredLink link =
+      measured ? ShippedLink() : control::MeasuredLink{ms, ms, ms, 1.0, 1.0};
   std::uint64_t run = 0;
   for (auto _ : state) {
     core::RandomLanes rng(1, {run++});
     benchmark::DoNotOptimize(
         control::SimulateTimedRun(model, {&initial, nullptr, &loops}, link, rng));
   }
-  const double robot_periods = static_cast<double>(state.iterations()) * c.robots * 200;
+  const double robot_periods = static_cast<double>(state.iterations()) * n * 200;
   state.counters["time_per_robot_period"] =
       benchmark::Counter(robot_periods, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK_CAPTURE(BM_TimedRun, constant_3ms, false)->Arg(80)->Arg(1000);
-BENCHMARK_CAPTURE(BM_TimedRun, measured_5g, true)->Arg(80)->Arg(1000);
+BENCHMARK_CAPTURE(BM_TimedRun, constant_3ms, false, control::LateCommand::kApplyIfNewer)
+    ->Arg(80)
+    ->Arg(1000);
+BENCHMARK_CAPTURE(BM_TimedRun, measured_5g, true, control::LateCommand::kApplyIfNewer)
+    ->Arg(80)
+    ->Arg(1000);
+BENCHMARK_CAPTURE(BM_TimedRun, measured_5g_drop, true, control::LateCommand::kDrop)->Arg(80);
+
+// The shipped scene's measured point exactly (drop, N = 80, T = 2 s): the loop law from the
+// three files' partial moments, then the recursion. Against measured_5g_drop/80 above, one
+// Monte-Carlo run of the same point: the exact point replaces (its time / one run's) runs.
+void BM_MeasuredPointExact(benchmark::State& state) {
+  const auto model = PaperFleet(80, control::LateCommand::kDrop);
+  const control::MeasuredLink link = ShippedLink();
+  for (auto _ : state) {
+    const auto law = control::MeasuredLoopLaw(model.config(), link);
+    benchmark::DoNotOptimize(control::ExactFleetAuc(model, *law, 20.0));
+  }
+}
+BENCHMARK(BM_MeasuredPointExact)->Unit(benchmark::kMillisecond);
+
+// Its first part alone: the loop law (partial moments of the sum of the three files' laws).
+void BM_MeasuredLoopLaw(benchmark::State& state) {
+  const auto model = PaperFleet(80, control::LateCommand::kDrop);
+  const control::MeasuredLink link = ShippedLink();
+  for (auto _ : state) {
+    const auto law = control::MeasuredLoopLaw(model.config(), link);
+    benchmark::DoNotOptimize(law->instants(0.010));
+  }
+}
+BENCHMARK(BM_MeasuredLoopLaw)->Unit(benchmark::kMillisecond);
 
 // The paper-size table (deterministic, reliability and stochastic curves on the 0.5 ms grid,
 // N = 80, T = 2 s, 63 points) on one core, by the exact method and by qocsim's own Monte-Carlo

@@ -233,11 +233,12 @@ class HistogramReader {
 
   std::string Where(int line) const { return fmt::format("{}:{}", path_, line); }
 
-  // A bin [lo, hi) in seconds with weight w, read at `line`.
+  // A bin [lo, hi) in seconds with weight w, read at `line`. A bin of zero width is an atom at
+  // that delay (DETERMINISTIC6G's counts files end with one, at their largest sample).
   core::Status AddBin(double lo, double hi, double w, int line) {
-    if (!(lo >= 0.0) || !std::isfinite(hi) || !(hi > lo)) {
+    if (!(lo >= 0.0) || !std::isfinite(hi) || !(hi >= lo)) {
       return BadInput(
-          fmt::format("bin [{:.9g}, {:.9g}) s: need 0 <= lower < upper, finite", lo, hi),
+          fmt::format("bin [{:.9g}, {:.9g}) s: need 0 <= lower <= upper, finite", lo, hi),
           Where(line));
     }
     if (!h_.lower.empty() && lo < h_.upper.back() * (1 - 1e-12)) {

@@ -64,6 +64,22 @@ PartialMoments TruncatedBox(const std::array<double, 3>& w, int dims, double s) 
 DelaySum::DelaySum(std::vector<std::vector<UniformPiece>> laws) : laws_(std::move(laws)) {
   const std::size_t n = std::min<std::size_t>(laws_.size(), 3);  // a box has three widths
   laws_.resize(n);
+  // The law with the most pieces last: its pieces are summed by prefix, not one by one.
+  std::stable_sort(laws_.begin(), laws_.end(),
+                   [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  if (n > 0) {
+    const std::vector<UniformPiece>& last = laws_.back();
+    last_sorted_ = true;
+    last_prefix_.assign(1, PartialMoments{});
+    for (std::size_t k = 0; k < last.size(); ++k) {
+      if (k > 0 && last[k].lower < last[k - 1].upper) last_sorted_ = false;
+      last_lower_.push_back(last[k].lower);
+      last_upper_.push_back(last[k].upper);
+      PartialMoments m = Shift(last[k].lower, UniformMoments(last[k].upper - last[k].lower));
+      for (int r = 0; r < 4; ++r) m[r] = last_prefix_.back()[r] + last[k].weight * m[r];
+      last_prefix_.push_back(m);
+    }
+  }
   max_from_.assign(n + 1, 0.0);
   moments_from_.assign(n + 1, PartialMoments{1.0, 0.0, 0.0, 0.0});
   for (std::size_t k = n; k-- > 0;) {
@@ -97,6 +113,9 @@ void DelaySum::Add(std::size_t law, Box box, double t, PartialMoments& out) cons
     x = Shift(box.corner, Convolve(x, moments_from_[law]));
   } else if (law == laws_.size()) {  // the box straddles S = t
     x = Shift(box.corner, TruncatedBox(box.widths, box.dims, t - box.corner));
+  } else if (law + 1 == laws_.size() && last_sorted_) {
+    AddLast(box, t, out);
+    return;
   } else {
     for (const UniformPiece& p : laws_[law]) {
       Box next = box;
@@ -108,6 +127,33 @@ void DelaySum::Add(std::size_t law, Box box, double t, PartialMoments& out) cons
     return;
   }
   for (int r = 0; r < 4; ++r) out[r] += box.weight * x[r];
+}
+
+void DelaySum::AddLast(const Box& box, double t, PartialMoments& out) const {
+  double width = 0.0;
+  for (int k = 0; k < box.dims; ++k) width += box.widths[k];
+  // Pieces [0, below) lie wholly under t with the box; [below, reach) straddle it; the rest
+  // lie above.
+  const auto below = static_cast<std::size_t>(
+      std::upper_bound(last_upper_.begin(), last_upper_.end(), t - box.corner - width) -
+      last_upper_.begin());
+  const auto reach = static_cast<std::size_t>(
+      std::upper_bound(last_lower_.begin(), last_lower_.end(), t - box.corner) -
+      last_lower_.begin());
+  if (below > 0) {
+    PartialMoments x = UniformMoments(0.0);
+    for (int k = 0; k < box.dims; ++k) x = Convolve(x, UniformMoments(box.widths[k]));
+    x = Convolve(Shift(box.corner, x), last_prefix_[below]);
+    for (int r = 0; r < 4; ++r) out[r] += box.weight * x[r];
+  }
+  const std::vector<UniformPiece>& last = laws_.back();
+  for (std::size_t k = below; k < std::max(below, reach); ++k) {
+    Box next = box;
+    next.weight *= last[k].weight;
+    next.corner += last[k].lower;
+    if (last[k].upper > last[k].lower) next.widths[next.dims++] = last[k].upper - last[k].lower;
+    Add(laws_.size(), next, t, out);
+  }
 }
 
 }  // namespace qocsim::network

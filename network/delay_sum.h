@@ -30,9 +30,16 @@ class DelaySum {
   };
   void Add(std::size_t law, Box box, double t, PartialMoments& out) const;
 
-  std::vector<std::vector<UniformPiece>> laws_;
-  std::vector<double> max_from_;  // the largest sum of laws k.. (k = 0..size)
-  std::vector<PartialMoments> moments_from_;  // E[(sum of laws k..)^m]
+  // The last law's pieces that lie wholly below `room` and their moments summed, by prefix sums
+  // (its pieces are sorted and do not overlap: a histogram's bins, a sample's atoms).
+  void AddLast(const Box& box, double t, PartialMoments& out) const;
+
+  std::vector<std::vector<UniformPiece>> laws_;  // the largest last
+  std::vector<double> max_from_;                 // the largest sum of laws k.. (k = 0..size)
+  std::vector<PartialMoments> moments_from_;     // E[(sum of laws k..)^m]
+  bool last_sorted_ = false;                     // the last law's pieces sorted, disjoint
+  std::vector<double> last_lower_, last_upper_;
+  std::vector<PartialMoments> last_prefix_;  // sum over its first k pieces of w E[Y^m]
   double max_ = 0.0;
 };
 

@@ -33,6 +33,9 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
       return in("scheduler", e);
     }
     if (e.where == "horizon" || e.where == "seed") return in("simulation", e);
+    for (const char* link_key : {"uplink", "downlink", "backhaul", "q_ul", "q_dl"}) {
+      if (e.where.rfind(link_key, 0) == 0) return in("network", e);
+    }
     return in(section, e);
   };
   ScenarioModel m;
@@ -55,7 +58,7 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
     if (!law.ok()) return in("network.backhaul", law.error());
     m.backhaul = std::move(*law);
     auto compiled = control::CompileQocTable(table, m.backhaul);
-    if (!compiled.ok()) return in_table("network", compiled.error());
+    if (!compiled.ok()) return in_table("controller", compiled.error());
     m.table = std::move(*compiled);
     return m;
   }

@@ -15,8 +15,18 @@ render::Figure PeriodsFigure(const std::vector<studies::PeriodRow>& rows, const 
       "what became of the commands", "control period tau [ms]", "share of loops", false, {}};
   render::Series perfect{"perfect network", {}, {}, {}, {}, "", true, true};
   for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
-    render::Series s{
-        fmt::format("measured, {}", control::ToString(late)), {}, {}, {}, {}, "", false, true};
+    std::string method;  // each policy's rows share one method (exact needs drop)
+    for (const studies::PeriodRow& r : rows) {
+      if (r.late == late) method = control::ToString(r.measured.method);
+    }
+    render::Series s{fmt::format("measured, {} ({})", control::ToString(late), method),
+                     {},
+                     {},
+                     {},
+                     {},
+                     "",
+                     false,
+                     true};
     render::Series share{
         late == control::LateCommand::kDrop ? "late, discarded (drop)" : "late, applied (if newer)",
         {},

@@ -108,6 +108,17 @@ TEST(MeasuredDelay, TheShippedFiveGDataHasItsPublishedMomentsAndQuantiles) {
   EXPECT_EQ(fifo.lower.size(), 49u);
   EXPECT_NEAR(fifo.lower.front(), 826.884e-6, 1e-12);
   EXPECT_NEAR(fifo.Mean() * 1e6, 1675.90, 0.01);
+  // SCHED_DEADLINE: its last row is a bin of zero width, [2479.79, 2479.79) us with 8 samples,
+  // read as an atom at the largest sample: the top quantiles land on it.
+  const auto deadline = Read(kData +
+                                 "ProcessingDelayDistribution2/raw/"
+                                 "cloud_application_latency_histogram_deadline.csv",
+                             HistogramFormat::kAuto, TimeUnit::kUs);
+  ASSERT_EQ(deadline.lower.size(), 49u);
+  EXPECT_EQ(deadline.lower.back(), deadline.upper.back());
+  EXPECT_NEAR(deadline.lower.back(), 2479.79387755102e-6, 1e-15);
+  EXPECT_EQ(deadline.weight.back(), 8.0);
+  EXPECT_EQ(deadline.Quantile(0.999999), deadline.lower.back());
 }
 
 // Draws follow the histogram: a Kolmogorov-Smirnov distance over 200000 draws (seed 5) below
