@@ -22,6 +22,7 @@ CommandRunner RegisterValidityCommand(CLI::App& app);
 CommandRunner RegisterRenderCommand(CLI::App& app);
 CommandRunner RegisterCompareCommand(CLI::App& app);
 CommandRunner RegisterPeriodsCommand(CLI::App& app);
+CommandRunner RegisterDesignCommand(CLI::App& app, const std::string& command_line);
 CommandRunner RegisterSweepCommand(CLI::App& app);
 CommandRunner RegisterMergeCommand(CLI::App& app);
 CommandRunner RegisterBenchmarkCommand(CLI::App& app);

@@ -62,6 +62,8 @@ const std::vector<Subcommand>& Subcommands() {
        Plain<a::RegisterCompareCommand>},
       {"periods", "A measured link's fleet AUC against the control period, both late policies",
        Plain<a::RegisterPeriodsCommand>},
+      {"design", "The period, gain and late policy that minimise a measured network's fleet AUC",
+       a::RegisterDesignCommand},
       {"sweep", "A sweep spec's points and seeds: locally, one shard, or as a Slurm job array",
        Plain<a::RegisterSweepCommand>},
       {"merge", "Merge a sweep's shards into the results of one run",

@@ -27,7 +27,8 @@ core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs pe
   perfect.uplink = perfect.downlink = control::QocTableConfig::ZeroDelay();
   auto reference = control::ComputeQocTable(perfect);
   if (!reference.ok()) return reference.error();
-  return PeriodRow{period, k.kappa, late, table->rows.front(), reference->rows.front().auc_mean};
+  return PeriodRow{period, product, k.kappa, late, table->rows.front(),
+                   reference->rows.front().auc_mean};
 }
 
 const core::Columns<PeriodRow>& PeriodColumns() {
@@ -36,6 +37,8 @@ const core::Columns<PeriodRow>& PeriodColumns() {
   static const core::Columns<PeriodRow> columns = {
       {"period_ms", "ms", CellKind::kNumber, "the control period",
        [](const R& r) { return Cell(core::ToMs(r.period_ns)); }},
+      {"gain_product", "", CellKind::kNumber, "kappa N tau",
+       [](const R& r) { return Cell(r.product); }},
       {"kappa", "1/s", CellKind::kNumber, "the consensus gain",
        [](const R& r) { return Cell(r.kappa); }},
       {"late_command", "", CellKind::kText, "what a command later than its period does",
@@ -64,6 +67,12 @@ const core::Columns<PeriodRow>& PeriodColumns() {
        [](const R& r) { return Cell(r.perfect_auc); }},
   };
   return columns;
+}
+
+bool Stable(const PeriodRow& row, double unstable_auc) {
+  const control::TableRow& m = row.measured;
+  if (!std::isnan(m.ms_radius)) return m.ms_radius < 1.0;
+  return m.diverged_runs == 0 && m.auc_mean <= unstable_auc;
 }
 
 std::string PeriodsCsv(const std::vector<PeriodRow>& rows) {

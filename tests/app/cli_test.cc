@@ -669,6 +669,57 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   EXPECT_TRUE(fs::exists(p / "periods.svg"));
 }
 
+// qocsim design, exactly (drop): the best point of the grid and its refinement is stable, lower
+// than every other stable point, and far below the scene's 10 ms / kappa N tau = 1, whose fleet
+// AUC is the one `qocsim table` gives for the scene. A period off the slot grid is refused
+// before any output exists.
+TEST(Cli, DesignFindsTheBestPeriodAndGainOfAMeasuredNetworkExactly) {
+  const std::string scene =
+      std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
+  const fs::path d = FreshDir("qocsim_cli_design");
+  const auto run = Qocsim("design " + scene +
+                          " --policies drop --periods 10ms,15ms,20ms,30ms"
+                          " --gain-products 0.25,0.5,1 --refine 3 --out " +
+                          d.string());
+  ASSERT_EQ(run.code, 0) << run.output;
+  const auto j = nlohmann::json::parse(ReadFile(d / "design.json"));
+  const auto& drop = j["policies"][0];
+  EXPECT_EQ(drop["late_command"], "drop");
+  EXPECT_EQ(drop["best"]["method"], "exact");
+  EXPECT_TRUE(drop["best"]["stable"].get<bool>());
+  EXPECT_LT(drop["best"]["ms_radius"].get<double>(), 1.0);
+  const double best = drop["best"]["fleet_auc_s"];
+  EXPECT_FALSE(drop["scene"]["stable"].get<bool>());
+  EXPECT_GT(drop["scene_over_best"].get<double>(), 100.0);
+  std::istringstream rows(ReadFile(d / "design.csv"));
+  std::string line;
+  std::getline(rows, line);
+  int points = 0;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> cells;
+    std::istringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+    ++points;
+    EXPECT_EQ(cells[5], "exact") << line;
+    if (std::stod(cells[7]) < 1.0) {  // stable
+      EXPECT_GE(std::stod(cells[6]), best) << line;
+    }
+  }
+  EXPECT_EQ(points, drop["points"].get<int>());
+  EXPECT_GT(points, 12);  // the grid and a finer one around the best
+  const fs::path t = FreshDir("qocsim_cli_design_table");
+  ASSERT_EQ(Qocsim("table --scene " + scene + " --out " + t.string()).code, 0);
+  const std::string table = ReadFile(t / "table.csv");
+  EXPECT_NE(table.find(fmt::format("{}", drop["scene"]["fleet_auc_s"].get<double>())),
+            std::string::npos)
+      << table;
+  const fs::path bad = FreshDir("qocsim_cli_design_bad");
+  const auto refused = Qocsim("design " + scene + " --periods 10.3ms --out " + bad.string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.output.find("--periods"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(bad / "design.json"));
+}
+
 }  // namespace
 }  // namespace qocsim
 

@@ -1,0 +1,150 @@
+// qocsim design: the period, gain and late policy that minimise a measured network's fleet AUC
+// (studies/design.h), and how far the scene's own choice is from them.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "app/cli_util.h"
+#include "app/commands.h"
+#include "core/atomic_file.h"
+#include "render/plot.h"
+#include "sim/experiment.h"
+#include "studies/design.h"
+#include "viz/design_figure.h"
+
+namespace qocsim::app {
+namespace {
+
+struct DesignOptions {
+  std::string scene, out = "out/design";
+  std::vector<std::string> set;
+  std::string periods = "10ms,12ms,14ms,16ms,18ms,20ms,25ms,30ms";
+  std::string products = "0.1,0.2,0.3,0.4,0.5,0.6,0.8,1,1.2";
+  std::string policies = "drop,apply_if_newer";
+  int refine = 7;
+  bool force = false;
+};
+
+template <typename T, typename Parse>
+core::Result<std::vector<T>> ParseList(const std::string& text, const char* flag, Parse parse) {
+  std::vector<T> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    auto v = parse(item);
+    if (!v.ok()) return core::BadInput(fmt::format("'{}': {}", item, v.error().message), flag);
+    if (!out.empty() && !(*v > out.back())) {
+      return core::BadInput(fmt::format("'{}' is not above the value before it", item), flag);
+    }
+    out.push_back(*v);
+  }
+  if (out.empty()) return core::BadInput("no value given", flag);
+  return out;
+}
+
+int RunDesign(const DesignOptions& o, const std::string& command_line) {
+  auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
+  if (!scene.ok()) return ReportError(scene.error());
+  if (!scene->scenario.PerPacketDelays() || !scene->scenario.trace.empty()) {
+    return ReportError(scene->Fail("network.link",
+                                   "qocsim design needs a measured link (network.link: measured, "
+                                   "no trace): it draws the loops from the measured laws"));
+  }
+  const core::TimeNs slot = network::SlotLengthNs(scene->scenario.cell.grid.mu);
+  studies::DesignConfig c;
+  c.refine = o.refine;
+  auto periods = ParseList<core::TimeNs>(o.periods, "--periods", [&](const std::string& s) {
+    auto d = core::ParseDuration(s);
+    if (d.ok() && (*d <= 0 || *d % slot != 0)) {
+      return core::Result<core::TimeNs>(core::BadInput(
+          fmt::format("not a positive whole number of {} slots", core::FormatDuration(slot)), ""));
+    }
+    return d;
+  });
+  if (!periods.ok()) return ReportError(periods.error());
+  c.periods = *periods;
+  auto products = ParseList<double>(o.products, "--gain-products", [](const std::string& s) {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+      return core::Result<double>(core::BadInput("must be a number > 0", ""));
+    }
+    return core::Result<double>(v);
+  });
+  if (!products.ok()) return ReportError(products.error());
+  c.products = *products;
+  std::istringstream in(o.policies);
+  for (std::string item; std::getline(in, item, ',');) {
+    auto late = control::ParseLateCommand(item);
+    if (!late.ok()) return ReportError(core::BadInput(late.error().message, "--policies"));
+    c.policies.push_back(*late);
+  }
+  if (c.policies.empty()) return ReportError(core::BadInput("no policy given", "--policies"));
+  if (o.refine < 3 || o.refine % 2 == 0) {
+    return ReportError(core::BadInput("must be odd and >= 3", "--refine"));
+  }
+  for (core::TimeNs p : c.periods) {  // every period checked before any work or output
+    sim::SceneConfig s = *scene;
+    s.scenario.cell.grid.period_ns = p;
+    if (auto e = sim::CompileExperiment(s, sim::Stage::kModel); !e.ok()) {
+      return ReportError(e.error());
+    }
+  }
+  auto outputs = core::OutputDir::Open(o.out);
+  if (!outputs.ok()) return ReportError(outputs.error());
+  Progress progress("qocsim design", "points");
+  auto design = studies::ComputeDesign(
+      *scene, c, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  if (!design.ok()) return ReportError(design.error());
+  const std::string title = fmt::format(
+      "{}: fleet AUC over the period and gain (N = {}; Monte-Carlo: {} runs)", o.scene,
+      scene->robots_count(), scene->scenario.table.runs);
+  for (const auto& st :
+       {outputs->Write("design.csv", studies::DesignCsv(*design)),
+        outputs->Write("design.json", studies::DesignJson(*design, command_line)),
+        outputs->Write("design.svg", render::RenderSvg(viz::DesignFigure(*design, c, title)))}) {
+    if (!st.ok()) return ReportError(st.error());
+  }
+  if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
+  for (const studies::PolicyDesign& p : design->policies) {
+    const studies::PeriodRow& own = p.scene;
+    const std::string scene_text =
+        fmt::format("the scene's {:g} ms, kappa N tau {:.3g}: {:.4g} s{}", core::ToMs(own.period_ns),
+                    own.product, own.measured.auc_mean,
+                    studies::Stable(own, design->unstable_auc) ? "" : " (unstable)");
+    if (!p.best) {
+      std::printf("%s: no stable point on the grid; %s\n", control::ToString(p.late),
+                  scene_text.c_str());
+      continue;
+    }
+    const studies::PeriodRow& b = *p.best;
+    std::printf("%s (%s): best %g ms, kappa N tau %.3g (kappa %.4g /s): fleet AUC %.4g s; %s, %.3gx the best\n",
+                control::ToString(p.late), control::ToString(b.measured.method),
+                core::ToMs(b.period_ns), b.product, b.kappa, b.measured.auc_mean,
+                scene_text.c_str(), own.measured.auc_mean / b.measured.auc_mean);
+  }
+  std::printf("wrote %s/design.csv, design.json, design.svg\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+CommandRunner RegisterDesignCommand(CLI::App& app, const std::string& command_line) {
+  auto o = std::make_shared<DesignOptions>();
+  app.add_option("scene", o->scene, "Scene with network.link: measured")->required();
+  app.add_option("--periods", o->periods, "The grid's control periods, increasing")
+      ->capture_default_str();
+  app.add_option("--gain-products", o->products, "The grid's kappa N tau values, increasing")
+      ->capture_default_str();
+  app.add_option("--policies", o->policies, "Late-command policies: drop, apply_if_newer")
+      ->capture_default_str();
+  app.add_option("--refine", o->refine,
+                 "Points per axis of the finer grid around each policy's best (odd)")
+      ->capture_default_str();
+  app.add_option("--set", o->set, "Override any scene value: key.path=value (repeatable)");
+  app.add_option("--out", o->out, "Output directory")->capture_default_str();
+  AddForceFlag(app, o->force);
+  return [o, command_line] { return RunDesign(*o, command_line); };
+}
+
+}  // namespace qocsim::app
