@@ -10,7 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/parallel.h"
 #include "render/plot.h"
-#include "viz/html_report.h"
+#include "viz/benchmark_report.h"
 
 namespace qocsim::app {
 namespace {
@@ -26,67 +26,6 @@ struct BenchmarkOptions {
   std::string write_reference;  // regenerate: the results as a reference file
   int threads = 0;
 };
-
-// Each benchmark's largest metric deviation in tolerances (above 1: regressed), as bars over the
-// benchmarks' numbers in the tables.
-std::string DeviationSvg(const std::vector<batch::BenchmarkVerdict>& verdicts) {
-  render::Series worst{.name = "largest deviation", .bars = true};
-  render::Series limit{
-      .name = "regression threshold", .color = "#c0392b", .dashed = true, .markers = false};
-  render::Panel panel{.title = "Each benchmark's metrics against the reference",
-                      .x_label = "benchmark (# in the tables)",
-                      .y_label = "deviation [tolerances]",
-                      .y_from_zero = true};
-  for (std::size_t k = 0; k < verdicts.size(); ++k) {
-    double deviation = 0;
-    for (const auto& m : verdicts[k].metrics) deviation = std::max(deviation, m.Deviation());
-    const double x = static_cast<double>(k + 1);
-    worst.x.push_back(x), worst.y.push_back(std::min(deviation, 10.0));  // undefined: off scale
-    panel.x_ticks.emplace_back(x, std::to_string(k + 1));
-  }
-  limit.x = {0.5, verdicts.size() + 0.5}, limit.y = {1.0, 1.0};
-  panel.series = {worst, limit};
-  return render::RenderSvg({.title = "qocsim benchmark", .panels = {panel}, .panel_width = 900});
-}
-
-// benchmark.html: the verdicts as tables, the deviations' figure, and benchmark.md.
-std::string BenchmarkHtml(const std::vector<batch::BenchmarkVerdict>& verdicts,
-                          const std::string& title, const std::string& markdown) {
-  nlohmann::ordered_json benchmarks = nlohmann::ordered_json::array(),
-                         metrics = nlohmann::ordered_json::array();
-  for (std::size_t k = 0; k < verdicts.size(); ++k) {
-    const batch::BenchmarkVerdict& v = verdicts[k];
-    benchmarks.push_back({{"#", k + 1},
-                          {"benchmark", v.result.name},
-                          {"verdict", v.regressed ? "regressed" : "ok"},
-                          {"robots", v.result.robots},
-                          {"seeds", v.result.seeds},
-                          {"real_time_factor", v.result.real_time_factor},
-                          {"real_time_factor_ratio", v.rtf_ratio},
-                          {"peak_rss_mib", v.result.peak_rss_mib}});
-    for (const auto& m : v.metrics) {
-      metrics.push_back({{"#", k + 1},
-                         {"metric", m.metric},
-                         {"now", m.now.mean},
-                         {"reference", m.reference.mean},
-                         {"tolerance", m.tolerance},
-                         {"deviation", m.Deviation()},
-                         {"verdict", m.regressed ? "regressed" : "ok"}});
-    }
-  }
-  viz::HtmlReport report;
-  report.title = "qocsim benchmark: " + title;
-  report.command_line = viz::CommandLine();
-  report.seed = "1 to each benchmark's seeds";
-  report.metrics = {{"benchmarks", benchmarks}, {"metrics", metrics}};
-  report.figures = {
-      {"The largest deviation of each benchmark's metrics, in tolerances (the "
-       "combined 95% CIs): 0 is the reference to the bit, above 1 a regression",
-       DeviationSvg(verdicts)}};
-  report.text_title = "benchmark.md";
-  report.text = markdown;
-  return viz::RenderHtmlReport(report);
-}
 
 // One line per benchmark (and one per regressed metric); returns how many regressed.
 std::size_t PrintVerdicts(const std::vector<batch::BenchmarkVerdict>& verdicts,
@@ -173,7 +112,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
   for (const auto& st :
        {outputs->Write("benchmark.json", batch::BenchmarkJson(verdicts, reference, machine)),
         outputs->Write("benchmark.md", markdown),
-        outputs->Write("benchmark.html", BenchmarkHtml(verdicts, title, markdown))}) {
+        outputs->Write("benchmark.html", viz::BenchmarkHtml(verdicts, title, markdown))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

@@ -5,7 +5,10 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 
 #include "app/field_flags.h"
 #include "core/fields.h"
@@ -105,6 +108,52 @@ std::string NearestName(const std::string& word, const std::vector<std::string>&
     }
   }
   return best;
+}
+
+namespace {
+
+// Splits `text` at commas and parses each item, each above the one before.
+template <typename T, typename Parse>
+core::Result<std::vector<T>> ParseIncreasing(const std::string& text, const char* flag,
+                                             Parse parse) {
+  std::vector<T> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    core::Result<T> v = parse(item);
+    if (!v.ok()) return core::BadInput(fmt::format("'{}': {}", item, v.error().message), flag);
+    if (!out.empty() && !(*v > out.back())) {
+      return core::BadInput(fmt::format("'{}' is not above the value before it", item), flag);
+    }
+    out.push_back(*v);
+  }
+  if (out.empty()) return core::BadInput("no value given", flag);
+  return out;
+}
+
+}  // namespace
+
+core::Result<std::vector<core::TimeNs>> ParsePeriodList(const std::string& text,
+                                                        core::TimeNs quantum, const char* flag) {
+  return ParseIncreasing<core::TimeNs>(text, flag, [&](const std::string& item) {
+    auto d = core::ParseDuration(item);
+    if (d.ok() && (*d <= 0 || *d % quantum != 0)) {
+      return core::Result<core::TimeNs>(core::BadInput(
+          fmt::format("is not a positive whole number of {} slots", core::FormatDuration(quantum)),
+          ""));
+    }
+    return d;
+  });
+}
+
+core::Result<std::vector<double>> ParsePositiveList(const std::string& text, const char* flag) {
+  return ParseIncreasing<double>(text, flag, [](const std::string& item) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+      return core::Result<double>(core::BadInput("must be a number > 0", ""));
+    }
+    return core::Result<double>(v);
+  });
 }
 
 }  // namespace qocsim::app

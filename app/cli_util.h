@@ -36,6 +36,13 @@ core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
                                                   const std::string& seed,
                                                   const std::string& model);
 
+// A comma-separated, increasing list of control periods for `flag`, each a positive whole number
+// of `quantum` (the slot).
+core::Result<std::vector<core::TimeNs>> ParsePeriodList(const std::string& text,
+                                                        core::TimeNs quantum, const char* flag);
+// A comma-separated, increasing list of positive numbers for `flag`.
+core::Result<std::vector<double>> ParsePositiveList(const std::string& text, const char* flag);
+
 // --force: run work above the resource limits (core/resources.h).
 void AddForceFlag(CLI::App& app, bool& force);
 

@@ -26,20 +26,48 @@ struct DesignOptions {
   bool force = false;
 };
 
-template <typename T, typename Parse>
-core::Result<std::vector<T>> ParseList(const std::string& text, const char* flag, Parse parse) {
-  std::vector<T> out;
-  std::istringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    auto v = parse(item);
-    if (!v.ok()) return core::BadInput(fmt::format("'{}': {}", item, v.error().message), flag);
-    if (!out.empty() && !(*v > out.back())) {
-      return core::BadInput(fmt::format("'{}' is not above the value before it", item), flag);
+// One line per policy: its best point and the scene's own, and their ratio.
+void PrintSummary(const studies::Design& design) {
+  for (const studies::PolicyDesign& p : design.policies) {
+    const studies::PeriodRow& own = p.scene;
+    const std::string scene_text =
+        fmt::format("the scene's {:g} ms, kappa N tau {:.3g}: {:.4g} s{}",
+                    core::ToMs(own.period_ns), own.product, own.measured.auc_mean,
+                    studies::Stable(own, design.unstable_auc) ? "" : " (unstable)");
+    if (!p.best) {
+      std::printf("%s: no stable point on the grid; %s\n", control::ToString(p.late),
+                  scene_text.c_str());
+      continue;
     }
-    out.push_back(*v);
+    const studies::PeriodRow& b = *p.best;
+    std::printf(
+        "%s (%s): best %g ms, kappa N tau %.3g (kappa %.4g /s): fleet AUC %.4g s; %s, "
+        "%.3gx the best\n",
+        control::ToString(p.late), control::ToString(b.measured.method), core::ToMs(b.period_ns),
+        b.product, b.kappa, b.measured.auc_mean, scene_text.c_str(),
+        own.measured.auc_mean / b.measured.auc_mean);
   }
-  if (out.empty()) return core::BadInput("no value given", flag);
-  return out;
+}
+
+// The grid and policies of the flags.
+core::Result<studies::DesignConfig> ParseConfig(const DesignOptions& o, core::TimeNs slot) {
+  studies::DesignConfig c;
+  c.refine = o.refine;
+  if (o.refine < 3 || o.refine % 2 == 0) return core::BadInput("must be odd and >= 3", "--refine");
+  auto periods = ParsePeriodList(o.periods, slot, "--periods");
+  if (!periods.ok()) return periods.error();
+  c.periods = *periods;
+  auto products = ParsePositiveList(o.products, "--gain-products");
+  if (!products.ok()) return products.error();
+  c.products = *products;
+  std::istringstream in(o.policies);
+  for (std::string item; std::getline(in, item, ',');) {
+    auto late = control::ParseLateCommand(item);
+    if (!late.ok()) return core::BadInput(late.error().message, "--policies");
+    c.policies.push_back(*late);
+  }
+  if (c.policies.empty()) return core::BadInput("no policy given", "--policies");
+  return c;
 }
 
 int RunDesign(const DesignOptions& o, const std::string& command_line) {
@@ -50,39 +78,9 @@ int RunDesign(const DesignOptions& o, const std::string& command_line) {
                                    "qocsim design needs a measured link (network.link: measured, "
                                    "no trace): it draws the loops from the measured laws"));
   }
-  const core::TimeNs slot = network::SlotLengthNs(scene->scenario.cell.grid.mu);
-  studies::DesignConfig c;
-  c.refine = o.refine;
-  auto periods = ParseList<core::TimeNs>(o.periods, "--periods", [&](const std::string& s) {
-    auto d = core::ParseDuration(s);
-    if (d.ok() && (*d <= 0 || *d % slot != 0)) {
-      return core::Result<core::TimeNs>(core::BadInput(
-          fmt::format("not a positive whole number of {} slots", core::FormatDuration(slot)), ""));
-    }
-    return d;
-  });
-  if (!periods.ok()) return ReportError(periods.error());
-  c.periods = *periods;
-  auto products = ParseList<double>(o.products, "--gain-products", [](const std::string& s) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (end == s.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
-      return core::Result<double>(core::BadInput("must be a number > 0", ""));
-    }
-    return core::Result<double>(v);
-  });
-  if (!products.ok()) return ReportError(products.error());
-  c.products = *products;
-  std::istringstream in(o.policies);
-  for (std::string item; std::getline(in, item, ',');) {
-    auto late = control::ParseLateCommand(item);
-    if (!late.ok()) return ReportError(core::BadInput(late.error().message, "--policies"));
-    c.policies.push_back(*late);
-  }
-  if (c.policies.empty()) return ReportError(core::BadInput("no policy given", "--policies"));
-  if (o.refine < 3 || o.refine % 2 == 0) {
-    return ReportError(core::BadInput("must be odd and >= 3", "--refine"));
-  }
+  auto config = ParseConfig(o, network::SlotLengthNs(scene->scenario.cell.grid.mu));
+  if (!config.ok()) return ReportError(config.error());
+  const studies::DesignConfig& c = *config;
   for (core::TimeNs p : c.periods) {  // every period checked before any work or output
     sim::SceneConfig s = *scene;
     s.scenario.cell.grid.period_ns = p;
@@ -96,9 +94,9 @@ int RunDesign(const DesignOptions& o, const std::string& command_line) {
   auto design = studies::ComputeDesign(
       *scene, c, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!design.ok()) return ReportError(design.error());
-  const std::string title = fmt::format(
-      "{}: fleet AUC over the period and gain (N = {}; Monte-Carlo: {} runs)", o.scene,
-      scene->robots_count(), scene->scenario.table.runs);
+  const std::string title =
+      fmt::format("{}: fleet AUC over the period and gain (N = {}; Monte-Carlo: {} runs)", o.scene,
+                  scene->robots_count(), scene->scenario.table.runs);
   for (const auto& st :
        {outputs->Write("design.csv", studies::DesignCsv(*design)),
         outputs->Write("design.json", studies::DesignJson(*design, command_line)),
@@ -106,23 +104,7 @@ int RunDesign(const DesignOptions& o, const std::string& command_line) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());
-  for (const studies::PolicyDesign& p : design->policies) {
-    const studies::PeriodRow& own = p.scene;
-    const std::string scene_text =
-        fmt::format("the scene's {:g} ms, kappa N tau {:.3g}: {:.4g} s{}", core::ToMs(own.period_ns),
-                    own.product, own.measured.auc_mean,
-                    studies::Stable(own, design->unstable_auc) ? "" : " (unstable)");
-    if (!p.best) {
-      std::printf("%s: no stable point on the grid; %s\n", control::ToString(p.late),
-                  scene_text.c_str());
-      continue;
-    }
-    const studies::PeriodRow& b = *p.best;
-    std::printf("%s (%s): best %g ms, kappa N tau %.3g (kappa %.4g /s): fleet AUC %.4g s; %s, %.3gx the best\n",
-                control::ToString(p.late), control::ToString(b.measured.method),
-                core::ToMs(b.period_ns), b.product, b.kappa, b.measured.auc_mean,
-                scene_text.c_str(), own.measured.auc_mean / b.measured.auc_mean);
-  }
+  PrintSummary(*design);
   std::printf("wrote %s/design.csv, design.json, design.svg\n", o.out.c_str());
   return 0;
 }

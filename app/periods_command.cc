@@ -26,23 +26,6 @@ struct PeriodsOptions {
   bool force = false;
 };
 
-core::Result<std::vector<core::TimeNs>> ParsePeriods(const std::string& text, core::TimeNs slot) {
-  std::vector<core::TimeNs> out;
-  std::istringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    auto d = core::ParseDuration(item);
-    if (!d.ok()) return core::BadInput(d.error().message, "--periods");
-    if (*d <= 0 || *d % slot != 0) {
-      return core::BadInput(fmt::format("'{}' is not a positive whole number of {} slots", item,
-                                        core::FormatDuration(slot)),
-                            "--periods");
-    }
-    out.push_back(*d);
-  }
-  if (out.empty()) return core::BadInput("no period given", "--periods");
-  return out;
-}
-
 int RunPeriods(const PeriodsOptions& o) {
   auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
   if (!scene.ok()) return ReportError(scene.error());
@@ -57,7 +40,7 @@ int RunPeriods(const PeriodsOptions& o) {
                                    "the measured laws"));
   }
   const core::TimeNs slot = network::SlotLengthNs(scene->scenario.cell.grid.mu);
-  auto periods = ParsePeriods(o.periods, slot);
+  auto periods = ParsePeriodList(o.periods, slot, "--periods");
   if (!periods.ok()) return ReportError(periods.error());
   if (o.gain_product < 0 || !std::isfinite(o.gain_product)) {
     return ReportError(
@@ -88,10 +71,10 @@ int RunPeriods(const PeriodsOptions& o) {
       progress.Update(rows.size(), total);
     }
   }
-  const std::string title =
-      fmt::format("{}: measured link against the period (N = {}, kappa N tau = {:.3g}, "
-                  "Monte-Carlo {} runs)",
-                  o.scene, scene->robots_count(), product, scene->scenario.table.runs);
+  const std::string title = fmt::format(
+      "{}: measured link against the period (N = {}, kappa N tau = {:.3g}, "
+      "Monte-Carlo {} runs)",
+      o.scene, scene->robots_count(), product, scene->scenario.table.runs);
   for (const auto& st :
        {outputs->Write("periods.csv", studies::PeriodsCsv(rows)),
         outputs->Write("periods.svg",

@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "render/plot.h"
 #include "sim/resources.h"
+#include "viz/stability_figure.h"
 
 namespace qocsim::app {
 namespace {
@@ -22,38 +23,6 @@ struct StabilityOptions {
   std::string out = "out/stability";
   bool force = false;
 };
-
-render::Figure Figure(const std::vector<control::StabilityRow>& rows,
-                      const control::StabilityConfig& c, const std::string& law) {
-  render::Figure fig;
-  fig.title = fmt::format("Mean-square stability (N={}, tau {}, {})", c.robots,
-                          core::FormatDuration(c.period_ns), law);
-  render::Panel p{"stable above each curve", "loop delay d [ms]", "loop reliability p", false, {}};
-  p.y_from_zero = true;
-  for (double gain : c.gains) {
-    render::Series s;
-    s.name = fmt::format("p*_MS, kappa N tau = {}", gain);
-    for (const auto& r : rows) {
-      if (r.gain == gain && !std::isnan(r.p_star)) {
-        s.x.push_back(core::ToMs(r.delay_ns));
-        s.y.push_back(r.p_star);
-      }
-    }
-    p.series.push_back(std::move(s));
-  }
-  render::Series law_series;
-  law_series.name = "q_ul F_back(d) q_dl";
-  law_series.dashed = true;
-  for (const auto& r : rows) {
-    if (r.gain != c.gains.front()) continue;
-    law_series.x.push_back(core::ToMs(r.delay_ns));
-    law_series.y.push_back(r.p_law);
-  }
-  p.series.push_back(std::move(law_series));
-  fig.panels.push_back(std::move(p));
-  fig.panel_width = 760;
-  return fig;
-}
 
 int RunStability(StabilityOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
@@ -86,7 +55,8 @@ int RunStability(StabilityOptions& o, const std::string& command_line) {
   for (const auto& st :
        {outputs->Write("stability.csv", core::Csv(control::StabilityColumns(), *rows)),
         outputs->Write("stability.json", json),
-        outputs->Write("stability.svg", render::RenderSvg(Figure(*rows, o.config, described)))}) {
+        outputs->Write("stability.svg",
+                       render::RenderSvg(viz::StabilityFigure(*rows, o.config, described)))}) {
     if (!st.ok()) return ReportError(st.error());
   }
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

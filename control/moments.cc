@@ -123,9 +123,9 @@ RobotForms<W> Advance(const Period& p, int a, const Outcome& oa, int b, const Ou
   f.next[kY] = Axpy(after, f.c_new, Axpy(before, f.c_old, f.y));
   f.next[kH] = h_a;
   f.next[kC] = f.c_new;
-  f.next[kI] = Axpy(after * after / 2.0, f.c_new,
-                    Axpy(before * before / 2.0 + before * after, f.c_old,
-                         Axpy(p.len, f.y, Unit<W>(a + kI))));
+  f.next[kI] = Axpy(
+      after * after / 2.0, f.c_new,
+      Axpy(before * before / 2.0 + before * after, f.c_old, Axpy(p.len, f.y, Unit<W>(a + kI))));
   f.next[kY0] = Unit<W>(a + kY0);
   return f;
 }
@@ -388,10 +388,9 @@ std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double le
 
 core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
   if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
-  return core::BadInput(
-      fmt::format("{} is computed on the complete graph only, not {}", what,
-                  ToString(c.topology.kind)),
-      "topology");
+  return core::BadInput(fmt::format("{} is computed on the complete graph only, not {}", what,
+                                    ToString(c.topology.kind)),
+                        "topology");
 }
 
 }  // namespace

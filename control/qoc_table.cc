@@ -202,7 +202,8 @@ core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const Meas
           "(use the Monte-Carlo method)",
           "topology");
     } else if (auto law = MeasuredLoopLaw(c.consensus, *link); !law.ok()) {
-      covered = law.error();
+      // Named as asked (the method), with the field that keeps it from applying.
+      covered = BadInput(fmt::format("{}: {}", law.error().where, law.error().message), "method");
     }
   }
   const bool fleet = c.normalisation == AucNormalisation::kFleet;

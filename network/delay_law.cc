@@ -194,7 +194,8 @@ class EmpiricalLaw final : public DelayLaw {
     }
     double below = 0.0;  // weights from the cumulative sums the draws use
     for (std::size_t b = 0; b < h_.lower.size(); ++b) {
-      if (cumulative_[b] > below) pieces.push_back({h_.lower[b], h_.upper[b], cumulative_[b] - below});
+      if (cumulative_[b] > below)
+        pieces.push_back({h_.lower[b], h_.upper[b], cumulative_[b] - below});
       below = cumulative_[b];
     }
     return pieces;

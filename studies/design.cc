@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "core/json.h"
 
@@ -124,9 +124,9 @@ std::string DesignJson(const Design& d, const std::string& command_line) {
                    {"points", p.grid.size() + p.refined.size()},
                    {"best", p.best ? point(*p.best) : ordered_json(nullptr)},
                    {"scene", point(p.scene)}};
-    j["scene_over_best"] = p.best ? core::JsonNumber(p.scene.measured.auc_mean /
-                                                     p.best->measured.auc_mean)
-                                  : ordered_json(nullptr);
+    j["scene_over_best"] =
+        p.best ? core::JsonNumber(p.scene.measured.auc_mean / p.best->measured.auc_mean)
+               : ordered_json(nullptr);
     policies.push_back(j);
   }
   ordered_json doc{{"qocsim_version", QOCSIM_VERSION},

@@ -27,8 +27,8 @@ core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs pe
   perfect.uplink = perfect.downlink = control::QocTableConfig::ZeroDelay();
   auto reference = control::ComputeQocTable(perfect);
   if (!reference.ok()) return reference.error();
-  return PeriodRow{period, product, k.kappa, late, table->rows.front(),
-                   reference->rows.front().auc_mean};
+  return PeriodRow{
+      period, product, k.kappa, late, table->rows.front(), reference->rows.front().auc_mean};
 }
 
 const core::Columns<PeriodRow>& PeriodColumns() {

@@ -32,15 +32,15 @@ render::Figure DesignFigure(const studies::Design& d, const studies::DesignConfi
     const std::string method = control::ToString(p.scene.measured.method);
     std::string best = "no stable point";
     if (p.best) {
-      best = fmt::format("best {:g} ms, kappa N tau {:.3g}: {:.3g} s", core::ToMs(p.best->period_ns),
-                         p.best->product, p.best->measured.auc_mean);
+      best = fmt::format("best {:g} ms, kappa N tau {:.3g}: {:.3g} s",
+                         core::ToMs(p.best->period_ns), p.best->product, p.best->measured.auc_mean);
     }
-    render::Panel panel{fmt::format("{} ({}): fleet AUC [s]; {}", control::ToString(p.late),
-                                    method, best),
-                        "control period tau [ms]",
-                        "kappa N tau",
-                        false,
-                        {}};
+    render::Panel panel{
+        fmt::format("{} ({}): fleet AUC [s]; {}", control::ToString(p.late), method, best),
+        "control period tau [ms]",
+        "kappa N tau",
+        false,
+        {}};
     panel.heatmap = map;
     fig.panels.push_back(panel);
   }

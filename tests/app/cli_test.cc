@@ -634,7 +634,8 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
                             " --set scheduler.table_method=exact"
                             " --set controller.late_command=apply_if_newer --out " +
                             FreshDir("qocsim_cli_measured_exact").string());
-  EXPECT_EQ(exact.code, 2);
+  EXPECT_EQ(exact.code, 2);  // named as asked, with the field that keeps exact from applying
+  EXPECT_NE(exact.output.find("--set scheduler.table_method"), std::string::npos) << exact.output;
   EXPECT_NE(exact.output.find("late_command"), std::string::npos) << exact.output;
   EXPECT_NE(exact.output.find("crosses periods"), std::string::npos) << exact.output;
   const fs::path p = FreshDir("qocsim_cli_measured_periods");

@@ -252,7 +252,7 @@ void AddFileCases(std::vector<BadInput>& cases) {
   emp("nan_weight", h + "0,1,nan\n", "{dir}/h.csv:2");
   emp("inf_upper", h + "0,inf,1\n", "{dir}/h.csv:2");
   emp("negative_weight", h + "0,1,-1\n", "{dir}/h.csv:2");
-  emp("empty_bin", h + "1,1,1\n", "{dir}/h.csv:2");
+  emp("inverted_bin", h + "2,1,1\n", "{dir}/h.csv:2");  // a bin of zero width is an atom
   emp("negative_lower", h + "-1,1,1\n", "{dir}/h.csv:2");
   emp("overlapping_bins", h + "0,2,1\n1,3,1\n", "{dir}/h.csv:3");
   emp("decreasing_bins", h + "2,3,1\n0,1,1\n", "{dir}/h.csv:3");

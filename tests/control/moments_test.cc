@@ -70,8 +70,8 @@ Specs FixedSpecs(const std::vector<LoopParams>& loops) {
   Specs out;
   for (const LoopParams& l : loops) {
     const double d = l.delay_ns * 1e-9;
-    out.push_back({{1.0 - l.q_ul, false, false, d}, {l.q_ul - l.p, true, false, d},
-                   {l.p, true, true, d}});
+    out.push_back(
+        {{1.0 - l.q_ul, false, false, d}, {l.q_ul - l.p, true, false, d}, {l.p, true, true, d}});
   }
   return out;
 }
@@ -179,8 +179,8 @@ TEST(ExactFleetAuc, UnstablePointsHaveTheirFiniteHorizonAuc) {
   ASSERT_TRUE(exact.ok()) << exact.error().What();
   EXPECT_GT(exact->ms_radius, 1.0);
   EXPECT_FALSE(exact->diverged);
-  const Brute b =
-      Enumerate(CompleteGains(n, kappa), FixedSpecs({loop}), periods, tau, tau, true, UnitLayouts(n));
+  const Brute b = Enumerate(CompleteGains(n, kappa), FixedSpecs({loop}), periods, tau, tau, true,
+                            UnitLayouts(n));
   EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc);
 
   const auto paper = Model(80, 1.0 / (80 * tau), 2 * core::kNsPerS);
@@ -211,8 +211,8 @@ TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
       ASSERT_TRUE(exact.ok()) << exact.error().What();
       std::vector<double> xs, ys;
       for (const Point2& q : layout) xs.push_back(q.x), ys.push_back(q.y);
-      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa), FixedSpecs(loops), 3,
-                                0.010, 0.006, hold, {xs, ys});
+      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa),
+                                FixedSpecs(loops), 3, 0.010, 0.006, hold, {xs, ys});
       for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << "robot " << i;
         EXPECT_NEAR(exact->delta0_sq[i], b.delta0[i], 1e-12 * b.delta0[i]) << "robot " << i;
@@ -439,7 +439,8 @@ TEST(ExactFleetAuc, PerPacketDelaysAgreeWithTheTimedMonteCarlo) {
   link.backhaul = bins("back", "0.2,0.4,0.7\n0.4,1.5,0.3\n");
   link.downlink = bins("dl", "1,1.5,0.6\n1.5,4,0.4\n");
   link.q_ul = 0.98, link.q_dl = 0.97;
-  for (auto [late, deadline_ms] : {std::pair{LateCommand::kDrop, 0}, {LateCommand::kApplyIfNewer, 9}}) {
+  for (auto [late, deadline_ms] :
+       {std::pair{LateCommand::kDrop, 0}, {LateCommand::kApplyIfNewer, 9}}) {
     ConsensusConfig config;
     config.robots = 20;
     config.kappa = 0.7 / (20 * 0.010);
