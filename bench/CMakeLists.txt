@@ -14,3 +14,5 @@ target_compile_definitions(sweep_bench PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOUR
 add_executable(safety_bench safety_bench.cc)
 target_link_libraries(safety_bench PRIVATE qocsim_sim)
 target_compile_definitions(safety_bench PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(multibody_bench multibody_bench.cc)
+target_link_libraries(multibody_bench PRIVATE qocsim_physics PkgConfig::BULLET)
