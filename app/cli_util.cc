@@ -52,6 +52,12 @@ int ReportError(const core::Error& error) {
   return static_cast<int>(error.code);
 }
 
+namespace {
+bool quiet_progress = false;
+}  // namespace
+
+void SetQuiet(bool quiet) { quiet_progress = quiet; }
+
 Progress::Progress(std::string label, std::string unit, std::size_t already)
     : label_(std::move(label)),
       unit_(std::move(unit)),
@@ -61,6 +67,7 @@ Progress::Progress(std::string label, std::string unit, std::size_t already)
       last_(start_) {}
 
 void Progress::Update(std::size_t done, std::size_t total) {
+  if (quiet_progress) return;
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const int decile = total ? static_cast<int>(10 * done / total) : 10;

@@ -50,6 +50,9 @@ void AddForceFlag(CLI::App& app, bool& force);
 // edits, and fewer than half the word's letters); empty otherwise.
 std::string NearestName(const std::string& word, const std::vector<std::string>& candidates);
 
+// --quiet: no progress lines (results and errors are still printed).
+void SetQuiet(bool quiet);
+
 // Rate-limited progress on stderr with an ETA: a live line on a terminal, a line per 10%
 // otherwise (from the first second on: faster work prints only its last line). `already` units were
 // done before (a resumed sweep): the ETA counts only this run's.

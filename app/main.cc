@@ -159,9 +159,11 @@ int main(int argc, char** argv) {
                        "qocsim " QOCSIM_VERSION " (configured from git " QOCSIM_BUILD_ID ")");
   app.require_subcommand(1);
   std::map<CLI::App*, CommandRunner> runners;
+  bool quiet = false;
   for (const Subcommand& c : Subcommands()) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);
     runners[sub] = c.add(*sub, *command_line);
+    sub->add_flag("-q,--quiet", quiet, "No progress lines (results and errors are still printed)");
   }
 
   const auto known = [&](const std::string& name) {
@@ -193,5 +195,6 @@ int main(int argc, char** argv) {
                  FlagSuggestion(app, argc, argv).c_str());
     return 2;  // bad input
   }
+  qocsim::app::SetQuiet(quiet);
   return RunParsed(runners);
 }

@@ -221,9 +221,19 @@ int RunScene(const RunOptions& o) {
   run->loop.keep_trace = !o.trace.empty();
   std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
                sim::ToString(scene->robots.model));
-  auto runs = sim::RunSceneWithTwin(*run, !o.no_reference, frame_interval_ns, {}, [] {
-    std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
-  });
+  // Progress over the periods of the run and its twin (a 20 s wheeled scene is a minute).
+  const std::size_t periods = static_cast<std::size_t>(
+      (scene->horizon_ns() + scene->period_ns() - 1) / scene->period_ns());
+  const std::size_t total = periods * (o.no_reference ? 1 : 2);
+  Progress progress("qocsim run", "periods");
+  std::size_t done = 0;
+  auto runs = sim::RunSceneWithTwin(
+      *run, !o.no_reference, frame_interval_ns,
+      [&] { progress.Update(std::min(++done, total), total); },
+      [&] {
+        done = periods;  // the run's last period may be short: the twin starts at its half
+        std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
+      });
   if (!runs.ok()) return ReportError(runs.error());
   const sim::ClosedLoopResult* result = &runs->result;
   const sim::ClosedLoopResult* reference = runs->twin();

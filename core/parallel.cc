@@ -1,5 +1,7 @@
 #include "core/parallel.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -10,7 +12,16 @@
 
 namespace qocsim::core {
 
-unsigned DefaultThreadCount() { return std::max(1u, std::thread::hardware_concurrency()); }
+unsigned DefaultThreadCount() {
+  // The cores this process may run on (taskset, a Slurm allocation, a container's cpuset), not
+  // the machine's: more workers than that only time-slice.
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) == 0) {
+    return std::max(1, CPU_COUNT(&allowed));
+  }
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& body,
                  const std::function<void(std::size_t)>& on_done) {

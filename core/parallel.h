@@ -15,6 +15,7 @@ namespace qocsim::core {
 void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& body,
                  const std::function<void(std::size_t)>& on_done = {});
 
+// The cores this process may run on (its CPU affinity mask), at least 1.
 unsigned DefaultThreadCount();
 
 }  // namespace qocsim::core

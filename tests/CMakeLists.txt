@@ -1,5 +1,6 @@
 qocsim_add_test(core units_test)
 qocsim_add_test(core random_test)
+qocsim_add_test(core parallel_test)
 qocsim_add_test(core atomic_file_test)
 qocsim_add_test(core input_file_test)
 qocsim_add_test(core resources_test)
