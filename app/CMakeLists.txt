@@ -19,3 +19,22 @@ if(NOT git_rc EQUAL 0 OR QOCSIM_BUILD_ID STREQUAL "")
   set(QOCSIM_BUILD_ID "not from a git checkout")
 endif()
 target_compile_definitions(qocsim PRIVATE QOCSIM_BUILD_ID="${QOCSIM_BUILD_ID}")
+
+# Shell completion and the man page, generated from the built binary (its commands, flags and
+# scene keys), so neither can fall behind them. The man page needs help2man (scripts/setup).
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/qocsim.bash
+                   COMMAND qocsim completion bash > ${CMAKE_CURRENT_BINARY_DIR}/qocsim.bash
+                   DEPENDS qocsim VERBATIM)
+set(qocsim_docs ${CMAKE_CURRENT_BINARY_DIR}/qocsim.bash)
+find_program(HELP2MAN help2man)
+if(HELP2MAN)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/qocsim.1
+                     COMMAND ${PROJECT_SOURCE_DIR}/cmake/man_page.sh $<TARGET_FILE:qocsim>
+                             ${CMAKE_CURRENT_BINARY_DIR}/qocsim.1
+                     DEPENDS qocsim ${PROJECT_SOURCE_DIR}/cmake/man_page.sh VERBATIM)
+  list(APPEND qocsim_docs ${CMAKE_CURRENT_BINARY_DIR}/qocsim.1)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qocsim.1 DESTINATION share/man/man1)
+endif()
+add_custom_target(qocsim_shell_docs ALL DEPENDS ${qocsim_docs})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qocsim.bash DESTINATION share/bash-completion/completions
+        RENAME qocsim)

@@ -14,6 +14,7 @@
 
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "app/completion.h"
 #include "core/cleanup.h"
 #include "core/input_file.h"
 #include "viz/html_report.h"
@@ -37,7 +38,7 @@ CommandRunner Plain(CLI::App& app, const std::string&) {
 const std::vector<Subcommand>& Subcommands() {
   namespace a = qocsim::app;
   static const std::vector<Subcommand> all = {
-      {"table", "Monte-Carlo QoC table: AUC vs loop delay and reliability",
+      {"table", "QoC table: fleet AUC vs loop delay and reliability (exact, or Monte-Carlo)",
        a::RegisterTableCommand},
       {"stability", "Mean-square stability region in the (delay, reliability) plane, exactly",
        a::RegisterStabilityCommand},
@@ -165,6 +166,18 @@ int main(int argc, char** argv) {
     runners[sub] = c.add(*sub, *command_line);
     sub->add_flag("-q,--quiet", quiet, "No progress lines (results and errors are still printed)");
   }
+
+  // Last, so that it sees every other command and flag.
+  std::string shell;
+  CLI::App* completion =
+      app.add_subcommand("completion", "Shell completion script: eval \"$(qocsim completion bash)\"");
+  completion->add_option("shell", shell, "The shell (bash)")
+      ->required()
+      ->check(CLI::IsMember({"bash"}));
+  runners[completion] = [&] {
+    std::fputs(qocsim::app::BashCompletion(app).c_str(), stdout);
+    return 0;
+  };
 
   const auto known = [&](const std::string& name) {
     for (const auto* sub : app.get_subcommands({})) {

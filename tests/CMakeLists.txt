@@ -45,7 +45,7 @@ target_compile_definitions(render_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOUR
 qocsim_add_test(app cli_test)
 target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"
                                            QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(cli_test qocsim)
+add_dependencies(cli_test qocsim qocsim_shell_docs)
 # The catalogue of malformed inputs: one CTest entry (each process would otherwise list every
 # command's flags again to build the catalogue); a failure names its case.
 add_executable(malformed_inputs_test ${PROJECT_SOURCE_DIR}/tests/app/malformed_inputs_test.cc)

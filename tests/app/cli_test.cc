@@ -670,6 +670,36 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   EXPECT_TRUE(fs::exists(p / "periods.svg"));
 }
 
+// The bash completion, run in bash as the shell runs it: commands, a command's flags, scene keys
+// after --set; and the man page built beside the binary lists every command with its exit codes.
+TEST(Cli, CompletionAndManPageCoverEveryCommand) {
+  const fs::path script = fs::temp_directory_path() / "qocsim_completion.bash";
+  const auto made = Qocsim("completion bash");
+  ASSERT_EQ(made.code, 0) << made.output;
+  std::ofstream(script) << made.output;
+  auto complete = [&](const std::string& words, int cword) {
+    const std::string cmd = "bash -c 'source " + script.string() + "; COMP_WORDS=(" + words +
+                            "); COMP_CWORD=" + std::to_string(cword) +
+                            "; _qocsim; echo \"${COMPREPLY[@]}\"' 2>&1";
+    std::string out;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    for (char buf[4096]; std::fgets(buf, sizeof buf, pipe);) out += buf;
+    pclose(pipe);
+    return out;
+  };
+  EXPECT_EQ(complete("qocsim tab", 1), "table\n");
+  EXPECT_EQ(complete("qocsim de", 1), "design\n");
+  EXPECT_EQ(complete("qocsim table --sig", 2), "--sigma\n");
+  EXPECT_EQ(complete("qocsim run x.yaml --set network.q_", 4), "network.q_ul= network.q_dl=\n");
+  const fs::path man = fs::path(QOCSIM_BINARY).parent_path() / "qocsim.1";
+  if (!fs::exists(man)) GTEST_SKIP() << "no help2man at configure time (scripts/setup installs it)";
+  const std::string page = ReadFile(man);
+  for (const char* cmd : {"table", "run", "design", "sweep", "completion"}) {
+    EXPECT_NE(page.find(std::string("qocsim ") + cmd + "\""), std::string::npos) << cmd;
+  }
+  EXPECT_NE(page.find("EXIT STATUS"), std::string::npos);
+}
+
 // qocsim design, exactly (drop): the best point of the grid and its refinement is stable, lower
 // than every other stable point, and far below the scene's 10 ms / kappa N tau = 1, whose fleet
 // AUC is the one `qocsim table` gives for the scene. A period off the slot grid is refused
