@@ -82,9 +82,36 @@ std::string Viridis(double t) {
   return fmt::format("#{:02x}{:02x}{:02x}", rgb[0], rgb[1], rgb[2]);
 }
 
+// The colour bar at x: the colours from lo to hi (log10 values on a log scale) with its ends and
+// middle labelled, the good end yellow.
+void DrawColourBar(const Heatmap& h, double x, double py0, double py1, double lo, double hi,
+                   std::string& svg) {
+  constexpr int kStrips = 40;
+  const double strip = (py0 - py1) / kStrips;
+  for (int k = 0; k < kStrips; ++k) {
+    const double t = (k + 0.5) / kStrips;  // bottom (lo) to top (hi)
+    svg += fmt::format("<rect x='{:.2f}' y='{:.2f}' width='14' height='{:.2f}' fill='{}'/>", x,
+                       py0 - (k + 1) * strip, strip + 0.5, Viridis(h.low_is_good ? 1 - t : t));
+  }
+  svg += fmt::format(
+      "<rect x='{:.2f}' y='{:.2f}' width='14' height='{:.2f}' fill='none' stroke='#444'/>\n", x,
+      py1, py0 - py1);
+  if (!(hi >= lo)) return;
+  for (double f : {0.0, 0.5, 1.0}) {
+    const double v = lo + f * (hi - lo);
+    svg += fmt::format("<text x='{:.2f}' y='{:.2f}' font-size='11'>{:.3g}</text>\n", x + 18,
+                       py0 - f * (py0 - py1) + 4, h.log_scale ? std::pow(10.0, v) : v);
+  }
+  svg += fmt::format(
+      "<text transform='translate({:.2f},{:.2f}) rotate(90)' text-anchor='middle' "
+      "font-size='11'>{}</text>\n",
+      x + 62, (py0 + py1) / 2, XmlEscape(h.value_label + (h.log_scale ? " (log)" : "")));
+}
+
 void DrawHeatmap(const Panel& panel, int ox, int width, int height, std::string& svg) {
   const Heatmap& h = *panel.heatmap;
-  const double px0 = ox + kLeft, px1 = ox + width - kRight;
+  constexpr int kColourBar = 76;  // the bar, its numbers and its label, right of the cells
+  const double px0 = ox + kLeft, px1 = ox + width - kRight - kColourBar;
   const double py0 = height - kBottom, py1 = kTop;
   const std::size_t nc = std::max<std::size_t>(1, h.columns.size());
   const std::size_t nr = std::max<std::size_t>(1, h.rows.size());
@@ -101,7 +128,8 @@ void DrawHeatmap(const Panel& panel, int ox, int width, int height, std::string&
       const std::size_t k = r * h.columns.size() + c;
       const double v = k < h.values.size() ? h.values[k] : std::nan("");
       const bool ok = std::isfinite(v) && (!h.log_scale || v > 0.0);
-      const double t = ok && hi > lo ? (scaled(v) - lo) / (hi - lo) : 0.5;
+      const double f = ok && hi > lo ? (scaled(v) - lo) / (hi - lo) : 0.5;
+      const double t = h.low_is_good ? 1.0 - f : f;  // where on viridis: 1 is yellow
       const double x = px0 + c * cw, y = py0 - (r + 1) * ch;
       svg += fmt::format("<rect x='{:.2f}' y='{:.2f}' width='{:.2f}' height='{:.2f}' fill='{}'/>",
                          x, y, cw, ch, ok ? Viridis(t) : "#bbbbbb");
@@ -129,6 +157,7 @@ void DrawHeatmap(const Panel& panel, int ox, int width, int height, std::string&
     svg += fmt::format("<text x='{}' y='{:.2f}' text-anchor='end'>{}</text>\n", px0 - 6,
                        py0 - (r + 0.5) * ch + 4, XmlEscape(h.rows[r]));
   }
+  DrawColourBar(h, px1 + 12, py0, py1, lo, hi, svg);
   svg += fmt::format("<text x='{}' y='{}' text-anchor='middle' font-weight='bold'>{}</text>\n",
                      (px0 + px1) / 2, kTop - 14, XmlEscape(panel.title));
   svg += fmt::format(

@@ -18,14 +18,18 @@ struct Series {
 };
 
 // A heatmap drawn in a panel instead of its series: cells over labelled columns (x) and rows
-// (y), coloured by value (viridis, log or linear), each with its value written in it; marked
-// cells get a bold outline (a region, e.g. where an approximation holds).
+// (y), coloured by value (viridis, log or linear) with a colour bar, each with its value written
+// in it; marked cells get a bold outline (a region, e.g. where an approximation holds). Yellow
+// is always the good end: `low_is_good` puts it at the low values, so panels of one figure
+// agree on what a colour means.
 struct Heatmap {
   std::vector<std::string> columns, rows;  // labels, x left to right, y bottom to top
   std::vector<double> values;              // row-major: values[row * columns.size() + column]
   std::vector<char> marked;                // empty, or one per value
   std::vector<std::string> text;           // empty, or one per value: shown instead of a number
   bool log_scale = false;
+  bool low_is_good = false;
+  std::string value_label;  // the colour bar's label, with its unit
   std::string mark_legend;  // what an outlined cell means
 };
 

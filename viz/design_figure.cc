@@ -15,6 +15,8 @@ render::Figure DesignFigure(const studies::Design& d, const studies::DesignConfi
     for (core::TimeNs t : c.periods) map.columns.push_back(fmt::format("{:g}", core::ToMs(t)));
     for (double g : c.products) map.rows.push_back(fmt::format("{:g}", g));
     map.log_scale = true;
+    map.low_is_good = true;
+    map.value_label = "fleet AUC [s]";
     map.values.assign(map.columns.size() * map.rows.size(), std::nan(""));
     map.marked.assign(map.values.size(), 0);
     map.text.assign(map.values.size(), "");
@@ -36,7 +38,7 @@ render::Figure DesignFigure(const studies::Design& d, const studies::DesignConfi
                          core::ToMs(p.best->period_ns), p.best->product, p.best->measured.auc_mean);
     }
     render::Panel panel{
-        fmt::format("{} ({}): fleet AUC [s]; {}", control::ToString(p.late), method, best),
+        fmt::format("{} ({}): {}", control::ToString(p.late), method, best),
         "control period tau [ms]",
         "kappa N tau",
         false,
@@ -44,7 +46,7 @@ render::Figure DesignFigure(const studies::Design& d, const studies::DesignConfi
     panel.heatmap = map;
     fig.panels.push_back(panel);
   }
-  fig.panel_width = 640;
+  fig.panel_width = 700;
   return fig;
 }
 

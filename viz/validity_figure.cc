@@ -19,6 +19,9 @@ render::Figure ValidityFigure(const studies::ValidityMap& m) {
   qnet.columns = ratio.columns;
   qnet.rows = ratio.rows;
   ratio.log_scale = true;
+  ratio.low_is_good = true;  // a ratio of 1: the table predicts the AGVs
+  ratio.value_label = "physical / ideal fleet AUC";
+  qnet.value_label = "Q_net";
   for (const studies::ValidityCell& v : m.cells) {
     // A growing loop has no ratio the table could predict: grey, labelled with its growth.
     ratio.values.push_back(v.unstable ? std::nan("") : v.ratio);
