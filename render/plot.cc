@@ -194,7 +194,14 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
   }
   std::vector<double> yticks;
   if (panel.log_y) {
-    for (double t = y0; t <= y1 * 1.0001; t *= 10.0) yticks.push_back(t);
+    // Decades; over fewer than three of them, 2 and 5 times each decade too (one decade would
+    // carry two labels only).
+    const bool few = y1 / y0 < 1e3 * 1.0001;
+    for (double t = y0; t <= y1 * 1.0001; t *= 10.0) {
+      for (double m : {1.0, 2.0, 5.0}) {
+        if (m == 1.0 || few) yticks.push_back(t * m);
+      }
+    }
   } else {
     yticks = NiceTicks(y0, y1);
   }
@@ -292,18 +299,23 @@ void DrawPanel(const Panel& panel, int ox, int width, int height, std::string& s
       }
       svg += "\n";
     }
+    // The legend's width from its longest name (about 7 px a character at 12 px), so no name
+    // runs out of the box or the panel.
+    std::size_t longest = 0;
+    for (const Series& other : panel.series) longest = std::max(longest, other.name.size());
+    const double box = std::min(px1 - px0, 44.0 + 7.0 * static_cast<double>(longest));
     if (legend_row == 0) {  // a white box keeps the legend readable over the data
       svg += fmt::format(
-          "<rect x='{}' y='{}' width='178' height='{}' fill='white' "
+          "<rect x='{:.1f}' y='{}' width='{:.1f}' height='{}' fill='white' "
           "fill-opacity='0.85' stroke='#ccc'/>\n",
-          px1 - 176, py1 + 4, 18 * panel.series.size() + 6);
+          px1 - box + 2, py1 + 4, box, 18 * panel.series.size() + 6);
     }
     const double ly = py1 + 16 + 18 * legend_row++;
     svg += fmt::format(
-        "<line x1='{}' y1='{}' x2='{}' y2='{}' stroke='{}' stroke-width='2'{}/>"
-        "<text x='{}' y='{}'>{}</text>\n",
-        px1 - 170, ly, px1 - 146, ly, colour, s.dashed ? " stroke-dasharray='6,4'" : "", px1 - 140,
-        ly + 4, XmlEscape(s.name));
+        "<line x1='{:.1f}' y1='{}' x2='{:.1f}' y2='{}' stroke='{}' stroke-width='2'{}/>"
+        "<text x='{:.1f}' y='{}'>{}</text>\n",
+        px1 - box + 8, ly, px1 - box + 32, ly, colour, s.dashed ? " stroke-dasharray='6,4'" : "",
+        px1 - box + 38, ly + 4, XmlEscape(s.name));
   }
   if (any_diverged) {
     svg += fmt::format("<text x='{}' y='{}' font-size='11'>&#9650; diverged (infinite)</text>\n",
