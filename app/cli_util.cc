@@ -58,6 +58,10 @@ bool quiet_progress = false;
 
 void SetQuiet(bool quiet) { quiet_progress = quiet; }
 
+void Note(const std::string& line) {
+  if (!quiet_progress) std::fprintf(stderr, "%s\n", line.c_str());
+}
+
 Progress::Progress(std::string label, std::string unit, std::size_t already)
     : label_(std::move(label)),
       unit_(std::move(unit)),

@@ -52,6 +52,8 @@ std::string NearestName(const std::string& word, const std::vector<std::string>&
 
 // --quiet: no progress lines (results and errors are still printed).
 void SetQuiet(bool quiet);
+// A stage of the work on stderr ("qocsim run: closed loop, 80 robots..."), unless --quiet.
+void Note(const std::string& line);
 
 // Rate-limited progress on stderr with an ETA: a live line on a terminal, a line per 10%
 // otherwise (from the first second on: faster work prints only its last line). `already` units were

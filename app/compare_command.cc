@@ -120,7 +120,7 @@ core::Status RunPanels(const CompareOptions& o, core::TimeNs frame_interval_ns,
   const std::string name = std::filesystem::path(o.scene).stem().string();
   for (std::size_t k = 0; k < runs.size(); ++k) {
     sim::Experiment& run = runs[k];
-    std::fprintf(stderr, "qocsim compare: panel '%s'...\n", specs[k].label.c_str());
+    Note(fmt::format("qocsim compare: panel '{}'...", specs[k].label));
     QOCSIM_TRY(sim::CompileTo(run, sim::Stage::kLoop));
     auto result = sim::RunExperiment(run, run.scene.robots.model, run.scene.seed(),
                                      frame_interval_ns, specs[k].perfect_network);
@@ -209,8 +209,8 @@ int Compare(const CompareOptions& o) {
   for (std::size_t k = 0; k < recordings.size(); ++k) {
     panels.push_back({&recordings[k], specs[k].label});
   }
-  std::fprintf(stderr, "qocsim compare: rendering %zu frames of %zu panels...\n",
-               recordings.front().frames.size(), panels.size());
+  Note(fmt::format("qocsim compare: rendering {} frames of {} panels...",
+                   recordings.front().frames.size(), panels.size()));
   if (auto st = viz::RenderPanels(panels, video->staged()); !st.ok())
     return ReportError(st.error());
   if (auto st = outputs->Publish(); !st.ok()) return ReportError(st.error());

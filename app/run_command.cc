@@ -176,14 +176,19 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
   }
   if (result->diverged) verdict += ", DIVERGED: " + result->diverged_reason;
   if (!result->physical_fault.empty()) verdict += ", PHYSICAL FAULT: " + result->physical_fault;
+  const std::string q_net = reference ? fmt::format("Q_net {:.4f}", sim::FleetAuc(*reference) /
+                                                                      sim::FleetAuc(*result))
+                                      : std::string("no Q_net: --no-reference");
+  // An ideal point follows u = kappa sum (x_j - x_i) at once: its speed has no limit to meet.
+  const char* unlimited =
+      scene->robots.model == sim::RobotModel::kIdeal ? " (ideal robots: no speed limit)" : "";
   std::printf(
-      "%s: AUC %.6g s (fleet %.6g s, Q_net %.4f), QoC %.4f, control effort %.6g commanded / "
-      "%.6g achieved m^2/s, controlled point peak speed %.3g m/s, %s"
+      "%s: AUC %.6g s (fleet %.6g s, %s), QoC %.4f, control effort %.6g commanded / "
+      "%.6g achieved m^2/s, controlled point peak speed %.3g m/s%s, %s"
       "%ld/%ld packets lost (UL %ld, late %ld, DL %ld)%s%s, %.2fx real time%s; "
       "wrote %s\n",
-      o.scene.c_str(), f.auc, sim::FleetAuc(*result),
-      reference ? sim::FleetAuc(*reference) / sim::FleetAuc(*result) : std::nan(""), f.qoc,
-      f.energy, f.achieved_energy, f.peak_speed, body.c_str(), f.ul_lost + f.late + f.dl_lost,
+      o.scene.c_str(), f.auc, sim::FleetAuc(*result), q_net.c_str(), f.qoc, f.energy,
+      f.achieved_energy, f.peak_speed, unlimited, body.c_str(), f.ul_lost + f.late + f.dl_lost,
       f.sent, f.ul_lost, f.late, f.dl_lost,
       timed ? fmt::format(", {} applied late, {} out of order", f.applied_late, f.out_of_order)
                   .c_str()
@@ -215,15 +220,14 @@ int RunScene(const RunOptions& o) {
   if (!video.ok()) return ReportError(video.error());
   const bool timed = scene->scenario.PerPacketDelays();
   const std::filesystem::path trace_inside = outputs->StagedPath(o.trace);
-  std::fprintf(stderr, "qocsim run: %s: QoC table%s...\n", o.scene.c_str(),
-               timed ? "" : " and slot plan");
+  Note(fmt::format("qocsim run: {}: QoC table{}...", o.scene, timed ? "" : " and slot plan"));
   if (auto st = sim::CompileTo(*run, sim::Stage::kLoop); !st.ok()) return ReportError(st.error());
   run->loop.keep_trace = !o.trace.empty();
-  std::fprintf(stderr, "qocsim run: closed loop, %d robots, model %s...\n", scene->robots_count(),
-               sim::ToString(scene->robots.model));
+  Note(fmt::format("qocsim run: closed loop, {} robots, model {}...", scene->robots_count(),
+                   sim::ToString(scene->robots.model)));
   // Progress over the periods of the run and its twin (a 20 s wheeled scene is a minute).
-  const std::size_t periods = static_cast<std::size_t>(
-      (scene->horizon_ns() + scene->period_ns() - 1) / scene->period_ns());
+  const std::size_t periods =
+      static_cast<std::size_t>((scene->horizon_ns() + scene->period_ns() - 1) / scene->period_ns());
   const std::size_t total = periods * (o.no_reference ? 1 : 2);
   Progress progress("qocsim run", "periods");
   std::size_t done = 0;
@@ -232,7 +236,7 @@ int RunScene(const RunOptions& o) {
       [&] { progress.Update(std::min(++done, total), total); },
       [&] {
         done = periods;  // the run's last period may be short: the twin starts at its half
-        std::fprintf(stderr, "qocsim run: the same run with a perfect network (Q_net)...\n");
+        Note("qocsim run: the same run with a perfect network (Q_net)...");
       });
   if (!runs.ok()) return ReportError(runs.error());
   const sim::ClosedLoopResult* result = &runs->result;
@@ -248,7 +252,7 @@ int RunScene(const RunOptions& o) {
     if (auto st = outputs->Write(name, trace_csv); !st.ok()) return ReportError(st.error());
   }
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
-    std::fprintf(stderr, "qocsim run: rendering %zu frames...\n", recording.frames.size());
+    Note(fmt::format("qocsim run: rendering {} frames...", recording.frames.size()));
     if (auto st = viz::RenderRecording(recording, video->staged()); !st.ok()) {
       return ReportError(st.error());
     }

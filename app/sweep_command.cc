@@ -181,17 +181,15 @@ int Sweep(const SweepOptions& o) {
   }
   const fs::path dir = fs::absolute(o.out).lexically_normal();
   if (auto st = batch::PrepareShardDir(dir, id, *spec); !st.ok()) return ReportError(st.error());
-  std::fprintf(stderr, "qocsim sweep: %zu points x %zu runs; %s items [%zu, %zu) into %s\n",
-               spec->points(), spec->runs(),
-               n == 1 ? std::string("all").c_str() : fmt::format("shard {}/{}:", k, n).c_str(),
-               id.first, id.last, dir.c_str());
+  Note(fmt::format("qocsim sweep: {} points x {} runs; {} items [{}, {}) into {}", spec->points(),
+                   spec->runs(), n == 1 ? std::string("all") : fmt::format("shard {}/{}:", k, n),
+                   id.first, id.last, dir.string()));
   batch::RecordIndex index;
   std::optional<Progress> progress;
   auto report = [&](std::size_t done, std::size_t total, bool resumed) {
     if (resumed) {
       if (done > 0) {
-        std::fprintf(stderr, "qocsim sweep: resuming: %zu of %zu items already done\n", done,
-                     total);
+        Note(fmt::format("qocsim sweep: resuming: {} of {} items already done", done, total));
       }
       progress.emplace("qocsim sweep", "items", done);
     } else {

@@ -31,8 +31,8 @@ int Validity(const ValidityOptions& o) {
       !st.ok()) {
     return ReportError(st.error());
   }
-  std::fprintf(stderr, "qocsim validity: %zu cells, each its own table and plan...\n",
-               o.config.gains.size() * o.config.spreads.size());
+  Note(fmt::format("qocsim validity: {} cells, each its own table and plan...",
+                   o.config.gains.size() * o.config.spreads.size()));
   auto plan = studies::PrepareValidity(*scene, o.config);
   if (!plan.ok()) return ReportError(AsFlag(plan.error()));
   auto outputs = core::OutputDir::Open(o.out);

@@ -83,7 +83,12 @@ class ClosedLoop {
  private:
   void Sample(double t) {
     out_.times.push_back(t);
-    for (int i = 0; i < s_.n; ++i) samples_[i].push_back({s_.yx[i], s_.yy[i]});
+    FleetIntegrals sums;
+    for (int i = 0; i < s_.n; ++i) {
+      samples_[i].push_back({s_.yx[i], s_.yy[i]});
+      sums.s2 += s_.s2[i], sums.s1x += s_.s1x[i], sums.s1y += s_.s1y[i];
+    }
+    integrals_.push_back(sums);
   }
 
   std::vector<core::Point2> WorldPoints() const {
@@ -386,6 +391,13 @@ class ClosedLoop {
     out_.consensus_point = m.consensus_point;
     if (!su_.offsets.empty()) out_.offsets = s_.offset;
     const core::Point2 centre = s_.centre;
+    // sum_i J_i(t) = sum_i integral |y_i - m|^2 = S2 - 2 m . S1 + N |m|^2 t, as FinishRun's AUC.
+    const double m2 = centre.x * centre.x + centre.y * centre.y;
+    for (std::size_t k = 0; k < integrals_.size(); ++k) {
+      const FleetIntegrals& g = integrals_[k];
+      out_.fleet_cost.push_back(std::max(
+          0.0, g.s2 - 2.0 * (centre.x * g.s1x + centre.y * g.s1y) + s_.n * m2 * out_.times[k]));
+    }
     for (int i = 0; i < s_.n; ++i) {
       RobotOutcome& o = out_.robots[i];
       static_cast<control::RobotMetrics&>(o) = m.robots[i];
@@ -415,8 +427,12 @@ class ClosedLoop {
   control::RunState s_;
   std::unique_ptr<agv::Fleet> fleet_;
   FrameRecorder frames_;
-  std::vector<double> heading_;       // ideal robots face their command
-  std::vector<double> body_forward_;  // forward body speeds after the last physics step
+  struct FleetIntegrals {
+    double s2 = 0, s1x = 0, s1y = 0;  // sums over the robots of integral |y|^2 and integral y
+  };
+  std::vector<FleetIntegrals> integrals_;  // at each sample
+  std::vector<double> heading_;            // ideal robots face their command
+  std::vector<double> body_forward_;       // forward body speeds after the last physics step
   static std::size_t WindowSteps(const ClosedLoopSetup& su) {
     const double dt = core::ToSeconds(std::max<core::TimeNs>(su.dt_ns, 1));
     return std::max<std::size_t>(1, static_cast<std::size_t>(std::llround(kDriveAccelWindow / dt)));
@@ -480,6 +496,19 @@ double FleetAuc(const ClosedLoopResult& r) {
   double j = 0.0, d0 = 0.0;
   for (const RobotOutcome& o : r.robots) j += o.auc * o.delta0_sq, d0 += o.delta0_sq;
   return j / d0;
+}
+
+double FleetAucSoFar(const ClosedLoopResult& r, double t) {
+  double d0 = 0.0;
+  for (const RobotOutcome& o : r.robots) d0 += o.delta0_sq;
+  const std::vector<double>& ts = r.times;
+  if (ts.empty() || r.fleet_cost.size() != ts.size() || !(d0 > 0.0)) return std::nan("");
+  const auto at = std::upper_bound(ts.begin(), ts.end(), t);
+  if (at == ts.begin()) return r.fleet_cost.front() / d0;
+  if (at == ts.end()) return r.fleet_cost.back() / d0;
+  const std::size_t k = static_cast<std::size_t>(at - ts.begin());
+  const double u = (t - ts[k - 1]) / (ts[k] - ts[k - 1]);
+  return (r.fleet_cost[k - 1] + u * (r.fleet_cost[k] - r.fleet_cost[k - 1])) / d0;
 }
 
 core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::RandomLanes& rng) {

@@ -121,6 +121,9 @@ struct ClosedLoopResult {
   std::string physical_fault;
   std::vector<double> times;               // sample times [s]: every period start, then T
   std::vector<std::vector<double>> delta;  // |delta_i(t)| per sample, per robot
+  // sum_i integral_0^t |delta_i|^2 at each sample time [m^2 s], from the run's own integrals:
+  // the fleet AUC so far is this over sum_i |delta_i(0)|^2 (at T, the fleet AUC).
+  std::vector<double> fleet_cost;
   double wall_s = 0;
   long physics_steps = 0;
   std::vector<Frame> frames;
@@ -137,5 +140,7 @@ ClosedLoopSetup WithPerfectNetwork(ClosedLoopSetup setup);
 
 // The fleet AUC of a run: sum_i J_i / sum_i |delta_i(0)|^2 (docs/model.md §7).
 double FleetAuc(const ClosedLoopResult& result);
+// The fleet AUC up to time t [s]: the fleet cost interpolated between the samples.
+double FleetAucSoFar(const ClosedLoopResult& result, double t);
 
 }  // namespace qocsim::sim

@@ -55,6 +55,7 @@ Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoo
     for (const auto& a : p.dl) dl.push_back(a.slot);
   }
   r.period_losses = result.period_losses;
+  for (const Frame& f : r.frames) r.fleet_auc_so_far.push_back(FleetAucSoFar(result, f.t));
   return r;
 }
 
@@ -175,6 +176,9 @@ std::string RecordingJson(const Recording& r) {
     losses["downlink"].push_back(p.downlink);
   }
   j["period_losses"] = losses;
+  nlohmann::ordered_json so_far = nlohmann::ordered_json::array();
+  for (double v : r.fleet_auc_so_far) so_far.push_back(core::JsonNumber(v));
+  j["fleet_auc_so_far_s"] = so_far;  // per frame
   return j.dump(2) + "\n";
 }
 
@@ -256,6 +260,11 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       }
       for (std::size_t k = 0; k < ul.size(); ++k)
         r.period_losses.push_back({ul[k], late[k], dl[k]});
+      if (j.contains("fleet_auc_so_far_s")) {
+        for (const auto& v : j.at("fleet_auc_so_far_s")) {
+          r.fleet_auc_so_far.push_back(v.is_null() ? std::nan("") : v.get<double>());
+        }
+      }
     }
   } catch (const std::exception& e) {
     return core::BadInput(fmt::format("unreadable: {}", e.what()), meta_path);
@@ -393,6 +402,11 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   if (next_robot != 0) {
     return core::BadInput(
         fmt::format("the last frame stops at robot {} of {}", next_robot, r.robots), traj_path);
+  }
+  if (!r.fleet_auc_so_far.empty() && r.fleet_auc_so_far.size() != r.frames.size()) {
+    return core::BadInput(fmt::format("fleet_auc_so_far_s: {} values for {} frames",
+                                      r.fleet_auc_so_far.size(), r.frames.size()),
+                          meta_path);
   }
   return r;
 }

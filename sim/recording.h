@@ -47,6 +47,9 @@ struct Recording {
   std::vector<agv::Wheel> wheels;                    // in the chassis frame
   std::vector<std::vector<int>> ul_slots, dl_slots;  // per robot, the plan's slots
   std::vector<PeriodLosses> period_losses;           // per period from the first sample
+  // Per frame, the fleet AUC so far from the run's own integrals (FleetAucSoFar); empty in
+  // recordings made before it was kept, which the frames then integrate themselves.
+  std::vector<double> fleet_auc_so_far;
 
   bool ideal() const { return model == RobotModel::kIdeal; }
   const char* model_name() const { return model ? ToString(*model) : ""; }

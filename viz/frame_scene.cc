@@ -110,8 +110,11 @@ FrameComposer::FrameComposer(const sim::Recording& r, const FrameOptions& o, int
       sum += d, sq += d * d;
     }
     mean_delta_.push_back(sum / r.robots);
+    // The run's own integrals where the recording has them; else the frames' trapezoid, which
+    // depends on the frame rate.
     if (f > 0) auc += 0.5 * (sq + prev_sq) * (r.frames[f].t - prev_t) / d0_sq;
-    fleet_auc_.push_back(auc);
+    fleet_auc_.push_back(r.fleet_auc_so_far.size() == r.frames.size() ? r.fleet_auc_so_far[f]
+                                                                      : auc);
     prev_t = r.frames[f].t, prev_sq = sq;
   }
   // Losses of the periods started by each frame's time.

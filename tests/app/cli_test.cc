@@ -413,6 +413,34 @@ TEST(Cli, TwoConcurrentRunsOntoOneVideoPublishAWholeFile) {
   }
 }
 
+// The frames' "fleet AUC so far" comes from the run's own integrals, not from the frames: at
+// 2 and at 10 frames per second the values at the same instants agree to the bit, and the last
+// one is metrics.json's fleet AUC (it was a trapezoid over the frames: 0.25 s at 2 fps for a run
+// whose fleet AUC is 0.063 s).
+TEST(Cli, TheRunningFleetAucDoesNotDependOnTheFrameRate) {
+  const std::string scene = std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d1.yaml";
+  std::map<int, std::vector<double>> so_far;
+  double fleet = 0;
+  for (int fps : {2, 10}) {
+    const fs::path d = FreshDir("qocsim_cli_so_far_" + std::to_string(fps));
+    ASSERT_EQ(Qocsim("run " + scene + " --no-reference --quiet --fps " + std::to_string(fps) +
+                     " --out " + d.string())
+                  .code,
+              0);
+    const auto r = nlohmann::json::parse(ReadFile(d / "recording.json"));
+    so_far[fps] = r["fleet_auc_so_far_s"].get<std::vector<double>>();
+    fleet = nlohmann::json::parse(ReadFile(d / "metrics.json"))["fleet"]["fleet_auc"];
+  }
+  ASSERT_EQ(so_far[2].size(), 5u);  // 0, 0.5, ..., 2 s
+  ASSERT_EQ(so_far[10].size(), 21u);
+  for (std::size_t k = 0; k < so_far[2].size(); ++k) EXPECT_EQ(so_far[2][k], so_far[10][5 * k]);
+  EXPECT_EQ(so_far[2].front(), 0.0);
+  EXPECT_NEAR(so_far[2].back(), fleet, 1e-12 * fleet);
+  for (std::size_t k = 1; k < so_far[10].size(); ++k) {  // non-decreasing, to rounding
+    EXPECT_GE(so_far[10][k], so_far[10][k - 1] - 1e-12 * fleet);
+  }
+}
+
 TEST(Cli, TheRecordingHoldsTheBodyPoseAndFormatOneStillRenders) {
   const fs::path scene = WriteScene("qocsim_cli_pose.yaml", kSmallScene);
   const fs::path dir = FreshDir("qocsim_cli_pose");
