@@ -125,6 +125,7 @@ core::Status WriteRunFiles(const RunOptions& o, const sim::Experiment& run,
   report.command_line = viz::CommandLine();
   report.seed = std::to_string(scene->seed());
   report.metrics = nlohmann::ordered_json::parse(metrics);
+  report.findings = viz::RunFindings(report.metrics);
   report.figures = {{"Disagreement |delta_i(t)| of every robot (curves.csv)", curves_svg}};
   report.video = viz::ReportVideoPath(outputs, o.video.video);
   report.text_title = "Resolved scene (scene.resolved.yaml)";
@@ -176,9 +177,9 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
   }
   if (result->diverged) verdict += ", DIVERGED: " + result->diverged_reason;
   if (!result->physical_fault.empty()) verdict += ", PHYSICAL FAULT: " + result->physical_fault;
-  const std::string q_net = reference ? fmt::format("Q_net {:.4f}", sim::FleetAuc(*reference) /
-                                                                      sim::FleetAuc(*result))
-                                      : std::string("no Q_net: --no-reference");
+  const std::string q_net =
+      reference ? fmt::format("Q_net {:.4f}", sim::FleetAuc(*reference) / sim::FleetAuc(*result))
+                : std::string("no Q_net: --no-reference");
   // An ideal point follows u = kappa sum (x_j - x_i) at once: its speed has no limit to meet.
   const char* unlimited =
       scene->robots.model == sim::RobotModel::kIdeal ? " (ideal robots: no speed limit)" : "";

@@ -41,6 +41,7 @@ qocsim_add_test(agv drive_test)
 qocsim_add_test(agv safety_test)
 qocsim_add_test(render plot_test)
 qocsim_add_test(render render_test)
+qocsim_add_test(viz report_test)
 target_compile_definitions(render_test PRIVATE QOCSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 qocsim_add_test(app cli_test)
 target_compile_definitions(cli_test PRIVATE QOCSIM_BINARY="$<TARGET_FILE:qocsim>"

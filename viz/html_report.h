@@ -11,8 +11,21 @@
 
 namespace qocsim::viz {
 
+// One line of a report's "What happened": fail (the run's numbers do not hold: diverged, a
+// body left the floor, robots deadlocked at the end), warn (worth a look: contacts, a limit
+// exceeded, robots not settled) or ok.
+struct Finding {
+  enum class Level { kOk, kWarn, kFail };
+  Level level = Level::kOk;
+  std::string text;
+};
+
+// What a run's metrics.json says happened, most serious first.
+std::vector<Finding> RunFindings(const nlohmann::ordered_json& metrics);
+
 struct HtmlReport {
   std::string title;
+  std::vector<Finding> findings;  // drawn first, each flagged in colour
   std::string command_line;
   std::string seed;
   nlohmann::ordered_json metrics;  // tables: its objects' scalars, and arrays of objects as rows

@@ -46,9 +46,9 @@ TEST(ReportInABrowser, LoadsOfflineWithEveryFigureAndTable) {
   const std::string url = "file://" + (run / "report.html").string();
   const std::string dom = Shell(chromium + "--dump-dom " + url);
   ASSERT_FALSE(dom.empty()) << "chromium printed no DOM";
-  for (const char* id :
-       {"id=\"title\"", "id=\"provenance\"", "id=\"figure-1\"", "<svg", "id=\"metrics\"",
-        "id=\"metrics-fleet\"", "id=\"metrics-robots\"", "id=\"video\"", "id=\"text\""}) {
+  for (const char* id : {"id=\"title\"", "id=\"provenance\"", "id=\"findings\"", "id=\"figure-1\"",
+                         "<svg", "id=\"metrics\"", "id=\"metrics-fleet\"", "id=\"metrics-robots\"",
+                         "id=\"video\"", "id=\"text\""}) {
     EXPECT_NE(dom.find(id), std::string::npos) << id;
   }
   EXPECT_NE(dom.find("fleet_auc"), std::string::npos);
