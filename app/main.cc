@@ -169,8 +169,8 @@ int main(int argc, char** argv) {
 
   // Last, so that it sees every other command and flag.
   std::string shell;
-  CLI::App* completion =
-      app.add_subcommand("completion", "Shell completion script: eval \"$(qocsim completion bash)\"");
+  CLI::App* completion = app.add_subcommand(
+      "completion", "Shell completion script: eval \"$(qocsim completion bash)\"");
   completion->add_option("shell", shell, "The shell (bash)")
       ->required()
       ->check(CLI::IsMember({"bash"}));

@@ -7,13 +7,13 @@
 // push in the middle, as in physics_bench), 10 solver iterations (the default), robot contacts
 // on. Printed: cost per AGV-step, and the mean speed after 0.3 s, before the fleet meets, so the
 // two drive alike before their costs are compared.
-#include <btBulletDynamicsCommon.h>
-
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -109,7 +109,8 @@ class MultiBodyFleet {
   double MeanSpeed() const {
     double v = 0;
     for (const auto& b : bodies_) {
-      v += std::hypot(b->getBaseVel().x(), b->getBaseVel().y()) / static_cast<double>(bodies_.size());
+      v += std::hypot(b->getBaseVel().x(), b->getBaseVel().y()) /
+           static_cast<double>(bodies_.size());
     }
     return v;
   }
@@ -190,8 +191,9 @@ Result MultiBody(int n) {
 }  // namespace
 
 int main() {
-  std::printf("agvs,hinged_us_per_agv_step,hinged_speed_mps,multibody_us_per_agv_step,"
-              "multibody_speed_mps,hinged_over_multibody\n");
+  std::printf(
+      "agvs,hinged_us_per_agv_step,hinged_speed_mps,multibody_us_per_agv_step,"
+      "multibody_speed_mps,hinged_over_multibody\n");
   for (int n : {80, 500}) {
     const Result h = Hinged(n), m = MultiBody(n);
     std::printf("%d,%.3f,%.3f,%.3f,%.3f,%.3f\n", n, h.us_per_agv_step, h.mean_speed,

@@ -37,12 +37,11 @@ render::Figure DesignFigure(const studies::Design& d, const studies::DesignConfi
       best = fmt::format("best {:g} ms, kappa N tau {:.3g}: {:.3g} s",
                          core::ToMs(p.best->period_ns), p.best->product, p.best->measured.auc_mean);
     }
-    render::Panel panel{
-        fmt::format("{} ({}): {}", control::ToString(p.late), method, best),
-        "control period tau [ms]",
-        "kappa N tau",
-        false,
-        {}};
+    render::Panel panel{fmt::format("{} ({}): {}", control::ToString(p.late), method, best),
+                        "control period tau [ms]",
+                        "kappa N tau",
+                        false,
+                        {}};
     panel.heatmap = map;
     fig.panels.push_back(panel);
   }

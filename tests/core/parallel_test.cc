@@ -15,15 +15,16 @@ TEST(ParallelFor, RunsEveryIndexOnceAndCountsEachCompletion) {
   for (unsigned threads : {0u, 1u, 2u, 64u}) {
     std::vector<std::atomic<int>> hits(1000);
     std::size_t last_done = 0;
-    ParallelFor(hits.size(), threads, [&](std::size_t i) { ++hits[i]; },
-                [&](std::size_t done) { last_done = done; });
+    ParallelFor(
+        hits.size(), threads, [&](std::size_t i) { ++hits[i]; },
+        [&](std::size_t done) { last_done = done; });
     for (const auto& h : hits) ASSERT_EQ(h.load(), 1) << threads;
     EXPECT_EQ(last_done, hits.size()) << threads;
   }
 }
 
-// Under `taskset -c 0` (or a one-core Slurm allocation) the machine's core count would oversubscribe
-// the one core the process has.
+// Under `taskset -c 0` (or a one-core Slurm allocation) the machine's core count would
+// oversubscribe the one core the process has.
 TEST(ParallelFor, DefaultThreadsFollowTheAffinityMask) {
   cpu_set_t saved;
   ASSERT_EQ(sched_getaffinity(0, sizeof(saved), &saved), 0);
