@@ -5,7 +5,30 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "sim/run_io.h"
+
 namespace qocsim::viz {
+
+namespace {
+
+// A metric's axis label with its unit, from the fleet metrics' field list: "fleet_auc [s]".
+std::string MetricLabel(const std::string& metric) {
+  for (const auto& c : sim::FleetMetricColumns()) {
+    if (c.name == metric) {
+      return c.unit.empty() ? metric : fmt::format("{} [{}]", metric, c.unit);
+    }
+  }
+  return metric;
+}
+
+// The unit an axis's values carry after their number ("10ms": "ms"; "0.5": none).
+std::string ValueUnit(const std::string& value) {
+  char* end = nullptr;
+  std::strtod(value.c_str(), &end);
+  return end && *end ? std::string(end) : std::string();
+}
+
+}  // namespace
 
 render::Figure SweepFigure(const batch::SweepSpec& spec, const batch::SweepSummary& summary) {
   const batch::SweepAxis& first = spec.axes.front();
@@ -22,8 +45,12 @@ render::Figure SweepFigure(const batch::SweepSpec& spec, const batch::SweepSumma
   fig.title = fmt::format("Sweep over {} ({} points, {} seeds each)", first.keys[0], spec.points(),
                           spec.runs());
   for (std::size_t m = 0; m < std::min<std::size_t>(2, spec.metrics.size()); ++m) {
-    render::Panel panel{
-        spec.metrics[m], first.keys[0], spec.metrics[m] + " (mean, 95% CI)", false, {}};
+    const std::string unit = numeric ? ValueUnit(first.values[0][0]) : "";
+    render::Panel panel{spec.metrics[m],
+                        unit.empty() ? first.keys[0] : fmt::format("{} [{}]", first.keys[0], unit),
+                        MetricLabel(spec.metrics[m]) + " (mean, 95% CI)",
+                        false,
+                        {}};
     panel.log_y = spec.metrics[m].find("auc") != std::string::npos;
     for (std::size_t r = 0; r < rest; ++r) {
       render::Series s;
