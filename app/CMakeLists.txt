@@ -36,5 +36,6 @@ if(HELP2MAN)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qocsim.1 DESTINATION share/man/man1)
 endif()
 add_custom_target(qocsim_shell_docs ALL DEPENDS ${qocsim_docs})
+add_dependencies(qocsim_shell_docs qocsim)  # run only once the binary is linked
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/qocsim.bash DESTINATION share/bash-completion/completions
         RENAME qocsim)
