@@ -90,7 +90,7 @@ CommandRunner RegisterTableCommand(CLI::App& app, const std::string& command_lin
     for (const CLI::Option* opt : self->get_options()) {
       const std::string name = opt->get_name();
       if (opt->count() > 0 && name != "--scene" && name != "--set" && name != "--out" &&
-          name != "--force" && name != "--help") {
+          name != "--force" && name != "--help" && name != "--quiet") {
         o->request.fields_given.push_back(name);
       }
     }

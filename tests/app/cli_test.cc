@@ -649,7 +649,9 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
       std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/measured_5g_midband.yaml";
   const std::string small = " --set scheduler.table_runs=20 --set simulation.horizon=1s";
   const fs::path t = FreshDir("qocsim_cli_measured_table");
-  ASSERT_EQ(Qocsim("table --scene " + scene + small + " --out " + t.string()).code, 0);
+  const auto quiet = Qocsim("table --scene " + scene + small + " --quiet --out " + t.string());
+  ASSERT_EQ(quiet.code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("qocsim table:"), std::string::npos) << quiet.output;  // no progress
   const std::string csv = ReadFile(t / "table.csv");
   const std::size_t row = csv.find("\nmeasured,13.89");
   ASSERT_NE(row, std::string::npos) << csv;
