@@ -1,4 +1,5 @@
-// qocsim columns: what every column of every table qocsim writes means, and its unit.
+// qocsim columns: what every column of every table qocsim writes means, and its unit; qocsim
+// schema: the JSON Schema of scene files. Both are the field lists, printed.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -6,6 +7,7 @@
 #include "api/outputs.h"
 #include "app/cli_util.h"
 #include "app/commands.h"
+#include "sim/scene.h"
 
 namespace qocsim::app {
 
@@ -28,6 +30,13 @@ CommandRunner RegisterColumnsCommand(CLI::App& app) {
     return ReportError(
         core::BadInput(fmt::format("'{}' is not an output qocsim writes ({})", *file, known),
                        "file", core::WhereKind::kFlag));
+  };
+}
+
+CommandRunner RegisterSchemaCommand(CLI::App&) {
+  return [] {
+    std::fputs(sim::SceneSchema().c_str(), stdout);
+    return 0;
   };
 }
 

@@ -27,5 +27,6 @@ CommandRunner RegisterSweepCommand(CLI::App& app);
 CommandRunner RegisterMergeCommand(CLI::App& app);
 CommandRunner RegisterBenchmarkCommand(CLI::App& app);
 CommandRunner RegisterColumnsCommand(CLI::App& app);
+CommandRunner RegisterSchemaCommand(CLI::App& app);
 
 }  // namespace qocsim::app

@@ -73,6 +73,8 @@ const std::vector<Subcommand>& Subcommands() {
        Plain<a::RegisterBenchmarkCommand>},
       {"columns", "What each column of each table qocsim writes means, with its unit",
        Plain<a::RegisterColumnsCommand>},
+      {"schema", "The JSON Schema of scene files, for editors (yaml-language-server) and CI",
+       Plain<a::RegisterSchemaCommand>},
   };
   return all;
 }

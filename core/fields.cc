@@ -26,6 +26,35 @@ Result<long long> ParseWhole(const std::string& s) {
 
 std::string FormatReal(double v) { return fmt::format("{}", v); }
 
+namespace {
+
+// A number with its unit, as the parsers of core/units.h read it.
+std::string UnitSchema(const char* units) {
+  return fmt::format(
+      "{{\"type\": \"string\", \"pattern\": \"^[0-9]*\\\\.?[0-9]+([eE][-+]?[0-9]+)? ?{}$\"}}",
+      units);
+}
+const std::string kDurationSchema = UnitSchema("(ns|us|ms|s)");
+
+std::string RealSchema(double min, double max) {
+  std::string s = "{\"type\": \"number\"";
+  if (std::isfinite(min) && min > -1e300) s += fmt::format(", \"minimum\": {}", min);
+  if (std::isfinite(max) && max < 1e300) s += fmt::format(", \"maximum\": {}", max);
+  return s + "}";
+}
+
+}  // namespace
+
+std::string EnumSchema(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) {
+    list += (list.empty() ? "" : ", ") + fmt::format("\"{}\"", n);
+    const auto number = ParseReal(n);  // YAML reads `scheme: 1` as a number
+    if (number.ok()) list += fmt::format(", {}", n);
+  }
+  return fmt::format("{{\"enum\": [{}]}}", list);
+}
+
 Kind<int> Int(int min, int max) {
   return {[min, max](const std::string& s) -> Result<int> {
             auto n = ParseWhole(s);
@@ -35,7 +64,8 @@ Kind<int> Int(int min, int max) {
             }
             return static_cast<int>(*n);
           },
-          [](const int& v) { return std::to_string(v); }};
+          [](const int& v) { return std::to_string(v); }, false, "",
+          fmt::format("{{\"type\": \"integer\", \"minimum\": {}, \"maximum\": {}}}", min, max)};
 }
 
 Kind<std::uint64_t> Unsigned() {
@@ -50,7 +80,8 @@ Kind<std::uint64_t> Unsigned() {
             }
             return BadInput(fmt::format("expected a whole number >= 0, got '{}'", s));
           },
-          [](const std::uint64_t& v) { return std::to_string(v); }};
+          [](const std::uint64_t& v) { return std::to_string(v); }, false, "",
+          "{\"type\": \"integer\", \"minimum\": 0}"};
 }
 
 Kind<double> Real(double min, double max) {
@@ -62,12 +93,12 @@ Kind<double> Real(double min, double max) {
             }
             return *x;
           },
-          [](const double& v) { return FormatReal(v); }};
+          [](const double& v) { return FormatReal(v); }, false, "", RealSchema(min, max)};
 }
 
 Kind<TimeNs> Duration() {
   return {[](const std::string& s) { return ParseDuration(s); },
-          [](const TimeNs& t) { return FormatDuration(t); }, false, "s"};
+          [](const TimeNs& t) { return FormatDuration(t); }, false, "s", kDurationSchema};
 }
 
 Kind<double> Seconds() {
@@ -79,17 +110,19 @@ Kind<double> Seconds() {
           [](const double& sec) {
             return FormatDuration(static_cast<TimeNs>(std::llround(sec * 1e9)));
           },
-          false, "s"};
+          false, "s", kDurationSchema};
 }
 
 Kind<double> Frequency() {
   return {[](const std::string& s) { return ParseFrequency(s); },
-          [](const double& hz) { return FormatReal(hz / 1e6) + "MHz"; }, false, "Hz"};
+          [](const double& hz) { return FormatReal(hz / 1e6) + "MHz"; }, false, "Hz",
+          UnitSchema("(Hz|kHz|MHz|GHz)")};
 }
 
 Kind<double> DataSize() {
   return {[](const std::string& s) { return ParseDataSize(s); },
-          [](const double& bits) { return FormatReal(bits) + "bit"; }, false, "bit"};
+          [](const double& bits) { return FormatReal(bits) + "bit"; }, false, "bit",
+          UnitSchema("(bit|B|kB|MB|KiB|MiB)")};
 }
 
 Kind<bool> Bool() {
@@ -98,7 +131,8 @@ Kind<bool> Bool() {
             if (s == "false") return false;
             return BadInput(fmt::format("expected true or false, got '{}'", s));
           },
-          [](const bool& b) { return std::string(b ? "true" : "false"); }};
+          [](const bool& b) { return std::string(b ? "true" : "false"); }, false, "",
+          "{\"type\": \"boolean\"}"};
 }
 
 Kind<std::string> Text() {

@@ -37,7 +37,12 @@ struct Kind {
   // The SI unit a bare number means where a value is not text (the Python API: durations in s,
   // frequencies in Hz, sizes in bit); empty: a bare number is the value itself.
   const char* si_unit = "";
+  // The JSON Schema of one value as YAML writes it (`qocsim schema`), as JSON text.
+  std::string schema = "{\"type\": \"string\"}";
 };
+
+// The schema of an enumeration's names (a number where a name is one: `scheme: 1`).
+std::string EnumSchema(const std::vector<std::string>& names);
 
 Result<double> ParseReal(const std::string& text);
 Result<long long> ParseWhole(const std::string& text);
@@ -73,6 +78,9 @@ Kind<E> Choice(std::initializer_list<std::pair<const char*, E>> options) {
     }
     return std::string("unknown");
   };
+  std::vector<std::string> names;
+  for (const auto& [name, value] : list) names.push_back(name);
+  k.schema = EnumSchema(names);
   return k;
 }
 
@@ -83,6 +91,15 @@ Kind<E> Named(P parse) {
   Kind<E> k;
   k.parse = [parse](const std::string& s) -> Result<E> { return parse(s); };
   k.format = [](const E& v) { return std::string(ToString(v)); };
+  // The names, by probing the first values for those that read back through `parse`.
+  std::vector<std::string> names;
+  for (int i = 0; i < 64; ++i) {
+    const auto v = static_cast<E>(i);
+    const std::string name = ToString(v);
+    const auto back = parse(name);
+    if (name != "unknown" && back.ok() && *back == v) names.push_back(name);
+  }
+  if (!names.empty()) k.schema = EnumSchema(names);
   return k;
 }
 

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <type_traits>
@@ -30,7 +31,8 @@ f::Kind<scheduler::Scheme> SchemeKind() {
             if (*n < 1 || *n > 4) return BadInput(fmt::format("must be 1..4, got {}", v));
             return scheduler::ParseScheme(static_cast<int>(*n));
           },
-          [](const scheduler::Scheme& v) { return std::to_string(static_cast<int>(v)); }};
+          [](const scheduler::Scheme& v) { return std::to_string(static_cast<int>(v)); }, false, "",
+          "{\"type\": \"integer\", \"minimum\": 1, \"maximum\": 4}"};
 }
 
 // robots.safety: the on-board safety layer (agv/safety.h; docs/model.md §9b).
@@ -483,6 +485,67 @@ std::string SceneConfig::Where(const std::string& field) const {
 
 core::Error SceneConfig::Fail(const std::string& field, const std::string& problem) const {
   return BadInput(fmt::format("{}: {}", field, problem), Where(field));
+}
+
+// The JSON Schema of the scene format, from the field list: a section is an object that takes
+// only its own keys; a field its kind's schema, its meaning and its default; a list one value or
+// an array of them.
+class SchemaWriter {
+ public:
+  SchemaWriter() { stack_.push_back(Object()); }
+  template <typename F>
+  void Section(const char* key, F&& visit) {
+    stack_.push_back(Object());
+    visit();
+    nlohmann::ordered_json section = std::move(stack_.back());
+    stack_.pop_back();
+    stack_.back()["properties"][key] = std::move(section);
+  }
+  template <typename T>
+  void Field(const char* key, T& v, const f::Kind<T>& kind, const char* help) {
+    nlohmann::ordered_json p = nlohmann::ordered_json::parse(kind.schema);
+    p["description"] = help;
+    if (const std::string d = kind.format(v); !d.empty()) {
+      const std::string type = p.value("type", "");  // the default in the value's own type
+      if (type == "integer" || type == "number") {
+        p["default"] = nlohmann::ordered_json::parse(d);
+      } else if (type == "boolean") {
+        p["default"] = d == "true";
+      } else {
+        p["default"] = d;
+      }
+    }
+    stack_.back()["properties"][key] = std::move(p);
+  }
+  template <typename T>
+  void List(const char* key, std::vector<T>&, const f::Kind<T>& kind, const char* help) {
+    const nlohmann::ordered_json item = nlohmann::ordered_json::parse(kind.schema);
+    stack_.back()["properties"][key] = {
+        {"description", help},
+        {"anyOf", nlohmann::ordered_json::array({item, {{"type", "array"}, {"items", item}}})}};
+  }
+  nlohmann::ordered_json Take() { return std::move(stack_.front()); }
+
+ private:
+  static nlohmann::ordered_json Object() {
+    return {{"type", "object"},
+            {"additionalProperties", false},
+            {"properties", nlohmann::ordered_json::object()}};
+  }
+  std::vector<nlohmann::ordered_json> stack_;
+};
+
+std::string SceneSchema() {
+  SceneConfig defaults;
+  SchemaWriter writer;
+  SceneFields(writer, defaults);
+  nlohmann::ordered_json schema = {
+      {"$schema", "https://json-schema.org/draft/2020-12/schema"},
+      {"$id", "https://qocsim.invalid/scene.schema.json"},
+      {"title", fmt::format("qocsim {} scene", QOCSIM_VERSION)},
+      {"description", "A qocsim scene file (docs/scenes.md); qocsim validate checks the rest"}};
+  schema.update(writer.Take());
+  return schema.dump(2) + "\n";
 }
 
 std::string SceneKeys() {

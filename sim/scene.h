@@ -93,6 +93,9 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
 std::string SceneToYaml(const SceneConfig& scene);
 // Every scene key with its default and meaning, one per line: key<TAB>default<TAB>meaning.
 std::string SceneKeys();
+// The JSON Schema (draft 2020-12) of the scene format, from the same field list: for editors
+// (yaml-language-server) and CI; `qocsim validate` remains the full check.
+std::string SceneSchema();
 // The keys whose value differs from the default, in field order.
 std::vector<std::string> KeysChangedFromDefaults(const SceneConfig& scene);
 

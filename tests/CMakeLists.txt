@@ -56,6 +56,12 @@ add_dependencies(malformed_inputs_test qocsim)
 add_test(NAME malformed_inputs COMMAND malformed_inputs_test)
 set_tests_properties(malformed_inputs PROPERTIES LABELS quick)
 
+# `qocsim schema` against an independent validator (python3-jsonschema): every shipped scene
+# validates, wrong ones do not.
+add_test(NAME scene_schema COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/sim/scene_schema.py
+                                   $<TARGET_FILE:qocsim> ${PROJECT_SOURCE_DIR}/assets)
+set_tests_properties(scene_schema PROPERTIES LABELS quick)
+
 # A sweep as a job array on a real single-node Slurm, started and stopped by the script.
 add_test(NAME slurm_sweep COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_sweep_test.sh
                                   $<TARGET_FILE:qocsim> ${PROJECT_SOURCE_DIR})
