@@ -2,14 +2,12 @@
 // (studies/design.h), and how far the scene's own choice is from them.
 #include <fmt/format.h>
 
-#include <cmath>
 #include <sstream>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
-#include "sim/experiment.h"
 #include "studies/design.h"
 #include "viz/design_figure.h"
 
@@ -73,20 +71,11 @@ core::Result<studies::DesignConfig> ParseConfig(const DesignOptions& o, core::Ti
 int RunDesign(const DesignOptions& o, const std::string& command_line) {
   auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
   if (!scene.ok()) return ReportError(scene.error());
-  if (!scene->scenario.PerPacketDelays() || !scene->scenario.trace.empty()) {
-    return ReportError(scene->Fail("network.link",
-                                   "qocsim design needs a measured link (network.link: measured, "
-                                   "no trace): it draws the loops from the measured laws"));
-  }
   auto config = ParseConfig(o, network::SlotLengthNs(scene->scenario.cell.grid.mu));
   if (!config.ok()) return ReportError(config.error());
   const studies::DesignConfig& c = *config;
-  for (core::TimeNs p : c.periods) {  // every period checked before any work or output
-    sim::SceneConfig s = *scene;
-    s.scenario.cell.grid.period_ns = p;
-    if (auto e = sim::CompileExperiment(s, sim::Stage::kModel); !e.ok()) {
-      return ReportError(e.error());
-    }
+  if (auto st = studies::CheckMeasuredScene(*scene, c.periods, "design"); !st.ok()) {
+    return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());

@@ -11,7 +11,6 @@
 #include "control/qoc_table.h"
 #include "core/atomic_file.h"
 #include "render/plot.h"
-#include "sim/experiment.h"
 #include "studies/periods.h"
 #include "viz/periods_figure.h"
 
@@ -29,16 +28,6 @@ struct PeriodsOptions {
 int RunPeriods(const PeriodsOptions& o) {
   auto scene = LoadSceneWithFlags(o.scene, o.set, "", "");
   if (!scene.ok()) return ReportError(scene.error());
-  if (!scene->scenario.PerPacketDelays()) {
-    return ReportError(scene->Fail("network.link",
-                                   "qocsim periods needs per-packet delays: set it to measured "
-                                   "(or give network.trace)"));
-  }
-  if (!scene->scenario.trace.empty()) {
-    return ReportError(scene->Fail("network.trace",
-                                   "a trace is tied to its period: qocsim periods draws from "
-                                   "the measured laws"));
-  }
   const core::TimeNs slot = network::SlotLengthNs(scene->scenario.cell.grid.mu);
   auto periods = ParsePeriodList(o.periods, slot, "--periods");
   if (!periods.ok()) return ReportError(periods.error());
@@ -46,17 +35,9 @@ int RunPeriods(const PeriodsOptions& o) {
     return ReportError(
         core::BadInput("must be > 0 (0: the scene's kappa N tau)", "--gain-product"));
   }
-  const double product = o.gain_product > 0
-                             ? o.gain_product
-                             : scene->scenario.table.consensus.kappa * scene->robots_count() *
-                                   core::ToSeconds(scene->period_ns());
-  // Every period is checked before any output exists.
-  for (core::TimeNs p : *periods) {
-    sim::SceneConfig s = *scene;
-    s.scenario.cell.grid.period_ns = p;
-    if (auto e = sim::CompileExperiment(s, sim::Stage::kModel); !e.ok()) {
-      return ReportError(e.error());
-    }
+  const double product = o.gain_product > 0 ? o.gain_product : studies::GainProduct(*scene);
+  if (auto st = studies::CheckMeasuredScene(*scene, *periods, "periods"); !st.ok()) {
+    return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());

@@ -22,6 +22,7 @@
 #include "viz/ablation_figure.h"
 #include "viz/curves_figure.h"
 #include "viz/html_report.h"
+#include "viz/run_findings.h"
 #include "viz/video_output.h"
 
 namespace qocsim::app {
@@ -125,7 +126,7 @@ core::Status WriteRunFiles(const RunOptions& o, const sim::Experiment& run,
   report.command_line = viz::CommandLine();
   report.seed = std::to_string(scene->seed());
   report.metrics = nlohmann::ordered_json::parse(metrics);
-  report.findings = viz::RunFindings(report.metrics);
+  report.findings = viz::RunFindings(sim::MakeFleetRow(*result, runs.twin()), scene->robots.agv);
   report.figures = {{"Disagreement |delta_i(t)| of every robot (curves.csv)", curves_svg}};
   report.video = viz::ReportVideoPath(outputs, o.video.video);
   report.text_title = "Resolved scene (scene.resolved.yaml)";
@@ -146,7 +147,8 @@ core::Status WriteRunFiles(const RunOptions& o, const sim::Experiment& run,
 void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
                      const sim::ClosedLoopResult* result, const sim::ClosedLoopResult* reference) {
   const bool timed = scene->scenario.PerPacketDelays();
-  const sim::FleetSummary f = sim::Summarise(*result);
+  const sim::FleetRow row = sim::MakeFleetRow(*result, reference);
+  const sim::FleetSummary& f = row.summary;
   const agv::AgvParams& agv = scene->robots.agv;
   const std::string body =
       scene->robots.model == sim::RobotModel::kIdeal
@@ -177,9 +179,8 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
   }
   if (result->diverged) verdict += ", DIVERGED: " + result->diverged_reason;
   if (!result->physical_fault.empty()) verdict += ", PHYSICAL FAULT: " + result->physical_fault;
-  const std::string q_net =
-      reference ? fmt::format("Q_net {:.4f}", sim::FleetAuc(*reference) / sim::FleetAuc(*result))
-                : std::string("no Q_net: --no-reference");
+  const std::string q_net = reference ? fmt::format("Q_net {:.4f}", row.q_net())
+                                      : std::string("no Q_net: --no-reference");
   // An ideal point follows u = kappa sum (x_j - x_i) at once: its speed has no limit to meet.
   const char* unlimited =
       scene->robots.model == sim::RobotModel::kIdeal ? " (ideal robots: no speed limit)" : "";
@@ -188,9 +189,9 @@ void PrintRunSummary(const RunOptions& o, const sim::SceneConfig* scene,
       "%.6g achieved m^2/s, controlled point peak speed %.3g m/s%s, %s"
       "%ld/%ld packets lost (UL %ld, late %ld, DL %ld)%s%s, %.2fx real time%s; "
       "wrote %s\n",
-      o.scene.c_str(), f.auc, sim::FleetAuc(*result), q_net.c_str(), f.qoc, f.energy,
-      f.achieved_energy, f.peak_speed, unlimited, body.c_str(), f.ul_lost + f.late + f.dl_lost,
-      f.sent, f.ul_lost, f.late, f.dl_lost,
+      o.scene.c_str(), f.auc, row.fleet_auc, q_net.c_str(), f.qoc, f.energy, f.achieved_energy,
+      f.peak_speed, unlimited, body.c_str(), f.ul_lost + f.late + f.dl_lost, f.sent, f.ul_lost,
+      f.late, f.dl_lost,
       timed ? fmt::format(", {} applied late, {} out of order", f.applied_late, f.out_of_order)
                   .c_str()
             : "",

@@ -262,11 +262,14 @@ State Step(const State& s, const PeriodMap& map) {
 std::vector<Outcome> Outcomes(const LoopLaw& law, double len) {
   std::vector<Outcome> outcomes;
   const double miss_at = std::min(law.miss_at, len);
+  const std::vector<SwitchNode> nodes = law.instants(len);
+  double delivered = 0.0;
+  for (const SwitchNode& node : nodes) delivered += node.prob;
   for (const Outcome o : {Outcome{1.0 - law.q_ul, 1.0, 0.0, miss_at},
-                          Outcome{law.q_ul - law.delivered, 0.0, 0.0, miss_at}}) {
+                          Outcome{law.q_ul - delivered, 0.0, 0.0, miss_at}}) {
     if (o.prob > 0.0) outcomes.push_back(o);
   }
-  for (const SwitchNode& node : law.instants(len)) {
+  for (const SwitchNode& node : nodes) {
     if (node.prob > 0.0) outcomes.push_back({node.prob, 0.0, 1.0, node.at});
   }
   return outcomes;
@@ -398,7 +401,6 @@ core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
 LoopLaw FixedLoopLaw(const LoopParams& loop) {
   LoopLaw law;
   law.q_ul = loop.q_ul;
-  law.delivered = loop.p;
   law.miss_at = core::ToSeconds(loop.delay_ns);
   law.instants = [p = loop.p, d = law.miss_at](double len) {
     return std::vector<SwitchNode>{{p, std::min(d, len)}};
@@ -439,7 +441,6 @@ core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLi
   const double arrive = link.q_ul * link.q_dl;
   LoopLaw law;
   law.q_ul = link.q_ul;
-  law.delivered = arrive * within[0];
   law.late = arrive * (1.0 - within[0]);
   law.miss_at = std::numeric_limits<double>::infinity();  // a miss ends with its period
   law.instants = [sum, within, arrive, deadline](double len) {

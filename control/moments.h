@@ -39,21 +39,21 @@ struct ExactPoint {
 };
 
 // One robot's loop in one period as the exact engine sees it: the uplink arrives with probability
-// q_ul; the new command takes effect with probability `delivered`, at an instant from the sample
-// that may be random. A fixed loop (a slot plan's delay d) takes effect at d; a measured one
-// (per-packet UL + D_back + DL, docs/model.md §4b) when its packets arrive.
+// q_ul; the new command takes effect at an instant from the sample that may be random, or never. A
+// fixed loop (a slot plan's delay d) takes effect at d; a measured one (per-packet UL + D_back +
+// DL, docs/model.md §4b) when its packets arrive.
 struct SwitchNode {
   double prob, at;  // at [s] from the sample
 };
 struct LoopLaw {
   double q_ul = 1.0;
-  double delivered = 1.0;
   double late = 0.0;  // P(the command arrives after its deadline and is discarded)
   // When a period without a new command switches (to no command, on_loss zero) [s]: a fixed
   // loop's delay; the period's end for per-packet delays (the closed loop's rule).
   double miss_at = 0.0;
   // For a period of length len: instants and probabilities with the moments, up to the third,
-  // of the instant the new command takes effect (clipped to len). Probabilities sum to delivered.
+  // of the instant the new command takes effect (clipped to len). The probabilities sum to
+  // P(the command takes effect), whatever len.
   std::function<std::vector<SwitchNode>(double len)> instants;
 };
 LoopLaw FixedLoopLaw(const LoopParams& loop);

@@ -288,6 +288,13 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
   }
   auto points = MakePoints(c, *grid, *backhaul, measured);
   if (!points.ok()) return points.error();
+  for (TablePoint& p : *points) {
+    if (!p.measured) {
+      p.law = std::make_shared<const LoopLaw>(FixedLoopLaw(p.loop));
+    } else if (auto law = MeasuredLoopLaw(c.consensus, *p.measured); law.ok()) {
+      p.law = std::make_shared<const LoopLaw>(std::move(*law));
+    }
+  }
   QocTableModel m{c, *model, std::move(backhaul), std::move(*points), measured};
   m.config.method = *method;
   return m;
@@ -318,10 +325,10 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
         const TablePoint& point = model.points[j];
         ExactPoint e;
         if (point.measured) {
-          const LoopLaw law = *MeasuredLoopLaw(model.consensus.config(), *point.measured);
-          e = *ExactFleetAuc(model.consensus, law, c.square_side);
+          e = *ExactFleetAuc(model.consensus, *point.law, c.square_side);
           // Within its period or never: no command is applied late or out of order.
-          row.late_share = law.late, row.applied_late_share = 0.0, row.out_of_order_share = 0.0;
+          row.late_share = point.law->late, row.applied_late_share = 0.0;
+          row.out_of_order_share = 0.0;
         } else {
           e = *ExactFleetAuc(model.consensus, point.loop, c.square_side);
         }
@@ -393,12 +400,10 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
-    const auto law = points[j].measured
-                         ? MeasuredLoopLaw(model.consensus.config(), *points[j].measured)
-                         : core::Result<LoopLaw>(FixedLoopLaw(points[j].loop));
-    if (const auto rho = law.ok() ? MeanSquareRadius(model.consensus, *law) : law.error();
-        rho.ok()) {
-      row.ms_radius = *rho;
+    if (points[j].law) {
+      if (const auto rho = MeanSquareRadius(model.consensus, *points[j].law); rho.ok()) {
+        row.ms_radius = *rho;
+      }
     }
     rows.push_back(row);
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "control/consensus.h"
+#include "control/moments.h"
 #include "control/monte_carlo.h"
 #include "control/timed_loop.h"
 #include "core/result.h"
@@ -117,6 +118,9 @@ struct TablePoint {
   LoopParams loop;
   std::uint64_t key;  // (curve, index within curve): independent of the other curves asked
   std::shared_ptr<const MeasuredLink> measured;  // curve measured: per-packet delays
+  // The loop as the exact engine sees it (control/moments.h), built once; null where it does
+  // not cover the measured link.
+  std::shared_ptr<const LoopLaw> law;
 };
 
 // A table ready to run: the checked config, the consensus model (N, tau, T), the backhaul law

@@ -16,6 +16,9 @@
 
 namespace qocsim::sim {
 
+// recording.json's per-frame fleet AUC so far [s], written and read here.
+constexpr const char* kSoFarKey = "fleet_auc_so_far_s";
+
 Recording MakeRecording(const Experiment& run, RobotModel model, const ClosedLoopResult& result,
                         const std::string& scene_name) {
   const ClosedLoopSetup& setup = run.loop;
@@ -178,7 +181,7 @@ std::string RecordingJson(const Recording& r) {
   j["period_losses"] = losses;
   nlohmann::ordered_json so_far = nlohmann::ordered_json::array();
   for (double v : r.fleet_auc_so_far) so_far.push_back(core::JsonNumber(v));
-  j["fleet_auc_so_far_s"] = so_far;  // per frame
+  j[kSoFarKey] = so_far;  // per frame
   return j.dump(2) + "\n";
 }
 
@@ -260,8 +263,8 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       }
       for (std::size_t k = 0; k < ul.size(); ++k)
         r.period_losses.push_back({ul[k], late[k], dl[k]});
-      if (j.contains("fleet_auc_so_far_s")) {
-        for (const auto& v : j.at("fleet_auc_so_far_s")) {
+      if (j.contains(kSoFarKey)) {
+        for (const auto& v : j.at(kSoFarKey)) {
           r.fleet_auc_so_far.push_back(v.is_null() ? std::nan("") : v.get<double>());
         }
       }
@@ -404,7 +407,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
         fmt::format("the last frame stops at robot {} of {}", next_robot, r.robots), traj_path);
   }
   if (!r.fleet_auc_so_far.empty() && r.fleet_auc_so_far.size() != r.frames.size()) {
-    return core::BadInput(fmt::format("fleet_auc_so_far_s: {} values for {} frames",
+    return core::BadInput(fmt::format("{}: {} values for {} frames", kSoFarKey,
                                       r.fleet_auc_so_far.size(), r.frames.size()),
                           meta_path);
   }

@@ -199,7 +199,7 @@ const core::Columns<FleetRow>& FleetMetricColumns() {
          "fleet AUC of the same run with a perfect network (when it was run)",
          [](const R& r) { return Cell(r.perfect_auc); }},
         {"q_net", "", CellKind::kNumber, "fleet_auc_perfect_network / fleet_auc (1: free network)",
-         [](const R& r) { return Cell(r.perfect_auc / r.fleet_auc); }},
+         [](const R& r) { return Cell(r.q_net()); }},
         number("qoc_mean", "", "mean robot QoC", &FleetSummary::qoc),
         number("control_effort_mean", "m^2/s", "mean commanded control effort, integral |u|^2",
                &FleetSummary::energy),
@@ -269,11 +269,14 @@ const core::Columns<FleetRow>& FleetMetricColumns() {
   return columns;
 }
 
+FleetRow MakeFleetRow(const ClosedLoopResult& r, const ClosedLoopResult* reference) {
+  return {&r, Summarise(r), FleetAuc(r), reference ? FleetAuc(*reference) : std::nan(""),
+          DisagreementGrowthRate(r)};
+}
+
 ordered_json FleetMetrics(const Experiment& run, const ClosedLoopResult& r,
                           const ClosedLoopResult* reference) {
-  const FleetRow row{&r, Summarise(r), FleetAuc(r), reference ? FleetAuc(*reference) : std::nan(""),
-                     DisagreementGrowthRate(r)};
-  ordered_json out = core::JsonObject(FleetMetricColumns(), row);
+  ordered_json out = core::JsonObject(FleetMetricColumns(), MakeFleetRow(r, reference));
   // The declared limits beside the metrics, and what is not a number.
   const agv::AgvParams& agv = run.scene.robots.agv;
   out["v_max_mps"] = agv.v_max;

@@ -67,7 +67,10 @@ struct FleetRow {
   FleetSummary summary;
   double fleet_auc, perfect_auc;  // perfect: NaN when the twin was not run
   double growth_rate;             // DisagreementGrowthRate, found once per row
+  double q_net() const { return perfect_auc / fleet_auc; }  // 1: the network costs nothing
 };
+// The row of a run and, when it was run, its perfect-network twin.
+FleetRow MakeFleetRow(const ClosedLoopResult& result, const ClosedLoopResult* reference);
 const core::Columns<FleetRow>& FleetMetricColumns();
 nlohmann::ordered_json FleetMetrics(const Experiment& experiment, const ClosedLoopResult& result,
                                     const ClosedLoopResult* reference = nullptr);

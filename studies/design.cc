@@ -35,8 +35,7 @@ core::Result<Design> ComputeDesign(const sim::SceneConfig& scene, const DesignCo
   d.unstable_auc = scene.scenario.table.consensus.unstable_auc;
   // Finer periods are whole slots and whole physics steps (every period the scene accepts).
   d.slot_ns = std::lcm(network::SlotLengthNs(scene.scenario.cell.grid.mu), scene.physics_dt_ns);
-  const double scene_product = scene.scenario.table.consensus.kappa * scene.robots_count() *
-                               core::ToSeconds(scene.period_ns());
+  const double scene_product = GainProduct(scene);
   const std::size_t per_policy =
       c.periods.size() * c.products.size() + static_cast<std::size_t>(c.refine * c.refine) + 1;
   const std::size_t total = per_policy * c.policies.size();

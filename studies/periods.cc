@@ -31,6 +31,31 @@ core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs pe
       period, product, k.kappa, late, table->rows.front(), reference->rows.front().auc_mean};
 }
 
+double GainProduct(const sim::SceneConfig& scene) {
+  return scene.scenario.table.consensus.kappa * scene.robots_count() *
+         core::ToSeconds(scene.period_ns());
+}
+
+core::Status CheckMeasuredScene(const sim::SceneConfig& scene,
+                                const std::vector<core::TimeNs>& periods, const char* command) {
+  if (!scene.scenario.PerPacketDelays()) {
+    return scene.Fail("network.link", fmt::format("qocsim {} needs per-packet delays: set it to "
+                                                  "measured",
+                                                  command));
+  }
+  if (!scene.scenario.trace.empty()) {
+    return scene.Fail("network.trace", fmt::format("a trace is tied to its period: qocsim {} "
+                                                   "draws from the measured laws",
+                                                   command));
+  }
+  for (core::TimeNs p : periods) {
+    sim::SceneConfig s = scene;
+    s.scenario.cell.grid.period_ns = p;
+    if (auto e = sim::CompileExperiment(s, sim::Stage::kModel); !e.ok()) return e.error();
+  }
+  return core::Ok{};
+}
+
 const core::Columns<PeriodRow>& PeriodColumns() {
   using core::Cell, core::CellKind;
   using R = PeriodRow;

@@ -24,6 +24,12 @@ struct PeriodRow {
 // (exact where the method covers it, else Monte-Carlo) and a perfect network's AUC at d = 0.
 core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs period,
                                    double product, control::LateCommand late);
+// kappa N tau of a scene.
+double GainProduct(const sim::SceneConfig& scene);
+// What `command` (periods, design) needs of a scene: a measured link drawn from its laws (a trace
+// is tied to its period), and a model at every one of `periods`, checked before any work.
+core::Status CheckMeasuredScene(const sim::SceneConfig& scene,
+                                const std::vector<core::TimeNs>& periods, const char* command);
 // periods.csv, a row per (period, policy), in these columns.
 const core::Columns<PeriodRow>& PeriodColumns();
 // Whether a row's loop is stable: mean-square stable where the radius is known, else its

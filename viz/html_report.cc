@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cmath>
 #include <filesystem>
 
 #include "render/plot.h"
@@ -61,22 +59,6 @@ void Tables(const std::string& name, const nlohmann::ordered_json& j, std::strin
   }
 }
 
-double Number(const nlohmann::ordered_json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");
-}
-
-// A peak against its declared limit, beyond 2% (the step's resolution): a warning naming both.
-void CheckLimit(const nlohmann::ordered_json& f, const char* peak, const char* limit,
-                const char* what, const char* unit, std::vector<Finding>& out) {
-  const double p = Number(f, peak), l = Number(f, limit);
-  if (std::isfinite(p) && std::isfinite(l) && p > 1.02 * l) {
-    out.push_back({Finding::Level::kWarn,
-                   fmt::format("{} {:.3g} {} exceeds its limit {:.3g} {} ({} against {})", what, p,
-                               unit, l, unit, peak, limit)});
-  }
-}
-
 const char* LevelName(Finding::Level level) {
   switch (level) {
     case Finding::Level::kFail:
@@ -94,65 +76,6 @@ std::string& StoredCommandLine() {
 }
 
 }  // namespace
-
-std::vector<Finding> RunFindings(const nlohmann::ordered_json& m) {
-  std::vector<Finding> out;
-  if (!m.contains("fleet")) return out;
-  const auto& f = m.at("fleet");
-  using L = Finding::Level;
-  if (f.value("diverged", false)) {
-    out.push_back({L::kFail, "the run diverged: " + f.value("diverged_reason", std::string())});
-  }
-  if (f.contains("physical_fault") && f.at("physical_fault").is_string()) {
-    out.push_back({L::kFail, "physical fault: " + f.at("physical_fault").get<std::string>()});
-  }
-  if (const double d = Number(f, "deadlocked_at_end"); d > 0) {
-    out.push_back(
-        {L::kFail, fmt::format("{:g} robots ended deadlocked, held by the safety layer", d)});
-  }
-  if (const double c = Number(f, "contact_episodes"); c > 0) {
-    out.push_back(
-        {L::kWarn,
-         fmt::format("{:g} contact episodes between {:g} pairs, closing up to {:.3g} m/s, "
-                     "peak force {:.3g} N (contacts.csv)",
-                     c, Number(f, "contact_pairs"), Number(f, "max_closing_speed_mps"),
-                     Number(f, "peak_contact_force_n"))});
-  }
-  CheckLimit(f, "body_peak_speed_mps", "v_max_mps", "body speed", "m/s", out);
-  CheckLimit(f, "peak_wheel_speed_mps", "v_max_mps", "wheel speed", "m/s", out);
-  CheckLimit(f, "drive_peak_accel_mps2", "a_max_mps2", "drive acceleration", "m/s^2", out);
-  CheckLimit(f, "peak_yaw_rate_radps", "omega_max_radps", "yaw rate", "rad/s", out);
-  if (Number(f, "unstable_growth") > 0) {
-    out.push_back({L::kWarn, fmt::format("the disagreement grows at {:.3g} /s at the end",
-                                         Number(f, "growth_rate_per_s"))});
-  }
-  const double robots = m.contains("robots") && m.at("robots").is_array()
-                            ? static_cast<double>(m.at("robots").size())
-                            : std::nan("");
-  if (const double settled = Number(f, "settled_robots"); settled < robots) {
-    out.push_back({L::kWarn, fmt::format("{:g} of {:g} robots did not settle to 1% of their "
-                                         "initial disagreement by the horizon",
-                                         robots - settled, robots)});
-  }
-  std::string network = fmt::format("fleet AUC {:.4g} s", Number(f, "fleet_auc"));
-  if (std::isfinite(Number(f, "q_net"))) {
-    network += fmt::format(", Q_net {:.4f} (perfect network {:.4g} s)", Number(f, "q_net"),
-                           Number(f, "fleet_auc_perfect_network"));
-  }
-  network += fmt::format("; {:g} of {:g} packets lost",
-                         Number(f, "uplink_lost") + Number(f, "late") + Number(f, "downlink_lost"),
-                         Number(f, "packets_sent"));
-  out.push_back({L::kOk, network});
-  if (const double n = Number(f, "safety_interventions"); n > 0) {
-    out.push_back({L::kOk, fmt::format("safety layer: {:g} interventions, {:.3g} robot-s held, "
-                                       "{:g} deadlocks resolved; least gap {:.3g} m",
-                                       n, Number(f, "safety_stopped_robot_s"),
-                                       Number(f, "deadlocks"), Number(f, "least_gap_m"))});
-  }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const Finding& a, const Finding& b) { return a.level > b.level; });
-  return out;
-}
 
 void SetCommandLine(std::string command_line) { StoredCommandLine() = std::move(command_line); }
 const std::string& CommandLine() { return StoredCommandLine(); }

@@ -11,17 +11,13 @@
 
 namespace qocsim::viz {
 
-// One line of a report's "What happened": fail (the run's numbers do not hold: diverged, a
-// body left the floor, robots deadlocked at the end), warn (worth a look: contacts, a limit
-// exceeded, robots not settled) or ok.
+// One line of a report's "What happened": fail (the run's numbers do not hold), warn (worth a
+// look) or ok (viz/run_findings.h for a run's).
 struct Finding {
   enum class Level { kOk, kWarn, kFail };
   Level level = Level::kOk;
   std::string text;
 };
-
-// What a run's metrics.json says happened, most serious first.
-std::vector<Finding> RunFindings(const nlohmann::ordered_json& metrics);
 
 struct HtmlReport {
   std::string title;

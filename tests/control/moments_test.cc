@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -325,6 +326,33 @@ TEST(Stability, BoundaryIsWhereTheRadiusCrossesOne) {
   EXPECT_TRUE(std::isnan(rows->back().p_star));
 }
 
+// The Monte-Carlo fleet metric over `runs` runs (sum of J over sum of |delta(0)|^2) with its
+// delta-method 95% CI; `run(r, layout)` is run r on the layout of stream (seed, LAYOUT, r).
+struct FleetEstimate {
+  double ratio, ci;
+};
+FleetEstimate MonteCarloFleetAuc(
+    int robots, int runs, std::uint64_t seed,
+    const std::function<RunMetrics(int, const std::vector<Point2>&)>& run) {
+  std::vector<double> a(runs), b(runs);
+  for (int r = 0; r < runs; ++r) {
+    core::RandomStream layout_rng = LayoutStream(seed, r);
+    const auto layout = UniformSquareLayout(robots, 20.0, layout_rng);
+    const RunMetrics m = run(r, layout);
+    for (int i = 0; i < robots; ++i) {
+      const double dx = layout[i].x - m.consensus_point.x, dy = layout[i].y - m.consensus_point.y;
+      a[r] += m.robots[i].auc * (dx * dx + dy * dy);
+      b[r] += dx * dx + dy * dy;
+    }
+  }
+  double sa = 0, sb = 0;
+  for (int r = 0; r < runs; ++r) sa += a[r], sb += b[r];
+  const double ratio = sa / sb;
+  std::vector<double> residual(runs);
+  for (int r = 0; r < runs; ++r) residual[r] = (a[r] - ratio * b[r]) / (sb / runs);
+  return {ratio, EstimateMean(residual).ci95};  // delta method for a ratio of means
+}
+
 // A law of atoms (value [s], weight), for the brute force below.
 class AtomLaw final : public network::DelayLaw {
  public:
@@ -376,7 +404,9 @@ TEST(ExactFleetAuc, PerPacketDelaysEqualABruteForceOverEveryArrival) {
         Model(n, kappa, horizon, hold ? OnLossConfig::Mode::kHold : OnLossConfig::Mode::kZero);
     const auto law = MeasuredLoopLaw(model.config(), link);
     ASSERT_TRUE(law.ok()) << law.error().What();
-    EXPECT_NEAR(law->delivered, a * 0.92, 1e-15);
+    double delivered = 0;  // the instants' probabilities: P(the command takes effect)
+    for (const SwitchNode& node : law->instants(tau)) delivered += node.prob;
+    EXPECT_NEAR(delivered, a * 0.92, 1e-15);
     EXPECT_NEAR(law->late, a * 0.08, 1e-15);
     const auto exact = ExactFleetAuc(model, *law, 20.0);
     ASSERT_TRUE(exact.ok()) << exact.error().What();
@@ -405,7 +435,7 @@ TEST(ExactFleetAuc, PerPacketDelaysRefuseWhatTheyDoNotCover) {
   c.command_deadline_ns = 10 * core::kNsPerMs;
   const auto within = MeasuredLoopLaw(c, link);
   ASSERT_TRUE(within.ok());
-  EXPECT_EQ(within->delivered, 0.0);  // every loop later than the deadline
+  EXPECT_TRUE(within->instants(0.010).empty());  // every loop later than the deadline
   EXPECT_EQ(within->late, 1.0);
   network::DelayLawConfig gaussian;
   link.uplink = *network::MakeDelayLaw(gaussian);
@@ -453,26 +483,12 @@ TEST(ExactFleetAuc, PerPacketDelaysAgreeWithTheTimedMonteCarlo) {
     const auto exact = ExactFleetAuc(model, *law, 20.0);
     ASSERT_TRUE(exact.ok());
     EXPECT_LT(exact->ms_radius, 1.0);
-    const int runs = 400;
-    std::vector<double> a(runs), b(runs);
     const std::vector<LoopParams> unused{LoopParams::SingleP(0, 1.0)};
-    for (int r = 0; r < runs; ++r) {
-      core::RandomStream layout_rng = LayoutStream(11, r);
-      const auto layout = UniformSquareLayout(20, 20.0, layout_rng);
-      core::RandomLanes rng(11, {kLoopStream, static_cast<std::uint64_t>(r)});
-      const RunMetrics m = SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
-      for (int i = 0; i < 20; ++i) {
-        const double dx = layout[i].x - m.consensus_point.x, dy = layout[i].y - m.consensus_point.y;
-        a[r] += m.robots[i].auc * (dx * dx + dy * dy);
-        b[r] += dx * dx + dy * dy;
-      }
-    }
-    double sa = 0, sb = 0;
-    for (int r = 0; r < runs; ++r) sa += a[r], sb += b[r];
-    const double ratio = sa / sb;
-    std::vector<double> residual(runs);
-    for (int r = 0; r < runs; ++r) residual[r] = (a[r] - ratio * b[r]) / (sb / runs);
-    const double ci = EstimateMean(residual).ci95;
+    const auto [ratio, ci] =
+        MonteCarloFleetAuc(20, 400, 11, [&](int r, const std::vector<Point2>& layout) {
+          core::RandomLanes rng(11, {kLoopStream, static_cast<std::uint64_t>(r)});
+          return SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
+        });
     EXPECT_NEAR(ratio, exact->fleet_auc, ci) << ToString(late);
     EXPECT_LT(ci, 0.05 * exact->fleet_auc);
   }
@@ -495,29 +511,15 @@ TEST_P(MonteCarloAgrees, WithinItsConfidenceInterval) {
                                        LoopParams::SingleP(0, 0.8),
                                        LoopParams::SingleP(2'000'000, 0.9),
                                        LoopParams::SingleP(5'000'000, 0.95)};
-  const int runs = 400;
   for (std::size_t j = 0; j < points.size(); ++j) {
     const auto exact = ExactFleetAuc(model, points[j], 20.0);
     ASSERT_TRUE(exact.ok());
-    std::vector<double> a(runs), b(runs);
-    for (int r = 0; r < runs; ++r) {
-      core::RandomStream layout_rng = LayoutStream(7, r);
-      const auto layout = UniformSquareLayout(20, 20.0, layout_rng);
-      const std::vector<LoopParams> loops{points[j]};
-      core::RandomLanes rng(7, {kLoopStream, j, static_cast<std::uint64_t>(r)});
-      const RunMetrics m = SimulateRun(model, {&layout, nullptr, &loops}, rng);
-      for (int i = 0; i < 20; ++i) {
-        const double dx = layout[i].x - m.consensus_point.x, dy = layout[i].y - m.consensus_point.y;
-        a[r] += m.robots[i].auc * (dx * dx + dy * dy);
-        b[r] += dx * dx + dy * dy;
-      }
-    }
-    double sa = 0, sb = 0;
-    for (int r = 0; r < runs; ++r) sa += a[r], sb += b[r];
-    const double ratio = sa / sb;
-    std::vector<double> residual(runs);
-    for (int r = 0; r < runs; ++r) residual[r] = (a[r] - ratio * b[r]) / (sb / runs);
-    const double ci = EstimateMean(residual).ci95;  // delta method for a ratio of means
+    const std::vector<LoopParams> loops{points[j]};
+    const auto [ratio, ci] =
+        MonteCarloFleetAuc(20, 400, 7, [&](int r, const std::vector<Point2>& layout) {
+          core::RandomLanes rng(7, {kLoopStream, j, static_cast<std::uint64_t>(r)});
+          return SimulateRun(model, {&layout, nullptr, &loops}, rng);
+        });
     EXPECT_NEAR(ratio, exact->fleet_auc, ci) << "point " << j;
     EXPECT_LT(ci, 0.2 * exact->fleet_auc) << "point " << j;
   }

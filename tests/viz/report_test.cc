@@ -1,26 +1,28 @@
-// report.html's "What happened" (viz/html_report.h): what a run's metrics say, most serious
-// first, with the numbers; and the section drawn at the top of the page.
+// report.html's "What happened" (viz/run_findings.h): what a run's row says, most serious first,
+// with the numbers; and the section drawn at the top of the page.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include "viz/html_report.h"
+#include "viz/run_findings.h"
 
 namespace qocsim::viz {
 namespace {
 
-nlohmann::ordered_json Metrics() {
-  return nlohmann::ordered_json::parse(R"({
-    "fleet": {"fleet_auc": 0.5, "q_net": 0.8, "fleet_auc_perfect_network": 0.4,
-              "packets_sent": 1000, "uplink_lost": 5, "late": 3, "downlink_lost": 2,
-              "contact_episodes": 0, "settled_robots": 3, "unstable_growth": 0,
-              "body_peak_speed_mps": 1.5, "v_max_mps": 1.5, "drive_peak_accel_mps2": 1.01,
-              "a_max_mps2": 1.0, "diverged": false, "physical_fault": null},
-    "robots": [{}, {}, {}]})");
-}
+// A good run of three robots: its row, every number within its limits.
+struct Fixture {
+  sim::ClosedLoopResult result;
+  sim::FleetRow row{nullptr, {}, 0.5, 0.4, -1.0};
+  Fixture() {
+    row.result = &result;
+    row.summary.sent = 1000, row.summary.ul_lost = 5, row.summary.late = 3;
+    row.summary.dl_lost = 2, row.summary.included = 3, row.summary.settled = 3;
+    row.summary.peak_body_speed = 1.5, row.summary.drive_peak_accel = 1.01;  // within 2%
+  }
+};
 
 TEST(RunFindings, AGoodRunSaysItsNumbersOnly) {
-  const auto f = RunFindings(Metrics());
+  const Fixture run;
+  const auto f = RunFindings(run.row, agv::AgvParams{});
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].level, Finding::Level::kOk);
   EXPECT_EQ(f[0].text,
@@ -28,30 +30,33 @@ TEST(RunFindings, AGoodRunSaysItsNumbersOnly) {
 }
 
 TEST(RunFindings, FaultsComeFirstThenWarningsWithTheirNumbers) {
-  auto m = Metrics();
-  auto& fleet = m["fleet"];
-  fleet["diverged"] = true;
-  fleet["diverged_reason"] = "positions beyond 1e6 initial spreads";
-  fleet["physical_fault"] = "robot 2 left the floor at t = 1.000 s";
-  fleet["contact_episodes"] = 4, fleet["contact_pairs"] = 2;
-  fleet["max_closing_speed_mps"] = 0.7, fleet["peak_contact_force_n"] = 900;
-  fleet["body_peak_speed_mps"] = 1.8;  // beyond 1.02 v_max
-  fleet["settled_robots"] = 1;
-  const auto f = RunFindings(m);
-  ASSERT_EQ(f.size(), 6u);
+  Fixture run;
+  run.result.diverged = true;
+  run.result.diverged_reason = "positions beyond 1e6 initial spreads";
+  run.result.physical_fault = "robot 2 left the floor at t = 1.000 s";
+  sim::FleetSummary& s = run.row.summary;
+  s.contact_episodes = 4, s.contact_pairs = 2, s.max_closing_speed = 0.7;
+  s.peak_contact_force = 900;
+  s.peak_body_speed = 1.8;     // v_max 1.5
+  s.peak_lateral_accel = 1.1;  // the shaper's limit: a_max 1 (robots.lateral_accel unset)
+  s.settled = 1;
+  run.row.growth_rate = 0.3;  // above kUnstableGrowthPerS
+  const auto f = RunFindings(run.row, agv::AgvParams{});
+  ASSERT_EQ(f.size(), 8u);
   EXPECT_EQ(f[0].level, Finding::Level::kFail);
-  EXPECT_NE(f[0].text.find("diverged: positions beyond"), std::string::npos);
-  EXPECT_EQ(f[1].level, Finding::Level::kFail);
-  EXPECT_NE(f[1].text.find("robot 2 left the floor"), std::string::npos);
+  EXPECT_EQ(f[0].text, "the run diverged: positions beyond 1e6 initial spreads");
+  EXPECT_EQ(f[1].text, "physical fault: robot 2 left the floor at t = 1.000 s");
+  EXPECT_EQ(f[2].level, Finding::Level::kWarn);
   EXPECT_EQ(f[2].text,
             "4 contact episodes between 2 pairs, closing up to 0.7 m/s, peak force 900 N "
             "(contacts.csv)");
-  EXPECT_EQ(f[3].text,
-            "body speed 1.8 m/s exceeds its limit 1.5 m/s (body_peak_speed_mps against "
-            "v_max_mps)");
-  EXPECT_EQ(f[4].text,
-            "2 of 3 robots did not settle to 1% of their initial disagreement by the horizon");
-  EXPECT_EQ(f[5].level, Finding::Level::kOk);
+  EXPECT_EQ(f[3].text, "body speed 1.8 m/s exceeds its limit 1.5 m/s");
+  EXPECT_EQ(f[4].text, "lateral acceleration 1.1 m/s^2 exceeds its limit 1 m/s^2");
+  EXPECT_EQ(f[5].text, "the disagreement grows at 0.3 /s at the end");
+  EXPECT_EQ(f[6].text,
+            "2 of 3 robots did not settle to 1% of their initial disagreement by the "
+            "horizon");
+  EXPECT_EQ(f[7].level, Finding::Level::kOk);
 }
 
 TEST(RunFindings, TheReportDrawsThemFirstFlaggedInColour) {
