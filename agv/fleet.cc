@@ -324,8 +324,8 @@ core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& 
                                                const std::vector<Point2>& points,
                                                const std::vector<double>& yaw) {
   if (points.size() != yaw.size() || points.empty())
-    return core::BadInput("one heading per robot", "robots");
-  if (!(p.lookahead > 0)) return core::BadInput("must be > 0", "robots.lookahead");
+    return core::BadInput("one heading per robot", core::AtKey("robots"));
+  if (!(p.lookahead > 0)) return core::BadInput("must be > 0", core::AtKey("robots.lookahead"));
   switch (kind) {
     case FleetKind::kLimited:
       return std::unique_ptr<Fleet>(std::make_unique<LimitedFleet>(p, points, yaw));
@@ -336,7 +336,7 @@ core::Result<std::unique_ptr<Fleet>> MakeFleet(FleetKind kind, const AgvParams& 
     case FleetKind::kTyre:
       return std::unique_ptr<Fleet>(std::make_unique<TyreFleet>(p, points, yaw));
   }
-  return core::BadInput("unknown AGV model", "robots.model");
+  return core::BadInput("unknown AGV model", core::AtKey("robots.model"));
 }
 
 }  // namespace qocsim::agv

@@ -18,19 +18,19 @@ core::Result<control::QocTableModel> CompileTable(const TableRequest& request) {
   control::QocTableConfig config = request.config;
   if (request.scene.empty() && !request.set.empty()) {
     return core::BadInput(fmt::format("needs {}: it changes a scene's keys", request.scene_name),
-                          request.set_name);
+                          core::AtFlag(request.set_name));
   }
   if (!request.scene.empty()) {
     if (!request.fields_given.empty()) {
       return core::BadInput(fmt::format("is not used with {0}: set it in the scene or with {1} "
                                         "(e.g. {1} scheduler.table_runs=1000)",
                                         request.scene_name, request.set_name),
-                            request.fields_given.front());
+                            core::AtFlag(request.fields_given.front()));
     }
     auto scene = sim::LoadScene(request.scene, request.set);
     if (!scene.ok() && scene.error().where == request.scene) {  // the file, not a line in it
       return core::BadInput(fmt::format("{}: {}", request.scene, scene.error().message),
-                            request.scene_name);
+                            core::AtFlag(request.scene_name));
     }
     if (!scene.ok()) return scene.error();
     auto scene_config = sim::SceneTableConfig(*scene);
@@ -47,8 +47,9 @@ core::Result<DimensionReport> Dimension(const DimensionRequest& request) {
   if (request.sinr_db) {  // the SINR picks the MCS
     auto mcs = network::HighestMcsFor(c.link.mcs_table, *request.sinr_db, request.target_bler);
     if (!mcs.ok()) {
-      return core::BadInput(mcs.error().message,
-                            mcs.error().where == "target_bler" ? "target_bler" : "sinr");
+      return core::BadInput(
+          mcs.error().message,
+          core::AtKey(mcs.error().where == "target_bler" ? "target_bler" : "sinr"));
     }
     c.link.mcs = *mcs;
   }
@@ -95,17 +96,17 @@ core::Result<TbsReport> Tbs(const TbsRequest& o) {
   network::TbsParams p;
   if (o.mcs >= 0) {
     if (o.qm != 0 || o.rate_x1024 != 0) {
-      return core::BadInput("give either --mcs or --qm with --rate, not both", "mcs");
+      return core::BadInput("give either --mcs or --qm with --rate, not both", core::AtKey("mcs"));
     }
     auto table = network::ParseMcsTable(o.mcs_table);
-    if (!table.ok()) return core::BadInput(table.error().message, "mcs_table");
+    if (!table.ok()) return core::BadInput(table.error().message, core::AtKey("mcs_table"));
     auto m = network::LookupMcs(*table, o.mcs);
     if (!m.ok()) return m.error();
     p.qm = m->qm;
     p.rate = m->rate();
   } else {
     if (o.qm == 0 || o.rate_x1024 == 0) {
-      return core::BadInput("give --mcs, or --qm with --rate (R x 1024)", "mcs");
+      return core::BadInput("give --mcs, or --qm with --rate (R x 1024)", core::AtKey("mcs"));
     }
     p.qm = o.qm;
     p.rate = o.rate_x1024 / 1024.0;
@@ -143,7 +144,7 @@ nlohmann::ordered_json ToJson(const TbsReport& report) {
 core::Result<ScheduleReport> Schedule(const ScheduleRequest& request) {
   sim::ScenarioConfig config = request.config;
   auto scheme = scheduler::ParseScheme(request.scheme);
-  if (!scheme.ok()) return core::BadInput(scheme.error().message, "scheme");
+  if (!scheme.ok()) return core::BadInput(scheme.error().message, core::AtKey("scheme"));
   config.scheme = *scheme;
   if (auto st = sim::ValidateScenario(config); !st.ok()) return st.error();
   auto scenario = sim::BuildScenario(config);
@@ -170,9 +171,10 @@ std::string PlanJson(const ScheduleReport& report, const std::string& command) {
 
 core::Status CheckAblation(const sim::Experiment& experiment, int seeds, bool force,
                            const std::string& seeds_name) {
-  if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), seeds_name);
+  if (seeds < 2)
+    return core::BadInput(fmt::format("must be >= 2, got {}", seeds), core::AtFlag(seeds_name));
   return core::CheckResources(studies::EstimateAblation(experiment.scene, seeds), force,
-                              seeds_name);
+                              core::AtFlag(seeds_name));
 }
 
 }  // namespace qocsim::api

@@ -49,7 +49,7 @@ std::size_t PrintVerdicts(const std::vector<batch::BenchmarkVerdict>& verdicts,
 }
 
 int RunBenchmarkCommand(const BenchmarkOptions& o) {
-  if (o.threads < 0) return ReportError(core::BadInput("must be >= 0", "--threads"));
+  if (o.threads < 0) return ReportError(core::BadInput("must be >= 0", core::AtFlag("--threads")));
   auto suite = batch::LoadBenchmarkSuite(o.suite_file);
   if (!suite.ok()) return ReportError(suite.error());
   auto selected = batch::SelectBenchmarks(*suite, o.suite, o.only);
@@ -83,8 +83,9 @@ int RunBenchmarkCommand(const BenchmarkOptions& o) {
     auto r = batch::RunBenchmark(*b, static_cast<unsigned>(o.threads),
                                  [&] { progress.Update(++done, total); });
     if (!r.ok())
-      return ReportError(
-          core::Error{r.error().code, fmt::format("{}: {}", b->name, r.error().What()), b->where});
+      return ReportError(core::Error{r.error().code,
+                                     fmt::format("{}: {}", b->name, r.error().What()), b->where,
+                                     core::WhereKind::kFile});
     if (o.write_reference.empty())
       verdicts.push_back(batch::Compare(*r, reference.results[b->name]));
     results.push_back(std::move(*r));

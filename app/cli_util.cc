@@ -29,13 +29,13 @@ core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
   std::vector<std::string> overrides = set;
   if (!seed.empty()) {  // checked here: CLI11 would wrap -3 to 2^64 - 3
     if (auto s = core::fields::Unsigned().parse(seed); !s.ok()) {
-      return core::BadInput(s.error().message, "--seed");
+      return core::BadInput(s.error().message, core::AtFlag("--seed"));
     }
     overrides.push_back("simulation.seed=" + seed);
   }
   if (!model.empty()) {
     if (auto m = sim::ParseRobotModel(model); !m.ok()) {
-      return core::BadInput(m.error().message, "--model");
+      return core::BadInput(m.error().message, core::AtFlag("--model"));
     }
     overrides.push_back("robots.model=" + model);
   }
@@ -131,13 +131,15 @@ core::Result<std::vector<T>> ParseIncreasing(const std::string& text, const char
   std::istringstream in(text);
   for (std::string item; std::getline(in, item, ',');) {
     core::Result<T> v = parse(item);
-    if (!v.ok()) return core::BadInput(fmt::format("'{}': {}", item, v.error().message), flag);
+    if (!v.ok())
+      return core::BadInput(fmt::format("'{}': {}", item, v.error().message), core::AtFlag(flag));
     if (!out.empty() && !(*v > out.back())) {
-      return core::BadInput(fmt::format("'{}' is not above the value before it", item), flag);
+      return core::BadInput(fmt::format("'{}' is not above the value before it", item),
+                            core::AtFlag(flag));
     }
     out.push_back(*v);
   }
-  if (out.empty()) return core::BadInput("no value given", flag);
+  if (out.empty()) return core::BadInput("no value given", core::AtFlag(flag));
   return out;
 }
 
@@ -150,7 +152,7 @@ core::Result<std::vector<core::TimeNs>> ParsePeriodList(const std::string& text,
     if (d.ok() && (*d <= 0 || *d % quantum != 0)) {
       return core::Result<core::TimeNs>(core::BadInput(
           fmt::format("is not a positive whole number of {} slots", core::FormatDuration(quantum)),
-          ""));
+          core::AtKey("")));
     }
     return d;
   });
@@ -161,7 +163,7 @@ core::Result<std::vector<double>> ParsePositiveList(const std::string& text, con
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
     if (end == item.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
-      return core::Result<double>(core::BadInput("must be a number > 0", ""));
+      return core::Result<double>(core::BadInput("must be a number > 0", core::AtKey("")));
     }
     return core::Result<double>(v);
   });

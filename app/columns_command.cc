@@ -29,7 +29,7 @@ CommandRunner RegisterColumnsCommand(CLI::App& app) {
     }
     return ReportError(
         core::BadInput(fmt::format("'{}' is not an output qocsim writes ({})", *file, known),
-                       "file", core::WhereKind::kFlag));
+                       core::AtFlag("file")));
   };
 }
 

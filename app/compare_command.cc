@@ -47,7 +47,7 @@ core::Result<PanelSpec> ParsePanel(const std::string& text) {
         fmt::format("'{}' is not LABEL: key=value; ... (e.g. 'ideal: robots.model=ideal', "
                     "'perfect: network=perfect')",
                     text),
-        "--panel");
+        core::AtFlag("--panel"));
   }
   PanelSpec p;
   p.label = Trim(text.substr(0, colon));
@@ -61,7 +61,7 @@ core::Result<PanelSpec> ParsePanel(const std::string& text) {
       p.perfect_network = true;
     } else if (item.find('=') == std::string::npos) {
       return core::BadInput(fmt::format("panel '{}': '{}' is not key=value", p.label, item),
-                            "--panel");
+                            core::AtFlag("--panel"));
     } else {
       p.set.push_back(item);
     }
@@ -92,7 +92,7 @@ core::Status CompilePanels(const CompareOptions& o, core::TimeNs frame_interval_
         return core::BadInput(fmt::format("panel '{}' has {} {} where panel '{}' has {}: panels "
                                           "must show the same fleet over the same time",
                                           spec->label, what, y, specs.front().label, x),
-                              "--panel");
+                              core::AtFlag("--panel"));
       };
       if (a.robots_count() != b.robots_count()) {
         return differs("robots", a.robots_count(), b.robots_count());
@@ -155,11 +155,12 @@ core::Status RunPanels(const CompareOptions& o, core::TimeNs frame_interval_ns,
 
 int Compare(const CompareOptions& o) {
   if (o.panels.size() < 2 || o.panels.size() > 6) {
-    return ReportError(
-        core::BadInput(fmt::format("give 2 to 6 panels, got {}", o.panels.size()), "--panel"));
+    return ReportError(core::BadInput(fmt::format("give 2 to 6 panels, got {}", o.panels.size()),
+                                      core::AtFlag("--panel")));
   }
   if (o.video.video.empty() && o.video.frames_dir.empty()) {
-    return ReportError(core::BadInput("nothing to draw: give --video and/or --frames", "--video"));
+    return ReportError(
+        core::BadInput("nothing to draw: give --video and/or --frames", core::AtFlag("--video")));
   }
   std::vector<PanelSpec> specs;
   std::vector<sim::Experiment> runs;
@@ -174,7 +175,7 @@ int Compare(const CompareOptions& o) {
   const auto frames =
       static_cast<std::size_t>(runs.front().scene.horizon_ns() / frame_interval_ns + 1);
   work = core::Combine(work, viz::RenderWork(frames, runs.front().scene.robots_count(), o.video));
-  if (auto st = core::CheckResources(work, o.force, "--panel"); !st.ok()) {
+  if (auto st = core::CheckResources(work, o.force, core::AtFlag("--panel")); !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);

@@ -51,7 +51,8 @@ void PrintSummary(const studies::Design& design) {
 core::Result<studies::DesignConfig> ParseConfig(const DesignOptions& o, core::TimeNs slot) {
   studies::DesignConfig c;
   c.refine = o.refine;
-  if (o.refine < 3 || o.refine % 2 == 0) return core::BadInput("must be odd and >= 3", "--refine");
+  if (o.refine < 3 || o.refine % 2 == 0)
+    return core::BadInput("must be odd and >= 3", core::AtFlag("--refine"));
   auto periods = ParsePeriodList(o.periods, slot, "--periods");
   if (!periods.ok()) return periods.error();
   c.periods = *periods;
@@ -61,10 +62,10 @@ core::Result<studies::DesignConfig> ParseConfig(const DesignOptions& o, core::Ti
   std::istringstream in(o.policies);
   for (std::string item; std::getline(in, item, ',');) {
     auto late = control::ParseLateCommand(item);
-    if (!late.ok()) return core::BadInput(late.error().message, "--policies");
+    if (!late.ok()) return core::BadInput(late.error().message, core::AtFlag("--policies"));
     c.policies.push_back(*late);
   }
-  if (c.policies.empty()) return core::BadInput("no policy given", "--policies");
+  if (c.policies.empty()) return core::BadInput("no policy given", core::AtFlag("--policies"));
   return c;
 }
 

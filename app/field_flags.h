@@ -42,7 +42,8 @@ class FlagBinder {
             flag,
             [&value, kind, flag, error](const std::string& text) {
               auto parsed = kind.parse(text);
-              if (!parsed.ok()) return Keep(*error, core::BadInput(parsed.error().message, flag));
+              if (!parsed.ok())
+                return Keep(*error, core::BadInput(parsed.error().message, core::AtFlag(flag)));
               value = *parsed;
             },
             Describe(help, kind.format(value)))
@@ -63,7 +64,8 @@ class FlagBinder {
               values.clear();
               for (const std::string& text : texts) {
                 auto parsed = kind.parse(text);
-                if (!parsed.ok()) return Keep(*error, core::BadInput(parsed.error().message, flag));
+                if (!parsed.ok())
+                  return Keep(*error, core::BadInput(parsed.error().message, core::AtFlag(flag)));
                 values.push_back(*parsed);
               }
             },

@@ -31,7 +31,9 @@ int RunPaperCommand(const PaperOptions& o) {
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) {
     return ReportError(AsFlag(st.error()));
   }
-  if (auto st = core::CheckResources(studies::EstimatePaper(config), o.force, "--runs"); !st.ok()) {
+  if (auto st =
+          core::CheckResources(studies::EstimatePaper(config), o.force, core::AtFlag("--runs"));
+      !st.ok()) {
     return ReportError(st.error());
   }
   auto outputs = core::OutputDir::Open(o.out);

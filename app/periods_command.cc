@@ -33,7 +33,7 @@ int RunPeriods(const PeriodsOptions& o) {
   if (!periods.ok()) return ReportError(periods.error());
   if (o.gain_product < 0 || !std::isfinite(o.gain_product)) {
     return ReportError(
-        core::BadInput("must be > 0 (0: the scene's kappa N tau)", "--gain-product"));
+        core::BadInput("must be > 0 (0: the scene's kappa N tau)", core::AtFlag("--gain-product")));
   }
   const double product = o.gain_product > 0 ? o.gain_product : studies::GainProduct(*scene);
   if (auto st = studies::CheckMeasuredScene(*scene, *periods, "periods"); !st.ok()) {

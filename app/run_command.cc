@@ -38,7 +38,7 @@ core::Status CheckNotOwnFile(const std::filesystem::path& staged, const core::Ou
         "plan.json", "scene.resolved.yaml", "curves.svg", "report.html"}) {
     if (rel == own) {
       return core::BadInput(fmt::format("would replace the run's own {}: give another name", own),
-                            flag);
+                            core::AtFlag(flag));
     }
   }
   return core::Ok{};
@@ -54,7 +54,8 @@ core::Status CheckTraceInside(const std::filesystem::path& staged, const core::O
       video.frames_dir.empty() ? "" : out.StagedPath(video.frames_dir).string();
   const bool in_frames = !frames.empty() && staged.string().rfind(frames, 0) == 0;
   if (rel.empty() || rel == "." || is_video || in_frames) {
-    return core::BadInput("is the output directory, the video or inside the frames", "--trace");
+    return core::BadInput("is the output directory, the video or inside the frames",
+                          core::AtFlag("--trace"));
   }
   return core::Ok{};
 }
@@ -94,7 +95,7 @@ core::Status CheckRunTargets(const RunOptions& o, const sim::SceneConfig& scene,
     return core::BadInput(
         "the slot model draws no packet times: trace a scene with network.link: measured (or "
         "network.trace)",
-        "--trace");
+        core::AtFlag("--trace"));
   }
   const std::filesystem::path trace_inside = outputs.StagedPath(o.trace);
   if (trace_inside.empty()) return core::CheckOutputFile(o.trace, "--trace");
@@ -330,7 +331,8 @@ int Ablation(const RunOptions& o) {
 
 int RenderDir(const std::string& dir, const viz::VideoOptions& v) {
   if (v.video.empty() && v.frames_dir.empty()) {
-    return ReportError(core::BadInput("nothing to write: give --video and/or --frames", "--video"));
+    return ReportError(
+        core::BadInput("nothing to write: give --video and/or --frames", core::AtFlag("--video")));
   }
   if (auto st = viz::ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
   auto recording = sim::LoadRecording(dir);
@@ -338,8 +340,9 @@ int RenderDir(const std::string& dir, const viz::VideoOptions& v) {
   if (auto st = viz::ValidateVideoOptions(v, recording->robots); !st.ok()) {
     return ReportError(st.error());
   }
-  if (auto st = core::CheckResources(
-          viz::RenderWork(recording->frames.size(), recording->robots, v), v.force, "--size");
+  if (auto st =
+          core::CheckResources(viz::RenderWork(recording->frames.size(), recording->robots, v),
+                               v.force, core::AtFlag("--size"));
       !st.ok()) {
     return ReportError(st.error());
   }

@@ -26,7 +26,7 @@ int RunSchedule(const ScheduleOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
   // The scheme and the fields are checked before the output file.
   if (auto scheme = scheduler::ParseScheme(o.request.scheme); !scheme.ok()) {
-    return ReportError(core::BadInput(scheme.error().message, "--scheme"));
+    return ReportError(core::BadInput(scheme.error().message, core::AtFlag("--scheme")));
   }
   if (auto st = sim::ValidateScenario(o.request.config); !st.ok())
     return ReportError(AsFlag(st.error()));

@@ -26,7 +26,8 @@ struct StabilityOptions {
 
 int RunStability(StabilityOptions& o, const std::string& command_line) {
   if (!o.flag_error->ok()) return ReportError(o.flag_error->error());
-  if (auto st = core::CheckResources(sim::EstimateStability(o.config), o.force, "--gains");
+  if (auto st =
+          core::CheckResources(sim::EstimateStability(o.config), o.force, core::AtFlag("--gains"));
       !st.ok()) {
     return ReportError(st.error());
   }

@@ -67,19 +67,19 @@ int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec))
-      return ReportError(core::BadInput("exists and is not a directory", "--out"));
+      return ReportError(core::BadInput("exists and is not a directory", core::AtFlag("--out")));
     if (fs::exists(dir / kSlurmMarker, ec)) {
       auto held = core::ReadInputFile((dir / kSlurmMarker).string(), core::kMiB, "slurm marker");
       if (!held.ok() || held->find(id) == std::string::npos) {
         return ReportError(core::BadInput(
             fmt::format("{} holds the scripts of another sweep: give another --out", dir.string()),
-            "--out"));
+            core::AtFlag("--out")));
       }
     } else if (!fs::is_empty(dir, ec)) {
       return ReportError(core::BadInput(
           fmt::format("{} is not empty and not a qocsim Slurm sweep: give a new directory",
                       dir.string()),
-          "--out"));
+          core::AtFlag("--out")));
     }
   }
   const std::string spec_path = fs::absolute(o.spec).lexically_normal().string();
@@ -88,8 +88,8 @@ int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
   fs::create_directories(dir / "slurm", ec);
   fs::create_directories(dir / "shards", ec);
   if (ec)
-    return ReportError(
-        core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out"));
+    return ReportError(core::BadInput(
+        fmt::format("cannot create {}: {}", dir.string(), ec.message()), core::AtFlag("--out")));
   const fs::path array = dir / "slurm" / "array.sbatch", merge = dir / "slurm" / "merge.sbatch";
   for (const auto& st : {core::WriteFileAtomically(array, scripts.array),
                          core::WriteFileAtomically(merge, scripts.merge),
@@ -130,9 +130,10 @@ core::Result<std::vector<double>> CheckSweepBudget(const SweepOptions& o,
         fmt::format("the spec makes {} points ({} work items), above max_points {}: pass --yes, or "
                     "raise max_points in the spec",
                     spec->points(), spec->items(), spec->max_points),
-        o.spec);
+        core::AtFile(o.spec));
   }
-  if (o.threads < 0) return core::BadInput("must be >= 0 (0: one per core)", "--threads");
+  if (o.threads < 0)
+    return core::BadInput("must be >= 0 (0: one per core)", core::AtFlag("--threads"));
   auto costs = batch::PointCosts(*spec);
   if (!costs.ok()) return costs.error();
   double core_seconds = 0;
@@ -142,7 +143,7 @@ core::Result<std::vector<double>> CheckSweepBudget(const SweepOptions& o,
         fmt::format("the spec's {} work items are estimated at {} on one core, above "
                     "max_core_hours {}: pass --yes, or raise max_core_hours in the spec",
                     spec->items(), core::FormatSeconds(core_seconds), spec->max_core_hours),
-        o.spec, core::WhereKind::kFile);
+        core::AtFile(o.spec));
   }
   return costs;
 }
@@ -154,12 +155,14 @@ int Sweep(const SweepOptions& o) {
   if (!costs.ok()) return ReportError(costs.error());
   if (o.slurm) {
     if (!o.shard.empty()) {
-      return ReportError(core::BadInput("is set by each Slurm task; not with --slurm", "--shard"));
+      return ReportError(
+          core::BadInput("is set by each Slurm task; not with --slurm", core::AtFlag("--shard")));
     }
     return Slurm(o, *spec);
   }
   for (const CLI::Option* opt : o.slurm_only) {
-    if (opt->count() > 0) return ReportError(core::BadInput("needs --slurm", opt->get_name()));
+    if (opt->count() > 0)
+      return ReportError(core::BadInput("needs --slurm", core::AtFlag(opt->get_name())));
   }
   std::size_t k = 0, n = 1;
   if (!o.shard.empty()) {
@@ -243,7 +246,7 @@ int Merge(const std::vector<std::string>& dirs, const std::string& out) {
           fmt::format("shard {}/{} has {} of its {} items: run it again (the same command resumes "
                       "it) before merging",
                       k, first.shards, *count, id.last - id.first),
-          dirs[s]));
+          core::AtFile(dirs[s])));
     }
     ordered_json j = batch::ToJson(id);
     j["dir"] = fs::absolute(dirs[s]).lexically_normal().string();

@@ -40,8 +40,8 @@ int RunTable(TableOptions& o, const std::string& command_line) {
                  "are reported beside it; --normalisation fleet is well posed.\n");
   }
   const core::WorkEstimate work = sim::EstimateTable(*config, model->points.size());
-  if (auto st = core::CheckResources(work, o.force,
-                                     work.field.rfind("--", 0) == 0 ? work.field : "--curve");
+  if (auto st = core::CheckResources(
+          work, o.force, core::AtFlag(work.field.rfind("--", 0) == 0 ? work.field : "--curve"));
       !st.ok()) {
     return ReportError(st.error());
   }

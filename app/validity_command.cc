@@ -26,8 +26,9 @@ struct ValidityOptions {
 int Validity(const ValidityOptions& o) {
   auto scene = LoadSceneWithFlags(o.scene, o.set, "", o.model);
   if (!scene.ok()) return ReportError(scene.error());
-  if (auto st = core::CheckResources(
-          studies::EstimateValidity(*scene, scene->robots.model, o.config), o.force, "--seeds");
+  if (auto st =
+          core::CheckResources(studies::EstimateValidity(*scene, scene->robots.model, o.config),
+                               o.force, core::AtFlag("--seeds"));
       !st.ok()) {
     return ReportError(st.error());
   }

@@ -26,6 +26,8 @@
 namespace qocsim::batch {
 namespace {
 
+using core::AtFile;
+using core::AtFlag;
 using core::BadInput;
 using nlohmann::ordered_json;
 
@@ -39,7 +41,8 @@ std::string At(const std::string& path, const YAML::Node& node) {
 }
 
 core::Status ParseBenchmark(const YAML::Node& node, const std::string& path, Benchmark& b) {
-  if (!node.IsMap()) return BadInput("a benchmark is a mapping (name, scene, ...)", At(path, node));
+  if (!node.IsMap())
+    return BadInput("a benchmark is a mapping (name, scene, ...)", AtFile(At(path, node)));
   static const std::set<std::string> known = {"name",  "purpose", "scene",  "set",
                                               "seeds", "suite",   "metrics"};
   for (const auto& kv : node) {
@@ -48,14 +51,14 @@ core::Status ParseBenchmark(const YAML::Node& node, const std::string& path, Ben
       return BadInput(fmt::format("{}: unknown key (known: name, purpose, scene, set, seeds, "
                                   "suite, metrics)",
                                   key),
-                      At(path, kv.first));
+                      AtFile(At(path, kv.first)));
     }
   }
   b.where = At(path, node);
   auto scalar = [&](const char* key, std::string& out) -> core::Status {
     const YAML::Node v = node[key];
     if (!v || !v.IsScalar() || v.Scalar().empty()) {
-      return BadInput(fmt::format("{}: missing or not a value", key), b.where);
+      return BadInput(fmt::format("{}: missing or not a value", key), AtFile(b.where));
     }
     out = v.Scalar();
     return core::Ok{};
@@ -65,7 +68,7 @@ core::Status ParseBenchmark(const YAML::Node& node, const std::string& path, Ben
         return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
       })) {
     return BadInput(fmt::format("name: '{}' must be lower-case letters, digits and _", b.name),
-                    At(path, node["name"]));
+                    AtFile(At(path, node["name"])));
   }
   QOCSIM_TRY(scalar("purpose", b.purpose));
   std::string scene;
@@ -74,11 +77,11 @@ core::Status ParseBenchmark(const YAML::Node& node, const std::string& path, Ben
                 .lexically_normal()
                 .string();
   if (const YAML::Node set = node["set"]) {
-    if (!set.IsMap()) return BadInput("set: must map scene keys to values", At(path, set));
+    if (!set.IsMap()) return BadInput("set: must map scene keys to values", AtFile(At(path, set)));
     for (const auto& kv : set) {
       if (!kv.second.IsScalar()) {
         return BadInput(fmt::format("set: {}: must be a value", kv.first.as<std::string>()),
-                        At(path, kv.second));
+                        AtFile(At(path, kv.second)));
       }
       b.set.emplace_back(kv.first.as<std::string>(), kv.second.Scalar());
     }
@@ -86,18 +89,18 @@ core::Status ParseBenchmark(const YAML::Node& node, const std::string& path, Ben
   std::string seeds = "5";
   if (node["seeds"]) QOCSIM_TRY(scalar("seeds", seeds));
   auto n = core::fields::Int(2, 1000).parse(seeds);
-  if (!n.ok()) return BadInput("seeds: " + n.error().message, At(path, node["seeds"]));
+  if (!n.ok()) return BadInput("seeds: " + n.error().message, AtFile(At(path, node["seeds"])));
   b.seeds = *n;
   std::string suite;
   QOCSIM_TRY(scalar("suite", suite));
   if (suite != "quick" && suite != "full") {
     return BadInput(fmt::format("suite: '{}' is not quick or full", suite),
-                    At(path, node["suite"]));
+                    AtFile(At(path, node["suite"])));
   }
   b.quick = suite == "quick";
   const YAML::Node metrics = node["metrics"];
   if (!metrics || !metrics.IsSequence() || metrics.size() == 0) {
-    return BadInput("metrics: must be a non-empty list of fleet metrics", b.where);
+    return BadInput("metrics: must be a non-empty list of fleet metrics", AtFile(b.where));
   }
   const auto& names = SweepMetricNames();
   for (const auto& m : metrics) {
@@ -105,10 +108,10 @@ core::Status ParseBenchmark(const YAML::Node& node, const std::string& path, Ben
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       return BadInput(fmt::format("metrics: '{}' is not a fleet metric (one of: {})", name,
                                   fmt::join(names, ", ")),
-                      At(path, m));
+                      AtFile(At(path, m)));
     }
     if (std::count(b.metrics.begin(), b.metrics.end(), name)) {
-      return BadInput(fmt::format("metrics: '{}' is listed twice", name), At(path, m));
+      return BadInput(fmt::format("metrics: '{}' is listed twice", name), AtFile(At(path, m)));
     }
     b.metrics.push_back(name);
   }
@@ -144,16 +147,16 @@ core::Result<BenchmarkSuite> LoadBenchmarkSuite(const std::string& path) {
   try {
     root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
-    return BadInput(e.msg, fmt::format("{}:{}", path, e.mark.line + 1));
+    return BadInput(e.msg, AtFile(fmt::format("{}:{}", path, e.mark.line + 1)));
   }
   if (!root.IsMap() || !root["benchmarks"] || !root["benchmarks"].IsSequence()) {
-    return BadInput("benchmarks: missing: the suite is a list of benchmarks", path);
+    return BadInput("benchmarks: missing: the suite is a list of benchmarks", AtFile(path));
   }
   for (const auto& kv : root) {
     if (kv.first.as<std::string>() != "benchmarks") {
       return BadInput(
           fmt::format("{}: unknown key (known: benchmarks)", kv.first.as<std::string>()),
-          At(path, kv.first));
+          AtFile(At(path, kv.first)));
     }
   }
   BenchmarkSuite suite{path, {}};
@@ -162,7 +165,8 @@ core::Result<BenchmarkSuite> LoadBenchmarkSuite(const std::string& path) {
     Benchmark b;
     QOCSIM_TRY(ParseBenchmark(node, path, b));
     if (!names.insert(b.name).second) {
-      return BadInput(fmt::format("name: '{}' is used twice", b.name), At(path, node["name"]));
+      return BadInput(fmt::format("name: '{}' is used twice", b.name),
+                      AtFile(At(path, node["name"])));
     }
     // The scene with its overrides, compiled: a bad key or value is refused before any run.
     auto scene = sim::LoadScene(b.scene, Overrides(b));
@@ -171,11 +175,11 @@ core::Result<BenchmarkSuite> LoadBenchmarkSuite(const std::string& path) {
       if (!compiled.ok()) scene = compiled.error();
     }
     if (!scene.ok()) {
-      return BadInput(fmt::format("{}: {}", b.name, scene.error().What()), b.where);
+      return BadInput(fmt::format("{}: {}", b.name, scene.error().What()), AtFile(b.where));
     }
     suite.benchmarks.push_back(std::move(b));
   }
-  if (suite.benchmarks.empty()) return BadInput("benchmarks: the list is empty", path);
+  if (suite.benchmarks.empty()) return BadInput("benchmarks: the list is empty", AtFile(path));
   return suite;
 }
 
@@ -183,7 +187,8 @@ core::Result<std::vector<const Benchmark*>> SelectBenchmarks(const BenchmarkSuit
                                                              const std::string& suite_name,
                                                              const std::string& only) {
   if (suite_name != "quick" && suite_name != "full") {
-    return BadInput(fmt::format("'{}' is not a suite (quick or full)", suite_name), "--suite");
+    return BadInput(fmt::format("'{}' is not a suite (quick or full)", suite_name),
+                    AtFlag("--suite"));
   }
   std::vector<const Benchmark*> out;
   for (const Benchmark& b : suite.benchmarks) {
@@ -194,7 +199,7 @@ core::Result<std::vector<const Benchmark*>> SelectBenchmarks(const BenchmarkSuit
     for (const Benchmark& b : suite.benchmarks) names.push_back(b.name);
     return BadInput(fmt::format("'{}' is not a benchmark of {} (one of: {})", only, suite.path,
                                 fmt::join(names, ", ")),
-                    "--only");
+                    AtFlag("--only"));
   }
   return out;
 }
@@ -258,11 +263,12 @@ core::Result<BenchmarkReference> LoadBenchmarkReference(const std::string& path,
   auto text = core::ReadInputFile(path, 16 * core::kMiB, "benchmark reference");
   if (!text.ok()) return text.error();
   const ordered_json doc = ordered_json::parse(*text, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object()) return BadInput("is not a JSON object", path);
+  if (doc.is_discarded() || !doc.is_object()) return BadInput("is not a JSON object", AtFile(path));
   for (const char* key : {"machine", "qocsim_version", "benchmarks"}) {
-    if (!doc.contains(key)) return BadInput(fmt::format("{}: missing", key), path);
+    if (!doc.contains(key)) return BadInput(fmt::format("{}: missing", key), AtFile(path));
   }
-  if (!doc["benchmarks"].is_object()) return BadInput("benchmarks: must be an object", path);
+  if (!doc["benchmarks"].is_object())
+    return BadInput("benchmarks: must be an object", AtFile(path));
   BenchmarkReference ref;
   ref.machine = doc["machine"].is_string() ? doc["machine"].get<std::string>() : "";
   ref.qocsim_version =
@@ -273,20 +279,21 @@ core::Result<BenchmarkReference> LoadBenchmarkReference(const std::string& path,
     if (std::none_of(suite.benchmarks.begin(), suite.benchmarks.end(),
                      [&](const Benchmark& b) { return b.name == name; })) {
       return BadInput(fmt::format("benchmarks: '{}' is not a benchmark of {}", name, suite.path),
-                      path);
+                      AtFile(path));
     }
   }
   for (const Benchmark& b : suite.benchmarks) {
     const std::string at = "benchmarks." + b.name;
     if (!all.contains(b.name)) {
       return BadInput(fmt::format("{}: missing (the suite has it; regenerate the reference)", at),
-                      path);
+                      AtFile(path));
     }
     const ordered_json& e = all[b.name];
     if (!e.is_object() || !e.contains("seeds") || !e["seeds"].is_number_integer() ||
         !e.contains("metrics") || !e["metrics"].is_object() || !e.contains("performance") ||
         !e["performance"].is_object()) {
-      return BadInput(fmt::format("{}: must have seeds, metrics and performance", at), path);
+      return BadInput(fmt::format("{}: must have seeds, metrics and performance", at),
+                      AtFile(path));
     }
     BenchmarkResult r;
     r.name = b.name;
@@ -294,14 +301,14 @@ core::Result<BenchmarkReference> LoadBenchmarkReference(const std::string& path,
     if (r.seeds != b.seeds) {
       return BadInput(
           fmt::format("{}.seeds: {} in the reference, {} in the suite", at, r.seeds, b.seeds),
-          path);
+          AtFile(path));
     }
     std::set<std::string> expected(b.metrics.begin(), b.metrics.end());
     expected.insert(kPlanObjective);
     for (const auto& [metric, value] : e["metrics"].items()) {
       if (!expected.count(metric)) {
         return BadInput(fmt::format("{}.metrics.{}: not a metric of the benchmark", at, metric),
-                        path);
+                        AtFile(path));
       }
       const bool ok = value.is_object() && value.size() == 2 && value.contains("mean") &&
                       value.contains("ci95") &&
@@ -309,13 +316,14 @@ core::Result<BenchmarkReference> LoadBenchmarkReference(const std::string& path,
                       (value["ci95"].is_number() || value["ci95"].is_null());
       if (!ok) {
         return BadInput(
-            fmt::format("{}.metrics.{}: must be {{\"mean\": x, \"ci95\": y}}", at, metric), path);
+            fmt::format("{}.metrics.{}: must be {{\"mean\": x, \"ci95\": y}}", at, metric),
+            AtFile(path));
       }
       r.metrics[metric] = {NumberOf(value["mean"]), NumberOf(value["ci95"])};
     }
     for (const std::string& m : expected) {
       if (!r.metrics.count(m)) {
-        return BadInput(fmt::format("{}.metrics.{}: missing", at, m), path);
+        return BadInput(fmt::format("{}.metrics.{}: missing", at, m), AtFile(path));
       }
     }
     const ordered_json& p = e["performance"];

@@ -33,7 +33,8 @@ core::Result<ShardIdentity> ReadIdentity(const fs::path& dir) {
   const fs::path marker = dir / kShardMarker;
   std::error_code ec;
   if (!fs::exists(marker, ec)) {
-    return core::BadInput("is not a qocsim sweep directory (no .qocsim-sweep)", dir.string());
+    return core::BadInput("is not a qocsim sweep directory (no .qocsim-sweep)",
+                          core::AtFile(dir.string()));
   }
   auto text = core::ReadInputFile(marker.string(), core::kMiB, "sweep marker");
   if (!text.ok()) return text.error();
@@ -50,10 +51,10 @@ core::Result<ShardIdentity> ReadIdentity(const fs::path& dir) {
     s.last = j.at("last_item").get<std::size_t>();
     s.items = j.at("items").get<std::size_t>();
   } catch (const std::exception&) {
-    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
+    return core::BadInput("its .qocsim-sweep is damaged", core::AtFile(dir.string()));
   }
   if (s.shards < 1 || s.shard >= s.shards || s.first > s.last || s.last > s.items) {
-    return core::BadInput("its .qocsim-sweep is damaged", dir.string());
+    return core::BadInput("its .qocsim-sweep is damaged", core::AtFile(dir.string()));
   }
   return s;
 }
@@ -64,22 +65,24 @@ core::Result<ShardIdentity> ReadIdentity(const fs::path& dir) {
 core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id, const SweepSpec& spec) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", "--out");
+    if (!fs::is_directory(dir, ec))
+      return core::BadInput("exists and is not a directory", core::AtFlag("--out"));
     if (!fs::exists(dir / kShardMarker, ec) && !fs::is_empty(dir, ec)) {
       return core::BadInput(fmt::format("{} is not empty and not a qocsim sweep: give a new "
                                         "directory",
                                         dir.string()),
-                            "--out");
+                            core::AtFlag("--out"));
     }
   }
   fs::create_directories(dir, ec);
   if (ec)
-    return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), "--out");
+    return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()),
+                          core::AtFlag("--out"));
   auto claimed = core::CreateFileExclusively(dir / kShardMarker, ToJson(id).dump(2) + "\n");
   if (!claimed.ok()) return claimed.error();
   if (!*claimed) {
     auto held = ReadIdentity(dir);
-    if (!held.ok()) return core::BadInput(held.error().message, "--out");
+    if (!held.ok()) return core::BadInput(held.error().message, core::AtFlag("--out"));
     if (held->sweep_id != id.sweep_id || held->shard != id.shard || held->shards != id.shards ||
         held->first != id.first || held->last != id.last) {
       return core::BadInput(
@@ -87,7 +90,7 @@ core::Status PrepareShardDir(const fs::path& dir, const ShardIdentity& id, const
                       "shard {}/{}: give another --out",
                       dir.string(), held->sweep_id, held->shard, held->shards, id.sweep_id,
                       id.shard, id.shards),
-          "--out");
+          core::AtFlag("--out"));
     }
   }
   // Rewritten on resume too: a kill right after the claim left only the marker.
@@ -115,10 +118,11 @@ core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t firs
         if (!item.ok() || *item < first || *item >= last) {
           return core::BadInput(
               fmt::format("holds a record that is not one of its items [{}, {})", first, last),
-              journal.string());
+              core::AtFile(journal.string()));
         }
         if (index.at[*item].first >= 0) {
-          return core::BadInput(fmt::format("item {} is recorded twice", *item), journal.string());
+          return core::BadInput(fmt::format("item {} is recorded twice", *item),
+                                core::AtFile(journal.string()));
         }
         index.at[*item] = {j, span};
         ++count;
@@ -184,19 +188,19 @@ core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& id
               "is sweep {} (qocsim {}), but {} is sweep {} (qocsim {}): shards of different "
               "specs, scenes or versions do not merge",
               id.sweep_id, id.version, dirs[0], first.sweep_id, first.version),
-          dirs[s]);
+          core::AtFile(dirs[s]));
     }
     if (id.shards != first.shards || id.items != first.items) {
       return core::BadInput(
           fmt::format("is shard {}/{}, but {} is shard {}/{}: shards of one split only", id.shard,
                       id.shards, dirs[0], first.shard, first.shards),
-          dirs[s]);
+          core::AtFile(dirs[s]));
     }
     if (holder[id.shard] >= 0) {
       return core::BadInput(
           fmt::format("shard {}/{} is given twice: {} and {}", id.shard, id.shards,
                       dirs[static_cast<std::size_t>(holder[id.shard])], dirs[s]),
-          dirs[s]);
+          core::AtFile(dirs[s]));
     }
     holder[id.shard] = static_cast<int>(s);
   }
@@ -208,7 +212,7 @@ core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& id
     return core::BadInput(fmt::format("shard{} {} of {} {} missing (give every shard's directory)",
                                       missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
                                       first.shards, missing.size() > 1 ? "are" : "is"),
-                          "merge");
+                          core::AtStage("merge"));
   }
   std::size_t next = 0;  // the shards must tile [0, items)
   for (std::size_t k = 0; k < first.shards; ++k) {
@@ -217,13 +221,13 @@ core::Result<std::vector<int>> ShardHolders(const std::vector<ShardIdentity>& id
       return core::BadInput(
           fmt::format("shard {} starts at item {}, not {}: the shards were split differently", k,
                       id.first, next),
-          dirs[static_cast<std::size_t>(holder[k])]);
+          core::AtFile(dirs[static_cast<std::size_t>(holder[k])]));
     }
     next = id.last;
   }
   if (next != first.items) {
     return core::BadInput(fmt::format("the shards cover items [0, {}) of {}", next, first.items),
-                          "merge");
+                          core::AtStage("merge"));
   }
   return holder;
 }
@@ -242,11 +246,12 @@ core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& 
   if (slash == std::string::npos || !whole(text.substr(0, slash), k) ||
       !whole(text.substr(slash + 1), n)) {
     return core::BadInput(fmt::format("'{}' is not K/N (shard K of N, 0 <= K < N)", text),
-                          "--shard");
+                          core::AtFlag("--shard"));
   }
-  if (n < 1) return core::BadInput("N must be >= 1", "--shard");
+  if (n < 1) return core::BadInput("N must be >= 1", core::AtFlag("--shard"));
   if (k >= n)
-    return core::BadInput(fmt::format("K must be below N (0..{}), got {}", n - 1, k), "--shard");
+    return core::BadInput(fmt::format("K must be below N (0..{}), got {}", n - 1, k),
+                          core::AtFlag("--shard"));
   return std::make_pair(k, n);
 }
 
@@ -265,7 +270,8 @@ core::Result<SweepSpec> ReadShardSpec(const std::string& dir, const ShardIdentit
   spec->base = id.base;
   spec->base_text = *base_text;
   if (SweepId(*spec) != id.sweep_id || spec->items() != id.items) {
-    return core::BadInput("its spec.yaml or base.yaml no longer match its sweep id", dir);
+    return core::BadInput("its spec.yaml or base.yaml no longer match its sweep id",
+                          core::AtFile(dir));
   }
   return std::move(*spec);
 }

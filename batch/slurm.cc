@@ -53,7 +53,7 @@ core::Status CheckSlurmOptions(const SlurmOptions& o, std::size_t items) {
   if (!o.partition.empty() && !std::regex_match(o.partition, partition)) {
     return core::BadInput(
         fmt::format("'{}' is not a partition name (letters, digits, _ . -)", o.partition),
-        "--partition");
+        core::AtFlag("--partition"));
   }
   // sbatch --time: minutes, minutes:seconds, hours:minutes:seconds, days-hours,
   // days-hours:minutes, days-hours:minutes:seconds, or UNLIMITED.
@@ -75,22 +75,22 @@ core::Status CheckSlurmOptions(const SlurmOptions& o, std::size_t items) {
     return core::BadInput(fmt::format("'{}' is not a Slurm time limit (minutes, MM:SS, HH:MM:SS, "
                                       "D-HH, D-HH:MM or D-HH:MM:SS)",
                                       o.time),
-                          "--time");
+                          core::AtFlag("--time"));
   }
-  if (total == 0) return core::BadInput("must be longer than 0", "--time");
+  if (total == 0) return core::BadInput("must be longer than 0", core::AtFlag("--time"));
   if (o.cpus < 1 || o.cpus > 4096) {
-    return core::BadInput(fmt::format("must be 1..4096, got {}", o.cpus), "--cpus");
+    return core::BadInput(fmt::format("must be 1..4096, got {}", o.cpus), core::AtFlag("--cpus"));
   }
   // Slurm's default MaxArraySize is 1001 (task ids 0..1000).
   if (o.array_size < 1 || o.array_size > 1001) {
     return core::BadInput(
         fmt::format("must be 1..1001 (Slurm's MaxArraySize), got {}", o.array_size),
-        "--array-size");
+        core::AtFlag("--array-size"));
   }
   if (static_cast<std::size_t>(o.array_size) > items) {
     return core::BadInput(fmt::format("{} tasks for {} work items: some would have nothing to do",
                                       o.array_size, items),
-                          "--array-size");
+                          core::AtFlag("--array-size"));
   }
   return core::Ok{};
 }
@@ -131,10 +131,11 @@ core::Result<std::string> SubmitSbatch(const std::string& script,
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   int out[2], err[2];
-  if (pipe2(out, O_CLOEXEC) != 0) return core::RuntimeFailure("cannot open a pipe", "sbatch");
+  if (pipe2(out, O_CLOEXEC) != 0)
+    return core::RuntimeFailure("cannot open a pipe", core::AtStage("sbatch"));
   if (pipe2(err, O_CLOEXEC) != 0) {
     ::close(out[0]), ::close(out[1]);
-    return core::RuntimeFailure("cannot open a pipe", "sbatch");
+    return core::RuntimeFailure("cannot open a pipe", core::AtStage("sbatch"));
   }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -147,7 +148,7 @@ core::Result<std::string> SubmitSbatch(const std::string& script,
   if (spawned != 0) {
     ::close(out[0]), ::close(err[0]);
     return core::RuntimeFailure("cannot start sbatch (is slurm-client installed and on PATH?)",
-                                "--submit");
+                                core::AtFlag("--submit"));
   }
   const std::string stdout_text = Drain(out[0]);  // sbatch prints a few bytes on each
   const std::string stderr_text = Drain(err[0]);
@@ -157,10 +158,11 @@ core::Result<std::string> SubmitSbatch(const std::string& script,
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::string why = stderr_text;
     while (!why.empty() && (why.back() == '\n' || why.back() == '\r')) why.pop_back();
-    return core::BadInput(fmt::format("sbatch refused {}: {}", script, why), "--submit");
+    return core::BadInput(fmt::format("sbatch refused {}: {}", script, why),
+                          core::AtFlag("--submit"));
   }
   const std::string id = stdout_text.substr(0, stdout_text.find_first_of(";\n"));
-  if (id.empty()) return core::RuntimeFailure("sbatch printed no job id", "--submit");
+  if (id.empty()) return core::RuntimeFailure("sbatch printed no job id", core::AtFlag("--submit"));
   return id;
 }
 

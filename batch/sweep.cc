@@ -28,6 +28,8 @@
 namespace qocsim::batch {
 namespace {
 
+using core::AtFile;
+using core::AtKey;
 using core::BadInput;
 using nlohmann::ordered_json;
 
@@ -54,7 +56,8 @@ class SpecParser {
   SpecParser(const std::string& path) : path_(path) {}
 
   core::Status Parse(const YAML::Node& root, SweepSpec& s) {
-    if (!root.IsMap()) return BadInput("a sweep spec is a mapping (base, axes, ...)", path_);
+    if (!root.IsMap())
+      return BadInput("a sweep spec is a mapping (base, axes, ...)", AtFile(path_));
     static const std::set<std::string> known = {
         "base",    "set",     "compute",   "axes",       "seeds",
         "metrics", "outputs", "reference", "max_points", "max_core_hours"};
@@ -64,13 +67,14 @@ class SpecParser {
         return BadInput(fmt::format("{}: unknown key (known: base, set, compute, axes, seeds, "
                                     "metrics, outputs, reference, max_points, max_core_hours)",
                                     key),
-                        At(path_, kv.first));
+                        AtFile(At(path_, kv.first)));
       }
     }
     const YAML::Node base = root["base"];
-    if (!base) return BadInput("base: missing: the scene file every point starts from", path_);
+    if (!base)
+      return BadInput("base: missing: the scene file every point starts from", AtFile(path_));
     if (!base.IsScalar() || base.Scalar().empty()) {
-      return BadInput("base: must be a scene file name", At(path_, base));
+      return BadInput("base: must be a scene file name", AtFile(At(path_, base)));
     }
     s.base = base.Scalar();
     if (const YAML::Node c = root["compute"]) {
@@ -84,26 +88,28 @@ class SpecParser {
         return BadInput(
             "compute: must be run (a closed loop per seed), table (the scene's QoC table) or plan "
             "(its slot plan)",
-            At(path_, c));
+            AtFile(At(path_, c)));
       }
     }
     std::set<std::string> used;
     if (const YAML::Node set = root["set"]) {
       if (!set.IsMap())
-        return BadInput("set: must be a mapping of scene keys to values", At(path_, set));
+        return BadInput("set: must be a mapping of scene keys to values", AtFile(At(path_, set)));
       for (const auto& kv : set) {
         const std::string key = kv.first.Scalar();
         QOCSIM_TRY(CheckKey(key, "set." + key, kv.first, used));
         if (!kv.second.IsScalar()) {
-          return BadInput(fmt::format("set.{}: must be a single value", key), At(path_, kv.second));
+          return BadInput(fmt::format("set.{}: must be a single value", key),
+                          AtFile(At(path_, kv.second)));
         }
         s.set.emplace_back(key, kv.second.Scalar());
       }
     }
     const YAML::Node axes = root["axes"];
-    if (!axes) return BadInput("axes: missing: give at least one axis (key and values)", path_);
+    if (!axes)
+      return BadInput("axes: missing: give at least one axis (key and values)", AtFile(path_));
     if (!axes.IsSequence() || axes.size() == 0) {
-      return BadInput("axes: must be a non-empty list of axes", At(path_, axes));
+      return BadInput("axes: must be a non-empty list of axes", AtFile(At(path_, axes)));
     }
     for (std::size_t a = 0; a < axes.size(); ++a) {
       SweepAxis axis;
@@ -115,10 +121,11 @@ class SpecParser {
         return BadInput(
             "seeds: a table or a plan is one item per point (a table's runs are "
             "scheduler.table_runs); sweep simulation.seed as an axis instead",
-            At(path_, seeds));
+            AtFile(At(path_, seeds)));
       }
       if (used.count(kSeedKey)) {
-        return BadInput("seeds: simulation.seed is already an axis or set", At(path_, seeds));
+        return BadInput("seeds: simulation.seed is already an axis or set",
+                        AtFile(At(path_, seeds)));
       }
       QOCSIM_TRY(ParseSeeds(seeds, s.seeds));
     }
@@ -126,7 +133,8 @@ class SpecParser {
                  "late",      "downlink_lost", "contact_episodes"};
     if (const YAML::Node m = root["metrics"]) {
       if (!m.IsSequence() || m.size() == 0) {
-        return BadInput("metrics: must be a non-empty list of fleet metric names", At(path_, m));
+        return BadInput("metrics: must be a non-empty list of fleet metric names",
+                        AtFile(At(path_, m)));
       }
       s.metrics.clear();
       for (const auto& name : m) {
@@ -136,13 +144,13 @@ class SpecParser {
           return BadInput(
               fmt::format("metrics: '{}' is not a fleet metric (one of: {})",
                           name.IsScalar() ? name.Scalar() : "?", fmt::join(names, ", ")),
-              At(path_, name));
+              AtFile(At(path_, name)));
         }
         s.metrics.push_back(name.Scalar());
       }
     }
     if (const YAML::Node o = root["outputs"]) {
-      if (!o.IsSequence()) return BadInput("outputs: must be a list", At(path_, o));
+      if (!o.IsSequence()) return BadInput("outputs: must be a list", AtFile(At(path_, o)));
       for (const auto& name : o) {
         const std::string v = name.IsScalar() ? name.Scalar() : "?";
         if (v == "curves" && s.compute == SweepCompute::kRun) {
@@ -152,31 +160,31 @@ class SpecParser {
               fmt::format("outputs: '{}' is not an output (metrics and curves for compute run; a "
                           "table or a plan is always written)",
                           v),
-              At(path_, name));
+              AtFile(At(path_, name)));
         }
       }
     }
     if (const YAML::Node r = root["reference"]) {
       if (!r.IsScalar() || (r.Scalar() != "true" && r.Scalar() != "false")) {
-        return BadInput("reference: must be true or false", At(path_, r));
+        return BadInput("reference: must be true or false", AtFile(At(path_, r)));
       }
       s.reference = r.Scalar() == "true";
       if (s.reference && s.compute != SweepCompute::kRun) {
         return BadInput("reference: a perfect-network twin is a closed-loop run's (compute: run)",
-                        At(path_, r));
+                        AtFile(At(path_, r)));
       }
     }
     if (const YAML::Node mp = root["max_points"]) {
       std::size_t v = 0;
       if (!mp.IsScalar() || !ParseCount(mp.Scalar(), v) || v == 0) {
-        return BadInput("max_points: must be a whole number >= 1", At(path_, mp));
+        return BadInput("max_points: must be a whole number >= 1", AtFile(At(path_, mp)));
       }
       s.max_points = v;
     }
     if (const YAML::Node mh = root["max_core_hours"]) {
       auto v = mh.IsScalar() ? core::fields::ParseReal(mh.Scalar()) : core::Result<double>(0.0);
       if (!v.ok() || !(*v > 0) || !std::isfinite(*v)) {
-        return BadInput("max_core_hours: must be a number of hours > 0", At(path_, mh));
+        return BadInput("max_core_hours: must be a number of hours > 0", AtFile(At(path_, mh)));
       }
       s.max_core_hours = *v;
     }
@@ -195,11 +203,11 @@ class SpecParser {
     if (!SceneKeySet().count(key)) {
       return BadInput(
           fmt::format("{}: '{}' is not a scene key (docs/scenes.md lists them)", field, key),
-          At(path_, node));
+          AtFile(At(path_, node)));
     }
     if (!used.insert(key).second) {
       return BadInput(fmt::format("{}: '{}' is given twice (in set or another axis)", field, key),
-                      At(path_, node));
+                      AtFile(At(path_, node)));
     }
     return core::Ok{};
   }
@@ -208,15 +216,17 @@ class SpecParser {
                            std::vector<std::string>& values, std::vector<std::string>& where) {
     if (const YAML::Node list = node["values"]) {
       if (node["range"]) {
-        return BadInput(fmt::format("{}: give values or range, not both", field), At(path_, list));
+        return BadInput(fmt::format("{}: give values or range, not both", field),
+                        AtFile(At(path_, list)));
       }
       if (!list.IsSequence() || list.size() == 0) {
-        return BadInput(fmt::format("{}.values: must be a non-empty list", field), At(path_, list));
+        return BadInput(fmt::format("{}.values: must be a non-empty list", field),
+                        AtFile(At(path_, list)));
       }
       for (std::size_t i = 0; i < list.size(); ++i) {
         if (!list[i].IsScalar()) {
           return BadInput(fmt::format("{}.values[{}]: must be a single value", field, i),
-                          At(path_, list[i]));
+                          AtFile(At(path_, list[i])));
         }
         values.push_back(list[i].Scalar());
         where.push_back(At(path_, list[i]));
@@ -225,43 +235,47 @@ class SpecParser {
     }
     const YAML::Node range = node["range"];
     if (!range)
-      return BadInput(fmt::format("{}: needs values (a list) or range", field), At(path_, node));
+      return BadInput(fmt::format("{}: needs values (a list) or range", field),
+                      AtFile(At(path_, node)));
     if (!range.IsMap()) {
       return BadInput(fmt::format("{}.range: must be {{from, to, step[, unit]}}", field),
-                      At(path_, range));
+                      AtFile(At(path_, range)));
     }
     double v[3];
     const char* names[3] = {"from", "to", "step"};
     for (int k = 0; k < 3; ++k) {
       const YAML::Node n = range[names[k]];
       if (!n || !n.IsScalar()) {
-        return BadInput(fmt::format("{}.range.{}: missing", field, names[k]), At(path_, range));
+        return BadInput(fmt::format("{}.range.{}: missing", field, names[k]),
+                        AtFile(At(path_, range)));
       }
       const std::string& t = n.Scalar();
       const auto r = std::from_chars(t.data(), t.data() + t.size(), v[k]);
       if (r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v[k])) {
         return BadInput(fmt::format("{}.range.{}: '{}' is not a number", field, names[k], t),
-                        At(path_, n));
+                        AtFile(At(path_, n)));
       }
     }
     for (const auto& kv : range) {
       const std::string k = kv.first.Scalar();
       if (k != "from" && k != "to" && k != "step" && k != "unit") {
         return BadInput(fmt::format("{}.range: unknown key '{}' (from, to, step, unit)", field, k),
-                        At(path_, kv.first));
+                        AtFile(At(path_, kv.first)));
       }
     }
     const std::string unit = range["unit"] ? range["unit"].Scalar() : "";
     if (!(v[2] > 0)) {
-      return BadInput(fmt::format("{}.range.step: must be > 0", field), At(path_, range["step"]));
+      return BadInput(fmt::format("{}.range.step: must be > 0", field),
+                      AtFile(At(path_, range["step"])));
     }
     if (v[1] < v[0]) {
       return BadInput(fmt::format("{}.range: to ({}) is below from ({})", field, v[1], v[0]),
-                      At(path_, range["to"]));
+                      AtFile(At(path_, range["to"])));
     }
     const double count = std::floor((v[1] - v[0]) / v[2] * (1 + 1e-12) + 1e-9) + 1;
     if (count > 1e7) {
-      return BadInput(fmt::format("{}.range: {:.3g} values", field, count), At(path_, range));
+      return BadInput(fmt::format("{}.range: {:.3g} values", field, count),
+                      AtFile(At(path_, range)));
     }
     for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
       values.push_back(fmt::format("{:.12g}{}", v[0] + static_cast<double>(i) * v[2], unit));
@@ -276,15 +290,16 @@ class SpecParser {
     if (!node.IsMap()) {
       return BadInput(
           fmt::format("{}: an axis is {{key, values}}, {{key, range}} or {{zip: [...]}}", field),
-          axis.where);
+          AtFile(axis.where));
     }
     std::vector<std::pair<YAML::Node, std::string>> parts;  // (node, its field name)
     if (const YAML::Node zip = node["zip"]) {
       if (node.size() != 1) {
-        return BadInput(fmt::format("{}: a zip axis holds only zip", field), axis.where);
+        return BadInput(fmt::format("{}: a zip axis holds only zip", field), AtFile(axis.where));
       }
       if (!zip.IsSequence() || zip.size() < 2) {
-        return BadInput(fmt::format("{}.zip: must list at least two axes", field), At(path_, zip));
+        return BadInput(fmt::format("{}.zip: must list at least two axes", field),
+                        AtFile(At(path_, zip)));
       }
       for (std::size_t z = 0; z < zip.size(); ++z) {
         parts.emplace_back(zip[z], fmt::format("{}.zip[{}]", field, z));
@@ -296,19 +311,19 @@ class SpecParser {
     for (const auto& [part, name] : parts) {
       if (!part.IsMap()) {
         return BadInput(fmt::format("{}: must be {{key, values}} or {{key, range}}", name),
-                        At(path_, part));
+                        AtFile(At(path_, part)));
       }
       for (const auto& kv : part) {
         const std::string k = kv.first.Scalar();
         if (k != "key" && k != "values" && k != "range") {
           return BadInput(fmt::format("{}: unknown key '{}' (key, values, range, zip)", name, k),
-                          At(path_, kv.first));
+                          AtFile(At(path_, kv.first)));
         }
       }
       const YAML::Node key = part["key"];
       if (!key || !key.IsScalar()) {
         return BadInput(fmt::format("{}.key: missing: the scene key to vary", name),
-                        At(path_, part));
+                        AtFile(At(path_, part)));
       }
       QOCSIM_TRY(CheckKey(key.Scalar(), name + ".key", key, used));
       axis.keys.push_back(key.Scalar());
@@ -319,7 +334,7 @@ class SpecParser {
         return BadInput(fmt::format("{}: {} values, but the zip's first axis has {}: zipped axes "
                                     "advance together",
                                     name, columns.back().size(), columns.front().size()),
-                        At(path_, part));
+                        AtFile(At(path_, part)));
       }
     }
     for (std::size_t i = 0; i < columns.front().size(); ++i) {
@@ -338,35 +353,37 @@ class SpecParser {
       const std::string t = n.IsScalar() ? n.Scalar() : "";
       const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
       if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size()) {
-        return BadInput(fmt::format("{}: '{}' is not a whole number >= 0", field, t), At(path_, n));
+        return BadInput(fmt::format("{}: '{}' is not a whole number >= 0", field, t),
+                        AtFile(At(path_, n)));
       }
       return v;
     };
     if (node.IsSequence()) {
-      if (node.size() == 0) return BadInput("seeds: must not be empty", At(path_, node));
+      if (node.size() == 0) return BadInput("seeds: must not be empty", AtFile(At(path_, node)));
       std::set<std::uint64_t> seen;
       for (std::size_t i = 0; i < node.size(); ++i) {
         auto v = whole(node[i], fmt::format("seeds[{}]", i));
         if (!v.ok()) return v.error();
         if (!seen.insert(*v).second) {
-          return BadInput(fmt::format("seeds[{}]: {} is given twice", i, *v), At(path_, node[i]));
+          return BadInput(fmt::format("seeds[{}]: {} is given twice", i, *v),
+                          AtFile(At(path_, node[i])));
         }
         seeds.push_back(*v);
       }
       return core::Ok{};
     }
     if (!node.IsMap() || !node["from"] || !node["count"] || node.size() != 2) {
-      return BadInput("seeds: must be a list of seeds or {from, count}", At(path_, node));
+      return BadInput("seeds: must be a list of seeds or {from, count}", AtFile(At(path_, node)));
     }
     auto from = whole(node["from"], "seeds.from");
     if (!from.ok()) return from.error();
     auto count = whole(node["count"], "seeds.count");
     if (!count.ok()) return count.error();
     if (*count < 1 || *count > 10'000'000) {
-      return BadInput("seeds.count: must be 1..10000000", At(path_, node["count"]));
+      return BadInput("seeds.count: must be 1..10000000", AtFile(At(path_, node["count"])));
     }
     if (*from > UINT64_MAX - *count) {
-      return BadInput("seeds: from + count wraps around", At(path_, node["from"]));
+      return BadInput("seeds: from + count wraps around", AtFile(At(path_, node["from"])));
     }
     for (std::uint64_t k = 0; k < *count; ++k) seeds.push_back(*from + k);
     return core::Ok{};
@@ -388,13 +405,14 @@ std::string Number(const ordered_json& v) {
 
 // A scene error about an override names the spec's line of the value instead.
 core::Error AtValue(core::Error e, const std::string& where, const std::string& what) {
-  if (e.where.rfind("--set ", 0) == 0 || e.where.empty()) {
+  // An override's own error (at its --set) or an unlocated one is the value's; any other names
+  // its place in the scene.
+  if (e.kind == core::WhereKind::kFlag || e.where.empty()) {
     e.message = fmt::format("{}: {}", what, e.message);
-    e.where = where;
   } else {
     e.message = fmt::format("{} (with {}): {}", e.where, what, e.message);
-    e.where = where;
   }
+  e.MoveTo(core::AtFile(where));
   return e;
 }
 
@@ -452,9 +470,9 @@ core::Result<SweepSpec> ParseSweepSpec(const std::string& text, const std::strin
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     return BadInput(fmt::format("not valid YAML: {}", e.msg),
-                    fmt::format("{}:{}", path, e.mark.line + 1));
+                    AtFile(fmt::format("{}:{}", path, e.mark.line + 1)));
   } catch (const YAML::Exception& e) {
-    return BadInput(fmt::format("cannot read: {}", e.what()), path);
+    return BadInput(fmt::format("cannot read: {}", e.what()), AtFile(path));
   }
   SweepSpec spec;
   spec.source = path;
@@ -462,7 +480,7 @@ core::Result<SweepSpec> ParseSweepSpec(const std::string& text, const std::strin
   try {
     QOCSIM_TRY(SpecParser(path).Parse(root, spec));
   } catch (const YAML::Exception& e) {
-    return BadInput(fmt::format("malformed spec: {}", e.msg), path);
+    return BadInput(fmt::format("malformed spec: {}", e.msg), AtFile(path));
   }
   return spec;
 }
@@ -479,7 +497,8 @@ core::Result<SweepSpec> LoadSweepSpec(const std::string& path) {
                    .string();
   auto base_text = core::ReadYamlFile(spec->base, sim::kMaxSceneBytes, "base scene");
   if (!base_text.ok()) {
-    return BadInput(fmt::format("base: {}: {}", spec->base, base_text.error().message), path);
+    return BadInput(fmt::format("base: {}: {}", spec->base, base_text.error().message),
+                    AtFile(path));
   }
   spec->base_text = *base_text;
   std::vector<std::string> fixed;
@@ -494,7 +513,7 @@ core::Result<SweepSpec> LoadSweepSpec(const std::string& path) {
       return BadInput(fmt::format("compute: plan, but {} has a measured or replayed link (no slot "
                                   "plan): use compute run or table",
                                   what),
-                      where);
+                      AtFile(where));
     }
     return core::Ok{};
   };
@@ -584,7 +603,7 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
   if (spec.compute == SweepCompute::kPlan) {
     if (scene->scenario.PerPacketDelays()) {
       return BadInput("a measured or replayed link has no slot plan: use compute run or table",
-                      "compute");
+                      AtKey("compute"));
     }
     auto experiment = sim::CompileExperiment(*scene, sim::Stage::kPlan);
     if (!experiment.ok()) return experiment.error();

@@ -9,28 +9,30 @@
 
 namespace qocsim::control {
 
+using core::AtKey;
 using core::BadInput;
 
 core::Result<ConsensusModel> ConsensusModel::Make(const ConsensusConfig& c) {
-  if (c.robots < 2) return BadInput(fmt::format("must be >= 2, got {}", c.robots), "robots");
+  if (c.robots < 2) return BadInput(fmt::format("must be >= 2, got {}", c.robots), AtKey("robots"));
   if (!(c.kappa > 0.0) || !std::isfinite(c.kappa)) {
-    return BadInput(fmt::format("must be > 0, got {}", c.kappa), "kappa");
+    return BadInput(fmt::format("must be > 0, got {}", c.kappa), AtKey("kappa"));
   }
-  if (c.period_ns <= 0) return BadInput("must be > 0", "period");
-  if (c.horizon_ns <= 0) return BadInput("must be > 0", "horizon");
+  if (c.period_ns <= 0) return BadInput("must be > 0", AtKey("period"));
+  if (c.horizon_ns <= 0) return BadInput("must be > 0", AtKey("horizon"));
   if (c.horizon_ns / c.period_ns > 1'000'000'000)
-    return BadInput("more than 1e9 periods", "horizon");
+    return BadInput("more than 1e9 periods", AtKey("horizon"));
   if (c.sample_offset_ns < 0 || c.sample_offset_ns >= c.period_ns) {
-    return BadInput("must be in [0, period)", "sample_offset");
+    return BadInput("must be in [0, period)", AtKey("sample_offset"));
   }
   if (c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods < 0) {
-    return BadInput("must be >= 0", "timeout_periods");
+    return BadInput("must be >= 0", AtKey("timeout_periods"));
   }
   if (c.topology.kind == TopologyKind::kRandomGeometric && !(c.topology.radius > 0.0)) {
-    return BadInput("must be > 0", "radius");
+    return BadInput("must be > 0", AtKey("radius"));
   }
-  if (!(c.unstable_auc > 0.0)) return BadInput("must be > 0", "unstable_auc");
-  if (c.command_deadline_ns < 0) return BadInput("must be >= 0 (0: none)", "command_deadline");
+  if (!(c.unstable_auc > 0.0)) return BadInput("must be > 0", AtKey("unstable_auc"));
+  if (c.command_deadline_ns < 0)
+    return BadInput("must be >= 0 (0: none)", AtKey("command_deadline"));
   ConsensusModel m;
   m.config_ = c;
   m.horizon_s_ = core::ToSeconds(c.horizon_ns);

@@ -240,11 +240,12 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
   QOCSIM_TRY(CheckExactCovers(c));
   const int n = c.robots;
   if (loops.size() != 1 && loops.size() != static_cast<std::size_t>(n)) {
-    return core::BadInput(fmt::format("{} loops for {} robots", loops.size(), n), "loops");
+    return core::BadInput(fmt::format("{} loops for {} robots", loops.size(), n),
+                          core::AtKey("loops"));
   }
   for (const LoopParams& l : loops) {
     if (!(l.p >= 0.0 && l.p <= l.q_ul && l.q_ul <= 1.0) || l.delay_ns < 0) {
-      return core::BadInput("needs 0 <= p <= q_ul <= 1 and a delay >= 0", "loops");
+      return core::BadInput("needs 0 <= p <= q_ul <= 1 and a delay >= 0", core::AtKey("loops"));
     }
   }
   const Gain gain(graph, n, c.kappa);
@@ -323,11 +324,12 @@ core::Result<DenseExact> ExactForLayout(const ConsensusModel& model,
                                         const std::vector<Point2>* offsets) {
   const int n = model.config().robots;
   if (initial.size() != static_cast<std::size_t>(n)) {
-    return core::BadInput(fmt::format("{} positions for {} robots", initial.size(), n), "layout");
+    return core::BadInput(fmt::format("{} positions for {} robots", initial.size(), n),
+                          core::AtKey("layout"));
   }
   const bool formation = offsets && !offsets->empty();
   if (formation && offsets->size() != initial.size()) {
-    return core::BadInput("one offset per robot", "offsets");
+    return core::BadInput("one offset per robot", core::AtKey("offsets"));
   }
   // Both coordinates at once: every output is linear in Sigma = sum over coordinates.
   Mat s = Mat::Zero(kK * n, kK * n);
@@ -351,9 +353,9 @@ core::Result<DenseExact> ExactForUniformSquare(const ConsensusModel& model,
     return core::BadInput(
         "random_geometric links depend on the layout: the exact method averages over layouts "
         "only for fixed graphs (use montecarlo, or a given layout)",
-        "topology");
+        core::AtKey("topology"));
   }
-  if (!(side > 0.0)) return core::BadInput("must be > 0", "square");
+  if (!(side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
   const int n = c.robots;
   // Per coordinate i.i.d. with variance side^2 / 12 (mean 0: the square is centred), two axes.
   const double var = 2.0 * side * side / 12.0;

@@ -393,7 +393,7 @@ core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
   if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
   return core::BadInput(fmt::format("{} is computed on the complete graph only, not {}", what,
                                     ToString(c.topology.kind)),
-                        "topology");
+                        core::AtKey("topology"));
 }
 
 }  // namespace
@@ -419,7 +419,7 @@ core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLi
           fmt::format("the exact method takes measured (empirical) or constant delays, not {} "
                       "(use the Monte-Carlo method)",
                       law->Describe()),
-          name);
+          core::AtKey(name));
     }
   }
   auto sum = std::make_shared<const network::DelaySum>(std::move(pieces));
@@ -435,7 +435,7 @@ core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLi
                     "apply_if_newer a loop of up to {} crosses periods (set late_command: drop, a "
                     "command_deadline of at most the period, or use the Monte-Carlo method)",
                     fmt::format("{:.3g} ms", sum->Max() * 1e3)),
-        "late_command");
+        core::AtKey("late_command"));
   }
   const network::PartialMoments within = sum->Below(deadline);
   const double arrive = link.q_ul * link.q_dl;
@@ -469,12 +469,12 @@ core::Status CheckExactCovers(const ConsensusConfig& c) {
     return core::BadInput(
         "the exact method averages over layouts only for fixed graphs, not random_geometric "
         "(use the Monte-Carlo method)",
-        "topology");
+        core::AtKey("topology"));
   }
   if (c.on_loss.mode == OnLossConfig::Mode::kTimeout) {
     return core::BadInput(
         "the exact method covers on_loss hold and zero, not timeout (use the Monte-Carlo method)",
-        "on_loss");
+        core::AtKey("on_loss"));
   }
   return core::Ok{};
 }
@@ -483,7 +483,7 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopPa
                                        double square_side) {
   const ConsensusConfig& c = model.config();
   QOCSIM_TRY(CheckExactCovers(c));
-  if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
+  if (!(square_side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
   if (c.topology.kind == TopologyKind::kComplete) {
     return ExactFleetAuc(model, FixedLoopLaw(loop), square_side);
   }
@@ -504,7 +504,7 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLa
   const ConsensusConfig& c = model.config();
   QOCSIM_TRY(CheckExactCovers(c));
   QOCSIM_TRY(CheckCompleteGraph(c, "the exact AUC of this loop"));
-  if (!(square_side > 0.0)) return core::BadInput("must be > 0", "square");
+  if (!(square_side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
   const double n = c.robots;
   // The loop outcomes of one robot in one period (docs/model.md §4).
   // Uniform in the square, per coordinate: variance side^2 / 12, independent robots.

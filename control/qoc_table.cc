@@ -14,6 +14,7 @@
 namespace qocsim::control {
 namespace {
 
+using core::AtKey;
 using core::BadInput;
 
 using Point = TablePoint;
@@ -151,14 +152,15 @@ namespace {
 
 // The parameter checks of a table; the models it needs are checked as they are built.
 core::Status CheckParameters(const QocTableConfig& c) {
-  if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
+  if (c.runs < 2) return BadInput(fmt::format("must be >= 2, got {}", c.runs), AtKey("runs"));
   if (!(c.square_side > 0.0 && c.square_side <= kMaxSquareSide)) {
-    return BadInput(fmt::format("must be in (0, {}] m", kMaxSquareSide), "square");
+    return BadInput(fmt::format("must be in (0, {}] m", kMaxSquareSide), AtKey("square"));
   }
-  if (c.curves.empty()) return BadInput("no curve asked for", "curve");
-  if (c.reliability_points < 2) return BadInput("must be >= 2", "reliability_points");
+  if (c.curves.empty()) return BadInput("no curve asked for", AtKey("curve"));
+  if (c.reliability_points < 2) return BadInput("must be >= 2", AtKey("reliability_points"));
   for (auto [q, name] : {std::pair{c.q_ul, "q_ul"}, std::pair{c.q_dl, "q_dl"}}) {
-    if (!(q >= 0.0 && q <= 1.0)) return BadInput(fmt::format("must be in [0, 1], got {}", q), name);
+    if (!(q >= 0.0 && q <= 1.0))
+      return BadInput(fmt::format("must be in [0, 1], got {}", q), AtKey(name));
   }
   return core::Ok{};
 }
@@ -200,10 +202,11 @@ core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const Meas
       covered = BadInput(
           "the exact method covers per-packet delays (curve measured) on the complete graph only "
           "(use the Monte-Carlo method)",
-          "topology");
+          AtKey("topology"));
     } else if (auto law = MeasuredLoopLaw(c.consensus, *link); !law.ok()) {
       // Named as asked (the method), with the field that keeps it from applying.
-      covered = BadInput(fmt::format("{}: {}", law.error().where, law.error().message), "method");
+      covered =
+          BadInput(fmt::format("{}: {}", law.error().where, law.error().message), AtKey("method"));
     }
   }
   const bool fleet = c.normalisation == AucNormalisation::kFleet;
@@ -219,7 +222,7 @@ core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const Meas
         return BadInput(
             "the exact method computes the fleet AUC; the robot normalisation needs "
             "the Monte-Carlo method",
-            "normalisation");
+            AtKey("normalisation"));
       }
       return c.method;
   }
@@ -282,7 +285,7 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
          {std::pair{&c.uplink, "uplink.law"}, {&c.downlink, "downlink.law"}}) {
       if (!QocTableConfig::IsZeroDelay(*config)) {
         return BadInput("is read only by the measured curve: add it to the curves, or drop it",
-                        name);
+                        AtKey(name));
       }
     }
   }
@@ -446,7 +449,7 @@ core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t poi
                                         std::size_t run) {
   auto model = CompileQocTable(c);
   if (!model.ok()) return model.error();
-  if (point >= model->points.size()) return BadInput("no such table point", "point");
+  if (point >= model->points.size()) return BadInput("no such table point", AtKey("point"));
   return SimulatePoint(c, model->consensus, model->points[point], run);
 }
 

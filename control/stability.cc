@@ -9,7 +9,7 @@
 namespace qocsim::control {
 
 core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& c) {
-  if (c.gains.empty()) return core::BadInput("give at least one gain", "gains");
+  if (c.gains.empty()) return core::BadInput("give at least one gain", core::AtKey("gains"));
   auto grid = network::SlotGrid::Make({c.mu, c.period_ns, "UD"});  // only the slot length is used
   if (!grid.ok()) return grid.error();
   auto law = network::MakeDelayLaw(network::BackhaulWithinPeriod(c.backhaul, c.period_ns));

@@ -26,13 +26,14 @@ namespace {
 Status WriteAll(const fs::path& path, std::string_view content, const char* mode = "wb") {
   std::FILE* f = std::fopen(path.c_str(), mode);
   if (f == nullptr) {
-    return RuntimeFailure(fmt::format("cannot write: {}", std::strerror(errno)), path.string());
+    return RuntimeFailure(fmt::format("cannot write: {}", std::strerror(errno)),
+                          AtFile(path.string()));
   }
   const bool wrote = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool closed = std::fclose(f) == 0;
   if (!wrote || !closed) {
     std::remove(path.c_str());
-    return RuntimeFailure("write failed (disk full?)", path.string());
+    return RuntimeFailure("write failed (disk full?)", AtFile(path.string()));
   }
   return Ok{};
 }
@@ -46,7 +47,7 @@ fs::path Normalised(const fs::path& p) {
 Status CheckWritableDirectory(const fs::path& dir, std::string_view what) {
   if (::access(dir.c_str(), W_OK | X_OK) != 0) {
     return BadInput(fmt::format("cannot write into the {}: {}", what, std::strerror(errno)),
-                    dir.string());
+                    AtFile(dir.string()));
   }
   return Ok{};
 }
@@ -57,7 +58,7 @@ Status CreateDirectories(const fs::path& dir) {
   if (ec || !fs::is_directory(dir)) {
     return BadInput(fmt::format("cannot create the directory: {}",
                                 ec ? ec.message() : "a file of that name exists"),
-                    dir.string());
+                    AtFile(dir.string()));
   }
   return Ok{};
 }
@@ -139,7 +140,7 @@ Status CheckOnlyListedFiles(const fs::path& dir, const fs::path& shown, std::str
   if (!fs::is_directory(status)) {  // a live link was resolved by Normalised: this one dangles
     return BadInput(fmt::format("'{}' exists and is not a directory ({})", shown.string(),
                                 fs::is_symlink(status) ? "a link to nothing" : "a file"),
-                    std::string(flag));
+                    AtFlag(std::string(flag)));
   }
   struct stat here {
   }, above{};
@@ -148,7 +149,7 @@ Status CheckOnlyListedFiles(const fs::path& dir, const fs::path& shown, std::str
     return BadInput(fmt::format("'{}' is a mount point, which cannot be replaced: give a "
                                 "directory inside it",
                                 shown.string()),
-                    std::string(flag));
+                    AtFlag(std::string(flag)));
   }
   if (fs::is_empty(dir, ec)) return Ok{};
   const auto listed = ListedFiles(dir);
@@ -157,7 +158,7 @@ Status CheckOnlyListedFiles(const fs::path& dir, const fs::path& shown, std::str
         fmt::format("'{}' holds files qocsim did not write (no {} in it); a command replaces "
                     "its output directory whole: give a new or empty directory",
                     shown.string(), kOutputMarker),
-        std::string(flag));
+        AtFlag(std::string(flag)));
   }
   std::set<std::string> dirs;
   for (const auto& f : *listed) {
@@ -175,10 +176,11 @@ Status CheckOnlyListedFiles(const fs::path& dir, const fs::path& shown, std::str
       return BadInput(fmt::format("'{}' holds {}, which the earlier qocsim output there did not "
                                   "write; move it out (a rerun replaces the directory whole)",
                                   shown.string(), rel),
-                      std::string(flag));
+                      AtFlag(std::string(flag)));
     }
   }
-  if (ec) return RuntimeFailure(fmt::format("cannot list: {}", ec.message()), shown.string());
+  if (ec)
+    return RuntimeFailure(fmt::format("cannot list: {}", ec.message()), AtFile(shown.string()));
   return Ok{};
 }
 
@@ -216,7 +218,8 @@ Status WriteFileAtomically(const fs::path& path, std::string_view content) {
     fs::rename(tmp, path, ec);
     if (ec) {
       fs::remove(tmp, ec);
-      st = RuntimeFailure(fmt::format("cannot rename into place: {}", ec.message()), path.string());
+      st = RuntimeFailure(fmt::format("cannot rename into place: {}", ec.message()),
+                          AtFile(path.string()));
     }
   }
   ReleaseTemporary(tmp.string());
@@ -232,7 +235,8 @@ Result<bool> CreateFileExclusively(const fs::path& path, std::string_view conten
     if (::link(tmp.c_str(), path.c_str()) == 0) {
       created = true;
     } else if (errno != EEXIST) {
-      st = RuntimeFailure(fmt::format("cannot create: {}", std::strerror(errno)), path.string());
+      st = RuntimeFailure(fmt::format("cannot create: {}", std::strerror(errno)),
+                          AtFile(path.string()));
     }
   }
   std::error_code ec;
@@ -244,10 +248,10 @@ Result<bool> CreateFileExclusively(const fs::path& path, std::string_view conten
 
 Status CheckOutputFile(const fs::path& path, std::string_view flag) {
   if (path.empty() || !path.has_filename())
-    return BadInput("is not a file path", std::string(flag));
+    return BadInput("is not a file path", AtFlag(std::string(flag)));
   if (fs::is_directory(path)) {
     return BadInput(fmt::format("'{}' is a directory: give a file path", path.string()),
-                    std::string(flag));
+                    AtFlag(std::string(flag)));
   }
   const fs::path dir = Normalised(path).parent_path();
   QOCSIM_TRY(CreateDirectories(dir));
@@ -256,12 +260,13 @@ Status CheckOutputFile(const fs::path& path, std::string_view flag) {
 
 Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag) {
   // Every command names its output directory; an empty one would name nothing.
-  if (target.empty()) return BadInput("is an empty path: give a directory", std::string(flag));
+  if (target.empty())
+    return BadInput("is an empty path: give a directory", AtFlag(std::string(flag)));
   const fs::path abs = Normalised(target);
   if (!abs.has_filename() || abs == abs.root_path()) {
     return BadInput(
         fmt::format("'{}' cannot be replaced: give a directory of its own", target.string()),
-        std::string(flag));
+        AtFlag(std::string(flag)));
   }
   std::error_code ec;
   const fs::path parent = abs.parent_path();
@@ -295,18 +300,18 @@ Result<OutputDir> OutputDir::Open(const fs::path& target, std::string_view flag)
       if (error == ENOENT) continue;  // swept away before its flock: another ID
       return BadInput(fmt::format("cannot stage the output beside it in {}: {}", parent.string(),
                                   std::strerror(error)),
-                      std::string(flag));
+                      AtFlag(std::string(flag)));
     }
   }
   if (fd < 0) {
     return BadInput(fmt::format("cannot stage the output beside it in {}", parent.string()),
-                    std::string(flag));
+                    AtFlag(std::string(flag)));
   }
   OutputDir out(abs, staging, lock, fd, flag);
   if (!fs::create_directory(staging, ec) || ec) {
     return BadInput(
         fmt::format("cannot stage the output beside it in {}: {}", parent.string(), ec.message()),
-        std::string(flag));
+        AtFlag(std::string(flag)));
   }
   // An interrupt removes both (core/cleanup.h), in this order: the lock last.
   RegisterTemporary(staging.string());
@@ -370,11 +375,13 @@ Status OutputDir::Publish() {
   const std::string where = target_.string();
   if (!fs::exists(target_, ec)) {
     fs::rename(staging_, target_, ec);
-    if (ec) return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), where);
+    if (ec)
+      return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), AtFile(where));
   } else if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) !=
              0) {
     if (errno != EINVAL && errno != ENOSYS) {
-      return RuntimeFailure(fmt::format("cannot move into place: {}", std::strerror(errno)), where);
+      return RuntimeFailure(fmt::format("cannot move into place: {}", std::strerror(errno)),
+                            AtFile(where));
     }
     // A file system without an atomic exchange: two renames, the earlier run kept until then
     // (a kill between them is repaired by the next Open: RecoverStaleStaging).
@@ -382,7 +389,8 @@ Status OutputDir::Publish() {
         target_.parent_path() / (staging_.filename().string() + std::string(kOldSuffix));
     fs::rename(target_, old, ec);
     if (!ec) fs::rename(staging_, target_, ec);
-    if (ec) return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), where);
+    if (ec)
+      return RuntimeFailure(fmt::format("cannot move into place: {}", ec.message()), AtFile(where));
     fs::remove_all(old, ec);
   }
   // After an exchange the staging name holds the earlier run: removed with it, then the lock.

@@ -18,19 +18,18 @@ Result<std::string> ReadInputFile(const std::string& path, std::uintmax_t max_by
   // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on the open file.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    return BadInput(fmt::format("cannot open {}: {}", what, std::strerror(errno)), path,
-                    WhereKind::kFile);
+    return BadInput(fmt::format("cannot open {}: {}", what, std::strerror(errno)), AtFile(path));
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    return BadInput(fmt::format("the {} is not a regular file", what), path, WhereKind::kFile);
+    return BadInput(fmt::format("the {} is not a regular file", what), AtFile(path));
   }
   if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
     ::close(fd);
     return BadInput(fmt::format("the {} is {} bytes, over the limit of {} MiB", what, st.st_size,
                                 max_bytes / kMiB),
-                    path, WhereKind::kFile);
+                    AtFile(path));
   }
   std::string data(static_cast<std::size_t>(st.st_size), '\0');
   std::size_t got = 0;
@@ -86,7 +85,7 @@ Result<std::string> ReadYamlFile(const std::string& path, std::uintmax_t max_byt
     const auto line = 1 + std::count(text->begin(), text->begin() + static_cast<long>(*bad), '\n');
     return BadInput(
         fmt::format("the {} is not UTF-8 (byte {} is not part of a character)", what, *bad),
-        fmt::format("{}:{}", path, line), WhereKind::kFile);
+        AtFile(fmt::format("{}:{}", path, line)));
   }
   return text;
 }

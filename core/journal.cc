@@ -15,14 +15,16 @@ namespace qocsim::core {
 namespace {
 
 Error SystemError(const std::filesystem::path& path, const char* what) {
-  return RuntimeFailure(fmt::format("cannot {}: {}", what, std::strerror(errno)), path.string());
+  return RuntimeFailure(fmt::format("cannot {}: {}", what, std::strerror(errno)),
+                        AtFile(path.string()));
 }
 
 // The length of the file up to and including its last newline.
 Result<std::uint64_t> CompleteLength(int fd, const std::filesystem::path& path) {
   struct stat st {};
   if (::fstat(fd, &st) != 0) return SystemError(path, "stat");
-  if (!S_ISREG(st.st_mode)) return BadInput("a journal must be a regular file", path.string());
+  if (!S_ISREG(st.st_mode))
+    return BadInput("a journal must be a regular file", AtFile(path.string()));
   std::uint64_t end = static_cast<std::uint64_t>(st.st_size);
   char buffer[4096];
   while (end > 0) {
@@ -58,7 +60,7 @@ Result<std::string_view> Verified(std::string_view line, const std::filesystem::
   return BadInput(
       "a journal record is damaged (its checksum does not match); it is not used: "
       "delete that line to redo its item",
-      fmt::format("{}:{}", path.string(), where));
+      AtFile(fmt::format("{}:{}", path.string(), where)));
 }
 
 }  // namespace
@@ -77,7 +79,7 @@ Result<Journal> Journal::Open(const std::filesystem::path& path, double sync_int
   // Two processes appending to one journal would each skip the other's work: the second is refused.
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     return BadInput("another process is writing this journal (the same sweep or shard is running)",
-                    path.string());
+                    AtFile(path.string()));
   }
   auto complete = CompleteLength(fd, path);
   if (!complete.ok()) return complete.error();
@@ -111,7 +113,7 @@ Status Journal::Sync() {
 
 Result<RecordSpan> Journal::Append(std::string_view record) {
   if (record.find('\n') != std::string_view::npos) {
-    return RuntimeFailure("a journal record holds a newline", path_.string());
+    return RuntimeFailure("a journal record holds a newline", AtFile(path_.string()));
   }
   std::string line(record);
   line += Checksum(record);
@@ -132,14 +134,15 @@ Result<RecordSpan> Journal::Append(std::string_view record) {
 Status ForEachRecord(const std::filesystem::path& path,
                      const std::function<Status(std::string_view, RecordSpan)>& visit) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), path.string());
+  if (fd < 0)
+    return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), AtFile(path.string()));
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    return BadInput("a journal must be a regular file", path.string());
+    return BadInput("a journal must be a regular file", AtFile(path.string()));
   }
   std::vector<char> buffer(1 << 20);
   std::string pending;  // the start of a line that continues in the next block
@@ -168,7 +171,8 @@ Status ForEachRecord(const std::filesystem::path& path,
 
 Result<std::string> ReadRecord(const std::filesystem::path& path, RecordSpan span) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), path.string());
+  if (fd < 0)
+    return BadInput(fmt::format("cannot open: {}", std::strerror(errno)), AtFile(path.string()));
   std::string line(span.size + kChecksumSize, '\0');
   const ssize_t n = ::pread(fd, line.data(), line.size(), static_cast<off_t>(span.offset));
   ::close(fd);

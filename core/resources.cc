@@ -34,7 +34,7 @@ WorkEstimate Combine(const WorkEstimate& a, const WorkEstimate& b) {
           a.seconds >= b.seconds ? a.field : b.field};
 }
 
-Status CheckResources(const WorkEstimate& e, bool force, const std::string& where,
+Status CheckResources(const WorkEstimate& e, bool force, const Where& where,
                       const ResourceLimits& limits) {
   if (force) return Ok{};
   // NaN or infinite estimates (overflowing parameters) are refused like huge ones.

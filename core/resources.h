@@ -37,7 +37,7 @@ inline double PeakBytes(const WorkEstimate& estimate) { return estimate.bytes + 
 
 // Refuses an estimate above the limits (exit 2): the error is at `where` (a flag, or a scene's
 // file:line) and names the field, the estimate, the limit and --force.
-Status CheckResources(const WorkEstimate& estimate, bool force, const std::string& where,
+Status CheckResources(const WorkEstimate& estimate, bool force, const Where& where,
                       const ResourceLimits& limits = DefaultLimits());
 
 // The process's peak resident memory [bytes] since the last ResetPeakResident (else since it

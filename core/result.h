@@ -15,39 +15,50 @@ enum class ErrorCode {
 // a key as the flag or keyword argument that set it) acts on kField only and reads this kind,
 // never the characters of `where` (a file "h.csv" is not a key).
 enum class WhereKind {
-  kUnspecified,  // not yet typed at its source: a field key unless it looks like a file or flag
-  kFile,         // a path, or path:line
-  kFlag,         // a command-line option ("--out", "--set network.q_ul")
-  kField,        // a config field key ("sigma", "network.q_ul")
+  kNone,   // no location
+  kFile,   // a path, or path:line
+  kFlag,   // a command-line option ("--out", "--set network.q_ul")
+  kField,  // a config field key ("sigma", "network.q_ul")
+  kStage,  // a step of the work or a tool it runs ("merge", "sbatch", "render")
 };
+
+// A typed location: build one with AtFile, AtFlag, AtKey or AtStage.
+struct Where {
+  std::string text;
+  WhereKind kind = WhereKind::kNone;
+};
+inline Where AtFile(std::string path_or_line) {
+  return {std::move(path_or_line), WhereKind::kFile};
+}
+inline Where AtFlag(std::string flag) { return {std::move(flag), WhereKind::kFlag}; }
+inline Where AtKey(std::string key) { return {std::move(key), WhereKind::kField}; }
+inline Where AtStage(std::string stage) { return {std::move(stage), WhereKind::kStage}; }
 
 struct Error {
   ErrorCode code = ErrorCode::kBadInput;
   std::string message;  // names the field and the problem
   std::string where;    // file:line, option name, field key, or empty
-  WhereKind kind = WhereKind::kUnspecified;
+  WhereKind kind = WhereKind::kNone;
 
   std::string What() const { return where.empty() ? message : where + ": " + message; }
-  // True when `where` is a field key (typed so, or untyped and neither a path nor a flag).
-  bool AtField() const {
-    if (where.empty() || kind == WhereKind::kFile || kind == WhereKind::kFlag) return false;
-    return kind == WhereKind::kField ||
-           (where.rfind("--", 0) != 0 && where.find_first_of("/: ") == std::string::npos);
+  bool AtField() const { return kind == WhereKind::kField && !where.empty(); }
+  // Moves the error to another location of the given kind (the message is kept).
+  Error& MoveTo(Where to) {
+    where = std::move(to.text);
+    kind = where.empty() ? WhereKind::kNone : to.kind;
+    return *this;
   }
 };
 
-inline Error BadInput(std::string message, std::string where = {}) {
-  return Error{ErrorCode::kBadInput, std::move(message), std::move(where)};
+inline Error BadInput(std::string message, Where where = {}) {
+  Error e{ErrorCode::kBadInput, std::move(message)};
+  e.MoveTo(std::move(where));
+  return e;
 }
-inline Error RuntimeFailure(std::string message, std::string where = {}) {
-  return Error{ErrorCode::kRuntime, std::move(message), std::move(where)};
-}
-// The same, with the location's kind given where it is known.
-inline Error BadInput(std::string message, std::string where, WhereKind kind) {
-  return Error{ErrorCode::kBadInput, std::move(message), std::move(where), kind};
-}
-inline Error RuntimeFailure(std::string message, std::string where, WhereKind kind) {
-  return Error{ErrorCode::kRuntime, std::move(message), std::move(where), kind};
+inline Error RuntimeFailure(std::string message, Where where = {}) {
+  Error e{ErrorCode::kRuntime, std::move(message)};
+  e.MoveTo(std::move(where));
+  return e;
 }
 
 template <typename T>

@@ -19,6 +19,8 @@
 namespace qocsim::network {
 namespace {
 
+using core::AtFile;
+using core::AtKey;
 using core::BadInput;
 using core::FormatDuration;
 using core::ToSeconds;
@@ -240,17 +242,17 @@ class HistogramReader {
     if (!(lo >= 0.0) || !std::isfinite(hi) || !(hi >= lo)) {
       return BadInput(
           fmt::format("bin [{:.9g}, {:.9g}) s: need 0 <= lower <= upper, finite", lo, hi),
-          Where(line));
+          AtFile(Where(line)));
     }
     if (!h_.lower.empty() && lo < h_.upper.back() * (1 - 1e-12)) {
       return BadInput(fmt::format("bin [{:.9g}, {:.9g}) s starts before the previous one ends "
                                   "({:.9g} s): bins must be in increasing order and must not "
                                   "overlap",
                                   lo, hi, h_.upper.back()),
-                      Where(line));
+                      AtFile(Where(line)));
     }
     if (!(w >= 0.0) || !std::isfinite(w)) {
-      return BadInput(fmt::format("weight {} must be finite and >= 0", w), Where(line));
+      return BadInput(fmt::format("weight {} must be finite and >= 0", w), AtFile(Where(line)));
     }
     h_.lower.push_back(lo), h_.upper.push_back(hi), h_.weight.push_back(w);
     return core::Ok{};
@@ -258,7 +260,7 @@ class HistogramReader {
 
   core::Status AddSample(double d, int line) {
     if (!(d >= 0.0) || !std::isfinite(d)) {
-      return BadInput(fmt::format("delay {} must be finite and >= 0", d), Where(line));
+      return BadInput(fmt::format("delay {} must be finite and >= 0", d), AtFile(Where(line)));
     }
     h_.samples.push_back(d);
     return core::Ok{};
@@ -271,10 +273,11 @@ class HistogramReader {
     }
     const double total = std::accumulate(h_.weight.begin(), h_.weight.end(), 0.0);
     if (!std::isfinite(total)) {
-      return BadInput("the weights add up to more than a double holds: scale them down", path_);
+      return BadInput("the weights add up to more than a double holds: scale them down",
+                      AtFile(path_));
     }
     if (h_.lower.empty() || !(total > 0.0)) {
-      return BadInput("the file has no bins with positive weight (or no samples)", path_);
+      return BadInput("the file has no bins with positive weight (or no samples)", AtFile(path_));
     }
     return std::move(h_);
   }
@@ -360,12 +363,12 @@ core::Result<HistogramFormat> DetectFormat(const std::string& path, const std::s
   }
   const std::vector<std::string_view> lines = Lines(text);
   if (std::all_of(lines.begin(), lines.end(), Blank)) {
-    return BadInput("the file is empty: no bins with positive weight", path);
+    return BadInput("the file is empty: no bins with positive weight", AtFile(path));
   }
   return BadInput(
       "cannot tell the format of this file: set format (bins_csv, two_column, omnet_xml, "
       "counts_csv, samples)",
-      path);
+      AtFile(path));
 }
 
 // Needs a unit the caller gives: the format does not carry one.
@@ -373,7 +376,7 @@ core::Result<double> GivenUnit(const std::string& path, HistogramFormat format, 
   if (unit == TimeUnit::kUnset) {
     return BadInput(fmt::format("a {} file does not say its unit: set unit (ns, us, ms or s)",
                                 ToString(format)),
-                    path);
+                    AtFile(path));
   }
   return SecondsPer(unit);
 }
@@ -382,7 +385,8 @@ core::Result<DelayHistogram> ReadBinsCsv(const std::string& path, const std::str
                                          TimeUnit unit) {
   if (unit != TimeUnit::kUnset && unit != TimeUnit::kMs) {
     return BadInput(
-        fmt::format("a bins_csv file is in ms (its header says so), not {}", ToString(unit)), path);
+        fmt::format("a bins_csv file is in ms (its header says so), not {}", ToString(unit)),
+        AtFile(path));
   }
   HistogramReader r(path);
   bool header_seen = false;
@@ -393,13 +397,14 @@ core::Result<DelayHistogram> ReadBinsCsv(const std::string& path, const std::str
     if (!header_seen) {
       header_seen = true;
       if (line != "lower_ms,upper_ms,weight") {
-        return BadInput("the header must be 'lower_ms,upper_ms,weight'", r.Where(line_no));
+        return BadInput("the header must be 'lower_ms,upper_ms,weight'", AtFile(r.Where(line_no)));
       }
       continue;
     }
     const auto row = core::ParseCsvNumbers(line, 3);
     if (!row) {
-      return BadInput("expected three finite numbers 'lower_ms,upper_ms,weight'", r.Where(line_no));
+      return BadInput("expected three finite numbers 'lower_ms,upper_ms,weight'",
+                      AtFile(r.Where(line_no)));
     }
     QOCSIM_TRY(r.AddBin((*row)[0] * 1e-3, (*row)[1] * 1e-3, (*row)[2], line_no));
   }
@@ -421,18 +426,18 @@ core::Result<DelayHistogram> ReadTwoColumn(const std::string& path, const std::s
     const auto row = ParseRow(line, 2);
     if (!row) {
       return BadInput("expected two finite numbers: bin lower bound, relative count",
-                      r.Where(line_no));
+                      AtFile(r.Where(line_no)));
     }
     rows.push_back({(*row)[0] * scale, (*row)[1], line_no});
   }
   if (rows.size() < 2) {
-    return BadInput("needs at least two rows: a bin and the row that closes it", path);
+    return BadInput("needs at least two rows: a bin and the row that closes it", AtFile(path));
   }
   if (rows.back().weight != 0.0) {
     return BadInput(fmt::format("the last row only closes the previous bin: its count must be 0, "
                                 "got {}",
                                 rows.back().weight),
-                    r.Where(rows.back().line));
+                    AtFile(r.Where(rows.back().line)));
   }
   for (std::size_t b = 0; b + 1 < rows.size(); ++b) {
     QOCSIM_TRY(r.AddBin(rows[b].lower, rows[b + 1].lower, rows[b].weight, rows[b].line));
@@ -475,9 +480,9 @@ core::Result<DelayHistogram> ReadOmnetXml(const std::string& path, const std::st
                                           TimeUnit unit) {
   HistogramReader r(path);
   const std::size_t root = text.find("<histogram");
-  if (root == std::string::npos) return BadInput("no <histogram> element", path);
+  if (root == std::string::npos) return BadInput("no <histogram> element", AtFile(path));
   if (text.find("</histogram>", root) == std::string::npos) {
-    return BadInput("<histogram> is not closed", r.Where(LineOf(text, root)));
+    return BadInput("<histogram> is not closed", AtFile(r.Where(LineOf(text, root))));
   }
   struct Bin {
     double low, count;
@@ -492,27 +497,28 @@ core::Result<DelayHistogram> ReadOmnetXml(const std::string& path, const std::st
     const std::size_t low = text.find("low=\"", pos);
     if (close == std::string::npos || end == std::string::npos || low == std::string::npos ||
         low > close) {
-      return BadInput("expected <bin low=\"VALUE\">COUNT</bin>", r.Where(line));
+      return BadInput("expected <bin low=\"VALUE\">COUNT</bin>", AtFile(r.Where(line)));
     }
     const std::size_t quote = text.find('"', low + 5);
     if (quote == std::string::npos || quote > close) {
-      return BadInput("unterminated low attribute", r.Where(line));
+      return BadInput("unterminated low attribute", AtFile(r.Where(line)));
     }
     auto t = ParseOmnetTime(std::string_view(text).substr(low + 5, quote - low - 5), unit);
-    if (!t.ok()) return BadInput(t.error().message, r.Where(line));
+    if (!t.ok()) return BadInput(t.error().message, AtFile(r.Where(line)));
     const auto count = core::ParseCsvNumbers(text.substr(close + 1, end - close - 1), 1);
-    if (!count) return BadInput("the bin's count must be one finite number", r.Where(line));
+    if (!count) return BadInput("the bin's count must be one finite number", AtFile(r.Where(line)));
     bins.push_back({*t, (*count)[0], line});
     pos = end;
   }
   if (bins.size() < 2) {
-    return BadInput("needs at least two <bin> elements: a bin and the one that closes it", path);
+    return BadInput("needs at least two <bin> elements: a bin and the one that closes it",
+                    AtFile(path));
   }
   if (bins.back().count != 0.0) {
     return BadInput(fmt::format("the last <bin> only closes the previous one: its count must be "
                                 "0, got {}",
                                 bins.back().count),
-                    r.Where(bins.back().line));
+                    AtFile(r.Where(bins.back().line)));
   }
   for (std::size_t b = 0; b + 1 < bins.size(); ++b) {
     QOCSIM_TRY(r.AddBin(bins[b].low, bins[b + 1].low, bins[b].count, bins[b].line));
@@ -540,11 +546,11 @@ core::Result<DelayHistogram> ReadCountsCsv(const std::string& path, const std::s
       return BadInput(fmt::format("expected at least four columns: count, share, lower bound, "
                                   "upper bound; got {}",
                                   columns),
-                      r.Where(line_no));
+                      AtFile(r.Where(line_no)));
     }
     const auto numbers = ParseRow(row, columns);
     if (!numbers) {
-      return BadInput("every column must be a finite number", r.Where(line_no));
+      return BadInput("every column must be a finite number", AtFile(r.Where(line_no)));
     }
     QOCSIM_TRY(r.AddBin((*numbers)[2] * scale, (*numbers)[3] * scale, (*numbers)[0], line_no));
   }
@@ -561,7 +567,7 @@ core::Result<DelayHistogram> ReadSamples(const std::string& path, const std::str
     if (Blank(line)) continue;
     if (std::exchange(first, false) && !StartsNumeric(line)) continue;  // a header
     const auto row = ParseRow(line, 1);
-    if (!row) return BadInput("expected one finite delay per line", r.Where(line_no));
+    if (!row) return BadInput("expected one finite delay per line", AtFile(r.Where(line_no)));
     QOCSIM_TRY(r.AddSample((*row)[0] * scale, line_no));
   }
   return r.Finish();
@@ -615,11 +621,13 @@ double MeanDelay(const DelayLaw& law) {
 
 core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig& c) {
   auto positive = [](core::TimeNs v, const char* field) -> core::Status {
-    if (v <= 0) return BadInput(fmt::format("must be > 0, got {}", FormatDuration(v)), field);
+    if (v <= 0)
+      return BadInput(fmt::format("must be > 0, got {}", FormatDuration(v)), AtKey(field));
     return core::Ok{};
   };
   auto non_negative = [](core::TimeNs v, const char* field) -> core::Status {
-    if (v < 0) return BadInput(fmt::format("must be >= 0, got {}", FormatDuration(v)), field);
+    if (v < 0)
+      return BadInput(fmt::format("must be >= 0, got {}", FormatDuration(v)), AtKey(field));
     return core::Ok{};
   };
   // A histogram given to another law would be silently unused: the user meant the empirical law.
@@ -628,10 +636,10 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
        c.unit != TimeUnit::kUnset)) {
     if (c.histogram_csv.empty()) {
       return BadInput("is read only by the empirical law: set the law to empirical, or drop it",
-                      c.format != HistogramFormat::kAuto ? "format" : "unit");
+                      AtKey(c.format != HistogramFormat::kAuto ? "format" : "unit"));
     }
     return BadInput("is read only by the empirical law: set the law to empirical, or drop it",
-                    "histogram");
+                    AtKey("histogram"));
   }
   switch (c.kind) {
     case DelayLawKind::kConstant:
@@ -643,7 +651,7 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
       if (c.hi_ns <= c.lo_ns) {
         return BadInput(fmt::format("must be > lo ({}), got {}", FormatDuration(c.lo_ns),
                                     FormatDuration(c.hi_ns)),
-                        "hi");
+                        AtKey("hi"));
       }
       return std::shared_ptr<const DelayLaw>(std::make_shared<GaussianLaw>(c));
     case DelayLawKind::kExponential:
@@ -652,20 +660,21 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
       return std::shared_ptr<const DelayLaw>(std::make_shared<ExponentialLaw>(c));
     case DelayLawKind::kShiftedGamma:
       if (!(c.shape > 0.0) || !std::isfinite(c.shape)) {
-        return BadInput(fmt::format("must be > 0, got {}", c.shape), "shape");
+        return BadInput(fmt::format("must be > 0, got {}", c.shape), AtKey("shape"));
       }
       QOCSIM_TRY(positive(c.scale_ns, "scale"));
       QOCSIM_TRY(non_negative(c.shift_ns, "shift"));
       return std::shared_ptr<const DelayLaw>(std::make_shared<ShiftedGammaLaw>(c));
     case DelayLawKind::kEmpirical: {
-      if (c.histogram_csv.empty()) return BadInput("needs a file of measured delays", "histogram");
+      if (c.histogram_csv.empty())
+        return BadInput("needs a file of measured delays", AtKey("histogram"));
       auto h = ReadDelayHistogram(c.histogram_csv, c.format, c.unit);
       if (!h.ok()) return h.error();
       return std::shared_ptr<const DelayLaw>(
           std::make_shared<EmpiricalLaw>(c.histogram_csv, std::move(*h)));
     }
   }
-  return BadInput("unknown delay law", "law");
+  return BadInput("unknown delay law", AtKey("law"));
 }
 
 namespace {

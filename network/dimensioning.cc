@@ -12,18 +12,20 @@
 namespace qocsim::network {
 namespace {
 
+using core::AtKey;
 using core::BadInput;
 
 core::Status Validate(const DimensioningConfig& c) {
-  if (c.robots < 1) return BadInput(fmt::format("must be >= 1, got {}", c.robots), "robots");
+  if (c.robots < 1) return BadInput(fmt::format("must be >= 1, got {}", c.robots), AtKey("robots"));
   const LinkConfig& l = c.link;
-  if (!(l.payload_bits > 0)) return BadInput("must be > 0", "payload");
-  if (!(l.header_bits >= 0)) return BadInput("must be >= 0", "headers");
-  if (l.layers < 1 || l.layers > 4) return BadInput("must be 1..4", "layers");
-  if (l.split_slots < 1) return BadInput("must be >= 1", "split_slots");
+  if (!(l.payload_bits > 0)) return BadInput("must be > 0", AtKey("payload"));
+  if (!(l.header_bits >= 0)) return BadInput("must be >= 0", AtKey("headers"));
+  if (l.layers < 1 || l.layers > 4) return BadInput("must be 1..4", AtKey("layers"));
+  if (l.split_slots < 1) return BadInput("must be >= 1", AtKey("split_slots"));
   for (auto [oh, name] :
        {std::pair{l.ul_overhead, "ul_overhead"}, std::pair{l.dl_overhead, "dl_overhead"}}) {
-    if (!(oh >= 0 && oh < 1)) return BadInput(fmt::format("must be in [0, 1), got {}", oh), name);
+    if (!(oh >= 0 && oh < 1))
+      return BadInput(fmt::format("must be in [0, 1), got {}", oh), AtKey(name));
   }
   QOCSIM_TRY(LookupMcs(l.mcs_table, l.mcs));
   return core::Ok{};
@@ -183,20 +185,21 @@ int SlotsNeeded(std::vector<int> sizes, int capacity, DimensioningMethod method)
 core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
                                                const std::vector<double>& sinr_db,
                                                double target_bler) {
-  if (sinr_db.empty()) return BadInput("no robots", "robots");
+  if (sinr_db.empty()) return BadInput("no robots", AtKey("robots"));
   FleetDimensioning fleet;
   std::vector<int> ul_sizes, dl_sizes;
   for (std::size_t i = 0; i < sinr_db.size(); ++i) {
     const std::string where = fmt::format("robots[{}].sinr_db", i);
     auto mcs = HighestMcsFor(config.link.mcs_table, sinr_db[i], target_bler);
-    if (!mcs.ok()) return BadInput(mcs.error().message, where);
+    if (!mcs.ok()) return BadInput(mcs.error().message, AtKey(where));
     DimensioningConfig one = config;
     one.robots = 1;
     one.link.mcs = *mcs;
     auto r = Evaluate(one);
     if (!r.ok()) return r.error();
     if (r->ul.prb_per_robot == 0 || r->dl.prb_per_robot == 0) {
-      return BadInput(fmt::format("at MCS {} one packet does not fit in a slot", *mcs), where);
+      return BadInput(fmt::format("at MCS {} one packet does not fit in a slot", *mcs),
+                      AtKey(where));
     }
     const double bler = *BlockErrorRate(config.link.mcs_table, *mcs, sinr_db[i]);
     fleet.robots.push_back(
@@ -224,7 +227,7 @@ constexpr core::EnumName<DimensioningMethod> kMethodNames[] = {{DimensioningMeth
 
 core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text) {
   auto m = core::ParseName(kMethodNames, text, "dimensioning method");
-  if (!m.ok()) return core::BadInput(m.error().message, "dimensioning");
+  if (!m.ok()) return core::BadInput(m.error().message, core::AtKey("dimensioning"));
   return m;
 }
 const char* ToString(DimensioningMethod m) { return core::NameOf(kMethodNames, m); }

@@ -63,7 +63,7 @@ core::Result<int> MaxPrbs(int mu, double bandwidth_hz) {
   if (t.rows == nullptr) {
     return core::BadInput(fmt::format("no bandwidth table for mu {} (SCS {} kHz); mu 0..3 have one",
                                       mu, 15 << std::max(mu, 0)),
-                          "mu");
+                          core::AtKey("mu"));
   }
   std::string listed;
   for (std::size_t i = 0; i < t.size; ++i) {
@@ -73,7 +73,7 @@ core::Result<int> MaxPrbs(int mu, double bandwidth_hz) {
   return core::BadInput(
       fmt::format("{} MHz is not a channel bandwidth of SCS {} kHz (one of: {} MHz)",
                   bandwidth_hz / 1e6, 15 << mu, listed),
-      "bandwidth");
+      core::AtKey("bandwidth"));
 }
 
 std::vector<double> ChannelBandwidths(int mu) {
@@ -92,7 +92,7 @@ core::Result<Mcs> LookupMcs(McsTable table, int index) {
   if (index < 0 || index >= McsCount(table)) {
     return core::BadInput(fmt::format("MCS {} does not exist in table {} (0..{})", index,
                                       static_cast<int>(table), McsCount(table) - 1),
-                          "mcs");
+                          core::AtKey("mcs"));
   }
   const auto [qm, r] = table == McsTable::kQam64 ? kTable1[index] : kTable2[index];
   return Mcs{index, qm, r};
@@ -102,7 +102,8 @@ core::Result<McsTable> ParseMcsTable(int number) {
   if (number == 1) return McsTable::kQam64;
   if (number == 2) return McsTable::kQam256;
   return core::BadInput(
-      fmt::format("must be 1 (64QAM, Table 5.1.3.1-1) or 2 (256QAM), got {}", number), "mcs_table");
+      fmt::format("must be 1 (64QAM, Table 5.1.3.1-1) or 2 (256QAM), got {}", number),
+      core::AtKey("mcs_table"));
 }
 
 }  // namespace qocsim::network

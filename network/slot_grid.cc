@@ -5,9 +5,10 @@
 namespace qocsim::network {
 
 core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
+  using core::AtKey;
   using core::BadInput;
   if (config.mu < 0 || config.mu > 4) {
-    return BadInput(fmt::format("must be 0..4, got {}", config.mu), "mu");
+    return BadInput(fmt::format("must be 0..4, got {}", config.mu), AtKey("mu"));
   }
   SlotGrid grid;
   grid.config_ = config;
@@ -16,22 +17,22 @@ core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
     return BadInput(
         fmt::format("must be a positive whole number of {} slots, got {}",
                     core::FormatDuration(grid.slot_ns_), core::FormatDuration(config.period_ns)),
-        "period");
+        AtKey("period"));
   }
   if (config.period_ns / grid.slot_ns_ > kMaxSlotsPerPeriod) {
     return BadInput(fmt::format("is {} slots of {}; at most {} slots per period (the slot plan "
                                 "and its solver grow with them)",
                                 config.period_ns / grid.slot_ns_,
                                 core::FormatDuration(grid.slot_ns_), kMaxSlotsPerPeriod),
-                    "period");
+                    AtKey("period"));
   }
-  if (config.pattern.empty()) return BadInput("must not be empty (e.g. UUUDD)", "pattern");
+  if (config.pattern.empty()) return BadInput("must not be empty (e.g. UUUDD)", AtKey("pattern"));
   for (std::size_t i = 0; i < config.pattern.size(); ++i) {
     const char c = config.pattern[i];
     if (c != 'U' && c != 'D' && c != 'S') {
       return BadInput(fmt::format("'{}': character {} is '{}'; only U, D and S are allowed",
                                   config.pattern, i + 1, c),
-                      "pattern");
+                      AtKey("pattern"));
     }
   }
   const SpecialSlotSplit& sp = config.special;
@@ -39,7 +40,7 @@ core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
       sp.dl_symbols + sp.guard_symbols + sp.ul_symbols != 14) {
     return BadInput(fmt::format("DL/guard/UL symbols must be >= 0 and add up to 14, got {}/{}/{}",
                                 sp.dl_symbols, sp.guard_symbols, sp.ul_symbols),
-                    "special");
+                    AtKey("special"));
   }
   const auto slots = static_cast<int>(config.period_ns / grid.slot_ns_);
   for (int j = 0; j < slots; ++j) {
@@ -53,7 +54,7 @@ core::Result<SlotGrid> SlotGrid::Make(const SlotGridConfig& config) {
   if (grid.ul_.empty() || grid.dl_.empty()) {
     return BadInput(fmt::format("'{}' gives the period no {} slot", config.pattern,
                                 grid.ul_.empty() ? "uplink" : "downlink"),
-                    "pattern");
+                    AtKey("pattern"));
   }
   return grid;
 }

@@ -21,35 +21,39 @@ constexpr std::array<int, 93> kTbsTable{
 }  // namespace
 
 core::Result<TbsResult> ComputeTbs(const TbsParams& p) {
+  using core::AtKey;
   using core::BadInput;
   // A carrier has at most 275 PRBs (TS 38.101 tables 5.3.2-1); above, N_RE would overflow.
   if (p.prbs < 1 || p.prbs > 275) {
-    return BadInput(fmt::format("must be in [1, 275] (a carrier's PRBs), got {}", p.prbs), "prbs");
+    return BadInput(fmt::format("must be in [1, 275] (a carrier's PRBs), got {}", p.prbs),
+                    AtKey("prbs"));
   }
   if (p.qm != 1 && p.qm != 2 && p.qm != 4 && p.qm != 6 && p.qm != 8) {
-    return BadInput(fmt::format("must be 1, 2, 4, 6 or 8, got {}", p.qm), "qm");
+    return BadInput(fmt::format("must be 1, 2, 4, 6 or 8, got {}", p.qm), AtKey("qm"));
   }
   if (!(p.rate > 0.0 && p.rate < 1.0)) {
-    return BadInput(fmt::format("code rate must be in (0, 1), got {}", p.rate), "rate");
+    return BadInput(fmt::format("code rate must be in (0, 1), got {}", p.rate), AtKey("rate"));
   }
   if (p.symbols < 1 || p.symbols > 14) {
-    return BadInput(fmt::format("must be 1..14, got {}", p.symbols), "symbols");
+    return BadInput(fmt::format("must be 1..14, got {}", p.symbols), AtKey("symbols"));
   }
   if (p.dmrs_re < 0 || p.dmrs_re >= 12 * p.symbols) {
-    return BadInput(fmt::format("must be in [0, 12 * symbols), got {}", p.dmrs_re), "dmrs_re");
+    return BadInput(fmt::format("must be in [0, 12 * symbols), got {}", p.dmrs_re),
+                    AtKey("dmrs_re"));
   }
   if (p.overhead_re != 0 && p.overhead_re != 6 && p.overhead_re != 12 && p.overhead_re != 18) {
-    return BadInput(fmt::format("must be 0, 6, 12 or 18, got {}", p.overhead_re), "overhead_re");
+    return BadInput(fmt::format("must be 0, 6, 12 or 18, got {}", p.overhead_re),
+                    AtKey("overhead_re"));
   }
   if (p.layers < 1 || p.layers > 4) {
-    return BadInput(fmt::format("must be 1..4, got {}", p.layers), "layers");
+    return BadInput(fmt::format("must be 1..4, got {}", p.layers), AtKey("layers"));
   }
   if (p.scaling != 1.0 && p.scaling != 0.5 && p.scaling != 0.25) {
-    return BadInput(fmt::format("must be 1, 0.5 or 0.25, got {}", p.scaling), "scaling");
+    return BadInput(fmt::format("must be 1, 0.5 or 0.25, got {}", p.scaling), AtKey("scaling"));
   }
   TbsResult r;
   const int re_per_prb = std::min(156, 12 * p.symbols - p.dmrs_re - p.overhead_re);
-  if (re_per_prb <= 0) return BadInput("no resource elements left for data", "overhead_re");
+  if (re_per_prb <= 0) return BadInput("no resource elements left for data", AtKey("overhead_re"));
   r.n_re = re_per_prb * p.prbs;
   r.n_info = p.scaling * r.n_re * p.rate * p.qm * p.layers;
   if (r.n_info <= 3824) {
@@ -89,7 +93,7 @@ core::Result<int> PrbsForBits(double bits, TbsParams params, int max_prbs) {
   if (static_cast<double>(largest->tbs) < bits) {
     return core::BadInput(fmt::format("{} bits do not fit in one slot of {} PRBs (TBS {})", bits,
                                       max_prbs, largest->tbs),
-                          "payload");
+                          core::AtKey("payload"));
   }
   // TBS grows monotonically with n_PRB: bisect for the smallest that carries `bits`.
   int lo = 1, hi = max_prbs;

@@ -16,7 +16,7 @@ std::string ArgumentName(const std::string& key) {
 core::Error AsArgument(core::Error error) {
   if (error.AtField()) {
     error.where = ArgumentName(error.where);
-  } else if (error.kind != core::WhereKind::kFile && error.where.rfind("--", 0) == 0) {
+  } else if (error.kind == core::WhereKind::kFlag && error.where.rfind("--", 0) == 0) {
     std::string name = error.where.substr(2);  // a flag the library named: --ul-symbols
     std::replace(name.begin(), name.end(), '-', '_');
     error.where = name;

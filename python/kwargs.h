@@ -55,7 +55,7 @@ class KwargsBinder {
     const std::string name = ArgumentName(prefix_ + key);
     setters_[name] = [&value, kind, name](py::handle object) -> core::Status {
       auto parsed = kind.parse(ToText(object, kind.si_unit, name));
-      if (!parsed.ok()) return core::BadInput(parsed.error().message, name);
+      if (!parsed.ok()) return core::BadInput(parsed.error().message, core::AtKey(name));
       value = *parsed;
       return core::Ok{};
     };
@@ -79,7 +79,7 @@ class KwargsBinder {
         for (std::size_t start = 0;;) {
           const std::size_t comma = text.find(',', start);
           auto parsed = kind.parse(text.substr(start, comma - start));
-          if (!parsed.ok()) return core::BadInput(parsed.error().message, name);
+          if (!parsed.ok()) return core::BadInput(parsed.error().message, core::AtKey(name));
           parsed_values.push_back(*parsed);
           if (comma == std::string::npos) break;
           start = comma + 1;

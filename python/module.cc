@@ -139,7 +139,7 @@ py::dict Table(std::optional<std::string> scene, std::vector<std::string> overri
   auto model = api::CompileTable(request);
   if (!model.ok()) Raise(model.error());
   if (auto st = core::CheckResources(sim::EstimateTable(model->config, model->points.size()), force,
-                                     "runs");
+                                     core::AtFlag("runs"));
       !st.ok()) {
     Raise(st.error());
   }
@@ -244,7 +244,7 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
   if (seed) set.push_back("simulation.seed=" + std::to_string(*seed));
   if (model) {
     if (auto m = sim::ParseRobotModel(*model); !m.ok()) {
-      Raise(core::BadInput(m.error().message, "model"));
+      Raise(core::BadInput(m.error().message, core::AtKey("model")));
     }
     set.push_back("robots.model=" + *model);
   }
@@ -254,7 +254,8 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
     if (!reloaded.ok()) Raise(reloaded.error(), false);
     config = std::move(*reloaded);
   }
-  if (!(frame_interval >= 0.0)) Raise(core::BadInput("must be >= 0 [s]", "frame_interval"));
+  if (!(frame_interval >= 0.0))
+    Raise(core::BadInput("must be >= 0 [s]", core::AtKey("frame_interval")));
   const auto frame_ns = static_cast<core::TimeNs>(std::llround(frame_interval * 1e9));
   auto experiment = sim::CompileExperiment(config, sim::Stage::kModel);
   if (!experiment.ok()) Raise(experiment.error());

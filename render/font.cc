@@ -29,16 +29,17 @@ core::Result<std::unique_ptr<Font>> Font::Load(const std::string& requested,
                           "--font FILE",
                           path)
             : fmt::format("{} is not a font file", path),
-        flag);
+        core::AtFlag(flag));
   }
   std::unique_ptr<Font> font(new Font());
   font->impl_ = std::make_unique<Impl>();
   font->path_ = path;
   if (FT_Init_FreeType(&font->impl_->library) != 0) {
-    return core::RuntimeFailure("FreeType did not start", flag);
+    return core::RuntimeFailure("FreeType did not start", core::AtFlag(flag));
   }
   if (FT_New_Face(font->impl_->library, path.c_str(), 0, &font->impl_->face) != 0) {
-    return core::BadInput(fmt::format("{}: FreeType cannot read this font", path), flag);
+    return core::BadInput(fmt::format("{}: FreeType cannot read this font", path),
+                          core::AtFlag(flag));
   }
   return font;
 }

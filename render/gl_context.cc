@@ -75,7 +75,7 @@ class EglContext final : public GlContext {
  private:
   EglContext() = default;
   static core::Error Fail(const char* platform, const std::string& why) {
-    return core::RuntimeFailure(fmt::format("{}: {}", platform, why), "--gl");
+    return core::RuntimeFailure(fmt::format("{}: {}", platform, why), core::AtFlag("--gl"));
   }
   EGLDisplay display_ = EGL_NO_DISPLAY;
   EGLContext context_ = EGL_NO_CONTEXT;
@@ -102,9 +102,10 @@ class OsmesaContext final : public GlContext {
     std::unique_ptr<OsmesaContext> c(new OsmesaContext());
     c->context_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (!c->context_) {
-      return core::RuntimeFailure("osmesa: no GL 3.3 core context", "--gl");
+      return core::RuntimeFailure("osmesa: no GL 3.3 core context", core::AtFlag("--gl"));
     }
-    if (!c->MakeCurrent()) return core::RuntimeFailure("osmesa: OSMesaMakeCurrent failed", "--gl");
+    if (!c->MakeCurrent())
+      return core::RuntimeFailure("osmesa: OSMesaMakeCurrent failed", core::AtFlag("--gl"));
     return std::unique_ptr<GlContext>(std::move(c));
   }
   // A token default framebuffer: the renderer draws into its own framebuffer object.
@@ -129,7 +130,7 @@ core::Result<GlBackend> ParseGlBackend(const std::string& text) {
   if (text == "auto") return GlBackend::kAuto;
   if (text == "egl") return GlBackend::kEgl;
   if (text == "osmesa") return GlBackend::kOsmesa;
-  return core::BadInput(fmt::format("'{}' is not auto, egl or osmesa", text), "--gl");
+  return core::BadInput(fmt::format("'{}' is not auto, egl or osmesa", text), core::AtFlag("--gl"));
 }
 
 core::Result<std::unique_ptr<GlContext>> GlContext::Create(GlBackend backend) {
@@ -149,7 +150,7 @@ core::Result<std::unique_ptr<GlContext>> GlContext::Create(GlBackend backend) {
   }
   std::string all;
   for (const auto& f : failures) all += (all.empty() ? "" : "; ") + f;
-  return core::RuntimeFailure("no off-screen GL context: " + all, "--gl");
+  return core::RuntimeFailure("no off-screen GL context: " + all, core::AtFlag("--gl"));
 }
 
 }  // namespace qocsim::render

@@ -332,11 +332,12 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& c
                                                          const Mesh& mesh) {
   if (config.width < 16 || config.height < 16 || config.width > 7680 || config.height > 4320) {
     return core::BadInput(
-        fmt::format("{}x{} is outside 16x16..7680x4320", config.width, config.height), "size");
+        fmt::format("{}x{} is outside 16x16..7680x4320", config.width, config.height),
+        core::AtKey("size"));
   }
   if (config.msaa_samples != 1 && config.msaa_samples != 2 && config.msaa_samples != 4 &&
       config.msaa_samples != 8) {
-    return core::BadInput("must be 1, 2, 4 or 8", "msaa");
+    return core::BadInput("must be 1, 2, 4 or 8", core::AtKey("msaa"));
   }
   std::unique_ptr<Renderer> r(new Renderer());
   r->impl_ = std::make_unique<Impl>();
@@ -351,13 +352,14 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& c
   if (!context.ok()) return context.error();
   m.context = std::move(*context);
   if (const std::string missing = m.gl.Load(*m.context); !missing.empty()) {
-    return core::RuntimeFailure(fmt::format("{}: no {}", m.context->name(), missing), "--gl");
+    return core::RuntimeFailure(fmt::format("{}: no {}", m.context->name(), missing),
+                                core::AtFlag("--gl"));
   }
   std::string log;
   m.mesh_program = m.Program(kMeshVs, kMeshFs, log);
   m.flat_program = m.Program(kFlatVs, kFlatFs, log);
   m.text_program = m.Program(kTextVs, kTextFs, log);
-  if (!log.empty()) return core::RuntimeFailure("shader: " + log, "render");
+  if (!log.empty()) return core::RuntimeFailure("shader: " + log, core::AtStage("render"));
   m.body = m.MakeBatch(mesh);
   m.wheel = m.MakeBatch(CylinderMesh(CylinderAxis::kY));
   m.disc = m.MakeBatch(CylinderMesh(CylinderAxis::kZ));
@@ -382,7 +384,7 @@ core::Result<std::unique_ptr<Renderer>> Renderer::Create(const RendererConfig& c
   if (!m.MakeFramebuffer(1, m.fbo, m.colour, m.depth) ||
       (config.msaa_samples > 1 &&
        !m.MakeFramebuffer(config.msaa_samples, m.msaa_fbo, m.msaa_colour, m.msaa_depth))) {
-    return core::RuntimeFailure("framebuffer incomplete", "render");
+    return core::RuntimeFailure("framebuffer incomplete", core::AtStage("render"));
   }
   m.image.width = config.width;
   m.image.height = config.height;

@@ -14,7 +14,7 @@ namespace qocsim::render {
 core::Status WritePng(const Image& image, const std::string& path, int compression) {
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return core::RuntimeFailure("cannot write", path);
+  if (!f) return core::RuntimeFailure("cannot write", core::AtFile(path));
   core::RegisterTemporary(tmp);  // an interrupt removes it
   struct Release {
     const std::string& p;
@@ -26,7 +26,7 @@ core::Status WritePng(const Image& image, const std::string& path, int compressi
     png_destroy_write_struct(&png, &info);
     std::fclose(f);
     std::remove(tmp.c_str());
-    return core::RuntimeFailure("PNG encoding failed", path);
+    return core::RuntimeFailure("PNG encoding failed", core::AtFile(path));
   }
   png_init_io(png, f);
   png_set_compression_level(png, compression);
@@ -41,11 +41,11 @@ core::Status WritePng(const Image& image, const std::string& path, int compressi
   png_destroy_write_struct(&png, &info);
   if (std::fclose(f) != 0) {
     std::remove(tmp.c_str());
-    return core::RuntimeFailure("write failed", path);
+    return core::RuntimeFailure("write failed", core::AtFile(path));
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) return core::RuntimeFailure("cannot rename into place", path);
+  if (ec) return core::RuntimeFailure("cannot rename into place", core::AtFile(path));
   return core::Ok{};
 }
 
@@ -53,14 +53,14 @@ core::Result<Image> ReadPng(const std::string& path) {
   png_image img{};
   img.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_file(&img, path.c_str()))
-    return core::BadInput("not a PNG file", path);
+    return core::BadInput("not a PNG file", core::AtFile(path));
   img.format = PNG_FORMAT_RGBA;
   Image out;
   out.width = static_cast<int>(img.width);
   out.height = static_cast<int>(img.height);
   out.rgba.resize(PNG_IMAGE_SIZE(img));
   if (!png_image_finish_read(&img, nullptr, out.rgba.data(), 0, nullptr)) {
-    return core::BadInput("corrupt PNG file", path);
+    return core::BadInput("corrupt PNG file", core::AtFile(path));
   }
   return out;
 }

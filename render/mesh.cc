@@ -65,7 +65,7 @@ core::Status CheckGltfSizes(const std::string& path, const std::string& ext) {
       if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() <= limit)) {
         return core::BadInput(fmt::format("a glTF {} declares {} {}, over the limit of {}", array,
                                           key, v.dump(), limit),
-                              path, core::WhereKind::kFile);
+                              core::AtFile(path));
       }
     }
     return core::Ok{};
@@ -79,20 +79,21 @@ core::Status CheckGltfSizes(const std::string& path, const std::string& ext) {
 
 core::Result<Mesh> LoadMesh(const std::string& path, double length, double width, double height) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return core::BadInput("no such mesh file", path);
+  if (!fs::is_regular_file(path, ec))
+    return core::BadInput("no such mesh file", core::AtFile(path));
   const auto size = fs::file_size(path, ec);
-  if (ec) return core::BadInput("cannot read the mesh file", path);
+  if (ec) return core::BadInput("cannot read the mesh file", core::AtFile(path));
   if (static_cast<long>(size) > kMaxMeshFileBytes) {
     return core::BadInput(fmt::format("mesh file of {} bytes is over the {} MiB limit", size,
                                       kMaxMeshFileBytes / (1024 * 1024)),
-                          path);
+                          core::AtFile(path));
   }
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   if (ext != ".obj" && ext != ".gltf" && ext != ".glb" && ext != ".stl") {
     return core::BadInput(fmt::format("'{}' meshes are not accepted (OBJ, glTF, STL only)", ext),
-                          path);
+                          core::AtFile(path));
   }
   if (ext == ".gltf" || ext == ".glb") QOCSIM_TRY(CheckGltfSizes(path, ext));
   Assimp::Importer importer;
@@ -102,7 +103,7 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
                 aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
   if (!scene || !scene->HasMeshes() || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     return core::BadInput(fmt::format("corrupt or empty mesh: {}", importer.GetErrorString()),
-                          path);
+                          core::AtFile(path));
   }
   Mesh out;
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -110,7 +111,8 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) vertices += scene->mMeshes[m]->mNumVertices;
   if (vertices > kMaxMeshVertices) {
     return core::BadInput(
-        fmt::format("{} vertices, over the limit of {}", vertices, kMaxMeshVertices), path);
+        fmt::format("{} vertices, over the limit of {}", vertices, kMaxMeshVertices),
+        core::AtFile(path));
   }
   // glTF is Y-up: turn it to Z-up; OBJ and STL load as written (Z-up expected).
   const bool y_up = ext == ".gltf" || ext == ".glb";
@@ -125,7 +127,7 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
         return core::BadInput(
             fmt::format("vertex {} of mesh {} is not finite ({}, {}, {})", v, m, p.x, p.y, p.z),
-            path);
+            core::AtFile(path));
       }
       for (int c = 0; c < 3; ++c)
         lo[c] = std::min(lo[c], double(xyz[c])), hi[c] = std::max(hi[c], double(xyz[c]));
@@ -136,7 +138,7 @@ core::Result<Mesh> LoadMesh(const std::string& path, double length, double width
       for (int k = 0; k < 3; ++k) out.indices.push_back(base + mesh->mFaces[f].mIndices[k]);
     }
   }
-  if (out.indices.empty()) return core::BadInput("the mesh has no triangles", path);
+  if (out.indices.empty()) return core::BadInput("the mesh has no triangles", core::AtFile(path));
   const double scale[3] = {length / std::max(hi[0] - lo[0], 1e-9),
                            width / std::max(hi[1] - lo[1], 1e-9),
                            height / std::max(hi[2] - lo[2], 1e-9)};

@@ -18,9 +18,9 @@ namespace qocsim::render {
 core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, int height,
                                             int fps) {
   if (fps < 1 || fps > 240)
-    return core::BadInput(fmt::format("must be 1..240, got {}", fps), "fps");
+    return core::BadInput(fmt::format("must be 1..240, got {}", fps), core::AtKey("fps"));
   if (width % 2 || height % 2)
-    return core::BadInput("width and height must be even for H.264", "size");
+    return core::BadInput("width and height must be even for H.264", core::AtKey("size"));
   VideoWriter w;
   w.path_ = path;
   w.tmp_ = core::TemporarySibling(path).string();  // two runs onto one path never share it
@@ -39,7 +39,8 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return core::RuntimeFailure("cannot open a pipe to ffmpeg", path);
+  if (pipe2(fds, O_CLOEXEC) != 0)
+    return core::RuntimeFailure("cannot open a pipe to ffmpeg", core::AtFile(path));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
@@ -48,7 +49,7 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
   close(fds[0]);
   if (spawned != 0) {
     close(fds[1]);
-    return core::RuntimeFailure("cannot start ffmpeg (is it installed?)", path);
+    return core::RuntimeFailure("cannot start ffmpeg (is it installed?)", core::AtFile(path));
   }
   core::RegisterChild(w.pid_);
   core::RegisterTemporary(w.tmp_);  // an interrupt stops ffmpeg and removes its file
@@ -56,7 +57,7 @@ core::Result<VideoWriter> VideoWriter::Open(const std::string& path, int width, 
   if (!w.pipe_) {
     close(fds[1]);
     waitpid(w.pid_, nullptr, 0);
-    return core::RuntimeFailure("cannot write to ffmpeg", path);
+    return core::RuntimeFailure("cannot write to ffmpeg", core::AtFile(path));
   }
   return w;
 }
@@ -95,9 +96,9 @@ VideoWriter::~VideoWriter() {
 
 core::Status VideoWriter::Add(const Image& f) {
   if (f.width != width_ || f.height != height_)
-    return core::RuntimeFailure("frame size changed", path_);
+    return core::RuntimeFailure("frame size changed", core::AtFile(path_));
   if (std::fwrite(f.rgba.data(), 1, f.rgba.size(), pipe_) != f.rgba.size()) {
-    return core::RuntimeFailure("ffmpeg stopped taking frames", path_);
+    return core::RuntimeFailure("ffmpeg stopped taking frames", core::AtFile(path_));
   }
   ++frames_;
   return core::Ok{};
@@ -108,11 +109,11 @@ core::Status VideoWriter::Close() {
   std::error_code ec;
   if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::filesystem::remove(tmp_, ec);
-    return core::RuntimeFailure("ffmpeg failed to encode the video", path_);
+    return core::RuntimeFailure("ffmpeg failed to encode the video", core::AtFile(path_));
   }
   std::filesystem::rename(tmp_, path_, ec);
   core::ReleaseTemporary(tmp_);
-  if (ec) return core::RuntimeFailure("cannot rename the video into place", path_);
+  if (ec) return core::RuntimeFailure("cannot rename the video into place", core::AtFile(path_));
   return core::Ok{};
 }
 

@@ -9,6 +9,7 @@
 
 namespace qocsim::scheduler {
 namespace {
+using core::AtKey;
 using core::BadInput;
 }  // namespace
 
@@ -21,7 +22,7 @@ core::Result<QocLookup> QocLookup::FromTable(const control::QocTable& table, Rel
   for (const auto& row : table.rows) {
     if (row.curve != wanted) continue;
     if (row.d_e2e_ns % slot_ns != 0 || (row.d_alloc_ns && *row.d_alloc_ns % slot_ns != 0)) {
-      return BadInput("table delays are not on the slot grid", "qoc_table");
+      return BadInput("table delays are not on the slot grid", AtKey("qoc_table"));
     }
     const int e2e = static_cast<int>(row.d_e2e_ns / slot_ns);
     const int alloc = row.d_alloc_ns ? static_cast<int>(*row.d_alloc_ns / slot_ns) : -1;
@@ -30,7 +31,7 @@ core::Result<QocLookup> QocLookup::FromTable(const control::QocTable& table, Rel
   if (lookup.entries_.empty()) {
     return BadInput(fmt::format("the table has no {} curve for the {} rule",
                                 control::ToString(wanted), ToString(rule)),
-                    "qoc_table");
+                    AtKey("qoc_table"));
   }
   return lookup;
 }
@@ -42,21 +43,22 @@ std::optional<QocLookup::Entry> QocLookup::Find(int e2e, int alloc) const {
 }
 
 core::Status Validate(const SlotProblem& p) {
-  if (p.capacity < 1) return BadInput(fmt::format("must be >= 1, got {}", p.capacity), "capacity");
-  if (p.robots.empty()) return BadInput("no robots", "robots");
+  if (p.capacity < 1)
+    return BadInput(fmt::format("must be >= 1, got {}", p.capacity), AtKey("capacity"));
+  if (p.robots.empty()) return BadInput("no robots", AtKey("robots"));
   for (std::size_t i = 0; i < p.robots.size(); ++i) {
     const RobotDemand& r = p.robots[i];
     if (r.ul_prbs < 1 || r.dl_prbs < 1) {
       return BadInput(fmt::format("PRB needs must be >= 1, got UL {} DL {}", r.ul_prbs, r.dl_prbs),
-                      fmt::format("robots[{}]", i));
+                      AtKey(fmt::format("robots[{}]", i)));
     }
     if (!p.allow_split && (r.ul_prbs > p.capacity || r.dl_prbs > p.capacity)) {
       return BadInput(
           fmt::format("needs more PRBs than a slot has ({}) and may not split", p.capacity),
-          fmt::format("robots[{}]", i));
+          AtKey(fmt::format("robots[{}]", i)));
     }
   }
-  if (p.qoc.entries().empty()) return BadInput("empty QoC table", "qoc_table");
+  if (p.qoc.entries().empty()) return BadInput("empty QoC table", AtKey("qoc_table"));
   return core::Ok{};
 }
 
@@ -89,7 +91,7 @@ core::Status Evaluate(const SlotProblem& problem, SlotPlan& plan) {
       plan.su = std::max(plan.su, a.slot);
     }
   }
-  if (plan.s0 < 0) return core::RuntimeFailure("the plan has no uplink", "plan");
+  if (plan.s0 < 0) return core::RuntimeFailure("the plan has no uplink", core::AtKey("plan"));
   const core::TimeNs h = problem.grid.slot_ns();
   plan.objective = 0.0;
   for (std::size_t i = 0; i < plan.robots.size(); ++i) {
@@ -100,7 +102,8 @@ core::Status Evaluate(const SlotProblem& problem, SlotPlan& plan) {
       f = f < 0 ? a.slot : std::min(f, a.slot);
       l = std::max(l, a.slot);
     }
-    if (f < 0) return core::RuntimeFailure("no downlink", fmt::format("plan.robots[{}]", i));
+    if (f < 0)
+      return core::RuntimeFailure("no downlink", core::AtKey(fmt::format("plan.robots[{}]", i)));
     r.e2e_slots = l + 1 - plan.s0;
     r.alloc_slots = f - plan.su - 1;
     r.d_e2e_ns = r.e2e_slots * h;
@@ -109,7 +112,7 @@ core::Status Evaluate(const SlotProblem& problem, SlotPlan& plan) {
     if (!entry) {
       return core::RuntimeFailure(
           fmt::format("delays ({}, {}) slots are not in the QoC table", r.e2e_slots, r.alloc_slots),
-          fmt::format("plan.robots[{}]", i));
+          core::AtKey(fmt::format("plan.robots[{}]", i)));
     }
     r.q = entry->q;
     r.p = entry->p;
@@ -120,7 +123,9 @@ core::Status Evaluate(const SlotProblem& problem, SlotPlan& plan) {
 }
 
 core::Status CheckPlan(const SlotProblem& problem, const SlotPlan& plan) {
-  auto fail = [](std::string what) { return core::RuntimeFailure(std::move(what), "plan check"); };
+  auto fail = [](std::string what) {
+    return core::RuntimeFailure(std::move(what), core::AtStage("plan check"));
+  };
   const network::SlotGrid& g = problem.grid;
   const int slots = g.slots_per_period();
   if (plan.robots.size() != problem.robots.size()) return fail("wrong number of robots");
@@ -215,14 +220,14 @@ const char* ToString(Scheme scheme) { return core::NameOf(kSchemeNames, scheme);
 
 core::Result<Scheme> ParseScheme(int number) {
   if (number >= 1 && number <= 4) return static_cast<Scheme>(number);
-  return BadInput(fmt::format("must be 1..4, got {}", number), "scheme");
+  return BadInput(fmt::format("must be 1..4, got {}", number), AtKey("scheme"));
 }
 
 const char* ToString(ReliabilityRule rule) { return core::NameOf(kRuleNames, rule); }
 
 core::Result<ReliabilityRule> ParseReliabilityRule(const std::string& text) {
   auto r = core::ParseName(kRuleNames, text, "reliability rule");
-  if (!r.ok()) return core::BadInput(r.error().message, "reliability_rule");
+  if (!r.ok()) return core::BadInput(r.error().message, core::AtKey("reliability_rule"));
   return r;
 }
 

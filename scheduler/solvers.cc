@@ -430,7 +430,7 @@ core::Result<SlotPlan> SolveClasses(const SlotProblem& p, double time_limit_s) {
       return core::RuntimeFailure(
           fmt::format("class solution for s0 = {}, sU = {} could not be laid out in PRBs",
                       choice.s0, choice.su),
-          "solver");
+          core::AtKey("solver"));
     }
     proven = proven && classes->status == Milp::Solution::Status::kOptimal;
     worst_gap = std::max(worst_gap, classes->gap);
@@ -635,7 +635,7 @@ core::Result<SlotPlan> Solve(const SlotProblem& p, const SolveOptions& options) 
         return core::BadInput(
             "the greedy solver is exact only for scheme 2 (with splitting or "
             "equal DL needs); use class or milp",
-            "solver");
+            core::AtKey("solver"));
       }
       return SolveGreedy(p);
     case SolverKind::kClass:
@@ -643,7 +643,7 @@ core::Result<SlotPlan> Solve(const SlotProblem& p, const SolveOptions& options) 
     case SolverKind::kMilp:
       return SolveMilp(p, options.time_limit_s);
   }
-  return core::BadInput("unknown solver", "solver");
+  return core::BadInput("unknown solver", core::AtKey("solver"));
 }
 
 namespace {
@@ -656,7 +656,7 @@ constexpr core::EnumName<SolverKind> kSolverNames[] = {{SolverKind::kAuto, "auto
 const char* ToString(SolverKind kind) { return core::NameOf(kSolverNames, kind); }
 core::Result<SolverKind> ParseSolverKind(const std::string& text) {
   auto k = core::ParseName(kSolverNames, text, "solver");
-  if (!k.ok()) return core::BadInput(k.error().message, "solver");
+  if (!k.ok()) return core::BadInput(k.error().message, core::AtKey("solver"));
   return k;
 }
 

@@ -519,14 +519,14 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       static_cast<int>(su.backhaul_ok.size()) != n ||
       (!su.offsets.empty() && static_cast<int>(su.offsets.size()) != n)) {
     return core::BadInput("one initial position, loop and backhaul probability per robot",
-                          "robots");
+                          core::AtKey("robots"));
   }
   if (su.uplink_channels.size() != su.downlink_channels.size() ||
       (!su.uplink_channels.empty() &&
        (static_cast<int>(su.uplink_channels.size()) != n || su.measured || su.replay))) {
     return core::BadInput(
         "one uplink and one downlink channel per robot, on the slot plan's loops only",
-        "loss_model");
+        core::AtKey("loss_model"));
   }
   for (const auto* channels : {&su.uplink_channels, &su.downlink_channels}) {
     for (const network::GilbertElliottConfig& channel : *channels) {
@@ -542,12 +542,13 @@ core::Result<ClosedLoopResult> RunClosedLoop(const ClosedLoopSetup& su, core::Ra
       return core::BadInput(fmt::format("the trace has {} loops; the run needs {} periods x {} "
                                         "robots",
                                         su.replay->size(), periods, n),
-                            "trace");
+                            core::AtKey("trace"));
     }
   }
   std::unique_ptr<agv::Fleet> fleet;
   if (su.model != RobotModel::kIdeal) {
-    if (c.period_ns % su.dt_ns != 0) return core::BadInput("must divide the period", "physics_dt");
+    if (c.period_ns % su.dt_ns != 0)
+      return core::BadInput("must divide the period", core::AtKey("physics_dt"));
     std::vector<double> yaw = su.yaw;
     yaw.resize(n, 0.0);
     auto made = agv::MakeFleet(FleetKindOf(su.model), su.agv, su.initial, yaw);

@@ -84,12 +84,12 @@ core::Result<std::vector<core::Point2>> ReadPointsCsv(const std::string& path, c
     const auto row = core::ParseCsvNumbers(line, 2);
     if (!row) {
       return core::BadInput("expected 'x,y': two finite numbers in metres",
-                            fmt::format("{}:{}", path, line_no));
+                            core::AtFile(fmt::format("{}:{}", path, line_no)));
     }
     if (!(std::abs((*row)[0]) <= control::kMaxSquareSide &&
           std::abs((*row)[1]) <= control::kMaxSquareSide)) {
       return core::BadInput(fmt::format("a position beyond {} m", control::kMaxSquareSide),
-                            fmt::format("{}:{}", path, line_no));
+                            core::AtFile(fmt::format("{}:{}", path, line_no)));
     }
     pts.push_back({(*row)[0], (*row)[1]});
   }
@@ -143,7 +143,7 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
   pts = std::move(*read);
   if (static_cast<int>(pts.size()) != n) {
     return core::BadInput(fmt::format("has {} positions for robots.count = {}", pts.size(), n),
-                          r.csv);
+                          core::AtFile(r.csv));
   }
   if (HasBodies(s)) {
     if (auto pair = FirstOverlap(FootprintOf(s), pts, yaw, r.clearance)) {
@@ -151,7 +151,7 @@ core::Result<std::vector<core::Point2>> InitialLayout(const SceneConfig& s,
           fmt::format("the bodies of robots {} and {} (data rows {} and {}) are closer than "
                       "robots.clearance = {} m",
                       pair->first, pair->second, pair->first + 1, pair->second + 1, r.clearance),
-          r.csv);
+          core::AtFile(r.csv));
     }
   }
   return pts;
@@ -186,7 +186,7 @@ core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s) {
     out = std::move(*read);
     if (static_cast<int>(out.size()) != n) {
       return core::BadInput(fmt::format("has {} slots for robots.count = {}", out.size(), n),
-                            s.formation.csv);
+                            core::AtFile(s.formation.csv));
     }
     for (std::size_t j = 1; j < out.size(); ++j) {
       for (std::size_t i = 0; i < j; ++i) {
@@ -195,7 +195,7 @@ core::Result<std::vector<core::Point2>> FormationSlots(const SceneConfig& s) {
           return core::BadInput(fmt::format("slots {} and {} (data rows {} and {}) are {:.3g} m "
                                             "apart: the bodies need {:.3g} m",
                                             i, j, i + 1, j + 1, d, pitch),
-                                s.formation.csv);
+                                core::AtFile(s.formation.csv));
         }
       }
     }
@@ -340,7 +340,8 @@ core::Status CompilePlan(Experiment& e, const control::ProgressFn& progress) {
   if (!plan.ok()) return plan.error();
   if (!scheduler::HasPlan(plan->status)) {
     return core::RuntimeFailure(
-        fmt::format("no slot plan: {} ({})", ToString(plan->status), plan->reason), "scheduler");
+        fmt::format("no slot plan: {} ({})", ToString(plan->status), plan->reason),
+        core::AtKey("scheduler"));
   }
   e.plan = std::move(*plan);
   return core::Ok{};

@@ -80,7 +80,7 @@ core::Result<std::vector<control::PacketFate>> ReadTrace(const std::string& path
   const std::int64_t wanted = periods * robots;
   while (std::getline(in, line) && static_cast<std::int64_t>(fates.size()) < wanted) {
     ++line_no;
-    const std::string where = fmt::format("{}:{}", path, line_no);
+    const core::Where where = core::AtFile(fmt::format("{}:{}", path, line_no));
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (!header) {
@@ -141,11 +141,12 @@ core::Result<std::vector<control::PacketFate>> ReadTrace(const std::string& path
     }
     fates.push_back(f);
   }
-  if (!header) return core::BadInput(fmt::format("no header '{}'", TraceHeader()), path);
+  if (!header)
+    return core::BadInput(fmt::format("no header '{}'", TraceHeader()), core::AtFile(path));
   if (static_cast<std::int64_t>(fates.size()) < wanted) {
     return core::BadInput(fmt::format("has {} loops; the run needs {} periods x {} robots = {}",
                                       fates.size(), periods, robots, wanted),
-                          path);
+                          core::AtFile(path));
   }
   return fates;
 }

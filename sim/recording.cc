@@ -192,19 +192,20 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   auto meta = core::ReadInputFile(meta_path, 64 * core::kMiB, "recording.json");
   if (!meta.ok()) {
     return core::BadInput(meta.error().message + " (was this directory written by qocsim run?)",
-                          meta_path);
+                          core::AtFile(meta_path));
   }
   try {
     const auto j = nlohmann::json::parse(*meta);
     for (const char* whole : {"robots", "slot_ns", "period_ns", "sample_offset_ns"}) {
       if (!j.at(whole).is_number_integer()) {
-        return core::BadInput(fmt::format("{}: must be a whole number", whole), meta_path);
+        return core::BadInput(fmt::format("{}: must be a whole number", whole),
+                              core::AtFile(meta_path));
       }
     }
     const auto robots = j.at("robots").get<std::int64_t>();  // range-checked before narrowing
     if (robots < 1 || robots > network::kMaxRobots) {
       return core::BadInput(fmt::format("robots: must be in [1, {}]", network::kMaxRobots),
-                            meta_path);
+                            core::AtFile(meta_path));
     }
     r.robots = static_cast<int>(robots);
     if (j.contains("frames")) frames_declared = j.at("frames").get<std::int64_t>();
@@ -222,13 +223,13 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     r.format = 1;
     if (j.contains("format")) {
       if (!j.at("format").is_number_integer()) {
-        return core::BadInput("format: must be a whole number", meta_path);
+        return core::BadInput("format: must be a whole number", core::AtFile(meta_path));
       }
       const auto format = j.at("format").get<std::int64_t>();
       if (format < 1 || format > kRecordingFormat) {
         return core::BadInput(fmt::format("format: {} is not one this qocsim reads (1..{})", format,
                                           kRecordingFormat),
-                              meta_path);
+                              core::AtFile(meta_path));
       }
       r.format = static_cast<int>(format);
     }
@@ -236,13 +237,15 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       r.scene = j.at("scene").get<std::string>();
       const std::string model = j.at("model").get<std::string>();
       auto parsed = ParseRobotModel(model);
-      if (!parsed.ok()) return core::BadInput("model: '" + model + "' is not a model", meta_path);
+      if (!parsed.ok())
+        return core::BadInput("model: '" + model + "' is not a model", core::AtFile(meta_path));
       r.model = *parsed;
       r.scheme = j.at("scheme").get<std::string>();
       r.rule = j.at("reliability_rule").get<std::string>();
       if (j.contains("link")) {  // written since per-packet delays; slots before
         auto link = ParseRecordedLink(j.at("link").get<std::string>());
-        if (!link.ok()) return core::BadInput("link: must be slots, measured or trace", meta_path);
+        if (!link.ok())
+          return core::BadInput("link: must be slots, measured or trace", core::AtFile(meta_path));
         r.link = *link;
         r.late_command = j.value("late_command", "");
       }
@@ -259,7 +262,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       const auto dl = losses.at("downlink").get<std::vector<int>>();
       if (ul.size() != late.size() || ul.size() != dl.size()) {
         return core::BadInput("period_losses: uplink, late and downlink differ in length",
-                              meta_path);
+                              core::AtFile(meta_path));
       }
       for (std::size_t k = 0; k < ul.size(); ++k)
         r.period_losses.push_back({ul[k], late[k], dl[k]});
@@ -270,11 +273,11 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       }
     }
   } catch (const std::exception& e) {
-    return core::BadInput(fmt::format("unreadable: {}", e.what()), meta_path);
+    return core::BadInput(fmt::format("unreadable: {}", e.what()), core::AtFile(meta_path));
   }
   // Checked like a scene: the renderer divides by these and sizes arrays from them.
   auto bad = [&](const char* field, const std::string& problem) {
-    return core::BadInput(fmt::format("{}: {}", field, problem), meta_path);
+    return core::BadInput(fmt::format("{}: {}", field, problem), core::AtFile(meta_path));
   };
   if (r.robots < 1 || r.robots > network::kMaxRobots) {
     return bad("robots", fmt::format("must be in [1, {}]", network::kMaxRobots));
@@ -345,7 +348,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
                         ? ": these are format 1's columns, "
                           "without the body pose"
                         : ""),
-        traj_path + ":1");
+        core::AtFile(traj_path + ":1"));
   }
   const std::size_t columns = TrajectoryColumnCount(r.format);
   int next_robot = 0;
@@ -360,7 +363,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       return core::BadInput(fmt::format("expected {} (robot in [0, {}), lost 0 or 1, safety 0..3, "
                                         "contact 0 or 1)",
                                         header, r.robots),
-                            fmt::format("{}:{}", traj_path, line_no));
+                            core::AtFile(fmt::format("{}:{}", traj_path, line_no)));
     }
     const double t = (*row)[0], x = (*row)[2], y = (*row)[3], yaw = (*row)[4];
     const int robot = static_cast<int>((*row)[1]), lost = static_cast<int>((*row)[5]);
@@ -368,7 +371,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       return core::BadInput(fmt::format("robot {} where robot {} was due (rows in robot order, "
                                         "every robot at every time)",
                                         robot, next_robot),
-                            fmt::format("{}:{}", traj_path, line_no));
+                            core::AtFile(fmt::format("{}:{}", traj_path, line_no)));
     }
     next_robot = (robot + 1) % r.robots;
     if (robot == 0) {
@@ -383,7 +386,7 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
     }
     if (r.frames.empty())
       return core::BadInput("frames must start with robot 0",
-                            fmt::format("{}:{}", traj_path, line_no));
+                            core::AtFile(fmt::format("{}:{}", traj_path, line_no)));
     Frame& f = r.frames.back();
     f.points[robot] = {x, y};
     f.yaw[robot] = yaw;
@@ -396,20 +399,21 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
       f.contact[robot] = static_cast<char>((*row)[13]);
     }
   }
-  if (r.frames.empty()) return core::BadInput("no frames", traj_path);
+  if (r.frames.empty()) return core::BadInput("no frames", core::AtFile(traj_path));
   if (frames_declared && *frames_declared != static_cast<std::int64_t>(r.frames.size())) {
     return core::BadInput(fmt::format("has {} frames where recording.json says {}", r.frames.size(),
                                       *frames_declared),
-                          traj_path);
+                          core::AtFile(traj_path));
   }
   if (next_robot != 0) {
     return core::BadInput(
-        fmt::format("the last frame stops at robot {} of {}", next_robot, r.robots), traj_path);
+        fmt::format("the last frame stops at robot {} of {}", next_robot, r.robots),
+        core::AtFile(traj_path));
   }
   if (!r.fleet_auc_so_far.empty() && r.fleet_auc_so_far.size() != r.frames.size()) {
     return core::BadInput(fmt::format("{}: {} values for {} frames", kSoFarKey,
                                       r.fleet_auc_so_far.size(), r.frames.size()),
-                          meta_path);
+                          core::AtFile(meta_path));
   }
   return r;
 }

@@ -49,7 +49,7 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
       if (!control::QocTableConfig::IsZeroDelay(*law)) {
         return in(name, core::BadInput("is read only by network.link: measured (the slot plan "
                                        "sets the radio delays): set the link, or drop it",
-                                       "law"));
+                                       core::AtKey("law")));
       }
     }
   }
@@ -67,7 +67,7 @@ core::Result<ScenarioModel> CompileScenario(const ScenarioConfig& c, const Locat
   if (dim->ul.prb_per_robot == 0 || dim->dl.prb_per_robot == 0) {
     return in("network",
               core::BadInput("one robot's packet does not fit in a slot at this MCS and bandwidth",
-                             "mcs"));
+                             core::AtKey("mcs")));
   }
   m.dimensioning = std::move(*dim);
   auto law = network::MakeDelayLaw(table.backhaul);

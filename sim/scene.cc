@@ -19,6 +19,8 @@
 namespace qocsim::sim {
 namespace {
 
+using core::AtFile;
+using core::AtFlag;
 using core::BadInput;
 using core::Status;
 namespace f = core::fields;
@@ -252,8 +254,8 @@ class YamlReader {
   }
 
   // Every key given (and every section), with its location.
-  std::map<std::string, std::string> TakeLocations() {
-    for (const std::string& field : overridden_) marks_[field] = "--set " + field;
+  std::map<std::string, core::Where> TakeLocations() {
+    for (const std::string& field : overridden_) marks_[field] = core::AtFlag("--set " + field);
     return std::move(marks_);
   }
 
@@ -267,10 +269,10 @@ class YamlReader {
   std::string Join(const char* key) const {
     return stack_.back().prefix.empty() ? key : stack_.back().prefix + "." + key;
   }
-  std::string Mark(const YAML::Node& node, const std::string& field) const {
-    if (overridden_.count(field)) return "--set " + field;
+  core::Where Mark(const YAML::Node& node, const std::string& field) const {
+    if (overridden_.count(field)) return core::AtFlag("--set " + field);
     const YAML::Mark m = node.Mark();
-    return m.is_null() ? file_ : fmt::format("{}:{}", file_, m.line + 1);
+    return core::AtFile(m.is_null() ? file_ : fmt::format("{}:{}", file_, m.line + 1));
   }
   // The first error wins: what is checked after it (unknown keys) must not replace it.
   void Fail(const YAML::Node& node, const std::string& field, const std::string& problem) {
@@ -290,7 +292,7 @@ class YamlReader {
       const std::string field = level.prefix.empty() ? key : level.prefix + "." + key;
       if (const auto [first, fresh] = seen.emplace(key, kv.first); !fresh) {
         return Fail(kv.first, field,
-                    fmt::format("given twice (first at {})", Mark(first->second, field)));
+                    fmt::format("given twice (first at {})", Mark(first->second, field).text));
       }
       bool ok = false;
       std::string list;
@@ -307,7 +309,7 @@ class YamlReader {
   std::string file_;
   std::set<std::string> overridden_;
   std::vector<Level> stack_;
-  std::map<std::string, std::string> marks_;  // field -> file:line (or --set field)
+  std::map<std::string, core::Where> marks_;  // field -> file:line (or --set field)
   Status status_ = core::Ok{};
 };
 
@@ -375,7 +377,7 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment,
                      std::set<std::string>& overridden) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    return BadInput(fmt::format("'{}' is not key=value", assignment), "--set");
+    return BadInput(fmt::format("'{}' is not key=value", assignment), AtFlag("--set"));
   }
   const std::string path = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);
@@ -383,13 +385,14 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment,
   std::stringstream ss(path);
   for (std::string part; std::getline(ss, part, '.');) parts.push_back(part);
   for (const std::string& part : parts) {
-    if (part.empty()) return BadInput(fmt::format("'{}' has an empty key", path), "--set " + path);
+    if (part.empty())
+      return BadInput(fmt::format("'{}' has an empty key", path), AtFlag("--set " + path));
   }
   std::vector<YAML::Node> chain{root};
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     YAML::Node next = chain.back()[parts[i]];
     if (next && !next.IsMap()) {
-      return BadInput(fmt::format("'{}' is not a section", parts[i]), "--set " + path);
+      return BadInput(fmt::format("'{}' is not a section", parts[i]), AtFlag("--set " + path));
     }
     if (!next) chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
     chain.push_back(chain.back()[parts[i]]);
@@ -397,7 +400,7 @@ Status ApplyOverride(YAML::Node& root, const std::string& assignment,
   try {
     chain.back()[parts.back()] = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    return BadInput(fmt::format("cannot read '{}': {}", value, e.what()), "--set " + path);
+    return BadInput(fmt::format("cannot read '{}': {}", value, e.what()), AtFlag("--set " + path));
   }
   overridden.insert(path);
   return core::Ok{};
@@ -450,12 +453,12 @@ core::Result<SceneConfig> LoadScene(const std::string& path,
     root = YAML::Load(*text);
   } catch (const YAML::ParserException& e) {
     return BadInput(fmt::format("not valid YAML: {}", e.msg),
-                    fmt::format("{}:{}", path, e.mark.line + 1));
+                    AtFile(fmt::format("{}:{}", path, e.mark.line + 1)));
   } catch (const YAML::Exception& e) {
-    return BadInput(fmt::format("cannot read: {}", e.what()), path);
+    return BadInput(fmt::format("cannot read: {}", e.what()), AtFile(path));
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) return BadInput("a scene is a mapping of sections", path);
+  if (!root.IsMap()) return BadInput("a scene is a mapping of sections", AtFile(path));
   std::set<std::string> overridden;
   for (const std::string& o : overrides) QOCSIM_TRY(ApplyOverride(root, o, overridden));
   SceneConfig scene;
@@ -476,10 +479,10 @@ std::string SceneToYaml(const SceneConfig& scene) {
                      writer.Take());
 }
 
-std::string SceneConfig::Where(const std::string& field) const {
+core::Where SceneConfig::Where(const std::string& field) const {
   for (std::string f = field;; f = f.substr(0, f.rfind('.'))) {  // the key, or its section
     if (const auto it = locations.find(f); it != locations.end()) return it->second;
-    if (f.find('.') == std::string::npos) return source;
+    if (f.find('.') == std::string::npos) return core::AtFile(source);
   }
 }
 

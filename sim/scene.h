@@ -63,7 +63,7 @@ struct SceneConfig {
 
   std::string source;  // the file it was read from
   // Where each key was given ("file:line" or "--set key"), for errors found after reading.
-  std::map<std::string, std::string> locations;
+  std::map<std::string, core::Where> locations;
   RobotsConfig robots;
   FormationConfig formation;
   LossConfig loss;          // the closed loop's radio losses
@@ -77,7 +77,7 @@ struct SceneConfig {
   core::TimeNs horizon_ns() const { return scenario.table.consensus.horizon_ns; }
   std::uint64_t seed() const { return scenario.table.seed; }
   // The location of `field` (a dotted key): its own, its section's, or the file.
-  std::string Where(const std::string& field) const;
+  core::Where Where(const std::string& field) const;
   // An error at `field`: "field: problem", located.
   core::Error Fail(const std::string& field, const std::string& problem) const;
 };

@@ -34,7 +34,8 @@ const std::vector<AblationLevel>& AblationLevels() {
 
 core::Result<AblationResult> RunAblation(const sim::Experiment& experiment, int seeds,
                                          const control::ProgressFn& progress, bool fixed_layout) {
-  if (seeds < 2) return core::BadInput(fmt::format("must be >= 2, got {}", seeds), "seeds");
+  if (seeds < 2)
+    return core::BadInput(fmt::format("must be >= 2, got {}", seeds), core::AtKey("seeds"));
   const std::vector<AblationLevel>& levels = AblationLevels();
   const std::uint64_t seed = experiment.scene.seed();
   // Seed k's own headings and layout (the same at every level), drawn before any run.

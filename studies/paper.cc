@@ -37,8 +37,10 @@ std::string DistributionName(std::size_t index, core::TimeNs sigma) {
 
 core::Result<PaperResults> RunPaper(const PaperConfig& config,
                                     const std::function<void(std::size_t, std::size_t)>& progress) {
-  if (config.patterns.empty()) return core::BadInput("give at least one pattern", "patterns");
-  if (config.sigmas.empty()) return core::BadInput("give at least one sigma", "sigmas");
+  if (config.patterns.empty())
+    return core::BadInput("give at least one pattern", core::AtKey("patterns"));
+  if (config.sigmas.empty())
+    return core::BadInput("give at least one sigma", core::AtKey("sigmas"));
   PaperResults results;
   results.config = config;
   const std::size_t total = config.sigmas.size() * config.rules.size() * config.patterns.size() * 4;
@@ -628,7 +630,7 @@ constexpr double kPaperCaseSeconds = 0.13;
 }  // namespace
 
 core::WorkEstimate EstimatePaper(const PaperConfig& c) {
-  const control::QocTableConfig& t = c.base.table;
+  const control::QocTableConfig t = sim::TableConfigFor(c.base);  // the cell's N and tau
   const double tables = static_cast<double>(c.sigmas.size() * c.rules.size() * c.patterns.size());
   const double cases = 4 * tables;
   const std::size_t grid_points = sim::GridPoints(t.consensus.period_ns, c.base.cell.grid.mu);

@@ -19,8 +19,8 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
                                           const scheduler::SlotPlan& plan,
                                           const PlanEvaluationConfig& c) {
   const int n = static_cast<int>(plan.robots.size());
-  if (n == 0 || plan.s0 < 0) return core::BadInput("the plan has no robots", "plan");
-  if (!c.scenario) return core::BadInput("no scenario", "scenario");
+  if (n == 0 || plan.s0 < 0) return core::BadInput("the plan has no robots", core::AtKey("plan"));
+  if (!c.scenario) return core::BadInput("no scenario", core::AtKey("scenario"));
   const sim::ScenarioConfig& sc = *c.scenario;
   const control::QocTableConfig t = sim::TableConfigFor(sc);
   control::ConsensusConfig k = t.consensus;
@@ -28,9 +28,10 @@ core::Result<PlanEvaluation> EvaluatePlan(const scheduler::SlotProblem& problem,
   k.sample_offset_ns = problem.grid.SlotStart(plan.s0);
   auto model = control::ConsensusModel::Make(k);
   if (!model.ok()) return model.error();
-  if (!c.backhaul) return core::BadInput("no backhaul delay law", "backhaul");
+  if (!c.backhaul) return core::BadInput("no backhaul delay law", core::AtKey("backhaul"));
   const network::DelayLaw& backhaul = *c.backhaul;
-  if (c.runs < 2) return core::BadInput(fmt::format("must be >= 2, got {}", c.runs), "runs");
+  if (c.runs < 2)
+    return core::BadInput(fmt::format("must be >= 2, got {}", c.runs), core::AtKey("runs"));
 
   std::vector<control::LoopParams> loops;
   PlanEvaluation out;

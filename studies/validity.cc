@@ -46,19 +46,19 @@ core::Result<ValidityPlan> PrepareValidity(const sim::SceneConfig& scene, const 
   if (!SpreadParameter(probe)) {
     return scene.Fail("robots.layout", "the validity map scales a uniform, grid or slots layout");
   }
-  if (c.gains.empty()) return core::BadInput("give at least one gain", "gains");
-  if (c.spreads.empty()) return core::BadInput("give at least one spread", "spreads");
+  if (c.gains.empty()) return core::BadInput("give at least one gain", core::AtKey("gains"));
+  if (c.spreads.empty()) return core::BadInput("give at least one spread", core::AtKey("spreads"));
   for (double g : c.gains) {
     if (!(g > 0.0 && g < 1e3))
-      return core::BadInput(fmt::format("{} is not in (0, 1000)", g), "gains");
+      return core::BadInput(fmt::format("{} is not in (0, 1000)", g), core::AtKey("gains"));
   }
   for (double s : c.spreads) {
     if (!(s > 0.0 && s < 1e3)) {
-      return core::BadInput(fmt::format("{} is not in (0, 1000)", s), "spreads");
+      return core::BadInput(fmt::format("{} is not in (0, 1000)", s), core::AtKey("spreads"));
     }
   }
-  if (c.seeds < 1) return core::BadInput("must be >= 1", "seeds");
-  if (!(c.valid_ratio >= 1.0)) return core::BadInput("must be >= 1", "valid_ratio");
+  if (c.seeds < 1) return core::BadInput("must be >= 1", core::AtKey("seeds"));
+  if (!(c.valid_ratio >= 1.0)) return core::BadInput("must be >= 1", core::AtKey("valid_ratio"));
   ValidityPlan plan{scene, c, *SpreadParameter(probe), {}};
   const double base = plan.base_spread;
   const double n_tau = scene.robots_count() * core::ToSeconds(scene.period_ns());
@@ -70,7 +70,7 @@ core::Result<ValidityPlan> PrepareValidity(const sim::SceneConfig& scene, const 
       auto e = sim::CompileExperiment(cell, sim::Stage::kLoop);
       if (!e.ok()) {
         return core::BadInput(fmt::format("at gain {} and spread x{}: {}", g, s, e.error().message),
-                              e.error().where);
+                              core::Where{e.error().where, e.error().kind});
       }
       plan.cells.push_back(std::move(*e));
     }

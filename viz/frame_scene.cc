@@ -62,13 +62,13 @@ core::Result<std::vector<CameraKey>> LoadCameraPath(const std::string& path) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
   constexpr const char* kHeader = "t_s,x_m,y_m,distance_m,azimuth_deg,elevation_deg";
   if (line != kHeader) {
-    return core::BadInput(fmt::format("the header must be {}", kHeader), path + ":1");
+    return core::BadInput(fmt::format("the header must be {}", kHeader), core::AtFile(path + ":1"));
   }
   std::vector<CameraKey> keys;
   for (int line_no = 2; std::getline(in, line); ++line_no) {
     if (line.empty() || line == "\r") continue;
     const auto row = core::ParseCsvNumbers(line, 6);
-    const std::string where = fmt::format("{}:{}", path, line_no);
+    const core::Where where = core::AtFile(fmt::format("{}:{}", path, line_no));
     if (!row) return core::BadInput(fmt::format("expected {} (six numbers)", kHeader), where);
     const CameraKey k{(*row)[0], (*row)[1], (*row)[2], (*row)[3], (*row)[4], (*row)[5]};
     if (k.t < 0 || (!keys.empty() && k.t <= keys.back().t)) {
@@ -82,7 +82,7 @@ core::Result<std::vector<CameraKey>> LoadCameraPath(const std::string& path) {
     }
     keys.push_back(k);
   }
-  if (keys.empty()) return core::BadInput("no keyframes", path);
+  if (keys.empty()) return core::BadInput("no keyframes", core::AtFile(path));
   return keys;
 }
 

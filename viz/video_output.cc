@@ -22,7 +22,7 @@ core::Result<std::pair<int, int>> ParseSize(const std::string& s) {
   if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 16 || h < 16 ||
       w > 7680 || h > 4320) {
     return core::BadInput(fmt::format("'{}' is not WIDTHxHEIGHT within 16x16..7680x4320", s),
-                          "--size");
+                          core::AtFlag("--size"));
   }
   return std::pair{w, h};
 }
@@ -33,7 +33,8 @@ core::Result<CameraMode> ParseCamera(const std::string& s) {
   if (s == "top") return CameraMode::kTop;
   if (s == "perspective") return CameraMode::kPerspective;
   if (s == "follow") return CameraMode::kFollow;
-  return core::BadInput(fmt::format("'{}' is not top, perspective or follow", s), "--camera");
+  return core::BadInput(fmt::format("'{}' is not top, perspective or follow", s),
+                        core::AtFlag("--camera"));
 }
 
 }  // namespace
@@ -54,28 +55,28 @@ core::Status ValidateVideoOptions(const VideoOptions& o, int robots) {
   auto size = ParseSize(o.size);
   if (!size.ok()) return size.error();
   if (!o.video.empty() && (size->first % 2 || size->second % 2)) {
-    return core::BadInput("video width and height must be even", "--size");
+    return core::BadInput("video width and height must be even", core::AtFlag("--size"));
   }
   auto cam = ParseCamera(o.camera);
   if (!cam.ok()) return cam.error();
   if (*cam == CameraMode::kFollow && o.follow < 0 && o.camera_path.empty()) {
-    return core::BadInput("follow needs --follow ROBOT", "--camera");
+    return core::BadInput("follow needs --follow ROBOT", core::AtFlag("--camera"));
   }
   if (o.follow < -1 || (robots > 0 && o.follow >= robots)) {
     return core::BadInput(fmt::format("robot {} is not one of the {} robots (ids 0..{})", o.follow,
                                       robots, robots - 1),
-                          "--follow");
+                          core::AtFlag("--follow"));
   }
   if (!o.camera_path.empty()) QOCSIM_TRY(LoadCameraPath(o.camera_path));
   if (!render::ParseGlBackend(o.gl).ok()) return render::ParseGlBackend(o.gl).error();
   if (!(o.ideal_size > 0 && o.ideal_size <= 100)) {
-    return core::BadInput("must be in (0, 100] m", "--ideal-size");
+    return core::BadInput("must be in (0, 100] m", core::AtFlag("--ideal-size"));
   }
   if (!o.no_overlay) QOCSIM_TRY(render::Font::Load(o.font));
   if (o.fps < 1 || o.fps > 240)
-    return core::BadInput(fmt::format("must be 1..240, got {}", o.fps), "--fps");
+    return core::BadInput(fmt::format("must be 1..240, got {}", o.fps), core::AtFlag("--fps"));
   if (o.msaa != 1 && o.msaa != 2 && o.msaa != 4 && o.msaa != 8)
-    return core::BadInput("must be 1, 2, 4 or 8", "--msaa");
+    return core::BadInput("must be 1, 2, 4 or 8", core::AtFlag("--msaa"));
   if (!o.mesh.empty()) {
     auto mesh = render::LoadMesh(o.mesh, 1.0, 1.0, 1.0);  // readable; fitted to the body later
     if (!mesh.ok()) {
@@ -100,7 +101,8 @@ core::Result<VideoTargets> VideoTargets::Prepare(const VideoOptions& o,
   if (!o.video.empty()) {
     const auto inside = out ? out->StagedPath(o.video) : std::filesystem::path();
     if (out && inside == out->staging()) {
-      return core::BadInput("is the output directory itself: give a file path", "--video");
+      return core::BadInput("is the output directory itself: give a file path",
+                            core::AtFlag("--video"));
     }
     if (inside.empty()) {
       QOCSIM_TRY(core::CheckOutputFile(o.video, "--video"));
@@ -124,7 +126,8 @@ core::Result<VideoTargets> VideoTargets::Prepare(const VideoOptions& o,
                                            std::filesystem::path(t.staged_.video).parent_path()}) {
     std::error_code ec;
     if (!dir.empty()) std::filesystem::create_directories(dir, ec);
-    if (ec) return core::RuntimeFailure("cannot create: " + ec.message(), dir.string());
+    if (ec)
+      return core::RuntimeFailure("cannot create: " + ec.message(), core::AtFile(dir.string()));
   }
   return t;
 }
@@ -154,7 +157,7 @@ core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& 
   const int n = static_cast<int>(panels.size());
   if (w / n < 16) {
     return core::BadInput(fmt::format("{} px do not hold {} panels of 16 px or more", w, n),
-                          "--size");
+                          core::AtFlag("--size"));
   }
   // Panel k spans columns [k w / n, (k + 1) w / n), each drawn by its own renderer.
   struct Drawn {

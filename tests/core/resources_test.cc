@@ -12,32 +12,33 @@ namespace {
 const ResourceLimits kLimits{1e9, 3600};
 
 TEST(Resources, WorkWithinTheLimitsPasses) {
-  EXPECT_TRUE(CheckResources({1e8, 60, "small", "--runs"}, false, "--runs", kLimits).ok());
-  EXPECT_TRUE(CheckResources({1e9, 3600, "at the limit", "--runs"}, false, "x", kLimits).ok());
+  EXPECT_TRUE(CheckResources({1e8, 60, "small", "--runs"}, false, AtFlag("--runs"), kLimits).ok());
+  EXPECT_TRUE(
+      CheckResources({1e9, 3600, "at the limit", "--runs"}, false, AtFlag("x"), kLimits).ok());
 }
 
 TEST(Resources, TooMuchMemoryOrTimeIsRefusedNamingTheFieldAndForce) {
   const Status memory =
-      CheckResources({2e9, 1, "2 GB of curves", "--runs"}, false, "--runs", kLimits);
+      CheckResources({2e9, 1, "2 GB of curves", "--runs"}, false, AtFlag("--runs"), kLimits);
   ASSERT_FALSE(memory.ok());
   EXPECT_EQ(memory.error().code, ErrorCode::kBadInput);
   EXPECT_EQ(memory.error().where, "--runs");
   for (const char* part : {"2 GB of curves", "1.9 GiB", "953.7 MiB", "--force", "reduce --runs"}) {
     EXPECT_NE(memory.error().message.find(part), std::string::npos) << memory.error().message;
   }
-  const Status time =
-      CheckResources({1, 7200, "long", "simulation.horizon"}, false, "scene.yaml:4", kLimits);
+  const Status time = CheckResources({1, 7200, "long", "simulation.horizon"}, false,
+                                     AtFile("scene.yaml:4"), kLimits);
   ASSERT_FALSE(time.ok());
   EXPECT_EQ(time.error().where, "scene.yaml:4");
   EXPECT_NE(time.error().message.find("2 h"), std::string::npos) << time.error().message;
   EXPECT_NE(time.error().message.find("simulation.horizon"), std::string::npos);
   // --force raises the limits.
-  EXPECT_TRUE(CheckResources({2e9, 7200, "both", "--runs"}, true, "--runs", kLimits).ok());
+  EXPECT_TRUE(CheckResources({2e9, 7200, "both", "--runs"}, true, AtFlag("--runs"), kLimits).ok());
 }
 
 TEST(Resources, AnOverflowingEstimateIsRefused) {
-  EXPECT_FALSE(CheckResources({std::nan(""), 1, "nan", "f"}, false, "f", kLimits).ok());
-  EXPECT_FALSE(CheckResources({1, INFINITY, "inf", "f"}, false, "f", kLimits).ok());
+  EXPECT_FALSE(CheckResources({std::nan(""), 1, "nan", "f"}, false, AtFlag("f"), kLimits).ok());
+  EXPECT_FALSE(CheckResources({1, INFINITY, "inf", "f"}, false, AtFlag("f"), kLimits).ok());
 }
 
 TEST(Resources, CombinedWorkAddsUpAndKeepsTheLongerField) {

@@ -135,6 +135,13 @@ TEST(Scene, OverridesApply) {
   const auto bad = LoadScene(path, {"robots.count=-3"});
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().where, "--set robots.count");
+  EXPECT_EQ(bad.error().kind, core::WhereKind::kFlag);
+  // The same value in the file is located at its line, as a file.
+  const auto in_file = LoadScene(Write("qocsim_scene_bad_count.yaml", "robots:\n  count: -3\n"));
+  ASSERT_FALSE(in_file.ok());
+  EXPECT_EQ(in_file.error().kind, core::WhereKind::kFile);
+  EXPECT_NE(in_file.error().where.find("qocsim_scene_bad_count.yaml:2"), std::string::npos)
+      << in_file.error().What();
 }
 
 struct BadCase {
