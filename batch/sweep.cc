@@ -392,15 +392,72 @@ class SpecParser {
   std::string path_;
 };
 
-std::string CsvField(const std::string& v) {
-  if (v.find_first_of(",\"\n") == std::string::npos) return v;
-  std::string q = "\"";
-  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
+// One sweep.csv row of compute run: a point, its axis values, and each metric's mean and CI
+// over the point's runs.
+struct PointRow {
+  std::size_t point = 0;
+  std::vector<std::string> values;  // the axes' keys' values, in spec order
+  std::size_t runs = 0, diverged = 0;
+  std::vector<control::Estimate> metrics;  // spec.metrics' order
+};
+
+// The leading columns of every sweep.csv: the point's index and its axis values.
+core::Columns<PointRow> PointColumns(const SweepSpec& spec) {
+  core::Columns<PointRow> c = {{"point", "", core::CellKind::kInteger, "the point's index",
+                                [](const PointRow& r) { return core::Integer(r.point); }}};
+  const auto keys = spec.AxisKeys();
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    c.push_back({keys[k], "", core::CellKind::kText, "the point's value of this scene key",
+                 [k](const PointRow& r) { return core::Cell(r.values[k]); }});
+  }
+  return c;
 }
 
-std::string Number(const ordered_json& v) {
-  return v.is_number() ? fmt::format("{}", v.get<double>()) : "";
+// compute run: the point, its runs, and each asked metric's mean and 95% CI (empty where some
+// run has no value: a diverged AUC, a robot never settled).
+core::Columns<PointRow> RunPointColumns(const SweepSpec& spec) {
+  core::Columns<PointRow> c = PointColumns(spec);
+  c.push_back({"runs", "", core::CellKind::kInteger, "runs (seeds) at the point",
+               [](const PointRow& r) { return core::Integer(r.runs); }});
+  c.push_back({"diverged_runs", "", core::CellKind::kInteger, "runs that diverged",
+               [](const PointRow& r) { return core::Integer(r.diverged); }});
+  const auto& fleet = sim::FleetMetricColumns();
+  for (std::size_t m = 0; m < spec.metrics.size(); ++m) {
+    const auto it = std::find_if(fleet.begin(), fleet.end(),
+                                 [&](const auto& f) { return f.name == spec.metrics[m]; });
+    const std::string unit = it == fleet.end() ? "" : it->unit;
+    c.push_back({spec.metrics[m] + "_mean", unit, core::CellKind::kNumber,
+                 "mean over the point's runs",
+                 [m](const PointRow& r) { return core::IfFinite(r.metrics[m].mean); }});
+    c.push_back({spec.metrics[m] + "_ci95", unit, core::CellKind::kNumber,
+                 "half-width of its 95% confidence interval",
+                 [m](const PointRow& r) { return core::IfFinite(r.metrics[m].ci95); }});
+  }
+  return c;
+}
+
+// curves.csv of a point: the fleet's mean disagreement curve and each seed's.
+struct CurveSample {
+  double t_s = 0.0;
+  std::vector<double> per_run;  // [run]; NaN past a run's end
+};
+
+core::Columns<CurveSample> CurveColumns(const std::vector<std::uint64_t>& seeds) {
+  core::Columns<CurveSample> c = {
+      {"time_s", "s", core::CellKind::kNumber, "sample time",
+       [](const CurveSample& r) { return core::Cell(r.t_s); }},
+      {"mean_m", "m", core::CellKind::kNumber, "mean over the runs of the fleet's disagreement",
+       [](const CurveSample& r) {
+         double sum = 0;
+         for (double v : r.per_run) sum += v;
+         return core::Cell(sum / static_cast<double>(r.per_run.size()));
+       }}};
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    c.push_back({fmt::format("seed{}_m", seeds[k]), "m", core::CellKind::kNumber,
+                 "this seed's disagreement",
+                 [k](const CurveSample& r) { return core::Cell(r.per_run[k]); }});
+  }
+  return c;
 }
 
 // A scene error about an override names the spec's line of the value instead.
@@ -674,6 +731,23 @@ core::Result<std::size_t> RecordItem(std::string_view record) {
   return BadInput("not a sweep record (it does not begin {\"item\":N,)");
 }
 
+// A point's curves.csv from its runs' records (each with its mean disagreement curve).
+std::string PointCurves(const std::vector<ordered_json>& items) {
+  std::vector<std::uint64_t> seeds;
+  for (const auto& j : items) seeds.push_back(j["seed"].get<std::uint64_t>());
+  const ordered_json& t = items[0]["curve"]["t"];
+  std::vector<CurveSample> samples(t.size());
+  for (std::size_t s = 0; s < t.size(); ++s) {
+    samples[s].t_s = t[s].get<double>();
+    for (const auto& j : items) {
+      const auto& mean = j["curve"]["mean"];
+      samples[s].per_run.push_back(s < mean.size() && mean[s].is_number() ? mean[s].get<double>()
+                                                                          : std::nan(""));
+    }
+  }
+  return core::Csv(CurveColumns(seeds), samples);
+}
+
 core::Result<SweepSummary> WriteSweepResults(
     const SweepSpec& spec, const std::function<core::Result<std::string>(std::size_t)>& record,
     const OutputWriter& write) {
@@ -681,27 +755,25 @@ core::Result<SweepSummary> WriteSweepResults(
   const auto keys = spec.AxisKeys();
   const std::size_t points = spec.points(), runs = spec.runs();
   const int width = static_cast<int>(std::to_string(std::max<std::size_t>(points, 1) - 1).size());
-  std::string csv = "point";
-  for (const auto& k : keys) csv += "," + CsvField(k);
+  const core::Columns<PointRow> leading = PointColumns(spec), run_columns = RunPointColumns(spec);
+  std::string csv;
   if (run) {
-    csv += ",runs,diverged_runs";
-    for (const auto& m : spec.metrics) csv += fmt::format(",{0}_mean,{0}_ci95", m);
+    csv = core::CsvHeader(run_columns);
   } else if (spec.compute == SweepCompute::kPlan) {
-    csv += "," + core::CsvHeader(PlanSummaryColumns());
+    csv = core::CsvHeader(leading) + "," + core::CsvHeader(PlanSummaryColumns());
   } else {
-    csv += std::string(",") + control::TableCsvHeader();
+    csv = core::CsvHeader(leading) + "," + control::TableCsvHeader();
   }
   csv += "\n";
   SweepSummary summary;
   for (std::size_t p = 0; p < points; ++p) {
     QOCSIM_TRY(write("sweep.csv", csv, p > 0));  // the header, then each point's rows
     csv.clear();
-    const auto values = spec.PointValues(p);
-    std::string prefix = std::to_string(p);
-    for (const auto& v : values) prefix += "," + CsvField(v);
+    PointRow row{p, spec.PointValues(p)};
+    const std::string prefix = core::CsvLine(leading, row);
     const std::string dir = fmt::format("points/{:0{}}/", p, width);
     ordered_json point = {{"point", p}, {"values", ordered_json::object()}};
-    for (std::size_t k = 0; k < keys.size(); ++k) point["values"][keys[k]] = values[k];
+    for (std::size_t k = 0; k < keys.size(); ++k) point["values"][keys[k]] = row.values[k];
     std::vector<ordered_json> items;
     for (std::size_t r = 0; r < runs; ++r) {
       const std::size_t i = p * runs + r;
@@ -718,8 +790,9 @@ core::Result<SweepSummary> WriteSweepResults(
       const ordered_json& plan = items[0]["plan"];
       QOCSIM_TRY(write(dir + "plan.json", items[0].value("plan_json", ""), false));
       csv += prefix;
+      // The record's plan object holds PlanSummaryColumns' cells, in their order.
       for (const auto& [k, v] : plan.items()) {
-        csv += "," + (v.is_string() ? CsvField(v.get<std::string>()) : v.dump());
+        csv += "," + (v.is_string() ? core::CsvText(v.get<std::string>()) : v.dump());
       }
       csv += "\n";
       continue;
@@ -733,16 +806,16 @@ core::Result<SweepSummary> WriteSweepResults(
       while (std::getline(lines, line)) csv += prefix + "," + line + "\n";
       continue;
     }
-    std::size_t diverged = 0;
     ordered_json per_run = ordered_json::array();
     for (const auto& j : items) {
-      diverged += j["fleet"].value("diverged", false) ? 1 : 0;
+      row.diverged += j["fleet"].value("diverged", false) ? 1 : 0;
       per_run.push_back({{"seed", j["seed"]}, {"fleet", j["fleet"]}, {"plan", j["plan"]}});
     }
+    row.runs = runs;
     point["runs"] = runs;
-    point["diverged_runs"] = diverged;
+    point["diverged_runs"] = row.diverged;
     point["fleet"] = ordered_json::object();
-    csv += fmt::format("{},{},{}", prefix, runs, diverged);
+    std::map<std::string, control::Estimate> estimates;
     for (const auto& m : SweepMetricNames()) {
       std::vector<double> samples;
       for (const auto& j : items) {
@@ -751,43 +824,23 @@ core::Result<SweepSummary> WriteSweepResults(
       // A metric some run lacks (a diverged AUC, a robot never settled) has no mean.
       const control::Estimate e =
           samples.size() == runs ? control::EstimateMean(samples) : control::Estimate{};
+      estimates[m] = e;
       point["fleet"][m] = {{"mean", core::JsonNumber(e.mean)},
                            {"ci95", core::JsonNumber(e.ci95)},
                            {"runs", samples.size()}};
     }
     summary.mean.emplace_back();
     summary.ci95.emplace_back();
-    // The row's metric columns in the header's order: the spec's, not SweepMetricNames'.
     for (const auto& m : spec.metrics) {
-      const auto& e = point["fleet"][m];
-      csv += "," + Number(e["mean"]) + "," + Number(e["ci95"]);
-      summary.mean.back().push_back(e["mean"].is_number() ? e["mean"].get<double>() : std::nan(""));
-      summary.ci95.back().push_back(e["ci95"].is_number() ? e["ci95"].get<double>() : std::nan(""));
+      const control::Estimate& e = estimates[m];
+      row.metrics.push_back(e);
+      summary.mean.back().push_back(std::isfinite(e.mean) ? e.mean : std::nan(""));
+      summary.ci95.back().push_back(std::isfinite(e.ci95) ? e.ci95 : std::nan(""));
     }
-    csv += "\n";
+    csv += core::CsvLine(run_columns, row) + "\n";
     point["per_run"] = std::move(per_run);
     QOCSIM_TRY(write(dir + "metrics.json", point.dump(2) + "\n", false));
-    if (spec.curves) {
-      const auto& t = items[0]["curve"]["t"];
-      std::string curves = "time_s,mean_m";
-      for (const auto& j : items)
-        curves += fmt::format(",seed{}_m", j["seed"].get<std::uint64_t>());
-      curves += "\n";
-      for (std::size_t s = 0; s < t.size(); ++s) {
-        double sum = 0;
-        std::string cols;
-        for (const auto& j : items) {
-          const auto& mean = j["curve"]["mean"];
-          const double v =
-              s < mean.size() && mean[s].is_number() ? mean[s].get<double>() : std::nan("");
-          sum += v;
-          cols += fmt::format(",{}", v);
-        }
-        curves +=
-            fmt::format("{},{}{}\n", t[s].get<double>(), sum / static_cast<double>(runs), cols);
-      }
-      QOCSIM_TRY(write(dir + "curves.csv", curves, false));
-    }
+    if (spec.curves) QOCSIM_TRY(write(dir + "curves.csv", PointCurves(items), false));
   }
   ordered_json axes = ordered_json::array();
   for (const auto& a : spec.axes) axes.push_back({{"keys", a.keys}, {"values", a.values}});

@@ -30,10 +30,10 @@ inline Cell IfFinite(double v) { return std::isfinite(v) ? Cell(v) : Cell(NoValu
 
 template <class Row>
 struct Column {
-  std::string_view name;  // the CSV header and JSON key
-  std::string_view unit;  // "" when dimensionless
+  std::string name;  // the CSV header and JSON key
+  std::string unit;  // "" when dimensionless
   CellKind kind;
-  std::string_view meaning;  // one line for the docs table
+  std::string meaning;  // one line for the docs table
   std::function<Cell(const Row&)> value;
 };
 
@@ -47,13 +47,21 @@ inline std::string CsvNumber(double v) {
   return fmt::format("{}", v);
 }
 
+// A text field, quoted as RFC 4180 asks when it holds a comma, a quote or a line break.
+inline std::string CsvText(const std::string& v) {
+  if (v.find_first_of(",\"\r\n") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 inline std::string CsvCell(const Cell& c) {
   struct {
     std::string operator()(NoValue) const { return ""; }
     std::string operator()(double v) const { return CsvNumber(v); }
     std::string operator()(std::int64_t v) const { return std::to_string(v); }
     std::string operator()(bool v) const { return v ? "1" : "0"; }  // JSON: true, false
-    std::string operator()(const std::string& v) const { return v; }
+    std::string operator()(const std::string& v) const { return CsvText(v); }
   } visit;
   return std::visit(visit, c);
 }
@@ -72,7 +80,9 @@ inline nlohmann::ordered_json JsonCell(const Cell& c) {
 template <class Row>
 std::string CsvHeader(const Columns<Row>& columns) {
   std::string out;
-  for (const auto& c : columns) out += (out.empty() ? "" : ",") + std::string(c.name);
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    out += (i > 0 ? "," : "") + CsvText(columns[i].name);
+  }
   return out;
 }
 
@@ -97,7 +107,7 @@ std::string Csv(const Columns<Row>& columns, const Rows& rows) {
 template <class Row>
 nlohmann::ordered_json JsonObject(const Columns<Row>& columns, const Row& row) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
-  for (const auto& c : columns) out[std::string(c.name)] = JsonCell(c.value(row));
+  for (const auto& c : columns) out[c.name] = JsonCell(c.value(row));
   return out;
 }
 
