@@ -21,6 +21,7 @@
 #include "core/parallel.h"
 #include "core/resources.h"
 #include "sim/experiment.h"
+#include "sim/run_io.h"
 #include "sim/scene.h"
 
 namespace qocsim::batch {
@@ -124,6 +125,13 @@ std::vector<std::string> Overrides(const Benchmark& b) {
   return out;
 }
 
+// A metric's value; NaN where it has none (a diverged run's AUC) or is not finite.
+double NumberOf(const core::Cell& c) {
+  if (const auto* v = std::get_if<double>(&c)) return std::isfinite(*v) ? *v : kNaN;
+  if (const auto* v = std::get_if<std::int64_t>(&c)) return static_cast<double>(*v);
+  return kNaN;
+}
+
 double NumberOf(const ordered_json& v) {
   return v.is_number() ? v.get<double>() : kNaN;  // null: undefined (diverged)
 }
@@ -214,14 +222,14 @@ core::Result<BenchmarkResult> RunBenchmark(const Benchmark& b, unsigned threads,
   spec.metrics = b.metrics;
   for (int s = 1; s <= b.seeds; ++s) spec.seeds.push_back(static_cast<std::uint64_t>(s));
   const std::size_t items = spec.items();
-  std::vector<core::Result<std::string>> records(items, core::BadInput("not run"));
+  std::vector<core::Result<SweepRunValues>> runs(items, core::BadInput("not run"));
   std::vector<double> wall(items, 0.0);
   core::ResetPeakResident();  // this benchmark's peak, not the suite's so far
   core::ParallelFor(
       items, threads,
       [&](std::size_t i) {
         const auto start = std::chrono::steady_clock::now();
-        records[i] = RunSweepItem(spec, i);
+        runs[i] = RunSweepValues(spec, i);
         wall[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       },
       [&](std::size_t) {
@@ -231,12 +239,21 @@ core::Result<BenchmarkResult> RunBenchmark(const Benchmark& b, unsigned threads,
   r.name = b.name;
   r.seeds = b.seeds;
   r.robots = scene->robots_count();
+  // Each asked metric's place in the fleet list (the suite's reader checked the names).
+  const auto& fleet = sim::FleetMetricColumns();
+  std::vector<std::size_t> column;
+  for (const std::string& m : b.metrics) {
+    column.push_back(static_cast<std::size_t>(
+        std::find_if(fleet.begin(), fleet.end(), [&](const auto& c) { return c.name == m; }) -
+        fleet.begin()));
+  }
   std::map<std::string, std::vector<double>> samples;
-  for (const auto& record : records) {
-    if (!record.ok()) return record.error();
-    const ordered_json item = ordered_json::parse(*record);
-    for (const std::string& m : b.metrics) samples[m].push_back(NumberOf(item["fleet"][m]));
-    samples[kPlanObjective].push_back(NumberOf(item["plan"]["objective"]));
+  for (const auto& values : runs) {
+    if (!values.ok()) return values.error();
+    for (std::size_t k = 0; k < b.metrics.size(); ++k) {
+      samples[b.metrics[k]].push_back(NumberOf(values->fleet.at(column[k])));
+    }
+    samples[kPlanObjective].push_back(values->plan_objective);
   }
   for (const auto& [name, values] : samples) {
     if (std::any_of(values.begin(), values.end(), [](double v) { return std::isnan(v); })) {

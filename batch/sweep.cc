@@ -642,6 +642,23 @@ ItemRange ShardItems(const std::vector<double>& point_costs, std::size_t runs, s
   return range;
 }
 
+namespace {
+// A run item's experiment and closed loop(s), kept together: the results point into neither,
+// but a record and the benchmark read both.
+struct ItemRun {
+  sim::Experiment experiment;
+  sim::SceneRun runs;
+};
+
+core::Result<ItemRun> RunItem(const SweepSpec& spec, const sim::SceneConfig& scene) {
+  auto experiment = sim::CompileExperiment(scene, sim::Stage::kLoop);
+  if (!experiment.ok()) return experiment.error();
+  auto runs = sim::RunSceneWithTwin(*experiment, spec.reference);
+  if (!runs.ok()) return runs.error();
+  return ItemRun{std::move(*experiment), std::move(*runs)};
+}
+}  // namespace
+
 core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) {
   const std::size_t p = item / spec.runs();
   auto scene = sim::LoadScene(spec.base, spec.ItemOverrides(item));
@@ -670,21 +687,32 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
     record["plan_json"] = scheduler::PlanToJson(experiment->problem, plan);
     return record.dump();
   }
-  auto experiment = sim::CompileExperiment(*scene, sim::Stage::kLoop);
-  if (!experiment.ok()) return experiment.error();
-  auto runs = sim::RunSceneWithTwin(*experiment, spec.reference);
-  if (!runs.ok()) return runs.error();
-  const sim::ClosedLoopResult* result = &runs->result;
-  const sim::ClosedLoopResult* reference = runs->twin();
+  auto run = RunItem(spec, *scene);
+  if (!run.ok()) return run.error();
+  const sim::ClosedLoopResult& result = run->runs.result;
   record["seed"] = scene->seed();
-  record["fleet"] = sim::FleetMetrics(*experiment, *result, reference);
-  record["plan"] = {{"objective", experiment->plan.objective},
-                    {"status", scheduler::ToString(experiment->plan.status)}};
+  record["fleet"] = sim::FleetMetrics(run->experiment, result, run->runs.twin());
+  record["plan"] = {{"objective", run->experiment.plan.objective},
+                    {"status", scheduler::ToString(run->experiment.plan.status)}};
   if (spec.curves) {
-    const sim::DisagreementCurve c = sim::DisagreementCurves(*result);
+    const sim::DisagreementCurve c = sim::DisagreementCurves(result);
     record["curve"] = {{"t", c.t}, {"mean", c.mean}};
   }
   return record.dump();
+}
+
+core::Result<SweepRunValues> RunSweepValues(const SweepSpec& spec, std::size_t item) {
+  if (spec.compute != SweepCompute::kRun) return BadInput("needs compute: run", AtKey("compute"));
+  auto scene = sim::LoadScene(spec.base, spec.ItemOverrides(item));
+  if (!scene.ok()) return scene.error();
+  scene->scenario.table.threads = 1;
+  auto run = RunItem(spec, *scene);
+  if (!run.ok()) return run.error();
+  SweepRunValues v;
+  const sim::FleetRow row = sim::MakeFleetRow(run->runs.result, run->runs.twin());
+  for (const auto& c : sim::FleetMetricColumns()) v.fleet.push_back(c.value(row));
+  v.plan_objective = run->experiment.plan.objective;
+  return v;
 }
 
 const core::Columns<PlanSummary>& PlanSummaryColumns() {

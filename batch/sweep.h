@@ -81,6 +81,13 @@ ItemRange ShardItems(const std::vector<double>& point_costs, std::size_t runs, s
 
 // One item's result, as one line of JSON beginning {"item":<index>, (the journal's record).
 core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item);
+// A run item's values, typed (compute: run): its fleet metrics in sim::FleetMetricColumns' order
+// and its plan's objective. The same run as RunSweepItem's record.
+struct SweepRunValues {
+  std::vector<core::Cell> fleet;
+  double plan_objective = 0.0;
+};
+core::Result<SweepRunValues> RunSweepValues(const SweepSpec& spec, std::size_t item);
 // The item index of a record (from its prefix; the record is checked whole when merged).
 core::Result<std::size_t> RecordItem(std::string_view record);
 
