@@ -20,8 +20,10 @@
 #include <memory>
 #include <vector>
 
+#include "bench/bench_csv.h"
 #include "physics/world.h"
 
+using namespace qocsim;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -188,16 +190,35 @@ Result MultiBody(int n) {
   return {s / kSteps / n * 1e6, speed};
 }
 
+struct Row {
+  int agvs;
+  Result hinged, multibody;
+};
+
+const core::Columns<Row>& Columns() {
+  using bench::Rounded, core::CellKind;
+  static const core::Columns<Row> columns = {
+      {"agvs", "", CellKind::kInteger, "", [](const Row& r) { return core::Integer(r.agvs); }},
+      {"hinged_us_per_agv_step", "us", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.hinged.us_per_agv_step, 3); }},
+      {"hinged_speed_mps", "m/s", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.hinged.mean_speed, 3); }},
+      {"multibody_us_per_agv_step", "us", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.multibody.us_per_agv_step, 3); }},
+      {"multibody_speed_mps", "m/s", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.multibody.mean_speed, 3); }},
+      {"hinged_over_multibody", "", CellKind::kNumber, "",
+       [](const Row& r) {
+         return Rounded(r.hinged.us_per_agv_step / r.multibody.us_per_agv_step, 3);
+       }},
+  };
+  return columns;
+}
+
 }  // namespace
 
 int main() {
-  std::printf(
-      "agvs,hinged_us_per_agv_step,hinged_speed_mps,multibody_us_per_agv_step,"
-      "multibody_speed_mps,hinged_over_multibody\n");
-  for (int n : {80, 500}) {
-    const Result h = Hinged(n), m = MultiBody(n);
-    std::printf("%d,%.3f,%.3f,%.3f,%.3f,%.3f\n", n, h.us_per_agv_step, h.mean_speed,
-                m.us_per_agv_step, m.mean_speed, h.us_per_agv_step / m.us_per_agv_step);
-  }
+  bench::PrintHeader(Columns());
+  for (int n : {80, 500}) bench::PrintRow(Columns(), Row{n, Hinged(n), MultiBody(n)});
   return 0;
 }

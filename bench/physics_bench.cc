@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "agv/fleet.h"
+#include "bench/bench_csv.h"
 #include "physics/world.h"
 
 using namespace qocsim;
@@ -93,12 +94,38 @@ const char* BaselineName(agv::FleetKind kind) {
   }
 }
 
+struct Row {
+  const char* model;
+  int agvs;
+  double fleet_s, base_s;  // one step of the fleet and of its baseline
+  const char* baseline;
+};
+
+const core::Columns<Row>& Columns() {
+  using bench::Rounded, core::Cell, core::CellKind;
+  static const core::Columns<Row> columns = {
+      {"model", "", CellKind::kText, "", [](const Row& r) { return Cell(std::string(r.model)); }},
+      {"agvs", "", CellKind::kInteger, "", [](const Row& r) { return core::Integer(r.agvs); }},
+      {"step_ms", "ms", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.fleet_s * 1e3, 4); }},
+      {"us_per_agv_step", "us", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.fleet_s * 1e6 / r.agvs, 3); }},
+      {"real_time_factor_1khz", "", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(0.001 / r.fleet_s, 2); }},
+      {"baseline", "", CellKind::kText, "",
+       [](const Row& r) { return Cell(std::string(r.baseline)); }},
+      {"baseline_step_ms", "ms", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.base_s * 1e3, 4); }},
+      {"speedup_over_baseline", "", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.base_s / r.fleet_s, 3); }},
+  };
+  return columns;
+}
+
 }  // namespace
 
 int main() {
-  std::printf(
-      "model,agvs,step_ms,us_per_agv_step,real_time_factor_1khz,baseline,baseline_step_ms,"
-      "speedup_over_baseline\n");
+  bench::PrintHeader(Columns());
   const struct {
     const char* name;
     agv::FleetKind kind;
@@ -112,8 +139,7 @@ int main() {
       const bool tyre = m.kind == agv::FleetKind::kTyre;
       const double base =
           tyre ? TimeFleet(agv::FleetKind::kWheeled, n, steps) : TimeBaseline(m.kind, n, steps);
-      std::printf("%s,%d,%.4f,%.3f,%.2f,%s,%.4f,%.3f\n", m.name, n, fleet * 1e3, fleet * 1e6 / n,
-                  0.001 / fleet, BaselineName(m.kind), base * 1e3, base / fleet);
+      bench::PrintRow(Columns(), Row{m.name, n, fleet, base, BaselineName(m.kind)});
     }
   }
   return 0;

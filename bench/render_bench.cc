@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "bench/bench_csv.h"
 #include "render/gl_renderer.h"
 #include "render/video.h"
 #include "viz/frame_scene.h"
@@ -67,7 +68,28 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", mesh.error().What().c_str());
     return 1;
   }
-  std::printf("agvs,overlay,backend,frames,render_ms,render_encode_ms,fps_with_encoding\n");
+  struct Row {
+    int agvs;
+    bool overlay;
+    std::string backend;
+    std::size_t frames;
+    double render_ms, both_ms;
+  };
+  using bench::Rounded, core::CellKind;
+  const core::Columns<Row> columns = {
+      {"agvs", "", CellKind::kInteger, "", [](const Row& r) { return core::Integer(r.agvs); }},
+      {"overlay", "", CellKind::kText, "",
+       [](const Row& r) { return core::Cell(std::string(r.overlay ? "yes" : "no")); }},
+      {"backend", "", CellKind::kText, "", [](const Row& r) { return core::Cell(r.backend); }},
+      {"frames", "", CellKind::kInteger, "", [](const Row& r) { return core::Integer(r.frames); }},
+      {"render_ms", "ms", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.render_ms, 2); }},
+      {"render_encode_ms", "ms", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.both_ms, 2); }},
+      {"fps_with_encoding", "1/s", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(1000.0 / r.both_ms, 1); }},
+  };
+  bench::PrintHeader(columns);
   for (const int n : {80, 1000}) {
     const sim::Recording rec = Synthetic(n);
     double base_ms = 0;
@@ -102,8 +124,8 @@ int main(int argc, char** argv) {
       const double both_ms =
           std::chrono::duration<double, std::milli>(Clock::now() - start).count() /
           rec.frames.size();
-      std::printf("%d,%s,%s,%zu,%.2f,%.2f,%.1f\n", n, overlay ? "yes" : "no", gl.backend().c_str(),
-                  rec.frames.size(), render_ms, both_ms, 1000.0 / both_ms);
+      bench::PrintRow(columns,
+                      Row{n, overlay, gl.backend(), rec.frames.size(), render_ms, both_ms});
       if (!overlay) {
         base_ms = both_ms;
       } else {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "bench/bench_csv.h"
 #include "sim/experiment.h"
 #include "sim/run_io.h"
 #include "sim/scene.h"
@@ -49,9 +50,24 @@ int main() {
       best[m] = std::min(best[m], Time(e, &interventions[m]));
     }
   }
-  std::printf("mode,wall_s,ratio_to_off,safety_interventions\n");
+  struct Row {
+    const char* mode;
+    double wall_s, off_s;
+    long interventions;
+  };
+  using bench::Rounded, core::CellKind;
+  const core::Columns<Row> columns = {
+      {"mode", "", CellKind::kText, "",
+       [](const Row& r) { return core::Cell(std::string(r.mode)); }},
+      {"wall_s", "s", CellKind::kNumber, "", [](const Row& r) { return Rounded(r.wall_s, 3); }},
+      {"ratio_to_off", "", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.wall_s / r.off_s, 4); }},
+      {"safety_interventions", "", CellKind::kInteger, "",
+       [](const Row& r) { return core::Integer(r.interventions); }},
+  };
+  bench::PrintHeader(columns);
   for (int m = 0; m < 3; ++m) {
-    std::printf("%s,%.3f,%.4f,%ld\n", names[m], best[m], best[m] / best[0], interventions[m]);
+    bench::PrintRow(columns, Row{names[m], best[m], best[0], interventions[m]});
   }
   return 0;
 }

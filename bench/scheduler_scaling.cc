@@ -7,13 +7,47 @@
 #include <cstdio>
 #include <fstream>
 
+#include "bench/bench_csv.h"
 #include "scheduler/solvers.h"
 #include "sim/scenario.h"
 
 using namespace qocsim;
 
+namespace {
+struct Row {
+  scheduler::ReliabilityRule rule;
+  int scheme;
+  scheduler::SolverKind solver;
+  const scheduler::SlotProblem* problem;
+  const scheduler::SlotPlan* plan;
+};
+
+const core::Columns<Row>& Columns() {
+  using core::Cell, core::CellKind;
+  static const core::Columns<Row> columns = {
+      {"rule", "", CellKind::kText, "",
+       [](const Row& r) { return Cell(std::string(scheduler::ToString(r.rule))); }},
+      {"scheme", "", CellKind::kInteger, "", [](const Row& r) { return core::Integer(r.scheme); }},
+      {"solver", "", CellKind::kText, "",
+       [](const Row& r) { return Cell(std::string(scheduler::ToString(r.solver))); }},
+      {"robots", "", CellKind::kInteger, "",
+       [](const Row& r) { return core::Integer(r.problem->robots.size()); }},
+      {"capacity", "", CellKind::kInteger, "",
+       [](const Row& r) { return core::Integer(r.problem->capacity); }},
+      {"status", "", CellKind::kText, "",
+       [](const Row& r) { return Cell(std::string(scheduler::ToString(r.plan->status))); }},
+      {"solve_ms", "ms", CellKind::kNumber, "",
+       [](const Row& r) { return bench::Rounded(r.plan->solve_ms, 3); }},
+      {"objective", "", CellKind::kNumber, "",
+       [](const Row& r) { return Cell(r.plan->objective); }},
+      {"gap", "", CellKind::kNumber, "", [](const Row& r) { return Cell(r.plan->gap); }},
+  };
+  return columns;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
-  std::string csv = "rule,scheme,solver,robots,capacity,status,solve_ms,objective,gap\n";
+  std::string csv = core::CsvHeader(Columns()) + "\n";
   for (auto rule : {scheduler::ReliabilityRule::kAlloc, scheduler::ReliabilityRule::kE2e}) {
     sim::ScenarioConfig sc;
     sc.table.runs = 100;
@@ -39,10 +73,7 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "%s\n", plan.error().What().c_str());
             return 1;
           }
-          csv += fmt::format("{},{},{},{},{},{},{:.3f},{},{}\n", scheduler::ToString(rule), scheme,
-                             scheduler::ToString(solver), n, p.capacity,
-                             scheduler::ToString(plan->status), plan->solve_ms, plan->objective,
-                             plan->gap);
+          csv += core::CsvLine(Columns(), Row{rule, scheme, solver, &p, &*plan}) + "\n";
           std::fprintf(stderr, "%s scheme %d %s N=%d: %s %.1f ms\n", scheduler::ToString(rule),
                        scheme, scheduler::ToString(solver), n, scheduler::ToString(plan->status),
                        plan->solve_ms);

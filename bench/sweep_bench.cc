@@ -18,6 +18,7 @@
 #include <fstream>
 
 #include "batch/sweep.h"
+#include "bench/bench_csv.h"
 #include "core/atomic_file.h"
 #include "core/input_file.h"
 #include "core/journal.h"
@@ -109,7 +110,22 @@ int main(int argc, char** argv) {
       fs::temp_directory_path() / ("qocsim_sweep_bench_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const std::string base = "base: " + source + "/assets/scenes/paper_d1.yaml\n";
-  std::printf("what,items,seconds,per_item_ms,ratio_or_rss_mib\n");
+  struct Row {
+    std::string what;
+    std::size_t items;
+    double seconds, last;  // last: a ratio to the direct work, or the peak RSS in MiB
+  };
+  using bench::Rounded, core::CellKind;
+  const core::Columns<Row> columns = {
+      {"what", "", CellKind::kText, "", [](const Row& r) { return core::Cell(r.what); }},
+      {"items", "", CellKind::kInteger, "", [](const Row& r) { return core::Integer(r.items); }},
+      {"seconds", "s", CellKind::kNumber, "", [](const Row& r) { return Rounded(r.seconds, 4); }},
+      {"per_item_ms", "ms", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(1e3 * r.seconds / static_cast<double>(r.items), 3); }},
+      {"ratio_or_rss_mib", "", CellKind::kNumber, "",
+       [](const Row& r) { return Rounded(r.last, 4); }},
+  };
+  bench::PrintHeader(columns);
   // Items of about 40 ms (the scene as shipped) and of about 10 ms (a shorter run and table).
   for (const char* set : {"", "set: {simulation.horizon: 0.5s, scheduler.table_runs: 40}\n"}) {
     const batch::SweepSpec runs =
@@ -131,8 +147,7 @@ int main(int argc, char** argv) {
     const auto n = static_cast<double>(runs.items());
     const std::string tag = fmt::format("{:.0f}ms", 1e3 * direct / n);
     auto row = [&](const char* what, double s, double ratio) {
-      std::printf("%s_%s,%zu,%.4f,%.3f,%.4f\n", what, tag.c_str(), runs.items(), s, 1e3 * s / n,
-                  ratio);
+      bench::PrintRow(columns, Row{fmt::format("{}_{}", what, tag), runs.items(), s, ratio});
     };
     row("direct_items", direct, 1);
     row("sweep_items", sweep, sweep / direct);
@@ -147,8 +162,7 @@ int main(int argc, char** argv) {
                                      "{{from: 0.01, to: {}, step: 0.01}}\n",
                                      0.01 * points));
     const double t = Seconds([&] { ThroughSweep(table, dir / "table"); });
-    std::printf("table_sweep_points,%zu,%.3f,%.3f,%.1f\n", table.items(), t,
-                1e3 * t / static_cast<double>(table.items()), PeakRssMib());
+    bench::PrintRow(columns, Row{"table_sweep_points", table.items(), t, PeakRssMib()});
   }
   fs::remove_all(dir);
   return 0;
