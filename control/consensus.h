@@ -63,18 +63,24 @@ struct LoopParams {
   }
 };
 
-struct ConsensusConfig {
-  int robots = 80;                                     // N >= 2
-  double kappa = 1.25;                                 // control gain [1/s], > 0
-  core::TimeNs period_ns = network::kDefaultPeriodNs;  // tau
-  core::TimeNs horizon_ns = 2 * core::kNsPerS;         // T, > 0
-  core::TimeNs sample_offset_ns = 0;                   // s0 * h: first sample time, < period
+// The consensus law's own settings: all but the fleet size and the period, which a scenario's
+// cell holds (so each has one holder there).
+struct ConsensusLaw {
+  double kappa = 1.25;                          // control gain [1/s], > 0
+  core::TimeNs horizon_ns = 2 * core::kNsPerS;  // T, > 0
+  core::TimeNs sample_offset_ns = 0;            // s0 * h: first sample time, < period
   TopologyConfig topology;
   OnLossConfig on_loss;
   LateCommand late_command = LateCommand::kDrop;  // per-packet delays beyond the period
   core::TimeNs command_deadline_ns = 0;  // from the sampling instant; 0: none (drop: the period)
   double unstable_auc = 1.0;             // AUC above this [s] counts as unstable
   bool initial_centroid = false;         // x_C = centroid at t=0 instead of t=T
+};
+
+// The law on a fleet of `robots`, sampled every `period_ns`.
+struct ConsensusConfig : ConsensusLaw {
+  int robots = 80;                                     // N >= 2
+  core::TimeNs period_ns = network::kDefaultPeriodNs;  // tau
 };
 
 // Validated config, shared read-only by every run.
@@ -160,7 +166,7 @@ double SettlingTime(const std::vector<PathPoint>& path, Point2 consensus_point, 
 // The controller's fields (scene section controller; the flags of table, schedule and paper).
 // N, tau and T belong to the fleet, the cell and the simulation.
 template <typename A>
-void ControllerFields(A& a, ConsensusConfig& c) {
+void ControllerFields(A& a, ConsensusLaw& c) {
   namespace f = core::fields;
   using Mode = OnLossConfig::Mode;
   a.Field("kappa", c.kappa, f::Real(1e-9, 1e300), "consensus gain [1/s]");

@@ -46,16 +46,15 @@ enum class AucNormalisation {
 const char* ToString(AucNormalisation normalisation);
 core::Result<AucNormalisation> ParseAucNormalisation(const std::string& text);
 
-struct QocTableConfig {
+// A QoC table's options beside its consensus law and slot grid: what a scenario states for its
+// table (ScenarioTable), whose fleet size, period, slot grid and curves are the cell's and rule's.
+struct TableOptions {
   TableMethod method = TableMethod::kAuto;
   AucNormalisation normalisation = AucNormalisation::kFleet;
-  ConsensusConfig consensus;  // N, kappa, tau, T, topology, on_loss
-  std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
   int runs = 1000;  // Monte-Carlo runs per point, >= 2
   std::uint64_t seed = 1;
   int threads = 0;                   // 0: one per core; results do not depend on it
   double square_side = 20.0;         // initial layout: uniform in this square [m]
-  network::SlotPattern slot_grid;    // mu sets the delay step; pattern for kGrid (tau: consensus)
   int reliability_points = 21;       // p = 0, 1/(n-1), ..., 1
   double q_ul = 0.99;                // uplink success probability
   double q_dl = 0.99;                // downlink success probability
@@ -74,6 +73,12 @@ struct QocTableConfig {
            c.histogram_csv.empty() && c.format == network::HistogramFormat::kAuto &&
            c.unit == network::TimeUnit::kUnset;
   }
+};
+
+struct QocTableConfig : TableOptions {
+  ConsensusConfig consensus;  // N, kappa, tau, T, topology, on_loss
+  std::vector<Curve> curves = {Curve::kDeterministic, Curve::kReliability, Curve::kStochastic};
+  network::SlotPattern slot_grid;  // mu sets the delay step; pattern for kGrid (tau: consensus)
 };
 
 struct TableRow {
@@ -170,7 +175,7 @@ core::Result<Curve> ParseCurve(const std::string& text);
 
 // How the table behind a plan is computed (scene section scheduler; flags of schedule, paper).
 template <typename A>
-void TableMethodFields(A& a, QocTableConfig& c, const char* method_key = "table_method") {
+void TableMethodFields(A& a, TableOptions& c, const char* method_key = "table_method") {
   namespace f = core::fields;
   a.Field(method_key, c.method, f::Named<TableMethod>(ParseTableMethod),
           "QoC table: auto (exact where it applies) | exact (moment recursion) | montecarlo | "

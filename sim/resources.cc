@@ -100,7 +100,7 @@ core::WorkEstimate EstimateRun(const SceneConfig& scene, std::size_t runs,
 core::WorkEstimate EstimateCompile(const SceneConfig& scene) {
   const bool measured = scene.scenario.PerPacketDelays();
   core::WorkEstimate e =
-      EstimateTable(scene.scenario.table,
+      EstimateTable(TableConfigFor(scene.scenario),  // the cell's N and tau, the rule's curves
                     measured ? 1 : GridPoints(scene.period_ns(), scene.scenario.cell.grid.mu));
   if (!measured) e.seconds += kPlanSolveSeconds;
   return e;

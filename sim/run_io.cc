@@ -55,7 +55,8 @@ constexpr Extreme kExtremes[] = {
 template <class Row, class Of>
 void AppendExtremes(core::Columns<Row>& columns, Of of) {
   for (const Extreme& e : kExtremes) {
-    columns.push_back({std::string(e.name), std::string(e.unit), core::CellKind::kNumber, std::string(e.meaning),
+    columns.push_back({std::string(e.name), std::string(e.unit), core::CellKind::kNumber,
+                       std::string(e.meaning),
                        [e, of](const Row& r) { return core::Cell(of(r, e)); }});
   }
 }
@@ -183,7 +184,8 @@ const core::Columns<FleetRow>& FleetMetricColumns() {
   using R = FleetRow;
   auto number = [](std::string_view name, std::string_view unit, std::string_view meaning,
                    double FleetSummary::*field) {
-    return core::Column<FleetRow>{std::string(name), std::string(unit), CellKind::kNumber, std::string(meaning),
+    return core::Column<FleetRow>{std::string(name), std::string(unit), CellKind::kNumber,
+                                  std::string(meaning),
                                   [field](const R& r) { return Cell(r.summary.*field); }};
   };
   auto count = [](std::string_view name, std::string_view meaning, auto FleetSummary::*field) {
@@ -321,7 +323,8 @@ const core::Columns<RobotRow>& RobotMetricColumns() {
   using R = RobotRow;
   auto number = [](std::string_view name, std::string_view unit, std::string_view meaning,
                    double RobotOutcome::*field) {
-    return core::Column<RobotRow>{std::string(name), std::string(unit), CellKind::kNumber, std::string(meaning),
+    return core::Column<RobotRow>{std::string(name), std::string(unit), CellKind::kNumber,
+                                  std::string(meaning),
                                   [field](const R& r) { return Cell(r.outcome->*field); }};
   };
   auto count = [](std::string_view name, std::string_view meaning, auto RobotOutcome::*field) {

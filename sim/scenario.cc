@@ -5,7 +5,9 @@
 namespace qocsim::sim {
 
 control::QocTableConfig TableConfigFor(const ScenarioConfig& c) {
-  control::QocTableConfig t = c.table;
+  control::QocTableConfig t;
+  static_cast<control::TableOptions&>(t) = c.table;
+  static_cast<control::ConsensusLaw&>(t.consensus) = c.table.consensus;
   t.consensus.robots = c.cell.robots;
   t.consensus.period_ns = c.cell.grid.period_ns;
   t.slot_grid = network::SlotPattern::Of(c.cell.grid);

@@ -22,9 +22,16 @@ enum class SplitMode { kAuto, kYes, kNo };
 // delays drawn per packet with no plan (§4b).
 enum class LinkModel { kSlots, kMeasured };
 
+// A scenario's QoC table: its options and consensus law. Its fleet size, period and slot grid
+// are the cell's and its curves the reliability rule's (TableConfigFor joins them), so each of
+// those has one holder.
+struct ScenarioTable : control::TableOptions {
+  control::ConsensusLaw consensus;  // kappa, T, topology, on_loss, late commands
+};
+
 struct ScenarioConfig {
   network::DimensioningConfig cell;  // robots, bandwidth, mu, period, pattern, MCS, payload
-  control::QocTableConfig table;     // consensus, runs, seed, backhaul, q_ul, q_dl
+  ScenarioTable table;               // consensus law, runs, seed, backhaul, q_ul, q_dl
   scheduler::ReliabilityRule rule = scheduler::ReliabilityRule::kAlloc;
   scheduler::Scheme scheme = scheduler::Scheme::kMaxQoc;
   SplitMode split = SplitMode::kAuto;

@@ -12,7 +12,7 @@ core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs pe
                                    double product, control::LateCommand late) {
   sim::SceneConfig s = base;
   s.scenario.cell.grid.period_ns = period;
-  control::ConsensusConfig& k = s.scenario.table.consensus;
+  control::ConsensusLaw& k = s.scenario.table.consensus;
   k.kappa = product / (s.robots_count() * core::ToSeconds(period));
   k.late_command = late;
   auto e = sim::CompileExperiment(s, sim::Stage::kModel);
