@@ -1,7 +1,6 @@
 // qocsim sweep / merge: a sweep spec's work items, locally, as shards, or as a Slurm job array;
 // shards merged into the bytes of one run.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -13,8 +12,6 @@
 #include "batch/slurm.h"
 #include "batch/sweep.h"
 #include "core/atomic_file.h"
-#include "core/input_file.h"
-#include "core/journal.h"
 #include "core/resources.h"
 #include "render/plot.h"
 #include "viz/html_report.h"
@@ -26,13 +23,11 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-constexpr const char* kSlurmMarker = ".qocsim-slurm";
-
 struct SweepOptions {
   std::string spec, out, shard;
   int threads = 0;
   bool yes = false, slurm = false, submit = false;
-  SlurmOptions slurm_options;
+  batch::SlurmOptions slurm_options;
   std::vector<const CLI::Option*> slurm_only;  // refused without --slurm
 };
 
@@ -60,46 +55,14 @@ std::string SelfPath() {
 }
 
 int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
-  if (auto st = CheckSlurmOptions(o.slurm_options, spec.items()); !st.ok())
+  if (auto st = batch::CheckSlurmOptions(o.slurm_options, spec.items()); !st.ok())
     return ReportError(st.error());
   const fs::path dir = fs::absolute(o.out).lexically_normal();
-  const std::string id = batch::SweepId(spec);
-  std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec))
-      return ReportError(core::BadInput("exists and is not a directory", core::AtFlag("--out")));
-    if (fs::exists(dir / kSlurmMarker, ec)) {
-      auto held = core::ReadInputFile((dir / kSlurmMarker).string(), core::kMiB, "slurm marker");
-      if (!held.ok() || held->find(id) == std::string::npos) {
-        return ReportError(core::BadInput(
-            fmt::format("{} holds the scripts of another sweep: give another --out", dir.string()),
-            core::AtFlag("--out")));
-      }
-    } else if (!fs::is_empty(dir, ec)) {
-      return ReportError(core::BadInput(
-          fmt::format("{} is not empty and not a qocsim Slurm sweep: give a new directory",
-                      dir.string()),
-          core::AtFlag("--out")));
-    }
-  }
-  const std::string spec_path = fs::absolute(o.spec).lexically_normal().string();
-  const SlurmScripts scripts = MakeSlurmScripts(o.slurm_options, SelfPath(), spec_path,
-                                                dir.string(), fs::current_path().string(), id);
-  fs::create_directories(dir / "slurm", ec);
-  fs::create_directories(dir / "shards", ec);
-  if (ec)
-    return ReportError(core::BadInput(
-        fmt::format("cannot create {}: {}", dir.string(), ec.message()), core::AtFlag("--out")));
-  const fs::path array = dir / "slurm" / "array.sbatch", merge = dir / "slurm" / "merge.sbatch";
-  for (const auto& st : {core::WriteFileAtomically(array, scripts.array),
-                         core::WriteFileAtomically(merge, scripts.merge),
-                         core::WriteFileAtomically(
-                             dir / kSlurmMarker,
-                             ordered_json{{"sweep_id", id}, {"spec", spec_path}}.dump(2) + "\n")}) {
-    if (!st.ok()) return ReportError(st.error());
-  }
-  fs::permissions(array, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
-  fs::permissions(merge, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  auto files = batch::WriteSlurmSweep(o.slurm_options, SelfPath(),
+                                      fs::absolute(o.spec).lexically_normal().string(), dir,
+                                      batch::SweepId(spec));
+  if (!files.ok()) return ReportError(files.error());
+  const fs::path &array = files->array, &merge = files->merge;
   std::printf("wrote %s (%d tasks, %zu work items) and %s\n", array.c_str(),
               o.slurm_options.array_size, spec.items(), merge.c_str());
   if (!o.submit) {
@@ -109,9 +72,9 @@ int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
         array.c_str(), merge.c_str(), dir.c_str());
     return 0;
   }
-  auto job = SubmitSbatch(array.string(), {});
+  auto job = batch::SubmitSbatch(array.string(), {});
   if (!job.ok()) return ReportError(job.error());
-  auto merge_job = SubmitSbatch(merge.string(), {"--dependency=afterok:" + *job});
+  auto merge_job = batch::SubmitSbatch(merge.string(), {"--dependency=afterok:" + *job});
   if (!merge_job.ok()) return ReportError(merge_job.error());
   std::printf(
       "submitted job array %s (%d tasks) and merge job %s (after all succeed); results: "
@@ -221,40 +184,14 @@ int Sweep(const SweepOptions& o) {
 }
 
 int Merge(const std::vector<std::string>& dirs, const std::string& out) {
-  std::vector<batch::ShardIdentity> ids;
-  for (const auto& d : dirs) {
-    auto id = batch::ReadIdentity(d);
-    if (!id.ok()) return ReportError(id.error());
-    ids.push_back(*id);
-  }
-  const batch::ShardIdentity& first = ids.front();
-  auto holders = batch::ShardHolders(ids, dirs);
-  if (!holders.ok()) return ReportError(holders.error());
-  const std::vector<int>& holder = *holders;
-  auto spec = batch::ReadShardSpec(dirs[0], first);
-  if (!spec.ok()) return ReportError(spec.error());
-  batch::RecordIndex index;
-  index.at.assign(spec->items(), {-1, {}});
-  ordered_json shards = ordered_json::array();
-  for (std::size_t k = 0; k < first.shards; ++k) {
-    const std::size_t s = static_cast<std::size_t>(holder[k]);
-    const batch::ShardIdentity& id = ids[s];
-    auto count = batch::IndexJournal(fs::path(dirs[s]) / "journal.jsonl", id.first, id.last, index);
-    if (!count.ok()) return ReportError(count.error());
-    if (*count != id.last - id.first) {
-      return ReportError(core::BadInput(
-          fmt::format("shard {}/{} has {} of its {} items: run it again (the same command resumes "
-                      "it) before merging",
-                      k, first.shards, *count, id.last - id.first),
-          core::AtFile(dirs[s])));
-    }
-    ordered_json j = batch::ToJson(id);
-    j["dir"] = fs::absolute(dirs[s]).lexically_normal().string();
-    shards.push_back(j);
-  }
-  const ordered_json provenance = {
-      {"sweep_id", first.sweep_id}, {"command_line", viz::CommandLine()}, {"shards", shards}};
-  if (auto st = WriteResults(*spec, index, out, provenance); !st.ok())
+  auto merged = batch::ReadShards(dirs);
+  if (!merged.ok()) return ReportError(merged.error());
+  const batch::ShardIdentity& first = merged->first;
+  const batch::SweepSpec* spec = &merged->spec;
+  const ordered_json provenance = {{"sweep_id", first.sweep_id},
+                                   {"command_line", viz::CommandLine()},
+                                   {"shards", merged->shards}};
+  if (auto st = WriteResults(*spec, merged->index, out, provenance); !st.ok())
     return ReportError(st.error());
   std::printf("merged %zu shards of sweep %s (%zu points, %zu items) into %s\n", first.shards,
               first.sweep_id.c_str(), spec->points(), spec->items(), out.c_str());

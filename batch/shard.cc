@@ -276,4 +276,37 @@ core::Result<SweepSpec> ReadShardSpec(const std::string& dir, const ShardIdentit
   return std::move(*spec);
 }
 
+core::Result<MergedShards> ReadShards(const std::vector<std::string>& dirs) {
+  if (dirs.empty()) return core::BadInput("no shard directory to merge");
+  std::vector<ShardIdentity> ids;
+  for (const auto& d : dirs) {
+    auto id = ReadIdentity(d);
+    if (!id.ok()) return id.error();
+    ids.push_back(*id);
+  }
+  auto holders = ShardHolders(ids, dirs);
+  if (!holders.ok()) return holders.error();
+  auto spec = ReadShardSpec(dirs[0], ids.front());
+  if (!spec.ok()) return spec.error();
+  MergedShards merged{ids.front(), std::move(*spec), {}, nlohmann::ordered_json::array()};
+  merged.index.at.assign(merged.spec.items(), {-1, {}});
+  for (std::size_t k = 0; k < merged.first.shards; ++k) {
+    const std::size_t s = static_cast<std::size_t>((*holders)[k]);
+    const ShardIdentity& id = ids[s];
+    auto count = IndexJournal(fs::path(dirs[s]) / "journal.jsonl", id.first, id.last, merged.index);
+    if (!count.ok()) return count.error();
+    if (*count != id.last - id.first) {
+      return core::BadInput(
+          fmt::format("shard {}/{} has {} of its {} items: run it again (the same command resumes "
+                      "it) before merging",
+                      k, merged.first.shards, *count, id.last - id.first),
+          core::AtFile(dirs[s]));
+    }
+    nlohmann::ordered_json j = ToJson(id);
+    j["dir"] = fs::absolute(dirs[s]).lexically_normal().string();
+    merged.shards.push_back(j);
+  }
+  return merged;
+}
+
 }  // namespace qocsim::batch

@@ -66,4 +66,16 @@ core::Result<std::pair<std::size_t, std::size_t>> ParseShard(const std::string& 
 // its identity's sweep id.
 core::Result<SweepSpec> ReadShardSpec(const std::string& dir, const ShardIdentity& id);
 
+// The shards of one sweep, read for qocsim merge: its spec, every item's record over their
+// journals, and each shard's identity with its absolute directory (for provenance.json).
+struct MergedShards {
+  ShardIdentity first;
+  SweepSpec spec;
+  RecordIndex index;
+  nlohmann::ordered_json shards;
+};
+// Checks the shards (ShardHolders) and that each holds all of its items; an error names the
+// directory at fault.
+core::Result<MergedShards> ReadShards(const std::vector<std::string>& dirs);
+
 }  // namespace qocsim::batch

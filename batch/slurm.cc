@@ -7,11 +7,15 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <nlohmann/json.hpp>
 #include <regex>
+
+#include "core/atomic_file.h"
+#include "core/input_file.h"
 
 extern char** environ;
 
-namespace qocsim::app {
+namespace qocsim::batch {
 namespace {
 
 std::string ShellQuote(const std::string& s) {
@@ -166,4 +170,50 @@ core::Result<std::string> SubmitSbatch(const std::string& script,
   return id;
 }
 
-}  // namespace qocsim::app
+// Marks a directory as a Slurm sweep's, with its id: a rerun may rewrite it, another sweep not.
+constexpr const char* kSlurmMarker = ".qocsim-slurm";
+
+core::Result<SlurmFiles> WriteSlurmSweep(const SlurmOptions& o, const std::string& qocsim,
+                                         const std::string& spec, const std::filesystem::path& dir,
+                                         const std::string& sweep_id) {
+  namespace fs = std::filesystem;
+  const core::Where out = core::AtFlag("--out");
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) return core::BadInput("exists and is not a directory", out);
+    if (fs::exists(dir / kSlurmMarker, ec)) {
+      auto held = core::ReadInputFile((dir / kSlurmMarker).string(), core::kMiB, "slurm marker");
+      if (!held.ok() || held->find(sweep_id) == std::string::npos) {
+        return core::BadInput(
+            fmt::format("{} holds the scripts of another sweep: give another --out", dir.string()),
+            out);
+      }
+    } else if (!fs::is_empty(dir, ec)) {
+      return core::BadInput(
+          fmt::format("{} is not empty and not a qocsim Slurm sweep: give a new directory",
+                      dir.string()),
+          out);
+    }
+  }
+  const SlurmScripts scripts =
+      MakeSlurmScripts(o, qocsim, spec, dir.string(), fs::current_path().string(), sweep_id);
+  fs::create_directories(dir / "slurm", ec);
+  fs::create_directories(dir / "shards", ec);
+  if (ec)
+    return core::BadInput(fmt::format("cannot create {}: {}", dir.string(), ec.message()), out);
+  const SlurmFiles files{dir / "slurm" / "array.sbatch", dir / "slurm" / "merge.sbatch"};
+  const std::string marker =
+      nlohmann::ordered_json{{"sweep_id", sweep_id}, {"spec", spec}}.dump(2) + "\n";
+  for (const auto& st : {core::WriteFileAtomically(files.array, scripts.array),
+                         core::WriteFileAtomically(files.merge, scripts.merge),
+                         core::WriteFileAtomically(dir / kSlurmMarker, marker)}) {
+    QOCSIM_TRY(st);
+  }
+  for (const fs::path& script : {files.array, files.merge}) {
+    fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add,
+                    ec);
+  }
+  return files;
+}
+
+}  // namespace qocsim::batch

@@ -1,12 +1,13 @@
 #pragma once
 // Slurm job arrays for a sweep (docs/sweeps.md): the options checked as sbatch would, the array
 // script (one shard per task, from SLURM_ARRAY_TASK_ID) and the merge job that depends on it.
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "core/result.h"
 
-namespace qocsim::app {
+namespace qocsim::batch {
 
 struct SlurmOptions {
   std::string partition;  // empty: the cluster's default
@@ -26,8 +27,19 @@ SlurmScripts MakeSlurmScripts(const SlurmOptions& o, const std::string& qocsim,
                               const std::string& spec, const std::string& dir,
                               const std::string& workdir, const std::string& sweep_id);
 
+// The files of a Slurm sweep in its directory.
+struct SlurmFiles {
+  std::filesystem::path array, merge;
+};
+// Writes a sweep's scripts into `dir` (slurm/array.sbatch and merge.sbatch, executable) and its
+// marker. Refuses a file, a directory of another sweep, or a non-empty one that is not a sweep's
+// (each error at --out).
+core::Result<SlurmFiles> WriteSlurmSweep(const SlurmOptions& o, const std::string& qocsim,
+                                         const std::string& spec, const std::filesystem::path& dir,
+                                         const std::string& sweep_id);
+
 // Runs sbatch --parsable [extra...] script: the job id, or sbatch's own message.
 core::Result<std::string> SubmitSbatch(const std::string& script,
                                        const std::vector<std::string>& extra);
 
-}  // namespace qocsim::app
+}  // namespace qocsim::batch

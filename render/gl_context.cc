@@ -7,6 +7,8 @@
 
 #include <vector>
 
+#include "core/enum_names.h"
+
 namespace qocsim::render {
 namespace {
 
@@ -126,11 +128,13 @@ class OsmesaContext final : public GlContext {
 
 }  // namespace
 
+constexpr core::EnumName<GlBackend> kBackendNames[] = {
+    {GlBackend::kAuto, "auto"}, {GlBackend::kEgl, "egl"}, {GlBackend::kOsmesa, "osmesa"}};
+
 core::Result<GlBackend> ParseGlBackend(const std::string& text) {
-  if (text == "auto") return GlBackend::kAuto;
-  if (text == "egl") return GlBackend::kEgl;
-  if (text == "osmesa") return GlBackend::kOsmesa;
-  return core::BadInput(fmt::format("'{}' is not auto, egl or osmesa", text), core::AtFlag("--gl"));
+  auto backend = core::ParseName(kBackendNames, text, "GL back-end");
+  if (!backend.ok()) return core::BadInput(backend.error().message, core::AtFlag("--gl"));
+  return backend;
 }
 
 core::Result<std::unique_ptr<GlContext>> GlContext::Create(GlBackend backend) {

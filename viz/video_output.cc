@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/atomic_file.h"
+#include "core/enum_names.h"
 #include "render/font.h"
 #include "render/gl_renderer.h"
 #include "render/video.h"
@@ -29,12 +30,14 @@ core::Result<std::pair<int, int>> ParseSize(const std::string& s) {
 
 namespace {
 
+constexpr core::EnumName<CameraMode> kCameraNames[] = {{CameraMode::kTop, "top"},
+                                                       {CameraMode::kPerspective, "perspective"},
+                                                       {CameraMode::kFollow, "follow"}};
+
 core::Result<CameraMode> ParseCamera(const std::string& s) {
-  if (s == "top") return CameraMode::kTop;
-  if (s == "perspective") return CameraMode::kPerspective;
-  if (s == "follow") return CameraMode::kFollow;
-  return core::BadInput(fmt::format("'{}' is not top, perspective or follow", s),
-                        core::AtFlag("--camera"));
+  auto camera = core::ParseName(kCameraNames, s, "camera");
+  if (!camera.ok()) return core::BadInput(camera.error().message, core::AtFlag("--camera"));
+  return camera;
 }
 
 }  // namespace
