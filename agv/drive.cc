@@ -9,6 +9,8 @@ namespace {
 constexpr double kWheelClearance = 0.02;  // [m] between a wheel and the body's side
 }  // namespace
 
+double TurnAcceleration(const AgvParams& p) { return 2.0 * p.a_max / p.width; }
+
 double DriveTrack(const AgvParams& p) {
   return std::max(0.1, p.width - 2 * kWheelRadius - kWheelClearance);
 }
@@ -17,7 +19,9 @@ DriveShaper::DriveShaper(const AgvParams& params, double track)
     : p_(params),
       track_(track),
       lateral_(params.lateral_accel > 0 ? params.lateral_accel : params.a_max),
-      traction_(kTractionShare * params.friction * kGravity) {
+      traction_(kTractionShare * params.friction * kGravity),
+      // A box of length l and width b: I = m (l^2 + b^2) / 12, over (m / 2) track.
+      yaw_arm_((params.length * params.length + params.width * params.width) / (6.0 * track)) {
   lateral_ = std::min(lateral_, traction_);
 }
 
@@ -36,25 +40,38 @@ void DriveShaper::Step(Point2 u, double yaw, double dt, DriveState& s) const {
     if (av * aw > lateral_) scale = std::min(scale, std::sqrt(lateral_ / (av * aw)));
     v *= scale, w *= scale;
   }
+  // Speed and turn rate toward their target within their largest rates, a_max and alpha =
+  // 2 a_max / width (the body's corners then accelerate by at most a_max). Those that grow in
+  // magnitude share one scale, so a start keeps the controlled point's direction; one that
+  // shrinks takes its own full rate: held back by a speed still ramping up, a turn overshot its
+  // heading and the fleet weaved.
+  const double alpha = TurnAcceleration(p_);
+  const double v0 = s.v, w0 = s.omega;
   const double dv = v - s.v, dw = w - s.omega;
-  // The change toward the target scaled as one (its direction in (v, omega) kept) so that the
-  // speed changes by at most a_max dt and the turn rate by 2 a_max / width dt (the body's
-  // corners then accelerate by at most a_max).
-  const double alpha = 2.0 * p_.a_max / p_.width;
+  const bool v_grows = std::abs(v) > std::abs(s.v), w_grows = std::abs(w) > std::abs(s.omega);
   double r = 1.0;
-  if (std::abs(dv) > p_.a_max * dt) r = std::min(r, p_.a_max * dt / std::abs(dv));
-  if (std::abs(dw) > alpha * dt) r = std::min(r, alpha * dt / std::abs(dw));
-  const double v0 = s.v;
-  s.v += r * dv;
-  s.omega += r * dw;
+  if (v_grows && std::abs(dv) > p_.a_max * dt) r = std::min(r, p_.a_max * dt / std::abs(dv));
+  if (w_grows && std::abs(dw) > alpha * dt) r = std::min(r, alpha * dt / std::abs(dw));
+  s.v += v_grows ? r * dv : std::clamp(dv, -p_.a_max * dt, p_.a_max * dt);
+  s.omega += w_grows ? r * dw : std::clamp(dw, -alpha * dt, alpha * dt);
+  // The friction circle of each wheel: its force per unit of its share of the mass is the
+  // speed change plus the turn rate's change times yaw_arm_ (the body's yaw inertia over half
+  // the mass and the track) along it, and v omega across it, all within kTractionShare of
+  // mu g. Turning keeps the path, so it is served first, then the change of turn rate, then the
+  // speed change.
+  const double a_lat = std::abs(s.v * s.omega);
+  double room = std::sqrt(std::max(0.0, traction_ * traction_ - a_lat * a_lat)) * dt;
+  const double turn_room = room / yaw_arm_;
+  if (std::abs(s.omega - w0) > turn_room) s.omega = w0 + std::copysign(turn_room, s.omega - w0);
+  room -= std::abs(s.omega - w0) * yaw_arm_;
+  if (std::abs(s.v - v0) > room) s.v = v0 + std::copysign(std::max(0.0, room), s.v - v0);
+  // Each wheel within v_max: the target is, and the turn rate changes by at most
+  // alpha dt track / 2 < a_max dt a step, so this never asks v for more than a_max.
+  const double wheel_room = std::max(0.0, p_.v_max - std::abs(s.omega) * half);
+  s.v = std::clamp(s.v, -wheel_room, wheel_room);
   if (std::abs(s.v * s.omega) > lateral_) {
     s.omega = std::copysign(lateral_ / std::abs(s.v), s.omega);
   }
-  // The friction circle: the planar acceleration asked of the tyres, speed change and turning
-  // together, within kTractionShare of mu g; turning keeps the path, so it is served first.
-  const double a_lat = std::abs(s.v * s.omega);
-  const double room = std::sqrt(std::max(0.0, traction_ * traction_ - a_lat * a_lat));
-  if (std::abs(s.v - v0) > room * dt) s.v = v0 + std::copysign(room * dt, s.v - v0);
 }
 
 }  // namespace qocsim::agv

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace qocsim::agv {
@@ -34,6 +35,48 @@ TEST(DriveShaper, KeepsTheDirectionOfAnOversizedDiagonalCommand) {
   EXPECT_NEAR(s.v * s.omega, 1.0, 1e-9);  // lateral_accel = a_max
 }
 
+TEST(DriveShaper, ASpeedAndTurnGrowingFromRestShareOneScale) {
+  // The target of KeepsTheDirectionOfAnOversizedDiagonalCommand, (0.6, 2) sqrt(1 / 1.2) =
+  // (0.5477, 1.8257), from rest: the speed's step a_max dt = 0.001 binds (0.001 / 0.5477 <
+  // alpha dt / 1.8257 with alpha = 2 / 0.58), and the turn takes the same share, so the
+  // controlled point starts along the command (omega / v = 3.333).
+  const AgvParams p;
+  const DriveShaper shaper(p, DriveTrack(p));
+  DriveState s;
+  shaper.Step({30.0, 30.0}, 0.0, 0.001, s);
+  EXPECT_DOUBLE_EQ(s.v, 0.001);
+  EXPECT_NEAR(s.omega / s.v, 1.0 / 0.3, 1e-12);
+}
+
+TEST(DriveShaper, AShrinkingTurnIsNotHeldBackByAGrowingSpeed) {
+  // At (0.2 m/s, 2 rad/s), commanded straight ahead: the target is (1.5, 0). The speed grows by
+  // a_max dt = 0.001 and the turn shrinks by its own alpha dt = 2 / 0.58 * 0.001 (scaled as one
+  // with the speed, it would shrink by 0.001 * 2 / 1.3 only, and overshoot the heading).
+  const AgvParams p;
+  const DriveShaper shaper(p, DriveTrack(p));
+  DriveState s{0.2, 2.0};
+  shaper.Step({30.0, 0.0}, 0.0, 0.001, s);
+  EXPECT_NEAR(s.v, 0.201, 1e-15);
+  EXPECT_NEAR(s.omega, 2.0 - 2.0 / 0.58 * 0.001, 1e-15);
+}
+
+TEST(DriveShaper, ATurnTowardAFixedCommandDoesNotOvershoot) {
+  // A unicycle at rest facing 100 deg away from a fixed command at full speed: the heading
+  // reaches the command's direction and does not swing past it (the old shaper, which scaled
+  // the speed's and the turn's steps as one, swung 13.9 deg past it in this manoeuvre).
+  const AgvParams p;
+  const DriveShaper shaper(p, DriveTrack(p));
+  DriveState s;
+  double yaw = 100.0 * M_PI / 180.0, least = yaw;
+  for (int k = 0; k < 8000; ++k) {
+    shaper.Step({30.0, 0.0}, yaw, 0.001, s);
+    yaw += s.omega * 0.001;
+    least = std::min(least, yaw);
+  }
+  EXPECT_NEAR(yaw, 0.0, 1e-3);
+  EXPECT_GT(least, -0.5 * M_PI / 180.0);
+}
+
 TEST(DriveShaper, WheelsStayWithinVMaxAndTheFrictionCircleHolds) {
   AgvParams p;
   p.friction = 0.05;  // mu g = 0.49 m/s^2: 0.9 of it is 0.441 m/s^2, below a_max
@@ -50,6 +93,21 @@ TEST(DriveShaper, WheelsStayWithinVMaxAndTheFrictionCircleHolds) {
     EXPECT_LE(std::abs(t.v) + std::abs(t.omega) * fast.track() / 2, 1.5 + 1e-12);
     EXPECT_LE(std::abs(t.v * t.omega), 1.0 + 1e-12);
   }
+}
+
+TEST(DriveShaper, ATurnFromRestStaysWithinEachWheelsFrictionCircle) {
+  // mu 0.15: a wheel may take 0.9 mu g = 1.3244 m/s^2 per unit of its mass share. A turn in
+  // place at alpha = 2 / 0.58 rad/s^2 would ask each wheel for alpha (l^2 + b^2) / (6 track) =
+  // 3.448 * 1.1285 / 2.16 = 1.80 m/s^2 (the body's yaw inertia), so the turn rate grows by
+  // 1.3244 / 0.52245 = 2.535 rad/s^2 only.
+  AgvParams p;
+  p.friction = 0.15;
+  const DriveShaper shaper(p, DriveTrack(p));
+  DriveState s;
+  shaper.Step({0.0, 1.5}, 0.0, 0.001, s);  // 90 deg to the left, from rest
+  EXPECT_EQ(s.v, 0.0);
+  const double arm = (0.89 * 0.89 + 0.58 * 0.58) / (6 * 0.36);
+  EXPECT_NEAR(s.omega, 0.9 * 0.15 * kGravity * 0.001 / arm, 1e-15);
 }
 
 TEST(DriveShaper, ComesToRestBelowTheRestSpeed) {

@@ -142,14 +142,16 @@ TEST(TyreFleet, MatchesTheHingedWheelsOnTheSameManoeuvres) {
     ExpectClose(tyre.forward, hinge.forward, "speed while turning");
     for (double w : tyre.yaw_rate) EXPECT_LE(std::abs(w), 2.0 * 1.02);  // omega_max
   }
-  // At 1.2 m/s sideways the look-ahead map asks for 4 rad/s: both turn near the 2 rad/s limit
-  // (the shaper's lateral limit |v omega| <= a_max caps it once the speed builds), alike.
+  // At 1.2 m/s sideways the look-ahead map asks for 4 rad/s: both turn toward the 2 rad/s limit,
+  // alike, and the shaper's lateral limit |v omega| <= a_max caps the turn as the speed builds
+  // (at 0.58 s, when the turn rate could reach 2, the heading is 33 deg in, v's target 0.65 m/s
+  // and the turn's 1.75 rad/s).
   double hinge_peak = 0, tyre_peak = 0;
   for (double w : Drive(FleetKind::kWheeled, {}, {0.0, 1.2}, 1000).yaw_rate)
     hinge_peak = std::max(hinge_peak, std::abs(w));
   for (double w : Drive(FleetKind::kTyre, {}, {0.0, 1.2}, 1000).yaw_rate)
     tyre_peak = std::max(tyre_peak, std::abs(w));
-  EXPECT_GT(hinge_peak, 1.8);
+  EXPECT_GT(hinge_peak, 1.6);
   EXPECT_LE(hinge_peak, 2.0 * 1.02);
   EXPECT_NEAR(tyre_peak, hinge_peak, 0.05 * hinge_peak);
   // Head on: both stop against each other, nose to nose, without passing through.
