@@ -34,11 +34,14 @@
 #include <vector>
 
 #include "agv/fleet.h"
+#include "core/enum_names.h"
 #include "core/rectangle.h"
 
 namespace qocsim::agv {
 
 enum class SafetyMode { kOff, kFields, kBarrier };
+inline constexpr core::EnumName<SafetyMode> kSafetyModeNames[] = {
+    {SafetyMode::kOff, "off"}, {SafetyMode::kFields, "fields"}, {SafetyMode::kBarrier, "barrier"}};
 
 // Defaults after a MiR100-class AGV with SICK microScan3-class safety laser scanners (scan
 // cycle 40 ms, response time about 0.1 s with the drive's reaction; docs/model.md §9b).

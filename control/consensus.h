@@ -168,17 +168,16 @@ double SettlingTime(const std::vector<PathPoint>& path, Point2 consensus_point, 
 template <typename A>
 void ControllerFields(A& a, ConsensusLaw& c) {
   namespace f = core::fields;
-  using Mode = OnLossConfig::Mode;
   a.Field("kappa", c.kappa, f::Real(1e-9, 1e300), "consensus gain [1/s]");
-  a.Field("topology", c.topology.kind, f::Named<TopologyKind>(ParseTopology),
+  a.Field("topology", c.topology.kind, f::Choice(kTopologyNames, "topology"),
           "complete | ring | grid | random_geometric");
   a.Field("radius", c.topology.radius, f::Real(1e-6, 1e300),
           "random_geometric: link radius at t = 0 [m]");
-  a.Field("on_loss", c.on_loss.mode, f::Named<Mode>(ParseOnLoss),
+  a.Field("on_loss", c.on_loss.mode, f::Choice(kOnLossNames, "loss policy"),
           "on a missed command: hold | zero | timeout");
   a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
           "timeout: missed periods a command is held");
-  a.Field("late_command", c.late_command, f::Named<LateCommand>(ParseLateCommand),
+  a.Field("late_command", c.late_command, f::Choice(kLateCommandNames, "late-command policy"),
           "per-packet delays: a command later than its period is dropped | apply_if_newer");
   a.Field("command_deadline", c.command_deadline_ns, f::Duration(),
           "per-packet delays: a command older than this from its sample is discarded (0: none)");

@@ -453,24 +453,10 @@ core::Result<RunMetrics> ReplayTableRun(const QocTableConfig& c, std::size_t poi
   return SimulatePoint(c, model->consensus, model->points[point], run);
 }
 
-namespace {
-constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "deterministic"},
-                                                 {Curve::kReliability, "reliability"},
-                                                 {Curve::kStochastic, "stochastic"},
-                                                 {Curve::kGrid, "grid"},
-                                                 {Curve::kMeasured, "measured"}};
-constexpr core::EnumName<TableMethod> kMethodNames[] = {{TableMethod::kAuto, "auto"},
-                                                        {TableMethod::kMonteCarlo, "montecarlo"},
-                                                        {TableMethod::kExact, "exact"},
-                                                        {TableMethod::kBoth, "both"}};
-constexpr core::EnumName<AucNormalisation> kNormalisationNames[] = {
-    {AucNormalisation::kFleet, "fleet"}, {AucNormalisation::kRobot, "robot"}};
-}  // namespace
-
 const char* ToString(Curve curve) { return core::NameOf(kCurveNames, curve); }
-const char* ToString(TableMethod method) { return core::NameOf(kMethodNames, method); }
+const char* ToString(TableMethod method) { return core::NameOf(kTableMethodNames, method); }
 core::Result<TableMethod> ParseTableMethod(const std::string& text) {
-  return core::ParseName(kMethodNames, text, "table method");
+  return core::ParseName(kTableMethodNames, text, "table method");
 }
 const char* ToString(AucNormalisation n) { return core::NameOf(kNormalisationNames, n); }
 core::Result<AucNormalisation> ParseAucNormalisation(const std::string& text) {

@@ -13,6 +13,7 @@
 #include "control/moments.h"
 #include "control/monte_carlo.h"
 #include "control/timed_loop.h"
+#include "core/enum_names.h"
 #include "core/result.h"
 #include "network/delay_law.h"
 #include "network/dimensioning.h"
@@ -27,6 +28,11 @@ enum class Curve {
   kGrid,      // G(d_e2e, d_alloc) over the slot pairs a pattern allows, p = q_ul F(d_alloc) q_dl
   kMeasured,  // one point: the measured link, UL + D_back + DL drawn per packet (Monte-Carlo)
 };
+inline constexpr core::EnumName<Curve> kCurveNames[] = {{Curve::kDeterministic, "deterministic"},
+                                                        {Curve::kReliability, "reliability"},
+                                                        {Curve::kStochastic, "stochastic"},
+                                                        {Curve::kGrid, "grid"},
+                                                        {Curve::kMeasured, "measured"}};
 
 // How a table point's AUC is computed.
 enum class TableMethod {
@@ -35,6 +41,11 @@ enum class TableMethod {
   kExact,       // by moment recursion (control/moments.h): no sampling, no CI
   kBoth,        // both, side by side, the Monte-Carlo rows with their distance from the exact
 };
+inline constexpr core::EnumName<TableMethod> kTableMethodNames[] = {
+    {TableMethod::kAuto, "auto"},
+    {TableMethod::kMonteCarlo, "montecarlo"},
+    {TableMethod::kExact, "exact"},
+    {TableMethod::kBoth, "both"}};
 const char* ToString(TableMethod method);
 core::Result<TableMethod> ParseTableMethod(const std::string& text);
 
@@ -43,6 +54,8 @@ enum class AucNormalisation {
   kFleet,  // E[sum_i J_i] / E[sum_i |delta_i(0)|^2]: well posed, exact where covered
   kRobot,  // the paper's mean of J_i / |delta_i(0)|^2: no finite expectation for p < 1
 };
+inline constexpr core::EnumName<AucNormalisation> kNormalisationNames[] = {
+    {AucNormalisation::kFleet, "fleet"}, {AucNormalisation::kRobot, "robot"}};
 const char* ToString(AucNormalisation normalisation);
 core::Result<AucNormalisation> ParseAucNormalisation(const std::string& text);
 
@@ -177,10 +190,10 @@ core::Result<Curve> ParseCurve(const std::string& text);
 template <typename A>
 void TableMethodFields(A& a, TableOptions& c, const char* method_key = "table_method") {
   namespace f = core::fields;
-  a.Field(method_key, c.method, f::Named<TableMethod>(ParseTableMethod),
+  a.Field(method_key, c.method, f::Choice(kTableMethodNames, "table method"),
           "QoC table: auto (exact where it applies) | exact (moment recursion) | montecarlo | "
           "both (table only)");
-  a.Field("normalisation", c.normalisation, f::Named<AucNormalisation>(ParseAucNormalisation),
+  a.Field("normalisation", c.normalisation, f::Choice(kNormalisationNames, "normalisation"),
           "AUC: fleet (sum J / sum |delta(0)|^2) | robot (the paper's per-robot mean)");
 }
 
@@ -189,7 +202,7 @@ template <typename A>
 void Fields(A& a, QocTableConfig& c) {
   namespace f = core::fields;
   TableMethodFields(a, c, "method");
-  a.List("curve", c.curves, f::Named<Curve>(ParseCurve),
+  a.List("curve", c.curves, f::Choice(kCurveNames, "curve"),
          "curves: deterministic, reliability, stochastic, grid, measured (comma-separated)");
   a.Field("runs", c.runs, f::Int(2, 1'000'000'000), "Monte-Carlo runs per table point");
   network::FleetSizeField(a, c.consensus.robots);

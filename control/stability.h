@@ -40,12 +40,11 @@ const core::Columns<StabilityRow>& StabilityColumns();
 template <typename A>
 void Fields(A& a, StabilityConfig& c) {
   namespace f = core::fields;
-  using Mode = OnLossConfig::Mode;
   network::FleetSizeField(a, c.robots);
   a.List("gains", c.gains, f::Real(1e-6, 1e6), "kappa N tau, one curve each (comma-separated)");
   network::PeriodField(a, c.period_ns);
   a.Field("mu", c.mu, f::Int(0, 4), "NR numerology: the delay step is one slot, 1 ms / 2^mu");
-  a.Field("on_loss", c.on_loss, f::Named<Mode>(ParseOnLoss),
+  a.Field("on_loss", c.on_loss, f::Choice(kOnLossNames, "loss policy"),
           "on a missed command: hold | zero (timeout is not exact)");
   LinkReliabilityFields(a, c.q_ul, c.q_dl);  // the law's curve
   a.Section("backhaul", [&] { network::Fields(a, c.backhaul); });

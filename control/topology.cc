@@ -84,14 +84,6 @@ bool IsConnected(const Graph& graph, int robots) {
   return reached == robots;
 }
 
-namespace {
-constexpr core::EnumName<TopologyKind> kTopologyNames[] = {
-    {TopologyKind::kComplete, "complete"},
-    {TopologyKind::kRing, "ring"},
-    {TopologyKind::kGrid, "grid"},
-    {TopologyKind::kRandomGeometric, "random_geometric"}};
-}  // namespace
-
 core::Result<TopologyKind> ParseTopology(const std::string& text) {
   return core::ParseName(kTopologyNames, text, "topology");
 }

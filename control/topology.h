@@ -4,11 +4,17 @@
 #include <vector>
 
 #include "control/types.h"
+#include "core/enum_names.h"
 #include "core/result.h"
 
 namespace qocsim::control {
 
 enum class TopologyKind { kComplete, kRing, kGrid, kRandomGeometric };
+inline constexpr core::EnumName<TopologyKind> kTopologyNames[] = {
+    {TopologyKind::kComplete, "complete"},
+    {TopologyKind::kRing, "ring"},
+    {TopologyKind::kGrid, "grid"},
+    {TopologyKind::kRandomGeometric, "random_geometric"}};
 
 struct TopologyConfig {
   TopologyKind kind = TopologyKind::kComplete;

@@ -22,7 +22,7 @@ const char* NameOf(const EnumName<E> (&names)[N], E value) {
   return "unknown";
 }
 
-// "'<text>' is not a <what> (a, b, c)".
+// "'<text>' is not a <what> (a, b, c)" ("an" before a vowel).
 template <typename E, std::size_t N>
 Result<E> ParseName(const EnumName<E> (&names)[N], const std::string& text, const char* what) {
   std::string list;
@@ -30,7 +30,8 @@ Result<E> ParseName(const EnumName<E> (&names)[N], const std::string& text, cons
     if (text == n.name) return n.value;
     list += (list.empty() ? "" : ", ") + std::string(n.name);
   }
-  return BadInput("'" + text + "' is not a " + what + " (" + list + ")");
+  const bool vowel = std::string("aeiou").find(what[0]) != std::string::npos;
+  return BadInput("'" + text + "' is not " + (vowel ? "an " : "a ") + what + " (" + list + ")");
 }
 
 }  // namespace qocsim::core

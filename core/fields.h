@@ -9,14 +9,15 @@
 // An archive provides Field(key, value, kind, help), List(key, values, kind, help) and
 // Section(key, visit).
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <initializer_list>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/result.h"
 #include "core/units.h"
 
@@ -59,47 +60,16 @@ Kind<bool> Bool();
 Kind<std::string> Text();
 Kind<std::string> Path();
 
-// An enumeration by its names.
-template <typename E>
-Kind<E> Choice(std::initializer_list<std::pair<const char*, E>> options) {
-  std::vector<std::pair<std::string, E>> list(options.begin(), options.end());
+// An enumeration by its one table of names (core/enum_names.h): parsed by ParseName (an error
+// lists every name), formatted by NameOf; `what` names the kind in an error ("loss policy").
+template <typename E, std::size_t N>
+Kind<E> Choice(const EnumName<E> (&names)[N], const char* what) {
   Kind<E> k;
-  k.parse = [list](const std::string& s) -> Result<E> {
-    std::string names;
-    for (const auto& [name, value] : list) {
-      if (s == name) return value;
-      names += (names.empty() ? "" : ", ") + name;
-    }
-    return BadInput("'" + s + "' is not one of: " + names);
-  };
-  k.format = [list](const E& v) {
-    for (const auto& [name, value] : list) {
-      if (v == value) return name;
-    }
-    return std::string("unknown");
-  };
-  std::vector<std::string> names;
-  for (const auto& [name, value] : list) names.push_back(name);
-  k.schema = EnumSchema(names);
-  return k;
-}
-
-// An enumeration by its module's Parse function and ToString (found by argument-dependent
-// lookup in the enumeration's namespace): the names are the module's one table (core/enum_names.h).
-template <typename E, typename P>
-Kind<E> Named(P parse) {
-  Kind<E> k;
-  k.parse = [parse](const std::string& s) -> Result<E> { return parse(s); };
-  k.format = [](const E& v) { return std::string(ToString(v)); };
-  // The names, by probing the first values for those that read back through `parse`.
-  std::vector<std::string> names;
-  for (int i = 0; i < 64; ++i) {
-    const auto v = static_cast<E>(i);
-    const std::string name = ToString(v);
-    const auto back = parse(name);
-    if (name != "unknown" && back.ok() && *back == v) names.push_back(name);
-  }
-  if (!names.empty()) k.schema = EnumSchema(names);
+  k.parse = [&names, what](const std::string& s) { return ParseName(names, s, what); };
+  k.format = [&names](const E& v) { return std::string(NameOf(names, v)); };
+  std::vector<std::string> list;
+  for (const auto& n : names) list.emplace_back(n.name);
+  k.schema = EnumSchema(list);
   return k;
 }
 

@@ -210,12 +210,6 @@ class EmpiricalLaw final : public DelayLaw {
   std::vector<std::size_t> guide_;  // where the search for a uniform starts (bins only)
 };
 
-constexpr core::EnumName<TimeUnit> kUnitNames[] = {{TimeUnit::kUnset, "unset"},
-                                                   {TimeUnit::kNs, "ns"},
-                                                   {TimeUnit::kUs, "us"},
-                                                   {TimeUnit::kMs, "ms"},
-                                                   {TimeUnit::kS, "s"}};
-
 double SecondsPer(TimeUnit unit) {
   switch (unit) {
     case TimeUnit::kNs:
@@ -464,7 +458,7 @@ core::Result<double> ParseOmnetTime(std::string_view text, TimeUnit unit) {
     }
     scale = SecondsPer(unit);
   } else {
-    for (const auto& [u, name] : kUnitNames) {
+    for (const auto& [u, name] : kTimeUnitNames) {
       if (u != TimeUnit::kUnset && suffix == name) scale = SecondsPer(u);
     }
     if (scale == 0.0) return BadInput(fmt::format("'{}': unknown time unit", text));
@@ -677,41 +671,21 @@ core::Result<std::shared_ptr<const DelayLaw>> MakeDelayLaw(const DelayLawConfig&
   return BadInput("unknown delay law", AtKey("law"));
 }
 
-namespace {
-constexpr core::EnumName<BoundMode> kBoundNames[] = {{BoundMode::kTruncate, "truncate"},
-                                                     {BoundMode::kClip, "clip"}};
-constexpr core::EnumName<DelayLawKind> kLawNames[] = {
-    {DelayLawKind::kConstant, "constant"},
-    {DelayLawKind::kGaussian, "gaussian"},
-    {DelayLawKind::kExponential, "exponential"},
-    {DelayLawKind::kShiftedGamma, "shifted_gamma"},
-    {DelayLawKind::kEmpirical, "empirical"}};
-}  // namespace
-
 core::Result<BoundMode> ParseBoundMode(const std::string& text) {
   return core::ParseName(kBoundNames, text, "bound mode");
 }
 const char* ToString(BoundMode mode) { return core::NameOf(kBoundNames, mode); }
-const char* ToString(DelayLawKind kind) { return core::NameOf(kLawNames, kind); }
+const char* ToString(DelayLawKind kind) { return core::NameOf(kDelayLawNames, kind); }
 core::Result<DelayLawKind> ParseDelayLawKind(const std::string& text) {
-  return core::ParseName(kLawNames, text, "delay law");
+  return core::ParseName(kDelayLawNames, text, "delay law");
 }
-namespace {
-constexpr core::EnumName<HistogramFormat> kFormatNames[] = {
-    {HistogramFormat::kAuto, "auto"},
-    {HistogramFormat::kBinsCsv, "bins_csv"},
-    {HistogramFormat::kTwoColumn, "two_column"},
-    {HistogramFormat::kOmnetXml, "omnet_xml"},
-    {HistogramFormat::kCountsCsv, "counts_csv"},
-    {HistogramFormat::kSamples, "samples"}};
-}  // namespace
-const char* ToString(HistogramFormat format) { return core::NameOf(kFormatNames, format); }
+const char* ToString(HistogramFormat format) { return core::NameOf(kHistogramFormatNames, format); }
 core::Result<HistogramFormat> ParseHistogramFormat(const std::string& text) {
-  return core::ParseName(kFormatNames, text, "delay file format");
+  return core::ParseName(kHistogramFormatNames, text, "delay file format");
 }
-const char* ToString(TimeUnit unit) { return core::NameOf(kUnitNames, unit); }
+const char* ToString(TimeUnit unit) { return core::NameOf(kTimeUnitNames, unit); }
 core::Result<TimeUnit> ParseTimeUnit(const std::string& text) {
-  return core::ParseName(kUnitNames, text, "time unit");
+  return core::ParseName(kTimeUnitNames, text, "time unit");
 }
 
 }  // namespace qocsim::network

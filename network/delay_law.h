@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/fields.h"
 #include "core/random.h"
 #include "core/result.h"
@@ -17,6 +18,12 @@
 namespace qocsim::network {
 
 enum class DelayLawKind { kConstant, kGaussian, kExponential, kShiftedGamma, kEmpirical };
+inline constexpr core::EnumName<DelayLawKind> kDelayLawNames[] = {
+    {DelayLawKind::kConstant, "constant"},
+    {DelayLawKind::kGaussian, "gaussian"},
+    {DelayLawKind::kExponential, "exponential"},
+    {DelayLawKind::kShiftedGamma, "shifted_gamma"},
+    {DelayLawKind::kEmpirical, "empirical"}};
 
 // The file formats of measured delays (docs/model.md §4b).
 enum class HistogramFormat {
@@ -27,8 +34,20 @@ enum class HistogramFormat {
   kCountsCsv,  // header; rows count, share, lower bound, upper bound[, ...] (DETERMINISTIC6G)
   kSamples,    // one per-packet delay per line
 };
+inline constexpr core::EnumName<HistogramFormat> kHistogramFormatNames[] = {
+    {HistogramFormat::kAuto, "auto"},
+    {HistogramFormat::kBinsCsv, "bins_csv"},
+    {HistogramFormat::kTwoColumn, "two_column"},
+    {HistogramFormat::kOmnetXml, "omnet_xml"},
+    {HistogramFormat::kCountsCsv, "counts_csv"},
+    {HistogramFormat::kSamples, "samples"}};
 // The unit of a file's numbers when the file does not carry it.
 enum class TimeUnit { kUnset, kNs, kUs, kMs, kS };
+inline constexpr core::EnumName<TimeUnit> kTimeUnitNames[] = {{TimeUnit::kUnset, "unset"},
+                                                              {TimeUnit::kNs, "ns"},
+                                                              {TimeUnit::kUs, "us"},
+                                                              {TimeUnit::kMs, "ms"},
+                                                              {TimeUnit::kS, "s"}};
 
 // A measured delay distribution, in seconds: bins [lower, upper) with weights (piecewise uniform
 // within a bin), or per-packet samples (each an atom of weight 1/n).
@@ -48,6 +67,8 @@ core::Result<DelayHistogram> ReadDelayHistogram(const std::string& path, Histogr
 // How a Gaussian is confined to [lo, hi]: truncated and renormalised, or clipped (mass piled at
 // the bounds). At sigma = 1 ms, clipping puts 30.9% of the mass at 0 (docs/model.md §4).
 enum class BoundMode { kTruncate, kClip };
+inline constexpr core::EnumName<BoundMode> kBoundNames[] = {{BoundMode::kTruncate, "truncate"},
+                                                            {BoundMode::kClip, "clip"}};
 
 struct DelayLawConfig {
   DelayLawKind kind = DelayLawKind::kGaussian;
@@ -115,19 +136,19 @@ double MeanDelay(const DelayLaw& law);
 template <typename A>
 void Fields(A& a, DelayLawConfig& c) {
   namespace f = core::fields;
-  a.Field("law", c.kind, f::Named<DelayLawKind>(ParseDelayLawKind),
+  a.Field("law", c.kind, f::Choice(kDelayLawNames, "delay law"),
           "backhaul delay law: gaussian | constant | exponential | shifted_gamma | empirical");
   a.Field("mean", c.mean_ns, f::Duration(), "gaussian / exponential mean, constant value");
   a.Field("sigma", c.sigma_ns, f::Duration(), "gaussian standard deviation");
-  a.Field("bound", c.bound, f::Named<BoundMode>(ParseBoundMode),
+  a.Field("bound", c.bound, f::Choice(kBoundNames, "bound mode"),
           "gaussian kept in [0, period]: truncate (renormalised) | clip (mass at the bounds)");
   a.Field("shape", c.shape, f::Real(1e-9, 1e300), "shifted_gamma shape k");
   a.Field("scale", c.scale_ns, f::Duration(), "shifted_gamma scale theta");
   a.Field("shift", c.shift_ns, f::Duration(), "exponential / shifted_gamma shift");
   a.Field("histogram", c.histogram_csv, f::Path(), "empirical: the file of measured delays");
-  a.Field("format", c.format, f::Named<HistogramFormat>(ParseHistogramFormat),
+  a.Field("format", c.format, f::Choice(kHistogramFormatNames, "delay file format"),
           "empirical file: auto | bins_csv | two_column | omnet_xml | counts_csv | samples");
-  a.Field("unit", c.unit, f::Named<TimeUnit>(ParseTimeUnit),
+  a.Field("unit", c.unit, f::Choice(kTimeUnitNames, "time unit"),
           "empirical file's unit where it has none: ns | us | ms | s (unset: the file's own)");
 }
 

@@ -220,16 +220,11 @@ core::Result<FleetDimensioning> DimensionFleet(const DimensioningConfig& config,
   return fleet;
 }
 
-namespace {
-constexpr core::EnumName<DimensioningMethod> kMethodNames[] = {{DimensioningMethod::kRate, "rate"},
-                                                               {DimensioningMethod::kTbs, "tbs"}};
-}  // namespace
-
 core::Result<DimensioningMethod> ParseDimensioningMethod(const std::string& text) {
-  auto m = core::ParseName(kMethodNames, text, "dimensioning method");
+  auto m = core::ParseName(kDimensioningNames, text, "dimensioning method");
   if (!m.ok()) return core::BadInput(m.error().message, core::AtKey("dimensioning"));
   return m;
 }
-const char* ToString(DimensioningMethod m) { return core::NameOf(kMethodNames, m); }
+const char* ToString(DimensioningMethod m) { return core::NameOf(kDimensioningNames, m); }
 
 }  // namespace qocsim::network

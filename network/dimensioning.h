@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/fields.h"
 #include "core/result.h"
 #include "network/nr_tables.h"
@@ -19,6 +20,8 @@
 namespace qocsim::network {
 
 enum class DimensioningMethod { kRate, kTbs };
+inline constexpr core::EnumName<DimensioningMethod> kDimensioningNames[] = {
+    {DimensioningMethod::kRate, "rate"}, {DimensioningMethod::kTbs, "tbs"}};
 
 struct LinkConfig {
   McsTable mcs_table = McsTable::kQam64;
@@ -124,12 +127,11 @@ void CellFields(A& a, DimensioningConfig& c) {
   a.Field("pattern", c.grid.pattern, f::Text(),
           "TDD pattern over U/D/S, repeated from each period");
   a.Field("mcs", c.link.mcs, f::Int(0, 31), "MCS index (TS 38.214 §5.1.3.1)");
-  a.Field("mcs_table", c.link.mcs_table,
-          f::Choice<McsTable>({{"1", McsTable::kQam64}, {"2", McsTable::kQam256}}),
+  a.Field("mcs_table", c.link.mcs_table, f::Choice(kMcsTableNames, "modulation table"),
           "1: 64QAM (TS 38.214 Table 5.1.3.1-1), 2: 256QAM (Table 5.1.3.1-2)");
   a.Field("payload", c.link.payload_bits, f::DataSize(),
           "packet per robot, per period and direction, e.g. 640B");
-  a.Field("dimensioning", c.method, f::Named<DimensioningMethod>(ParseDimensioningMethod),
+  a.Field("dimensioning", c.method, f::Choice(kDimensioningNames, "dimensioning method"),
           "PRBs per robot: rate (TS 38.306 §4.1.2, the paper's) | tbs (one TB per slot)");
 }
 

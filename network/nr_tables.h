@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
 #include "core/result.h"
 
 namespace qocsim::network {
@@ -18,6 +19,8 @@ core::Result<int> MaxPrbs(int mu, double bandwidth_hz);
 std::vector<double> ChannelBandwidths(int mu);
 
 enum class McsTable { kQam64 = 1, kQam256 = 2 };  // Table 5.1.3.1-1 and 5.1.3.1-2
+inline constexpr core::EnumName<McsTable> kMcsTableNames[] = {{McsTable::kQam64, "1"},
+                                                              {McsTable::kQam256, "2"}};
 
 struct Mcs {
   int index = 0;

@@ -212,8 +212,6 @@ constexpr core::EnumName<Scheme> kSchemeNames[] = {{Scheme::kMaxQoc, "max_qoc"},
                                                    {Scheme::kMinDelay, "min_delay"},
                                                    {Scheme::kMaxDelay, "max_delay"},
                                                    {Scheme::kMinDelayStable, "min_delay_stable"}};
-constexpr core::EnumName<ReliabilityRule> kRuleNames[] = {{ReliabilityRule::kAlloc, "alloc"},
-                                                          {ReliabilityRule::kE2e, "e2e"}};
 }  // namespace
 
 const char* ToString(Scheme scheme) { return core::NameOf(kSchemeNames, scheme); }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "control/qoc_table.h"
+#include "core/enum_names.h"
 #include "core/result.h"
 #include "network/delay_law.h"
 #include "network/slot_grid.h"
@@ -30,6 +31,8 @@ enum class ReliabilityRule {
   kAlloc,  // p = q_ul F(d_alloc) q_dl, Q = G(d_e2e, d_alloc)
   kE2e,    // p = q_ul F(d_e2e) q_dl,   Q = G(d_e2e) (the paper's QoC-table abstraction)
 };
+inline constexpr core::EnumName<ReliabilityRule> kRuleNames[] = {{ReliabilityRule::kAlloc, "alloc"},
+                                                                 {ReliabilityRule::kE2e, "e2e"}};
 
 // QoC and reliability per delay pair, from a QoC table.
 class QocLookup {

@@ -646,13 +646,6 @@ core::Result<SlotPlan> Solve(const SlotProblem& p, const SolveOptions& options) 
   return core::BadInput("unknown solver", core::AtKey("solver"));
 }
 
-namespace {
-constexpr core::EnumName<SolverKind> kSolverNames[] = {{SolverKind::kAuto, "auto"},
-                                                       {SolverKind::kGreedy, "greedy"},
-                                                       {SolverKind::kClass, "class"},
-                                                       {SolverKind::kMilp, "milp"}};
-}  // namespace
-
 const char* ToString(SolverKind kind) { return core::NameOf(kSolverNames, kind); }
 core::Result<SolverKind> ParseSolverKind(const std::string& text) {
   auto k = core::ParseName(kSolverNames, text, "solver");

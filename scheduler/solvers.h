@@ -9,6 +9,7 @@
 //    place of the paper's big-M rows, same feasible set), on CBC. The reference for small fleets.
 #include <string>
 
+#include "core/enum_names.h"
 #include "core/fields.h"
 #include "core/result.h"
 #include "scheduler/slot_problem.h"
@@ -16,6 +17,10 @@
 namespace qocsim::scheduler {
 
 enum class SolverKind { kAuto, kGreedy, kClass, kMilp };
+inline constexpr core::EnumName<SolverKind> kSolverNames[] = {{SolverKind::kAuto, "auto"},
+                                                              {SolverKind::kGreedy, "greedy"},
+                                                              {SolverKind::kClass, "class"},
+                                                              {SolverKind::kMilp, "milp"}};
 
 struct SolveOptions {
   SolverKind solver = SolverKind::kAuto;  // auto: greedy where exact, else class
@@ -33,8 +38,7 @@ core::Result<SolverKind> ParseSolverKind(const std::string& text);
 template <typename A>
 void Fields(A& a, SolveOptions& c) {
   namespace f = core::fields;
-  a.Field("solver", c.solver, f::Named<SolverKind>(ParseSolverKind),
-          "auto | greedy | class | milp");
+  a.Field("solver", c.solver, f::Choice(kSolverNames, "solver"), "auto | greedy | class | milp");
   a.Field("time_limit", c.time_limit_s, f::Seconds(), "wall-clock limit per CBC solve");
 }
 

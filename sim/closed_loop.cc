@@ -471,14 +471,6 @@ agv::FleetKind FleetKindOf(RobotModel model) {
 
 }  // namespace
 
-namespace {
-constexpr core::EnumName<RobotModel> kModelNames[] = {{RobotModel::kIdeal, "ideal"},
-                                                      {RobotModel::kLimited, "limited"},
-                                                      {RobotModel::kRigid, "rigid"},
-                                                      {RobotModel::kWheeled, "wheeled"},
-                                                      {RobotModel::kTyre, "tyre"}};
-}  // namespace
-
 const char* ToString(RobotModel model) { return core::NameOf(kModelNames, model); }
 core::Result<RobotModel> ParseRobotModel(const std::string& text) {
   return core::ParseName(kModelNames, text, "robot model");

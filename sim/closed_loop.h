@@ -12,6 +12,7 @@
 #include "agv/safety.h"
 #include "control/consensus.h"
 #include "control/timed_loop.h"
+#include "core/enum_names.h"
 #include "core/random.h"
 #include "core/result.h"
 #include "network/link_loss.h"
@@ -26,6 +27,11 @@ enum class RobotModel {
   kWheeled,  // Bullet chassis with two motor-driven wheels and casters
   kTyre,     // one Bullet body per AGV driven by a wheel-ground tyre-force model
 };
+inline constexpr core::EnumName<RobotModel> kModelNames[] = {{RobotModel::kIdeal, "ideal"},
+                                                             {RobotModel::kLimited, "limited"},
+                                                             {RobotModel::kRigid, "rigid"},
+                                                             {RobotModel::kWheeled, "wheeled"},
+                                                             {RobotModel::kTyre, "tyre"}};
 const char* ToString(RobotModel model);
 core::Result<RobotModel> ParseRobotModel(const std::string& text);
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "control/qoc_table.h"
+#include "core/enum_names.h"
 #include "network/dimensioning.h"
 #include "scheduler/slot_problem.h"
 #include "scheduler/solvers.h"
@@ -17,10 +18,14 @@ namespace qocsim::sim {
 // dimensioning (a data rate, the paper's), no under tbs ("one transport block per slot carries
 // the whole packet").
 enum class SplitMode { kAuto, kYes, kNo };
+inline constexpr core::EnumName<SplitMode> kSplitModeNames[] = {
+    {SplitMode::kAuto, "auto"}, {SplitMode::kYes, "true"}, {SplitMode::kNo, "false"}};
 
 // The radio link: the TDD slot grid with a slot plan (docs/model.md §3-§4), or measured one-way
 // delays drawn per packet with no plan (§4b).
 enum class LinkModel { kSlots, kMeasured };
+inline constexpr core::EnumName<LinkModel> kLinkModelNames[] = {{LinkModel::kSlots, "slots"},
+                                                                {LinkModel::kMeasured, "measured"}};
 
 // A scenario's QoC table: its options and consensus law. Its fleet size, period and slot grid
 // are the cell's and its curves the reliability rule's (TableConfigFor joins them), so each of
@@ -46,9 +51,7 @@ struct ScenarioConfig {
 
 template <typename A>
 void SplitField(A& a, SplitMode& split) {
-  a.Field("split", split,
-          core::fields::Choice<SplitMode>(
-              {{"auto", SplitMode::kAuto}, {"true", SplitMode::kYes}, {"false", SplitMode::kNo}}),
+  a.Field("split", split, core::fields::Choice(kSplitModeNames, "split"),
           "a robot may spread its PRBs over several slots: auto (yes for rate, no for tbs "
           "dimensioning) | true | false");
 }
@@ -99,8 +102,7 @@ void Fields(A& a, ScenarioConfig& c) {
   network::CellFields(a, c.cell);
   control::ControllerFields(a, c.table.consensus);
   control::HorizonField(a, c.table.consensus.horizon_ns);
-  a.Field("reliability_rule", c.rule,
-          f::Named<scheduler::ReliabilityRule>(scheduler::ParseReliabilityRule),
+  a.Field("reliability_rule", c.rule, f::Choice(scheduler::kRuleNames, "reliability rule"),
           "the backhaul deadline: alloc (d_alloc, slot-accurate) | e2e (d_e2e, the paper's table)");
   SplitField(a, c.split);
   a.Field("table_runs", c.table.runs, f::Int(2, 1'000'000'000),

@@ -40,10 +40,7 @@ f::Kind<scheduler::Scheme> SchemeKind() {
 // robots.safety: the on-board safety layer (agv/safety.h; docs/model.md §9b).
 template <typename A>
 void SafetyFields(A& a, agv::SafetyParams& p) {
-  a.Field("mode", p.mode,
-          f::Choice<agv::SafetyMode>({{"off", agv::SafetyMode::kOff},
-                                      {"fields", agv::SafetyMode::kFields},
-                                      {"barrier", agv::SafetyMode::kBarrier}}),
+  a.Field("mode", p.mode, f::Choice(agv::kSafetyModeNames, "safety mode"),
           "off | fields (laser-scanner protective and warning fields) | barrier (a safety filter "
           "on the controlled point); physics models only");
   a.Field("sensor_range", p.sensor_range, f::Real(0.1, 1e3),
@@ -76,11 +73,7 @@ void SceneFields(A& a, SceneConfig& s) {
   a.Section("robots", [&] {
     RobotsConfig& r = s.robots;
     network::FleetSizeField(a, s.scenario.cell.robots, "count");
-    a.Field("layout", r.layout,
-            f::Choice<Layout>({{"uniform", Layout::kUniform},
-                               {"grid", Layout::kGrid},
-                               {"csv", Layout::kCsv},
-                               {"slots", Layout::kSlots}}),
+    a.Field("layout", r.layout, f::Choice(kLayoutNames, "layout"),
             "uniform (in a square), grid (spacing apart), csv (file csv, lines x,y) or slots "
             "(at the formation's slots, jitter off)");
     a.Field("square", r.square, f::Real(1e-3, control::kMaxSquareSide),
@@ -89,7 +82,7 @@ void SceneFields(A& a, SceneConfig& s) {
     a.Field("csv", r.csv, f::Path(), "csv layout: file of x,y lines [m], relative to the scene");
     a.Field("jitter", r.jitter, f::Real(0.0, 1e3),
             "slots layout: largest offset from the slot per axis [m] (uniform)");
-    a.Field("model", r.model, f::Named<RobotModel>(ParseRobotModel),
+    a.Field("model", r.model, f::Choice(kModelNames, "robot model"),
             "ideal | limited | rigid | wheeled | tyre");
     a.Field("v_max", r.agv.v_max, f::Real(1e-6, 1e300), "speed limit [m/s]");
     a.Field("a_max", r.agv.a_max, f::Real(1e-6, 1e300), "acceleration limit [m/s^2]");
@@ -114,21 +107,14 @@ void SceneFields(A& a, SceneConfig& s) {
   });
   a.Section("formation", [&] {
     FormationConfig& c = s.formation;
-    a.Field("shape", c.shape,
-            f::Choice<Formation>({{"none", Formation::kNone},
-                                  {"circle", Formation::kCircle},
-                                  {"grid", Formation::kGrid},
-                                  {"csv", Formation::kCsv}}),
+    a.Field("shape", c.shape, f::Choice(kFormationNames, "formation"),
             "none (rendezvous) | circle | grid | csv (file csv)");
     a.Field("radius", c.radius, f::Real(0.0, 1e300), "circle radius [m] (0: sized to fit)");
     a.Field("spacing", c.spacing, f::Real(1e-3, 1e300), "grid spacing [m]");
     a.Field("csv", c.csv, f::Path(),
             "csv shape: file of x,y slot lines around the consensus point [m], relative to the "
             "scene");
-    a.Field("assignment", c.assignment,
-            f::Choice<Assignment>({{"bearing", Assignment::kBearing},
-                                   {"optimal", Assignment::kOptimal},
-                                   {"given", Assignment::kGiven}}),
+    a.Field("assignment", c.assignment, f::Choice(kAssignmentNames, "assignment"),
             "robots to slots: optimal (least summed squared distance: straight paths do not "
             "cross) | bearing (k-th by bearing around the centroid) | given (robot i to slot i)");
   });
@@ -137,21 +123,16 @@ void SceneFields(A& a, SceneConfig& s) {
   a.Section("network", [&] {
     network::CellFields(a, sc.cell);
     control::LinkReliabilityFields(a, sc.table.q_ul, sc.table.q_dl);
-    a.Field("loss_model", s.loss.model,
-            f::Choice<LossModel>({{"bernoulli", LossModel::kBernoulli},
-                                  {"gilbert_elliott", LossModel::kGilbertElliott}}),
+    a.Field("loss_model", s.loss.model, f::Choice(kLossModelNames, "loss model"),
             "the closed loop's radio losses: bernoulli (independent, as the QoC table assumes) | "
             "gilbert_elliott (bursts, the same long-run q_ul, q_dl)");
     a.Field("loss_burst", s.loss.mean_burst, f::Real(1.0, 1e9),
             "gilbert_elliott: mean length of a loss burst [periods]");
-    a.Field("reliability_rule", sc.rule,
-            f::Named<scheduler::ReliabilityRule>(scheduler::ParseReliabilityRule),
+    a.Field("reliability_rule", sc.rule, f::Choice(scheduler::kRuleNames, "reliability rule"),
             "the backhaul deadline: alloc (d_alloc) | e2e (d_e2e)");
     a.Section("backhaul", [&] { network::Fields(a, sc.table.backhaul); });
-    a.Field(
-        "link", sc.link,
-        f::Choice<LinkModel>({{"slots", LinkModel::kSlots}, {"measured", LinkModel::kMeasured}}),
-        "slots (TDD grid and slot plan) | measured (UL, DL delays drawn per packet, no plan)");
+    a.Field("link", sc.link, f::Choice(kLinkModelNames, "link model"),
+            "slots (TDD grid and slot plan) | measured (UL, DL delays drawn per packet, no plan)");
     a.Section("uplink", [&] { network::Fields(a, sc.table.uplink); });
     a.Section("downlink", [&] { network::Fields(a, sc.table.downlink); });
     a.Field("trace", sc.trace, f::Path(),

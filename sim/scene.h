@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/consensus.h"
+#include "core/enum_names.h"
 #include "core/input_file.h"
 #include "core/result.h"
 #include "network/delay_law.h"
@@ -19,11 +20,22 @@
 namespace qocsim::sim {
 
 enum class Layout { kUniform, kGrid, kCsv, kSlots };
+inline constexpr core::EnumName<Layout> kLayoutNames[] = {{Layout::kUniform, "uniform"},
+                                                          {Layout::kGrid, "grid"},
+                                                          {Layout::kCsv, "csv"},
+                                                          {Layout::kSlots, "slots"}};
 enum class Formation { kNone, kCircle, kGrid, kCsv };
+inline constexpr core::EnumName<Formation> kFormationNames[] = {{Formation::kNone, "none"},
+                                                                {Formation::kCircle, "circle"},
+                                                                {Formation::kGrid, "grid"},
+                                                                {Formation::kCsv, "csv"}};
 // How robots get their formation slots: by bearing around the centroid, by the assignment of
 // least summed squared distance (straight paths to the slots then never cross), or robot i to
 // slot i (csv slots, e.g. a crossing).
 enum class Assignment { kBearing, kOptimal, kGiven };
+inline constexpr core::EnumName<Assignment> kAssignmentNames[] = {{Assignment::kBearing, "bearing"},
+                                                                  {Assignment::kOptimal, "optimal"},
+                                                                  {Assignment::kGiven, "given"}};
 
 // The fleet: its size is the scenario's (scenario.cell.robots), everything else is here.
 struct RobotsConfig {
@@ -42,6 +54,8 @@ struct RobotsConfig {
 // How the radio loses packets in the closed loop (docs/model.md §4c): independently at q_ul,
 // q_dl (the QoC table's assumption), or in bursts with the same long-run rates.
 enum class LossModel { kBernoulli, kGilbertElliott };
+inline constexpr core::EnumName<LossModel> kLossModelNames[] = {
+    {LossModel::kBernoulli, "bernoulli"}, {LossModel::kGilbertElliott, "gilbert_elliott"}};
 struct LossConfig {
   LossModel model = LossModel::kBernoulli;
   double mean_burst = 4.0;  // gilbert_elliott: mean length of a loss burst [periods]
