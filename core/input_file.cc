@@ -18,7 +18,11 @@ Result<std::string> ReadInputFile(const std::string& path, std::uintmax_t max_by
   // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on the open file.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    return BadInput(fmt::format("cannot open {}: {}", what, std::strerror(errno)), AtFile(path));
+    const int failure = errno;
+    Error e =
+        BadInput(fmt::format("cannot open {}: {}", what, std::strerror(failure)), AtFile(path));
+    e.os_error = failure;
+    return e;
   }
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {

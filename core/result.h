@@ -39,6 +39,7 @@ struct Error {
   std::string message;  // names the field and the problem
   std::string where;    // file:line, option name, field key, or empty
   WhereKind kind = WhereKind::kNone;
+  int os_error = 0;  // errno of the system call that failed on `where`, 0: none
 
   std::string What() const { return where.empty() ? message : where + ": " + message; }
   bool AtField() const { return kind == WhereKind::kField && !where.empty(); }

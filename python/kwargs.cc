@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 namespace qocsim::python {
 
@@ -26,6 +27,12 @@ core::Error AsArgument(core::Error error) {
 
 void Raise(const core::Error& error, bool as_argument) {
   const std::string what = (as_argument ? AsArgument(error) : error).What();
+  if (error.os_error != 0) {  // OSError(errno, ...) is the errno's subclass: FileNotFoundError
+    const py::object e =
+        py::module_::import("builtins").attr("OSError")(error.os_error, what, error.where);
+    PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(e.ptr())), e.ptr());
+    throw py::error_already_set();
+  }
   if (error.code == core::ErrorCode::kBadInput) throw py::value_error(what);
   throw std::runtime_error(what);
 }
@@ -60,6 +67,33 @@ void KwargsBinder::Apply(const py::kwargs& kwargs, const char* function,
     }
     if (auto st = setter->second(value); !st.ok()) Raise(st.error());
   }
+}
+
+std::string KwargsBinder::Doc() const {
+  std::string out =
+      "\n\nKeyword arguments (the command's flags; a str is read as on the command line, a bare "
+      "number in the unit shown):\n";
+  for (const ArgumentDoc& d : docs_) {
+    // A quantity with a unit is text with its unit ("10ms") or a number in the SI unit.
+    const std::string type =
+        d.si_unit.empty() ? d.type : fmt::format("str or float [{}]", d.si_unit);
+    std::string allowed;
+    const auto schema = nlohmann::json::parse(d.schema, nullptr, false);
+    const nlohmann::json* one = &schema;
+    if (schema.contains("items")) one = &schema["items"];
+    if (one->contains("enum")) {
+      for (const auto& name : (*one)["enum"]) {
+        allowed += (allowed.empty() ? "one of " : ", ") +
+                   (name.is_string() ? name.get<std::string>() : name.dump());
+      }
+    } else if (one->contains("minimum") && one->contains("maximum")) {
+      allowed = fmt::format("in [{}, {}]", (*one)["minimum"].dump(), (*one)["maximum"].dump());
+    }
+    out += fmt::format("    {} ({}{}{}): {}\n", d.name, type, allowed.empty() ? "" : "; ", allowed,
+                       d.help);
+    out += fmt::format("        default: {}\n", d.default_text.empty() ? "none" : d.default_text);
+  }
+  return out;
 }
 
 }  // namespace qocsim::python

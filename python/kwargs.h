@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -27,7 +28,8 @@ std::string ArgumentName(const std::string& key);
 // files and scene locations are left alone.
 core::Error AsArgument(core::Error error);
 
-// Raises ValueError (bad input) or RuntimeError: "<where>: <message>", as the CLI prints it,
+// Raises ValueError (bad input), RuntimeError, or for a file the system refused the OSError
+// of its errno (FileNotFoundError, PermissionError): "<where>: <message>", as the CLI prints it,
 // `where` as the argument (AsArgument) unless `as_argument` is false (a scene's file:line).
 [[noreturn]] void Raise(const core::Error& error, bool as_argument = true);
 
@@ -50,9 +52,10 @@ class KwargsBinder {
   }
 
   template <typename T>
-  void Field(const char* key, T& value, const core::fields::Kind<T>& kind, const char*) {
+  void Field(const char* key, T& value, const core::fields::Kind<T>& kind, const char* help) {
     if (skip_.count(key)) return;
     const std::string name = ArgumentName(prefix_ + key);
+    docs_.push_back({name, help, kind.format(value), kind.si_unit, kind.schema, TypeName<T>()});
     setters_[name] = [&value, kind, name](py::handle object) -> core::Status {
       auto parsed = kind.parse(ToText(object, kind.si_unit, name));
       if (!parsed.ok()) return core::BadInput(parsed.error().message, core::AtKey(name));
@@ -63,9 +66,13 @@ class KwargsBinder {
 
   template <typename T>
   void List(const char* key, std::vector<T>& values, const core::fields::Kind<T>& kind,
-            const char*) {
+            const char* help) {
     if (skip_.count(key)) return;
     const std::string name = ArgumentName(prefix_ + key);
+    std::string defaults;
+    for (const T& v : values) defaults += (defaults.empty() ? "" : ",") + kind.format(v);
+    docs_.push_back(
+        {name, help, defaults, kind.si_unit, kind.schema, "list of " + std::string(TypeName<T>())});
     setters_[name] = [&values, kind, name](py::handle object) -> core::Status {
       std::vector<py::handle> items;
       if (py::isinstance<py::list>(object) || py::isinstance<py::tuple>(object)) {
@@ -97,7 +104,22 @@ class KwargsBinder {
 
   bool Has(const std::string& name) const { return setters_.count(name) > 0; }
 
+  // Every argument with its type, unit, allowed values or range, default and meaning, from the
+  // field list (the docstring's "Keyword arguments" section).
+  std::string Doc() const;
+
  private:
+  struct ArgumentDoc {
+    std::string name, help, default_text, si_unit, schema, type;
+  };
+  template <typename T>
+  static std::string TypeName() {
+    if constexpr (std::is_same_v<T, bool>) return "bool";
+    if constexpr (std::is_integral_v<T>) return "int";
+    if constexpr (std::is_floating_point_v<T>) return "float";
+    return "str";
+  }
+  std::vector<ArgumentDoc> docs_;
   std::set<std::string> skip_;
   std::map<std::string, std::function<core::Status(py::handle)>> setters_;
   std::string prefix_;

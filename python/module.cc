@@ -78,6 +78,56 @@ py::array_t<double> Adopt(std::vector<double> values, std::vector<py::ssize_t> s
   return py::array_t<double>(shape, owned->data(), owner);
 }
 
+// ---- the keyword arguments of each function, from its request's field lists ------------------
+
+KwargsBinder TableBinder(api::TableRequest& r) {
+  KwargsBinder b;
+  control::Fields(b, r.config);
+  return b;
+}
+template <class Request>  // dimension, tbs
+KwargsBinder RequestBinder(Request& r) {
+  KwargsBinder b;
+  api::Fields(b, r);
+  return b;
+}
+KwargsBinder ScheduleBinder(api::ScheduleRequest& r) {
+  KwargsBinder b;
+  sim::Fields(b, r.config);
+  scheduler::Fields(b, r.solve);
+  return b;
+}
+KwargsBinder PaperBinder(studies::PaperConfig& c) {
+  KwargsBinder b(api::kPaperKeysSwept);
+  api::Fields(b, c);
+  return b;
+}
+
+// The "Keyword arguments" section of a function's docstring.
+std::string ArgumentsDoc(const std::string& function) {
+  if (function == "table") {
+    api::TableRequest r;
+    return TableBinder(r).Doc();
+  }
+  if (function == "dimension") {
+    api::DimensionRequest r;
+    return RequestBinder(r).Doc();
+  }
+  if (function == "tbs") {
+    api::TbsRequest r;
+    return RequestBinder(r).Doc();
+  }
+  if (function == "schedule") {
+    api::ScheduleRequest r;
+    return ScheduleBinder(r).Doc();
+  }
+  if (function == "paper") {
+    studies::PaperConfig c;
+    return PaperBinder(c).Doc();
+  }
+  throw py::value_error("no function '" + function + "' takes field arguments");
+}
+
 // ---- table -------------------------------------------------------------------------------------
 
 // One numpy array per declared column (core::Columns): numbers as float (an empty cell is NaN),
@@ -129,9 +179,7 @@ py::dict ColumnArrays(const core::Columns<Row>& columns, const Rows& rows) {
 py::dict Table(std::optional<std::string> scene, std::vector<std::string> overrides, bool force,
                const py::kwargs& kwargs) {
   api::TableRequest request;
-  KwargsBinder binder;
-  control::Fields(binder, request.config);
-  binder.Apply(kwargs, "table");
+  TableBinder(request).Apply(kwargs, "table");
   for (const auto& [key, value] : kwargs) request.fields_given.push_back(key.cast<std::string>());
   request.scene = scene.value_or("");
   request.set = std::move(overrides);
@@ -160,9 +208,7 @@ py::dict Table(std::optional<std::string> scene, std::vector<std::string> overri
 
 std::string Dimension(std::optional<double> sinr, double target_bler, const py::kwargs& kwargs) {
   api::DimensionRequest request;
-  KwargsBinder binder;
-  api::Fields(binder, request);
-  binder.Apply(kwargs, "dimension");
+  RequestBinder(request).Apply(kwargs, "dimension");
   request.sinr_db = sinr;
   request.target_bler = target_bler;
   auto report = api::Dimension(request);
@@ -172,9 +218,7 @@ std::string Dimension(std::optional<double> sinr, double target_bler, const py::
 
 std::string Tbs(const py::kwargs& kwargs) {
   api::TbsRequest request;
-  KwargsBinder binder;
-  api::Fields(binder, request);
-  binder.Apply(kwargs, "tbs");
+  RequestBinder(request).Apply(kwargs, "tbs");
   auto report = api::Tbs(request);
   if (!report.ok()) Raise(report.error());
   return api::ToJson(*report).dump(2);
@@ -185,10 +229,7 @@ std::string Tbs(const py::kwargs& kwargs) {
 py::dict Schedule(int scheme, const py::kwargs& kwargs) {
   api::ScheduleRequest request;
   request.scheme = scheme;
-  KwargsBinder binder;
-  sim::Fields(binder, request.config);
-  scheduler::Fields(binder, request.solve);
-  binder.Apply(kwargs, "schedule");
+  ScheduleBinder(request).Apply(kwargs, "schedule");
   api::ScheduleReport report = WithoutGil([&](Interruptible&) { return api::Schedule(request); });
   const std::size_t n = report.plan.robots.size();
   std::vector<double> d_e2e(n), d_alloc(n), p(n), q(n), ul_prbs(n), dl_prbs(n), e2e(n), alloc(n);
@@ -324,9 +365,7 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
 
 py::dict Paper(const py::kwargs& kwargs) {
   studies::PaperConfig config;
-  KwargsBinder binder(api::kPaperKeysSwept);
-  api::Fields(binder, config);
-  binder.Apply(kwargs, "paper");
+  PaperBinder(config).Apply(kwargs, "paper");
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) Raise(st.error());
   studies::PaperResults results = WithoutGil(
       [&](Interruptible& interrupt) { return studies::RunPaper(config, interrupt.Progress()); });
@@ -371,6 +410,7 @@ PYBIND11_MODULE(_qocsim, m) {
     }
     throw py::value_error(file + " is not an output qocsim writes");
   });
+  m.def("arguments_doc", &ArgumentsDoc, py::arg("function"));
   m.def("table", &Table, py::arg("scene") = py::none(),
         py::arg("overrides") = std::vector<std::string>{}, py::arg("force") = false);
   m.def("dimension", &Dimension, py::arg("sinr") = py::none(), py::arg("target_bler") = 0.1);

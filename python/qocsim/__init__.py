@@ -4,7 +4,9 @@ Every function takes the keyword arguments of its command's flags, named without
 with "_" (``--q-ul`` is ``q_ul``). A value is a str as on the command line (``"10ms"``), or a
 number in SI units: durations in seconds, frequencies in Hz, sizes in bits. Results carry
 durations in seconds and numpy arrays. Bad input raises ValueError (TypeError for a wrong type
-or an unknown argument) with the message the CLI prints. See docs/python.md.
+or an unknown argument, FileNotFoundError for a missing file) with the message the CLI prints.
+help() of each function lists its keyword arguments with their units and defaults. See
+docs/python.md.
 """
 import json
 from dataclasses import dataclass, field
@@ -134,6 +136,10 @@ def run(scene, seed: Optional[int] = None, model: Optional[str] = None, referenc
                r.get("trajectory"), r.get("trajectory_t"), r.get("trajectory_csv"))
 
 
+for _function in (table, dimension, tbs, schedule):
+    _function.__doc__ += _qocsim.arguments_doc(_function.__name__)
+
+
 def _override_list(overrides) -> List[str]:
     if overrides is None:
         return []
@@ -155,6 +161,9 @@ def paper(**fields) -> Dict[str, Any]:
     doc = json.loads(r["json"])
     doc["csv"], doc["report"] = r["csv"], r["report"]
     return doc
+
+
+paper.__doc__ += _qocsim.arguments_doc("paper")
 
 
 def ablation(scene, seeds: int = 3, force: bool = False) -> Dict[str, Any]:

@@ -205,6 +205,24 @@ def test_table_errors_raise_the_cli_message(cli, tmp_path, kwargs, flags, argume
     assert list(tmp_path.iterdir()) == []  # nothing written
 
 
+def test_docstrings_list_every_argument_with_its_unit_range_and_default():
+    doc = qocsim.table.__doc__
+    assert "    q_ul (float; in [0, 1]): uplink success probability\n        default: 0.99\n" in doc
+    assert "    period (str or float [s]): control period tau, whole slots\n" in doc
+    assert "    on_loss (str; one of hold, zero, timeout):" in doc
+    assert "    curve (list of str; one of deterministic, reliability, stochastic, grid, measured)" in doc
+    # Every argument the docstring lists is one the function takes (an unknown one is a
+    # TypeError before any work; a known one with a wrong value a ValueError).
+    arguments = doc.split("\nKeyword arguments")[1]
+    names = [line.split(" (")[0].strip() for line in arguments.splitlines()
+             if line.startswith("    ") and not line.startswith("        ") and " (" in line]
+    assert len(names) == arguments.count("        default:") > 40
+    for name in names:
+        with pytest.raises((ValueError, OSError)):
+            qocsim.table(**{name: "-nonsense-"})
+    assert "    prbs (int" in qocsim.tbs.__doc__
+
+
 def test_unknown_arguments_and_wrong_types_raise_type_error():
     with pytest.raises(TypeError, match="unexpected keyword argument 'robot'"):
         qocsim.table(robot=8)
@@ -223,8 +241,9 @@ def test_other_functions_raise_the_cli_messages(cli, assets, tmp_path):
         qocsim.dimension(robots=0)
     with pytest.raises(ValueError, match="scheme"):
         qocsim.schedule(scheme=7)
-    with pytest.raises(ValueError, match="no-such.yaml"):
+    with pytest.raises(FileNotFoundError, match="no-such.yaml: cannot open scene file") as e:
         qocsim.load_scene(tmp_path / "no-such.yaml")
+    assert e.value.filename == str(tmp_path / "no-such.yaml")
     with pytest.raises(ValueError, match="robots.count"):
         qocsim.load_scene(assets / "scenes" / "paper_d1.yaml", {"robots.count": -3})
     with pytest.raises(ValueError, match="^runs: is not used with scene"):
