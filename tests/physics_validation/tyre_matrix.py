@@ -9,6 +9,7 @@ floor chain is compliant, and that, not the tyre model, is what differed (docs/m
 import argparse
 import json
 import pathlib
+import re
 import subprocess
 import sys
 import tempfile
@@ -57,7 +58,7 @@ def main():
         for name, scene, sets, _ in SCENES:
             for seed in range(1, a.seeds + 1):
                 for model, iterations in [("wheeled", 100), ("tyre", 10), ("wheeled", 10)]:
-                    tag = scene + ("_nocollisions" if sets else "")
+                    tag = re.sub(r"[^a-z0-9]+", "_", name.lower())  # one directory per row
                     out = pathlib.Path(tmp) / f"{tag}_{model}{iterations}_{seed}"
                     out.parent.mkdir(parents=True, exist_ok=True)
                     jobs.append(((name, model, iterations, seed), pool.submit(
