@@ -51,6 +51,13 @@ if(QOCSIM_BUILD_TESTS)
                           -c 'import qocsim, sys; assert qocsim.__file__.startswith(sys.argv[1]); \
                           assert qocsim.tbs(prbs=10, mcs=5)[\"tbs\"] == 1160' '${prefix}'")
   set_tests_properties(python_install PROPERTIES LABELS quick)
+  # pip install --no-build-isolation . (pyproject.toml, setup.py) into a prefix, from this build
+  # directory (nothing is compiled again): it imports from there, with every argument in help().
+  add_test(NAME python_pip_install
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/pip_install_check.py
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pip-test)
+  set_tests_properties(python_pip_install PROPERTIES LABELS quick DEPENDS python_install
+                       ENVIRONMENT "PIP_ROOT_USER_ACTION=ignore;PIP_DISABLE_PIP_VERSION_CHECK=1")
   file(GLOB examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/python/*.py)
   foreach(example ${examples})
     get_filename_component(name ${example} NAME_WE)

@@ -52,6 +52,11 @@ class Table:
         keep = self.columns["curve"] == name
         return {k: v[keep] for k, v in self.columns.items()}
 
+    def to_pandas(self):
+        """The table as a pandas DataFrame, one column per table.csv column (pandas is optional:
+        python3-pandas, or pip install qocsim[pandas])."""
+        return _pandas().DataFrame(self.columns)
+
 
 Table.__doc__ += _qocsim.output_columns("table.csv")
 
@@ -83,6 +88,20 @@ class Run:
     trajectory: Optional[np.ndarray] = None
     trajectory_t: Optional[np.ndarray] = None
     trajectory_csv: Optional[str] = None
+
+    def to_pandas(self):
+        """The disagreement curves as a pandas DataFrame: t [s], the mean, p50, p90 and max of
+        |delta_i| [m] over the robots (pandas is optional, as for Table.to_pandas)."""
+        return _pandas().DataFrame(self.curves)
+
+
+def _pandas():
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError("to_pandas() needs pandas (Debian: python3-pandas; pip install "
+                          "qocsim[pandas])") from e
+    return pandas
 
 
 def table(scene: Optional[str] = None, overrides: Optional[Dict[str, Any]] = None,

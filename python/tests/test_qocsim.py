@@ -223,6 +223,20 @@ def test_docstrings_list_every_argument_with_its_unit_range_and_default():
     assert "    prbs (int" in qocsim.tbs.__doc__
 
 
+def test_to_pandas_gives_the_columns_as_a_data_frame(monkeypatch):
+    pd = pytest.importorskip("pandas")
+    t = qocsim.table(curve="deterministic", runs=20, robots=8)
+    frame = t.to_pandas()
+    assert list(frame.columns) == list(t.columns)
+    assert len(frame) == len(t)
+    assert (frame["auc_mean"].to_numpy() == t.auc_mean).all()
+    assert (frame["curve"] == "deterministic").all()
+    # Without pandas, an ImportError that says where to get it.
+    monkeypatch.setitem(sys.modules, "pandas", None)
+    with pytest.raises(ImportError, match="python3-pandas"):
+        t.to_pandas()
+
+
 def test_unknown_arguments_and_wrong_types_raise_type_error():
     with pytest.raises(TypeError, match="unexpected keyword argument 'robot'"):
         qocsim.table(robot=8)
