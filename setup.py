@@ -36,6 +36,9 @@ class CMakeBuild(build_ext):
         target = pathlib.Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(built[0], target)
+        stubs = build / "python" / "qocsim" / "__init__.pyi"  # generated from the field lists
+        if stubs.exists():
+            shutil.copyfile(stubs, target.parent / stubs.name)
 
 
 setup(version=VERSION,

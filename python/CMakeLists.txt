@@ -22,10 +22,20 @@ set_target_properties(qocsim_python PROPERTIES OUTPUT_NAME _qocsim
                                                LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(qocsim_python PRIVATE qocsim_api)
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qocsim/*.py)
+list(APPEND package_sources ${CMAKE_CURRENT_SOURCE_DIR}/qocsim/py.typed)
 foreach(source ${package_sources})
   get_filename_component(name ${source} NAME)
   configure_file(${source} ${package_dir}/${name} COPYONLY)
 endforeach()
+# The type stubs, generated from the built module's field lists (an instrumented module cannot
+# be imported without its runtime preloaded, so a ThreadSanitizer build has none).
+if(NOT QOCSIM_TSAN)
+  add_custom_command(TARGET qocsim_python POST_BUILD
+                     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/make_stubs.py
+                             ${CMAKE_CURRENT_BINARY_DIR}
+                     COMMENT "qocsim: Python type stubs (qocsim/__init__.pyi)")
+  install(FILES ${package_dir}/__init__.pyi DESTINATION ${QOCSIM_PYTHON_INSTALL_DIR}/qocsim)
+endif()
 
 # Installed under the prefix, not where the interpreter's sysconfig points (Debian's points to
 # /usr/local/lib/python3/dist-packages whatever the prefix): PYTHONPATH=<prefix>/<this>.

@@ -96,4 +96,16 @@ std::string KwargsBinder::Doc() const {
   return out;
 }
 
+std::vector<std::tuple<std::string, std::string, std::string>> KwargsBinder::Arguments() const {
+  std::vector<std::tuple<std::string, std::string, std::string>> out;
+  for (const ArgumentDoc& d : docs_) {
+    const bool list = d.type.rfind("list of ", 0) == 0;
+    std::string one = list ? d.type.substr(8) : d.type;
+    if (!d.si_unit.empty()) one = "float";
+    if (one != "str") one += " | str";  // any value may be given as the command line's text
+    out.emplace_back(d.name, list ? "Sequence[" + one + "] | str" : one, d.default_text);
+  }
+  return out;
+}
+
 }  // namespace qocsim::python

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -107,6 +108,9 @@ class KwargsBinder {
   // Every argument with its type, unit, allowed values or range, default and meaning, from the
   // field list (the docstring's "Keyword arguments" section).
   std::string Doc() const;
+  // (name, Python type, default) of every argument: "float | str" where a number carries an SI
+  // unit, "Sequence[...] | str" for a list.
+  std::vector<std::tuple<std::string, std::string, std::string>> Arguments() const;
 
  private:
   struct ArgumentDoc {

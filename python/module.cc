@@ -103,29 +103,46 @@ KwargsBinder PaperBinder(studies::PaperConfig& c) {
   return b;
 }
 
-// The "Keyword arguments" section of a function's docstring.
-std::string ArgumentsDoc(const std::string& function) {
+// Calls `use` with the keyword-argument binder of `function`, over a default request.
+template <class F>
+auto WithBinder(const std::string& function, F use) {
   if (function == "table") {
     api::TableRequest r;
-    return TableBinder(r).Doc();
+    return use(TableBinder(r));
   }
   if (function == "dimension") {
     api::DimensionRequest r;
-    return RequestBinder(r).Doc();
+    return use(RequestBinder(r));
   }
   if (function == "tbs") {
     api::TbsRequest r;
-    return RequestBinder(r).Doc();
+    return use(RequestBinder(r));
   }
   if (function == "schedule") {
     api::ScheduleRequest r;
-    return ScheduleBinder(r).Doc();
+    return use(ScheduleBinder(r));
   }
   if (function == "paper") {
     studies::PaperConfig c;
-    return PaperBinder(c).Doc();
+    return use(PaperBinder(c));
   }
   throw py::value_error("no function '" + function + "' takes field arguments");
+}
+
+// The "Keyword arguments" section of a function's docstring.
+std::string ArgumentsDoc(const std::string& function) {
+  return WithBinder(function, [](const KwargsBinder& b) { return b.Doc(); });
+}
+
+// (name, Python type, default text) of each keyword argument, for the .pyi stubs.
+py::list Arguments(const std::string& function) {
+  return WithBinder(function, [](const KwargsBinder& b) {
+    py::list out;
+    for (const auto& [name, type, default_text] : b.Arguments()) {
+      out.append(py::make_tuple(name, type, default_text));
+    }
+    return out;
+  });
 }
 
 // ---- table -------------------------------------------------------------------------------------
@@ -411,6 +428,7 @@ PYBIND11_MODULE(_qocsim, m) {
     throw py::value_error(file + " is not an output qocsim writes");
   });
   m.def("arguments_doc", &ArgumentsDoc, py::arg("function"));
+  m.def("arguments", &Arguments, py::arg("function"));
   m.def("table", &Table, py::arg("scene") = py::none(),
         py::arg("overrides") = std::vector<std::string>{}, py::arg("force") = false);
   m.def("dimension", &Dimension, py::arg("sinr") = py::none(), py::arg("target_bler") = 0.1);

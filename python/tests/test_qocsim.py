@@ -223,6 +223,20 @@ def test_docstrings_list_every_argument_with_its_unit_range_and_default():
     assert "    prbs (int" in qocsim.tbs.__doc__
 
 
+def test_type_stubs_take_the_arguments_help_lists():
+    import ast
+    import pathlib
+    stubs = ast.parse(pathlib.Path(qocsim.__file__).with_name("__init__.pyi").read_text())
+    functions = {f.name: f for f in stubs.body if isinstance(f, ast.FunctionDef)}
+    assert set(qocsim.__all__) - {"Table", "Plan", "Run", "Scene"} <= set(functions)
+    for name in ("table", "dimension", "tbs", "schedule", "paper"):
+        arguments = getattr(qocsim, name).__doc__.split("\nKeyword arguments")[1]
+        listed = [line.split(" (")[0].strip() for line in arguments.splitlines()
+                  if line.startswith("    ") and not line.startswith("        ")]
+        assert [a.arg for a in functions[name].args.kwonlyargs] == listed, name
+    assert ast.unparse(functions["table"].returns) == "Table"
+
+
 def test_to_pandas_gives_the_columns_as_a_data_frame(monkeypatch):
     pd = pytest.importorskip("pandas")
     t = qocsim.table(curve="deterministic", runs=20, robots=8)

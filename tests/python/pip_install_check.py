@@ -18,6 +18,9 @@ subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-build-i
                check=True, env={**os.environ, "QOCSIM_BUILD_DIR": str(build)})
 packages = sorted(prefix.glob("**/qocsim/__init__.py"))
 assert len(packages) == 1, packages
+stubs = (packages[0].parent / "__init__.pyi").read_text()
+assert "    q_ul: float | str = ...,  # default 0.99" in stubs, stubs[:2000]
+assert (packages[0].parent / "py.typed").exists()
 check = """
 import pydoc, re, sys, qocsim
 assert qocsim.__file__.startswith(sys.argv[1]), qocsim.__file__
