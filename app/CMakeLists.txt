@@ -9,16 +9,16 @@ add_executable(qocsim main.cc)
 target_link_libraries(qocsim PRIVATE qocsim_app)
 install(TARGETS qocsim RUNTIME DESTINATION bin)
 
-# The commit the build was configured from, for `qocsim --version`: two builds of one version
-# tell themselves apart. Outputs record QOCSIM_VERSION only, so they stay byte-identical.
-execute_process(COMMAND git describe --tags --always --dirty
-                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE QOCSIM_BUILD_ID OUTPUT_STRIP_TRAILING_WHITESPACE
-                RESULT_VARIABLE git_rc ERROR_QUIET)
-if(NOT git_rc EQUAL 0 OR QOCSIM_BUILD_ID STREQUAL "")
-  set(QOCSIM_BUILD_ID "not from a git checkout")
-endif()
-target_compile_definitions(qocsim PRIVATE QOCSIM_BUILD_ID="${QOCSIM_BUILD_ID}")
+# The commit the sources are at when built, for `qocsim --version`: two builds of one version
+# tell themselves apart. Every build looks (a few ms); the header changes, and main.cc with it,
+# only when the commit does. Outputs record QOCSIM_VERSION only, so they stay byte-identical.
+set(build_id_header ${CMAKE_CURRENT_BINARY_DIR}/generated/build_id.h)
+add_custom_target(qocsim_build_id
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${build_id_header}
+                          -P ${PROJECT_SOURCE_DIR}/cmake/BuildId.cmake
+                  BYPRODUCTS ${build_id_header} VERBATIM)
+add_dependencies(qocsim qocsim_build_id)
+target_include_directories(qocsim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Shell completion and the man page, generated from the built binary (its commands, flags and
 # scene keys), so neither can fall behind them. The man page needs help2man (scripts/setup).

@@ -15,6 +15,7 @@
 #include "app/cli_util.h"
 #include "app/commands.h"
 #include "app/completion.h"
+#include "build_id.h"  // QOCSIM_BUILD_ID, generated at every build (cmake/BuildId.cmake)
 #include "core/cleanup.h"
 #include "core/input_file.h"
 #include "viz/html_report.h"
@@ -159,7 +160,7 @@ int main(int argc, char** argv) {
                ": multi-AGV rendezvous over a 5G edge loop, quality-of-control tables, slot "
                "scheduling and physics"};
   app.set_version_flag("--version",
-                       "qocsim " QOCSIM_VERSION " (configured from git " QOCSIM_BUILD_ID ")");
+                       "qocsim " QOCSIM_VERSION " (built from git " QOCSIM_BUILD_ID ")");
   app.require_subcommand(1);
   std::map<CLI::App*, CommandRunner> runners;
   bool quiet = false;

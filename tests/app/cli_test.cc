@@ -34,7 +34,19 @@ TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(Qocsim("--help").code, 0);
   const Outcome v = Qocsim("--version");
   EXPECT_EQ(v.code, 0);
-  EXPECT_NE(v.output.find("qocsim " QOCSIM_VERSION " (configured from git "), std::string::npos);
+  EXPECT_NE(v.output.find("qocsim " QOCSIM_VERSION " (built from git "), std::string::npos);
+  // The commit the sources are at, as git names it now (the build looks at every build).
+  std::string head;
+  if (FILE* git =
+          ::popen("git -C '" QOCSIM_SOURCE_DIR "' rev-parse --short HEAD 2>/dev/null", "r")) {
+    char line[64] = {};
+    if (std::fgets(line, sizeof line, git)) head = line;
+    ::pclose(git);
+  }
+  if (!head.empty()) {
+    head.pop_back();  // the newline
+    EXPECT_NE(v.output.find(head), std::string::npos) << v.output << " does not name " << head;
+  }
   EXPECT_EQ(Qocsim("table --help").code, 0);
 }
 
