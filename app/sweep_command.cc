@@ -83,38 +83,13 @@ int Slurm(const SweepOptions& o, const batch::SweepSpec& spec) {
   return 0;
 }
 
-// The spec's size against its max_points and max_core_hours (--yes passes both); returns each
-// point's estimated cost.
-core::Result<std::vector<double>> CheckSweepBudget(const SweepOptions& o,
-                                                   const batch::SweepSpec& s) {
-  const batch::SweepSpec* spec = &s;
-  if (spec->points() > spec->max_points && !o.yes) {
-    return core::BadInput(
-        fmt::format("the spec makes {} points ({} work items), above max_points {}: pass --yes, or "
-                    "raise max_points in the spec",
-                    spec->points(), spec->items(), spec->max_points),
-        core::AtFile(o.spec));
-  }
-  if (o.threads < 0)
-    return core::BadInput("must be >= 0 (0: one per core)", core::AtFlag("--threads"));
-  auto costs = batch::PointCosts(*spec);
-  if (!costs.ok()) return costs.error();
-  double core_seconds = 0;
-  for (double c : *costs) core_seconds += c * static_cast<double>(spec->runs());
-  if (core_seconds > spec->max_core_hours * 3600 && !o.yes) {
-    return core::BadInput(
-        fmt::format("the spec's {} work items are estimated at {} on one core, above "
-                    "max_core_hours {}: pass --yes, or raise max_core_hours in the spec",
-                    spec->items(), core::FormatSeconds(core_seconds), spec->max_core_hours),
-        core::AtFile(o.spec));
-  }
-  return costs;
-}
-
 int Sweep(const SweepOptions& o) {
   auto spec = batch::LoadSweepSpec(o.spec);
   if (!spec.ok()) return ReportError(spec.error());
-  auto costs = CheckSweepBudget(o, *spec);
+  if (o.threads < 0) {
+    return ReportError(core::BadInput("must be >= 0 (0: one per core)", core::AtFlag("--threads")));
+  }
+  auto costs = batch::CheckSweepBudget(*spec, o.yes, "--yes");
   if (!costs.ok()) return ReportError(costs.error());
   if (o.slurm) {
     if (!o.shard.empty()) {

@@ -131,6 +131,15 @@ core::Result<std::size_t> IndexJournal(const fs::path& journal, std::size_t firs
   return count;
 }
 
+namespace {
+// An item's failure, with the item and its point's axis values.
+core::Error AtItem(const SweepSpec& spec, std::size_t item, core::Error e) {
+  e.message = fmt::format("{} (item {}, point {}: {})", e.message, item, item / spec.runs(),
+                          fmt::join(spec.PointValues(item / spec.runs()), ", "));
+  return e;
+}
+}  // namespace
+
 core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
                       int threads, RecordIndex& index, const ShardProgress& progress) {
   auto journal = core::Journal::Open(dir / "journal.jsonl");
@@ -158,11 +167,7 @@ core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::
             record.ok() ? journal->Append(*record) : core::Result<core::RecordSpan>(record.error());
         if (span.ok()) index.at[item] = {0, *span};  // where the merge reads it back
         if (!span.ok() && !failure) {
-          core::Error e = span.error();
-          const auto values = spec.PointValues(item / spec.runs());
-          e.message = fmt::format("{} (item {}, point {}: {})", e.message, item, item / spec.runs(),
-                                  fmt::join(values, ", "));
-          failure = e;
+          failure = AtItem(spec, item, span.error());
           failed = true;
         }
       },
@@ -307,6 +312,45 @@ core::Result<MergedShards> ReadShards(const std::vector<std::string>& dirs) {
     merged.shards.push_back(j);
   }
   return merged;
+}
+
+core::Result<std::map<std::string, std::string>> RunSweepInMemory(
+    const SweepSpec& spec, int threads,
+    const std::function<void(std::size_t, std::size_t)>& progress) {
+  std::vector<std::string> records(spec.items());
+  std::mutex mutex;
+  std::optional<core::Error> failure;
+  std::atomic<bool> failed{false};
+  core::ParallelFor(
+      spec.items(), static_cast<unsigned>(threads),
+      [&](std::size_t item) {
+        if (failed) return;
+        auto record = RunSweepItem(spec, item);
+        if (record.ok()) {
+          records[item] = std::move(*record);
+          return;
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = AtItem(spec, item, record.error());
+        failed = true;
+      },
+      [&](std::size_t done) {
+        if (progress) progress(done, spec.items());
+      });
+  if (failure) return *failure;
+  std::map<std::string, std::string> files;
+  auto summary = WriteSweepResults(
+      spec, [&](std::size_t item) -> core::Result<std::string> { return records[item]; },
+      [&](const std::string& name, const std::string& content, bool append) -> core::Status {
+        if (append) {
+          files[name] += content;
+        } else {
+          files[name] = content;
+        }
+        return core::Ok{};
+      });
+  if (!summary.ok()) return summary.error();
+  return files;
 }
 
 }  // namespace qocsim::batch

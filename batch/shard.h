@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -53,6 +54,14 @@ using ShardProgress = std::function<void(std::size_t done, std::size_t total, bo
 core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id,
                       const std::filesystem::path& dir, int threads, RecordIndex& index,
                       const ShardProgress& progress = {});
+
+// Every item of the spec in memory on `threads` threads (0: one per core), merged as qocsim merge
+// merges a sweep's shards: the files WriteSweepResults writes, by name (the Python module's
+// sweep; the CLI journals its items instead, so that a sweep resumes). `progress(done, total)`
+// after each item; an exception from it stops the work and is rethrown.
+core::Result<std::map<std::string, std::string>> RunSweepInMemory(
+    const SweepSpec& spec, int threads,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 // qocsim merge's check of its shards: which of `dirs` holds shard k (the result's k-th entry),
 // every shard of one sweep, version and split given once, tiling [0, items); an error names the

@@ -19,6 +19,7 @@
 #include "core/columns.h"
 #include "core/input_file.h"
 #include "core/json.h"
+#include "core/resources.h"
 #include "scheduler/plan_io.h"
 #include "sim/experiment.h"
 #include "sim/resources.h"
@@ -897,6 +898,29 @@ core::Result<SweepSummary> WriteSweepResults(
   QOCSIM_TRY(write("sweep.json", about.dump(2) + "\n", false));
   QOCSIM_TRY(write("spec.yaml", spec.text, false));
   return summary;
+}
+
+core::Result<std::vector<double>> CheckSweepBudget(const SweepSpec& spec, bool yes,
+                                                   const std::string& yes_name) {
+  if (spec.points() > spec.max_points && !yes) {
+    return core::BadInput(
+        fmt::format("the spec makes {} points ({} work items), above max_points {}: pass {}, or "
+                    "raise max_points in the spec",
+                    spec.points(), spec.items(), spec.max_points, yes_name),
+        core::AtFile(spec.source));
+  }
+  auto costs = PointCosts(spec);
+  if (!costs.ok()) return costs.error();
+  double core_seconds = 0;
+  for (double c : *costs) core_seconds += c * static_cast<double>(spec.runs());
+  if (core_seconds > spec.max_core_hours * 3600 && !yes) {
+    return core::BadInput(
+        fmt::format("the spec's {} work items are estimated at {} on one core, above "
+                    "max_core_hours {}: pass {}, or raise max_core_hours in the spec",
+                    spec.items(), core::FormatSeconds(core_seconds), spec.max_core_hours, yes_name),
+        core::AtFile(spec.source));
+  }
+  return costs;
 }
 
 }  // namespace qocsim::batch

@@ -71,6 +71,10 @@ std::string SweepId(const SweepSpec& spec);
 
 // The expected cost of each point's items [s on one core] (the resource estimates').
 core::Result<std::vector<double>> PointCosts(const SweepSpec& spec);
+// The spec's work within its own limits: max_points and max_core_hours, unless `yes` (named
+// `yes_name` in the error: "--yes", "yes=True"); the point costs on success. Errors name the spec.
+core::Result<std::vector<double>> CheckSweepBudget(const SweepSpec& spec, bool yes,
+                                                   const std::string& yes_name);
 // The items [first, last) of shard k of n: contiguous, balanced by expected cost, every item in
 // exactly one shard.
 struct ItemRange {

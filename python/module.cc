@@ -14,6 +14,8 @@
 
 #include "api/outputs.h"
 #include "api/requests.h"
+#include "batch/shard.h"
+#include "batch/sweep.h"
 #include "control/qoc_table_io.h"
 #include "core/resources.h"
 #include "python/kwargs.h"
@@ -377,6 +379,23 @@ py::dict Run(const Scene& scene, std::optional<std::uint64_t> seed,
   return run;
 }
 
+// ---- sweep -------------------------------------------------------------------------------------
+
+py::dict Sweep(const std::string& spec_path, int threads, bool yes) {
+  auto spec = batch::LoadSweepSpec(spec_path);
+  if (!spec.ok()) Raise(spec.error(), false);
+  if (threads < 0) throw py::value_error("threads: must be >= 0 (0: one per core)");
+  if (auto costs = batch::CheckSweepBudget(*spec, yes, "yes=True"); !costs.ok()) {
+    Raise(costs.error(), false);
+  }
+  const std::map<std::string, std::string> files = WithoutGil([&](Interruptible& interrupt) {
+    return batch::RunSweepInMemory(*spec, threads, interrupt.Progress());
+  });
+  py::dict out;
+  for (const auto& [name, content] : files) out[name.c_str()] = py::bytes(content);
+  return out;
+}
+
 // ---- paper, ablation
 // -----------------------------------------------------------------------------
 
@@ -445,6 +464,7 @@ PYBIND11_MODULE(_qocsim, m) {
       .def("yaml", [](const Scene& s) { return sim::SceneToYaml(s.config); });
   m.def("load_scene", &LoadScene, py::arg("path"), py::arg("overrides"));
   m.def("paper", &Paper);
+  m.def("sweep", &Sweep, py::arg("spec"), py::arg("threads") = 0, py::arg("yes") = false);
   m.def("ablation", &Ablation, py::arg("scene"), py::arg("seeds") = 3, py::arg("force") = false);
   m.def("run", &Run, py::arg("scene"), py::arg("seed") = py::none(), py::arg("model") = py::none(),
         py::arg("reference") = true, py::arg("frame_interval") = 0.0, py::arg("force") = false);

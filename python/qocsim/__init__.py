@@ -19,6 +19,7 @@ from ._qocsim import Scene
 
 __version__ = _qocsim.version
 __all__ = ["table", "dimension", "tbs", "schedule", "load_scene", "run", "paper", "ablation",
+           "sweep",
            "Table", "Plan",
            "Run", "Scene"]
 
@@ -194,3 +195,14 @@ def ablation(scene, seeds: int = 3, force: bool = False) -> Dict[str, Any]:
     doc = json.loads(r["json"])
     doc["csv"], doc["markdown"] = r["csv"], r["markdown"]
     return doc
+
+
+def sweep(spec, threads: int = 0, yes: bool = False) -> Dict[str, Any]:
+    """Every work item of a sweep spec (qocsim sweep SPEC; docs/sweeps.md), in memory: {"csv":
+    sweep.csv, "json": sweep.json as a dict, "files": every output qocsim sweep writes in its
+    results/, by name, as bytes}. The items are the CLI's, so sweep.csv is its bytes. A spec
+    above its max_points or max_core_hours needs yes=True. Nothing is journalled (the CLI's
+    sweep resumes; this does not). Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
+    files = _qocsim.sweep(str(spec), threads=threads, yes=yes)
+    return {"csv": files["sweep.csv"].decode(), "json": json.loads(files["sweep.json"]),
+            "files": files}

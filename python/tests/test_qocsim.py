@@ -278,6 +278,33 @@ def test_other_functions_raise_the_cli_messages(cli, assets, tmp_path):
         qocsim.table(scene=assets / "scenes" / "paper_d1.yaml", runs=10)
 
 
+def test_sweep_is_qocsim_sweep_byte_for_byte(cli, tmp_path, assets):
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(f"""base: {assets / "scenes" / "paper_d1.yaml"}
+set:
+  simulation.horizon: 0.5s
+compute: run
+axes:
+  - key: controller.kappa
+    values: [0.5, 1.0]
+seeds: {{from: 1, count: 2}}
+metrics: [fleet_auc, qoc_mean]
+outputs: [metrics, curves]
+""")
+    cli("sweep", spec, "--out", tmp_path / "cli", "--quiet")
+    results = tmp_path / "cli" / "results"
+    r = qocsim.sweep(spec, threads=1)
+    assert r["csv"] == (results / "sweep.csv").read_text()
+    written = {str(p.relative_to(results)) for p in results.rglob("*") if p.is_file()}
+    assert set(r["files"]) == written - {"provenance.json", "sweep.svg", ".qocsim-output"}
+    for name, content in r["files"].items():
+        assert content == (results / name).read_bytes(), name
+    assert r["json"]["points"] == 2
+    assert qocsim.sweep(spec, threads=2)["files"] == r["files"]  # whatever the threads
+    with pytest.raises(FileNotFoundError):
+        qocsim.sweep(tmp_path / "none.yaml")
+
+
 # ---- the GIL, Ctrl-C, references -----------------------------------------------------------------
 
 def test_a_long_table_releases_the_gil():
