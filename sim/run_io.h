@@ -43,9 +43,11 @@ FleetSummary Summarise(const ClosedLoopResult& result);
 // whose disagreement grows (an unstable or limit-cycling loop on its way out) a positive one.
 // NaN for a run too short to fit (fewer than 4 samples in its last half) or that diverged.
 double DisagreementGrowthRate(const ClosedLoopResult& result);
-// The rate above which a run is unstable: ln max |delta| rising by 0.1 per second (10% a
-// second; the validity map's kappa N tau = 0.8 cells grow at about 0.4 /s).
-inline constexpr double kUnstableGrowthPerS = 0.1;
+// The rate above which a run is unstable: ln max |delta| rising by 0.01 per second (1% a second
+// over the run's last half: its disagreement is not decaying). The validity map's kappa N tau =
+// 0.8 cells on formation_keeping_80_wheeled grow at 0.044-0.41 /s; 60 runs of the shipped
+// wheeled scenes (the tyre matrix) stay below 0.00076 /s.
+inline constexpr double kUnstableGrowthPerS = 0.01;
 inline bool GrowsUnstably(double growth_rate) { return growth_rate > kUnstableGrowthPerS; }
 
 // |delta| over time: mean and percentiles over the robots at every sample.

@@ -394,7 +394,7 @@ namespace {
 
 // Instability by growth, against hand-made disagreements: the slope of ln max |delta| over the
 // last half is the exponent of an exponential (rising, decaying), 0 at a floor, NaN after
-// divergence; above 0.1 /s the run grows unstably.
+// divergence; above 0.01 /s the run grows unstably.
 TEST(Growth, IsTheSlopeOfLogMaxDisagreementOverTheLastHalf) {
   auto run = [](auto delta_of_t) {
     ClosedLoopResult r;
@@ -416,6 +416,12 @@ TEST(Growth, IsTheSlopeOfLogMaxDisagreementOverTheLastHalf) {
   EXPECT_TRUE(GrowsUnstably(DisagreementGrowthRate(rising)));
   EXPECT_FALSE(GrowsUnstably(DisagreementGrowthRate(decaying)));
   EXPECT_FALSE(GrowsUnstably(DisagreementGrowthRate(floor)));
+  // The slowest growth measured on a kappa N tau = 0.8 cell (0.044 /s, a limit cycle that does
+  // not decay) is unstable; the largest slope of a settled shipped scene (0.00076 /s) is not.
+  EXPECT_TRUE(
+      GrowsUnstably(DisagreementGrowthRate(run([](double t) { return std::exp(0.044 * t); }))));
+  EXPECT_FALSE(GrowsUnstably(
+      DisagreementGrowthRate(run([](double t) { return 1e-3 * std::exp(0.00076 * t); }))));
   ClosedLoopResult diverged = rising;
   diverged.diverged = true;
   EXPECT_TRUE(std::isnan(DisagreementGrowthRate(diverged)));
