@@ -129,6 +129,7 @@ FrameComposer::FrameComposer(const sim::Recording& r, const FrameOptions& o, int
     so_far_.push_back(sum);
   }
   // The inset goes to the corner that hides the fewest robots over the run.
+  legend_rows_ = LegendItems().size();
   if (o_.overlay) {
     const int order[] = {2, 3, 1, 0};  // preferred first on a tie
     long hidden[4] = {0, 0, 0, 0};
@@ -266,7 +267,10 @@ FrameComposer::Box FrameComposer::InsetBox(int corner) const {
   const float u = ui_, bw = 300 * u, bh = 170 * u, m = 14 * u;
   const float top = 118 * u, bottom = h_ - 92 * u;  // below the title and legend, above the strip
   const bool right = corner == 1 || corner == 3, lower = corner >= 2;
-  const float x0 = right ? w_ - m - bw : m, y0 = lower ? bottom - bh : top + 20 * u;
+  // Top right: below the legend, whose height is its rows' (AddLegend).
+  const float legend_bottom = 16 * u + 20 * u * static_cast<float>(legend_rows_);
+  const float upper = right ? std::max(top + 20 * u, legend_bottom + m) : top + 20 * u;
+  const float x0 = right ? w_ - m - bw : m, y0 = lower ? bottom - bh : upper;
   return {x0, y0, x0 + bw, y0 + bh};
 }
 
@@ -344,19 +348,11 @@ void FrameComposer::AddTitle(const Pen& pen, std::size_t f) const {
   }
 }
 
-void FrameComposer::AddLegend(const Pen& pen) const {
-  const float u = pen.u;
-  const int small = pen.small;
-  // Legend, top right: every colour of the frame.
-  struct Item {
-    Rgb colour;
-    std::string what;
-    bool ramp = false;
-  };
-  std::vector<Item> items = {{kMet, "disagreement |d|/|d(0)|: 0 ... 1", true},
-                             {kLostFlash, "its loop failed this period"},
-                             {r_.offsets.empty() ? kMeeting : kSlotRing,
-                              r_.offsets.empty() ? "meeting point" : "formation slots"}};
+std::vector<FrameComposer::LegendItem> FrameComposer::LegendItems() const {
+  std::vector<LegendItem> items = {{kMet, "disagreement |d|/|d(0)|: 0 ... 1", true},
+                                   {kLostFlash, "its loop failed this period"},
+                                   {r_.offsets.empty() ? kMeeting : kSlotRing,
+                                    r_.offsets.empty() ? "meeting point" : "formation slots"}};
   if (!r_.frames.empty() && !r_.frames.front().safety.empty()) {
     items.push_back({kHeld, "held by its safety layer"});
     items.push_back({kDeadlocked, "held, deadlocked"});
@@ -371,8 +367,16 @@ void FrameComposer::AddLegend(const Pen& pen) const {
     items.push_back({r_.ideal() ? kMet : kMarker,
                      r_.ideal() ? "ideal robot (disc, not to scale)" : "controlled point"});
   }
+  return items;
+}
+
+void FrameComposer::AddLegend(const Pen& pen) const {
+  const float u = pen.u;
+  const int small = pen.small;
+  // Legend, top right: every colour of the frame.
+  const std::vector<LegendItem> items = LegendItems();
   float legend_w = 0;
-  for (const Item& it : items) legend_w = std::max(legend_w, text_width_(it.what, small));
+  for (const LegendItem& it : items) legend_w = std::max(legend_w, text_width_(it.what, small));
   const float lx1 = w_ - 8 * u, lx0 = lx1 - legend_w - 62 * u;
   pen.Panel(lx0, 8 * u, lx1, 16 * u + 20 * u * items.size());
   for (std::size_t k = 0; k < items.size(); ++k) {

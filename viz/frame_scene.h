@@ -56,6 +56,13 @@ class FrameComposer {
   struct Pen;
   void AddTitle(const Pen& pen, std::size_t f) const;
   void AddLegend(const Pen& pen) const;
+  struct LegendItem {
+    render::Rgb colour;
+    std::string what;
+    bool ramp = false;  // the disagreement colour ramp instead of one colour
+  };
+  // Every colour the frames show, in the legend's order.
+  std::vector<LegendItem> LegendItems() const;
   void AddInset(const Pen& pen, std::size_t f) const;
   void AddLossStrip(const Pen& pen, std::size_t f) const;
   void AddSlotBar(const Pen& pen) const;
@@ -84,6 +91,7 @@ class FrameComposer {
   };
   std::vector<SoFar> so_far_;  // per frame
   int inset_corner_ = 2;
+  std::size_t legend_rows_ = 0;  // LegendItems().size(): the top-right inset goes below them
 };
 
 }  // namespace qocsim::viz
