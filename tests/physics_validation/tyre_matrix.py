@@ -20,7 +20,9 @@ from concurrent.futures import ThreadPoolExecutor
 # bodies) and the matrix is the one measured before it (horizon 20 s). Collisions on
 # formation_80_wheeled jam some seeds' fleets in pile-ups whose outcome differs between any two
 # contact models (docs/performance.md), so that row is reported and the collision-free one
-# asserted.
+# asserted. The crossing is head-on by design: without its safety layer the fleet piles up in
+# the middle, so it runs as shipped (barrier on) and is reported: the layer's stops and
+# deadlock resolutions are the same rule in both models but land at different instants.
 NO_SAFETY = ["robots.safety.mode=off"]
 SCENES = [("formation_keeping_80_wheeled", "formation_keeping_80_wheeled", NO_SAFETY, True),
           ("formation_80_wheeled, no collisions", "formation_80_wheeled",
@@ -28,7 +30,8 @@ SCENES = [("formation_keeping_80_wheeled", "formation_keeping_80_wheeled", NO_SA
                         "formation.assignment=bearing"], True),
           ("formation_80_wheeled", "formation_80_wheeled",
            NO_SAFETY + ["simulation.horizon=20s", "formation.assignment=bearing"], False),
-          ("rendezvous_80_wheeled_slow", "rendezvous_80_wheeled_slow", NO_SAFETY, True)]
+          ("rendezvous_80_wheeled_slow", "rendezvous_80_wheeled_slow", NO_SAFETY, True),
+          ("crossing_16_wheeled, safety on", "crossing_16_wheeled", [], False)]
 METRICS = ["fleet_auc", "settling_time_mean_s", "q_net"]
 TOLERANCE = 0.05
 PERIOD_S = 0.01  # settling is found at the period samples: it is known to one period
