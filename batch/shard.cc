@@ -138,6 +138,33 @@ core::Error AtItem(const SweepSpec& spec, std::size_t item, core::Error e) {
                           fmt::join(spec.PointValues(item / spec.runs()), ", "));
   return e;
 }
+
+// Runs `items` on `threads` threads; `keep(item, record)` is called under one lock as each
+// finishes. The first failure, of an item or of `keep`, stops the rest and is returned, named
+// with its item and point. `on_done(n)` after each item, as ParallelFor's.
+core::Status RunItems(const SweepSpec& spec, const std::vector<std::size_t>& items, int threads,
+                      const std::function<core::Status(std::size_t, std::string)>& keep,
+                      const std::function<void(std::size_t)>& on_done) {
+  std::mutex mutex;
+  std::optional<core::Error> failure;
+  std::atomic<bool> failed{false};
+  core::ParallelFor(
+      items.size(), static_cast<unsigned>(threads),
+      [&](std::size_t k) {
+        if (failed) return;
+        auto record = RunSweepItem(spec, items[k]);
+        std::lock_guard<std::mutex> lock(mutex);
+        const core::Status kept =
+            record.ok() ? keep(items[k], std::move(*record)) : core::Status(record.error());
+        if (!kept.ok() && !failure) {
+          failure = AtItem(spec, items[k], kept.error());
+          failed = true;
+        }
+      },
+      on_done);
+  if (failure) return *failure;
+  return core::Ok{};
+}
 }  // namespace
 
 core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::path& dir,
@@ -153,29 +180,20 @@ core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::
   }
   const std::size_t total = id.last - id.first;
   if (progress) progress(*done, total, true);
-  std::mutex mutex;
-  std::optional<core::Error> failure;
-  std::atomic<bool> failed{false};
-  core::ParallelFor(
-      pending.size(), static_cast<unsigned>(threads),
-      [&](std::size_t k) {
-        if (failed) return;
-        const std::size_t item = pending[k];
-        auto record = RunSweepItem(spec, item);
-        std::lock_guard<std::mutex> lock(mutex);
-        auto span =
-            record.ok() ? journal->Append(*record) : core::Result<core::RecordSpan>(record.error());
-        if (span.ok()) index.at[item] = {0, *span};  // where the merge reads it back
-        if (!span.ok() && !failure) {
-          failure = AtItem(spec, item, span.error());
-          failed = true;
-        }
+  const core::Status run = RunItems(
+      spec, pending, threads,
+      [&](std::size_t item, std::string record) -> core::Status {
+        auto span = journal->Append(record);
+        if (!span.ok()) return span.error();
+        index.at[item] = {0, *span};  // where the merge reads it back
+        return core::Ok{};
       },
       [&](std::size_t n) {
         if (progress) progress(*done + n, total, false);
       });
-  if (auto st = journal->Sync(); !st.ok() && !failure) failure = st.error();
-  if (failure) return *failure;
+  const core::Status synced = journal->Sync();
+  QOCSIM_TRY(run);
+  QOCSIM_TRY(synced);
   return core::Ok{};
 }
 
@@ -318,26 +336,17 @@ core::Result<std::map<std::string, std::string>> RunSweepInMemory(
     const SweepSpec& spec, int threads,
     const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<std::string> records(spec.items());
-  std::mutex mutex;
-  std::optional<core::Error> failure;
-  std::atomic<bool> failed{false};
-  core::ParallelFor(
-      spec.items(), static_cast<unsigned>(threads),
-      [&](std::size_t item) {
-        if (failed) return;
-        auto record = RunSweepItem(spec, item);
-        if (record.ok()) {
-          records[item] = std::move(*record);
-          return;
-        }
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = AtItem(spec, item, record.error());
-        failed = true;
+  std::vector<std::size_t> items(spec.items());
+  for (std::size_t i = 0; i < items.size(); ++i) items[i] = i;
+  QOCSIM_TRY(RunItems(
+      spec, items, threads,
+      [&](std::size_t item, std::string record) -> core::Status {
+        records[item] = std::move(record);
+        return core::Ok{};
       },
       [&](std::size_t done) {
         if (progress) progress(done, spec.items());
-      });
-  if (failure) return *failure;
+      }));
   std::map<std::string, std::string> files;
   auto summary = WriteSweepResults(
       spec, [&](std::size_t item) -> core::Result<std::string> { return records[item]; },

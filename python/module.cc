@@ -82,52 +82,44 @@ py::array_t<double> Adopt(std::vector<double> values, std::vector<py::ssize_t> s
 
 // ---- the keyword arguments of each function, from its request's field lists ------------------
 
-KwargsBinder TableBinder(api::TableRequest& r) {
+KwargsBinder BinderOf(api::TableRequest& r) {
   KwargsBinder b;
   control::Fields(b, r.config);
   return b;
 }
-template <class Request>  // dimension, tbs
-KwargsBinder RequestBinder(Request& r) {
+template <class Request>  // dimension, tbs: their requests' own field lists
+KwargsBinder BinderOf(Request& r) {
   KwargsBinder b;
   api::Fields(b, r);
   return b;
 }
-KwargsBinder ScheduleBinder(api::ScheduleRequest& r) {
+KwargsBinder BinderOf(api::ScheduleRequest& r) {
   KwargsBinder b;
   sim::Fields(b, r.config);
   scheduler::Fields(b, r.solve);
   return b;
 }
-KwargsBinder PaperBinder(studies::PaperConfig& c) {
+KwargsBinder BinderOf(studies::PaperConfig& c) {
   KwargsBinder b(api::kPaperKeysSwept);
   api::Fields(b, c);
   return b;
 }
 
+// `use` of the binder over a default Request (it lives while `use` runs: the binder refers to it).
+template <class Request, class F>
+auto OverDefault(const F& use) {
+  Request r;
+  return use(BinderOf(r));
+}
+
 // Calls `use` with the keyword-argument binder of `function`, over a default request.
 template <class F>
-auto WithBinder(const std::string& function, F use) {
-  if (function == "table") {
-    api::TableRequest r;
-    return use(TableBinder(r));
-  }
-  if (function == "dimension") {
-    api::DimensionRequest r;
-    return use(RequestBinder(r));
-  }
-  if (function == "tbs") {
-    api::TbsRequest r;
-    return use(RequestBinder(r));
-  }
-  if (function == "schedule") {
-    api::ScheduleRequest r;
-    return use(ScheduleBinder(r));
-  }
-  if (function == "paper") {
-    studies::PaperConfig c;
-    return use(PaperBinder(c));
-  }
+auto WithBinder(const std::string& function, const F& use) {
+  if (function == "table") return OverDefault<api::TableRequest>(use);
+  if (function == "dimension") return OverDefault<api::DimensionRequest>(use);
+  if (function == "tbs") return OverDefault<api::TbsRequest>(use);
+  if (function == "schedule") return OverDefault<api::ScheduleRequest>(use);
+  if (function == "paper") return OverDefault<studies::PaperConfig>(use);
   throw py::value_error("no function '" + function + "' takes field arguments");
 }
 
@@ -198,7 +190,7 @@ py::dict ColumnArrays(const core::Columns<Row>& columns, const Rows& rows) {
 py::dict Table(std::optional<std::string> scene, std::vector<std::string> overrides, bool force,
                const py::kwargs& kwargs) {
   api::TableRequest request;
-  TableBinder(request).Apply(kwargs, "table");
+  BinderOf(request).Apply(kwargs, "table");
   for (const auto& [key, value] : kwargs) request.fields_given.push_back(key.cast<std::string>());
   request.scene = scene.value_or("");
   request.set = std::move(overrides);
@@ -227,7 +219,7 @@ py::dict Table(std::optional<std::string> scene, std::vector<std::string> overri
 
 std::string Dimension(std::optional<double> sinr, double target_bler, const py::kwargs& kwargs) {
   api::DimensionRequest request;
-  RequestBinder(request).Apply(kwargs, "dimension");
+  BinderOf(request).Apply(kwargs, "dimension");
   request.sinr_db = sinr;
   request.target_bler = target_bler;
   auto report = api::Dimension(request);
@@ -237,7 +229,7 @@ std::string Dimension(std::optional<double> sinr, double target_bler, const py::
 
 std::string Tbs(const py::kwargs& kwargs) {
   api::TbsRequest request;
-  RequestBinder(request).Apply(kwargs, "tbs");
+  BinderOf(request).Apply(kwargs, "tbs");
   auto report = api::Tbs(request);
   if (!report.ok()) Raise(report.error());
   return api::ToJson(*report).dump(2);
@@ -248,7 +240,7 @@ std::string Tbs(const py::kwargs& kwargs) {
 py::dict Schedule(int scheme, const py::kwargs& kwargs) {
   api::ScheduleRequest request;
   request.scheme = scheme;
-  ScheduleBinder(request).Apply(kwargs, "schedule");
+  BinderOf(request).Apply(kwargs, "schedule");
   api::ScheduleReport report = WithoutGil([&](Interruptible&) { return api::Schedule(request); });
   const std::size_t n = report.plan.robots.size();
   std::vector<double> d_e2e(n), d_alloc(n), p(n), q(n), ul_prbs(n), dl_prbs(n), e2e(n), alloc(n);
@@ -401,7 +393,7 @@ py::dict Sweep(const std::string& spec_path, int threads, bool yes) {
 
 py::dict Paper(const py::kwargs& kwargs) {
   studies::PaperConfig config;
-  PaperBinder(config).Apply(kwargs, "paper");
+  BinderOf(config).Apply(kwargs, "paper");
   if (auto st = sim::ValidateScenario(config.base); !st.ok()) Raise(st.error());
   studies::PaperResults results = WithoutGil(
       [&](Interruptible& interrupt) { return studies::RunPaper(config, interrupt.Progress()); });
