@@ -192,8 +192,8 @@ core::Status RunShard(const SweepSpec& spec, const ShardIdentity& id, const fs::
         if (progress) progress(*done + n, total, false);
       });
   const core::Status synced = journal->Sync();
-  QOCSIM_TRY(run);
-  QOCSIM_TRY(synced);
+  if (!run.ok()) return run.error();
+  if (!synced.ok()) return synced.error();
   return core::Ok{};
 }
 
