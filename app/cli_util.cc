@@ -22,11 +22,9 @@ core::Error AsFlag(core::Error e) {
   return e;
 }
 
-core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
-                                                  const std::vector<std::string>& set,
-                                                  const std::string& seed,
-                                                  const std::string& model) {
-  std::vector<std::string> overrides = set;
+core::Result<std::vector<std::string>> SeedAndModelOverrides(const std::string& seed,
+                                                             const std::string& model) {
+  std::vector<std::string> overrides;
   if (!seed.empty()) {  // checked here: CLI11 would wrap -3 to 2^64 - 3
     if (auto s = core::fields::Unsigned().parse(seed); !s.ok()) {
       return core::BadInput(s.error().message, core::AtFlag("--seed"));
@@ -39,6 +37,17 @@ core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
     }
     overrides.push_back("robots.model=" + model);
   }
+  return overrides;
+}
+
+core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,
+                                                  const std::vector<std::string>& set,
+                                                  const std::string& seed,
+                                                  const std::string& model) {
+  auto flags = SeedAndModelOverrides(seed, model);
+  if (!flags.ok()) return flags.error();
+  std::vector<std::string> overrides = set;
+  overrides.insert(overrides.end(), flags->begin(), flags->end());
   return sim::LoadScene(scene, overrides);
 }
 

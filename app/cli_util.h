@@ -29,6 +29,10 @@ inline constexpr int kExitPhysicalFault = 3;
 // runtime).
 int ReportError(const core::Error& error);
 
+// --seed and --model as scene overrides (simulation.seed=..., robots.model=...), checked here so
+// an error names the flag the user gave.
+core::Result<std::vector<std::string>> SeedAndModelOverrides(const std::string& seed,
+                                                             const std::string& model);
 // Loads a scene with the command's overrides: --set key=value, then --seed and --model (checked
 // here, so an error names the flag the user gave).
 core::Result<sim::SceneConfig> LoadSceneWithFlags(const std::string& scene,

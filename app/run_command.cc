@@ -229,30 +229,9 @@ int Ablation(const RunOptions& o) {
 }
 
 int RenderDir(const std::string& dir, const viz::VideoOptions& v) {
-  if (v.video.empty() && v.frames_dir.empty()) {
-    return ReportError(
-        core::BadInput("nothing to write: give --video and/or --frames", core::AtFlag("--video")));
-  }
-  if (auto st = viz::ValidateVideoOptions(v); !st.ok()) return ReportError(st.error());
-  auto recording = sim::LoadRecording(dir);
-  if (!recording.ok()) return ReportError(recording.error());
-  if (auto st = viz::ValidateVideoOptions(v, recording->robots); !st.ok()) {
-    return ReportError(st.error());
-  }
-  if (auto st =
-          core::CheckResources(viz::RenderWork(recording->frames.size(), recording->robots, v),
-                               v.force, core::AtFlag("--size"));
-      !st.ok()) {
-    return ReportError(st.error());
-  }
-  auto targets = viz::VideoTargets::Prepare(v, nullptr);
-  if (!targets.ok()) return ReportError(targets.error());
-  // In turn: nothing is published when the render fails.
-  if (auto st = viz::RenderRecording(*recording, targets->staged()); !st.ok()) {
-    return ReportError(st.error());
-  }
-  if (auto st = targets->Publish(); !st.ok()) return ReportError(st.error());
-  std::printf("rendered %zu frames of %s%s%s\n", recording->frames.size(), dir.c_str(),
+  auto frames = viz::RenderRunDirectory(dir, v);
+  if (!frames.ok()) return ReportError(frames.error());
+  std::printf("rendered %zu frames of %s%s%s\n", *frames, dir.c_str(),
               v.video.empty() ? "" : (" to " + v.video).c_str(),
               v.frames_dir.empty() ? "" : (" and " + v.frames_dir).c_str());
   return 0;
@@ -264,8 +243,7 @@ CommandRunner RegisterRenderCommand(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto v = std::make_shared<viz::VideoOptions>();
   app.add_option("dir", *dir, "Output directory of a qocsim run")->required();
-  app.add_option("--video", v->video, "Write an MP4 (H.264)");
-  AddVideoOptions(app, *v, false);
+  AddVideoOptions(app, *v, true);
   AddForceFlag(app, v->force);
   return [dir, v] { return RenderDir(*dir, *v); };
 }

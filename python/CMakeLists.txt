@@ -21,6 +21,13 @@ pybind11_add_module(qocsim_python MODULE NO_EXTRAS module.cc kwargs.cc)  # no LT
 set_target_properties(qocsim_python PROPERTIES OUTPUT_NAME _qocsim
                                                LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(qocsim_python PRIVATE qocsim_api)
+# The drawing functions, in a module of their own: `import qocsim` does not load GL, fonts,
+# meshes or video; qocsim.render and qocsim.compare import it on their first call.
+pybind11_add_module(qocsim_python_render MODULE NO_EXTRAS render_module.cc kwargs.cc)
+set_target_properties(qocsim_python_render PROPERTIES OUTPUT_NAME _render
+                                                      LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+target_link_libraries(qocsim_python_render PRIVATE qocsim_viz)
+add_dependencies(qocsim_python qocsim_python_render)  # one target builds the whole package
 file(GLOB package_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qocsim/*.py)
 list(APPEND package_sources ${CMAKE_CURRENT_SOURCE_DIR}/qocsim/py.typed)
 foreach(source ${package_sources})
@@ -42,7 +49,7 @@ endif()
 set(QOCSIM_PYTHON_INSTALL_DIR
     lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages
     CACHE STRING "Where cmake --install puts the qocsim package, relative to the prefix")
-install(TARGETS qocsim_python LIBRARY DESTINATION ${QOCSIM_PYTHON_INSTALL_DIR}/qocsim)
+install(TARGETS qocsim_python qocsim_python_render LIBRARY DESTINATION ${QOCSIM_PYTHON_INSTALL_DIR}/qocsim)
 install(FILES ${package_sources} DESTINATION ${QOCSIM_PYTHON_INSTALL_DIR}/qocsim)
 
 if(QOCSIM_BUILD_TESTS)

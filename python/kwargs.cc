@@ -39,6 +39,9 @@ void Raise(const core::Error& error, bool as_argument) {
 
 std::string ToText(py::handle value, const char* si_unit, const std::string& argument) {
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::hasattr(value, "__fspath__")) {  // a pathlib.Path, for a file or directory
+    return py::module_::import("os").attr("fspath")(value).cast<std::string>();
+  }
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
   // An integer (numpy's too) is exact; a float's repr is the shortest text that reads back to
   // it ("0.01", "1e-05").
@@ -51,7 +54,7 @@ std::string ToText(py::handle value, const char* si_unit, const std::string& arg
     return number.attr("__repr__")().cast<std::string>() + si_unit;
   }
   throw py::type_error(
-      fmt::format("{}: expected a str, a number or a bool, got {}", argument,
+      fmt::format("{}: expected a str, a path, a number or a bool, got {}", argument,
                   py::str(py::type::of(value).attr("__name__")).cast<std::string>()));
 }
 

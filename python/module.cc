@@ -18,7 +18,9 @@
 #include "batch/sweep.h"
 #include "control/qoc_table_io.h"
 #include "core/resources.h"
+#include "python/gil.h"
 #include "python/kwargs.h"
+#include "python/video_arguments.h"
 #include "scheduler/plan_io.h"
 #include "sim/experiment.h"
 #include "sim/recording.h"
@@ -27,50 +29,10 @@
 #include "sim/scene.h"
 #include "studies/ablation.h"
 #include "studies/paper.h"
+#include "viz/compare.h"
 
 namespace qocsim::python {
 namespace {
-
-// Ctrl-C while the work runs without the GIL: Python's handler only sets a flag, so the caller's
-// thread looks at it between work items (every 20 ms at most) and the work stops by exception.
-struct Cancelled {};
-
-class Interruptible {
- public:
-  control::ProgressFn Progress() {
-    return [this](std::size_t, std::size_t) { Poll(); };
-  }
-  void Poll() {
-    if (std::this_thread::get_id() != caller_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < std::chrono::milliseconds(20)) return;
-    last_ = now;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw Cancelled{};  // KeyboardInterrupt is now set
-  }
-
- private:
-  std::thread::id caller_ = std::this_thread::get_id();
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-// Runs `work(interrupt)` without the GIL; raises KeyboardInterrupt when it was cancelled and the
-// work's error as ValueError / RuntimeError.
-template <typename F>
-auto WithoutGil(F&& work) {
-  Interruptible interrupt;
-  std::optional<decltype(work(interrupt))> result;
-  {
-    py::gil_scoped_release release;
-    try {
-      result.emplace(work(interrupt));
-    } catch (const Cancelled&) {
-    }
-  }
-  if (!result) throw py::error_already_set();
-  if (!result->ok()) Raise(result->error());
-  return std::move(**result);
-}
 
 // A numpy array over `values` without a copy: the array owns the vector.
 py::array_t<double> Adopt(std::vector<double> values, std::vector<py::ssize_t> shape = {}) {
@@ -99,6 +61,8 @@ KwargsBinder BinderOf(api::ScheduleRequest& r) {
   scheduler::Fields(b, r.solve);
   return b;
 }
+KwargsBinder BinderOf(viz::VideoOptions& v) { return VideoBinder(v); }  // render
+KwargsBinder BinderOf(viz::CompareRequest& r) { return VideoBinder(r.video); }
 KwargsBinder BinderOf(studies::PaperConfig& c) {
   KwargsBinder b(api::kPaperKeysSwept);
   api::Fields(b, c);
@@ -120,6 +84,8 @@ auto WithBinder(const std::string& function, const F& use) {
   if (function == "tbs") return OverDefault<api::TbsRequest>(use);
   if (function == "schedule") return OverDefault<api::ScheduleRequest>(use);
   if (function == "paper") return OverDefault<studies::PaperConfig>(use);
+  if (function == "render") return OverDefault<viz::VideoOptions>(use);
+  if (function == "compare") return OverDefault<viz::CompareRequest>(use);
   throw py::value_error("no function '" + function + "' takes field arguments");
 }
 

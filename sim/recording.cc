@@ -191,8 +191,9 @@ core::Result<Recording> LoadRecording(const std::string& dir) {
   const std::string meta_path = dir + "/recording.json";
   auto meta = core::ReadInputFile(meta_path, 64 * core::kMiB, "recording.json");
   if (!meta.ok()) {
-    return core::BadInput(meta.error().message + " (was this directory written by qocsim run?)",
-                          core::AtFile(meta_path));
+    core::Error e = meta.error();  // keeps its errno: Python raises FileNotFoundError
+    e.message += " (was this directory written by qocsim run?)";
+    return e;
   }
   try {
     const auto j = nlohmann::json::parse(*meta);

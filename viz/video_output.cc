@@ -154,6 +154,24 @@ core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
   return RenderPanels({{&r, ""}}, o);
 }
 
+core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const VideoOptions& o) {
+  if (o.video.empty() && o.frames_dir.empty()) {
+    return core::BadInput("nothing to write: give --video and/or --frames",
+                          core::AtFlag("--video"));
+  }
+  QOCSIM_TRY(ValidateVideoOptions(o));
+  auto recording = sim::LoadRecording(dir);
+  if (!recording.ok()) return recording.error();
+  QOCSIM_TRY(ValidateVideoOptions(o, recording->robots));
+  QOCSIM_TRY(core::CheckResources(RenderWork(recording->frames.size(), recording->robots, o),
+                                  o.force, core::AtFlag("--size")));
+  auto targets = VideoTargets::Prepare(o, nullptr);
+  if (!targets.ok()) return targets.error();
+  QOCSIM_TRY(RenderRecording(*recording, targets->staged()));  // nothing published on failure
+  QOCSIM_TRY(targets->Publish());
+  return recording->frames.size();
+}
+
 core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o) {
   QOCSIM_TRY(ValidateVideoOptions(o, panels.front().recording->robots));
   const auto [w, h] = *ParseSize(o.size);

@@ -10,26 +10,9 @@
 #include "render/gl_renderer.h"
 #include "sim/recording.h"
 #include "viz/frame_scene.h"
+#include "viz/video_options.h"
 
 namespace qocsim::viz {
-
-struct VideoOptions {
-  std::string video;       // MP4 path (empty: none)
-  std::string frames_dir;  // PNG per frame (empty: none)
-  std::string size = "1280x720";
-  std::string camera = "perspective";  // top | perspective | follow
-  int follow = -1;                     // robot id (camera follow; its slots in the overlay)
-  std::string camera_path;             // keyframe CSV (viz/frame_scene.h), replaces --camera
-  std::string mesh;                    // OBJ/glTF/STL (empty: a box)
-  std::string gl = "auto";             // auto | egl | osmesa
-  std::string font;                    // TrueType file (empty: DejaVu Sans)
-  double ideal_size = 0.25;            // [m]
-  bool show_lookahead = false;
-  bool no_overlay = false;
-  int msaa = 1;
-  int fps = 30;
-  bool force = false;  // render work above the resource limits
-};
 
 // Checks the options (before any simulation); `robots` > 0 checks --follow against it.
 core::Status ValidateVideoOptions(const VideoOptions& o, int robots = 0);
@@ -54,6 +37,11 @@ class VideoTargets {
   std::optional<core::OutputDir> frames_;
 };
 core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
+
+// qocsim render: the recorded run in `dir` (its recording.json) drawn again into o.video and/or
+// o.frames_dir, each checked before any drawing; nothing is published when drawing fails.
+// Returns the number of frames.
+core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const VideoOptions& o);
 
 // Runs drawn side by side, each panel labelled, into one video or frame sequence (the panels'
 // frame counts already checked equal).

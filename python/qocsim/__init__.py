@@ -19,7 +19,7 @@ from ._qocsim import Scene
 
 __version__ = _qocsim.version
 __all__ = ["table", "dimension", "tbs", "schedule", "load_scene", "run", "paper", "ablation",
-           "sweep",
+           "sweep", "compare", "render",
            "Table", "Plan",
            "Run", "Scene"]
 
@@ -206,3 +206,41 @@ def sweep(spec, threads: int = 0, yes: bool = False) -> Dict[str, Any]:
     files = _qocsim.sweep(str(spec), threads=threads, yes=yes)
     return {"csv": files["sweep.csv"].decode(), "json": json.loads(files["sweep.json"]),
             "files": files}
+
+
+def _drawing():
+    """qocsim._render: the GL, font, mesh and video libraries load here, on the first call that
+    draws, not with `import qocsim`."""
+    from . import _render
+    return _render
+
+
+def compare(scene, panels, out: str = "out/compare", seed: Optional[int] = None,
+            force: bool = False, **video) -> Dict[str, Any]:
+    """The same scene in 2 to 6 variants on the same seed (qocsim compare SCENE --panel ...):
+    panels is a list of "LABEL: key=value; ..." (scene overrides; "network=perfect" for a
+    perfect network) or a dict {LABEL: {key: value, ...}}. Writes out/ as the CLI does
+    (panel_K/, compare.json, curves.svg, report.html) and, when video= or frames= is given, the
+    panels side by side; returns compare.json as a dict. Releases the GIL."""
+    if isinstance(panels, dict):
+        panels = [f"{label}: " + "; ".join(_override_list(sets)) for label, sets in panels.items()]
+    elif isinstance(panels, str) or not all(isinstance(p, str) for p in panels):
+        raise TypeError("panels: expected a list of 'LABEL: key=value; ...' or a dict "
+                        "{LABEL: {key: value}}")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
+                             or seed < 0):
+        raise ValueError(f"seed: expected an int >= 0, got {seed!r}")
+    return json.loads(_drawing().compare(str(scene), list(panels), out=str(out),
+                                         seed=None if seed is None else int(seed), force=force,
+                                         **video))
+
+
+def render(run_dir, force: bool = False, **video) -> int:
+    """A recorded run drawn again (qocsim render DIR): DIR is a qocsim run's output directory
+    (its recording.json); video= writes an MP4, frames= a PNG per frame. Returns the number of
+    frames. Releases the GIL."""
+    return _drawing().render(str(run_dir), force=force, **video)
+
+
+for _function in (compare, render):
+    _function.__doc__ += _qocsim.arguments_doc(_function.__name__)

@@ -229,7 +229,7 @@ def test_type_stubs_take_the_arguments_help_lists():
     stubs = ast.parse(pathlib.Path(qocsim.__file__).with_name("__init__.pyi").read_text())
     functions = {f.name: f for f in stubs.body if isinstance(f, ast.FunctionDef)}
     assert set(qocsim.__all__) - {"Table", "Plan", "Run", "Scene"} <= set(functions)
-    for name in ("table", "dimension", "tbs", "schedule", "paper"):
+    for name in ("table", "dimension", "tbs", "schedule", "paper", "compare", "render"):
         arguments = getattr(qocsim, name).__doc__.split("\nKeyword arguments")[1]
         listed = [line.split(" (")[0].strip() for line in arguments.splitlines()
                   if line.startswith("    ") and not line.startswith("        ")]
@@ -254,7 +254,7 @@ def test_to_pandas_gives_the_columns_as_a_data_frame(monkeypatch):
 def test_unknown_arguments_and_wrong_types_raise_type_error():
     with pytest.raises(TypeError, match="unexpected keyword argument 'robot'"):
         qocsim.table(robot=8)
-    with pytest.raises(TypeError, match="^runs: expected a str, a number or a bool, got list"):
+    with pytest.raises(TypeError, match="^runs: expected a str, a path, a number or a bool, got list"):
         qocsim.table(runs=[1, 2])
     with pytest.raises(TypeError, match="seed"):
         qocsim.run("x.yaml", seed="1")
@@ -395,3 +395,62 @@ def test_no_references_leak_over_1000_calls():
             base = a.base
             del a
             assert sys.getrefcount(base) == 2, key  # freed with its array
+
+
+def test_compare_is_qocsim_compare_byte_for_byte(cli, tmp_path, assets):
+    scene = assets / "scenes" / "paper_d1.yaml"
+    cli("compare", scene, "--panel", "sent: robots.model=ideal", "--panel",
+        "perfect: network=perfect", "--seed", 3, "--out", tmp_path / "cli", "--quiet")
+    doc = qocsim.compare(scene, {"sent": {"robots.model": "ideal"}, "perfect": {"network": "perfect"}},
+                         out=tmp_path / "py", seed=3)
+    for name in ("compare.json", "curves.svg", "panel_1/trajectory.csv", "panel_2/trajectory.csv",
+                 "panel_2/scene.resolved.yaml"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    assert doc == json.loads((tmp_path / "cli" / "compare.json").read_text())
+    # The scene's link loses loops and the perfect network none, so it agrees sooner.
+    sent, perfect = doc["panels"]
+    assert perfect["loops_lost"] == 0 < sent["loops_lost"]
+    assert perfect["fleet_auc_s"] < sent["fleet_auc_s"]
+    assert doc["seed"] == 3
+    with pytest.raises(ValueError, match="^panels: give 2 to 6 panels, got 1$"):
+        qocsim.compare(scene, ["one: robots.model=ideal"], out=tmp_path / "one")
+    with pytest.raises(TypeError, match="panels"):
+        qocsim.compare(scene, "one: robots.model=ideal", out=tmp_path / "one")
+    assert not (tmp_path / "one").exists()
+
+
+def test_render_draws_a_recorded_run_and_loads_the_gl_libraries_only_then(cli, tmp_path, assets):
+    run = tmp_path / "run"
+    cli("run", assets / "scenes" / "paper_d1.yaml", "--fps", 5, "--no-reference", "--quiet",
+        "--out", run)
+    # In a fresh interpreter: import qocsim maps no GL, mesh or video library; render does.
+    script = f"""
+import qocsim
+def mapped():
+    return {{l.split()[-1].rsplit('/', 1)[-1].split('.so')[0] for l in open('/proc/self/maps')
+            if '.so' in l}}
+before = mapped()
+n = qocsim.render({str(run)!r}, frames={str(tmp_path / "frames")!r}, size="64x48")
+print(n, sorted({{'libOSMesa', 'libassimp', 'libfreetype'}} & before),
+      sorted({{'libOSMesa', 'libassimp', 'libfreetype'}} & mapped()))
+"""
+    import subprocess
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    frames, before, after = out.stdout.split(" ", 2)
+    # 2 s at 5 frames per second, both ends: 11 frames, each a 64 x 48 PNG.
+    assert int(frames) == 11
+    assert before == "[]" and after.strip() == "['libOSMesa', 'libassimp', 'libfreetype']"
+    pngs = sorted((tmp_path / "frames").glob("*.png"))
+    assert len(pngs) == 11
+    header = pngs[0].read_bytes()[:24]
+    assert header[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")) == (64, 48)
+    with pytest.raises(ValueError, match="^video: nothing to write"):
+        qocsim.render(run)
+    with pytest.raises(ValueError, match="^fps: must be in \\[1, 240\\], got 0$"):
+        qocsim.render(run, frames=tmp_path / "f2", fps=0)
+    with pytest.raises(FileNotFoundError, match="recording.json"):
+        qocsim.render(tmp_path / "nowhere", frames=tmp_path / "f3")
+    with pytest.raises(TypeError, match="camra"):
+        qocsim.render(run, camra="top")
+    assert not (tmp_path / "f2").exists() and not (tmp_path / "f3").exists()

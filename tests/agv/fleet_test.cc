@@ -171,6 +171,39 @@ TEST(TyreFleet, MatchesTheHingedWheelsOnTheSameManoeuvres) {
   EXPECT_NEAR(gap[1], gap[0], 0.05);
 }
 
+// How far a model's heading trails the shaped profile, as a time: a turn in place from rest
+// (0.02 m/s sideways: 0.067 rad/s), read once the turn rate is steady. The kinematic model
+// integrates the profile exactly, so it is the reference.
+double YawLagSeconds(FleetKind kind, int solver_iterations) {
+  AgvParams p;
+  p.solver_iterations = solver_iterations;
+  auto exact = Make(FleetKind::kLimited, {{0.3, 0.0}}, {0.0}, p);
+  auto model = Make(kind, {{0.3, 0.0}}, {0.0}, p);
+  for (int k = 0; k < 80; ++k) {
+    for (Fleet* f : {exact.get(), model.get()}) {
+      f->SetCommand(0, {0.0, 0.02});
+      f->Step(0.001);
+    }
+  }
+  return (exact->BodyPose(0).yaw - model->BodyPose(0).yaw) / exact->Motion(0).yaw_rate;
+}
+
+// The hinged chain (chassis - hinge - wheel - floor) converges slowly in Bullet's iterative
+// solver: its heading lags by 10 ms at the default 10 iterations, 0.8 ms at 100 (one period's
+// settling on formation_keeping) and 0.06 ms at 400. The tyre model has no lag, so the hinged
+// model converges to it; the tyre matrix (tests/physics_validation) takes 400 as its reference
+// where fast corrections matter.
+TEST(WheeledFleet, ConvergesToTheTyreModelsResponseAsTheSolverConverges) {
+  EXPECT_LT(std::abs(YawLagSeconds(FleetKind::kTyre, 10)), 2e-5);
+  const double lag10 = YawLagSeconds(FleetKind::kWheeled, 10);
+  const double lag100 = YawLagSeconds(FleetKind::kWheeled, 100);
+  const double lag400 = YawLagSeconds(FleetKind::kWheeled, 400);
+  EXPECT_GT(lag10, 5e-3);
+  EXPECT_GT(lag100, 4e-4);
+  EXPECT_LT(lag100, 1.5e-3);
+  EXPECT_LT(lag400, 1.5e-4);
+}
+
 TEST(RigidFleet, TwoFreshWorldsGiveIdenticalBits) {
   auto run = [] {
     auto fleet = Make(FleetKind::kRigid, {{0, 0}, {2, 1}, {-1, 3}}, {0.1, 2.0, -1.0});
