@@ -24,6 +24,12 @@ core::Error AsFlag(core::Error error);
 // Exit codes: 0 done, 2 bad input, 1 a runtime failure or a diverged run, 3 a run that completed
 // with a physical fault (a body left the floor; its outputs are written and flagged).
 inline constexpr int kExitPhysicalFault = 3;
+// The exit codes as every --help ends with them.
+inline constexpr const char* kExitCodesHelp =
+    "Exit codes: 0 done; 1 a runtime failure, a diverged run or a regressed benchmark; 2 bad "
+    "input (the message names the flag or field, with file:line for files; nothing is "
+    "written); 3 a run that completed with a physical fault (its outputs are written and "
+    "flagged).";
 
 // Prints "qocsim: error: <where>: <message>" to stderr; returns the exit code (2 bad input, 1
 // runtime).

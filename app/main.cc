@@ -162,12 +162,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version",
                        "qocsim " QOCSIM_VERSION " (built from git " QOCSIM_BUILD_ID ")");
   app.require_subcommand(1);
+  app.footer(qocsim::app::kExitCodesHelp);
   std::map<CLI::App*, CommandRunner> runners;
   bool quiet = false;
   for (const Subcommand& c : Subcommands()) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);
     runners[sub] = c.add(*sub, *command_line);
     sub->add_flag("-q,--quiet", quiet, "No progress lines (results and errors are still printed)");
+    sub->footer(qocsim::app::kExitCodesHelp);
   }
 
   // Last, so that it sees every other command and flag.

@@ -14,9 +14,7 @@ trap 'rm -f "$include"' EXIT
     echo ".fi"
   done
   echo "[EXIT STATUS]"
-  echo "0 done; 2 bad input (the message names the field, flag or file:line, and nothing is"
-  echo "written); 1 a runtime failure or a diverged run; 3 a run that completed with a physical"
-  echo "fault (a body left the floor; its outputs are written and flagged)."
+  "$qocsim" --help | sed -n 's/^Exit codes: //p'  # the footer of every --help
   echo "[SEE ALSO]"
   echo "docs/cli.md, docs/model.md and docs/outputs.md in the qocsim repository."
 } >"$include"

@@ -47,7 +47,13 @@ TEST(Cli, HelpAndVersion) {
     head.pop_back();  // the newline
     EXPECT_NE(v.output.find(head), std::string::npos) << v.output << " does not name " << head;
   }
-  EXPECT_EQ(Qocsim("table --help").code, 0);
+  // Every help ends with the exit codes, the bad-input code among them.
+  for (const char* help : {"--help", "table --help", "run --help"}) {
+    const Outcome h = Qocsim(help);
+    EXPECT_EQ(h.code, 0);
+    EXPECT_NE(h.output.find("Exit codes: 0 done;"), std::string::npos) << help;
+    EXPECT_NE(h.output.find("2 bad input"), std::string::npos) << help;
+  }
 }
 
 TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
