@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli_util.h"
 #include "app/commands.h"
@@ -21,7 +22,11 @@ int Compare(const CompareOptions& o) {
   auto seed = SeedAndModelOverrides(o.seed, "");
   if (!seed.ok()) return ReportError(seed.error());
   request.set = std::move(*seed);
-  auto doc = viz::RunCompare(request, Note);
+  std::optional<Progress> frames;  // from the first frame: its ETA counts drawing only
+  auto doc = viz::RunCompare(request, Note, [&](std::size_t done, std::size_t total) {
+    if (!frames) frames.emplace("qocsim compare", "frames");
+    frames->Update(done, total);
+  });
   if (!doc.ok()) return ReportError(doc.error());
   for (const auto& p : (*doc)["panels"]) {
     std::printf(

@@ -155,7 +155,11 @@ int RunScene(const RunOptions& o) {
   }
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     Note(fmt::format("qocsim run: rendering {} frames...", recording.frames.size()));
-    if (auto st = viz::RenderRecording(recording, video->staged()); !st.ok()) {
+    Progress frames("qocsim run", "frames");
+    if (auto st = viz::RenderRecording(
+            recording, video->staged(),
+            [&](std::size_t drawn, std::size_t all) { frames.Update(drawn, all); });
+        !st.ok()) {
       return ReportError(st.error());
     }
   }
@@ -229,7 +233,9 @@ int Ablation(const RunOptions& o) {
 }
 
 int RenderDir(const std::string& dir, const viz::VideoOptions& v) {
-  auto frames = viz::RenderRunDirectory(dir, v);
+  Progress progress("qocsim render", "frames");
+  auto frames = viz::RenderRunDirectory(
+      dir, v, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
   if (!frames.ok()) return ReportError(frames.error());
   std::printf("rendered %zu frames of %s%s%s\n", *frames, dir.c_str(),
               v.video.empty() ? "" : (" to " + v.video).c_str(),

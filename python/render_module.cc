@@ -22,7 +22,9 @@ std::size_t Render(const std::string& dir, bool force, const py::kwargs& kwargs)
   viz::VideoOptions video;
   VideoBinder(video).Apply(kwargs, "render");
   video.force = force;
-  return WithoutGil([&](Interruptible&) { return viz::RenderRunDirectory(dir, video); });
+  return WithoutGil([&](Interruptible& interrupt) {
+    return viz::RenderRunDirectory(dir, video, interrupt.Progress());  // Ctrl-C between frames
+  });
 }
 
 // qocsim compare SCENE --panel ...: returns compare.json.
@@ -37,8 +39,8 @@ std::string Compare(const std::string& scene, std::vector<std::string> panels,
   request.out = out;
   request.force = force;
   if (seed) request.set.push_back("simulation.seed=" + std::to_string(*seed));
-  const nlohmann::ordered_json doc = WithoutGil([&](Interruptible&) {
-    return viz::RunCompare(request, [](const std::string&) {});
+  const nlohmann::ordered_json doc = WithoutGil([&](Interruptible& interrupt) {
+    return viz::RunCompare(request, [](const std::string&) {}, interrupt.Progress());
   });
   return doc.dump(2);
 }

@@ -152,7 +152,8 @@ core::Status RunPanels(const CompareRequest& r, core::TimeNs frame_interval_ns,
 }  // namespace
 
 core::Result<nlohmann::ordered_json> RunCompare(
-    const CompareRequest& r, const std::function<void(const std::string&)>& note) {
+    const CompareRequest& r, const std::function<void(const std::string&)>& note,
+    const control::ProgressFn& progress) {
   if (r.panels.size() < 2 || r.panels.size() > 6) {
     return core::BadInput(fmt::format("give 2 to 6 panels, got {}", r.panels.size()),
                           core::AtFlag(r.panels_name));
@@ -203,7 +204,7 @@ core::Result<nlohmann::ordered_json> RunCompare(
     }
     note(fmt::format("qocsim compare: rendering {} frames of {} panels...",
                      recordings.front().frames.size(), panels.size()));
-    QOCSIM_TRY(RenderPanels(panels, video->staged()));
+    QOCSIM_TRY(RenderPanels(panels, video->staged(), progress));
   }
   QOCSIM_TRY(outputs->Publish());
   QOCSIM_TRY(video->Publish());

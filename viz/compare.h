@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "control/monte_carlo.h"
 #include "core/result.h"
 #include "viz/video_options.h"
 
@@ -34,8 +35,10 @@ struct CompareRequest {
 // output exists; then each panel run and its files staged in `out`: panel_K/trajectory.csv,
 // recording.json, scene.resolved.yaml, then compare.json, curves.svg (each panel's mean
 // disagreement), report.html, and the side-by-side video and/or frames when asked. Nothing is
-// published when a step fails. `note` receives a line per stage. Returns compare.json.
+// published when a step fails. `note` receives a line per stage, `progress` each frame drawn.
+// Returns compare.json.
 core::Result<nlohmann::ordered_json> RunCompare(
-    const CompareRequest& request, const std::function<void(const std::string&)>& note);
+    const CompareRequest& request, const std::function<void(const std::string&)>& note,
+    const control::ProgressFn& progress = {});
 
 }  // namespace qocsim::viz

@@ -150,11 +150,13 @@ core::Result<std::unique_ptr<render::Renderer>> MakeRenderer(const sim::Recordin
 
 }  // namespace
 
-core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o) {
-  return RenderPanels({{&r, ""}}, o);
+core::Status RenderRecording(const sim::Recording& r, const VideoOptions& o,
+                             const control::ProgressFn& progress) {
+  return RenderPanels({{&r, ""}}, o, progress);
 }
 
-core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const VideoOptions& o) {
+core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const VideoOptions& o,
+                                             const control::ProgressFn& progress) {
   if (o.video.empty() && o.frames_dir.empty()) {
     return core::BadInput("nothing to write: give --video and/or --frames",
                           core::AtFlag("--video"));
@@ -167,12 +169,14 @@ core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const Video
                                   o.force, core::AtFlag("--size")));
   auto targets = VideoTargets::Prepare(o, nullptr);
   if (!targets.ok()) return targets.error();
-  QOCSIM_TRY(RenderRecording(*recording, targets->staged()));  // nothing published on failure
+  // Nothing is published when drawing fails.
+  QOCSIM_TRY(RenderRecording(*recording, targets->staged(), progress));
   QOCSIM_TRY(targets->Publish());
   return recording->frames.size();
 }
 
-core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o) {
+core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o,
+                          const control::ProgressFn& progress) {
   QOCSIM_TRY(ValidateVideoOptions(o, panels.front().recording->robots));
   const auto [w, h] = *ParseSize(o.size);
   const int n = static_cast<int>(panels.size());
@@ -224,6 +228,7 @@ core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& 
     if (!o.frames_dir.empty()) {
       QOCSIM_TRY(render::WritePng(out, fmt::format("{}/frame_{:05d}.png", o.frames_dir, f)));
     }
+    if (progress) progress(f + 1, frames);
   }
   if (video) QOCSIM_TRY(video->Close());
   return core::Ok{};

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/resources.h"
+#include "control/monte_carlo.h"
 #include "core/result.h"
 #include "render/gl_renderer.h"
 #include "sim/recording.h"
@@ -36,12 +37,15 @@ class VideoTargets {
   VideoOptions staged_;
   std::optional<core::OutputDir> frames_;
 };
-core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o);
+// `progress` is told of each frame drawn (and encoded: frames go to the encoder as drawn).
+core::Status RenderRecording(const sim::Recording& recording, const VideoOptions& o,
+                             const control::ProgressFn& progress = {});
 
 // qocsim render: the recorded run in `dir` (its recording.json) drawn again into o.video and/or
 // o.frames_dir, each checked before any drawing; nothing is published when drawing fails.
 // Returns the number of frames.
-core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const VideoOptions& o);
+core::Result<std::size_t> RenderRunDirectory(const std::string& dir, const VideoOptions& o,
+                                             const control::ProgressFn& progress = {});
 
 // Runs drawn side by side, each panel labelled, into one video or frame sequence (the panels'
 // frame counts already checked equal).
@@ -49,7 +53,8 @@ struct Panel {
   const sim::Recording* recording;
   std::string label;
 };
-core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o);
+core::Status RenderPanels(const std::vector<Panel>& panels, const VideoOptions& o,
+                          const control::ProgressFn& progress = {});
 
 // The --size option as width and height.
 core::Result<std::pair<int, int>> ParseSize(const std::string& s);
