@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +73,10 @@ class Progress {
  public:
   Progress(std::string label, std::string unit, std::size_t already = 0);
   void Update(std::size_t done, std::size_t total);
+  // Update as a library progress callback (it refers to this Progress).
+  std::function<void(std::size_t done, std::size_t total)> Callback() {
+    return [this](std::size_t done, std::size_t total) { Update(done, total); };
+  }
 
  private:
   std::string label_, unit_;

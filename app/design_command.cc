@@ -81,8 +81,7 @@ int RunDesign(const DesignOptions& o, const std::string& command_line) {
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim design", "points");
-  auto design = studies::ComputeDesign(
-      *scene, c, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  auto design = studies::ComputeDesign(*scene, c, progress.Callback());
   if (!design.ok()) return ReportError(design.error());
   const std::string title =
       fmt::format("{}: fleet AUC over the period and gain (N = {}; Monte-Carlo: {} runs)", o.scene,

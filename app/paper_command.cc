@@ -39,8 +39,7 @@ int RunPaperCommand(const PaperOptions& o) {
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim paper", "cases");
-  auto results = studies::RunPaper(
-      config, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  auto results = studies::RunPaper(config, progress.Callback());
   if (!results.ok()) return ReportError(results.error());
   const std::vector<studies::Claim> claims = studies::EvaluateClaims(*results);
   const std::string results_json = studies::PaperCasesJson(*results, claims);

@@ -156,10 +156,7 @@ int RunScene(const RunOptions& o) {
   if (!o.video.video.empty() || !o.video.frames_dir.empty()) {
     Note(fmt::format("qocsim run: rendering {} frames...", recording.frames.size()));
     Progress frames("qocsim run", "frames");
-    if (auto st = viz::RenderRecording(
-            recording, video->staged(),
-            [&](std::size_t drawn, std::size_t all) { frames.Update(drawn, all); });
-        !st.ok()) {
+    if (auto st = viz::RenderRecording(recording, video->staged(), frames.Callback()); !st.ok()) {
       return ReportError(st.error());
     }
   }
@@ -208,9 +205,7 @@ int Ablation(const RunOptions& o) {
     return ReportError(st.error());
   }
   Progress progress("qocsim ablation", "runs");
-  auto result = studies::RunAblation(
-      *prepared, o.seeds,
-      [&](std::size_t done, std::size_t total) { progress.Update(done, total); }, o.fixed_layout);
+  auto result = studies::RunAblation(*prepared, o.seeds, progress.Callback(), o.fixed_layout);
   if (!result.ok()) return ReportError(result.error());
   std::vector<std::pair<std::string, sim::DisagreementCurve>> curves;
   for (const auto& l : result->levels) {
@@ -234,8 +229,7 @@ int Ablation(const RunOptions& o) {
 
 int RenderDir(const std::string& dir, const viz::VideoOptions& v) {
   Progress progress("qocsim render", "frames");
-  auto frames = viz::RenderRunDirectory(
-      dir, v, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  auto frames = viz::RenderRunDirectory(dir, v, progress.Callback());
   if (!frames.ok()) return ReportError(frames.error());
   std::printf("rendered %zu frames of %s%s%s\n", *frames, dir.c_str(),
               v.video.empty() ? "" : (" to " + v.video).c_str(),

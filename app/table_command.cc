@@ -51,8 +51,7 @@ int RunTable(TableOptions& o, const std::string& command_line) {
   // The exact method computes points; Monte-Carlo (and the Monte-Carlo half of both) runs.
   Progress progress("qocsim table",
                     model->config.method == control::TableMethod::kExact ? "points" : "runs");
-  const control::QocTable table = control::ComputeQocTable(
-      *model, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  const control::QocTable table = control::ComputeQocTable(*model, progress.Callback());
 
   for (const auto& st :
        {outputs->Write("table.csv", control::TableToCsv(table)),

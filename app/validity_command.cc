@@ -39,8 +39,7 @@ int Validity(const ValidityOptions& o) {
   auto outputs = core::OutputDir::Open(o.out);
   if (!outputs.ok()) return ReportError(outputs.error());
   Progress progress("qocsim validity", "runs");
-  auto map = studies::RunValidity(
-      *plan, [&](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  auto map = studies::RunValidity(*plan, progress.Callback());
   if (!map.ok()) return ReportError(map.error());
   const std::string md = studies::ValidityMarkdown(*map);
   for (const auto& st :

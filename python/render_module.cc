@@ -40,7 +40,8 @@ std::string Compare(const std::string& scene, std::vector<std::string> panels,
   request.force = force;
   if (seed) request.set.push_back("simulation.seed=" + std::to_string(*seed));
   const nlohmann::ordered_json doc = WithoutGil([&](Interruptible& interrupt) {
-    return viz::RunCompare(request, [](const std::string&) {}, interrupt.Progress());
+    return viz::RunCompare(
+        request, [](const std::string&) {}, interrupt.Progress());
   });
   return doc.dump(2);
 }

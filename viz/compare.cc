@@ -52,8 +52,7 @@ core::Result<PanelSpec> ParsePanel(const std::string& text, const core::Where& w
     if (item == "network=perfect") {
       p.perfect_network = true;
     } else if (item.find('=') == std::string::npos) {
-      return core::BadInput(fmt::format("panel '{}': '{}' is not key=value", p.label, item),
-                            where);
+      return core::BadInput(fmt::format("panel '{}': '{}' is not key=value", p.label, item), where);
     } else {
       p.set.push_back(item);
     }
@@ -151,9 +150,9 @@ core::Status RunPanels(const CompareRequest& r, core::TimeNs frame_interval_ns,
 
 }  // namespace
 
-core::Result<nlohmann::ordered_json> RunCompare(
-    const CompareRequest& r, const std::function<void(const std::string&)>& note,
-    const control::ProgressFn& progress) {
+core::Result<nlohmann::ordered_json> RunCompare(const CompareRequest& r,
+                                                const std::function<void(const std::string&)>& note,
+                                                const control::ProgressFn& progress) {
   if (r.panels.size() < 2 || r.panels.size() > 6) {
     return core::BadInput(fmt::format("give 2 to 6 panels, got {}", r.panels.size()),
                           core::AtFlag(r.panels_name));
@@ -178,8 +177,8 @@ core::Result<nlohmann::ordered_json> RunCompare(
   std::vector<sim::Recording> recordings;
   std::vector<std::pair<std::string, sim::DisagreementCurve>> curves;
   nlohmann::ordered_json summary = nlohmann::ordered_json::array();
-  QOCSIM_TRY(RunPanels(r, frame_interval_ns, specs, runs, *outputs, recordings, curves, summary,
-                       note));
+  QOCSIM_TRY(
+      RunPanels(r, frame_interval_ns, specs, runs, *outputs, recordings, curves, summary, note));
   nlohmann::ordered_json doc{
       {"scene", r.scene}, {"seed", runs.front().scene.seed()}, {"panels", summary}};
   // report.html: the panels' metrics, their disagreement curves on one plot, the video.

@@ -21,7 +21,7 @@ struct CompareRequest {
   std::string out = "out/compare";
   std::string panels_name = "--panel";  // how the caller spells the panels, for errors
   bool force = false;                   // work above the resource limits
-  VideoOptions video = Wide();           // no video and no frames: the files only
+  VideoOptions video = Wide();          // no video and no frames: the files only
 
   // Panels side by side: a wider frame than a run's.
   static VideoOptions Wide() {
@@ -37,8 +37,8 @@ struct CompareRequest {
 // disagreement), report.html, and the side-by-side video and/or frames when asked. Nothing is
 // published when a step fails. `note` receives a line per stage, `progress` each frame drawn.
 // Returns compare.json.
-core::Result<nlohmann::ordered_json> RunCompare(
-    const CompareRequest& request, const std::function<void(const std::string&)>& note,
-    const control::ProgressFn& progress = {});
+core::Result<nlohmann::ordered_json> RunCompare(const CompareRequest& request,
+                                                const std::function<void(const std::string&)>& note,
+                                                const control::ProgressFn& progress = {});
 
 }  // namespace qocsim::viz

@@ -49,8 +49,7 @@ void Fields(A& a, VideoOptions& o) {
   a.Field("font", o.font, f::Text(), "TrueType font of the overlay (default DejaVu Sans)");
   a.Field("ideal_size", o.ideal_size, f::Real(0.0, 100.0), "Disc diameter of an ideal robot [m]");
   a.Field("show_lookahead", o.show_lookahead, f::Bool(), "Mark each robot's controlled point");
-  a.Field("no_overlay", o.no_overlay, f::Bool(),
-          "Frames without text, legend, inset or scale bar");
+  a.Field("no_overlay", o.no_overlay, f::Bool(), "Frames without text, legend, inset or scale bar");
 }
 
 }  // namespace qocsim::viz

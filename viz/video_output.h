@@ -4,9 +4,9 @@
 #include <optional>
 #include <string>
 
+#include "control/monte_carlo.h"
 #include "core/atomic_file.h"
 #include "core/resources.h"
-#include "control/monte_carlo.h"
 #include "core/result.h"
 #include "render/gl_renderer.h"
 #include "sim/recording.h"
