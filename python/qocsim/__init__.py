@@ -1,4 +1,5 @@
-"""qocsim: QoC tables, 5G NR dimensioning, slot plans and closed-loop multi-AGV runs.
+"""qocsim: QoC tables, 5G NR dimensioning, slot plans and closed-loop multi-AGV runs, and their
+frames and videos (compare, render: the drawing libraries load on their first call).
 
 Every function takes the keyword arguments of its command's flags, named without "--" and
 with "_" (``--q-ul`` is ``q_ul``). A value is a str as on the command line (``"10ms"``), or a
