@@ -60,7 +60,7 @@ const std::vector<Subcommand>& Subcommands() {
        Plain<a::RegisterValidityCommand>},
       {"render", "Render a recorded run again (frames, MP4) without simulating it",
        Plain<a::RegisterRenderCommand>},
-      {"compare", "Variants of a scene on the same seed, rendered side by side and labelled",
+      {"compare", "Variants of a scene on the same seed: metrics, curves, a side-by-side video",
        Plain<a::RegisterCompareCommand>},
       {"periods", "A measured link's fleet AUC against the control period, both late policies",
        Plain<a::RegisterPeriodsCommand>},
