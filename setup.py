@@ -17,13 +17,13 @@ VERSION = re.search(r"project\(qocsim VERSION ([0-9.]+)",
 
 
 class CMakeBuild(build_ext):
-    built_dir = None  # CMake runs once for both extensions
+    cmake_done = False  # CMake runs once for both extensions
 
     def build_extension(self, ext):
         build = pathlib.Path(os.environ.get("QOCSIM_BUILD_DIR", ROOT / "build")).resolve()
-        if CMakeBuild.built_dir is None:
+        if not CMakeBuild.cmake_done:
             self.cmake(build)
-            CMakeBuild.built_dir = build
+            CMakeBuild.cmake_done = True
         module = ext.name.split(".")[-1]
         built = sorted((build / "python" / "qocsim").glob(f"{module}*.so"))
         if not built:

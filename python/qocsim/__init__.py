@@ -145,13 +145,10 @@ def run(scene, seed: Optional[int] = None, model: Optional[str] = None, referenc
     """The closed loop of a scene (a Scene or a path): qocsim run [--seed] [--model]
     [--no-reference when reference=False]. frame_interval [s] > 0 records the trajectory.
     Releases the GIL; Ctrl-C raises KeyboardInterrupt."""
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))):
-        raise TypeError(f"seed: expected an int, got {type(seed).__name__}")
-    if seed is not None and seed < 0:
-        raise ValueError(f"seed: must be >= 0, got {seed}")
+    seed = _seed(seed)  # before the scene is read, as the CLI checks its flags
     if not isinstance(scene, Scene):
         scene = load_scene(scene)
-    r = _qocsim.run(scene, seed=None if seed is None else int(seed), model=model,
+    r = _qocsim.run(scene, seed=seed, model=model,
                     reference=reference, frame_interval=float(frame_interval), force=force)
     return Run(json.loads(r["metrics"]), r["curves"], r["delta"], r["curves_csv"],
                r.get("trajectory"), r.get("trajectory_t"), r.get("trajectory_csv"))
@@ -159,6 +156,17 @@ def run(scene, seed: Optional[int] = None, model: Optional[str] = None, referenc
 
 for _function in (table, dimension, tbs, schedule):
     _function.__doc__ += _qocsim.arguments_doc(_function.__name__)
+
+
+def _seed(seed) -> Optional[int]:
+    """A seed argument checked as --seed is: None, or an int >= 0 (numpy's too)."""
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(f"seed: expected an int, got {type(seed).__name__}")
+    if seed < 0:
+        raise ValueError(f"seed: must be >= 0, got {seed}")
+    return int(seed)
 
 
 def _override_list(overrides) -> List[str]:
@@ -228,12 +236,8 @@ def compare(scene, panels, out: str = "out/compare", seed: Optional[int] = None,
     elif isinstance(panels, str) or not all(isinstance(p, str) for p in panels):
         raise TypeError("panels: expected a list of 'LABEL: key=value; ...' or a dict "
                         "{LABEL: {key: value}}")
-    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, (int, np.integer))
-                             or seed < 0):
-        raise ValueError(f"seed: expected an int >= 0, got {seed!r}")
-    return json.loads(_drawing().compare(str(scene), list(panels), out=str(out),
-                                         seed=None if seed is None else int(seed), force=force,
-                                         **video))
+    return json.loads(_drawing().compare(str(scene), list(panels), out=str(out), seed=_seed(seed),
+                                         force=force, **video))
 
 
 def render(run_dir, force: bool = False, **video) -> int:

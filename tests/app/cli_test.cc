@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -54,6 +55,14 @@ TEST(Cli, HelpAndVersion) {
     EXPECT_NE(h.output.find("Exit codes: 0 done;"), std::string::npos) << help;
     EXPECT_NE(h.output.find("2 bad input"), std::string::npos) << help;
   }
+  // docs/cli.md quotes the footer as --help prints it.
+  std::ifstream doc(QOCSIM_SOURCE_DIR "/docs/cli.md");
+  const std::string cli_md((std::istreambuf_iterator<char>(doc)), {});
+  const Outcome top = Qocsim("--help");
+  const std::size_t at = top.output.find("Exit codes:");
+  ASSERT_NE(at, std::string::npos);
+  const std::string footer = top.output.substr(at, top.output.find('\n', at) - at);
+  EXPECT_NE(cli_md.find(footer), std::string::npos) << "docs/cli.md does not quote: " << footer;
 }
 
 TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
