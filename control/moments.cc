@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "control/dense_moments.h"
+#include "control/quotient_radius.h"
 #include "network/delay_sum.h"
 
 namespace qocsim::control {
@@ -355,7 +356,21 @@ double SpectralRadius(const Eigen::MatrixXd& t) {
     if (x.k <= kH && x.l <= kH) common[i] = 1.0;
     if (x.off && x.k == kY && x.l == kY) pivot = i;
   }
-  // The quotient map: coordinates w_k = v_k - v_pivot n_k for k != pivot.
+  return QuotientRadius(t, dynamic, common, pivot);
+}
+
+core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
+  if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
+  return core::BadInput(fmt::format("{} is computed on the complete graph only, not {}", what,
+                                    ToString(c.topology.kind)),
+                        core::AtKey("topology"));
+}
+
+}  // namespace
+
+double QuotientRadius(const Eigen::MatrixXd& t, const std::vector<int>& dynamic,
+                      const std::vector<double>& common, int pivot) {
+  const int n = static_cast<int>(dynamic.size());
   Eigen::MatrixXd q(n - 1, n - 1);
   for (int j = 0, jj = 0; j < n; ++j) {
     if (j == pivot) continue;
@@ -389,14 +404,15 @@ std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double le
           {-m[0] * lo / (hi - lo), std::clamp(mean + hi, 0.0, 1.0) * len}};
 }
 
-core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
-  if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
-  return core::BadInput(fmt::format("{} is computed on the complete graph only, not {}", what,
-                                    ToString(c.topology.kind)),
-                        core::AtKey("topology"));
+double FleetAucOf(double n, double horizon, double s2, double y0y0, const FinalMoments& own,
+                  const FinalMoments& pair) {
+  const double m_sum_i = own.with_i + (n - 1.0) * pair.with_i;     // E[m sum_i I_i]
+  const double m_sum_y0 = own.with_y0 + (n - 1.0) * pair.with_y0;  // E[m sum_i y_i(0)]
+  const double m2 = (own.with_m + (n - 1.0) * pair.with_m) / n;    // E[m^2]
+  const double numerator = n * s2 - 2.0 * m_sum_i + n * horizon * m2;
+  const double denominator = n * y0y0 - 2.0 * m_sum_y0 + n * m2;
+  return std::max(numerator, 0.0) / denominator;
 }
-
-}  // namespace
 
 LoopLaw FixedLoopLaw(const LoopParams& loop) {
   LoopLaw law;
@@ -578,12 +594,9 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLa
   // sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2, with m the consensus point.
   const double horizon = model.horizon_s();
   const int m_at = c.initial_centroid ? kY0 : kY;
-  const double m_sum_i = s.d[m_at][kI] + (n - 1.0) * s.o[m_at][kI];       // E[m sum_i I_i]
-  const double m_sum_y0 = s.d[m_at][kY0] + (n - 1.0) * s.o[m_at][kY0];    // E[m sum_i y_i(0)]
-  const double m2 = (s.d[m_at][m_at] + (n - 1.0) * s.o[m_at][m_at]) / n;  // E[m^2]
-  const double numerator = n * s.s2 - 2.0 * m_sum_i + n * horizon * m2;
-  const double denominator = n * s.d[kY0][kY0] - 2.0 * m_sum_y0 + n * m2;
-  out.fleet_auc = std::max(numerator, 0.0) / denominator;
+  out.fleet_auc =
+      FleetAucOf(n, horizon, s.s2, s.d[kY0][kY0], {s.d[m_at][kI], s.d[m_at][kY0], s.d[m_at][m_at]},
+                 {s.o[m_at][kI], s.o[m_at][kY0], s.o[m_at][m_at]});
   out.energy_mean = 2.0 * s.energy;  // both coordinates
   return out;
 }

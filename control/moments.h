@@ -14,10 +14,11 @@
 // delays of a measured link where a command takes effect within its own period or never (the
 // switch instant is random: a period's map is cubic in it, so a two-point rule with its first
 // three moments is exact). Fixed graphs (ring, grid) and per-robot loops take the dense form
-// (control/dense_moments.h). Not covered (Monte-Carlo remains): loops that carry a state from
-// period to period of their own robot (timeout's missed count, Gilbert-Elliott bursts, commands
-// applied in a later period): that state correlates each robot with the others' past through
-// the commands, so second moments conditioned on one robot's or one pair's state do not close
+// (control/dense_moments.h); commands applied in the next period (apply_if_newer within two
+// periods) the late form (control/late_moments.h). Not covered (Monte-Carlo remains): states
+// with a memory longer than one period (timeout's missed count, Gilbert-Elliott bursts,
+// commands two or more periods late): a pair's moments conditioned on a third robot's state
+// then need that state one period earlier, and so on up to the joint state of the fleet
 // (docs/model.md §7); random_geometric graphs averaged over layouts.
 #include <functional>
 #include <vector>
@@ -25,6 +26,7 @@
 #include "control/consensus.h"
 #include "control/timed_loop.h"
 #include "core/result.h"
+#include "network/delay_sum.h"
 
 namespace qocsim::control {
 
@@ -57,6 +59,9 @@ struct LoopLaw {
   std::function<std::vector<SwitchNode>(double len)> instants;
 };
 LoopLaw FixedLoopLaw(const LoopParams& loop);
+// The two-point Gauss rule of a measure on [0, len] given its moments E[t^r 1{...}], r = 0..3:
+// exact for cubic polynomials of the instant (one point where the measure is an atom).
+std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double len);
 // The measured link under the controller's late policy, exactly (partial moments of the sum of
 // its three laws): covered where every command takes effect within its own period or never
 // (late_command drop, or a command_deadline of at most the period, or a link that is never
@@ -75,6 +80,16 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLa
 // The mean-square spectral radius alone (for stability maps), complete graph.
 core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop);
 core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopLaw& law);
+
+// The fleet AUC from the final moments, per coordinate: a robot's E[integral y^2] (s2) and
+// E[y(0)^2], and for the robot itself (own) and another one (pair) their products with the
+// consensus point's coordinate m of that robot (y at T, or y(0) for the initial centroid):
+// sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2.
+struct FinalMoments {
+  double with_i, with_y0, with_m;  // E[m I], E[m y(0)], E[m m']
+};
+double FleetAucOf(double n, double horizon, double s2, double y0y0, const FinalMoments& own,
+                  const FinalMoments& pair);
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).
 core::Status CheckExactCovers(const ConsensusConfig& config);

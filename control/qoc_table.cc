@@ -203,10 +203,18 @@ core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const Meas
           "the exact method covers per-packet delays (curve measured) on the complete graph only "
           "(use the Monte-Carlo method)",
           AtKey("topology"));
-    } else if (auto law = MeasuredLoopLaw(c.consensus, *link); !law.ok()) {
+    } else if (core::Status within = core::StatusOf(MeasuredLoopLaw(c.consensus, *link));
+               !within.ok()) {
+      // apply_if_newer past the period: the late form, if its commands take effect by the next
+      // period; its refusal names its own limit.
+      if (c.consensus.late_command == LateCommand::kApplyIfNewer) {
+        within = core::StatusOf(MeasuredLateLoopLaw(c.consensus, *link));
+      }
       // Named as asked (the method), with the field that keeps it from applying.
-      covered =
-          BadInput(fmt::format("{}: {}", law.error().where, law.error().message), AtKey("method"));
+      if (!within.ok()) {
+        covered = BadInput(fmt::format("{}: {}", within.error().where, within.error().message),
+                           AtKey("method"));
+      }
     }
   }
   const bool fleet = c.normalisation == AucNormalisation::kFleet;
@@ -296,6 +304,8 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
       p.law = std::make_shared<const LoopLaw>(FixedLoopLaw(p.loop));
     } else if (auto law = MeasuredLoopLaw(c.consensus, *p.measured); law.ok()) {
       p.law = std::make_shared<const LoopLaw>(std::move(*law));
+    } else if (auto late = MeasuredLateLoopLaw(c.consensus, *p.measured); late.ok()) {
+      p.late_law = std::make_shared<const LateLoopLaw>(std::move(*late));
     }
   }
   QocTableModel m{c, *model, std::move(backhaul), std::move(*points), measured};
@@ -327,7 +337,12 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
         row.method = TableMethod::kExact;
         const TablePoint& point = model.points[j];
         ExactPoint e;
-        if (point.measured) {
+        if (point.late_law) {
+          e = *ExactLateFleetAuc(model.consensus, *point.late_law, c.square_side);
+          row.late_share = point.late_law->late_share();
+          row.applied_late_share = point.late_law->applied_late_share();
+          row.out_of_order_share = point.late_law->out_of_order_share();
+        } else if (point.measured) {
           e = *ExactFleetAuc(model.consensus, *point.law, c.square_side);
           // Within its period or never: no command is applied late or out of order.
           row.late_share = point.law->late, row.applied_late_share = 0.0;
@@ -405,6 +420,10 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
     if (points[j].law) {
       if (const auto rho = MeanSquareRadius(model.consensus, *points[j].law); rho.ok()) {
+        row.ms_radius = *rho;
+      }
+    } else if (points[j].late_law) {
+      if (const auto rho = LateMeanSquareRadius(model.consensus, *points[j].late_law); rho.ok()) {
         row.ms_radius = *rho;
       }
     }

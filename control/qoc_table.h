@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "control/consensus.h"
+#include "control/late_moments.h"
 #include "control/moments.h"
 #include "control/monte_carlo.h"
 #include "control/timed_loop.h"
@@ -139,6 +140,9 @@ struct TablePoint {
   // The loop as the exact engine sees it (control/moments.h), built once; null where it does
   // not cover the measured link.
   std::shared_ptr<const LoopLaw> law;
+  // The same for apply_if_newer commands that take effect in the next period
+  // (control/late_moments.h); null otherwise.
+  std::shared_ptr<const LateLoopLaw> late_law;
 };
 
 // A table ready to run: the checked config, the consensus model (N, tau, T), the backhaul law

@@ -87,6 +87,13 @@ class [[nodiscard]] Result {
 struct Ok {};
 using Status = Result<Ok>;
 
+// A result's success or error, without its value.
+template <typename T>
+Status StatusOf(const Result<T>& r) {
+  if (r.ok()) return Ok{};
+  return r.error();
+}
+
 }  // namespace qocsim::core
 
 // Propagates an error out of a function returning Result<...>.

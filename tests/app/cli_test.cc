@@ -694,7 +694,10 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   EXPECT_EQ(exact.code, 2);  // named as asked, with the field that keeps exact from applying
   EXPECT_NE(exact.output.find("--set scheduler.table_method"), std::string::npos) << exact.output;
   EXPECT_NE(exact.output.find("late_command"), std::string::npos) << exact.output;
-  EXPECT_NE(exact.output.find("crosses periods"), std::string::npos) << exact.output;
+  // Beyond two periods (loops of up to 35.3 ms at 10 ms): the deadline that would make it exact.
+  EXPECT_NE(exact.output.find("within two periods"), std::string::npos) << exact.output;
+  EXPECT_NE(exact.output.find("command_deadline of at most 20 ms"), std::string::npos)
+      << exact.output;
   const fs::path p = FreshDir("qocsim_cli_measured_periods");
   ASSERT_EQ(Qocsim("periods " + scene + small + " --periods 10ms,20ms --out " + p.string()).code,
             0);
@@ -723,7 +726,8 @@ TEST(Cli, TheMeasuredSceneHasATableRowAndAPeriodSweep) {
   EXPECT_LT(auc["20 drop"], 0.1);
   EXPECT_LT(auc["20 apply_if_newer"], 0.1);
   EXPECT_EQ(method["20 drop"], "exact");
-  EXPECT_EQ(method["20 apply_if_newer"], "montecarlo");
+  EXPECT_EQ(method["20 apply_if_newer"], "exact");  // within two periods: the late form
+  EXPECT_EQ(method["10 apply_if_newer"], "montecarlo");
   EXPECT_TRUE(fs::exists(p / "periods.svg"));
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "control/dense_moments.h"
+#include "control/late_moments.h"
 #include "control/monte_carlo.h"
 #include "control/stability.h"
 #include "control/timed_loop.h"
@@ -451,19 +453,171 @@ TEST(ExactFleetAuc, PerPacketDelaysRefuseWhatTheyDoNotCover) {
   EXPECT_EQ(ring.error().where, "topology");
 }
 
+// One robot's loop in one period for the brute force: probability, uplink through, command
+// delivered (downlink through), loop delay [s].
+struct LateLoop {
+  double prob;
+  bool ul_ok, dl_ok;
+  double delay;
+};
+
+struct Sums {
+  double num = 0.0, den = 0.0;  // E[sum_i J_i], E[sum_i |delta_i(0)|^2] per unit variance
+};
+
+// An independent brute force of the timed loop (docs/model.md §4b), one coordinate, in closed
+// form: every robot's loop in every period, each sequence run from every unit layout e_j
+// (positions i.i.d. with unit variance: E[x^T Q x] = trace Q for a shift-invariant Q).
+Sums BruteForce(int n, double kappa, double tau, double last, int periods, bool hold,
+                double deadline, const std::vector<LateLoop>& loops) {
+  Sums out;
+  const int per = static_cast<int>(loops.size());
+  std::int64_t sequences = 1;
+  for (int k = 0; k < n * periods; ++k) sequences *= per;
+  const double horizon = tau * (periods - 1) + last;
+  for (std::int64_t seq = 0; seq < sequences; ++seq) {
+    std::vector<int> pick(n * periods);
+    double prob = 1.0;
+    std::int64_t rest = seq;
+    for (int& p : pick) {
+      p = static_cast<int>(rest % per);
+      rest /= per;
+      prob *= loops[p].prob;
+    }
+    if (prob == 0.0) continue;
+    for (int j = 0; j < n; ++j) {
+      std::vector<double> x(n, 0.0), h(n, 0.0), c(n, 0.0), s2(n, 0.0), s1(n, 0.0);
+      x[j] = h[j] = 1.0;
+      const std::vector<double> x0 = x;
+      struct Command {
+        double at;
+        int period;
+        double value;
+      };
+      std::vector<std::vector<Command>> queue(n);
+      std::vector<int> applied(n, -1);
+      for (int k = 0; k < periods; ++k) {
+        const double t0 = k * tau, len = k + 1 == periods ? last : tau;
+        for (int i = 0; i < n; ++i) {
+          if (loops[pick[k * n + i]].ul_ok) h[i] = x[i];
+        }
+        double sum = 0.0;
+        for (double v : h) sum += v;
+        for (int i = 0; i < n; ++i) {
+          const LateLoop& l = loops[pick[k * n + i]];
+          if (l.ul_ok && l.dl_ok && l.delay <= deadline) {
+            queue[i].push_back({t0 + l.delay, k, kappa * (sum - n * h[i])});
+          }
+        }
+        for (int i = 0; i < n; ++i) {
+          std::vector<Command>& q = queue[i];
+          std::stable_sort(q.begin(), q.end(), [](const Command& a, const Command& b) {
+            return a.at != b.at ? a.at < b.at : a.period < b.period;
+          });
+          double t = t0;
+          bool took = false;
+          auto move = [&](double until) {
+            const double d = until - t;
+            s2[i] += x[i] * x[i] * d + x[i] * c[i] * d * d + c[i] * c[i] * d * d * d / 3.0;
+            s1[i] += x[i] * d + c[i] * d * d / 2.0;
+            x[i] += c[i] * d;
+            t = until;
+          };
+          while (!q.empty() && q.front().at < t0 + len - 1e-15) {
+            const Command cmd = q.front();
+            q.erase(q.begin());
+            move(std::max(cmd.at, t0));
+            if (cmd.period > applied[i]) {
+              applied[i] = cmd.period, c[i] = cmd.value, took = true;
+            }
+          }
+          move(t0 + len);
+          if (!took && !hold) c[i] = 0.0;
+        }
+      }
+      double m = 0.0;
+      for (double v : x) m += v / n;
+      for (int i = 0; i < n; ++i) {
+        out.num += prob * (s2[i] - 2.0 * m * s1[i] + m * m * horizon);
+        out.den += prob * (x0[i] - m) * (x0[i] - m);
+      }
+    }
+  }
+  return out;
+}
+
+ConsensusModel LateModel(int n, double kappa, core::TimeNs horizon_ns, bool hold,
+                         core::TimeNs deadline_ns) {
+  ConsensusConfig c;
+  c.robots = n;
+  c.kappa = kappa;
+  c.horizon_ns = horizon_ns;
+  c.on_loss.mode = hold ? OnLossConfig::Mode::kHold : OnLossConfig::Mode::kZero;
+  c.late_command = LateCommand::kApplyIfNewer;
+  c.command_deadline_ns = deadline_ns;
+  return *ConsensusModel::Make(c);
+}
+
+// Commands applied in the next period, exactly: a link of atoms whose loops take 4 ms (in
+// the period), 14 ms (applied 4 ms into the next one, where it ties with the next own command at
+// 4 ms: applied oldest first) and 17 ms (past a 16 ms deadline), with
+// losses on both directions. Every sequence of every robot's loops over three periods (the last
+// one short) is enumerated: 4 robots (pairs conditioned on two other robots' modes occur), hold
+// and zero.
+TEST(ExactLateFleetAuc, EqualsABruteForceOverEverySequenceOfArrivals) {
+  const double tau = 0.010;
+  struct Case {
+    int n;
+    std::vector<std::pair<double, double>> ul_ms;
+    double q_ul, q_dl;
+    double deadline_ms;
+  };
+  for (const Case& k : {Case{4, {{4, 0.6}, {14, 0.4}}, 0.9, 1.0, 0.0},
+                        Case{3, {{4, 0.5}, {14, 0.3}, {17, 0.2}}, 0.9, 0.95, 16.0}}) {
+    MeasuredLink link;
+    link.uplink = Atoms(k.ul_ms);
+    link.backhaul = Atoms({{0, 1.0}});
+    link.downlink = Atoms({{0, 1.0}});
+    link.q_ul = k.q_ul, link.q_dl = k.q_dl;
+    std::vector<LateLoop> loops{{1 - k.q_ul, false, false, 0.0}};
+    if (k.q_dl < 1.0) loops.push_back({k.q_ul * (1 - k.q_dl), true, false, 0.0});
+    for (auto [ms, w] : k.ul_ms) loops.push_back({k.q_ul * k.q_dl * w, true, true, ms * 1e-3});
+    for (const bool hold : {true, false}) {
+      const double kappa = 0.8 / (k.n * tau), last = 0.006;
+      const core::TimeNs deadline_ns = static_cast<core::TimeNs>(k.deadline_ms * 1e6);
+      const auto model = LateModel(k.n, kappa, 26 * core::kNsPerMs, hold, deadline_ns);
+      const auto law = MeasuredLateLoopLaw(model.config(), link);
+      ASSERT_TRUE(law.ok()) << law.error().What();
+      const auto exact = ExactLateFleetAuc(model, *law, 20.0);
+      ASSERT_TRUE(exact.ok()) << exact.error().What();
+      const Sums b = BruteForce(k.n, kappa, tau, last, 3, hold,
+                                k.deadline_ms > 0 ? k.deadline_ms * 1e-3 : 1.0, loops);
+      EXPECT_NEAR(exact->fleet_auc, b.num / b.den, 1e-10 * b.num / b.den)
+          << "n " << k.n << " hold " << hold;
+      // The late commands matter here: dropping them (the within-period form) is far off.
+      ConsensusConfig drop = model.config();
+      drop.late_command = LateCommand::kDrop;
+      const auto dropped =
+          ExactFleetAuc(*ConsensusModel::Make(drop), *MeasuredLoopLaw(drop, link), 20.0);
+      EXPECT_GT(std::abs(dropped->fleet_auc / exact->fleet_auc - 1.0), 0.01);
+    }
+  }
+}
+
+// A law of piecewise-uniform bins, as a bins CSV file (lower_ms,upper_ms,weight rows).
+std::shared_ptr<const network::DelayLaw> bins(const std::string& name, const std::string& rows) {
+  const std::string path = ::testing::TempDir() + "/qocsim_moments_" + name + ".csv";
+  std::ofstream(path) << "lower_ms,upper_ms,weight\n" << rows;
+  network::DelayLawConfig law;
+  law.kind = network::DelayLawKind::kEmpirical;
+  law.histogram_csv = path;
+  return *network::MakeDelayLaw(law);
+}
+
 // Measured laws as the files give them (piecewise-uniform bins), loops of 0.5 to 1.4 periods
 // under drop and under a 9 ms deadline: the timed Monte-Carlo kernel (per-packet draws, its own
 // code) lies within its CI of the exact value.
 TEST(ExactFleetAuc, PerPacketDelaysAgreeWithTheTimedMonteCarlo) {
-  const std::string dir = ::testing::TempDir();
-  auto bins = [&](const std::string& name, const std::string& rows) {
-    const std::string path = dir + "/qocsim_moments_" + name + ".csv";
-    std::ofstream(path) << "lower_ms,upper_ms,weight\n" << rows;
-    network::DelayLawConfig law;
-    law.kind = network::DelayLawKind::kEmpirical;
-    law.histogram_csv = path;
-    return *network::MakeDelayLaw(law);
-  };
   MeasuredLink link;
   link.uplink = bins("ul", "1,2,0.3\n2,4,0.5\n4,9,0.2\n");
   link.backhaul = bins("back", "0.2,0.4,0.7\n0.4,1.5,0.3\n");
@@ -491,6 +645,47 @@ TEST(ExactFleetAuc, PerPacketDelaysAgreeWithTheTimedMonteCarlo) {
         });
     EXPECT_NEAR(ratio, exact->fleet_auc, ci) << ToString(late);
     EXPECT_LT(ci, 0.05 * exact->fleet_auc);
+  }
+}
+
+// Measured laws as files give them (piecewise-uniform bins), loops of 0.5 to 1.9 periods, under
+// apply_if_newer (no deadline) and with an 18 ms deadline: the timed Monte-Carlo kernel (its own
+// code, per-packet draws) lies within its CI of the exact value (whose pair region comes from
+// the composite rule over the own instant), and dropping the late commands does not.
+TEST(ExactLateFleetAuc, AgreesWithTheTimedMonteCarloOnPiecewiseUniformLaws) {
+  MeasuredLink link;
+  link.uplink = bins("late_ul", "1,3,0.3\n3,6,0.4\n6,12,0.3\n");
+  link.backhaul = bins("late_back", "0.2,0.4,0.7\n0.4,1.5,0.3\n");
+  link.downlink = bins("late_dl", "1,2,0.6\n2,5,0.4\n");
+  link.q_ul = 0.98, link.q_dl = 0.97;
+  for (const int deadline_ms : {0, 18}) {
+    ConsensusConfig config;
+    config.robots = 20;
+    config.kappa = 0.5 / (20 * 0.010);
+    config.late_command = LateCommand::kApplyIfNewer;
+    config.command_deadline_ns = deadline_ms * core::kNsPerMs;
+    config.horizon_ns = core::kNsPerS;
+    const auto model = *ConsensusModel::Make(config);
+    const auto law = MeasuredLateLoopLaw(config, link);
+    ASSERT_TRUE(law.ok()) << law.error().What();
+    EXPECT_GT(law->carried(), 0.2);  // a quarter of the commands arrive in the next period
+    const auto exact = ExactLateFleetAuc(model, *law, 20.0);
+    ASSERT_TRUE(exact.ok());
+    EXPECT_LT(exact->ms_radius, 1.0);
+    const std::vector<LoopParams> unused{LoopParams::SingleP(0, 1.0)};
+    const auto [ratio, ci] =
+        MonteCarloFleetAuc(20, 400, 5, [&](int r, const std::vector<Point2>& layout) {
+          core::RandomLanes rng(5, {kLoopStream, static_cast<std::uint64_t>(r)});
+          return SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
+        });
+    EXPECT_NEAR(ratio, exact->fleet_auc, ci) << "deadline " << deadline_ms;
+    EXPECT_LT(ci, 0.05 * exact->fleet_auc);
+    // Dropping the late commands instead is outside the CI: the late form is what is measured.
+    ConsensusConfig drop = config;
+    drop.late_command = LateCommand::kDrop;
+    const auto dropped =
+        ExactFleetAuc(*ConsensusModel::Make(drop), *MeasuredLoopLaw(drop, link), 20.0);
+    EXPECT_GT(std::abs(dropped->fleet_auc - ratio), 3 * ci);
   }
 }
 

@@ -1,0 +1,617 @@
+#include "control/late_moments.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <tuple>
+
+#include "control/quotient_radius.h"
+
+namespace qocsim::control {
+namespace {
+
+// Per coordinate, one robot's state: position, received position, command in effect, integral
+// of position, position at t = 0, and the command computed in the period before (in flight or
+// not: the mode says).
+enum Component { kY, kH, kC, kI, kY0, kP, kK };
+constexpr int kNamed = 4;            // robots a period's step names at most
+constexpr int kW = kNamed * kK + 1;  // their states and R, the others' received sum
+constexpr int kR = kNamed * kK;
+using Form = Eigen::Matrix<double, kW, 1>;    // a linear form over them
+using Gram = Eigen::Matrix<double, kW, kW>;   // their second moments, or a contraction
+using Block = Eigen::Matrix<double, kK, kK>;  // E[v_a v_b^T 1{modes}]
+
+// A stored moment: E[v_e v_f^T 1{theta_c = m for the conditioned (c, m)}], robots by label.
+// Canonical: e = 0, f = 0 or 1, the other robots numbered by their modes (they are
+// exchangeable), the conditions sorted.
+struct Key {
+  int e = 0, f = 0, conditions = 0;
+  std::array<int, 2> robot{}, mode{};
+  auto Tie() const { return std::tie(e, f, conditions, robot, mode); }
+  bool operator<(const Key& o) const { return Tie() < o.Tie(); }
+  int Robots() const {
+    int top = f;
+    for (int i = 0; i < conditions; ++i) top = std::max(top, robot[i]);
+    return top + 1;
+  }
+};
+using Conditions = std::vector<std::pair<int, int>>;  // (robot, mode)
+
+Key Canon(int e, int f, Conditions c) {
+  std::map<int, int> label{{e, 0}};
+  if (!label.count(f)) label[f] = 1;
+  std::vector<std::pair<int, int>> outside;  // (mode, robot)
+  for (auto [r, m] : c) {
+    if (!label.count(r)) outside.push_back({m, r});
+  }
+  std::sort(outside.begin(), outside.end());
+  for (auto [m, r] : outside) {
+    const int next = static_cast<int>(label.size());
+    label[r] = next;
+  }
+  Key k;
+  k.f = label[f];
+  k.conditions = static_cast<int>(c.size());
+  for (auto& [r, m] : c) r = label[r];
+  std::sort(c.begin(), c.end());
+  for (int i = 0; i < k.conditions; ++i) k.robot[i] = c[i].first, k.mode[i] = c[i].second;
+  return k;
+}
+
+// Every stored moment of a fleet of n robots.
+std::vector<Key> AllKeys(int n) {
+  std::vector<Key> keys;
+  auto add = [&](const Key& k) {
+    if (k.Robots() <= n && std::find_if(keys.begin(), keys.end(), [&](const Key& o) {
+                             return !(o < k) && !(k < o);
+                           }) == keys.end()) {
+      keys.push_back(k);
+    }
+  };
+  for (int f : {0, 1}) {
+    add(Canon(0, f, {}));
+    for (int r = 0; r < kNamed; ++r) {
+      for (int m : {0, 1}) {
+        add(Canon(0, f, {{r, m}}));
+        for (int r2 = r + 1; r2 < kNamed; ++r2) {
+          for (int m2 : {0, 1}) add(Canon(0, f, {{r, m}, {r2, m2}}));
+        }
+      }
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+Form Unit(int i) {
+  Form f = Form::Zero();
+  f(i) = 1.0;
+  return f;
+}
+
+struct Forms {
+  Form next[kK];
+  // The command on each of the three pieces and the position at their starts, for the integrals.
+  Form y, c, p, after, ya, yb;
+  double a, b, len;
+};
+
+// The period of the robot at `at` with loop `o`; `stale[r]` says whose uplinks were lost.
+Forms Advance(double kappa, double n, double hold, double len, int at, const LateNode& o,
+              const std::array<bool, kNamed>& stale, int named) {
+  Form sum = Form::Zero();
+  for (int r = 0; r < named; ++r) sum(r * kK + (stale[r] ? kH : kY)) += 1.0;
+  sum(kR) += 1.0;
+  const Form received = Unit(at * kK + (stale[at] ? kH : kY));
+  const Form u = kappa * (sum - n * received);
+  Forms f;
+  f.y = Unit(at * kK + kY), f.c = Unit(at * kK + kC), f.p = Unit(at * kK + kP);
+  const Form end = o.own ? u : o.late ? f.p : Form(hold * f.c);
+  f.after = o.own ? u : end;  // on [b, len), empty unless the own command applies
+  f.a = o.a, f.b = o.b, f.len = len;
+  f.ya = f.y + o.a * f.c;
+  f.yb = f.ya + (o.b - o.a) * f.p;
+  const double d1 = o.a, d2 = o.b - o.a, d3 = len - o.b;
+  f.next[kY] = f.yb + d3 * f.after;
+  f.next[kH] = received;
+  f.next[kC] = end;
+  f.next[kI] = Unit(at * kK + kI) + d1 * f.y + d1 * d1 / 2.0 * f.c + d2 * f.ya +
+               d2 * d2 / 2.0 * f.p + d3 * f.yb + d3 * d3 / 2.0 * f.after;
+  f.next[kY0] = Unit(at * kK + kY0);
+  f.next[kP] = u;
+  return f;
+}
+
+// integral y^2 and integral u^2 over the period, as contractions with the Gram matrix.
+void AddIntegrals(double w, const Forms& f, Gram& s2, Gram& energy) {
+  const double d1 = f.a, d2 = f.b - f.a, d3 = f.len - f.b;
+  auto piece = [&](double d, const Form& start, const Form& cmd) {
+    if (d == 0.0) return;
+    s2.noalias() += w * d * start * start.transpose();
+    s2.noalias() += w * d * d * start * cmd.transpose();
+    s2.noalias() += w * d * d * d / 3.0 * cmd * cmd.transpose();
+    energy.noalias() += w * d * cmd * cmd.transpose();
+  };
+  piece(d1, f.y, f.c);
+  piece(d2, f.ya, f.p);
+  piece(d3, f.yb, f.after);
+}
+
+// A coordinate of the moment vector: key index, entry (k, l).
+int Coordinate(int key, int k, int l) { return key * kK * kK + k * kK + l; }
+
+class Recursion {
+ public:
+  Recursion(const ConsensusModel& model, const LateLoopLaw& law)
+      : c_(model.config()), law_(law), n_(c_.robots), keys_(AllKeys(c_.robots)) {
+    for (int i = 0; i < static_cast<int>(keys_.size()); ++i) index_[keys_[i]] = i;
+  }
+  int Dim() const { return static_cast<int>(keys_.size()) * kK * kK; }
+  const std::vector<Key>& keys() const { return keys_; }
+  int IndexOf(const Key& k) const { return index_.at(k); }
+
+  // The period's map: rows 0..Dim-1 the next moments, Dim and Dim+1 the period's integrals of
+  // y^2 and u^2 (per robot, per coordinate).
+  Eigen::MatrixXd Map(double len) const {
+    const LateLoopLaw::Nodes nodes = law_.For(len);
+    Eigen::MatrixXd t = Eigen::MatrixXd::Zero(Dim() + 2, Dim());
+    for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
+      const Key& target = keys_[key];
+      const int named = target.Robots();
+      const bool pair = target.f != 0;
+      for (int me = 0; me < 2; ++me) {
+        for (int mf = 0; mf < (pair ? 2 : 1); ++mf) {
+          Conditions given{{0, me}};
+          if (pair) given.push_back({1, mf});
+          std::array<Gram, kK * kK> contraction;
+          for (Gram& g : contraction) g.setZero();
+          Gram s2 = Gram::Zero(), energy = Gram::Zero();
+          const bool integrals = !pair && target.conditions == 0;
+          Accumulate(target, nodes.mode[me], nodes.mode[mf], len, contraction, s2, energy,
+                     integrals);
+          AddRows(t, key, named, given, contraction, s2, energy, integrals);
+        }
+      }
+    }
+    return t;
+  }
+
+  Eigen::VectorXd Initial(double var, double rest) const {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(Dim());
+    for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
+      const Key& k = keys_[key];
+      bool zero_modes = true;
+      for (int i = 0; i < k.conditions; ++i) zero_modes = zero_modes && k.mode[i] == 0;
+      if (!zero_modes || k.f != 0) continue;  // no command in flight at t = 0; robots independent
+      for (int a : {kY, kH, kY0}) {
+        for (int b : {kY, kH, kY0}) x(Coordinate(key, a, b)) = var;
+      }
+      for (int a : {kY, kH, kY0}) {
+        x(Coordinate(key, kI, a)) = x(Coordinate(key, a, kI)) = rest * var;
+      }
+      x(Coordinate(key, kI, kI)) = rest * rest * var;
+    }
+    return x;
+  }
+
+ private:
+  // Sums over the outcomes of the stepped robots (0, and 1 for a pair) and of the conditioned
+  // others, with the target's modes: contraction[k * kK + l] = E over outcomes of
+  // next_0[k] next_f[l]^T, to be contracted with the Gram matrix given the stepped modes.
+  void Accumulate(const Key& target, const std::vector<LateNode>& e_nodes,
+                  const std::vector<LateNode>& f_nodes, double len,
+                  std::array<Gram, kK * kK>& contraction, Gram& s2, Gram& energy,
+                  bool integrals) const {
+    const double kappa = c_.kappa, n = n_;
+    const double hold = c_.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
+    const int named = target.Robots();
+    const bool pair = target.f != 0;
+    int want[kNamed] = {-1, -1, -1, -1};  // the target's mode of each robot, -1: any
+    for (int i = 0; i < target.conditions; ++i) want[target.robot[i]] = target.mode[i];
+    auto keeps = [&](int r, const LateNode& o) { return want[r] < 0 || want[r] == o.next_mode; };
+    // The conditioned robots that are not stepped: their uplink, with the mode it leaves.
+    struct Other {
+      double prob;
+      bool stale;
+    };
+    std::vector<std::vector<Other>> others;
+    std::vector<int> other_robot;
+    const double q = law_.q_ul(), carried = law_.carried();
+    for (int r = pair ? 2 : 1; r < named; ++r) {
+      other_robot.push_back(r);
+      if (want[r] == 1) {
+        others.push_back({{carried, false}});
+      } else {
+        others.push_back({{1.0 - q, true}, {q - carried, false}});
+      }
+    }
+    // Every combination of the others' uplinks.
+    std::size_t combos = 1;
+    for (const auto& o : others) combos *= o.size();
+    for (std::size_t combo = 0; combo < combos; ++combo) {
+      std::array<bool, kNamed> stale{};
+      double p_others = 1.0;
+      std::size_t rest = combo;
+      for (std::size_t i = 0; i < others.size(); ++i) {
+        const Other& o = others[i][rest % others[i].size()];
+        rest /= others[i].size();
+        stale[other_robot[i]] = o.stale;
+        p_others *= o.prob;
+      }
+      if (!pair) {
+        for (const LateNode& o : e_nodes) {
+          if (!keeps(0, o) || o.prob == 0.0) continue;
+          stale[0] = o.stale;
+          const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
+          const double w = o.prob * p_others;
+          for (int k = 0; k < kK; ++k) {
+            for (int l = 0; l < kK; ++l) {
+              contraction[k * kK + l].noalias() += w * f.next[k] * f.next[l].transpose();
+            }
+          }
+          if (integrals) AddIntegrals(w, f, s2, energy);
+        }
+        continue;
+      }
+      // A pair: the two robots' outcomes are independent given the uplinks, so the sum over
+      // them factors into an outer product of the two averaged forms, per pair of uplinks.
+      for (bool se : {true, false}) {
+        for (bool sf : {true, false}) {
+          stale[0] = se, stale[1] = sf;
+          Form e_avg[kK], f_avg[kK];
+          for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
+          double pe = 0.0, pf = 0.0;
+          for (const LateNode& o : e_nodes) {
+            if (o.stale != se || !keeps(0, o) || o.prob == 0.0) continue;
+            const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
+            for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * f.next[k];
+            pe += o.prob;
+          }
+          for (const LateNode& o : f_nodes) {
+            if (o.stale != sf || !keeps(1, o) || o.prob == 0.0) continue;
+            const Forms f = Advance(kappa, n, hold, len, 1, o, stale, named);
+            for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * f.next[k];
+            pf += o.prob;
+          }
+          if (pe == 0.0 || pf == 0.0) continue;
+          for (int k = 0; k < kK; ++k) {
+            for (int l = 0; l < kK; ++l) {
+              contraction[k * kK + l].noalias() += p_others * e_avg[k] * f_avg[l].transpose();
+            }
+          }
+        }
+      }
+    }
+  }
+
+  // The Gram matrix given the stepped robots' modes, as linear combinations of the moments:
+  // each entry (p, q) is sum over (coordinate, coefficient). The rows of the map follow by
+  // contracting every entry with the outcome sums.
+  void AddRows(Eigen::MatrixXd& t, int key, int named, const Conditions& given,
+               const std::array<Gram, kK * kK>& contraction, const Gram& s2, const Gram& energy,
+               bool integrals) const {
+    const double q = law_.q_ul();
+    const double others = n_ - named;
+    auto add = [&](int p, int qq, int coordinate, double coef) {
+      if (coef == 0.0) return;
+      for (int k = 0; k < kK; ++k) {
+        for (int l = 0; l < kK; ++l) {
+          t(Coordinate(key, k, l), coordinate) += coef * contraction[k * kK + l](p, qq);
+        }
+      }
+      if (integrals) {
+        t(Dim(), coordinate) += coef * s2(p, qq);
+        t(Dim() + 1, coordinate) += coef * energy(p, qq);
+      }
+    };
+    auto block = [&](int a, int b) { return IndexOf(Canon(a, b, given)); };
+    constexpr int y1 = 10, y2 = 11;  // labels of robots outside the named ones
+    for (int a = 0; a < named; ++a) {
+      for (int b = 0; b < named; ++b) {
+        const int m = block(a, b);
+        for (int k = 0; k < kK; ++k) {
+          for (int l = 0; l < kK; ++l) add(a * kK + k, b * kK + l, Coordinate(m, k, l), 1.0);
+        }
+      }
+      if (others <= 0) continue;
+      // E[v_a R^T] and E[R v_a^T]: R's robots received their own position with probability q.
+      const int ay = block(a, y1), ya = block(y1, a);
+      for (int k = 0; k < kK; ++k) {
+        add(a * kK + k, kR, Coordinate(ay, k, kY), others * q);
+        add(a * kK + k, kR, Coordinate(ay, k, kH), others * (1.0 - q));
+        add(kR, a * kK + k, Coordinate(ya, kY, k), others * q);
+        add(kR, a * kK + k, Coordinate(ya, kH, k), others * (1.0 - q));
+      }
+    }
+    if (others <= 0) return;
+    const int own = block(y1, y1);
+    add(kR, kR, Coordinate(own, kY, kY), others * q);
+    add(kR, kR, Coordinate(own, kH, kH), others * (1.0 - q));
+    if (others >= 2) {
+      const int two = block(y1, y2);
+      const double pairs = others * (others - 1.0);
+      add(kR, kR, Coordinate(two, kY, kY), pairs * q * q);
+      add(kR, kR, Coordinate(two, kY, kH), pairs * q * (1.0 - q));
+      add(kR, kR, Coordinate(two, kH, kY), pairs * q * (1.0 - q));
+      add(kR, kR, Coordinate(two, kH, kH), pairs * (1.0 - q) * (1.0 - q));
+    }
+  }
+
+  const ConsensusConfig& c_;
+  const LateLoopLaw& law_;
+  double n_;
+  std::vector<Key> keys_;
+  std::map<Key, int> index_;
+};
+
+// The mean-square radius of a period's map on (y, x_hat, command, last command), quotiented by
+// the common position: a common offset of every robot, weighted by the probability of each
+// key's conditions, is an eigenvector of eigenvalue 1 that every fleet has.
+double SpectralRadius(const Recursion& rec, const Eigen::MatrixXd& t, double carried) {
+  std::vector<int> dynamic;
+  std::vector<double> common;
+  int pivot = -1;
+  const Key pair = Canon(0, 1, {});
+  const auto dynamic_component = [](int k) { return k == kY || k == kH || k == kC || k == kP; };
+  for (int key = 0; key < static_cast<int>(rec.keys().size()); ++key) {
+    const Key& k = rec.keys()[key];
+    double p = 1.0;
+    for (int i = 0; i < k.conditions; ++i) p *= k.mode[i] == 1 ? carried : 1.0 - carried;
+    for (int a = 0; a < kK; ++a) {
+      for (int b = 0; b < kK; ++b) {
+        if (!dynamic_component(a) || !dynamic_component(b)) continue;
+        if (key == rec.IndexOf(pair) && a == kY && b == kY)
+          pivot = static_cast<int>(dynamic.size());
+        dynamic.push_back(Coordinate(key, a, b));
+        common.push_back((a == kY || a == kH) && (b == kY || b == kH) ? p : 0.0);
+      }
+    }
+  }
+  return QuotientRadius(t, dynamic, common, pivot);
+}
+
+// (L - shift)^r from the raw moments of L, r = 0..3.
+network::PartialMoments Shift(const network::PartialMoments& raw, double shift) {
+  const double c = -shift;
+  return {raw[0], raw[1] + c * raw[0], raw[2] + 2.0 * c * raw[1] + c * c * raw[0],
+          raw[3] + 3.0 * c * raw[2] + 3.0 * c * c * raw[1] + c * c * c * raw[0]};
+}
+
+network::PartialMoments Minus(const network::PartialMoments& a, const network::PartialMoments& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]};
+}
+
+// Cells of the composite rule over the own loop's instant, for laws that are not atoms.
+constexpr int kCells = 256;
+
+}  // namespace
+
+network::PartialMoments LateLoopLaw::Clamped(double lo, double hi, double shift, double len) const {
+  // E[min(L - shift, len)^r 1{lo < L <= hi}]
+  network::PartialMoments out{};
+  if (!(hi > lo)) return out;
+  const double mid = std::min(hi, shift + len);
+  if (mid > lo) out = Shift(Minus(sum_->Below(mid), sum_->Below(lo)), shift);
+  const double beyond = sum_->Below(hi)[0] - sum_->Below(std::max(lo, mid))[0];
+  if (beyond > 0.0) {
+    for (int r = 0; r < 4; ++r) out[r] += beyond * std::pow(len, r);
+  }
+  return out;
+}
+
+std::array<double, 16> LateLoopLaw::Pair(double len) const {
+  std::array<double, 16> j{};
+  if (!(in_window_ > 0.0)) return j;
+  // Given the own instant l: E[min(s, len)^a 1{s <= l}] over the late instant's law.
+  auto inner = [&](double l) {
+    network::PartialMoments m = Clamped(tau_, std::min(tau_ + l, deadline_), tau_, len);
+    for (double& v : m) v /= in_window_;
+    return m;
+  };
+  auto add = [&](double l, double w) {
+    const network::PartialMoments s = inner(l);
+    const double lc = std::min(l, len);
+    for (int a = 0; a < 4; ++a) {
+      for (int b = 0; a + b < 4; ++b) j[a * 4 + b] += w * s[a] * std::pow(lc, b);
+    }
+  };
+  if (!atoms_.empty()) {
+    for (auto [l, w] : atoms_) {
+      if (l <= tau_) add(l, both_ * w);
+    }
+    return j;
+  }
+  double lo = -1.0;  // the first cell takes an atom at 0
+  for (int cell = 1; cell <= kCells; ++cell) {
+    const double hi = tau_ * cell / kCells;
+    const network::PartialMoments m = Minus(sum_->Below(hi), sum_->Below(lo));
+    for (const SwitchNode& node : TwoPointRule(m, hi)) add(node.at, both_ * node.prob);
+    lo = hi;
+  }
+  return j;
+}
+
+LateLoopLaw::Nodes LateLoopLaw::For(double len) const {
+  Nodes out;
+  // The own command within the period: P(L in ., L <= tau), both packets through.
+  network::PartialMoments own = Clamped(-1.0, tau_, 0.0, len);
+  for (double& v : own) v *= both_;
+  const double missed = q_ul_ - own[0] - carried_;  // uplink through, no command this period
+  auto none = [&](double prob, bool late, double a, std::vector<LateNode>& into) {
+    into.push_back({(1.0 - q_ul_) * prob, true, false, false, late, a, len});
+    into.push_back({missed * prob, false, false, false, late, a, len});
+    into.push_back({carried_ * prob, false, true, false, late, a, len});
+  };
+  none(1.0, false, len, out.mode[0]);
+  for (const SwitchNode& node : TwoPointRule(own, len)) {
+    out.mode[0].push_back({node.prob, false, false, true, false, node.at, node.at});
+  }
+  if (!(in_window_ > 0.0)) return out;
+  // The late command's instant s, given that it arrives in this period.
+  network::PartialMoments s = Clamped(tau_, deadline_, tau_, len);
+  for (double& v : s) v /= in_window_;
+  for (const SwitchNode& node : TwoPointRule(s, len)) none(node.prob, true, node.at, out.mode[1]);
+  // The own command first (L < s): the late one is discarded.
+  const std::array<double, 16> pair = Pair(len);
+  network::PartialMoments first{};
+  for (int b = 0; b < 4; ++b) first[b] = own[b] - pair[b];
+  for (const SwitchNode& node : TwoPointRule(first, len)) {
+    out.mode[1].push_back({node.prob, false, false, true, false, node.at, node.at});
+  }
+  // Both (s <= L): ten nodes on the triangle s <= L that match the moments up to degree 3.
+  Eigen::Matrix<double, 10, 10> v;
+  Eigen::Matrix<double, 10, 1> rhs;
+  std::array<std::pair<double, double>, 10> at;
+  int node = 0;
+  for (int i = 0; i <= 3; ++i) {
+    for (int jj = 0; i + jj <= 3; ++jj) at[node++] = {jj / 3.0, (i + jj) / 3.0};
+  }
+  int row = 0;
+  for (int a = 0; a < 4; ++a) {
+    for (int b = 0; a + b < 4; ++b, ++row) {
+      rhs(row) = pair[a * 4 + b] / std::pow(len, a + b);
+      for (int k = 0; k < 10; ++k) v(row, k) = std::pow(at[k].first, a) * std::pow(at[k].second, b);
+    }
+  }
+  const Eigen::Matrix<double, 10, 1> w = v.fullPivLu().solve(rhs);
+  for (int k = 0; k < 10; ++k) {
+    out.mode[1].push_back({w(k), false, false, true, true, at[k].first * len, at[k].second * len});
+  }
+  return out;
+}
+
+double LateLoopLaw::applied_late_share() const {
+  // The next period's own command does not come first.
+  const std::array<double, 16> pair = Pair(tau_);
+  network::PartialMoments own = Clamped(-1.0, tau_, 0.0, tau_);
+  return carried_ * (1.0 - both_ * own[0] + pair[0]);
+}
+
+double LateLoopLaw::out_of_order_share() const {
+  const std::array<double, 16> pair = Pair(tau_);
+  network::PartialMoments own = Clamped(-1.0, tau_, 0.0, tau_);
+  return carried_ * (both_ * own[0] - pair[0]);
+}
+
+core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const MeasuredLink& link) {
+  // The pieces, as MeasuredLoopLaw checks them.
+  const auto within = MeasuredLoopLaw(c, link);
+  std::vector<std::vector<network::UniformPiece>> pieces;
+  for (const auto* law : {link.uplink.get(), link.backhaul.get(), link.downlink.get()}) {
+    pieces.push_back(law->Pieces());
+    if (pieces.back().empty()) return within.error();  // not piecewise uniform: named there
+  }
+  if (c.late_command != LateCommand::kApplyIfNewer) {
+    return core::BadInput("the late form is for late_command apply_if_newer",
+                          core::AtKey("late_command"));
+  }
+  LateLoopLaw law;
+  bool atoms = true;
+  std::size_t count = 1;
+  for (const auto& p : pieces) {
+    count *= p.size();
+    for (const auto& piece : p) atoms = atoms && piece.lower == piece.upper;
+  }
+  if (atoms && count <= 100000) {
+    std::map<double, double> sums{{0.0, 1.0}};
+    for (const auto& p : pieces) {
+      std::map<double, double> next;
+      for (auto [v, w] : sums) {
+        for (const auto& piece : p) next[v + piece.lower] += w * piece.weight;
+      }
+      sums = std::move(next);
+    }
+    law.atoms_.assign(sums.begin(), sums.end());
+  }
+  law.sum_ = std::make_shared<const network::DelaySum>(std::move(pieces));
+  law.tau_ = core::ToSeconds(c.period_ns);
+  const double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
+                                                    : std::numeric_limits<double>::infinity();
+  law.deadline_ = std::min(deadline, law.sum_->Max());
+  if (law.deadline_ > 2.0 * law.tau_) {
+    return core::BadInput(
+        fmt::format("the exact method covers commands that take effect within two periods; with "
+                    "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
+                    "command_deadline of at most {:.3g} ms, or use the Monte-Carlo method)",
+                    law.sum_->Max() * 1e3, 2e3 * law.tau_),
+        core::AtKey("late_command"));
+  }
+  law.q_ul_ = link.q_ul;
+  law.both_ = link.q_ul * link.q_dl;
+  const auto below = [&](double t) { return law.sum_->Below(t)[0]; };
+  law.in_window_ = std::max(0.0, below(law.deadline_) - below(law.tau_));
+  law.carried_ = law.both_ * law.in_window_;
+  law.late_ = law.both_ * (1.0 - below(std::max(law.deadline_, law.tau_)));
+  return law;
+}
+
+namespace {
+core::Status CheckLateCovers(const ConsensusConfig& c) {
+  QOCSIM_TRY(CheckExactCovers(c));
+  if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
+  return core::BadInput(
+      fmt::format("the exact AUC of late commands is computed on the complete graph only, not {}",
+                  ToString(c.topology.kind)),
+      core::AtKey("topology"));
+}
+}  // namespace
+
+core::Result<double> LateMeanSquareRadius(const ConsensusModel& model, const LateLoopLaw& law) {
+  QOCSIM_TRY(CheckLateCovers(model.config()));
+  const Recursion rec(model, law);
+  return SpectralRadius(rec, rec.Map(core::ToSeconds(model.config().period_ns)), law.carried());
+}
+
+core::Result<ExactPoint> ExactLateFleetAuc(const ConsensusModel& model, const LateLoopLaw& law,
+                                           double square_side) {
+  const ConsensusConfig& c = model.config();
+  QOCSIM_TRY(CheckLateCovers(c));
+  if (!(square_side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
+  const Recursion rec(model, law);
+  const int dim = rec.Dim();
+  const double var = square_side * square_side / 12.0;
+  const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
+  Eigen::VectorXd x = rec.Initial(var, rest);
+  double s2 = rest * var, energy = 0.0;
+  const double tau = core::ToSeconds(c.period_ns);
+  const Eigen::MatrixXd t = rec.Map(tau);
+  ExactPoint out;
+  out.ms_radius = SpectralRadius(rec, t, law.carried());
+  const int own = rec.IndexOf(Canon(0, 0, {})), pair = rec.IndexOf(Canon(0, 1, {}));
+  auto diverged = [&] {
+    return !std::isfinite(s2) ||
+           !std::isfinite(x(Coordinate(own, kY, kY)) - x(Coordinate(pair, kY, kY)));
+  };
+  const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;
+  const core::TimeNs last_ns = (c.horizon_ns - c.sample_offset_ns) - whole * c.period_ns;
+  Eigen::VectorXd next(dim + 2);
+  auto step = [&](const Eigen::MatrixXd& map) {
+    next.noalias() = map * x;
+    x = next.head(dim);
+    s2 += next(dim);
+    energy += next(dim + 1);
+  };
+  for (std::int64_t k = 0; k < whole && !diverged(); ++k) step(t);
+  if (last_ns > 0 && !diverged()) step(rec.Map(core::ToSeconds(last_ns)));
+  if (diverged()) {
+    out.diverged = true;
+    out.fleet_auc = out.energy_mean = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  const int m_at = c.initial_centroid ? kY0 : kY;
+  auto final = [&](int key) {
+    return FinalMoments{x(Coordinate(key, m_at, kI)), x(Coordinate(key, m_at, kY0)),
+                        x(Coordinate(key, m_at, m_at))};
+  };
+  out.fleet_auc = FleetAucOf(c.robots, model.horizon_s(), s2, x(Coordinate(own, kY0, kY0)),
+                             final(own), final(pair));
+  out.energy_mean = 2.0 * energy;  // both coordinates
+  return out;
+}
+
+}  // namespace qocsim::control

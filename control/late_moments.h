@@ -1,0 +1,85 @@
+#pragma once
+// The exact fleet AUC of a measured link under apply_if_newer when a late command can still take
+// effect in the period after its own (every loop, or the command_deadline, within two periods;
+// docs/model.md §7). Complete graph, identical robots, on_loss hold and zero.
+//
+// A robot then carries one bit from period to period, the mode: whether its last command is in
+// flight and will arrive in the next period. That bit is a function of the previous period's
+// draws alone, and given it the arrival instant is independent of everything else. The bit is
+// correlated with the state of every robot (its uplink entered all the commands), so moments
+// conditioned on one robot's mode do not close; but moments of any pair of robots conditioned on
+// the modes of any two robots do: stepping a pair needs its own two modes, and the other robots'
+// draws enter through the sum of the received positions only. Per coordinate that is 34 blocks of
+// 6 x 6 whatever N (exchangeable robots): position, received position, command in effect,
+// integral of position, position at t = 0, and the command of the period before.
+//
+// A period then has up to two switch instants, the late command's s and the own command's L. Its
+// moments are polynomials of degree at most three in (s, L) on each region (s <= L: both apply;
+// L < s: the late one is discarded), so a region is integrated exactly by any rule that matches
+// its moments up to degree three: a two-point Gauss rule for one instant, a ten-node rule of
+// signed weights for the pair. The pair's moments E[s^a L^b 1{s <= L}] are exact sums over the
+// atoms of a law of atoms and, for piecewise-uniform laws, a composite two-point rule over L
+// with the inner law of s exact (network/delay_sum.h): a quadrature whose error the tests bound.
+#include <memory>
+#include <vector>
+
+#include "control/moments.h"
+
+namespace qocsim::control {
+
+// One robot's loop in one period, as the late form sees it: probability (a signed weight for
+// the rules of the pair region), the uplink lost, the mode it leaves, and the command in effect
+// over the period: the old one on [0, a), the late one on [a, b), the own one from b.
+struct LateNode {
+  double prob = 0.0;
+  bool stale = false;      // the uplink was lost
+  bool next_mode = false;  // this period's command arrives in the next one
+  bool own = false;        // this period's command takes effect at b
+  bool late = false;       // the last period's command takes effect at a
+  double a = 0.0, b = 0.0;
+};
+
+class LateLoopLaw {
+ public:
+  // The loops of one period of length len <= the period: nodes[0] for a robot with no command
+  // in flight, nodes[1] for one whose last command arrives in this period.
+  struct Nodes {
+    std::vector<LateNode> mode[2];
+  };
+  Nodes For(double len) const;
+
+  double q_ul() const { return q_ul_; }
+  // P(a command arrives in the next period): the mode's law, the same every period.
+  double carried() const { return carried_; }
+  // Shares of the loops: discarded late (past the deadline), applied in the next period,
+  // discarded as out of order (the next period's own command came first).
+  double late_share() const { return late_; }
+  double applied_late_share() const;
+  double out_of_order_share() const;
+
+ private:
+  friend core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig&, const MeasuredLink&);
+  network::PartialMoments Clamped(double lo, double hi, double shift, double len) const;
+  // E[min(s, len)^a min(L, len)^b 1{s <= L}] over the own loop (L <= tau) and the late
+  // instant s, a + b <= 3, index (a, b) -> a * 4 + b.
+  std::array<double, 16> Pair(double len) const;
+
+  std::shared_ptr<const network::DelaySum> sum_;
+  std::vector<std::pair<double, double>> atoms_;  // the loop's law, when it is one of atoms
+  double tau_ = 0.0, deadline_ = 0.0, q_ul_ = 1.0, both_ = 1.0;
+  double carried_ = 0.0, late_ = 0.0, in_window_ = 0.0;  // in_window_: P(tau < L <= deadline)
+};
+
+// Covered where the measured link's commands take effect within two periods (a loop of at most
+// 2 tau, or a command_deadline of at most 2 tau) under apply_if_newer; an error names what is in
+// the way otherwise.
+core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& config,
+                                              const MeasuredLink& link);
+
+// The mean-square spectral radius alone.
+core::Result<double> LateMeanSquareRadius(const ConsensusModel& model, const LateLoopLaw& law);
+
+core::Result<ExactPoint> ExactLateFleetAuc(const ConsensusModel& model, const LateLoopLaw& law,
+                                           double square_side);
+
+}  // namespace qocsim::control
