@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "control/consensus.h"
+#include "control/late_moments.h"
 #include "control/moments.h"
 #include "control/qoc_table.h"
 
@@ -56,11 +57,13 @@ control::MeasuredLink ShippedLink() {
   return link;
 }
 
-control::ConsensusModel PaperFleet(int robots, control::LateCommand late) {
+control::ConsensusModel PaperFleet(int robots, control::LateCommand late,
+                                   core::TimeNs deadline_ns = 0) {
   control::ConsensusConfig c;
   c.robots = robots;
   c.kappa = 1.0 / (c.robots * 0.010);
   c.late_command = late;
+  c.command_deadline_ns = deadline_ns;
   return *control::ConsensusModel::Make(c);
 }
 
@@ -68,8 +71,9 @@ control::ConsensusModel PaperFleet(int robots, control::LateCommand late) {
 // 3 ms (1 + 1 + 1 ms), which gives the same numbers (tests/control/timed_loop_test.cc); its
 // ratio to deterministic_3ms is the cost of drawing and queueing every packet. `measured_5g` is
 // the shipped 5G data under apply_if_newer, `measured_5g_drop` under drop (the shipped scene).
-void BM_TimedRun(benchmark::State& state, bool measured, control::LateCommand late) {
-  const auto model = PaperFleet(static_cast<int>(state.range(0)), late);
+void BM_TimedRun(benchmark::State& state, bool measured, control::LateCommand late,
+                 core::TimeNs deadline_ns = 0) {
+  const auto model = PaperFleet(static_cast<int>(state.range(0)), late, deadline_ns);
   const int n = model.config().robots;
   core::RandomStream layout(1, {});
   const auto initial = control::UniformSquareLayout(n, 20.0, layout);
@@ -97,6 +101,9 @@ BENCHMARK_CAPTURE(BM_TimedRun, measured_5g, true, control::LateCommand::kApplyIf
     ->Arg(80)
     ->Arg(1000);
 BENCHMARK_CAPTURE(BM_TimedRun, measured_5g_drop, true, control::LateCommand::kDrop)->Arg(80);
+BENCHMARK_CAPTURE(BM_TimedRun, measured_5g_deadline_20ms, true, control::LateCommand::kApplyIfNewer,
+                  20 * core::kNsPerMs)
+    ->Arg(80);
 
 // The shipped scene's measured point exactly (drop, N = 80, T = 2 s): the loop law from the
 // three files' partial moments, then the recursion. Against measured_5g_drop/80 above, one
@@ -110,6 +117,19 @@ void BM_MeasuredPointExact(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MeasuredPointExact)->Unit(benchmark::kMillisecond);
+
+// The same point under apply_if_newer with a 20 ms deadline (97% of the commands applied in the
+// next period), by the late form (control/late_moments.h). Against measured_5g_deadline_20ms/80
+// above, one Monte-Carlo run of the same point.
+void BM_MeasuredLatePointExact(benchmark::State& state) {
+  const auto model = PaperFleet(80, control::LateCommand::kApplyIfNewer, 20 * core::kNsPerMs);
+  const control::MeasuredLink link = ShippedLink();
+  for (auto _ : state) {
+    const auto law = control::MeasuredLateLoopLaw(model.config(), link);
+    benchmark::DoNotOptimize(control::ExactLateFleetAuc(model, *law, 20.0));
+  }
+}
+BENCHMARK(BM_MeasuredLatePointExact)->Unit(benchmark::kMillisecond);
 
 // Its first part alone: the loop law (partial moments of the sum of the three files' laws).
 void BM_MeasuredLoopLaw(benchmark::State& state) {

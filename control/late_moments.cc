@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -372,6 +373,28 @@ double SpectralRadius(const Recursion& rec, const Eigen::MatrixXd& t, double car
       }
     }
   }
+  // A coordinate that no kept coordinate reads only adds eigenvalues 0: drop it, until none is
+  // left (most of the 6 x 6 blocks of two robots conditioned on others are read by few).
+  for (bool dropped = true; dropped;) {
+    dropped = false;
+    std::vector<int> kept;
+    std::vector<double> kept_common;
+    int kept_pivot = -1;
+    for (std::size_t j = 0; j < dynamic.size(); ++j) {
+      bool read = static_cast<int>(j) == pivot;
+      for (std::size_t i = 0; i < dynamic.size() && !read; ++i) {
+        read = t(dynamic[i], dynamic[j]) != 0.0;
+      }
+      if (!read) {
+        dropped = true;
+        continue;
+      }
+      if (static_cast<int>(j) == pivot) kept_pivot = static_cast<int>(kept.size());
+      kept.push_back(dynamic[j]);
+      kept_common.push_back(common[j]);
+    }
+    dynamic = std::move(kept), common = std::move(kept_common), pivot = kept_pivot;
+  }
   return QuotientRadius(t, dynamic, common, pivot);
 }
 
@@ -386,30 +409,45 @@ network::PartialMoments Minus(const network::PartialMoments& a, const network::P
   return {a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]};
 }
 
-// Cells of the composite rule over the own loop's instant, for laws that are not atoms.
-constexpr int kCells = 256;
+// The sum's partial moments, each instant computed once (the pair region's rule asks for the
+// same cell edges and the same shifted instants many times).
+class MemoBelow {
+ public:
+  explicit MemoBelow(const network::DelaySum& sum) : sum_(sum) {}
+  const network::PartialMoments& operator()(double t) {
+    auto [at, fresh] = memo_.try_emplace(t);
+    if (fresh) at->second = sum_.Below(t);
+    return at->second;
+  }
 
-}  // namespace
+ private:
+  const network::DelaySum& sum_;
+  std::map<double, network::PartialMoments> memo_;
+};
 
-network::PartialMoments LateLoopLaw::Clamped(double lo, double hi, double shift, double len) const {
-  // E[min(L - shift, len)^r 1{lo < L <= hi}]
+// E[min(L - shift, len)^r 1{lo < L <= hi}], r = 0..3.
+network::PartialMoments Clamped(MemoBelow& below, double lo, double hi, double shift, double len) {
   network::PartialMoments out{};
   if (!(hi > lo)) return out;
   const double mid = std::min(hi, shift + len);
-  if (mid > lo) out = Shift(Minus(sum_->Below(mid), sum_->Below(lo)), shift);
-  const double beyond = sum_->Below(hi)[0] - sum_->Below(std::max(lo, mid))[0];
+  if (mid > lo) out = Shift(Minus(below(mid), below(lo)), shift);
+  const double beyond = below(hi)[0] - below(std::max(lo, mid))[0];
   if (beyond > 0.0) {
     for (int r = 0; r < 4; ++r) out[r] += beyond * std::pow(len, r);
   }
   return out;
 }
 
+}  // namespace
+
 std::array<double, 16> LateLoopLaw::Pair(double len) const {
   std::array<double, 16> j{};
   if (!(in_window_ > 0.0)) return j;
+  if (len == tau_ && pair_tau_) return *pair_tau_;
+  MemoBelow below(*sum_);
   // Given the own instant l: E[min(s, len)^a 1{s <= l}] over the late instant's law.
   auto inner = [&](double l) {
-    network::PartialMoments m = Clamped(tau_, std::min(tau_ + l, deadline_), tau_, len);
+    network::PartialMoments m = Clamped(below, tau_, std::min(tau_ + l, deadline_), tau_, len);
     for (double& v : m) v /= in_window_;
     return m;
   };
@@ -427,9 +465,9 @@ std::array<double, 16> LateLoopLaw::Pair(double len) const {
     return j;
   }
   double lo = -1.0;  // the first cell takes an atom at 0
-  for (int cell = 1; cell <= kCells; ++cell) {
-    const double hi = tau_ * cell / kCells;
-    const network::PartialMoments m = Minus(sum_->Below(hi), sum_->Below(lo));
+  for (int cell = 1; cell <= cells_; ++cell) {
+    const double hi = tau_ * cell / cells_;
+    const network::PartialMoments m = Minus(below(hi), below(lo));
     for (const SwitchNode& node : TwoPointRule(m, hi)) add(node.at, both_ * node.prob);
     lo = hi;
   }
@@ -438,8 +476,9 @@ std::array<double, 16> LateLoopLaw::Pair(double len) const {
 
 LateLoopLaw::Nodes LateLoopLaw::For(double len) const {
   Nodes out;
+  MemoBelow below(*sum_);
   // The own command within the period: P(L in ., L <= tau), both packets through.
-  network::PartialMoments own = Clamped(-1.0, tau_, 0.0, len);
+  network::PartialMoments own = Clamped(below, -1.0, tau_, 0.0, len);
   for (double& v : own) v *= both_;
   const double missed = q_ul_ - own[0] - carried_;  // uplink through, no command this period
   auto none = [&](double prob, bool late, double a, std::vector<LateNode>& into) {
@@ -453,7 +492,7 @@ LateLoopLaw::Nodes LateLoopLaw::For(double len) const {
   }
   if (!(in_window_ > 0.0)) return out;
   // The late command's instant s, given that it arrives in this period.
-  network::PartialMoments s = Clamped(tau_, deadline_, tau_, len);
+  network::PartialMoments s = Clamped(below, tau_, deadline_, tau_, len);
   for (double& v : s) v /= in_window_;
   for (const SwitchNode& node : TwoPointRule(s, len)) none(node.prob, true, node.at, out.mode[1]);
   // The own command first (L < s): the late one is discarded.
@@ -487,29 +526,54 @@ LateLoopLaw::Nodes LateLoopLaw::For(double len) const {
 
 double LateLoopLaw::applied_late_share() const {
   // The next period's own command does not come first.
-  const std::array<double, 16> pair = Pair(tau_);
-  network::PartialMoments own = Clamped(-1.0, tau_, 0.0, tau_);
-  return carried_ * (1.0 - both_ * own[0] + pair[0]);
+  return carried_ * (1.0 - own_tau_ + (*pair_tau_)[0]);
 }
 
-double LateLoopLaw::out_of_order_share() const {
-  const std::array<double, 16> pair = Pair(tau_);
-  network::PartialMoments own = Clamped(-1.0, tau_, 0.0, tau_);
-  return carried_ * (both_ * own[0] - pair[0]);
-}
+double LateLoopLaw::out_of_order_share() const { return carried_ * (own_tau_ - (*pair_tau_)[0]); }
 
-core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const MeasuredLink& link) {
-  // The pieces, as MeasuredLoopLaw checks them.
-  const auto within = MeasuredLoopLaw(c, link);
+namespace {
+// The three laws' pieces, or the error that names the one that is not piecewise uniform.
+core::Result<std::vector<std::vector<network::UniformPiece>>> PiecesOf(const ConsensusConfig& c,
+                                                                       const MeasuredLink& link) {
   std::vector<std::vector<network::UniformPiece>> pieces;
   for (const auto* law : {link.uplink.get(), link.backhaul.get(), link.downlink.get()}) {
     pieces.push_back(law->Pieces());
-    if (pieces.back().empty()) return within.error();  // not piecewise uniform: named there
+    if (pieces.back().empty()) return MeasuredLoopLaw(c, link).error();  // named there
   }
+  return pieces;
+}
+
+double Deadline(const ConsensusConfig& c, const network::DelaySum& sum) {
+  const double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
+                                                    : std::numeric_limits<double>::infinity();
+  return std::min(deadline, sum.Max());
+}
+}  // namespace
+
+core::Status LateFormCovers(const ConsensusConfig& c, const MeasuredLink& link) {
+  auto pieces = PiecesOf(c, link);
+  if (!pieces.ok()) return pieces.error();
   if (c.late_command != LateCommand::kApplyIfNewer) {
     return core::BadInput("the late form is for late_command apply_if_newer",
                           core::AtKey("late_command"));
   }
+  const network::DelaySum sum(std::move(*pieces));
+  const double tau = core::ToSeconds(c.period_ns);
+  if (Deadline(c, sum) > 2.0 * tau) {
+    return core::BadInput(
+        fmt::format("the exact method covers commands that take effect within two periods; with "
+                    "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
+                    "command_deadline of at most {:.3g} ms, or use the Monte-Carlo method)",
+                    sum.Max() * 1e3, 2e3 * tau),
+        core::AtKey("late_command"));
+  }
+  return core::Ok{};
+}
+
+core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const MeasuredLink& link,
+                                              int cells) {
+  QOCSIM_TRY(LateFormCovers(c, link));
+  auto pieces = *PiecesOf(c, link);
   LateLoopLaw law;
   bool atoms = true;
   std::size_t count = 1;
@@ -530,23 +594,16 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
   }
   law.sum_ = std::make_shared<const network::DelaySum>(std::move(pieces));
   law.tau_ = core::ToSeconds(c.period_ns);
-  const double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
-                                                    : std::numeric_limits<double>::infinity();
-  law.deadline_ = std::min(deadline, law.sum_->Max());
-  if (law.deadline_ > 2.0 * law.tau_) {
-    return core::BadInput(
-        fmt::format("the exact method covers commands that take effect within two periods; with "
-                    "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
-                    "command_deadline of at most {:.3g} ms, or use the Monte-Carlo method)",
-                    law.sum_->Max() * 1e3, 2e3 * law.tau_),
-        core::AtKey("late_command"));
-  }
+  law.deadline_ = Deadline(c, *law.sum_);
   law.q_ul_ = link.q_ul;
   law.both_ = link.q_ul * link.q_dl;
   const auto below = [&](double t) { return law.sum_->Below(t)[0]; };
   law.in_window_ = std::max(0.0, below(law.deadline_) - below(law.tau_));
   law.carried_ = law.both_ * law.in_window_;
   law.late_ = law.both_ * (1.0 - below(std::max(law.deadline_, law.tau_)));
+  law.own_tau_ = law.both_ * below(law.tau_);
+  law.cells_ = cells;
+  law.pair_tau_ = law.Pair(law.tau_);
   return law;
 }
 
@@ -590,14 +647,16 @@ core::Result<ExactPoint> ExactLateFleetAuc(const ConsensusModel& model, const La
   const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;
   const core::TimeNs last_ns = (c.horizon_ns - c.sample_offset_ns) - whole * c.period_ns;
   Eigen::VectorXd next(dim + 2);
-  auto step = [&](const Eigen::MatrixXd& map) {
+  // Each moment reads a few others (3% of the map is nonzero): sparse periods.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> period = t.sparseView();
+  auto step = [&](const Eigen::SparseMatrix<double, Eigen::RowMajor>& map) {
     next.noalias() = map * x;
     x = next.head(dim);
     s2 += next(dim);
     energy += next(dim + 1);
   };
-  for (std::int64_t k = 0; k < whole && !diverged(); ++k) step(t);
-  if (last_ns > 0 && !diverged()) step(rec.Map(core::ToSeconds(last_ns)));
+  for (std::int64_t k = 0; k < whole && !diverged(); ++k) step(period);
+  if (last_ns > 0 && !diverged()) step(rec.Map(core::ToSeconds(last_ns)).sparseView());
   if (diverged()) {
     out.diverged = true;
     out.fleet_auc = out.energy_mean = std::numeric_limits<double>::infinity();

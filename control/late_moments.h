@@ -20,7 +20,9 @@
 // signed weights for the pair. The pair's moments E[s^a L^b 1{s <= L}] are exact sums over the
 // atoms of a law of atoms and, for piecewise-uniform laws, a composite two-point rule over L
 // with the inner law of s exact (network/delay_sum.h): a quadrature whose error the tests bound.
+#include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "control/moments.h"
@@ -58,8 +60,8 @@ class LateLoopLaw {
   double out_of_order_share() const;
 
  private:
-  friend core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig&, const MeasuredLink&);
-  network::PartialMoments Clamped(double lo, double hi, double shift, double len) const;
+  friend core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig&, const MeasuredLink&,
+                                                       int);
   // E[min(s, len)^a min(L, len)^b 1{s <= L}] over the own loop (L <= tau) and the late
   // instant s, a + b <= 3, index (a, b) -> a * 4 + b.
   std::array<double, 16> Pair(double len) const;
@@ -68,13 +70,18 @@ class LateLoopLaw {
   std::vector<std::pair<double, double>> atoms_;  // the loop's law, when it is one of atoms
   double tau_ = 0.0, deadline_ = 0.0, q_ul_ = 1.0, both_ = 1.0;
   double carried_ = 0.0, late_ = 0.0, in_window_ = 0.0;  // in_window_: P(tau < L <= deadline)
+  double own_tau_ = 0.0;                                 // P(the own command within its period)
+  int cells_ = 0;
+  std::optional<std::array<double, 16>> pair_tau_;  // Pair(tau), computed once
 };
 
 // Covered where the measured link's commands take effect within two periods (a loop of at most
 // 2 tau, or a command_deadline of at most 2 tau) under apply_if_newer; an error names what is in
-// the way otherwise.
+// the way otherwise. `cells`: of the composite rule of the pair region (piecewise-uniform laws).
+inline constexpr int kLatePairCells = 64;
+core::Status LateFormCovers(const ConsensusConfig& config, const MeasuredLink& link);
 core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& config,
-                                              const MeasuredLink& link);
+                                              const MeasuredLink& link, int cells = kLatePairCells);
 
 // The mean-square spectral radius alone.
 core::Result<double> LateMeanSquareRadius(const ConsensusModel& model, const LateLoopLaw& law);

@@ -208,7 +208,7 @@ core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const Meas
       // apply_if_newer past the period: the late form, if its commands take effect by the next
       // period; its refusal names its own limit.
       if (c.consensus.late_command == LateCommand::kApplyIfNewer) {
-        within = core::StatusOf(MeasuredLateLoopLaw(c.consensus, *link));
+        within = LateFormCovers(c.consensus, *link);
       }
       // Named as asked (the method), with the field that keeps it from applying.
       if (!within.ok()) {

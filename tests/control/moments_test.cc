@@ -686,6 +686,15 @@ TEST(ExactLateFleetAuc, AgreesWithTheTimedMonteCarloOnPiecewiseUniformLaws) {
     const auto dropped =
         ExactFleetAuc(*ConsensusModel::Make(drop), *MeasuredLoopLaw(drop, link), 20.0);
     EXPECT_GT(std::abs(dropped->fleet_auc - ratio), 3 * ci);
+    // The composite rule of the pair region has converged at its default cells: 16 times as
+    // many change the AUC by less than 1e-9 of it, the race's share by less than 1e-5 (it
+    // reads the pair's moments directly; the AUC through a small part of the map).
+    const auto fine = MeasuredLateLoopLaw(config, link, 16 * kLatePairCells);
+    EXPECT_NEAR(ExactLateFleetAuc(model, *fine, 20.0)->fleet_auc, exact->fleet_auc,
+                1e-9 * exact->fleet_auc);
+    EXPECT_NEAR(fine->out_of_order_share(), law->out_of_order_share(),
+                1e-5 * law->out_of_order_share());
+    EXPECT_GT(law->out_of_order_share(), 0.01);  // the race is not negligible here
   }
 }
 
