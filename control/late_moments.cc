@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <tuple>
 
 #include "control/quotient_radius.h"
@@ -23,9 +24,8 @@ enum Component { kY, kH, kC, kI, kY0, kP, kK };
 constexpr int kNamed = 4;            // robots a period's step names at most
 constexpr int kW = kNamed * kK + 1;  // their states and R, the others' received sum
 constexpr int kR = kNamed * kK;
-using Form = Eigen::Matrix<double, kW, 1>;    // a linear form over them
-using Gram = Eigen::Matrix<double, kW, kW>;   // their second moments, or a contraction
-using Block = Eigen::Matrix<double, kK, kK>;  // E[v_a v_b^T 1{modes}]
+using Form = Eigen::Matrix<double, kW, 1>;   // a linear form over them
+using Gram = Eigen::Matrix<double, kW, kW>;  // their second moments, or a contraction
 
 // A stored moment: E[v_e v_f^T 1{theta_c = m for the conditioned (c, m)}], robots by label.
 // Canonical: e = 0, f = 0 or 1, the other robots numbered by their modes (they are
@@ -64,15 +64,11 @@ Key Canon(int e, int f, Conditions c) {
   return k;
 }
 
-// Every stored moment of a fleet of n robots.
+// Every stored moment of a fleet of n robots, in order.
 std::vector<Key> AllKeys(int n) {
-  std::vector<Key> keys;
+  std::set<Key> keys;
   auto add = [&](const Key& k) {
-    if (k.Robots() <= n && std::find_if(keys.begin(), keys.end(), [&](const Key& o) {
-                             return !(o < k) && !(k < o);
-                           }) == keys.end()) {
-      keys.push_back(k);
-    }
+    if (k.Robots() <= n) keys.insert(k);
   };
   for (int f : {0, 1}) {
     add(Canon(0, f, {}));
@@ -85,8 +81,7 @@ std::vector<Key> AllKeys(int n) {
       }
     }
   }
-  std::sort(keys.begin(), keys.end());
-  return keys;
+  return {keys.begin(), keys.end()};
 }
 
 Form Unit(int i) {
@@ -266,20 +261,16 @@ class Recursion {
           stale[0] = se, stale[1] = sf;
           Form e_avg[kK], f_avg[kK];
           for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
-          double pe = 0.0, pf = 0.0;
           for (const LateNode& o : e_nodes) {
             if (o.stale != se || !keeps(0, o) || o.prob == 0.0) continue;
             const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
             for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * f.next[k];
-            pe += o.prob;
           }
           for (const LateNode& o : f_nodes) {
             if (o.stale != sf || !keeps(1, o) || o.prob == 0.0) continue;
             const Forms f = Advance(kappa, n, hold, len, 1, o, stale, named);
             for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * f.next[k];
-            pf += o.prob;
           }
-          if (pe == 0.0 || pf == 0.0) continue;
           for (int k = 0; k < kK; ++k) {
             for (int l = 0; l < kK; ++l) {
               contraction[k * kK + l].noalias() += p_others * e_avg[k] * f_avg[l].transpose();
@@ -398,13 +389,6 @@ double SpectralRadius(const Recursion& rec, const Eigen::MatrixXd& t, double car
   return QuotientRadius(t, dynamic, common, pivot);
 }
 
-// (L - shift)^r from the raw moments of L, r = 0..3.
-network::PartialMoments Shift(const network::PartialMoments& raw, double shift) {
-  const double c = -shift;
-  return {raw[0], raw[1] + c * raw[0], raw[2] + 2.0 * c * raw[1] + c * c * raw[0],
-          raw[3] + 3.0 * c * raw[2] + 3.0 * c * c * raw[1] + c * c * c * raw[0]};
-}
-
 network::PartialMoments Minus(const network::PartialMoments& a, const network::PartialMoments& b) {
   return {a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]};
 }
@@ -430,7 +414,7 @@ network::PartialMoments Clamped(MemoBelow& below, double lo, double hi, double s
   network::PartialMoments out{};
   if (!(hi > lo)) return out;
   const double mid = std::min(hi, shift + len);
-  if (mid > lo) out = Shift(Minus(below(mid), below(lo)), shift);
+  if (mid > lo) out = network::Shift(-shift, Minus(below(mid), below(lo)));
   const double beyond = below(hi)[0] - below(std::max(lo, mid))[0];
   if (beyond > 0.0) {
     for (int r = 0; r < 4; ++r) out[r] += beyond * std::pow(len, r);
@@ -548,32 +532,39 @@ double Deadline(const ConsensusConfig& c, const network::DelaySum& sum) {
                                                     : std::numeric_limits<double>::infinity();
   return std::min(deadline, sum.Max());
 }
+
+// Every command takes effect within two periods, or the error that says what would make it.
+core::Status WithinTwoPeriods(const ConsensusConfig& c, const network::DelaySum& sum) {
+  const double tau = core::ToSeconds(c.period_ns);
+  if (Deadline(c, sum) <= 2.0 * tau) return core::Ok{};
+  return core::BadInput(
+      fmt::format("the exact method covers commands that take effect within two periods; with "
+                  "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
+                  "command_deadline of at most {:.3g} ms, or use the Monte-Carlo method)",
+                  sum.Max() * 1e3, 2e3 * tau),
+      core::AtKey("late_command"));
+}
+
+core::Status ApplyIfNewer(const ConsensusConfig& c) {
+  if (c.late_command == LateCommand::kApplyIfNewer) return core::Ok{};
+  return core::BadInput("the late form is for late_command apply_if_newer",
+                        core::AtKey("late_command"));
+}
 }  // namespace
 
 core::Status LateFormCovers(const ConsensusConfig& c, const MeasuredLink& link) {
   auto pieces = PiecesOf(c, link);
   if (!pieces.ok()) return pieces.error();
-  if (c.late_command != LateCommand::kApplyIfNewer) {
-    return core::BadInput("the late form is for late_command apply_if_newer",
-                          core::AtKey("late_command"));
-  }
-  const network::DelaySum sum(std::move(*pieces));
-  const double tau = core::ToSeconds(c.period_ns);
-  if (Deadline(c, sum) > 2.0 * tau) {
-    return core::BadInput(
-        fmt::format("the exact method covers commands that take effect within two periods; with "
-                    "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
-                    "command_deadline of at most {:.3g} ms, or use the Monte-Carlo method)",
-                    sum.Max() * 1e3, 2e3 * tau),
-        core::AtKey("late_command"));
-  }
-  return core::Ok{};
+  QOCSIM_TRY(ApplyIfNewer(c));
+  return WithinTwoPeriods(c, network::DelaySum(std::move(*pieces)));
 }
 
 core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const MeasuredLink& link,
                                               int cells) {
-  QOCSIM_TRY(LateFormCovers(c, link));
-  auto pieces = *PiecesOf(c, link);
+  auto checked = PiecesOf(c, link);
+  if (!checked.ok()) return checked.error();
+  QOCSIM_TRY(ApplyIfNewer(c));
+  std::vector<std::vector<network::UniformPiece>> pieces = std::move(*checked);
   LateLoopLaw law;
   bool atoms = true;
   std::size_t count = 1;
@@ -593,6 +584,7 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
     law.atoms_.assign(sums.begin(), sums.end());
   }
   law.sum_ = std::make_shared<const network::DelaySum>(std::move(pieces));
+  QOCSIM_TRY(WithinTwoPeriods(c, *law.sum_));
   law.tau_ = core::ToSeconds(c.period_ns);
   law.deadline_ = Deadline(c, *law.sum_);
   law.q_ul_ = link.q_ul;
@@ -610,11 +602,7 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
 namespace {
 core::Status CheckLateCovers(const ConsensusConfig& c) {
   QOCSIM_TRY(CheckExactCovers(c));
-  if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
-  return core::BadInput(
-      fmt::format("the exact AUC of late commands is computed on the complete graph only, not {}",
-                  ToString(c.topology.kind)),
-      core::AtKey("topology"));
+  return CheckCompleteGraph(c, "the exact AUC of late commands");
 }
 }  // namespace
 

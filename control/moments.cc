@@ -359,14 +359,14 @@ double SpectralRadius(const Eigen::MatrixXd& t) {
   return QuotientRadius(t, dynamic, common, pivot);
 }
 
+}  // namespace
+
 core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
   if (c.topology.kind == TopologyKind::kComplete) return core::Ok{};
   return core::BadInput(fmt::format("{} is computed on the complete graph only, not {}", what,
                                     ToString(c.topology.kind)),
                         core::AtKey("topology"));
 }
-
-}  // namespace
 
 double QuotientRadius(const Eigen::MatrixXd& t, const std::vector<int>& dynamic,
                       const std::vector<double>& common, int pivot) {

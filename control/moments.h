@@ -93,5 +93,7 @@ double FleetAucOf(double n, double horizon, double s2, double y0y0, const FinalM
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).
 core::Status CheckExactCovers(const ConsensusConfig& config);
+// The reduced forms' graph: an error naming `what` and the topology off the complete graph.
+core::Status CheckCompleteGraph(const ConsensusConfig& config, const char* what);
 
 }  // namespace qocsim::control

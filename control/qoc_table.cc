@@ -255,12 +255,16 @@ void ApplyAucMax(QocTable& table, double auc_max, double unstable_auc) {
 
 namespace {
 
-// AUC_max, the largest stable AUC of the table, and every row's QoC from it.
+// AUC_max, the largest stable AUC of the paper network's curves (not the measured point's: a
+// measured scene's Q stays on the paper network's scale, docs/model.md §4b), and every row's QoC
+// from it.
 QocTable FinishTable(const QocTableConfig& c, QocTable table) {
   const double threshold = c.consensus.unstable_auc;
   double auc_max = 0.0;
   for (const TableRow& row : table.rows) {
-    if (row.auc_mean <= threshold) auc_max = std::max(auc_max, row.auc_mean);
+    if (row.curve != Curve::kMeasured && row.auc_mean <= threshold) {
+      auc_max = std::max(auc_max, row.auc_mean);
+    }
   }
   ApplyAucMax(table, auc_max, threshold);
   return table;

@@ -20,11 +20,6 @@ PartialMoments UniformMoments(double width) {
   return {1.0, width / 2.0, width * width / 3.0, width * width * width / 4.0};
 }
 
-// The moments of c + X from those of X.
-PartialMoments Shift(double c, const PartialMoments& x) {
-  return Convolve({1.0, c, c * c, c * c * c}, x);
-}
-
 // E[X^r 1{X <= s}], r = 0..3, for X the sum of `dims` independent uniforms on [0, w_k] and
 // 0 <= s < sum w: the density of X is (1 / prod w) sum over corners v of (-1)^|v|
 // (x - sigma_v)_+^(d-1) / (d-1)!, so each moment is a sum of polynomial integrals from the
@@ -60,6 +55,10 @@ PartialMoments TruncatedBox(const std::array<double, 3>& w, int dims, double s) 
 }
 
 }  // namespace
+
+PartialMoments Shift(double c, const PartialMoments& x) {
+  return Convolve({1.0, c, c * c, c * c * c}, x);
+}
 
 DelaySum::DelaySum(std::vector<std::vector<UniformPiece>> laws) : laws_(std::move(laws)) {
   const std::size_t n = std::min<std::size_t>(laws_.size(), 3);  // a box has three widths

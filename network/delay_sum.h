@@ -13,6 +13,9 @@ namespace qocsim::network {
 // E[S^m 1{S <= t}] for m = 0..3.
 using PartialMoments = std::array<double, 4>;
 
+// The moments of c + X from those of X (c may be negative).
+PartialMoments Shift(double c, const PartialMoments& x);
+
 class DelaySum {
  public:
   // Up to three laws, each as pieces whose weights sum to 1 (DelayLaw::Pieces); delays >= 0.

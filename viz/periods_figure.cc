@@ -3,6 +3,30 @@
 #include <fmt/format.h>
 
 namespace qocsim::viz {
+namespace {
+
+// How a policy's rows were computed: one method, or each method with its periods (the late
+// form is exact only where every command takes effect within two periods).
+std::string Methods(const std::vector<studies::PeriodRow>& rows, control::LateCommand late) {
+  std::vector<std::pair<std::string, std::vector<double>>> runs;  // method, its periods [ms]
+  for (const studies::PeriodRow& r : rows) {
+    if (r.late != late) continue;
+    const std::string method = control::ToString(r.measured.method);
+    if (runs.empty() || runs.back().first != method) runs.push_back({method, {}});
+    runs.back().second.push_back(core::ToMs(r.period_ns));
+  }
+  if (runs.size() <= 1) return runs.empty() ? "" : runs.front().first;
+  std::string out;
+  for (const auto& [method, periods] : runs) {
+    if (!out.empty()) out += ", ";
+    out += periods.size() == 1
+               ? fmt::format("{} at {:g} ms", method, periods.front())
+               : fmt::format("{} at {:g}-{:g} ms", method, periods.front(), periods.back());
+  }
+  return out;
+}
+
+}  // namespace
 
 render::Figure PeriodsFigure(const std::vector<studies::PeriodRow>& rows, const std::string& title,
                              double unstable_auc) {
@@ -15,11 +39,7 @@ render::Figure PeriodsFigure(const std::vector<studies::PeriodRow>& rows, const 
       "what became of the commands", "control period tau [ms]", "share of loops", false, {}};
   render::Series perfect{"perfect network", {}, {}, {}, {}, "", true, true};
   for (auto late : {control::LateCommand::kDrop, control::LateCommand::kApplyIfNewer}) {
-    std::string method;  // each policy's rows share one method (exact needs drop)
-    for (const studies::PeriodRow& r : rows) {
-      if (r.late == late) method = control::ToString(r.measured.method);
-    }
-    render::Series s{fmt::format("measured, {} ({})", control::ToString(late), method),
+    render::Series s{fmt::format("measured, {} ({})", control::ToString(late), Methods(rows, late)),
                      {},
                      {},
                      {},

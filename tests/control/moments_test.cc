@@ -355,6 +355,16 @@ FleetEstimate MonteCarloFleetAuc(
   return {ratio, EstimateMean(residual).ci95};  // delta method for a ratio of means
 }
 
+// The same for the timed (per-packet) kernel on a measured link, 400 runs of 20 robots.
+FleetEstimate TimedMonteCarloFleetAuc(const ConsensusModel& model, const MeasuredLink& link,
+                                      std::uint64_t seed) {
+  const std::vector<LoopParams> unused{LoopParams::SingleP(0, 1.0)};
+  return MonteCarloFleetAuc(20, 400, seed, [&](int r, const std::vector<Point2>& layout) {
+    core::RandomLanes rng(seed, {kLoopStream, static_cast<std::uint64_t>(r)});
+    return SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
+  });
+}
+
 // A law of atoms (value [s], weight), for the brute force below.
 class AtomLaw final : public network::DelayLaw {
  public:
@@ -637,15 +647,38 @@ TEST(ExactFleetAuc, PerPacketDelaysAgreeWithTheTimedMonteCarlo) {
     const auto exact = ExactFleetAuc(model, *law, 20.0);
     ASSERT_TRUE(exact.ok());
     EXPECT_LT(exact->ms_radius, 1.0);
-    const std::vector<LoopParams> unused{LoopParams::SingleP(0, 1.0)};
-    const auto [ratio, ci] =
-        MonteCarloFleetAuc(20, 400, 11, [&](int r, const std::vector<Point2>& layout) {
-          core::RandomLanes rng(11, {kLoopStream, static_cast<std::uint64_t>(r)});
-          return SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
-        });
+    const auto [ratio, ci] = TimedMonteCarloFleetAuc(model, link, 11);
     EXPECT_NEAR(ratio, exact->fleet_auc, ci) << ToString(late);
     EXPECT_LT(ci, 0.05 * exact->fleet_auc);
   }
+}
+
+// What the late form cannot take is refused by name: a loop past two periods (the message says
+// the deadline that would make it exact), late_command drop (the within-period form's), a graph
+// other than the complete one.
+TEST(ExactLateFleetAuc, RefusesWhatItDoesNotCover) {
+  MeasuredLink link;
+  link.uplink = Atoms({{4, 0.5}, {25, 0.5}});
+  link.backhaul = Atoms({{0, 1.0}});
+  link.downlink = Atoms({{0, 1.0}});
+  ConsensusConfig c;
+  c.robots = 4;
+  c.late_command = LateCommand::kApplyIfNewer;
+  const auto past = MeasuredLateLoopLaw(c, link);
+  ASSERT_FALSE(past.ok());
+  EXPECT_EQ(past.error().where, "late_command");
+  EXPECT_NE(past.error().message.find("command_deadline of at most 20 ms"), std::string::npos)
+      << past.error().What();
+  c.command_deadline_ns = 20 * core::kNsPerMs;
+  const auto within = MeasuredLateLoopLaw(c, link);
+  ASSERT_TRUE(within.ok()) << within.error().What();
+  EXPECT_NEAR(within->late_share(), 0.5, 1e-15);  // the 25 ms loops, past the deadline
+  c.topology.kind = TopologyKind::kRing;
+  const auto ring = ExactLateFleetAuc(*ConsensusModel::Make(c), *within, 20.0);
+  ASSERT_FALSE(ring.ok());
+  EXPECT_EQ(ring.error().where, "topology");
+  c.late_command = LateCommand::kDrop;
+  EXPECT_EQ(MeasuredLateLoopLaw(c, link).error().where, "late_command");
 }
 
 // Measured laws as files give them (piecewise-uniform bins), loops of 0.5 to 1.9 periods, under
@@ -672,12 +705,7 @@ TEST(ExactLateFleetAuc, AgreesWithTheTimedMonteCarloOnPiecewiseUniformLaws) {
     const auto exact = ExactLateFleetAuc(model, *law, 20.0);
     ASSERT_TRUE(exact.ok());
     EXPECT_LT(exact->ms_radius, 1.0);
-    const std::vector<LoopParams> unused{LoopParams::SingleP(0, 1.0)};
-    const auto [ratio, ci] =
-        MonteCarloFleetAuc(20, 400, 5, [&](int r, const std::vector<Point2>& layout) {
-          core::RandomLanes rng(5, {kLoopStream, static_cast<std::uint64_t>(r)});
-          return SimulateTimedRun(model, {&layout, nullptr, &unused}, link, rng);
-        });
+    const auto [ratio, ci] = TimedMonteCarloFleetAuc(model, link, 5);
     EXPECT_NEAR(ratio, exact->fleet_auc, ci) << "deadline " << deadline_ms;
     EXPECT_LT(ci, 0.05 * exact->fleet_auc);
     // Dropping the late commands instead is outside the CI: the late form is what is measured.
