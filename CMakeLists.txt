@@ -46,6 +46,20 @@ pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# OSMesa is the fallback GL back-end, loaded on first use (render/gl_context.cc): linked, it
+# maps Mesa's LLVM into every command and costs 27 ms of each process start. Its headers are
+# used at build time, its library by soname (the development symlink's target) at run time.
+find_library(QOCSIM_OSMESA_LIBRARY NAMES OSMesa HINTS ${OSMESA_LIBRARY_DIRS} REQUIRED)
+set(QOCSIM_OSMESA_SONAME ${QOCSIM_OSMESA_LIBRARY})
+if(IS_SYMLINK ${QOCSIM_OSMESA_LIBRARY})
+  file(READ_SYMLINK ${QOCSIM_OSMESA_LIBRARY} QOCSIM_OSMESA_SONAME)
+endif()
+get_filename_component(QOCSIM_OSMESA_SONAME ${QOCSIM_OSMESA_SONAME} NAME)
+add_library(qocsim_osmesa_headers INTERFACE)
+target_include_directories(qocsim_osmesa_headers INTERFACE ${OSMESA_INCLUDE_DIRS})
+target_compile_definitions(qocsim_osmesa_headers INTERFACE
+                           QOCSIM_OSMESA_SONAME="${QOCSIM_OSMESA_SONAME}")
+target_link_libraries(qocsim_osmesa_headers INTERFACE ${CMAKE_DL_LIBS})
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
@@ -67,7 +81,7 @@ qocsim_add_module(physics DEPS qocsim_core PRIVATE_DEPS PkgConfig::BULLET)
 qocsim_add_module(agv     DEPS qocsim_physics)
 qocsim_add_module(sim     DEPS qocsim_scheduler qocsim_agv PRIVATE_DEPS PkgConfig::YAMLCPP)
 qocsim_add_module(render  DEPS qocsim_core Eigen3::Eigen
-                  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::OSMESA PkgConfig::EGL
+                  PRIVATE_DEPS nlohmann_json::nlohmann_json qocsim_osmesa_headers PkgConfig::EGL
                                PkgConfig::FREETYPE
                                PkgConfig::ASSIMP PkgConfig::LIBPNG)
 

@@ -3,8 +3,10 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 #include <GL/osmesa.h>
+#include <dlfcn.h>
 #include <fmt/format.h>
 
+#include <type_traits>
 #include <vector>
 
 #include "core/enum_names.h"
@@ -84,12 +86,51 @@ class EglContext final : public GlContext {
   std::string platform_;
 };
 
+// OSMesa's entry points, from the library loaded on first use: linked, it would map Mesa's LLVM
+// into every process of qocsim, most of which never draw. Never unloaded (Mesa keeps threads).
+struct OsmesaApi {
+  decltype(&OSMesaCreateContextAttribs) create_context;
+  decltype(&OSMesaMakeCurrent) make_current;
+  decltype(&OSMesaGetProcAddress) proc_address;
+  decltype(&OSMesaDestroyContext) destroy_context;
+};
+
+core::Result<const OsmesaApi*> LoadOsmesa() {
+  static const core::Result<OsmesaApi> api = []() -> core::Result<OsmesaApi> {
+    void* library = dlopen(QOCSIM_OSMESA_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!library) {
+      return core::RuntimeFailure(
+          fmt::format("osmesa: cannot load {}: {}", QOCSIM_OSMESA_SONAME, dlerror()),
+          core::AtFlag("--gl"));
+    }
+    OsmesaApi a{};
+    const char* missing = nullptr;
+    const auto bind = [&](auto& entry, const char* name) {
+      entry = reinterpret_cast<std::remove_reference_t<decltype(entry)>>(dlsym(library, name));
+      if (!entry && !missing) missing = name;
+    };
+    bind(a.create_context, "OSMesaCreateContextAttribs");
+    bind(a.make_current, "OSMesaMakeCurrent");
+    bind(a.proc_address, "OSMesaGetProcAddress");
+    bind(a.destroy_context, "OSMesaDestroyContext");
+    if (missing) {
+      return core::RuntimeFailure(
+          fmt::format("osmesa: {} has no {}", QOCSIM_OSMESA_SONAME, missing), core::AtFlag("--gl"));
+    }
+    return a;
+  }();
+  if (!api.ok()) return api.error();
+  return &*api;
+}
+
 class OsmesaContext final : public GlContext {
  public:
   ~OsmesaContext() override {
-    if (context_) OSMesaDestroyContext(context_);
+    if (context_) api_->destroy_context(context_);
   }
   static core::Result<std::unique_ptr<GlContext>> Create() {
+    auto api = LoadOsmesa();
+    if (!api.ok()) return api.error();
     const int attribs[] = {OSMESA_FORMAT,
                            OSMESA_RGBA,
                            OSMESA_DEPTH_BITS,
@@ -101,8 +142,8 @@ class OsmesaContext final : public GlContext {
                            OSMESA_CONTEXT_MINOR_VERSION,
                            3,
                            0};
-    std::unique_ptr<OsmesaContext> c(new OsmesaContext());
-    c->context_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    std::unique_ptr<OsmesaContext> c(new OsmesaContext(*api));
+    c->context_ = c->api_->create_context(attribs, nullptr);
     if (!c->context_) {
       return core::RuntimeFailure("osmesa: no GL 3.3 core context", core::AtFlag("--gl"));
     }
@@ -112,16 +153,17 @@ class OsmesaContext final : public GlContext {
   }
   // A token default framebuffer: the renderer draws into its own framebuffer object.
   bool MakeCurrent() override {
-    return OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, kSide, kSide) != 0;
+    return api_->make_current(context_, buffer_.data(), GL_UNSIGNED_BYTE, kSide, kSide) != 0;
   }
   void* ProcAddress(const char* name) const override {
-    return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
+    return reinterpret_cast<void*>(api_->proc_address(name));
   }
   std::string name() const override { return "osmesa"; }
 
  private:
   static constexpr int kSide = 16;
-  OsmesaContext() : buffer_(kSide * kSide * 4) {}
+  explicit OsmesaContext(const OsmesaApi* api) : api_(api), buffer_(kSide * kSide * 4) {}
+  const OsmesaApi* api_;
   OSMesaContext context_ = nullptr;
   std::vector<unsigned char> buffer_;
 };

@@ -431,15 +431,15 @@ def mapped():
             if '.so' in l}}
 before = mapped()
 n = qocsim.render({str(run)!r}, frames={str(tmp_path / "frames")!r}, size="64x48")
-print(n, sorted({{'libOSMesa', 'libassimp', 'libfreetype'}} & before),
-      sorted({{'libOSMesa', 'libassimp', 'libfreetype'}} & mapped()))
+print(n, sorted({{'libEGL', 'libassimp', 'libfreetype'}} & before),
+      sorted({{'libEGL', 'libassimp', 'libfreetype'}} & mapped()))
 """
     import subprocess
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     frames, before, after = out.stdout.split(" ", 2)
     # 2 s at 5 frames per second, both ends: 11 frames, each a 64 x 48 PNG.
     assert int(frames) == 11
-    assert before == "[]" and after.strip() == "['libOSMesa', 'libassimp', 'libfreetype']"
+    assert before == "[]" and after.strip() == "['libEGL', 'libassimp', 'libfreetype']"
     pngs = sorted((tmp_path / "frames").glob("*.png"))
     assert len(pngs) == 11
     header = pngs[0].read_bytes()[:24]
