@@ -126,7 +126,7 @@ void BM_MeasuredLatePointExact(benchmark::State& state) {
   const control::MeasuredLink link = ShippedLink();
   for (auto _ : state) {
     const auto law = control::MeasuredLateLoopLaw(model.config(), link);
-    benchmark::DoNotOptimize(control::ExactLateFleetAuc(model, *law, 20.0));
+    benchmark::DoNotOptimize(control::ExactModalFleetAuc(model, *law, 20.0));
   }
 }
 BENCHMARK(BM_MeasuredLatePointExact)->Unit(benchmark::kMillisecond);

@@ -98,7 +98,7 @@ struct Forms {
 };
 
 // The period of the robot at `at` with loop `o`; `stale[r]` says whose uplinks were lost.
-Forms Advance(double kappa, double n, double hold, double len, int at, const LateNode& o,
+Forms Advance(double kappa, double n, double hold, double len, int at, const ModalNode& o,
               const std::array<bool, kNamed>& stale, int named) {
   Form sum = Form::Zero();
   for (int r = 0; r < named; ++r) sum(r * kK + (stale[r] ? kH : kY)) += 1.0;
@@ -107,7 +107,7 @@ Forms Advance(double kappa, double n, double hold, double len, int at, const Lat
   const Form u = kappa * (sum - n * received);
   Forms f;
   f.y = Unit(at * kK + kY), f.c = Unit(at * kK + kC), f.p = Unit(at * kK + kP);
-  const Form end = o.own ? u : o.late ? f.p : Form(hold * f.c);
+  const Form end = o.own ? u : o.late ? f.p : o.expire ? Form::Zero() : Form(hold * f.c);
   f.after = o.own ? u : end;  // on [b, len), empty unless the own command applies
   f.a = o.a, f.b = o.b, f.len = len;
   f.ya = f.y + o.a * f.c;
@@ -141,21 +141,33 @@ void AddIntegrals(double w, const Forms& f, Gram& s2, Gram& energy) {
 // A coordinate of the moment vector: key index, entry (k, l).
 int Coordinate(int key, int k, int l) { return key * kK * kK + k * kK + l; }
 
+// A period's map: 3% of it is nonzero. Built dense by rows, the order it is read in.
+using Sparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+using DenseRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 class Recursion {
  public:
-  Recursion(const ConsensusModel& model, const LateLoopLaw& law)
+  Recursion(const ConsensusModel& model, const ModalLoopLaw& law)
       : c_(model.config()), law_(law), n_(c_.robots), keys_(AllKeys(c_.robots)) {
     for (int i = 0; i < static_cast<int>(keys_.size()); ++i) index_[keys_[i]] = i;
+    // A robot's uplink and the mode it leaves are drawn in the period, whatever its mode and
+    // the period's length: their law from mode 0's nodes.
+    for (const ModalNode& o : law_.For(core::ToSeconds(c_.period_ns)).mode[0]) {
+      uplinks_[o.next_mode][o.stale] += o.prob;
+    }
+    q_ = uplinks_[0][0] + uplinks_[1][0];
   }
+  // P(mode 1) in every period after the first.
+  double ModeOne() const { return uplinks_[1][0] + uplinks_[1][1]; }
   int Dim() const { return static_cast<int>(keys_.size()) * kK * kK; }
   const std::vector<Key>& keys() const { return keys_; }
   int IndexOf(const Key& k) const { return index_.at(k); }
 
   // The period's map: rows 0..Dim-1 the next moments, Dim and Dim+1 the period's integrals of
   // y^2 and u^2 (per robot, per coordinate).
-  Eigen::MatrixXd Map(double len) const {
-    const LateLoopLaw::Nodes nodes = law_.For(len);
-    Eigen::MatrixXd t = Eigen::MatrixXd::Zero(Dim() + 2, Dim());
+  Sparse Map(double len) const {
+    const ModalLoopLaw::Nodes nodes = law_.For(len);
+    DenseRows t = DenseRows::Zero(Dim() + 2, Dim());
     for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
       const Key& target = keys_[key];
       const int named = target.Robots();
@@ -174,7 +186,7 @@ class Recursion {
         }
       }
     }
-    return t;
+    return t.sparseView();
   }
 
   Eigen::VectorXd Initial(double var, double rest) const {
@@ -199,17 +211,21 @@ class Recursion {
   // Sums over the outcomes of the stepped robots (0, and 1 for a pair) and of the conditioned
   // others, with the target's modes: contraction[k * kK + l] = E over outcomes of
   // next_0[k] next_f[l]^T, to be contracted with the Gram matrix given the stepped modes.
-  void Accumulate(const Key& target, const std::vector<LateNode>& e_nodes,
-                  const std::vector<LateNode>& f_nodes, double len,
+  void Accumulate(const Key& target, const std::vector<ModalNode>& e_nodes,
+                  const std::vector<ModalNode>& f_nodes, double len,
                   std::array<Gram, kK * kK>& contraction, Gram& s2, Gram& energy,
                   bool integrals) const {
     const double kappa = c_.kappa, n = n_;
-    const double hold = c_.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
+    // A miss keeps the command, but under zero (and timeout 0); a timeout's nodes expire it.
+    const bool zero =
+        c_.on_loss.mode == OnLossConfig::Mode::kZero ||
+        (c_.on_loss.mode == OnLossConfig::Mode::kTimeout && c_.on_loss.timeout_periods == 0);
+    const double hold = zero ? 0.0 : 1.0;
     const int named = target.Robots();
     const bool pair = target.f != 0;
     int want[kNamed] = {-1, -1, -1, -1};  // the target's mode of each robot, -1: any
     for (int i = 0; i < target.conditions; ++i) want[target.robot[i]] = target.mode[i];
-    auto keeps = [&](int r, const LateNode& o) { return want[r] < 0 || want[r] == o.next_mode; };
+    auto keeps = [&](int r, const ModalNode& o) { return want[r] < 0 || want[r] == o.next_mode; };
     // The conditioned robots that are not stepped: their uplink, with the mode it leaves.
     struct Other {
       double prob;
@@ -217,13 +233,12 @@ class Recursion {
     };
     std::vector<std::vector<Other>> others;
     std::vector<int> other_robot;
-    const double q = law_.q_ul(), carried = law_.carried();
     for (int r = pair ? 2 : 1; r < named; ++r) {
       other_robot.push_back(r);
-      if (want[r] == 1) {
-        others.push_back({{carried, false}});
-      } else {
-        others.push_back({{1.0 - q, true}, {q - carried, false}});
+      others.emplace_back();
+      for (const bool stale : {true, false}) {
+        const double p = uplinks_[want[r]][stale];
+        if (p != 0.0) others.back().push_back({p, stale});
       }
     }
     // Every combination of the others' uplinks.
@@ -240,7 +255,7 @@ class Recursion {
         p_others *= o.prob;
       }
       if (!pair) {
-        for (const LateNode& o : e_nodes) {
+        for (const ModalNode& o : e_nodes) {
           if (!keeps(0, o) || o.prob == 0.0) continue;
           stale[0] = o.stale;
           const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
@@ -261,12 +276,12 @@ class Recursion {
           stale[0] = se, stale[1] = sf;
           Form e_avg[kK], f_avg[kK];
           for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
-          for (const LateNode& o : e_nodes) {
+          for (const ModalNode& o : e_nodes) {
             if (o.stale != se || !keeps(0, o) || o.prob == 0.0) continue;
             const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
             for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * f.next[k];
           }
-          for (const LateNode& o : f_nodes) {
+          for (const ModalNode& o : f_nodes) {
             if (o.stale != sf || !keeps(1, o) || o.prob == 0.0) continue;
             const Forms f = Advance(kappa, n, hold, len, 1, o, stale, named);
             for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * f.next[k];
@@ -284,10 +299,10 @@ class Recursion {
   // The Gram matrix given the stepped robots' modes, as linear combinations of the moments:
   // each entry (p, q) is sum over (coordinate, coefficient). The rows of the map follow by
   // contracting every entry with the outcome sums.
-  void AddRows(Eigen::MatrixXd& t, int key, int named, const Conditions& given,
+  void AddRows(DenseRows& t, int key, int named, const Conditions& given,
                const std::array<Gram, kK * kK>& contraction, const Gram& s2, const Gram& energy,
                bool integrals) const {
-    const double q = law_.q_ul();
+    const double q = q_;
     const double others = n_ - named;
     auto add = [&](int p, int qq, int coordinate, double coef) {
       if (coef == 0.0) return;
@@ -335,8 +350,10 @@ class Recursion {
   }
 
   const ConsensusConfig& c_;
-  const LateLoopLaw& law_;
+  const ModalLoopLaw& law_;
   double n_;
+  double uplinks_[2][2] = {};  // P(the mode it leaves, its uplink lost)
+  double q_ = 0.0;             // P(uplink through)
   std::vector<Key> keys_;
   std::map<Key, int> index_;
 };
@@ -344,7 +361,8 @@ class Recursion {
 // The mean-square radius of a period's map on (y, x_hat, command, last command), quotiented by
 // the common position: a common offset of every robot, weighted by the probability of each
 // key's conditions, is an eigenvector of eigenvalue 1 that every fleet has.
-double SpectralRadius(const Recursion& rec, const Eigen::MatrixXd& t, double carried) {
+double SpectralRadius(const Recursion& rec, const Sparse& t) {
+  const double carried = rec.ModeOne();
   std::vector<int> dynamic;
   std::vector<double> common;
   int pivot = -1;
@@ -368,14 +386,19 @@ double SpectralRadius(const Recursion& rec, const Eigen::MatrixXd& t, double car
   // left (most of the 6 x 6 blocks of two robots conditioned on others are read by few).
   for (bool dropped = true; dropped;) {
     dropped = false;
+    std::vector<char> read_by_kept(t.cols(), 0);
+    std::vector<char> is_kept(t.cols(), 0);
+    for (const int i : dynamic) is_kept[i] = 1;
+    for (const int i : dynamic) {
+      for (Sparse::InnerIterator it(t, i); it; ++it) {
+        if (it.value() != 0.0 && is_kept[it.col()]) read_by_kept[it.col()] = 1;
+      }
+    }
     std::vector<int> kept;
     std::vector<double> kept_common;
     int kept_pivot = -1;
     for (std::size_t j = 0; j < dynamic.size(); ++j) {
-      bool read = static_cast<int>(j) == pivot;
-      for (std::size_t i = 0; i < dynamic.size() && !read; ++i) {
-        read = t(dynamic[i], dynamic[j]) != 0.0;
-      }
+      const bool read = static_cast<int>(j) == pivot || read_by_kept[dynamic[j]];
       if (!read) {
         dropped = true;
         continue;
@@ -386,7 +409,19 @@ double SpectralRadius(const Recursion& rec, const Eigen::MatrixXd& t, double car
     }
     dynamic = std::move(kept), common = std::move(kept_common), pivot = kept_pivot;
   }
-  return QuotientRadius(t, dynamic, common, pivot);
+  // The kept block, dense, for the eigenvalues.
+  const int size = static_cast<int>(dynamic.size());
+  std::vector<int> at(t.cols(), -1);
+  for (int a = 0; a < size; ++a) at[dynamic[a]] = a;
+  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(size, size);
+  std::vector<int> all(size);
+  for (int a = 0; a < size; ++a) {
+    all[a] = a;
+    for (Sparse::InnerIterator it(t, dynamic[a]); it; ++it) {
+      if (at[it.col()] >= 0) block(a, at[it.col()]) = it.value();
+    }
+  }
+  return QuotientRadius(block, all, common, pivot);
 }
 
 network::PartialMoments Minus(const network::PartialMoments& a, const network::PartialMoments& b) {
@@ -465,7 +500,7 @@ LateLoopLaw::Nodes LateLoopLaw::For(double len) const {
   network::PartialMoments own = Clamped(below, -1.0, tau_, 0.0, len);
   for (double& v : own) v *= both_;
   const double missed = q_ul_ - own[0] - carried_;  // uplink through, no command this period
-  auto none = [&](double prob, bool late, double a, std::vector<LateNode>& into) {
+  auto none = [&](double prob, bool late, double a, std::vector<ModalNode>& into) {
     into.push_back({(1.0 - q_ul_) * prob, true, false, false, late, a, len});
     into.push_back({missed * prob, false, false, false, late, a, len});
     into.push_back({carried_ * prob, false, true, false, late, a, len});
@@ -546,9 +581,17 @@ core::Status WithinTwoPeriods(const ConsensusConfig& c, const network::DelaySum&
 }
 
 core::Status ApplyIfNewer(const ConsensusConfig& c) {
-  if (c.late_command == LateCommand::kApplyIfNewer) return core::Ok{};
-  return core::BadInput("the late form is for late_command apply_if_newer",
-                        core::AtKey("late_command"));
+  if (c.late_command != LateCommand::kApplyIfNewer) {
+    return core::BadInput("the late form is for late_command apply_if_newer",
+                          core::AtKey("late_command"));
+  }
+  if (c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods > 0) {
+    return core::BadInput(
+        "the exact method covers apply_if_newer past the period with on_loss hold or zero, not "
+        "timeout (two bits of memory; use the Monte-Carlo method)",
+        core::AtKey("on_loss"));
+  }
+  return core::Ok{};
 }
 }  // namespace
 
@@ -599,66 +642,155 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
   return law;
 }
 
+core::Status CheckModalCovers(const ConsensusConfig& c) {
+  QOCSIM_TRY(CheckTimeoutAtMost(c, 1,
+                                "a longer memory needs moments conditioned on more robots; use "
+                                "the Monte-Carlo method"));
+  ConsensusConfig within = c;  // the rest as the within-period forms check it
+  within.on_loss.mode = OnLossConfig::Mode::kHold;
+  QOCSIM_TRY(CheckExactCovers(within));
+  return CheckCompleteGraph(c, "the exact AUC of a loop that carries a mode");
+}
+
+core::Result<TimeoutLoopLaw> MakeTimeoutLoopLaw(const ConsensusConfig& c, LoopLaw law) {
+  if (c.on_loss.mode != OnLossConfig::Mode::kTimeout || c.on_loss.timeout_periods != 1) {
+    return core::BadInput("the timeout form is for on_loss timeout with timeout_periods 1",
+                          core::AtKey("on_loss"));
+  }
+  return TimeoutLoopLaw(std::move(law));
+}
+
+ModalLoopLaw::Nodes TimeoutLoopLaw::For(double len) const {
+  Nodes out;
+  const double miss_at = std::min(law_.miss_at, len);
+  const std::vector<SwitchNode> instants = law_.instants(len);
+  double delivered = 0.0;
+  for (const SwitchNode& node : instants) delivered += node.prob;
+  for (const int mode : {0, 1}) {
+    std::vector<ModalNode>& nodes = out.mode[mode];
+    // A miss leaves mode 1; in mode 1 it is the second in a row and stops the robot.
+    for (const auto& [prob, stale] :
+         {std::pair{1.0 - law_.q_ul, true}, std::pair{law_.q_ul - delivered, false}}) {
+      nodes.push_back({prob, stale, true, false, false, miss_at, miss_at, mode == 1});
+    }
+    for (const SwitchNode& node : instants) {
+      nodes.push_back({node.prob, false, false, true, false, node.at, node.at});
+    }
+  }
+  return out;
+}
+
+core::Result<double> ModalMeanSquareRadius(const ConsensusModel& model, const ModalLoopLaw& law) {
+  QOCSIM_TRY(CheckModalCovers(model.config()));
+  const Recursion rec(model, law);
+  return SpectralRadius(rec, rec.Map(core::ToSeconds(model.config().period_ns)));
+}
+
 namespace {
-core::Status CheckLateCovers(const ConsensusConfig& c) {
-  QOCSIM_TRY(CheckExactCovers(c));
-  return CheckCompleteGraph(c, "the exact AUC of late commands");
+// The coordinates that `seeds` and the period's integrals (the rows after the moments) read
+// over the periods, directly or through others: the least set closed under "a row reads its
+// columns" of `period`, from what the last period `last` (if any) reads.
+std::vector<int> ReadClosure(const Sparse& period, const Sparse& last,
+                             const std::vector<int>& seeds) {
+  const int dim = static_cast<int>(period.cols());
+  std::vector<char> in(dim, 0);
+  std::vector<int> queue;
+  const auto need = [&](int j) {
+    if (!in[j]) in[j] = 1, queue.push_back(j);
+  };
+  const auto reads = [&](const Sparse& m, int row) {
+    for (Sparse::InnerIterator it(m, row); it; ++it) need(static_cast<int>(it.col()));
+  };
+  std::vector<int> rows = seeds;
+  rows.push_back(dim), rows.push_back(dim + 1);
+  for (const int j : seeds) need(j);
+  for (const int row : rows) {
+    if (last.rows() > 0) reads(last, row);
+    if (row >= dim) reads(period, row);
+  }
+  for (std::size_t i = 0; i < queue.size(); ++i) reads(period, queue[i]);
+  std::sort(queue.begin(), queue.end());
+  return queue;
+}
+
+// m on the kept coordinates: their rows and the integrals', their columns.
+Sparse Restricted(const Sparse& m, const std::vector<int>& kept) {
+  if (m.rows() == 0) return {};
+  const int dim = static_cast<int>(m.cols()), size = static_cast<int>(kept.size());
+  std::vector<int> at(dim, -1);
+  for (int i = 0; i < size; ++i) at[kept[i]] = i;
+  std::vector<Eigen::Triplet<double>> entries;
+  std::vector<int> rows = kept;
+  rows.push_back(dim), rows.push_back(dim + 1);
+  for (int r = 0; r < size + 2; ++r) {
+    for (Sparse::InnerIterator it(m, rows[r]); it; ++it) {
+      if (at[it.col()] >= 0) entries.emplace_back(r, at[it.col()], it.value());
+    }
+  }
+  Sparse out(size + 2, size);
+  out.setFromTriplets(entries.begin(), entries.end());
+  return out;
 }
 }  // namespace
 
-core::Result<double> LateMeanSquareRadius(const ConsensusModel& model, const LateLoopLaw& law) {
-  QOCSIM_TRY(CheckLateCovers(model.config()));
-  const Recursion rec(model, law);
-  return SpectralRadius(rec, rec.Map(core::ToSeconds(model.config().period_ns)), law.carried());
-}
-
-core::Result<ExactPoint> ExactLateFleetAuc(const ConsensusModel& model, const LateLoopLaw& law,
-                                           double square_side) {
+core::Result<ExactPoint> ExactModalFleetAuc(const ConsensusModel& model, const ModalLoopLaw& law,
+                                            double square_side) {
   const ConsensusConfig& c = model.config();
-  QOCSIM_TRY(CheckLateCovers(c));
+  QOCSIM_TRY(CheckModalCovers(c));
   if (!(square_side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
   const Recursion rec(model, law);
   const int dim = rec.Dim();
   const double var = square_side * square_side / 12.0;
   const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
-  Eigen::VectorXd x = rec.Initial(var, rest);
   double s2 = rest * var, energy = 0.0;
   const double tau = core::ToSeconds(c.period_ns);
-  const Eigen::MatrixXd t = rec.Map(tau);
+  const Sparse full = rec.Map(tau);
   ExactPoint out;
-  out.ms_radius = SpectralRadius(rec, t, law.carried());
+  out.ms_radius = SpectralRadius(rec, full);
   const int own = rec.IndexOf(Canon(0, 0, {})), pair = rec.IndexOf(Canon(0, 1, {}));
-  auto diverged = [&] {
-    return !std::isfinite(s2) ||
-           !std::isfinite(x(Coordinate(own, kY, kY)) - x(Coordinate(pair, kY, kY)));
-  };
+  const int m_at = c.initial_centroid ? kY0 : kY;
   const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;
   const core::TimeNs last_ns = (c.horizon_ns - c.sample_offset_ns) - whole * c.period_ns;
-  Eigen::VectorXd next(dim + 2);
-  // Each moment reads a few others (3% of the map is nonzero): sparse periods.
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> period = t.sparseView();
-  auto step = [&](const Eigen::SparseMatrix<double, Eigen::RowMajor>& map) {
+  const Sparse full_last = last_ns > 0 ? rec.Map(core::ToSeconds(last_ns)) : Sparse();
+  // Only the coordinates the results read, directly or through the periods before, are
+  // stepped: the others never reach them (the same products in the same order: the same bits).
+  std::vector<int> read;
+  for (const int key : {own, pair}) {
+    for (const int k : {int{kI}, int{kY0}, m_at}) read.push_back(Coordinate(key, m_at, k));
+    read.push_back(Coordinate(key, kY, kY));  // the divergence check
+  }
+  read.push_back(Coordinate(own, kY0, kY0));
+  const std::vector<int> kept = ReadClosure(full, full_last, read);
+  const Sparse period = Restricted(full, kept), final_period = Restricted(full_last, kept);
+  const Eigen::VectorXd initial = rec.Initial(var, rest);
+  const int size = static_cast<int>(kept.size());
+  Eigen::VectorXd x(size), next(size + 2);
+  std::vector<int> at(dim, -1);  // a coordinate's place among the kept ones
+  for (int i = 0; i < size; ++i) x(i) = initial(kept[i]), at[kept[i]] = i;
+  auto diverged = [&] {
+    return !std::isfinite(s2) ||
+           !std::isfinite(x(at[Coordinate(own, kY, kY)]) - x(at[Coordinate(pair, kY, kY)]));
+  };
+  auto step = [&](const Sparse& map) {
     next.noalias() = map * x;
-    x = next.head(dim);
-    s2 += next(dim);
-    energy += next(dim + 1);
+    x = next.head(size);
+    s2 += next(size);
+    energy += next(size + 1);
   };
   for (std::int64_t k = 0; k < whole && !diverged(); ++k) step(period);
-  if (last_ns > 0 && !diverged()) step(rec.Map(core::ToSeconds(last_ns)).sparseView());
+  if (last_ns > 0 && !diverged()) step(final_period);
   if (diverged()) {
     out.diverged = true;
     out.fleet_auc = out.energy_mean = std::numeric_limits<double>::infinity();
     return out;
   }
-  const int m_at = c.initial_centroid ? kY0 : kY;
+  auto moment = [&](int key, int k, int l) { return x(at[Coordinate(key, k, l)]); };
   auto final = [&](int key) {
-    return FinalMoments{x(Coordinate(key, m_at, kI)), x(Coordinate(key, m_at, kY0)),
-                        x(Coordinate(key, m_at, m_at))};
+    return FinalMoments{moment(key, m_at, kI), moment(key, m_at, kY0), moment(key, m_at, m_at)};
   };
-  out.fleet_auc = FleetAucOf(c.robots, model.horizon_s(), s2, x(Coordinate(own, kY0, kY0)),
-                             final(own), final(pair));
+  out.fleet_auc =
+      FleetAucOf(c.robots, model.horizon_s(), s2, moment(own, kY0, kY0), final(own), final(pair));
   out.energy_mean = 2.0 * energy;  // both coordinates
   return out;
 }
-
 }  // namespace qocsim::control

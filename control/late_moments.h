@@ -1,25 +1,32 @@
 #pragma once
-// The exact fleet AUC of a measured link under apply_if_newer when a late command can still take
-// effect in the period after its own (every loop, or the command_deadline, within two periods;
-// docs/model.md §7). Complete graph, identical robots, on_loss hold and zero.
+// Exact fleet AUCs of loops that carry one bit from period to period (docs/model.md §7): a
+// measured link under apply_if_newer when a late command can still take effect in the period
+// after its own (every loop, or the command_deadline, within two periods), and on_loss timeout
+// with one held period (timeout_periods 1). Complete graph, identical robots.
 //
-// A robot then carries one bit from period to period, the mode: whether its last command is in
-// flight and will arrive in the next period. That bit is a function of the previous period's
-// draws alone, and given it the arrival instant is independent of everything else. The bit is
-// correlated with the state of every robot (its uplink entered all the commands), so moments
-// conditioned on one robot's mode do not close; but moments of any pair of robots conditioned on
-// the modes of any two robots do: stepping a pair needs its own two modes, and the other robots'
-// draws enter through the sum of the received positions only. Per coordinate that is 34 blocks of
-// 6 x 6 whatever N (exchangeable robots): position, received position, command in effect,
-// integral of position, position at t = 0, and the command of the period before.
+// A robot then carries one bit, its mode: whether its last command is in flight and will arrive
+// in the next period (late commands), or whether it missed its last period (timeout: a second
+// miss stops it). The bit is a function of the previous period's draws alone, and given it the
+// period's draws are independent of everything else. The bit is correlated with the state of
+// every robot (its uplink entered all the commands), so moments conditioned on one robot's mode
+// do not close; but moments of any pair of robots conditioned on the modes of any two robots
+// do: stepping a pair needs its own two modes, and the other robots' draws enter through the
+// sum of the received positions only. Per coordinate that is 34 blocks of 6 x 6 whatever N
+// (exchangeable robots): position, received position, command in effect, integral of position,
+// position at t = 0, and the command of the period before.
 //
-// A period then has up to two switch instants, the late command's s and the own command's L. Its
-// moments are polynomials of degree at most three in (s, L) on each region (s <= L: both apply;
-// L < s: the late one is discarded), so a region is integrated exactly by any rule that matches
-// its moments up to degree three: a two-point Gauss rule for one instant, a ten-node rule of
-// signed weights for the pair. The pair's moments E[s^a L^b 1{s <= L}] are exact sums over the
-// atoms of a law of atoms and, for piecewise-uniform laws, a composite two-point rule over L
-// with the inner law of s exact (network/delay_sum.h): a quadrature whose error the tests bound.
+// For late commands a period has up to two switch instants, the late command's s and the own
+// command's L. Its moments are polynomials of degree at most three in (s, L) on each region
+// (s <= L: both apply; L < s: the late one is discarded), so a region is integrated exactly by
+// any rule that matches its moments up to degree three: a two-point Gauss rule for one instant,
+// a ten-node rule of signed weights for the pair. The pair's moments E[s^a L^b 1{s <= L}] are
+// exact sums over the atoms of a law of atoms and, for piecewise-uniform laws, a composite
+// two-point rule over L with the inner law of s exact (network/delay_sum.h): a quadrature
+// whose error the tests bound.
+//
+// A memory of more periods (timeout_periods >= 2, commands two or more periods late) closes
+// too, in principle, with conditions on more robots; Gilbert-Elliott bursts do not (their
+// channel state is not a function of a finite window of draws): docs/model.md §7.
 #include <array>
 #include <memory>
 #include <optional>
@@ -29,28 +36,51 @@
 
 namespace qocsim::control {
 
-// One robot's loop in one period, as the late form sees it: probability (a signed weight for
+// One robot's loop in one period, as the modal form sees it: probability (a signed weight for
 // the rules of the pair region), the uplink lost, the mode it leaves, and the command in effect
-// over the period: the old one on [0, a), the late one on [a, b), the own one from b.
-struct LateNode {
+// over the period: the old one on [0, a), the late one on [a, b), the own one from b (or none
+// from b, where a timeout expires).
+struct ModalNode {
   double prob = 0.0;
   bool stale = false;      // the uplink was lost
-  bool next_mode = false;  // this period's command arrives in the next one
+  bool next_mode = false;  // the mode it leaves for the next period
   bool own = false;        // this period's command takes effect at b
   bool late = false;       // the last period's command takes effect at a
   double a = 0.0, b = 0.0;
+  bool expire = false;  // no command from b (timeout), whatever on_loss says
 };
 
-class LateLoopLaw {
+// A loop of one bit: its nodes for a period of length len <= the period, mode[m] for a robot in
+// mode m. Mode 0 at t = 0; the mode's law is the same in every later period.
+class ModalLoopLaw {
  public:
-  // The loops of one period of length len <= the period: nodes[0] for a robot with no command
-  // in flight, nodes[1] for one whose last command arrives in this period.
   struct Nodes {
-    std::vector<LateNode> mode[2];
+    std::vector<ModalNode> mode[2];
   };
-  Nodes For(double len) const;
+  virtual ~ModalLoopLaw() = default;
+  virtual Nodes For(double len) const = 0;
+};
 
-  double q_ul() const { return q_ul_; }
+// on_loss timeout with one held period (timeout_periods 1) over a loop whose commands take
+// effect within their period or never (control/moments.h): the mode is "missed its last
+// period", and a miss in mode 1 stops the robot at the loop's miss instant.
+class TimeoutLoopLaw final : public ModalLoopLaw {
+ public:
+  Nodes For(double len) const override;
+
+ private:
+  friend core::Result<TimeoutLoopLaw> MakeTimeoutLoopLaw(const ConsensusConfig&, LoopLaw);
+  explicit TimeoutLoopLaw(LoopLaw law) : law_(std::move(law)) {}
+  LoopLaw law_;
+};
+// Refused unless the controller is on_loss timeout with timeout_periods 1.
+core::Result<TimeoutLoopLaw> MakeTimeoutLoopLaw(const ConsensusConfig& config, LoopLaw law);
+
+class LateLoopLaw final : public ModalLoopLaw {
+ public:
+  // Mode 0: no command in flight; mode 1: the last command arrives in this period.
+  Nodes For(double len) const override;
+
   // P(a command arrives in the next period): the mode's law, the same every period.
   double carried() const { return carried_; }
   // Shares of the loops: discarded late (past the deadline), applied in the next period,
@@ -83,10 +113,14 @@ core::Status LateFormCovers(const ConsensusConfig& config, const MeasuredLink& l
 core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& config,
                                               const MeasuredLink& link, int cells = kLatePairCells);
 
-// The mean-square spectral radius alone.
-core::Result<double> LateMeanSquareRadius(const ConsensusModel& model, const LateLoopLaw& law);
+// Whether the modal form covers this model's controller and graph (the timeout limit, the
+// complete graph), or the feature in the way, named.
+core::Status CheckModalCovers(const ConsensusConfig& config);
 
-core::Result<ExactPoint> ExactLateFleetAuc(const ConsensusModel& model, const LateLoopLaw& law,
-                                           double square_side);
+// The mean-square spectral radius alone.
+core::Result<double> ModalMeanSquareRadius(const ConsensusModel& model, const ModalLoopLaw& law);
+
+core::Result<ExactPoint> ExactModalFleetAuc(const ConsensusModel& model, const ModalLoopLaw& law,
+                                            double square_side);
 
 }  // namespace qocsim::control

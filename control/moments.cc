@@ -487,12 +487,19 @@ core::Status CheckExactCovers(const ConsensusConfig& c) {
         "(use the Monte-Carlo method)",
         core::AtKey("topology"));
   }
-  if (c.on_loss.mode == OnLossConfig::Mode::kTimeout) {
-    return core::BadInput(
-        "the exact method covers on_loss hold and zero, not timeout (use the Monte-Carlo method)",
-        core::AtKey("on_loss"));
+  // timeout 0 stops at the first miss: zero. timeout 1 carries a bit (the modal form).
+  return CheckTimeoutAtMost(
+      c, 0, "the QoC table computes 1 by its modal form; use the Monte-Carlo method beyond");
+}
+
+core::Status CheckTimeoutAtMost(const ConsensusConfig& c, int periods, const char* beyond) {
+  if (c.on_loss.mode != OnLossConfig::Mode::kTimeout || c.on_loss.timeout_periods <= periods) {
+    return core::Ok{};
   }
-  return core::Ok{};
+  return core::BadInput(fmt::format("this exact form covers on_loss timeout with timeout_periods "
+                                    "of at most {}, got {} ({})",
+                                    periods, c.on_loss.timeout_periods, beyond),
+                        core::AtKey("timeout_periods"));
 }
 
 core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopParams& loop,

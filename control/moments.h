@@ -14,12 +14,12 @@
 // delays of a measured link where a command takes effect within its own period or never (the
 // switch instant is random: a period's map is cubic in it, so a two-point rule with its first
 // three moments is exact). Fixed graphs (ring, grid) and per-robot loops take the dense form
-// (control/dense_moments.h); commands applied in the next period (apply_if_newer within two
-// periods) the late form (control/late_moments.h). Not covered (Monte-Carlo remains): states
-// with a memory longer than one period (timeout's missed count, Gilbert-Elliott bursts,
-// commands two or more periods late): a pair's moments conditioned on a third robot's state
-// then need that state one period earlier, and so on up to the joint state of the fleet
-// (docs/model.md §7); random_geometric graphs averaged over layouts.
+// (control/dense_moments.h); loops that carry one bit between periods (apply_if_newer within two
+// periods, on_loss timeout with timeout_periods 1) the modal form (control/late_moments.h). Not
+// covered (Monte-Carlo remains): memories of more periods (timeout_periods >= 2, commands two
+// or more periods late), which would need conditions on more robots, and Gilbert-Elliott
+// bursts, which need the joint state of the fleet (docs/model.md §7); random_geometric graphs
+// averaged over layouts.
 #include <functional>
 #include <vector>
 
@@ -93,6 +93,9 @@ double FleetAucOf(double n, double horizon, double s2, double y0y0, const FinalM
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).
 core::Status CheckExactCovers(const ConsensusConfig& config);
+// on_loss timeout holding a command for more than `periods` missed periods: an error naming
+// timeout_periods, with `beyond` saying what then applies.
+core::Status CheckTimeoutAtMost(const ConsensusConfig& config, int periods, const char* beyond);
 // The reduced forms' graph: an error naming `what` and the topology off the complete graph.
 core::Status CheckCompleteGraph(const ConsensusConfig& config, const char* what);
 

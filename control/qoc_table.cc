@@ -186,8 +186,18 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
   return std::shared_ptr<const MeasuredLink>(std::move(link));
 }
 
+namespace {
+// on_loss timeout with one held period: every exact point takes the modal form.
+bool TimeoutOne(const ConsensusConfig& c) {
+  return c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods == 1;
+}
+}  // namespace
+
 core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const MeasuredLink* link) {
-  core::Status covered = CheckExactCovers(c.consensus);
+  // A timeout that holds (timeout_periods >= 1) carries a mode: the modal form's limits.
+  const bool timeout = c.consensus.on_loss.mode == OnLossConfig::Mode::kTimeout &&
+                       c.consensus.on_loss.timeout_periods > 0;
+  core::Status covered = timeout ? CheckModalCovers(c.consensus) : CheckExactCovers(c.consensus);
   if (covered.ok() && std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
     std::shared_ptr<const MeasuredLink> built;
     if (!link) {
@@ -310,6 +320,11 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
       p.law = std::make_shared<const LoopLaw>(std::move(*law));
     } else if (auto late = MeasuredLateLoopLaw(c.consensus, *p.measured); late.ok()) {
       p.late_law = std::make_shared<const LateLoopLaw>(std::move(*late));
+      p.modal_law = p.late_law;
+    }
+    if (p.law && TimeoutOne(c.consensus)) {
+      p.modal_law =
+          std::make_shared<const TimeoutLoopLaw>(*MakeTimeoutLoopLaw(c.consensus, *p.law));
     }
   }
   QocTableModel m{c, *model, std::move(backhaul), std::move(*points), measured};
@@ -341,18 +356,21 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
         row.method = TableMethod::kExact;
         const TablePoint& point = model.points[j];
         ExactPoint e;
+        if (point.modal_law) {
+          e = *ExactModalFleetAuc(model.consensus, *point.modal_law, c.square_side);
+        } else if (point.measured) {
+          e = *ExactFleetAuc(model.consensus, *point.law, c.square_side);
+        } else {
+          e = *ExactFleetAuc(model.consensus, point.loop, c.square_side);
+        }
         if (point.late_law) {
-          e = *ExactLateFleetAuc(model.consensus, *point.late_law, c.square_side);
           row.late_share = point.late_law->late_share();
           row.applied_late_share = point.late_law->applied_late_share();
           row.out_of_order_share = point.late_law->out_of_order_share();
         } else if (point.measured) {
-          e = *ExactFleetAuc(model.consensus, *point.law, c.square_side);
           // Within its period or never: no command is applied late or out of order.
           row.late_share = point.law->late, row.applied_late_share = 0.0;
           row.out_of_order_share = 0.0;
-        } else {
-          e = *ExactFleetAuc(model.consensus, point.loop, c.square_side);
         }
         row.auc_mean = e.fleet_auc;
         row.ms_radius = e.ms_radius;
@@ -422,12 +440,12 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
-    if (points[j].law) {
-      if (const auto rho = MeanSquareRadius(model.consensus, *points[j].law); rho.ok()) {
+    if (points[j].modal_law) {
+      if (const auto rho = ModalMeanSquareRadius(model.consensus, *points[j].modal_law); rho.ok()) {
         row.ms_radius = *rho;
       }
-    } else if (points[j].late_law) {
-      if (const auto rho = LateMeanSquareRadius(model.consensus, *points[j].late_law); rho.ok()) {
+    } else if (points[j].law) {
+      if (const auto rho = MeanSquareRadius(model.consensus, *points[j].law); rho.ok()) {
         row.ms_radius = *rho;
       }
     }

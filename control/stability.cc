@@ -14,6 +14,12 @@ core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& 
   if (!grid.ok()) return grid.error();
   auto law = network::MakeDelayLaw(network::BackhaulWithinPeriod(c.backhaul, c.period_ns));
   if (!law.ok()) return law.error();
+  if (c.on_loss == OnLossConfig::Mode::kTimeout) {  // it has no timeout_periods to hold
+    return core::BadInput(
+        "the stability map covers on_loss hold and zero, not timeout (qocsim table computes "
+        "timeout_periods 1 exactly; use its Monte-Carlo method beyond)",
+        core::AtKey("on_loss"));
+  }
   std::vector<StabilityRow> rows;
   for (double gain : c.gains) {
     ConsensusConfig k;
@@ -23,7 +29,7 @@ core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& 
     k.on_loss.mode = c.on_loss;
     auto model = ConsensusModel::Make(k);
     if (!model.ok()) return model.error();
-    QOCSIM_TRY(CheckExactCovers(k));  // timeout is not exact
+    QOCSIM_TRY(CheckExactCovers(k));
     for (int j = 0; j <= grid->slots_per_period(); ++j) {
       const core::TimeNs d = j * grid->slot_ns();
       auto rho = [&](double p) { return *MeanSquareRadius(*model, LoopParams::SingleP(d, p)); };

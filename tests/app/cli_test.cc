@@ -91,7 +91,7 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --method guess", "--method"},
       {"table --method exact --topology random_geometric", "--topology"},
       {"table --square 1e300", "--square"},
-      {"table --method exact --on-loss timeout", "--on-loss"},
+      {"table --method exact --on-loss timeout", "--timeout-periods"},  // 3 held; 1 is exact
       {"stability --gains 0", "--gains"},
       {"stability --on-loss timeout", "--on-loss"},
       {"stability --sigma 0ms", "--sigma"},

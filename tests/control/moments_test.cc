@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,8 +80,15 @@ Specs FixedSpecs(const std::vector<LoopParams>& loops) {
   return out;
 }
 
+// What a miss does: keep the command for `limit` missed periods in a row, then stop (hold: no
+// limit, zero: 0, timeout: timeout_periods).
+struct OnMiss {
+  int limit;
+};
+OnMiss Held(bool hold) { return {hold ? std::numeric_limits<int>::max() : 0}; }
+
 Brute Enumerate(const Gains& k, const Specs& specs, int periods, double tau, double len_last,
-                bool hold, const std::vector<std::vector<double>>& layouts) {
+                OnMiss on_miss, const std::vector<std::vector<double>>& layouts) {
   const int n = static_cast<int>(k.size());
   const int cells = n * periods;
   auto robot_specs = [&](int i) -> const std::vector<Spec>& { return specs[i % specs.size()]; };
@@ -99,6 +107,7 @@ Brute Enumerate(const Gains& k, const Specs& specs, int periods, double tau, dou
     if (w == 0.0) continue;
     for (const std::vector<double>& start : layouts) {
       std::vector<double> y = start, h = start, c(n, 0.0), s2(n, 0.0), s1(n, 0.0), u(n);
+      std::vector<int> missed(n, 0);
       for (int p = 0; p < periods; ++p) {
         const double len = p + 1 == periods ? len_last : tau;
         for (int i = 0; i < n; ++i) {
@@ -111,7 +120,8 @@ Brute Enumerate(const Gains& k, const Specs& specs, int periods, double tau, dou
         for (int i = 0; i < n; ++i) {
           const Spec& spec = *o[p * n + i];
           const double before = std::min(spec.before, len);
-          const double c_new = spec.delivered ? u[i] : (hold ? c[i] : 0.0);
+          missed[i] = spec.delivered ? 0 : std::min(missed[i], on_miss.limit) + 1;
+          const double c_new = spec.delivered ? u[i] : missed[i] > on_miss.limit ? 0.0 : c[i];
           // Two straight segments: velocity c[i] for `before`, then c_new.
           auto segment = [&](double v, double t) {
             s2[i] += y[i] * y[i] * t + y[i] * v * t * t + v * v * t * t * t / 3.0;
@@ -161,7 +171,7 @@ TEST(ExactFleetAuc, EqualsABruteForceOverEveryLossPattern) {
     const auto exact = ExactFleetAuc(model, loop, 20.0);
     ASSERT_TRUE(exact.ok()) << exact.error().What();
     const Brute b = Enumerate(CompleteGains(k.n, kappa), FixedSpecs({loop}), k.periods, tau,
-                              k.len_last_ms * 1e-3, k.hold, UnitLayouts(k.n));
+                              k.len_last_ms * 1e-3, Held(k.hold), UnitLayouts(k.n));
     // The brute force sums up to 3^12 patterns: its own rounding is about 1e-12.
     EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc)
         << "n " << k.n << " periods " << k.periods;
@@ -182,8 +192,8 @@ TEST(ExactFleetAuc, UnstablePointsHaveTheirFiniteHorizonAuc) {
   ASSERT_TRUE(exact.ok()) << exact.error().What();
   EXPECT_GT(exact->ms_radius, 1.0);
   EXPECT_FALSE(exact->diverged);
-  const Brute b = Enumerate(CompleteGains(n, kappa), FixedSpecs({loop}), periods, tau, tau, true,
-                            UnitLayouts(n));
+  const Brute b = Enumerate(CompleteGains(n, kappa), FixedSpecs({loop}), periods, tau, tau,
+                            Held(true), UnitLayouts(n));
   EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * exact->fleet_auc);
 
   const auto paper = Model(80, 1.0 / (80 * tau), 2 * core::kNsPerS);
@@ -215,7 +225,7 @@ TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
       std::vector<double> xs, ys;
       for (const Point2& q : layout) xs.push_back(q.x), ys.push_back(q.y);
       const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa),
-                                FixedSpecs(loops), 3, 0.010, 0.006, hold, {xs, ys});
+                                FixedSpecs(loops), 3, 0.010, 0.006, Held(hold), {xs, ys});
       for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << "robot " << i;
         EXPECT_NEAR(exact->delta0_sq[i], b.delta0[i], 1e-12 * b.delta0[i]) << "robot " << i;
@@ -423,7 +433,7 @@ TEST(ExactFleetAuc, PerPacketDelaysEqualABruteForceOverEveryArrival) {
     const auto exact = ExactFleetAuc(model, *law, 20.0);
     ASSERT_TRUE(exact.ok()) << exact.error().What();
     const Brute b = Enumerate(CompleteGains(n, kappa), {specs}, periods, tau, len_last_ms * 1e-3,
-                              hold, UnitLayouts(n));
+                              Held(hold), UnitLayouts(n));
     EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-12 * b.Ratio())
         << "last " << len_last_ms << " hold " << hold;
   }
@@ -598,7 +608,7 @@ TEST(ExactLateFleetAuc, EqualsABruteForceOverEverySequenceOfArrivals) {
       const auto model = LateModel(k.n, kappa, 26 * core::kNsPerMs, hold, deadline_ns);
       const auto law = MeasuredLateLoopLaw(model.config(), link);
       ASSERT_TRUE(law.ok()) << law.error().What();
-      const auto exact = ExactLateFleetAuc(model, *law, 20.0);
+      const auto exact = ExactModalFleetAuc(model, *law, 20.0);
       ASSERT_TRUE(exact.ok()) << exact.error().What();
       const Sums b = BruteForce(k.n, kappa, tau, last, 3, hold,
                                 k.deadline_ms > 0 ? k.deadline_ms * 1e-3 : 1.0, loops);
@@ -674,11 +684,114 @@ TEST(ExactLateFleetAuc, RefusesWhatItDoesNotCover) {
   ASSERT_TRUE(within.ok()) << within.error().What();
   EXPECT_NEAR(within->late_share(), 0.5, 1e-15);  // the 25 ms loops, past the deadline
   c.topology.kind = TopologyKind::kRing;
-  const auto ring = ExactLateFleetAuc(*ConsensusModel::Make(c), *within, 20.0);
+  const auto ring = ExactModalFleetAuc(*ConsensusModel::Make(c), *within, 20.0);
   ASSERT_FALSE(ring.ok());
   EXPECT_EQ(ring.error().where, "topology");
   c.late_command = LateCommand::kDrop;
   EXPECT_EQ(MeasuredLateLoopLaw(c, link).error().where, "late_command");
+}
+
+// on_loss timeout with one held period, exactly: the mode is "missed the last period", a second
+// miss in a row stops the robot at the loop's switch instant. Every loss pattern of every robot
+// is enumerated by the brute force (its own miss counter): 4 robots over 3 periods and 3 over 4
+// (pairs conditioned on two other robots' modes occur), a last period that cuts the loop, a
+// one-period delay whose miss instant is the period's end, and per-packet delays of atoms (the
+// miss at the period's end). Under hold and zero the first point differs by more than 0.1%.
+TEST(ExactModalFleetAuc, TimeoutEqualsABruteForceOverEveryLossPattern) {
+  const double tau = 0.010;
+  struct Case {
+    int n, periods;
+    double len_last_ms, delay_ms, q_ul, p;
+  };
+  for (const Case& k :
+       {Case{4, 3, 6, 4, 0.9, 0.6}, Case{3, 4, 10, 10, 0.8, 0.5}, Case{3, 4, 3, 7.5, 0.95, 0.7}}) {
+    ConsensusConfig c;
+    c.robots = k.n;
+    c.kappa = 1.0 / (k.n * tau);
+    c.horizon_ns =
+        (k.periods - 1) * 10 * core::kNsPerMs + static_cast<core::TimeNs>(k.len_last_ms * 1e6);
+    c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+    c.on_loss.timeout_periods = 1;
+    const auto model = *ConsensusModel::Make(c);
+    const LoopParams loop{static_cast<core::TimeNs>(k.delay_ms * 1e6), k.q_ul, k.p};
+    const auto law = MakeTimeoutLoopLaw(c, FixedLoopLaw(loop));
+    ASSERT_TRUE(law.ok()) << law.error().What();
+    const auto exact = ExactModalFleetAuc(model, *law, 20.0);
+    ASSERT_TRUE(exact.ok()) << exact.error().What();
+    const Gains gains = CompleteGains(k.n, c.kappa);
+    const auto brute = [&](OnMiss on_miss) {
+      return Enumerate(gains, FixedSpecs({loop}), k.periods, tau, k.len_last_ms * 1e-3, on_miss,
+                       UnitLayouts(k.n))
+          .Ratio();
+    };
+    const double expected = brute({1});
+    EXPECT_NEAR(exact->fleet_auc, expected, 1e-12 * expected) << "n " << k.n;
+    if (k.n == 4) {  // hold and zero are far outside the tolerance
+      for (const bool hold : {true, false}) {
+        EXPECT_GT(std::abs(brute(Held(hold)) / expected - 1.0), 1e-3) << "hold " << hold;
+      }
+    }
+  }
+  // Per-packet delays within the period (late commands dropped): atoms of 2, 4 and 9 ms.
+  MeasuredLink link;
+  link.uplink = Atoms({{1, 0.5}, {3, 0.3}, {8, 0.2}});
+  link.backhaul = Atoms({{0.5, 1.0}});
+  link.downlink = Atoms({{0.5, 1.0}});
+  link.q_ul = 0.9, link.q_dl = 0.8;
+  const double a = link.q_ul * link.q_dl;
+  const std::vector<Spec> specs{{1 - link.q_ul, false, false, 1.0},
+                                {link.q_ul - a, true, false, 1.0},
+                                {a * 0.5, true, true, 0.002},
+                                {a * 0.3, true, true, 0.004},
+                                {a * 0.2, true, true, 0.009}};
+  ConsensusConfig c;
+  c.robots = 3;
+  c.kappa = 1.0 / (3 * tau);
+  c.horizon_ns = 27 * core::kNsPerMs;
+  c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+  c.on_loss.timeout_periods = 1;
+  const auto model = *ConsensusModel::Make(c);
+  const auto within = MeasuredLoopLaw(c, link);
+  ASSERT_TRUE(within.ok()) << within.error().What();
+  const auto exact = ExactModalFleetAuc(model, *MakeTimeoutLoopLaw(c, *within), 20.0);
+  ASSERT_TRUE(exact.ok()) << exact.error().What();
+  const double expected =
+      Enumerate(CompleteGains(3, c.kappa), {specs}, 3, tau, 0.007, {1}, UnitLayouts(3)).Ratio();
+  EXPECT_NEAR(exact->fleet_auc, expected, 1e-12 * expected);
+}
+
+// What the timeout form cannot take is refused by name: a memory of two or more periods, the
+// within-period forms (timeout 1 is the modal form's), late commands past the period with a
+// timeout (two bits). timeout 0 is zero.
+TEST(ExactModalFleetAuc, TimeoutRefusesWhatItDoesNotCover) {
+  ConsensusConfig c;
+  c.robots = 4;
+  c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+  c.on_loss.timeout_periods = 1;
+  const LoopParams loop{4 * core::kNsPerMs, 0.9, 0.6};
+  const auto one = MakeTimeoutLoopLaw(c, FixedLoopLaw(loop));
+  ASSERT_TRUE(one.ok()) << one.error().What();
+  c.on_loss.timeout_periods = 2;  // the law of one held period under a model of two
+  const auto two = ExactModalFleetAuc(*ConsensusModel::Make(c), *one, 20.0);
+  ASSERT_FALSE(two.ok());
+  EXPECT_EQ(two.error().where, "timeout_periods");
+  EXPECT_FALSE(MakeTimeoutLoopLaw(c, FixedLoopLaw(loop)).ok());
+  c.on_loss.timeout_periods = 1;
+  const auto within = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
+  ASSERT_FALSE(within.ok());
+  EXPECT_EQ(within.error().where, "timeout_periods");
+  MeasuredLink link;
+  link.uplink = Atoms({{4, 0.5}, {14, 0.5}});
+  link.backhaul = Atoms({{0, 1.0}});
+  link.downlink = Atoms({{0, 1.0}});
+  c.late_command = LateCommand::kApplyIfNewer;
+  EXPECT_EQ(MeasuredLateLoopLaw(c, link).error().where, "on_loss");
+  c.on_loss.timeout_periods = 0;
+  c.late_command = LateCommand::kDrop;
+  const auto zero_like = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
+  ASSERT_TRUE(zero_like.ok()) << zero_like.error().What();
+  c.on_loss.mode = OnLossConfig::Mode::kZero;
+  EXPECT_EQ(zero_like->fleet_auc, ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0)->fleet_auc);
 }
 
 // Measured laws as files give them (piecewise-uniform bins), loops of 0.5 to 1.9 periods, under
@@ -702,7 +815,7 @@ TEST(ExactLateFleetAuc, AgreesWithTheTimedMonteCarloOnPiecewiseUniformLaws) {
     const auto law = MeasuredLateLoopLaw(config, link);
     ASSERT_TRUE(law.ok()) << law.error().What();
     EXPECT_GT(law->carried(), 0.2);  // a quarter of the commands arrive in the next period
-    const auto exact = ExactLateFleetAuc(model, *law, 20.0);
+    const auto exact = ExactModalFleetAuc(model, *law, 20.0);
     ASSERT_TRUE(exact.ok());
     EXPECT_LT(exact->ms_radius, 1.0);
     const auto [ratio, ci] = TimedMonteCarloFleetAuc(model, link, 5);
@@ -718,7 +831,7 @@ TEST(ExactLateFleetAuc, AgreesWithTheTimedMonteCarloOnPiecewiseUniformLaws) {
     // many change the AUC by less than 1e-9 of it, the race's share by less than 1e-5 (it
     // reads the pair's moments directly; the AUC through a small part of the map).
     const auto fine = MeasuredLateLoopLaw(config, link, 16 * kLatePairCells);
-    EXPECT_NEAR(ExactLateFleetAuc(model, *fine, 20.0)->fleet_auc, exact->fleet_auc,
+    EXPECT_NEAR(ExactModalFleetAuc(model, *fine, 20.0)->fleet_auc, exact->fleet_auc,
                 1e-9 * exact->fleet_auc);
     EXPECT_NEAR(fine->out_of_order_share(), law->out_of_order_share(),
                 1e-5 * law->out_of_order_share());
