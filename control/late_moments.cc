@@ -145,6 +145,18 @@ int Coordinate(int key, int k, int l) { return key * kK * kK + k * kK + l; }
 using Sparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 using DenseRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+// The nonzeros of `rows` as the next rows of `out` (Eigen's sparseView tests every entry
+// through an evaluator).
+void AppendRows(const DenseRows& rows, Eigen::Index& next_row, Sparse& out) {
+  for (Eigen::Index r = 0; r < rows.rows(); ++r, ++next_row) {
+    out.startVec(next_row);
+    const double* row = rows.row(r).data();
+    for (Eigen::Index c = 0; c < rows.cols(); ++c) {
+      if (row[c] != 0.0) out.insertBack(next_row, c) = row[c];
+    }
+  }
+}
+
 class Recursion {
  public:
   Recursion(const ConsensusModel& model, const ModalLoopLaw& law)
@@ -167,8 +179,14 @@ class Recursion {
   // y^2 and u^2 (per robot, per coordinate).
   Sparse Map(double len) const {
     const ModalLoopLaw::Nodes nodes = law_.For(len);
-    DenseRows t = DenseRows::Zero(Dim() + 2, Dim());
+    // A key's rows are written while it is stepped only: one block at a time, in cache.
+    Sparse out(Dim() + 2, Dim());
+    out.reserve(Dim() * 64);
+    DenseRows rows(kK * kK, Dim());
+    DenseRows integrals = DenseRows::Zero(2, Dim());
+    Eigen::Index next_row = 0;
     for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
+      rows.setZero();
       const Key& target = keys_[key];
       const int named = target.Robots();
       const bool pair = target.f != 0;
@@ -179,14 +197,17 @@ class Recursion {
           std::array<Gram, kK * kK> contraction;
           for (Gram& g : contraction) g.setZero();
           Gram s2 = Gram::Zero(), energy = Gram::Zero();
-          const bool integrals = !pair && target.conditions == 0;
+          const bool integrals_too = !pair && target.conditions == 0;
           Accumulate(target, nodes.mode[me], nodes.mode[mf], len, contraction, s2, energy,
-                     integrals);
-          AddRows(t, key, named, given, contraction, s2, energy, integrals);
+                     integrals_too);
+          AddRows(rows, integrals, named, given, contraction, s2, energy, integrals_too);
         }
       }
+      AppendRows(rows, next_row, out);
     }
-    return t.sparseView();
+    AppendRows(integrals, next_row, out);
+    out.finalize();
+    return out;
   }
 
   Eigen::VectorXd Initial(double var, double rest) const {
@@ -299,21 +320,19 @@ class Recursion {
   // The Gram matrix given the stepped robots' modes, as linear combinations of the moments:
   // each entry (p, q) is sum over (coordinate, coefficient). The rows of the map follow by
   // contracting every entry with the outcome sums.
-  void AddRows(DenseRows& t, int key, int named, const Conditions& given,
+  // Into `rows` the key's rows (entry (k, l) at k * kK + l), into `integrals` its share of the
+  // period's integrals if `integrals_too`.
+  void AddRows(DenseRows& rows, DenseRows& integrals, int named, const Conditions& given,
                const std::array<Gram, kK * kK>& contraction, const Gram& s2, const Gram& energy,
-               bool integrals) const {
+               bool integrals_too) const {
     const double q = q_;
     const double others = n_ - named;
     auto add = [&](int p, int qq, int coordinate, double coef) {
       if (coef == 0.0) return;
-      for (int k = 0; k < kK; ++k) {
-        for (int l = 0; l < kK; ++l) {
-          t(Coordinate(key, k, l), coordinate) += coef * contraction[k * kK + l](p, qq);
-        }
-      }
-      if (integrals) {
-        t(Dim(), coordinate) += coef * s2(p, qq);
-        t(Dim() + 1, coordinate) += coef * energy(p, qq);
+      for (int k = 0; k < kK * kK; ++k) rows(k, coordinate) += coef * contraction[k](p, qq);
+      if (integrals_too) {
+        integrals(0, coordinate) += coef * s2(p, qq);
+        integrals(1, coordinate) += coef * energy(p, qq);
       }
     };
     auto block = [&](int a, int b) { return IndexOf(Canon(a, b, given)); };
