@@ -141,7 +141,7 @@ void AddIntegrals(double w, const Forms& f, Gram& s2, Gram& energy) {
 // A coordinate of the moment vector: key index, entry (k, l).
 int Coordinate(int key, int k, int l) { return key * kK * kK + k * kK + l; }
 
-// A period's map: 3% of it is nonzero. Built dense by rows, the order it is read in.
+// A period's map: 3% of it is nonzero, stored by rows (the order it is read in).
 using Sparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 using DenseRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
