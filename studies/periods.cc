@@ -25,6 +25,9 @@ core::Result<PeriodRow> ComputeRow(const sim::SceneConfig& base, core::TimeNs pe
   perfect.curves = {control::Curve::kDeterministic};
   perfect.method = control::TableMethod::kAuto;
   perfect.uplink = perfect.downlink = control::QocTableConfig::ZeroDelay();
+  // A lossless loop never misses a command: what a miss would do cannot change its value, and
+  // hold takes the cheapest exact form (a timeout the modal one, at every delay of the curve).
+  perfect.consensus.on_loss.mode = control::OnLossConfig::Mode::kHold;
   auto reference = control::ComputeQocTable(perfect);
   if (!reference.ok()) return reference.error();
   return PeriodRow{
