@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
 #include <tuple>
 
@@ -157,17 +158,40 @@ void AppendRows(const DenseRows& rows, Eigen::Index& next_row, Sparse& out) {
   }
 }
 
+// m's rows `rows` and columns `cols`, in their order.
+Sparse Restricted(const Sparse& m, const std::vector<int>& rows, const std::vector<int>& cols) {
+  std::vector<int> at(m.cols(), -1);
+  for (int j = 0; j < static_cast<int>(cols.size()); ++j) at[cols[j]] = j;
+  std::vector<Eigen::Triplet<double>> entries;
+  for (int r = 0; r < static_cast<int>(rows.size()); ++r) {
+    for (Sparse::InnerIterator it(m, rows[r]); it; ++it) {
+      if (at[it.col()] >= 0) entries.emplace_back(r, at[it.col()], it.value());
+    }
+  }
+  Sparse out(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(cols.size()));
+  out.setFromTriplets(entries.begin(), entries.end());
+  return out;
+}
+
 class Recursion {
  public:
   Recursion(const ConsensusModel& model, const ModalLoopLaw& law)
-      : c_(model.config()), law_(law), n_(c_.robots), keys_(AllKeys(c_.robots)) {
+      : c_(model.config()),
+        law_(law),
+        n_(c_.robots),
+        tau_(core::ToSeconds(c_.period_ns)),
+        period_nodes_(law.For(tau_)),
+        keys_(AllKeys(c_.robots)) {
     for (int i = 0; i < static_cast<int>(keys_.size()); ++i) index_[keys_[i]] = i;
     // A robot's uplink and the mode it leaves are drawn in the period, whatever its mode and
     // the period's length: their law from mode 0's nodes.
-    for (const ModalNode& o : law_.For(core::ToSeconds(c_.period_ns)).mode[0]) {
-      uplinks_[o.next_mode][o.stale] += o.prob;
-    }
+    for (const ModalNode& o : period_nodes_.mode[0]) uplinks_[o.next_mode][o.stale] += o.prob;
     q_ = uplinks_[0][0] + uplinks_[1][0];
+    // A miss keeps the command, but under zero (and timeout 0); a timeout's nodes expire it.
+    const bool zero =
+        c_.on_loss.mode == OnLossConfig::Mode::kZero ||
+        (c_.on_loss.mode == OnLossConfig::Mode::kTimeout && c_.on_loss.timeout_periods == 0);
+    hold_ = zero ? 0.0 : 1.0;
   }
   // P(mode 1) in every period after the first.
   double ModeOne() const { return uplinks_[1][0] + uplinks_[1][1]; }
@@ -178,7 +202,7 @@ class Recursion {
   // The period's map: rows 0..Dim-1 the next moments, Dim and Dim+1 the period's integrals of
   // y^2 and u^2 (per robot, per coordinate).
   Sparse Map(double len) const {
-    const ModalLoopLaw::Nodes nodes = law_.For(len);
+    const ModalLoopLaw::Nodes nodes = len == tau_ ? period_nodes_ : law_.For(len);
     // A key's rows are written while it is stepped only: one block at a time, in cache.
     Sparse out(Dim() + 2, Dim());
     out.reserve(Dim() * 64);
@@ -236,12 +260,7 @@ class Recursion {
                   const std::vector<ModalNode>& f_nodes, double len,
                   std::array<Gram, kK * kK>& contraction, Gram& s2, Gram& energy,
                   bool integrals) const {
-    const double kappa = c_.kappa, n = n_;
-    // A miss keeps the command, but under zero (and timeout 0); a timeout's nodes expire it.
-    const bool zero =
-        c_.on_loss.mode == OnLossConfig::Mode::kZero ||
-        (c_.on_loss.mode == OnLossConfig::Mode::kTimeout && c_.on_loss.timeout_periods == 0);
-    const double hold = zero ? 0.0 : 1.0;
+    const double kappa = c_.kappa, n = n_, hold = hold_;
     const int named = target.Robots();
     const bool pair = target.f != 0;
     int want[kNamed] = {-1, -1, -1, -1};  // the target's mode of each robot, -1: any
@@ -370,9 +389,11 @@ class Recursion {
 
   const ConsensusConfig& c_;
   const ModalLoopLaw& law_;
-  double n_;
-  double uplinks_[2][2] = {};  // P(the mode it leaves, its uplink lost)
-  double q_ = 0.0;             // P(uplink through)
+  double n_, tau_;
+  ModalLoopLaw::Nodes period_nodes_;  // a whole period's, built once
+  double uplinks_[2][2] = {};         // P(the mode it leaves, its uplink lost)
+  double q_ = 0.0;                    // P(uplink through)
+  double hold_ = 1.0;                 // the command a plain miss keeps, as a factor
   std::vector<Key> keys_;
   std::map<Key, int> index_;
 };
@@ -429,17 +450,9 @@ double SpectralRadius(const Recursion& rec, const Sparse& t) {
     dynamic = std::move(kept), common = std::move(kept_common), pivot = kept_pivot;
   }
   // The kept block, dense, for the eigenvalues.
-  const int size = static_cast<int>(dynamic.size());
-  std::vector<int> at(t.cols(), -1);
-  for (int a = 0; a < size; ++a) at[dynamic[a]] = a;
-  Eigen::MatrixXd block = Eigen::MatrixXd::Zero(size, size);
-  std::vector<int> all(size);
-  for (int a = 0; a < size; ++a) {
-    all[a] = a;
-    for (Sparse::InnerIterator it(t, dynamic[a]); it; ++it) {
-      if (at[it.col()] >= 0) block(a, at[it.col()]) = it.value();
-    }
-  }
+  const Eigen::MatrixXd block(Restricted(t, dynamic, dynamic));
+  std::vector<int> all(dynamic.size());
+  std::iota(all.begin(), all.end(), 0);
   return QuotientRadius(block, all, common, pivot);
 }
 
@@ -665,9 +678,6 @@ core::Status CheckModalCovers(const ConsensusConfig& c) {
   QOCSIM_TRY(CheckTimeoutAtMost(c, 1,
                                 "a longer memory needs moments conditioned on more robots; use "
                                 "the Monte-Carlo method"));
-  ConsensusConfig within = c;  // the rest as the within-period forms check it
-  within.on_loss.mode = OnLossConfig::Mode::kHold;
-  QOCSIM_TRY(CheckExactCovers(within));
   return CheckCompleteGraph(c, "the exact AUC of a loop that carries a mode");
 }
 
@@ -732,23 +742,12 @@ std::vector<int> ReadClosure(const Sparse& period, const Sparse& last,
   return queue;
 }
 
-// m on the kept coordinates: their rows and the integrals', their columns.
-Sparse Restricted(const Sparse& m, const std::vector<int>& kept) {
+// A map on the kept coordinates: their rows and the integrals', their columns.
+Sparse RestrictedMap(const Sparse& m, const std::vector<int>& kept) {
   if (m.rows() == 0) return {};
-  const int dim = static_cast<int>(m.cols()), size = static_cast<int>(kept.size());
-  std::vector<int> at(dim, -1);
-  for (int i = 0; i < size; ++i) at[kept[i]] = i;
-  std::vector<Eigen::Triplet<double>> entries;
   std::vector<int> rows = kept;
-  rows.push_back(dim), rows.push_back(dim + 1);
-  for (int r = 0; r < size + 2; ++r) {
-    for (Sparse::InnerIterator it(m, rows[r]); it; ++it) {
-      if (at[it.col()] >= 0) entries.emplace_back(r, at[it.col()], it.value());
-    }
-  }
-  Sparse out(size + 2, size);
-  out.setFromTriplets(entries.begin(), entries.end());
-  return out;
+  rows.push_back(static_cast<int>(m.cols())), rows.push_back(static_cast<int>(m.cols()) + 1);
+  return Restricted(m, rows, kept);
 }
 }  // namespace
 
@@ -780,7 +779,7 @@ core::Result<ExactPoint> ExactModalFleetAuc(const ConsensusModel& model, const M
   }
   read.push_back(Coordinate(own, kY0, kY0));
   const std::vector<int> kept = ReadClosure(full, full_last, read);
-  const Sparse period = Restricted(full, kept), final_period = Restricted(full_last, kept);
+  const Sparse period = RestrictedMap(full, kept), final_period = RestrictedMap(full_last, kept);
   const Eigen::VectorXd initial = rec.Initial(var, rest);
   const int size = static_cast<int>(kept.size());
   Eigen::VectorXd x(size), next(size + 2);

@@ -186,13 +186,6 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
   return std::shared_ptr<const MeasuredLink>(std::move(link));
 }
 
-namespace {
-// on_loss timeout with one held period: every exact point takes the modal form.
-bool TimeoutOne(const ConsensusConfig& c) {
-  return c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods == 1;
-}
-}  // namespace
-
 core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const MeasuredLink* link) {
   // A timeout that holds (timeout_periods >= 1) carries a mode: the modal form's limits.
   const bool timeout = c.consensus.on_loss.mode == OnLossConfig::Mode::kTimeout &&
@@ -322,9 +315,10 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
       p.late_law = std::make_shared<const LateLoopLaw>(std::move(*late));
       p.modal_law = p.late_law;
     }
-    if (p.law && TimeoutOne(c.consensus)) {
-      p.modal_law =
-          std::make_shared<const TimeoutLoopLaw>(*MakeTimeoutLoopLaw(c.consensus, *p.law));
+    if (!p.law) continue;
+    // on_loss timeout with one held period: the modal form over the within-period law.
+    if (auto timeout = MakeTimeoutLoopLaw(c.consensus, *p.law); timeout.ok()) {
+      p.modal_law = std::make_shared<const TimeoutLoopLaw>(std::move(*timeout));
     }
   }
   QocTableModel m{c, *model, std::move(backhaul), std::move(*points), measured};

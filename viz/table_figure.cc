@@ -43,8 +43,14 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
   // How the rows were computed: exactly, or sampled with their CI bands.
   const std::string how =
       Drawn(table) == control::TableMethod::kExact ? "exact" : fmt::format("{} runs", c.runs);
-  fig.title = fmt::format("AUC vs delay and reliability (N={}, {}, backhaul {})",
-                          c.consensus.robots, how, table.backhaul);
+  // The loss policy where it is not the paper's hold (a timeout names its held periods).
+  const control::OnLossConfig& loss = c.consensus.on_loss;
+  const std::string on_miss = loss.mode == control::OnLossConfig::Mode::kHold ? ""
+                              : loss.mode == control::OnLossConfig::Mode::kTimeout
+                                  ? fmt::format(", on a miss: timeout {}", loss.timeout_periods)
+                                  : fmt::format(", on a miss: {}", control::ToString(loss.mode));
+  fig.title = fmt::format("AUC vs delay and reliability (N={}, {}, backhaul {}{})",
+                          c.consensus.robots, how, table.backhaul, on_miss);
   const std::string y_label = fmt::format(
       "{} AUC [s]", c.normalisation == control::AucNormalisation::kFleet ? "fleet" : "mean robot");
   if (Has(c, Curve::kDeterministic) || Has(c, Curve::kStochastic) || Has(c, Curve::kMeasured)) {
