@@ -12,6 +12,11 @@ namespace qocsim::control {
 using core::AtKey;
 using core::BadInput;
 
+std::string Describe(const OnLossConfig& loss) {
+  if (loss.mode != OnLossConfig::Mode::kTimeout) return ToString(loss.mode);
+  return fmt::format("timeout {}", loss.timeout_periods);
+}
+
 core::Result<ConsensusModel> ConsensusModel::Make(const ConsensusConfig& c) {
   if (c.robots < 2) return BadInput(fmt::format("must be >= 2, got {}", c.robots), AtKey("robots"));
   if (!(c.kappa > 0.0) || !std::isfinite(c.kappa)) {

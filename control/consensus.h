@@ -33,6 +33,8 @@ inline constexpr core::EnumName<OnLossConfig::Mode> kOnLossNames[] = {
     {OnLossConfig::Mode::kZero, "zero"},
     {OnLossConfig::Mode::kTimeout, "timeout"}};
 inline const char* ToString(OnLossConfig::Mode mode) { return core::NameOf(kOnLossNames, mode); }
+// "hold", "zero", or "timeout 3" (with its held periods).
+std::string Describe(const OnLossConfig& loss);
 inline core::Result<OnLossConfig::Mode> ParseOnLoss(const std::string& text) {
   return core::ParseName(kOnLossNames, text, "loss policy");
 }

@@ -238,6 +238,10 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
                              const Graph& graph, Mat s) {
   const ConsensusConfig& c = model.config();
   QOCSIM_TRY(CheckExactCovers(c));
+  // timeout 0 is zero; a held command's missed periods are the reduced form's (identical loops).
+  QOCSIM_TRY(CheckTimeoutAtMost(c, 0,
+                                "the dense form of per-robot loops holds one command slot; use "
+                                "the Monte-Carlo method"));
   const int n = c.robots;
   if (loops.size() != 1 && loops.size() != static_cast<std::size_t>(n)) {
     return core::BadInput(fmt::format("{} loops for {} robots", loops.size(), n),

@@ -9,7 +9,8 @@
 // Sigma = E[v v^T] (5N x 5N) follows an exact recursion: means where two robots differ,
 // own-outcome moments where they coincide (docs/model.md §7). One period costs O(N^2 d) for a
 // graph of degree d, O(N^2) on the complete graph. A slot plan's per-robot delays and
-// reliabilities are covered; on_loss timeout and bursts are not (Monte-Carlo remains).
+// reliabilities are covered; on_loss timeout past 0 periods and bursts are not (Monte-Carlo
+// remains).
 #include <vector>
 
 #include "control/consensus.h"

@@ -108,7 +108,7 @@ Forms Advance(double kappa, double n, double hold, double len, int at, const Mod
   const Form u = kappa * (sum - n * received);
   Forms f;
   f.y = Unit(at * kK + kY), f.c = Unit(at * kK + kC), f.p = Unit(at * kK + kP);
-  const Form end = o.own ? u : o.late ? f.p : o.expire ? Form::Zero() : Form(hold * f.c);
+  const Form end = o.own ? u : o.late ? f.p : Form(hold * f.c);
   f.after = o.own ? u : end;  // on [b, len), empty unless the own command applies
   f.a = o.a, f.b = o.b, f.len = len;
   f.ya = f.y + o.a * f.c;
@@ -187,11 +187,9 @@ class Recursion {
     // the period's length: their law from mode 0's nodes.
     for (const ModalNode& o : period_nodes_.mode[0]) uplinks_[o.next_mode][o.stale] += o.prob;
     q_ = uplinks_[0][0] + uplinks_[1][0];
-    // A miss keeps the command, but under zero (and timeout 0); a timeout's nodes expire it.
-    const bool zero =
-        c_.on_loss.mode == OnLossConfig::Mode::kZero ||
-        (c_.on_loss.mode == OnLossConfig::Mode::kTimeout && c_.on_loss.timeout_periods == 0);
-    hold_ = zero ? 0.0 : 1.0;
+    // A miss keeps the command under hold; zero and timeout 0 (the form takes no longer one)
+    // stop the robot.
+    hold_ = c_.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
   }
   // P(mode 1) in every period after the first.
   double ModeOne() const { return uplinks_[1][0] + uplinks_[1][1]; }
@@ -612,18 +610,25 @@ core::Status WithinTwoPeriods(const ConsensusConfig& c, const network::DelaySum&
       core::AtKey("late_command"));
 }
 
+// A held command's missed periods (timeout slots) and a late command in flight would be two
+// memories: the form takes hold and zero (and timeout 0, which is zero).
+core::Status WithoutHeldTimeout(const ConsensusConfig& c) {
+  if (c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods > 0) {
+    return core::BadInput(
+        "the exact method covers apply_if_newer past the period with on_loss hold or zero, not "
+        "timeout (two memories: the missed periods and the late command; use the Monte-Carlo "
+        "method)",
+        core::AtKey("on_loss"));
+  }
+  return core::Ok{};
+}
+
 core::Status ApplyIfNewer(const ConsensusConfig& c) {
   if (c.late_command != LateCommand::kApplyIfNewer) {
     return core::BadInput("the late form is for late_command apply_if_newer",
                           core::AtKey("late_command"));
   }
-  if (c.on_loss.mode == OnLossConfig::Mode::kTimeout && c.on_loss.timeout_periods > 0) {
-    return core::BadInput(
-        "the exact method covers apply_if_newer past the period with on_loss hold or zero, not "
-        "timeout (two bits of memory; use the Monte-Carlo method)",
-        core::AtKey("on_loss"));
-  }
-  return core::Ok{};
+  return WithoutHeldTimeout(c);
 }
 }  // namespace
 
@@ -675,38 +680,8 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
 }
 
 core::Status CheckModalCovers(const ConsensusConfig& c) {
-  QOCSIM_TRY(CheckTimeoutAtMost(c, 1,
-                                "a longer memory needs moments conditioned on more robots; use "
-                                "the Monte-Carlo method"));
+  QOCSIM_TRY(WithoutHeldTimeout(c));
   return CheckCompleteGraph(c, "the exact AUC of a loop that carries a mode");
-}
-
-core::Result<TimeoutLoopLaw> MakeTimeoutLoopLaw(const ConsensusConfig& c, LoopLaw law) {
-  if (c.on_loss.mode != OnLossConfig::Mode::kTimeout || c.on_loss.timeout_periods != 1) {
-    return core::BadInput("the timeout form is for on_loss timeout with timeout_periods 1",
-                          core::AtKey("on_loss"));
-  }
-  return TimeoutLoopLaw(std::move(law));
-}
-
-ModalLoopLaw::Nodes TimeoutLoopLaw::For(double len) const {
-  Nodes out;
-  const double miss_at = std::min(law_.miss_at, len);
-  const std::vector<SwitchNode> instants = law_.instants(len);
-  double delivered = 0.0;
-  for (const SwitchNode& node : instants) delivered += node.prob;
-  for (const int mode : {0, 1}) {
-    std::vector<ModalNode>& nodes = out.mode[mode];
-    // A miss leaves mode 1; in mode 1 it is the second in a row and stops the robot.
-    for (const auto& [prob, stale] :
-         {std::pair{1.0 - law_.q_ul, true}, std::pair{law_.q_ul - delivered, false}}) {
-      nodes.push_back({prob, stale, true, false, false, miss_at, miss_at, mode == 1});
-    }
-    for (const SwitchNode& node : instants) {
-      nodes.push_back({node.prob, false, false, true, false, node.at, node.at});
-    }
-  }
-  return out;
 }
 
 core::Result<double> ModalMeanSquareRadius(const ConsensusModel& model, const ModalLoopLaw& law) {

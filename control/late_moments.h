@@ -1,19 +1,19 @@
 #pragma once
-// Exact fleet AUCs of loops that carry one bit from period to period (docs/model.md §7): a
+// Exact fleet AUCs of a loop that carries one bit from period to period (docs/model.md §7): a
 // measured link under apply_if_newer when a late command can still take effect in the period
-// after its own (every loop, or the command_deadline, within two periods), and on_loss timeout
-// with one held period (timeout_periods 1). Complete graph, identical robots.
+// after its own (every loop, or the command_deadline, within two periods). Complete graph,
+// identical robots.
 //
 // A robot then carries one bit, its mode: whether its last command is in flight and will arrive
-// in the next period (late commands), or whether it missed its last period (timeout: a second
-// miss stops it). The bit is a function of the previous period's draws alone, and given it the
-// period's draws are independent of everything else. The bit is correlated with the state of
-// every robot (its uplink entered all the commands), so moments conditioned on one robot's mode
-// do not close; but moments of any pair of robots conditioned on the modes of any two robots
-// do: stepping a pair needs its own two modes, and the other robots' draws enter through the
-// sum of the received positions only. Per coordinate that is 34 blocks of 6 x 6 whatever N
+// in the next period. The bit is a function of the previous period's draws alone, and given it
+// the period's draws are independent of everything else. The bit is correlated with the state
+// of every robot (its uplink entered all the commands), so moments conditioned on one robot's
+// mode do not close; but moments of any pair of robots conditioned on the modes of any two
+// robots do: stepping a pair needs its own two modes, and the other robots' draws enter through
+// the sum of the received positions only. Per coordinate that is 34 blocks of 6 x 6 whatever N
 // (exchangeable robots): position, received position, command in effect, integral of position,
-// position at t = 0, and the command of the period before.
+// position at t = 0, and the command of the period before. (on_loss timeout is not a bit of this
+// kind: its missed periods split the command into slots, control/moments.h.)
 //
 // For late commands a period has up to two switch instants, the late command's s and the own
 // command's L. Its moments are polynomials of degree at most three in (s, L) on each region
@@ -24,9 +24,9 @@
 // two-point rule over L with the inner law of s exact (network/delay_sum.h): a quadrature
 // whose error the tests bound.
 //
-// A memory of more periods (timeout_periods >= 2, commands two or more periods late) closes
-// too, in principle, with conditions on more robots; Gilbert-Elliott bursts do not (their
-// channel state is not a function of a finite window of draws): docs/model.md §7.
+// Commands two or more periods late close too, in principle, with conditions on more robots;
+// Gilbert-Elliott bursts do not (their channel state is not a function of a finite window of
+// draws): docs/model.md §7.
 #include <array>
 #include <memory>
 #include <optional>
@@ -38,8 +38,7 @@ namespace qocsim::control {
 
 // One robot's loop in one period, as the modal form sees it: probability (a signed weight for
 // the rules of the pair region), the uplink lost, the mode it leaves, and the command in effect
-// over the period: the old one on [0, a), the late one on [a, b), the own one from b (or none
-// from b, where a timeout expires).
+// over the period: the old one on [0, a), the late one on [a, b), the own one from b.
 struct ModalNode {
   double prob = 0.0;
   bool stale = false;      // the uplink was lost
@@ -47,7 +46,6 @@ struct ModalNode {
   bool own = false;        // this period's command takes effect at b
   bool late = false;       // the last period's command takes effect at a
   double a = 0.0, b = 0.0;
-  bool expire = false;  // no command from b (timeout), whatever on_loss says
 };
 
 // A loop of one bit: its nodes for a period of length len <= the period, mode[m] for a robot in
@@ -60,21 +58,6 @@ class ModalLoopLaw {
   virtual ~ModalLoopLaw() = default;
   virtual Nodes For(double len) const = 0;
 };
-
-// on_loss timeout with one held period (timeout_periods 1) over a loop whose commands take
-// effect within their period or never (control/moments.h): the mode is "missed its last
-// period", and a miss in mode 1 stops the robot at the loop's miss instant.
-class TimeoutLoopLaw final : public ModalLoopLaw {
- public:
-  Nodes For(double len) const override;
-
- private:
-  friend core::Result<TimeoutLoopLaw> MakeTimeoutLoopLaw(const ConsensusConfig&, LoopLaw);
-  explicit TimeoutLoopLaw(LoopLaw law) : law_(std::move(law)) {}
-  LoopLaw law_;
-};
-// Refused unless the controller is on_loss timeout with timeout_periods 1.
-core::Result<TimeoutLoopLaw> MakeTimeoutLoopLaw(const ConsensusConfig& config, LoopLaw law);
 
 class LateLoopLaw final : public ModalLoopLaw {
  public:
@@ -113,8 +96,8 @@ core::Status LateFormCovers(const ConsensusConfig& config, const MeasuredLink& l
 core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& config,
                                               const MeasuredLink& link, int cells = kLatePairCells);
 
-// Whether the modal form covers this model's controller and graph (the timeout limit, the
-// complete graph), or the feature in the way, named.
+// Whether the modal form covers this model's controller and graph (no held command under
+// timeout, the complete graph), or the feature in the way, named.
 core::Status CheckModalCovers(const ConsensusConfig& config);
 
 // The mean-square spectral radius alone.

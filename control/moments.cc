@@ -17,9 +17,20 @@ namespace qocsim::control {
 namespace {
 
 // Per coordinate, the state of one robot: position, the edge's last received position, the
-// command in effect, the running integral of position, and the position at t = 0.
-enum Component { kY, kH, kC, kI, kY0, kK };
-using Mat = std::array<std::array<double, kK>, kK>;
+// command in effect in S slots, the running integral of position, and the position at t = 0:
+// K = S + 4 components. A robot's command sits in slot m when it has missed the last m periods
+// in a row (on_loss timeout W: S = W + 1 slots, and a miss in the last slot expires it; hold and
+// zero: one slot). A miss moves the command on one slot whatever the others do, so the state
+// stays linear with coefficients drawn from the robot's own period alone.
+constexpr int kY = 0, kH = 1, kC = 2;  // kC: the first command slot
+template <int K>
+constexpr int kI = K - 2;
+template <int K>
+constexpr int kY0 = K - 1;
+template <int K>
+constexpr int kSlots = K - 4;
+template <int K>
+using Mat = std::array<std::array<double, K>, K>;
 
 // One robot's loop outcome in a period: its uplink lost (x_hat stale) and/or its command
 // delivered, with its probability.
@@ -31,7 +42,7 @@ struct Outcome {
 };
 
 // Linear forms over the random vector w of a conditioned expectation: the named robots' states
-// (kK entries each) and R, the sum of the other robots' x_hat after this period's uplinks.
+// (K entries each) and R, the sum of the other robots' x_hat after this period's uplinks.
 template <std::size_t W>
 using Form = std::array<double, W>;
 
@@ -59,51 +70,22 @@ Form<W> Scale(double a, const Form<W>& x) {
 template <std::size_t W>
 using Gram = std::array<std::array<double, W>, W>;
 
-// g b, once per form: the quadratic forms below are then dot products. Forms are sparse and g
-// symmetric, so rows of g are summed where b has entries.
-template <std::size_t W>
-Form<W> Apply(const Gram<W>& g, const Form<W>& b) {
-  Form<W> out{};
-  for (std::size_t j = 0; j < W; ++j) {
-    if (b[j] == 0.0) continue;
-    for (std::size_t i = 0; i < W; ++i) out[i] += g[j][i] * b[j];
-  }
-  return out;
-}
-
-template <std::size_t W>
-double Dot(const Form<W>& a, const Form<W>& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < W; ++i) s += a[i] * b[i];
-  return s;
-}
-
-template <std::size_t W>
-double Quad(const Form<W>& a, const Gram<W>& g, const Form<W>& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < W; ++i) {
-    if (a[i] == 0.0) continue;
-    double t = 0.0;
-    for (std::size_t j = 0; j < W; ++j) t += g[i][j] * b[j];
-    s += a[i] * t;
-  }
-  return s;
-}
-
 struct Period {
-  double kappa, n, hold, len;
+  double kappa, n, hold, len;  // hold: the share of the last slot's command a miss keeps
 };
 
 // The period's results of the robot whose state sits at `a` in w, with outcome `oa`; the other
 // named robot (if any) at `b` with outcome `ob`; R at `r`.
-template <std::size_t W>
+template <int K, std::size_t W>
 struct RobotForms {
-  Form<W> next[kK];         // the state at the period's end
+  Form<W> next[K];          // the state at the period's end
   Form<W> y, c_old, c_new;  // for the integrals of the period
 };
 
-template <std::size_t W>
-RobotForms<W> Advance(const Period& p, int a, const Outcome& oa, int b, const Outcome* ob, int r) {
+template <int K, std::size_t W>
+RobotForms<K, W> Advance(const Period& p, int a, const Outcome& oa, int b, const Outcome* ob,
+                         int r) {
+  constexpr int slots = kSlots<K>;
   auto received = [](int at, const Outcome& o) {  // x_hat after the uplink
     Form<W> f{};
     f[at + kH] = o.stale;
@@ -115,45 +97,55 @@ RobotForms<W> Advance(const Period& p, int a, const Outcome& oa, int b, const Ou
   if (ob) sum = Axpy(1.0, received(b, *ob), sum);
   sum[r] += 1.0;
   const Form<W> u = Axpy(-p.n * p.kappa, h_a, Scale(p.kappa, sum));  // kappa (sum - n x_hat)
-  RobotForms<W> f;
+  RobotForms<K, W> f;
   f.y = Unit<W>(a + kY);
-  f.c_old = Unit<W>(a + kC);
-  // The delivered command, or the held one (hold), or none (zero).
-  f.c_new = Axpy((1.0 - oa.delivered) * p.hold, f.c_old, Scale(oa.delivered, u));
+  f.c_old = Form<W>{};
+  for (int m = 0; m < slots; ++m) f.c_old[a + kC + m] = 1.0;
+  // The delivered command in the first slot; on a miss every command one slot on, the last one
+  // kept (hold) or expired (zero, timeout).
+  const double miss = 1.0 - oa.delivered;
+  const int last = a + kC + slots - 1;
+  Form<W> slot[slots];
+  slot[0] = Scale(oa.delivered, u);
+  for (int m = 1; m < slots; ++m) slot[m] = Scale(miss, Unit<W>(a + kC + m - 1));
+  slot[slots - 1] = Axpy(miss * p.hold, Unit<W>(last), slot[slots - 1]);
+  f.c_new = slot[0];
+  for (int m = 1; m < slots; ++m) f.c_new = Axpy(1.0, slot[m], f.c_new);
   const double before = oa.before, after = p.len - oa.before;
   f.next[kY] = Axpy(after, f.c_new, Axpy(before, f.c_old, f.y));
   f.next[kH] = h_a;
-  f.next[kC] = f.c_new;
-  f.next[kI] = Axpy(
+  for (int m = 0; m < slots; ++m) f.next[kC + m] = slot[m];
+  f.next[kI<K>] = Axpy(
       after * after / 2.0, f.c_new,
-      Axpy(before * before / 2.0 + before * after, f.c_old, Axpy(p.len, f.y, Unit<W>(a + kI))));
-  f.next[kY0] = Unit<W>(a + kY0);
+      Axpy(before * before / 2.0 + before * after, f.c_old, Axpy(p.len, f.y, Unit<W>(a + kI<K>))));
+  f.next[kY0<K>] = Unit<W>(a + kY0<K>);
   return f;
 }
 
+template <int K>
 struct State {
-  Mat d{}, o{};
+  Mat<K> d{}, o{};
   double s2 = 0.0, energy = 0.0;  // per robot, per coordinate: E[integral y^2], E[integral u^2]
 };
 
 // The Gram matrix of w: named robots' moments, and R's (`others` robots besides the named ones).
-template <std::size_t W>
-Gram<W> MakeGram(const State& s, int named, double others, double q_ul) {
+template <int K, std::size_t W>
+Gram<W> MakeGram(const State<K>& s, int named, double others, double q_ul) {
   Gram<W> g{};
   for (int i = 0; i < named; ++i) {
     for (int j = 0; j < named; ++j) {
-      const Mat& m = i == j ? s.d : s.o;
-      for (int k = 0; k < kK; ++k) {
-        for (int l = 0; l < kK; ++l) g[i * kK + k][j * kK + l] = m[k][l];
+      const Mat<K>& m = i == j ? s.d : s.o;
+      for (int k = 0; k < K; ++k) {
+        for (int l = 0; l < K; ++l) g[i * K + k][j * K + l] = m[k][l];
       }
     }
   }
-  const int r = named * kK;
+  const int r = named * K;
   const double stale = 1.0 - q_ul;
   for (int i = 0; i < named; ++i) {
-    for (int k = 0; k < kK; ++k) {  // E[x_hat'_z v_i], z another robot
+    for (int k = 0; k < K; ++k) {  // E[x_hat'_z v_i], z another robot
       const double e = others * (stale * s.o[kH][k] + q_ul * s.o[kY][k]);
-      g[r][i * kK + k] = g[i * kK + k][r] = e;
+      g[r][i * K + k] = g[i * K + k][r] = e;
     }
   }
   const double own = stale * s.d[kH][kH] + q_ul * s.d[kY][kY];
@@ -163,10 +155,8 @@ Gram<W> MakeGram(const State& s, int named, double others, double q_ul) {
   return g;
 }
 
-constexpr std::size_t kOne = kK + 1, kTwo = 2 * kK + 1;
-
 // A period as contractions: every new moment is <C, g> = sum_ab C_ab g_ab over the Gram matrix
-// g of the named robots (one for D and the integrals, two for O). Quad(a, g, b) = <a b^T, g>,
+// g of the named robots (one for D and the integrals, two for O). E[(a.w)(b.w)] = <a b^T, g>,
 // so C is the outcome-weighted sum of outer products of the period's forms, which do not depend
 // on the moments: built once per period shape.
 template <std::size_t W>
@@ -199,26 +189,34 @@ double Contract(const Gram<W>& c, const Sparse<W>& g) {
   return s;
 }
 
+template <int K>
+constexpr std::size_t kOne = K + 1;  // one named robot and R
+template <int K>
+constexpr std::size_t kTwo = 2 * K + 1;
+
+template <int K>
 struct PeriodMap {
   double n, q_ul;
-  Gram<kOne> d[kK][kK]{};  // k <= l
-  Gram<kOne> s2{}, energy{};
-  Gram<kTwo> o[kK][kK]{};  // k <= l
+  Gram<kOne<K>> d[K][K]{};  // k <= l
+  Gram<kOne<K>> s2{}, energy{};
+  Gram<kTwo<K>> o[K][K]{};  // k <= l
 };
 
-std::unique_ptr<PeriodMap> Prepare(const Period& p, const std::vector<Outcome>& outcomes,
-                                   double q_ul) {
-  auto map = std::make_unique<PeriodMap>();
+template <int K>
+std::unique_ptr<PeriodMap<K>> Prepare(const Period& p, const std::vector<Outcome>& outcomes,
+                                      double q_ul) {
+  constexpr std::size_t one = kOne<K>, two = kTwo<K>;
+  auto map = std::make_unique<PeriodMap<K>>();
   map->n = p.n;
   map->q_ul = q_ul;
   for (const Outcome& oa : outcomes) {
     const double b = oa.before, e = p.len - oa.before;
-    const RobotForms<kOne> f = Advance<kOne>(p, 0, oa, -1, nullptr, kK);
-    for (int k = 0; k < kK; ++k) {
-      for (int l = k; l < kK; ++l) AddOuter(oa.prob, f.next[k], f.next[l], map->d[k][l]);
+    const RobotForms<K, one> f = Advance<K, one>(p, 0, oa, -1, nullptr, K);
+    for (int k = 0; k < K; ++k) {
+      for (int l = k; l < K; ++l) AddOuter(oa.prob, f.next[k], f.next[l], map->d[k][l]);
     }
     // Exact integrals of the two straight segments of the period.
-    const Form<kOne> y_mid = Axpy(b, f.c_old, f.y);  // the position when the command switches
+    const Form<one> y_mid = Axpy(b, f.c_old, f.y);  // the position when the command switches
     AddOuter(oa.prob * b, f.y, f.y, map->s2);
     AddOuter(oa.prob * b * b, f.y, f.c_old, map->s2);
     AddOuter(oa.prob * b * b * b / 3.0, f.c_old, f.c_old, map->s2);
@@ -228,11 +226,11 @@ std::unique_ptr<PeriodMap> Prepare(const Period& p, const std::vector<Outcome>& 
     AddOuter(oa.prob * b, f.c_old, f.c_old, map->energy);
     AddOuter(oa.prob * e, f.c_new, f.c_new, map->energy);
     for (const Outcome& ob : outcomes) {
-      const RobotForms<kTwo> fa = Advance<kTwo>(p, 0, oa, kK, &ob, 2 * kK);
-      const RobotForms<kTwo> fb = Advance<kTwo>(p, kK, ob, 0, &oa, 2 * kK);
+      const RobotForms<K, two> fa = Advance<K, two>(p, 0, oa, K, &ob, 2 * K);
+      const RobotForms<K, two> fb = Advance<K, two>(p, K, ob, 0, &oa, 2 * K);
       const double w = oa.prob * ob.prob * 0.5;
-      for (int k = 0; k < kK; ++k) {
-        for (int l = k; l < kK; ++l) {
+      for (int k = 0; k < K; ++k) {
+        for (int l = k; l < K; ++l) {
           // Symmetrised: E[v_i^k v_j^l] = E[v_i^l v_j^k] by exchangeability.
           AddOuter(w, fa.next[k], fb.next[l], map->o[k][l]);
           AddOuter(w, fa.next[l], fb.next[k], map->o[k][l]);
@@ -243,12 +241,13 @@ std::unique_ptr<PeriodMap> Prepare(const Period& p, const std::vector<Outcome>& 
   return map;
 }
 
-State Step(const State& s, const PeriodMap& map) {
-  State next = s;
-  const Sparse<kOne> g1(MakeGram<kOne>(s, 1, map.n - 1.0, map.q_ul));
-  const Sparse<kTwo> g2(MakeGram<kTwo>(s, 2, map.n - 2.0, map.q_ul));
-  for (int k = 0; k < kK; ++k) {
-    for (int l = k; l < kK; ++l) {
+template <int K>
+State<K> Step(const State<K>& s, const PeriodMap<K>& map) {
+  State<K> next = s;
+  const Sparse<kOne<K>> g1(MakeGram<K, kOne<K>>(s, 1, map.n - 1.0, map.q_ul));
+  const Sparse<kTwo<K>> g2(MakeGram<K, kTwo<K>>(s, 2, map.n - 2.0, map.q_ul));
+  for (int k = 0; k < K; ++k) {
+    for (int l = k; l < K; ++l) {
       next.d[k][l] = next.d[l][k] = Contract(map.d[k][l], g1);
       next.o[k][l] = next.o[l][k] = Contract(map.o[k][l], g2);
     }
@@ -281,12 +280,13 @@ struct Coordinate {
   bool off;
   int k, l;
 };
+template <int K>
 const std::vector<Coordinate>& Coordinates() {
   static const std::vector<Coordinate> coords = [] {
     std::vector<Coordinate> c;
     for (bool off : {false, true}) {
-      for (int k = 0; k < kK; ++k) {
-        for (int l = k; l < kK; ++l) c.push_back({off, k, l});
+      for (int k = 0; k < K; ++k) {
+        for (int l = k; l < K; ++l) c.push_back({off, k, l});
       }
     }
     return c;
@@ -294,8 +294,9 @@ const std::vector<Coordinate>& Coordinates() {
   return coords;
 }
 
-Eigen::VectorXd ToVector(const State& s) {
-  const auto& coords = Coordinates();
+template <int K>
+Eigen::VectorXd ToVector(const State<K>& s) {
+  const auto& coords = Coordinates<K>();
   Eigen::VectorXd x(coords.size());
   for (std::size_t i = 0; i < coords.size(); ++i) {
     x(i) = (coords[i].off ? s.o : s.d)[coords[i].k][coords[i].l];
@@ -303,11 +304,12 @@ Eigen::VectorXd ToVector(const State& s) {
   return x;
 }
 
-State FromVector(const Eigen::VectorXd& x, double s2, double energy) {
-  State s;
-  const auto& coords = Coordinates();
+template <int K>
+State<K> FromVector(const Eigen::VectorXd& x, double s2, double energy) {
+  State<K> s;
+  const auto& coords = Coordinates<K>();
   for (std::size_t i = 0; i < coords.size(); ++i) {
-    Mat& m = coords[i].off ? s.o : s.d;
+    Mat<K>& m = coords[i].off ? s.o : s.d;
     m[coords[i].k][coords[i].l] = m[coords[i].l][coords[i].k] = x(i);
   }
   s.s2 = s2;
@@ -317,14 +319,15 @@ State FromVector(const Eigen::VectorXd& x, double s2, double energy) {
 
 // The period's map: rows 0..n-1 the next moments, row n and n+1 the period's integrals of y^2
 // and u^2. Built once from n basis states, then every full period is one matrix-vector product.
+template <int K>
 Eigen::MatrixXd Linearise(const Period& p, const std::vector<Outcome>& outcomes, double q_ul) {
-  const int n = static_cast<int>(Coordinates().size());
-  const std::unique_ptr<PeriodMap> forms = Prepare(p, outcomes, q_ul);
+  const int n = static_cast<int>(Coordinates<K>().size());
+  const std::unique_ptr<PeriodMap<K>> forms = Prepare<K>(p, outcomes, q_ul);
   Eigen::MatrixXd t(n + 2, n);
   for (int j = 0; j < n; ++j) {
     Eigen::VectorXd unit = Eigen::VectorXd::Zero(n);
     unit(j) = 1.0;
-    const State next = Step(FromVector(unit, 0.0, 0.0), *forms);
+    const State<K> next = Step(FromVector<K>(unit, 0.0, 0.0), *forms);
     t.col(j).head(n) = ToVector(next);
     t(n, j) = next.s2;
     t(n + 1, j) = next.energy;
@@ -338,14 +341,15 @@ Period MakePeriod(const ConsensusModel& model, double len) {
           c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0, len};
 }
 
-// The spectral radius of one whole period's map `t` on the second moments of (y, x_hat,
-// command), which evolve by themselves, quotiented by the common position (D = O in y and x_hat),
-// the eigenvalue-1 mode that any fleet has: a common offset of every robot never changes.
+// The spectral radius of one whole period's map `t` on the second moments of (y, x_hat, the
+// command slots), which evolve by themselves, quotiented by the common position (D = O in y and
+// x_hat), the eigenvalue-1 mode that any fleet has: a common offset of every robot never changes.
+template <int K>
 double SpectralRadius(const Eigen::MatrixXd& t) {
-  const auto& coords = Coordinates();
-  std::vector<int> dynamic;  // coordinates within (y, x_hat, command)
+  const auto& coords = Coordinates<K>();
+  std::vector<int> dynamic;  // coordinates within (y, x_hat, command slots)
   for (int i = 0; i < static_cast<int>(coords.size()); ++i) {
-    if (coords[i].l <= kC) dynamic.push_back(i);
+    if (coords[i].l < kI<K>) dynamic.push_back(i);
   }
   const int n = static_cast<int>(dynamic.size());
   // The common-position mode: 1 in D and O over (y, y), (y, x_hat), (x_hat, x_hat).
@@ -357,6 +361,112 @@ double SpectralRadius(const Eigen::MatrixXd& t) {
     if (x.off && x.k == kY && x.l == kY) pivot = i;
   }
   return QuotientRadius(t, dynamic, common, pivot);
+}
+
+// The longest timeout the reduced form is built for (components K = timeout_periods + 5).
+constexpr int kMaxComponents = kMaxExactTimeoutPeriods + 5;
+
+// Calls f with K, the components of this controller's robot state, as a compile-time constant.
+template <int K = 5, typename F>
+auto WithComponents(int components, F&& f) {
+  if constexpr (K == kMaxComponents) {
+    return f(std::integral_constant<int, K>{});
+  } else {
+    if (components == K) return f(std::integral_constant<int, K>{});
+    return WithComponents<K + 1>(components, std::forward<F>(f));
+  }
+}
+
+// Command slots: the missed periods a command survives, and one more.
+int Components(const ConsensusConfig& c) {
+  const bool timeout = c.on_loss.mode == OnLossConfig::Mode::kTimeout;
+  return 5 + (timeout ? c.on_loss.timeout_periods : 0);
+}
+
+// The exact point of `law` with K components: the recursion over the horizon, then the AUC.
+template <int K>
+ExactPoint Recurse(const ConsensusModel& model, const LoopLaw& law, double square_side) {
+  const ConsensusConfig& c = model.config();
+  const double n = c.robots;
+  // Uniform in the square, per coordinate: variance side^2 / 12, independent robots.
+  const double var = square_side * square_side / 12.0;
+  State<K> s;
+  for (int k : {kY, kH, kY0<K>}) {
+    for (int l : {kY, kH, kY0<K>}) s.d[k][l] = var;
+  }
+  // Robots at rest before the first sample.
+  const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
+  s.s2 += rest * s.d[kY][kY];
+  s.d[kI<K>][kY] = s.d[kY][kI<K>] = rest * var;
+  s.d[kI<K>][kI<K>] = rest * rest * var;
+  s.d[kI<K>][kY0<K>] = s.d[kY0<K>][kI<K>] = rest * var;
+  s.d[kI<K>][kH] = s.d[kH][kI<K>] = rest * var;
+  ExactPoint out;
+  const double tau = core::ToSeconds(c.period_ns);
+  const Eigen::MatrixXd t = Linearise<K>(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul);
+  out.ms_radius = SpectralRadius<K>(t);
+  constexpr int dim = K * (K + 1);                              // the upper triangles of D and O
+  constexpr int kSpreadOwn = 0, kSpreadPair = K * (K + 1) / 2;  // D[y][y], O[y][y]
+  // Fixed sizes for the short timeouts, on the heap beyond.
+  constexpr int fixed = dim <= 42 ? dim : Eigen::Dynamic;
+  constexpr int fixed_rows = dim <= 42 ? dim + 2 : Eigen::Dynamic;
+  using Map = Eigen::Matrix<double, fixed_rows, fixed>;
+  const Map map = t;
+  // Four periods at once: the moments by A^4, the integrals by r (I + A + A^2 + A^3), both by
+  // squaring.
+  Map map4(dim + 2, dim);
+  {
+    using Square = Eigen::Matrix<double, fixed, fixed>;
+    const Square a = map.topRows(dim);
+    const Square a2 = a * a;
+    const Eigen::Matrix<double, 2, fixed> r = map.bottomRows(2);
+    const Eigen::Matrix<double, 2, fixed> r2 = r + r * a;
+    map4.topRows(dim).noalias() = a2 * a2;
+    map4.bottomRows(2) = r2 + r2 * a2;
+  }
+  Eigen::Matrix<double, fixed, 1> x = ToVector(s);
+  Eigen::Matrix<double, fixed_rows, 1> next(dim + 2);
+  double s2 = s.s2, energy = s.energy;
+  // The moments of a mean-square unstable loop grow, but over a finite horizon their expected
+  // AUC is finite (ms_radius says whether the loop is stable): only an overflow of double ends
+  // the recursion.
+  auto diverged = [&] {
+    const double spread = x(kSpreadOwn) - x(kSpreadPair);  // D_yy - O_yy
+    return !std::isfinite(s2) || !std::isfinite(spread);
+  };
+  // Whole periods [sample_offset + k tau, + tau) inside the horizon, then a short last one.
+  const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;
+  const core::TimeNs last_ns = (c.horizon_ns - c.sample_offset_ns) - whole * c.period_ns;
+  for (std::int64_t k = 0; k < whole && !diverged();) {
+    const bool four = whole - k >= 4;
+    next.noalias() = (four ? map4 : map) * x;
+    x = next.head(dim);
+    s2 += next(dim);
+    energy += next(dim + 1);
+    k += four ? 4 : 1;
+  }
+  if (last_ns > 0 && !diverged()) {
+    const double len = core::ToSeconds(last_ns);
+    const State<K> last = Step(FromVector<K>(x, s2, energy),
+                               *Prepare<K>(MakePeriod(model, len), Outcomes(law, len), law.q_ul));
+    x = ToVector(last);
+    s2 = last.s2, energy = last.energy;
+  }
+  if (diverged()) {
+    out.diverged = true;
+    out.fleet_auc = std::numeric_limits<double>::infinity();
+    out.energy_mean = std::numeric_limits<double>::infinity();
+    return out;
+  }
+  s = FromVector<K>(x, s2, energy);
+  // sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2, with m the consensus point.
+  const double horizon = model.horizon_s();
+  const int m_at = c.initial_centroid ? kY0<K> : kY;
+  out.fleet_auc = FleetAucOf(n, horizon, s.s2, s.d[kY0<K>][kY0<K>],
+                             {s.d[m_at][kI<K>], s.d[m_at][kY0<K>], s.d[m_at][m_at]},
+                             {s.o[m_at][kI<K>], s.o[m_at][kY0<K>], s.o[m_at][m_at]});
+  out.energy_mean = 2.0 * s.energy;  // both coordinates
+  return out;
 }
 
 }  // namespace
@@ -473,7 +583,10 @@ core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopLaw
   QOCSIM_TRY(CheckExactCovers(model.config()));
   QOCSIM_TRY(CheckCompleteGraph(model.config(), "the mean-square radius"));
   const double tau = core::ToSeconds(model.config().period_ns);
-  return SpectralRadius(Linearise(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul));
+  return WithComponents(Components(model.config()), [&](auto k) {
+    constexpr int K = decltype(k)::value;
+    return SpectralRadius<K>(Linearise<K>(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul));
+  });
 }
 
 core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopParams& loop) {
@@ -487,9 +600,13 @@ core::Status CheckExactCovers(const ConsensusConfig& c) {
         "(use the Monte-Carlo method)",
         core::AtKey("topology"));
   }
-  // timeout 0 stops at the first miss: zero. timeout 1 carries a bit (the modal form).
-  return CheckTimeoutAtMost(
-      c, 0, "the QoC table computes 1 by its modal form; use the Monte-Carlo method beyond");
+  if (c.topology.kind != TopologyKind::kComplete) {
+    return CheckTimeoutAtMost(c, 0,
+                              "a held command's missed periods are counted on the complete graph "
+                              "only; use the Monte-Carlo method");
+  }
+  return CheckTimeoutAtMost(c, kMaxExactTimeoutPeriods,
+                            "a command slot per held period; use the Monte-Carlo method beyond");
 }
 
 core::Status CheckTimeoutAtMost(const ConsensusConfig& c, int periods, const char* beyond) {
@@ -528,84 +645,8 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLa
   QOCSIM_TRY(CheckExactCovers(c));
   QOCSIM_TRY(CheckCompleteGraph(c, "the exact AUC of this loop"));
   if (!(square_side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
-  const double n = c.robots;
-  // The loop outcomes of one robot in one period (docs/model.md §4).
-  // Uniform in the square, per coordinate: variance side^2 / 12, independent robots.
-  const double var = square_side * square_side / 12.0;
-  State s;
-  for (int k : {kY, kH, kY0}) {
-    for (int l : {kY, kH, kY0}) s.d[k][l] = var;
-  }
-  // Robots at rest before the first sample.
-  const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
-  s.s2 += rest * s.d[kY][kY];
-  s.d[kI][kY] = s.d[kY][kI] = rest * var;
-  s.d[kI][kI] = rest * rest * var;
-  s.d[kI][kY0] = s.d[kY0][kI] = rest * var;
-  s.d[kI][kH] = s.d[kH][kI] = rest * var;
-  ExactPoint out;
-  const double tau = core::ToSeconds(c.period_ns);
-  const Eigen::MatrixXd t = Linearise(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul);
-  out.ms_radius = SpectralRadius(t);
-  constexpr int dim = kK * (kK + 1);                              // the upper triangles of D and O
-  constexpr int kSpreadOwn = 0, kSpreadPair = kK * (kK + 1) / 2;  // D[y][y], O[y][y]
-  using Map = Eigen::Matrix<double, dim + 2, dim>;
-  const Map map = t;
-  // Four periods at once: the moments by A^4, the integrals by r (I + A + A^2 + A^3), both by
-  // squaring.
-  Map map4;
-  {
-    using Square = Eigen::Matrix<double, dim, dim>;
-    const Square a = map.topRows<dim>();
-    const Square a2 = a * a;
-    const Eigen::Matrix<double, 2, dim> r = map.bottomRows<2>();
-    const Eigen::Matrix<double, 2, dim> r2 = r + r * a;
-    map4.topRows<dim>().noalias() = a2 * a2;
-    map4.bottomRows<2>() = r2 + r2 * a2;
-  }
-  Eigen::Matrix<double, dim, 1> x = ToVector(s);
-  Eigen::Matrix<double, dim + 2, 1> next;
-  double s2 = s.s2, energy = s.energy;
-  // The moments of a mean-square unstable loop grow, but over a finite horizon their expected
-  // AUC is finite (ms_radius says whether the loop is stable): only an overflow of double ends
-  // the recursion.
-  auto diverged = [&] {
-    const double spread = x(kSpreadOwn) - x(kSpreadPair);  // D_yy - O_yy
-    return !std::isfinite(s2) || !std::isfinite(spread);
-  };
-  // Whole periods [sample_offset + k tau, + tau) inside the horizon, then a short last one.
-  const std::int64_t whole = (c.horizon_ns - c.sample_offset_ns) / c.period_ns;
-  const core::TimeNs last_ns = (c.horizon_ns - c.sample_offset_ns) - whole * c.period_ns;
-  for (std::int64_t k = 0; k < whole && !diverged();) {
-    const bool four = whole - k >= 4;
-    next.noalias() = (four ? map4 : map) * x;
-    x = next.head<dim>();
-    s2 += next(dim);
-    energy += next(dim + 1);
-    k += four ? 4 : 1;
-  }
-  if (last_ns > 0 && !diverged()) {
-    const double len = core::ToSeconds(last_ns);
-    const State last = Step(FromVector(x, s2, energy),
-                            *Prepare(MakePeriod(model, len), Outcomes(law, len), law.q_ul));
-    x = ToVector(last);
-    s2 = last.s2, energy = last.energy;
-  }
-  if (diverged()) {
-    out.diverged = true;
-    out.fleet_auc = std::numeric_limits<double>::infinity();
-    out.energy_mean = std::numeric_limits<double>::infinity();
-    return out;
-  }
-  s = FromVector(x, s2, energy);
-  // sum_i J_i = sum_i integral y_i^2 - 2 m . sum_i I_i + N T m^2, with m the consensus point.
-  const double horizon = model.horizon_s();
-  const int m_at = c.initial_centroid ? kY0 : kY;
-  out.fleet_auc =
-      FleetAucOf(n, horizon, s.s2, s.d[kY0][kY0], {s.d[m_at][kI], s.d[m_at][kY0], s.d[m_at][m_at]},
-                 {s.o[m_at][kI], s.o[m_at][kY0], s.o[m_at][m_at]});
-  out.energy_mean = 2.0 * s.energy;  // both coordinates
-  return out;
+  return WithComponents(
+      Components(c), [&](auto k) { return Recurse<decltype(k)::value>(model, law, square_side); });
 }
 
 }  // namespace qocsim::control

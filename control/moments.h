@@ -8,18 +8,20 @@
 // graph with identical robots and i.i.d. initial positions the robots are exchangeable: per
 // coordinate, the state of robot i is v_i = (y, x_hat, command, integral of y, y(0)), and the
 // recursion carries D = E[v_i v_i^T] and O = E[v_i v_j^T] (i != j): 30 numbers whatever N.
+// on_loss timeout W splits the command into W + 1 slots by the periods it has missed in a row
+// (a miss moves it on one slot, the last one expires): the coefficients stay the robot's own
+// period's, and D and O grow to (W + 5)^2 entries each.
 //
 // Covered: complete graph, identical robots, a deterministic delay, single-p and decomposed
-// outcomes, on_loss hold and zero, x_C the final or the initial centroid, and per-packet random
-// delays of a measured link where a command takes effect within its own period or never (the
-// switch instant is random: a period's map is cubic in it, so a two-point rule with its first
-// three moments is exact). Fixed graphs (ring, grid) and per-robot loops take the dense form
-// (control/dense_moments.h); loops that carry one bit between periods (apply_if_newer within two
-// periods, on_loss timeout with timeout_periods 1) the modal form (control/late_moments.h). Not
-// covered (Monte-Carlo remains): memories of more periods (timeout_periods >= 2, commands two
-// or more periods late), which would need conditions on more robots, and Gilbert-Elliott
-// bursts, which need the joint state of the fleet (docs/model.md §7); random_geometric graphs
-// averaged over layouts.
+// outcomes, on_loss hold, zero and timeout (up to kMaxExactTimeoutPeriods), x_C the final or the
+// initial centroid, and per-packet random delays of a measured link where a command takes effect
+// within its own period or never (the switch instant is random: a period's map is cubic in it,
+// so a two-point rule with its first three moments is exact). Fixed graphs (ring, grid) and
+// per-robot loops take the dense form (control/dense_moments.h, hold and zero); apply_if_newer
+// within two periods the modal form (control/late_moments.h). Not covered (Monte-Carlo
+// remains): commands two or more periods late, which would need conditions on more robots, and
+// Gilbert-Elliott bursts, which need the joint state of the fleet (docs/model.md §7);
+// random_geometric graphs averaged over layouts.
 #include <functional>
 #include <vector>
 
@@ -90,6 +92,9 @@ struct FinalMoments {
 };
 double FleetAucOf(double n, double horizon, double s2, double y0y0, const FinalMoments& own,
                   const FinalMoments& pair);
+
+// The longest on_loss timeout the reduced form is compiled for (a command slot per period).
+inline constexpr int kMaxExactTimeoutPeriods = 8;
 
 // Whether the exact method covers this model (the feature it does not cover, named, if not).
 core::Status CheckExactCovers(const ConsensusConfig& config);

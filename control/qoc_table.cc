@@ -187,10 +187,7 @@ core::Result<std::shared_ptr<const MeasuredLink>> MakeMeasuredLink(
 }
 
 core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const MeasuredLink* link) {
-  // A timeout that holds (timeout_periods >= 1) carries a mode: the modal form's limits.
-  const bool timeout = c.consensus.on_loss.mode == OnLossConfig::Mode::kTimeout &&
-                       c.consensus.on_loss.timeout_periods > 0;
-  core::Status covered = timeout ? CheckModalCovers(c.consensus) : CheckExactCovers(c.consensus);
+  core::Status covered = CheckExactCovers(c.consensus);
   if (covered.ok() && std::count(c.curves.begin(), c.curves.end(), Curve::kMeasured) > 0) {
     std::shared_ptr<const MeasuredLink> built;
     if (!link) {
@@ -313,12 +310,6 @@ core::Result<QocTableModel> CompileQocTable(const QocTableConfig& c,
       p.law = std::make_shared<const LoopLaw>(std::move(*law));
     } else if (auto late = MeasuredLateLoopLaw(c.consensus, *p.measured); late.ok()) {
       p.late_law = std::make_shared<const LateLoopLaw>(std::move(*late));
-      p.modal_law = p.late_law;
-    }
-    if (!p.law) continue;
-    // on_loss timeout with one held period: the modal form over the within-period law.
-    if (auto timeout = MakeTimeoutLoopLaw(c.consensus, *p.law); timeout.ok()) {
-      p.modal_law = std::make_shared<const TimeoutLoopLaw>(std::move(*timeout));
     }
   }
   QocTableModel m{c, *model, std::move(backhaul), std::move(*points), measured};
@@ -350,8 +341,8 @@ std::vector<TableRow> ExactRows(const QocTableModel& model, const ProgressFn& pr
         row.method = TableMethod::kExact;
         const TablePoint& point = model.points[j];
         ExactPoint e;
-        if (point.modal_law) {
-          e = *ExactModalFleetAuc(model.consensus, *point.modal_law, c.square_side);
+        if (point.late_law) {
+          e = *ExactModalFleetAuc(model.consensus, *point.late_law, c.square_side);
         } else if (point.measured) {
           e = *ExactFleetAuc(model.consensus, *point.law, c.square_side);
         } else {
@@ -434,8 +425,8 @@ std::vector<TableRow> MonteCarloRows(const QocTableModel& model, const ProgressF
     }
     if (row.diverged_runs > 0) row.auc_ci95 = std::numeric_limits<double>::infinity();
     row.unstable_fraction = static_cast<double>(unstable) / static_cast<double>(included);
-    if (points[j].modal_law) {
-      if (const auto rho = ModalMeanSquareRadius(model.consensus, *points[j].modal_law); rho.ok()) {
+    if (points[j].late_law) {
+      if (const auto rho = ModalMeanSquareRadius(model.consensus, *points[j].late_law); rho.ok()) {
         row.ms_radius = *rho;
       }
     } else if (points[j].law) {

@@ -143,9 +143,6 @@ struct TablePoint {
   // The same for apply_if_newer commands that take effect in the next period
   // (control/late_moments.h); null otherwise.
   std::shared_ptr<const LateLoopLaw> late_law;
-  // The loop the modal form steps, where the point needs it: late_law, or law under on_loss
-  // timeout with one held period; null for the within-period forms.
-  std::shared_ptr<const ModalLoopLaw> modal_law;
 };
 
 // A table ready to run: the checked config, the consensus model (N, tau, T), the backhaul law

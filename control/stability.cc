@@ -14,19 +14,13 @@ core::Result<std::vector<StabilityRow>> ComputeStability(const StabilityConfig& 
   if (!grid.ok()) return grid.error();
   auto law = network::MakeDelayLaw(network::BackhaulWithinPeriod(c.backhaul, c.period_ns));
   if (!law.ok()) return law.error();
-  if (c.on_loss == OnLossConfig::Mode::kTimeout) {  // it has no timeout_periods to hold
-    return core::BadInput(
-        "the stability map covers on_loss hold and zero, not timeout (qocsim table computes "
-        "timeout_periods 1 exactly; use its Monte-Carlo method beyond)",
-        core::AtKey("on_loss"));
-  }
   std::vector<StabilityRow> rows;
   for (double gain : c.gains) {
     ConsensusConfig k;
     k.robots = c.robots;
     k.period_ns = c.period_ns;
     k.kappa = gain / (c.robots * core::ToSeconds(c.period_ns));
-    k.on_loss.mode = c.on_loss;
+    k.on_loss = c.on_loss;
     auto model = ConsensusModel::Make(k);
     if (!model.ok()) return model.error();
     QOCSIM_TRY(CheckExactCovers(k));

@@ -18,7 +18,7 @@ struct StabilityConfig {
   std::vector<double> gains = {0.5, 1.0, 1.5};         // kappa N tau
   core::TimeNs period_ns = network::kDefaultPeriodNs;  // tau
   int mu = 1;                                          // the delay step: one slot
-  OnLossConfig::Mode on_loss = OnLossConfig::Mode::kHold;
+  OnLossConfig on_loss;
   double q_ul = 0.99, q_dl = 0.99;  // the law's loops: q_ul F_back(d) q_dl
   network::DelayLawConfig backhaul;
 };
@@ -44,8 +44,10 @@ void Fields(A& a, StabilityConfig& c) {
   a.List("gains", c.gains, f::Real(1e-6, 1e6), "kappa N tau, one curve each (comma-separated)");
   network::PeriodField(a, c.period_ns);
   a.Field("mu", c.mu, f::Int(0, 4), "NR numerology: the delay step is one slot, 1 ms / 2^mu");
-  a.Field("on_loss", c.on_loss, f::Choice(kOnLossNames, "loss policy"),
-          "on a missed command: hold | zero (timeout is not exact)");
+  a.Field("on_loss", c.on_loss.mode, f::Choice(kOnLossNames, "loss policy"),
+          "on a missed command: hold | zero | timeout");
+  a.Field("timeout_periods", c.on_loss.timeout_periods, f::Int(0, 1'000'000),
+          "timeout: missed periods a command is held");
   LinkReliabilityFields(a, c.q_ul, c.q_dl);  // the law's curve
   a.Section("backhaul", [&] { network::Fields(a, c.backhaul); });
 }

@@ -10,8 +10,8 @@ namespace qocsim::viz {
 render::Figure StabilityFigure(const std::vector<control::StabilityRow>& rows,
                                const control::StabilityConfig& c, const std::string& law) {
   render::Figure fig;
-  fig.title = fmt::format("Mean-square stability (N={}, tau {}, {})", c.robots,
-                          core::FormatDuration(c.period_ns), law);
+  fig.title = fmt::format("Mean-square stability (N={}, tau {}, on a miss: {}, {})", c.robots,
+                          core::FormatDuration(c.period_ns), control::Describe(c.on_loss), law);
   render::Panel p{"stable above each curve", "loop delay d [ms]", "loop reliability p", false, {}};
   p.y_from_zero = true;
   for (double gain : c.gains) {

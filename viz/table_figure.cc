@@ -45,10 +45,9 @@ render::Figure TableFigure(const control::QocTable& table, const control::QocTab
       Drawn(table) == control::TableMethod::kExact ? "exact" : fmt::format("{} runs", c.runs);
   // The loss policy where it is not the paper's hold (a timeout names its held periods).
   const control::OnLossConfig& loss = c.consensus.on_loss;
-  const std::string on_miss = loss.mode == control::OnLossConfig::Mode::kHold ? ""
-                              : loss.mode == control::OnLossConfig::Mode::kTimeout
-                                  ? fmt::format(", on a miss: timeout {}", loss.timeout_periods)
-                                  : fmt::format(", on a miss: {}", control::ToString(loss.mode));
+  const std::string on_miss = loss.mode == control::OnLossConfig::Mode::kHold
+                                  ? ""
+                                  : ", on a miss: " + control::Describe(loss);
   fig.title = fmt::format("AUC vs delay and reliability (N={}, {}, backhaul {}{})",
                           c.consensus.robots, how, table.backhaul, on_miss);
   const std::string y_label = fmt::format(

@@ -91,9 +91,11 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --method guess", "--method"},
       {"table --method exact --topology random_geometric", "--topology"},
       {"table --square 1e300", "--square"},
-      {"table --method exact --on-loss timeout", "--timeout-periods"},  // 3 held; 1 is exact
+      // The reduced form holds a command for up to 8 missed periods.
+      {"table --method exact --on-loss timeout --timeout-periods 9", "--timeout-periods"},
+      {"table --method exact --on-loss timeout --topology ring", "--timeout-periods"},
       {"stability --gains 0", "--gains"},
-      {"stability --on-loss timeout", "--on-loss"},
+      {"stability --on-loss timeout --timeout-periods 9", "--timeout-periods"},
       {"stability --sigma 0ms", "--sigma"},
       {"table --topology random_geometric --radius 0", "--radius"},
       {"validity " + std::string(QOCSIM_SOURCE_DIR) + "/assets/scenes/paper_d2.yaml",

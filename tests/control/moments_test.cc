@@ -281,6 +281,7 @@ TEST(ExactFleetAuc, ClosedForms) {
   EXPECT_FALSE(CheckExactCovers([] {
                  ConsensusConfig c;
                  c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+                 c.on_loss.timeout_periods = kMaxExactTimeoutPeriods + 1;
                  return c;
                }())
                    .ok());
@@ -336,6 +337,41 @@ TEST(Stability, BoundaryIsWhereTheRadiusCrossesOne) {
     EXPECT_GT(r.p_star, 0.5);  // hold at the deadbeat gain needs more than half the loops
   }
   EXPECT_TRUE(std::isnan(rows->back().p_star));
+}
+
+// A timeout's stability boundary by hand: at a small reliability a robot's command is computed
+// from a picture the others barely change, and it moves g delta per period (g = kappa N tau,
+// d = 0) for its own period and W held ones, then stops: delta becomes (1 - (W + 1) g) delta.
+// So every reliability is stable iff (W + 1) g < 2, and a longer timeout needs more of them:
+// p* grows with W towards hold's.
+TEST(Stability, TimeoutIsStableAtEveryReliabilityIffItsHeldMoveStaysBelowTwice) {
+  StabilityConfig c;
+  c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+  for (const double g : {0.5, 1.0, 1.5}) {
+    c.gains = {g};
+    c.on_loss.mode = OnLossConfig::Mode::kHold;
+    const double hold = ComputeStability(c)->front().p_star;
+    c.on_loss.mode = OnLossConfig::Mode::kTimeout;
+    double shorter = 0.0;
+    for (int w = 0; w <= 4; ++w) {
+      c.on_loss.timeout_periods = w;
+      const auto rows = ComputeStability(c);
+      ASSERT_TRUE(rows.ok()) << rows.error().What();
+      const double p_star = rows->front().p_star;  // d = 0
+      const double move = (w + 1) * g;
+      if (move < 2.0 - 1e-9) {
+        EXPECT_LT(p_star, 1e-6) << "g " << g << " W " << w;
+      } else if (move > 2.0 + 1e-9) {
+        EXPECT_GT(p_star, 0.05) << "g " << g << " W " << w;  // 0.23 at g 0.5, W 4
+      }
+      EXPECT_GE(p_star, shorter) << "g " << g << " W " << w;
+      EXPECT_LE(p_star, hold + 1e-9) << "g " << g << " W " << w;
+      shorter = p_star;
+    }
+  }
+  c.gains = {1.0};
+  c.on_loss.timeout_periods = kMaxExactTimeoutPeriods + 1;
+  EXPECT_EQ(ComputeStability(c).error().where, "timeout_periods");
 }
 
 // The Monte-Carlo fleet metric over `runs` runs (sum of J over sum of |delta(0)|^2) with its
@@ -691,44 +727,53 @@ TEST(ExactLateFleetAuc, RefusesWhatItDoesNotCover) {
   EXPECT_EQ(MeasuredLateLoopLaw(c, link).error().where, "late_command");
 }
 
-// on_loss timeout with one held period, exactly: the mode is "missed the last period", a second
-// miss in a row stops the robot at the loop's switch instant. Every loss pattern of every robot
-// is enumerated by the brute force (its own miss counter): 4 robots over 3 periods and 3 over 4
-// (pairs conditioned on two other robots' modes occur), a last period that cuts the loop, a
+// on_loss timeout W, exactly: the command in W + 1 slots by the periods it missed in a row, a
+// miss in the last slot stopping the robot at the loop's switch instant. Every loss pattern of
+// every robot is enumerated by the brute force (its own miss counter): 4 robots over 3 periods,
+// 3 over 4, 2 over 6 (where three held periods expire), a last period that cuts the loop, a
 // one-period delay whose miss instant is the period's end, and per-packet delays of atoms (the
-// miss at the period's end). Under hold and zero the first point differs by more than 0.1%.
-TEST(ExactModalFleetAuc, TimeoutEqualsABruteForceOverEveryLossPattern) {
+// miss at the period's end). Each W differs from the next, and from hold and zero, by more
+// than the tolerance.
+TEST(ExactFleetAuc, TimeoutEqualsABruteForceOverEveryLossPattern) {
   const double tau = 0.010;
   struct Case {
     int n, periods;
     double len_last_ms, delay_ms, q_ul, p;
   };
-  for (const Case& k :
-       {Case{4, 3, 6, 4, 0.9, 0.6}, Case{3, 4, 10, 10, 0.8, 0.5}, Case{3, 4, 3, 7.5, 0.95, 0.7}}) {
+  for (const Case& k : {Case{4, 3, 6, 4, 0.9, 0.6}, Case{3, 4, 10, 10, 0.8, 0.5},
+                        Case{3, 4, 3, 7.5, 0.95, 0.7}, Case{2, 6, 10, 2, 0.7, 0.4}}) {
+    const LoopParams loop{static_cast<core::TimeNs>(k.delay_ms * 1e6), k.q_ul, k.p};
     ConsensusConfig c;
     c.robots = k.n;
     c.kappa = 1.0 / (k.n * tau);
     c.horizon_ns =
         (k.periods - 1) * 10 * core::kNsPerMs + static_cast<core::TimeNs>(k.len_last_ms * 1e6);
     c.on_loss.mode = OnLossConfig::Mode::kTimeout;
-    c.on_loss.timeout_periods = 1;
-    const auto model = *ConsensusModel::Make(c);
-    const LoopParams loop{static_cast<core::TimeNs>(k.delay_ms * 1e6), k.q_ul, k.p};
-    const auto law = MakeTimeoutLoopLaw(c, FixedLoopLaw(loop));
-    ASSERT_TRUE(law.ok()) << law.error().What();
-    const auto exact = ExactModalFleetAuc(model, *law, 20.0);
-    ASSERT_TRUE(exact.ok()) << exact.error().What();
     const Gains gains = CompleteGains(k.n, c.kappa);
     const auto brute = [&](OnMiss on_miss) {
       return Enumerate(gains, FixedSpecs({loop}), k.periods, tau, k.len_last_ms * 1e-3, on_miss,
                        UnitLayouts(k.n))
           .Ratio();
     };
-    const double expected = brute({1});
-    EXPECT_NEAR(exact->fleet_auc, expected, 1e-12 * expected) << "n " << k.n;
+    // A timeout of W can expire from period W + 1 on, within the period from W + 2 on (a last
+    // period or a miss instant at the period's end expires it at the end).
+    const int longest = k.n == 2 ? k.periods - 2 : 1;
+    double shorter = brute({0});
+    for (int w = 1; w <= longest; ++w) {
+      c.on_loss.timeout_periods = w;
+      const auto exact = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
+      ASSERT_TRUE(exact.ok()) << exact.error().What();
+      const double expected = brute({w});
+      // The brute force sums up to 3^12 patterns: its own rounding is about 1e-12.
+      EXPECT_NEAR(exact->fleet_auc, expected, 1e-11 * expected) << "n " << k.n << " W " << w;
+      EXPECT_GT(std::abs(shorter / expected - 1.0), 1e-9) << "n " << k.n << " W " << w;
+      shorter = expected;
+    }
     if (k.n == 4) {  // hold and zero are far outside the tolerance
+      c.on_loss.timeout_periods = 1;
+      const double one = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0)->fleet_auc;
       for (const bool hold : {true, false}) {
-        EXPECT_GT(std::abs(brute(Held(hold)) / expected - 1.0), 1e-3) << "hold " << hold;
+        EXPECT_GT(std::abs(brute(Held(hold)) / one - 1.0), 1e-3) << "hold " << hold;
       }
     }
   }
@@ -749,37 +794,42 @@ TEST(ExactModalFleetAuc, TimeoutEqualsABruteForceOverEveryLossPattern) {
   c.kappa = 1.0 / (3 * tau);
   c.horizon_ns = 27 * core::kNsPerMs;
   c.on_loss.mode = OnLossConfig::Mode::kTimeout;
-  c.on_loss.timeout_periods = 1;
-  const auto model = *ConsensusModel::Make(c);
-  const auto within = MeasuredLoopLaw(c, link);
-  ASSERT_TRUE(within.ok()) << within.error().What();
-  const auto exact = ExactModalFleetAuc(model, *MakeTimeoutLoopLaw(c, *within), 20.0);
-  ASSERT_TRUE(exact.ok()) << exact.error().What();
-  const double expected =
-      Enumerate(CompleteGains(3, c.kappa), {specs}, 3, tau, 0.007, {1}, UnitLayouts(3)).Ratio();
-  EXPECT_NEAR(exact->fleet_auc, expected, 1e-12 * expected);
+  for (int w : {1, 2}) {
+    c.on_loss.timeout_periods = w;
+    const auto model = *ConsensusModel::Make(c);
+    const auto within = MeasuredLoopLaw(c, link);
+    ASSERT_TRUE(within.ok()) << within.error().What();
+    const auto exact = ExactFleetAuc(model, *within, 20.0);
+    ASSERT_TRUE(exact.ok()) << exact.error().What();
+    const double expected =
+        Enumerate(CompleteGains(3, c.kappa), {specs}, 3, tau, 0.007, {w}, UnitLayouts(3)).Ratio();
+    EXPECT_NEAR(exact->fleet_auc, expected, 1e-12 * expected) << "W " << w;
+  }
 }
 
-// What the timeout form cannot take is refused by name: a memory of two or more periods, the
-// within-period forms (timeout 1 is the modal form's), late commands past the period with a
-// timeout (two bits). timeout 0 is zero.
-TEST(ExactModalFleetAuc, TimeoutRefusesWhatItDoesNotCover) {
+// What the timeout forms cannot take is refused by name: a timeout past the longest the reduced
+// form is built for, a held command on a fixed graph other than the complete one (the dense
+// form), late commands past the period with a timeout (two memories). timeout 0 is zero.
+TEST(ExactFleetAuc, TimeoutRefusesWhatItDoesNotCover) {
   ConsensusConfig c;
   c.robots = 4;
   c.on_loss.mode = OnLossConfig::Mode::kTimeout;
-  c.on_loss.timeout_periods = 1;
+  c.on_loss.timeout_periods = kMaxExactTimeoutPeriods;
   const LoopParams loop{4 * core::kNsPerMs, 0.9, 0.6};
-  const auto one = MakeTimeoutLoopLaw(c, FixedLoopLaw(loop));
-  ASSERT_TRUE(one.ok()) << one.error().What();
-  c.on_loss.timeout_periods = 2;  // the law of one held period under a model of two
-  const auto two = ExactModalFleetAuc(*ConsensusModel::Make(c), *one, 20.0);
-  ASSERT_FALSE(two.ok());
-  EXPECT_EQ(two.error().where, "timeout_periods");
-  EXPECT_FALSE(MakeTimeoutLoopLaw(c, FixedLoopLaw(loop)).ok());
+  const auto longest = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
+  ASSERT_TRUE(longest.ok()) << longest.error().What();
+  EXPECT_TRUE(std::isfinite(longest->fleet_auc) && longest->ms_radius < 1.0);
+  c.on_loss.timeout_periods = kMaxExactTimeoutPeriods + 1;
+  const auto beyond = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
+  ASSERT_FALSE(beyond.ok());
+  EXPECT_EQ(beyond.error().where, "timeout_periods");
+  EXPECT_EQ(MeanSquareRadius(*ConsensusModel::Make(c), loop).error().where, "timeout_periods");
   c.on_loss.timeout_periods = 1;
-  const auto within = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
-  ASSERT_FALSE(within.ok());
-  EXPECT_EQ(within.error().where, "timeout_periods");
+  c.topology.kind = TopologyKind::kRing;
+  const auto ring = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
+  ASSERT_FALSE(ring.ok());
+  EXPECT_EQ(ring.error().where, "timeout_periods");
+  c.topology.kind = TopologyKind::kComplete;
   MeasuredLink link;
   link.uplink = Atoms({{4, 0.5}, {14, 0.5}});
   link.backhaul = Atoms({{0, 1.0}});

@@ -227,53 +227,62 @@ TEST(QocTable, MonteCarloFleetTableAgreesWithTheExactOne) {
   EXPECT_EQ(ComputeQocTable(c).error().where, "normalisation");
 }
 
-// on_loss timeout with one held period is exact under auto (the modal form), its Monte-Carlo
-// table lies within 3 CIs at every mean-square-stable lossy point, and it is neither hold's
-// table nor zero's. A longer timeout stays Monte-Carlo under auto and is refused by name
+// on_loss timeout is exact under auto (the reduced form with a command slot per held period):
+// with one held period and with the default three, its Monte-Carlo table lies within 3 CIs at
+// every mean-square-stable lossy point, and it is neither hold's table nor zero's. A timeout
+// past the longest the form is built for stays Monte-Carlo under auto and is refused by name
 // under exact.
-TEST(QocTable, TimeoutOfOnePeriodIsExactAndAgreesWithMonteCarlo) {
+TEST(QocTable, TimeoutIsExactAndAgreesWithMonteCarlo) {
+  for (const int held : {1, 3}) {
+    QocTableConfig c;
+    c.consensus.robots = 20;
+    c.consensus.kappa = 1.0 / (20 * 0.010);
+    c.consensus.on_loss.mode = OnLossConfig::Mode::kTimeout;
+    c.consensus.on_loss.timeout_periods = held;
+    c.curves = {Curve::kStochastic, Curve::kReliability};
+    c.reliability_points = 11;
+    const auto exact = ComputeQocTable(c);
+    ASSERT_TRUE(exact.ok()) << exact.error().What();
+    for (const TableRow& r : exact->rows) EXPECT_EQ(r.method, TableMethod::kExact);
+    c.method = TableMethod::kBoth;
+    c.runs = 400;
+    const auto both = ComputeQocTable(c);
+    ASSERT_TRUE(both.ok()) << both.error().What();
+    int compared = 0;
+    for (std::size_t j = 0; j < exact->rows.size(); ++j) {
+      const TableRow& e = exact->rows[j];
+      EXPECT_EQ(both->rows[2 * j + 1].auc_mean, e.auc_mean);
+      if (!(e.ms_radius < 0.95) || e.p >= 1.0) continue;
+      EXPECT_LE(std::abs(both->rows[2 * j].diff_ci), 3.0)
+          << ToString(e.curve) << " p " << e.p << " held " << held;
+      ++compared;
+    }
+    EXPECT_GE(compared, 6);
+    c.method = TableMethod::kExact;
+    for (const auto mode : {OnLossConfig::Mode::kHold, OnLossConfig::Mode::kZero}) {
+      c.consensus.on_loss.mode = mode;
+      const auto other = ComputeQocTable(c);
+      ASSERT_TRUE(other.ok());
+      int apart = 0;  // lossy points whose AUC differs by more than 1%
+      for (std::size_t j = 0; j < exact->rows.size(); ++j) {
+        apart += std::abs(other->rows[j].auc_mean / exact->rows[j].auc_mean - 1.0) > 0.01;
+      }
+      EXPECT_GE(apart, 5) << "on_loss " << static_cast<int>(mode) << " held " << held;
+    }
+  }
   QocTableConfig c;
   c.consensus.robots = 20;
-  c.consensus.kappa = 1.0 / (20 * 0.010);
+  c.curves = {Curve::kReliability};
+  c.reliability_points = 3;
   c.consensus.on_loss.mode = OnLossConfig::Mode::kTimeout;
-  c.consensus.on_loss.timeout_periods = 1;
-  c.curves = {Curve::kStochastic, Curve::kReliability};
-  c.reliability_points = 11;
-  const auto exact = ComputeQocTable(c);
-  ASSERT_TRUE(exact.ok()) << exact.error().What();
-  for (const TableRow& r : exact->rows) EXPECT_EQ(r.method, TableMethod::kExact);
-  c.method = TableMethod::kBoth;
-  c.runs = 400;
-  const auto both = ComputeQocTable(c);
-  ASSERT_TRUE(both.ok()) << both.error().What();
-  int compared = 0;
-  for (std::size_t j = 0; j < exact->rows.size(); ++j) {
-    const TableRow& e = exact->rows[j];
-    EXPECT_EQ(both->rows[2 * j + 1].auc_mean, e.auc_mean);
-    if (!(e.ms_radius < 0.95) || e.p >= 1.0) continue;
-    EXPECT_LE(std::abs(both->rows[2 * j].diff_ci), 3.0) << ToString(e.curve) << " p " << e.p;
-    ++compared;
-  }
-  EXPECT_GE(compared, 6);
+  c.consensus.on_loss.timeout_periods = kMaxExactTimeoutPeriods + 1;
   c.method = TableMethod::kExact;
-  for (const auto mode : {OnLossConfig::Mode::kHold, OnLossConfig::Mode::kZero}) {
-    c.consensus.on_loss.mode = mode;
-    const auto other = ComputeQocTable(c);
-    ASSERT_TRUE(other.ok());
-    int apart = 0;  // lossy points whose AUC differs by more than 1%
-    for (std::size_t j = 0; j < exact->rows.size(); ++j) {
-      apart += std::abs(other->rows[j].auc_mean / exact->rows[j].auc_mean - 1.0) > 0.01;
-    }
-    EXPECT_GE(apart, 5) << "on_loss " << static_cast<int>(mode);
-  }
-  c.consensus.on_loss.mode = OnLossConfig::Mode::kTimeout;
-  c.consensus.on_loss.timeout_periods = 3;
   EXPECT_EQ(ComputeQocTable(c).error().where, "timeout_periods");
   c.method = TableMethod::kAuto;
   c.runs = 20;
-  const auto three = ComputeQocTable(c);
-  ASSERT_TRUE(three.ok());
-  EXPECT_EQ(three->rows[0].method, TableMethod::kMonteCarlo);
+  const auto beyond = ComputeQocTable(c);
+  ASSERT_TRUE(beyond.ok());
+  EXPECT_EQ(beyond->rows[0].method, TableMethod::kMonteCarlo);
 }
 
 TEST(QocTable, CurvesDoNotDependOnWhichOthersAreComputed) {
