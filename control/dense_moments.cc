@@ -8,17 +8,26 @@
 #include <cmath>
 #include <limits>
 
+#include "control/command_slots.h"
 #include "control/moments.h"
 #include "control/topology.h"
 
 namespace qocsim::control {
 namespace {
 
-// Per robot and coordinate: position, the edge's last received position, the command in effect,
-// the running integral of position, the position at t = 0. Robot i's entries are 5 i + component.
-enum Component { kY, kH, kC, kI, kY0, kK };
-using M5 = Eigen::Matrix<double, kK, kK>;
-using V5 = Eigen::Matrix<double, kK, 1>;
+// Per robot and coordinate the state of control/command_slots.h (K components: position, x_hat,
+// the command's slots, the running integral of position, the position at t = 0). Robot i's
+// entries are K i + component.
+using slots::kC;
+using slots::kH;
+using slots::kI;
+using slots::kSlots;
+using slots::kY;
+using slots::kY0;
+template <int K>
+using MK = Eigen::Matrix<double, K, K>;
+template <int K>
+using VK = Eigen::Matrix<double, K, 1>;
 using Mat = Eigen::MatrixXd;
 
 // The command's gain matrix: u = K x_hat, u_i = kappa sum_{z in N(i)} (x_hat_z - x_hat_i).
@@ -56,51 +65,62 @@ class Gain {
 
 // One robot's period. Outcomes: 0 uplink lost (x_hat stale, no command), 1 uplink only, 2 command
 // delivered. v' = P[o] v + [o = 2] q u.
+template <int K>
 struct RobotPeriod {
   double prob[3];
-  M5 p[3], p_mean;
-  V5 q;
-  double stale, delivered, before, after, hold;
+  MK<K> p[3], p_mean;
+  VK<K> q;
+  double stale, delivered, before, after;
+  double kept[kSlots<K>];  // what a miss keeps of each slot's command after the switch
 };
 
-RobotPeriod MakeRobotPeriod(const LoopParams& loop, double len, double hold) {
-  RobotPeriod r;
+template <int K>
+RobotPeriod<K> MakeRobotPeriod(const LoopParams& loop, double len, double hold) {
+  constexpr int n_slots = kSlots<K>;
+  RobotPeriod<K> r;
   r.prob[0] = 1.0 - loop.q_ul;
   r.prob[1] = loop.q_ul - loop.p;
   r.prob[2] = loop.p;
   r.stale = r.prob[0];
   r.delivered = loop.p;
-  r.hold = hold;
+  for (int m = 0; m < n_slots; ++m) r.kept[m] = slots::KeptOnMiss(m, n_slots, hold);
   const double b = std::min(core::ToSeconds(loop.delay_ns), len), e = len - b;
   r.before = b;
   r.after = e;
   r.p_mean.setZero();
   for (int o = 0; o < 3; ++o) {
     const double s = o == 0 ? 1.0 : 0.0;
-    const double keep = o == 2 ? 0.0 : hold;  // the old command after the switch
-    M5& m = r.p[o];
+    MK<K>& m = r.p[o];
     m.setZero();
     m(kY, kY) = 1.0;
-    m(kY, kC) = b + e * keep;
     m(kH, kH) = s;
     m(kH, kY) = 1.0 - s;
-    m(kC, kC) = keep;
-    m(kI, kI) = 1.0;
-    m(kI, kY) = len;
-    m(kI, kC) = b * b / 2.0 + b * e + e * e / 2.0 * keep;
-    m(kY0, kY0) = 1.0;
+    for (int a = 0; a < n_slots; ++a) {
+      const double keep = o == 2 ? 0.0 : r.kept[a];  // the slot's command after the switch
+      m(kY, kC + a) = b + e * keep;
+      m(kI<K>, kC + a) = b * b / 2.0 + b * e + e * e / 2.0 * keep;
+      // On a miss the command moves on a slot (the last one stays, or expires).
+      if (o != 2) m(a + 1 < n_slots ? kC + a + 1 : kC + a, kC + a) = keep;
+    }
+    m(kI<K>, kI<K>) = 1.0;
+    m(kI<K>, kY) = len;
+    m(kY0<K>, kY0<K>) = 1.0;
     r.p_mean += r.prob[o] * m;
   }
-  r.q << e, 0.0, 1.0, e * e / 2.0, 0.0;
+  r.q.setZero();
+  r.q(kY) = e;
+  r.q(kC) = 1.0;
+  r.q(kI<K>) = e * e / 2.0;
   return r;
 }
 
 // Disagreement of the positions: sum_i E[(y_i - mean y)^2].
+template <int K>
 double Spread(const Mat& s, int n) {
   double own = 0.0, all = 0.0;
   for (int i = 0; i < n; ++i) {
-    own += s(kK * i + kY, kK * i + kY);
-    for (int j = 0; j < n; ++j) all += s(kK * i + kY, kK * j + kY);
+    own += s(K * i + kY, K * i + kY);
+    for (int j = 0; j < n; ++j) all += s(K * i + kY, K * j + kY);
   }
   return own - all / n;
 }
@@ -110,30 +130,35 @@ struct Workspace {
   Mat g, gk, rho, a, w, krk, pd, pd_t, next, b;
 };
 
-// Rows 5i..5i+4 of m replaced by P_i times them, for every robot. Robot-major storage makes the
-// rows of one component stride 5, so a 5 x (5 N^2) view holds every robot's rows side by side.
-void MapRows(const std::vector<RobotPeriod>& rp, bool same, const Mat& m, Mat& out) {
+// Rows Ki..Ki+K-1 of m replaced by P_i times them, for every robot. Robot-major storage makes the
+// rows of one component stride K, so a K x (K N^2) view holds every robot's rows side by side.
+template <int K>
+void MapRows(const std::vector<RobotPeriod<K>>& rp, bool same, const Mat& m, Mat& out) {
   const int n = static_cast<int>(rp.size());
   const Eigen::Index cols = m.cols() * n;
   if (same) {
-    Eigen::Map<Eigen::Matrix<double, kK, Eigen::Dynamic>>(out.data(), kK, cols).noalias() =
+    Eigen::Map<Eigen::Matrix<double, K, Eigen::Dynamic>>(out.data(), K, cols).noalias() =
         rp[0].p_mean *
-        Eigen::Map<const Eigen::Matrix<double, kK, Eigen::Dynamic>>(m.data(), kK, cols);
+        Eigen::Map<const Eigen::Matrix<double, K, Eigen::Dynamic>>(m.data(), K, cols);
     return;
   }
   for (int i = 0; i < n; ++i)
-    out.middleRows<kK>(kK * i).noalias() = rp[i].p_mean * m.middleRows<kK>(kK * i);
+    out.middleRows<K>(K * i).noalias() = rp[i].p_mean * m.middleRows<K>(K * i);
 }
 
 // One period: Sigma <- E[A Sigma A^T], with each robot's integral of y^2 and u^2 over it.
 // `same`: every robot has the same loop (one product for the mean maps).
-void Step(Mat& s, const std::vector<RobotPeriod>& rp, bool same, const Gain& k, Workspace& ws,
+template <int K>
+void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& k, Workspace& ws,
           Eigen::VectorXd& s2, Eigen::VectorXd& energy) {
+  constexpr int n_slots = kSlots<K>;
+  using M = MK<K>;
+  using V = VK<K>;
   const int n = static_cast<int>(rp.size());
-  auto blk = [](int i) { return kK * i; };
+  auto blk = [](int i) { return K * i; };
   // G(:, j) = E[v r_j] with robot j's receipt r_j = x_hat_j' at its mean.
   Mat& g = ws.g;
-  g.resize(kK * n, n);
+  g.resize(K * n, n);
   for (int j = 0; j < n; ++j) {
     g.col(j) = (1.0 - rp[j].stale) * s.col(blk(j) + kY) + rp[j].stale * s.col(blk(j) + kH);
   }
@@ -161,40 +186,43 @@ void Step(Mat& s, const std::vector<RobotPeriod>& rp, bool same, const Gain& k, 
   // Mean maps on both sides where robots differ (P S P^T = P (P S)^T, S symmetric); each
   // robot's own outcome on its own block.
   Mat &pd = ws.pd, &next = ws.next;
-  pd.resize(kK * n, kK * n);
-  next.resize(kK * n, kK * n);
+  pd.resize(K * n, K * n);
+  next.resize(K * n, K * n);
   MapRows(rp, same, s, pd);
   ws.pd_t = pd.transpose();
   MapRows(rp, same, ws.pd_t, next);
   // b(:, k) = E[P_i v_i delta_k u_k], robot i's rows; vc_i = E[v_i c'_i].
   Mat& b = ws.b;
-  b.resize(kK * n, n);
-  std::vector<V5> vc(n);
+  b.resize(K * n, n);
+  std::vector<V> vc(n);
   for (int i = 0; i < n; ++i) {
-    const RobotPeriod& r = rp[i];
-    const M5 sii = s.block<kK, kK>(blk(i), blk(i));
-    M5 own = M5::Zero();
-    V5 own_receipt = V5::Zero();  // E[P_i Sigma_ii R_i^T]
+    const RobotPeriod<K>& r = rp[i];
+    const M sii = s.block<K, K>(blk(i), blk(i));
+    M own = M::Zero();
+    V own_receipt = V::Zero();  // E[P_i Sigma_ii R_i^T]
     for (int o = 0; o < 3; ++o) {
       own += r.prob[o] * r.p[o] * sii * r.p[o].transpose();
       own_receipt += r.prob[o] * r.p[o] * sii.col(o == 0 ? kH : kY);
     }
-    next.block<kK, kK>(blk(i), blk(i)) = own;
-    const V5 receipt_cov = own_receipt - r.p_mean * g.block<kK, 1>(blk(i), i);
-    const V5 own_u = gk.block<kK, 1>(blk(i), i) +
-                     k(i, i) * r.stale * (sii.col(kY) - sii.col(kH));  // E[v_i u_i | delivered]
-    vc[i] = (1.0 - r.delivered) * r.hold * sii.col(kC) + r.delivered * own_u;
+    next.block<K, K>(blk(i), blk(i)) = own;
+    const V receipt_cov = own_receipt - r.p_mean * g.block<K, 1>(blk(i), i);
+    const V own_u = gk.block<K, 1>(blk(i), i) +
+                    k(i, i) * r.stale * (sii.col(kY) - sii.col(kH));  // E[v_i u_i | delivered]
+    // E[v_i c'_i], c' the command after the switch: the slots a miss keeps, or the new one.
+    V kept = (1.0 - r.delivered) * r.kept[0] * sii.col(kC);
+    for (int m = 1; m < n_slots; ++m) kept += (1.0 - r.delivered) * r.kept[m] * sii.col(kC + m);
+    vc[i] = kept + r.delivered * own_u;
     for (int j = 0; j < n; ++j) {
       if (j == i) {
-        b.block<kK, 1>(blk(i), i) = r.delivered * r.p[2] * own_u;
+        b.block<K, 1>(blk(i), i) = r.delivered * r.p[2] * own_u;
         continue;
       }
-      const RobotPeriod& rj = rp[j];
-      b.block<kK, 1>(blk(i), j) =
+      const RobotPeriod<K>& rj = rp[j];
+      b.block<K, 1>(blk(i), j) =
           rj.delivered *
-          (r.p_mean * gk.block<kK, 1>(blk(i), j) + k(j, i) * receipt_cov +
+          (r.p_mean * gk.block<K, 1>(blk(i), j) + k(j, i) * receipt_cov +
            k(j, j) * rj.stale *
-               (pd.block<kK, 1>(blk(i), blk(j) + kY) - pd.block<kK, 1>(blk(i), blk(j) + kH)));
+               (pd.block<K, 1>(blk(i), blk(j) + kY) - pd.block<K, 1>(blk(i), blk(j) + kH)));
     }
   }
   // E[delta_i delta_k u_i u_k]: K rho K^T with the rows and columns of i and k fresh.
@@ -212,19 +240,25 @@ void Step(Mat& s, const std::vector<RobotPeriod>& rp, bool same, const Gain& k, 
              (kii * kjj + kij * kji) * fresh(i, j);
         uu *= rp[i].delivered * rp[j].delivered;
       }
-      next.block<kK, kK>(blk(i), blk(j)) += b.block<kK, 1>(blk(i), j) * rp[j].q.transpose() +
-                                            rp[i].q * b.block<kK, 1>(blk(j), i).transpose() +
-                                            uu * rp[i].q * rp[j].q.transpose();
+      next.block<K, K>(blk(i), blk(j)) += b.block<K, 1>(blk(i), j) * rp[j].q.transpose() +
+                                          rp[i].q * b.block<K, 1>(blk(j), i).transpose() +
+                                          uu * rp[i].q * rp[j].q.transpose();
     }
   }
   // The exact integrals of the period's two straight segments.
   for (int i = 0; i < n; ++i) {
-    const RobotPeriod& r = rp[i];
+    const RobotPeriod<K>& r = rp[i];
     const double bb = r.before, e = r.after;
-    const double yy = s(blk(i) + kY, blk(i) + kY), yc = s(blk(i) + kY, blk(i) + kC),
-                 cc = s(blk(i) + kC, blk(i) + kC), nn = next(blk(i) + kC, blk(i) + kC);
+    // The command before the switch is the sum of the slots, the one after the sum of the
+    // next ones.
+    const int c = blk(i) + kC;
+    const double yy = s(blk(i) + kY, blk(i) + kY);
+    const double yc = s.block<1, n_slots>(blk(i) + kY, c).sum();
+    const double cc = s.block<n_slots, n_slots>(c, c).sum();
+    const double nn = next.block<n_slots, n_slots>(c, c).sum();
     const double mid2 = yy + 2.0 * bb * yc + bb * bb * cc;  // E[(y + b c)^2]
-    const double mid_n = vc[i](kY) + bb * vc[i](kC);        // E[(y + b c) c']
+    const double mid_n =
+        vc[i](kY) + bb * vc[i].template segment<n_slots>(kC).sum();  // E[(y + b c) c']
     s2(i) += bb * yy + bb * bb * yc + bb * bb * bb / 3.0 * cc + e * mid2 + e * e * mid_n +
              e * e * e / 3.0 * nn;
     energy(i) += bb * cc + e * nn;
@@ -234,22 +268,19 @@ void Step(Mat& s, const std::vector<RobotPeriod>& rp, bool same, const Gain& k, 
   s *= 0.5;
 }
 
-core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<LoopParams>& loops,
-                             const Graph& graph, Mat s) {
+// The fleet's moments from y, the second moments of the robots' initial positions (N x N, both
+// coordinates summed): the edge knows them, and the robots are at rest.
+template <int K>
+DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops,
+               const Graph& graph, const Mat& y) {
   const ConsensusConfig& c = model.config();
-  QOCSIM_TRY(CheckExactCovers(c));
-  // timeout 0 is zero; a held command's missed periods are the reduced form's (identical loops).
-  QOCSIM_TRY(CheckTimeoutAtMost(c, 0,
-                                "the dense form of per-robot loops holds one command slot; use "
-                                "the Monte-Carlo method"));
   const int n = c.robots;
-  if (loops.size() != 1 && loops.size() != static_cast<std::size_t>(n)) {
-    return core::BadInput(fmt::format("{} loops for {} robots", loops.size(), n),
-                          core::AtKey("loops"));
-  }
-  for (const LoopParams& l : loops) {
-    if (!(l.p >= 0.0 && l.p <= l.q_ul && l.q_ul <= 1.0) || l.delay_ns < 0) {
-      return core::BadInput("needs 0 <= p <= q_ul <= 1 and a delay >= 0", core::AtKey("loops"));
+  Mat s = Mat::Zero(K * n, K * n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      for (int a : {kY, kH, kY0<K>}) {
+        for (int b : {kY, kH, kY0<K>}) s(K * i + a, K * j + b) = y(i, j);
+      }
     }
   }
   const Gain gain(graph, n, c.kappa);
@@ -257,26 +288,26 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
   Workspace ws;
   const double hold = c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
   auto periods = [&](double len) {
-    std::vector<RobotPeriod> rp;
+    std::vector<RobotPeriod<K>> rp;
     rp.reserve(n);
     for (int i = 0; i < n; ++i)
-      rp.push_back(MakeRobotPeriod(loops[loops.size() == 1 ? 0 : i], len, hold));
+      rp.push_back(MakeRobotPeriod<K>(loops[loops.size() == 1 ? 0 : i], len, hold));
     return rp;
   };
   Eigen::VectorXd s2 = Eigen::VectorXd::Zero(n), energy = Eigen::VectorXd::Zero(n);
   // Robots at rest before the first sample.
   const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
   if (rest > 0.0) {
-    M5 m = M5::Identity();
-    m(kI, kY) = rest;
+    MK<K> m = MK<K>::Identity();
+    m(kI<K>, kY) = rest;
     for (int i = 0; i < n; ++i) {
-      s2(i) += rest * s(kK * i + kY, kK * i + kY);
-      s.middleRows<kK>(kK * i) = m * s.middleRows<kK>(kK * i);
+      s2(i) += rest * s(K * i + kY, K * i + kY);
+      s.middleRows<K>(K * i) = m * s.middleRows<K>(K * i);
     }
-    for (int i = 0; i < n; ++i) s.middleCols<kK>(kK * i) = s.middleCols<kK>(kK * i) * m.transpose();
+    for (int i = 0; i < n; ++i) s.middleCols<K>(K * i) = s.middleCols<K>(K * i) * m.transpose();
   }
   DenseExact out;
-  const std::vector<RobotPeriod> full = periods(core::ToSeconds(c.period_ns));
+  const std::vector<RobotPeriod<K>> full = periods(core::ToSeconds(c.period_ns));
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
     if (tk_ns >= c.horizon_ns) break;
@@ -286,7 +317,7 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
     } else {
       Step(s, periods(core::ToSeconds(len_ns)), same, gain, ws, s2, energy);
     }
-    const double spread = Spread(s, n);
+    const double spread = Spread<K>(s, n);
     // Finite-horizon moments of an unstable loop are finite: only an overflow ends the run.
     if (!std::isfinite(spread) || !std::isfinite(s2.sum())) {
       out.diverged = true;
@@ -304,20 +335,39 @@ core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<Loop
     return out;
   }
   // J_i = integral y_i^2 - 2 m I_i(T) + T m^2, with m the consensus point.
-  const int m_at = c.initial_centroid ? kY0 : kY;
-  Eigen::RowVectorXd m_times = Eigen::RowVectorXd::Zero(kK * n);  // E[m v]
-  for (int j = 0; j < n; ++j) m_times += s.row(kK * j + m_at) / n;
+  const int m_at = c.initial_centroid ? kY0<K> : kY;
+  Eigen::RowVectorXd m_times = Eigen::RowVectorXd::Zero(K * n);  // E[m v]
+  for (int j = 0; j < n; ++j) m_times += s.row(K * j + m_at) / n;
   double m2 = 0.0;
-  for (int j = 0; j < n; ++j) m2 += m_times(kK * j + m_at) / n;
+  for (int j = 0; j < n; ++j) m2 += m_times(K * j + m_at) / n;
   double cost = 0.0, spread = 0.0;
   for (int i = 0; i < n; ++i) {
-    out.cost[i] = s2(i) - 2.0 * m_times(kK * i + kI) + model.horizon_s() * m2;
-    out.delta0_sq[i] = s(kK * i + kY0, kK * i + kY0) - 2.0 * m_times(kK * i + kY0) + m2;
+    out.cost[i] = s2(i) - 2.0 * m_times(K * i + kI<K>) + model.horizon_s() * m2;
+    out.delta0_sq[i] = s(K * i + kY0<K>, K * i + kY0<K>) - 2.0 * m_times(K * i + kY0<K>) + m2;
     cost += out.cost[i];
     spread += out.delta0_sq[i];
   }
   out.fleet_auc = std::max(cost, 0.0) / spread;
   return out;
+}
+
+core::Result<DenseExact> Run(const ConsensusModel& model, const std::vector<LoopParams>& loops,
+                             const Graph& graph, const Mat& y) {
+  const ConsensusConfig& c = model.config();
+  QOCSIM_TRY(CheckExactCovers(c));
+  const int n = c.robots;
+  if (loops.size() != 1 && loops.size() != static_cast<std::size_t>(n)) {
+    return core::BadInput(fmt::format("{} loops for {} robots", loops.size(), n),
+                          core::AtKey("loops"));
+  }
+  for (const LoopParams& l : loops) {
+    if (!(l.p >= 0.0 && l.p <= l.q_ul && l.q_ul <= 1.0) || l.delay_ns < 0) {
+      return core::BadInput("needs 0 <= p <= q_ul <= 1 and a delay >= 0", core::AtKey("loops"));
+    }
+  }
+  return slots::WithComponents(slots::Components(c), [&](auto k) -> core::Result<DenseExact> {
+    return Run<decltype(k)::value>(model, loops, graph, y);
+  });
 }
 
 }  // namespace
@@ -336,18 +386,16 @@ core::Result<DenseExact> ExactForLayout(const ConsensusModel& model,
     return core::BadInput("one offset per robot", core::AtKey("offsets"));
   }
   // Both coordinates at once: every output is linear in Sigma = sum over coordinates.
-  Mat s = Mat::Zero(kK * n, kK * n);
+  Mat y = Mat::Zero(n, n);
   for (int axis = 0; axis < 2; ++axis) {
-    V5 unit;
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(kK * n);
+    Eigen::VectorXd v(n);
     for (int i = 0; i < n; ++i) {
       const Point2 r = formation ? (*offsets)[i] : Point2{};
-      const double y = axis == 0 ? initial[i].x - r.x : initial[i].y - r.y;
-      v(kK * i + kY) = v(kK * i + kH) = v(kK * i + kY0) = y;
+      v(i) = axis == 0 ? initial[i].x - r.x : initial[i].y - r.y;
     }
-    s.noalias() += v * v.transpose();
+    y.noalias() += v * v.transpose();
   }
-  return Run(model, loops, MakeGraph(model.config().topology, initial), std::move(s));
+  return Run(model, loops, MakeGraph(model.config().topology, initial), y);
 }
 
 core::Result<DenseExact> ExactForUniformSquare(const ConsensusModel& model,
@@ -363,13 +411,8 @@ core::Result<DenseExact> ExactForUniformSquare(const ConsensusModel& model,
   const int n = c.robots;
   // Per coordinate i.i.d. with variance side^2 / 12 (mean 0: the square is centred), two axes.
   const double var = 2.0 * side * side / 12.0;
-  Mat s = Mat::Zero(kK * n, kK * n);
-  for (int i = 0; i < n; ++i) {
-    for (int a : {kY, kH, kY0}) {
-      for (int b : {kY, kH, kY0}) s(kK * i + a, kK * i + b) = var;
-    }
-  }
-  return Run(model, loops, MakeGraph(c.topology, std::vector<Point2>(n)), std::move(s));
+  const Mat y = var * Mat::Identity(n, n);
+  return Run(model, loops, MakeGraph(c.topology, std::vector<Point2>(n)), y);
 }
 
 }  // namespace qocsim::control

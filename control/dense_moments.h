@@ -6,11 +6,11 @@
 // effect, the running integral of position, the position at t = 0) evolves as v' = A(o) v, where
 // robot i's rows depend on its own loop outcome o_i and, through its command, on the outcomes of
 // its neighbours' uplinks. The outcomes are independent across robots and periods, so
-// Sigma = E[v v^T] (5N x 5N) follows an exact recursion: means where two robots differ,
+// Sigma = E[v v^T] (K N x K N) follows an exact recursion: means where two robots differ,
 // own-outcome moments where they coincide (docs/model.md §7). One period costs O(N^2 d) for a
 // graph of degree d, O(N^2) on the complete graph. A slot plan's per-robot delays and
-// reliabilities are covered; on_loss timeout past 0 periods and bursts are not (Monte-Carlo
-// remains).
+// reliabilities are covered, and on_loss timeout by command slots (control/command_slots.h:
+// K = W + 5 entries per robot); bursts are not (Monte-Carlo remains).
 #include <vector>
 
 #include "control/consensus.h"

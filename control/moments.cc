@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 
+#include "control/command_slots.h"
 #include "control/dense_moments.h"
 #include "control/quotient_radius.h"
 #include "network/delay_sum.h"
@@ -16,19 +17,12 @@
 namespace qocsim::control {
 namespace {
 
-// Per coordinate, the state of one robot: position, the edge's last received position, the
-// command in effect in S slots, the running integral of position, and the position at t = 0:
-// K = S + 4 components. A robot's command sits in slot m when it has missed the last m periods
-// in a row (on_loss timeout W: S = W + 1 slots, and a miss in the last slot expires it; hold and
-// zero: one slot). A miss moves the command on one slot whatever the others do, so the state
-// stays linear with coefficients drawn from the robot's own period alone.
-constexpr int kY = 0, kH = 1, kC = 2;  // kC: the first command slot
-template <int K>
-constexpr int kI = K - 2;
-template <int K>
-constexpr int kY0 = K - 1;
-template <int K>
-constexpr int kSlots = K - 4;
+using slots::kC;
+using slots::kH;
+using slots::kI;
+using slots::kSlots;
+using slots::kY;
+using slots::kY0;
 template <int K>
 using Mat = std::array<std::array<double, K>, K>;
 
@@ -108,7 +102,8 @@ RobotForms<K, W> Advance(const Period& p, int a, const Outcome& oa, int b, const
   Form<W> slot[slots];
   slot[0] = Scale(oa.delivered, u);
   for (int m = 1; m < slots; ++m) slot[m] = Scale(miss, Unit<W>(a + kC + m - 1));
-  slot[slots - 1] = Axpy(miss * p.hold, Unit<W>(last), slot[slots - 1]);
+  slot[slots - 1] =
+      Axpy(miss * slots::KeptOnMiss(slots - 1, slots, p.hold), Unit<W>(last), slot[slots - 1]);
   f.c_new = slot[0];
   for (int m = 1; m < slots; ++m) f.c_new = Axpy(1.0, slot[m], f.c_new);
   const double before = oa.before, after = p.len - oa.before;
@@ -363,26 +358,6 @@ double SpectralRadius(const Eigen::MatrixXd& t) {
   return QuotientRadius(t, dynamic, common, pivot);
 }
 
-// The longest timeout the reduced form is built for (components K = timeout_periods + 5).
-constexpr int kMaxComponents = kMaxExactTimeoutPeriods + 5;
-
-// Calls f with K, the components of this controller's robot state, as a compile-time constant.
-template <int K = 5, typename F>
-auto WithComponents(int components, F&& f) {
-  if constexpr (K == kMaxComponents) {
-    return f(std::integral_constant<int, K>{});
-  } else {
-    if (components == K) return f(std::integral_constant<int, K>{});
-    return WithComponents<K + 1>(components, std::forward<F>(f));
-  }
-}
-
-// Command slots: the missed periods a command survives, and one more.
-int Components(const ConsensusConfig& c) {
-  const bool timeout = c.on_loss.mode == OnLossConfig::Mode::kTimeout;
-  return 5 + (timeout ? c.on_loss.timeout_periods : 0);
-}
-
 // The exact point of `law` with K components: the recursion over the horizon, then the AUC.
 template <int K>
 ExactPoint Recurse(const ConsensusModel& model, const LoopLaw& law, double square_side) {
@@ -583,7 +558,7 @@ core::Result<double> MeanSquareRadius(const ConsensusModel& model, const LoopLaw
   QOCSIM_TRY(CheckExactCovers(model.config()));
   QOCSIM_TRY(CheckCompleteGraph(model.config(), "the mean-square radius"));
   const double tau = core::ToSeconds(model.config().period_ns);
-  return WithComponents(Components(model.config()), [&](auto k) {
+  return slots::WithComponents(slots::Components(model.config()), [&](auto k) {
     constexpr int K = decltype(k)::value;
     return SpectralRadius<K>(Linearise<K>(MakePeriod(model, tau), Outcomes(law, tau), law.q_ul));
   });
@@ -599,11 +574,6 @@ core::Status CheckExactCovers(const ConsensusConfig& c) {
         "the exact method averages over layouts only for fixed graphs, not random_geometric "
         "(use the Monte-Carlo method)",
         core::AtKey("topology"));
-  }
-  if (c.topology.kind != TopologyKind::kComplete) {
-    return CheckTimeoutAtMost(c, 0,
-                              "a held command's missed periods are counted on the complete graph "
-                              "only; use the Monte-Carlo method");
   }
   return CheckTimeoutAtMost(c, kMaxExactTimeoutPeriods,
                             "a command slot per held period; use the Monte-Carlo method beyond");
@@ -645,8 +615,9 @@ core::Result<ExactPoint> ExactFleetAuc(const ConsensusModel& model, const LoopLa
   QOCSIM_TRY(CheckExactCovers(c));
   QOCSIM_TRY(CheckCompleteGraph(c, "the exact AUC of this loop"));
   if (!(square_side > 0.0)) return core::BadInput("must be > 0", core::AtKey("square"));
-  return WithComponents(
-      Components(c), [&](auto k) { return Recurse<decltype(k)::value>(model, law, square_side); });
+  return slots::WithComponents(slots::Components(c), [&](auto k) {
+    return Recurse<decltype(k)::value>(model, law, square_side);
+  });
 }
 
 }  // namespace qocsim::control

@@ -93,7 +93,8 @@ TEST(Cli, BadArgumentsExitTwoNamingTheArgument) {
       {"table --square 1e300", "--square"},
       // The reduced form holds a command for up to 8 missed periods.
       {"table --method exact --on-loss timeout --timeout-periods 9", "--timeout-periods"},
-      {"table --method exact --on-loss timeout --topology ring", "--timeout-periods"},
+      {"table --method exact --on-loss timeout --timeout-periods 9 --topology ring",
+       "--timeout-periods"},
       {"stability --gains 0", "--gains"},
       {"stability --on-loss timeout --timeout-periods 9", "--timeout-periods"},
       {"stability --sigma 0ms", "--sigma"},

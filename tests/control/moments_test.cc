@@ -1,5 +1,6 @@
 #include "control/moments.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -206,46 +207,75 @@ TEST(ExactFleetAuc, UnstablePointsHaveTheirFiniteHorizonAuc) {
 }
 
 // The dense form, for a given layout, per robot: a ring and the complete graph, every robot with
-// its own delay and reliabilities (as a slot plan gives them), hold and zero.
+// its own delay and reliabilities (as a slot plan gives them), hold, zero and timeouts: 4 robots
+// over three periods (timeout 1 expires in the third), 3 over four (timeout 2 in the fourth).
+// The policies' values differ, so each check can fail.
 TEST(DenseMoments, EqualsABruteForcePerRobotForAGivenLayout) {
   const std::vector<Point2> layout{{1.0, -2.0}, {-3.0, 0.5}, {4.0, 1.5}, {0.25, 3.0}};
   const std::vector<LoopParams> loops{
       {2'000'000, 0.9, 0.7}, {10'000'000, 0.8, 0.8}, {0, 0.95, 0.6}, {7'500'000, 1.0, 0.9}};
-  for (const bool ring : {true, false}) {
-    for (const bool hold : {true, false}) {
-      ConsensusConfig c;
-      c.robots = 4;
-      c.kappa = 20.0;
-      c.horizon_ns = 26 * core::kNsPerMs;  // 3 periods, the last 6 ms
-      c.topology.kind = ring ? TopologyKind::kRing : TopologyKind::kComplete;
-      c.on_loss.mode = hold ? OnLossConfig::Mode::kHold : OnLossConfig::Mode::kZero;
-      const auto model = *ConsensusModel::Make(c);
-      const auto exact = ExactForLayout(model, loops, layout);
-      ASSERT_TRUE(exact.ok()) << exact.error().What();
-      std::vector<double> xs, ys;
-      for (const Point2& q : layout) xs.push_back(q.x), ys.push_back(q.y);
-      const Brute b = Enumerate(ring ? RingGains(4, c.kappa) : CompleteGains(4, c.kappa),
-                                FixedSpecs(loops), 3, 0.010, 0.006, Held(hold), {xs, ys});
-      for (int i = 0; i < 4; ++i) {
-        EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << "robot " << i;
-        EXPECT_NEAR(exact->delta0_sq[i], b.delta0[i], 1e-12 * b.delta0[i]) << "robot " << i;
+  struct Policy {
+    OnLossConfig::Mode mode;
+    int held;
+    OnMiss on_miss;
+  };
+  const Policy hold{OnLossConfig::Mode::kHold, 0, Held(true)},
+      zero{OnLossConfig::Mode::kZero, 0, Held(false)}, one{OnLossConfig::Mode::kTimeout, 1, {1}},
+      two{OnLossConfig::Mode::kTimeout, 2, {2}};
+  struct Setting {
+    int robots, periods;
+    std::vector<Policy> policies;
+  };
+  for (const Setting& setting :
+       {Setting{4, 3, {hold, zero, one}}, Setting{3, 4, {hold, one, two}}}) {
+    const int n = setting.robots;
+    const std::vector<Point2> start(layout.begin(), layout.begin() + n);
+    const std::vector<LoopParams> own(loops.begin(), loops.begin() + n);
+    std::vector<double> xs, ys;
+    for (const Point2& q : start) xs.push_back(q.x), ys.push_back(q.y);
+    for (const bool ring : {true, false}) {
+      std::vector<double> ratios;  // the policies' fleet AUCs, which must differ
+      for (const Policy& policy : setting.policies) {
+        ConsensusConfig c;
+        c.robots = n;
+        c.kappa = 20.0;
+        c.horizon_ns = (setting.periods * 10 - 4) * core::kNsPerMs;  // the last period 6 ms
+        c.topology.kind = ring ? TopologyKind::kRing : TopologyKind::kComplete;
+        c.on_loss.mode = policy.mode;
+        c.on_loss.timeout_periods = policy.held;
+        const auto exact = ExactForLayout(*ConsensusModel::Make(c), own, start);
+        ASSERT_TRUE(exact.ok()) << exact.error().What();
+        const Brute b =
+            Enumerate(ring ? RingGains(n, c.kappa) : CompleteGains(n, c.kappa), FixedSpecs(own),
+                      setting.periods, 0.010, 0.006, policy.on_miss, {xs, ys});
+        const std::string what = fmt::format("n {} ring {} {}", n, ring, Describe(c.on_loss));
+        for (int i = 0; i < n; ++i) {
+          EXPECT_NEAR(exact->cost[i], b.cost[i], 1e-12 * b.cost[i]) << what << " robot " << i;
+          EXPECT_NEAR(exact->delta0_sq[i], b.delta0[i], 1e-12 * b.delta0[i]) << what;
+        }
+        EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-12 * b.Ratio()) << what;
+        for (const double other : ratios) {
+          EXPECT_GT(std::abs(other / b.Ratio() - 1.0), 1e-4) << what;
+        }
+        ratios.push_back(b.Ratio());
       }
-      EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-12 * b.Ratio());
     }
   }
 }
 
 // Averaged over uniform layouts on the complete graph, the dense form is the reduced one: at the
-// paper's N = 80 over the whole 2 s horizon, lossy and lossless, hold and zero, with a first
-// sample after t = 0 and a short last period.
+// paper's N = 80 over the whole 2 s horizon, lossy and lossless, hold, zero and timeout 3, with
+// a first sample after t = 0 and a short last period.
 TEST(DenseMoments, EqualsTheReducedFormAtEightyRobots) {
-  for (const OnLossConfig::Mode mode : {OnLossConfig::Mode::kHold, OnLossConfig::Mode::kZero}) {
+  for (const OnLossConfig::Mode mode :
+       {OnLossConfig::Mode::kHold, OnLossConfig::Mode::kZero, OnLossConfig::Mode::kTimeout}) {
     ConsensusConfig c;
     c.robots = 80;
     c.kappa = 1.25;
     c.horizon_ns = 2 * core::kNsPerS + 4 * core::kNsPerMs;
     c.sample_offset_ns = 3 * core::kNsPerMs;
     c.on_loss.mode = mode;
+    c.on_loss.timeout_periods = 3;
     const auto model = *ConsensusModel::Make(c);
     for (const LoopParams& loop :
          {LoopParams::Decomposed(4'000'000, 0.99, 0.9, 0.99), LoopParams::SingleP(7'000'000, 1.0),
@@ -808,8 +838,8 @@ TEST(ExactFleetAuc, TimeoutEqualsABruteForceOverEveryLossPattern) {
 }
 
 // What the timeout forms cannot take is refused by name: a timeout past the longest the reduced
-// form is built for, a held command on a fixed graph other than the complete one (the dense
-// form), late commands past the period with a timeout (two memories). timeout 0 is zero.
+// form is built for (by the reduced and the dense form), late commands past the period with a
+// timeout (two memories). timeout 0 is zero.
 TEST(ExactFleetAuc, TimeoutRefusesWhatItDoesNotCover) {
   ConsensusConfig c;
   c.robots = 4;
@@ -824,11 +854,9 @@ TEST(ExactFleetAuc, TimeoutRefusesWhatItDoesNotCover) {
   ASSERT_FALSE(beyond.ok());
   EXPECT_EQ(beyond.error().where, "timeout_periods");
   EXPECT_EQ(MeanSquareRadius(*ConsensusModel::Make(c), loop).error().where, "timeout_periods");
-  c.on_loss.timeout_periods = 1;
   c.topology.kind = TopologyKind::kRing;
-  const auto ring = ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0);
-  ASSERT_FALSE(ring.ok());
-  EXPECT_EQ(ring.error().where, "timeout_periods");
+  EXPECT_EQ(ExactFleetAuc(*ConsensusModel::Make(c), loop, 20.0).error().where, "timeout_periods");
+  c.on_loss.timeout_periods = 1;
   c.topology.kind = TopologyKind::kComplete;
   MeasuredLink link;
   link.uplink = Atoms({{4, 0.5}, {14, 0.5}});
