@@ -145,10 +145,15 @@ BENCHMARK(BM_MeasuredLoopLaw)->Unit(benchmark::kMillisecond);
 // The paper-size table (deterministic, reliability and stochastic curves on the 0.5 ms grid,
 // N = 80, T = 2 s, 63 points) on one core, by the exact method and by qocsim's own Monte-Carlo
 // with 1000 runs: the same points in one run, so their ratio is the exact method's speed-up.
-void BM_PaperTable(benchmark::State& state, control::TableMethod method) {
+// Under hold, and under on_loss timeout with `held` periods (the reduced form's command slots).
+void BM_PaperTable(benchmark::State& state, control::TableMethod method, int held = -1) {
   control::QocTableConfig c;
   c.method = method;
   c.threads = 1;
+  if (held >= 0) {
+    c.consensus.on_loss.mode = control::OnLossConfig::Mode::kTimeout;
+    c.consensus.on_loss.timeout_periods = held;
+  }
   const auto model = *control::CompileQocTable(c);
   for (auto _ : state) benchmark::DoNotOptimize(control::ComputeQocTable(model));
   state.counters["points"] = static_cast<double>(model.points.size());
@@ -170,6 +175,14 @@ BENCHMARK(BM_GridTable)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaperTable, exact, control::TableMethod::kExact)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaperTable, montecarlo_1000_runs, control::TableMethod::kMonteCarlo)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_PaperTable, exact_timeout_3, control::TableMethod::kExact, 3)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaperTable, exact_timeout_8, control::TableMethod::kExact, 8)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_PaperTable, montecarlo_1000_runs_timeout_3, control::TableMethod::kMonteCarlo,
+                  3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 

@@ -24,11 +24,41 @@ using slots::kI;
 using slots::kSlots;
 using slots::kY;
 using slots::kY0;
+// A robot's blocks: fixed-size for hold and zero, sized at run time for the timeouts (fixed
+// sizes of up to 13 took minutes to compile, and a ring table at 8 ran no faster).
 template <int K>
-using MK = Eigen::Matrix<double, K, K>;
+inline constexpr int kFixed = K <= 5 ? K : Eigen::Dynamic;
 template <int K>
-using VK = Eigen::Matrix<double, K, 1>;
+using MK = Eigen::Matrix<double, kFixed<K>, kFixed<K>>;
+template <int K>
+using VK = Eigen::Matrix<double, kFixed<K>, 1>;
 using Mat = Eigen::MatrixXd;
+
+// Robot blocks of the fleet's matrices: rows r.. of K, a K x K block, a K-vector of column c.
+template <int K>
+auto Rows(Mat& m, Eigen::Index r) {
+  return m.middleRows<kFixed<K>>(r, K);
+}
+template <int K>
+auto Rows(const Mat& m, Eigen::Index r) {
+  return m.middleRows<kFixed<K>>(r, K);
+}
+template <int K>
+auto Block(Mat& m, Eigen::Index r, Eigen::Index c) {
+  return m.block<kFixed<K>, kFixed<K>>(r, c, K, K);
+}
+template <int K>
+auto Block(const Mat& m, Eigen::Index r, Eigen::Index c) {
+  return m.block<kFixed<K>, kFixed<K>>(r, c, K, K);
+}
+template <int K>
+auto Column(Mat& m, Eigen::Index r, Eigen::Index c) {
+  return m.block<kFixed<K>, 1>(r, c, K, 1);
+}
+template <int K>
+auto Column(const Mat& m, Eigen::Index r, Eigen::Index c) {
+  return m.block<kFixed<K>, 1>(r, c, K, 1);
+}
 
 // The command's gain matrix: u = K x_hat, u_i = kappa sum_{z in N(i)} (x_hat_z - x_hat_i).
 class Gain {
@@ -87,11 +117,11 @@ RobotPeriod<K> MakeRobotPeriod(const LoopParams& loop, double len, double hold) 
   const double b = std::min(core::ToSeconds(loop.delay_ns), len), e = len - b;
   r.before = b;
   r.after = e;
-  r.p_mean.setZero();
+  r.p_mean.setZero(K, K);
   for (int o = 0; o < 3; ++o) {
     const double s = o == 0 ? 1.0 : 0.0;
     MK<K>& m = r.p[o];
-    m.setZero();
+    m.setZero(K, K);
     m(kY, kY) = 1.0;
     m(kH, kH) = s;
     m(kH, kY) = 1.0 - s;
@@ -107,7 +137,7 @@ RobotPeriod<K> MakeRobotPeriod(const LoopParams& loop, double len, double hold) 
     m(kY0<K>, kY0<K>) = 1.0;
     r.p_mean += r.prob[o] * m;
   }
-  r.q.setZero();
+  r.q.setZero(K);
   r.q(kY) = e;
   r.q(kC) = 1.0;
   r.q(kI<K>) = e * e / 2.0;
@@ -137,13 +167,12 @@ void MapRows(const std::vector<RobotPeriod<K>>& rp, bool same, const Mat& m, Mat
   const int n = static_cast<int>(rp.size());
   const Eigen::Index cols = m.cols() * n;
   if (same) {
-    Eigen::Map<Eigen::Matrix<double, K, Eigen::Dynamic>>(out.data(), K, cols).noalias() =
+    Eigen::Map<Eigen::Matrix<double, kFixed<K>, Eigen::Dynamic>>(out.data(), K, cols).noalias() =
         rp[0].p_mean *
-        Eigen::Map<const Eigen::Matrix<double, K, Eigen::Dynamic>>(m.data(), K, cols);
+        Eigen::Map<const Eigen::Matrix<double, kFixed<K>, Eigen::Dynamic>>(m.data(), K, cols);
     return;
   }
-  for (int i = 0; i < n; ++i)
-    out.middleRows<K>(K * i).noalias() = rp[i].p_mean * m.middleRows<K>(K * i);
+  for (int i = 0; i < n; ++i) Rows<K>(out, K * i).noalias() = rp[i].p_mean * Rows<K>(m, K * i);
 }
 
 // One period: Sigma <- E[A Sigma A^T], with each robot's integral of y^2 and u^2 over it.
@@ -197,16 +226,16 @@ void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& 
   std::vector<V> vc(n);
   for (int i = 0; i < n; ++i) {
     const RobotPeriod<K>& r = rp[i];
-    const M sii = s.block<K, K>(blk(i), blk(i));
-    M own = M::Zero();
-    V own_receipt = V::Zero();  // E[P_i Sigma_ii R_i^T]
+    const M sii = Block<K>(s, blk(i), blk(i));
+    M own = M::Zero(K, K);
+    V own_receipt = V::Zero(K);  // E[P_i Sigma_ii R_i^T]
     for (int o = 0; o < 3; ++o) {
       own += r.prob[o] * r.p[o] * sii * r.p[o].transpose();
       own_receipt += r.prob[o] * r.p[o] * sii.col(o == 0 ? kH : kY);
     }
-    next.block<K, K>(blk(i), blk(i)) = own;
-    const V receipt_cov = own_receipt - r.p_mean * g.block<K, 1>(blk(i), i);
-    const V own_u = gk.block<K, 1>(blk(i), i) +
+    Block<K>(next, blk(i), blk(i)) = own;
+    const V receipt_cov = own_receipt - r.p_mean * Column<K>(g, blk(i), i);
+    const V own_u = Column<K>(gk, blk(i), i) +
                     k(i, i) * r.stale * (sii.col(kY) - sii.col(kH));  // E[v_i u_i | delivered]
     // E[v_i c'_i], c' the command after the switch: the slots a miss keeps, or the new one.
     V kept = (1.0 - r.delivered) * r.kept[0] * sii.col(kC);
@@ -214,15 +243,15 @@ void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& 
     vc[i] = kept + r.delivered * own_u;
     for (int j = 0; j < n; ++j) {
       if (j == i) {
-        b.block<K, 1>(blk(i), i) = r.delivered * r.p[2] * own_u;
+        Column<K>(b, blk(i), i) = r.delivered * r.p[2] * own_u;
         continue;
       }
       const RobotPeriod<K>& rj = rp[j];
-      b.block<K, 1>(blk(i), j) =
+      Column<K>(b, blk(i), j) =
           rj.delivered *
-          (r.p_mean * gk.block<K, 1>(blk(i), j) + k(j, i) * receipt_cov +
+          (r.p_mean * Column<K>(gk, blk(i), j) + k(j, i) * receipt_cov +
            k(j, j) * rj.stale *
-               (pd.block<K, 1>(blk(i), blk(j) + kY) - pd.block<K, 1>(blk(i), blk(j) + kH)));
+               (Column<K>(pd, blk(i), blk(j) + kY) - Column<K>(pd, blk(i), blk(j) + kH)));
     }
   }
   // E[delta_i delta_k u_i u_k]: K rho K^T with the rows and columns of i and k fresh.
@@ -240,9 +269,9 @@ void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& 
              (kii * kjj + kij * kji) * fresh(i, j);
         uu *= rp[i].delivered * rp[j].delivered;
       }
-      next.block<K, K>(blk(i), blk(j)) += b.block<K, 1>(blk(i), j) * rp[j].q.transpose() +
-                                          rp[i].q * b.block<K, 1>(blk(j), i).transpose() +
-                                          uu * rp[i].q * rp[j].q.transpose();
+      Block<K>(next, blk(i), blk(j)) += Column<K>(b, blk(i), j) * rp[j].q.transpose() +
+                                        rp[i].q * Column<K>(b, blk(j), i).transpose() +
+                                        uu * rp[i].q * rp[j].q.transpose();
     }
   }
   // The exact integrals of the period's two straight segments.
@@ -298,13 +327,14 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
   // Robots at rest before the first sample.
   const double rest = std::min(core::ToSeconds(c.sample_offset_ns), model.horizon_s());
   if (rest > 0.0) {
-    MK<K> m = MK<K>::Identity();
+    MK<K> m = MK<K>::Identity(K, K);
     m(kI<K>, kY) = rest;
     for (int i = 0; i < n; ++i) {
       s2(i) += rest * s(K * i + kY, K * i + kY);
-      s.middleRows<K>(K * i) = m * s.middleRows<K>(K * i);
+      Rows<K>(s, K * i) = m * Rows<K>(s, K * i);
     }
-    for (int i = 0; i < n; ++i) s.middleCols<K>(K * i) = s.middleCols<K>(K * i) * m.transpose();
+    for (int i = 0; i < n; ++i)
+      s.middleCols<kFixed<K>>(K * i, K) = s.middleCols<kFixed<K>>(K * i, K) * m.transpose();
   }
   DenseExact out;
   const std::vector<RobotPeriod<K>> full = periods(core::ToSeconds(c.period_ns));
