@@ -18,12 +18,7 @@ namespace {
 // Per robot and coordinate the state of control/command_slots.h (K components: position, x_hat,
 // the command's slots, the running integral of position, the position at t = 0). Robot i's
 // entries are K i + component.
-using slots::kC;
-using slots::kH;
-using slots::kI;
-using slots::kSlots;
-using slots::kY;
-using slots::kY0;
+using namespace slots;
 // A robot's blocks: fixed-size for hold and zero, sized at run time for the timeouts (fixed
 // sizes of up to 13 took minutes to compile, and a ring table at 8 ran no faster).
 template <int K>
@@ -113,7 +108,7 @@ RobotPeriod<K> MakeRobotPeriod(const LoopParams& loop, double len, double hold) 
   r.prob[2] = loop.p;
   r.stale = r.prob[0];
   r.delivered = loop.p;
-  for (int m = 0; m < n_slots; ++m) r.kept[m] = slots::KeptOnMiss(m, n_slots, hold);
+  for (int m = 0; m < n_slots; ++m) r.kept[m] = KeptOnMiss(m, n_slots, hold);
   const double b = std::min(core::ToSeconds(loop.delay_ns), len), e = len - b;
   r.before = b;
   r.after = e;

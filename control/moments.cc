@@ -17,12 +17,7 @@
 namespace qocsim::control {
 namespace {
 
-using slots::kC;
-using slots::kH;
-using slots::kI;
-using slots::kSlots;
-using slots::kY;
-using slots::kY0;
+using namespace slots;  // a robot's state layout
 template <int K>
 using Mat = std::array<std::array<double, K>, K>;
 
@@ -79,7 +74,7 @@ struct RobotForms {
 template <int K, std::size_t W>
 RobotForms<K, W> Advance(const Period& p, int a, const Outcome& oa, int b, const Outcome* ob,
                          int r) {
-  constexpr int slots = kSlots<K>;
+  constexpr int n_slots = kSlots<K>;
   auto received = [](int at, const Outcome& o) {  // x_hat after the uplink
     Form<W> f{};
     f[at + kH] = o.stale;
@@ -94,22 +89,22 @@ RobotForms<K, W> Advance(const Period& p, int a, const Outcome& oa, int b, const
   RobotForms<K, W> f;
   f.y = Unit<W>(a + kY);
   f.c_old = Form<W>{};
-  for (int m = 0; m < slots; ++m) f.c_old[a + kC + m] = 1.0;
+  for (int m = 0; m < n_slots; ++m) f.c_old[a + kC + m] = 1.0;
   // The delivered command in the first slot; on a miss every command one slot on, the last one
   // kept (hold) or expired (zero, timeout).
   const double miss = 1.0 - oa.delivered;
-  const int last = a + kC + slots - 1;
-  Form<W> slot[slots];
+  const int last = a + kC + n_slots - 1;
+  Form<W> slot[n_slots];
   slot[0] = Scale(oa.delivered, u);
-  for (int m = 1; m < slots; ++m) slot[m] = Scale(miss, Unit<W>(a + kC + m - 1));
-  slot[slots - 1] =
-      Axpy(miss * slots::KeptOnMiss(slots - 1, slots, p.hold), Unit<W>(last), slot[slots - 1]);
+  for (int m = 1; m < n_slots; ++m) slot[m] = Scale(miss, Unit<W>(a + kC + m - 1));
+  slot[n_slots - 1] =
+      Axpy(miss * KeptOnMiss(n_slots - 1, n_slots, p.hold), Unit<W>(last), slot[n_slots - 1]);
   f.c_new = slot[0];
-  for (int m = 1; m < slots; ++m) f.c_new = Axpy(1.0, slot[m], f.c_new);
+  for (int m = 1; m < n_slots; ++m) f.c_new = Axpy(1.0, slot[m], f.c_new);
   const double before = oa.before, after = p.len - oa.before;
   f.next[kY] = Axpy(after, f.c_new, Axpy(before, f.c_old, f.y));
   f.next[kH] = h_a;
-  for (int m = 0; m < slots; ++m) f.next[kC + m] = slot[m];
+  for (int m = 0; m < n_slots; ++m) f.next[kC + m] = slot[m];
   f.next[kI<K>] = Axpy(
       after * after / 2.0, f.c_new,
       Axpy(before * before / 2.0 + before * after, f.c_old, Axpy(p.len, f.y, Unit<W>(a + kI<K>))));
