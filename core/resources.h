@@ -11,10 +11,12 @@
 
 namespace qocsim::core {
 
-// What a qocsim process holds before any work (the binary, its libraries, Bullet, GL, fonts;
-// measured 66-76 MiB): once per process, not per piece of work, and negligible beside the
-// limits, so the checks leave it out; PeakBytes adds it to compare with a measured peak RSS.
-inline constexpr double kProcessBaseBytes = 80.0 * 1024 * 1024;
+// What a qocsim process holds before any work (the binary and its libraries; OSMesa is loaded
+// on first use): measured 16 MiB for `qocsim --version`, 18 MiB for a small table, and a few
+// more where Bullet worlds are built (studies). Once per process, not per piece of work, and
+// negligible beside the limits, so the checks leave it out; PeakBytes adds it to compare with a
+// measured peak RSS.
+inline constexpr double kProcessBaseBytes = 24.0 * 1024 * 1024;
 
 struct WorkEstimate {
   double bytes = 0;    // peak memory of the results held (kProcessBaseBytes not included)
