@@ -33,9 +33,7 @@ core::Result<control::QocTableModel> CompileTable(const TableRequest& request) {
                             core::AtFlag(request.scene_name));
     }
     if (!scene.ok()) return scene.error();
-    auto scene_config = sim::SceneTableConfig(*scene);
-    if (!scene_config.ok()) return scene_config.error();
-    config = *scene_config;
+    return sim::SceneTableModel(*scene);
   }
   config.backhaul = network::BackhaulWithinPeriod(config.backhaul, config.consensus.period_ns);
   return control::CompileQocTable(config);

@@ -606,11 +606,9 @@ core::Result<std::vector<double>> PointCosts(const SweepSpec& spec) {
       costs.push_back(sim::EstimateClosedLoops(*scene, spec.reference ? 2 : 1, 0).seconds +
                       sim::EstimateCompile(*scene).seconds);
     } else if (spec.compute == SweepCompute::kTable) {
-      auto config = sim::SceneTableConfig(*scene);
-      if (!config.ok()) return config.error();
-      auto model = control::CompileQocTable(*config);
+      auto model = sim::SceneTableModel(*scene);
       if (!model.ok()) return model.error();
-      costs.push_back(sim::EstimateTable(*config, model->points.size()).seconds);
+      costs.push_back(sim::EstimateTable(model->config, model->points.size()).seconds);
     } else {  // a plan: its table, then a solve of about the same cost or less
       costs.push_back(sim::EstimateCompile(*scene).seconds);
     }
@@ -667,12 +665,10 @@ core::Result<std::string> RunSweepItem(const SweepSpec& spec, std::size_t item) 
   scene->scenario.table.threads = 1;  // the items are the parallel work
   ordered_json record = {{"item", item}, {"point", p}};
   if (spec.compute == SweepCompute::kTable) {
-    auto config = sim::SceneTableConfig(*scene);
-    if (!config.ok()) return config.error();
-    config->threads = 1;
-    auto table = control::ComputeQocTable(*config);
-    if (!table.ok()) return table.error();
-    record["table_csv"] = control::TableToCsv(*table);
+    auto model = sim::SceneTableModel(*scene);
+    if (!model.ok()) return model.error();
+    const control::QocTable table = control::ComputeQocTable(*model);
+    record["table_csv"] = control::TableToCsv(table);
     return record.dump();
   }
   if (spec.compute == SweepCompute::kPlan) {

@@ -578,35 +578,27 @@ double LateLoopLaw::applied_late_share() const {
   return carried_ * (1.0 - own_tau_ + (*pair_tau_)[0]);
 }
 
-double LateLoopLaw::out_of_order_share() const { return carried_ * (own_tau_ - (*pair_tau_)[0]); }
-
-namespace {
-// The three laws' pieces, or the error that names the one that is not piecewise uniform.
-core::Result<std::vector<std::vector<network::UniformPiece>>> PiecesOf(const ConsensusConfig& c,
-                                                                       const MeasuredLink& link) {
-  std::vector<std::vector<network::UniformPiece>> pieces;
-  for (const auto* law : {link.uplink.get(), link.backhaul.get(), link.downlink.get()}) {
-    pieces.push_back(law->Pieces());
-    if (pieces.back().empty()) return MeasuredLoopLaw(c, link).error();  // named there
-  }
-  return pieces;
+double LateLoopLaw::out_of_order_share() const {
+  // At least 0: where no own command can come first the difference is of two equal numbers.
+  return std::max(0.0, carried_ * (own_tau_ - (*pair_tau_)[0]));
 }
 
-double Deadline(const ConsensusConfig& c, const network::DelaySum& sum) {
+namespace {
+double Deadline(const ConsensusConfig& c, double longest_loop) {
   const double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
                                                     : std::numeric_limits<double>::infinity();
-  return std::min(deadline, sum.Max());
+  return std::min(deadline, longest_loop);
 }
 
 // Every command takes effect within two periods, or the error that says what would make it.
-core::Status WithinTwoPeriods(const ConsensusConfig& c, const network::DelaySum& sum) {
+core::Status WithinTwoPeriods(const ConsensusConfig& c, double longest_loop) {
   const double tau = core::ToSeconds(c.period_ns);
-  if (Deadline(c, sum) <= 2.0 * tau) return core::Ok{};
+  if (Deadline(c, longest_loop) <= 2.0 * tau) return core::Ok{};
   return core::BadInput(
       fmt::format("the exact method covers commands that take effect within two periods; with "
                   "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
                   "command_deadline of at most {:.3g} ms, or use the Monte-Carlo method)",
-                  sum.Max() * 1e3, 2e3 * tau),
+                  longest_loop * 1e3, 2e3 * tau),
       core::AtKey("late_command"));
 }
 
@@ -633,17 +625,18 @@ core::Status ApplyIfNewer(const ConsensusConfig& c) {
 }  // namespace
 
 core::Status LateFormCovers(const ConsensusConfig& c, const MeasuredLink& link) {
-  auto pieces = PiecesOf(c, link);
+  auto pieces = LoopPieces(link);
   if (!pieces.ok()) return pieces.error();
   QOCSIM_TRY(ApplyIfNewer(c));
-  return WithinTwoPeriods(c, network::DelaySum(std::move(*pieces)));
+  return WithinTwoPeriods(c, network::DelaySum::MaxOf(*pieces));
 }
 
 core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const MeasuredLink& link,
                                               int cells) {
-  auto checked = PiecesOf(c, link);
+  auto checked = LoopPieces(link);
   if (!checked.ok()) return checked.error();
   QOCSIM_TRY(ApplyIfNewer(c));
+  QOCSIM_TRY(WithinTwoPeriods(c, network::DelaySum::MaxOf(*checked)));
   std::vector<std::vector<network::UniformPiece>> pieces = std::move(*checked);
   LateLoopLaw law;
   bool atoms = true;
@@ -664,9 +657,8 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
     law.atoms_.assign(sums.begin(), sums.end());
   }
   law.sum_ = std::make_shared<const network::DelaySum>(std::move(pieces));
-  QOCSIM_TRY(WithinTwoPeriods(c, *law.sum_));
   law.tau_ = core::ToSeconds(c.period_ns);
-  law.deadline_ = Deadline(c, *law.sum_);
+  law.deadline_ = Deadline(c, law.sum_->Max());
   law.q_ul_ = link.q_ul;
   law.both_ = link.q_ul * link.q_dl;
   const auto below = [&](double t) { return law.sum_->Below(t)[0]; };

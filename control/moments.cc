@@ -504,7 +504,7 @@ LoopLaw FixedLoopLaw(const LoopParams& loop) {
   return law;
 }
 
-core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLink& link) {
+core::Result<std::vector<std::vector<network::UniformPiece>>> LoopPieces(const MeasuredLink& link) {
   std::vector<std::vector<network::UniformPiece>> pieces;
   for (auto [law, name] : {std::pair{link.uplink.get(), "uplink.law"},
                            {link.backhaul.get(), "backhaul.law"},
@@ -518,21 +518,44 @@ core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLi
           core::AtKey(name));
     }
   }
-  auto sum = std::make_shared<const network::DelaySum>(std::move(pieces));
+  return pieces;
+}
+
+namespace {
+// The latest a command takes effect after its sample (drop: within its period; never past the
+// loop's longest), or the refusal where that is past the period.
+core::Result<double> DeadlineWithinPeriod(const ConsensusConfig& c, double longest_loop) {
   const double period = core::ToSeconds(c.period_ns);
-  // A command takes effect only by this long after its sample (drop: within its period).
   double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
                                               : std::numeric_limits<double>::infinity();
   if (c.late_command == LateCommand::kDrop) deadline = std::min(deadline, period);
-  deadline = std::min(deadline, sum->Max());
+  deadline = std::min(deadline, longest_loop);
   if (deadline > period) {
     return core::BadInput(
         fmt::format("the exact method covers commands that take effect within their period; with "
-                    "apply_if_newer a loop of up to {} crosses periods (set late_command: drop, a "
-                    "command_deadline of at most the period, or use the Monte-Carlo method)",
-                    fmt::format("{:.3g} ms", sum->Max() * 1e3)),
+                    "apply_if_newer a loop of up to {:.3g} ms crosses periods (set late_command: "
+                    "drop, a command_deadline of at most the period, or use the Monte-Carlo "
+                    "method)",
+                    longest_loop * 1e3),
         core::AtKey("late_command"));
   }
+  return deadline;
+}
+}  // namespace
+
+core::Status MeasuredLoopCovers(const ConsensusConfig& c, const MeasuredLink& link) {
+  auto pieces = LoopPieces(link);
+  if (!pieces.ok()) return pieces.error();
+  return core::StatusOf(DeadlineWithinPeriod(c, network::DelaySum::MaxOf(*pieces)));
+}
+
+core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& c, const MeasuredLink& link) {
+  auto pieces = LoopPieces(link);
+  if (!pieces.ok()) return pieces.error();
+  auto within_period = DeadlineWithinPeriod(c, network::DelaySum::MaxOf(*pieces));
+  if (!within_period.ok()) return within_period.error();
+  const double deadline = *within_period;
+  auto sum = std::make_shared<const network::DelaySum>(std::move(*pieces));
   const network::PartialMoments within = sum->Below(deadline);
   const double arrive = link.q_ul * link.q_dl;
   LoopLaw law;

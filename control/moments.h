@@ -69,6 +69,11 @@ std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double le
 // (late_command drop, or a command_deadline of at most the period, or a link that is never
 // later than the period) and the laws are empirical or constant.
 core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& config, const MeasuredLink& link);
+// Whether MeasuredLoopLaw covers the link, without building the law; the refusal is its own.
+core::Status MeasuredLoopCovers(const ConsensusConfig& config, const MeasuredLink& link);
+// The link's three laws as pieces (uplink, backhaul, downlink), or the error that names the one
+// that is not a law of pieces.
+core::Result<std::vector<std::vector<network::UniformPiece>>> LoopPieces(const MeasuredLink& link);
 
 // The fleet AUC of `loop` for robots i.i.d. uniform in a `square_side` square (the table's
 // layouts): the reduced recursion on the complete graph, the dense one on other fixed graphs.

@@ -203,8 +203,7 @@ core::Result<TableMethod> ResolveTableMethod(const QocTableConfig& c, const Meas
           "the exact method covers per-packet delays (curve measured) on the complete graph only "
           "(use the Monte-Carlo method)",
           AtKey("topology"));
-    } else if (core::Status within = core::StatusOf(MeasuredLoopLaw(c.consensus, *link));
-               !within.ok()) {
+    } else if (core::Status within = MeasuredLoopCovers(c.consensus, *link); !within.ok()) {
       // apply_if_newer past the period: the late form, if its commands take effect by the next
       // period; its refusal names its own limit.
       if (c.consensus.late_command == LateCommand::kApplyIfNewer) {

@@ -607,6 +607,11 @@ core::Result<DelayHistogram> ReadDelayHistogram(const std::string& path, Histogr
 }
 
 double MeanDelay(const DelayLaw& law) {
+  if (const std::vector<UniformPiece> pieces = law.Pieces(); !pieces.empty()) {
+    double mean = 0.0;  // exactly, for a law of pieces
+    for (const UniformPiece& p : pieces) mean += p.weight * (p.lower + p.upper) / 2.0;
+    return mean;
+  }
   constexpr int kPoints = 100000;
   double sum = 0.0;
   for (int k = 0; k < kPoints; ++k) sum += law.Quantile((k + 0.5) / kPoints);

@@ -128,7 +128,8 @@ core::Result<HistogramFormat> ParseHistogramFormat(const std::string& text);
 const char* ToString(TimeUnit unit);
 core::Result<TimeUnit> ParseTimeUnit(const std::string& text);
 
-// The mean of a law [s], by quadrature of its quantile function (1e5 midpoints).
+// The mean of a law [s]: exact for a law of pieces (measured, constant), else by quadrature of
+// its quantile function (1e5 midpoints).
 double MeanDelay(const DelayLaw& law);
 
 // D_back's fields (scene section network.backhaul; the flags of table, schedule and paper). The

@@ -1,11 +1,13 @@
 #include "network/delay_sum.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace qocsim::network {
 namespace {
 
-constexpr double kBinomial[4][4] = {{1, 0, 0, 0}, {1, 1, 0, 0}, {1, 2, 1, 0}, {1, 3, 3, 1}};
+constexpr double kBinomial[5][5] = {
+    {1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
 
 // The moments of X + Y from those of independent X and Y.
 PartialMoments Convolve(const PartialMoments& x, const PartialMoments& y) {
@@ -16,39 +18,84 @@ PartialMoments Convolve(const PartialMoments& x, const PartialMoments& y) {
   return out;
 }
 
-PartialMoments UniformMoments(double width) {
-  return {1.0, width / 2.0, width * width / 3.0, width * width * width / 4.0};
+// E[X^m] of a piece: uniform on [lower, upper], an atom where they meet.
+PartialMoments PieceMoments(const UniformPiece& p) {
+  const double w = p.upper - p.lower;
+  return Shift(p.lower, {1.0, w / 2.0, w * w / 3.0, w * w * w / 4.0});
 }
 
-// E[X^r 1{X <= s}], r = 0..3, for X the sum of `dims` independent uniforms on [0, w_k] and
-// 0 <= s < sum w: the density of X is (1 / prod w) sum over corners v of (-1)^|v|
-// (x - sigma_v)_+^(d-1) / (d-1)!, so each moment is a sum of polynomial integrals from the
-// corners below s.
-PartialMoments TruncatedBox(const std::array<double, 3>& w, int dims, double s) {
+PartialMoments LawMoments(const std::vector<UniformPiece>& law) {
   PartialMoments out{};
-  const double factorial = dims == 3 ? 2.0 : 1.0;  // (d-1)!
-  double volume = factorial;
-  for (int k = 0; k < dims; ++k) volume *= w[k];
-  for (int v = 0; v < (1 << dims); ++v) {
-    double sigma = 0.0;
-    int size = 0;
-    for (int k = 0; k < dims; ++k) {
-      if (v & (1 << k)) sigma += w[k], ++size;
-    }
-    const double h = s - sigma;
-    if (h <= 0.0) continue;
-    const double sign = size % 2 ? -1.0 : 1.0;
-    // integral_0^h (y + sigma)^r y^(d-1) dy = sum_q C(r, q) sigma^(r-q) h^(q+d) / (q + d)
-    std::array<double, 4> h_pow{}, sigma_pow{1.0, sigma, sigma * sigma, sigma * sigma * sigma};
-    double p = 1.0;
-    for (int k = 0; k < dims; ++k) p *= h;
-    for (int q = 0; q < 4; ++q) h_pow[q] = p, p *= h;  // h^(q+d)
-    for (int r = 0; r < 4; ++r) {
-      double term = 0.0;
-      for (int q = 0; q <= r; ++q) {
-        term += kBinomial[r][q] * sigma_pow[r - q] * h_pow[q] / (q + dims);
+  for (const UniformPiece& p : law) {
+    const PartialMoments m = PieceMoments(p);
+    for (int r = 0; r < 4; ++r) out[r] += p.weight * m[r];
+  }
+  return out;
+}
+
+// A change of A's law at a position: an atom, a step of the density, a step of its slope.
+struct Event {
+  double at, atom, step, ramp;
+};
+
+// The changes of the law of X + Y (their pieces), one event per pair of piece edges that any
+// change falls on: adjacent bins share an edge, and their steps meet there.
+std::vector<Event> SumEvents(const std::vector<UniformPiece>& x,
+                             const std::vector<UniformPiece>& y) {
+  auto edges_of = [](const std::vector<UniformPiece>& law) {
+    std::vector<double> at;
+    for (const UniformPiece& p : law) at.push_back(p.lower), at.push_back(p.upper);
+    std::sort(at.begin(), at.end());
+    at.erase(std::unique(at.begin(), at.end()), at.end());
+    return at;
+  };
+  const std::vector<double> ex = edges_of(x), ey = edges_of(y);
+  auto index = [](const std::vector<double>& at, double v) {
+    return static_cast<std::size_t>(std::lower_bound(at.begin(), at.end(), v) - at.begin());
+  };
+  // X's pieces by the edges they touch: (piece, +1 at its lower edge or -1 at its upper).
+  std::vector<std::vector<std::pair<std::size_t, double>>> touching(ex.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i].weight == 0.0) continue;
+    touching[index(ex, x[i].lower)].push_back({i, 1.0});
+    if (x[i].upper > x[i].lower) touching[index(ex, x[i].upper)].push_back({i, -1.0});
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> y_edges;  // each of Y's pieces' edges
+  for (const UniformPiece& q : y) y_edges.push_back({index(ey, q.lower), index(ey, q.upper)});
+  std::vector<Event> out;
+  std::vector<Event> row(ey.size());  // X's edge a with each of Y's edges
+  for (std::size_t a = 0; a < ex.size(); ++a) {
+    std::fill(row.begin(), row.end(), Event{});
+    for (const auto& [i, sign] : touching[a]) {
+      const UniformPiece& p = x[i];
+      const double wp = p.upper - p.lower;
+      for (std::size_t j = 0; j < y.size(); ++j) {
+        const UniformPiece& q = y[j];
+        const double w = p.weight * q.weight, wq = q.upper - q.lower;
+        if (w == 0.0) continue;
+        Event& lo = row[y_edges[j].first];
+        if (wp == 0.0 && wq == 0.0) {
+          lo.atom += w;
+        } else if (wp == 0.0 || wq == 0.0) {  // a uniform: its density steps up, then down
+          const double step = w / (wp + wq);
+          if (wq == 0.0) {
+            lo.step += sign * step;
+          } else {
+            lo.step += step;
+            row[y_edges[j].second].step -= step;
+          }
+        } else {  // a trapezoid: its slope steps at the four corners
+          const double ramp = sign * w / (wp * wq);
+          lo.ramp += ramp;
+          row[y_edges[j].second].ramp -= ramp;
+        }
       }
-      out[r] += sign * term / volume;
+    }
+    for (std::size_t b = 0; b < ey.size(); ++b) {
+      const Event& e = row[b];
+      if (e.atom != 0.0 || e.step != 0.0 || e.ramp != 0.0) {
+        out.push_back({ex[a] + ey[b], e.atom, e.step, e.ramp});
+      }
     }
   }
   return out;
@@ -60,99 +107,161 @@ PartialMoments Shift(double c, const PartialMoments& x) {
   return Convolve({1.0, c, c * c, c * c * c}, x);
 }
 
-DelaySum::DelaySum(std::vector<std::vector<UniformPiece>> laws) : laws_(std::move(laws)) {
-  const std::size_t n = std::min<std::size_t>(laws_.size(), 3);  // a box has three widths
-  laws_.resize(n);
-  // The law with the most pieces last: its pieces are summed by prefix, not one by one.
-  std::stable_sort(laws_.begin(), laws_.end(),
+DelaySum::DelaySum(std::vector<std::vector<UniformPiece>> laws) {
+  laws.resize(std::min<std::size_t>(laws.size(), 3));
+  if (laws.empty()) laws.push_back({{0.0, 0.0, 1.0}});  // no delay: an atom at 0
+  // V, the law of most pieces, is summed piece by piece at each query; the others are A.
+  std::stable_sort(laws.begin(), laws.end(),
                    [](const auto& a, const auto& b) { return a.size() < b.size(); });
-  if (n > 0) {
-    const std::vector<UniformPiece>& last = laws_.back();
-    last_sorted_ = true;
-    last_prefix_.assign(1, PartialMoments{});
-    for (std::size_t k = 0; k < last.size(); ++k) {
-      if (k > 0 && last[k].lower < last[k - 1].upper) last_sorted_ = false;
-      last_lower_.push_back(last[k].lower);
-      last_upper_.push_back(last[k].upper);
-      PartialMoments m = Shift(last[k].lower, UniformMoments(last[k].upper - last[k].lower));
-      for (int r = 0; r < 4; ++r) m[r] = last_prefix_.back()[r] + last[k].weight * m[r];
-      last_prefix_.push_back(m);
-    }
+  last_ = laws.back();
+  moments_ = {1.0, 0.0, 0.0, 0.0};
+  rest_moments_ = moments_;
+  max_ = MaxOf(laws);
+  for (std::size_t k = 0; k < laws.size(); ++k) {
+    double lo = std::numeric_limits<double>::infinity();
+    for (const UniformPiece& p : laws[k]) lo = std::min(lo, p.lower);
+    min_ += lo;
+    moments_ = Convolve(moments_, LawMoments(laws[k]));
+    if (k + 1 < laws.size()) rest_moments_ = moments_;
   }
-  max_from_.assign(n + 1, 0.0);
-  moments_from_.assign(n + 1, PartialMoments{1.0, 0.0, 0.0, 0.0});
-  for (std::size_t k = n; k-- > 0;) {
-    double top = 0.0;
-    PartialMoments own{};
-    for (const UniformPiece& p : laws_[k]) {
-      top = std::max(top, p.upper);
-      const PartialMoments m = Shift(p.lower, UniformMoments(p.upper - p.lower));
-      for (int r = 0; r < 4; ++r) own[r] += p.weight * m[r];
+
+  // A as the sum of two laws (an atom at 0 where there are fewer).
+  std::vector<std::vector<UniformPiece>> rest(laws.begin(), laws.end() - 1);
+  rest.resize(2, {{0.0, 0.0, 1.0}});
+  std::vector<Event> events = SumEvents(rest[0], rest[1]);
+  std::sort(events.begin(), events.end(),
+            [](const Event& a, const Event& b) { return a.at < b.at; });
+  knots_.reserve(events.size());
+  // Sweep: at each position the partial moments so far (the previous knot's, integrated over
+  // its piece of the density), then its atom, and the density's steps.
+  for (std::size_t e = 0; e < events.size();) {
+    const double at = events[e].at;
+    Knot k{at, 0.0, 0.0, 0.0, {}};
+    if (!knots_.empty()) {
+      const Knot& prev = knots_.back();
+      const double z = at - prev.at;
+      k.density = prev.density + prev.slope * z;
+      k.slope = prev.slope;
+      k.below = Integrated(prev, z);
     }
-    max_from_[k] = top + max_from_[k + 1];
-    moments_from_[k] = Convolve(own, moments_from_[k + 1]);
+    double power = 1.0;
+    for (; e < events.size() && events[e].at == at; ++e) {
+      k.atom += events[e].atom, k.density += events[e].step, k.slope += events[e].ramp;
+    }
+    for (double& b : k.below) b += k.atom * power, power *= at;
+    knots_.push_back(k);
   }
-  max_ = max_from_[0];
+  // Past A's largest value the density is 0 (not the rounding left of the steps that cancel).
+  knots_.back().density = knots_.back().slope = 0.0;
+  knot_at_.reserve(knots_.size());
+  for (const Knot& k : knots_) knot_at_.push_back(k.at);
+  rest_min_ = knots_.front().at, rest_max_ = knots_.back().at;
 }
 
-PartialMoments DelaySum::Below(double t) const {
-  PartialMoments out{};
-  Add(0, {1.0, 0.0, {}, 0}, t, out);
+double DelaySum::MaxOf(const std::vector<std::vector<UniformPiece>>& laws) {
+  double max = 0.0;
+  for (std::size_t k = 0; k < std::min<std::size_t>(laws.size(), 3); ++k) {
+    double hi = 0.0;
+    for (const UniformPiece& p : laws[k]) hi = std::max(hi, p.upper);
+    max += hi;
+  }
+  return max;
+}
+
+DelaySum::RestMoments DelaySum::RestBelow(double y) const {
+  const auto next = std::upper_bound(knot_at_.begin(), knot_at_.end(), y) - knot_at_.begin();
+  if (next == 0) return {};
+  const Knot& k = knots_[next - 1];
+  return Integrated(k, y - k.at);
+}
+
+DelaySum::RestMoments DelaySum::RestWithin(double lo, double hi) const {
+  constexpr std::ptrdiff_t kDirectKnots = 32;
+  const auto first = std::upper_bound(knot_at_.begin(), knot_at_.end(), lo) - knot_at_.begin();
+  const auto last = std::upper_bound(knot_at_.begin(), knot_at_.end(), hi) - knot_at_.begin();
+  RestMoments out{};
+  if (last - first > kDirectKnots) {
+    const RestMoments a = RestBelow(lo), b = RestBelow(hi);
+    for (int i = 0; i < 5; ++i) out[i] = b[i] - a[i];
+    return out;
+  }
+  // The density on [from, to) within knot k's piece, as a knot at `from` with nothing below.
+  auto piece = [&](std::ptrdiff_t k, double from, double to) {
+    if (k < 0 || !(to > from)) return;
+    const Knot& at = knots_[k];
+    const Knot start{from, 0.0, at.density + at.slope * (from - at.at), at.slope, {}};
+    const RestMoments m = Integrated(start, to - from);
+    for (int i = 0; i < 5; ++i) out[i] += m[i];
+  };
+  double from = lo;
+  for (std::ptrdiff_t k = first; k < last; ++k) {  // the knots in (lo, hi]
+    piece(k - 1, from, knots_[k].at);
+    double power = 1.0;
+    for (double& o : out) o += knots_[k].atom * power, power *= knots_[k].at;
+    from = knots_[k].at;
+  }
+  piece(last - 1, from, hi);
   return out;
 }
 
-void DelaySum::Add(std::size_t law, Box box, double t, PartialMoments& out) const {
-  if (box.corner > t || box.weight == 0.0) return;
-  double width = 0.0;
-  for (int k = 0; k < box.dims; ++k) width += box.widths[k];
-  PartialMoments x;
-  if (box.corner + width + max_from_[law] <= t) {  // the box and every later law below t
-    x = UniformMoments(0.0);
-    for (int k = 0; k < box.dims; ++k) x = Convolve(x, UniformMoments(box.widths[k]));
-    x = Shift(box.corner, Convolve(x, moments_from_[law]));
-  } else if (law == laws_.size()) {  // the box straddles S = t
-    x = Shift(box.corner, TruncatedBox(box.widths, box.dims, t - box.corner));
-  } else if (law + 1 == laws_.size() && last_sorted_) {
-    AddLast(box, t, out);
-    return;
-  } else {
-    for (const UniformPiece& p : laws_[law]) {
-      Box next = box;
-      next.weight *= p.weight;
-      next.corner += p.lower;
-      if (p.upper > p.lower) next.widths[next.dims++] = p.upper - p.lower;
-      Add(law + 1, next, t, out);
-    }
-    return;
+DelaySum::RestMoments DelaySum::Integrated(const Knot& k, double z) {
+  RestMoments out = k.below;
+  if (z == 0.0 || (k.density == 0.0 && k.slope == 0.0)) return out;
+  // integral_0^z (at + s)^i (density + slope s) ds = sum_j C(i, j) at^(i-j) integral s^j (...)
+  std::array<double, 5> piece{}, at_power{1.0};  // integral_0^z s^j (density + slope s) ds
+  double zp = z;
+  for (int j = 0; j < 5; ++j) {
+    piece[j] = k.density * zp / (j + 1) + k.slope * zp * z / (j + 2);
+    zp *= z;
+    if (j > 0) at_power[j] = at_power[j - 1] * k.at;
   }
-  for (int r = 0; r < 4; ++r) out[r] += box.weight * x[r];
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j <= i; ++j) out[i] += kBinomial[i][j] * at_power[i - j] * piece[j];
+  }
+  return out;
 }
 
-void DelaySum::AddLast(const Box& box, double t, PartialMoments& out) const {
-  double width = 0.0;
-  for (int k = 0; k < box.dims; ++k) width += box.widths[k];
-  // Pieces [0, below) lie wholly under t with the box; [below, reach) straddle it; the rest
-  // lie above.
-  const auto below = static_cast<std::size_t>(
-      std::upper_bound(last_upper_.begin(), last_upper_.end(), t - box.corner - width) -
-      last_upper_.begin());
-  const auto reach = static_cast<std::size_t>(
-      std::upper_bound(last_lower_.begin(), last_lower_.end(), t - box.corner) -
-      last_lower_.begin());
-  if (below > 0) {
-    PartialMoments x = UniformMoments(0.0);
-    for (int k = 0; k < box.dims; ++k) x = Convolve(x, UniformMoments(box.widths[k]));
-    x = Convolve(Shift(box.corner, x), last_prefix_[below]);
-    for (int r = 0; r < 4; ++r) out[r] += box.weight * x[r];
+PartialMoments DelaySum::Below(double t) const {
+  if (t < min_) return {};
+  if (t >= max_) return moments_;
+  PartialMoments out{};
+  for (const UniformPiece& p : last_) {
+    const double hi = t - p.lower;  // the piece counts where A <= hi
+    if (p.weight == 0.0 || hi < rest_min_) continue;
+    const double l = p.lower, u = p.upper, h = u - l;
+    const double l_pow[5] = {1.0, l, l * l, l * l * l, l * l * l * l};
+    if (h == 0.0) {  // an atom: E[(A + l)^m 1{A <= t - l}]
+      const RestMoments a = RestBelow(hi);
+      for (int m = 0; m < 4; ++m) {
+        for (int r = 0; r <= m; ++r) out[m] += p.weight * kBinomial[m][r] * l_pow[m - r] * a[r];
+      }
+      continue;
+    }
+    const double lo = t - u;
+    if (lo >= rest_max_) {  // wholly below t
+      const PartialMoments x = Convolve(rest_moments_, PieceMoments(p));
+      for (int m = 0; m < 4; ++m) out[m] += p.weight * x[m];
+      continue;
+    }
+    // integral over v in [l, u] of E[(A + v)^m 1{A + v <= t}] / h: for A <= t - u it is
+    // ((A + u)^(m+1) - (A + l)^(m+1)) / ((m + 1) h); for t - u < A <= t - l,
+    // (t^(m+1) - (A + l)^(m+1)) / ((m + 1) h).
+    const RestMoments below_lo = RestBelow(lo), within = RestWithin(lo, hi);
+    const double u_pow[5] = {1.0, u, u * u, u * u * u, u * u * u * u};
+    double t_pow = t;
+    for (int m = 0; m < 4; ++m, t_pow *= t) {
+      const int n = m + 1;
+      double whole = 0.0, window = t_pow * within[0];
+      for (int i = 0; i <= n; ++i) {
+        double spread = 0.0;  // (u^(n-i) - l^(n-i)) / h, without the cancellation
+        for (int a = 0; a < n - i; ++a) spread += u_pow[a] * l_pow[n - i - 1 - a];
+        whole += kBinomial[n][i] * spread * below_lo[i];
+        window -= kBinomial[n][i] * l_pow[n - i] * within[i];
+      }
+      out[m] += p.weight * (whole + window / h) / n;
+    }
   }
-  const std::vector<UniformPiece>& last = laws_.back();
-  for (std::size_t k = below; k < std::max(below, reach); ++k) {
-    Box next = box;
-    next.weight *= last[k].weight;
-    next.corner += last[k].lower;
-    if (last[k].upper > last[k].lower) next.widths[next.dims++] = last[k].upper - last[k].lower;
-    Add(laws_.size(), next, t, out);
-  }
+  return out;
 }
 
 }  // namespace qocsim::network

@@ -1,8 +1,15 @@
 #pragma once
 // The law of a sum of independent delays, each a mixture of uniform pieces (a measured loop:
 // uplink + backhaul + downlink, docs/model.md §4b): its partial moments E[S^m 1{S <= t}] in
-// closed form, box by box of pieces, by inclusion-exclusion over the corners of each box that the
-// plane S = t cuts. No sampling, no quadrature: the exact engine's loop delays.
+// closed form. No sampling, no quadrature: the exact engine's loop delays.
+//
+// S = A + V, V the law of most pieces. A (the others) is built once as knots: its atoms and its
+// piecewise-linear density (a uniform is a step, two uniforms a trapezoid), with A's partial
+// moments at every knot. A query then sums over V's pieces alone: a piece wholly below t - A
+// by A's partial moments at t - upper, the piece that t - A cuts by their difference across it
+// (E[(A + v)^m] integrated over v is a power of A + v, so nothing but A's partial moments up to
+// degree 4 is needed). Rounding grows like t / (the piece's width) in that difference: 1e-16 *
+// 10 ms / 0.1 ms for the shipped files.
 #include <array>
 #include <vector>
 
@@ -24,26 +31,31 @@ class DelaySum {
   PartialMoments Below(double t) const;
   // The largest value the sum takes.
   double Max() const { return max_; }
+  // The same, of laws not yet summed (a check needs no more).
+  static double MaxOf(const std::vector<std::vector<UniformPiece>>& laws);
 
  private:
-  struct Box {
-    double weight, corner;
-    std::array<double, 3> widths;  // the positive widths of the pieces so far
-    int dims;
+  // E[A^i 1{A <= y}], i = 0..4.
+  using RestMoments = std::array<double, 5>;
+  // A knot of A's law: its atom included, the density on [at, the next knot) is
+  // density + slope * (y - at).
+  struct Knot {
+    double at, atom, density, slope;
+    RestMoments below;
   };
-  void Add(std::size_t law, Box box, double t, PartialMoments& out) const;
+  RestMoments RestBelow(double y) const;
+  // E[A^i 1{lo < A <= hi}]: over few knots from the density itself, not as the difference of
+  // two cumulative values (whose rounding a narrow window would magnify).
+  RestMoments RestWithin(double lo, double hi) const;
+  // A knot's partial moments carried z past it (within its piece of the density).
+  static RestMoments Integrated(const Knot& knot, double z);
 
-  // The last law's pieces that lie wholly below `room` and their moments summed, by prefix sums
-  // (its pieces are sorted and do not overlap: a histogram's bins, a sample's atoms).
-  void AddLast(const Box& box, double t, PartialMoments& out) const;
-
-  std::vector<std::vector<UniformPiece>> laws_;  // the largest last
-  std::vector<double> max_from_;                 // the largest sum of laws k.. (k = 0..size)
-  std::vector<PartialMoments> moments_from_;     // E[(sum of laws k..)^m]
-  bool last_sorted_ = false;                     // the last law's pieces sorted, disjoint
-  std::vector<double> last_lower_, last_upper_;
-  std::vector<PartialMoments> last_prefix_;  // sum over its first k pieces of w E[Y^m]
-  double max_ = 0.0;
+  std::vector<UniformPiece> last_;  // V's pieces
+  std::vector<Knot> knots_;         // A's, by position
+  std::vector<double> knot_at_;     // their positions, for the search
+  PartialMoments rest_moments_{};   // E[A^m]
+  PartialMoments moments_{};        // E[S^m]
+  double rest_min_ = 0.0, rest_max_ = 0.0, min_ = 0.0, max_ = 0.0;
 };
 
 }  // namespace qocsim::network

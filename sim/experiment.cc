@@ -471,12 +471,10 @@ core::Result<SceneRun> RunSceneWithTwin(const Experiment& e, bool twin,
   return run;
 }
 
-core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene) {
+core::Result<control::QocTableModel> SceneTableModel(const SceneConfig& scene) {
   auto compiled = CompileExperiment(scene, Stage::kModel);
   if (!compiled.ok()) return compiled.error();
-  control::QocTableConfig config = compiled->model.table.config;
-  config.backhaul = network::BackhaulWithinPeriod(config.backhaul, config.consensus.period_ns);
-  return config;
+  return std::move(compiled->model.table);  // compiled from TableConfigFor: D_back within tau
 }
 
 }  // namespace qocsim::sim

@@ -43,9 +43,9 @@ core::Result<Experiment> CompileExperiment(const SceneConfig& scene, Stage stage
 core::Status CompileTo(Experiment& experiment, Stage stage,
                        const control::ProgressFn& table_progress = {});
 
-// The QoC table of a scene alone (`qocsim table --scene`): its scenario's table, D_back confined
-// to [0, tau] as every table's.
-core::Result<control::QocTableConfig> SceneTableConfig(const SceneConfig& scene);
+// The QoC table of a scene alone (`qocsim table --scene`), compiled: its scenario's table, D_back
+// confined to [0, tau] as every table's.
+core::Result<control::QocTableModel> SceneTableModel(const SceneConfig& scene);
 
 // The same compiled experiment (its table and slot plan) with the headings, initial layout and
 // formation offsets that `seed` draws: the ablation's and validity map's seed k varies the
