@@ -129,6 +129,7 @@ DelaySum::DelaySum(std::vector<std::vector<UniformPiece>> laws) {
   std::vector<std::vector<UniformPiece>> rest(laws.begin(), laws.end() - 1);
   rest.resize(2, {{0.0, 0.0, 1.0}});
   std::vector<Event> events = SumEvents(rest[0], rest[1]);
+  if (events.empty()) events.push_back({0.0, 0.0, 0.0, 0.0});  // a law without pieces: no mass
   std::sort(events.begin(), events.end(),
             [](const Event& a, const Event& b) { return a.at < b.at; });
   knots_.reserve(events.size());
