@@ -6,6 +6,7 @@
 #include "control/late_moments.h"
 #include "control/moments.h"
 #include "control/qoc_table.h"
+#include "network/delay_sum.h"
 
 namespace {
 using namespace qocsim;
@@ -141,6 +142,20 @@ void BM_MeasuredLoopLaw(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MeasuredLoopLaw)->Unit(benchmark::kMillisecond);
+
+// One partial moment of the shipped loop delay (network/delay_sum.h), at the late form's range
+// of instants (10 to 20 ms, 101 of them a round); the knots are built once, outside the loop.
+void BM_MeasuredLoopBelow(benchmark::State& state) {
+  const control::MeasuredLink link = ShippedLink();
+  const network::DelaySum sum(*control::LoopPieces(link));
+  for (auto _ : state) {
+    for (int k = 0; k <= 100; ++k) benchmark::DoNotOptimize(sum.Below(0.010 + 1e-4 * k));
+  }
+  state.counters["per_query"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 101,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_MeasuredLoopBelow)->Unit(benchmark::kMicrosecond);
 
 // The paper-size table (deterministic, reliability and stochastic curves on the 0.5 ms grid,
 // N = 80, T = 2 s, 63 points) on one core, by the exact method and by qocsim's own Monte-Carlo

@@ -584,16 +584,10 @@ double LateLoopLaw::out_of_order_share() const {
 }
 
 namespace {
-double Deadline(const ConsensusConfig& c, double longest_loop) {
-  const double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
-                                                    : std::numeric_limits<double>::infinity();
-  return std::min(deadline, longest_loop);
-}
-
 // Every command takes effect within two periods, or the error that says what would make it.
 core::Status WithinTwoPeriods(const ConsensusConfig& c, double longest_loop) {
   const double tau = core::ToSeconds(c.period_ns);
-  if (Deadline(c, longest_loop) <= 2.0 * tau) return core::Ok{};
+  if (CommandDeadline(c, longest_loop) <= 2.0 * tau) return core::Ok{};
   return core::BadInput(
       fmt::format("the exact method covers commands that take effect within two periods; with "
                   "apply_if_newer a loop of up to {:.3g} ms crosses more (set a "
@@ -636,7 +630,8 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
   auto checked = LoopPieces(link);
   if (!checked.ok()) return checked.error();
   QOCSIM_TRY(ApplyIfNewer(c));
-  QOCSIM_TRY(WithinTwoPeriods(c, network::DelaySum::MaxOf(*checked)));
+  const double longest = network::DelaySum::MaxOf(*checked);
+  QOCSIM_TRY(WithinTwoPeriods(c, longest));
   std::vector<std::vector<network::UniformPiece>> pieces = std::move(*checked);
   LateLoopLaw law;
   bool atoms = true;
@@ -658,7 +653,7 @@ core::Result<LateLoopLaw> MeasuredLateLoopLaw(const ConsensusConfig& c, const Me
   }
   law.sum_ = std::make_shared<const network::DelaySum>(std::move(pieces));
   law.tau_ = core::ToSeconds(c.period_ns);
-  law.deadline_ = Deadline(c, law.sum_->Max());
+  law.deadline_ = CommandDeadline(c, longest);
   law.q_ul_ = link.q_ul;
   law.both_ = link.q_ul * link.q_dl;
   const auto below = [&](double t) { return law.sum_->Below(t)[0]; };

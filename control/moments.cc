@@ -521,16 +521,19 @@ core::Result<std::vector<std::vector<network::UniformPiece>>> LoopPieces(const M
   return pieces;
 }
 
-namespace {
-// The latest a command takes effect after its sample (drop: within its period; never past the
-// loop's longest), or the refusal where that is past the period.
-core::Result<double> DeadlineWithinPeriod(const ConsensusConfig& c, double longest_loop) {
-  const double period = core::ToSeconds(c.period_ns);
+double CommandDeadline(const ConsensusConfig& c, double longest_loop) {
   double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
                                               : std::numeric_limits<double>::infinity();
-  if (c.late_command == LateCommand::kDrop) deadline = std::min(deadline, period);
-  deadline = std::min(deadline, longest_loop);
-  if (deadline > period) {
+  if (c.late_command == LateCommand::kDrop)
+    deadline = std::min(deadline, core::ToSeconds(c.period_ns));
+  return std::min(deadline, longest_loop);
+}
+
+namespace {
+// CommandDeadline, or the refusal where it is past the period.
+core::Result<double> DeadlineWithinPeriod(const ConsensusConfig& c, double longest_loop) {
+  const double deadline = CommandDeadline(c, longest_loop);
+  if (deadline > core::ToSeconds(c.period_ns)) {
     return core::BadInput(
         fmt::format("the exact method covers commands that take effect within their period; with "
                     "apply_if_newer a loop of up to {:.3g} ms crosses periods (set late_command: "

@@ -69,6 +69,9 @@ std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double le
 // (late_command drop, or a command_deadline of at most the period, or a link that is never
 // later than the period) and the laws are empirical or constant.
 core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& config, const MeasuredLink& link);
+// The latest a command takes effect after its sample: the command_deadline (under drop at most
+// the period), never past the loop's longest delay [s].
+double CommandDeadline(const ConsensusConfig& config, double longest_loop);
 // Whether MeasuredLoopLaw covers the link, without building the law; the refusal is its own.
 core::Status MeasuredLoopCovers(const ConsensusConfig& config, const MeasuredLink& link);
 // The link's three laws as pieces (uplink, backhaul, downlink), or the error that names the one

@@ -176,14 +176,15 @@ DelaySum::RestMoments DelaySum::RestBelow(double y) const {
   return Integrated(k, y - k.at);
 }
 
-DelaySum::RestMoments DelaySum::RestWithin(double lo, double hi) const {
-  constexpr std::ptrdiff_t kDirectKnots = 32;
+DelaySum::RestMoments DelaySum::RestWithin(double lo, double hi,
+                                           const RestMoments& below_lo) const {
+  constexpr std::ptrdiff_t kDirectKnots = 4;
   const auto first = std::upper_bound(knot_at_.begin(), knot_at_.end(), lo) - knot_at_.begin();
   const auto last = std::upper_bound(knot_at_.begin(), knot_at_.end(), hi) - knot_at_.begin();
   RestMoments out{};
   if (last - first > kDirectKnots) {
-    const RestMoments a = RestBelow(lo), b = RestBelow(hi);
-    for (int i = 0; i < 5; ++i) out[i] = b[i] - a[i];
+    const RestMoments b = RestBelow(hi);
+    for (int i = 0; i < 5; ++i) out[i] = b[i] - below_lo[i];
     return out;
   }
   // The density on [from, to) within knot k's piece, as a knot at `from` with nothing below.
@@ -247,7 +248,7 @@ PartialMoments DelaySum::Below(double t) const {
     // integral over v in [l, u] of E[(A + v)^m 1{A + v <= t}] / h: for A <= t - u it is
     // ((A + u)^(m+1) - (A + l)^(m+1)) / ((m + 1) h); for t - u < A <= t - l,
     // (t^(m+1) - (A + l)^(m+1)) / ((m + 1) h).
-    const RestMoments below_lo = RestBelow(lo), within = RestWithin(lo, hi);
+    const RestMoments below_lo = RestBelow(lo), within = RestWithin(lo, hi, below_lo);
     const double u_pow[5] = {1.0, u, u * u, u * u * u, u * u * u * u};
     double t_pow = t;
     for (int m = 0; m < 4; ++m, t_pow *= t) {

@@ -8,8 +8,9 @@
 // moments at every knot. A query then sums over V's pieces alone: a piece wholly below t - A
 // by A's partial moments at t - upper, the piece that t - A cuts by their difference across it
 // (E[(A + v)^m] integrated over v is a power of A + v, so nothing but A's partial moments up to
-// degree 4 is needed). Rounding grows like t / (the piece's width) in that difference: 1e-16 *
-// 10 ms / 0.1 ms for the shipped files.
+// degree 4 is needed). Where at most a few knots lie across the piece, that difference is
+// integrated from the density itself: as a difference of cumulative values its rounding would
+// grow like t / (the piece's width).
 #include <array>
 #include <vector>
 
@@ -44,9 +45,10 @@ class DelaySum {
     RestMoments below;
   };
   RestMoments RestBelow(double y) const;
-  // E[A^i 1{lo < A <= hi}]: over few knots from the density itself, not as the difference of
-  // two cumulative values (whose rounding a narrow window would magnify).
-  RestMoments RestWithin(double lo, double hi) const;
+  // E[A^i 1{lo < A <= hi}] given below_lo = RestBelow(lo): over few knots from the density
+  // itself, not as the difference of two cumulative values (whose rounding a narrow window
+  // would magnify).
+  RestMoments RestWithin(double lo, double hi, const RestMoments& below_lo) const;
   // A knot's partial moments carried z past it (within its piece of the density).
   static RestMoments Integrated(const Knot& knot, double z);
 
