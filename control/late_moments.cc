@@ -27,6 +27,15 @@ constexpr int kW = kNamed * kK + 1;  // their states and R, the others' received
 constexpr int kR = kNamed * kK;
 using Form = Eigen::Matrix<double, kW, 1>;   // a linear form over them
 using Gram = Eigen::Matrix<double, kW, kW>;  // their second moments, or a contraction
+// A robot's kK next forms stacked, entry p * kK + k the coefficient of coordinate p in form k,
+// one column per outcome: E F^T holds every contraction E[next_e[k] next_f[l]^T] at once,
+// block (p, q) entry (k, l), in one matrix product. Only the robots a step names have
+// coordinates in the forms: R is packed after them.
+constexpr int kStack = kW * kK;
+int Packed(int p, int named) { return p == kR ? named * kK : p; }
+int StackRows(int named) { return (named * kK + 1) * kK; }
+using Stack = Eigen::Matrix<double, kStack, Eigen::Dynamic>;
+using Contraction = Eigen::Matrix<double, kStack, kStack>;
 
 // A stored moment: E[v_e v_f^T 1{theta_c = m for the conditioned (c, m)}], robots by label.
 // Canonical: e = 0, f = 0 or 1, the other robots numbered by their modes (they are
@@ -63,6 +72,14 @@ Key Canon(int e, int f, Conditions c) {
   std::sort(c.begin(), c.end());
   for (int i = 0; i < k.conditions; ++i) k.robot[i] = c[i].first, k.mode[i] = c[i].second;
   return k;
+}
+
+// The key of the transposed moment, E[v_f v_e^T 1{...}]: the stepped robots swap labels.
+Key Transposed(const Key& k) {
+  if (k.f == 0) return k;
+  Conditions c;
+  for (int i = 0; i < k.conditions; ++i) c.push_back({k.robot[i], k.mode[i]});
+  return Canon(1, 0, std::move(c));
 }
 
 // Every stored moment of a fleet of n robots, in order.
@@ -139,7 +156,7 @@ void AddIntegrals(double w, const Forms& f, Gram& s2, Gram& energy) {
   piece(d3, f.yb, f.after);
 }
 
-// A coordinate of the moment vector: key index, entry (k, l).
+// A moment of a key, entry (k, l), among all of them (before the symmetry below).
 int Coordinate(int key, int k, int l) { return key * kK * kK + k * kK + l; }
 
 // A period's map: 3% of it is nonzero, stored by rows (the order it is read in).
@@ -147,9 +164,12 @@ using Sparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 using DenseRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // The nonzeros of `rows` as the next rows of `out` (Eigen's sparseView tests every entry
-// through an evaluator).
-void AppendRows(const DenseRows& rows, Eigen::Index& next_row, Sparse& out) {
-  for (Eigen::Index r = 0; r < rows.rows(); ++r, ++next_row) {
+// through an evaluator); of those `selected`, if given.
+void AppendRows(const DenseRows& rows, Eigen::Index& next_row, Sparse& out,
+                const std::vector<int>* selected = nullptr) {
+  const Eigen::Index count = selected ? static_cast<Eigen::Index>(selected->size()) : rows.rows();
+  for (Eigen::Index i = 0; i < count; ++i, ++next_row) {
+    const Eigen::Index r = selected ? (*selected)[i] : i;
     out.startVec(next_row);
     const double* row = rows.row(r).data();
     for (Eigen::Index c = 0; c < rows.cols(); ++c) {
@@ -183,6 +203,28 @@ class Recursion {
         period_nodes_(law.For(tau_)),
         keys_(AllKeys(c_.robots)) {
     for (int i = 0; i < static_cast<int>(keys_.size()); ++i) index_[keys_[i]] = i;
+    // The moments of a real state are symmetric, E[v_e v_f^T]^T = E[v_f v_e^T]: an entry and
+    // its transpose are one stored moment (the first of the two), its rows computed once and
+    // the map's columns of the two summed. The map keeps that subspace, and only it holds a
+    // fleet's moments, so the radius is taken on it too.
+    stored_.assign(keys_.size() * kK * kK, -1);
+    rows_of_.resize(keys_.size());
+    int next = 0;
+    for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
+      const int transposed = IndexOf(Transposed(keys_[key]));
+      for (int k = 0; k < kK; ++k) {
+        for (int l = 0; l < kK; ++l) {
+          const int mine = Coordinate(key, k, l), its = Coordinate(transposed, l, k);
+          if (its < mine) {
+            stored_[mine] = stored_[its];
+          } else {
+            stored_[mine] = next++;
+            rows_of_[key].push_back(k * kK + l);
+          }
+        }
+      }
+    }
+    dim_ = next;
     // A robot's uplink and the mode it leaves are drawn in the period, whatever its mode and
     // the period's length: their law from mode 0's nodes.
     for (const ModalNode& o : period_nodes_.mode[0]) uplinks_[o.next_mode][o.stale] += o.prob;
@@ -193,7 +235,15 @@ class Recursion {
   }
   // P(mode 1) in every period after the first.
   double ModeOne() const { return uplinks_[1][0] + uplinks_[1][1]; }
-  int Dim() const { return static_cast<int>(keys_.size()) * kK * kK; }
+  // The stored moments: the symmetric subspace's coordinates.
+  int Dim() const { return dim_; }
+  // Where entry (k, l) of a key is stored.
+  int At(int key, int k, int l) const { return stored_[Coordinate(key, k, l)]; }
+  // Whether it is the stored one of the two (the other is its transpose).
+  bool Stores(int key, int k, int l) const {
+    const auto& rows = rows_of_[key];
+    return std::find(rows.begin(), rows.end(), k * kK + l) != rows.end();
+  }
   const std::vector<Key>& keys() const { return keys_; }
   int IndexOf(const Key& k) const { return index_.at(k); }
 
@@ -206,8 +256,11 @@ class Recursion {
     out.reserve(Dim() * 64);
     DenseRows rows(kK * kK, Dim());
     DenseRows integrals = DenseRows::Zero(2, Dim());
+    Stack e, f;
+    Eigen::MatrixXd contraction(kStack, kStack);
     Eigen::Index next_row = 0;
     for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
+      if (rows_of_[key].empty()) continue;  // the transpose of a key before it
       rows.setZero();
       const Key& target = keys_[key];
       const int named = target.Robots();
@@ -216,16 +269,17 @@ class Recursion {
         for (int mf = 0; mf < (pair ? 2 : 1); ++mf) {
           Conditions given{{0, me}};
           if (pair) given.push_back({1, mf});
-          std::array<Gram, kK * kK> contraction;
-          for (Gram& g : contraction) g.setZero();
           Gram s2 = Gram::Zero(), energy = Gram::Zero();
           const bool integrals_too = !pair && target.conditions == 0;
-          Accumulate(target, nodes.mode[me], nodes.mode[mf], len, contraction, s2, energy,
-                     integrals_too);
+          const int columns = Accumulate(target, nodes.mode[me], nodes.mode[mf], len, e, f, s2,
+                                         energy, integrals_too);
+          const int stacked = StackRows(named);
+          contraction.topLeftCorner(stacked, stacked).noalias() =
+              e.topLeftCorner(stacked, columns) * f.topLeftCorner(stacked, columns).transpose();
           AddRows(rows, integrals, named, given, contraction, s2, energy, integrals_too);
         }
       }
-      AppendRows(rows, next_row, out);
+      AppendRows(rows, next_row, out, &rows_of_[key]);
     }
     AppendRows(integrals, next_row, out);
     out.finalize();
@@ -240,24 +294,22 @@ class Recursion {
       for (int i = 0; i < k.conditions; ++i) zero_modes = zero_modes && k.mode[i] == 0;
       if (!zero_modes || k.f != 0) continue;  // no command in flight at t = 0; robots independent
       for (int a : {kY, kH, kY0}) {
-        for (int b : {kY, kH, kY0}) x(Coordinate(key, a, b)) = var;
+        for (int b : {kY, kH, kY0}) x(At(key, a, b)) = var;
       }
-      for (int a : {kY, kH, kY0}) {
-        x(Coordinate(key, kI, a)) = x(Coordinate(key, a, kI)) = rest * var;
-      }
-      x(Coordinate(key, kI, kI)) = rest * rest * var;
+      for (int a : {kY, kH, kY0}) x(At(key, kI, a)) = x(At(key, a, kI)) = rest * var;
+      x(At(key, kI, kI)) = rest * rest * var;
     }
     return x;
   }
 
  private:
-  // Sums over the outcomes of the stepped robots (0, and 1 for a pair) and of the conditioned
-  // others, with the target's modes: contraction[k * kK + l] = E over outcomes of
-  // next_0[k] next_f[l]^T, to be contracted with the Gram matrix given the stepped modes.
-  void Accumulate(const Key& target, const std::vector<ModalNode>& e_nodes,
-                  const std::vector<ModalNode>& f_nodes, double len,
-                  std::array<Gram, kK * kK>& contraction, Gram& s2, Gram& energy,
-                  bool integrals) const {
+  // The outcomes of the stepped robots (0, and 1 for a pair) and of the conditioned others,
+  // with the target's modes, as columns of stacked forms (their number returned): E F^T is the
+  // sum over outcomes of next_0[k] next_f[l]^T, to be contracted with the Gram matrix given the
+  // stepped modes.
+  int Accumulate(const Key& target, const std::vector<ModalNode>& e_nodes,
+                 const std::vector<ModalNode>& f_nodes, double len, Stack& e, Stack& f, Gram& s2,
+                 Gram& energy, bool integrals) const {
     const double kappa = c_.kappa, n = n_, hold = hold_;
     const int named = target.Robots();
     const bool pair = target.f != 0;
@@ -282,6 +334,17 @@ class Recursion {
     // Every combination of the others' uplinks.
     std::size_t combos = 1;
     for (const auto& o : others) combos *= o.size();
+    const Eigen::Index most = static_cast<Eigen::Index>(combos * (pair ? 4 : e_nodes.size()));
+    if (e.cols() < most) e.resize(kStack, most), f.resize(kStack, most);
+    int columns = 0;
+    // Column `at` of s: the forms, scaled by w.
+    auto put = [named](Stack& s, int at, const Form(&next)[kK], double w) {
+      double* col = s.col(at).data();
+      for (int p = 0; p < named * kK; ++p) {
+        for (int k = 0; k < kK; ++k) col[p * kK + k] = w * next[k](p);
+      }
+      for (int k = 0; k < kK; ++k) col[named * kK * kK + k] = w * next[k](kR);
+    };
     for (std::size_t combo = 0; combo < combos; ++combo) {
       std::array<bool, kNamed> stale{};
       double p_others = 1.0;
@@ -296,14 +359,11 @@ class Recursion {
         for (const ModalNode& o : e_nodes) {
           if (!keeps(0, o) || o.prob == 0.0) continue;
           stale[0] = o.stale;
-          const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
+          const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
           const double w = o.prob * p_others;
-          for (int k = 0; k < kK; ++k) {
-            for (int l = 0; l < kK; ++l) {
-              contraction[k * kK + l].noalias() += w * f.next[k] * f.next[l].transpose();
-            }
-          }
-          if (integrals) AddIntegrals(w, f, s2, energy);
+          put(e, columns, forms.next, w);
+          put(f, columns++, forms.next, 1.0);
+          if (integrals) AddIntegrals(w, forms, s2, energy);
         }
         continue;
       }
@@ -316,22 +376,20 @@ class Recursion {
           for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
           for (const ModalNode& o : e_nodes) {
             if (o.stale != se || !keeps(0, o) || o.prob == 0.0) continue;
-            const Forms f = Advance(kappa, n, hold, len, 0, o, stale, named);
-            for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * f.next[k];
+            const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
+            for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * forms.next[k];
           }
           for (const ModalNode& o : f_nodes) {
             if (o.stale != sf || !keeps(1, o) || o.prob == 0.0) continue;
-            const Forms f = Advance(kappa, n, hold, len, 1, o, stale, named);
-            for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * f.next[k];
+            const Forms forms = Advance(kappa, n, hold, len, 1, o, stale, named);
+            for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * forms.next[k];
           }
-          for (int k = 0; k < kK; ++k) {
-            for (int l = 0; l < kK; ++l) {
-              contraction[k * kK + l].noalias() += p_others * e_avg[k] * f_avg[l].transpose();
-            }
-          }
+          put(e, columns, e_avg, p_others);
+          put(f, columns++, f_avg, 1.0);
         }
       }
     }
+    return columns;
   }
 
   // The Gram matrix given the stepped robots' modes, as linear combinations of the moments:
@@ -340,13 +398,18 @@ class Recursion {
   // Into `rows` the key's rows (entry (k, l) at k * kK + l), into `integrals` its share of the
   // period's integrals if `integrals_too`.
   void AddRows(DenseRows& rows, DenseRows& integrals, int named, const Conditions& given,
-               const std::array<Gram, kK * kK>& contraction, const Gram& s2, const Gram& energy,
+               const Eigen::MatrixXd& contraction, const Gram& s2, const Gram& energy,
                bool integrals_too) const {
     const double q = q_;
     const double others = n_ - named;
-    auto add = [&](int p, int qq, int coordinate, double coef) {
+    auto add = [&](int p, int qq, int full, double coef) {
       if (coef == 0.0) return;
-      for (int k = 0; k < kK * kK; ++k) rows(k, coordinate) += coef * contraction[k](p, qq);
+      const int coordinate = stored_[full];
+      for (int l = 0; l < kK; ++l) {
+        const double* column =
+            contraction.col(Packed(qq, named) * kK + l).data() + Packed(p, named) * kK;
+        for (int k = 0; k < kK; ++k) rows(k * kK + l, coordinate) += coef * column[k];
+      }
       if (integrals_too) {
         integrals(0, coordinate) += coef * s2(p, qq);
         integrals(1, coordinate) += coef * energy(p, qq);
@@ -394,6 +457,9 @@ class Recursion {
   double hold_ = 1.0;                 // the command a plain miss keeps, as a factor
   std::vector<Key> keys_;
   std::map<Key, int> index_;
+  std::vector<int> stored_;  // a moment's stored coordinate, shared with its transpose
+  std::vector<std::vector<int>> rows_of_;  // the entries k * kK + l a key stores
+  int dim_ = 0;
 };
 
 // The mean-square radius of a period's map on (y, x_hat, command, last command), quotiented by
@@ -412,10 +478,10 @@ double SpectralRadius(const Recursion& rec, const Sparse& t) {
     for (int i = 0; i < k.conditions; ++i) p *= k.mode[i] == 1 ? carried : 1.0 - carried;
     for (int a = 0; a < kK; ++a) {
       for (int b = 0; b < kK; ++b) {
-        if (!dynamic_component(a) || !dynamic_component(b)) continue;
+        if (!dynamic_component(a) || !dynamic_component(b) || !rec.Stores(key, a, b)) continue;
         if (key == rec.IndexOf(pair) && a == kY && b == kY)
           pivot = static_cast<int>(dynamic.size());
-        dynamic.push_back(Coordinate(key, a, b));
+        dynamic.push_back(rec.At(key, a, b));
         common.push_back((a == kY || a == kH) && (b == kY || b == kH) ? p : 0.0);
       }
     }
@@ -736,10 +802,10 @@ core::Result<ExactPoint> ExactModalFleetAuc(const ConsensusModel& model, const M
   // stepped: the others never reach them (the same products in the same order: the same bits).
   std::vector<int> read;
   for (const int key : {own, pair}) {
-    for (const int k : {int{kI}, int{kY0}, m_at}) read.push_back(Coordinate(key, m_at, k));
-    read.push_back(Coordinate(key, kY, kY));  // the divergence check
+    for (const int k : {int{kI}, int{kY0}, m_at}) read.push_back(rec.At(key, m_at, k));
+    read.push_back(rec.At(key, kY, kY));  // the divergence check
   }
-  read.push_back(Coordinate(own, kY0, kY0));
+  read.push_back(rec.At(own, kY0, kY0));
   const std::vector<int> kept = ReadClosure(full, full_last, read);
   const Sparse period = RestrictedMap(full, kept), final_period = RestrictedMap(full_last, kept);
   const Eigen::VectorXd initial = rec.Initial(var, rest);
@@ -749,7 +815,7 @@ core::Result<ExactPoint> ExactModalFleetAuc(const ConsensusModel& model, const M
   for (int i = 0; i < size; ++i) x(i) = initial(kept[i]), at[kept[i]] = i;
   auto diverged = [&] {
     return !std::isfinite(s2) ||
-           !std::isfinite(x(at[Coordinate(own, kY, kY)]) - x(at[Coordinate(pair, kY, kY)]));
+           !std::isfinite(x(at[rec.At(own, kY, kY)]) - x(at[rec.At(pair, kY, kY)]));
   };
   auto step = [&](const Sparse& map) {
     next.noalias() = map * x;
@@ -764,7 +830,7 @@ core::Result<ExactPoint> ExactModalFleetAuc(const ConsensusModel& model, const M
     out.fleet_auc = out.energy_mean = std::numeric_limits<double>::infinity();
     return out;
   }
-  auto moment = [&](int key, int k, int l) { return x(at[Coordinate(key, k, l)]); };
+  auto moment = [&](int key, int k, int l) { return x(at[rec.At(key, k, l)]); };
   auto final = [&](int key) {
     return FinalMoments{moment(key, m_at, kI), moment(key, m_at, kY0), moment(key, m_at, m_at)};
   };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -687,6 +688,47 @@ TEST(ExactLateFleetAuc, EqualsABruteForceOverEverySequenceOfArrivals) {
           ExactFleetAuc(*ConsensusModel::Make(drop), *MeasuredLoopLaw(drop, link), 20.0);
       EXPECT_GT(std::abs(dropped->fleet_auc / exact->fleet_auc - 1.0), 0.01);
     }
+  }
+}
+
+// The radius against a closed form: when every loop takes tau + d (nothing lost), the command
+// of period k - 1 takes effect d into period k, so each robot's disagreement follows
+// e(k+1) = e(k) - kappa N ((tau - d) e(k-1) + d e(k-2)), and the second moments' radius is the
+// square of the largest root of z^3 - z^2 + kappa N (tau - d) z + kappa N d (a real root by
+// bisection, the other two from the quadratic left: not the moment map). At kappa N tau = 0.8, d =
+// 4 ms the roots are 0.6706 +- 0.6985i and -0.3413 (numpy.roots), a radius of 0.9377; at 1.2 the
+// pair's modulus is 1.118 and the loop unstable.
+TEST(ExactLateFleetAuc, RadiusIsTheSquaredRootOfTheDelayedLoop) {
+  const double tau = 0.010, d = 0.004;
+  MeasuredLink link;
+  link.uplink = Atoms({{(tau + d) * 1e3, 1.0}});
+  link.backhaul = Atoms({{0, 1.0}});
+  link.downlink = Atoms({{0, 1.0}});
+  link.q_ul = link.q_dl = 1.0;
+  for (const double gain : {0.8, 1.2}) {
+    const int n = 6;
+    const auto model = LateModel(n, gain / (n * tau), core::kNsPerS, true, 0);
+    const auto law = MeasuredLateLoopLaw(model.config(), link);
+    ASSERT_TRUE(law.ok()) << law.error().What();
+    const double b = gain / tau * (tau - d), c = gain / tau * d;  // z^3 - z^2 + b z + c
+    double lo = -2.0, hi = 2.0;  // the cubic is negative at -2, positive at 2
+    for (int i = 0; i < 200; ++i) {
+      const double z = (lo + hi) / 2.0;
+      (z * z * z - z * z + b * z + c < 0.0 ? lo : hi) = z;
+    }
+    const double r = lo, s1 = r - 1.0, s0 = b + r * (r - 1.0);  // z^2 + s1 z + s0 is left
+    const std::complex<double> disc = std::sqrt(std::complex<double>(s1 * s1 - 4.0 * s0));
+    const double root =
+        std::max({std::abs(r), std::abs((-s1 + disc) / 2.0), std::abs((-s1 - disc) / 2.0)});
+    const auto radius = ModalMeanSquareRadius(model, *law);
+    ASSERT_TRUE(radius.ok()) << radius.error().What();
+    // |z|^2 of the pair is a multiple eigenvalue of the moment map (z zbar, and the moments
+    // conditioned on modes repeat it), which rounding moves by up to about sqrt(eps): 1e-9 here.
+    EXPECT_NEAR(*radius, root * root, 1e-8) << "kappa N tau " << gain;
+    if (gain == 0.8) {
+      EXPECT_NEAR(root * root, 0.93771, 1e-5);
+    }
+    EXPECT_EQ(*radius > 1.0, gain > 1.0);
   }
 }
 
