@@ -5,8 +5,11 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "control/command_slots.h"
 #include "control/moments.h"
@@ -150,6 +153,68 @@ double Spread(const Mat& s, int n) {
   return own - all / n;
 }
 
+// Robot i's own terms of a period, from its block of Sigma, its receipt's column of G and its
+// command's column of G K^T (the dense and the circulant period share them).
+template <int K>
+struct OwnTerms {
+  MK<K> own;          // E[P_i v_i v_i^T P_i^T] over its own outcome
+  VK<K> receipt_cov;  // E[P_i v_i r_i] less its mean part
+  VK<K> own_u;        // E[v_i u_i | delivered]
+  VK<K> vc;           // E[v_i c'_i], c' the command after the switch
+};
+
+template <int K>
+OwnTerms<K> Own(const RobotPeriod<K>& r, const MK<K>& sii, const VK<K>& g_ii, const VK<K>& gk_ii,
+                double kii) {
+  constexpr int n_slots = kSlots<K>;
+  OwnTerms<K> t;
+  t.own = MK<K>::Zero(K, K);
+  VK<K> own_receipt = VK<K>::Zero(K);  // E[P_i Sigma_ii R_i^T]
+  for (int o = 0; o < 3; ++o) {
+    t.own += r.prob[o] * r.p[o] * sii * r.p[o].transpose();
+    own_receipt += r.prob[o] * r.p[o] * sii.col(o == 0 ? kH : kY);
+  }
+  t.receipt_cov = own_receipt - r.p_mean * g_ii;
+  t.own_u = gk_ii + kii * r.stale * (sii.col(kY) - sii.col(kH));
+  // The slots a miss keeps, or the new command.
+  VK<K> kept = (1.0 - r.delivered) * r.kept[0] * sii.col(kC);
+  for (int m = 1; m < n_slots; ++m) kept += (1.0 - r.delivered) * r.kept[m] * sii.col(kC + m);
+  t.vc = kept + r.delivered * t.own_u;
+  return t;
+}
+
+// E[delta_i delta_j u_i u_j] / (p_i p_j) for i != j: K rho K^T with the rows and columns of i
+// and j fresh. k: the gains (i, i), (i, j), (j, i), (j, j); w = a K^T and a at (i, j), (j, j),
+// (i, i), (j, i) and (i, j), (j, i); f the fresh parts at (i, i), (j, j), (i, j).
+inline double CrossCommands(const std::array<double, 4>& k, double krk,
+                            const std::array<double, 4>& w, double a_ij, double a_ji,
+                            const std::array<double, 3>& f) {
+  const auto [kii, kij, kji, kjj] = k;
+  return krk + kii * (w[0] - kjj * a_ij) + kij * (w[1] - kji * a_ji) + kji * (w[2] - kij * a_ij) +
+         kjj * (w[3] - kii * a_ji) + kii * kji * f[0] + kij * kjj * f[1] +
+         (kii * kjj + kij * kji) * f[2];
+}
+
+// The exact integrals of the period's two straight segments for robot i, from its block of
+// Sigma before the period and after.
+template <int K>
+void AddIntegrals(const RobotPeriod<K>& r, const MK<K>& sii, const VK<K>& vc, const MK<K>& next_ii,
+                  double& s2, double& energy) {
+  constexpr int n_slots = kSlots<K>;
+  const double bb = r.before, e = r.after;
+  // The command before the switch is the sum of the slots, the one after the sum of the next
+  // ones.
+  const double yy = sii(kY, kY);
+  const double yc = sii.template block<1, n_slots>(kY, kC).sum();
+  const double cc = sii.template block<n_slots, n_slots>(kC, kC).sum();
+  const double nn = next_ii.template block<n_slots, n_slots>(kC, kC).sum();
+  const double mid2 = yy + 2.0 * bb * yc + bb * bb * cc;                      // E[(y + b c)^2]
+  const double mid_n = vc(kY) + bb * vc.template segment<n_slots>(kC).sum();  // E[(y + b c) c']
+  s2 += bb * yy + bb * bb * yc + bb * bb * bb / 3.0 * cc + e * mid2 + e * e * mid_n +
+        e * e * e / 3.0 * nn;
+  energy += bb * cc + e * nn;
+}
+
 // The matrices of a period, allocated once per run.
 struct Workspace {
   Mat g, gk, rho, a, w, krk, pd, pd_t, next, b;
@@ -175,7 +240,6 @@ void MapRows(const std::vector<RobotPeriod<K>>& rp, bool same, const Mat& m, Mat
 template <int K>
 void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& k, Workspace& ws,
           Eigen::VectorXd& s2, Eigen::VectorXd& energy) {
-  constexpr int n_slots = kSlots<K>;
   using M = MK<K>;
   using V = VK<K>;
   const int n = static_cast<int>(rp.size());
@@ -222,29 +286,19 @@ void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& 
   for (int i = 0; i < n; ++i) {
     const RobotPeriod<K>& r = rp[i];
     const M sii = Block<K>(s, blk(i), blk(i));
-    M own = M::Zero(K, K);
-    V own_receipt = V::Zero(K);  // E[P_i Sigma_ii R_i^T]
-    for (int o = 0; o < 3; ++o) {
-      own += r.prob[o] * r.p[o] * sii * r.p[o].transpose();
-      own_receipt += r.prob[o] * r.p[o] * sii.col(o == 0 ? kH : kY);
-    }
-    Block<K>(next, blk(i), blk(i)) = own;
-    const V receipt_cov = own_receipt - r.p_mean * Column<K>(g, blk(i), i);
-    const V own_u = Column<K>(gk, blk(i), i) +
-                    k(i, i) * r.stale * (sii.col(kY) - sii.col(kH));  // E[v_i u_i | delivered]
-    // E[v_i c'_i], c' the command after the switch: the slots a miss keeps, or the new one.
-    V kept = (1.0 - r.delivered) * r.kept[0] * sii.col(kC);
-    for (int m = 1; m < n_slots; ++m) kept += (1.0 - r.delivered) * r.kept[m] * sii.col(kC + m);
-    vc[i] = kept + r.delivered * own_u;
+    const OwnTerms<K> t =
+        Own<K>(r, sii, Column<K>(g, blk(i), i), Column<K>(gk, blk(i), i), k(i, i));
+    Block<K>(next, blk(i), blk(i)) = t.own;
+    vc[i] = t.vc;
     for (int j = 0; j < n; ++j) {
       if (j == i) {
-        Column<K>(b, blk(i), i) = r.delivered * r.p[2] * own_u;
+        Column<K>(b, blk(i), i) = r.delivered * r.p[2] * t.own_u;
         continue;
       }
       const RobotPeriod<K>& rj = rp[j];
       Column<K>(b, blk(i), j) =
           rj.delivered *
-          (r.p_mean * Column<K>(gk, blk(i), j) + k(j, i) * receipt_cov +
+          (r.p_mean * Column<K>(gk, blk(i), j) + k(j, i) * t.receipt_cov +
            k(j, j) * rj.stale *
                (Column<K>(pd, blk(i), blk(j) + kY) - Column<K>(pd, blk(i), blk(j) + kH)));
     }
@@ -253,43 +307,125 @@ void Step(Mat& s, const std::vector<RobotPeriod<K>>& rp, bool same, const Gain& 
   auto fresh = [&](int i, int j) { return s(blk(i) + kY, blk(j) + kY) - rho(i, j); };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      const double kii = k(i, i), kij = k(i, j), kji = k(j, i), kjj = k(j, j);
+      const double kii = k(i, i);
       double uu;
       if (i == j) {
         uu = rp[i].delivered * (krk(i, i) + 2.0 * kii * w(i, i) + kii * kii * fresh(i, i));
       } else {
-        uu = krk(i, j) + kii * (w(i, j) - kjj * a(i, j)) + kij * (w(j, j) - kji * a(j, i)) +
-             kji * (w(i, i) - kij * a(i, j)) + kjj * (w(j, i) - kii * a(j, i)) +
-             kii * kji * fresh(i, i) + kij * kjj * fresh(j, j) +
-             (kii * kjj + kij * kji) * fresh(i, j);
-        uu *= rp[i].delivered * rp[j].delivered;
+        uu = rp[i].delivered * rp[j].delivered *
+             CrossCommands({kii, k(i, j), k(j, i), k(j, j)}, krk(i, j),
+                           {w(i, j), w(j, j), w(i, i), w(j, i)}, a(i, j), a(j, i),
+                           {fresh(i, i), fresh(j, j), fresh(i, j)});
       }
       Block<K>(next, blk(i), blk(j)) += Column<K>(b, blk(i), j) * rp[j].q.transpose() +
                                         rp[i].q * Column<K>(b, blk(j), i).transpose() +
                                         uu * rp[i].q * rp[j].q.transpose();
     }
   }
-  // The exact integrals of the period's two straight segments.
   for (int i = 0; i < n; ++i) {
-    const RobotPeriod<K>& r = rp[i];
-    const double bb = r.before, e = r.after;
-    // The command before the switch is the sum of the slots, the one after the sum of the
-    // next ones.
-    const int c = blk(i) + kC;
-    const double yy = s(blk(i) + kY, blk(i) + kY);
-    const double yc = s.block<1, n_slots>(blk(i) + kY, c).sum();
-    const double cc = s.block<n_slots, n_slots>(c, c).sum();
-    const double nn = next.block<n_slots, n_slots>(c, c).sum();
-    const double mid2 = yy + 2.0 * bb * yc + bb * bb * cc;  // E[(y + b c)^2]
-    const double mid_n =
-        vc[i](kY) + bb * vc[i].template segment<n_slots>(kC).sum();  // E[(y + b c) c']
-    s2(i) += bb * yy + bb * bb * yc + bb * bb * bb / 3.0 * cc + e * mid2 + e * e * mid_n +
-             e * e * e / 3.0 * nn;
-    energy(i) += bb * cc + e * nn;
+    AddIntegrals<K>(rp[i], Block<K>(s, blk(i), blk(i)), vc[i], Block<K>(next, blk(i), blk(i)),
+                    s2(i), energy(i));
   }
   s = next;
   s += next.transpose();
   s *= 0.5;
+}
+
+// A fleet that the rotation i -> i + 1 maps onto itself: a ring (or the complete graph), the
+// same loop for every robot and i.i.d. starts. Its Sigma is then block-circulant, Sigma_ij =
+// S_{(j - i) mod N}, and is stored as its first block row (K x K N): a period costs O(N K^3)
+// instead of O(N^2 K^3), with the terms of Step at offsets instead of pairs.
+struct Circulant {
+  std::vector<double> kc;                    // the gains k(0, d)
+  std::vector<std::pair<int, double>> taps;  // the nonzero ones, (d, k(0, d))
+  int Mod(int d) const {
+    const int n = static_cast<int>(kc.size());
+    return ((d % n) + n) % n;
+  }
+};
+
+// The circulant form of this run, if it has one (every gain and start moment invariant under the
+// rotation, one loop for all).
+std::optional<Circulant> CirculantOf(const Gain& k, int n, bool same, const Mat& y) {
+  if (!same) return std::nullopt;
+  Circulant c;
+  c.kc.resize(n);
+  for (int d = 0; d < n; ++d) {
+    c.kc[d] = k(0, d);
+    if (c.kc[d] != 0.0) c.taps.push_back({d, c.kc[d]});
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const int d = c.Mod(j - i);
+      if (k(i, j) != c.kc[d] || y(i, j) != y(0, d)) return std::nullopt;
+    }
+  }
+  return c;
+}
+
+// Step on the first block row s of a block-circulant Sigma; s2 and energy are every robot's.
+template <int K>
+void StepCirculant(Mat& s, const RobotPeriod<K>& r, const Circulant& c, Workspace& ws, double& s2,
+                   double& energy) {
+  const int n = static_cast<int>(c.kc.size());
+  const double k0 = c.kc[0];
+  // G[d] = E[v_0 r_d] and G K^T, as in Step: column d the offset d.
+  Mat &g = ws.g, &gk = ws.gk;
+  g.resize(K, n);
+  for (int d = 0; d < n; ++d) {
+    g.col(d) = (1.0 - r.stale) * s.col(K * d + kY) + r.stale * s.col(K * d + kH);
+  }
+  gk.setZero(K, n);
+  for (int d = 0; d < n; ++d) {
+    for (auto [t, kt] : c.taps) gk.col(d) += kt * g.col(c.Mod(d + t));
+  }
+  // rho, a, w = a K^T and K rho K^T at offsets (rho's own receipts at offset 0).
+  Mat &rho = ws.rho, &a = ws.a, &w = ws.w, &krk = ws.krk, &x = ws.pd_t;
+  rho.resize(1, n), a.resize(1, n), w.setZero(1, n), krk.setZero(1, n), x.setZero(1, n);
+  for (int d = 0; d < n; ++d) {
+    rho(d) = (1.0 - r.stale) * g(kY, d) + r.stale * g(kH, d);
+    a(d) = g(kY, d) - rho(d);
+  }
+  rho(0) = (1.0 - r.stale) * s(kY, kY) + r.stale * s(kH, kH);
+  a(0) = 0.0;
+  for (int d = 0; d < n; ++d) {
+    for (auto [t, kt] : c.taps) w(d) += kt * a(c.Mod(d + t)), x(d) += kt * rho(c.Mod(d + t));
+  }
+  for (int d = 0; d < n; ++d) {
+    for (auto [t, kt] : c.taps) krk(d) += kt * x(c.Mod(d - t));
+  }
+  // The mean maps on both sides, then robot 0's own outcome on its own block.
+  Mat &pd = ws.pd, &next = ws.next, &b = ws.b;
+  pd.noalias() = r.p_mean * s;
+  next.resize(K, K * n);
+  for (int d = 0; d < n; ++d) {
+    Block<K>(next, 0, K * d).noalias() = Block<K>(pd, 0, K * d) * r.p_mean.transpose();
+  }
+  const MK<K> s00 = Block<K>(s, 0, 0);
+  const OwnTerms<K> t = Own<K>(r, s00, g.col(0), gk.col(0), k0);
+  Block<K>(next, 0, 0) = t.own;
+  b.resize(K, n);
+  b.col(0) = r.delivered * r.p[2] * t.own_u;
+  for (int d = 1; d < n; ++d) {
+    b.col(d) = r.delivered * (r.p_mean * gk.col(d) + c.kc[c.Mod(-d)] * t.receipt_cov +
+                              k0 * r.stale * (pd.col(K * d + kY) - pd.col(K * d + kH)));
+  }
+  auto fresh = [&](int d) { return s(kY, K * d + kY) - rho(d); };
+  for (int d = 0; d < n; ++d) {
+    const int back = c.Mod(-d);
+    const double uu = d == 0 ? r.delivered * (krk(0) + 2.0 * k0 * w(0) + k0 * k0 * fresh(0))
+                             : r.delivered * r.delivered *
+                                   CrossCommands({k0, c.kc[d], c.kc[back], k0}, krk(d),
+                                                 {w(d), w(0), w(0), w(back)}, a(d), a(back),
+                                                 {fresh(0), fresh(0), fresh(d)});
+    Block<K>(next, 0, K * d) +=
+        b.col(d) * r.q.transpose() + r.q * b.col(back).transpose() + uu * r.q * r.q.transpose();
+  }
+  AddIntegrals<K>(r, s00, t.vc, Block<K>(next, 0, 0), s2, energy);
+  for (int d = 0; d < n; ++d) {
+    Block<K>(s, 0, K * d) =
+        0.5 * (Block<K>(next, 0, K * d) + Block<K>(next, 0, K * c.Mod(-d)).transpose());
+  }
 }
 
 // The fleet's moments from y, the second moments of the robots' initial positions (N x N, both
@@ -333,20 +469,38 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
   }
   DenseExact out;
   const std::vector<RobotPeriod<K>> full = periods(core::ToSeconds(c.period_ns));
+  const std::optional<Circulant> circulant = CirculantOf(gain, n, same, y);
+  Mat row;  // the circulant form's first block row
+  if (circulant) row = s.topRows(K);
+  double s2_each = s2(0), energy_each = energy(0);  // every robot's (the rest before is)
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
     if (tk_ns >= c.horizon_ns) break;
     const core::TimeNs len_ns = std::min(c.period_ns, c.horizon_ns - tk_ns);
-    if (len_ns == c.period_ns) {
-      Step(s, full, same, gain, ws, s2, energy);
+    const std::vector<RobotPeriod<K>> last =
+        len_ns == c.period_ns ? std::vector<RobotPeriod<K>>{} : periods(core::ToSeconds(len_ns));
+    const std::vector<RobotPeriod<K>>& rp = last.empty() ? full : last;
+    double spread;
+    if (circulant) {
+      StepCirculant<K>(row, rp[0], *circulant, ws, s2_each, energy_each);
+      s2.setConstant(s2_each), energy.setConstant(energy_each);
+      spread = 0.0;
+      for (int d = 0; d < n; ++d) spread -= row(kY, K * d + kY);
+      spread += n * row(kY, kY);
     } else {
-      Step(s, periods(core::ToSeconds(len_ns)), same, gain, ws, s2, energy);
+      Step(s, rp, same, gain, ws, s2, energy);
+      spread = Spread<K>(s, n);
     }
-    const double spread = Spread<K>(s, n);
     // Finite-horizon moments of an unstable loop are finite: only an overflow ends the run.
     if (!std::isfinite(spread) || !std::isfinite(s2.sum())) {
       out.diverged = true;
       break;
+    }
+  }
+  if (circulant) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j)
+        Block<K>(s, K * i, K * j) = Block<K>(row, 0, K * circulant->Mod(j - i));
     }
   }
   out.cost.resize(n);

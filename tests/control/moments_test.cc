@@ -292,6 +292,46 @@ TEST(DenseMoments, EqualsTheReducedFormAtEightyRobots) {
   }
 }
 
+// A ring of identical robots from i.i.d. starts is the same fleet seen from every robot, and
+// the dense form steps only the first block row of its moments (the circulant form): it equals
+// the dense form proper (forced by giving every robot its own copy of the loop) on a ring and a
+// cycle of two, lossy and lossless, hold, zero and timeout 3, with a first sample after t = 0
+// and a short last period. The lossy values differ between the cases, so each check can fail.
+TEST(DenseMoments, CirculantRingEqualsTheDenseForm) {
+  std::vector<double> seen;
+  for (const int n : {12, 2}) {
+    for (const OnLossConfig::Mode mode :
+         {OnLossConfig::Mode::kHold, OnLossConfig::Mode::kZero, OnLossConfig::Mode::kTimeout}) {
+      ConsensusConfig c;
+      c.robots = n;
+      c.kappa = 12.0;
+      c.topology.kind = TopologyKind::kRing;
+      c.horizon_ns = core::kNsPerS + 4 * core::kNsPerMs;
+      c.sample_offset_ns = 3 * core::kNsPerMs;
+      c.on_loss.mode = mode;
+      c.on_loss.timeout_periods = 3;
+      const auto model = *ConsensusModel::Make(c);
+      for (const LoopParams& loop : {LoopParams::Decomposed(4'000'000, 0.95, 0.9, 0.97),
+                                     LoopParams::SingleP(7'000'000, 1.0)}) {
+        const auto circulant = ExactForUniformSquare(model, {loop}, 20.0);
+        const auto dense = ExactForUniformSquare(model, std::vector<LoopParams>(n, loop), 20.0);
+        ASSERT_TRUE(circulant.ok() && dense.ok());
+        const std::string what = fmt::format("n {} {}", n, Describe(c.on_loss));
+        EXPECT_NEAR(circulant->fleet_auc, dense->fleet_auc, 1e-12 * dense->fleet_auc) << what;
+        for (int i = 0; i < n; ++i) {
+          EXPECT_NEAR(circulant->cost[i], dense->cost[i], 1e-12 * dense->cost[i]) << what;
+          EXPECT_NEAR(circulant->energy[i], dense->energy[i], 1e-12 * dense->energy[i]) << what;
+          EXPECT_NEAR(circulant->delta0_sq[i], dense->delta0_sq[i], 1e-12 * dense->delta0_sq[i]);
+        }
+        if (loop.p < 1.0) {  // without losses the policies are one
+          for (const double other : seen) EXPECT_NE(other, dense->fleet_auc) << what;
+          seen.push_back(dense->fleet_auc);
+        }
+      }
+    }
+  }
+}
+
 // Closed forms: the one-period deadbeat loop (kappa N tau = 1, d = 0, p = 1) gives tau / 3; no
 // loop ever succeeding (p = 0) gives T; with p = 1 the fleet AUC equals every robot's AUC, which
 // does not depend on the layout.
