@@ -29,13 +29,26 @@ using Form = Eigen::Matrix<double, kW, 1>;   // a linear form over them
 using Gram = Eigen::Matrix<double, kW, kW>;  // their second moments, or a contraction
 // A robot's kK next forms stacked, entry p * kK + k the coefficient of coordinate p in form k,
 // one column per outcome: E F^T holds every contraction E[next_e[k] next_f[l]^T] at once,
-// block (p, q) entry (k, l), in one matrix product. Only the robots a step names have
-// coordinates in the forms: R is packed after them.
+// block (p, q) entry (k, l), in one matrix product. A robot's forms read its own state, the
+// other named robots' received positions (x or x_hat) and R only: its support, packed.
 constexpr int kStack = kW * kK;
-int Packed(int p, int named) { return p == kR ? named * kK : p; }
-int StackRows(int named) { return (named * kK + 1) * kK; }
 using Stack = Eigen::Matrix<double, kStack, Eigen::Dynamic>;
-using Contraction = Eigen::Matrix<double, kStack, kStack>;
+struct Support {
+  std::array<int, kW> at;  // a coordinate's place in the packed forms, -1 outside
+  int size = 0;
+  int Rows() const { return size * kK; }
+};
+Support SupportOf(int robot, int named) {
+  Support s;
+  s.at.fill(-1);
+  for (int r = 0; r < named; ++r) {
+    for (int c = 0; c < kK; ++c) {
+      if (r == robot || c == kY || c == kH) s.at[r * kK + c] = s.size++;
+    }
+  }
+  s.at[kR] = s.size++;
+  return s;
+}
 
 // A stored moment: E[v_e v_f^T 1{theta_c = m for the conditioned (c, m)}], robots by label.
 // Canonical: e = 0, f = 0 or 1, the other robots numbered by their modes (they are
@@ -265,18 +278,19 @@ class Recursion {
       const Key& target = keys_[key];
       const int named = target.Robots();
       const bool pair = target.f != 0;
+      const std::array<Support, 2> support{SupportOf(0, named), SupportOf(target.f, named)};
       for (int me = 0; me < 2; ++me) {
         for (int mf = 0; mf < (pair ? 2 : 1); ++mf) {
           Conditions given{{0, me}};
           if (pair) given.push_back({1, mf});
           Gram s2 = Gram::Zero(), energy = Gram::Zero();
           const bool integrals_too = !pair && target.conditions == 0;
-          const int columns = Accumulate(target, nodes.mode[me], nodes.mode[mf], len, e, f, s2,
-                                         energy, integrals_too);
-          const int stacked = StackRows(named);
-          contraction.topLeftCorner(stacked, stacked).noalias() =
-              e.topLeftCorner(stacked, columns) * f.topLeftCorner(stacked, columns).transpose();
-          AddRows(rows, integrals, named, given, contraction, s2, energy, integrals_too);
+          const int columns = Accumulate(target, nodes.mode[me], nodes.mode[mf], len, support, e, f,
+                                         s2, energy, integrals_too);
+          contraction.topLeftCorner(support[0].Rows(), support[1].Rows()).noalias() =
+              e.topLeftCorner(support[0].Rows(), columns) *
+              f.topLeftCorner(support[1].Rows(), columns).transpose();
+          AddRows(rows, integrals, named, given, support, contraction, s2, energy, integrals_too);
         }
       }
       AppendRows(rows, next_row, out, &rows_of_[key]);
@@ -308,8 +322,9 @@ class Recursion {
   // sum over outcomes of next_0[k] next_f[l]^T, to be contracted with the Gram matrix given the
   // stepped modes.
   int Accumulate(const Key& target, const std::vector<ModalNode>& e_nodes,
-                 const std::vector<ModalNode>& f_nodes, double len, Stack& e, Stack& f, Gram& s2,
-                 Gram& energy, bool integrals) const {
+                 const std::vector<ModalNode>& f_nodes, double len,
+                 const std::array<Support, 2>& support, Stack& e, Stack& f, Gram& s2, Gram& energy,
+                 bool integrals) const {
     const double kappa = c_.kappa, n = n_, hold = hold_;
     const int named = target.Robots();
     const bool pair = target.f != 0;
@@ -337,13 +352,13 @@ class Recursion {
     const Eigen::Index most = static_cast<Eigen::Index>(combos * (pair ? 4 : e_nodes.size()));
     if (e.cols() < most) e.resize(kStack, most), f.resize(kStack, most);
     int columns = 0;
-    // Column `at` of s: the forms, scaled by w.
-    auto put = [named](Stack& s, int at, const Form(&next)[kK], double w) {
+    // Column `at` of s: the forms on their support, scaled by w.
+    auto put = [](Stack& s, const Support& on, int at, const Form(&next)[kK], double w) {
       double* col = s.col(at).data();
-      for (int p = 0; p < named * kK; ++p) {
-        for (int k = 0; k < kK; ++k) col[p * kK + k] = w * next[k](p);
+      for (int p = 0; p < kW; ++p) {
+        if (on.at[p] < 0) continue;
+        for (int k = 0; k < kK; ++k) col[on.at[p] * kK + k] = w * next[k](p);
       }
-      for (int k = 0; k < kK; ++k) col[named * kK * kK + k] = w * next[k](kR);
     };
     for (std::size_t combo = 0; combo < combos; ++combo) {
       std::array<bool, kNamed> stale{};
@@ -361,8 +376,8 @@ class Recursion {
           stale[0] = o.stale;
           const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
           const double w = o.prob * p_others;
-          put(e, columns, forms.next, w);
-          put(f, columns++, forms.next, 1.0);
+          put(e, support[0], columns, forms.next, w);
+          put(f, support[1], columns++, forms.next, 1.0);
           if (integrals) AddIntegrals(w, forms, s2, energy);
         }
         continue;
@@ -384,8 +399,8 @@ class Recursion {
             const Forms forms = Advance(kappa, n, hold, len, 1, o, stale, named);
             for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * forms.next[k];
           }
-          put(e, columns, e_avg, p_others);
-          put(f, columns++, f_avg, 1.0);
+          put(e, support[0], columns, e_avg, p_others);
+          put(f, support[1], columns++, f_avg, 1.0);
         }
       }
     }
@@ -398,16 +413,16 @@ class Recursion {
   // Into `rows` the key's rows (entry (k, l) at k * kK + l), into `integrals` its share of the
   // period's integrals if `integrals_too`.
   void AddRows(DenseRows& rows, DenseRows& integrals, int named, const Conditions& given,
-               const Eigen::MatrixXd& contraction, const Gram& s2, const Gram& energy,
-               bool integrals_too) const {
+               const std::array<Support, 2>& support, const Eigen::MatrixXd& contraction,
+               const Gram& s2, const Gram& energy, bool integrals_too) const {
     const double q = q_;
     const double others = n_ - named;
     auto add = [&](int p, int qq, int full, double coef) {
-      if (coef == 0.0) return;
+      const int pe = support[0].at[p], pf = support[1].at[qq];
+      if (coef == 0.0 || pe < 0 || pf < 0) return;  // outside the forms' supports: 0
       const int coordinate = stored_[full];
       for (int l = 0; l < kK; ++l) {
-        const double* column =
-            contraction.col(Packed(qq, named) * kK + l).data() + Packed(p, named) * kK;
+        const double* column = contraction.col(pf * kK + l).data() + pe * kK;
         for (int k = 0; k < kK; ++k) rows(k * kK + l, coordinate) += coef * column[k];
       }
       if (integrals_too) {
