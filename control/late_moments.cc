@@ -269,7 +269,7 @@ class Recursion {
     out.reserve(Dim() * 64);
     DenseRows rows(kK * kK, Dim());
     DenseRows integrals = DenseRows::Zero(2, Dim());
-    Stack e, f;
+    std::array<Stack, 2> e, f;
     Eigen::MatrixXd contraction(kStack, kStack);
     Eigen::Index next_row = 0;
     for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
@@ -279,17 +279,21 @@ class Recursion {
       const int named = target.Robots();
       const bool pair = target.f != 0;
       const std::array<Support, 2> support{SupportOf(0, named), SupportOf(target.f, named)};
+      // A pair's outcome columns serve its four stepped modes at once; a robot's, one mode.
+      const bool integrals_too = !pair && target.conditions == 0;
+      int columns = 0;
       for (int me = 0; me < 2; ++me) {
+        Gram s2 = Gram::Zero(), energy = Gram::Zero();
+        if (!pair || me == 0) {
+          columns = Accumulate(target, nodes, me, len, support, e, f, s2, energy, integrals_too);
+        }
         for (int mf = 0; mf < (pair ? 2 : 1); ++mf) {
           Conditions given{{0, me}};
           if (pair) given.push_back({1, mf});
-          Gram s2 = Gram::Zero(), energy = Gram::Zero();
-          const bool integrals_too = !pair && target.conditions == 0;
-          const int columns = Accumulate(target, nodes.mode[me], nodes.mode[mf], len, support, e, f,
-                                         s2, energy, integrals_too);
+          const int em = pair ? me : 0, fm = pair ? mf : 0;
           contraction.topLeftCorner(support[0].Rows(), support[1].Rows()).noalias() =
-              e.topLeftCorner(support[0].Rows(), columns) *
-              f.topLeftCorner(support[1].Rows(), columns).transpose();
+              e[em].topLeftCorner(support[0].Rows(), columns) *
+              f[fm].topLeftCorner(support[1].Rows(), columns).transpose();
           AddRows(rows, integrals, named, given, support, contraction, s2, energy, integrals_too);
         }
       }
@@ -320,11 +324,11 @@ class Recursion {
   // The outcomes of the stepped robots (0, and 1 for a pair) and of the conditioned others,
   // with the target's modes, as columns of stacked forms (their number returned): E F^T is the
   // sum over outcomes of next_0[k] next_f[l]^T, to be contracted with the Gram matrix given the
-  // stepped modes.
-  int Accumulate(const Key& target, const std::vector<ModalNode>& e_nodes,
-                 const std::vector<ModalNode>& f_nodes, double len,
-                 const std::array<Support, 2>& support, Stack& e, Stack& f, Gram& s2, Gram& energy,
-                 bool integrals) const {
+  // stepped modes. One robot in mode `me`: e[0] f[0]^T; a pair: e[m] f[m']^T for its modes
+  // (m, m'), every one of them at once.
+  int Accumulate(const Key& target, const ModalLoopLaw::Nodes& nodes, int me, double len,
+                 const std::array<Support, 2>& support, std::array<Stack, 2>& e,
+                 std::array<Stack, 2>& f, Gram& s2, Gram& energy, bool integrals) const {
     const double kappa = c_.kappa, n = n_, hold = hold_;
     const int named = target.Robots();
     const bool pair = target.f != 0;
@@ -349,8 +353,11 @@ class Recursion {
     // Every combination of the others' uplinks.
     std::size_t combos = 1;
     for (const auto& o : others) combos *= o.size();
-    const Eigen::Index most = static_cast<Eigen::Index>(combos * (pair ? 4 : e_nodes.size()));
-    if (e.cols() < most) e.resize(kStack, most), f.resize(kStack, most);
+    const Eigen::Index most =
+        static_cast<Eigen::Index>(combos * (pair ? 4 : nodes.mode[me].size()));
+    for (int m = 0; m < 2; ++m) {
+      if (e[m].cols() < most) e[m].resize(kStack, most), f[m].resize(kStack, most);
+    }
     int columns = 0;
     // Column `at` of s: the forms on their support, scaled by w.
     auto put = [](Stack& s, const Support& on, int at, const Form(&next)[kK], double w) {
@@ -371,36 +378,41 @@ class Recursion {
         p_others *= o.prob;
       }
       if (!pair) {
-        for (const ModalNode& o : e_nodes) {
+        for (const ModalNode& o : nodes.mode[me]) {
           if (!keeps(0, o) || o.prob == 0.0) continue;
           stale[0] = o.stale;
           const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
           const double w = o.prob * p_others;
-          put(e, support[0], columns, forms.next, w);
-          put(f, support[1], columns++, forms.next, 1.0);
+          put(e[0], support[0], columns, forms.next, w);
+          put(f[0], support[1], columns++, forms.next, 1.0);
           if (integrals) AddIntegrals(w, forms, s2, energy);
         }
         continue;
       }
       // A pair: the two robots' outcomes are independent given the uplinks, so the sum over
-      // them factors into an outer product of the two averaged forms, per pair of uplinks.
+      // them factors into an outer product of the two averaged forms, per pair of uplinks:
+      // column by column, e[m] F[m']^T is the sum for the stepped modes (m, m').
       for (bool se : {true, false}) {
         for (bool sf : {true, false}) {
           stale[0] = se, stale[1] = sf;
-          Form e_avg[kK], f_avg[kK];
-          for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
-          for (const ModalNode& o : e_nodes) {
-            if (o.stale != se || !keeps(0, o) || o.prob == 0.0) continue;
-            const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
-            for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * forms.next[k];
+          for (int m = 0; m < 2; ++m) {
+            Form e_avg[kK], f_avg[kK];
+            for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
+            for (const ModalNode& o : nodes.mode[m]) {
+              if (!(o.prob != 0.0)) continue;
+              if (o.stale == se && keeps(0, o)) {
+                const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
+                for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * forms.next[k];
+              }
+              if (o.stale == sf && keeps(1, o)) {
+                const Forms forms = Advance(kappa, n, hold, len, 1, o, stale, named);
+                for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * forms.next[k];
+              }
+            }
+            put(e[m], support[0], columns, e_avg, p_others);
+            put(f[m], support[1], columns, f_avg, 1.0);
           }
-          for (const ModalNode& o : f_nodes) {
-            if (o.stale != sf || !keeps(1, o) || o.prob == 0.0) continue;
-            const Forms forms = Advance(kappa, n, hold, len, 1, o, stale, named);
-            for (int k = 0; k < kK; ++k) f_avg[k] += o.prob * forms.next[k];
-          }
-          put(e, support[0], columns, e_avg, p_others);
-          put(f, support[1], columns++, f_avg, 1.0);
+          ++columns;
         }
       }
     }
