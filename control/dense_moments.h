@@ -8,7 +8,9 @@
 // its neighbours' uplinks. The outcomes are independent across robots and periods, so
 // Sigma = E[v v^T] (K N x K N) follows an exact recursion: means where two robots differ,
 // own-outcome moments where they coincide (docs/model.md §7). One period costs O(N^2 d) for a
-// graph of degree d, O(N^2) on the complete graph. A slot plan's per-robot delays and
+// graph of degree d, O(N^2) on the complete graph, and O(N d) where the rotation i -> i + 1
+// maps the fleet onto itself (a ring of identical loops from i.i.d. starts: Sigma is then
+// block-circulant and stepped as its first block row). A slot plan's per-robot delays and
 // reliabilities are covered, and on_loss timeout by command slots (control/command_slots.h:
 // K = W + 5 entries per robot); bursts are not (Monte-Carlo remains).
 #include <vector>

@@ -177,19 +177,44 @@ using Sparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 using DenseRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 // The nonzeros of `rows` as the next rows of `out` (Eigen's sparseView tests every entry
-// through an evaluator); of those `selected`, if given.
+// through an evaluator); of those `selected`, if given, and only in the (ascending) `columns`
+// written, if given.
 void AppendRows(const DenseRows& rows, Eigen::Index& next_row, Sparse& out,
-                const std::vector<int>* selected = nullptr) {
+                const std::vector<int>* selected = nullptr,
+                const std::vector<int>* columns = nullptr) {
   const Eigen::Index count = selected ? static_cast<Eigen::Index>(selected->size()) : rows.rows();
+  const Eigen::Index width = columns ? static_cast<Eigen::Index>(columns->size()) : rows.cols();
   for (Eigen::Index i = 0; i < count; ++i, ++next_row) {
     const Eigen::Index r = selected ? (*selected)[i] : i;
     out.startVec(next_row);
     const double* row = rows.row(r).data();
-    for (Eigen::Index c = 0; c < rows.cols(); ++c) {
+    for (Eigen::Index j = 0; j < width; ++j) {
+      const Eigen::Index c = columns ? (*columns)[j] : j;
       if (row[c] != 0.0) out.insertBack(next_row, c) = row[c];
     }
   }
 }
+
+// The columns a key's rows were written in (the others stay zero).
+class Written {
+ public:
+  explicit Written(int dim) : seen_(dim, 0) {}
+  void Add(int c) {
+    if (!seen_[c]) seen_[c] = 1, list_.push_back(c);
+  }
+  const std::vector<int>& Sorted() {
+    std::sort(list_.begin(), list_.end());
+    return list_;
+  }
+  void Clear() {
+    for (const int c : list_) seen_[c] = 0;
+    list_.clear();
+  }
+
+ private:
+  std::vector<char> seen_;
+  std::vector<int> list_;
+};
 
 // m's rows `rows` and columns `cols`, in their order.
 Sparse Restricted(const Sparse& m, const std::vector<int>& rows, const std::vector<int>& cols) {
@@ -267,14 +292,14 @@ class Recursion {
     // A key's rows are written while it is stepped only: one block at a time, in cache.
     Sparse out(Dim() + 2, Dim());
     out.reserve(Dim() * 64);
-    DenseRows rows(kK * kK, Dim());
+    DenseRows rows = DenseRows::Zero(kK * kK, Dim());
     DenseRows integrals = DenseRows::Zero(2, Dim());
+    Written written(Dim());
     std::array<Stack, 2> e, f;
     Eigen::MatrixXd contraction(kStack, kStack);
     Eigen::Index next_row = 0;
     for (int key = 0; key < static_cast<int>(keys_.size()); ++key) {
       if (rows_of_[key].empty()) continue;  // the transpose of a key before it
-      rows.setZero();
       const Key& target = keys_[key];
       const int named = target.Robots();
       const bool pair = target.f != 0;
@@ -294,10 +319,14 @@ class Recursion {
           contraction.topLeftCorner(support[0].Rows(), support[1].Rows()).noalias() =
               e[em].topLeftCorner(support[0].Rows(), columns) *
               f[fm].topLeftCorner(support[1].Rows(), columns).transpose();
-          AddRows(rows, integrals, named, given, support, contraction, s2, energy, integrals_too);
+          AddRows(rows, integrals, named, given, support, contraction, s2, energy, integrals_too,
+                  written);
         }
       }
-      AppendRows(rows, next_row, out, &rows_of_[key]);
+      const std::vector<int>& touched = written.Sorted();
+      AppendRows(rows, next_row, out, &rows_of_[key], &touched);
+      for (const int c : touched) rows.col(c).setZero();
+      written.Clear();
     }
     AppendRows(integrals, next_row, out);
     out.finalize();
@@ -426,13 +455,14 @@ class Recursion {
   // period's integrals if `integrals_too`.
   void AddRows(DenseRows& rows, DenseRows& integrals, int named, const Conditions& given,
                const std::array<Support, 2>& support, const Eigen::MatrixXd& contraction,
-               const Gram& s2, const Gram& energy, bool integrals_too) const {
+               const Gram& s2, const Gram& energy, bool integrals_too, Written& written) const {
     const double q = q_;
     const double others = n_ - named;
     auto add = [&](int p, int qq, int full, double coef) {
       const int pe = support[0].at[p], pf = support[1].at[qq];
       if (coef == 0.0 || pe < 0 || pf < 0) return;  // outside the forms' supports: 0
       const int coordinate = stored_[full];
+      written.Add(coordinate);
       for (int l = 0; l < kK; ++l) {
         const double* column = contraction.col(pf * kK + l).data() + pe * kK;
         for (int k = 0; k < kK; ++k) rows(k * kK + l, coordinate) += coef * column[k];

@@ -14,6 +14,8 @@
 // (exchangeable robots): position, received position, command in effect, integral of position,
 // position at t = 0, and the command of the period before. (on_loss timeout is not a bit of this
 // kind: its missed periods split the command into slots, control/moments.h.)
+// A moment and its transpose are stored once (a fleet's moments are symmetric, a subspace the
+// map keeps), and the radius is taken on that subspace.
 //
 // For late commands a period has up to two switch instants, the late command's s and the own
 // command's L. Its moments are polynomials of degree at most three in (s, L) on each region
