@@ -435,16 +435,24 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
                const Graph& graph, const Mat& y) {
   const ConsensusConfig& c = model.config();
   const int n = c.robots;
-  Mat s = Mat::Zero(K * n, K * n);
-  for (int i = 0; i < n; ++i) {
+  const Gain gain(graph, n, c.kappa);
+  const bool same = loops.size() == 1;
+  // Sigma, or its first block row where it is block-circulant (never N^2 blocks then).
+  const std::optional<Circulant> circulant = CirculantOf(gain, n, same, y);
+  const int block_rows = circulant ? 1 : n;
+  Mat s = Mat::Zero(K * block_rows, K * n);
+  for (int i = 0; i < block_rows; ++i) {
     for (int j = 0; j < n; ++j) {
       for (int a : {kY, kH, kY0<K>}) {
         for (int b : {kY, kH, kY0<K>}) s(K * i + a, K * j + b) = y(i, j);
       }
     }
   }
-  const Gain gain(graph, n, c.kappa);
-  const bool same = loops.size() == 1;
+  // Entry (a, b) of robot i's own block.
+  auto own = [&](int i, int a, int b) {
+    const int at = circulant ? 0 : K * i;
+    return s(at + a, at + b);
+  };
   Workspace ws;
   const double hold = c.on_loss.mode == OnLossConfig::Mode::kHold ? 1.0 : 0.0;
   auto periods = [&](double len) {
@@ -460,18 +468,13 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
   if (rest > 0.0) {
     MK<K> m = MK<K>::Identity(K, K);
     m(kI<K>, kY) = rest;
-    for (int i = 0; i < n; ++i) {
-      s2(i) += rest * s(K * i + kY, K * i + kY);
-      Rows<K>(s, K * i) = m * Rows<K>(s, K * i);
-    }
+    for (int i = 0; i < n; ++i) s2(i) += rest * own(i, kY, kY);
+    for (int i = 0; i < block_rows; ++i) Rows<K>(s, K * i) = m * Rows<K>(s, K * i);
     for (int i = 0; i < n; ++i)
       s.middleCols<kFixed<K>>(K * i, K) = s.middleCols<kFixed<K>>(K * i, K) * m.transpose();
   }
   DenseExact out;
   const std::vector<RobotPeriod<K>> full = periods(core::ToSeconds(c.period_ns));
-  const std::optional<Circulant> circulant = CirculantOf(gain, n, same, y);
-  Mat row;  // the circulant form's first block row
-  if (circulant) row = s.topRows(K);
   double s2_each = s2(0), energy_each = energy(0);  // every robot's (the rest before is)
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
@@ -482,11 +485,11 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
     const std::vector<RobotPeriod<K>>& rp = last.empty() ? full : last;
     double spread;
     if (circulant) {
-      StepCirculant<K>(row, rp[0], *circulant, ws, s2_each, energy_each);
+      StepCirculant<K>(s, rp[0], *circulant, ws, s2_each, energy_each);
       s2.setConstant(s2_each), energy.setConstant(energy_each);
       spread = 0.0;
-      for (int d = 0; d < n; ++d) spread -= row(kY, K * d + kY);
-      spread += n * row(kY, kY);
+      for (int d = 0; d < n; ++d) spread -= s(kY, K * d + kY);
+      spread += n * s(kY, kY);
     } else {
       Step(s, rp, same, gain, ws, s2, energy);
       spread = Spread<K>(s, n);
@@ -495,12 +498,6 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
     if (!std::isfinite(spread) || !std::isfinite(s2.sum())) {
       out.diverged = true;
       break;
-    }
-  }
-  if (circulant) {
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j)
-        Block<K>(s, K * i, K * j) = Block<K>(row, 0, K * circulant->Mod(j - i));
     }
   }
   out.cost.resize(n);
@@ -516,13 +513,19 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
   // J_i = integral y_i^2 - 2 m I_i(T) + T m^2, with m the consensus point.
   const int m_at = c.initial_centroid ? kY0<K> : kY;
   Eigen::RowVectorXd m_times = Eigen::RowVectorXd::Zero(K * n);  // E[m v]
-  for (int j = 0; j < n; ++j) m_times += s.row(K * j + m_at) / n;
+  if (circulant) {  // the sum of robot j's column over the robots is that of the first row
+    Eigen::RowVectorXd each = Eigen::RowVectorXd::Zero(K);
+    for (int d = 0; d < n; ++d) each += s.block(m_at, K * d, 1, K) / n;
+    for (int j = 0; j < n; ++j) m_times.segment(K * j, K) = each;
+  } else {
+    for (int j = 0; j < n; ++j) m_times += s.row(K * j + m_at) / n;
+  }
   double m2 = 0.0;
   for (int j = 0; j < n; ++j) m2 += m_times(K * j + m_at) / n;
   double cost = 0.0, spread = 0.0;
   for (int i = 0; i < n; ++i) {
     out.cost[i] = s2(i) - 2.0 * m_times(K * i + kI<K>) + model.horizon_s() * m2;
-    out.delta0_sq[i] = s(K * i + kY0<K>, K * i + kY0<K>) - 2.0 * m_times(K * i + kY0<K>) + m2;
+    out.delta0_sq[i] = own(i, kY0<K>, kY0<K>) - 2.0 * m_times(K * i + kY0<K>) + m2;
     cost += out.cost[i];
     spread += out.delta0_sq[i];
   }

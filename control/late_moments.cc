@@ -420,7 +420,7 @@ class Recursion {
       }
       // A pair: the two robots' outcomes are independent given the uplinks, so the sum over
       // them factors into an outer product of the two averaged forms, per pair of uplinks:
-      // column by column, e[m] F[m']^T is the sum for the stepped modes (m, m').
+      // column by column, e[m] f[m']^T is the sum for the stepped modes (m, m').
       for (bool se : {true, false}) {
         for (bool sf : {true, false}) {
           stale[0] = se, stale[1] = sf;
@@ -428,7 +428,7 @@ class Recursion {
             Form e_avg[kK], f_avg[kK];
             for (int k = 0; k < kK; ++k) e_avg[k].setZero(), f_avg[k].setZero();
             for (const ModalNode& o : nodes.mode[m]) {
-              if (!(o.prob != 0.0)) continue;
+              if (o.prob == 0.0) continue;
               if (o.stale == se && keeps(0, o)) {
                 const Forms forms = Advance(kappa, n, hold, len, 0, o, stale, named);
                 for (int k = 0; k < kK; ++k) e_avg[k] += o.prob * forms.next[k];

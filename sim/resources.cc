@@ -30,6 +30,10 @@ constexpr double kExactSecondsPerPeriod = 2e-7;       // the reduced recursion, 
 // The dense recursion (fixed graphs other than complete), per point and period: N^3 products
 // of the moment blocks; measured 1.1e-3 s at N = 100 and 7.4e-3 s at N = 200 (ring).
 constexpr double kDenseSecondsPerCubedRobotPeriod = 1.4e-9;
+// A ring's table points (one loop, i.i.d. starts) take the circulant form instead: per robot and
+// period, times (K / 5)^2 for K entries per robot (5, W + 5 under a timeout); measured 0.23 us
+// at N = 400, 0.31 us at N = 1500 (K = 5), 1.95 us at N = 400 under timeout 8 (K = 13).
+constexpr double kCirculantSecondsPerRobotPeriod = 4e-7;
 // A run's curves, held until its statistics are taken: the first run 24 B per robot and period
 // (disagreement, commands, packet flags), each further held run 10 B (measured: paper_d2 at
 // 320 s and 640 s, with and without its twin).
@@ -113,10 +117,15 @@ core::WorkEstimate EstimateTable(const control::QocTableConfig& c, std::size_t p
   const auto method = control::ResolveTableMethod(c);
   const bool sampled = !(method.ok() && *method == control::TableMethod::kExact);
   const bool exact = !sampled || (method.ok() && *method == control::TableMethod::kBoth);
-  const bool dense = c.consensus.topology.kind != control::TopologyKind::kComplete;
+  const bool ring = c.consensus.topology.kind == control::TopologyKind::kRing;
+  const bool dense = !ring && c.consensus.topology.kind != control::TopologyKind::kComplete;
+  const bool timeout = c.consensus.on_loss.mode == control::OnLossConfig::Mode::kTimeout;
+  const double components = 5.0 + (timeout ? c.consensus.on_loss.timeout_periods : 0);
   const double exact_per_period =
-      dense ? std::max(kExactSecondsPerPeriod, kDenseSecondsPerCubedRobotPeriod * n * n * n)
-            : kExactSecondsPerPeriod;
+      dense  ? std::max(kExactSecondsPerPeriod, kDenseSecondsPerCubedRobotPeriod * n * n * n)
+      : ring ? std::max(kExactSecondsPerPeriod, kCirculantSecondsPerRobotPeriod * n *
+                                                    (components / 5.0) * (components / 5.0))
+             : kExactSecondsPerPeriod;
   e.seconds = (sampled ? p * c.runs * n * periods * kTableSecondsPerRobotPeriod : 0) +
               (exact ? p * periods * exact_per_period : 0);
   // Per sampled run: AUC, energy, flags; per point: its row; the dense moments: a few 2N x 2N.
@@ -125,8 +134,10 @@ core::WorkEstimate EstimateTable(const control::QocTableConfig& c, std::size_t p
   e.what = sampled ? fmt::format("{} points x {} runs x {} robots x {:.3g} periods", points, c.runs,
                                  c.consensus.robots, periods)
                    : fmt::format("{} exact points x {:.3g} periods{}", points, periods,
-                                 dense ? fmt::format(" x {} robots cubed (dense graph)", n) : "");
-  e.field = sampled ? "--runs" : dense ? "--robots" : "the table's points";
+                                 dense  ? fmt::format(" x {} robots cubed (dense graph)", n)
+                                 : ring ? fmt::format(" x {} robots (ring)", n)
+                                        : "");
+  e.field = sampled ? "--runs" : (dense || ring) ? "--robots" : "the table's points";
   return e;
 }
 
