@@ -659,7 +659,7 @@ void AddFileCases(std::vector<BadInput>& cases) {
       // Work refused before it starts (sim/resources.h), each naming what drives it.
       {"run {dir}/scene.yaml --set robots.count=80 --set simulation.horizon=40000s --out {out}",
        "simulation.horizon"},
-      {"table --topology ring --robots 1500 --out {out}", "reduce --robots"},
+      {"table --topology grid --robots 1500 --out {out}", "reduce --robots"},
       {"ablation {dir}/scene.yaml --seeds 1000000 --out {out}", "--seeds"},
       {"paper --runs 100000000 --out {out}", "--runs"},
   };
