@@ -142,15 +142,17 @@ RobotPeriod<K> MakeRobotPeriod(const LoopParams& loop, double len, double hold) 
   return r;
 }
 
-// Disagreement of the positions: sum_i E[(y_i - mean y)^2].
+// Disagreement of the positions: sum_i E[(y_i - mean y)^2], from the stored block rows of
+// Sigma (all of them, or the first of a block-circulant one, which every row repeats).
 template <int K>
 double Spread(const Mat& s, int n) {
+  const int rows = static_cast<int>(s.rows()) / K;
   double own = 0.0, all = 0.0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < rows; ++i) {
     own += s(K * i + kY, K * i + kY);
     for (int j = 0; j < n; ++j) all += s(K * i + kY, K * j + kY);
   }
-  return own - all / n;
+  return static_cast<double>(n) / rows * (own - all / n);
 }
 
 // Robot i's own terms of a period, from its block of Sigma, its receipt's column of G and its
@@ -475,7 +477,6 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
   }
   DenseExact out;
   const std::vector<RobotPeriod<K>> full = periods(core::ToSeconds(c.period_ns));
-  double s2_each = s2(0), energy_each = energy(0);  // every robot's (the rest before is)
   for (std::int64_t k = 0;; ++k) {
     const core::TimeNs tk_ns = c.sample_offset_ns + k * c.period_ns;
     if (tk_ns >= c.horizon_ns) break;
@@ -483,17 +484,13 @@ DenseExact Run(const ConsensusModel& model, const std::vector<LoopParams>& loops
     const std::vector<RobotPeriod<K>> last =
         len_ns == c.period_ns ? std::vector<RobotPeriod<K>>{} : periods(core::ToSeconds(len_ns));
     const std::vector<RobotPeriod<K>>& rp = last.empty() ? full : last;
-    double spread;
-    if (circulant) {
-      StepCirculant<K>(s, rp[0], *circulant, ws, s2_each, energy_each);
-      s2.setConstant(s2_each), energy.setConstant(energy_each);
-      spread = 0.0;
-      for (int d = 0; d < n; ++d) spread -= s(kY, K * d + kY);
-      spread += n * s(kY, kY);
+    if (circulant) {  // every robot's integrals are robot 0's
+      StepCirculant<K>(s, rp[0], *circulant, ws, s2(0), energy(0));
+      s2.setConstant(double{s2(0)}), energy.setConstant(double{energy(0)});
     } else {
       Step(s, rp, same, gain, ws, s2, energy);
-      spread = Spread<K>(s, n);
     }
+    const double spread = Spread<K>(s, n);
     // Finite-horizon moments of an unstable loop are finite: only an overflow ends the run.
     if (!std::isfinite(spread) || !std::isfinite(s2.sum())) {
       out.diverged = true;

@@ -521,6 +521,8 @@ core::Result<std::vector<std::vector<network::UniformPiece>>> LoopPieces(const M
   return pieces;
 }
 
+int ExactStateEntries(const ConsensusConfig& c) { return slots::Components(c); }
+
 double CommandDeadline(const ConsensusConfig& c, double longest_loop) {
   double deadline = c.command_deadline_ns > 0 ? core::ToSeconds(c.command_deadline_ns)
                                               : std::numeric_limits<double>::infinity();

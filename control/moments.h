@@ -69,6 +69,9 @@ std::vector<SwitchNode> TwoPointRule(const network::PartialMoments& m, double le
 // (late_command drop, or a command_deadline of at most the period, or a link that is never
 // later than the period) and the laws are empirical or constant.
 core::Result<LoopLaw> MeasuredLoopLaw(const ConsensusConfig& config, const MeasuredLink& link);
+// Entries per robot and coordinate in the exact forms' state: 5, and W + 5 under on_loss
+// timeout W (a command slot per held period).
+int ExactStateEntries(const ConsensusConfig& config);
 // The latest a command takes effect after its sample: the command_deadline (under drop at most
 // the period), never past the loop's longest delay [s].
 double CommandDeadline(const ConsensusConfig& config, double longest_loop);

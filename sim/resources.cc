@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "control/moments.h"
 #include "network/slot_grid.h"
 
 namespace qocsim::sim {
@@ -119,8 +120,7 @@ core::WorkEstimate EstimateTable(const control::QocTableConfig& c, std::size_t p
   const bool exact = !sampled || (method.ok() && *method == control::TableMethod::kBoth);
   const bool ring = c.consensus.topology.kind == control::TopologyKind::kRing;
   const bool dense = !ring && c.consensus.topology.kind != control::TopologyKind::kComplete;
-  const bool timeout = c.consensus.on_loss.mode == control::OnLossConfig::Mode::kTimeout;
-  const double components = 5.0 + (timeout ? c.consensus.on_loss.timeout_periods : 0);
+  const double components = control::ExactStateEntries(c.consensus);
   const double exact_per_period =
       dense  ? std::max(kExactSecondsPerPeriod, kDenseSecondsPerCubedRobotPeriod * n * n * n)
       : ring ? std::max(kExactSecondsPerPeriod, kCirculantSecondsPerRobotPeriod * n *

@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "control/dense_moments.h"
@@ -289,6 +290,36 @@ TEST(DenseMoments, EqualsTheReducedFormAtEightyRobots) {
       for (double e : dense->energy) energy += e / 80;
       EXPECT_NEAR(energy, reduced->energy_mean, 1e-9 * reduced->energy_mean);
     }
+  }
+}
+
+// The circulant form against its own code's independent reference: a brute force over every
+// loss pattern on a ring of 4 identical robots over three periods (the last one 6 ms), averaged
+// over i.i.d. starts through the unit layouts, under hold, zero and timeout 1. The values
+// differ between the policies, so each check can fail.
+TEST(DenseMoments, CirculantRingEqualsABruteForceOverEveryLossPattern) {
+  const int n = 4, periods = 3;
+  const double tau = 0.010, kappa = 20.0;
+  const LoopParams loop{4 * core::kNsPerMs, 0.9, 0.7};
+  std::vector<double> seen;
+  for (const auto& [mode, held, on_miss] :
+       {std::tuple{OnLossConfig::Mode::kHold, 0, Held(true)},
+        std::tuple{OnLossConfig::Mode::kZero, 0, Held(false)},
+        std::tuple{OnLossConfig::Mode::kTimeout, 1, OnMiss{1}}}) {
+    ConsensusConfig c;
+    c.robots = n;
+    c.kappa = kappa;
+    c.topology.kind = TopologyKind::kRing;
+    c.horizon_ns = (periods * 10 - 4) * core::kNsPerMs;
+    c.on_loss.mode = mode;
+    c.on_loss.timeout_periods = held;
+    const auto exact = ExactForUniformSquare(*ConsensusModel::Make(c), {loop}, 20.0);
+    ASSERT_TRUE(exact.ok()) << exact.error().What();
+    const Brute b = Enumerate(RingGains(n, kappa), FixedSpecs({loop}), periods, tau, 0.006, on_miss,
+                              UnitLayouts(n));
+    EXPECT_NEAR(exact->fleet_auc, b.Ratio(), 1e-11 * b.Ratio()) << Describe(c.on_loss);
+    for (const double other : seen) EXPECT_GT(std::abs(other / b.Ratio() - 1.0), 1e-4);
+    seen.push_back(b.Ratio());
   }
 }
 
