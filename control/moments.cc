@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -446,22 +445,6 @@ core::Status CheckCompleteGraph(const ConsensusConfig& c, const char* what) {
   return core::BadInput(fmt::format("{} is computed on the complete graph only, not {}", what,
                                     ToString(c.topology.kind)),
                         core::AtKey("topology"));
-}
-
-double QuotientRadius(const Eigen::MatrixXd& t, const std::vector<int>& dynamic,
-                      const std::vector<double>& common, int pivot) {
-  const int n = static_cast<int>(dynamic.size());
-  Eigen::MatrixXd q(n - 1, n - 1);
-  for (int j = 0, jj = 0; j < n; ++j) {
-    if (j == pivot) continue;
-    for (int i = 0, ii = 0; i < n; ++i) {
-      if (i == pivot) continue;
-      q(ii, jj) = t(dynamic[i], dynamic[j]) - t(dynamic[pivot], dynamic[j]) * common[i];
-      ++ii;
-    }
-    ++jj;
-  }
-  return Eigen::EigenSolver<Eigen::MatrixXd>(q, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
 // Two instants and their probabilities whose moments up to the third are m (E[t^r 1{...}],

@@ -19,6 +19,7 @@ qocsim_add_test(network link_loss_test)
 qocsim_add_test(control consensus_test)
 qocsim_add_test(control qoc_table_test)
 qocsim_add_test(control moments_test)
+target_link_libraries(moments_test PRIVATE Eigen3::Eigen)  # LargestModulus takes a matrix
 qocsim_add_test(control timed_loop_test)
 qocsim_add_test(control qoc_table_claims_test LABEL extensive)
 qocsim_add_test(scheduler solvers_test)

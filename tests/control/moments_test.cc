@@ -17,6 +17,7 @@
 #include "control/dense_moments.h"
 #include "control/late_moments.h"
 #include "control/monte_carlo.h"
+#include "control/quotient_radius.h"
 #include "control/stability.h"
 #include "control/timed_loop.h"
 #include "network/delay_law.h"
@@ -762,6 +763,41 @@ TEST(ExactLateFleetAuc, EqualsABruteForceOverEverySequenceOfArrivals) {
   }
 }
 
+// The largest modulus against spectra set by hand: q = V D V^-1, V the identity plus small
+// fixed entries, D of 2 x 2 rotation-scalings (complex pairs) and reals, of rank 35 and the rest
+// zero, as the late form's maps are. At 131 coordinates (Arnoldi) and 23 (the dense QR
+// iteration): a real eigenvalue above a complex pair at 0.978 of it (the shipped scene's late
+// point), and a complex pair on top of a real eigenvalue just below it.
+TEST(LargestModulus, FindsTheLargestOfASpectrumSetByHand) {
+  struct Case {
+    int n;
+    double real, pair;  // the two largest moduli
+  };
+  for (const Case c : {Case{131, 1.1117, 1.0874}, Case{131, 1.19, 1.2}, Case{23, 0.9, 0.95},
+                       Case{131, 0.45, 0.3}}) {
+    const int rank = std::min(35, c.n);
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(c.n, c.n);
+    d(0, 0) = c.real;
+    auto pair = [&](int at, double modulus, double angle) {
+      d(at, at) = d(at + 1, at + 1) = modulus * std::cos(angle);
+      d(at, at + 1) = -modulus * std::sin(angle);
+      d(at + 1, at) = modulus * std::sin(angle);
+    };
+    pair(1, c.pair, 1.7);
+    for (int k = 3; k + 1 < rank; k += 3) {
+      pair(k, 0.37 * (1.0 - 0.01 * k), 0.3 * k);
+      d(k + 2, k + 2) = -0.2 + 0.005 * k;
+    }
+    Eigen::MatrixXd v = Eigen::MatrixXd::Identity(c.n, c.n);
+    for (int i = 0; i < c.n; ++i) {
+      for (int j = 0; j < c.n; ++j) v(i, j) += 0.3 * std::sin(1.0 + 7.0 * i + 3.0 * j) / c.n;
+    }
+    const Eigen::MatrixXd q = v * d * v.inverse();
+    const double largest = std::max(c.real, c.pair);
+    EXPECT_NEAR(LargestModulus(q), largest, 1e-12 * largest) << c.n << " " << c.real;
+  }
+}
+
 // The radius against a closed form: when every loop takes tau + d (nothing lost), the command
 // of period k - 1 takes effect d into period k, so each robot's disagreement follows
 // e(k+1) = e(k) - kappa N ((tau - d) e(k-1) + d e(k-2)), and the second moments' radius is the
@@ -794,8 +830,10 @@ TEST(ExactLateFleetAuc, RadiusIsTheSquaredRootOfTheDelayedLoop) {
     const auto radius = ModalMeanSquareRadius(model, *law);
     ASSERT_TRUE(radius.ok()) << radius.error().What();
     // |z|^2 of the pair is a multiple eigenvalue of the moment map (z zbar, and the moments
-    // conditioned on modes repeat it), which rounding moves by up to about sqrt(eps): 1e-9 here.
-    EXPECT_NEAR(*radius, root * root, 1e-8) << "kappa N tau " << gain;
+    // conditioned on modes repeat it). The dense QR iteration of all the eigenvalues missed it
+    // by 7e-10 (rounding moves a multiple eigenvalue by up to about sqrt(eps)); the Arnoldi
+    // method on the few largest finds it within 3e-15.
+    EXPECT_NEAR(*radius, root * root, 1e-12) << "kappa N tau " << gain;
     if (gain == 0.8) {
       EXPECT_NEAR(root * root, 0.93771, 1e-5);
     }
