@@ -1,8 +1,9 @@
 #include "control/quotient_radius.h"
 
-#include <Eigen/Eigenvalues>
 #include <Spectra/GenEigsSolver.h>
 #include <Spectra/MatOp/DenseGenMatProd.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 
 namespace qocsim::control {

@@ -169,21 +169,22 @@ double DelaySum::MaxOf(const std::vector<std::vector<UniformPiece>>& laws) {
   return max;
 }
 
-DelaySum::RestMoments DelaySum::RestBelow(double y) const {
-  const auto next = std::upper_bound(knot_at_.begin(), knot_at_.end(), y) - knot_at_.begin();
+std::ptrdiff_t DelaySum::KnotAfter(double y) const {
+  return std::upper_bound(knot_at_.begin(), knot_at_.end(), y) - knot_at_.begin();
+}
+
+DelaySum::RestMoments DelaySum::RestBelow(double y, std::ptrdiff_t next) const {
   if (next == 0) return {};
   const Knot& k = knots_[next - 1];
   return Integrated(k, y - k.at);
 }
 
-DelaySum::RestMoments DelaySum::RestWithin(double lo, double hi,
-                                           const RestMoments& below_lo) const {
+DelaySum::RestMoments DelaySum::RestWithin(double lo, double hi, std::ptrdiff_t first,
+                                           std::ptrdiff_t last, const RestMoments& below_lo) const {
   constexpr std::ptrdiff_t kDirectKnots = 4;
-  const auto first = std::upper_bound(knot_at_.begin(), knot_at_.end(), lo) - knot_at_.begin();
-  const auto last = std::upper_bound(knot_at_.begin(), knot_at_.end(), hi) - knot_at_.begin();
   RestMoments out{};
   if (last - first > kDirectKnots) {
-    const RestMoments b = RestBelow(hi);
+    const RestMoments b = RestBelow(hi, last);
     for (int i = 0; i < 5; ++i) out[i] = b[i] - below_lo[i];
     return out;
   }
@@ -227,13 +228,28 @@ PartialMoments DelaySum::Below(double t) const {
   if (t < min_) return {};
   if (t >= max_) return moments_;
   PartialMoments out{};
+  // Adjacent bins share an edge, so one piece's t - upper is the next one's t - lower: the
+  // search for the knot past it is made once (the last two searches are kept).
+  std::array<double, 2> searched{std::numeric_limits<double>::quiet_NaN(),
+                                 std::numeric_limits<double>::quiet_NaN()};
+  std::array<std::ptrdiff_t, 2> found{};
+  int older = 0;
+  auto knot_after = [&](double y) {
+    for (int i = 0; i < 2; ++i) {
+      if (y == searched[i]) return found[i];
+    }
+    searched[older] = y, found[older] = KnotAfter(y);
+    const std::ptrdiff_t at = found[older];
+    older = 1 - older;
+    return at;
+  };
   for (const UniformPiece& p : last_) {
     const double hi = t - p.lower;  // the piece counts where A <= hi
     if (p.weight == 0.0 || hi < rest_min_) continue;
     const double l = p.lower, u = p.upper, h = u - l;
     const double l_pow[5] = {1.0, l, l * l, l * l * l, l * l * l * l};
     if (h == 0.0) {  // an atom: E[(A + l)^m 1{A <= t - l}]
-      const RestMoments a = RestBelow(hi);
+      const RestMoments a = RestBelow(hi, knot_after(hi));
       for (int m = 0; m < 4; ++m) {
         for (int r = 0; r <= m; ++r) out[m] += p.weight * kBinomial[m][r] * l_pow[m - r] * a[r];
       }
@@ -248,7 +264,9 @@ PartialMoments DelaySum::Below(double t) const {
     // integral over v in [l, u] of E[(A + v)^m 1{A + v <= t}] / h: for A <= t - u it is
     // ((A + u)^(m+1) - (A + l)^(m+1)) / ((m + 1) h); for t - u < A <= t - l,
     // (t^(m+1) - (A + l)^(m+1)) / ((m + 1) h).
-    const RestMoments below_lo = RestBelow(lo), within = RestWithin(lo, hi, below_lo);
+    const std::ptrdiff_t first = knot_after(lo), last = knot_after(hi);
+    const RestMoments below_lo = RestBelow(lo, first),
+                      within = RestWithin(lo, hi, first, last, below_lo);
     const double u_pow[5] = {1.0, u, u * u, u * u * u, u * u * u * u};
     double t_pow = t;
     for (int m = 0; m < 4; ++m, t_pow *= t) {

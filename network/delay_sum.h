@@ -12,6 +12,7 @@
 // integrated from the density itself: as a difference of cumulative values its rounding would
 // grow like t / (the piece's width).
 #include <array>
+#include <cstddef>
 #include <vector>
 
 #include "network/delay_law.h"
@@ -44,11 +45,15 @@ class DelaySum {
     double at, atom, density, slope;
     RestMoments below;
   };
-  RestMoments RestBelow(double y) const;
-  // E[A^i 1{lo < A <= hi}] given below_lo = RestBelow(lo): over few knots from the density
-  // itself, not as the difference of two cumulative values (whose rounding a narrow window
-  // would magnify).
-  RestMoments RestWithin(double lo, double hi, const RestMoments& below_lo) const;
+  // The first knot past y (knots_.size() if none).
+  std::ptrdiff_t KnotAfter(double y) const;
+  // E[A^i 1{A <= y}], next = KnotAfter(y).
+  RestMoments RestBelow(double y, std::ptrdiff_t next) const;
+  // E[A^i 1{lo < A <= hi}] given below_lo = RestBelow(lo) and the knots past lo and hi: over
+  // few knots from the density itself, not as the difference of two cumulative values (whose
+  // rounding a narrow window would magnify).
+  RestMoments RestWithin(double lo, double hi, std::ptrdiff_t first, std::ptrdiff_t last,
+                         const RestMoments& below_lo) const;
   // A knot's partial moments carried z past it (within its piece of the density).
   static RestMoments Integrated(const Knot& knot, double z);
 
