@@ -65,7 +65,6 @@ pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(Spectra REQUIRED CONFIG)
 
 if(QOCSIM_BUILD_TESTS)
   enable_testing()
@@ -76,12 +75,7 @@ endif()
 # One call per module; DEPS are the modules (and libraries) it may use.
 qocsim_add_module(core    DEPS fmt::fmt Threads::Threads Boost::headers nlohmann_json::nlohmann_json)
 qocsim_add_module(network DEPS qocsim_core)
-qocsim_add_module(control DEPS qocsim_network nlohmann_json::nlohmann_json
-                  PRIVATE_DEPS Eigen3::Eigen Spectra::Spectra)
-# GCC 12 takes a vector Eigen frees in Spectra's Hessenberg eigensolver for one used after free
-# (a false positive, Spectra issue 141).
-set_source_files_properties(control/quotient_radius.cc PROPERTIES
-                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-use-after-free>)
+qocsim_add_module(control DEPS qocsim_network nlohmann_json::nlohmann_json PRIVATE_DEPS Eigen3::Eigen)
 qocsim_add_module(scheduler DEPS qocsim_control PRIVATE_DEPS PkgConfig::CBC)
 qocsim_add_module(physics DEPS qocsim_core PRIVATE_DEPS PkgConfig::BULLET)
 qocsim_add_module(agv     DEPS qocsim_physics)

@@ -1,10 +1,7 @@
 #include "control/quotient_radius.h"
 
-#include <Spectra/GenEigsSolver.h>
-#include <Spectra/MatOp/DenseGenMatProd.h>
-
 #include <Eigen/Eigenvalues>
-#include <algorithm>
+#include <Eigen/QR>
 
 namespace qocsim::control {
 
@@ -25,21 +22,23 @@ double QuotientRadius(const Eigen::MatrixXd& t, const std::vector<int>& dynamic,
 }
 
 double LargestModulus(const Eigen::MatrixXd& q) {
-  const int n = static_cast<int>(q.rows());
-  if (n >= kKrylovFrom) {
-    // Three eigenvalues, not one: the largest may have a complex pair of about its modulus
-    // (1.087 against 1.112 on the shipped scene's late point). Spectra's start vector has a
-    // fixed seed: the same bits in every run.
-    Spectra::DenseGenMatProd<double> op(q);
-    Spectra::GenEigsSolver<Spectra::DenseGenMatProd<double>> solver(op, 3, kKrylovSpace);
-    solver.init();
-    solver.compute(Spectra::SortRule::LargestMagn, 1000, 1e-12);
-    if (solver.info() == Spectra::CompInfo::Successful) {
-      return solver.eigenvalues().cwiseAbs().maxCoeff();
-    }
-  }
+  const Eigen::Index n = q.rows();
   if (n == 0) return 0.0;
-  return Eigen::EigenSolver<Eigen::MatrixXd>(q, false).eigenvalues().cwiseAbs().maxCoeff();
+  if (n < kRangeFrom) {
+    return Eigen::EigenSolver<Eigen::MatrixXd>(q, false).eigenvalues().cwiseAbs().maxCoeff();
+  }
+  // q maps everything into its range, so the range is invariant and holds every nonzero
+  // eigenvalue: those of Q^T q Q, Q an orthonormal basis of it. Pivoted QR finds it; directions
+  // it drops lie at the rounding floor (|R_ii| below eps |R_00|), a perturbation the QR
+  // iteration makes anyway. A basis wider than the range only adds eigenvalues near 0.
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(n, n);
+  qr.setThreshold(Eigen::NumTraits<double>::epsilon());
+  qr.compute(q);
+  const Eigen::Index rank = qr.rank();
+  if (rank == 0) return 0.0;
+  const Eigen::MatrixXd basis = qr.householderQ() * Eigen::MatrixXd::Identity(n, rank);
+  const Eigen::MatrixXd on_range = basis.transpose() * q * basis;
+  return Eigen::EigenSolver<Eigen::MatrixXd>(on_range, false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
 }  // namespace qocsim::control

@@ -12,14 +12,13 @@ namespace qocsim::control {
 double QuotientRadius(const Eigen::MatrixXd& t, const std::vector<int>& dynamic,
                       const std::vector<double>& common, int pivot);
 
-// The largest modulus of q's eigenvalues. From kKrylovFrom coordinates on, by Spectra's
-// implicitly restarted Arnoldi method (the few eigenvalues of largest modulus), not all of them:
-// a moment map has a range of a few dozen coordinates (rank 26 to 40 of the late form's 131 on
-// the shipped scene), and a start vector's Krylov space closes within 14 to 24 of them, so
-// kKrylovSpace vectors converge at once (0.15 ms, where the dense QR iteration takes 2.5 ms).
-// The dense QR iteration below kKrylovFrom, and where Arnoldi does not converge.
-inline constexpr int kKrylovFrom = 48;
-inline constexpr int kKrylovSpace = 20;
+// The largest modulus of q's eigenvalues (Eigen's QR iteration). From kRangeFrom coordinates
+// on, on q's range, which holds them all but the zeros: a moment map's range is a few dozen
+// coordinates (rank 29 to 41 of the late form's 131 on the shipped scene), so the QR
+// iteration runs on a few dozen, after a pivoted QR of q (0.7-0.85 ms in all, where all 131
+// take 1.4-1.9 ms). Not Arnoldi: Debian's Spectra (1.0.1) read a rank-one matrix's 0.66 as
+// 8.39 and called it converged.
+inline constexpr int kRangeFrom = 48;
 double LargestModulus(const Eigen::MatrixXd& q);
 
 }  // namespace qocsim::control

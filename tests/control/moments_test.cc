@@ -765,9 +765,10 @@ TEST(ExactLateFleetAuc, EqualsABruteForceOverEverySequenceOfArrivals) {
 
 // The largest modulus against spectra set by hand: q = V D V^-1, V the identity plus small
 // fixed entries, D of 2 x 2 rotation-scalings (complex pairs) and reals, of rank 35 and the rest
-// zero, as the late form's maps are. At 131 coordinates (Arnoldi) and 23 (the dense QR
-// iteration): a real eigenvalue above a complex pair at 0.978 of it (the shipped scene's late
-// point), and a complex pair on top of a real eigenvalue just below it.
+// zero, as the late form's maps are. At 131 coordinates (on the range) and 23 (all of them): a
+// real eigenvalue above a complex pair at 0.978 of it (the shipped scene's late point), and a
+// complex pair on top of a real eigenvalue just below it. Then a rank-one map, whose one
+// nonzero eigenvalue is its trace (an Arnoldi solver read 0.66 as 8.39), and the zero map.
 TEST(LargestModulus, FindsTheLargestOfASpectrumSetByHand) {
   struct Case {
     int n;
@@ -796,6 +797,10 @@ TEST(LargestModulus, FindsTheLargestOfASpectrumSetByHand) {
     const double largest = std::max(c.real, c.pair);
     EXPECT_NEAR(LargestModulus(q), largest, 1e-12 * largest) << c.n << " " << c.real;
   }
+  const Eigen::MatrixXd rank_one =
+      Eigen::VectorXd::LinSpaced(60, 0.1, 1.0) * Eigen::RowVectorXd::Constant(60, 0.02);
+  EXPECT_NEAR(LargestModulus(rank_one), 0.66, 1e-14);  // 0.02 (0.1 + ... + 1.0), 60 terms
+  EXPECT_EQ(LargestModulus(Eigen::MatrixXd::Zero(60, 60)), 0.0);
 }
 
 // The radius against a closed form: when every loop takes tau + d (nothing lost), the command
@@ -830,9 +835,8 @@ TEST(ExactLateFleetAuc, RadiusIsTheSquaredRootOfTheDelayedLoop) {
     const auto radius = ModalMeanSquareRadius(model, *law);
     ASSERT_TRUE(radius.ok()) << radius.error().What();
     // |z|^2 of the pair is a multiple eigenvalue of the moment map (z zbar, and the moments
-    // conditioned on modes repeat it). The dense QR iteration of all the eigenvalues missed it
-    // by 7e-10 (rounding moves a multiple eigenvalue by up to about sqrt(eps)); the Arnoldi
-    // method on the few largest finds it within 3e-15.
+    // conditioned on modes repeat it), which rounding can move by up to about sqrt(eps): the QR
+    // iteration on all the map's coordinates was 7e-10 off, on its range it is within 3e-13.
     EXPECT_NEAR(*radius, root * root, 1e-12) << "kappa N tau " << gain;
     if (gain == 0.8) {
       EXPECT_NEAR(root * root, 0.93771, 1e-5);
