@@ -764,7 +764,7 @@ TEST(ExactLateFleetAuc, EqualsABruteForceOverEverySequenceOfArrivals) {
 }
 
 // The largest modulus against spectra set by hand: q = V D V^-1, V the identity plus small
-// fixed entries, D of 2 x 2 rotation-scalings (complex pairs) and reals, of rank 35 and the rest
+// fixed entries, D of 2 x 2 rotation-scalings (complex pairs) and reals, of rank 33 and the rest
 // zero, as the late form's maps are. At 131 coordinates (on the range) and 23 (all of them): a
 // real eigenvalue above a complex pair at 0.978 of it (the shipped scene's late point), and a
 // complex pair on top of a real eigenvalue just below it. Then a rank-one map, whose one
@@ -776,7 +776,7 @@ TEST(LargestModulus, FindsTheLargestOfASpectrumSetByHand) {
   };
   for (const Case c : {Case{131, 1.1117, 1.0874}, Case{131, 1.19, 1.2}, Case{23, 0.9, 0.95},
                        Case{131, 0.45, 0.3}}) {
-    const int rank = std::min(35, c.n);
+    const int rows = std::min(35, c.n);  // the blocks lie in the first rows: rank 33, or 21
     Eigen::MatrixXd d = Eigen::MatrixXd::Zero(c.n, c.n);
     d(0, 0) = c.real;
     auto pair = [&](int at, double modulus, double angle) {
@@ -785,7 +785,7 @@ TEST(LargestModulus, FindsTheLargestOfASpectrumSetByHand) {
       d(at + 1, at) = modulus * std::sin(angle);
     };
     pair(1, c.pair, 1.7);
-    for (int k = 3; k + 1 < rank; k += 3) {
+    for (int k = 3; k + 2 < rows; k += 3) {  // a pair at k, a real at k + 2
       pair(k, 0.37 * (1.0 - 0.01 * k), 0.3 * k);
       d(k + 2, k + 2) = -0.2 + 0.005 * k;
     }
