@@ -23,10 +23,12 @@ double QuotientRadius(const Eigen::MatrixXd& t, const std::vector<int>& dynamic,
 
 double LargestModulus(const Eigen::MatrixXd& q) {
   const Eigen::Index n = q.rows();
-  if (n == 0) return 0.0;
-  if (n < kRangeFrom) {
-    return Eigen::EigenSolver<Eigen::MatrixXd>(q, false).eigenvalues().cwiseAbs().maxCoeff();
-  }
+  auto largest = [](const Eigen::MatrixXd& m) {
+    return m.size() == 0
+               ? 0.0
+               : Eigen::EigenSolver<Eigen::MatrixXd>(m, false).eigenvalues().cwiseAbs().maxCoeff();
+  };
+  if (n < kRangeFrom) return largest(q);
   // q maps everything into its range, so the range is invariant and holds every nonzero
   // eigenvalue: those of Q^T q Q, Q an orthonormal basis of it. Pivoted QR finds it; directions
   // it drops lie at the rounding floor (|R_ii| below eps |R_00|), a perturbation the QR
@@ -34,11 +36,8 @@ double LargestModulus(const Eigen::MatrixXd& q) {
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(n, n);
   qr.setThreshold(Eigen::NumTraits<double>::epsilon());
   qr.compute(q);
-  const Eigen::Index rank = qr.rank();
-  if (rank == 0) return 0.0;
-  const Eigen::MatrixXd basis = qr.householderQ() * Eigen::MatrixXd::Identity(n, rank);
-  const Eigen::MatrixXd on_range = basis.transpose() * q * basis;
-  return Eigen::EigenSolver<Eigen::MatrixXd>(on_range, false).eigenvalues().cwiseAbs().maxCoeff();
+  const Eigen::MatrixXd basis = qr.householderQ() * Eigen::MatrixXd::Identity(n, qr.rank());
+  return largest(basis.transpose() * q * basis);
 }
 
 }  // namespace qocsim::control

@@ -228,28 +228,17 @@ PartialMoments DelaySum::Below(double t) const {
   if (t < min_) return {};
   if (t >= max_) return moments_;
   PartialMoments out{};
-  // Adjacent bins share an edge, so one piece's t - upper is the next one's t - lower: the
-  // search for the knot past it is made once (the last two searches are kept).
-  std::array<double, 2> searched{std::numeric_limits<double>::quiet_NaN(),
-                                 std::numeric_limits<double>::quiet_NaN()};
-  std::array<std::ptrdiff_t, 2> found{};
-  int older = 0;
-  auto knot_after = [&](double y) {
-    for (int i = 0; i < 2; ++i) {
-      if (y == searched[i]) return found[i];
-    }
-    searched[older] = y, found[older] = KnotAfter(y);
-    const std::ptrdiff_t at = found[older];
-    older = 1 - older;
-    return at;
-  };
+  // Adjacent bins share an edge: a piece's t - lower is often the t - upper of the piece
+  // before, whose knot was just found.
+  double previous_lo = std::numeric_limits<double>::quiet_NaN();
+  std::ptrdiff_t previous_first = 0;
   for (const UniformPiece& p : last_) {
     const double hi = t - p.lower;  // the piece counts where A <= hi
     if (p.weight == 0.0 || hi < rest_min_) continue;
     const double l = p.lower, u = p.upper, h = u - l;
     const double l_pow[5] = {1.0, l, l * l, l * l * l, l * l * l * l};
     if (h == 0.0) {  // an atom: E[(A + l)^m 1{A <= t - l}]
-      const RestMoments a = RestBelow(hi, knot_after(hi));
+      const RestMoments a = RestBelow(hi, KnotAfter(hi));
       for (int m = 0; m < 4; ++m) {
         for (int r = 0; r <= m; ++r) out[m] += p.weight * kBinomial[m][r] * l_pow[m - r] * a[r];
       }
@@ -264,7 +253,9 @@ PartialMoments DelaySum::Below(double t) const {
     // integral over v in [l, u] of E[(A + v)^m 1{A + v <= t}] / h: for A <= t - u it is
     // ((A + u)^(m+1) - (A + l)^(m+1)) / ((m + 1) h); for t - u < A <= t - l,
     // (t^(m+1) - (A + l)^(m+1)) / ((m + 1) h).
-    const std::ptrdiff_t first = knot_after(lo), last = knot_after(hi);
+    const std::ptrdiff_t last = hi == previous_lo ? previous_first : KnotAfter(hi);
+    const std::ptrdiff_t first = KnotAfter(lo);
+    previous_lo = lo, previous_first = first;
     const RestMoments below_lo = RestBelow(lo, first),
                       within = RestWithin(lo, hi, first, last, below_lo);
     const double u_pow[5] = {1.0, u, u * u, u * u * u, u * u * u * u};
